@@ -1,0 +1,1 @@
+//! Presentation (see the module docs).

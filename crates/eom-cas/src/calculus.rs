@@ -51,7 +51,10 @@ fn dt_atom(atom: &Atom) -> Expr {
             }
             let root = Expr::from_poly(Poly::atom(atom.clone()));
             let q = Rational::from_integer((*index).into());
-            let over = base.scale(&q).recip().expect("a root's radicand is nonzero");
+            let over = base
+                .scale(&q)
+                .recip()
+                .expect("a root's radicand is nonzero");
             root.mul(&db).mul(&over)
         }
     }

@@ -106,9 +106,10 @@ fn divide_by_leading_terms(p: &Poly, f: &Poly) -> Option<Poly> {
             return Some(quotient);
         };
         let mono = top.mono.div(&lead.mono)?;
-        let below_floor = mono.factors().iter().any(|(a, e)| {
-            *e < 0 && *e < floor.iter().find(|(b, _)| b == a).map_or(0, |(_, m)| *m)
-        });
+        let below_floor = mono
+            .factors()
+            .iter()
+            .any(|(a, e)| *e < 0 && *e < floor.iter().find(|(b, _)| b == a).map_or(0, |(_, m)| *m));
         if below_floor {
             return None;
         }

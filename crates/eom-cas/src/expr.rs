@@ -288,7 +288,7 @@ fn exact_root(r: &Rational, index: u32) -> Option<Rational> {
         let candidate = n.nth_root(index);
         (num_traits::pow(candidate.clone(), index as usize) == *n).then_some(candidate)
     }
-    if r.is_negative() && index % 2 == 0 {
+    if r.is_negative() && index.is_multiple_of(2) {
         return None;
     }
     let n = root(r.numer(), index)?;
@@ -402,11 +402,11 @@ fn one_minus_cos_squared(p: &Poly) -> Option<Poly> {
 /// n = q·index + s becomes base^q · r^s.
 fn reduce_roots(e: Expr) -> Expr {
     let needs = e.num.terms().iter().any(|t| {
-            t.mono
-                .factors()
-                .iter()
-                .any(|(a, k)| matches!(a, Atom::Root { index, .. } if *k >= *index as i32))
-        });
+        t.mono
+            .factors()
+            .iter()
+            .any(|(a, k)| matches!(a, Atom::Root { index, .. } if *k >= *index as i32))
+    });
     if !needs {
         return e;
     }

@@ -184,6 +184,16 @@ impl Poly {
         }
     }
 
+    /// Builds from terms in any order, reducing each monomial and merging
+    /// equal ones.
+    pub fn from_terms(terms: Vec<Term>) -> Poly {
+        let mut acc = Vec::with_capacity(terms.len());
+        for t in terms {
+            reduce_into(t.mono, t.coef, &mut acc);
+        }
+        Poly::from_unsorted(acc)
+    }
+
     /// Builds from terms in any order with possibly repeated monomials;
     /// the monomials must already be reduced.
     pub(crate) fn from_unsorted(mut terms: Vec<Term>) -> Poly {
@@ -427,6 +437,7 @@ pub(crate) fn reduce_into(mono: Monomial, coef: Rational, acc: &mut Vec<Term>) {
         };
         let m = rest.mul_raw(&Monomial::atom(cos.clone(), 2 * i));
         reduce_into(m, &coef * sign, acc);
-        binom = binom * Rational::from_integer((k - i).into()) / Rational::from_integer((i + 1).into());
+        binom =
+            binom * Rational::from_integer((k - i).into()) / Rational::from_integer((i + 1).into());
     }
 }

@@ -49,7 +49,11 @@ impl Phasor {
     }
 
     fn power(&self, k: i64) -> Phasor {
-        let base = if k < 0 { self.conjugate() } else { self.clone() };
+        let base = if k < 0 {
+            self.conjugate()
+        } else {
+            self.clone()
+        };
         let mut out = Phasor::identity();
         for _ in 0..k.unsigned_abs() {
             out = out.times(&base);
@@ -177,7 +181,10 @@ mod tests {
     #[test]
     fn double_angle_expands() {
         let lhs = theta().scale(&Rational::from_integer(2.into())).sin();
-        let rhs = theta().sin().mul(&theta().cos()).scale(&Rational::from_integer(2.into()));
+        let rhs = theta()
+            .sin()
+            .mul(&theta().cos())
+            .scale(&Rational::from_integer(2.into()));
         assert!(lhs.equals(&rhs));
     }
 

@@ -40,8 +40,12 @@ fn sine_of_a_sum_expands() {
 #[test]
 fn a_quotient_survives_and_compares_in_any_order() {
     let phi_dot = Expr::coord("phi", 1);
-    let lhs = (p("m") * p("g") * p("l")).div(&(p("C") * &phi_dot)).unwrap();
-    let rhs = (p("g") * p("l") * p("m")).div(&(&phi_dot * p("C"))).unwrap();
+    let lhs = (p("m") * p("g") * p("l"))
+        .div(&(p("C") * &phi_dot))
+        .unwrap();
+    let rhs = (p("g") * p("l") * p("m"))
+        .div(&(&phi_dot * p("C")))
+        .unwrap();
     assert_eq!(lhs, rhs);
     assert!(!lhs.is_zero());
     assert!(lhs.mentions(&Symbol::coord("phi", 1)));
@@ -67,7 +71,9 @@ fn a_polynomial_denominator_cancels_when_it_divides() {
 #[test]
 fn sin_squared_denominator_cancels_against_sines() {
     let s = theta().sin();
-    let q = (s.clone() * s.clone() * p("A")).div(&(Expr::one() - theta().cos() * theta().cos())).unwrap();
+    let q = (s.clone() * s.clone() * p("A"))
+        .div(&(Expr::one() - theta().cos() * theta().cos()))
+        .unwrap();
     assert_eq!(q, p("A"));
     let r = s.div(&(&s * &s)).unwrap();
     assert_eq!(r.denominator().len(), 1, "{r}");
@@ -84,5 +90,7 @@ fn sqrt_squared_is_its_radicand() {
 
 #[test]
 fn division_by_zero_is_refused() {
-    assert!(p("A").div(&(theta().sin() * theta().sin() + theta().cos() * theta().cos() - 1)).is_none());
+    assert!(p("A")
+        .div(&(theta().sin() * theta().sin() + theta().cos() * theta().cos() - 1))
+        .is_none());
 }

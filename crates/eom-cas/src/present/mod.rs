@@ -1,1 +1,316 @@
-//! Presentation (see the module docs).
+//! Presentation: from a canonical [`Expr`] to the [`Shape`] a textbook
+//! prints.
+//!
+//! The canonical form is unique but unreadable (`A ψ̇ − A ψ̇ cos²θ + …`).
+//! Presenting it takes three steps:
+//! 1. a common denominator is cleared (`m g l/(C φ̇₀)`), and a constant
+//!    factor common to every term is pulled out (`l(ψ̈ sin θ + …)`);
+//! 2. the terms are grouped by their dynamic variables (coordinate
+//!    derivatives and unknowns), so `(A sin²θ + C cos²θ) ψ̇` is one term;
+//! 3. each group's coefficient is handed to an e-graph ([`egraph`]) that
+//!    proposes equal shapes and extracts the one of least reading cost.
+//!
+//! Every result is checked equal to its input in the canonical form before
+//! it is returned; a result that fails the check (or a search stopped by the
+//! time limit) falls back to the plain form.
+
+mod egraph;
+mod order;
+mod shape;
+
+use num_traits::{One, Signed};
+
+pub use egraph::{SearchLimits, SearchReport, StopReason};
+pub use order::SymbolOrder;
+pub use shape::Shape;
+
+use crate::atom::{Atom, Symbol};
+use crate::poly::{Monomial, Poly, Term};
+use crate::{Expr, Rational};
+
+/// A presented expression and how its search went.
+#[derive(Clone, Debug)]
+pub struct Presentation {
+    /// The shape to print.
+    pub shape: Shape,
+    /// The e-graph search's report.
+    pub report: SearchReport,
+}
+
+/// Presents expressions in a model's reading order.
+#[derive(Clone, Debug, Default)]
+pub struct Presenter {
+    order: SymbolOrder,
+    limits: SearchLimits,
+}
+
+impl Presenter {
+    /// A presenter with the given symbol order and default limits.
+    pub fn new(order: SymbolOrder) -> Presenter {
+        Presenter {
+            order,
+            limits: SearchLimits::default(),
+        }
+    }
+
+    /// The same presenter with other search limits.
+    pub fn with_limits(mut self, limits: SearchLimits) -> Presenter {
+        self.limits = limits;
+        self
+    }
+
+    /// The symbol order in use.
+    pub fn order(&self) -> &SymbolOrder {
+        &self.order
+    }
+
+    /// The best-reading shape of `e`.
+    pub fn present(&self, e: &Expr) -> Presentation {
+        let (plan, coefficients) = plan(e);
+        let (found, report) = egraph::best_shapes(&coefficients, self.limits);
+        let shapes: Vec<Shape> = found
+            .into_iter()
+            .zip(&coefficients)
+            .map(|(s, p)| s.unwrap_or_else(|| plain_poly(p)))
+            .collect();
+        let shape = self.order.arrange(plan.assemble(&shapes));
+        let shape = if shape.value().is_some_and(|v| v.equals(e)) {
+            shape
+        } else {
+            self.order.arrange(plain(e))
+        };
+        Presentation { shape, report }
+    }
+
+    /// A vector's components with a common constant factor pulled out when
+    /// every component then becomes a single term (`l(ψ̇ sin θ û − θ̇ ŵ)`),
+    /// else `None` and the components as they are.
+    pub fn common_factor(&self, components: &[Expr]) -> (Option<Shape>, Vec<Expr>) {
+        if components.len() < 2 || components.iter().any(|c| !c.is_polynomial()) {
+            return (None, components.to_vec());
+        }
+        let all: Vec<Term> = components
+            .iter()
+            .flat_map(|c| c.numerator().terms().iter().cloned())
+            .collect();
+        let (coef, mono) = constant_content(&Poly::from_terms(all));
+        let coef = coef.abs();
+        if coef.is_one() && mono.is_one() {
+            return (None, components.to_vec());
+        }
+        let factor = Expr::from_poly(Poly::term(mono.clone(), coef.clone()));
+        let divided: Vec<Expr> = components
+            .iter()
+            .map(|c| c.div(&factor).expect("a nonzero content"))
+            .collect();
+        if divided.iter().any(|c| c.numerator().terms().len() != 1) {
+            return (None, components.to_vec());
+        }
+        (Some(self.present(&factor).shape), divided)
+    }
+}
+
+/// The content of a polynomial restricted to constants: a positive-power
+/// monomial of parameters and initial values, and the rational gcd (signed
+/// negative only when every term is negative).
+fn constant_content(p: &Poly) -> (Rational, Monomial) {
+    let (coef, mono) = p.content();
+    let constant = Monomial(
+        mono.factors()
+            .iter()
+            .filter(|(a, e)| {
+                *e > 0
+                    && matches!(
+                        a,
+                        Atom::Symbol(Symbol::Param(_) | Symbol::Initial { .. } | Symbol::Pi)
+                    )
+            })
+            .cloned()
+            .collect(),
+    );
+    let all_negative = p.terms().iter().all(|t| t.coef.is_negative());
+    let coef = if all_negative {
+        -coef.abs()
+    } else {
+        coef.abs()
+    };
+    (coef, constant)
+}
+
+/// How the presented shape is assembled from the searched coefficients.
+struct Plan {
+    sign_negative: bool,
+    content: Option<(Rational, Monomial)>,
+    /// Each group: its dynamic monomial and the index of its coefficient.
+    groups: Vec<Monomial>,
+    denominator: Option<Shape>,
+}
+
+impl Plan {
+    fn assemble(&self, coefficients: &[Shape]) -> Shape {
+        let terms: Vec<Shape> = self
+            .groups
+            .iter()
+            .zip(coefficients)
+            .map(|(dynamic, coef)| {
+                let mut factors = vec![coef.clone()];
+                factors.extend(monomial_factors(dynamic));
+                order::product(factors)
+            })
+            .collect();
+        let mut body = match terms.len() {
+            0 => Shape::Number(Rational::from_integer(0.into())),
+            1 => terms.into_iter().next().expect("one term"),
+            _ => Shape::Sum(terms),
+        };
+        if let Some((coef, mono)) = &self.content {
+            let mut factors = vec![Shape::Number(coef.abs())];
+            factors.extend(monomial_factors(mono));
+            factors.push(body);
+            body = order::product(factors);
+        }
+        if let Some(den) = &self.denominator {
+            body = match body {
+                Shape::Neg(inner) => {
+                    Shape::Neg(Box::new(Shape::Quotient(inner, Box::new(den.clone()))))
+                }
+                other => Shape::Quotient(Box::new(other), Box::new(den.clone())),
+            };
+        }
+        if self.sign_negative {
+            body.negate()
+        } else {
+            body
+        }
+    }
+}
+
+/// Whether an atom is a dynamic variable terms are grouped by.
+fn is_dynamic(a: &Atom) -> bool {
+    matches!(
+        a,
+        Atom::Symbol(Symbol::Coord { .. } | Symbol::Unknown(_) | Symbol::Time)
+    )
+}
+
+/// Splits `e` into the plan and the coefficient polynomials to search.
+fn plan(e: &Expr) -> (Plan, Vec<Poly>) {
+    let (numerator, denominator) = clear_denominator(e);
+    let (content, body) = match constant_content(&numerator) {
+        (c, m) if numerator.terms().len() >= 2 && !(c.is_one() && m.is_one()) => {
+            let body = numerator.div_content(&c, &m);
+            (Some((c, m)), body)
+        }
+        _ => (None, numerator),
+    };
+    let sign_negative = content.as_ref().is_some_and(|(c, _)| c.is_negative());
+    let mut groups: Vec<(Monomial, Vec<Term>)> = Vec::new();
+    for t in body.terms() {
+        let (dynamic, rest): (Vec<_>, Vec<_>) = t
+            .mono
+            .factors()
+            .iter()
+            .cloned()
+            .partition(|(a, _)| is_dynamic(a));
+        let dynamic = Monomial(dynamic);
+        let rest = Term {
+            mono: Monomial(rest),
+            coef: t.coef.clone(),
+        };
+        match groups.iter_mut().find(|(m, _)| *m == dynamic) {
+            Some((_, ts)) => ts.push(rest),
+            None => groups.push((dynamic, vec![rest])),
+        }
+    }
+    let (monomials, coefficients): (Vec<Monomial>, Vec<Poly>) = groups
+        .into_iter()
+        .map(|(m, ts)| (m, Poly::from_terms(ts)))
+        .unzip();
+    let plan = Plan {
+        sign_negative,
+        content,
+        groups: monomials,
+        denominator,
+    };
+    (plan, coefficients)
+}
+
+/// The numerator with negative powers cleared, and the denominator shape
+/// (those powers times the denominator factors), if any.
+fn clear_denominator(e: &Expr) -> (Poly, Option<Shape>) {
+    let mut lowest: Vec<(Atom, i32)> = Vec::new();
+    for t in e.numerator().terms() {
+        for (a, k) in t.mono.factors() {
+            if *k < 0 {
+                match lowest.iter_mut().find(|(b, _)| b == a) {
+                    Some((_, m)) => *m = (*m).min(*k),
+                    None => lowest.push((a.clone(), *k)),
+                }
+            }
+        }
+    }
+    lowest.sort();
+    let cleared = Monomial(lowest.iter().map(|(a, k)| (a.clone(), -k)).collect());
+    let numerator = e.numerator().mul_monomial(&cleared);
+    let mut den_factors: Vec<Shape> = monomial_factors(&cleared);
+    for (f, k) in e.denominator() {
+        let shape = match f.terms() {
+            [t] => order::product(term_factors(t)),
+            _ => plain_poly(f),
+        };
+        den_factors.push(shape.pow(*k as i32));
+    }
+    let den = (!den_factors.is_empty()).then(|| order::product(den_factors));
+    (numerator, den)
+}
+
+fn monomial_factors(m: &Monomial) -> Vec<Shape> {
+    m.factors()
+        .iter()
+        .map(|(a, e)| atom_shape(a).pow(*e))
+        .collect()
+}
+
+fn term_factors(t: &Term) -> Vec<Shape> {
+    let mut factors = vec![Shape::number(t.coef.clone())];
+    factors.extend(monomial_factors(&t.mono));
+    factors
+}
+
+fn atom_shape(a: &Atom) -> Shape {
+    match a {
+        Atom::Symbol(s) => Shape::Symbol(s.clone()),
+        Atom::Sin(angle) => Shape::Sin(Box::new(plain(&angle.to_expr()))),
+        Atom::Cos(angle) => Shape::Cos(Box::new(plain(&angle.to_expr()))),
+        Atom::Root { base, index } => Shape::Root(Box::new(plain(base)), *index),
+    }
+}
+
+/// The plain shape of a polynomial: its canonical terms.
+fn plain_poly(p: &Poly) -> Shape {
+    let terms: Vec<Shape> = p
+        .terms()
+        .iter()
+        .map(|t| order::product(term_factors(t)))
+        .collect();
+    match terms.len() {
+        0 => Shape::Number(Rational::from_integer(0.into())),
+        1 => terms.into_iter().next().expect("one term"),
+        _ => Shape::Sum(terms),
+    }
+}
+
+/// The plain shape of an expression: what the canonical form says, with no
+/// search.
+pub fn plain(e: &Expr) -> Shape {
+    let num = plain_poly(e.numerator());
+    if e.denominator().is_empty() {
+        return num;
+    }
+    let den: Vec<Shape> = e
+        .denominator()
+        .iter()
+        .map(|(f, k)| plain_poly(f).pow(*k as i32))
+        .collect();
+    Shape::Quotient(Box::new(num), Box::new(order::product(den)))
+}

@@ -1,0 +1,190 @@
+//! The order in which a textbook writes factors and terms.
+//!
+//! Factors: number, constants (in declaration order: m g l), parenthesized
+//! sums, coordinate derivatives (higher order first, then declaration
+//! order), unknowns, time, then sin and cos. Terms: by their dynamic
+//! variables, higher derivatives first, then coordinate order, terms with no
+//! dynamic variable last; and a sum starts with a positive term when it has
+//! one (`C − A`, not `−A + C`).
+
+use std::collections::HashMap;
+
+use num_traits::One;
+
+use crate::atom::Symbol;
+
+use super::shape::Shape;
+
+/// Declaration ranks of the model's names; undeclared names come after the
+/// declared ones, alphabetically.
+#[derive(Clone, Debug, Default)]
+pub struct SymbolOrder {
+    ranks: HashMap<String, usize>,
+}
+
+impl SymbolOrder {
+    /// Ranks names in the order given (coordinates, then parameters, then
+    /// unknowns is the natural call).
+    pub fn new<'a>(names: impl IntoIterator<Item = &'a str>) -> SymbolOrder {
+        let mut ranks = HashMap::new();
+        for n in names {
+            let next = ranks.len();
+            ranks.entry(n.to_string()).or_insert(next);
+        }
+        SymbolOrder { ranks }
+    }
+
+    fn rank(&self, name: &str) -> (usize, String) {
+        match self.ranks.get(name) {
+            Some(r) => (*r, String::new()),
+            None => (usize::MAX, name.to_string()),
+        }
+    }
+
+    /// The sort key of a symbol among the factors of a product.
+    fn symbol_key(&self, s: &Symbol) -> (u8, i64, (usize, String)) {
+        match s {
+            Symbol::Pi => (1, 0, (0, String::new())),
+            Symbol::Param(n) => (1, 1, self.rank(n)),
+            Symbol::Initial { name, order } => (1, 2 + *order as i64, self.rank(name)),
+            Symbol::Coord { name, order } => (3, -(*order as i64), self.rank(name)),
+            Symbol::Unknown(n) => (4, 0, self.rank(n)),
+            Symbol::Time => (5, 0, (0, String::new())),
+        }
+    }
+
+    fn factor_key(&self, f: &Shape) -> (u8, i64, (usize, String)) {
+        match f {
+            Shape::Number(_) => (0, 0, (0, String::new())),
+            Shape::Symbol(s) => self.symbol_key(s),
+            Shape::Power(base, _) => self.factor_key(base),
+            Shape::Sum(_) | Shape::Neg(_) | Shape::Quotient(..) | Shape::Product(_) => {
+                (2, 0, (0, String::new()))
+            }
+            Shape::Sin(a) => (6, 0, self.angle_rank(a)),
+            Shape::Cos(a) => (6, 1, self.angle_rank(a)),
+            Shape::Root(..) => (7, 0, (0, String::new())),
+        }
+    }
+
+    fn angle_rank(&self, a: &Shape) -> (usize, String) {
+        match a {
+            Shape::Symbol(Symbol::Coord { name, .. } | Symbol::Param(name)) => self.rank(name),
+            other => (usize::MAX, other.to_string()),
+        }
+    }
+
+    /// The sort key of a term in a sum: its dynamic variables (order
+    /// descending, then rank), then its unknowns, constants and angles.
+    fn term_key(&self, t: &Shape) -> TermKey {
+        let mut key = TermKey::default();
+        self.collect(t, 1, &mut key);
+        key.dynamics.sort();
+        key.unknowns.sort();
+        key.constants.sort();
+        key.static_term = key.dynamics.is_empty();
+        key
+    }
+
+    fn collect(&self, s: &Shape, power: i32, key: &mut TermKey) {
+        match s {
+            Shape::Symbol(sym) => {
+                let entry = |k: (usize, String)| std::iter::repeat_n(k, power.max(1) as usize);
+                match sym {
+                    Symbol::Coord { name, order } => key
+                        .dynamics
+                        .extend(entry(self.rank(name)).map(|r| (-(*order as i64), r))),
+                    Symbol::Unknown(n) => key.unknowns.extend(entry(self.rank(n))),
+                    Symbol::Param(n) | Symbol::Initial { name: n, .. } => {
+                        key.constants.extend(entry(self.rank(n)))
+                    }
+                    Symbol::Pi | Symbol::Time => {}
+                }
+            }
+            Shape::Power(base, e) => self.collect(base, power * e, key),
+            Shape::Sin(a) | Shape::Cos(a) => {
+                key.angles.push(self.angle_rank(a));
+            }
+            Shape::Neg(x) | Shape::Root(x, _) => self.collect(x, power, key),
+            Shape::Sum(xs) | Shape::Product(xs) => {
+                for x in xs {
+                    self.collect(x, power, key);
+                }
+            }
+            Shape::Quotient(n, _) => self.collect(n, power, key),
+            Shape::Number(_) => {}
+        }
+    }
+
+    /// Sorts every product and sum of the shape into reading order.
+    pub fn arrange(&self, s: Shape) -> Shape {
+        match s {
+            Shape::Sum(terms) => {
+                let mut terms: Vec<Shape> = terms.into_iter().map(|t| self.arrange(t)).collect();
+                terms.sort_by_cached_key(|t| self.term_key(t));
+                if terms.first().is_some_and(Shape::is_negative) {
+                    if let Some(i) = terms.iter().position(|t| !t.is_negative()) {
+                        let positive = terms.remove(i);
+                        terms.insert(0, positive);
+                    }
+                }
+                Shape::Sum(terms)
+            }
+            Shape::Product(factors) => {
+                let mut factors: Vec<Shape> =
+                    factors.into_iter().map(|f| self.arrange(f)).collect();
+                factors.sort_by_cached_key(|f| self.factor_key(f));
+                Shape::Product(factors)
+            }
+            Shape::Neg(x) => Shape::Neg(Box::new(self.arrange(*x))),
+            Shape::Power(x, e) => Shape::Power(Box::new(self.arrange(*x)), e),
+            Shape::Quotient(n, d) => {
+                Shape::Quotient(Box::new(self.arrange(*n)), Box::new(self.arrange(*d)))
+            }
+            Shape::Sin(x) => Shape::Sin(Box::new(self.arrange(*x))),
+            Shape::Cos(x) => Shape::Cos(Box::new(self.arrange(*x))),
+            Shape::Root(x, i) => Shape::Root(Box::new(self.arrange(*x)), i),
+            leaf => leaf,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
+struct TermKey {
+    static_term: bool,
+    dynamics: Vec<(i64, (usize, String))>,
+    unknowns: Vec<(usize, String)>,
+    constants: Vec<(usize, String)>,
+    angles: Vec<(usize, String)>,
+}
+
+/// A product shape from factors: nested products flattened, unit factors
+/// dropped, the signs of negated factors lifted out front.
+pub(crate) fn product(factors: Vec<Shape>) -> Shape {
+    let mut negative = false;
+    let mut out = Vec::new();
+    for f in factors {
+        let f = match f {
+            Shape::Neg(inner) => {
+                negative = !negative;
+                *inner
+            }
+            other => other,
+        };
+        match f {
+            Shape::Number(r) if r.is_one() => {}
+            Shape::Product(inner) => out.extend(inner),
+            other => out.push(other),
+        }
+    }
+    let p = match out.len() {
+        0 => Shape::Number(One::one()),
+        1 => out.pop().expect("one factor"),
+        _ => Shape::Product(out),
+    };
+    if negative {
+        p.negate()
+    } else {
+        p
+    }
+}

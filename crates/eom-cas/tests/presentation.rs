@@ -1,0 +1,152 @@
+//! The presenter gives back the exam's printed forms from the expanded
+//! canonical forms, as shape trees (no printer involved).
+
+use eom_cas::present::{Presenter, Shape, StopReason, SymbolOrder};
+use eom_cas::{Expr, Symbol};
+
+fn presenter() -> Presenter {
+    Presenter::new(SymbolOrder::new([
+        "psi", "theta", "phi", "m", "g", "l", "A", "C", "N", "F_u", "F_v",
+    ]))
+}
+
+fn theta() -> Expr {
+    Expr::coord("theta", 0)
+}
+fn p(n: &str) -> Expr {
+    Expr::param(n)
+}
+fn d(n: &str, k: u32) -> Expr {
+    Expr::coord(n, k)
+}
+
+fn sin_t() -> Shape {
+    Shape::Sin(Box::new(Shape::coord("theta", 0)))
+}
+fn cos_t() -> Shape {
+    Shape::Cos(Box::new(Shape::coord("theta", 0)))
+}
+fn prod(v: Vec<Shape>) -> Shape {
+    Shape::Product(v)
+}
+fn sum(v: Vec<Shape>) -> Shape {
+    Shape::Sum(v)
+}
+fn neg(s: Shape) -> Shape {
+    Shape::Neg(Box::new(s))
+}
+
+/// The precession momentum, fed as A ψ̇ + (C − A) ψ̇ cos²θ + C φ̇ cos θ.
+#[test]
+fn precession_momentum_reads_as_the_exam_prints_it() {
+    let c2 = theta().cos() * theta().cos();
+    let e = p("A") * d("psi", 1)
+        + (p("C") - p("A")) * d("psi", 1) * c2
+        + p("C") * d("phi", 1) * theta().cos();
+    let got = presenter().present(&e);
+    let expected = sum(vec![
+        prod(vec![
+            sum(vec![
+                prod(vec![Shape::param("A"), sin_t().pow(2)]),
+                prod(vec![Shape::param("C"), cos_t().pow(2)]),
+            ]),
+            Shape::coord("psi", 1),
+        ]),
+        prod(vec![Shape::param("C"), Shape::coord("phi", 1), cos_t()]),
+    ]);
+    assert_eq!(got.shape, expected, "got {}", got.shape);
+    assert_eq!(
+        got.shape.to_string(),
+        "(A*sin(theta)^2 + C*cos(theta)^2)*psi' + C*phi'*cos(theta)"
+    );
+    assert!(got.shape.value().unwrap().equals(&e));
+    assert_ne!(got.report.stop_reason, StopReason::TimeLimit);
+}
+
+/// The nutation equation, all on one side, fed fully expanded.
+#[test]
+fn nutation_equation_reads_as_the_exam_prints_it() {
+    let (s, c) = (theta().sin(), theta().cos());
+    let e = p("A") * d("theta", 2) + p("C") * d("psi", 1) * d("psi", 1) * &s * &c
+        - p("A") * d("psi", 1) * d("psi", 1) * &s * &c
+        + p("C") * d("psi", 1) * d("phi", 1) * &s
+        - p("m") * p("g") * p("l") * &s;
+    let got = presenter().present(&e);
+    let expected = sum(vec![
+        prod(vec![Shape::param("A"), Shape::coord("theta", 2)]),
+        prod(vec![
+            sum(vec![Shape::param("C"), neg(Shape::param("A"))]),
+            Shape::coord("psi", 1).pow(2),
+            sin_t(),
+            cos_t(),
+        ]),
+        prod(vec![
+            Shape::param("C"),
+            Shape::coord("psi", 1),
+            Shape::coord("phi", 1),
+            sin_t(),
+        ]),
+        neg(prod(vec![
+            Shape::param("m"),
+            Shape::param("g"),
+            Shape::param("l"),
+            sin_t(),
+        ])),
+    ]);
+    assert_eq!(got.shape, expected, "got {}", got.shape);
+}
+
+#[test]
+fn spin_integral_reads_as_the_exam_prints_it() {
+    let e = d("phi", 1) + d("psi", 1) * theta().cos();
+    let got = presenter().present(&e);
+    let expected = sum(vec![
+        prod(vec![Shape::coord("psi", 1), cos_t()]),
+        Shape::coord("phi", 1),
+    ]);
+    assert_eq!(got.shape, expected, "got {}", got.shape);
+}
+
+#[test]
+fn a_constant_factor_common_to_all_terms_is_pulled_out() {
+    let e = p("l") * d("psi", 2) * theta().sin()
+        + p("l") * d("psi", 1) * d("theta", 1) * theta().cos() * 2;
+    let got = presenter().present(&e);
+    assert_eq!(
+        got.shape.to_string(),
+        "l*(psi''*sin(theta) + 2*psi'*theta'*cos(theta))"
+    );
+}
+
+#[test]
+fn a_quotient_keeps_its_denominator() {
+    let e = (p("m") * p("g") * p("l"))
+        .div(&(p("C") * Expr::symbol(Symbol::initial("phi", 1))))
+        .unwrap();
+    let got = presenter().present(&e);
+    assert_eq!(got.shape.to_string(), "m*g*l/(C*phi'_0)");
+}
+
+#[test]
+fn a_sum_starts_with_a_positive_term() {
+    let got = presenter().present(&(p("C") - p("A")));
+    assert_eq!(got.shape.to_string(), "C - A");
+    let got = presenter().present(&(p("A") - p("C")));
+    assert_eq!(got.shape.to_string(), "A - C");
+}
+
+#[test]
+fn a_vector_factor_is_pulled_out_only_when_every_component_is_a_single_term() {
+    let v = [
+        p("l") * d("psi", 1) * theta().sin(),
+        -(p("l") * d("theta", 1)),
+    ];
+    let (factor, rest) = presenter().common_factor(&v);
+    assert_eq!(factor.unwrap().to_string(), "l");
+    assert!(rest[1].equals(&-d("theta", 1)));
+    let a = [
+        p("l") * d("psi", 2) * theta().sin() + p("l") * d("theta", 1),
+        p("l") * d("theta", 2),
+    ];
+    assert!(presenter().common_factor(&a).0.is_none());
+}

@@ -1,6 +1,8 @@
 //! d/dt, a derivation on the canonical form: the product rule over the
 //! atoms of each monomial, `d/dt q⁽ᵏ⁾ = q⁽ᵏ⁺¹⁾`, `d/dt sin a = cos a · ȧ`,
-//! `d/dt t = 1`, constants to zero, and the quotient rule on denominators.
+//! `d/dt t = 1`, constants to zero, and the quotient rule on denominators;
+//! and the partial derivative with respect to one symbol, the same
+//! derivation with another rule for symbols.
 
 use crate::atom::{Angle, Atom, Symbol};
 use crate::expr::normalize;
@@ -8,10 +10,41 @@ use crate::poly::{Monomial, Poly};
 use crate::trig::{cos_of, sin_of};
 use crate::{Expr, Rational};
 
+/// How each symbol varies: the derivative of a symbol with respect to the
+/// variable of differentiation.
+type SymbolDerivative<'a> = &'a dyn Fn(&Symbol) -> Expr;
+
+fn time_rate(s: &Symbol) -> Expr {
+    match s {
+        Symbol::Time => Expr::one(),
+        s => s.derivative().map(Expr::symbol).unwrap_or_default(),
+    }
+}
+
 impl Expr {
     /// The total time derivative.
     pub fn dt(&self) -> Expr {
-        let num = dt_poly(&self.num);
+        self.derive(&time_rate)
+    }
+
+    /// The partial derivative with respect to `symbol`, every other symbol
+    /// held fixed (∂T/∂θ̇, ∂L/∂θ).
+    pub fn partial(&self, symbol: &Symbol) -> Expr {
+        if !self.mentions(symbol) {
+            return Expr::zero();
+        }
+        self.derive(&|s| {
+            if s == symbol {
+                Expr::one()
+            } else {
+                Expr::zero()
+            }
+        })
+    }
+
+    /// The derivation that extends `d` from symbols to expressions.
+    fn derive(&self, d: SymbolDerivative<'_>) -> Expr {
+        let num = dt_poly(&self.num, d);
         if self.den.is_empty() {
             return num;
         }
@@ -19,7 +52,7 @@ impl Expr {
         let inverse_den = normalize(Poly::one(), self.den.clone());
         let mut log_derivative = Expr::zero();
         for (f, k) in &self.den {
-            let df = dt_poly(f);
+            let df = dt_poly(f, d);
             if df.is_zero() {
                 continue;
             }
@@ -36,16 +69,17 @@ impl Expr {
     }
 }
 
-/// The time derivative of an atom, as an expression.
-fn dt_atom(atom: &Atom) -> Expr {
+/// The derivative of an atom, as an expression.
+fn dt_atom(atom: &Atom, d: SymbolDerivative<'_>) -> Expr {
     match atom {
-        Atom::Symbol(Symbol::Time) => Expr::one(),
-        Atom::Symbol(s) => s.derivative().map(Expr::symbol).unwrap_or_default(),
-        Atom::Sin(angle) => Expr::from_poly(cos_of(angle)).mul(&dt_angle(angle)),
-        Atom::Cos(angle) => Expr::from_poly(sin_of(angle)).mul(&dt_angle(angle)).neg(),
+        Atom::Symbol(s) => d(s),
+        Atom::Sin(angle) => Expr::from_poly(cos_of(angle)).mul(&dt_angle(angle, d)),
+        Atom::Cos(angle) => Expr::from_poly(sin_of(angle))
+            .mul(&dt_angle(angle, d))
+            .neg(),
         Atom::Root { base, index } => {
-            // d/dt b^(1/q) = b^(1/q) · b' / (q·b)
-            let db = base.dt();
+            // d b^(1/q) = b^(1/q) · db / (q·b)
+            let db = base.derive(d);
             if db.is_zero() {
                 return Expr::zero();
             }
@@ -60,21 +94,21 @@ fn dt_atom(atom: &Atom) -> Expr {
     }
 }
 
-fn dt_angle(angle: &Angle) -> Expr {
+fn dt_angle(angle: &Angle, d: SymbolDerivative<'_>) -> Expr {
     match angle {
-        Angle::Symbol(s) => dt_atom(&Atom::Symbol(s.clone())),
-        Angle::Opaque(e) => e.dt(),
+        Angle::Symbol(s) => d(s),
+        Angle::Opaque(e) => e.derive(d),
     }
 }
 
-/// d/dt of a polynomial by the product rule, term by term.
-pub(crate) fn dt_poly(p: &Poly) -> Expr {
+/// The derivative of a polynomial by the product rule, term by term.
+fn dt_poly(p: &Poly, d: SymbolDerivative<'_>) -> Expr {
     let mut acc = Expr::zero();
     for t in p.terms() {
         let factors = t.mono.factors();
         for (i, (atom, e)) in factors.iter().enumerate() {
-            let d = dt_atom(atom);
-            if d.is_zero() {
+            let da = dt_atom(atom, d);
+            if da.is_zero() {
                 continue;
             }
             let mut rest = factors.to_vec();
@@ -85,7 +119,7 @@ pub(crate) fn dt_poly(p: &Poly) -> Expr {
             }
             let coef = &t.coef * Rational::from_integer((*e).into());
             let rest = Expr::from_poly(Poly::term(Monomial(rest), coef));
-            acc = acc.add(&rest.mul(&d));
+            acc = acc.add(&rest.mul(&da));
         }
     }
     acc

@@ -27,21 +27,25 @@
 //! ```
 #![warn(missing_docs)]
 
+mod algebra;
 mod atom;
 mod calculus;
 mod display;
 mod division;
 mod eval;
 mod expr;
+mod linear;
 mod ops;
 mod poly;
 pub mod present;
 mod subst;
 mod trig;
 
+pub use algebra::Factored;
 pub use atom::{Angle, Atom, Name, Symbol};
 pub use eval::{rational_to_f64, EvalError};
 pub use expr::Expr;
+pub use linear::{determinant, solve_linear, SingularSystem};
 pub use poly::{Monomial, Poly, Term};
 pub use subst::DivisionByZero;
 

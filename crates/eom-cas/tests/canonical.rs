@@ -94,3 +94,66 @@ fn division_by_zero_is_refused() {
         .div(&(theta().sin() * theta().sin() + theta().cos() * theta().cos() - 1))
         .is_none());
 }
+
+#[test]
+fn linear_split_extracts_the_mass_matrix_row() {
+    let (a, c) = (p("A"), p("C"));
+    let th = theta();
+    let e =
+        &a * Expr::coord("theta", 2) + &c * Expr::coord("phi", 2) * th.cos() - p("m") * th.sin();
+    let vars = [Symbol::coord("theta", 2), Symbol::coord("phi", 2)];
+    let (coefs, rest) = e.linear_split(&vars).unwrap();
+    assert_eq!(coefs[0], a);
+    assert!(coefs[1].equals(&(&c * th.cos())));
+    assert!(rest.equals(&-(p("m") * th.sin())));
+    assert!((Expr::coord("theta", 2) * Expr::coord("theta", 2))
+        .linear_split(&vars)
+        .is_none());
+}
+
+#[test]
+fn partial_derivatives_hold_other_symbols_fixed() {
+    let th = theta();
+    let t = p("A") * Expr::coord("theta", 1) * Expr::coord("theta", 1) * th.sin();
+    let d = t.partial(&Symbol::coord("theta", 1));
+    assert!(d.equals(&(p("A") * Expr::coord("theta", 1) * th.sin() * 2)));
+    let d0 = t.partial(&Symbol::coord("theta", 0));
+    assert!(d0.equals(&(p("A") * Expr::coord("theta", 1) * Expr::coord("theta", 1) * th.cos())));
+}
+
+#[test]
+fn a_determinant_factors_into_sin_squared() {
+    let det = p("A") * p("A") * p("C") * theta().sin() * theta().sin();
+    let f = det.factored();
+    assert_eq!(f.factors.len(), 1, "{:?}", f.factors);
+    assert_eq!(f.factors[0].1, 2);
+    assert_eq!(Expr::from_poly(f.factors[0].0.clone()), theta().sin());
+}
+
+#[test]
+fn constant_factors_are_dropped_from_an_integral() {
+    let e = p("C") * (Expr::coord("psi", 1) * theta().cos() + Expr::coord("phi", 1));
+    let i = e.without_constant_factors();
+    assert!(i.equals(&(Expr::coord("psi", 1) * theta().cos() + Expr::coord("phi", 1))));
+}
+
+#[test]
+fn the_heavy_top_mass_matrix_solves_exactly() {
+    let (a, c) = (p("A"), p("C"));
+    let (s, co) = (theta().sin(), theta().cos());
+    let m = vec![
+        vec![&a * &s * &s + &c * &co * &co, Expr::zero(), &c * &co],
+        vec![Expr::zero(), a.clone(), Expr::zero()],
+        vec![&c * &co, Expr::zero(), c.clone()],
+    ];
+    let det = eom_cas::determinant(&m);
+    assert!(det.equals(&(&a * &a * &c * &s * &s)));
+    let b = vec![p("x"), p("y"), p("z")];
+    let x = eom_cas::solve_linear(&m, &b).unwrap();
+    for (row, bi) in m.iter().zip(&b) {
+        let lhs: Expr = row.iter().zip(&x).map(|(mij, xj)| mij * xj).sum();
+        assert!(lhs.equals(bi), "{lhs} != {bi}");
+    }
+    let singular = vec![vec![a.clone(), a.clone()], vec![c.clone(), c.clone()]];
+    assert!(eom_cas::solve_linear(&singular, &[p("x"), p("y")]).is_err());
+}

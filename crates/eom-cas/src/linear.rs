@@ -70,9 +70,9 @@ pub fn solve_linear(m: &[Vec<Expr>], b: &[Expr]) -> Result<Vec<Expr>, SingularSy
                 continue;
             }
             let factor = rows[r][col].mul(&inverse);
-            for c in col..=n {
-                let delta = factor.mul(&rows[col][c]);
-                rows[r][c] = rows[r][c].sub(&delta);
+            let pivot_row = rows[col].clone();
+            for (entry, p) in rows[r].iter_mut().zip(&pivot_row).skip(col) {
+                *entry = entry.sub(&factor.mul(p));
             }
         }
     }

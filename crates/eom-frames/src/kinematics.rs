@@ -1,0 +1,64 @@
+//! Angular velocities and time derivatives in the referential.
+//!
+//! The angular velocity of a frame is the sum of the rotation rates along
+//! its chain, each along its own axis (the loop formula). The derivative of
+//! a term s·e is s'·e + s·(ω_F × e), where F is the frame e is born in and
+//! ω_F × e is written on F's basis: this is what keeps the exam's mixed
+//! forms, dw/dt = −ψ' cos θ u + θ' z1.
+
+use crate::algebra;
+use crate::{FrameId, FrameTree, UnitVector, Vector};
+
+impl FrameTree {
+    /// The angular velocity of `frame` relative to the referential, as the
+    /// rates along the axes: `psi'*z0 + theta'*u + phi'*z1`.
+    pub fn angular_velocity(&self, frame: FrameId) -> Vector {
+        let mut omega = Vector::zero();
+        let mut f = frame;
+        while let Some(parent) = self.parent(f) {
+            let rotation = self
+                .entry(f)
+                .rotation
+                .as_ref()
+                .expect("a child has a rotation");
+            omega.add_term(rotation.axis, &rotation.angle.dt());
+            f = parent;
+        }
+        omega
+    }
+
+    /// The angular acceleration of `frame` relative to the referential: the
+    /// derivative of [`FrameTree::angular_velocity`] in the referential.
+    pub fn angular_acceleration(&self, frame: FrameId) -> Vector {
+        self.derivative(&self.angular_velocity(frame))
+    }
+
+    /// de/dt in the referential: ω_F × e on the basis of F, the frame `e` is
+    /// born in.
+    pub fn unit_vector_derivative(&self, e: UnitVector) -> Vector {
+        let frame = self.born_in(e);
+        let position = self
+            .position_in(e, frame)
+            .expect("a unit vector is in its birth frame");
+        let omega = &self.entry(frame).own_angular_velocity;
+        let c = algebra::cross(omega, &algebra::basis_vector(position));
+        self.from_components(frame, &c)
+    }
+
+    /// dv/dt in the referential, term by term: s'·e + s·de/dt.
+    pub fn derivative(&self, v: &Vector) -> Vector {
+        let mut out = Vector::zero();
+        for (e, s) in v.terms() {
+            out.add_term(*e, &s.dt());
+            for (f, c) in self.unit_vector_derivative(*e).terms() {
+                out.add_term(*f, &s.mul(c));
+            }
+        }
+        out
+    }
+
+    /// The n-th time derivative in the referential.
+    pub fn derivative_n(&self, v: &Vector, n: u32) -> Vector {
+        (0..n).fold(v.clone(), |w, _| self.derivative(&w))
+    }
+}

@@ -1,0 +1,269 @@
+//! The model's `check` statements, decided exactly on the motion, and the
+//! dimension analysis that says why a failing check fails ("a factor kg is
+//! missing").
+
+use eom_cas::{Atom, Expr, Poly, Rational, Symbol};
+use eom_frames::Vector;
+
+use crate::derivation::Derivation;
+use crate::model::{CheckKind, Dimension, Function, Model, ModelExpr};
+
+/// A scalar or a vector.
+#[derive(Clone, Debug)]
+pub enum Value {
+    /// A scalar.
+    Scalar(Expr),
+    /// A vector.
+    Vector(Vector),
+}
+
+impl Value {
+    /// The vector, when it is one (a scalar zero counts as the zero vector).
+    pub fn into_vector(self) -> Option<Vector> {
+        match self {
+            Value::Vector(v) => Some(v),
+            Value::Scalar(s) if s.is_zero() => Some(Vector::zero()),
+            Value::Scalar(_) => None,
+        }
+    }
+
+    fn into_scalar(self) -> Option<Expr> {
+        match self {
+            Value::Scalar(s) => Some(s),
+            Value::Vector(_) => None,
+        }
+    }
+}
+
+/// How a check came out.
+#[derive(Clone, Debug)]
+pub struct CheckOutcome {
+    /// The statement as written.
+    pub label: String,
+    /// Its line.
+    pub line: usize,
+    /// Whether it holds.
+    pub holds: bool,
+    /// Why it fails: the difference, and a dimension diagnosis when the
+    /// sides differ in dimension.
+    pub reason: Option<String>,
+}
+
+/// Evaluates an expression that mentions no derived quantity.
+pub fn evaluate_plain(model: &Model, e: &ModelExpr) -> Option<Value> {
+    evaluate(model, e, &|_| None)
+}
+
+fn evaluate(
+    model: &Model,
+    e: &ModelExpr,
+    quantity: &dyn Fn(&crate::model::Quantity) -> Option<Value>,
+) -> Option<Value> {
+    let tree = &model.tree;
+    let go = |x: &ModelExpr| evaluate(model, x, quantity);
+    Some(match e {
+        ModelExpr::Scalar(s) => Value::Scalar(s.clone()),
+        ModelExpr::Vector(v) => Value::Vector(v.clone()),
+        ModelExpr::Quantity(q) => quantity(q)?,
+        ModelExpr::Neg(a) => match go(a)? {
+            Value::Scalar(s) => Value::Scalar(s.neg()),
+            Value::Vector(v) => Value::Vector(v.neg()),
+        },
+        ModelExpr::Add(a, b) | ModelExpr::Sub(a, b) => {
+            let sign = if matches!(e, ModelExpr::Sub(..)) {
+                -1
+            } else {
+                1
+            };
+            match (go(a)?, go(b)?) {
+                (Value::Scalar(x), Value::Scalar(y)) => {
+                    Value::Scalar(x.add(&y.mul(&Expr::int(sign))))
+                }
+                (x, y) => {
+                    let (x, y) = (x.into_vector()?, y.into_vector()?);
+                    Value::Vector(x.add(&y.scale(&Expr::int(sign))))
+                }
+            }
+        }
+        ModelExpr::Mul(a, b) => match (go(a)?, go(b)?) {
+            (Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(x.mul(&y)),
+            (Value::Scalar(x), Value::Vector(v)) | (Value::Vector(v), Value::Scalar(x)) => {
+                Value::Vector(v.scale(&x))
+            }
+            (Value::Vector(_), Value::Vector(_)) => return None,
+        },
+        ModelExpr::Div(a, b) => {
+            let d = go(b)?.into_scalar()?;
+            match go(a)? {
+                Value::Scalar(x) => Value::Scalar(x.div(&d)?),
+                Value::Vector(v) => Value::Vector(v.scale(&d.recip()?)),
+            }
+        }
+        ModelExpr::Pow(a, r) => Value::Scalar(go(a)?.into_scalar()?.pow(r)?),
+        ModelExpr::Dot(a, b) => {
+            Value::Scalar(tree.dot(&go(a)?.into_vector()?, &go(b)?.into_vector()?))
+        }
+        ModelExpr::Cross(a, b) => {
+            Value::Vector(tree.cross(&go(a)?.into_vector()?, &go(b)?.into_vector()?))
+        }
+        ModelExpr::Function(f, a) => {
+            let x = go(a)?.into_scalar()?;
+            Value::Scalar(match f {
+                Function::Sin => x.sin(),
+                Function::Cos => x.cos(),
+                Function::Tan => x.tan()?,
+                Function::Sqrt => x.sqrt(),
+            })
+        }
+    })
+}
+
+/// Runs every check of the model against the derivation.
+pub fn run(d: &Derivation) -> Vec<CheckOutcome> {
+    d.model
+        .checks
+        .iter()
+        .map(|c| {
+            let (holds, reason) = decide(d, &c.kind);
+            CheckOutcome {
+                label: c.label.clone(),
+                line: c.line,
+                holds,
+                reason,
+            }
+        })
+        .collect()
+}
+
+fn decide(d: &Derivation, kind: &CheckKind) -> (bool, Option<String>) {
+    let model = &d.model;
+    let eval =
+        |e: &ModelExpr| evaluate(model, e, &|q| d.quantity(q)).map(|v| substitute_unknowns(d, v));
+    let on_motion = |e: &Expr| d.solved.on_motion(e).unwrap_or_else(|| e.clone());
+    match kind {
+        CheckKind::Quantity(lhs, rhs) | CheckKind::Equation(lhs, rhs) => {
+            let (Some(l), Some(r)) = (eval(lhs), eval(rhs)) else {
+                return (false, Some("a side could not be evaluated".into()));
+            };
+            compare(d, l, r, &on_motion)
+        }
+        CheckKind::Integral(e) => match eval(e) {
+            Some(Value::Scalar(s)) => {
+                let rate = on_motion(&s.dt());
+                if rate.is_zero() {
+                    (true, None)
+                } else {
+                    (
+                        false,
+                        Some(format!(
+                            "its time derivative on the motion is {rate}, not 0"
+                        )),
+                    )
+                }
+            }
+            _ => (false, Some("an integral must be a scalar".into())),
+        },
+    }
+}
+
+fn compare(
+    d: &Derivation,
+    l: Value,
+    r: Value,
+    on_motion: &dyn Fn(&Expr) -> Expr,
+) -> (bool, Option<String>) {
+    let tree = &d.model.tree;
+    let pairs: Vec<(Expr, Expr)> = match (l, r) {
+        (Value::Scalar(a), Value::Scalar(b)) => vec![(a, b)],
+        (a, b) => match (a.into_vector(), b.into_vector()) {
+            (Some(a), Some(b)) => {
+                let f = tree.referential();
+                tree.components(&a, f)
+                    .into_iter()
+                    .zip(tree.components(&b, f))
+                    .collect()
+            }
+            _ => {
+                return (
+                    false,
+                    Some("one side is a scalar and the other a vector".into()),
+                )
+            }
+        },
+    };
+    for (a, b) in &pairs {
+        let difference = on_motion(&a.sub(b));
+        if difference.is_zero() {
+            continue;
+        }
+        let reason = match dimension_diagnosis(&d.model, a, b) {
+            Some(why) => why,
+            None => format!("the sides differ by {difference}"),
+        };
+        return (false, Some(reason));
+    }
+    (true, None)
+}
+
+fn substitute_unknowns(d: &Derivation, v: Value) -> Value {
+    let replace = |e: &Expr| {
+        e.substitute(&|s| match s {
+            Symbol::Unknown(_) => d.unknown(s).cloned(),
+            _ => None,
+        })
+        .unwrap_or_else(|_| e.clone())
+    };
+    match v {
+        Value::Scalar(s) => Value::Scalar(replace(&s)),
+        Value::Vector(v) => Value::Vector(v.map_coefficients(replace)),
+    }
+}
+
+/// "left side kg·m/s², right side m/s²: a factor kg is missing" when the
+/// two sides have different dimensions.
+fn dimension_diagnosis(model: &Model, a: &Expr, b: &Expr) -> Option<String> {
+    if !model.has_units() {
+        return None;
+    }
+    let (da, db) = (dimension(model, a)?, dimension(model, b)?);
+    if da == db {
+        return None;
+    }
+    let ratio = da.over(&db);
+    Some(format!(
+        "left side {da}, right side {db}: the dimensions differ by a factor {ratio} (a factor {ratio} is missing on the right)"
+    ))
+}
+
+/// The dimension of an expression, when every term has the same one.
+pub fn dimension(model: &Model, e: &Expr) -> Option<Dimension> {
+    let mut total = poly_dimension(model, e.numerator())?;
+    for (f, k) in e.denominator() {
+        let df = poly_dimension(model, f)?;
+        total = total.over(&df.pow(&Rational::from_integer((*k).into())));
+    }
+    Some(total)
+}
+
+fn poly_dimension(model: &Model, p: &Poly) -> Option<Dimension> {
+    let mut found: Option<Dimension> = None;
+    for t in p.terms() {
+        let mut d = Dimension::none();
+        for (atom, e) in t.mono.factors() {
+            let unit = match atom {
+                Atom::Symbol(s) => model.dimension_of(s)?,
+                Atom::Sin(_) | Atom::Cos(_) => Dimension::none(),
+                Atom::Root { base, index } => {
+                    dimension(model, base)?.pow(&Rational::new(1.into(), (*index).into()))
+                }
+            };
+            d = d.times(&unit.pow(&Rational::from_integer((*e).into())));
+        }
+        match &found {
+            None => found = Some(d),
+            Some(f) if *f == d => {}
+            Some(_) => return None,
+        }
+    }
+    Some(found.unwrap_or_default())
+}

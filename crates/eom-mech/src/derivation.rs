@@ -1,0 +1,268 @@
+//! [`Derivation`], the whole worked solution as plain data, and
+//! [`derive`], which builds it from a [`Model`] in the exam's order.
+
+use eom_cas::{Expr, Symbol};
+use eom_frames::{FrameId, UnitVector, Vector};
+
+use crate::approximation::{self, ApproximateSystem, SteadyMotion};
+use crate::checks::{self, CheckOutcome};
+use crate::dynamics::{self, Action, Kinetics, ProjectedEquation};
+use crate::integrals::{self, Energy, FirstIntegral};
+use crate::kinematics::{self, RotationStep};
+use crate::lagrange::{self, LagrangeCheck};
+use crate::model::{Model, Quantity};
+use crate::reactions::{self, Reactions};
+use crate::screw::Screw;
+use crate::solved::{self, SolvedForm};
+use crate::DeriveError;
+
+/// Question 1: kinematics.
+#[derive(Clone, Debug)]
+pub struct Kinematics {
+    /// The rotation diagram.
+    pub rotations: Vec<RotationStep>,
+    /// ω of every frame but the referential, in tree order.
+    pub angular_velocities: Vec<(FrameId, Vector)>,
+    /// The body's angular acceleration.
+    pub angular_acceleration: Vector,
+    /// d/dt of the unit vectors of the intermediate frames.
+    pub unit_vector_derivatives: Vec<(UnitVector, Vector)>,
+    /// The kinematic screw at the moment point and at the mass center.
+    pub kinematic_screws: Vec<Screw>,
+    /// v_G.
+    pub center_velocity: Vector,
+    /// a_G.
+    pub center_acceleration: Vector,
+}
+
+/// The whole derivation.
+#[derive(Clone, Debug)]
+pub struct Derivation {
+    /// The model it was derived from.
+    pub model: Model,
+    /// The moment point.
+    pub point: String,
+    /// Question 1.
+    pub kinematics: Kinematics,
+    /// Question 2 and the dynamic screw.
+    pub kinetics: Kinetics,
+    /// Question 3: each load, and their sum.
+    pub actions: Vec<Action>,
+    /// The action screw at the moment point.
+    pub action_screw: Screw,
+    /// Question 4: the projected moment equations.
+    pub equations: Vec<ProjectedEquation>,
+    /// Kinetic and potential energy.
+    pub energy: Energy,
+    /// The first integrals.
+    pub integrals: Vec<FirstIntegral>,
+    /// The reactions, when there are unknowns.
+    pub reactions: Option<Reactions>,
+    /// Question 5: each approximation.
+    pub approximations: Vec<ApproximateSystem>,
+    /// The exact steady motions.
+    pub steady_motions: Vec<SteadyMotion>,
+    /// M(q)·q̈ = f(q, q̇).
+    pub solved: SolvedForm,
+    /// The Lagrange cross-check.
+    pub lagrange: LagrangeCheck,
+    /// The model's `check` statements.
+    pub checks: Vec<CheckOutcome>,
+}
+
+/// Derives everything the model asks for.
+pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
+    let tree = &model.tree;
+    let body = model.body.frame;
+    let point = dynamics::moment_point(model);
+    let omega = tree.angular_velocity(body);
+    let kinematics = kinematics_of(model, &point, &omega)?;
+    let kinetics = dynamics::kinetics(model, &point, &omega)?;
+    let actions = dynamics::actions(model, &point, &omega)?;
+    let action_screw = dynamics::total(&actions, &point);
+    let axes = match &model.equations {
+        Some(p) => p.axes.clone(),
+        None => dynamics::default_axes(model)?,
+    };
+    let equations = dynamics::project(tree, &kinetics, &action_screw, &axes);
+    let unknowns = model.unknown_symbols();
+    if let Some(eq) = equations
+        .iter()
+        .find(|e| unknowns.iter().any(|u| e.residual().mentions(u)))
+    {
+        return Err(DeriveError::UnknownsInMomentEquation(
+            tree.unit_vector_name(eq.axis).to_string(),
+        ));
+    }
+    let residuals: Vec<Expr> = equations.iter().map(ProjectedEquation::residual).collect();
+    let solved = solved::solve(&residuals, model.coordinate_symbols(2))?;
+    let fixed = dynamics::is_fixed(model, &point);
+    let energy = integrals::energy(model, &kinetics, &omega, &actions, fixed)?;
+    let mut integrals = integrals::find(&equations, kinetics.moment_is_derivative, &energy);
+    integrals::verify(&mut integrals, &solved);
+    let reactions = reactions::solve(
+        tree,
+        &kinetics.dynamic_screw.resultant,
+        &action_screw.resultant,
+        &unknowns,
+    )?;
+    let approximations = approximations_of(model, &kinetics, &action_screw)?;
+    let dynamic_residuals: Vec<Expr> = equations
+        .iter()
+        .zip(&residuals)
+        .filter(|(e, _)| {
+            !integrals
+                .iter()
+                .any(|i| i.origin == integrals::Origin::Projection(e.axis))
+        })
+        .map(|(_, r)| r.clone())
+        .collect();
+    let steady_motions = approximation::steady_motions(model, &dynamic_residuals);
+    let lagrange = lagrange::cross_check(
+        model,
+        &energy,
+        &actions,
+        &omega,
+        solved.accelerations.as_deref(),
+    )?;
+    let mut derivation = Derivation {
+        model: model.clone(),
+        point,
+        kinematics,
+        kinetics,
+        actions,
+        action_screw,
+        equations,
+        energy,
+        integrals,
+        reactions,
+        approximations,
+        steady_motions,
+        solved,
+        lagrange,
+        checks: Vec::new(),
+    };
+    derivation.checks = checks::run(&derivation);
+    Ok(derivation)
+}
+
+fn kinematics_of(model: &Model, point: &str, omega: &Vector) -> Result<Kinematics, DeriveError> {
+    let tree = &model.tree;
+    let center = &model.body.center;
+    let (center_velocity, center_acceleration) =
+        kinematics::velocity_and_acceleration(model, center)?;
+    let (point_velocity, _) = kinematics::velocity_and_acceleration(model, point)?;
+    let mut kinematic_screws = vec![Screw {
+        point: point.to_string(),
+        resultant: omega.clone(),
+        moment: point_velocity,
+    }];
+    if point != center {
+        kinematic_screws.push(Screw {
+            point: center.clone(),
+            resultant: omega.clone(),
+            moment: center_velocity.clone(),
+        });
+    }
+    Ok(Kinematics {
+        rotations: kinematics::rotation_diagram(tree),
+        angular_velocities: tree
+            .frames()
+            .filter(|f| *f != tree.referential())
+            .map(|f| (f, tree.angular_velocity(f)))
+            .collect(),
+        angular_acceleration: tree.angular_acceleration(model.body.frame),
+        unit_vector_derivatives: kinematics::unit_vector_derivatives(tree, model.body.frame),
+        kinematic_screws,
+        center_velocity,
+        center_acceleration,
+    })
+}
+
+fn approximations_of(
+    model: &Model,
+    kinetics: &Kinetics,
+    actions: &Screw,
+) -> Result<Vec<ApproximateSystem>, DeriveError> {
+    let tree = &model.tree;
+    let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.clone()).collect();
+    let mut out = Vec::new();
+    for a in &model.approximations {
+        let value = checks::evaluate_plain(model, &a.value)
+            .and_then(|v| v.into_vector())
+            .ok_or_else(|| DeriveError::Approximation(a.label.clone()))?;
+        let dynamic_moment = match &a.quantity {
+            Quantity::AngularMomentum(p)
+                if *p == kinetics.kinetic_screw.point && kinetics.moment_is_derivative =>
+            {
+                tree.derivative(&value)
+            }
+            Quantity::DynamicMoment(p) if *p == kinetics.dynamic_screw.point => value.clone(),
+            _ => return Err(DeriveError::Approximation(a.label.clone())),
+        };
+        let basis = approximation::home_frame(tree, &value);
+        out.push(approximation::approximate_system(
+            tree,
+            &a.label,
+            dynamic_moment,
+            &actions.moment,
+            basis,
+            &coordinates,
+        ));
+    }
+    Ok(out)
+}
+
+impl Derivation {
+    /// The value of a derived quantity, when the derivation has it.
+    pub fn quantity(&self, q: &Quantity) -> Option<checks::Value> {
+        use checks::Value;
+        let tree = &self.model.tree;
+        Some(match q {
+            Quantity::AngularVelocity(f) => Value::Vector(tree.angular_velocity(*f)),
+            Quantity::AngularAcceleration(f) => Value::Vector(tree.angular_acceleration(*f)),
+            Quantity::Velocity(p) => Value::Vector(
+                kinematics::velocity_and_acceleration(&self.model, p)
+                    .ok()?
+                    .0,
+            ),
+            Quantity::Acceleration(p) => Value::Vector(
+                kinematics::velocity_and_acceleration(&self.model, p)
+                    .ok()?
+                    .1,
+            ),
+            Quantity::AngularMomentum(p) if *p == self.point => {
+                Value::Vector(self.kinetics.kinetic_screw.moment.clone())
+            }
+            Quantity::DynamicMoment(p) if *p == self.point => {
+                Value::Vector(self.kinetics.dynamic_screw.moment.clone())
+            }
+            Quantity::AngularMomentum(p) => {
+                let r = kinematics::relative_position(&self.model, p, &self.point).ok()?;
+                let s = Screw {
+                    point: self.point.clone(),
+                    resultant: self.kinetics.kinetic_screw.resultant.clone(),
+                    moment: self.kinetics.kinetic_screw.moment.clone(),
+                };
+                Value::Vector(s.transported(tree, p, &r).moment)
+            }
+            Quantity::DynamicMoment(p) => {
+                let r = kinematics::relative_position(&self.model, p, &self.point).ok()?;
+                Value::Vector(self.kinetics.dynamic_screw.transported(tree, p, &r).moment)
+            }
+            Quantity::Momentum(_) => Value::Vector(self.kinetics.kinetic_screw.resultant.clone()),
+            Quantity::KineticEnergy(_) => Value::Scalar(self.energy.kinetic.clone()),
+            Quantity::PotentialEnergy(_) => Value::Scalar(self.energy.potential.clone()),
+        })
+    }
+
+    /// The solved value of an unknown.
+    pub fn unknown(&self, s: &Symbol) -> Option<&Expr> {
+        self.reactions
+            .as_ref()?
+            .values
+            .iter()
+            .find(|(u, _)| u == s)
+            .map(|(_, v)| v)
+    }
+}

@@ -1,0 +1,140 @@
+//! The inertia operator: checked constant in the body, carried between the
+//! mass center and another point (parallel axes), and moved up the rotation
+//! tree to the highest frame where it stays invariant, so that the spin
+//! angle of an axisymmetric body never appears (the exam's basis b).
+
+use eom_cas::{Expr, Symbol};
+use eom_frames::{FrameId, FrameTree, Vector};
+
+use crate::DeriveError;
+
+/// A 3×3 matrix of expressions.
+pub type Matrix = [[Expr; 3]; 3];
+
+/// The inertia operator about a point, on one frame's basis.
+#[derive(Clone, Debug)]
+pub struct InertiaOperator {
+    /// The point.
+    pub at: String,
+    /// The frame whose basis the matrix is written on.
+    pub frame: FrameId,
+    /// The matrix.
+    pub matrix: Matrix,
+    /// The frame it was given in, when it was moved to `frame`.
+    pub given_in: FrameId,
+}
+
+impl InertiaOperator {
+    /// `I(ω)`, on the operator's basis.
+    pub fn apply(&self, tree: &FrameTree, omega: &Vector) -> Vector {
+        let w = tree.components(omega, self.frame);
+        let image: [Expr; 3] = std::array::from_fn(|i| {
+            (0..3).fold(Expr::zero(), |acc, j| {
+                acc.add(&self.matrix[i][j].mul(&w[j]))
+            })
+        });
+        tree.from_components(self.frame, &image)
+    }
+}
+
+fn multiply(a: &Matrix, b: &Matrix) -> Matrix {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| (0..3).fold(Expr::zero(), |acc, k| acc.add(&a[i][k].mul(&b[k][j]))))
+    })
+}
+
+fn transpose(a: &Matrix) -> Matrix {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i].clone()))
+}
+
+/// The matrix on `to`'s basis of the operator whose matrix on `from`'s
+/// basis is `m`: R·m·Rᵀ with R the components of `from`'s vectors on `to`.
+pub fn change_basis(tree: &FrameTree, m: &Matrix, from: FrameId, to: FrameId) -> Matrix {
+    let r = tree.rotation_matrix(to, from);
+    multiply(&multiply(&r, m), &transpose(&r))
+}
+
+fn mentions_any(m: &Matrix, symbols: &[Symbol]) -> bool {
+    m.iter()
+        .flatten()
+        .any(|e| symbols.iter().any(|s| e.mentions(s)))
+}
+
+/// The symbols of the rotation angles on the path from `ancestor` down to
+/// `frame` (exclusive of `ancestor`'s own rotation).
+fn angles_between(tree: &FrameTree, ancestor: FrameId, frame: FrameId) -> Option<Vec<Symbol>> {
+    let mut out = Vec::new();
+    let mut f = frame;
+    while f != ancestor {
+        let (angle, _) = tree.rotation(f)?;
+        out.extend(angle.symbols().into_iter().filter(|s| !s.is_constant()));
+        f = tree.parent(f)?;
+    }
+    Some(out)
+}
+
+/// Checks that a matrix given in `frame` is constant in the body attached to
+/// `body`: `frame` must be the body's frame or an ancestor whose rotations
+/// down to the body leave the matrix unchanged.
+pub fn check_constant_in_body(
+    tree: &FrameTree,
+    matrix: &Matrix,
+    frame: FrameId,
+    body: FrameId,
+) -> Result<(), DeriveError> {
+    let not_constant = || DeriveError::InertiaNotConstant {
+        frame: tree.frame_name(frame).to_string(),
+        body: tree.frame_name(body).to_string(),
+    };
+    let angles = angles_between(tree, frame, body).ok_or_else(not_constant)?;
+    if angles.is_empty() {
+        return Ok(());
+    }
+    let in_body = change_basis(tree, matrix, frame, body);
+    if mentions_any(&in_body, &angles) {
+        Err(not_constant())
+    } else {
+        Ok(())
+    }
+}
+
+/// Moves the matrix up the tree while the rotation it crosses leaves it
+/// invariant (its angle does not appear in the moved matrix).
+pub fn simplest_frame(tree: &FrameTree, matrix: &Matrix, frame: FrameId) -> (FrameId, Matrix) {
+    let mut frame = frame;
+    let mut matrix = matrix.clone();
+    while let (Some(parent), Some((angle, _))) = (tree.parent(frame), tree.rotation(frame)) {
+        let angles: Vec<Symbol> = angle
+            .symbols()
+            .into_iter()
+            .filter(|s| !s.is_constant())
+            .collect();
+        if angles.is_empty() {
+            break;
+        }
+        let moved = change_basis(tree, &matrix, frame, parent);
+        if mentions_any(&moved, &angles) {
+            break;
+        }
+        frame = parent;
+        matrix = moved;
+    }
+    (frame, matrix)
+}
+
+/// m(|r|² E − r rᵀ) on a basis where r has components `r`: the term the
+/// parallel-axis theorem adds.
+pub fn parallel_axis_term(mass: &Expr, r: &[Expr; 3]) -> Matrix {
+    let square = r.iter().fold(Expr::zero(), |acc, x| acc.add(&x.mul(x)));
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let diagonal = if i == j { square.clone() } else { Expr::zero() };
+            mass.mul(&diagonal.sub(&r[i].mul(&r[j])))
+        })
+    })
+}
+
+/// The sum of two matrices (`sign` −1 for the difference).
+pub fn add_matrices(a: &Matrix, b: &Matrix, sign: i64) -> Matrix {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[i][j].add(&b[i][j].mul(&Expr::int(sign)))))
+}

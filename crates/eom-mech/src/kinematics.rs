@@ -1,0 +1,101 @@
+//! Question 1 of the exam for any model: the rotation diagram, angular
+//! velocities, derivatives of unit vectors, positions, velocities and
+//! accelerations of points, and the kinematic screw.
+
+use eom_cas::Expr;
+use eom_frames::{FrameId, FrameTree, UnitVector, Vector};
+
+use crate::model::{Model, PointKind};
+use crate::DeriveError;
+
+/// One elementary rotation of the diagram: `parent → frame` by `angle`
+/// about `axis`.
+#[derive(Clone, Debug)]
+pub struct RotationStep {
+    /// The frame rotated from.
+    pub parent: FrameId,
+    /// The frame obtained.
+    pub frame: FrameId,
+    /// The angle.
+    pub angle: Expr,
+    /// The shared axis.
+    pub axis: UnitVector,
+}
+
+/// The rotation diagram: every elementary rotation in tree order.
+pub fn rotation_diagram(tree: &FrameTree) -> Vec<RotationStep> {
+    tree.frames()
+        .filter_map(|frame| {
+            let parent = tree.parent(frame)?;
+            let (angle, axis) = tree.rotation(frame)?;
+            Some(RotationStep {
+                parent,
+                frame,
+                angle: angle.clone(),
+                axis,
+            })
+        })
+        .collect()
+}
+
+/// The derivative of every unit vector born in an intermediate frame (not
+/// the referential, whose vectors are constant, nor the body's own frame).
+pub fn unit_vector_derivatives(tree: &FrameTree, body: FrameId) -> Vec<(UnitVector, Vector)> {
+    tree.unit_vectors()
+        .filter(|e| {
+            let born = tree.born_in(*e);
+            born != tree.referential() && born != body
+        })
+        .map(|e| (e, tree.unit_vector_derivative(e)))
+        .collect()
+}
+
+/// The position of a point from a point fixed in the referential: the fixed
+/// point's name and the position vector.
+pub fn position(model: &Model, point: &str) -> Result<(String, Vector), DeriveError> {
+    let mut offset = Vector::zero();
+    let mut current = point.to_string();
+    for _ in 0..=model.points.len() {
+        let p = model
+            .point(&current)
+            .ok_or_else(|| DeriveError::UnknownPoint(current.clone()))?;
+        match &p.kind {
+            PointKind::Fixed(frame) if *frame == model.tree.referential() => {
+                return Ok((current, offset));
+            }
+            PointKind::Fixed(frame) => {
+                return Err(DeriveError::PointInMovingFrame {
+                    point: current,
+                    frame: model.tree.frame_name(*frame).to_string(),
+                })
+            }
+            PointKind::Offset { base, offset: o } => {
+                offset = o.add(&offset);
+                current = base.clone();
+            }
+        }
+    }
+    Err(DeriveError::PointCycle(point.to_string()))
+}
+
+/// Velocity and acceleration of a point relative to the referential, by
+/// differentiating its position from a fixed point.
+pub fn velocity_and_acceleration(
+    model: &Model,
+    point: &str,
+) -> Result<(Vector, Vector), DeriveError> {
+    let (_, r) = position(model, point)?;
+    let v = model.tree.derivative(&r);
+    let a = model.tree.derivative(&v);
+    Ok((v, a))
+}
+
+/// The vector from point `from` to point `to`.
+pub fn relative_position(model: &Model, from: &str, to: &str) -> Result<Vector, DeriveError> {
+    let (origin_a, a) = position(model, from)?;
+    let (origin_b, b) = position(model, to)?;
+    if origin_a != origin_b {
+        return Err(DeriveError::UnrelatedPoints(from.into(), to.into()));
+    }
+    Ok(b.sub(&a))
+}

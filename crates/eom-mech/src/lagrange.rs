@@ -1,0 +1,115 @@
+//! The Lagrange cross-check: the equations from L = T − V with the
+//! generalized forces of the loads that are not gravity must give the same
+//! accelerations as Newton–Euler. An independent route through the same
+//! kinematics: partial derivatives instead of screws.
+
+use eom_cas::{solve_linear, Expr, Symbol};
+use eom_frames::Vector;
+
+use crate::dynamics::Action;
+use crate::integrals::Energy;
+use crate::kinematics;
+use crate::model::Model;
+use crate::DeriveError;
+
+/// Lagrange's equations and whether they agree with Newton–Euler.
+#[derive(Clone, Debug)]
+pub struct LagrangeCheck {
+    /// d/dt(∂L/∂q̇ᵢ) − ∂L/∂qᵢ − Qᵢ, one per coordinate.
+    pub residuals: Vec<Expr>,
+    /// The accelerations they give.
+    pub accelerations: Option<Vec<Expr>>,
+    /// Whether those equal the Newton–Euler accelerations exactly.
+    pub agrees: bool,
+}
+
+/// The generalized force of one load on coordinate `rate`'s equation:
+/// F·∂v_P/∂q̇ + Γ·∂ω/∂q̇.
+fn generalized_force(
+    model: &Model,
+    action: &Action,
+    at: Option<&str>,
+    omega: &Vector,
+    rate: &Symbol,
+) -> Result<Expr, DeriveError> {
+    let tree = &model.tree;
+    let partial = |v: &Vector| v.map_coefficients(|c| c.partial(rate));
+    Ok(match at {
+        Some(point) => {
+            let (v, _) = kinematics::velocity_and_acceleration(model, point)?;
+            tree.dot(&action.screw.resultant, &partial(&v))
+        }
+        None => tree.dot(&action.screw.moment, &partial(omega)),
+    })
+}
+
+/// Forms Lagrange's equations and compares their accelerations with
+/// `newton_euler`.
+pub fn cross_check(
+    model: &Model,
+    energy: &Energy,
+    actions: &[Action],
+    omega: &Vector,
+    newton_euler: Option<&[Expr]>,
+) -> Result<LagrangeCheck, DeriveError> {
+    let lagrangian = energy.kinetic.sub(&energy.potential);
+    let q = model.coordinate_symbols(0);
+    let rates = model.coordinate_symbols(1);
+    let accelerations = model.coordinate_symbols(2);
+    let points = load_points(model);
+    let mut residuals = Vec::new();
+    for (qi, rate) in q.iter().zip(&rates) {
+        let mut generalized = Expr::zero();
+        for (action, at) in actions.iter().zip(&points) {
+            if action.is_gravity {
+                continue;
+            }
+            generalized = generalized.add(&generalized_force(
+                model,
+                action,
+                at.as_deref(),
+                omega,
+                rate,
+            )?);
+        }
+        let r = lagrangian
+            .partial(rate)
+            .dt()
+            .sub(&lagrangian.partial(qi))
+            .sub(&generalized);
+        residuals.push(r);
+    }
+    let mut matrix = Vec::new();
+    let mut forcing = Vec::new();
+    for r in &residuals {
+        let (row, rest) = r
+            .linear_split(&accelerations)
+            .ok_or(DeriveError::NotLinearInAccelerations(matrix.len()))?;
+        matrix.push(row);
+        forcing.push(rest.neg());
+    }
+    let solved = solve_linear(&matrix, &forcing).ok();
+    let agrees = match (&solved, newton_euler) {
+        (Some(l), Some(n)) => l.iter().zip(n).all(|(a, b)| a.equals(b)),
+        (None, None) => true,
+        _ => false,
+    };
+    Ok(LagrangeCheck {
+        residuals,
+        accelerations: solved,
+        agrees,
+    })
+}
+
+/// The point each action acts at (`None` for a torque), in the order
+/// [`crate::dynamics::actions`] lists them.
+fn load_points(model: &Model) -> Vec<Option<String>> {
+    let mut out = Vec::new();
+    if model.gravity.is_some() {
+        out.push(Some(model.body.center.clone()));
+    }
+    out.extend(model.joints.iter().map(|j| Some(j.at.clone())));
+    out.extend(model.forces.iter().map(|f| Some(f.at.clone())));
+    out.extend(model.torques.iter().map(|_| None));
+    out
+}

@@ -1,0 +1,80 @@
+//! The derivation of eom: from a [`Model`] to the whole worked solution.
+//!
+//! In the exam's order: kinematics (rotation diagram, angular velocities,
+//! derivatives of unit vectors, kinematic screws, v and a of the mass
+//! center), kinetics (inertia operator, kinetic and dynamic screws), actions
+//! (the action screw), the fundamental theorem of dynamics projected on
+//! chosen axes, first integrals (found, and verified on the motion),
+//! reactions, approximations and steady motions, the solved form
+//! M(q)·q̈ = f(q, q̇), and a Lagrange cross-check. [`derive`] does it all;
+//! the [`Derivation`] it returns is plain data that emitters only print.
+//! Nothing here prints, reads files or uses floating point.
+#![warn(missing_docs)]
+
+pub mod approximation;
+pub mod checks;
+mod derivation;
+pub mod dynamics;
+pub mod inertia;
+pub mod integrals;
+pub mod kinematics;
+pub mod lagrange;
+pub mod model;
+pub mod reactions;
+pub mod screw;
+pub mod solved;
+
+pub use derivation::{derive, Derivation, Kinematics};
+pub use model::Model;
+
+use thiserror::Error;
+
+/// Why a model could not be derived.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+pub enum DeriveError {
+    /// A point name that no statement defines.
+    #[error("point `{0}` is not defined")]
+    UnknownPoint(String),
+    /// A point fixed in a moving frame, whose position is then unknown.
+    #[error("point `{point}` is fixed in the moving frame `{frame}`; give its position from a fixed point (`point {point} = O + ...`)")]
+    PointInMovingFrame {
+        /// The point.
+        point: String,
+        /// The frame.
+        frame: String,
+    },
+    /// Points defined from each other in a loop.
+    #[error("point `{0}` is defined through itself")]
+    PointCycle(String),
+    /// Two points measured from different fixed points.
+    #[error("points `{0}` and `{1}` are not measured from the same fixed point")]
+    UnrelatedPoints(String, String),
+    /// Inertia given in a frame where it is not constant in the body.
+    #[error("the inertia is given in frame `{frame}`, where it is not constant in body `{body}`")]
+    InertiaNotConstant {
+        /// The frame it is given in.
+        frame: String,
+        /// The body's frame.
+        body: String,
+    },
+    /// A coordinate that is not a rotation angle has no default axis.
+    #[error("coordinate `{0}` is not a rotation angle, so it has no default projection axis; add an `equations moment at P on ...` statement")]
+    NoDefaultAxis(String),
+    /// An equation of motion is not linear in the accelerations.
+    #[error("equation {0} is not linear in the accelerations")]
+    NotLinearInAccelerations(usize),
+    /// The unknowns appear in a moment equation.
+    #[error(
+        "the moment equation on `{0}` involves the unknowns; take moments at the joint's point"
+    )]
+    UnknownsInMomentEquation(String),
+    /// The resultant equation is not linear in the unknowns.
+    #[error("the resultant equation is not linear in the unknowns")]
+    ReactionsNotLinear,
+    /// The resultant equation does not determine the unknowns.
+    #[error("the resultant equation does not determine the unknowns")]
+    ReactionsUndetermined,
+    /// An approximation that cannot be applied.
+    #[error("cannot apply the approximation `{0}`: only H(P) and D(P) at the moment point, by a vector, are supported")]
+    Approximation(String),
+}

@@ -1,0 +1,385 @@
+//! The mechanical system a derivation starts from: plain data, every
+//! expression exact, every frame and unit vector resolved.
+//!
+//! This is what the model language lowers a `.eom` file into; nothing here
+//! refers to source text except the labels that reports quote.
+
+use eom_cas::{Expr, Rational, Symbol};
+use eom_frames::{FrameId, FrameTree, UnitVector, Vector};
+
+/// Physical dimension: rational exponents of kg, m and s.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Dimension {
+    /// Exponent of the kilogram.
+    pub kg: Rational,
+    /// Exponent of the metre.
+    pub m: Rational,
+    /// Exponent of the second.
+    pub s: Rational,
+}
+
+impl Dimension {
+    /// The dimensionless dimension.
+    pub fn none() -> Dimension {
+        Dimension::default()
+    }
+
+    /// kgᵃ·mᵇ·sᶜ with integer exponents.
+    pub fn new(kg: i64, m: i64, s: i64) -> Dimension {
+        let r = |i: i64| Rational::from_integer(i.into());
+        Dimension {
+            kg: r(kg),
+            m: r(m),
+            s: r(s),
+        }
+    }
+
+    /// The product of two dimensions.
+    pub fn times(&self, o: &Dimension) -> Dimension {
+        Dimension {
+            kg: &self.kg + &o.kg,
+            m: &self.m + &o.m,
+            s: &self.s + &o.s,
+        }
+    }
+
+    /// The dimension to a rational power.
+    pub fn pow(&self, e: &Rational) -> Dimension {
+        Dimension {
+            kg: &self.kg * e,
+            m: &self.m * e,
+            s: &self.s * e,
+        }
+    }
+
+    /// The quotient of two dimensions.
+    pub fn over(&self, o: &Dimension) -> Dimension {
+        self.times(&o.pow(&-Rational::from_integer(1.into())))
+    }
+
+    /// Whether it is dimensionless.
+    pub fn is_none(&self) -> bool {
+        *self == Dimension::none()
+    }
+}
+
+impl std::fmt::Display for Dimension {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut parts = Vec::new();
+        for (unit, e) in [("kg", &self.kg), ("m", &self.m), ("s", &self.s)] {
+            if *e == Rational::from_integer(0.into()) {
+                continue;
+            }
+            if *e == Rational::from_integer(1.into()) {
+                parts.push(unit.to_string());
+            } else if e.is_integer() {
+                parts.push(format!("{unit}^{e}"));
+            } else {
+                parts.push(format!("{unit}^({e})"));
+            }
+        }
+        if parts.is_empty() {
+            f.write_str("1")
+        } else {
+            f.write_str(&parts.join("·"))
+        }
+    }
+}
+
+/// A declared name with its dimension, when units are given.
+#[derive(Clone, Debug)]
+pub struct Declared {
+    /// The name as written.
+    pub name: String,
+    /// Its dimension, `None` when the model gives no units.
+    pub dimension: Option<Dimension>,
+}
+
+/// How a point is defined.
+#[derive(Clone, Debug)]
+pub enum PointKind {
+    /// At rest in a frame (`point O fixed in 0`).
+    Fixed(FrameId),
+    /// `base + offset`.
+    Offset {
+        /// The point it is measured from.
+        base: String,
+        /// The position vector from `base`.
+        offset: Vector,
+    },
+}
+
+/// A named point.
+#[derive(Clone, Debug)]
+pub struct Point {
+    /// Its name.
+    pub name: String,
+    /// Its definition.
+    pub kind: PointKind,
+}
+
+/// The inertia operator as given.
+#[derive(Clone, Debug)]
+pub struct InertiaSpec {
+    /// The point it is given at (the mass center or a fixed point).
+    pub at: String,
+    /// The frame whose basis its matrix is written on.
+    pub frame: FrameId,
+    /// The symmetric matrix (off-diagonal entries are −∫xy dm).
+    pub matrix: [[Expr; 3]; 3],
+}
+
+/// The one rigid body of a version-1 model.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// The frame it is attached to.
+    pub frame: FrameId,
+    /// Its mass.
+    pub mass: Expr,
+    /// Its mass center's point name.
+    pub center: String,
+    /// Its inertia operator.
+    pub inertia: InertiaSpec,
+}
+
+/// A frictionless spherical joint.
+#[derive(Clone, Debug)]
+pub struct Joint {
+    /// Where it acts.
+    pub at: String,
+    /// The frame that exerts the reaction.
+    pub from: FrameId,
+    /// The frame of the body it acts on.
+    pub on: FrameId,
+    /// The reaction force, written with the unknowns.
+    pub reaction: Vector,
+}
+
+/// A uniform gravity field.
+#[derive(Clone, Debug)]
+pub struct Gravity {
+    /// Its magnitude `g`.
+    pub magnitude: Expr,
+    /// Its direction (`-z0`).
+    pub direction: Vector,
+}
+
+/// An applied force.
+#[derive(Clone, Debug)]
+pub struct Force {
+    /// Its name.
+    pub name: String,
+    /// Its point of application.
+    pub at: String,
+    /// The force.
+    pub vector: Vector,
+}
+
+/// An applied torque (a couple).
+#[derive(Clone, Debug)]
+pub struct Torque {
+    /// Its name.
+    pub name: String,
+    /// The frame (body) it acts on.
+    pub on: FrameId,
+    /// The torque.
+    pub vector: Vector,
+}
+
+/// Which projections of the moment equation to form.
+#[derive(Clone, Debug)]
+pub struct Projection {
+    /// The moment point.
+    pub at: String,
+    /// The unit vectors to project on.
+    pub axes: Vec<UnitVector>,
+}
+
+/// A derived quantity that checks and approximations refer to.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Quantity {
+    /// `omega(F)`.
+    AngularVelocity(FrameId),
+    /// `alpha(F)`.
+    AngularAcceleration(FrameId),
+    /// `v(P)`.
+    Velocity(String),
+    /// `a(P)`.
+    Acceleration(String),
+    /// `H(P)`.
+    AngularMomentum(String),
+    /// `D(P)`.
+    DynamicMoment(String),
+    /// `p(B)`.
+    Momentum(FrameId),
+    /// `T(B)`.
+    KineticEnergy(FrameId),
+    /// `V(B)`.
+    PotentialEnergy(FrameId),
+}
+
+/// An expression of checks and approximations: ordinary scalars and
+/// vectors mixed with derived quantities, evaluated once the derivation
+/// knows them.
+#[derive(Clone, Debug)]
+pub enum ModelExpr {
+    /// A scalar.
+    Scalar(Expr),
+    /// A vector.
+    Vector(Vector),
+    /// A derived quantity.
+    Quantity(Quantity),
+    /// Negation.
+    Neg(Box<ModelExpr>),
+    /// Sum.
+    Add(Box<ModelExpr>, Box<ModelExpr>),
+    /// Difference.
+    Sub(Box<ModelExpr>, Box<ModelExpr>),
+    /// Product (scalar·scalar, scalar·vector).
+    Mul(Box<ModelExpr>, Box<ModelExpr>),
+    /// Quotient by a scalar.
+    Div(Box<ModelExpr>, Box<ModelExpr>),
+    /// Rational power of a scalar.
+    Pow(Box<ModelExpr>, Rational),
+    /// Dot product.
+    Dot(Box<ModelExpr>, Box<ModelExpr>),
+    /// Cross product.
+    Cross(Box<ModelExpr>, Box<ModelExpr>),
+    /// A function of a scalar.
+    Function(Function, Box<ModelExpr>),
+}
+
+/// The scalar functions of the language.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Function {
+    /// sin.
+    Sin,
+    /// cos.
+    Cos,
+    /// tan.
+    Tan,
+    /// sqrt.
+    Sqrt,
+}
+
+/// An approximation: a quantity replaced by a simpler expression.
+#[derive(Clone, Debug)]
+pub struct Approximation {
+    /// The quantity replaced (`H(O)`).
+    pub quantity: Quantity,
+    /// What it is replaced by.
+    pub value: ModelExpr,
+    /// The statement as written, for reports.
+    pub label: String,
+}
+
+/// What a check asserts.
+#[derive(Clone, Debug)]
+pub enum CheckKind {
+    /// `check QUANTITY = EXPR`.
+    Quantity(ModelExpr, ModelExpr),
+    /// `check equation EXPR = EXPR`.
+    Equation(ModelExpr, ModelExpr),
+    /// `check integral EXPR`.
+    Integral(ModelExpr),
+}
+
+/// A check statement.
+#[derive(Clone, Debug)]
+pub struct Check {
+    /// What it asserts.
+    pub kind: CheckKind,
+    /// The statement as written, for reports.
+    pub label: String,
+    /// Its line in the model file.
+    pub line: usize,
+}
+
+/// The whole system.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// The title (`model "..."`), empty when not given.
+    pub title: String,
+    /// The rotation tree.
+    pub tree: FrameTree,
+    /// The generalized coordinates, in declaration order.
+    pub coordinates: Vec<Declared>,
+    /// The parameters, in declaration order.
+    pub parameters: Vec<Declared>,
+    /// The unknowns (reaction components), in declaration order.
+    pub unknowns: Vec<Declared>,
+    /// The points.
+    pub points: Vec<Point>,
+    /// The body.
+    pub body: Body,
+    /// The joints.
+    pub joints: Vec<Joint>,
+    /// The gravity field, if any.
+    pub gravity: Option<Gravity>,
+    /// The applied forces.
+    pub forces: Vec<Force>,
+    /// The applied torques.
+    pub torques: Vec<Torque>,
+    /// The projections asked for, or `None` for the default.
+    pub equations: Option<Projection>,
+    /// The approximations.
+    pub approximations: Vec<Approximation>,
+    /// The checks.
+    pub checks: Vec<Check>,
+    /// Default parameter values for simulation.
+    pub values: Vec<(String, Rational)>,
+    /// Default initial values (`q_0` as `Symbol::Coord{q, 0}`, rates as order 1).
+    pub initial: Vec<(Symbol, Rational)>,
+}
+
+impl Model {
+    /// The coordinate symbols of order `order`, in declaration order.
+    pub fn coordinate_symbols(&self, order: u32) -> Vec<Symbol> {
+        self.coordinates
+            .iter()
+            .map(|c| Symbol::coord(&c.name, order))
+            .collect()
+    }
+
+    /// The unknowns' symbols.
+    pub fn unknown_symbols(&self) -> Vec<Symbol> {
+        self.unknowns
+            .iter()
+            .map(|u| Symbol::unknown(&u.name))
+            .collect()
+    }
+
+    /// The point named `name`.
+    pub fn point(&self, name: &str) -> Option<&Point> {
+        self.points.iter().find(|p| p.name == name)
+    }
+
+    /// The dimension of a symbol, when units are given.
+    pub fn dimension_of(&self, s: &Symbol) -> Option<Dimension> {
+        let find = |list: &[Declared], n: &str| {
+            list.iter()
+                .find(|d| d.name == n)
+                .and_then(|d| d.dimension.clone())
+        };
+        let per_second = |d: Dimension, order: u32| d.times(&Dimension::new(0, 0, -(order as i64)));
+        match s {
+            Symbol::Time => Some(Dimension::new(0, 0, 1)),
+            Symbol::Pi => Some(Dimension::none()),
+            Symbol::Param(n) => find(&self.parameters, n),
+            Symbol::Unknown(n) => find(&self.unknowns, n),
+            Symbol::Coord { name, order } | Symbol::Initial { name, order } => {
+                let base = self
+                    .coordinates
+                    .iter()
+                    .find(|c| c.name == **name)
+                    .map(|c| c.dimension.clone().unwrap_or_default())?;
+                Some(per_second(base, *order))
+            }
+        }
+    }
+
+    /// Whether the model gives units.
+    pub fn has_units(&self) -> bool {
+        self.parameters.iter().any(|p| p.dimension.is_some())
+    }
+}

@@ -1,0 +1,108 @@
+//! The solved form M(q)·q̈ = f(q, q̇): the mass matrix and forcing read off
+//! the equations of motion exactly, the accelerations where M is regular,
+//! and the configurations where it is singular.
+
+use eom_cas::{determinant, solve_linear, Expr, Poly, Symbol};
+
+use crate::DeriveError;
+
+/// Where the mass matrix is singular: a factor of its determinant.
+#[derive(Clone, Debug)]
+pub struct Singularity {
+    /// The factor that vanishes (`sin θ`).
+    pub factor: Expr,
+    /// When the factor is sin q or cos q: the coordinate and the angles in
+    /// [0, 2π) where it vanishes (θ = 0, π).
+    pub zeros: Option<(Symbol, Vec<Expr>)>,
+}
+
+/// M(q)·q̈ = f(q, q̇).
+#[derive(Clone, Debug)]
+pub struct SolvedForm {
+    /// q̈, in coordinate order.
+    pub accelerations_of: Vec<Symbol>,
+    /// M(q).
+    pub mass_matrix: Vec<Vec<Expr>>,
+    /// f(q, q̇).
+    pub forcing: Vec<Expr>,
+    /// det M.
+    pub determinant: Expr,
+    /// q̈ = M⁻¹ f, `None` when M is singular everywhere.
+    pub accelerations: Option<Vec<Expr>>,
+    /// The factors of det M that can vanish.
+    pub singularities: Vec<Singularity>,
+}
+
+impl SolvedForm {
+    /// Replaces every q̈ in `e` by its solved value.
+    pub fn on_motion(&self, e: &Expr) -> Option<Expr> {
+        let acc = self.accelerations.as_ref()?;
+        e.substitute(&|s| {
+            self.accelerations_of
+                .iter()
+                .position(|q| q == s)
+                .map(|i| acc[i].clone())
+        })
+        .ok()
+    }
+}
+
+/// Reads M and f off the residuals (dynamic − actions) of the equations.
+pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<SolvedForm, DeriveError> {
+    let mut mass_matrix = Vec::new();
+    let mut forcing = Vec::new();
+    for (i, r) in residuals.iter().enumerate() {
+        let (row, rest) = r
+            .linear_split(&accelerations_of)
+            .ok_or(DeriveError::NotLinearInAccelerations(i))?;
+        mass_matrix.push(row);
+        forcing.push(rest.neg());
+    }
+    let det = determinant(&mass_matrix);
+    let accelerations = if det.is_zero() {
+        None
+    } else {
+        solve_linear(&mass_matrix, &forcing).ok()
+    };
+    Ok(SolvedForm {
+        singularities: singularities(&det),
+        accelerations_of,
+        mass_matrix,
+        forcing,
+        determinant: det,
+        accelerations,
+    })
+}
+
+fn singularities(det: &Expr) -> Vec<Singularity> {
+    let factored = det.factored();
+    factored
+        .factors
+        .iter()
+        .filter(|(_, k)| *k > 0)
+        .map(|(p, _)| Singularity {
+            factor: Expr::from_poly(p.clone()),
+            zeros: trig_zeros(p),
+        })
+        .collect()
+}
+
+/// The zeros of sin q (0, π) or cos q (π/2, 3π/2) for a coordinate q.
+fn trig_zeros(p: &Poly) -> Option<(Symbol, Vec<Expr>)> {
+    use eom_cas::{Angle, Atom};
+    let [t] = p.terms() else { return None };
+    let [(atom, 1)] = t.mono.factors() else {
+        return None;
+    };
+    let pi = Expr::symbol(Symbol::Pi);
+    let half = |k: i64| pi.mul(&Expr::frac(k, 2));
+    match atom {
+        Atom::Sin(Angle::Symbol(q @ Symbol::Coord { order: 0, .. })) => {
+            Some((q.clone(), vec![Expr::zero(), pi.clone()]))
+        }
+        Atom::Cos(Angle::Symbol(q @ Symbol::Coord { order: 0, .. })) => {
+            Some((q.clone(), vec![half(1), half(3)]))
+        }
+        _ => None,
+    }
+}

@@ -1,0 +1,809 @@
+//! Name resolution, type checking (scalar or vector) and dimension inference
+//! of expressions, and the check of each slot's expected kind and dimension.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+
+use crate::diagnostic::{closest_name, Diagnostic, ErrorCode};
+use crate::model::{Derived, Expr, Function, Node, ValueKind};
+use crate::scope::{Scope, SymbolKind};
+use crate::source::Span;
+use crate::syntax::{self, ExprKind, Ident, Variable};
+use crate::units::{missing_factor, Dimension};
+
+/// The functions and derived quantities a call may name.
+const FUNCTIONS: &[&str] = &[
+    "sin", "cos", "tan", "sqrt", "dot", "cross", "omega", "alpha", "v", "a", "H", "D", "p", "T",
+    "V",
+];
+
+/// Constants larger than this (in bits) are not folded: folding is only for
+/// spotting zero divisors and reading exponents.
+const MAX_FOLDED_BITS: u64 = 1 << 16;
+
+/// The kind an expression has before its place decides: a bare literal `0`
+/// fits both a scalar and a vector slot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Ty {
+    Scalar,
+    Vector,
+    Zero,
+}
+
+impl Ty {
+    fn name(self) -> &'static str {
+        match self {
+            Ty::Scalar | Ty::Zero => "a scalar",
+            Ty::Vector => "a vector",
+        }
+    }
+}
+
+/// A checked expression before its slot is known.
+pub(crate) struct Typed {
+    pub(crate) expr: Expr,
+    pub(crate) ty: Ty,
+}
+
+/// Where an expression stands: what it must be, and whether derived
+/// quantities are allowed there.
+pub(crate) struct Slot<'s> {
+    /// "the mass", "the reaction", ...
+    pub(crate) what: &'s str,
+    pub(crate) kind: ValueKind,
+    /// The expected dimension, checked when the model gives units.
+    pub(crate) dimension: Option<Dimension>,
+}
+
+/// Checks expressions against a scope, collecting errors.
+pub(crate) struct ExprChecker<'a> {
+    pub(crate) scope: &'a Scope,
+    pub(crate) errors: &'a mut Vec<Diagnostic>,
+    pub(crate) allow_derived: bool,
+}
+
+impl ExprChecker<'_> {
+    /// Checks `expr` for `slot`; `None` when an error was reported.
+    pub(crate) fn slot(&mut self, expr: &syntax::Expr, slot: &Slot<'_>) -> Option<Expr> {
+        let typed = self.expr(expr)?;
+        self.fit(typed, slot)
+    }
+
+    /// Checks a typed expression against a slot.
+    pub(crate) fn fit(&mut self, typed: Typed, slot: &Slot<'_>) -> Option<Expr> {
+        let Typed { mut expr, ty } = typed;
+        let wanted = match slot.kind {
+            ValueKind::Scalar => Ty::Scalar,
+            ValueKind::Vector => Ty::Vector,
+        };
+        if ty != Ty::Zero && ty != wanted {
+            let help = match slot.kind {
+                ValueKind::Vector => "multiply it by a unit vector (like `g*z0`) to make a vector",
+                ValueKind::Scalar => {
+                    "project it on a unit vector with `dot(..., e)` to get a scalar"
+                }
+            };
+            self.errors.push(
+                Diagnostic::new(
+                    ErrorCode::TypeMismatch,
+                    expr.span,
+                    format!(
+                        "{} must be {}, but this is {}",
+                        slot.what,
+                        wanted.name(),
+                        ty.name()
+                    ),
+                )
+                .with_label(format!("{} here", ty.name()))
+                .with_help(help),
+            );
+            return None;
+        }
+        set_kind(&mut expr, slot.kind);
+        if let (true, Some(have), Some(want)) =
+            (self.scope.units_given, &expr.dimension, &slot.dimension)
+        {
+            if have != want {
+                self.errors.push(
+                    Diagnostic::new(
+                        ErrorCode::UnitMismatch,
+                        expr.span,
+                        format!("{} must be in {want}, but this is in {have}", slot.what),
+                    )
+                    .with_label(format!("this is {have}"))
+                    .with_optional_help(missing_factor(have, want)),
+                );
+                return None;
+            }
+        }
+        Some(expr)
+    }
+
+    /// Resolves and types `expr`.
+    pub(crate) fn expr(&mut self, expr: &syntax::Expr) -> Option<Typed> {
+        let span = expr.span;
+        match &expr.kind {
+            ExprKind::Number { value, .. } => {
+                let ty = if value.is_zero() {
+                    Ty::Zero
+                } else {
+                    Ty::Scalar
+                };
+                let dimension = (!value.is_zero()).then(Dimension::dimensionless);
+                Some(self.typed(Node::Number(value.clone()), span, ty, dimension))
+            }
+            ExprKind::Variable(variable) => self.variable(variable),
+            ExprKind::Call { function, args } => self.call(function, args, span),
+            ExprKind::Negate(inner) => {
+                let inner = self.expr(inner)?;
+                let dimension = inner.expr.dimension.clone();
+                let ty = inner.ty;
+                Some(self.typed(Node::Negate(Box::new(inner.expr)), span, ty, dimension))
+            }
+            ExprKind::Sum(terms) => self.sum(terms, span),
+            ExprKind::Product(factors) => self.product(factors, span),
+            ExprKind::Power(base, exponent) => self.power(base, exponent, span),
+        }
+    }
+
+    fn typed(&self, node: Node, span: Span, ty: Ty, dimension: Option<Dimension>) -> Typed {
+        let kind = if ty == Ty::Vector {
+            ValueKind::Vector
+        } else {
+            ValueKind::Scalar
+        };
+        Typed {
+            expr: Expr {
+                node,
+                span,
+                kind,
+                dimension: dimension.filter(|_| self.scope.units_given),
+            },
+            ty,
+        }
+    }
+
+    fn variable(&mut self, variable: &Variable) -> Option<Typed> {
+        let span = variable.span;
+        let units = |d: &Option<Dimension>| d.clone();
+        let no_primes = |this: &mut Self, what: &str| -> Option<()> {
+            if variable.primes == 0 && !variable.initial {
+                return Some(());
+            }
+            this.errors.push(
+                Diagnostic::new(
+                    ErrorCode::PrimeNotCoordinate,
+                    span,
+                    format!("`{}` is {what}: only coordinates have time derivatives written with primes", variable.name),
+                )
+                .with_label("not a coordinate")
+                .with_help("derivatives of other quantities are derived by the engine, not written"),
+            );
+            None
+        };
+        match variable.name.as_str() {
+            "t" if !self.scope.symbols.contains_key("t") => {
+                no_primes(self, "time")?;
+                return Some(self.typed(Node::Time, span, Ty::Scalar, Some(Dimension::time())));
+            }
+            "pi" if !self.scope.symbols.contains_key("pi") => {
+                no_primes(self, "a constant")?;
+                return Some(self.typed(
+                    Node::Pi,
+                    span,
+                    Ty::Scalar,
+                    Some(Dimension::dimensionless()),
+                ));
+            }
+            _ => {}
+        }
+        match self.scope.symbols.get(&variable.name).map(|(k, _)| *k) {
+            Some(SymbolKind::Coordinate(id)) => {
+                let dimension = units(&self.scope.coordinates[id.0].dimension)
+                    .map(|d| d.per_time(variable.primes));
+                if variable.initial {
+                    if variable.primes != 1 {
+                        self.errors.push(
+                            Diagnostic::new(
+                                ErrorCode::UnknownName,
+                                span,
+                                format!(
+                                    "only `{0}_0` and `{0}'_0` are initial values",
+                                    variable.name
+                                ),
+                            )
+                            .with_label("no such initial value"),
+                        );
+                        return None;
+                    }
+                    return Some(self.typed(
+                        Node::InitialValue { id, derivative: 1 },
+                        span,
+                        Ty::Scalar,
+                        dimension,
+                    ));
+                }
+                let node = Node::Coordinate {
+                    id,
+                    derivative: variable.primes,
+                };
+                Some(self.typed(node, span, Ty::Scalar, dimension))
+            }
+            Some(SymbolKind::Parameter(id)) => {
+                no_primes(self, "a parameter")?;
+                let dimension = units(&self.scope.parameters[id.0].dimension);
+                Some(self.typed(Node::Parameter(id), span, Ty::Scalar, dimension))
+            }
+            Some(SymbolKind::Unknown(id)) => {
+                no_primes(self, "an unknown")?;
+                let dimension = units(&self.scope.unknowns[id.0].dimension);
+                Some(self.typed(Node::Unknown(id), span, Ty::Scalar, dimension))
+            }
+            Some(SymbolKind::UnitVector(id)) => {
+                no_primes(self, "a unit vector")?;
+                Some(self.typed(
+                    Node::UnitVector(id),
+                    span,
+                    Ty::Vector,
+                    Some(Dimension::dimensionless()),
+                ))
+            }
+            Some(kind) => {
+                self.errors.push(
+                    Diagnostic::new(
+                        ErrorCode::WrongKind,
+                        span,
+                        format!(
+                            "`{}` is {}, which has no value in an expression",
+                            variable.name,
+                            kind.describe()
+                        ),
+                    )
+                    .with_label("not a value")
+                    .with_help(
+                        "a position is written as a vector from a point: `center G = O + l*z1`",
+                    ),
+                );
+                None
+            }
+            None => self.unknown_variable(variable),
+        }
+    }
+
+    fn unknown_variable(&mut self, variable: &Variable) -> Option<Typed> {
+        let span = variable.span;
+        if let Some(coordinate) = variable.name.strip_suffix("_0") {
+            if let Some((SymbolKind::Coordinate(id), _)) = self.scope.symbols.get(coordinate) {
+                let id = *id;
+                if variable.primes == 0 {
+                    let dimension = self.scope.coordinates[id.0].dimension.clone();
+                    return Some(self.typed(
+                        Node::InitialValue { id, derivative: 0 },
+                        span,
+                        Ty::Scalar,
+                        dimension,
+                    ));
+                }
+            }
+        }
+        if self.scope.silent.contains(&variable.name) {
+            return None;
+        }
+        let mut diagnostic = Diagnostic::new(
+            ErrorCode::UnknownName,
+            span,
+            format!("unknown name `{}`", variable.name),
+        )
+        .with_label("not declared")
+        .with_optional_help(self.scope.suggest_value(&variable.name));
+        if self.scope.tree.frame(&variable.name).is_some() {
+            diagnostic.code = ErrorCode::WrongKind;
+            diagnostic.message = format!(
+                "`{}` is a frame, which has no value in an expression",
+                variable.name
+            );
+            diagnostic.label = "not a value".to_string();
+            diagnostic.help = Some(format!(
+                "use one of the unit vectors of frame `{}`",
+                variable.name
+            ));
+        }
+        self.errors.push(diagnostic);
+        None
+    }
+
+    fn sum(&mut self, terms: &[(bool, syntax::Expr)], span: Span) -> Option<Typed> {
+        let mut checked = Vec::new();
+        let mut failed = false;
+        for (negated, term) in terms {
+            match self.expr(term) {
+                Some(typed) => checked.push((*negated, typed)),
+                None => failed = true,
+            }
+        }
+        if failed {
+            return None;
+        }
+        let mut ty = Ty::Zero;
+        let mut ty_source: Option<Span> = None;
+        let mut dimension: Option<(Dimension, Span)> = None;
+        for (_, term) in &checked {
+            if term.ty != Ty::Zero {
+                match ty_source {
+                    Some(first) if term.ty != ty => {
+                        self.errors.push(
+                            Diagnostic::new(
+                                ErrorCode::TypeMismatch,
+                                term.expr.span,
+                                format!("cannot add {} and {}", ty.name(), term.ty.name()),
+                            )
+                            .with_label(format!("this is {}", term.ty.name()))
+                            .with_related(first, format!("this is {}", ty.name()))
+                            .with_help(
+                                "every term of a sum must be a scalar, or every term a vector",
+                            ),
+                        );
+                        return None;
+                    }
+                    Some(_) => {}
+                    None => {
+                        ty = term.ty;
+                        ty_source = Some(term.expr.span);
+                    }
+                }
+            }
+            if let Some(have) = &term.expr.dimension {
+                match &dimension {
+                    Some((first, first_span)) if first != have => {
+                        self.errors.push(
+                            Diagnostic::new(
+                                ErrorCode::UnitMismatch,
+                                term.expr.span,
+                                format!("cannot add {have} to {first}: the terms of a sum must have one dimension"),
+                            )
+                            .with_label(format!("this is {have}"))
+                            .with_related(*first_span, format!("this is {first}"))
+                            .with_optional_help(missing_factor(have, first)),
+                        );
+                        return None;
+                    }
+                    Some(_) => {}
+                    None => dimension = Some((have.clone(), term.expr.span)),
+                }
+            }
+        }
+        let kind = if ty == Ty::Vector {
+            ValueKind::Vector
+        } else {
+            ValueKind::Scalar
+        };
+        let terms = checked
+            .into_iter()
+            .map(|(negated, mut term)| {
+                set_kind(&mut term.expr, kind);
+                (negated, term.expr)
+            })
+            .collect();
+        Some(self.typed(Node::Sum(terms), span, ty, dimension.map(|(d, _)| d)))
+    }
+
+    fn product(&mut self, factors: &[(bool, syntax::Expr)], span: Span) -> Option<Typed> {
+        let mut checked = Vec::new();
+        let mut failed = false;
+        for (divides, factor) in factors {
+            if *divides && fold(factor).is_some_and(|v| v.is_zero()) {
+                self.errors.push(division_by_zero(factor.span));
+                failed = true;
+                continue;
+            }
+            match self.expr(factor) {
+                Some(typed) => checked.push((*divides, typed)),
+                None => failed = true,
+            }
+        }
+        if failed {
+            return None;
+        }
+        let mut ty = Ty::Scalar;
+        let mut vector_span: Option<Span> = None;
+        let mut dimension = Some(Dimension::dimensionless());
+        for (divides, factor) in &checked {
+            if factor.ty == Ty::Vector {
+                if *divides {
+                    self.errors.push(
+                        Diagnostic::new(
+                            ErrorCode::TypeMismatch,
+                            factor.expr.span,
+                            "cannot divide by a vector",
+                        )
+                        .with_label("a vector")
+                        .with_help("divide by a scalar, such as a component `dot(v, e)`"),
+                    );
+                    return None;
+                }
+                if let Some(first) = vector_span {
+                    self.errors.push(
+                        Diagnostic::new(ErrorCode::TypeMismatch, factor.expr.span, "cannot multiply two vectors with `*`")
+                            .with_label("a second vector")
+                            .with_related(first, "a first vector")
+                            .with_help("write `dot(v, w)` for the scalar product or `cross(v, w)` for the vector product"),
+                    );
+                    return None;
+                }
+                vector_span = Some(factor.expr.span);
+                ty = Ty::Vector;
+            }
+            dimension = match (&dimension, &factor.expr.dimension) {
+                (Some(d), Some(f)) if *divides => Some(d.over(f)),
+                (Some(d), Some(f)) => Some(d.times(f)),
+                _ => None,
+            };
+        }
+        let factors = checked
+            .into_iter()
+            .map(|(divides, mut factor)| {
+                if factor.ty == Ty::Zero {
+                    set_kind(&mut factor.expr, ValueKind::Scalar);
+                }
+                (divides, factor.expr)
+            })
+            .collect();
+        Some(self.typed(Node::Product(factors), span, ty, dimension))
+    }
+
+    fn power(&mut self, base: &syntax::Expr, exponent: &syntax::Expr, span: Span) -> Option<Typed> {
+        let Some(value) = fold(exponent) else {
+            self.errors.push(
+                Diagnostic::new(
+                    ErrorCode::ExponentNotConstant,
+                    exponent.span,
+                    "an exponent must be a rational constant",
+                )
+                .with_label("not a constant")
+                .with_help("write the exponent as a number or a fraction, like `x^2` or `x^(1/2)`"),
+            );
+            return None;
+        };
+        if value.is_negative() && fold(base).is_some_and(|b| b.is_zero()) {
+            self.errors.push(division_by_zero(base.span));
+            return None;
+        }
+        let base = self.expr(base)?;
+        if base.ty == Ty::Vector {
+            self.errors.push(
+                Diagnostic::new(
+                    ErrorCode::TypeMismatch,
+                    base.expr.span,
+                    "cannot raise a vector to a power",
+                )
+                .with_label("a vector")
+                .with_help("write `dot(v, v)` for the square of its norm"),
+            );
+            return None;
+        }
+        let dimension = base.expr.dimension.as_ref().map(|d| d.pow(&value));
+        let mut base_expr = base.expr;
+        set_kind(&mut base_expr, ValueKind::Scalar);
+        Some(self.typed(
+            Node::Power(Box::new(base_expr), value),
+            span,
+            Ty::Scalar,
+            dimension,
+        ))
+    }
+
+    fn call(&mut self, function: &Ident, args: &[syntax::Expr], span: Span) -> Option<Typed> {
+        let name = function.text.as_str();
+        let arity = match name {
+            "dot" | "cross" => 2,
+            _ => 1,
+        };
+        if !FUNCTIONS.contains(&name) {
+            let help = match self.scope.symbols.get(name) {
+                Some((kind, _)) => Some(format!(
+                    "`{name}` is {}, not a function: multiplication is written `{name}*(...)`",
+                    kind.describe()
+                )),
+                None => closest_name(name, FUNCTIONS.iter().copied())
+                    .map(|n| format!("did you mean `{n}`?")),
+            };
+            self.errors.push(
+                Diagnostic::new(
+                    ErrorCode::UnknownFunction,
+                    function.span,
+                    format!("unknown function `{name}`"),
+                )
+                .with_label("not a function or derived quantity")
+                .with_optional_help(
+                    help.or_else(|| Some(format!("the functions are {}", FUNCTIONS.join(", ")))),
+                ),
+            );
+            return None;
+        }
+        if args.len() != arity {
+            self.errors.push(
+                Diagnostic::new(
+                    ErrorCode::WrongArity,
+                    span,
+                    format!(
+                        "`{name}` takes {arity} argument{}, but {} {} given",
+                        if arity == 1 { "" } else { "s" },
+                        args.len(),
+                        if args.len() == 1 { "is" } else { "are" }
+                    ),
+                )
+                .with_label("wrong number of arguments"),
+            );
+            return None;
+        }
+        match name {
+            "sin" | "cos" | "tan" | "sqrt" => {
+                let what = format!("the argument of `{name}`");
+                let dimension = if name == "sqrt" {
+                    None
+                } else {
+                    Some(Dimension::dimensionless())
+                };
+                let slot = Slot {
+                    what: &what,
+                    kind: ValueKind::Scalar,
+                    dimension,
+                };
+                let arg = self.slot(&args[0], &slot)?;
+                let (function, dimension) = match name {
+                    "sin" => (Function::Sin, Some(Dimension::dimensionless())),
+                    "cos" => (Function::Cos, Some(Dimension::dimensionless())),
+                    "tan" => (Function::Tan, Some(Dimension::dimensionless())),
+                    _ => {
+                        let half = BigRational::new(BigInt::one(), BigInt::from(2));
+                        (Function::Sqrt, arg.dimension.as_ref().map(|d| d.pow(&half)))
+                    }
+                };
+                Some(self.typed(
+                    Node::Function(function, vec![arg]),
+                    span,
+                    Ty::Scalar,
+                    dimension,
+                ))
+            }
+            "dot" | "cross" => {
+                let what = format!("an argument of `{name}`");
+                let slot = Slot {
+                    what: &what,
+                    kind: ValueKind::Vector,
+                    dimension: None,
+                };
+                let left = self.slot(&args[0], &slot);
+                let right = self.slot(&args[1], &slot);
+                let (left, right) = (left?, right?);
+                let dimension = match (&left.dimension, &right.dimension) {
+                    (Some(l), Some(r)) => Some(l.times(r)),
+                    _ => None,
+                };
+                let (function, ty) = if name == "dot" {
+                    (Function::Dot, Ty::Scalar)
+                } else {
+                    (Function::Cross, Ty::Vector)
+                };
+                Some(self.typed(
+                    Node::Function(function, vec![left, right]),
+                    span,
+                    ty,
+                    dimension,
+                ))
+            }
+            _ => self.derived(function, &args[0], span),
+        }
+    }
+
+    fn derived(&mut self, function: &Ident, arg: &syntax::Expr, span: Span) -> Option<Typed> {
+        let name = function.text.as_str();
+        if !self.allow_derived {
+            self.errors.push(
+                Diagnostic::new(
+                    ErrorCode::DerivedOutsideCheck,
+                    span,
+                    format!("the derived quantity `{name}(...)` can only be used in `approximate` and `check`"),
+                )
+                .with_label("derived quantity")
+                .with_help("loads and positions are written with parameters, coordinates and unit vectors"),
+            );
+            return None;
+        }
+        let argument = match &arg.kind {
+            ExprKind::Variable(v) if v.primes == 0 && !v.initial => Some(v.name.clone()),
+            ExprKind::Number { text, .. } if text.bytes().all(|b| b.is_ascii_digit()) => {
+                Some(text.clone())
+            }
+            _ => None,
+        };
+        let expects = match name {
+            "omega" | "alpha" => "a frame",
+            "p" | "T" | "V" => "a body (its frame's name)",
+            _ => "a point",
+        };
+        let Some(argument) = argument else {
+            self.errors.push(
+                Diagnostic::new(
+                    ErrorCode::WrongKind,
+                    arg.span,
+                    format!("the argument of `{name}` must be {expects}"),
+                )
+                .with_label(format!("{expects} is expected here")),
+            );
+            return None;
+        };
+        let ident = Ident {
+            text: argument,
+            span: arg.span,
+        };
+        let per_s = |d: Dimension, n: u32| Some(d.per_time(n));
+        let (derived, ty, dimension) = match name {
+            "omega" | "alpha" => {
+                let frame = self.report(self.scope.frame(&ident))?;
+                if name == "omega" {
+                    (
+                        Derived::AngularVelocity(frame),
+                        Ty::Vector,
+                        per_s(Dimension::dimensionless(), 1),
+                    )
+                } else {
+                    (
+                        Derived::AngularAcceleration(frame),
+                        Ty::Vector,
+                        per_s(Dimension::dimensionless(), 2),
+                    )
+                }
+            }
+            "p" | "T" | "V" => {
+                let frame = self.report(self.scope.frame(&ident))?;
+                if self.scope.body_frame.is_some_and(|b| b != frame) {
+                    self.errors.push(
+                        Diagnostic::new(ErrorCode::WrongKind, arg.span, format!("frame `{}` carries no body", ident.text))
+                            .with_label("not a body")
+                            .with_help("a body is named by the frame it is attached to, as in `body 1 { ... }`"),
+                    );
+                    return None;
+                }
+                match name {
+                    "p" => (
+                        Derived::LinearMomentum(frame),
+                        Ty::Vector,
+                        per_s(Dimension::new(1, 1, 0), 1),
+                    ),
+                    "T" => (
+                        Derived::KineticEnergy(frame),
+                        Ty::Scalar,
+                        per_s(Dimension::inertia(), 2),
+                    ),
+                    _ => (
+                        Derived::PotentialEnergy(frame),
+                        Ty::Scalar,
+                        per_s(Dimension::inertia(), 2),
+                    ),
+                }
+            }
+            _ => {
+                let point = self.report(self.scope.point(&ident))?;
+                match name {
+                    "v" => (
+                        Derived::Velocity(point),
+                        Ty::Vector,
+                        per_s(Dimension::length(), 1),
+                    ),
+                    "a" => (
+                        Derived::Acceleration(point),
+                        Ty::Vector,
+                        per_s(Dimension::length(), 2),
+                    ),
+                    "H" => (
+                        Derived::AngularMomentum(point),
+                        Ty::Vector,
+                        per_s(Dimension::inertia(), 1),
+                    ),
+                    _ => (
+                        Derived::DynamicMoment(point),
+                        Ty::Vector,
+                        per_s(Dimension::inertia(), 2),
+                    ),
+                }
+            }
+        };
+        Some(self.typed(Node::Derived(derived), span, ty, dimension))
+    }
+
+    /// Unwraps a lookup, reporting its error (if it is not a silent one).
+    pub(crate) fn report<T>(&mut self, lookup: Result<T, Option<Diagnostic>>) -> Option<T> {
+        match lookup {
+            Ok(value) => Some(value),
+            Err(diagnostic) => {
+                self.errors.extend(diagnostic);
+                None
+            }
+        }
+    }
+}
+
+fn division_by_zero(span: Span) -> Diagnostic {
+    Diagnostic::new(ErrorCode::DivisionByZero, span, "division by zero")
+        .with_label("this is zero")
+        .with_help("a divisor must not be zero")
+}
+
+/// Gives a literal `0` (or a sum of them) the kind its place expects.
+pub(crate) fn set_kind(expr: &mut Expr, kind: ValueKind) {
+    match &mut expr.node {
+        Node::Number(_) => expr.kind = kind,
+        Node::Negate(inner) => {
+            set_kind(inner, kind);
+            expr.kind = kind;
+        }
+        Node::Sum(terms) => {
+            for (_, term) in terms.iter_mut() {
+                set_kind(term, kind);
+            }
+            expr.kind = kind;
+        }
+        _ => {}
+    }
+}
+
+/// The value of a constant expression (numbers and arithmetic), when it is
+/// one and stays of reasonable size.
+pub(crate) fn fold(expr: &syntax::Expr) -> Option<BigRational> {
+    let small =
+        |v: BigRational| (v.numer().bits() + v.denom().bits() <= MAX_FOLDED_BITS).then_some(v);
+    match &expr.kind {
+        ExprKind::Number { value, .. } => Some(value.clone()),
+        ExprKind::Negate(inner) => fold(inner).map(|v| -v),
+        ExprKind::Sum(terms) => {
+            let mut total = BigRational::zero();
+            for (negated, term) in terms {
+                let value = fold(term)?;
+                total = small(if *negated {
+                    total - value
+                } else {
+                    total + value
+                })?;
+            }
+            Some(total)
+        }
+        ExprKind::Product(factors) => {
+            let mut total = BigRational::one();
+            for (divides, factor) in factors {
+                let value = fold(factor)?;
+                total = if *divides {
+                    if value.is_zero() {
+                        return None;
+                    }
+                    small(total / value)?
+                } else {
+                    small(total * value)?
+                };
+            }
+            Some(total)
+        }
+        ExprKind::Power(base, exponent) => {
+            let base = fold(base)?;
+            let exponent = fold(exponent)?;
+            if !exponent.is_integer()
+                || exponent.abs() > BigRational::from_integer(BigInt::from(1024))
+            {
+                return None;
+            }
+            let power = i32::try_from(exponent.to_integer()).ok()?;
+            if power < 0 && base.is_zero() {
+                return None;
+            }
+            if base.numer().bits().saturating_add(base.denom().bits())
+                * u64::from(power.unsigned_abs())
+                > MAX_FOLDED_BITS
+            {
+                return None;
+            }
+            small(num_traits::Pow::pow(&base, power))
+        }
+        ExprKind::Variable(_) | ExprKind::Call { .. } => None,
+    }
+}

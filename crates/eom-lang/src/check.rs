@@ -256,6 +256,8 @@ impl<'t> Checker<'t, '_> {
                 }
             }
         }
+        // Text order, so that the first declaration of a name is the one kept.
+        point_decls.sort_by_key(|d| d.name.span.start);
         let point_order = self.order_points(&point_decls);
 
         // Every name, in text order.
@@ -284,6 +286,16 @@ impl<'t> Checker<'t, '_> {
         for (id, &decl) in point_order.iter().enumerate() {
             names.push((point_decls[decl].name, SymbolKind::Point(PointId(id))));
         }
+        // Later declarations of a point name are entered too, to be reported.
+        for (i, decl) in point_decls.iter().enumerate() {
+            if !point_order.contains(&i)
+                && point_decls[..i]
+                    .iter()
+                    .any(|d| d.name.text == decl.name.text)
+            {
+                names.push((decl.name, SymbolKind::Point(PointId(usize::MAX))));
+            }
+        }
         for statement in &self.tree.statements {
             match &statement.kind {
                 StatementKind::Force { name, .. } => names.push((name, SymbolKind::Force)),
@@ -307,7 +319,7 @@ impl<'t> Checker<'t, '_> {
                 );
                 None
             }
-            Some((statement, (frame, _))) => match scope.frame(frame) {
+            Some((_, (frame, _))) => match scope.frame(frame) {
                 Ok(id) if id == Model::REFERENTIAL => {
                     self.errors.push(
                         Diagnostic::new(
@@ -316,7 +328,6 @@ impl<'t> Checker<'t, '_> {
                             "a body cannot be attached to the referential",
                         )
                         .with_label("the fixed frame")
-                        .with_related(statement.span, "this body")
                         .with_help("attach the body to the last frame of its rotations"),
                     );
                     None
@@ -359,6 +370,7 @@ impl<'t> Checker<'t, '_> {
         let mut values = Vec::new();
         let mut initial = Vec::new();
         let mut value_names: HashMap<(String, u32), Span> = HashMap::new();
+        let mut initial_names: HashMap<(String, u32), Span> = HashMap::new();
         for statement in &self.tree.statements {
             resolver.checker.allow_derived = false;
             match &statement.kind {
@@ -386,7 +398,7 @@ impl<'t> Checker<'t, '_> {
                 }
                 StatementKind::Initial(assignments) => {
                     for a in assignments {
-                        initial.extend(resolver.initial(a, &mut value_names));
+                        initial.extend(resolver.initial(a, &mut initial_names));
                     }
                 }
                 _ => {}
@@ -440,10 +452,13 @@ impl<'t> Checker<'t, '_> {
         for decl in decls {
             let dimension = match &decl.unit {
                 Some(unit) => {
-                    let mut dimension = Dimension::dimensionless();
+                    // An unknown unit leaves the dimension open: one report, no cascade.
+                    let mut dimension = Some(Dimension::dimensionless());
                     for factor in &unit.factors {
                         match Dimension::of_unit(&factor.name.text) {
-                            Some(d) => dimension = dimension.times(&d.pow(&factor.exponent)),
+                            Some(d) => {
+                                dimension = dimension.map(|dim| dim.times(&d.pow(&factor.exponent)))
+                            }
                             None => {
                                 let help = match closest_name(&factor.name.text, UNIT_NAMES.iter().copied()) {
                                     Some(n) => format!("did you mean `{n}`? Units are products of powers of kg, m, s, N and rad"),
@@ -458,10 +473,11 @@ impl<'t> Checker<'t, '_> {
                                     .with_label("not a unit")
                                     .with_help(help),
                                 );
+                                dimension = None;
                             }
                         }
                     }
-                    Some(dimension)
+                    dimension
                 }
                 None if units_given && first_unit.is_some() => {
                     if let Some((first, span)) = first_unit {
@@ -541,8 +557,8 @@ impl<'t> Checker<'t, '_> {
                                 ErrorCode::PointCycle,
                                 decls[next].name.span,
                                 format!(
-                                    "points are placed from each other in a loop: {} → {}",
-                                    members.join(" ← "),
+                                    "points are measured from each other in a loop: {} → {}",
+                                    members.join(" → "),
                                     members[0]
                                 ),
                             )

@@ -105,11 +105,13 @@ impl ExprChecker<'_> {
             (self.scope.units_given, &expr.dimension, &slot.dimension)
         {
             if have != want {
+                let want_text = in_unit(want);
+                let have_text = in_unit(have);
                 self.errors.push(
                     Diagnostic::new(
                         ErrorCode::UnitMismatch,
                         expr.span,
-                        format!("{} must be in {want}, but this is in {have}", slot.what),
+                        format!("{} must be {want_text}, but this is {have_text}", slot.what),
                     )
                     .with_label(format!("this is {have}"))
                     .with_optional_help(missing_factor(have, want)),
@@ -722,6 +724,15 @@ impl ExprChecker<'_> {
                 None
             }
         }
+    }
+}
+
+/// "in kg·m", or "dimensionless".
+fn in_unit(dimension: &Dimension) -> String {
+    if dimension.is_dimensionless() {
+        "dimensionless".to_string()
+    } else {
+        format!("in {dimension}")
     }
 }
 

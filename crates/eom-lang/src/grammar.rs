@@ -180,7 +180,19 @@ fn expected_phrases(positives: &[Rule]) -> Vec<String> {
         .filter(|r| is_statement_keyword(**r))
         .count();
     let operators = positives.iter().filter(|r| is_operator(**r)).count();
-    for &rule in positives {
+    // The operators first: after an operand they are the likeliest want.
+    let mut ordered: Vec<Rule> = positives
+        .iter()
+        .copied()
+        .filter(|r| is_operator(*r))
+        .collect();
+    ordered.extend(positives.iter().copied().filter(|r| !is_operator(*r)));
+    for rule in ordered {
+        // Blank lines are free, so where a statement may start, "a statement"
+        // says all.
+        if statements >= 3 && matches!(rule, Rule::line_end | Rule::EOI) {
+            continue;
+        }
         if statements >= 3 && is_statement_keyword(rule) {
             push("a statement".to_string());
         } else if operators >= 4 && is_operator(rule) {

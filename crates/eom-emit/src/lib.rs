@@ -1,0 +1,37 @@
+//! The printers of eom: one presented expression ([`Shape`]) in three
+//! notations.
+//!
+//! - [`latex()`]: the exam's LaTeX, `(A\sin^2\theta+C\cos^2\theta)\dot{\psi}`;
+//! - [`text()`]: Unicode for a terminal, `(A sin²θ + C cos²θ) ψ̇`, and
+//!   [`wrap`] to break a long formula at its top-level `+` and `−`;
+//! - [`source()`]: the model language's syntax, the JSON expression string.
+//!
+//! How each name prints (Greek letters, subscripts, dots for derivatives,
+//! hats for unit vectors, initial values) is in [`names`], shared by both
+//! typeset notations.
+//!
+//! ```
+//! use eom_cas::present::Shape;
+//! let sin_theta = Shape::Sin(Box::new(Shape::coord("theta", 0)));
+//! let moment = Shape::Product(vec![
+//!     Shape::param("m"),
+//!     Shape::param("g"),
+//!     Shape::param("l"),
+//!     sin_theta,
+//! ]);
+//! assert_eq!(eom_emit::latex(&moment), "mgl\\sin\\theta");
+//! assert_eq!(eom_emit::text(&moment), "m g l sin θ");
+//! assert_eq!(eom_emit::source(&moment), "m*g*l*sin(theta)");
+//! ```
+#![warn(missing_docs)]
+
+pub mod latex;
+pub mod names;
+mod reading;
+pub mod source;
+pub mod text;
+
+pub use eom_cas::present::Shape;
+pub use latex::{latex, latex_symbol, latex_unit_vector, KATEX_COMPATIBILITY_MACROS};
+pub use source::source;
+pub use text::{text, text_symbol, text_unit_vector, wrap};

@@ -1,0 +1,304 @@
+//! Bad input never panics: random bytes, random sequences of the language's
+//! own tokens, mutations of the reference model, and the limits.
+//!
+//! `EOM_FUZZ_CASES=N` raises the number of random cases (the long fuzz run).
+
+use eom_lang::limits::MAX_NESTING;
+use eom_lang::{load, parse, ErrorCode};
+use proptest::prelude::*;
+
+const HEAVY_TOP: &str = include_str!("../../../models/heavy_top.eom");
+
+/// Words and marks the language is made of, with some near misses.
+const TOKENS: &[&str] = &[
+    "model",
+    "referential",
+    "coordinates",
+    "parameters",
+    "unknowns",
+    "frame",
+    "rotate",
+    "by",
+    "about",
+    "point",
+    "fixed",
+    "in",
+    "body",
+    "mass",
+    "center",
+    "inertia",
+    "at",
+    "diag",
+    "joint",
+    "spherical",
+    "between",
+    "and",
+    "reaction",
+    "gravity",
+    "along",
+    "force",
+    "torque",
+    "on",
+    "equations",
+    "moment",
+    "approximate",
+    "check",
+    "integral",
+    "equation",
+    "values",
+    "initial",
+    "psi",
+    "theta",
+    "phi",
+    "psi'",
+    "theta''",
+    "phi'_0",
+    "theta_0",
+    "t",
+    "pi",
+    "m",
+    "g",
+    "l",
+    "A",
+    "C",
+    "N",
+    "F_u",
+    "u",
+    "v",
+    "w",
+    "x0",
+    "y0",
+    "z0",
+    "z1",
+    "O",
+    "G",
+    "0",
+    "1",
+    "2",
+    "a",
+    "b",
+    "sin",
+    "cos",
+    "tan",
+    "sqrt",
+    "dot",
+    "cross",
+    "omega",
+    "alpha",
+    "H",
+    "D",
+    "p",
+    "T",
+    "V",
+    "12",
+    "0.5",
+    "1.2e-3",
+    "4e-4",
+    "0.0",
+    "1e99999",
+    "+",
+    "-",
+    "*",
+    "/",
+    "^",
+    "(",
+    ")",
+    "[",
+    "]",
+    "{",
+    "}",
+    ",",
+    "=",
+    "'",
+    "\"top\"",
+    "\"",
+    "#",
+    "# note\n",
+    "\n",
+    "\n\n",
+    " ",
+    "\t",
+    "\r\n",
+    "kg",
+    "m/s^2",
+    "[kg*m^2]",
+    "[N]",
+    "[m]",
+    "[1]",
+    "[rad]",
+    "_",
+    "é",
+    "\u{0}",
+];
+
+fn cases(default: u32) -> u32 {
+    std::env::var("EOM_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+fn config(default: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases: cases(default),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
+fn tokens() -> impl Strategy<Value = String> {
+    prop::collection::vec((0..TOKENS.len(), prop::bool::ANY), 0..80).prop_map(|picks| {
+        let mut text = String::new();
+        for (index, spaced) in picks {
+            text.push_str(TOKENS[index]);
+            if spaced {
+                text.push(' ');
+            }
+        }
+        text
+    })
+}
+
+/// The reference model with a few token-sized edits.
+fn mutated_model() -> impl Strategy<Value = String> {
+    prop::collection::vec((0..HEAVY_TOP.len(), 0..TOKENS.len(), 0usize..4), 1..6).prop_map(
+        |edits| {
+            let mut text = HEAVY_TOP.to_string();
+            for (at, token, removed) in edits {
+                let mut at = at.min(text.len());
+                while !text.is_char_boundary(at) {
+                    at -= 1;
+                }
+                let mut end = (at + removed).min(text.len());
+                while !text.is_char_boundary(end) {
+                    end += 1;
+                }
+                text.replace_range(at..end, TOKENS[token]);
+            }
+            text
+        },
+    )
+}
+
+/// Every error has a code, a message, and a position inside the text.
+fn assert_well_formed(source: &[u8]) {
+    if let Err(errors) = load("fuzz.eom", source) {
+        assert!(!errors.is_empty());
+        for error in errors.items() {
+            assert!(error.line >= 1 && error.column >= 1);
+            assert!(error.span.start <= source.len(), "{error:?}");
+            assert!(!error.message.is_empty());
+            let _ = error.render();
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(512))]
+
+    #[test]
+    fn random_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        assert_well_formed(&bytes);
+    }
+
+    #[test]
+    fn random_token_sequences_never_panic(text in tokens()) {
+        assert_well_formed(text.as_bytes());
+    }
+
+    #[test]
+    fn mutated_models_never_panic(text in mutated_model()) {
+        assert_well_formed(text.as_bytes());
+    }
+}
+
+fn first_code(source: &str) -> ErrorCode {
+    match parse(source.as_bytes()) {
+        Ok(_) => panic!("should be rejected"),
+        Err(errors) => errors.items()[0].code,
+    }
+}
+
+#[test]
+fn one_hundred_thousand_parentheses_are_a_nesting_error() {
+    let source = format!("check x = {}", "(".repeat(100_000));
+    assert_eq!(first_code(&source), ErrorCode::NestingTooDeep);
+    let closed = format!("check x = {}x{}", "(".repeat(100_000), ")".repeat(100_000));
+    assert_eq!(first_code(&closed), ErrorCode::NestingTooDeep);
+}
+
+#[test]
+fn long_runs_of_signs_and_powers_are_nesting_errors() {
+    assert_eq!(
+        first_code(&format!("check x = {}x", "-".repeat(100_000))),
+        ErrorCode::NestingTooDeep
+    );
+    assert_eq!(
+        first_code(&format!("check x = {}x", "- ".repeat(100_000))),
+        ErrorCode::NestingTooDeep
+    );
+    let tower = format!("check x = x{}", "^x".repeat(100_000));
+    assert_eq!(first_code(&tower), ErrorCode::NestingTooDeep);
+}
+
+#[test]
+fn nesting_up_to_the_limit_is_accepted() {
+    // The referential line keeps this a complete model; the check line is
+    // the deep one (a statement outside any block).
+    let depth = MAX_NESTING;
+    let deep = format!("{}pi{}", "(".repeat(depth), ")".repeat(depth));
+    let model = HEAVY_TOP.replace(
+        "approximate H(O) = C*phi'*z1",
+        &format!("check integral {deep}"),
+    );
+    let parsed = parse(model.as_bytes());
+    assert!(
+        parsed.is_ok(),
+        "{}",
+        parsed.err().map(|e| e.render()).unwrap_or_default()
+    );
+    let tower = format!("check integral pi{}", "^1".repeat(depth));
+    let model = HEAVY_TOP.replace("approximate H(O) = C*phi'*z1", &tower);
+    assert!(load("m", model.as_bytes()).is_ok());
+    let too_deep = format!("check integral pi{}", "^1".repeat(depth + 1));
+    let model = HEAVY_TOP.replace("approximate H(O) = C*phi'*z1", &too_deep);
+    assert_eq!(first_code(&model), ErrorCode::NestingTooDeep);
+}
+
+#[test]
+fn long_flat_expressions_are_not_nesting() {
+    let terms = vec!["m*l"; 100_000].join(" + ");
+    let model = HEAVY_TOP.replace(
+        "approximate H(O) = C*phi'*z1",
+        &format!("check integral {terms}"),
+    );
+    let model = load("m", model.as_bytes()).expect("a long flat sum checks");
+    assert_eq!(model.checks.len(), 1);
+}
+
+#[test]
+fn twenty_megabytes_is_the_size_error() {
+    let big = "# padding\n".repeat(2 * 1024 * 1024);
+    assert!(big.len() >= 20_000_000);
+    assert_eq!(first_code(&big), ErrorCode::InputTooLarge);
+}
+
+#[test]
+fn invalid_utf8_reports_the_byte_offset() {
+    let mut bytes = HEAVY_TOP.as_bytes().to_vec();
+    bytes.insert(100, 0xC3); // a lead byte without its continuation
+    bytes.insert(101, b'(');
+    let errors = parse(&bytes).unwrap_err();
+    let error = &errors.items()[0];
+    assert_eq!(error.code, ErrorCode::NotUtf8);
+    assert_eq!(error.span.start, 100);
+    assert!(error.message.contains("offset 100"));
+}
+
+#[test]
+fn just_below_the_size_limit_is_read() {
+    let mut text = HEAVY_TOP.to_string();
+    let padding = eom_lang::limits::MAX_INPUT_BYTES - text.len();
+    text.push_str(&" ".repeat(padding));
+    assert!(load("m", text.as_bytes()).is_ok());
+}

@@ -66,9 +66,14 @@ fn spherical_pendulum_is_a_point_mass_on_two_angles() {
         panic!("G = O - l*z1")
     };
     // `O - l*z1` is `O + (-l)*z1`: the minus negates the first factor.
-    let Node::Product(factors) = &offset.node else { panic!("{offset:?}") };
+    let Node::Product(factors) = &offset.node else {
+        panic!("{offset:?}")
+    };
     assert!(matches!(&factors[0].1.node, Node::Negate(l) if matches!(l.node, Node::Parameter(_))));
-    assert_eq!(offset.span, eom_lang::Span::new(offset.span.start, offset.span.start + "- l*z1".len()));
+    assert_eq!(
+        offset.span,
+        eom_lang::Span::new(offset.span.start, offset.span.start + "- l*z1".len())
+    );
     assert_eq!(model.equations.as_ref().unwrap().axes.len(), 2);
     assert!(matches!(&model.checks[0].kind, CheckKind::Integral { .. }));
 }

@@ -5,7 +5,7 @@
 //! elementary rotation are 0 or 1, and multiplying canonical polynomials is
 //! the expensive step.
 
-use eom_cas::Expr;
+use eom_cas::{rational_to_f64, Angle, Atom, Expr, Poly, Symbol};
 
 /// Components on one frame's basis.
 pub(crate) type Components = [Expr; 3];
@@ -37,6 +37,10 @@ pub(crate) fn product(a: &Expr, b: &Expr) -> Expr {
         b.clone()
     } else if is_one(b) {
         a.clone()
+    } else if is_minus_one(a) {
+        b.neg()
+    } else if is_minus_one(b) {
+        a.neg()
     } else {
         a.mul(b)
     }
@@ -47,22 +51,61 @@ pub(crate) fn is_one(e: &Expr) -> bool {
     e.is_polynomial() && e.numerator().is_one()
 }
 
+/// Whether `e` is the constant −1.
+pub(crate) fn is_minus_one(e: &Expr) -> bool {
+    // An integer whose nearest f64 is −1 is −1: no allocation to compare.
+    e.is_polynomial()
+        && matches!(e.numerator().terms(), [t] if t.mono.is_one()
+            && t.coef.is_integer()
+            && rational_to_f64(&t.coef) == -1.0)
+}
+
+/// `a + b`, skipping zero terms.
+pub(crate) fn plus(a: &Expr, b: &Expr) -> Expr {
+    if a.is_zero() {
+        b.clone()
+    } else if b.is_zero() {
+        a.clone()
+    } else {
+        a.add(b)
+    }
+}
+
+/// `a − b`, skipping zero terms.
+pub(crate) fn minus(a: &Expr, b: &Expr) -> Expr {
+    if b.is_zero() {
+        a.clone()
+    } else if a.is_zero() {
+        b.neg()
+    } else {
+        a.sub(b)
+    }
+}
+
+/// The sum, skipping zero terms.
+pub(crate) fn total(terms: impl IntoIterator<Item = Expr>) -> Expr {
+    terms.into_iter().fold(
+        Expr::zero(),
+        |acc, t| if acc.is_zero() { t } else { plus(&acc, &t) },
+    )
+}
+
 /// Σ aᵢ·bᵢ.
 pub(crate) fn dot(a: &Components, b: &Components) -> Expr {
-    (0..3).map(|i| product(&a[i], &b[i])).sum()
+    total((0..3).map(|i| product(&a[i], &b[i])))
 }
 
 /// `a × b` on a right-handed orthonormal basis.
 pub(crate) fn cross(a: &Components, b: &Components) -> Components {
     std::array::from_fn(|i| {
         let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-        product(&a[j], &b[k]).sub(&product(&a[k], &b[j]))
+        minus(&product(&a[j], &b[k]), &product(&a[k], &b[j]))
     })
 }
 
 /// `a + b`.
 pub(crate) fn add(a: &Components, b: &Components) -> Components {
-    std::array::from_fn(|i| &a[i] + &b[i])
+    std::array::from_fn(|i| plus(&a[i], &b[i]))
 }
 
 /// `s · a`.
@@ -77,7 +120,7 @@ pub(crate) fn apply(m: &Matrix, v: &Components) -> Components {
 
 /// `mᵀ · v`.
 pub(crate) fn apply_transposed(m: &Matrix, v: &Components) -> Components {
-    std::array::from_fn(|j| (0..3).map(|i| product(&m[i][j], &v[i])).sum())
+    std::array::from_fn(|j| total((0..3).map(|i| product(&m[i][j], &v[i]))))
 }
 
 /// `mᵀ`.
@@ -88,7 +131,7 @@ pub(crate) fn transpose(m: &Matrix) -> Matrix {
 /// `a · b`.
 pub(crate) fn multiply(a: &Matrix, b: &Matrix) -> Matrix {
     std::array::from_fn(|i| {
-        std::array::from_fn(|j| (0..3).map(|k| product(&a[i][k], &b[k][j])).sum())
+        std::array::from_fn(|j| total((0..3).map(|k| product(&a[i][k], &b[k][j]))))
     })
 }
 
@@ -97,12 +140,62 @@ pub(crate) fn from_columns(columns: [Components; 3]) -> Matrix {
     std::array::from_fn(|i| std::array::from_fn(|j| columns[j][i].clone()))
 }
 
-/// The image of `v` by the right-handed rotation of `angle` about the unit
-/// vector `axis` (Rodrigues):
+/// `δₚ × v`, the cross product by the basis vector at `position`: a
+/// permutation with one sign change, no multiplication.
+pub(crate) fn basis_cross(position: usize, v: &Components) -> Components {
+    let (next, last) = ((position + 1) % 3, (position + 2) % 3);
+    let mut out = Components::default();
+    out[next] = v[last].neg();
+    out[last] = v[next].clone();
+    out
+}
+
+/// The image of `v` by the right-handed rotation of angle α (given by its
+/// sine and cosine) about the basis vector k at `axis` (Rodrigues):
 /// V' = V + sin α (k × V) + (1 − cos α) k × (k × V).
-pub(crate) fn rodrigues(axis: &Components, sin: &Expr, cos: &Expr, v: &Components) -> Components {
-    let k_v = cross(axis, v);
-    let k_k_v = cross(axis, &k_v);
-    let versine = Expr::one().sub(cos);
+pub(crate) fn rodrigues(axis: usize, sin: &Expr, cos: &Expr, v: &Components) -> Components {
+    let k_v = basis_cross(axis, v);
+    let k_k_v = basis_cross(axis, &k_v);
+    let versine = minus(&Expr::one(), cos);
     add(&add(v, &scale(sin, &k_v)), &scale(&versine, &k_k_v))
+}
+
+/// sin and cos of an angle. A plain coordinate or parameter takes the
+/// short way to the atoms the canonical form would build (a test checks
+/// they are identical); anything else is expanded by `eom_cas`.
+pub(crate) fn sin_cos(angle: &Expr) -> (Expr, Expr) {
+    match angle.as_symbol() {
+        Some(s @ (Symbol::Coord { .. } | Symbol::Param(_))) => {
+            let atom =
+                |f: fn(Angle) -> Atom| Expr::from_poly(Poly::atom(f(Angle::Symbol(s.clone()))));
+            (atom(Atom::Sin), atom(Atom::Cos))
+        }
+        _ => (angle.sin(), angle.cos()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_short_way_to_sin_and_cos_builds_the_canonical_atoms() {
+        for angle in [
+            Expr::coord("theta", 0),
+            Expr::coord("psi", 2),
+            Expr::param("beta"),
+        ] {
+            assert_eq!(sin_cos(&angle), (angle.sin(), angle.cos()));
+        }
+        let sum = Expr::coord("psi", 0) + Expr::param("beta");
+        assert_eq!(sin_cos(&sum), (sum.sin(), sum.cos()));
+    }
+
+    #[test]
+    fn the_basis_cross_product_is_the_cross_product() {
+        let v = [Expr::param("a"), Expr::param("b"), Expr::param("c")];
+        for p in 0..3 {
+            assert_eq!(basis_cross(p, &v), cross(&basis_vector(p), &v));
+        }
+    }
 }

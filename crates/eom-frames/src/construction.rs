@@ -36,6 +36,9 @@ impl FrameTree {
         }
         let cells = tree.unit_vectors.len() * tree.frames.len();
         tree.expressed = (0..cells).map(|_| OnceLock::new()).collect();
+        tree.derivatives = (0..tree.unit_vectors.len())
+            .map(|_| OnceLock::new())
+            .collect();
         Ok(tree)
     }
 
@@ -46,6 +49,7 @@ impl FrameTree {
             frame_names: HashMap::new(),
             unit_vector_names: HashMap::new(),
             expressed: Vec::new(),
+            derivatives: Vec::new(),
         };
         let id = FrameId(0);
         let mut basis = [UnitVector(0); 3];
@@ -86,8 +90,9 @@ impl FrameTree {
             }
         }
         let in_parent = elementary_rotation(position, &spec.angle);
+        let rate = spec.angle.dt();
         let own_angular_velocity =
-            self.carried_angular_velocity(parent, &in_parent, position, &spec.angle);
+            self.carried_angular_velocity(parent, &in_parent, position, &rate);
         self.frame_names.insert(spec.name.clone(), id);
         self.frames[parent.index()].children.push(id);
         let depth = self.frames[parent.index()].depth + 1;
@@ -97,6 +102,7 @@ impl FrameTree {
             parent: Some(parent),
             rotation: Some(Rotation {
                 angle: spec.angle,
+                rate,
                 axis,
             }),
             children: Vec::new(),
@@ -115,11 +121,11 @@ impl FrameTree {
         parent: FrameId,
         in_parent: &algebra::Matrix,
         position: usize,
-        angle: &Expr,
+        rate: &Expr,
     ) -> Components {
         let inherited = &self.frames[parent.index()].own_angular_velocity;
         let mut omega = algebra::apply_transposed(in_parent, inherited);
-        omega[position] = &omega[position] + angle.dt();
+        omega[position] = &omega[position] + rate;
         omega
     }
 

@@ -21,7 +21,7 @@ impl FrameTree {
                 .rotation
                 .as_ref()
                 .expect("a child has a rotation");
-            omega.add_term(rotation.axis, &rotation.angle.dt());
+            omega.add_term(rotation.axis, &rotation.rate);
             f = parent;
         }
         omega
@@ -36,12 +36,19 @@ impl FrameTree {
     /// de/dt in the referential: ω_F × e on the basis of F, the frame `e` is
     /// born in.
     pub fn unit_vector_derivative(&self, e: UnitVector) -> Vector {
+        self.derivatives[e.index()]
+            .get_or_init(|| self.compute_unit_vector_derivative(e))
+            .clone()
+    }
+
+    fn compute_unit_vector_derivative(&self, e: UnitVector) -> Vector {
         let frame = self.born_in(e);
         let position = self
             .position_in(e, frame)
             .expect("a unit vector is in its birth frame");
         let omega = &self.entry(frame).own_angular_velocity;
-        let c = algebra::cross(omega, &algebra::basis_vector(position));
+        // ω × e = −(e × ω)
+        let c = algebra::basis_cross(position, omega).map(|x| x.neg());
         self.from_components(frame, &c)
     }
 
@@ -50,8 +57,10 @@ impl FrameTree {
         let mut out = Vector::zero();
         for (e, s) in v.terms() {
             out.add_term(*e, &s.dt());
-            for (f, c) in self.unit_vector_derivative(*e).terms() {
-                out.add_term(*f, &s.mul(c));
+            let de =
+                self.derivatives[e.index()].get_or_init(|| self.compute_unit_vector_derivative(*e));
+            for (f, c) in de.terms() {
+                out.add_term(*f, &algebra::product(s, c));
             }
         }
         out

@@ -33,7 +33,7 @@ impl FrameTree {
             for (f, cf) in b.terms() {
                 let d = self.unit_dot(*e, *f);
                 if !d.is_zero() {
-                    sum = sum.add(&ce.mul(cf).mul(&d));
+                    sum = algebra::plus(&sum, &algebra::product(&algebra::product(ce, cf), &d));
                 }
             }
         }
@@ -45,9 +45,9 @@ impl FrameTree {
         let mut out = Vector::zero();
         for (e, ce) in a.terms() {
             for (f, cf) in b.terms() {
-                let c = ce.mul(cf);
+                let c = algebra::product(ce, cf);
                 for (g, cg) in self.unit_cross(*e, *f).terms() {
-                    out.add_term(*g, &c.mul(cg));
+                    out.add_term(*g, &algebra::product(&c, cg));
                 }
             }
         }

@@ -18,10 +18,9 @@ use crate::FrameTree;
 /// vector at `position`: column i is the image of the parent's i-th unit
 /// vector, by Rodrigues' formula.
 pub(crate) fn elementary_rotation(position: usize, angle: &Expr) -> Matrix {
-    let axis = algebra::basis_vector(position);
-    let (sin, cos) = (angle.sin(), angle.cos());
+    let (sin, cos) = algebra::sin_cos(angle);
     let columns =
-        [0, 1, 2].map(|i| algebra::rodrigues(&axis, &sin, &cos, &algebra::basis_vector(i)));
+        [0, 1, 2].map(|i| algebra::rodrigues(position, &sin, &cos, &algebra::basis_vector(i)));
     algebra::from_columns(columns)
 }
 

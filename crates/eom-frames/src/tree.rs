@@ -13,6 +13,7 @@ use std::sync::OnceLock;
 use eom_cas::Expr;
 
 use crate::algebra::{Components, Matrix};
+use crate::Vector;
 
 /// A frame of a [`FrameTree`]; the referential is the first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -41,6 +42,8 @@ impl UnitVector {
 #[derive(Clone, Debug)]
 pub(crate) struct Rotation {
     pub(crate) angle: Expr,
+    /// d/dt of the angle.
+    pub(crate) rate: Expr,
     pub(crate) axis: UnitVector,
 }
 
@@ -74,8 +77,9 @@ pub(crate) struct UnitVectorEntry {
 /// A checked rotation tree: frames, their unit vectors, and the exact
 /// kinematics between them. Built by [`FrameTree::build`]; immutable.
 ///
-/// Expressing a unit vector on a frame's basis is computed on first use
-/// and kept, so repeated dot products and resolutions are cheap.
+/// Expressing a unit vector on a frame's basis, and a unit vector's
+/// derivative, are computed on first use and kept, so repeated dot
+/// products, resolutions and derivatives are cheap.
 #[derive(Clone, Debug)]
 pub struct FrameTree {
     pub(crate) frames: Vec<Frame>,
@@ -84,6 +88,8 @@ pub struct FrameTree {
     pub(crate) unit_vector_names: HashMap<String, UnitVector>,
     /// `expressed[e * frame_count + f]`: unit vector e on frame f's basis.
     pub(crate) expressed: Vec<OnceLock<Components>>,
+    /// `derivatives[e]`: de/dt in the referential.
+    pub(crate) derivatives: Vec<OnceLock<Vector>>,
 }
 
 impl FrameTree {

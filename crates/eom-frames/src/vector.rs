@@ -11,6 +11,7 @@ use std::ops::{Add, Mul, Neg, Sub};
 
 use eom_cas::Expr;
 
+use crate::algebra;
 use crate::{FrameTree, UnitVector};
 
 /// A vector over unit vectors of several frames of one [`FrameTree`].
@@ -119,7 +120,7 @@ impl Vector {
         if s.is_zero() {
             return Vector::zero();
         }
-        self.map_coefficients(|c| c.mul(s))
+        self.map_coefficients(|c| algebra::product(c, s))
     }
 
     /// Each coefficient replaced by `f` of it, zeros dropped (for

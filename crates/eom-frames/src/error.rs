@@ -136,4 +136,19 @@ impl FrameError {
             | FrameError::Unreachable { rotation, .. } => Some(*rotation),
         }
     }
+
+    /// The frame the fault is reported at (the referential for its own
+    /// faults, the first frame of a cycle).
+    pub fn frame(&self) -> &str {
+        match self {
+            FrameError::Cycle { frames, .. } => &frames[0],
+            FrameError::ReferentialNameRepeated { frame, .. }
+            | FrameError::DuplicateFrame { frame, .. }
+            | FrameError::UnknownParent { frame, .. }
+            | FrameError::AxisNotInParent { frame, .. }
+            | FrameError::AxisMoved { frame, .. }
+            | FrameError::NameReused { frame, .. }
+            | FrameError::Unreachable { frame, .. } => frame,
+        }
+    }
 }

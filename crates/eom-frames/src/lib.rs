@@ -2,7 +2,7 @@
 //!
 //! A [`FrameTree`] is built from a referential and elementary rotations
 //! ([`RotationSpec`]), each about one unit vector of its parent, by a
-//! coordinate or any scalar [`Expr`]. A rotation axis is one
+//! coordinate or any scalar [`Expr`](eom_cas::Expr). A rotation axis is one
 //! [`UnitVector`], born in the parent and shared with the child. On the
 //! tree:
 //!

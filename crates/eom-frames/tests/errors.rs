@@ -213,6 +213,7 @@ fn a_repeated_name_in_the_referential() {
         }]
     );
     assert_eq!(errors[0].rotation(), None);
+    assert_eq!(errors[0].frame(), "0");
 }
 
 #[test]

@@ -6,7 +6,7 @@
 //! ω_F × e is written on F's basis: this is what keeps the exam's mixed
 //! forms, dw/dt = −ψ' cos θ u + θ' z1.
 
-use crate::algebra;
+use crate::algebra::{self, Components};
 use crate::{FrameId, FrameTree, UnitVector, Vector};
 
 impl FrameTree {
@@ -60,6 +60,41 @@ impl FrameTree {
             let de =
                 self.derivatives[e.index()].get_or_init(|| self.compute_unit_vector_derivative(*e));
             for (f, c) in de.terms() {
+                out.add_term(*f, &algebra::product(s, c));
+            }
+        }
+        out
+    }
+
+    /// The angular velocity of `frame` relative to `relative_to`:
+    /// ω(frame) − ω(relative_to), the rates along the axes, merged
+    /// (`theta'*u + phi'*z1` for 1 relative to a).
+    pub fn relative_angular_velocity(&self, frame: FrameId, relative_to: FrameId) -> Vector {
+        self.angular_velocity(frame)
+            .sub(&self.angular_velocity(relative_to))
+    }
+
+    /// dv/dt as seen from `observer` (a frame moving in the referential):
+    /// s'·e + s·(ω(F/observer) × e), with F the frame e is born in and the
+    /// product written on F's basis. With the referential as observer this
+    /// is [`FrameTree::derivative`].
+    pub fn derivative_relative_to(&self, v: &Vector, observer: FrameId) -> Vector {
+        let mut out = Vector::zero();
+        for (e, s) in v.terms() {
+            out.add_term(*e, &s.dt());
+            let frame = self.born_in(*e);
+            let position = self
+                .position_in(*e, frame)
+                .expect("a unit vector is in its birth frame");
+            let observer_omega = self.components(&self.angular_velocity(observer), frame);
+            let omega: Components = std::array::from_fn(|i| {
+                algebra::minus(
+                    &self.entry(frame).own_angular_velocity[i],
+                    &observer_omega[i],
+                )
+            });
+            let de = algebra::basis_cross(position, &omega).map(|x| x.neg());
+            for (f, c) in self.from_components(frame, &de).terms() {
                 out.add_term(*f, &algebra::product(s, c));
             }
         }

@@ -236,3 +236,37 @@ fn vector_algebra_merges_like_unit_vectors_and_drops_zeros() {
     assert!(a.coefficient(e(&tree, "w")).unwrap().equals(&x));
     assert_eq!(a.coefficient(e(&tree, "v")), None);
 }
+
+#[test]
+fn derivatives_seen_from_a_moving_frame() {
+    let tree = top();
+    let f = |n| tree.frame(n).unwrap();
+    let theta_dot = q("theta", 1);
+    let relative = tree.relative_angular_velocity(f("1"), f("a"));
+    assert_same(
+        &tree,
+        &relative,
+        &vector(&tree, &[(theta_dot.clone(), "u"), (q("phi", 1), "z1")]),
+    );
+    let z1 = Vector::unit(e(&tree, "z1"));
+    // Fixed in b, so fixed as seen from b and from 1.
+    assert!(tree.derivative_relative_to(&z1, f("b")).has_no_terms());
+    assert!(tree.derivative_relative_to(&z1, f("1")).has_no_terms());
+    // Seen from a, z1 turns by theta about u only.
+    assert_same(
+        &tree,
+        &tree.derivative_relative_to(&z1, f("a")),
+        &vector(&tree, &[(-theta_dot.clone(), "w")]),
+    );
+    // Seen from the referential, it is the derivative.
+    let og = vector(&tree, &[(l(), "z1")]);
+    assert_same(
+        &tree,
+        &tree.derivative_relative_to(&og, tree.referential()),
+        &tree.derivative(&og),
+    );
+    // Bour: d/dt|0 = d/dt|a + ω(a) × ·
+    let seen_from_a = tree.derivative_relative_to(&og, f("a"));
+    let transport = tree.cross(&tree.angular_velocity(f("a")), &og);
+    assert!((&seen_from_a + &transport).equals(&tree.derivative(&og), &tree));
+}

@@ -265,6 +265,16 @@ proptest! {
             let numeric = rate(|t| model.vector_in_world(&symbolic, t));
             assert_close_vector(model.vector_in_world(&second, 0.0), numeric, "d²e/dt²")?;
         }
+        for observer in model.tree.frames() {
+            // Seen from the observer: the rate of the components on its basis.
+            let k = model.index(observer);
+            let on_observer = |v: Vector3<f64>, t: f64| model.world(k, t).transpose() * v;
+            for e in model.tree.unit_vectors() {
+                let symbolic = model.tree.derivative_relative_to(&Vector::unit(e), observer);
+                let numeric = rate(|t| on_observer(model.unit_in_world(e, t), t));
+                assert_close_vector(on_observer(model.vector_in_world(&symbolic, 0.0), 0.0), numeric, "de/dt relative")?;
+            }
+        }
         for frame in model.tree.frames() {
             let omega = model.tree.angular_velocity(frame);
             let numeric = rate(|t| model.vector_in_world(&omega, t));

@@ -1,26 +1,15 @@
 //! Name resolution, type checking (scalar or vector) and dimension inference
 //! of expressions, and the check of each slot's expected kind and dimension.
 
-use num_bigint::BigInt;
-use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
+use num_traits::{Signed, Zero};
 
-use crate::diagnostic::{closest_name, Diagnostic, ErrorCode};
-use crate::model::{Derived, Expr, Function, Node, ValueKind};
+use crate::diagnostic::{Diagnostic, ErrorCode};
+use crate::model::{Expr, Node, ValueKind};
+use crate::number::fold;
 use crate::scope::{Scope, SymbolKind};
 use crate::source::Span;
-use crate::syntax::{self, ExprKind, Ident, Variable};
+use crate::syntax::{self, ExprKind, Variable};
 use crate::units::{missing_factor, Dimension};
-
-/// The functions and derived quantities a call may name.
-const FUNCTIONS: &[&str] = &[
-    "sin", "cos", "tan", "sqrt", "dot", "cross", "omega", "alpha", "v", "a", "H", "D", "p", "T",
-    "V",
-];
-
-/// Constants larger than this (in bits) are not folded: folding is only for
-/// spotting zero divisors and reading exponents.
-const MAX_FOLDED_BITS: u64 = 1 << 16;
 
 /// The kind an expression has before its place decides: a bare literal `0`
 /// fits both a scalar and a vector slot.
@@ -149,7 +138,13 @@ impl ExprChecker<'_> {
         }
     }
 
-    fn typed(&self, node: Node, span: Span, ty: Ty, dimension: Option<Dimension>) -> Typed {
+    pub(crate) fn typed(
+        &self,
+        node: Node,
+        span: Span,
+        ty: Ty,
+        dimension: Option<Dimension>,
+    ) -> Typed {
         let kind = if ty == Ty::Vector {
             ValueKind::Vector
         } else {
@@ -494,241 +489,10 @@ impl ExprChecker<'_> {
             dimension,
         ))
     }
-
-    fn call(&mut self, function: &Ident, args: &[syntax::Expr], span: Span) -> Option<Typed> {
-        let name = function.text.as_str();
-        let arity = match name {
-            "dot" | "cross" => 2,
-            _ => 1,
-        };
-        if !FUNCTIONS.contains(&name) {
-            let help = match self.scope.symbols.get(name) {
-                Some((kind, _)) => Some(format!(
-                    "`{name}` is {}, not a function: multiplication is written `{name}*(...)`",
-                    kind.describe()
-                )),
-                None => closest_name(name, FUNCTIONS.iter().copied())
-                    .map(|n| format!("did you mean `{n}`?")),
-            };
-            self.errors.push(
-                Diagnostic::new(
-                    ErrorCode::UnknownFunction,
-                    function.span,
-                    format!("unknown function `{name}`"),
-                )
-                .with_label("not a function or derived quantity")
-                .with_optional_help(
-                    help.or_else(|| Some(format!("the functions are {}", FUNCTIONS.join(", ")))),
-                ),
-            );
-            return None;
-        }
-        if args.len() != arity {
-            self.errors.push(
-                Diagnostic::new(
-                    ErrorCode::WrongArity,
-                    span,
-                    format!(
-                        "`{name}` takes {arity} argument{}, but {} {} given",
-                        if arity == 1 { "" } else { "s" },
-                        args.len(),
-                        if args.len() == 1 { "is" } else { "are" }
-                    ),
-                )
-                .with_label("wrong number of arguments"),
-            );
-            return None;
-        }
-        match name {
-            "sin" | "cos" | "tan" | "sqrt" => {
-                let what = format!("the argument of `{name}`");
-                let dimension = if name == "sqrt" {
-                    None
-                } else {
-                    Some(Dimension::dimensionless())
-                };
-                let slot = Slot {
-                    what: &what,
-                    kind: ValueKind::Scalar,
-                    dimension,
-                };
-                let arg = self.slot(&args[0], &slot)?;
-                let (function, dimension) = match name {
-                    "sin" => (Function::Sin, Some(Dimension::dimensionless())),
-                    "cos" => (Function::Cos, Some(Dimension::dimensionless())),
-                    "tan" => (Function::Tan, Some(Dimension::dimensionless())),
-                    _ => {
-                        let half = BigRational::new(BigInt::one(), BigInt::from(2));
-                        (Function::Sqrt, arg.dimension.as_ref().map(|d| d.pow(&half)))
-                    }
-                };
-                Some(self.typed(
-                    Node::Function(function, vec![arg]),
-                    span,
-                    Ty::Scalar,
-                    dimension,
-                ))
-            }
-            "dot" | "cross" => {
-                let what = format!("an argument of `{name}`");
-                let slot = Slot {
-                    what: &what,
-                    kind: ValueKind::Vector,
-                    dimension: None,
-                };
-                let left = self.slot(&args[0], &slot);
-                let right = self.slot(&args[1], &slot);
-                let (left, right) = (left?, right?);
-                let dimension = match (&left.dimension, &right.dimension) {
-                    (Some(l), Some(r)) => Some(l.times(r)),
-                    _ => None,
-                };
-                let (function, ty) = if name == "dot" {
-                    (Function::Dot, Ty::Scalar)
-                } else {
-                    (Function::Cross, Ty::Vector)
-                };
-                Some(self.typed(
-                    Node::Function(function, vec![left, right]),
-                    span,
-                    ty,
-                    dimension,
-                ))
-            }
-            _ => self.derived(function, &args[0], span),
-        }
-    }
-
-    fn derived(&mut self, function: &Ident, arg: &syntax::Expr, span: Span) -> Option<Typed> {
-        let name = function.text.as_str();
-        if !self.allow_derived {
-            self.errors.push(
-                Diagnostic::new(
-                    ErrorCode::DerivedOutsideCheck,
-                    span,
-                    format!("the derived quantity `{name}(...)` can only be used in `approximate` and `check`"),
-                )
-                .with_label("derived quantity")
-                .with_help("loads and positions are written with parameters, coordinates and unit vectors"),
-            );
-            return None;
-        }
-        let argument = match &arg.kind {
-            ExprKind::Variable(v) if v.primes == 0 && !v.initial => Some(v.name.clone()),
-            ExprKind::Number { text, .. } if text.bytes().all(|b| b.is_ascii_digit()) => {
-                Some(text.clone())
-            }
-            _ => None,
-        };
-        let expects = match name {
-            "omega" | "alpha" => "a frame",
-            "p" | "T" | "V" => "a body (its frame's name)",
-            _ => "a point",
-        };
-        let Some(argument) = argument else {
-            self.errors.push(
-                Diagnostic::new(
-                    ErrorCode::WrongKind,
-                    arg.span,
-                    format!("the argument of `{name}` must be {expects}"),
-                )
-                .with_label(format!("{expects} is expected here")),
-            );
-            return None;
-        };
-        let ident = Ident {
-            text: argument,
-            span: arg.span,
-        };
-        let per_s = |d: Dimension, n: u32| Some(d.per_time(n));
-        let (derived, ty, dimension) = match name {
-            "omega" | "alpha" => {
-                let frame = self.report(self.scope.frame(&ident))?;
-                if name == "omega" {
-                    (
-                        Derived::AngularVelocity(frame),
-                        Ty::Vector,
-                        per_s(Dimension::dimensionless(), 1),
-                    )
-                } else {
-                    (
-                        Derived::AngularAcceleration(frame),
-                        Ty::Vector,
-                        per_s(Dimension::dimensionless(), 2),
-                    )
-                }
-            }
-            "p" | "T" | "V" => {
-                let frame = self.report(self.scope.frame(&ident))?;
-                if self.scope.body_frame.is_some_and(|b| b != frame) {
-                    self.errors.push(
-                        Diagnostic::new(ErrorCode::WrongKind, arg.span, format!("frame `{}` carries no body", ident.text))
-                            .with_label("not a body")
-                            .with_help("a body is named by the frame it is attached to, as in `body 1 { ... }`"),
-                    );
-                    return None;
-                }
-                match name {
-                    "p" => (
-                        Derived::LinearMomentum(frame),
-                        Ty::Vector,
-                        per_s(Dimension::new(1, 1, 0), 1),
-                    ),
-                    "T" => (
-                        Derived::KineticEnergy(frame),
-                        Ty::Scalar,
-                        per_s(Dimension::inertia(), 2),
-                    ),
-                    _ => (
-                        Derived::PotentialEnergy(frame),
-                        Ty::Scalar,
-                        per_s(Dimension::inertia(), 2),
-                    ),
-                }
-            }
-            _ => {
-                let point = self.report(self.scope.point(&ident))?;
-                match name {
-                    "v" => (
-                        Derived::Velocity(point),
-                        Ty::Vector,
-                        per_s(Dimension::length(), 1),
-                    ),
-                    "a" => (
-                        Derived::Acceleration(point),
-                        Ty::Vector,
-                        per_s(Dimension::length(), 2),
-                    ),
-                    "H" => (
-                        Derived::AngularMomentum(point),
-                        Ty::Vector,
-                        per_s(Dimension::inertia(), 1),
-                    ),
-                    _ => (
-                        Derived::DynamicMoment(point),
-                        Ty::Vector,
-                        per_s(Dimension::inertia(), 2),
-                    ),
-                }
-            }
-        };
-        Some(self.typed(Node::Derived(derived), span, ty, dimension))
-    }
-
-    /// Unwraps a lookup, reporting its error (if it is not a silent one).
-    pub(crate) fn report<T>(&mut self, lookup: Result<T, Option<Diagnostic>>) -> Option<T> {
-        match lookup {
-            Ok(value) => Some(value),
-            Err(diagnostic) => {
-                self.errors.extend(diagnostic);
-                None
-            }
-        }
-    }
 }
 
 /// "in kg·m", or "dimensionless".
-fn in_unit(dimension: &Dimension) -> String {
+pub(crate) fn in_unit(dimension: &Dimension) -> String {
     if dimension.is_dimensionless() {
         "dimensionless".to_string()
     } else {
@@ -736,7 +500,7 @@ fn in_unit(dimension: &Dimension) -> String {
     }
 }
 
-fn division_by_zero(span: Span) -> Diagnostic {
+pub(crate) fn division_by_zero(span: Span) -> Diagnostic {
     Diagnostic::new(ErrorCode::DivisionByZero, span, "division by zero")
         .with_label("this is zero")
         .with_help("a divisor must not be zero")
@@ -757,64 +521,5 @@ pub(crate) fn set_kind(expr: &mut Expr, kind: ValueKind) {
             expr.kind = kind;
         }
         _ => {}
-    }
-}
-
-/// The value of a constant expression (numbers and arithmetic), when it is
-/// one and stays of reasonable size.
-pub(crate) fn fold(expr: &syntax::Expr) -> Option<BigRational> {
-    let small =
-        |v: BigRational| (v.numer().bits() + v.denom().bits() <= MAX_FOLDED_BITS).then_some(v);
-    match &expr.kind {
-        ExprKind::Number { value, .. } => Some(value.clone()),
-        ExprKind::Negate(inner) => fold(inner).map(|v| -v),
-        ExprKind::Sum(terms) => {
-            let mut total = BigRational::zero();
-            for (negated, term) in terms {
-                let value = fold(term)?;
-                total = small(if *negated {
-                    total - value
-                } else {
-                    total + value
-                })?;
-            }
-            Some(total)
-        }
-        ExprKind::Product(factors) => {
-            let mut total = BigRational::one();
-            for (divides, factor) in factors {
-                let value = fold(factor)?;
-                total = if *divides {
-                    if value.is_zero() {
-                        return None;
-                    }
-                    small(total / value)?
-                } else {
-                    small(total * value)?
-                };
-            }
-            Some(total)
-        }
-        ExprKind::Power(base, exponent) => {
-            let base = fold(base)?;
-            let exponent = fold(exponent)?;
-            if !exponent.is_integer()
-                || exponent.abs() > BigRational::from_integer(BigInt::from(1024))
-            {
-                return None;
-            }
-            let power = i32::try_from(exponent.to_integer()).ok()?;
-            if power < 0 && base.is_zero() {
-                return None;
-            }
-            if base.numer().bits().saturating_add(base.denom().bits())
-                * u64::from(power.unsigned_abs())
-                > MAX_FOLDED_BITS
-            {
-                return None;
-            }
-            small(num_traits::Pow::pow(&base, power))
-        }
-        ExprKind::Variable(_) | ExprKind::Call { .. } => None,
     }
 }

@@ -85,6 +85,8 @@
 // shrink `Result` would only add noise.
 #![allow(clippy::result_large_err)]
 
+mod body;
+mod calls;
 mod check;
 pub mod diagnostic;
 mod expressions;
@@ -92,6 +94,7 @@ mod grammar;
 pub mod limits;
 pub mod model;
 pub mod number;
+mod resolve;
 pub mod rotations;
 mod scope;
 pub mod source;

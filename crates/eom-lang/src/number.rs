@@ -1,10 +1,13 @@
-//! Exact decimal literals: `12`, `0.5`, `1.2e-3` as rationals, never floats.
+//! Exact numbers: decimal literals (`12`, `0.5`, `1.2e-3` as rationals,
+//! never floats), and the folding of constant expressions, which finds zero
+//! divisors and reads exponents.
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{One, Zero};
+use num_traits::{One, Signed, Zero};
 
 use crate::limits::{MAX_DECIMAL_EXPONENT, MAX_NUMBER_DIGITS};
+use crate::syntax::{Expr, ExprKind};
 
 /// Why a literal could not become a rational.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -77,6 +80,69 @@ pub fn parse_decimal(text: &str) -> Result<BigRational, NumberError> {
 fn pow10(exponent: u64) -> BigInt {
     let exponent = usize::try_from(exponent).unwrap_or(usize::MAX);
     num_traits::pow(BigInt::from(10), exponent).max(BigInt::one())
+}
+
+/// Constants larger than this (in bits) are not folded: folding is only for
+/// spotting zero divisors and reading exponents.
+const MAX_FOLDED_BITS: u64 = 1 << 16;
+
+/// The value of a constant expression (numbers and arithmetic), when it is
+/// one and stays of reasonable size.
+pub fn fold(expr: &Expr) -> Option<BigRational> {
+    let small =
+        |v: BigRational| (v.numer().bits() + v.denom().bits() <= MAX_FOLDED_BITS).then_some(v);
+    match &expr.kind {
+        ExprKind::Number { value, .. } => Some(value.clone()),
+        ExprKind::Negate(inner) => fold(inner).map(|v| -v),
+        ExprKind::Sum(terms) => {
+            let mut total = BigRational::zero();
+            for (negated, term) in terms {
+                let value = fold(term)?;
+                total = small(if *negated {
+                    total - value
+                } else {
+                    total + value
+                })?;
+            }
+            Some(total)
+        }
+        ExprKind::Product(factors) => {
+            let mut total = BigRational::one();
+            for (divides, factor) in factors {
+                let value = fold(factor)?;
+                total = if *divides {
+                    if value.is_zero() {
+                        return None;
+                    }
+                    small(total / value)?
+                } else {
+                    small(total * value)?
+                };
+            }
+            Some(total)
+        }
+        ExprKind::Power(base, exponent) => {
+            let base = fold(base)?;
+            let exponent = fold(exponent)?;
+            if !exponent.is_integer()
+                || exponent.abs() > BigRational::from_integer(BigInt::from(1024))
+            {
+                return None;
+            }
+            let power = i32::try_from(exponent.to_integer()).ok()?;
+            if power < 0 && base.is_zero() {
+                return None;
+            }
+            if base.numer().bits().saturating_add(base.denom().bits())
+                * u64::from(power.unsigned_abs())
+                > MAX_FOLDED_BITS
+            {
+                return None;
+            }
+            small(num_traits::Pow::pow(&base, power))
+        }
+        ExprKind::Variable(_) | ExprKind::Call { .. } => None,
+    }
 }
 
 #[cfg(test)]

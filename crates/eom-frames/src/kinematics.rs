@@ -1,4 +1,5 @@
-//! Angular velocities and time derivatives in the referential.
+//! Angular velocities and time derivatives, in the referential or as seen
+//! from a moving frame.
 //!
 //! The angular velocity of a frame is the sum of the rotation rates along
 //! its chain, each along its own axis (the loop formula). The derivative of
@@ -36,17 +37,23 @@ impl FrameTree {
     /// de/dt in the referential: ω_F × e on the basis of F, the frame `e` is
     /// born in.
     pub fn unit_vector_derivative(&self, e: UnitVector) -> Vector {
-        self.derivatives[e.index()]
-            .get_or_init(|| self.compute_unit_vector_derivative(e))
-            .clone()
+        self.cached_unit_vector_derivative(e).clone()
     }
 
-    fn compute_unit_vector_derivative(&self, e: UnitVector) -> Vector {
+    fn cached_unit_vector_derivative(&self, e: UnitVector) -> &Vector {
+        self.derivatives[e.index()].get_or_init(|| {
+            let frame = self.born_in(e);
+            self.turning(e, &self.entry(frame).own_angular_velocity)
+        })
+    }
+
+    /// ω × e on the basis of the frame F that `e` is born in, for ω given
+    /// by its components on F.
+    fn turning(&self, e: UnitVector, omega: &Components) -> Vector {
         let frame = self.born_in(e);
         let position = self
             .position_in(e, frame)
             .expect("a unit vector is in its birth frame");
-        let omega = &self.entry(frame).own_angular_velocity;
         // ω × e = −(e × ω)
         let c = algebra::basis_cross(position, omega).map(|x| x.neg());
         self.from_components(frame, &c)
@@ -57,9 +64,7 @@ impl FrameTree {
         let mut out = Vector::zero();
         for (e, s) in v.terms() {
             out.add_term(*e, &s.dt());
-            let de =
-                self.derivatives[e.index()].get_or_init(|| self.compute_unit_vector_derivative(*e));
-            for (f, c) in de.terms() {
+            for (f, c) in self.cached_unit_vector_derivative(*e).terms() {
                 out.add_term(*f, &algebra::product(s, c));
             }
         }
@@ -79,22 +84,15 @@ impl FrameTree {
     /// product written on F's basis. With the referential as observer this
     /// is [`FrameTree::derivative`].
     pub fn derivative_relative_to(&self, v: &Vector, observer: FrameId) -> Vector {
+        let observer_omega = self.angular_velocity(observer);
         let mut out = Vector::zero();
         for (e, s) in v.terms() {
             out.add_term(*e, &s.dt());
             let frame = self.born_in(*e);
-            let position = self
-                .position_in(*e, frame)
-                .expect("a unit vector is in its birth frame");
-            let observer_omega = self.components(&self.angular_velocity(observer), frame);
-            let omega: Components = std::array::from_fn(|i| {
-                algebra::minus(
-                    &self.entry(frame).own_angular_velocity[i],
-                    &observer_omega[i],
-                )
-            });
-            let de = algebra::basis_cross(position, &omega).map(|x| x.neg());
-            for (f, c) in self.from_components(frame, &de).terms() {
+            let own = &self.entry(frame).own_angular_velocity;
+            let seen = self.components(&observer_omega, frame);
+            let relative: Components = std::array::from_fn(|i| algebra::minus(&own[i], &seen[i]));
+            for (f, c) in self.turning(*e, &relative).terms() {
                 out.add_term(*f, &algebra::product(s, c));
             }
         }

@@ -229,10 +229,8 @@ fn dimension_diagnosis(model: &Model, a: &Expr, b: &Expr) -> Option<String> {
     if da == db {
         return None;
     }
-    let ratio = da.over(&db);
-    Some(format!(
-        "left side {da}, right side {db}: the dimensions differ by a factor {ratio} (a factor {ratio} is missing on the right)"
-    ))
+    let why = eom_lang::units::missing_factor(&db, &da)?;
+    Some(format!("left side {da}, right side {db}: {why}"))
 }
 
 /// The dimension of an expression, when every term has the same one.
@@ -248,11 +246,11 @@ pub fn dimension(model: &Model, e: &Expr) -> Option<Dimension> {
 fn poly_dimension(model: &Model, p: &Poly) -> Option<Dimension> {
     let mut found: Option<Dimension> = None;
     for t in p.terms() {
-        let mut d = Dimension::none();
+        let mut d = Dimension::dimensionless();
         for (atom, e) in t.mono.factors() {
             let unit = match atom {
                 Atom::Symbol(s) => model.dimension_of(s)?,
-                Atom::Sin(_) | Atom::Cos(_) => Dimension::none(),
+                Atom::Sin(_) | Atom::Cos(_) => Dimension::dimensionless(),
                 Atom::Root { base, index } => {
                     dimension(model, base)?.pow(&Rational::new(1.into(), (*index).into()))
                 }

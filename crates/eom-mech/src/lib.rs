@@ -19,12 +19,14 @@ pub mod inertia;
 pub mod integrals;
 pub mod kinematics;
 pub mod lagrange;
+mod lower;
 pub mod model;
 pub mod reactions;
 pub mod screw;
 pub mod solved;
 
 pub use derivation::{derive, Derivation, Kinematics};
+pub use lower::lower;
 pub use model::Model;
 
 use thiserror::Error;

@@ -6,85 +6,7 @@
 
 use eom_cas::{Expr, Rational, Symbol};
 use eom_frames::{FrameId, FrameTree, UnitVector, Vector};
-
-/// Physical dimension: rational exponents of kg, m and s.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
-pub struct Dimension {
-    /// Exponent of the kilogram.
-    pub kg: Rational,
-    /// Exponent of the metre.
-    pub m: Rational,
-    /// Exponent of the second.
-    pub s: Rational,
-}
-
-impl Dimension {
-    /// The dimensionless dimension.
-    pub fn none() -> Dimension {
-        Dimension::default()
-    }
-
-    /// kgᵃ·mᵇ·sᶜ with integer exponents.
-    pub fn new(kg: i64, m: i64, s: i64) -> Dimension {
-        let r = |i: i64| Rational::from_integer(i.into());
-        Dimension {
-            kg: r(kg),
-            m: r(m),
-            s: r(s),
-        }
-    }
-
-    /// The product of two dimensions.
-    pub fn times(&self, o: &Dimension) -> Dimension {
-        Dimension {
-            kg: &self.kg + &o.kg,
-            m: &self.m + &o.m,
-            s: &self.s + &o.s,
-        }
-    }
-
-    /// The dimension to a rational power.
-    pub fn pow(&self, e: &Rational) -> Dimension {
-        Dimension {
-            kg: &self.kg * e,
-            m: &self.m * e,
-            s: &self.s * e,
-        }
-    }
-
-    /// The quotient of two dimensions.
-    pub fn over(&self, o: &Dimension) -> Dimension {
-        self.times(&o.pow(&-Rational::from_integer(1.into())))
-    }
-
-    /// Whether it is dimensionless.
-    pub fn is_none(&self) -> bool {
-        *self == Dimension::none()
-    }
-}
-
-impl std::fmt::Display for Dimension {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let mut parts = Vec::new();
-        for (unit, e) in [("kg", &self.kg), ("m", &self.m), ("s", &self.s)] {
-            if *e == Rational::from_integer(0.into()) {
-                continue;
-            }
-            if *e == Rational::from_integer(1.into()) {
-                parts.push(unit.to_string());
-            } else if e.is_integer() {
-                parts.push(format!("{unit}^{e}"));
-            } else {
-                parts.push(format!("{unit}^({e})"));
-            }
-        }
-        if parts.is_empty() {
-            f.write_str("1")
-        } else {
-            f.write_str(&parts.join("·"))
-        }
-    }
-}
+pub use eom_lang::units::Dimension;
 
 /// A declared name with its dimension, when units are given.
 #[derive(Clone, Debug)]
@@ -361,10 +283,9 @@ impl Model {
                 .find(|d| d.name == n)
                 .and_then(|d| d.dimension.clone())
         };
-        let per_second = |d: Dimension, order: u32| d.times(&Dimension::new(0, 0, -(order as i64)));
         match s {
             Symbol::Time => Some(Dimension::new(0, 0, 1)),
-            Symbol::Pi => Some(Dimension::none()),
+            Symbol::Pi => Some(Dimension::dimensionless()),
             Symbol::Param(n) => find(&self.parameters, n),
             Symbol::Unknown(n) => find(&self.unknowns, n),
             Symbol::Coord { name, order } | Symbol::Initial { name, order } => {
@@ -373,7 +294,7 @@ impl Model {
                     .iter()
                     .find(|c| c.name == **name)
                     .map(|c| c.dimension.clone().unwrap_or_default())?;
-                Some(per_second(base, *order))
+                Some(base.per_time(*order))
             }
         }
     }

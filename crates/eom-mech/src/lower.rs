@@ -1,0 +1,458 @@
+//! From the language's checked model to the mechanical [`Model`]: every
+//! expression lowered to an exact `eom_cas::Expr` or an `eom_frames::Vector`,
+//! the rotations built into a `FrameTree`.
+//!
+//! The checked model is already well-typed and name-resolved; what can
+//! still go wrong here is arithmetic (a division by an expression that is
+//! zero, tan of π/2), reported with the span of the offending expression.
+
+use eom_cas::{Expr, Symbol};
+use eom_frames::{FrameId, FrameSpec, FrameTree, RotationSpec, UnitVector, Vector};
+use eom_lang::model as lang;
+use eom_lang::{Diagnostic, Diagnostics, ErrorCode};
+
+use crate::model::*;
+
+struct Lowering<'a> {
+    source: &'a lang::Model,
+    tree: Option<FrameTree>,
+}
+
+type Lowered<T> = Result<T, Diagnostic>;
+
+/// Lowers a checked model. Never panics.
+pub fn lower(source: &lang::Model) -> Result<Model, Diagnostics> {
+    lower_items(source).map_err(|d| Diagnostics::single(&source.source, d))
+}
+
+fn lower_items(m: &lang::Model) -> Lowered<Model> {
+    let mut lowering = Lowering {
+        source: m,
+        tree: None,
+    };
+    let tree = lowering.frame_tree()?;
+    lowering.tree = Some(tree);
+    let l = &lowering;
+    let declared = |s: &lang::Symbol| Declared {
+        name: s.name.clone(),
+        dimension: s.dimension.clone(),
+    };
+    let points = m
+        .points
+        .iter()
+        .map(|p| l.point(p))
+        .collect::<Lowered<Vec<_>>>()?;
+    let body = l.body()?;
+    let joints = m
+        .joints
+        .iter()
+        .map(|j| {
+            Ok(Joint {
+                at: l.point_name(j.point),
+                from: l.frame(j.from),
+                on: l.frame(j.to),
+                reaction: l.vector(&j.reaction)?,
+            })
+        })
+        .collect::<Lowered<Vec<_>>>()?;
+    let gravity = match &m.gravity {
+        Some(g) => Some(Gravity {
+            magnitude: l.scalar(&g.magnitude)?,
+            direction: l.vector(&g.direction)?,
+        }),
+        None => None,
+    };
+    let forces = m
+        .forces
+        .iter()
+        .map(|f| {
+            Ok(Force {
+                name: f.name.clone(),
+                at: l.point_name(f.point),
+                vector: l.vector(&f.vector)?,
+            })
+        })
+        .collect::<Lowered<Vec<_>>>()?;
+    let torques = m
+        .torques
+        .iter()
+        .map(|t| {
+            Ok(Torque {
+                name: t.name.clone(),
+                on: l.frame(t.frame),
+                vector: l.vector(&t.vector)?,
+            })
+        })
+        .collect::<Lowered<Vec<_>>>()?;
+    let equations = match &m.equations {
+        Some(p) => Some(Projection {
+            at: l.point_name(p.point),
+            axes: p
+                .axes
+                .iter()
+                .map(|a| l.axis(a))
+                .collect::<Lowered<Vec<_>>>()?,
+        }),
+        None => None,
+    };
+    let approximations = m
+        .approximations
+        .iter()
+        .map(|a| {
+            Ok(Approximation {
+                quantity: l.quantity(a.quantity),
+                value: l.model_expr(&a.value)?,
+                label: m.source.text()[a.span.start..a.span.end].trim().to_string(),
+            })
+        })
+        .collect::<Lowered<Vec<_>>>()?;
+    let checks = m
+        .checks
+        .iter()
+        .map(|c| l.check(c))
+        .collect::<Lowered<Vec<_>>>()?;
+    Ok(Model {
+        title: m.title.clone().unwrap_or_default(),
+        coordinates: m.coordinates.iter().map(declared).collect(),
+        parameters: m.parameters.iter().map(declared).collect(),
+        unknowns: m.unknowns.iter().map(declared).collect(),
+        points,
+        body,
+        joints,
+        gravity,
+        forces,
+        torques,
+        equations,
+        approximations,
+        checks,
+        values: m
+            .values
+            .iter()
+            .map(|v| (m.parameters[v.parameter.0].name.clone(), v.value.clone()))
+            .collect(),
+        initial: m
+            .initial
+            .iter()
+            .map(|v| {
+                let name = &m.coordinates[v.coordinate.0].name;
+                (Symbol::coord(name, v.derivative), v.value.clone())
+            })
+            .collect(),
+        tree: lowering.tree.take().expect("built above"),
+    })
+}
+
+impl Lowering<'_> {
+    fn tree(&self) -> &FrameTree {
+        self.tree.as_ref().expect("the frame tree is built first")
+    }
+
+    fn frame_tree(&self) -> Lowered<FrameTree> {
+        let m = self.source;
+        let names = |f: &lang::Frame| f.basis.map(|u| m.unit_vectors[u.0].name.clone());
+        let referential = m
+            .frames
+            .iter()
+            .find(|f| f.rotation.is_none())
+            .ok_or_else(|| {
+                Diagnostic::new(
+                    ErrorCode::NoReferential,
+                    Default::default(),
+                    "the model declares no referential",
+                )
+            })?;
+        let spec = FrameSpec {
+            name: referential.name.clone(),
+            basis: names(referential),
+        };
+        let rotating: Vec<&lang::Frame> =
+            m.frames.iter().filter(|f| f.rotation.is_some()).collect();
+        let mut rotations = Vec::new();
+        for f in &rotating {
+            let r = f.rotation.as_ref().expect("filtered");
+            rotations.push(RotationSpec {
+                name: f.name.clone(),
+                basis: names(f),
+                parent: m.frames[r.parent.0].name.clone(),
+                angle: self.scalar(&r.angle)?,
+                axis: m.unit_vectors[r.axis.0].name.clone(),
+            });
+        }
+        FrameTree::build(spec, rotations).map_err(|errors| {
+            let first = &errors[0];
+            let span = first
+                .rotation()
+                .and_then(|i| rotating.get(i))
+                .map(|f| f.span)
+                .unwrap_or(referential.span);
+            Diagnostic::new(ErrorCode::FrameUnreachable, span, first.to_string())
+        })
+    }
+
+    fn frame(&self, id: lang::FrameId) -> FrameId {
+        self.tree()
+            .frame(&self.source.frames[id.0].name)
+            .expect("every checked frame is in the tree")
+    }
+
+    fn unit_vector(&self, id: lang::UnitVectorId) -> UnitVector {
+        self.tree()
+            .unit_vector(&self.source.unit_vectors[id.0].name)
+            .expect("every checked unit vector is in the tree")
+    }
+
+    fn point_name(&self, id: lang::PointId) -> String {
+        self.source.points[id.0].name.clone()
+    }
+
+    fn point(&self, p: &lang::Point) -> Lowered<Point> {
+        let kind = match &p.placement {
+            lang::PointPlacement::FixedIn(f) => PointKind::Fixed(self.frame(*f)),
+            lang::PointPlacement::Offset { base, offset } => PointKind::Offset {
+                base: self.point_name(*base),
+                offset: match offset {
+                    Some(e) => self.vector(e)?,
+                    None => Vector::zero(),
+                },
+            },
+        };
+        Ok(Point {
+            name: p.name.clone(),
+            kind,
+        })
+    }
+
+    fn body(&self) -> Lowered<Body> {
+        let b = &self.source.body;
+        let i = &b.inertia;
+        let mut matrix: [[Expr; 3]; 3] = Default::default();
+        for (r, row) in i.matrix.iter().enumerate() {
+            for (c, entry) in row.iter().enumerate() {
+                matrix[r][c] = self.scalar(entry)?;
+            }
+        }
+        Ok(Body {
+            frame: self.frame(b.frame),
+            mass: self.scalar(&b.mass)?,
+            center: self.point_name(b.center),
+            inertia: InertiaSpec {
+                at: self.point_name(i.point),
+                frame: self.frame(i.frame),
+                matrix,
+            },
+        })
+    }
+
+    fn axis(&self, e: &lang::Expr) -> Lowered<UnitVector> {
+        match &e.node {
+            lang::Node::UnitVector(u) => Ok(self.unit_vector(*u)),
+            _ => Err(Diagnostic::new(
+                ErrorCode::TypeMismatch,
+                e.span,
+                "a projection axis must be a unit vector",
+            )),
+        }
+    }
+
+    fn quantity(&self, d: lang::Derived) -> Quantity {
+        use lang::Derived as D;
+        match d {
+            D::AngularVelocity(f) => Quantity::AngularVelocity(self.frame(f)),
+            D::AngularAcceleration(f) => Quantity::AngularAcceleration(self.frame(f)),
+            D::Velocity(p) => Quantity::Velocity(self.point_name(p)),
+            D::Acceleration(p) => Quantity::Acceleration(self.point_name(p)),
+            D::AngularMomentum(p) => Quantity::AngularMomentum(self.point_name(p)),
+            D::DynamicMoment(p) => Quantity::DynamicMoment(self.point_name(p)),
+            D::LinearMomentum(f) => Quantity::Momentum(self.frame(f)),
+            D::KineticEnergy(f) => Quantity::KineticEnergy(self.frame(f)),
+            D::PotentialEnergy(f) => Quantity::PotentialEnergy(self.frame(f)),
+        }
+    }
+
+    fn check(&self, c: &lang::Check) -> Lowered<Check> {
+        let kind = match &c.kind {
+            lang::CheckKind::Quantity { left, right } => {
+                CheckKind::Quantity(self.model_expr(left)?, self.model_expr(right)?)
+            }
+            lang::CheckKind::Equation { left, right } => {
+                CheckKind::Equation(self.model_expr(left)?, self.model_expr(right)?)
+            }
+            lang::CheckKind::Integral { integral } => {
+                CheckKind::Integral(self.model_expr(integral)?)
+            }
+        };
+        Ok(Check {
+            kind,
+            label: c.text.clone(),
+            line: self.source.source.line_column(c.span.start).line,
+        })
+    }
+
+    fn scalar(&self, e: &lang::Expr) -> Lowered<Expr> {
+        match self.model_expr(e)? {
+            ModelExpr::Scalar(s) => Ok(s),
+            _ => Err(Diagnostic::new(
+                ErrorCode::TypeMismatch,
+                e.span,
+                "a scalar is expected here",
+            )),
+        }
+    }
+
+    fn vector(&self, e: &lang::Expr) -> Lowered<Vector> {
+        match self.model_expr(e)? {
+            ModelExpr::Vector(v) => Ok(v),
+            ModelExpr::Scalar(s) if s.is_zero() => Ok(Vector::zero()),
+            _ => Err(Diagnostic::new(
+                ErrorCode::TypeMismatch,
+                e.span,
+                "a vector is expected here",
+            )),
+        }
+    }
+
+    /// Lowers an expression, folding everything that is a plain scalar or
+    /// vector and keeping derived quantities as a tree.
+    fn model_expr(&self, e: &lang::Expr) -> Lowered<ModelExpr> {
+        use lang::Node as N;
+        let m = self.source;
+        let zero_division = || {
+            Diagnostic::new(
+                ErrorCode::DivisionByZero,
+                e.span,
+                "this divides by an expression that is zero",
+            )
+        };
+        Ok(match &e.node {
+            N::Number(r) if e.kind == lang::ValueKind::Vector && r == &Default::default() => {
+                ModelExpr::Vector(Vector::zero())
+            }
+            N::Number(r) => ModelExpr::Scalar(Expr::rational(r.clone())),
+            N::Coordinate { id, derivative } => {
+                ModelExpr::Scalar(Expr::coord(&m.coordinates[id.0].name, *derivative))
+            }
+            N::InitialValue { id, derivative } => ModelExpr::Scalar(Expr::symbol(Symbol::initial(
+                &m.coordinates[id.0].name,
+                *derivative,
+            ))),
+            N::Parameter(id) => ModelExpr::Scalar(Expr::param(&m.parameters[id.0].name)),
+            N::Unknown(id) => ModelExpr::Scalar(Expr::unknown(&m.unknowns[id.0].name)),
+            N::UnitVector(id) => ModelExpr::Vector(Vector::unit(self.unit_vector(*id))),
+            N::Time => ModelExpr::Scalar(Expr::symbol(Symbol::Time)),
+            N::Pi => ModelExpr::Scalar(Expr::symbol(Symbol::Pi)),
+            N::Negate(x) => negate(self.model_expr(x)?),
+            N::Sum(terms) => {
+                let mut acc: Option<ModelExpr> = None;
+                for (minus, t) in terms {
+                    let t = self.model_expr(t)?;
+                    let t = if *minus { negate(t) } else { t };
+                    acc = Some(match acc {
+                        None => t,
+                        Some(a) => combine(a, t, Op::Add).ok_or_else(zero_division)?,
+                    });
+                }
+                acc.unwrap_or(ModelExpr::Scalar(Expr::zero()))
+            }
+            N::Product(factors) => {
+                let mut acc: Option<ModelExpr> = None;
+                for (divides, f) in factors {
+                    let f = self.model_expr(f)?;
+                    let op = if *divides { Op::Div } else { Op::Mul };
+                    acc = Some(match acc {
+                        None if *divides => combine(ModelExpr::Scalar(Expr::one()), f, op)
+                            .ok_or_else(zero_division)?,
+                        None => f,
+                        Some(a) => combine(a, f, op).ok_or_else(zero_division)?,
+                    });
+                }
+                acc.unwrap_or(ModelExpr::Scalar(Expr::one()))
+            }
+            N::Power(base, exponent) => match self.model_expr(base)? {
+                ModelExpr::Scalar(b) => {
+                    ModelExpr::Scalar(b.pow(exponent).ok_or_else(zero_division)?)
+                }
+                other => ModelExpr::Pow(Box::new(other), exponent.clone()),
+            },
+            N::Function(f, args) => self.function(*f, args, e)?,
+            N::Derived(d) => ModelExpr::Quantity(self.quantity(*d)),
+        })
+    }
+
+    fn function(
+        &self,
+        f: lang::Function,
+        args: &[lang::Expr],
+        e: &lang::Expr,
+    ) -> Lowered<ModelExpr> {
+        use lang::Function as F;
+        let arg = |i: usize| self.model_expr(&args[i]);
+        let tree = self.tree();
+        Ok(match f {
+            F::Sin | F::Cos | F::Tan | F::Sqrt => {
+                let function = match f {
+                    F::Sin => Function::Sin,
+                    F::Cos => Function::Cos,
+                    F::Tan => Function::Tan,
+                    _ => Function::Sqrt,
+                };
+                match arg(0)? {
+                    ModelExpr::Scalar(x) => ModelExpr::Scalar(match function {
+                        Function::Sin => x.sin(),
+                        Function::Cos => x.cos(),
+                        Function::Tan => x.tan().ok_or_else(|| {
+                            Diagnostic::new(
+                                ErrorCode::DivisionByZero,
+                                e.span,
+                                "tan of an angle whose cosine is zero",
+                            )
+                        })?,
+                        Function::Sqrt => x.sqrt(),
+                    }),
+                    other => ModelExpr::Function(function, Box::new(other)),
+                }
+            }
+            F::Dot => match (arg(0)?, arg(1)?) {
+                (ModelExpr::Vector(a), ModelExpr::Vector(b)) => ModelExpr::Scalar(tree.dot(&a, &b)),
+                (a, b) => ModelExpr::Dot(Box::new(a), Box::new(b)),
+            },
+            F::Cross => match (arg(0)?, arg(1)?) {
+                (ModelExpr::Vector(a), ModelExpr::Vector(b)) => {
+                    ModelExpr::Vector(tree.cross(&a, &b))
+                }
+                (a, b) => ModelExpr::Cross(Box::new(a), Box::new(b)),
+            },
+        })
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Op {
+    Add,
+    Mul,
+    Div,
+}
+
+fn negate(x: ModelExpr) -> ModelExpr {
+    match x {
+        ModelExpr::Scalar(s) => ModelExpr::Scalar(s.neg()),
+        ModelExpr::Vector(v) => ModelExpr::Vector(v.neg()),
+        other => ModelExpr::Neg(Box::new(other)),
+    }
+}
+
+/// Folds two lowered operands; `None` for a division by zero.
+fn combine(a: ModelExpr, b: ModelExpr, op: Op) -> Option<ModelExpr> {
+    use ModelExpr::{Scalar as S, Vector as V};
+    Some(match (op, a, b) {
+        (Op::Add, S(x), S(y)) => S(x.add(&y)),
+        (Op::Add, V(x), V(y)) => V(x.add(&y)),
+        (Op::Add, V(x), S(y)) | (Op::Add, S(y), V(x)) if y.is_zero() => V(x),
+        (Op::Mul, S(x), S(y)) => S(x.mul(&y)),
+        (Op::Mul, S(x), V(v)) | (Op::Mul, V(v), S(x)) => V(v.scale(&x)),
+        (Op::Div, S(x), S(y)) => S(x.div(&y)?),
+        (Op::Div, V(v), S(y)) => V(v.scale(&y.recip()?)),
+        (Op::Add, a, b) => ModelExpr::Add(Box::new(a), Box::new(b)),
+        (Op::Mul, a, b) => ModelExpr::Mul(Box::new(a), Box::new(b)),
+        (Op::Div, a, b) => ModelExpr::Div(Box::new(a), Box::new(b)),
+    })
+}

@@ -6,6 +6,9 @@
 //! still go wrong here is arithmetic (a division by an expression that is
 //! zero, tan of π/2), reported with the span of the offending expression.
 
+// A diagnostic is built once, on the cold path; boxing it would only add noise.
+#![allow(clippy::result_large_err)]
+
 use eom_cas::{Expr, Symbol};
 use eom_frames::{FrameId, FrameSpec, FrameTree, RotationSpec, UnitVector, Vector};
 use eom_lang::model as lang;

@@ -6,7 +6,7 @@
 //! [`crate::resolve`] and [`crate::body`]). Every error found is reported, not
 //! only the first; a model is returned only when there is none.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use crate::diagnostic::{closest_name, Diagnostic, Diagnostics, ErrorCode};
 use crate::expressions::ExprChecker;
@@ -179,6 +179,7 @@ impl<'t> Checker<'t, '_> {
             unknowns,
             units_given,
             body_frame: None,
+            suggestions: std::cell::Cell::new(crate::diagnostic::SUGGESTION_BUDGET),
         };
         for spec in &specs {
             if scope.tree.frame(&spec.name.text).is_none() {
@@ -264,14 +265,15 @@ impl<'t> Checker<'t, '_> {
         for (id, &decl) in point_order.iter().enumerate() {
             names.push((point_decls[decl].name, SymbolKind::Point(PointId(id))));
         }
-        // Later declarations of a point name are entered too, to be reported.
+        // Later declarations of a point name are entered too, to be reported;
+        // points of a loop (already reported) are looked up silently.
+        let ordered: HashSet<usize> = point_order.iter().copied().collect();
+        let mut seen_points = HashSet::new();
         for (i, decl) in point_decls.iter().enumerate() {
-            if !point_order.contains(&i)
-                && point_decls[..i]
-                    .iter()
-                    .any(|d| d.name.text == decl.name.text)
-            {
+            if !seen_points.insert(decl.name.text.as_str()) {
                 names.push((decl.name, SymbolKind::Point(PointId(usize::MAX))));
+            } else if !ordered.contains(&i) {
+                scope.silent.insert(decl.name.text.clone());
             }
         }
         for statement in &self.tree.statements {

@@ -11,7 +11,7 @@ use std::fmt;
 
 use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan};
 
-use crate::source::{SourceFile, Span};
+use crate::source::{LineStarts, SourceFile, Span};
 
 /// Width, in columns, of the graphical rendering.
 pub const RENDER_WIDTH: usize = 80;
@@ -73,6 +73,9 @@ error_codes! {
     BodyOnReferential => "eom::body_on_referential": "A body attached to the referential.",
     InertiaAsymmetric => "eom::inertia_asymmetric": "An inertia matrix that is not symmetric.",
     InertiaFrame => "eom::inertia_frame": "Inertia given in a frame that is neither the body's nor one it rotates from.",
+    InertiaNotConstant => "eom::inertia_not_constant": "Inertia given in a frame where it is not constant in the body.",
+    Derivation => "eom::derivation": "A model that checks but that the derivation cannot handle (a point fixed in a moving frame, an unsupported approximation, ...).",
+    BadUsage => "eom::usage": "A command-line value that is not valid (an unknown name in --set, a negative --t-end, ...).",
     JointFrames => "eom::joint_frames": "A joint between a frame and itself.",
     UnitMismatch => "eom::unit_mismatch": "Quantities of different dimensions combined, or a slot given the wrong dimension.",
     UnitsMissing => "eom::units_missing": "A declaration without a unit while others have one.",
@@ -153,8 +156,12 @@ impl Diagnostic {
     }
 
     /// Attaches the source text and computes line and column.
-    pub fn attach(mut self, source: &SourceFile) -> Diagnostic {
-        let position = source.line_column(self.span.start);
+    pub fn attach(self, source: &SourceFile) -> Diagnostic {
+        self.attach_with(source, &LineStarts::new(source.text()))
+    }
+
+    fn attach_with(mut self, source: &SourceFile, lines: &LineStarts) -> Diagnostic {
+        let position = lines.line_column(source.text(), self.span.start);
         self.line = position.line;
         self.column = position.column;
         self.source = Some(source.clone());
@@ -237,7 +244,12 @@ pub struct Diagnostics {
 impl Diagnostics {
     /// Attaches `items` to `source` and sorts them by position.
     pub fn new(source: &SourceFile, items: Vec<Diagnostic>) -> Diagnostics {
-        let mut items: Vec<Diagnostic> = items.into_iter().map(|d| d.attach(source)).collect();
+        // One index for all: a model may have thousands of errors.
+        let lines = LineStarts::new(source.text());
+        let mut items: Vec<Diagnostic> = items
+            .into_iter()
+            .map(|d| d.attach_with(source, &lines))
+            .collect();
         items.sort_by_key(|d| (d.span.start, d.span.end));
         Diagnostics { items }
     }
@@ -308,6 +320,10 @@ impl IntoIterator for Diagnostics {
         self.items.into_iter()
     }
 }
+
+/// How many "did you mean" hints one check computes: each scans every
+/// declared name, so a huge broken input gets hints on its first errors only.
+pub const SUGGESTION_BUDGET: usize = 64;
 
 /// The name nearest to `wanted` among `candidates`, if it is near enough to be
 /// a plausible typo.

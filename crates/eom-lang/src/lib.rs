@@ -108,7 +108,7 @@ pub use check::check;
 pub use diagnostic::{Diagnostic, Diagnostics, ErrorCode};
 pub use grammar::KEYWORDS;
 pub use model::Model;
-pub use source::{LineColumn, SourceFile, Span};
+pub use source::{LineColumn, LineStarts, SourceFile, Span};
 pub use syntax::SyntaxTree;
 
 /// The name a model is reported under when it has no file name.

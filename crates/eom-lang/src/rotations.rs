@@ -10,7 +10,7 @@
 
 use std::collections::{HashMap, HashSet, VecDeque};
 
-use crate::diagnostic::{closest_name, Diagnostic, ErrorCode};
+use crate::diagnostic::{closest_name, Diagnostic, ErrorCode, SUGGESTION_BUDGET};
 use crate::model::{FrameId, UnitVector, UnitVectorId};
 use crate::source::Span;
 use crate::syntax::{Expr, Ident};
@@ -68,12 +68,20 @@ pub struct FrameTree {
     /// Frame names that are declared but failed a check: other statements
     /// naming them should not report them as unknown.
     pub broken: HashSet<String>,
+    by_name: HashMap<String, FrameId>,
 }
 
 impl FrameTree {
     /// The frame named `name`.
     pub fn frame(&self, name: &str) -> Option<FrameId> {
-        self.frames.iter().position(|f| f.name == name).map(FrameId)
+        self.by_name.get(name).copied()
+    }
+
+    fn push(&mut self, frame: TreeFrame) -> FrameId {
+        let id = FrameId(self.frames.len());
+        self.by_name.insert(frame.name.clone(), id);
+        self.frames.push(frame);
+        id
     }
 
     /// Whether `ancestor` is `frame` or on its parent chain.
@@ -89,7 +97,7 @@ impl FrameTree {
     }
 }
 
-#[derive(Clone, Copy, PartialEq, Eq)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum Parent {
     Referential,
     Spec(usize),
@@ -150,7 +158,9 @@ pub fn build_frame_tree(
         }
     }
 
-    // Parents.
+    // Parents. Suggestions cost a scan of every name: only the first few
+    // errors get one, so that a huge broken input stays fast.
+    let mut suggestions = SUGGESTION_BUDGET;
     let mut parent = vec![Parent::Missing; specs.len()];
     for &i in &unique {
         let wanted = specs[i].parent.text.as_str();
@@ -168,9 +178,12 @@ pub fn build_frame_tree(
                     format!("unknown frame `{wanted}`"),
                 )
                 .with_label("no frame has this name")
-                .with_optional_help(
-                    closest_name(wanted, names).map(|n| format!("did you mean `{n}`?")),
-                ),
+                .with_optional_help(if suggestions > 0 {
+                    suggestions -= 1;
+                    closest_name(wanted, names).map(|n| format!("did you mean `{n}`?"))
+                } else {
+                    None
+                }),
             );
             Parent::Missing
         };
@@ -225,7 +238,7 @@ pub fn build_frame_tree(
             index,
         ));
     }
-    tree.frames.push(TreeFrame {
+    tree.push(TreeFrame {
         name: reference_name.text.clone(),
         span: reference_name.span,
         basis: [reference_ids[0], reference_ids[1], reference_ids[2]],
@@ -233,11 +246,14 @@ pub fn build_frame_tree(
     });
     let mut queue: VecDeque<(Parent, FrameId)> =
         VecDeque::from([(Parent::Referential, FrameId(0))]);
+    let mut children: HashMap<Parent, Vec<usize>> = HashMap::new();
+    for &i in &unique {
+        if reach[i] == Reach::Reachable {
+            children.entry(parent[i]).or_default().push(i);
+        }
+    }
     while let Some((parent_key, parent_id)) = queue.pop_front() {
-        for &i in &unique {
-            if parent[i] != parent_key || reach[i] != Reach::Reachable {
-                continue;
-            }
+        for &i in children.get(&parent_key).map_or(&[][..], Vec::as_slice) {
             let spec = &specs[i];
             let parent_basis = tree.frames[parent_id.0].basis;
             let axis_id = unit_ids.get(&spec.axis.text).copied();
@@ -346,7 +362,7 @@ pub fn build_frame_tree(
                     basis[k] = new_unit_vector(&mut tree, &mut unit_ids, name, id, k);
                 }
             }
-            tree.frames.push(TreeFrame {
+            tree.push(TreeFrame {
                 name: spec.name.text.clone(),
                 span: spec.name.span,
                 basis,

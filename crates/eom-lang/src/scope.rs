@@ -5,6 +5,7 @@
 //! Names are entered in text order so that "declared twice" always points at
 //! the later declaration.
 
+use std::cell::Cell;
 use std::collections::{HashMap, HashSet};
 
 use crate::diagnostic::{closest_name, Diagnostic, ErrorCode};
@@ -60,9 +61,26 @@ pub(crate) struct Scope {
     pub(crate) unknowns: Vec<Symbol>,
     pub(crate) units_given: bool,
     pub(crate) body_frame: Option<FrameId>,
+    /// Hints left to compute (see [`crate::diagnostic::SUGGESTION_BUDGET`]).
+    pub(crate) suggestions: Cell<usize>,
 }
 
 impl Scope {
+    /// "did you mean `x`?" for the candidate nearest to `wanted`, while the
+    /// budget lasts.
+    pub(crate) fn suggest<'a>(
+        &self,
+        wanted: &str,
+        candidates: impl IntoIterator<Item = &'a str>,
+    ) -> Option<String> {
+        let left = self.suggestions.get();
+        if left == 0 {
+            return None;
+        }
+        self.suggestions.set(left - 1);
+        closest_name(wanted, candidates).map(|n| format!("did you mean `{n}`?"))
+    }
+
     /// Enters `name`, or reports why it cannot be declared.
     pub(crate) fn declare(&mut self, name: &Ident, kind: SymbolKind) -> Result<(), Diagnostic> {
         if let Some(reason) = self.reserved(&name.text) {
@@ -122,9 +140,7 @@ impl Scope {
             format!("unknown frame `{}`", name.text),
         )
         .with_label("no frame has this name")
-        .with_optional_help(
-            closest_name(&name.text, names).map(|n| format!("did you mean `{n}`?")),
-        );
+        .with_optional_help(self.suggest(&name.text, names));
         if let Some((kind, _)) = self.symbols.get(&name.text) {
             diagnostic.code = ErrorCode::WrongKind;
             diagnostic.message = format!("`{}` is {}, not a frame", name.text, kind.describe());
@@ -152,7 +168,7 @@ impl Scope {
                 Err(Some(
                     Diagnostic::new(ErrorCode::UnknownName, name.span, format!("unknown point `{}`", name.text))
                         .with_label("no point has this name")
-                        .with_optional_help(closest_name(&name.text, names).map(|n| format!("did you mean `{n}`?"))),
+                        .with_optional_help(self.suggest(&name.text, names)),
                 ))
             }
         }
@@ -166,6 +182,6 @@ impl Scope {
             .filter(|(_, (k, _))| k.is_value())
             .map(|(n, _)| n.as_str())
             .chain(["t", "pi"]);
-        closest_name(name, names).map(|n| format!("did you mean `{n}`?"))
+        self.suggest(name, names)
     }
 }

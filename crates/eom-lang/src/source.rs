@@ -117,6 +117,40 @@ impl fmt::Debug for SourceFile {
     }
 }
 
+/// The offsets where lines start, for many line and column look-ups in one
+/// text.
+#[derive(Clone, Debug)]
+pub struct LineStarts {
+    starts: Vec<usize>,
+}
+
+impl LineStarts {
+    /// Indexes `text`.
+    pub fn new(text: &str) -> LineStarts {
+        let starts = std::iter::once(0)
+            .chain(
+                text.bytes()
+                    .enumerate()
+                    .filter(|(_, b)| *b == b'\n')
+                    .map(|(i, _)| i + 1),
+            )
+            .collect();
+        LineStarts { starts }
+    }
+
+    /// Line and column of byte `offset` in the indexed `text`.
+    pub fn line_column(&self, text: &str, offset: usize) -> LineColumn {
+        let mut offset = offset.min(text.len());
+        while !text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let line = self.starts.partition_point(|&start| start <= offset).max(1);
+        let line_start = self.starts[line - 1];
+        let column = text[line_start..offset].chars().count() + 1;
+        LineColumn { line, column }
+    }
+}
+
 /// Line and column of byte `offset` in `text`.
 pub fn line_column(text: &str, offset: usize) -> LineColumn {
     let mut offset = offset.min(text.len());
@@ -142,5 +176,11 @@ mod tests {
         // `x` comes after the two bytes of θ, and is the second character.
         assert_eq!(line_column(text, 5), LineColumn { line: 2, column: 2 });
         assert_eq!(line_column(text, 99), LineColumn { line: 3, column: 1 });
+        let index = LineStarts::new(text);
+        for offset in 0..=text.len() + 1 {
+            if text.is_char_boundary(offset.min(text.len())) {
+                assert_eq!(index.line_column(text, offset), line_column(text, offset));
+            }
+        }
     }
 }

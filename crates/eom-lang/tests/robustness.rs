@@ -302,3 +302,30 @@ fn just_below_the_size_limit_is_read() {
     text.push_str(&" ".repeat(padding));
     assert!(load("m", text.as_bytes()).is_ok());
 }
+
+#[test]
+fn large_models_stay_fast() {
+    // A chain of many frames, and many errors that each want a hint.
+    let frames = 10_000;
+    let mut text = String::from("referential f0 (e0, k0, z)\ncoordinates q\nparameters m\n");
+    for i in 1..=frames {
+        text.push_str(&format!(
+            "frame f{i} (e{i}, k{i}, z) = rotate f{} by q about z\n",
+            i - 1
+        ));
+    }
+    text.push_str(&format!("point O fixed in f0\nbody f{frames} {{\n mass m\n center G = O\n inertia at G in f{frames} = diag(m, m, m)\n}}\n"));
+    let started = std::time::Instant::now();
+    let model = load("chain", text.as_bytes()).expect("a long chain checks");
+    assert_eq!(model.frames.len(), frames + 1);
+    let broken: String = (0..frames)
+        .map(|i| format!("check integral unknown{i}\n"))
+        .collect();
+    let errors = load("chain", format!("{text}{broken}").as_bytes()).unwrap_err();
+    assert_eq!(errors.len(), frames);
+    assert!(
+        started.elapsed().as_secs() < 20,
+        "took {:?}",
+        started.elapsed()
+    );
+}

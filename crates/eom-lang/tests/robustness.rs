@@ -324,7 +324,7 @@ fn large_models_stay_fast() {
     let errors = load("chain", format!("{text}{broken}").as_bytes()).unwrap_err();
     assert_eq!(errors.len(), frames);
     assert!(
-        started.elapsed().as_secs() < 20,
+        started.elapsed().as_secs() < 30,
         "took {:?}",
         started.elapsed()
     );

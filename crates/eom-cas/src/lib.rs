@@ -45,7 +45,7 @@ pub use algebra::Factored;
 pub use atom::{Angle, Atom, Name, Symbol};
 pub use eval::{rational_to_f64, EvalError};
 pub use expr::Expr;
-pub use linear::{determinant, solve_linear, SingularSystem};
+pub use linear::{cramer, determinant, solve_linear, SingularSystem};
 pub use poly::{Monomial, Poly, Term};
 pub use subst::DivisionByZero;
 

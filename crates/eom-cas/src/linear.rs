@@ -45,6 +45,28 @@ pub fn determinant(m: &[Vec<Expr>]) -> Expr {
     }
 }
 
+/// Cramer's rule without the division: `(numerators, det)` with
+/// `x_i = numerators[i] / det`. For polynomial entries everything stays
+/// polynomial, which makes identities on the solution cheap to decide.
+pub fn cramer(m: &[Vec<Expr>], b: &[Expr]) -> (Vec<Expr>, Expr) {
+    let det = determinant(m);
+    let numerators = (0..b.len())
+        .map(|i| {
+            let replaced: Vec<Vec<Expr>> = m
+                .iter()
+                .zip(b)
+                .map(|(row, bi)| {
+                    let mut r = row.clone();
+                    r[i] = bi.clone();
+                    r
+                })
+                .collect();
+            determinant(&replaced)
+        })
+        .collect();
+    (numerators, det)
+}
+
 /// Solves `m·x = b` exactly by Gaussian elimination, choosing as pivot the
 /// simplest entry that is not identically zero.
 pub fn solve_linear(m: &[Vec<Expr>], b: &[Expr]) -> Result<Vec<Expr>, SingularSystem> {

@@ -118,13 +118,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         .map(|(_, r)| r.clone())
         .collect();
     let steady_motions = approximation::steady_motions(model, &dynamic_residuals);
-    let lagrange = lagrange::cross_check(
-        model,
-        &energy,
-        &actions,
-        &omega,
-        solved.accelerations.as_deref(),
-    )?;
+    let lagrange = lagrange::cross_check(model, &energy, &actions, &omega, &solved)?;
     let mut derivation = Derivation {
         model: model.clone(),
         point,

@@ -114,8 +114,6 @@ pub fn find(
 /// Marks each integral verified when d/dt of it vanishes on the motion.
 pub fn verify(integrals: &mut [FirstIntegral], solved: &SolvedForm) {
     for i in integrals {
-        i.verified = solved
-            .on_motion(&i.expression.dt())
-            .is_some_and(|d| d.is_zero());
+        i.verified = solved.vanishes_on_motion(&i.expression.dt());
     }
 }

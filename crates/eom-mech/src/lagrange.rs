@@ -3,13 +3,14 @@
 //! accelerations as Newton–Euler. An independent route through the same
 //! kinematics: partial derivatives instead of screws.
 
-use eom_cas::{solve_linear, Expr, Symbol};
+use eom_cas::{cramer, Expr, Symbol};
 use eom_frames::Vector;
 
 use crate::dynamics::Action;
 use crate::integrals::Energy;
 use crate::kinematics;
 use crate::model::Model;
+use crate::solved::SolvedForm;
 use crate::DeriveError;
 
 /// Lagrange's equations and whether they agree with Newton–Euler.
@@ -50,7 +51,7 @@ pub fn cross_check(
     energy: &Energy,
     actions: &[Action],
     omega: &Vector,
-    newton_euler: Option<&[Expr]>,
+    newton_euler: &SolvedForm,
 ) -> Result<LagrangeCheck, DeriveError> {
     let lagrangian = energy.kinetic.sub(&energy.potential);
     let q = model.coordinate_symbols(0);
@@ -88,11 +89,20 @@ pub fn cross_check(
         matrix.push(row);
         forcing.push(rest.neg());
     }
-    let solved = solve_linear(&matrix, &forcing).ok();
-    let agrees = match (&solved, newton_euler) {
-        (Some(l), Some(n)) => l.iter().zip(n).all(|(a, b)| a.equals(b)),
-        (None, None) => true,
-        _ => false,
+    // Compare q̈ᵢ = Nᵢ/Δ of both routes by cross-multiplying: polynomial.
+    let (numerators, det) = cramer(&matrix, &forcing);
+    let agrees = if det.is_zero() || newton_euler.determinant.is_zero() {
+        det.is_zero() && newton_euler.determinant.is_zero()
+    } else {
+        numerators
+            .iter()
+            .zip(&newton_euler.numerators)
+            .all(|(l, n)| l.mul(&newton_euler.determinant).equals(&n.mul(&det)))
+    };
+    let solved = if det.is_zero() {
+        None
+    } else {
+        numerators.iter().map(|n| n.div(&det)).collect()
     };
     Ok(LagrangeCheck {
         residuals,

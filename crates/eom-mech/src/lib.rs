@@ -26,7 +26,7 @@ pub mod screw;
 pub mod solved;
 
 pub use derivation::{derive, Derivation, Kinematics};
-pub use lower::lower;
+pub use lower::{lower, lower_expression};
 pub use model::Model;
 
 use thiserror::Error;

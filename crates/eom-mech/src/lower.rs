@@ -28,6 +28,21 @@ pub fn lower(source: &lang::Model) -> Result<Model, Diagnostics> {
     lower_items(source).map_err(|d| Diagnostics::single(&source.source, d))
 }
 
+/// Lowers one checked expression of `checked` (such as
+/// `eom_lang::parse_expression` returns) with the names of `model`, the
+/// lowered `checked`: a scalar, a vector, or a tree over derived quantities.
+pub fn lower_expression(
+    checked: &lang::Model,
+    model: &Model,
+    e: &lang::Expr,
+) -> Result<ModelExpr, Diagnostic> {
+    let lowering = Lowering {
+        source: checked,
+        tree: Some(model.tree.clone()),
+    };
+    lowering.model_expr(e)
+}
+
 fn lower_items(m: &lang::Model) -> Lowered<Model> {
     let mut lowering = Lowering {
         source: m,

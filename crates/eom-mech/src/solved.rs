@@ -2,7 +2,7 @@
 //! the equations of motion exactly, the accelerations where M is regular,
 //! and the configurations where it is singular.
 
-use eom_cas::{determinant, solve_linear, Expr, Poly, Symbol};
+use eom_cas::{cramer, Expr, Poly, Symbol};
 
 use crate::DeriveError;
 
@@ -27,6 +27,8 @@ pub struct SolvedForm {
     pub forcing: Vec<Expr>,
     /// det M.
     pub determinant: Expr,
+    /// det M · q̈ᵢ (Cramer's numerators): q̈ᵢ = numerators[i] / det M.
+    pub numerators: Vec<Expr>,
     /// q̈ = M⁻¹ f, `None` when M is singular everywhere.
     pub accelerations: Option<Vec<Expr>>,
     /// The factors of det M that can vanish.
@@ -34,6 +36,25 @@ pub struct SolvedForm {
 }
 
 impl SolvedForm {
+    /// Whether `e` vanishes once the accelerations are the solved ones.
+    /// For `e` linear in q̈ (a time derivative of a first integral, an
+    /// equation) this multiplies through by det M and stays polynomial:
+    /// Σ gᵢ·Nᵢ + h·det M = 0.
+    pub fn vanishes_on_motion(&self, e: &Expr) -> bool {
+        match e.linear_split(&self.accelerations_of) {
+            Some((g, h)) if self.accelerations.is_some() => {
+                let total = g
+                    .iter()
+                    .zip(&self.numerators)
+                    .fold(h.mul(&self.determinant), |acc, (gi, ni)| {
+                        acc.add(&gi.mul(ni))
+                    });
+                total.is_zero()
+            }
+            _ => self.on_motion(e).is_some_and(|x| x.is_zero()),
+        }
+    }
+
     /// Replaces every q̈ in `e` by its solved value.
     pub fn on_motion(&self, e: &Expr) -> Option<Expr> {
         let acc = self.accelerations.as_ref()?;
@@ -58,11 +79,11 @@ pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<Solved
         mass_matrix.push(row);
         forcing.push(rest.neg());
     }
-    let det = determinant(&mass_matrix);
+    let (numerators, det) = cramer(&mass_matrix, &forcing);
     let accelerations = if det.is_zero() {
         None
     } else {
-        solve_linear(&mass_matrix, &forcing).ok()
+        numerators.iter().map(|n| n.div(&det)).collect()
     };
     Ok(SolvedForm {
         singularities: singularities(&det),
@@ -70,6 +91,7 @@ pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<Solved
         mass_matrix,
         forcing,
         determinant: det,
+        numerators,
         accelerations,
     })
 }

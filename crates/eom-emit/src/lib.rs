@@ -28,6 +28,7 @@
 pub mod latex;
 pub mod names;
 mod reading;
+pub mod rust;
 pub mod source;
 pub mod text;
 

@@ -1,0 +1,387 @@
+//! The computation the generated code performs, as data: a hash-consed
+//! expression DAG ([`Dag`]) of floating-point operations over the inputs
+//! of a function, and a [`Tape`], the DAG with the values a function
+//! returns and the checks it makes before dividing.
+//!
+//! Nodes are created in evaluation order (every operand exists before the
+//! node that reads it), so a tape is evaluated by one pass over its nodes:
+//! [`Tape::evaluate`] does that, and is the interpreter a simulator can use
+//! instead of compiling the generated module. Equal operations are created
+//! once: building `a·b` twice returns the same node.
+
+use std::collections::HashMap;
+
+use eom_cas::{rational_to_f64, Rational};
+
+/// A node of a [`Dag`]: an index into its operations.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub struct Node(pub u32);
+
+impl Node {
+    /// The index of the node.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// An input of a tape.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+pub enum Leaf {
+    /// A model parameter (or an initial value the equations mention), by
+    /// its index in the program's parameter list.
+    Parameter(usize),
+    /// A constant precomputed once from the parameters, by its index in the
+    /// program's derived constants.
+    Derived(usize),
+    /// The coordinate q_i.
+    Coordinate(usize),
+    /// The rate q̇_i.
+    Rate(usize),
+    /// The time t.
+    Time,
+}
+
+/// One floating-point operation.
+#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+pub enum Op {
+    /// An input.
+    Leaf(Leaf),
+    /// A non-negative rational literal.
+    Number(Rational),
+    /// π.
+    Pi,
+    /// The relative tolerance below which a denominator counts as zero.
+    Tolerance,
+    /// a + b.
+    Add(Node, Node),
+    /// a − b.
+    Sub(Node, Node),
+    /// a · b.
+    Mul(Node, Node),
+    /// a / b.
+    Div(Node, Node),
+    /// −a.
+    Neg(Node),
+    /// sin a.
+    Sin(Node),
+    /// cos a.
+    Cos(Node),
+    /// |a| (a sign-bit operation, not counted as a flop).
+    Abs(Node),
+    /// √a.
+    Sqrt(Node),
+    /// ∛a.
+    Cbrt(Node),
+    /// a^(1/n), n ≥ 4.
+    Root(Node, u32),
+}
+
+impl Op {
+    /// The operands, in order.
+    pub fn operands(&self) -> Vec<Node> {
+        match self {
+            Op::Leaf(_) | Op::Number(_) | Op::Pi | Op::Tolerance => Vec::new(),
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![*a, *b],
+            Op::Neg(a)
+            | Op::Sin(a)
+            | Op::Cos(a)
+            | Op::Abs(a)
+            | Op::Sqrt(a)
+            | Op::Cbrt(a)
+            | Op::Root(a, _) => vec![*a],
+        }
+    }
+
+    /// The floating-point operations it costs: + − × ÷, negation and
+    /// roots count one; inputs, literals, |·|, sin and cos count zero
+    /// (sin and cos are counted apart, see [`Dag::transcendentals`]).
+    pub fn flops(&self) -> usize {
+        match self {
+            Op::Add(..)
+            | Op::Sub(..)
+            | Op::Mul(..)
+            | Op::Div(..)
+            | Op::Neg(_)
+            | Op::Sqrt(_)
+            | Op::Cbrt(_)
+            | Op::Root(..) => 1,
+            _ => 0,
+        }
+    }
+}
+
+/// A node with a sign: the value is `node` or `−node`. Builders pass
+/// signs up instead of creating negations, so that `a + (−b)` becomes one
+/// subtraction.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub struct Signed {
+    /// The node.
+    pub node: Node,
+    /// Whether the value is the node's negation.
+    pub negative: bool,
+}
+
+impl Signed {
+    /// The node itself.
+    pub fn plus(node: Node) -> Signed {
+        Signed {
+            node,
+            negative: false,
+        }
+    }
+
+    /// The same node with the opposite sign.
+    pub fn negated(self) -> Signed {
+        Signed {
+            node: self.node,
+            negative: !self.negative,
+        }
+    }
+}
+
+/// A hash-consed DAG of operations, in evaluation order.
+#[derive(Clone, Debug, Default)]
+pub struct Dag {
+    ops: Vec<Op>,
+    /// Lookup only; never iterated, so output order never depends on it.
+    index: HashMap<Op, Node>,
+}
+
+impl Dag {
+    /// An empty DAG.
+    pub fn new() -> Dag {
+        Dag::default()
+    }
+
+    /// The operations, in evaluation order.
+    pub fn ops(&self) -> &[Op] {
+        &self.ops
+    }
+
+    /// The operation of a node.
+    pub fn op(&self, n: Node) -> &Op {
+        &self.ops[n.index()]
+    }
+
+    /// How many nodes there are.
+    pub fn len(&self) -> usize {
+        self.ops.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.ops.is_empty()
+    }
+
+    /// The node of `op`, created unless an equal one exists. The operands
+    /// of commutative operations are ordered, so `a·b` and `b·a` are one
+    /// node.
+    pub fn add_op(&mut self, op: Op) -> Node {
+        let op = match op {
+            Op::Add(a, b) if b < a => Op::Add(b, a),
+            Op::Mul(a, b) if b < a => Op::Mul(b, a),
+            other => other,
+        };
+        if let Some(n) = self.index.get(&op) {
+            return *n;
+        }
+        let n = Node(self.ops.len() as u32);
+        self.index.insert(op.clone(), n);
+        self.ops.push(op);
+        n
+    }
+
+    /// An input node.
+    pub fn leaf(&mut self, leaf: Leaf) -> Node {
+        self.add_op(Op::Leaf(leaf))
+    }
+
+    /// A literal, with its sign.
+    pub fn number(&mut self, r: &Rational) -> Signed {
+        use num_traits::Signed as _;
+        let node = self.add_op(Op::Number(r.abs()));
+        Signed {
+            node,
+            negative: r.is_negative(),
+        }
+    }
+
+    /// The sum of two signed values, as one addition or subtraction.
+    pub fn sum(&mut self, a: Signed, b: Signed) -> Signed {
+        match (a.negative, b.negative) {
+            (false, false) => Signed::plus(self.add_op(Op::Add(a.node, b.node))),
+            (false, true) => Signed::plus(self.add_op(Op::Sub(a.node, b.node))),
+            (true, false) => Signed::plus(self.add_op(Op::Sub(b.node, a.node))),
+            (true, true) => Signed::plus(self.add_op(Op::Add(a.node, b.node))).negated(),
+        }
+    }
+
+    /// The product of two signed values.
+    pub fn product(&mut self, a: Signed, b: Signed) -> Signed {
+        Signed {
+            node: self.add_op(Op::Mul(a.node, b.node)),
+            negative: a.negative != b.negative,
+        }
+    }
+
+    /// The quotient of two signed values.
+    pub fn quotient(&mut self, a: Signed, b: Signed) -> Signed {
+        Signed {
+            node: self.add_op(Op::Div(a.node, b.node)),
+            negative: a.negative != b.negative,
+        }
+    }
+
+    /// A node holding the signed value (a negation only when negative).
+    pub fn materialize(&mut self, s: Signed) -> Node {
+        if s.negative {
+            self.add_op(Op::Neg(s.node))
+        } else {
+            s.node
+        }
+    }
+
+    /// A mark to [`Dag::rollback`] to.
+    pub fn checkpoint(&self) -> usize {
+        self.ops.len()
+    }
+
+    /// Removes every node created since the checkpoint.
+    pub fn rollback(&mut self, checkpoint: usize) {
+        for op in self.ops.drain(checkpoint..) {
+            self.index.remove(&op);
+        }
+    }
+
+    /// The flops of the nodes created since the checkpoint.
+    pub fn flops_since(&self, checkpoint: usize) -> usize {
+        self.ops[checkpoint..].iter().map(Op::flops).sum()
+    }
+
+    /// Every node the given roots depend on, roots included, as a mask.
+    pub fn reachable(&self, roots: impl IntoIterator<Item = Node>) -> Vec<bool> {
+        let mut seen = vec![false; self.ops.len()];
+        let mut stack: Vec<Node> = roots.into_iter().collect();
+        while let Some(n) = stack.pop() {
+            if !std::mem::replace(&mut seen[n.index()], true) {
+                stack.extend(self.op(n).operands());
+            }
+        }
+        seen
+    }
+
+    /// The flops of the nodes in the mask.
+    pub fn flops_of(&self, mask: &[bool]) -> usize {
+        self.ops
+            .iter()
+            .zip(mask)
+            .filter(|(_, m)| **m)
+            .map(|(op, _)| op.flops())
+            .sum()
+    }
+
+    /// The sines and cosines in the mask.
+    pub fn transcendentals(&self, mask: &[bool]) -> usize {
+        self.ops
+            .iter()
+            .zip(mask)
+            .filter(|(op, m)| **m && matches!(op, Op::Sin(_) | Op::Cos(_)))
+            .count()
+    }
+
+    /// Replaces every input by `map(input)`, keeping node numbers.
+    pub fn map_leaves(&mut self, map: impl Fn(Leaf) -> Leaf) {
+        for op in &mut self.ops {
+            if let Op::Leaf(l) = op {
+                *l = map(*l);
+            }
+        }
+        self.index = self
+            .ops
+            .iter()
+            .enumerate()
+            .map(|(i, op)| (op.clone(), Node(i as u32)))
+            .collect();
+    }
+}
+
+/// A check that a denominator does not vanish: the function fails when
+/// `|node| ≤ threshold` (or the value is NaN).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Guard {
+    /// The value checked.
+    pub node: Node,
+    /// The threshold, already scaled by the tolerance.
+    pub threshold: Node,
+    /// Which of the program's singular factors this is.
+    pub factor: usize,
+}
+
+/// A function's computation: a DAG, the values it returns, and the guards
+/// checked (in order) before its results are used.
+#[derive(Clone, Debug, Default)]
+pub struct Tape {
+    /// The operations.
+    pub dag: Dag,
+    /// The returned values, in order.
+    pub outputs: Vec<Node>,
+    /// The checks, in order.
+    pub guards: Vec<Guard>,
+}
+
+impl Tape {
+    /// The nodes the outputs and guards need.
+    pub fn live(&self) -> Vec<bool> {
+        let roots = self
+            .outputs
+            .iter()
+            .copied()
+            .chain(self.guards.iter().flat_map(|g| [g.node, g.threshold]));
+        self.dag.reachable(roots)
+    }
+
+    /// The flops one evaluation costs (every live node once).
+    pub fn flops(&self) -> usize {
+        self.dag.flops_of(&self.live())
+    }
+
+    /// Evaluates every node with `input` for the leaves and `tolerance` for
+    /// [`Op::Tolerance`], into `values` (one per node). Returns the index
+    /// of the first guard that fails, if one does.
+    pub fn evaluate(
+        &self,
+        input: &dyn Fn(Leaf) -> f64,
+        tolerance: f64,
+        values: &mut Vec<f64>,
+    ) -> Result<(), usize> {
+        values.clear();
+        for op in self.dag.ops() {
+            let v = |n: &Node| values[n.index()];
+            let x = match op {
+                Op::Leaf(l) => input(*l),
+                Op::Number(r) => rational_to_f64(r),
+                Op::Pi => std::f64::consts::PI,
+                Op::Tolerance => tolerance,
+                Op::Add(a, b) => v(a) + v(b),
+                Op::Sub(a, b) => v(a) - v(b),
+                Op::Mul(a, b) => v(a) * v(b),
+                Op::Div(a, b) => v(a) / v(b),
+                Op::Neg(a) => -v(a),
+                Op::Sin(a) => v(a).sin(),
+                Op::Cos(a) => v(a).cos(),
+                Op::Abs(a) => v(a).abs(),
+                Op::Sqrt(a) => v(a).sqrt(),
+                Op::Cbrt(a) => v(a).cbrt(),
+                Op::Root(a, n) => v(a).powf(1.0 / *n as f64),
+            };
+            values.push(x);
+        }
+        match self.guards.iter().position(|g| {
+            let x = values[g.node.index()];
+            x.abs() <= values[g.threshold.index()] || x.is_nan()
+        }) {
+            Some(i) => Err(i),
+            None => Ok(()),
+        }
+    }
+}

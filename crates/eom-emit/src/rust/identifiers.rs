@@ -1,0 +1,363 @@
+//! Rust identifiers for the model's names, and the namespaces that keep
+//! them apart.
+//!
+//! A model name is `[A-Za-z][A-Za-z0-9_]*`, so it is already a Rust
+//! identifier unless it is a keyword (`fn`, `self`, `type`, `loop`): those
+//! get a trailing `_`. Case is kept (`A` stays `A`, the generated items
+//! allow `non_snake_case`), so `a` and `A` are two fields. Every identifier
+//! the generated code introduces goes through a [`Namespace`], which hands
+//! out a name once and suffixes a taken one (`sin_N` for sin N, then
+//! `sin_N_2` for a coordinate itself named `sin_N`); each namespace starts
+//! with the names the generated code uses itself (`p`, `q`, `Params`,
+//! `accelerations`, `None`…), so a model name can never shadow them, never
+//! turn a `let` into a pattern match against a constant, and never inject
+//! code: only identifier characters survive.
+//!
+//! Derived constants are named after their value (`C_over_A`,
+//! `A_minus_C_over_A`, `m_g_l_over_A`), from the presented shape.
+
+use std::collections::BTreeSet;
+
+use num_traits::Signed as _;
+
+use eom_cas::present::Shape;
+use eom_cas::Symbol;
+
+/// Rust's keywords in every edition, strict, reserved and weak.
+pub const KEYWORDS: &[&str] = &[
+    "as",
+    "async",
+    "await",
+    "break",
+    "const",
+    "continue",
+    "crate",
+    "dyn",
+    "else",
+    "enum",
+    "extern",
+    "false",
+    "fn",
+    "for",
+    "gen",
+    "if",
+    "impl",
+    "in",
+    "let",
+    "loop",
+    "match",
+    "mod",
+    "move",
+    "mut",
+    "pub",
+    "ref",
+    "return",
+    "self",
+    "Self",
+    "static",
+    "struct",
+    "super",
+    "trait",
+    "true",
+    "type",
+    "unsafe",
+    "use",
+    "where",
+    "while",
+    "abstract",
+    "become",
+    "box",
+    "do",
+    "final",
+    "macro",
+    "override",
+    "priv",
+    "typeof",
+    "unsized",
+    "virtual",
+    "yield",
+    "try",
+    "union",
+    "macro_rules",
+    "raw",
+    "safe",
+];
+
+/// Names of the prelude and of primitive types that a local must not
+/// take (a `let None = …` is a pattern, not a binding).
+pub const PRELUDE: &[&str] = &[
+    "None",
+    "Some",
+    "Ok",
+    "Err",
+    "Option",
+    "Result",
+    "Vec",
+    "String",
+    "Box",
+    "Default",
+    "Clone",
+    "Copy",
+    "Send",
+    "Sync",
+    "Sized",
+    "Drop",
+    "Fn",
+    "FnMut",
+    "FnOnce",
+    "Iterator",
+    "Into",
+    "From",
+    "ToString",
+    "Eq",
+    "PartialEq",
+    "Ord",
+    "PartialOrd",
+    "f64",
+    "f32",
+    "usize",
+    "bool",
+    "str",
+    "core",
+    "std",
+    "alloc",
+    "libm",
+];
+
+/// The items every generated module defines.
+pub const MODULE_ITEMS: &[&str] = &[
+    "N",
+    "COORDINATES",
+    "PARAMETERS",
+    "REACTIONS",
+    "FIRST_INTEGRALS",
+    "SINGULAR_FACTORS",
+    "SINGULAR_TOLERANCE",
+    "INITIAL_STATE",
+    "Parameters",
+    "Params",
+    "Singular",
+    "Energy",
+    "mass_matrix",
+    "forcing",
+    "determinant",
+    "accelerations",
+    "rhs",
+    "reactions",
+    "first_integrals",
+    "energy",
+];
+
+/// A model name as a Rust identifier: keywords get a trailing `_`, and
+/// anything but `[A-Za-z0-9_]` (which a checked model never has) becomes
+/// `_`; a leading digit gets an `n` in front.
+pub fn escape(name: &str) -> String {
+    let mut out: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
+        out.insert(0, 'n');
+    }
+    if out.chars().all(|c| c == '_') {
+        out.insert(0, 'x');
+    }
+    if KEYWORDS.contains(&out.as_str()) {
+        out.push('_');
+    }
+    out
+}
+
+/// A set of identifiers in one Rust namespace.
+#[derive(Clone, Debug, Default)]
+pub struct Namespace {
+    taken: BTreeSet<String>,
+}
+
+impl Namespace {
+    /// A namespace where the given names are already taken.
+    pub fn with_reserved<'a>(reserved: impl IntoIterator<Item = &'a str>) -> Namespace {
+        Namespace {
+            taken: reserved.into_iter().map(str::to_string).collect(),
+        }
+    }
+
+    /// A namespace for the locals of a generated function: the prelude,
+    /// the module's items and the given argument names are taken.
+    pub fn for_locals(arguments: &[&str]) -> Namespace {
+        Namespace::with_reserved(PRELUDE.iter().chain(MODULE_ITEMS).chain(arguments).copied())
+    }
+
+    /// `wanted` escaped, or with the first free suffix `_2`, `_3`, ….
+    pub fn claim(&mut self, wanted: &str) -> String {
+        let base = escape(wanted);
+        let mut candidate = base.clone();
+        let mut k = 2;
+        while self.taken.contains(&candidate) {
+            candidate = format!("{base}_{k}");
+            k += 1;
+        }
+        self.taken.insert(candidate.clone());
+        candidate
+    }
+
+    /// Whether a name is taken.
+    pub fn is_taken(&self, name: &str) -> bool {
+        self.taken.contains(name)
+    }
+}
+
+/// The identifier of a symbol's own value: `theta`, `phi_0` for an
+/// initial value, `phi_dot_0` for an initial rate.
+pub fn symbol_stem(s: &Symbol) -> String {
+    match s {
+        Symbol::Param(n) | Symbol::Unknown(n) => n.to_string(),
+        Symbol::Coord { name, order } => format!("{name}{}", "_dot".repeat(*order as usize)),
+        Symbol::Initial { name, order } => {
+            format!("{name}{}_0", "_dot".repeat(*order as usize))
+        }
+        Symbol::Time => "t".into(),
+        Symbol::Pi => "pi".into(),
+    }
+}
+
+/// The longest name made from a shape; longer ones are numbered instead.
+const LONGEST_NAME: usize = 40;
+
+/// A name that says what a constant is (`C_over_A`, `A_minus_C_over_A`),
+/// or `None` when the shape is too large for one.
+pub fn name_of_shape(shape: &Shape) -> Option<String> {
+    let name = spell(shape)?;
+    (name.len() <= LONGEST_NAME).then_some(name)
+}
+
+fn spell(shape: &Shape) -> Option<String> {
+    Some(match shape {
+        Shape::Number(r) => number_word(r),
+        Shape::Symbol(s) => symbol_stem(s),
+        Shape::Sum(terms) => {
+            let mut out = String::new();
+            for (i, t) in terms.iter().enumerate() {
+                match t {
+                    Shape::Neg(inner) => {
+                        out.push_str(if i == 0 { "minus_" } else { "_minus_" });
+                        out.push_str(&spell(inner)?);
+                    }
+                    t => {
+                        if i > 0 {
+                            out.push_str("_plus_");
+                        }
+                        out.push_str(&spell(t)?);
+                    }
+                }
+            }
+            out
+        }
+        Shape::Neg(inner) => format!("minus_{}", spell(inner)?),
+        Shape::Product(factors) => factors
+            .iter()
+            .map(spell)
+            .collect::<Option<Vec<_>>>()?
+            .join("_"),
+        Shape::Power(base, e) => match e {
+            2 => format!("{}_sq", spell(base)?),
+            3 => format!("{}_cubed", spell(base)?),
+            e if *e < 0 => format!("{}_pow_minus_{}", spell(base)?, e.abs()),
+            e => format!("{}_pow_{e}", spell(base)?),
+        },
+        Shape::Quotient(n, d) => format!("{}_over_{}", spell(n)?, spell(d)?),
+        Shape::Sin(a) => format!("sin_{}", spell(a)?),
+        Shape::Cos(a) => format!("cos_{}", spell(a)?),
+        Shape::Root(b, 2) => format!("sqrt_{}", spell(b)?),
+        Shape::Root(b, 3) => format!("cbrt_{}", spell(b)?),
+        Shape::Root(b, i) => format!("root_{i}_{}", spell(b)?),
+    })
+}
+
+/// A number as a word: `two`, `half`, `n12`, `n3_4ths`.
+fn number_word(r: &eom_cas::Rational) -> String {
+    const SMALL: [&str; 10] = [
+        "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine",
+    ];
+    if r.is_integer() {
+        let n = r.numer().to_string();
+        return match n.parse::<usize>().ok().and_then(|i| SMALL.get(i)) {
+            Some(word) => word.to_string(),
+            None => format!("n{n}"),
+        };
+    }
+    match (
+        r.numer().to_string().as_str(),
+        r.denom().to_string().as_str(),
+    ) {
+        ("1", "2") => "half".into(),
+        ("1", "3") => "third".into(),
+        ("1", "4") => "quarter".into(),
+        (n, d) => format!("n{n}_{d}ths"),
+    }
+}
+
+/// `"text"` as a Rust string literal.
+pub fn string_literal(text: &str) -> String {
+    format!("{text:?}")
+}
+
+/// A rational as an f64 literal of Rust: `2.0`, `0.5`, `1e-10`.
+pub fn float_literal(r: &eom_cas::Rational) -> String {
+    let x = eom_cas::rational_to_f64(r);
+    float_text(x)
+}
+
+/// An f64 as a Rust literal that reads back to the same value.
+pub fn float_text(x: f64) -> String {
+    if x.is_nan() {
+        return "f64::NAN".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 {
+            "f64::INFINITY"
+        } else {
+            "f64::NEG_INFINITY"
+        }
+        .into();
+    }
+    let text = format!("{x:?}");
+    if text.contains(['.', 'e']) {
+        text
+    } else {
+        format!("{text}.0")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keywords_are_escaped_and_claims_are_unique() {
+        assert_eq!(escape("fn"), "fn_");
+        assert_eq!(escape("self"), "self_");
+        assert_eq!(escape("theta"), "theta");
+        let mut ns = Namespace::for_locals(&["p", "q"]);
+        assert_eq!(ns.claim("sin_N"), "sin_N");
+        assert_eq!(ns.claim("sin_N"), "sin_N_2");
+        assert_eq!(ns.claim("p"), "p_2");
+        assert_eq!(ns.claim("None"), "None_2");
+        assert_eq!(ns.claim("a"), "a");
+        assert_eq!(ns.claim("A"), "A");
+    }
+
+    #[test]
+    fn float_literals_read_back() {
+        for x in [2.0, 0.5, 1e-10, 1.0 / 3.0, 9.81, 1e300, -4.0] {
+            assert_eq!(float_text(x).parse::<f64>().unwrap(), x);
+        }
+        assert_eq!(float_text(2.0), "2.0");
+    }
+}

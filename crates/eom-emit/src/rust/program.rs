@@ -1,0 +1,498 @@
+//! The solver program of a derivation: every function the generated module
+//! has, as a [`Tape`] over the state, and the constants its `Params`
+//! precomputes, as a tape over the parameters.
+//!
+//! This is the data both back ends read: [`super::rust_module`] prints it as
+//! Rust, and a simulator can evaluate the same tapes directly
+//! ([`Tape::evaluate`]). All the functions of one program share one pool
+//! of precomputed constants; each function's subexpressions are shared
+//! within it (one DAG per function, so each function stays straight-line
+//! code with no work it does not need).
+
+use num_traits::{One, Zero};
+
+use eom_cas::present::{Presenter, SymbolOrder};
+use eom_cas::{Expr, Rational, Symbol};
+use eom_mech::Derivation;
+
+use super::constants::{self, ConstantPool, Derived, StateInputs};
+use super::dag::{Dag, Guard, Leaf, Node, Op, Signed, Tape};
+use super::extract::{Denominator, Extractor};
+use super::identifiers;
+
+/// A parameter of the program: a model parameter, or an initial value the
+/// equations mention.
+#[derive(Clone, Debug)]
+pub struct Parameter {
+    /// Its symbol.
+    pub symbol: Symbol,
+    /// Its unit, when the model gives units.
+    pub unit: Option<String>,
+    /// Its default (from `values`, or `initial`), when given.
+    pub default: Option<Rational>,
+}
+
+/// A factor of a denominator whose vanishing makes a function fail.
+#[derive(Clone, Debug)]
+pub struct SingularFactor {
+    /// The factor.
+    pub factor: Expr,
+    /// It in the model's syntax (`sin(theta)`).
+    pub source: String,
+    /// The coordinate it depends on, when only one.
+    pub coordinate: Option<String>,
+}
+
+/// One function: its tape and, for each output, the equation it computes
+/// in the model's syntax.
+#[derive(Clone, Debug)]
+pub struct Function {
+    /// The computation.
+    pub tape: Tape,
+    /// `psi'' = …`, one per output.
+    pub equations: Vec<String>,
+    /// The nodes of q̈, when the function computes them first (the
+    /// reactions do), in coordinate order.
+    pub accelerations: Vec<Node>,
+}
+
+/// Everything the generated module computes.
+#[derive(Clone, Debug)]
+pub struct Program {
+    /// The model's title.
+    pub title: String,
+    /// The coordinates' names, in state order.
+    pub coordinates: Vec<String>,
+    /// The parameters, in declaration order (then initial values).
+    pub parameters: Vec<Parameter>,
+    /// The values `Params` precomputes.
+    pub derived: Vec<Derived>,
+    /// Computes the derived values from the parameters (its leaves are
+    /// [`Leaf::Parameter`]; output `i` is derived value `i`).
+    pub parameter_tape: Tape,
+    /// The derived values in the model's syntax.
+    pub derived_sources: Vec<String>,
+    /// A name for each derived value, from its value (`C_over_A`), to be
+    /// made unique.
+    pub derived_names: Vec<String>,
+    /// M(q), row by row.
+    pub mass_matrix: Function,
+    /// f(q, q̇).
+    pub forcing: Function,
+    /// det M.
+    pub determinant: Function,
+    /// q̈, `None` when M is singular everywhere.
+    pub accelerations: Option<Function>,
+    /// The unknowns' names.
+    pub reaction_names: Vec<String>,
+    /// The unknowns, with q̈ from the accelerations.
+    pub reactions: Option<Function>,
+    /// The first integrals.
+    pub first_integrals: Function,
+    /// T and V.
+    pub energy: Function,
+    /// The factors the guards check.
+    pub singular_factors: Vec<SingularFactor>,
+    /// The initial state [q, q̇].
+    pub initial_state: Vec<Rational>,
+}
+
+/// Builds the program of a derivation.
+pub fn program(d: &Derivation) -> Program {
+    let model = &d.model;
+    let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.clone()).collect();
+    let presenter = presenter_of(d);
+    let show = |e: &Expr| crate::source(&presenter.present(e).shape);
+    let parameters = parameters_of(d);
+    let symbols: Vec<Symbol> = parameters.iter().map(|p| p.symbol.clone()).collect();
+    let mut builder = Builder {
+        pool: ConstantPool::default(),
+        symbols: &symbols,
+        coordinates: &coordinates,
+        singular_factors: Vec::new(),
+        show: &show,
+    };
+    let solved = &d.solved;
+    let n = coordinates.len();
+    let entries: Vec<Expr> = solved.mass_matrix.iter().flatten().cloned().collect();
+    let mass_matrix = Function {
+        tape: builder.tape(&entries, false, None),
+        accelerations: Vec::new(),
+        equations: (0..n * n)
+            .map(|k| format!("M[{}][{}] = {}", k / n, k % n, show(&entries[k])))
+            .collect(),
+    };
+    let forcing = builder.function(&solved.forcing, &show, |i| format!("f[{i}]"));
+    let determinant = Function {
+        tape: builder.tape(std::slice::from_ref(&solved.determinant), false, None),
+        accelerations: Vec::new(),
+        equations: vec![format!("det M = {}", show(&solved.determinant))],
+    };
+    let acceleration_names: Vec<String> = coordinates.iter().map(|c| format!("{c}''")).collect();
+    let accelerations = solved.accelerations.as_ref().map(|acc| Function {
+        tape: builder.tape(acc, true, None),
+        accelerations: Vec::new(),
+        equations: acc
+            .iter()
+            .zip(&acceleration_names)
+            .map(|(e, name)| format!("{name} = {}", show(e)))
+            .collect(),
+    });
+    let reaction_names: Vec<String> = model.unknowns.iter().map(|u| u.name.clone()).collect();
+    let reactions = match (&d.reactions, &solved.accelerations) {
+        (Some(r), Some(acc)) => {
+            let values: Vec<Expr> = r.values.iter().map(|(_, v)| v.clone()).collect();
+            let (tape, accelerations) = builder.tape_with(&values, true, Some(acc));
+            Some(Function {
+                tape,
+                accelerations,
+                equations: r
+                    .values
+                    .iter()
+                    .map(|(u, v)| format!("{u} = {}", show(v)))
+                    .collect(),
+            })
+        }
+        _ => None,
+    };
+    let integrals: Vec<Expr> = d.integrals.iter().map(|i| i.expression.clone()).collect();
+    let first_integrals = builder.function(&integrals, &show, |i| format!("I{}", i + 1));
+    let energy_values = [d.energy.kinetic.clone(), d.energy.potential.clone()];
+    let energy = Function {
+        tape: builder.tape(&energy_values, false, None),
+        accelerations: Vec::new(),
+        equations: vec![
+            format!("T = {}", show(&energy_values[0])),
+            format!("V = {}", show(&energy_values[1])),
+        ],
+    };
+    let Builder {
+        mut pool,
+        singular_factors,
+        ..
+    } = builder;
+    let mut functions: Vec<&mut Function> = vec![];
+    let mut mass_matrix = mass_matrix;
+    let mut forcing = forcing;
+    let mut determinant = determinant;
+    let mut accelerations = accelerations;
+    let mut reactions = reactions;
+    let mut first_integrals = first_integrals;
+    let mut energy = energy;
+    functions.push(&mut mass_matrix);
+    functions.push(&mut forcing);
+    functions.push(&mut determinant);
+    if let Some(f) = accelerations.as_mut() {
+        functions.push(f);
+    }
+    if let Some(f) = reactions.as_mut() {
+        functions.push(f);
+    }
+    functions.push(&mut first_integrals);
+    functions.push(&mut energy);
+    prune_constants(&mut pool, &mut functions);
+    let derived = pool.values().to_vec();
+    let (dag, outputs) = constants::parameter_tape(&symbols, &derived);
+    let derived_sources = derived
+        .iter()
+        .map(|v| match v {
+            Derived::Constant(e) => show(e),
+            Derived::Threshold(cs) => {
+                let terms: Vec<String> = cs.iter().map(|c| format!("|{}|", show(c))).collect();
+                format!("tolerance*({})", terms.join(" + "))
+            }
+        })
+        .collect();
+    let derived_names = derived
+        .iter()
+        .map(|v| match v {
+            Derived::Constant(e) => identifiers::name_of_shape(&presenter.present(e).shape)
+                .unwrap_or_else(|| "k".into()),
+            Derived::Threshold(_) => "singular_threshold".into(),
+        })
+        .collect();
+    Program {
+        title: model.title.clone(),
+        derived_names,
+        initial_state: initial_state(d, &coordinates),
+        coordinates,
+        parameters,
+        derived,
+        parameter_tape: Tape {
+            dag,
+            outputs,
+            guards: Vec::new(),
+        },
+        derived_sources,
+        mass_matrix,
+        forcing,
+        determinant,
+        accelerations,
+        reaction_names,
+        reactions,
+        first_integrals,
+        energy,
+        singular_factors,
+    }
+}
+
+/// The reading presenter in the model's declaration order.
+fn presenter_of(d: &Derivation) -> Presenter {
+    let m = &d.model;
+    let names: Vec<&str> = m
+        .coordinates
+        .iter()
+        .chain(&m.parameters)
+        .chain(&m.unknowns)
+        .map(|x| x.name.as_str())
+        .collect();
+    Presenter::new(SymbolOrder::new(names))
+}
+
+/// The model's parameters, then the initial values any output mentions.
+fn parameters_of(d: &Derivation) -> Vec<Parameter> {
+    let m = &d.model;
+    let mut out: Vec<Parameter> = m
+        .parameters
+        .iter()
+        .map(|p| Parameter {
+            symbol: Symbol::param(&p.name),
+            unit: p.dimension.as_ref().map(|u| u.to_string()),
+            default: m
+                .values
+                .iter()
+                .find(|(n, _)| *n == p.name)
+                .map(|(_, v)| v.clone()),
+        })
+        .collect();
+    let s = &d.solved;
+    let mut mentioned: Vec<Symbol> = s
+        .mass_matrix
+        .iter()
+        .flatten()
+        .chain(&s.forcing)
+        .chain(std::iter::once(&s.determinant))
+        .chain(s.accelerations.iter().flatten())
+        .chain(
+            d.reactions
+                .iter()
+                .flat_map(|r| r.values.iter().map(|(_, v)| v)),
+        )
+        .chain(d.integrals.iter().map(|i| &i.expression))
+        .chain([&d.energy.kinetic, &d.energy.potential])
+        .flat_map(Expr::symbols)
+        .filter(|s| matches!(s, Symbol::Initial { .. }))
+        .collect();
+    mentioned.sort();
+    mentioned.dedup();
+    for s in mentioned {
+        let Symbol::Initial { name, order } = &s else {
+            continue;
+        };
+        let default = m
+            .initial
+            .iter()
+            .find(|(q, _)| *q == Symbol::coord(name, *order))
+            .map(|(_, v)| v.clone())
+            .unwrap_or_else(Rational::zero);
+        out.push(Parameter {
+            symbol: s.clone(),
+            unit: None,
+            default: Some(default),
+        });
+    }
+    out
+}
+
+fn initial_state(d: &Derivation, coordinates: &[String]) -> Vec<Rational> {
+    (0..2)
+        .flat_map(|order| {
+            coordinates.iter().map(move |c| {
+                d.model
+                    .initial
+                    .iter()
+                    .find(|(q, _)| *q == Symbol::coord(c, order))
+                    .map(|(_, v)| v.clone())
+                    .unwrap_or_else(Rational::zero)
+            })
+        })
+        .collect()
+}
+
+/// Drops the constants no function uses (trial builds leave some behind)
+/// and renumbers the rest.
+fn prune_constants(pool: &mut ConstantPool, functions: &mut [&mut Function]) {
+    let mut used = vec![false; pool.values().len()];
+    for f in functions.iter() {
+        let live = f.tape.live();
+        for (op, l) in f.tape.dag.ops().iter().zip(&live) {
+            if let (Op::Leaf(Leaf::Derived(i)), true) = (op, l) {
+                used[*i] = true;
+            }
+        }
+    }
+    let map = pool.retain(&used);
+    for f in functions.iter_mut() {
+        f.tape.dag.map_leaves(|l| match l {
+            // A dead leaf keeps an index that is never read.
+            Leaf::Derived(i) => Leaf::Derived(map[i].unwrap_or(0)),
+            other => other,
+        });
+    }
+}
+
+struct Builder<'a> {
+    pool: ConstantPool,
+    symbols: &'a [Symbol],
+    coordinates: &'a [String],
+    singular_factors: Vec<SingularFactor>,
+    show: &'a dyn Fn(&Expr) -> String,
+}
+
+impl Builder<'_> {
+    fn function(
+        &mut self,
+        values: &[Expr],
+        show: &dyn Fn(&Expr) -> String,
+        name: impl Fn(usize) -> String,
+    ) -> Function {
+        Function {
+            tape: self.tape(values, false, None),
+            accelerations: Vec::new(),
+            equations: values
+                .iter()
+                .enumerate()
+                .map(|(i, e)| format!("{} = {}", name(i), show(e)))
+                .collect(),
+        }
+    }
+
+    /// The tape of `values`; with `guarded`, every denominator that can
+    /// vanish is checked; with `accelerations`, those are computed first
+    /// (guarded) and q̈ is read from them.
+    fn tape(&mut self, values: &[Expr], guarded: bool, accelerations: Option<&[Expr]>) -> Tape {
+        self.tape_with(values, guarded, accelerations).0
+    }
+
+    /// [`Builder::tape`], with the nodes of q̈ when it computes them.
+    fn tape_with(
+        &mut self,
+        values: &[Expr],
+        guarded: bool,
+        accelerations: Option<&[Expr]>,
+    ) -> (Tape, Vec<Node>) {
+        let mut dag = Dag::new();
+        let mut guards = Vec::new();
+        let mut inputs = StateInputs {
+            parameters: self.symbols,
+            coordinates: self.coordinates,
+            pool: &mut self.pool,
+            accelerations: None,
+        };
+        let mut x = Extractor::new(&mut dag, &mut inputs);
+        let mut requests: Vec<Denominator> = Vec::new();
+        if let Some(acc) = accelerations {
+            let mut nodes = Vec::new();
+            for e in acc {
+                let (v, dens) = x.expr(e);
+                requests.extend(dens);
+                nodes.push(Signed::plus(x.dag.materialize(v)));
+            }
+            x.inputs.accelerations = Some(nodes);
+        }
+        let mut outputs = Vec::new();
+        for e in values {
+            let (v, dens) = x.expr(e);
+            if guarded {
+                requests.extend(dens);
+            }
+            outputs.push(x.dag.materialize(v));
+        }
+        let mut checked: Vec<(Node, Node, Expr)> = Vec::new();
+        for d in requests {
+            if checked.iter().any(|(n, _, _)| *n == d.node.node) {
+                continue;
+            }
+            let threshold = threshold(&mut x, &d);
+            checked.push((d.node.node, threshold, d.factor));
+        }
+        let acceleration_nodes: Vec<Node> = inputs
+            .accelerations
+            .iter()
+            .flatten()
+            .map(|s| s.node)
+            .collect();
+        for (node, threshold, factor) in checked {
+            let factor = self.factor_index(&factor);
+            guards.push(Guard {
+                node,
+                threshold,
+                factor,
+            });
+        }
+        let tape = Tape {
+            dag,
+            outputs,
+            guards,
+        };
+        (tape, acceleration_nodes)
+    }
+
+    fn factor_index(&mut self, factor: &Expr) -> usize {
+        if let Some(i) = self
+            .singular_factors
+            .iter()
+            .position(|f| f.factor.equals(factor) || f.factor.equals(&factor.neg()))
+        {
+            return i;
+        }
+        let coordinates: Vec<&String> = self
+            .coordinates
+            .iter()
+            .filter(|c| factor.mentions(&Symbol::coord(c, 0)))
+            .collect();
+        self.singular_factors.push(SingularFactor {
+            factor: factor.clone(),
+            source: (self.show)(factor),
+            coordinate: match coordinates.as_slice() {
+                [c] => Some((*c).clone()),
+                _ => None,
+            },
+        });
+        self.singular_factors.len() - 1
+    }
+}
+
+/// The node of `tolerance · scale` for a denominator: a precomputed
+/// constant when its monomials are bounded, else computed from the state.
+fn threshold(x: &mut Extractor<'_, StateInputs<'_>>, d: &Denominator) -> Node {
+    if d.terms
+        .iter()
+        .all(|(m, _)| constants::is_bounded(m.factors()))
+    {
+        let coefficients: Vec<Expr> = d
+            .terms
+            .iter()
+            .map(|(_, c)| constants::normalize_sign(c).0)
+            .collect();
+        if let [c] = coefficients.as_slice() {
+            if c.as_rational().is_some_and(|r| r.is_one()) {
+                return x.dag.add_op(Op::Tolerance);
+            }
+        }
+        let i = x.inputs.pool.intern(Derived::Threshold(coefficients));
+        return x.dag.leaf(Leaf::Derived(i));
+    }
+    let mut scale: Option<Node> = None;
+    for term in &d.terms {
+        let v: Signed = x.polynomial_terms(std::slice::from_ref(term));
+        let magnitude = x.dag.add_op(Op::Abs(v.node));
+        scale = Some(match scale {
+            None => magnitude,
+            Some(s) => x.dag.add_op(Op::Add(s, magnitude)),
+        });
+    }
+    let tolerance = x.dag.add_op(Op::Tolerance);
+    x.dag
+        .add_op(Op::Mul(tolerance, scale.expect("a denominator has a term")))
+}

@@ -1,0 +1,589 @@
+//! The generated Rust solver module: for every model it compiles with
+//! `-D warnings` (std, and no_std with libm), computes what the derivation
+//! says (against `Expr::eval`, to 1e-12, and bit for bit against the
+//! interpreted tape), survives hostile names, detects singular states; the
+//! heavy top's `rhs` costs at most 25 floating-point operations, counted in
+//! the generated text; the same input gives the same bytes.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+use eom_cas::{Expr, Symbol};
+use eom_emit::rust::{program, rust_module, Leaf, Program, RustOptions, Tape, SINGULAR_TOLERANCE};
+use eom_mech::Derivation;
+
+mod rust_support;
+use rust_support::{count_flops, Random};
+
+/// A model that uses names that are Rust keywords, names of the generated
+/// code (`q`, `N`, `None`, `Ok`) and names that differ by case or by an
+/// underscore only. The spin coordinate is `sin_q`, and `sin q` is the sine
+/// of the nutation coordinate `q`.
+const HOSTILE: &str = r#"model "Hostile names"
+referential 0 (x0, y0, z0)
+coordinates loop, q, sin_q
+parameters type, fn, x_1, x1, a, A, Self
+unknowns N, None, Ok
+frame f (e1, e2, z0) = rotate 0 by loop about z0
+frame b (e1, e3, z1) = rotate f by q about e1
+frame 1 (e4, e5, z1) = rotate b by sin_q about z1
+point O fixed in 0
+body 1 {
+  mass type
+  center G = O + x_1*x1*z1
+  inertia at O in 1 = diag(a, A, Self)
+}
+joint spherical at O between 0 and 1 reaction N*z0 + None*e1 + Ok*e2
+gravity fn along -z0
+equations moment at O on z0, e1, z1
+values type = 0.5, fn = 9.81, x_1 = 0.2, x1 = 0.2, a = 1.2e-3, A = 1e-3, Self = 4e-4
+initial q = 0.5, sin_q' = 150
+"#;
+
+fn derive(name: &str, text: &[u8]) -> Derivation {
+    let checked = eom_lang::load(name, text).unwrap_or_else(|d| panic!("{}", d.render()));
+    let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
+    eom_mech::derive(&model).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// Every model of `models/`, by file stem.
+fn models() -> &'static [(String, Derivation)] {
+    static MODELS: OnceLock<Vec<(String, Derivation)>> = OnceLock::new();
+    MODELS.get_or_init(|| {
+        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models");
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "eom"))
+            .collect();
+        paths.sort();
+        assert!(paths.len() >= 5, "{paths:?}");
+        paths
+            .iter()
+            .map(|p| {
+                let stem = p.file_stem().unwrap().to_string_lossy().to_string();
+                (
+                    stem,
+                    derive(&p.display().to_string(), &std::fs::read(p).unwrap()),
+                )
+            })
+            .collect()
+    })
+}
+
+fn heavy_top() -> &'static Derivation {
+    &models().iter().find(|(n, _)| n == "heavy_top").unwrap().1
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("rust_module")
+        .join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// `clippy-driver` when it runs (so clippy's default lints are checked
+/// too), else `rustc`.
+fn compiler() -> &'static str {
+    static COMPILER: OnceLock<&'static str> = OnceLock::new();
+    COMPILER.get_or_init(|| {
+        let ok = Command::new("clippy-driver")
+            .arg("-V")
+            .output()
+            .is_ok_and(|o| o.status.success());
+        if ok {
+            "clippy-driver"
+        } else {
+            "rustc"
+        }
+    })
+}
+
+fn run(cmd: &mut Command) -> Result<String, String> {
+    let out = cmd.output().map_err(|e| format!("{cmd:?}: {e}"))?;
+    if out.status.success() {
+        Ok(String::from_utf8_lossy(&out.stdout).to_string())
+    } else {
+        Err(format!(
+            "{cmd:?} failed:\n{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        ))
+    }
+}
+
+/// The libm crate from cargo's registry, compiled once into an rlib.
+fn libm() -> Option<&'static Path> {
+    static LIBM: OnceLock<Option<PathBuf>> = OnceLock::new();
+    LIBM.get_or_init(|| {
+        let home = std::env::var_os("CARGO_HOME")
+            .map(PathBuf::from)
+            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")))?;
+        let mut sources: Vec<PathBuf> = std::fs::read_dir(home.join("registry/src"))
+            .ok()?
+            .flatten()
+            .flat_map(|index| {
+                std::fs::read_dir(index.path())
+                    .into_iter()
+                    .flatten()
+                    .flatten()
+            })
+            .map(|e| e.path())
+            .filter(|p| {
+                p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with("libm-0.2."))
+            })
+            .collect();
+        sources.sort();
+        let source = sources.pop()?;
+        let out = scratch("libm");
+        run(Command::new("rustc")
+            .args([
+                "--edition",
+                "2021",
+                "--crate-type",
+                "rlib",
+                "--crate-name",
+                "libm",
+            ])
+            .args(["--cap-lints", "allow", "-C", "opt-level=1", "--out-dir"])
+            .arg(&out)
+            .arg(source.join("src/lib.rs")))
+        .ok()?;
+        Some(out.join("liblibm.rlib"))
+    })
+    .as_deref()
+}
+
+/// Compiles `module` as a library crate with `-D warnings`.
+fn compile_library(name: &str, module: &str, libm: Option<&Path>) -> Result<(), String> {
+    let dir = scratch(name);
+    std::fs::write(dir.join("model.rs"), module).unwrap();
+    let header = if libm.is_some() {
+        "//! A no_std crate with a generated module.\n#![no_std]\n"
+    } else {
+        "//! A crate with a generated module.\n"
+    };
+    std::fs::write(
+        dir.join("lib.rs"),
+        format!(
+            "{header}#![deny(missing_docs)]\n/// The generated module.\npub mod model {{\n    include!(\"model.rs\");\n}}\n"
+        ),
+    )
+    .unwrap();
+    let mut cmd = Command::new(compiler());
+    cmd.args(["--edition", "2021", "--crate-type", "lib", "-D", "warnings"])
+        .arg("--out-dir")
+        .arg(&dir)
+        .arg(dir.join("lib.rs"));
+    if let Some(rlib) = libm {
+        cmd.arg("--extern").arg(format!("libm={}", rlib.display()));
+    }
+    run(&mut cmd).map(|_| ())
+}
+
+#[test]
+fn every_model_compiles_without_warnings() {
+    let mut failures = Vec::new();
+    for (name, d) in models() {
+        let text = rust_module(d, &RustOptions::default());
+        if let Err(e) = compile_library(&format!("lib_{name}"), &text, None) {
+            failures.push(e);
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_model_compiles_in_no_std_with_libm() {
+    let Some(rlib) = libm() else {
+        eprintln!("libm 0.2 is not in cargo's registry: the no_std compile is skipped");
+        return;
+    };
+    let mut failures = Vec::new();
+    for (name, d) in models() {
+        let text = rust_module(d, &RustOptions { libm: true });
+        assert!(!text.contains(".sin_cos()") && !text.contains(".sqrt()"));
+        if let Err(e) = compile_library(&format!("libm_{name}"), &text, Some(rlib)) {
+            failures.push(e);
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// One evaluation point: parameter values, time, state.
+struct Point {
+    parameters: Vec<f64>,
+    t: f64,
+    state: Vec<f64>,
+}
+
+/// Random points away from singular states, plus one at θ = 0 for the
+/// coordinate a singular factor depends on.
+fn points(p: &Program, count: usize, seed: u64) -> Vec<Point> {
+    let mut random = Random::new(seed);
+    let n = p.coordinates.len();
+    let mut out: Vec<Point> = (0..count)
+        .map(|_| Point {
+            parameters: p
+                .parameters
+                .iter()
+                .map(|_| random.between(0.5, 2.0))
+                .collect(),
+            t: random.between(0.0, 3.0),
+            state: (0..2 * n)
+                .map(|i| {
+                    if i < n {
+                        random.between(0.3, 1.2) * if random.coin() { 1.0 } else { -1.0 }
+                    } else {
+                        random.between(-3.0, 3.0)
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    if let Some(c) = p.singular_factors.iter().find_map(|f| f.coordinate.clone()) {
+        let i = p.coordinates.iter().position(|x| *x == c).unwrap();
+        let mut singular = out[0].state.clone();
+        singular[i] = 0.0;
+        let angle = |s: f64| {
+            let mut v = singular.clone();
+            v[i] = s;
+            v
+        };
+        for s in [0.0, std::f64::consts::FRAC_PI_2] {
+            out.push(Point {
+                parameters: out[0].parameters.clone(),
+                t: out[0].t,
+                state: angle(s),
+            });
+        }
+    }
+    out
+}
+
+fn array(values: &[f64]) -> String {
+    let items: Vec<String> = values.iter().map(|x| format!("{x:?}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// A program that prints every function at every point, one line each:
+/// `label v1 v2 …`, or `label singular FACTOR HINT`.
+fn harness(points: &[Point]) -> String {
+    let mut main = String::from(
+        "#![allow(clippy::all)]\nmod model {\n    include!(\"model.rs\");\n}\nuse model::*;\n\n",
+    );
+    main.push_str("fn show(label: &str, values: &[f64]) {\n    let items: Vec<String> = values.iter().map(|x| format!(\"{x:?}\")).collect();\n    println!(\"{label} {}\", items.join(\" \"));\n}\n\n");
+    main.push_str("fn main() {\n");
+    for (k, pt) in points.iter().enumerate() {
+        let n = pt.state.len() / 2;
+        main.push_str(&format!(
+            "    {{\n        let p = Params::new(Parameters::from_values({}));\n        let t = {:?};\n        let state = {};\n        let q = {};\n        let qd = {};\n",
+            array(&pt.parameters),
+            pt.t,
+            array(&pt.state),
+            array(&pt.state[..n]),
+            array(&pt.state[n..]),
+        ));
+        main.push_str(&format!(
+            "        let m = mass_matrix(&p, t, &q, &qd);\n        show(\"{k} mass_matrix\", &m.concat());\n        show(\"{k} forcing\", &forcing(&p, t, &q, &qd));\n        show(\"{k} determinant\", &[determinant(&p, t, &q, &qd)]);\n        show(\"{k} first_integrals\", &first_integrals(&p, t, &q, &qd));\n        let e = energy(&p, t, &q, &qd);\n        show(\"{k} energy\", &[e.kinetic, e.potential]);\n        for (label, r) in [(\"accelerations\", accelerations(&p, t, &q, &qd).map(|a| a.to_vec())), (\"reactions\", reactions(&p, t, &q, &qd).map(|a| a.to_vec())), (\"rhs\", rhs(&p, t, &state).map(|a| a.to_vec()))] {{\n            match r {{\n                Ok(v) => show(&format!(\"{k} {{label}}\"), &v),\n                Err(s) => println!(\"{k} {{label}} singular {{}} {{:?}}\", s.factor, s.coordinate_hint),\n            }}\n        }}\n    }}\n"
+        ));
+    }
+    main.push_str("}\n");
+    main
+}
+
+/// Compiles and runs the harness; returns its lines.
+fn run_harness(name: &str, module: &str, points: &[Point]) -> Vec<String> {
+    let dir = scratch(name);
+    std::fs::write(dir.join("model.rs"), module).unwrap();
+    std::fs::write(dir.join("main.rs"), harness(points)).unwrap();
+    let binary = dir.join("harness");
+    run(Command::new("rustc")
+        .args(["--edition", "2021", "-o"])
+        .arg(&binary)
+        .arg(dir.join("main.rs")))
+    .unwrap_or_else(|e| panic!("{e}"));
+    run(&mut Command::new(&binary))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+/// The value of every symbol at a point.
+fn values_at<'a>(
+    p: &'a Program,
+    pt: &'a Point,
+    d: &'a Derivation,
+) -> impl Fn(&Symbol) -> Option<f64> + 'a {
+    let n = p.coordinates.len();
+    move |s: &Symbol| {
+        if let Some(i) = p.parameters.iter().position(|x| x.symbol == *s) {
+            return Some(pt.parameters[i]);
+        }
+        match s {
+            Symbol::Time => Some(pt.t),
+            Symbol::Coord { name, order } => {
+                let i = p.coordinates.iter().position(|c| **c == **name)?;
+                match order {
+                    0 => Some(pt.state[i]),
+                    1 => Some(pt.state[n + i]),
+                    2 => {
+                        let acc = d.solved.accelerations.as_ref()?;
+                        acc[i].eval(&values_at(p, pt, d)).ok()
+                    }
+                    _ => None,
+                }
+            }
+            _ => None,
+        }
+    }
+}
+
+/// Σ|terms| of the numerator over |denominator|: the size rounding errors
+/// are relative to.
+fn magnitude(e: &Expr, value: &dyn Fn(&Symbol) -> Option<f64>) -> f64 {
+    let mut sum = 0.0;
+    for t in e.numerator().terms() {
+        let term = Expr::from_poly(eom_cas::Poly::from_terms(vec![t.clone()]));
+        sum += term.eval(value).unwrap().abs();
+    }
+    let mut den = 1.0;
+    for (f, k) in e.denominator() {
+        den *= Expr::from_poly(f.clone())
+            .eval(value)
+            .unwrap()
+            .powi(*k as i32);
+    }
+    sum / den.abs()
+}
+
+/// The tape evaluated by the interpreter at a point.
+fn interpret(p: &Program, tape: &Tape, pt: &Point) -> Result<Vec<f64>, usize> {
+    let mut scratch = Vec::new();
+    let raw = |l: Leaf| match l {
+        Leaf::Parameter(i) => pt.parameters[i],
+        other => panic!("{other:?} in the parameter tape"),
+    };
+    p.parameter_tape
+        .evaluate(&raw, SINGULAR_TOLERANCE, &mut scratch)
+        .unwrap();
+    let derived: Vec<f64> = p
+        .parameter_tape
+        .outputs
+        .iter()
+        .map(|o| scratch[o.index()])
+        .collect();
+    let n = p.coordinates.len();
+    let leaf = |l: Leaf| match l {
+        Leaf::Parameter(i) => pt.parameters[i],
+        Leaf::Derived(i) => derived[i],
+        Leaf::Coordinate(i) => pt.state[i],
+        Leaf::Rate(i) => pt.state[n + i],
+        Leaf::Time => pt.t,
+    };
+    let mut values = Vec::new();
+    tape.evaluate(&leaf, SINGULAR_TOLERANCE, &mut values)?;
+    Ok(tape.outputs.iter().map(|o| values[o.index()]).collect())
+}
+
+/// Checks one model's generated code against the symbolic derivation and
+/// the interpreter; returns the failures.
+fn check_against_derivation(name: &str, d: &Derivation) -> Vec<String> {
+    let p = program(d);
+    let module = rust_module(d, &RustOptions::default());
+    let pts = points(&p, 12, 0x5eed ^ name.len() as u64);
+    let lines = run_harness(&format!("harness_{name}"), &module, &pts);
+    let mut failures = Vec::new();
+    let s = &d.solved;
+    for (k, pt) in pts.iter().enumerate() {
+        let value = values_at(&p, pt, d);
+        let got = |label: &str| -> Option<Vec<String>> {
+            let prefix = format!("{k} {label}");
+            lines
+                .iter()
+                .find(|l| {
+                    l.split_once(' ').is_some_and(|(a, b)| {
+                        a == k.to_string() && b.split(' ').next() == Some(label)
+                    })
+                })
+                .map(|l| {
+                    l[prefix.len()..]
+                        .split_whitespace()
+                        .map(str::to_string)
+                        .collect()
+                })
+        };
+        let numbers = |label: &str| -> Option<Vec<f64>> {
+            let words = got(label)?;
+            (words.first().map(String::as_str) != Some("singular"))
+                .then(|| words.iter().map(|w| w.parse().unwrap()).collect())
+        };
+        let singular = s
+            .singularities
+            .iter()
+            .any(|f| f.factor.eval(&value).unwrap().abs() < 1e-9);
+        let mut compare = |label: &str, exprs: &[Expr], tape: Option<&Tape>| {
+            let Some(values) = numbers(label) else {
+                if !singular {
+                    failures.push(format!(
+                        "{name} point {k}: {label} failed: {:?}",
+                        got(label)
+                    ));
+                }
+                return;
+            };
+            assert_eq!(values.len(), exprs.len(), "{name} {label}");
+            for (i, (v, e)) in values.iter().zip(exprs).enumerate() {
+                let want = e.eval(&value).unwrap();
+                let scale = magnitude(e, &value).max(1e-300);
+                if (v - want).abs() > 1e-12 * scale {
+                    failures.push(format!(
+                        "{name} point {k}: {label}[{i}] = {v:e}, symbolic {want:e} (scale {scale:e})"
+                    ));
+                }
+            }
+            if let Some(tape) = tape {
+                match interpret(&p, tape, pt) {
+                    Ok(interpreted) if interpreted == values => {}
+                    other => failures.push(format!(
+                        "{name} point {k}: {label}: compiled {values:?}, interpreted {other:?}"
+                    )),
+                }
+            }
+        };
+        let entries: Vec<Expr> = s.mass_matrix.iter().flatten().cloned().collect();
+        compare("mass_matrix", &entries, Some(&p.mass_matrix.tape));
+        compare("forcing", &s.forcing, Some(&p.forcing.tape));
+        compare(
+            "determinant",
+            std::slice::from_ref(&s.determinant),
+            Some(&p.determinant.tape),
+        );
+        let integrals: Vec<Expr> = d.integrals.iter().map(|i| i.expression.clone()).collect();
+        compare("first_integrals", &integrals, Some(&p.first_integrals.tape));
+        compare(
+            "energy",
+            &[d.energy.kinetic.clone(), d.energy.potential.clone()],
+            Some(&p.energy.tape),
+        );
+        if singular {
+            for label in ["accelerations", "reactions", "rhs"] {
+                let words = got(label).unwrap_or_default();
+                let expected = if label == "reactions" && d.reactions.is_none() {
+                    "".to_string()
+                } else {
+                    "singular".to_string()
+                };
+                if words.first().cloned().unwrap_or_default() != expected {
+                    failures.push(format!(
+                        "{name} point {k}: {label} at a singular state: {words:?}"
+                    ));
+                }
+            }
+            continue;
+        }
+        let acc = s.accelerations.as_ref().unwrap();
+        compare(
+            "accelerations",
+            acc,
+            p.accelerations.as_ref().map(|f| &f.tape),
+        );
+        if let Some(r) = &d.reactions {
+            let values: Vec<Expr> = r.values.iter().map(|(_, v)| v.clone()).collect();
+            compare("reactions", &values, p.reactions.as_ref().map(|f| &f.tape));
+        }
+        let n = p.coordinates.len();
+        let rates: Vec<Expr> = d
+            .model
+            .coordinates
+            .iter()
+            .map(|c| Expr::coord(&c.name, 1))
+            .chain(acc.iter().cloned())
+            .collect();
+        assert_eq!(rates.len(), 2 * n);
+        compare("rhs", &rates, None);
+    }
+    failures
+}
+
+#[test]
+fn every_model_computes_what_the_derivation_says() {
+    let mut failures = Vec::new();
+    for (name, d) in models() {
+        failures.extend(check_against_derivation(name, d));
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
+fn hostile_names_compile_and_compute_correctly() {
+    let d = derive("hostile.eom", HOSTILE.as_bytes());
+    let text = rust_module(&d, &RustOptions::default());
+    for wanted in [
+        "pub type_: f64",
+        "pub fn_: f64",
+        "pub x_1: f64",
+        "pub x1: f64",
+        "pub a: f64",
+        "pub A: f64",
+        "pub Self_: f64",
+        "let loop_dot = qd[0];",
+        "let q_2 = q[1];",
+        "let sin_q = q[2];",
+        "let (sin_q_2, cos_q_2) = q_2.sin_cos();",
+        "let (sin_sin_q, cos_sin_q) = sin_q.sin_cos();",
+    ] {
+        assert!(text.contains(wanted), "no `{wanted}` in\n{text}");
+    }
+    compile_library("lib_hostile", &text, None).unwrap_or_else(|e| panic!("{e}"));
+    if let Some(rlib) = libm() {
+        let text = rust_module(&d, &RustOptions { libm: true });
+        compile_library("libm_hostile", &text, Some(rlib)).unwrap_or_else(|e| panic!("{e}"));
+    }
+    let failures = check_against_derivation("hostile", &d);
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
+fn the_heavy_tops_rhs_costs_at_most_25_flops() {
+    let d = heavy_top();
+    let text = rust_module(d, &RustOptions::default());
+    let counted = count_flops(&text, "rhs");
+    let p = program(d);
+    let tape_flops = p.accelerations.as_ref().unwrap().tape.flops();
+    println!("heavy top rhs: {counted} flops in the text, {tape_flops} in the tape");
+    assert_eq!(counted, tape_flops, "the text and the tape disagree");
+    assert!(counted <= 25, "{counted} flops");
+    let sin_cos = text
+        .split("pub fn accelerations")
+        .nth(1)
+        .unwrap()
+        .split("\n}\n")
+        .next()
+        .unwrap();
+    assert_eq!(sin_cos.matches(".sin_cos()").count(), 1, "{sin_cos}");
+    assert!(!sin_cos.contains(".sin()") && !sin_cos.contains(".cos()"));
+}
+
+#[test]
+fn the_output_is_byte_identical() {
+    for (name, d) in models() {
+        for libm in [false, true] {
+            let options = RustOptions { libm };
+            let first = rust_module(d, &options);
+            let again = rust_module(d, &options);
+            let d2 = d.clone();
+            let other_thread = std::thread::spawn(move || rust_module(&d2, &options))
+                .join()
+                .unwrap();
+            assert!(
+                first == again && first == other_thread,
+                "{name}: output differs"
+            );
+        }
+    }
+}

@@ -98,6 +98,7 @@ mod resolve;
 pub mod rotations;
 mod scope;
 pub mod source;
+mod standalone;
 pub mod syntax;
 mod tree_builder;
 pub mod units;
@@ -109,6 +110,7 @@ pub use diagnostic::{Diagnostic, Diagnostics, ErrorCode};
 pub use grammar::KEYWORDS;
 pub use model::Model;
 pub use source::{LineColumn, LineStarts, SourceFile, Span};
+pub use standalone::parse_expression;
 pub use syntax::SyntaxTree;
 
 /// The name a model is reported under when it has no file name.

@@ -77,7 +77,7 @@ impl FrameTree {
         self.by_name.get(name).copied()
     }
 
-    fn push(&mut self, frame: TreeFrame) -> FrameId {
+    pub(crate) fn push(&mut self, frame: TreeFrame) -> FrameId {
         let id = FrameId(self.frames.len());
         self.by_name.insert(frame.name.clone(), id);
         self.frames.push(frame);

@@ -38,6 +38,16 @@ pub(crate) fn build_statements(file: Pair<'_, Rule>) -> Result<Vec<Statement>, V
     }
 }
 
+/// Builds one expression parsed with the `expr` rule (a standalone
+/// expression), or the errors found on the way.
+pub(crate) fn build_expression(expr: Pair<'_, Rule>) -> Result<Expr, Vec<Diagnostic>> {
+    let mut builder = Builder { errors: Vec::new() };
+    match builder.expr(expr) {
+        Some(e) if builder.errors.is_empty() => Ok(e),
+        _ => Err(builder.errors),
+    }
+}
+
 /// Children that carry meaning: keywords and punctuation are dropped.
 fn significant<'i>(pairs: Pairs<'i, Rule>) -> impl Iterator<Item = Pair<'i, Rule>> {
     pairs.filter(|p| !is_noise(p.as_rule()))

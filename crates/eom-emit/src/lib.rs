@@ -25,14 +25,23 @@
 //! ```
 #![warn(missing_docs)]
 
+mod document_json;
+mod document_latex;
+mod document_text;
+mod formula;
 pub mod latex;
 pub mod names;
+mod outline;
+mod outline_motion;
 mod reading;
-pub mod rust;
 pub mod source;
 pub mod text;
 
+pub use document_json::json_document;
+pub use document_latex::latex_document;
+pub use document_text::text_document;
 pub use eom_cas::present::Shape;
 pub use latex::{latex, latex_symbol, latex_unit_vector, KATEX_COMPATIBILITY_MACROS};
+pub use outline::{Section, UnknownSection};
 pub use source::source;
 pub use text::{text, text_symbol, text_unit_vector, wrap};

@@ -1,0 +1,316 @@
+//! The formulas of a derivation document, before any notation: a small
+//! tree ([`Math`]) that says *what* is written (a named vector, a screw, a
+//! relation, a boxed result) and that the text and LaTeX documents each
+//! lay out in their own way.
+//!
+//! [`Notation`] builds the leaves from a derivation's expressions: every
+//! scalar presented by `eom_cas`'s presenter in the model's reading order
+//! (coordinates, parameters, unknowns), every vector with its common factor
+//! pulled out when each component is then a single term.
+
+use eom_cas::present::{Presenter, Shape, SymbolOrder};
+use eom_cas::{Expr, Symbol};
+use eom_frames::{FrameId, FrameTree, UnitVector, Vector};
+use eom_mech::Derivation;
+
+/// A vector as it prints: an optional common factor and its terms, each a
+/// coefficient and the name of its unit vector. No term is the zero vector.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct VectorForm {
+    /// The factor pulled out, `l` in `l(ψ̇ sin θ û − θ̇ ŵ)`.
+    pub factor: Option<Shape>,
+    /// `(coefficient, unit vector name)`, in the vector's term order.
+    pub terms: Vec<(Shape, String)>,
+}
+
+/// The quantities a document names rather than writes out.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Named {
+    /// The angular velocity of a frame relative to the referential,
+    /// `ω_{a/0}`.
+    FrameAngularVelocity { frame: String, referential: String },
+    /// The body's angular velocity, `ω`.
+    AngularVelocity,
+    /// The body's angular acceleration, `α`.
+    AngularAcceleration,
+    /// The velocity of a point, `v_G`.
+    Velocity(String),
+    /// The acceleration of a point, `a_G`.
+    Acceleration(String),
+    /// The angular momentum about a point, `H_O`.
+    AngularMomentum(String),
+    /// The dynamic moment about a point, `D_O`.
+    DynamicMoment(String),
+    /// The moment of the actions about a point, `M_O`.
+    ActionMoment(String),
+    /// The resultant of the actions, `R`.
+    ActionResultant,
+    /// The inertia operator about a point, `I_O`.
+    Inertia(String),
+    /// A screw of the body: which one, the body and the referential.
+    Screw {
+        kind: ScrewKind,
+        body: String,
+        referential: String,
+    },
+    /// Kinetic energy `T`.
+    KineticEnergy,
+    /// Potential energy `V`.
+    PotentialEnergy,
+    /// The mass matrix `M`.
+    MassMatrix,
+    /// The forcing `f`.
+    Forcing,
+    /// The determinant of the mass matrix, `det M`.
+    Determinant,
+    /// A vector written by its letter alone, bold (`X` in `H_O·X`).
+    Vector(String),
+}
+
+/// The four screws of the exam.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum ScrewKind {
+    /// `{𝒱}`.
+    Kinematic,
+    /// `{ℋ}`.
+    Kinetic,
+    /// `{𝒟}`.
+    Dynamic,
+    /// `{𝒜}`.
+    Action,
+}
+
+/// A relation between two sides.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Relation {
+    /// `=`.
+    Equal,
+    /// `≈`.
+    Approximately,
+    /// `≠`.
+    NotEqual,
+    /// `≥`.
+    AtLeast,
+}
+
+/// What a formula writes.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Math {
+    /// A presented scalar.
+    Scalar(Shape),
+    /// A presented vector.
+    Vector(VectorForm),
+    /// A named quantity.
+    Name(Named),
+    /// A unit vector, by name.
+    UnitVector(String),
+    /// `dX/dt` of a name or unit vector.
+    Rate(Box<Math>),
+    /// `d/dt(X)` of an expression.
+    RateOf(Box<Math>),
+    /// `a·b`.
+    Dot(Box<Math>, Box<Math>),
+    /// `a × b`.
+    Cross(Box<Math>, Box<Math>),
+    /// Factors written side by side: `m v_G`, `I_O(ω)` is [`Math::Apply`].
+    Juxtapose(Vec<Math>),
+    /// An operator applied to an argument: `I_O(ω)`.
+    Apply(Box<Math>, Box<Math>),
+    /// `a − b`, where `b` is parenthesized when it is a sum.
+    Difference(Box<Math>, Box<Math>),
+    /// Terms added: `a + b` (screws of the loads).
+    Sum(Vec<Math>),
+    /// A chain `a = b = c`: the first side, then each relation and side.
+    Chain(Box<Math>, Vec<(Relation, Math)>),
+    /// The constant of a first integral (`Cst`, `const`).
+    Constant,
+    /// A matrix on the basis of a frame (`[…]_b`), or plain.
+    Matrix {
+        rows: Vec<Vec<Shape>>,
+        basis: Option<String>,
+    },
+    /// Items separated by commas (`θ = 0, π`).
+    List(Vec<Math>),
+    /// Items in parentheses (`(û, ŵ, ẑ₁)`).
+    Tuple(Vec<Math>),
+    /// Results side by side, set well apart (`φ̇ = φ̇₀,  θ = θ₀`).
+    Facts(Vec<Math>),
+    /// `head: body` (`sin θ = 0: θ = 0, π`).
+    Labeled(Box<Math>, Box<Math>),
+    /// A rotation chain: bases and the rotation (angle, axis) between each
+    /// two.
+    Rotations {
+        bases: Vec<[String; 3]>,
+        steps: Vec<(Shape, String)>,
+    },
+    /// Equations stacked and aligned on their relation.
+    System(Vec<Math>),
+}
+
+impl Math {
+    /// `self = other`.
+    pub fn equals(self, other: Math) -> Math {
+        self.related(Relation::Equal, other)
+    }
+
+    /// Appends `relation other` to a chain (or starts one).
+    pub fn related(self, relation: Relation, other: Math) -> Math {
+        match self {
+            Math::Chain(first, mut rest) => {
+                rest.push((relation, other));
+                Math::Chain(first, rest)
+            }
+            first => Math::Chain(Box::new(first), vec![(relation, other)]),
+        }
+    }
+
+    /// A name as a formula.
+    pub fn name(n: Named) -> Math {
+        Math::Name(n)
+    }
+
+    /// `dX/dt`.
+    pub fn rate(self) -> Math {
+        Math::Rate(Box::new(self))
+    }
+
+    /// `a·b`.
+    pub fn dot(self, other: Math) -> Math {
+        Math::Dot(Box::new(self), Box::new(other))
+    }
+
+    /// A symbol such as ψ̈ or θ₀.
+    pub fn symbol(s: Symbol) -> Math {
+        Math::Scalar(Shape::Symbol(s))
+    }
+
+    /// The number 0.
+    pub fn zero() -> Math {
+        Math::Scalar(Shape::int(0))
+    }
+}
+
+/// The presenter and the names of one derivation.
+pub(crate) struct Notation<'d> {
+    presenter: Presenter,
+    /// The derivation whose expressions are presented.
+    pub derivation: &'d Derivation,
+}
+
+impl<'d> Notation<'d> {
+    /// The notation of a derivation: its model's names in reading order.
+    pub fn new(derivation: &'d Derivation) -> Notation<'d> {
+        let model = &derivation.model;
+        let names = model
+            .coordinates
+            .iter()
+            .chain(&model.parameters)
+            .chain(&model.unknowns)
+            .map(|d| d.name.as_str());
+        Notation {
+            presenter: Presenter::new(SymbolOrder::new(names)),
+            derivation,
+        }
+    }
+
+    /// The frame tree.
+    pub fn tree(&self) -> &'d FrameTree {
+        &self.derivation.model.tree
+    }
+
+    /// The presented shape of a scalar.
+    pub fn shape(&self, e: &Expr) -> Shape {
+        self.presenter.present(e).shape
+    }
+
+    /// A scalar as a formula.
+    pub fn scalar(&self, e: &Expr) -> Math {
+        Math::Scalar(self.shape(e))
+    }
+
+    /// The name of a unit vector.
+    pub fn unit_name(&self, e: UnitVector) -> String {
+        self.tree().unit_vector_name(e).to_string()
+    }
+
+    /// The name of a frame.
+    pub fn frame_name(&self, f: FrameId) -> String {
+        self.tree().frame_name(f).to_string()
+    }
+
+    /// The names of a frame's unit vectors.
+    pub fn basis_names(&self, f: FrameId) -> [String; 3] {
+        self.tree().basis(f).map(|e| self.unit_name(e))
+    }
+
+    /// A vector's printed form, its common factor pulled out when every
+    /// component then is a single term.
+    pub fn vector_form(&self, v: &Vector) -> VectorForm {
+        let coefficients: Vec<Expr> = v.terms().iter().map(|(_, c)| c.clone()).collect();
+        let (factor, rest) = self.presenter.common_factor(&coefficients);
+        let terms = v
+            .terms()
+            .iter()
+            .zip(&rest)
+            .map(|((e, _), c)| (self.shape(c), self.unit_name(*e)))
+            .collect();
+        VectorForm { factor, terms }
+    }
+
+    /// A vector's printed form with every coefficient as it is (for the
+    /// machine-readable terms).
+    pub fn vector_terms(&self, v: &Vector) -> Vec<(String, Shape)> {
+        v.terms()
+            .iter()
+            .map(|(e, c)| (self.unit_name(*e), self.shape(c)))
+            .collect()
+    }
+
+    /// A vector as a formula.
+    pub fn vector(&self, v: &Vector) -> Math {
+        Math::Vector(self.vector_form(v))
+    }
+
+    /// The body's frame name and the referential's.
+    pub fn body_and_referential(&self) -> (String, String) {
+        let tree = self.tree();
+        (
+            self.frame_name(self.derivation.model.body.frame),
+            self.frame_name(tree.referential()),
+        )
+    }
+
+    /// The name of one of the body's screws.
+    pub fn screw_name(&self, kind: ScrewKind) -> Math {
+        let (body, referential) = self.body_and_referential();
+        Math::Name(Named::Screw {
+            kind,
+            body,
+            referential,
+        })
+    }
+
+    /// The presented rows of a matrix.
+    pub fn matrix_rows<R: AsRef<[Expr]>>(&self, rows: &[R]) -> Vec<Vec<Shape>> {
+        rows.iter()
+            .map(|r| r.as_ref().iter().map(|e| self.shape(e)).collect())
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_chain_grows_at_its_end() {
+        let chain = Math::zero()
+            .equals(Math::Constant)
+            .related(Relation::AtLeast, Math::zero());
+        let Math::Chain(_, rest) = chain else {
+            panic!("a chain")
+        };
+        assert_eq!(rest.len(), 2);
+        assert_eq!(rest[1].0, Relation::AtLeast);
+    }
+}

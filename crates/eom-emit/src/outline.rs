@@ -1,0 +1,692 @@
+//! The derivation document before any notation: its [`Section`]s in the
+//! exam's order, each a list of parts with a heading, short sentences
+//! saying how each result was obtained, and formulas ([`Math`]).
+//!
+//! The text and LaTeX documents print the same outline; this module and
+//! [`crate::outline_motion`] decide what is shown and in which order, the
+//! printers only how. Questions 1 to 3 (kinematics, kinetics, actions) are
+//! here; the equations of motion and what follows them are in
+//! [`crate::outline_motion`].
+
+use std::fmt;
+use std::str::FromStr;
+
+use eom_frames::Vector;
+use eom_mech::screw::Screw;
+use eom_mech::Derivation;
+
+use crate::formula::{Math, Named, Notation, ScrewKind};
+use crate::outline_motion;
+
+/// A section of the derivation, as `eom derive --only SECTION` names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Section {
+    /// Rotation diagram, angular velocities, derivatives of the unit
+    /// vectors, kinematic screws, velocity and acceleration of the mass
+    /// center.
+    Kinematics,
+    /// Inertia operator, kinetic and dynamic screws.
+    Kinetics,
+    /// The action screw.
+    Actions,
+    /// The projected equations of motion.
+    Equations,
+    /// The first integrals.
+    Integrals,
+    /// The reaction components.
+    Reactions,
+    /// The approximations, their solutions, and the steady motions.
+    Approximations,
+    /// The solved form: mass matrix, forcing, accelerations, singular
+    /// configurations.
+    Solved,
+}
+
+impl Section {
+    /// Every section, in the exam's order.
+    pub const ALL: [Section; 8] = [
+        Section::Kinematics,
+        Section::Kinetics,
+        Section::Actions,
+        Section::Equations,
+        Section::Integrals,
+        Section::Reactions,
+        Section::Approximations,
+        Section::Solved,
+    ];
+
+    /// The name `--only` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Section::Kinematics => "kinematics",
+            Section::Kinetics => "kinetics",
+            Section::Actions => "actions",
+            Section::Equations => "equations",
+            Section::Integrals => "integrals",
+            Section::Reactions => "reactions",
+            Section::Approximations => "approximations",
+            Section::Solved => "solved",
+        }
+    }
+
+    /// The heading the documents print.
+    pub fn title(self) -> &'static str {
+        match self {
+            Section::Kinematics => "Kinematics",
+            Section::Kinetics => "Kinetics",
+            Section::Actions => "Actions",
+            Section::Equations => "Equations of motion",
+            Section::Integrals => "First integrals",
+            Section::Reactions => "Reactions",
+            Section::Approximations => "Approximations and steady motions",
+            Section::Solved => "Solved form",
+        }
+    }
+
+    /// Whether `only` selects this section (`None` selects them all).
+    pub fn is_selected(self, only: Option<Section>) -> bool {
+        only.map_or(true, |s| s == self)
+    }
+}
+
+impl fmt::Display for Section {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is not a section's.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownSection(pub String);
+
+impl fmt::Display for UnknownSection {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let names: Vec<&str> = Section::ALL.iter().map(|s| s.name()).collect();
+        write!(
+            f,
+            "unknown section `{}`: expected one of {}",
+            self.0,
+            names.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for UnknownSection {}
+
+impl FromStr for Section {
+    type Err = UnknownSection;
+
+    fn from_str(s: &str) -> Result<Section, UnknownSection> {
+        Section::ALL
+            .into_iter()
+            .find(|section| section.name() == s)
+            .ok_or_else(|| UnknownSection(s.to_string()))
+    }
+}
+
+/// A piece of prose: words, or a formula inline.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Inline {
+    /// Plain words.
+    Text(String),
+    /// A formula within the sentence.
+    Math(Math),
+}
+
+/// A displayed formula.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Formula {
+    /// What it writes.
+    pub math: Math,
+    /// Whether it is a final result (boxed in LaTeX).
+    pub boxed: bool,
+    /// Its equation number, `(2)`.
+    pub number: Option<usize>,
+}
+
+/// One side of a screw: what it is called and what it equals; a printer
+/// writes whichever it needs (the name alone, `m v_G`, when there is no
+/// value).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ScrewSide {
+    /// `ω`, `v_O`, `m a_G`.
+    pub name: Option<Math>,
+    /// The vector.
+    pub value: Option<Math>,
+}
+
+/// A screw at a point, possibly one load's.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ScrewRow {
+    /// The load it is (`gravity`), for a term of a sum.
+    pub label: Option<String>,
+    /// The point its moment is about.
+    pub point: String,
+    /// The resultant.
+    pub resultant: ScrewSide,
+    /// The moment.
+    pub moment: ScrewSide,
+}
+
+/// A displayed screw: `{𝒜} = {load} + {load} = {total}`.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ScrewDisplay {
+    /// `{𝒱_{1/0}}`.
+    pub name: Math,
+    /// The terms of a sum (the loads), empty for a single screw.
+    pub terms: Vec<ScrewRow>,
+    /// The screw.
+    pub total: ScrewRow,
+}
+
+/// A block of a part.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Block {
+    /// A sentence.
+    Prose(Vec<Inline>),
+    /// A displayed formula.
+    Formula(Formula),
+    /// A displayed screw.
+    Screw(Box<ScrewDisplay>),
+}
+
+impl Block {
+    /// Prose of words only.
+    pub fn text(words: impl Into<String>) -> Block {
+        Block::Prose(vec![Inline::Text(words.into())])
+    }
+
+    /// A formula that is not a final result.
+    pub fn formula(math: Math) -> Block {
+        Block::Formula(Formula {
+            math,
+            boxed: false,
+            number: None,
+        })
+    }
+
+    /// A final result.
+    pub fn result(math: Math, number: Option<usize>) -> Block {
+        Block::Formula(Formula {
+            math,
+            boxed: true,
+            number,
+        })
+    }
+}
+
+/// Builds prose from words and inline formulas: `prose!["text", math, …]`.
+macro_rules! prose {
+    ($($piece:expr),* $(,)?) => {
+        $crate::outline::Block::Prose(vec![$($crate::outline::Inline::from($piece)),*])
+    };
+}
+pub(crate) use prose;
+
+impl From<&str> for Inline {
+    fn from(s: &str) -> Inline {
+        Inline::Text(s.to_string())
+    }
+}
+
+impl From<String> for Inline {
+    fn from(s: String) -> Inline {
+        Inline::Text(s)
+    }
+}
+
+impl From<Math> for Inline {
+    fn from(m: Math) -> Inline {
+        Inline::Math(m)
+    }
+}
+
+/// A headed part of a section.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Part {
+    /// The heading.
+    pub heading: String,
+    /// What it shows.
+    pub blocks: Vec<Block>,
+}
+
+/// A section with its parts.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct SectionOutline {
+    /// Which section.
+    pub section: Section,
+    /// Its parts (empty parts are left out).
+    pub parts: Vec<Part>,
+}
+
+/// The whole document: the model's title and the selected sections.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Outline {
+    /// The model's title.
+    pub title: String,
+    /// The sections, in the exam's order.
+    pub sections: Vec<SectionOutline>,
+}
+
+/// The outline of a derivation, or of one of its sections.
+pub(crate) fn outline(d: &Derivation, only: Option<Section>) -> Outline {
+    let n = Notation::new(d);
+    let sections = Section::ALL
+        .into_iter()
+        .filter(|s| s.is_selected(only))
+        .map(|section| SectionOutline {
+            section,
+            parts: parts_of(&n, section)
+                .into_iter()
+                .filter(|p| !p.blocks.is_empty())
+                .collect(),
+        })
+        .collect();
+    Outline {
+        title: d.model.title.clone(),
+        sections,
+    }
+}
+
+fn parts_of(n: &Notation<'_>, section: Section) -> Vec<Part> {
+    match section {
+        Section::Kinematics => vec![
+            rotation_diagram(n),
+            angular_velocities(n),
+            unit_vector_derivatives(n),
+            kinematic_screws(n),
+            center_motion(n),
+        ],
+        Section::Kinetics => vec![inertia(n), kinetic_screw(n), dynamic_screw(n)],
+        Section::Actions => vec![action_screw(n)],
+        Section::Equations => vec![outline_motion::equations(n)],
+        Section::Integrals => vec![outline_motion::integrals(n)],
+        Section::Reactions => vec![outline_motion::reactions(n)],
+        Section::Approximations => outline_motion::approximations(n),
+        Section::Solved => vec![outline_motion::solved(n), outline_motion::checks(n)],
+    }
+}
+
+fn part(heading: &str, blocks: Vec<Block>) -> Part {
+    Part {
+        heading: heading.to_string(),
+        blocks,
+    }
+}
+
+/// The rotations, chained while each starts from the frame the previous
+/// one reached.
+fn rotation_diagram(n: &Notation<'_>) -> Part {
+    let steps = &n.derivation.kinematics.rotations;
+    let mut chains: Vec<Math> = Vec::new();
+    let mut bases: Vec<[String; 3]> = Vec::new();
+    let mut labels = Vec::new();
+    let mut last = None;
+    for step in steps {
+        if last != Some(step.parent) && !bases.is_empty() {
+            chains.push(Math::Rotations {
+                bases: std::mem::take(&mut bases),
+                steps: std::mem::take(&mut labels),
+            });
+        }
+        if bases.is_empty() {
+            bases.push(n.basis_names(step.parent));
+        }
+        bases.push(n.basis_names(step.frame));
+        labels.push((n.shape(&step.angle), n.unit_name(step.axis)));
+        last = Some(step.frame);
+    }
+    if !bases.is_empty() {
+        chains.push(Math::Rotations {
+            bases,
+            steps: labels,
+        });
+    }
+    let mut blocks = Vec::new();
+    if !chains.is_empty() {
+        blocks.push(Block::text(
+            "From the basis of the referential to the body's, one rotation about a shared unit vector at a time:",
+        ));
+        blocks.extend(chains.into_iter().map(Block::formula));
+    }
+    part("Rotation diagram", blocks)
+}
+
+fn angular_velocities(n: &Notation<'_>) -> Part {
+    let k = &n.derivation.kinematics;
+    let (_, referential) = n.body_and_referential();
+    let mut blocks = vec![Block::text(
+        "Each frame's angular velocity relative to the referential, its parent's plus the rate of its own rotation about its axis:",
+    )];
+    for (frame, omega) in &k.angular_velocities {
+        let name = Math::name(Named::FrameAngularVelocity {
+            frame: n.frame_name(*frame),
+            referential: referential.clone(),
+        });
+        blocks.push(Block::formula(name.equals(n.vector(omega))));
+    }
+    blocks.push(prose![
+        "The body's angular acceleration, ",
+        Math::name(Named::AngularAcceleration).equals(Math::name(Named::AngularVelocity).rate()),
+        ":",
+    ]);
+    blocks.push(Block::formula(
+        Math::name(Named::AngularAcceleration).equals(n.vector(&k.angular_acceleration)),
+    ));
+    part("Angular velocities", blocks)
+}
+
+/// `(ψ̇ ẑ₀ + θ̇ û) × ŵ`: the angular velocity of the frame a unit vector
+/// was born in, crossed with it.
+fn transport_of(n: &Notation<'_>, e: eom_frames::UnitVector) -> Option<Math> {
+    let born = n.tree().born_in(e);
+    let (_, omega) = n
+        .derivation
+        .kinematics
+        .angular_velocities
+        .iter()
+        .find(|(f, _)| *f == born)?;
+    Some(Math::Cross(
+        Box::new(n.vector(omega)),
+        Box::new(Math::UnitVector(n.unit_name(e))),
+    ))
+}
+
+fn unit_vector_derivatives(n: &Notation<'_>) -> Part {
+    let derivatives = &n.derivation.kinematics.unit_vector_derivatives;
+    if derivatives.is_empty() {
+        return part("Derivatives of the unit vectors", Vec::new());
+    }
+    let mut blocks = vec![Block::text(
+        "d/dt of the unit vectors through the angular velocity of their frame:",
+    )];
+    for (e, derivative) in derivatives {
+        let mut math = Math::UnitVector(n.unit_name(*e)).rate();
+        if let Some(cross) = transport_of(n, *e) {
+            math = math.equals(cross);
+        }
+        blocks.push(Block::formula(math.equals(n.vector(derivative))));
+    }
+    part("Derivatives of the unit vectors", blocks)
+}
+
+/// A screw whose two sides are named and valued.
+fn full_side(name: Math, value: Math) -> ScrewSide {
+    ScrewSide {
+        name: Some(name),
+        value: Some(value),
+    }
+}
+
+fn kinematic_screws(n: &Notation<'_>) -> Part {
+    let screws = &n.derivation.kinematics.kinematic_screws;
+    let mut blocks = Vec::new();
+    if !screws.is_empty() {
+        blocks.push(Block::text(
+            "The kinematic screw of the body, its angular velocity and the velocity of the point, at the moment point and at the mass center:",
+        ));
+    }
+    for screw in screws {
+        blocks.push(Block::Screw(Box::new(ScrewDisplay {
+            name: n.screw_name(ScrewKind::Kinematic),
+            terms: Vec::new(),
+            total: ScrewRow {
+                label: None,
+                point: screw.point.clone(),
+                resultant: full_side(
+                    Math::name(Named::AngularVelocity),
+                    n.vector(&screw.resultant),
+                ),
+                moment: full_side(
+                    Math::name(Named::Velocity(screw.point.clone())),
+                    n.vector(&screw.moment),
+                ),
+            },
+        })));
+    }
+    part("Kinematic screws", blocks)
+}
+
+fn center_motion(n: &Notation<'_>) -> Part {
+    let k = &n.derivation.kinematics;
+    let center = n.derivation.model.body.center.clone();
+    let blocks = vec![
+        prose![
+            "The velocity of the mass center, the time derivative of its position from a fixed point, and its acceleration, the derivative of ",
+            Math::name(Named::Velocity(center.clone())),
+            " kept in the mixed basis that differentiation produces:",
+        ],
+        Block::result(
+            Math::name(Named::Velocity(center.clone())).equals(n.vector(&k.center_velocity)),
+            None,
+        ),
+        Block::result(
+            Math::name(Named::Acceleration(center)).equals(n.vector(&k.center_acceleration)),
+            None,
+        ),
+    ];
+    part("Velocity and acceleration of the mass center", blocks)
+}
+
+/// "b (û, ŵ, ẑ₁)": a frame's name and its basis.
+pub(crate) fn basis_words(n: &Notation<'_>, frame: eom_frames::FrameId) -> Vec<Inline> {
+    let units = n.basis_names(frame).map(Math::UnitVector);
+    vec![
+        Inline::Text(format!("{} ", n.frame_name(frame))),
+        Inline::Math(Math::Tuple(units.into())),
+    ]
+}
+
+fn inertia(n: &Notation<'_>) -> Part {
+    let i = &n.derivation.kinetics.inertia;
+    let mut sentence = vec![Inline::Text(format!(
+        "The inertia operator about {} on the basis ",
+        i.at
+    ))];
+    sentence.extend(basis_words(n, i.frame));
+    if i.given_in != i.frame {
+        sentence.push(Inline::Text(format!(
+            ", moved there from the basis of {}, where it is given, since the rotations in between leave the given matrix unchanged",
+            n.frame_name(i.given_in)
+        )));
+    }
+    sentence.push(Inline::Text(":".into()));
+    let matrix = Math::Matrix {
+        rows: n.matrix_rows(&i.matrix),
+        basis: Some(n.frame_name(i.frame)),
+    };
+    let blocks = vec![
+        Block::Prose(sentence),
+        Block::formula(Math::name(Named::Inertia(i.at.clone())).equals(matrix)),
+    ];
+    part("Inertia operator", blocks)
+}
+
+/// `m v_G`, `m a_G`: the mass times a named vector.
+fn mass_times(n: &Notation<'_>, vector: Named) -> Math {
+    let mass = n.scalar(&n.derivation.model.body.mass);
+    Math::Juxtapose(vec![mass, Math::name(vector)])
+}
+
+fn kinetic_screw(n: &Notation<'_>) -> Part {
+    let k = &n.derivation.kinetics;
+    let screw = &k.kinetic_screw;
+    let point = screw.point.clone();
+    let momentum = Math::name(Named::AngularMomentum(point.clone()));
+    let value = n.vector(&screw.moment);
+    let mut formula = momentum.clone();
+    let how = if k.inertia.at == point {
+        formula = formula.equals(Math::Apply(
+            Box::new(Math::name(Named::Inertia(point.clone()))),
+            Box::new(Math::name(Named::AngularVelocity)),
+        ));
+        "The angular momentum, the inertia operator applied to the angular velocity:".to_string()
+    } else {
+        let center = &n.derivation.model.body.center;
+        format!("The angular momentum about {point}, from that about the mass center {center}:")
+    };
+    let blocks = vec![
+        Block::text(how),
+        Block::formula(formula.equals(value.clone())),
+        Block::text("The kinetic screw of the body:"),
+        Block::Screw(Box::new(ScrewDisplay {
+            name: n.screw_name(ScrewKind::Kinetic),
+            terms: Vec::new(),
+            total: ScrewRow {
+                label: None,
+                point,
+                resultant: ScrewSide {
+                    name: Some(mass_times(
+                        n,
+                        Named::Velocity(n.derivation.model.body.center.clone()),
+                    )),
+                    value: None,
+                },
+                moment: full_side(momentum, value),
+            },
+        })),
+    ];
+    part("Kinetic screw", blocks)
+}
+
+/// The dynamic screw `{m a_G ; D}` at the screw's point.
+fn dynamic_row(n: &Notation<'_>, screw: &Screw) -> ScrewRow {
+    let center = n.derivation.model.body.center.clone();
+    ScrewRow {
+        label: None,
+        point: screw.point.clone(),
+        resultant: ScrewSide {
+            name: Some(mass_times(n, Named::Acceleration(center))),
+            value: None,
+        },
+        moment: full_side(
+            Math::name(Named::DynamicMoment(screw.point.clone())),
+            n.vector(&screw.moment),
+        ),
+    }
+}
+
+fn dynamic_screw(n: &Notation<'_>) -> Part {
+    let k = &n.derivation.kinetics;
+    let point = k.dynamic_screw.point.clone();
+    let mut blocks = Vec::new();
+    let mut formula = Math::name(Named::DynamicMoment(point.clone()));
+    if k.moment_is_derivative {
+        blocks.push(prose![
+            format!("At {point}, fixed or the mass center, the dynamic moment is "),
+            Math::name(Named::AngularMomentum(point.clone())).rate(),
+            ", each unit vector differentiated through its frame's angular velocity:",
+        ]);
+        formula = formula.equals(Math::name(Named::AngularMomentum(point.clone())).rate());
+    } else {
+        blocks.push(Block::text(format!(
+            "The dynamic moment about {point}, from that about the mass center:"
+        )));
+    }
+    blocks.push(Block::formula(
+        formula.equals(n.vector(&k.dynamic_screw.moment)),
+    ));
+    blocks.push(Block::text("The dynamic screw of the body:"));
+    blocks.push(Block::Screw(Box::new(ScrewDisplay {
+        name: n.screw_name(ScrewKind::Dynamic),
+        terms: Vec::new(),
+        total: dynamic_row(n, &k.dynamic_screw),
+    })));
+    let at_center = &k.dynamic_screw_at_center;
+    if at_center.point != point {
+        blocks.push(Block::text(format!(
+            "Transported to the mass center {}:",
+            at_center.point
+        )));
+        blocks.push(Block::formula(
+            Math::name(Named::DynamicMoment(at_center.point.clone()))
+                .equals(n.vector(&at_center.moment)),
+        ));
+        blocks.push(Block::Screw(Box::new(ScrewDisplay {
+            name: n.screw_name(ScrewKind::Dynamic),
+            terms: Vec::new(),
+            total: dynamic_row(n, at_center),
+        })));
+    }
+    part("Dynamic screw", blocks)
+}
+
+fn vector_side(n: &Notation<'_>, name: Option<Math>, v: &Vector) -> ScrewSide {
+    ScrewSide {
+        name,
+        value: Some(n.vector(v)),
+    }
+}
+
+fn action_screw(n: &Notation<'_>) -> Part {
+    let d = n.derivation;
+    let total = &d.action_screw;
+    let terms: Vec<ScrewRow> = d
+        .actions
+        .iter()
+        .map(|a| ScrewRow {
+            label: Some(a.label.clone()),
+            point: a.screw.point.clone(),
+            resultant: vector_side(n, None, &a.screw.resultant),
+            moment: vector_side(n, None, &a.screw.moment),
+        })
+        .collect();
+    let mut blocks = Vec::new();
+    let labels: Vec<&str> = d.actions.iter().map(|a| a.label.as_str()).collect();
+    blocks.push(Block::text(if labels.is_empty() {
+        format!(
+            "No load acts on the body: the action screw at {} is zero:",
+            total.point
+        )
+    } else {
+        format!(
+            "Each load ({}) as a screw at {}, and their sum:",
+            labels.join(", "),
+            total.point
+        )
+    }));
+    blocks.push(Block::Screw(Box::new(ScrewDisplay {
+        name: n.screw_name(ScrewKind::Action),
+        terms: if terms.len() > 1 { terms } else { Vec::new() },
+        total: ScrewRow {
+            label: None,
+            point: total.point.clone(),
+            resultant: vector_side(
+                n,
+                Some(Math::name(Named::ActionResultant)),
+                &total.resultant,
+            ),
+            moment: vector_side(
+                n,
+                Some(Math::name(Named::ActionMoment(total.point.clone()))),
+                &total.moment,
+            ),
+        },
+    })));
+    part("Action screw", blocks)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_section_reads_back_from_its_name() {
+        for s in Section::ALL {
+            assert_eq!(s.name().parse::<Section>(), Ok(s));
+            assert_eq!(s.to_string(), s.name());
+        }
+    }
+
+    #[test]
+    fn an_unknown_section_lists_the_names() {
+        let e = "dynamics".parse::<Section>().unwrap_err();
+        assert!(e.to_string().contains("kinematics, kinetics, actions"));
+    }
+
+    #[test]
+    fn no_selection_selects_every_section() {
+        assert!(Section::Solved.is_selected(None));
+        assert!(!Section::Solved.is_selected(Some(Section::Kinetics)));
+    }
+}

@@ -1,0 +1,457 @@
+//! The outline of questions 4 and 5 and of what follows them: the
+//! projected equations of motion (a projection that is a first integral
+//! written as the integral, as the exam's (1) and (3)), the first
+//! integrals, the reactions, the approximations and steady motions, the
+//! solved form and the cross-checks.
+//!
+//! Equation numbers run through the document: the projections first, then
+//! the reactions, as the exam numbers (1)–(6).
+
+use eom_cas::Expr;
+use eom_frames::UnitVector;
+use eom_mech::approximation::{ApproximateSystem, SteadyMotion};
+use eom_mech::integrals::{FirstIntegral, Origin};
+use eom_mech::model::Quantity;
+
+use crate::formula::{Math, Named, Notation, Relation};
+use crate::outline::{basis_words, prose, Block, Inline, Part};
+
+fn part(heading: impl Into<String>, blocks: Vec<Block>) -> Part {
+    Part {
+        heading: heading.into(),
+        blocks,
+    }
+}
+
+fn unit(n: &Notation<'_>, e: UnitVector) -> Math {
+    Math::UnitVector(n.unit_name(e))
+}
+
+/// The number of the equation projected on `axis`.
+fn equation_number(n: &Notation<'_>, axis: UnitVector) -> Option<usize> {
+    n.derivation
+        .equations
+        .iter()
+        .position(|e| e.axis == axis)
+        .map(|i| i + 1)
+}
+
+/// The first integral a projection gives, if it gives one.
+fn integral_of<'d>(n: &Notation<'d>, axis: UnitVector) -> Option<&'d FirstIntegral> {
+    n.derivation
+        .integrals
+        .iter()
+        .find(|i| i.origin == Origin::Projection(axis))
+}
+
+fn momentum(n: &Notation<'_>) -> Math {
+    Math::name(Named::AngularMomentum(n.derivation.point.clone()))
+}
+
+/// `H_O·X` projected and `M_O·X`, for the general statement.
+fn projection_rule(n: &Notation<'_>) -> Math {
+    let point = n.derivation.point.clone();
+    let x = || Math::name(Named::Vector("X".into()));
+    let actions = Math::name(Named::ActionMoment(point.clone())).dot(x());
+    if n.derivation.kinetics.moment_is_derivative {
+        let h = momentum(n);
+        Math::Difference(
+            Box::new(Math::RateOf(Box::new(h.clone().dot(x())))),
+            Box::new(x().rate().dot(h)),
+        )
+        .equals(actions)
+    } else {
+        Math::name(Named::DynamicMoment(point))
+            .dot(x())
+            .equals(actions)
+    }
+}
+
+/// The projected equations, in the exam's form.
+pub(crate) fn equations(n: &Notation<'_>) -> Part {
+    let d = n.derivation;
+    if d.equations.is_empty() {
+        return part("Projections of the moment equation", Vec::new());
+    }
+    let axes: Vec<Math> = d.equations.iter().map(|e| unit(n, e.axis)).collect();
+    let mut blocks = vec![
+        prose![
+            format!(
+                "The FTD, dynamic screw = action screw, resolved at {}: its moment projected on ",
+                d.point
+            ),
+            Math::name(Named::Vector("X".into())).equals(Math::List(axes)),
+            " gives one equation per coordinate, free of the reactions,",
+        ],
+        Block::formula(projection_rule(n)),
+    ];
+    for (i, eq) in d.equations.iter().enumerate() {
+        let number = Some(i + 1);
+        let axis = unit(n, eq.axis);
+        if d.kinetics.moment_is_derivative {
+            blocks.push(prose![format!("FTD projected on "), axis.clone(), ":"]);
+            let rate = Math::RateOf(Box::new(n.scalar(&eq.momentum)));
+            let left = if eq.transport.is_zero() {
+                rate
+            } else {
+                Math::Difference(Box::new(rate), Box::new(n.scalar(&eq.transport)))
+            };
+            blocks.push(Block::formula(left.equals(n.scalar(&eq.actions))));
+        }
+        match integral_of(n, eq.axis) {
+            Some(integral) => {
+                blocks.push(prose![
+                    "so ",
+                    momentum(n).dot(axis),
+                    " is a first integral:",
+                ]);
+                blocks.push(Block::result(
+                    n.scalar(&integral.expression).equals(Math::Constant),
+                    number,
+                ));
+            }
+            None => {
+                if !d.kinetics.moment_is_derivative {
+                    blocks.push(prose!["Projected on ", axis, ":"]);
+                }
+                blocks.push(Block::result(
+                    n.scalar(&eq.dynamic).equals(n.scalar(&eq.actions)),
+                    number,
+                ));
+            }
+        }
+    }
+    part("Projections of the moment equation", blocks)
+}
+
+fn verified_words(i: &FirstIntegral) -> &'static str {
+    if i.verified {
+        "verified: its time derivative vanishes once the solved accelerations are substituted"
+    } else {
+        "not verified: its time derivative does not vanish on the solved motion"
+    }
+}
+
+fn integral_block(n: &Notation<'_>, i: &FirstIntegral) -> Vec<Block> {
+    let value = n.scalar(&i.expression);
+    match &i.origin {
+        Origin::Projection(axis) => {
+            let number = equation_number(n, *axis)
+                .map(|k| format!(", equation ({k})"))
+                .unwrap_or_default();
+            vec![
+                prose![
+                    "From the projection on ",
+                    unit(n, *axis),
+                    format!("{number}; {}:", verified_words(i)),
+                ],
+                Block::result(value.equals(Math::Constant), None),
+            ]
+        }
+        Origin::Energy => {
+            let energy = Math::Sum(vec![
+                Math::name(Named::KineticEnergy),
+                Math::name(Named::PotentialEnergy),
+            ]);
+            vec![
+                Block::text(format!(
+                    "The energy, since every load but gravity does no work; {}:",
+                    verified_words(i)
+                )),
+                Block::result(energy.equals(value).equals(Math::Constant), None),
+            ]
+        }
+    }
+}
+
+/// The energies and every first integral found.
+pub(crate) fn integrals(n: &Notation<'_>) -> Part {
+    let d = n.derivation;
+    let energy = &d.energy;
+    let mut blocks = vec![
+        Block::text("The kinetic energy and the potential energy of gravity:"),
+        Block::formula(Math::name(Named::KineticEnergy).equals(n.scalar(&energy.kinetic))),
+        Block::formula(Math::name(Named::PotentialEnergy).equals(n.scalar(&energy.potential))),
+    ];
+    if !energy.working_loads.is_empty() {
+        let verb = if energy.working_loads.len() == 1 {
+            "does"
+        } else {
+            "do"
+        };
+        blocks.push(Block::text(format!(
+            "The energy is not conserved: {} {verb} work.",
+            energy.working_loads.join(", ")
+        )));
+    }
+    if d.integrals.is_empty() {
+        blocks.push(Block::text("No first integral was found."));
+    }
+    for i in &d.integrals {
+        blocks.extend(integral_block(n, i));
+    }
+    part("Energy and first integrals", blocks)
+}
+
+/// The reaction components, numbered after the equations.
+pub(crate) fn reactions(n: &Notation<'_>) -> Part {
+    let d = n.derivation;
+    let Some(r) = &d.reactions else {
+        return part(
+            "Reaction components",
+            vec![Block::text("The model has no unknowns.")],
+        );
+    };
+    let center = d.model.body.center.clone();
+    let mut sentence = vec![
+        Inline::Text("From the resultant of the FTD, ".into()),
+        Inline::Math(
+            Math::Juxtapose(vec![
+                n.scalar(&d.model.body.mass),
+                Math::name(Named::Acceleration(center)),
+            ])
+            .equals(Math::name(Named::ActionResultant)),
+        ),
+        Inline::Text(", projected on the basis ".into()),
+    ];
+    sentence.extend(basis_words(n, r.basis));
+    sentence.push(Inline::Text(":".into()));
+    let mut blocks = vec![Block::Prose(sentence)];
+    let first = d.equations.len() + 1;
+    for (i, (unknown, value)) in r.values.iter().enumerate() {
+        blocks.push(Block::result(
+            Math::symbol(unknown.clone()).equals(n.scalar(value)),
+            Some(first + i),
+        ));
+    }
+    part("Reaction components", blocks)
+}
+
+fn nonzero(n: &Notation<'_>, e: &Expr) -> Math {
+    n.scalar(e).related(Relation::NotEqual, Math::zero())
+}
+
+/// `approximate H(O) = …` replaces H, so the moment is its derivative.
+fn approximate_moment_name(n: &Notation<'_>, index: usize) -> Math {
+    let point = n.derivation.point.clone();
+    match n
+        .derivation
+        .model
+        .approximations
+        .get(index)
+        .map(|a| &a.quantity)
+    {
+        Some(Quantity::AngularMomentum(p)) => Math::name(Named::AngularMomentum(p.clone())).rate(),
+        _ => Math::name(Named::DynamicMoment(point)),
+    }
+}
+
+fn approximation(n: &Notation<'_>, index: usize, a: &ApproximateSystem) -> Part {
+    let mut blocks = vec![
+        Block::text(format!("With `{}`, the dynamic moment becomes:", a.label)),
+        Block::formula(
+            approximate_moment_name(n, index)
+                .related(Relation::Approximately, n.vector(&a.dynamic_moment)),
+        ),
+    ];
+    let mut sentence = vec![Inline::Text(
+        "The moment equation, projected on the basis ".into(),
+    )];
+    sentence.extend(basis_words(n, a.basis));
+    sentence.push(Inline::Text(", is replaced by".into()));
+    blocks.push(Block::Prose(sentence));
+    blocks.push(Block::formula(Math::System(
+        a.equations
+            .iter()
+            .map(|e| n.scalar(&e.dynamic).equals(n.scalar(&e.actions)))
+            .collect(),
+    )));
+    if !a.solution.is_empty() {
+        let mut sentence: Vec<Inline> = vec!["which gives".into()];
+        if !a.assumptions.is_empty() {
+            sentence.push(", assuming ".into());
+            sentence.push(Inline::Math(Math::Facts(
+                a.assumptions.iter().map(|e| nonzero(n, e)).collect(),
+            )));
+        }
+        sentence.push(":".into());
+        blocks.push(Block::Prose(sentence));
+        let facts = a
+            .solution
+            .iter()
+            .map(|(x, v)| Math::symbol(x.clone()).equals(n.scalar(v)))
+            .collect();
+        blocks.push(Block::result(Math::Facts(facts), None));
+    }
+    if !a.unsolved.is_empty() {
+        blocks.push(Block::text("Left unsolved:"));
+        blocks.push(Block::formula(Math::System(
+            a.unsolved
+                .iter()
+                .map(|e| n.scalar(e).equals(Math::zero()))
+                .collect(),
+        )));
+    }
+    part(format!("Approximation {}", index + 1), blocks)
+}
+
+fn steady_motion(n: &Notation<'_>, s: &SteadyMotion) -> Vec<Block> {
+    let mut blocks = Vec::new();
+    let mut sentence: Vec<Inline> = vec!["An equation of motion becomes".into()];
+    if !s.assumptions.is_empty() {
+        sentence.push(", dividing by ".into());
+        sentence.push(Inline::Math(Math::List(
+            s.assumptions.iter().map(|e| nonzero(n, e)).collect(),
+        )));
+    }
+    sentence.push(":".into());
+    blocks.push(Block::Prose(sentence));
+    blocks.push(Block::formula(n.scalar(&s.relation).equals(Math::zero())));
+    if let Some((rate, value)) = &s.slow_root {
+        blocks.push(Block::text(
+            "Its slow root, written so that it holds also when the leading coefficient vanishes:",
+        ));
+        blocks.push(Block::result(
+            Math::symbol(rate.clone()).equals(n.scalar(value)),
+            None,
+        ));
+    }
+    if let Some((left, right)) = &s.real_when {
+        blocks.push(Block::text("It is real when"));
+        blocks.push(Block::formula(
+            n.scalar(left).related(Relation::AtLeast, n.scalar(right)),
+        ));
+    }
+    blocks
+}
+
+/// Each approximation, then the exact steady motions.
+pub(crate) fn approximations(n: &Notation<'_>) -> Vec<Part> {
+    let d = n.derivation;
+    let mut parts: Vec<Part> = d
+        .approximations
+        .iter()
+        .enumerate()
+        .map(|(i, a)| approximation(n, i, a))
+        .collect();
+    let mut blocks = Vec::new();
+    if !d.steady_motions.is_empty() {
+        blocks.push(Block::text(
+            "With every acceleration zero and every angle the equations contain held fixed:",
+        ));
+    }
+    for s in &d.steady_motions {
+        blocks.extend(steady_motion(n, s));
+    }
+    parts.push(part("Steady motions", blocks));
+    if parts.iter().all(|p| p.blocks.is_empty()) {
+        parts.insert(
+            0,
+            part(
+                "Approximations",
+                vec![Block::text(
+                    "The model states no approximation and has no steady motion.",
+                )],
+            ),
+        );
+    }
+    parts
+}
+
+fn column(n: &Notation<'_>, entries: &[Expr]) -> Math {
+    Math::Matrix {
+        rows: entries.iter().map(|e| vec![n.shape(e)]).collect(),
+        basis: None,
+    }
+}
+
+fn singular_configurations(n: &Notation<'_>) -> Vec<Block> {
+    let s = &n.derivation.solved;
+    if s.singularities.is_empty() {
+        return Vec::new();
+    }
+    let mut blocks = vec![Block::text(
+        "The mass matrix is singular where a factor of its determinant vanishes:",
+    )];
+    for singularity in &s.singularities {
+        let vanishes = n.scalar(&singularity.factor).equals(Math::zero());
+        blocks.push(Block::formula(match &singularity.zeros {
+            Some((q, zeros)) => Math::Labeled(
+                Box::new(vanishes),
+                Box::new(
+                    Math::symbol(q.clone())
+                        .equals(Math::List(zeros.iter().map(|z| n.scalar(z)).collect())),
+                ),
+            ),
+            None => vanishes,
+        }));
+    }
+    blocks
+}
+
+/// M(q)·q̈ = f(q, q̇), the accelerations and the singular configurations.
+pub(crate) fn solved(n: &Notation<'_>) -> Part {
+    let s = &n.derivation.solved;
+    let rates: Vec<Math> = s
+        .accelerations_of
+        .iter()
+        .cloned()
+        .map(Math::symbol)
+        .collect();
+    let mut blocks = vec![
+        prose![
+            "The equations of motion are linear in the accelerations ",
+            Math::Tuple(rates),
+            ": mass matrix times accelerations equals forcing, with",
+        ],
+        Block::formula(Math::name(Named::MassMatrix).equals(Math::Matrix {
+            rows: n.matrix_rows(&s.mass_matrix),
+            basis: None,
+        })),
+        Block::formula(Math::name(Named::Forcing).equals(column(n, &s.forcing))),
+        Block::formula(Math::name(Named::Determinant).equals(n.scalar(&s.determinant))),
+    ];
+    match &s.accelerations {
+        Some(accelerations) => {
+            blocks.push(Block::text(
+                "Where the determinant is not zero, the accelerations:",
+            ));
+            for (q, value) in s.accelerations_of.iter().zip(accelerations) {
+                blocks.push(Block::result(
+                    Math::symbol(q.clone()).equals(n.scalar(value)),
+                    None,
+                ));
+            }
+        }
+        None => blocks.push(Block::text(
+            "The mass matrix is singular everywhere: the accelerations are not determined.",
+        )),
+    }
+    blocks.extend(singular_configurations(n));
+    part("Mass matrix, forcing and accelerations", blocks)
+}
+
+/// The Lagrange cross-check and the model's `check` statements.
+pub(crate) fn checks(n: &Notation<'_>) -> Part {
+    let d = n.derivation;
+    let agreement = if d.lagrange.agrees {
+        "give the same accelerations as the FTD."
+    } else {
+        "do not give the same accelerations as the FTD."
+    };
+    let mut blocks = vec![Block::text(format!(
+        "Lagrange's equations, from L = T - V and the generalized forces of the loads other than gravity, {agreement}"
+    ))];
+    for c in &d.checks {
+        let outcome = match (&c.holds, &c.reason) {
+            (true, _) => "holds".to_string(),
+            (false, Some(why)) => format!("fails: {why}"),
+            (false, None) => "fails".to_string(),
+        };
+        blocks.push(Block::text(format!(
+            "`{}` (line {}) {outcome}.",
+            c.label, c.line
+        )));
+    }
+    part("Checks", blocks)
+}

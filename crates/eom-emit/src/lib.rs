@@ -34,6 +34,7 @@ pub mod names;
 mod outline;
 mod outline_motion;
 mod reading;
+pub mod rust;
 pub mod source;
 pub mod text;
 

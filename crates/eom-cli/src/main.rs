@@ -1,0 +1,152 @@
+//! `eom`: derive, check and simulate the equations of motion of a rigid
+//! body described in a `.eom` model file. Without a model path every
+//! command uses the exam's heavy symmetric top, embedded in the binary.
+//!
+//! Exit codes: 0 success; 1 a check failed or the simulation could not go
+//! on; 2 bad input or bad usage. Errors go to stderr; stdout holds nothing
+//! partial (every output is built whole before it is written).
+
+mod commands;
+mod pipeline;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+/// Exact equations of motion for rigid bodies, in the notation of a
+/// mechanics course.
+#[derive(Parser)]
+#[command(name = "eom", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The full derivation, in the exam's order: kinematics, kinetics,
+    /// actions, equations of motion, first integrals, reactions,
+    /// approximations, solved form.
+    Derive {
+        /// The model file (default: the embedded heavy top).
+        model: Option<PathBuf>,
+        /// Output format: text for a terminal, latex (a KaTeX-ready
+        /// fragment in the exam's notation), json, or rust (the generated
+        /// solver module).
+        #[arg(long, value_enum, default_value_t = DeriveFormat::Text)]
+        format: DeriveFormat,
+        /// Only this section: kinematics, kinetics, actions, equations,
+        /// integrals, reactions, approximations or solved.
+        #[arg(long, value_name = "SECTION")]
+        only: Option<String>,
+        /// Write to this file instead of stdout.
+        #[arg(short = 'o', long = "output", value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+    /// Parse, type and unit checks, the derivation's own validations, then
+    /// every `check` statement: one line per check. Exit 1 if one fails.
+    Check {
+        /// The model file (default: the embedded heavy top).
+        model: Option<PathBuf>,
+    },
+    /// Integrate the derived equations (adaptive, error-controlled
+    /// Dormand–Prince) and print N evenly spaced samples from t = 0 to T.
+    Simulate {
+        /// The model file (default: the embedded heavy top).
+        model: Option<PathBuf>,
+        /// Parameter values overriding the model's `values`: p=VALUE,...
+        #[arg(long, value_name = "p=VALUE,...", value_delimiter = ',')]
+        set: Vec<String>,
+        /// Initial values overriding the model's `initial`: q=VALUE,q'=VALUE,...
+        #[arg(long, value_name = "q=VALUE,...", value_delimiter = ',')]
+        init: Vec<String>,
+        /// The final time T.
+        #[arg(long = "t-end", default_value_t = 1.0, value_name = "T")]
+        t_end: f64,
+        /// How many samples from 0 to T inclusive.
+        #[arg(long, default_value_t = 11, value_name = "N")]
+        samples: usize,
+        /// Relative tolerance of the integrator.
+        #[arg(long, default_value_t = 1e-10, value_name = "R")]
+        rtol: f64,
+        /// Absolute tolerance of the integrator.
+        #[arg(long, default_value_t = 1e-12, value_name = "A")]
+        atol: f64,
+        /// Output format of the table.
+        #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
+        format: TableFormat,
+        /// Also write an SVG plot: coordinates against time and the path of
+        /// the axis tip seen from above.
+        #[arg(long, value_name = "FILE.svg")]
+        plot: Option<PathBuf>,
+        /// Write the table to this file instead of stdout.
+        #[arg(short = 'o', long = "output", value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+}
+
+/// Formats of `derive`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum DeriveFormat {
+    /// Unicode text for a terminal.
+    Text,
+    /// LaTeX in the exam's notation.
+    Latex,
+    /// Machine-readable JSON.
+    Json,
+    /// The generated Rust solver module.
+    Rust,
+}
+
+/// Formats of the simulation table.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum TableFormat {
+    /// Comma-separated values with a header line.
+    Csv,
+    /// One JSON object.
+    Json,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Derive {
+            model,
+            format,
+            only,
+            output,
+        } => commands::derive(model.as_deref(), format, only.as_deref(), output.as_deref()),
+        Command::Check { model } => commands::check(model.as_deref()),
+        Command::Simulate {
+            model,
+            set,
+            init,
+            t_end,
+            samples,
+            rtol,
+            atol,
+            format,
+            plot,
+            output,
+        } => commands::simulate(commands::SimulateArgs {
+            model,
+            set,
+            init,
+            t_end,
+            samples,
+            rtol,
+            atol,
+            format,
+            plot,
+            output,
+        }),
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(failure) => {
+            eprintln!("{}", failure.message.trim_end());
+            ExitCode::from(failure.code)
+        }
+    }
+}

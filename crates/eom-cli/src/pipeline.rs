@@ -1,0 +1,93 @@
+//! From a model file (or the embedded heavy top) to a derivation, every
+//! failure turned into a positioned diagnostic.
+
+use std::path::Path;
+
+use eom_lang::{Diagnostic, Diagnostics, ErrorCode};
+use eom_mech::{Derivation, DeriveError};
+
+/// The heavy-top model of the exam, used when no model path is given.
+pub const EMBEDDED_MODEL: &str = include_str!("../../../models/heavy_top.eom");
+
+/// The name the embedded model is reported under.
+pub const EMBEDDED_NAME: &str = "heavy_top.eom (embedded)";
+
+/// A failure, with the exit code it maps to.
+pub struct Failure {
+    /// What to print on stderr.
+    pub message: String,
+    /// 1: a check failed or the simulation could not go on; 2: bad input.
+    pub code: u8,
+}
+
+impl Failure {
+    /// Bad input or usage (exit 2).
+    pub fn input(message: impl Into<String>) -> Failure {
+        Failure {
+            message: message.into(),
+            code: 2,
+        }
+    }
+}
+
+impl From<Diagnostics> for Failure {
+    fn from(d: Diagnostics) -> Failure {
+        Failure::input(d.render())
+    }
+}
+
+/// The model's bytes and the name to report it under.
+pub fn read_model(path: Option<&Path>) -> Result<(String, Vec<u8>), Failure> {
+    match path {
+        None => Ok((
+            EMBEDDED_NAME.to_string(),
+            EMBEDDED_MODEL.as_bytes().to_vec(),
+        )),
+        Some(p) => std::fs::read(p)
+            .map(|bytes| (p.display().to_string(), bytes))
+            .map_err(|e| {
+                Failure::input(format!("error[eom::io]: cannot read {}: {e}", p.display()))
+            }),
+    }
+}
+
+/// Parses, checks, lowers and derives.
+pub fn derivation(path: Option<&Path>) -> Result<Derivation, Failure> {
+    let (name, bytes) = read_model(path)?;
+    let checked = eom_lang::load(&name, &bytes)?;
+    let model = eom_mech::lower(&checked)?;
+    eom_mech::derive(&model).map_err(|e| Failure::from(positioned(&checked, &e)))
+}
+
+/// A derivation error as a diagnostic pointing at the statement at fault.
+fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
+    let body = &checked.body;
+    let (code, span, help) = match e {
+        DeriveError::InertiaNotConstant { .. } => (
+            ErrorCode::InertiaNotConstant,
+            body.inertia.span,
+            Some("give the inertia in the body's own frame, or in a frame it rotates from only about an axis of symmetry"),
+        ),
+        DeriveError::Approximation(_) => (
+            ErrorCode::Derivation,
+            checked.approximations.first().map(|a| a.span).unwrap_or(body.span),
+            Some("write `approximate H(P) = VECTOR` with P the moment point"),
+        ),
+        DeriveError::UnknownsInMomentEquation(_) => (
+            ErrorCode::Derivation,
+            checked.equations.as_ref().map(|p| p.span).unwrap_or(body.span),
+            Some("take moments at the joint's point, where the reaction has no moment"),
+        ),
+        DeriveError::NoDefaultAxis(_) => (
+            ErrorCode::Derivation,
+            body.span,
+            Some("add `equations moment at P on X1, X2, ...`"),
+        ),
+        _ => (ErrorCode::Derivation, body.span, None),
+    };
+    let mut d = Diagnostic::new(code, span, e.to_string());
+    if let Some(h) = help {
+        d = d.with_help(h);
+    }
+    Diagnostics::single(&checked.source, d)
+}

@@ -1,0 +1,103 @@
+//! `--plot FILE.svg`: the coordinates against time and, for a body with a
+//! fixed point, the path of its axis tip (the mass center) seen from above,
+//! where the top's nutation loops show.
+
+use plotters::prelude::*;
+
+use crate::table::Table;
+use crate::SimError;
+
+const COLORS: [RGBColor; 6] = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
+
+/// Writes the SVG.
+pub fn plot(table: &Table, coordinates: &[String], path: &std::path::Path) -> Result<(), SimError> {
+    let failed = |e: &dyn std::fmt::Display| SimError::Plot(format!("{}: {e}", path.display()));
+    if table.rows.len() < 2 {
+        return Err(SimError::Plot("fewer than two samples to plot".into()));
+    }
+    let with_tip = table.tips.len() == table.rows.len();
+    let width = if with_tip { 1200 } else { 800 };
+    let root = SVGBackend::new(path, (width, 500)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| failed(&e))?;
+    let (left, right) = if with_tip {
+        root.split_horizontally(760)
+    } else {
+        (root.clone(), root.clone())
+    };
+    coordinates_against_time(&left, table, coordinates).map_err(|e| failed(&e))?;
+    if with_tip {
+        tip_from_above(&right, table).map_err(|e| failed(&e))?;
+    }
+    root.present().map_err(|e| failed(&e))?;
+    Ok(())
+}
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    if hi - lo < 1e-12 {
+        (lo - 1.0, hi + 1.0)
+    } else {
+        let pad = 0.05 * (hi - lo);
+        (lo - pad, hi + pad)
+    }
+}
+
+fn coordinates_against_time(
+    area: &Area<'_>,
+    table: &Table,
+    coordinates: &[String],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let n = coordinates.len();
+    let t_end = table.rows.last().map(|r| r[0]).unwrap_or(1.0);
+    let (lo, hi) = range(table.rows.iter().flat_map(|r| r[1..=n].iter().copied()));
+    let mut chart = ChartBuilder::on(area)
+        .caption("coordinates against time", ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(50)
+        .build_cartesian_2d(0.0..t_end, lo..hi)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc("value")
+        .draw()?;
+    for (i, name) in coordinates.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        chart
+            .draw_series(LineSeries::new(
+                table.rows.iter().map(|r| (r[0], r[1 + i])),
+                color,
+            ))?
+            .label(name.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE)
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+fn tip_from_above(area: &Area<'_>, table: &Table) -> Result<(), Box<dyn std::error::Error>> {
+    let (x0, x1) = range(table.tips.iter().map(|p| p[0]));
+    let (y0, y1) = range(table.tips.iter().map(|p| p[1]));
+    let half = (x1 - x0).max(y1 - y0) / 2.0;
+    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    let mut chart = ChartBuilder::on(area)
+        .caption("axis tip seen from above", ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(50)
+        .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)?;
+    chart.configure_mesh().x_desc("x").y_desc("y").draw()?;
+    chart.draw_series(LineSeries::new(
+        table.tips.iter().map(|p| (p[0], p[1])),
+        BLUE,
+    ))?;
+    Ok(())
+}

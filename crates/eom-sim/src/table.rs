@@ -1,0 +1,101 @@
+//! The simulation table: columns `t`, each coordinate, each rate (`psi'`),
+//! each acceleration (`psi''`), each unknown, each first integral (`I1`,
+//! `I2`, …), one row per sample; printed as CSV or JSON.
+
+use crate::numeric::NumericModel;
+
+/// Why a run stopped before its end.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stop {
+    /// When.
+    pub time: f64,
+    /// Why, in words.
+    pub reason: String,
+}
+
+/// The sampled run.
+#[derive(Clone, Debug)]
+pub struct Table {
+    /// The column names.
+    pub columns: Vec<String>,
+    /// The rows, one per sample, each as long as `columns`.
+    pub rows: Vec<Vec<f64>>,
+    /// `None`, or why the run could not go on.
+    pub stopped: Option<Stop>,
+    /// The mass center's (x, y, z) per row, when it is measured from a
+    /// fixed point (for the plot of the axis tip).
+    pub tips: Vec<[f64; 3]>,
+}
+
+impl Table {
+    /// An empty table with the model's columns.
+    pub fn new(model: &NumericModel) -> Table {
+        Table {
+            columns: columns(model),
+            rows: Vec::new(),
+            stopped: None,
+            tips: Vec::new(),
+        }
+    }
+
+    /// Appends the sample at `t`.
+    pub fn push(&mut self, t: f64, state: &[f64], accelerations: &[f64], model: &NumericModel) {
+        let mut row = vec![t];
+        row.extend_from_slice(state);
+        row.extend_from_slice(accelerations);
+        row.extend(model.reactions(t, state));
+        row.extend(model.integrals(t, state));
+        if row.iter().all(|x| x.is_finite()) {
+            self.rows.push(row);
+            if let Some(tip) = model.tip(t, state) {
+                self.tips.push(tip);
+            }
+        }
+    }
+
+    /// The CSV text: a header line, then one line per row.
+    pub fn csv(&self) -> String {
+        let mut out = self.columns.join(",");
+        out.push('\n');
+        for row in &self.rows {
+            let cells: Vec<String> = row.iter().map(|x| number(*x)).collect();
+            out.push_str(&cells.join(","));
+            out.push('\n');
+        }
+        out
+    }
+
+    /// The JSON object of CLI.md: `model`, `columns`, `rows`, `integrals`,
+    /// `stopped`.
+    pub fn json(&self, title: &str, integrals: &[(String, String)]) -> serde_json::Value {
+        serde_json::json!({
+            "model": title,
+            "columns": self.columns,
+            "rows": self.rows,
+            "integrals": integrals
+                .iter()
+                .map(|(name, expression)| serde_json::json!({"name": name, "expression": expression}))
+                .collect::<Vec<_>>(),
+            "stopped": self.stopped.as_ref().map(|s| serde_json::json!({"time": s.time, "reason": s.reason})),
+        })
+    }
+}
+
+/// A number with 15 significant digits (the CLI promises at least 12).
+pub fn number(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    format!("{x:.14e}")
+}
+
+fn columns(model: &NumericModel) -> Vec<String> {
+    let q = model.coordinates();
+    let mut out = vec!["t".to_string()];
+    out.extend(q.iter().cloned());
+    out.extend(q.iter().map(|c| format!("{c}'")));
+    out.extend(q.iter().map(|c| format!("{c}''")));
+    out.extend(model.unknown_names().iter().cloned());
+    out.extend((1..=model.integral_count()).map(|i| format!("I{i}")));
+    out
+}

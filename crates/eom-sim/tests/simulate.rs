@@ -1,0 +1,91 @@
+//! The simulator on the heavy top: first integrals conserved, singular
+//! starts refused cleanly, the table's columns as CLI.md specifies.
+
+use eom_sim::{simulate, NumericModel, RunOptions, Settings};
+
+fn heavy_top() -> eom_mech::Derivation {
+    let text = include_str!("../../../models/heavy_top.eom");
+    let checked = eom_lang::load("heavy_top.eom", text.as_bytes()).unwrap();
+    eom_mech::derive(&eom_mech::lower(&checked).unwrap()).unwrap()
+}
+
+#[test]
+fn columns_are_as_specified() {
+    let d = heavy_top();
+    let model = NumericModel::new(&d, &Settings::default()).unwrap();
+    let table = simulate(&model, &RunOptions::default()).unwrap();
+    let expected = [
+        "t", "psi", "theta", "phi", "psi'", "theta'", "phi'", "psi''", "theta''", "phi''", "N",
+        "F_u", "F_v", "I1", "I2", "I3",
+    ];
+    assert_eq!(table.columns, expected);
+    assert_eq!(table.rows.len(), 11);
+    assert!(table.stopped.is_none());
+    assert!((table.rows[10][0] - 1.0).abs() < 1e-12);
+    assert!(
+        (table.rows[0][2] - 0.5).abs() < 1e-15,
+        "initial theta from the model"
+    );
+    assert!(table.rows.iter().flatten().all(|x| x.is_finite()));
+}
+
+#[test]
+fn first_integrals_drift_less_than_1e_9_over_10_s() {
+    let d = heavy_top();
+    let model = NumericModel::new(&d, &Settings::default()).unwrap();
+    let options = RunOptions {
+        t_end: 10.0,
+        samples: 41,
+        rtol: 1e-12,
+        atol: 1e-12,
+        progress: false,
+    };
+    let table = simulate(&model, &options).unwrap();
+    assert!(table.stopped.is_none(), "{:?}", table.stopped);
+    let first_integral = table.columns.iter().position(|c| c == "I1").unwrap();
+    for k in first_integral..table.columns.len() {
+        let start = table.rows[0][k];
+        for row in &table.rows {
+            let drift = (row[k] - start).abs() / start.abs().max(1e-300);
+            assert!(
+                drift < 1e-9,
+                "{} drifts by {drift:e} at t = {}",
+                table.columns[k],
+                row[0]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_start_at_theta_zero_stops_at_once_and_names_the_coordinate() {
+    let d = heavy_top();
+    let settings = Settings {
+        parameters: vec![],
+        initial: vec![("theta".into(), 0, 0.0)],
+    };
+    let model = NumericModel::new(&d, &settings).unwrap();
+    let table = simulate(&model, &RunOptions::default()).unwrap();
+    let stop = table.stopped.expect("singular at the start");
+    assert_eq!(stop.time, 0.0);
+    assert!(stop.reason.contains("theta"), "{}", stop.reason);
+    assert!(table.rows.is_empty());
+}
+
+#[test]
+fn overrides_replace_the_model_values() {
+    let d = heavy_top();
+    let settings = Settings {
+        parameters: vec![("m".into(), 1.0)],
+        initial: vec![("theta".into(), 0, 0.7), ("phi".into(), 1, 100.0)],
+    };
+    let model = NumericModel::new(&d, &settings).unwrap();
+    let table = simulate(&model, &RunOptions::default()).unwrap();
+    assert!((table.rows[0][2] - 0.7).abs() < 1e-15);
+    assert!((table.rows[0][6] - 100.0).abs() < 1e-12);
+    let unknown = Settings {
+        parameters: vec![("nope".into(), 1.0)],
+        initial: vec![],
+    };
+    assert!(NumericModel::new(&d, &unknown).is_err());
+}

@@ -395,6 +395,39 @@ mod tests {
     }
 
     #[test]
+    fn a_document_with_a_third_derivative_names_the_fallback_macro() {
+        use crate::outline::{Part, SectionOutline};
+        let jerk = eom_cas::Symbol::coord("phi", 3);
+        let outline = Outline {
+            title: "jerk".into(),
+            sections: vec![SectionOutline {
+                section: Section::Solved,
+                parts: vec![Part {
+                    heading: "Rates".into(),
+                    blocks: vec![Block::formula(Math::symbol(jerk).equals(Math::zero()))],
+                }],
+            }],
+        };
+        let document = render(&outline);
+        assert!(
+            document.contains("\\[ \\dddot{\\phi} = 0 \\]"),
+            "{document}"
+        );
+        let (name, expansion) = KATEX_COMPATIBILITY_MACROS[0];
+        assert!(document.starts_with('%'));
+        assert!(document.contains(&format!("define the macro {name} as {expansion}")));
+    }
+
+    #[test]
+    fn a_document_without_one_needs_no_macro() {
+        let outline = Outline {
+            title: "still".into(),
+            sections: Vec::new(),
+        };
+        assert!(!render(&outline).contains("macro"));
+    }
+
+    #[test]
     fn a_long_subscript_is_braced() {
         assert_eq!(subscript("G"), "_G");
         assert_eq!(subscript("G1"), "_{G1}");

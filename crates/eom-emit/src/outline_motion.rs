@@ -270,7 +270,7 @@ fn approximation(n: &Notation<'_>, index: usize, a: &ApproximateSystem) -> Part 
         let mut sentence: Vec<Inline> = vec!["which gives".into()];
         if !a.assumptions.is_empty() {
             sentence.push(", assuming ".into());
-            sentence.push(Inline::Math(Math::Facts(
+            sentence.push(Inline::Math(Math::List(
                 a.assumptions.iter().map(|e| nonzero(n, e)).collect(),
             )));
         }

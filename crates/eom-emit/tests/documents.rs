@@ -127,7 +127,7 @@ fn the_heavy_top_equations_read_as_in_the_exam_in_text() {
 fn the_heavy_top_text_has_its_conditions_and_singular_configurations() {
     let text = text_document(&derivation("heavy_top"), None);
     for needle in [
-        "assuming φ̇₀ ≠ 0,  sin θ₀ ≠ 0:",
+        "assuming φ̇₀ ≠ 0, sin θ₀ ≠ 0:",
         "  φ̇ = φ̇₀,  θ = θ₀,  ψ̇ = m g l/(C φ̇₀)",
         "dividing by sin θ ≠ 0:",
         "  C² φ̇² ≥ 4 m g l(A − C) cos θ",

@@ -312,6 +312,10 @@ fn slow_root(relation: &Expr, model: &Model) -> Option<(Symbol, Expr, (Expr, Exp
             continue;
         }
         let (c, b, a) = (&coefficients[0], &coefficients[1], &coefficients[2]);
+        if b.is_zero() {
+            // Two opposite roots: there is no slow one to single out.
+            continue;
+        }
         let four_ac = a.mul(c).mul(&Expr::int(4));
         let discriminant = b.mul(b).sub(&four_ac);
         let root = c.mul(&Expr::int(-2)).div(&b.add(&discriminant.sqrt()))?;

@@ -45,25 +45,27 @@ pub fn inertia_at(model: &Model, point: &str) -> Result<InertiaOperator, DeriveE
     let body = &model.body;
     let spec = &body.inertia;
     inertia::check_constant_in_body(tree, &spec.matrix, spec.frame, body.frame)?;
-    let (frame, given) = inertia::simplest_frame(tree, &spec.matrix, spec.frame);
     let components = |from: &str, to: &str| -> Result<[Expr; 3], DeriveError> {
         let r = kinematics::relative_position(model, from, to)?;
-        Ok(tree.components(&r, frame))
+        Ok(tree.components(&r, spec.frame))
     };
-    // Carry to the mass center, then to the point (parallel axes).
-    let mut matrix = given;
+    // Carry to the mass center, then to the point (parallel axes), on the
+    // basis it is given in; only then look for the simplest basis, so that
+    // the parallel-axis term takes part in the invariance test.
+    let mut at_point = spec.matrix.clone();
     if spec.at != point {
         if spec.at != body.center {
             let r = components(&spec.at, &body.center)?;
             let term = inertia::parallel_axis_term(&body.mass, &r);
-            matrix = inertia::add_matrices(&matrix, &term, -1);
+            at_point = inertia::add_matrices(&at_point, &term, -1);
         }
         if point != body.center {
             let r = components(point, &body.center)?;
             let term = inertia::parallel_axis_term(&body.mass, &r);
-            matrix = inertia::add_matrices(&matrix, &term, 1);
+            at_point = inertia::add_matrices(&at_point, &term, 1);
         }
     }
+    let (frame, matrix) = inertia::simplest_frame(tree, &at_point, spec.frame);
     Ok(InertiaOperator {
         at: point.to_string(),
         frame,

@@ -10,7 +10,7 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 use eom_cas::{Expr, Symbol};
-use eom_emit::rust::{program, rust_module, Leaf, Program, RustOptions, Tape, SINGULAR_TOLERANCE};
+use eom_emit::rust::{program, rust_module, Function, Program, RustOptions};
 use eom_mech::Derivation;
 
 mod rust_support;
@@ -39,6 +39,47 @@ gravity fn along -z0
 equations moment at O on z0, e1, z1
 values type = 0.5, fn = 9.81, x_1 = 0.2, x1 = 0.2, a = 1.2e-3, A = 1e-3, Self = 4e-4
 initial q = 0.5, sin_q' = 150
+"#;
+
+/// A pendulum in a frame tilted by a parameter, driven by a torque that
+/// depends on time and on the square root of a rate.
+const TILTED: &str = r#"model "Tilted driven pendulum"
+referential 0 (x0, y0, z0)
+coordinates psi, theta
+parameters m, g, l, tilt, k, w, c
+frame t1 (x0, yt, zt) = rotate 0 by tilt about x0
+frame a (u, v, zt) = rotate t1 by psi about zt
+frame 1 (u, w1, z1) = rotate a by theta about u
+point O fixed in 0
+body 1 {
+  mass m
+  center G = O - l*z1
+  inertia at G in 1 = diag(0, 0, 0)
+}
+gravity g along -z0
+torque drive on 1 = (k*sin(w*t) - c*sqrt(1 + psi'^2)*psi')*zt
+equations moment at O on zt, u
+values m = 1, g = 9.81, l = 1, tilt = 0.3, k = 0.5, w = 2, c = 0.1
+"#;
+
+/// A point mass at its fixed point: the mass matrix is zero everywhere.
+const DEGENERATE: &str = r#"model "Point mass at its pivot"
+referential 0 (x0, y0, z0)
+coordinates psi, theta
+parameters m, g
+unknowns R_u, R_w, R_z
+frame a (u, v, z0) = rotate 0 by psi about z0
+frame 1 (u, w, z1) = rotate a by theta about u
+point O fixed in 0
+body 1 {
+  mass m
+  center G = O
+  inertia at G in 1 = diag(0, 0, 0)
+}
+joint spherical at O between 0 and 1 reaction R_u*u + R_w*w + R_z*z1
+gravity g along -z0
+equations moment at O on z0, u
+values m = 1, g = 9.81
 "#;
 
 fn derive(name: &str, text: &[u8]) -> Derivation {
@@ -361,33 +402,13 @@ fn magnitude(e: &Expr, value: &dyn Fn(&Symbol) -> Option<f64>) -> f64 {
     sum / den.abs()
 }
 
-/// The tape evaluated by the interpreter at a point.
-fn interpret(p: &Program, tape: &Tape, pt: &Point) -> Result<Vec<f64>, usize> {
-    let mut scratch = Vec::new();
-    let raw = |l: Leaf| match l {
-        Leaf::Parameter(i) => pt.parameters[i],
-        other => panic!("{other:?} in the parameter tape"),
-    };
-    p.parameter_tape
-        .evaluate(&raw, SINGULAR_TOLERANCE, &mut scratch)
-        .unwrap();
-    let derived: Vec<f64> = p
-        .parameter_tape
-        .outputs
-        .iter()
-        .map(|o| scratch[o.index()])
-        .collect();
+/// The function evaluated by the interpreter at a point.
+fn interpret(p: &Program, f: &Function, pt: &Point) -> Result<Vec<f64>, String> {
+    let derived = p.derived_values(&pt.parameters);
     let n = p.coordinates.len();
-    let leaf = |l: Leaf| match l {
-        Leaf::Parameter(i) => pt.parameters[i],
-        Leaf::Derived(i) => derived[i],
-        Leaf::Coordinate(i) => pt.state[i],
-        Leaf::Rate(i) => pt.state[n + i],
-        Leaf::Time => pt.t,
-    };
-    let mut values = Vec::new();
-    tape.evaluate(&leaf, SINGULAR_TOLERANCE, &mut values)?;
-    Ok(tape.outputs.iter().map(|o| values[o.index()]).collect())
+    let (q, qd) = pt.state.split_at(n);
+    p.evaluate(f, &pt.parameters, &derived, pt.t, q, qd, &mut Vec::new())
+        .map_err(|s| s.source.clone())
 }
 
 /// Checks one model's generated code against the symbolic derivation and
@@ -426,7 +447,7 @@ fn check_against_derivation(name: &str, d: &Derivation) -> Vec<String> {
             .singularities
             .iter()
             .any(|f| f.factor.eval(&value).unwrap().abs() < 1e-9);
-        let mut compare = |label: &str, exprs: &[Expr], tape: Option<&Tape>| {
+        let mut compare = |label: &str, exprs: &[Expr], function: Option<&Function>| {
             let Some(values) = numbers(label) else {
                 if !singular {
                     failures.push(format!(
@@ -446,8 +467,8 @@ fn check_against_derivation(name: &str, d: &Derivation) -> Vec<String> {
                     ));
                 }
             }
-            if let Some(tape) = tape {
-                match interpret(&p, tape, pt) {
+            if let Some(function) = function {
+                match interpret(&p, function, pt) {
                     Ok(interpreted) if interpreted == values => {}
                     other => failures.push(format!(
                         "{name} point {k}: {label}: compiled {values:?}, interpreted {other:?}"
@@ -456,19 +477,19 @@ fn check_against_derivation(name: &str, d: &Derivation) -> Vec<String> {
             }
         };
         let entries: Vec<Expr> = s.mass_matrix.iter().flatten().cloned().collect();
-        compare("mass_matrix", &entries, Some(&p.mass_matrix.tape));
-        compare("forcing", &s.forcing, Some(&p.forcing.tape));
+        compare("mass_matrix", &entries, Some(&p.mass_matrix));
+        compare("forcing", &s.forcing, Some(&p.forcing));
         compare(
             "determinant",
             std::slice::from_ref(&s.determinant),
-            Some(&p.determinant.tape),
+            Some(&p.determinant),
         );
         let integrals: Vec<Expr> = d.integrals.iter().map(|i| i.expression.clone()).collect();
-        compare("first_integrals", &integrals, Some(&p.first_integrals.tape));
+        compare("first_integrals", &integrals, Some(&p.first_integrals));
         compare(
             "energy",
             &[d.energy.kinetic.clone(), d.energy.potential.clone()],
-            Some(&p.energy.tape),
+            Some(&p.energy),
         );
         if singular {
             for label in ["accelerations", "reactions", "rhs"] {
@@ -487,14 +508,10 @@ fn check_against_derivation(name: &str, d: &Derivation) -> Vec<String> {
             continue;
         }
         let acc = s.accelerations.as_ref().unwrap();
-        compare(
-            "accelerations",
-            acc,
-            p.accelerations.as_ref().map(|f| &f.tape),
-        );
+        compare("accelerations", acc, p.accelerations.as_ref());
         if let Some(r) = &d.reactions {
             let values: Vec<Expr> = r.values.iter().map(|(_, v)| v.clone()).collect();
-            compare("reactions", &values, p.reactions.as_ref().map(|f| &f.tape));
+            compare("reactions", &values, p.reactions.as_ref());
         }
         let n = p.coordinates.len();
         let rates: Vec<Expr> = d
@@ -546,6 +563,41 @@ fn hostile_names_compile_and_compute_correctly() {
     }
     let failures = check_against_derivation("hostile", &d);
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
+fn time_roots_and_fixed_tilts_compile_and_compute_correctly() {
+    let d = derive("tilted.eom", TILTED.as_bytes());
+    let text = rust_module(&d, &RustOptions::default());
+    for wanted in [
+        "let (sin_tilt, cos_tilt) = parameters.tilt.sin_cos();",
+        "(p.w * t).sin()",
+        ".sqrt()",
+        "Ok([])",
+    ] {
+        assert!(text.contains(wanted), "no `{wanted}` in\n{text}");
+    }
+    compile_library("lib_tilted", &text, None).unwrap_or_else(|e| panic!("{e}"));
+    if let Some(rlib) = libm() {
+        let text = rust_module(&d, &RustOptions { libm: true });
+        assert!(text.contains("libm::sqrt(") && text.contains("libm::sincos("));
+        compile_library("libm_tilted", &text, Some(rlib)).unwrap_or_else(|e| panic!("{e}"));
+    }
+    let failures = check_against_derivation("tilted", &d);
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
+fn a_mass_matrix_singular_everywhere_gives_singular_functions() {
+    let d = derive("degenerate.eom", DEGENERATE.as_bytes());
+    assert!(d.solved.accelerations.is_none());
+    let text = rust_module(&d, &RustOptions::default());
+    assert_eq!(
+        text.matches("Err(Singular { factor: \"det M\"").count(),
+        2,
+        "{text}"
+    );
+    compile_library("lib_degenerate", &text, None).unwrap_or_else(|e| panic!("{e}"));
 }
 
 #[test]

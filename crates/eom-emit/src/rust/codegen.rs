@@ -249,6 +249,10 @@ impl Printer<'_> {
         let (sin, cos) = (find(true), find(false));
         let stem = match &texts[arg.index()] {
             t if t.named => t.code.clone(),
+            // A field read in place (`parameters.tilt`): its name.
+            t if t.atomic && t.code.contains('.') && !t.literal => {
+                t.code.rsplit('.').next().unwrap_or("angle").to_string()
+            }
             _ => "angle".to_string(),
         };
         let receiver = self.receiver(&texts[arg.index()]);
@@ -344,9 +348,12 @@ impl Printer<'_> {
 
     /// A name for a node from its operands' names (`psi_dot_cos_theta`).
     fn hint(&self, op: &Op, texts: &[Text]) -> Option<String> {
-        let Op::Mul(a, b) = op else { return None };
-        let (a, b) = (&texts[a.index()], &texts[b.index()]);
+        let Op::Mul(x, y) = op else { return None };
+        let (a, b) = (&texts[x.index()], &texts[y.index()]);
         let simple = |t: &Text| t.named && !t.code.contains('.');
+        if x == y {
+            return simple(a).then(|| format!("{}_sq", a.code));
+        }
         (simple(a) && simple(b) && a.code.len() + b.code.len() < 24)
             .then(|| format!("{}_{}", a.code, b.code))
     }

@@ -61,11 +61,11 @@ pub(crate) struct Extractor<'a, I: Inputs> {
     pub dag: &'a mut Dag,
     pub inputs: &'a mut I,
     /// The value of every sum built, to its node (positive sign).
-    sums: HashMap<Expr, Node>,
+    sums: HashMap<Vec<SplitTerm>, Node>,
     /// Built input monomials of degree ≥ 2, in creation order.
     monomials: Vec<(Mono, Node)>,
     /// Undo logs, for rollback after a trial.
-    sum_log: Vec<Expr>,
+    sum_log: Vec<Vec<SplitTerm>>,
     budget: usize,
 }
 
@@ -242,15 +242,19 @@ impl<'a, I: Inputs> Extractor<'a, I> {
             [(m, c)] => return self.term(m, c),
             _ => {}
         }
-        let key = value_of(terms);
-        if let Some(n) = self.sums.get(&key) {
+        if let Some(n) = self.sums.get(terms) {
             return Signed::plus(*n);
         }
-        if let Some(n) = self.sums.get(&key.neg()) {
+        let negated = negation(terms);
+        if let Some(n) = self.sums.get(&negated) {
             return Signed::plus(*n).negated();
         }
         let result = self.sum_uncached(terms);
-        let positive = if result.negative { key.neg() } else { key };
+        let positive = if result.negative {
+            negated
+        } else {
+            terms.to_vec()
+        };
         self.sums.insert(positive.clone(), result.node);
         self.sum_log.push(positive);
         result
@@ -452,11 +456,11 @@ fn group(terms: Vec<SplitTerm>) -> Vec<SplitTerm> {
     by.into_iter().filter(|(_, c)| !c.is_zero()).collect()
 }
 
-/// The exact value of a split sum (its cache key).
-fn value_of(terms: &[SplitTerm]) -> Expr {
-    terms
-        .iter()
-        .fold(Expr::zero(), |acc, (m, c)| acc.add(&m.value().mul(c)))
+/// The terms of the negated sum. Terms are grouped and sorted by
+/// monomial and coefficients are canonical, so equal lists are equal sums:
+/// the lists are the cache keys.
+fn negation(terms: &[SplitTerm]) -> Vec<SplitTerm> {
+    terms.iter().map(|(m, c)| (m.clone(), c.neg())).collect()
 }
 
 /// The splits worth trying, best guesses first: inputs in at least two
@@ -503,7 +507,7 @@ pub(crate) fn primitive(c: &Expr) -> Expr {
 
 /// A monomial of inputs: atoms with their exponents, sorted by atom, no
 /// zero exponent.
-#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Debug, Default)]
+#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
 pub(crate) struct Mono(Vec<(Atom, i32)>);
 
 impl Mono {

@@ -16,13 +16,69 @@
 //!
 //! Each function is documented with the equations it computes, in the
 //! model's syntax. Its body is straight-line code extracted for computing
-//! cost ([`extract`]): constants precomputed, common factors pulled out
-//! Horner-style, every subexpression shared by hash-consing ([`dag`]),
-//! each sine and cosine computed once (`sin_cos()` when both are needed).
-//! The heavy top's `rhs` costs 15 floating-point operations.
+//! cost, not for reading (`extract.rs`), then printed with one `let` per
+//! shared value (`codegen.rs`).
 //!
-//! The same computation is available as data, [`program()`], whose tapes a
-//! simulator can evaluate without compiling anything ([`Tape::evaluate`]).
+//! # How the computing form is found
+//!
+//! Take the heavy top's canonical accelerations, e.g.
+//! `theta'' = -C/A*phi'*psi'*sin(theta) - C/A*psi'^2*sin(theta)*cos(theta)
+//! + m*g*l/A*sin(theta) + psi'^2*sin(theta)*cos(theta)`:
+//!
+//! 1. every coefficient made of parameters only becomes one constant of
+//!    `Params`, computed once (`C_over_A`, `A_minus_C_over_A` for
+//!    1 − C/A, `m_g_l_over_A`), shared with its negation (the sign goes
+//!    into a subtraction); terms with the same monomial of the state merge;
+//! 2. the sum is factored Horner-style: the monomial common to all terms
+//!    comes out (`sin θ`), then the sum is split as `v·Q + R` on a state
+//!    variable or `κ·Q + R` on a constant several terms share; each split
+//!    is *tried* against the DAG built so far and the one adding the
+//!    fewest flops wins, so a split that reuses an earlier expression's
+//!    subexpression is preferred;
+//! 3. every node is hash-consed, and every sum is remembered by its exact
+//!    value and that of its negation, so `ψ̇ cos θ·(A−C)/A − φ̇ C/A`, built
+//!    for θ̈, is the same node inside φ̈;
+//! 4. denominators (`sin θ`) are built once, checked against the tolerance
+//!    (the threshold is precomputed when the denominator is bounded) and
+//!    divided by.
+//!
+//! The generated heavy top (`models/heavy_top.eom`) then reads
+//!
+//! ```text
+//! let (sin_theta, cos_theta) = theta.sin_cos();
+//! if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() { return Err(…); }
+//! let w1 = p.C_over_A * phi_dot;
+//! let psi_dot_cos_theta = psi_dot * cos_theta;
+//! let w2 = psi_dot_cos_theta * p.A_minus_C_over_A - w1;
+//! let psi_ddot = theta_dot * (w1 - p.two_A_minus_C_over_A * psi_dot_cos_theta) / sin_theta;
+//! let theta_ddot = sin_theta * (psi_dot * w2 + p.m_g_l_over_A);
+//! let phi_ddot = theta_dot * (psi_dot + cos_theta * w2) / sin_theta;
+//! ```
+//!
+//! 15 floating-point operations for `rhs` (the careful hand derivation
+//! needs 19 to 25), found by the general steps above, nothing specific to
+//! the top.
+//!
+//! # The same computation as data
+//!
+//! [`program()`] returns the tapes the text is printed from; a simulator
+//! can evaluate them directly ([`Tape::evaluate`], which computes exactly
+//! what the compiled code does, operation for operation).
+//!
+//! ```
+//! use eom_emit::rust::{program, rust_module, RustOptions};
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/heavy_top.eom");
+//! let checked = eom_lang::load(path, &std::fs::read(path).unwrap()).unwrap();
+//! let model = eom_mech::lower(&checked).unwrap();
+//! let derivation = eom_mech::derive(&model).unwrap();
+//! let text = rust_module(&derivation, &RustOptions::default());
+//! assert!(text.contains("pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N])"));
+//! let tapes = program(&derivation);
+//! assert_eq!(tapes.accelerations.unwrap().tape.flops(), 15);
+//! ```
+//!
+//! # Names
 //!
 //! Names are kept as the model writes them (`A`, `F_u`, with
 //! `non_snake_case` allowed) except Rust keywords, which get a trailing

@@ -97,6 +97,55 @@ pub struct Program {
     pub initial_state: Vec<Rational>,
 }
 
+impl Program {
+    /// The derived constants (what `Params::new` computes) for parameter
+    /// values given in the order of [`Program::parameters`].
+    pub fn derived_values(&self, parameters: &[f64]) -> Vec<f64> {
+        let mut values = Vec::new();
+        let input = |l: Leaf| match l {
+            Leaf::Parameter(i) => parameters[i],
+            other => unreachable!("the parameter tape reads no {other:?}"),
+        };
+        self.parameter_tape
+            .evaluate(&input, super::SINGULAR_TOLERANCE, &mut values)
+            .expect("the parameter tape has no guards");
+        self.parameter_tape
+            .outputs
+            .iter()
+            .map(|o| values[o.index()])
+            .collect()
+    }
+
+    /// Evaluates a function of the state, as the generated code does: its
+    /// outputs, or the singular factor that vanished. `derived` comes
+    /// from [`Program::derived_values`]; `scratch` is reused between
+    /// calls.
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate(
+        &self,
+        function: &Function,
+        parameters: &[f64],
+        derived: &[f64],
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        scratch: &mut Vec<f64>,
+    ) -> Result<Vec<f64>, &SingularFactor> {
+        let input = |l: Leaf| match l {
+            Leaf::Parameter(i) => parameters[i],
+            Leaf::Derived(i) => derived[i],
+            Leaf::Coordinate(i) => q[i],
+            Leaf::Rate(i) => qd[i],
+            Leaf::Time => t,
+        };
+        let tape = &function.tape;
+        match tape.evaluate(&input, super::SINGULAR_TOLERANCE, scratch) {
+            Ok(()) => Ok(tape.outputs.iter().map(|o| scratch[o.index()]).collect()),
+            Err(g) => Err(&self.singular_factors[tape.guards[g].factor]),
+        }
+    }
+}
+
 /// Builds the program of a derivation.
 pub fn program(d: &Derivation) -> Program {
     let model = &d.model;

@@ -18,10 +18,18 @@ impl Screw {
     /// The same screw resolved at `to`, given `r_to_from`, the vector from
     /// `to` to the current point: M_to = M + r_to_from × R.
     pub fn transported(&self, tree: &FrameTree, to: &str, r_to_from: &Vector) -> Screw {
+        let moment = self.moment.add(&tree.cross(r_to_from, &self.resultant));
+        // Terms on different bases can cancel (a point mass has D_G = 0):
+        // say so rather than print a sum that is zero.
+        let moment = if moment.is_zero(tree) {
+            Vector::zero()
+        } else {
+            moment
+        };
         Screw {
             point: to.to_string(),
             resultant: self.resultant.clone(),
-            moment: self.moment.add(&tree.cross(r_to_from, &self.resultant)),
+            moment,
         }
     }
 

@@ -164,102 +164,63 @@ pub fn program(d: &Derivation) -> Program {
     let solved = &d.solved;
     let n = coordinates.len();
     let entries: Vec<Expr> = solved.mass_matrix.iter().flatten().cloned().collect();
-    let mass_matrix = Function {
-        tape: builder.tape(&entries, false, None),
-        accelerations: Vec::new(),
-        equations: (0..n * n)
-            .map(|k| format!("M[{}][{}] = {}", k / n, k % n, show(&entries[k])))
-            .collect(),
-    };
-    let forcing = builder.function(&solved.forcing, &show, |i| format!("f[{i}]"));
-    let determinant = Function {
-        tape: builder.tape(std::slice::from_ref(&solved.determinant), false, None),
-        accelerations: Vec::new(),
-        equations: vec![format!("det M = {}", show(&solved.determinant))],
-    };
-    let acceleration_names: Vec<String> = coordinates.iter().map(|c| format!("{c}''")).collect();
-    let accelerations = solved.accelerations.as_ref().map(|acc| Function {
-        tape: builder.tape(acc, true, None),
-        accelerations: Vec::new(),
-        equations: acc
-            .iter()
-            .zip(&acceleration_names)
-            .map(|(e, name)| format!("{name} = {}", show(e)))
-            .collect(),
+    let mut mass_matrix = builder.function(&entries, false, None, |k| {
+        format!("M[{}][{}]", k / n, k % n)
     });
+    let mut forcing = builder.function(&solved.forcing, false, None, |i| format!("f[{i}]"));
+    let determinant = std::slice::from_ref(&solved.determinant);
+    let mut determinant = builder.function(determinant, false, None, |_| "det M".into());
+    let mut accelerations = solved
+        .accelerations
+        .as_ref()
+        .map(|acc| builder.function(acc, true, None, |i| format!("{}''", coordinates[i])));
     let reaction_names: Vec<String> = model.unknowns.iter().map(|u| u.name.clone()).collect();
-    let reactions = match (&d.reactions, &solved.accelerations) {
+    let mut reactions = match (&d.reactions, &solved.accelerations) {
         (Some(r), Some(acc)) => {
             let values: Vec<Expr> = r.values.iter().map(|(_, v)| v.clone()).collect();
-            let (tape, accelerations) = builder.tape_with(&values, true, Some(acc));
-            Some(Function {
-                tape,
-                accelerations,
-                equations: r
-                    .values
-                    .iter()
-                    .map(|(u, v)| format!("{u} = {}", show(v)))
-                    .collect(),
-            })
+            Some(builder.function(&values, true, Some(acc), |i| reaction_names[i].clone()))
         }
         _ => None,
     };
     let integrals: Vec<Expr> = d.integrals.iter().map(|i| i.expression.clone()).collect();
-    let first_integrals = builder.function(&integrals, &show, |i| format!("I{}", i + 1));
-    let energy_values = [d.energy.kinetic.clone(), d.energy.potential.clone()];
-    let energy = Function {
-        tape: builder.tape(&energy_values, false, None),
-        accelerations: Vec::new(),
-        equations: vec![
-            format!("T = {}", show(&energy_values[0])),
-            format!("V = {}", show(&energy_values[1])),
-        ],
-    };
+    let mut first_integrals = builder.function(&integrals, false, None, |i| format!("I{}", i + 1));
+    let energy = [d.energy.kinetic.clone(), d.energy.potential.clone()];
+    let mut energy = builder.function(&energy, false, None, |i| ["T", "V"][i].into());
     let Builder {
         mut pool,
         singular_factors,
         ..
     } = builder;
-    let mut functions: Vec<&mut Function> = vec![];
-    let mut mass_matrix = mass_matrix;
-    let mut forcing = forcing;
-    let mut determinant = determinant;
-    let mut accelerations = accelerations;
-    let mut reactions = reactions;
-    let mut first_integrals = first_integrals;
-    let mut energy = energy;
-    functions.push(&mut mass_matrix);
-    functions.push(&mut forcing);
-    functions.push(&mut determinant);
-    if let Some(f) = accelerations.as_mut() {
-        functions.push(f);
-    }
-    if let Some(f) = reactions.as_mut() {
-        functions.push(f);
-    }
-    functions.push(&mut first_integrals);
-    functions.push(&mut energy);
+    let mut functions: Vec<&mut Function> = [
+        Some(&mut mass_matrix),
+        Some(&mut forcing),
+        Some(&mut determinant),
+        accelerations.as_mut(),
+        reactions.as_mut(),
+        Some(&mut first_integrals),
+        Some(&mut energy),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
     prune_constants(&mut pool, &mut functions);
     let derived = pool.values().to_vec();
     let (dag, outputs) = constants::parameter_tape(&symbols, &derived);
-    let derived_sources = derived
+    let (derived_sources, derived_names) = derived
         .iter()
         .map(|v| match v {
-            Derived::Constant(e) => show(e),
+            Derived::Constant(e) => {
+                let shape = presenter.present(e).shape;
+                let name = identifiers::name_of_shape(&shape).unwrap_or_else(|| "k".into());
+                (crate::source(&shape), name)
+            }
             Derived::Threshold(cs) => {
                 let terms: Vec<String> = cs.iter().map(|c| format!("|{}|", show(c))).collect();
-                format!("tolerance*({})", terms.join(" + "))
+                let source = format!("tolerance*({})", terms.join(" + "));
+                (source, "singular_threshold".into())
             }
         })
-        .collect();
-    let derived_names = derived
-        .iter()
-        .map(|v| match v {
-            Derived::Constant(e) => identifiers::name_of_shape(&presenter.present(e).shape)
-                .unwrap_or_else(|| "k".into()),
-            Derived::Threshold(_) => "singular_threshold".into(),
-        })
-        .collect();
+        .unzip();
     Program {
         title: model.title.clone(),
         derived_names,
@@ -399,32 +360,31 @@ struct Builder<'a> {
 }
 
 impl Builder<'_> {
+    /// The function computing `values`, each documented as
+    /// `name(i) = value`.
     fn function(
         &mut self,
         values: &[Expr],
-        show: &dyn Fn(&Expr) -> String,
+        guarded: bool,
+        accelerations: Option<&[Expr]>,
         name: impl Fn(usize) -> String,
     ) -> Function {
+        let (tape, accelerations) = self.tape(values, guarded, accelerations);
         Function {
-            tape: self.tape(values, false, None),
-            accelerations: Vec::new(),
+            tape,
+            accelerations,
             equations: values
                 .iter()
                 .enumerate()
-                .map(|(i, e)| format!("{} = {}", name(i), show(e)))
+                .map(|(i, e)| format!("{} = {}", name(i), (self.show)(e)))
                 .collect(),
         }
     }
 
     /// The tape of `values`; with `guarded`, every denominator that can
     /// vanish is checked; with `accelerations`, those are computed first
-    /// (guarded) and q̈ is read from them.
-    fn tape(&mut self, values: &[Expr], guarded: bool, accelerations: Option<&[Expr]>) -> Tape {
-        self.tape_with(values, guarded, accelerations).0
-    }
-
-    /// [`Builder::tape`], with the nodes of q̈ when it computes them.
-    fn tape_with(
+    /// (guarded) and q̈ is read from them; returns the nodes of q̈ too.
+    fn tape(
         &mut self,
         values: &[Expr],
         guarded: bool,

@@ -17,7 +17,8 @@ pub fn plot(table: &Table, coordinates: &[String], path: &std::path::Path) -> Re
     }
     let with_tip = table.tips.len() == table.rows.len();
     let width = if with_tip { 1200 } else { 800 };
-    let root = SVGBackend::new(path, (width, 500)).into_drawing_area();
+    let height = 160 * coordinates.len().max(3) as u32;
+    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| failed(&e))?;
     let (left, right) = if with_tip {
         root.split_horizontally(760)
@@ -46,40 +47,33 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     }
 }
 
+/// One panel per coordinate, stacked: a fast spin angle would otherwise
+/// flatten the nutation of the others.
 fn coordinates_against_time(
     area: &Area<'_>,
     table: &Table,
     coordinates: &[String],
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let n = coordinates.len();
     let t_end = table.rows.last().map(|r| r[0]).unwrap_or(1.0);
-    let (lo, hi) = range(table.rows.iter().flat_map(|r| r[1..=n].iter().copied()));
-    let mut chart = ChartBuilder::on(area)
-        .caption("coordinates against time", ("sans-serif", 20))
-        .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(50)
-        .build_cartesian_2d(0.0..t_end, lo..hi)?;
-    chart
-        .configure_mesh()
-        .x_desc("t [s]")
-        .y_desc("value")
-        .draw()?;
-    for (i, name) in coordinates.iter().enumerate() {
-        let color = COLORS[i % COLORS.len()];
+    let panels = area.split_evenly((coordinates.len().max(1), 1));
+    for (i, (name, panel)) in coordinates.iter().zip(panels.iter()).enumerate() {
+        let (lo, hi) = range(table.rows.iter().map(|r| r[1 + i]));
+        let mut chart = ChartBuilder::on(panel)
+            .margin(8)
+            .x_label_area_size(if i + 1 == coordinates.len() { 30 } else { 0 })
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..t_end, lo..hi)?;
         chart
-            .draw_series(LineSeries::new(
-                table.rows.iter().map(|r| (r[0], r[1 + i])),
-                color,
-            ))?
-            .label(name.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            .configure_mesh()
+            .y_desc(name.as_str())
+            .x_desc("t [s]")
+            .draw()?;
+        let color = COLORS[i % COLORS.len()];
+        chart.draw_series(LineSeries::new(
+            table.rows.iter().map(|r| (r[0], r[1 + i])),
+            color,
+        ))?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE)
-        .border_style(BLACK)
-        .draw()?;
     Ok(())
 }
 

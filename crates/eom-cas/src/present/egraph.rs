@@ -326,20 +326,24 @@ impl Applier<Node, Values> for Rule {
     }
 }
 
+/// content × primitive part, with the content taken positive: the sign
+/// then sits inside (`4 m g l (C − A)`), and the negated variant
+/// `−4 m g l (A − C)` is proposed too, for extraction to weigh.
 fn factor(g: &mut Graph, p: &Poly) -> Option<Id> {
     let (coef, mono) = p.content();
-    if coef.abs().is_one() && mono.is_one() {
+    let positive = coef.abs();
+    if positive.is_one() && mono.is_one() {
         return None;
     }
-    let primitive = p.div_content(&coef, &mono);
-    let inner = add_poly(g, &primitive);
-    let content = add_term(g, &coef.abs(), &mono);
-    let prod = g.add(Node::Mul(vec![content, inner]));
-    Some(if coef.is_negative() {
-        g.add(Node::Neg([prod]))
-    } else {
-        prod
-    })
+    let inner = p.div_content(&positive, &mono);
+    let content = add_term(g, &positive, &mono);
+    let inner_id = add_poly(g, &inner);
+    let plain = g.add(Node::Mul(vec![content, inner_id]));
+    let opposite = add_poly(g, &inner.neg());
+    let negated_product = g.add(Node::Mul(vec![content, opposite]));
+    let negated = g.add(Node::Neg([negated_product]));
+    g.union(plain, negated);
+    Some(plain)
 }
 
 /// Groups the terms by the part of their monomial whose atoms satisfy

@@ -73,13 +73,59 @@ impl Presenter {
             .zip(&coefficients)
             .map(|(s, p)| s.unwrap_or_else(|| plain_poly(p)))
             .collect();
-        let shape = self.order.arrange(plan.assemble(&shapes));
+        let shape = self.refine(plan.assemble(&shapes), 0);
+        let shape = self.order.arrange(shape);
         let shape = if shape.value().is_some_and(|v| v.equals(e)) {
             shape
         } else {
             self.order.arrange(plain(e))
         };
         Presentation { shape, report }
+    }
+
+    /// Presents the parts the grouping leaves plain: a denominator that is a
+    /// sum, and the radicand of a root (`√(C²φ̇² + 4(C − A) m g l cos θ)`).
+    fn refine(&self, s: Shape, depth: usize) -> Shape {
+        const MAX_DEPTH: usize = 4;
+        let again = |x: Shape| -> Shape {
+            match x.value() {
+                Some(v) if depth < MAX_DEPTH && matches!(x, Shape::Sum(_)) => {
+                    self.present_at(&v, depth + 1)
+                }
+                _ => self.refine(x, depth + 1),
+            }
+        };
+        match s {
+            Shape::Root(base, index) => Shape::Root(Box::new(again(*base)), index),
+            Shape::Quotient(n, d) => {
+                Shape::Quotient(Box::new(self.refine(*n, depth)), Box::new(again(*d)))
+            }
+            Shape::Sum(ts) => Shape::Sum(ts.into_iter().map(|t| self.refine(t, depth)).collect()),
+            Shape::Product(fs) => {
+                Shape::Product(fs.into_iter().map(|f| self.refine(f, depth)).collect())
+            }
+            Shape::Neg(x) => Shape::Neg(Box::new(self.refine(*x, depth))),
+            Shape::Power(x, e) => Shape::Power(Box::new(self.refine(*x, depth)), e),
+            other => other,
+        }
+    }
+
+    fn present_at(&self, e: &Expr, depth: usize) -> Shape {
+        let (plan, coefficients) = plan(e);
+        let (found, _) = egraph::best_shapes(&coefficients, self.limits);
+        let shapes: Vec<Shape> = found
+            .into_iter()
+            .zip(&coefficients)
+            .map(|(s, p)| s.unwrap_or_else(|| plain_poly(p)))
+            .collect();
+        let shape = self
+            .order
+            .arrange(self.refine(plan.assemble(&shapes), depth));
+        if shape.value().is_some_and(|v| v.equals(e)) {
+            shape
+        } else {
+            self.order.arrange(plain(e))
+        }
     }
 
     /// A vector's components with a common constant factor pulled out when

@@ -25,11 +25,17 @@ struct Top {
 
 impl Top {
     fn new() -> Top {
-        Top { d: derive_text("heavy_top.eom", &heavy_top_text()) }
+        Top {
+            d: derive_text("heavy_top.eom", &heavy_top_text()),
+        }
     }
     fn vector(&self, terms: &[(&str, Expr)]) -> Vector {
         let tree = &self.d.model.tree;
-        Vector::from_terms(terms.iter().map(|(n, e)| (tree.unit_vector(n).unwrap(), e.clone())))
+        Vector::from_terms(
+            terms
+                .iter()
+                .map(|(n, e)| (tree.unit_vector(n).unwrap(), e.clone())),
+        )
     }
     fn same(&self, a: &Vector, b: &Vector) -> bool {
         a.equals(b, &self.d.model.tree)
@@ -43,11 +49,28 @@ impl Top {
 fn question_1_angular_velocities() {
     let t = Top::new();
     let omegas = &t.d.kinematics.angular_velocities;
-    let omega = |f: &str| omegas.iter().find(|(id, _)| *id == t.frame(f)).unwrap().1.clone();
+    let omega = |f: &str| {
+        omegas
+            .iter()
+            .find(|(id, _)| *id == t.frame(f))
+            .unwrap()
+            .1
+            .clone()
+    };
     assert!(t.same(&omega("a"), &t.vector(&[("z0", d("psi", 1))])));
-    assert!(t.same(&omega("b"), &t.vector(&[("z0", d("psi", 1)), ("u", d("theta", 1))])));
-    let w1 = t.vector(&[("z0", d("psi", 1)), ("u", d("theta", 1)), ("z1", d("phi", 1))]);
-    assert!(omega("1").same_terms(&w1), "kept on the rotation axes as the exam writes it");
+    assert!(t.same(
+        &omega("b"),
+        &t.vector(&[("z0", d("psi", 1)), ("u", d("theta", 1))])
+    ));
+    let w1 = t.vector(&[
+        ("z0", d("psi", 1)),
+        ("u", d("theta", 1)),
+        ("z1", d("phi", 1)),
+    ]);
+    assert!(
+        omega("1").same_terms(&w1),
+        "kept on the rotation axes as the exam writes it"
+    );
 }
 
 #[test]
@@ -56,7 +79,13 @@ fn question_1_derivatives_of_unit_vectors_in_the_mixed_basis() {
     let tree = &t.d.model.tree;
     let derivative = |n: &str| {
         let e = tree.unit_vector(n).unwrap();
-        t.d.kinematics.unit_vector_derivatives.iter().find(|(u, _)| *u == e).unwrap().1.clone()
+        t.d.kinematics
+            .unit_vector_derivatives
+            .iter()
+            .find(|(u, _)| *u == e)
+            .unwrap()
+            .1
+            .clone()
     };
     assert!(derivative("u").same_terms(&t.vector(&[("v", d("psi", 1))])));
     let dw = t.vector(&[("u", -(d("psi", 1) * c())), ("z1", d("theta", 1))]);
@@ -72,12 +101,18 @@ fn question_1_velocity_and_acceleration_of_g() {
     let v = t.vector(&[("u", &l * d("psi", 1) * s()), ("w", -(&l * d("theta", 1)))]);
     assert!(t.d.kinematics.center_velocity.same_terms(&v));
     let a = t.vector(&[
-        ("u", &l * (d("psi", 2) * s() + d("psi", 1) * d("theta", 1) * c() * 2)),
+        (
+            "u",
+            &l * (d("psi", 2) * s() + d("psi", 1) * d("theta", 1) * c() * 2),
+        ),
         ("v", &l * d("psi", 1) * d("psi", 1) * s()),
         ("w", -(&l * d("theta", 2))),
         ("z1", -(&l * d("theta", 1) * d("theta", 1))),
     ]);
-    assert!(t.d.kinematics.center_acceleration.same_terms(&a), "a_G in the mixed basis u, v, w, z1");
+    assert!(
+        t.d.kinematics.center_acceleration.same_terms(&a),
+        "a_G in the mixed basis u, v, w, z1"
+    );
     let at_o = &t.d.kinematics.kinematic_screws[0];
     assert_eq!(at_o.point, "O");
     assert!(at_o.moment.is_zero(&t.d.model.tree));
@@ -91,8 +126,15 @@ fn question_2_kinetic_screw() {
         ("w", p("A") * d("psi", 1) * s()),
         ("z1", p("C") * (d("psi", 1) * c() + d("phi", 1))),
     ]);
-    assert!(t.d.kinetics.kinetic_screw.moment.same_terms(&h), "H_O on b = (u, w, z1)");
-    assert_eq!(t.d.kinetics.inertia.frame, t.frame("b"), "the inertia moves to basis b: phi never appears");
+    assert!(
+        t.d.kinetics.kinetic_screw.moment.same_terms(&h),
+        "H_O on b = (u, w, z1)"
+    );
+    assert_eq!(
+        t.d.kinetics.inertia.frame,
+        t.frame("b"),
+        "the inertia moves to basis b: phi never appears"
+    );
     let mv = t.d.kinematics.center_velocity.scale(&p("m"));
     assert!(t.same(&t.d.kinetics.kinetic_screw.resultant, &mv));
 }
@@ -115,7 +157,9 @@ fn question_4_equations_and_first_integrals() {
     let t = Top::new();
     let (a, cc) = (p("A"), p("C"));
     let e2 = &t.d.equations[1];
-    let lhs = &a * d("theta", 2) + (&cc - &a) * d("psi", 1) * d("psi", 1) * s() * c() + &cc * d("psi", 1) * d("phi", 1) * s();
+    let lhs = &a * d("theta", 2)
+        + (&cc - &a) * d("psi", 1) * d("psi", 1) * s() * c()
+        + &cc * d("psi", 1) * d("phi", 1) * s();
     assert!(e2.dynamic.equals(&lhs));
     assert!(e2.actions.equals(&(p("m") * p("g") * p("l") * s())));
     let one = (&a * s() * s() + &cc * c() * c()) * d("psi", 1) + &cc * d("phi", 1) * c();
@@ -126,7 +170,10 @@ fn question_4_equations_and_first_integrals() {
         + p("m") * p("g") * p("l") * c();
     let found: Vec<&Expr> = t.d.integrals.iter().map(|i| &i.expression).collect();
     for expected in [&one, &three, &energy] {
-        assert!(found.iter().any(|f| f.equals(expected)), "missing integral {expected}");
+        assert!(
+            found.iter().any(|f| f.equals(expected)),
+            "missing integral {expected}"
+        );
     }
     assert!(t.d.integrals.iter().all(|i| i.verified));
 }
@@ -136,7 +183,9 @@ fn question_4_reactions_carry_the_factor_m() {
     let t = Top::new();
     let ml = p("m") * p("l");
     let f_u = &ml * (d("psi", 2) * s() + d("psi", 1) * d("theta", 1) * c() * 2);
-    let f_v = &ml * (d("psi", 1) * d("psi", 1) * s() - d("theta", 2) * c() + d("theta", 1) * d("theta", 1) * s());
+    let f_v = &ml
+        * (d("psi", 1) * d("psi", 1) * s() - d("theta", 2) * c()
+            + d("theta", 1) * d("theta", 1) * s());
     let n = p("m") * p("g") - &ml * (d("theta", 2) * s() + d("theta", 1) * d("theta", 1) * c());
     assert!(t.d.unknown(&Symbol::unknown("F_u")).unwrap().equals(&f_u));
     assert!(t.d.unknown(&Symbol::unknown("F_v")).unwrap().equals(&f_v));
@@ -161,19 +210,40 @@ fn the_exams_reaction_without_m_fails_with_a_dimension_diagnosis() {
 fn question_5_gyroscopic_approximation() {
     let t = Top::new();
     let approx = &t.d.approximations[0];
-    let solved = |x: Symbol| approx.solution.iter().find(|(s, _)| *s == x).map(|(_, v)| v.clone()).unwrap();
+    let solved = |x: Symbol| {
+        approx
+            .solution
+            .iter()
+            .find(|(s, _)| *s == x)
+            .map(|(_, v)| v.clone())
+            .unwrap()
+    };
     let phi0 = Expr::symbol(Symbol::initial("phi", 1));
     assert!(solved(Symbol::coord("phi", 1)).equals(&phi0));
     assert!(solved(Symbol::coord("theta", 0)).equals(&Expr::symbol(Symbol::initial("theta", 0))));
     let rate = (p("m") * p("g") * p("l")).div(&(p("C") * &phi0)).unwrap();
     assert!(solved(Symbol::coord("psi", 1)).equals(&rate));
     let assumed = &approx.assumptions;
-    assert!(assumed.iter().any(|a| a.equals(&phi0)), "phi'_0 != 0 is stated");
+    assert!(
+        assumed.iter().any(|a| a.equals(&phi0)),
+        "phi'_0 != 0 is stated"
+    );
     let sin0 = Expr::symbol(Symbol::initial("theta", 0)).sin();
-    assert!(assumed.iter().any(|a| a.equals(&sin0)), "sin(theta_0) != 0 is stated");
+    assert!(
+        assumed.iter().any(|a| a.equals(&sin0)),
+        "sin(theta_0) != 0 is stated"
+    );
     let tree = &t.d.model.tree;
-    let basis: Vec<&str> = approx.equations.iter().map(|e| tree.unit_vector_name(e.axis)).collect();
-    assert_eq!(basis, ["u", "w", "z1"], "resolved on the basis the approximation lives in");
+    let basis: Vec<&str> = approx
+        .equations
+        .iter()
+        .map(|e| tree.unit_vector_name(e.axis))
+        .collect();
+    assert_eq!(
+        basis,
+        ["u", "w", "z1"],
+        "resolved on the basis the approximation lives in"
+    );
 }
 
 #[test]
@@ -181,7 +251,10 @@ fn beyond_the_exam_steady_precession_slow_root() {
     let t = Top::new();
     let steady = &t.d.steady_motions[0];
     let (_, root) = steady.slow_root.clone().unwrap();
-    let disc = p("C") * p("C") * d("phi", 1) * d("phi", 1) + (p("C") - p("A")) * p("m") * p("g") * p("l") * c() * 4;
-    let expected = (p("m") * p("g") * p("l") * 2).div(&(p("C") * d("phi", 1) + disc.sqrt())).unwrap();
+    let disc = p("C") * p("C") * d("phi", 1) * d("phi", 1)
+        + (p("C") - p("A")) * p("m") * p("g") * p("l") * c() * 4;
+    let expected = (p("m") * p("g") * p("l") * 2)
+        .div(&(p("C") * d("phi", 1) + disc.sqrt()))
+        .unwrap();
     assert!(root.equals(&expected));
 }

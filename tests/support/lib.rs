@@ -23,7 +23,8 @@ pub fn models() -> Vec<PathBuf> {
 /// Parses, checks, lowers and derives a model text; panics with the
 /// rendered diagnostics on failure.
 pub fn derive_text(name: &str, text: &str) -> eom_mech::Derivation {
-    let checked = eom_lang::load(name, text.as_bytes()).unwrap_or_else(|d| panic!("{}", d.render()));
+    let checked =
+        eom_lang::load(name, text.as_bytes()).unwrap_or_else(|d| panic!("{}", d.render()));
     let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
     eom_mech::derive(&model).unwrap_or_else(|e| panic!("{name}: {e}"))
 }

@@ -377,3 +377,24 @@ fn a_perturbed_acceleration_is_caught() {
     acc[1] = acc[1].mul(&Expr::frac(1_000_001, 1_000_000));
     assert_accelerations_agree(&model, &derivation, CASES, 10);
 }
+
+/// Every model of `models/`, as the language lowers it: adding a model adds
+/// it to the numeric truth test.
+#[test]
+fn every_model_in_the_models_directory() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models");
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "eom"))
+        .collect();
+    paths.sort();
+    assert!(!paths.is_empty());
+    for (i, path) in paths.iter().enumerate() {
+        let text = std::fs::read(path).unwrap();
+        let checked = eom_lang::load(&path.display().to_string(), &text)
+            .unwrap_or_else(|d| panic!("{}", d.render()));
+        let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
+        agree(model, 1000 + i as u64);
+    }
+}

@@ -27,8 +27,15 @@ pub struct Singular {
     pub reason: String,
 }
 
-/// The derived equations with numbers for the parameters.
+/// The derived equations with numbers for the parameters. The hot path
+/// (accelerations, reactions, integrals) runs the same compiled tapes as
+/// the generated Rust module, so the interpreted and generated paths
+/// compute the same operations in the same order.
 pub struct NumericModel {
+    program: eom_emit::rust::Program,
+    parameter_values: Vec<f64>,
+    derived_values: Vec<f64>,
+    scratch: std::cell::RefCell<Vec<f64>>,
     coordinates: Vec<String>,
     unknowns: Vec<String>,
     parameters: HashMap<String, f64>,
@@ -93,7 +100,21 @@ impl NumericModel {
         let tip = eom_mech::kinematics::position(model, &model.body.center)
             .ok()
             .map(|(_, r)| model.tree.components(&r, model.tree.referential()));
+        let program = eom_emit::rust::program(d);
+        let parameter_values: Vec<f64> = program
+            .parameters
+            .iter()
+            .map(|p| match &p.symbol {
+                Symbol::Param(n) => parameters.get(&**n).copied().unwrap_or(f64::NAN),
+                _ => f64::NAN,
+            })
+            .collect();
+        let derived_values = program.derived_values(&parameter_values);
         Ok(NumericModel {
+            program,
+            parameter_values,
+            derived_values,
+            scratch: std::cell::RefCell::new(Vec::new()),
             coordinates: model.coordinates.iter().map(|c| c.name.clone()).collect(),
             unknowns: match &d.reactions {
                 Some(r) => r.values.iter().map(|(s, _)| s.to_string()).collect(),

@@ -67,16 +67,37 @@ pub fn check(model: Option<&Path>) -> Result<u8, Failure> {
 }
 
 /// The arguments of `eom simulate`.
+#[derive(clap::Args)]
 pub struct SimulateArgs {
+    /// The model file (default: the embedded heavy top).
     pub model: Option<PathBuf>,
+    /// Parameter values overriding the model's `values`: p=VALUE,...
+    #[arg(long, value_name = "p=VALUE,...", value_delimiter = ',')]
     pub set: Vec<String>,
+    /// Initial values overriding the model's `initial`: q=VALUE,q'=VALUE,...
+    #[arg(long, value_name = "q=VALUE,...", value_delimiter = ',')]
     pub init: Vec<String>,
+    /// The final time T.
+    #[arg(long = "t-end", default_value_t = 1.0, value_name = "T")]
     pub t_end: f64,
+    /// How many samples from 0 to T inclusive.
+    #[arg(long, default_value_t = 11, value_name = "N")]
     pub samples: usize,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-10, value_name = "R")]
     pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-12, value_name = "A")]
     pub atol: f64,
+    /// Output format of the table.
+    #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
     pub format: TableFormat,
+    /// Also write an SVG plot: coordinates against time and the path of
+    /// the axis tip seen from above.
+    #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Write the table to this file instead of stdout.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
 }
 
@@ -86,7 +107,7 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
         parameters: args
             .set
             .iter()
-            .map(|s| assignment(s, "--set").map(|(n, k, v)| (n, k, v)))
+            .map(|s| assignment(s, "--set"))
             .collect::<Result<Vec<_>, _>>()?
             .into_iter()
             .map(|(name, primes, value)| {

@@ -52,38 +52,7 @@ enum Command {
     },
     /// Integrate the derived equations (adaptive, error-controlled
     /// Dormand–Prince) and print N evenly spaced samples from t = 0 to T.
-    Simulate {
-        /// The model file (default: the embedded heavy top).
-        model: Option<PathBuf>,
-        /// Parameter values overriding the model's `values`: p=VALUE,...
-        #[arg(long, value_name = "p=VALUE,...", value_delimiter = ',')]
-        set: Vec<String>,
-        /// Initial values overriding the model's `initial`: q=VALUE,q'=VALUE,...
-        #[arg(long, value_name = "q=VALUE,...", value_delimiter = ',')]
-        init: Vec<String>,
-        /// The final time T.
-        #[arg(long = "t-end", default_value_t = 1.0, value_name = "T")]
-        t_end: f64,
-        /// How many samples from 0 to T inclusive.
-        #[arg(long, default_value_t = 11, value_name = "N")]
-        samples: usize,
-        /// Relative tolerance of the integrator.
-        #[arg(long, default_value_t = 1e-10, value_name = "R")]
-        rtol: f64,
-        /// Absolute tolerance of the integrator.
-        #[arg(long, default_value_t = 1e-12, value_name = "A")]
-        atol: f64,
-        /// Output format of the table.
-        #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
-        format: TableFormat,
-        /// Also write an SVG plot: coordinates against time and the path of
-        /// the axis tip seen from above.
-        #[arg(long, value_name = "FILE.svg")]
-        plot: Option<PathBuf>,
-        /// Write the table to this file instead of stdout.
-        #[arg(short = 'o', long = "output", value_name = "FILE")]
-        output: Option<PathBuf>,
-    },
+    Simulate(commands::SimulateArgs),
 }
 
 /// Formats of `derive`.
@@ -118,29 +87,7 @@ fn main() -> ExitCode {
             output,
         } => commands::derive(model.as_deref(), format, only.as_deref(), output.as_deref()),
         Command::Check { model } => commands::check(model.as_deref()),
-        Command::Simulate {
-            model,
-            set,
-            init,
-            t_end,
-            samples,
-            rtol,
-            atol,
-            format,
-            plot,
-            output,
-        } => commands::simulate(commands::SimulateArgs {
-            model,
-            set,
-            init,
-            t_end,
-            samples,
-            rtol,
-            atol,
-            format,
-            plot,
-            output,
-        }),
+        Command::Simulate(args) => commands::simulate(args),
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -1,12 +1,8 @@
 //! The `build.rs` helper: generate a model's solver module into `OUT_DIR`.
 //!
-//! ```no_run
-//! // build.rs
-//! fn main() {
-//!     eom_sim::build::generate("models/heavy_top.eom");
-//! }
-//! // lib.rs: include!(concat!(env!("OUT_DIR"), "/heavy_top.rs"));
-//! ```
+//! In `build.rs`, `eom_sim::build::generate("models/heavy_top.eom");`
+//! then, in the crate, `include!(concat!(env!("OUT_DIR"), "/heavy_top.rs"));`
+//! (`crates/eom-top` does exactly this).
 
 use std::path::{Path, PathBuf};
 

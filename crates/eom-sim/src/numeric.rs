@@ -215,16 +215,47 @@ impl NumericModel {
         Some(Singular { reason })
     }
 
+    /// Runs one of the program's tapes at `state`.
+    fn run(
+        &self,
+        f: &eom_emit::rust::Function,
+        t: f64,
+        state: &[f64],
+    ) -> Result<Vec<f64>, Singular> {
+        let n = self.coordinates.len();
+        let (q, qd) = state.split_at(n);
+        let mut scratch = self.scratch.borrow_mut();
+        self.program
+            .evaluate(
+                f,
+                &self.parameter_values,
+                &self.derived_values,
+                t,
+                q,
+                qd,
+                &mut scratch,
+            )
+            .map_err(|factor| Singular {
+                reason: match &factor.coordinate {
+                    Some(c) => format!("{} = 0 (coordinate {c})", factor.source),
+                    None => format!("{} = 0", factor.source),
+                },
+            })
+    }
+
     /// q̈ at `state`, or why it is not defined.
     pub fn accelerations(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
+        let a = match &self.program.accelerations {
+            Some(f) => self.run(f, t, state)?,
+            None => self
+                .accelerations
+                .iter()
+                .map(|e| self.evaluate(e, t, state))
+                .collect(),
+        };
         if let Some(s) = self.singular(t, state) {
             return Err(s);
         }
-        let a: Vec<f64> = self
-            .accelerations
-            .iter()
-            .map(|e| self.evaluate(e, t, state))
-            .collect();
         if a.iter().all(|x| x.is_finite()) {
             Ok(a)
         } else {
@@ -236,18 +267,27 @@ impl NumericModel {
 
     /// The unknowns (reactions) at `state`.
     pub fn reactions(&self, t: f64, state: &[f64]) -> Vec<f64> {
-        self.reactions
-            .iter()
-            .map(|e| self.evaluate(e, t, state))
-            .collect()
+        match &self.program.reactions {
+            Some(f) => self
+                .run(f, t, state)
+                .unwrap_or_else(|_| vec![f64::NAN; self.reactions.len()]),
+            None => self
+                .reactions
+                .iter()
+                .map(|e| self.evaluate(e, t, state))
+                .collect(),
+        }
     }
 
     /// The first integrals at `state`.
     pub fn integrals(&self, t: f64, state: &[f64]) -> Vec<f64> {
-        self.integrals
-            .iter()
-            .map(|e| self.evaluate(e, t, state))
-            .collect()
+        self.run(&self.program.first_integrals, t, state)
+            .unwrap_or_else(|_| {
+                self.integrals
+                    .iter()
+                    .map(|e| self.evaluate(e, t, state))
+                    .collect()
+            })
     }
 
     /// The mass center's position on the referential's basis, when it is

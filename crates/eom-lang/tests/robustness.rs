@@ -7,128 +7,25 @@ use eom_lang::limits::MAX_NESTING;
 use eom_lang::{load, parse, ErrorCode};
 use proptest::prelude::*;
 
+fn vocabulary() -> Vec<&'static str> {
+    eom_lang::KEYWORDS
+        .iter()
+        .chain(OTHER_TOKENS)
+        .copied()
+        .collect()
+}
+
 const HEAVY_TOP: &str = include_str!("../../../models/heavy_top.eom");
 
-/// Words and marks the language is made of, with some near misses.
-const TOKENS: &[&str] = &[
-    "model",
-    "referential",
-    "coordinates",
-    "parameters",
-    "unknowns",
-    "frame",
-    "rotate",
-    "by",
-    "about",
-    "point",
-    "fixed",
-    "in",
-    "body",
-    "mass",
-    "center",
-    "inertia",
-    "at",
-    "diag",
-    "joint",
-    "spherical",
-    "between",
-    "and",
-    "reaction",
-    "gravity",
-    "along",
-    "force",
-    "torque",
-    "on",
-    "equations",
-    "moment",
-    "approximate",
-    "check",
-    "integral",
-    "equation",
-    "values",
-    "initial",
-    "psi",
-    "theta",
-    "phi",
-    "psi'",
-    "theta''",
-    "phi'_0",
-    "theta_0",
-    "t",
-    "pi",
-    "m",
-    "g",
-    "l",
-    "A",
-    "C",
-    "N",
-    "F_u",
-    "u",
-    "v",
-    "w",
-    "x0",
-    "y0",
-    "z0",
-    "z1",
-    "O",
-    "G",
-    "0",
-    "1",
-    "2",
-    "a",
-    "b",
-    "sin",
-    "cos",
-    "tan",
-    "sqrt",
-    "dot",
-    "cross",
-    "omega",
-    "alpha",
-    "H",
-    "D",
-    "p",
-    "T",
-    "V",
-    "12",
-    "0.5",
-    "1.2e-3",
-    "4e-4",
-    "0.0",
-    "1e99999",
-    "+",
-    "-",
-    "*",
-    "/",
-    "^",
-    "(",
-    ")",
-    "[",
-    "]",
-    "{",
-    "}",
-    ",",
-    "=",
-    "'",
-    "\"top\"",
-    "\"",
-    "#",
-    "# note\n",
-    "\n",
-    "\n\n",
-    " ",
-    "\t",
-    "\r\n",
-    "kg",
-    "m/s^2",
-    "[kg*m^2]",
-    "[N]",
-    "[m]",
-    "[1]",
-    "[rad]",
-    "_",
-    "é",
-    "\u{0}",
+/// Names, marks and near misses; with the language's own keywords
+/// (`eom_lang::KEYWORDS`) they make the token sequences.
+const OTHER_TOKENS: &[&str] = &[
+    "and", "psi", "theta", "phi", "psi'", "theta''", "phi'_0", "theta_0", "t", "pi", "m", "g", "l",
+    "A", "C", "N", "F_u", "u", "v", "w", "x0", "y0", "z0", "z1", "O", "G", "0", "1", "2", "a", "b",
+    "sin", "cos", "tan", "sqrt", "dot", "cross", "omega", "alpha", "H", "D", "p", "T", "V", "12",
+    "0.5", "1.2e-3", "4e-4", "0.0", "1e99999", "+", "-", "*", "/", "^", "(", ")", "[", "]", "{",
+    "}", ",", "=", "'", "\"top\"", "\"", "#", "# note\n", "\n", "\n\n", " ", "\t", "\r\n", "kg",
+    "m/s^2", "[kg*m^2]", "[N]", "[m]", "[1]", "[rad]", "_", "é", "\u{0}",
 ];
 
 fn cases(default: u32) -> u32 {
@@ -147,10 +44,11 @@ fn config(default: u32) -> ProptestConfig {
 }
 
 fn tokens() -> impl Strategy<Value = String> {
-    prop::collection::vec((0..TOKENS.len(), prop::bool::ANY), 0..80).prop_map(|picks| {
+    let words = vocabulary();
+    prop::collection::vec((0..words.len(), prop::bool::ANY), 0..80).prop_map(move |picks| {
         let mut text = String::new();
         for (index, spaced) in picks {
-            text.push_str(TOKENS[index]);
+            text.push_str(words[index]);
             if spaced {
                 text.push(' ');
             }
@@ -161,8 +59,9 @@ fn tokens() -> impl Strategy<Value = String> {
 
 /// The reference model with a few token-sized edits.
 fn mutated_model() -> impl Strategy<Value = String> {
-    prop::collection::vec((0..HEAVY_TOP.len(), 0..TOKENS.len(), 0usize..4), 1..6).prop_map(
-        |edits| {
+    let words = vocabulary();
+    prop::collection::vec((0..HEAVY_TOP.len(), 0..words.len(), 0usize..4), 1..6).prop_map(
+        move |edits| {
             let mut text = HEAVY_TOP.to_string();
             for (at, token, removed) in edits {
                 let mut at = at.min(text.len());
@@ -173,7 +72,7 @@ fn mutated_model() -> impl Strategy<Value = String> {
                 while !text.is_char_boundary(end) {
                     end += 1;
                 }
-                text.replace_range(at..end, TOKENS[token]);
+                text.replace_range(at..end, words[token]);
             }
             text
         },

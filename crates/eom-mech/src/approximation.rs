@@ -58,7 +58,6 @@ pub fn approximate_system(
     dynamic_moment: Vector,
     action_moment: &Vector,
     basis: FrameId,
-    coordinates: &[String],
 ) -> ApproximateSystem {
     let equations: Vec<ApproximateEquation> = tree
         .basis(basis)
@@ -76,7 +75,7 @@ pub fn approximate_system(
         .iter()
         .map(|e| e.dynamic.sub(&e.actions))
         .collect();
-    let (solution, assumptions, unsolved) = solve_steadily(residuals, coordinates);
+    let (solution, assumptions, unsolved) = solve_steadily(residuals);
     ApproximateSystem {
         label: label.to_string(),
         dynamic_moment,
@@ -97,10 +96,7 @@ fn is_motion(s: &Symbol) -> bool {
 /// nonzero factors are set aside, it is `x = 0` or linear in `x` alone
 /// with a constant coefficient. Integrating: q̈ = 0 gives q̇ = q̇₀, q̇ = 0
 /// gives q = q₀.
-fn solve_steadily(
-    mut residuals: Vec<Expr>,
-    coordinates: &[String],
-) -> (Vec<Fact>, Vec<Expr>, Vec<Expr>) {
+fn solve_steadily(mut residuals: Vec<Expr>) -> (Vec<Fact>, Vec<Expr>, Vec<Expr>) {
     let mut facts: Vec<Fact> = Vec::new();
     let mut substitutions: Vec<Fact> = Vec::new();
     let mut assumptions: Vec<Expr> = Vec::new();
@@ -120,7 +116,7 @@ fn solve_steadily(
                             assumptions.push(a);
                         }
                     }
-                    let (fact, implied) = integrate(&x, &value, coordinates);
+                    let (fact, implied) = integrate(&x, &value);
                     facts.push(fact);
                     substitutions.extend(implied);
                 }
@@ -142,7 +138,7 @@ fn apply(e: &Expr, facts: &[Fact]) -> Expr {
 
 /// The stated fact, and the substitutions it implies for the other
 /// equations.
-fn integrate(x: &Symbol, value: &Expr, _coordinates: &[String]) -> (Fact, Vec<Fact>) {
+fn integrate(x: &Symbol, value: &Expr) -> (Fact, Vec<Fact>) {
     let Symbol::Coord { name, order } = x else {
         return ((x.clone(), value.clone()), vec![(x.clone(), value.clone())]);
     };
@@ -281,11 +277,8 @@ fn without_trig_factors(e: &Expr) -> (Expr, Vec<Expr>) {
             rest = rest.mul(&f.powi(*k).unwrap_or_else(Expr::one));
         }
     }
-    let monomial = Expr::from_poly(Poly::term(
-        eom_cas::Monomial::one(),
-        eom_cas::Rational::from_integer(1.into()),
-    ));
-    let mut m = monomial;
+    // Constant symbols are nonzero and dropped; motion variables stay.
+    let mut m = Expr::one();
     for (a, e) in monomial_symbols {
         if let Atom::Symbol(s) = &a {
             if is_motion(s) {

@@ -179,7 +179,6 @@ fn approximations_of(
     actions: &Screw,
 ) -> Result<Vec<ApproximateSystem>, DeriveError> {
     let tree = &model.tree;
-    let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.clone()).collect();
     let mut out = Vec::new();
     for a in &model.approximations {
         let value = checks::evaluate_plain(model, &a.value)
@@ -201,7 +200,6 @@ fn approximations_of(
             dynamic_moment,
             &actions.moment,
             basis,
-            &coordinates,
         ));
     }
     Ok(out)

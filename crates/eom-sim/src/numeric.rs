@@ -245,17 +245,20 @@ impl NumericModel {
 
     /// q̈ at `state`, or why it is not defined.
     pub fn accelerations(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
+        // The tape guards every denominator it divides by; without one,
+        // test the determinant before evaluating.
         let a = match &self.program.accelerations {
             Some(f) => self.run(f, t, state)?,
-            None => self
-                .accelerations
-                .iter()
-                .map(|e| self.evaluate(e, t, state))
-                .collect(),
+            None => {
+                if let Some(s) = self.singular(t, state) {
+                    return Err(s);
+                }
+                self.accelerations
+                    .iter()
+                    .map(|e| self.evaluate(e, t, state))
+                    .collect()
+            }
         };
-        if let Some(s) = self.singular(t, state) {
-            return Err(s);
-        }
         if a.iter().all(|x| x.is_finite()) {
             Ok(a)
         } else {

@@ -9,6 +9,8 @@
 //! vector adds `terms`, each `{ "unit_vector", "coefficient" }`, and its
 //! `source` is the sum of the terms (`l*psi'*sin(theta)*u - l*theta'*w`);
 //! its `latex` and `text` are the documents' (common factor pulled out).
+//! Last, `how`: for each selected section, each result's name and the
+//! sentence saying how it was obtained (from [`Derivation::sections`]).
 
 #[cfg(test)]
 use std::cell::RefCell;
@@ -97,6 +99,29 @@ impl<'d> Json<'d> {
         out.insert("unknowns".into(), json!(names(&model.unknowns)));
         for section in Section::ALL.into_iter().filter(|s| s.is_selected(only)) {
             out.insert(section.name().into(), self.section(section));
+        }
+        out.insert("how".into(), self.how(only));
+        Value::Object(out)
+    }
+
+    /// For each selected section, each result's name and the sentence
+    /// saying how the derivation obtained it.
+    fn how(&self, only: Option<Section>) -> Value {
+        let selected = |name: &str| match only {
+            Some(s) => s.name() == name,
+            None => true,
+        };
+        let mut out = Map::new();
+        for section in self.d().sections() {
+            if !selected(section.name) || section.steps.is_empty() {
+                continue;
+            }
+            let steps: Vec<Value> = section
+                .steps
+                .iter()
+                .map(|s| json!({ "result": s.name, "how": s.method.to_string() }))
+                .collect();
+            out.insert(section.name.into(), Value::Array(steps));
         }
         Value::Object(out)
     }

@@ -191,6 +191,35 @@ fn only_one_section_is_printed_when_asked() {
             .filter(|k| k.parse::<Section>().is_ok())
             .collect();
         assert_eq!(sections, [s.name()], "json --only {s}");
+        let how = json["how"].as_object().expect("a how object");
+        assert!(
+            how.keys().all(|k| k == s.name()),
+            "json --only {s}: how of {:?}",
+            how.keys().collect::<Vec<_>>()
+        );
+    }
+}
+
+#[test]
+fn the_json_says_how_each_result_was_obtained() {
+    for d in all_derivations() {
+        let json = json_document(&d, None);
+        let how = json["how"].as_object().expect("a how object");
+        for section in d.sections() {
+            let listed = how.get(section.name).and_then(|v| v.as_array());
+            let listed = listed.map_or(0, Vec::len);
+            assert_eq!(
+                listed,
+                section.steps.len(),
+                "{}: {}",
+                d.model.title,
+                section.name
+            );
+        }
+        let kinematics = how["kinematics"].as_array().unwrap();
+        assert!(kinematics
+            .iter()
+            .all(|s| s["how"].as_str().is_some_and(|h| !h.is_empty())));
     }
 }
 

@@ -23,6 +23,7 @@ mod lower;
 pub mod model;
 pub mod reactions;
 pub mod screw;
+pub mod sections;
 pub mod solved;
 
 pub use derivation::{derive, Derivation, Kinematics};

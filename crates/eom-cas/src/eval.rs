@@ -1,8 +1,6 @@
 //! Numeric evaluation of an expression at given values of its symbols, in
 //! f64. Used by tests and cross-checks; never inside a derivation.
 
-use num_traits::ToPrimitive;
-
 use crate::atom::{Angle, Atom, Symbol};
 use crate::poly::Poly;
 use crate::{Expr, Rational};
@@ -27,7 +25,7 @@ impl std::error::Error for EvalError {}
 /// A rational as the nearest f64 (through the quotient of the two big
 /// integers' f64 values, exact for small ones).
 pub fn rational_to_f64(r: &Rational) -> f64 {
-    r.to_f64().unwrap_or(f64::NAN)
+    r.to_f64()
 }
 
 impl Expr {

@@ -291,8 +291,8 @@ fn exact_root(r: &Rational, index: u32) -> Option<Rational> {
     if r.is_negative() && index.is_multiple_of(2) {
         return None;
     }
-    let n = root(r.numer(), index)?;
-    let d = root(r.denom(), index)?;
+    let n = root(&r.numer(), index)?;
+    let d = root(&r.denom(), index)?;
     Some(Rational::new(n, d))
 }
 

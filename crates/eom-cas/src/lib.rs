@@ -38,6 +38,7 @@ mod linear;
 mod ops;
 mod poly;
 pub mod present;
+mod rational;
 mod subst;
 mod trig;
 
@@ -47,7 +48,5 @@ pub use eval::{rational_to_f64, EvalError};
 pub use expr::Expr;
 pub use linear::{cramer, determinant, solve_linear, SingularSystem};
 pub use poly::{Monomial, Poly, Term};
+pub use rational::Rational;
 pub use subst::DivisionByZero;
-
-/// Exact rational numbers, arbitrary precision: coefficients never overflow.
-pub type Rational = num_rational::BigRational;

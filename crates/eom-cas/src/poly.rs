@@ -331,10 +331,10 @@ impl Poly {
             mono = monomial_gcd(&mono, &t.mono);
         }
         let mut num = first.coef.numer().abs();
-        let mut den = first.coef.denom().clone();
+        let mut den = first.coef.denom();
         for t in &self.terms[1..] {
-            num = num_integer::Integer::gcd(&num, t.coef.numer());
-            den = num_integer::Integer::lcm(&den, t.coef.denom());
+            num = num_integer::Integer::gcd(&num, &t.coef.numer());
+            den = num_integer::Integer::lcm(&den, &t.coef.denom());
         }
         let mut c = Rational::new(num, den);
         if first.coef.is_negative() {

@@ -433,7 +433,7 @@ impl<'d> Json<'d> {
             "lagrange": {
                 "agrees": l.agrees,
                 "residuals": self.exprs(&l.residuals),
-                "accelerations": l.accelerations.as_ref().map(|a| self.exprs(a)),
+                "determinant": self.expr(&l.determinant),
             },
             "checks": checks,
         })

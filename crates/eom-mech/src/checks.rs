@@ -2,8 +2,9 @@
 //! dimension analysis that says why a failing check fails ("a factor kg is
 //! missing").
 
-use eom_cas::{Atom, Expr, Poly, Rational, Symbol};
+use eom_cas::{Atom, Expr, Poly, Symbol};
 use eom_frames::Vector;
+use num_rational::BigRational;
 
 use crate::derivation::Derivation;
 use crate::model::{CheckKind, Dimension, Function, Model, ModelExpr};
@@ -238,7 +239,7 @@ pub fn dimension(model: &Model, e: &Expr) -> Option<Dimension> {
     let mut total = poly_dimension(model, e.numerator())?;
     for (f, k) in e.denominator() {
         let df = poly_dimension(model, f)?;
-        total = total.over(&df.pow(&Rational::from_integer((*k).into())));
+        total = total.over(&df.pow(&BigRational::from_integer((*k).into())));
     }
     Some(total)
 }
@@ -252,10 +253,10 @@ fn poly_dimension(model: &Model, p: &Poly) -> Option<Dimension> {
                 Atom::Symbol(s) => model.dimension_of(s)?,
                 Atom::Sin(_) | Atom::Cos(_) => Dimension::dimensionless(),
                 Atom::Root { base, index } => {
-                    dimension(model, base)?.pow(&Rational::new(1.into(), (*index).into()))
+                    dimension(model, base)?.pow(&BigRational::new(1.into(), (*index).into()))
                 }
             };
-            d = d.times(&unit.pow(&Rational::from_integer((*e).into())));
+            d = d.times(&unit.pow(&BigRational::from_integer((*e).into())));
         }
         match &found {
             None => found = Some(d),

@@ -2,8 +2,13 @@
 //! generalized forces of the loads that are not gravity must give the same
 //! accelerations as Newton–Euler. An independent route through the same
 //! kinematics: partial derivatives instead of screws.
+//!
+//! Agreement is decided without solving Lagrange's system: the Newton–Euler
+//! accelerations satisfy Lagrange's equations (each residual, multiplied
+//! through by det M, is the zero polynomial) and Lagrange's mass matrix is
+//! regular, so its unique solution is theirs.
 
-use eom_cas::{cramer, Expr, Symbol};
+use eom_cas::{determinant, Expr, Symbol};
 use eom_frames::Vector;
 
 use crate::dynamics::Action;
@@ -18,9 +23,9 @@ use crate::DeriveError;
 pub struct LagrangeCheck {
     /// d/dt(∂L/∂q̇ᵢ) − ∂L/∂qᵢ − Qᵢ, one per coordinate.
     pub residuals: Vec<Expr>,
-    /// The accelerations they give.
-    pub accelerations: Option<Vec<Expr>>,
-    /// Whether those equal the Newton–Euler accelerations exactly.
+    /// The determinant of Lagrange's mass matrix.
+    pub determinant: Expr,
+    /// Whether they give exactly the Newton–Euler accelerations.
     pub agrees: bool,
 }
 
@@ -81,32 +86,21 @@ pub fn cross_check(
         residuals.push(r);
     }
     let mut matrix = Vec::new();
-    let mut forcing = Vec::new();
     for r in &residuals {
-        let (row, rest) = r
+        let (row, _) = r
             .linear_split(&accelerations)
             .ok_or(DeriveError::NotLinearInAccelerations(matrix.len()))?;
         matrix.push(row);
-        forcing.push(rest.neg());
     }
-    // Compare q̈ᵢ = Nᵢ/Δ of both routes by cross-multiplying: polynomial.
-    let (numerators, det) = cramer(&matrix, &forcing);
-    let agrees = if det.is_zero() || newton_euler.determinant.is_zero() {
-        det.is_zero() && newton_euler.determinant.is_zero()
+    let det = determinant(&matrix);
+    let agrees = if newton_euler.determinant.is_zero() {
+        det.is_zero()
     } else {
-        numerators
-            .iter()
-            .zip(&newton_euler.numerators)
-            .all(|(l, n)| l.mul(&newton_euler.determinant).equals(&n.mul(&det)))
-    };
-    let solved = if det.is_zero() {
-        None
-    } else {
-        numerators.iter().map(|n| n.div(&det)).collect()
+        !det.is_zero() && residuals.iter().all(|r| newton_euler.vanishes_on_motion(r))
     };
     Ok(LagrangeCheck {
         residuals,
-        accelerations: solved,
+        determinant: det,
         agrees,
     })
 }

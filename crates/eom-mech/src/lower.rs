@@ -9,7 +9,7 @@
 // A diagnostic is built once, on the cold path; boxing it would only add noise.
 #![allow(clippy::result_large_err)]
 
-use eom_cas::{Expr, Symbol};
+use eom_cas::{Expr, Rational, Symbol};
 use eom_frames::{FrameId, FrameSpec, FrameTree, RotationSpec, UnitVector, Vector};
 use eom_lang::model as lang;
 use eom_lang::{Diagnostic, Diagnostics, ErrorCode};
@@ -146,14 +146,19 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
         values: m
             .values
             .iter()
-            .map(|v| (m.parameters[v.parameter.0].name.clone(), v.value.clone()))
+            .map(|v| {
+                (
+                    m.parameters[v.parameter.0].name.clone(),
+                    v.value.clone().into(),
+                )
+            })
             .collect(),
         initial: m
             .initial
             .iter()
             .map(|v| {
                 let name = &m.coordinates[v.coordinate.0].name;
-                (Symbol::coord(name, v.derivative), v.value.clone())
+                (Symbol::coord(name, v.derivative), v.value.clone().into())
             })
             .collect(),
         tree: lowering.tree.take().expect("built above"),
@@ -345,7 +350,7 @@ impl Lowering<'_> {
             N::Number(r) if e.kind == lang::ValueKind::Vector && r == &Default::default() => {
                 ModelExpr::Vector(Vector::zero())
             }
-            N::Number(r) => ModelExpr::Scalar(Expr::rational(r.clone())),
+            N::Number(r) => ModelExpr::Scalar(Expr::rational(r.clone().into())),
             N::Coordinate { id, derivative } => {
                 ModelExpr::Scalar(Expr::coord(&m.coordinates[id.0].name, *derivative))
             }
@@ -385,12 +390,15 @@ impl Lowering<'_> {
                 }
                 acc.unwrap_or(ModelExpr::Scalar(Expr::one()))
             }
-            N::Power(base, exponent) => match self.model_expr(base)? {
-                ModelExpr::Scalar(b) => {
-                    ModelExpr::Scalar(b.pow(exponent).ok_or_else(zero_division)?)
+            N::Power(base, exponent) => {
+                let exponent = Rational::from(exponent.clone());
+                match self.model_expr(base)? {
+                    ModelExpr::Scalar(b) => {
+                        ModelExpr::Scalar(b.pow(&exponent).ok_or_else(zero_division)?)
+                    }
+                    other => ModelExpr::Pow(Box::new(other), exponent),
                 }
-                other => ModelExpr::Pow(Box::new(other), exponent.clone()),
-            },
+            }
             N::Function(f, args) => self.function(*f, args, e)?,
             N::Derived(d) => ModelExpr::Quantity(self.quantity(*d)),
         })

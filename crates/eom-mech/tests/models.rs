@@ -51,3 +51,27 @@ fn every_model_derives_and_agrees_with_lagrange() {
         );
     }
 }
+
+/// The cross-check can fail: Newton–Euler equations with a wrong term (a
+/// gravity moment twice too large) disagree with Lagrange's.
+#[test]
+fn the_lagrange_check_rejects_a_wrong_equation() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/heavy_top.eom");
+    let checked = eom_lang::load("heavy_top", &std::fs::read(path).unwrap()).unwrap();
+    let model = eom_mech::lower(&checked).unwrap();
+    let d = eom_mech::derive(&model).unwrap();
+    let omega = model.tree.angular_velocity(model.body.frame);
+    let mut residuals: Vec<eom_cas::Expr> = d.equations.iter().map(|e| e.residual()).collect();
+    let extra = eom_cas::Expr::param("m")
+        * eom_cas::Expr::param("g")
+        * eom_cas::Expr::param("l")
+        * eom_cas::Expr::coord("theta", 0).sin();
+    residuals[1] = &residuals[1] - &extra;
+    let wrong = eom_mech::solved::solve(&residuals, model.coordinate_symbols(2)).unwrap();
+    let check =
+        eom_mech::lagrange::cross_check(&model, &d.energy, &d.actions, &omega, &wrong).unwrap();
+    assert!(!check.agrees);
+    let right =
+        eom_mech::lagrange::cross_check(&model, &d.energy, &d.actions, &omega, &d.solved).unwrap();
+    assert!(right.agrees);
+}

@@ -150,3 +150,25 @@ fn a_vector_factor_is_pulled_out_only_when_every_component_is_a_single_term() {
     ];
     assert!(presenter().common_factor(&a).0.is_none());
 }
+
+/// A search out of time stops, says so, and the plain form (equal to the
+/// input) is printed; a second request for the same expression is answered
+/// from the presenter's memory with the same result.
+#[test]
+fn a_search_out_of_time_falls_back_to_the_plain_form() {
+    use eom_cas::present::SearchLimits;
+    let c2 = theta().cos() * theta().cos();
+    let e = p("A") * d("psi", 1) + (p("C") - p("A")) * d("psi", 1) * c2;
+    let hurried = presenter().with_limits(SearchLimits {
+        time: std::time::Duration::ZERO,
+        ..SearchLimits::default()
+    });
+    let got = hurried.present(&e);
+    assert_eq!(got.report.stop_reason, StopReason::TimeLimit);
+    assert!(got.shape.value().unwrap().equals(&e));
+    let again = hurried.present(&e);
+    assert_eq!(again.shape, got.shape);
+    let unhurried = presenter().present(&e);
+    assert_ne!(unhurried.report.stop_reason, StopReason::TimeLimit);
+    assert_ne!(unhurried.shape, got.shape, "the search found a better form");
+}

@@ -9,8 +9,8 @@
 //! class's canonical value, and the analysis decides what they are equal to.
 //! Extraction then picks, per class, the shape of least [`ReadingCost`].
 
-use std::collections::{HashMap, HashSet};
-use std::time::Duration;
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+use std::time::{Duration, Instant};
 
 use egg::{
     Analysis, Applier, CostFunction, DidMerge, EGraph, Extractor, Id, Language, PatternAst,
@@ -614,6 +614,9 @@ pub struct SearchReport {
     pub classes: usize,
 }
 
+/// The message of the hook that enforces [`SearchLimits::time`].
+const TIME_LIMIT: &str = "time limit";
+
 /// Finds the best-reading shape of each polynomial in `roots`, in one
 /// shared e-graph. Returns `None` for a root whose search hit the time
 /// limit (the caller then uses the plain form).
@@ -627,17 +630,34 @@ pub(crate) fn best_shapes(
         .iter()
         .map(|r| Rewrite::new(r.name(), *r, *r).expect("a rule with no variables"))
         .collect();
-    let runner = Runner::default()
-        .with_egraph(graph)
-        .with_node_limit(limits.nodes)
-        .with_iter_limit(limits.iterations)
-        .with_time_limit(limits.time)
-        .run(&rules);
+    // egg times its phases with `quanta`, whose first clock calibrates the
+    // processor's counter for about a millisecond: a tenth of a whole
+    // `eom derive`. The search runs under a mock clock instead, and the
+    // time limit is a hook on the standard clock, checked every iteration
+    // (the node limit bounds the work of one).
+    let (mock_clock, _) = quanta::Clock::mock();
+    let started = Instant::now();
+    let runner = quanta::with_clock(&mock_clock, || {
+        Runner::default()
+            .with_egraph(graph)
+            .with_node_limit(limits.nodes)
+            .with_iter_limit(limits.iterations)
+            .with_time_limit(Duration::MAX)
+            .with_hook(move |_| {
+                if started.elapsed() > limits.time {
+                    Err(TIME_LIMIT.to_string())
+                } else {
+                    Ok(())
+                }
+            })
+            .run(&rules)
+    });
     let stop_reason = match runner.stop_reason {
         Some(egg::StopReason::Saturated) => StopReason::Saturated,
         Some(egg::StopReason::IterationLimit(n)) => StopReason::IterationLimit(n),
         Some(egg::StopReason::NodeLimit(n)) => StopReason::NodeLimit(n),
         Some(egg::StopReason::TimeLimit(_)) => StopReason::TimeLimit,
+        Some(egg::StopReason::Other(s)) if s == TIME_LIMIT => StopReason::TimeLimit,
         Some(egg::StopReason::Other(s)) => StopReason::Other(s),
         None => StopReason::Other("not run".into()),
     };

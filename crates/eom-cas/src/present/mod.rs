@@ -18,6 +18,9 @@ mod egraph;
 mod order;
 mod shape;
 
+use rustc_hash::FxHashMap as HashMap;
+use std::cell::RefCell;
+
 use num_traits::{One, Signed};
 
 pub use egraph::{SearchLimits, SearchReport, StopReason};
@@ -38,10 +41,15 @@ pub struct Presentation {
 }
 
 /// Presents expressions in a model's reading order.
+///
+/// A document presents the same expression many times (an angular velocity
+/// in the kinematics, the screws and the energy), so each result is kept:
+/// the search is deterministic, and the second time costs a lookup.
 #[derive(Clone, Debug, Default)]
 pub struct Presenter {
     order: SymbolOrder,
     limits: SearchLimits,
+    presented: RefCell<HashMap<Expr, Presentation>>,
 }
 
 impl Presenter {
@@ -50,12 +58,14 @@ impl Presenter {
         Presenter {
             order,
             limits: SearchLimits::default(),
+            presented: RefCell::default(),
         }
     }
 
     /// The same presenter with other search limits.
     pub fn with_limits(mut self, limits: SearchLimits) -> Presenter {
         self.limits = limits;
+        self.presented.get_mut().clear();
         self
     }
 
@@ -66,13 +76,19 @@ impl Presenter {
 
     /// The best-reading shape of `e`.
     pub fn present(&self, e: &Expr) -> Presentation {
+        if let Some(done) = self.presented.borrow().get(e) {
+            return done.clone();
+        }
+        let presentation = self.search(e);
+        self.presented
+            .borrow_mut()
+            .insert(e.clone(), presentation.clone());
+        presentation
+    }
+
+    fn search(&self, e: &Expr) -> Presentation {
         let (plan, coefficients) = plan(e);
-        let (found, report) = egraph::best_shapes(&coefficients, self.limits);
-        let shapes: Vec<Shape> = found
-            .into_iter()
-            .zip(&coefficients)
-            .map(|(s, p)| s.unwrap_or_else(|| plain_poly(p)))
-            .collect();
+        let (shapes, report) = self.shapes_of(&coefficients);
         let shape = self.refine(plan.assemble(&shapes), 0);
         let shape = self.order.arrange(shape);
         let shape = if shape.value().is_some_and(|v| v.equals(e)) {
@@ -81,6 +97,40 @@ impl Presenter {
             self.order.arrange(plain(e))
         };
         Presentation { shape, report }
+    }
+
+    /// The shape of each coefficient: a single term as it is (no rule
+    /// reads a product better), the sums through one shared e-graph.
+    fn shapes_of(&self, coefficients: &[Poly]) -> (Vec<Shape>, SearchReport) {
+        let sums: Vec<Poly> = coefficients
+            .iter()
+            .filter(|p| p.terms().len() > 1)
+            .cloned()
+            .collect();
+        let (found, report) = if sums.is_empty() {
+            let report = SearchReport {
+                stop_reason: StopReason::Other("single terms: no search".into()),
+                iterations: 0,
+                nodes: 0,
+                classes: 0,
+            };
+            (Vec::new(), report)
+        } else {
+            egraph::best_shapes(&sums, self.limits)
+        };
+        let mut found = found.into_iter();
+        let shapes = coefficients
+            .iter()
+            .map(|p| {
+                let searched = if p.terms().len() > 1 {
+                    found.next().flatten()
+                } else {
+                    None
+                };
+                searched.unwrap_or_else(|| plain_poly(p))
+            })
+            .collect();
+        (shapes, report)
     }
 
     /// Presents the parts the grouping leaves plain: a denominator that is a
@@ -112,12 +162,7 @@ impl Presenter {
 
     fn present_at(&self, e: &Expr, depth: usize) -> Shape {
         let (plan, coefficients) = plan(e);
-        let (found, _) = egraph::best_shapes(&coefficients, self.limits);
-        let shapes: Vec<Shape> = found
-            .into_iter()
-            .zip(&coefficients)
-            .map(|(s, p)| s.unwrap_or_else(|| plain_poly(p)))
-            .collect();
+        let (shapes, _) = self.shapes_of(&coefficients);
         let shape = self
             .order
             .arrange(self.refine(plan.assemble(&shapes), depth));

@@ -639,3 +639,44 @@ fn the_output_is_byte_identical() {
         }
     }
 }
+
+/// A tape's operations, outputs and guards (not its lookup map, whose
+/// debug order is arbitrary).
+fn tape_text(t: &eom_emit::rust::Tape) -> String {
+    format!("{:?} {:?} {:?}", t.dag.ops(), t.outputs, t.guards)
+}
+
+/// The simulator's program differs from the generated module's only in how
+/// its equations are written: the tapes are the same computation.
+#[test]
+fn the_evaluation_program_runs_the_same_tapes() {
+    for (name, d) in models() {
+        let printed = program(d);
+        let evaluated = eom_emit::rust::evaluation_program(d);
+        let tapes = |p: &Program| {
+            let functions = [
+                Some(&p.mass_matrix),
+                Some(&p.forcing),
+                Some(&p.determinant),
+                p.accelerations.as_ref(),
+                p.reactions.as_ref(),
+                Some(&p.first_integrals),
+                Some(&p.energy),
+            ];
+            let tapes: Vec<String> = functions
+                .iter()
+                .map(|f| f.map(|f| tape_text(&f.tape)).unwrap_or_default())
+                .collect();
+            (
+                tapes,
+                tape_text(&p.parameter_tape),
+                format!("{:?}", p.derived),
+            )
+        };
+        assert_eq!(tapes(&printed), tapes(&evaluated), "{name}");
+        assert_eq!(
+            printed.singular_factors.len(),
+            evaluated.singular_factors.len()
+        );
+    }
+}

@@ -100,7 +100,7 @@ impl NumericModel {
         let tip = eom_mech::kinematics::position(model, &model.body.center)
             .ok()
             .map(|(_, r)| model.tree.components(&r, model.tree.referential()));
-        let program = eom_emit::rust::program(d);
+        let program = eom_emit::rust::evaluation_program(d);
         let parameter_values: Vec<f64> = program
             .parameters
             .iter()

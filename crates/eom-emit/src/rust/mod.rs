@@ -98,7 +98,7 @@ mod program;
 pub use constants::Derived;
 pub use dag::{Dag, Guard, Leaf, Node, Op, Tape};
 pub use module::SINGULAR_TOLERANCE;
-pub use program::{program, Function, Parameter, Program, SingularFactor};
+pub use program::{evaluation_program, program, Function, Parameter, Program, SingularFactor};
 
 use eom_mech::Derivation;
 

@@ -146,12 +146,31 @@ impl Program {
     }
 }
 
-/// Builds the program of a derivation.
+/// Builds the program of a derivation, its equations written as the
+/// documents write them (the generated module's comments).
 pub fn program(d: &Derivation) -> Program {
+    build(d, true)
+}
+
+/// The same tapes, their equations written in the plain canonical form: for
+/// an interpreter that runs the tapes and never prints the equations, this
+/// skips choosing their printed shapes, most of the cost of [`program`].
+pub fn evaluation_program(d: &Derivation) -> Program {
+    build(d, false)
+}
+
+fn build(d: &Derivation, reading: bool) -> Program {
     let model = &d.model;
     let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.clone()).collect();
     let presenter = presenter_of(d);
-    let show = |e: &Expr| crate::source(&presenter.present(e).shape);
+    let shape_of = |e: &Expr| {
+        if reading {
+            presenter.present(e).shape
+        } else {
+            eom_cas::present::plain(e)
+        }
+    };
+    let show = |e: &Expr| crate::source(&shape_of(e));
     let parameters = parameters_of(d);
     let symbols: Vec<Symbol> = parameters.iter().map(|p| p.symbol.clone()).collect();
     let mut builder = Builder {
@@ -210,7 +229,7 @@ pub fn program(d: &Derivation) -> Program {
         .iter()
         .map(|v| match v {
             Derived::Constant(e) => {
-                let shape = presenter.present(e).shape;
+                let shape = shape_of(e);
                 let name = identifiers::name_of_shape(&shape).unwrap_or_else(|| "k".into());
                 (crate::source(&shape), name)
             }

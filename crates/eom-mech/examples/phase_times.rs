@@ -8,6 +8,16 @@ fn main() {
     let n = 200;
     let t = Instant::now();
     for _ in 0..n {
+        eom_lang::load("heavy_top.eom", text.as_bytes()).unwrap();
+    }
+    println!("load (parse and check): {:?}", t.elapsed() / n);
+    let t = Instant::now();
+    for _ in 0..n {
+        eom_mech::lower(&checked).unwrap();
+    }
+    println!("lower: {:?}", t.elapsed() / n);
+    let t = Instant::now();
+    for _ in 0..n {
         eom_mech::derive(&model).unwrap();
     }
     println!("derive: {:?}", t.elapsed() / n);

@@ -263,7 +263,7 @@ pub fn steady_motions(model: &Model, residuals: &[Expr]) -> Vec<SteadyMotion> {
 }
 
 /// Divides out the trig factors (sin θ) that a steady configuration away
-/// from the singular ones makes nonzero.
+/// from the singular ones makes nonzero, unless nothing but them varies.
 fn without_trig_factors(e: &Expr) -> (Expr, Vec<Expr>) {
     let factored = e.factored();
     let mut assumptions = Vec::new();
@@ -286,7 +286,18 @@ fn without_trig_factors(e: &Expr) -> (Expr, Vec<Expr>) {
             }
         }
     }
-    (rest.mul(&m), assumptions)
+    let relation = rest.mul(&m);
+    let mentions_motion = relation
+        .symbols()
+        .iter()
+        .any(|s| matches!(s, Symbol::Coord { .. }));
+    if !mentions_motion {
+        // Only trig factors vary: the steady configurations are where one
+        // of them vanishes (an equilibrium), so nothing may be divided out.
+        let product = assumptions.iter().fold(Expr::one(), |acc, f| acc.mul(f));
+        return (product, Vec::new());
+    }
+    (relation, assumptions)
 }
 
 fn is_single_trig(p: &Poly) -> bool {

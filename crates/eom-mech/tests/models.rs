@@ -43,6 +43,17 @@ fn every_model_derives_and_agrees_with_lagrange() {
                 i.expression
             );
         }
+        // A steady relation never reduces to a contradiction such as
+        // −1 = 0 by dividing out the factors it is made of.
+        for s in &derivation.steady_motions {
+            assert!(
+                s.relation.as_rational().is_none(),
+                "{}: steady relation {} (assuming {:?})",
+                path.display(),
+                s.relation,
+                s.assumptions
+            );
+        }
         println!(
             "{}: {} equations, {} integrals",
             path.display(),

@@ -172,3 +172,16 @@ fn a_search_out_of_time_falls_back_to_the_plain_form() {
     assert_ne!(unhurried.report.stop_reason, StopReason::TimeLimit);
     assert_ne!(unhurried.shape, got.shape, "the search found a better form");
 }
+
+/// Terms that all come out negative share their minus sign:
+/// −l ψ̇² sin²θ − l θ̇² reads −l(ψ̇² sin²θ + θ̇²).
+#[test]
+fn a_minus_common_to_every_group_is_pulled_out() {
+    let s = theta().sin();
+    let e =
+        -(p("l") * d("psi", 1) * d("psi", 1) * &s * &s) - p("l") * d("theta", 1) * d("theta", 1);
+    let got = presenter().present(&e);
+    assert!(got.shape.is_negative(), "got {}", got.shape);
+    assert!(got.shape.value().unwrap().equals(&e));
+    assert_eq!(got.shape.to_string(), "-l*(psi'^2*sin(theta)^2 + theta'^2)");
+}

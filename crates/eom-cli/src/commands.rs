@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
-use eom_emit::Section;
+use eom_emit::{Basis, DocumentOptions, Section};
 use eom_sim::{RunOptions, Settings};
 
 use crate::pipeline::{self, Failure};
@@ -15,6 +15,7 @@ pub fn derive(
     model: Option<&Path>,
     format: DeriveFormat,
     only: Option<&str>,
+    basis: Option<&str>,
     output: Option<&Path>,
 ) -> Result<u8, Failure> {
     let section = match only {
@@ -25,12 +26,32 @@ pub fn derive(
         })?),
         None => None,
     };
+    // Refused before deriving: the generated solver works on components
+    // and prints no vector, so a basis would silently change nothing.
+    if basis.is_some() && matches!(format, DeriveFormat::Rust) {
+        return Err(Failure::input(
+            "error[eom::usage]: --basis does not apply to --format rust: the generated solver prints no vectors\n  help: use --basis with --format text, latex or json",
+        ));
+    }
     let d = pipeline::derivation(model)?;
+    let options = DocumentOptions {
+        only: section,
+        basis: match basis {
+            Some(name) => Basis::named(&d.model.tree, name).map_err(|e| {
+                Failure::input(format!(
+                    "error[eom::usage]: `{}` is not a frame of the model\n  help: use one of {}",
+                    e.name,
+                    e.frames.join(", ")
+                ))
+            })?,
+            None => Basis::Mixed,
+        },
+    };
     let text = match format {
-        DeriveFormat::Text => eom_emit::text_document(&d, section),
-        DeriveFormat::Latex => eom_emit::latex_document(&d, section),
+        DeriveFormat::Text => eom_emit::text_document_with(&d, &options),
+        DeriveFormat::Latex => eom_emit::latex_document_with(&d, &options),
         DeriveFormat::Json => {
-            let json = eom_emit::json_document(&d, section);
+            let json = eom_emit::json_document_with(&d, &options);
             format!(
                 "{}\n",
                 serde_json::to_string_pretty(&json).expect("a JSON value serializes")

@@ -40,6 +40,12 @@ enum Command {
         /// integrals, reactions, approximations or solved.
         #[arg(long, value_name = "SECTION")]
         only: Option<String>,
+        /// Write every vector resolved on the basis of this frame of the
+        /// model (e.g. b, 0, 1) instead of the mixed basis that
+        /// differentiation produces, which the exam keeps. Not with
+        /// --format rust, whose generated code has no bases.
+        #[arg(long, value_name = "FRAME")]
+        basis: Option<String>,
         /// Write to this file instead of stdout.
         #[arg(short = 'o', long = "output", value_name = "FILE")]
         output: Option<PathBuf>,
@@ -84,8 +90,15 @@ fn main() -> ExitCode {
             model,
             format,
             only,
+            basis,
             output,
-        } => commands::derive(model.as_deref(), format, only.as_deref(), output.as_deref()),
+        } => commands::derive(
+            model.as_deref(),
+            format,
+            only.as_deref(),
+            basis.as_deref(),
+            output.as_deref(),
+        ),
         Command::Check { model } => commands::check(model.as_deref()),
         Command::Simulate(args) => commands::simulate(args),
     };

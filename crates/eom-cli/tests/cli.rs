@@ -190,3 +190,63 @@ fn help_explains_the_flags() {
         assert!(help.contains(flag), "{flag} missing from --help");
     }
 }
+
+#[test]
+fn derive_on_one_basis_writes_every_vector_with_its_unit_vectors() {
+    let o = eom(&["derive", "--basis", "b"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    let words = out.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        words.contains("both resolved on the basis b (u\u{302}, w\u{302}, z\u{302}₁)"),
+        "{out}"
+    );
+    // v̂ is still named where the document names bases and unit vectors
+    // (the rotation diagram, the basis the reactions are projected on,
+    // the derivative of v̂ itself); no vector's value uses it.
+    let v_hat = "v\u{302}";
+    let named = out
+        .replace("(u\u{302}, v\u{302}, z\u{302}₀)", "")
+        .replace("dv\u{302}/dt", "")
+        .replace("× v\u{302}", "");
+    assert!(
+        !named.contains(v_hat),
+        "{}",
+        named
+            .lines()
+            .filter(|l| l.contains(v_hat))
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    let default = stdout(&eom(&["derive"]));
+    assert!(default.contains("l ψ̇² sin θ v\u{302}"), "the exam's a(G)");
+    for section in ["kinetics", "actions"] {
+        let only = stdout(&eom(&["derive", "--basis", "b", "--only", section]));
+        assert!(
+            !only.is_empty() && !only.contains(v_hat),
+            "{section}: {only}"
+        );
+    }
+    let json = stdout(&eom(&["derive", "--basis", "0", "--format", "json"]));
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["resolved_on"]["frame"], "0");
+}
+
+#[test]
+fn an_unknown_basis_is_a_usage_error_naming_the_frames() {
+    let o = eom(&["derive", "--basis", "nope"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty(), "nothing on stdout");
+    let err = stderr(&o);
+    assert!(
+        err.contains("eom::usage") && err.contains("`nope` is not a frame of the model"),
+        "{err}"
+    );
+    assert!(err.contains("0, a, b, 1"), "the model's frames: {err}");
+    let o = eom(&["derive", "--basis", "b", "--format", "rust"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty());
+    assert!(stderr(&o).contains("--format rust"), "{}", stderr(&o));
+    let help = stdout(&eom(&["derive", "--help"]));
+    assert!(help.contains("--basis <FRAME>"), "{help}");
+}

@@ -11,6 +11,11 @@
 //! its `latex` and `text` are the documents' (common factor pulled out).
 //! Last, `how`: for each selected section, each result's name and the
 //! sentence saying how it was obtained (from [`Derivation::sections`]).
+//!
+//! A document asked for on one [`Basis::Frame`] writes every vector's
+//! `terms`, `source`, `latex` and `text` on that frame's basis, and says so
+//! in a member `resolved_on`, `{ "frame", "unit_vectors" }`, after
+//! `unknowns`; the default (mixed) document has no such member.
 
 #[cfg(test)]
 use std::cell::RefCell;
@@ -29,13 +34,20 @@ use crate::document_latex;
 use crate::document_text;
 use crate::formula::{Math, Notation};
 use crate::latex::latex;
-use crate::outline::Section;
+use crate::options::{Basis, DocumentOptions, Section};
 use crate::source::source;
 use crate::text::text;
 
-/// The whole derivation (or one section of it) as a JSON value.
+/// The whole derivation (or one section of it) as a JSON value, every
+/// vector in the mixed basis the derivation produced.
 pub fn json_document(d: &Derivation, only: Option<Section>) -> serde_json::Value {
-    Json::new(d).document(only)
+    json_document_with(d, &DocumentOptions::only(only))
+}
+
+/// The derivation as a JSON value, with the sections and the basis of
+/// `options`.
+pub fn json_document_with(d: &Derivation, options: &DocumentOptions) -> serde_json::Value {
+    Json::new(d, options.basis).document(options.only)
 }
 
 /// An expression or vector the document printed, with its `source`.
@@ -57,9 +69,9 @@ pub(crate) struct Json<'d> {
 }
 
 impl<'d> Json<'d> {
-    pub(crate) fn new(d: &'d Derivation) -> Json<'d> {
+    pub(crate) fn new(d: &'d Derivation, basis: Basis) -> Json<'d> {
         Json {
-            n: Notation::new(d),
+            n: Notation::new(d, basis),
             #[cfg(test)]
             printed: RefCell::new(Vec::new()),
         }
@@ -97,6 +109,9 @@ impl<'d> Json<'d> {
         out.insert("coordinates".into(), json!(names(&model.coordinates)));
         out.insert("parameters".into(), json!(names(&model.parameters)));
         out.insert("unknowns".into(), json!(names(&model.unknowns)));
+        if let Some(frame) = self.n.basis() {
+            out.insert("resolved_on".into(), self.basis(frame));
+        }
         for section in Section::ALL.into_iter().filter(|s| s.is_selected(only)) {
             out.insert(section.name().into(), self.section(section));
         }
@@ -158,16 +173,20 @@ impl<'d> Json<'d> {
         self.expr(&Expr::symbol(s.clone()))
     }
 
-    /// A vector: its terms, and the source, LaTeX and text of the whole.
+    /// A vector: its terms, and the source, LaTeX and text of the whole,
+    /// all on the document's basis. What is recorded for the round-trip
+    /// test is the vector as the derivation produced it, so that the test
+    /// also proves the resolved terms equal it.
     fn vector(&self, v: &Vector) -> Value {
-        let terms: Vec<Value> = v
+        let written = self.n.written(v);
+        let terms: Vec<Value> = written
             .terms()
             .iter()
             .map(|(e, c)| json!({ "unit_vector": self.n.unit_name(*e), "coefficient": self.expr(c) }))
             .collect();
-        let whole = vector_source(&self.n.vector_terms(v));
+        let whole = vector_source(&self.n.terms_of_written(&written));
         self.record(None, Some(v), &whole);
-        let form = self.n.vector(v);
+        let form = Math::Vector(self.n.form_of_written(&written));
         json!({
             "source": whole,
             "latex": document_latex::math(&form),
@@ -511,6 +530,52 @@ mod tests {
             .unwrap_or_else(|e| panic!("`{source}` does not lower: {}", e.message))
     }
 
+    /// Reads back every `source` of the document on `basis` and checks it
+    /// is the value printed: for a vector, the vector as the derivation
+    /// produced it, whatever basis its terms were written on.
+    fn assert_every_source_reads_back(
+        name: &str,
+        checked: &eom_lang::Model,
+        model: &eom_mech::Model,
+        d: &Derivation,
+        basis: Basis,
+    ) {
+        let json = Json::new(d, basis);
+        let document = json.document(None);
+        let printed = json.printed();
+        assert!(printed.len() > 100, "{name}: {} expressions", printed.len());
+        let mut recorded = HashSet::new();
+        for p in &printed {
+            match p {
+                Printed::Scalar(e, source) => {
+                    recorded.insert(source.clone());
+                    match read_back(checked, model, source) {
+                        ModelExpr::Scalar(x) => {
+                            assert!(x.equals(e), "{name}: `{source}` reads back as {x}, not {e}")
+                        }
+                        _ => panic!("{name}: `{source}` is not a scalar"),
+                    }
+                }
+                Printed::Vector(v, source) => {
+                    recorded.insert(source.clone());
+                    let back = read_back(checked, model, source)
+                        .into_vector_value()
+                        .unwrap_or_else(|| panic!("{name}: `{source}` is not a vector"));
+                    assert!(back.equals(v, &model.tree), "{name} {basis:?}: `{source}`");
+                }
+            }
+        }
+        let mut all = HashSet::new();
+        sources(&document, &mut all);
+        let missed: Vec<&String> = all.difference(&recorded).collect();
+        assert!(
+            missed.is_empty(),
+            "{name} {basis:?}: sources not read back: {missed:?}"
+        );
+    }
+
+    /// Every model's document, in the mixed basis and resolved on each of
+    /// its frames.
     #[test]
     fn every_source_reads_back_to_the_value_it_prints() {
         let models = models();
@@ -521,42 +586,31 @@ mod tests {
             let checked = eom_lang::load(&name, &text).expect("a valid model");
             let model = eom_mech::lower(&checked).expect("a lowered model");
             let d = eom_mech::derive(&model).expect("a derivation");
-            let json = Json::new(&d);
-            let document = json.document(None);
-            let printed = json.printed();
-            assert!(printed.len() > 100, "{name}: {} expressions", printed.len());
-            let mut recorded = HashSet::new();
-            for p in &printed {
-                match p {
-                    Printed::Scalar(e, source) => {
-                        recorded.insert(source.clone());
-                        match read_back(&checked, &model, source) {
-                            ModelExpr::Scalar(x) => {
-                                assert!(
-                                    x.equals(e),
-                                    "{name}: `{source}` reads back as {x}, not {e}"
-                                )
-                            }
-                            _ => panic!("{name}: `{source}` is not a scalar"),
-                        }
-                    }
-                    Printed::Vector(v, source) => {
-                        recorded.insert(source.clone());
-                        let back = read_back(&checked, &model, source)
-                            .into_vector_value()
-                            .unwrap_or_else(|| panic!("{name}: `{source}` is not a vector"));
-                        assert!(back.equals(v, &model.tree), "{name}: `{source}`");
-                    }
-                }
+            let resolved = model.tree.frames().map(Basis::Frame);
+            for basis in std::iter::once(Basis::Mixed).chain(resolved) {
+                assert_every_source_reads_back(&name, &checked, &model, &d, basis);
             }
-            let mut all = HashSet::new();
-            sources(&document, &mut all);
-            let missed: Vec<&String> = all.difference(&recorded).collect();
-            assert!(
-                missed.is_empty(),
-                "{name}: sources not read back: {missed:?}"
-            );
         }
+    }
+
+    #[test]
+    fn only_a_resolved_document_says_its_basis() {
+        let path = models()
+            .into_iter()
+            .find(|p| p.ends_with("heavy_top.eom"))
+            .expect("the heavy top");
+        let checked = eom_lang::load("heavy_top", &std::fs::read(path).expect("a model file"))
+            .expect("a valid model");
+        let model = eom_mech::lower(&checked).expect("a lowered model");
+        let d = eom_mech::derive(&model).expect("a derivation");
+        let b = model.tree.frame("b").expect("frame b");
+        let mixed = Json::new(&d, Basis::Mixed).document(Some(Section::Actions));
+        assert!(mixed.get("resolved_on").is_none());
+        let resolved = Json::new(&d, Basis::Frame(b)).document(Some(Section::Actions));
+        assert_eq!(
+            resolved["resolved_on"],
+            json!({ "frame": "b", "unit_vectors": ["u", "w", "z1"] })
+        );
     }
 
     trait IntoVectorValue {

@@ -19,13 +19,18 @@ use num_traits::One;
 
 use crate::formula::{Math, Named, Relation, ScrewKind, VectorForm};
 use crate::latex::{latex, latex_name, latex_unit_vector, KATEX_COMPATIBILITY_MACROS};
-use crate::outline::{
-    self, Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide, Section,
-};
+use crate::options::{DocumentOptions, Section};
+use crate::outline::{self, Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide};
 
-/// The whole derivation (or one section of it) as LaTeX.
+/// The whole derivation (or one section of it) as LaTeX, every vector in
+/// the mixed basis the derivation produced.
 pub fn latex_document(d: &Derivation, only: Option<Section>) -> String {
-    render(&outline::outline(d, only))
+    latex_document_with(d, &DocumentOptions::only(only))
+}
+
+/// The derivation as LaTeX, with the sections and the basis of `options`.
+pub fn latex_document_with(d: &Derivation, options: &DocumentOptions) -> String {
+    render(&outline::outline(d, options))
 }
 
 fn render(o: &Outline) -> String {

@@ -13,9 +13,8 @@ use eom_mech::Derivation;
 
 use crate::formula::{Math, Named, Relation, ScrewKind, VectorForm};
 use crate::names::display_width;
-use crate::outline::{
-    self, Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide, Section,
-};
+use crate::options::{DocumentOptions, Section};
+use crate::outline::{self, Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide};
 use crate::text::{text, text_unit_vector};
 
 /// The width the document is laid out for.
@@ -25,9 +24,15 @@ const FORMULA_INDENT: &str = "  ";
 /// The indent of a formula's continuation lines.
 const CONTINUATION: usize = 6;
 
-/// The whole derivation (or one section of it) as Unicode text.
+/// The whole derivation (or one section of it) as Unicode text, every vector in
+/// the mixed basis the derivation produced.
 pub fn text_document(d: &Derivation, only: Option<Section>) -> String {
-    render(&outline::outline(d, only))
+    text_document_with(d, &DocumentOptions::only(only))
+}
+
+/// The derivation as Unicode text, with the sections and the basis of `options`.
+pub fn text_document_with(d: &Derivation, options: &DocumentOptions) -> String {
+    render(&outline::outline(d, options))
 }
 
 fn render(o: &Outline) -> String {

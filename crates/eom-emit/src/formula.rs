@@ -5,13 +5,19 @@
 //!
 //! [`Notation`] builds the leaves from a derivation's expressions: every
 //! scalar presented by `eom_cas`'s presenter in the model's reading order
-//! (coordinates, parameters, unknowns), every vector with its common factor
-//! pulled out when each component is then a single term.
+//! (coordinates, parameters, unknowns), every vector on the document's
+//! [`Basis`] with its common factor pulled out when each component is then
+//! a single term. Resolving here, where every vector value of every
+//! document passes, is what makes the choice of basis reach them all.
+
+use std::borrow::Cow;
 
 use eom_cas::present::{Presenter, Shape, SymbolOrder};
 use eom_cas::{Expr, Symbol};
 use eom_frames::{FrameId, FrameTree, UnitVector, Vector};
 use eom_mech::Derivation;
+
+use crate::options::Basis;
 
 /// A vector as it prints: an optional common factor and its terms, each a
 /// coefficient and the name of its unit vector. No term is the zero vector.
@@ -190,16 +196,19 @@ impl Math {
     }
 }
 
-/// The presenter and the names of one derivation.
+/// The presenter, the names and the basis of one derivation's document.
 pub(crate) struct Notation<'d> {
     presenter: Presenter,
+    /// The basis vectors are written on.
+    basis: Basis,
     /// The derivation whose expressions are presented.
     pub derivation: &'d Derivation,
 }
 
 impl<'d> Notation<'d> {
-    /// The notation of a derivation: its model's names in reading order.
-    pub fn new(derivation: &'d Derivation) -> Notation<'d> {
+    /// The notation of a derivation: its model's names in reading order,
+    /// its vectors on `basis`.
+    pub fn new(derivation: &'d Derivation, basis: Basis) -> Notation<'d> {
         let model = &derivation.model;
         let names = model
             .coordinates
@@ -209,7 +218,25 @@ impl<'d> Notation<'d> {
             .map(|d| d.name.as_str());
         Notation {
             presenter: Presenter::new(SymbolOrder::new(names)),
+            basis,
             derivation,
+        }
+    }
+
+    /// The frame every vector is resolved on, if one was chosen.
+    pub fn basis(&self) -> Option<FrameId> {
+        match self.basis {
+            Basis::Mixed => None,
+            Basis::Frame(f) => Some(f),
+        }
+    }
+
+    /// The vector as the document writes it: as the derivation produced
+    /// it, or resolved on the chosen basis (the same vector, other terms).
+    pub fn written<'v>(&self, v: &'v Vector) -> Cow<'v, Vector> {
+        match self.basis() {
+            None => Cow::Borrowed(v),
+            Some(frame) => Cow::Owned(self.tree().resolve(v, frame)),
         }
     }
 
@@ -243,9 +270,9 @@ impl<'d> Notation<'d> {
         self.tree().basis(f).map(|e| self.unit_name(e))
     }
 
-    /// A vector's printed form, its common factor pulled out when every
-    /// component then is a single term.
-    pub fn vector_form(&self, v: &Vector) -> VectorForm {
+    /// The printed form of a vector already [`Notation::written`], its
+    /// common factor pulled out when every component then is a single term.
+    pub fn form_of_written(&self, v: &Vector) -> VectorForm {
         let coefficients: Vec<Expr> = v.terms().iter().map(|(_, c)| c.clone()).collect();
         let (factor, rest) = self.presenter.common_factor(&coefficients);
         let terms = v
@@ -257,18 +284,18 @@ impl<'d> Notation<'d> {
         VectorForm { factor, terms }
     }
 
-    /// A vector's printed form with every coefficient as it is (for the
-    /// machine-readable terms).
-    pub fn vector_terms(&self, v: &Vector) -> Vec<(String, Shape)> {
+    /// The terms of a vector already [`Notation::written`], every
+    /// coefficient as it is (for the machine-readable terms).
+    pub fn terms_of_written(&self, v: &Vector) -> Vec<(String, Shape)> {
         v.terms()
             .iter()
             .map(|(e, c)| (self.unit_name(*e), self.shape(c)))
             .collect()
     }
 
-    /// A vector as a formula.
+    /// A vector as a formula, on the document's basis.
     pub fn vector(&self, v: &Vector) -> Math {
-        Math::Vector(self.vector_form(v))
+        Math::Vector(self.form_of_written(&self.written(v)))
     }
 
     /// The body's frame name and the referential's.

@@ -10,6 +10,12 @@
 //! hats for unit vectors, initial values) is in [`names`], shared by both
 //! typeset notations.
 //!
+//! Whole derivations print as text ([`text_document`]), LaTeX
+//! ([`latex_document`]) and JSON ([`json_document`]); the `_with` variants
+//! take [`DocumentOptions`]: the sections, and the [`Basis`] the vectors
+//! are written on (the exam's mixed basis by default, or every vector
+//! resolved on one frame's).
+//!
 //! ```
 //! use eom_cas::present::Shape;
 //! let sin_theta = Shape::Sin(Box::new(Shape::coord("theta", 0)));
@@ -31,6 +37,7 @@ mod document_text;
 mod formula;
 pub mod latex;
 pub mod names;
+mod options;
 mod outline;
 mod outline_motion;
 mod reading;
@@ -38,11 +45,11 @@ pub mod rust;
 pub mod source;
 pub mod text;
 
-pub use document_json::json_document;
-pub use document_latex::latex_document;
-pub use document_text::text_document;
+pub use document_json::{json_document, json_document_with};
+pub use document_latex::{latex_document, latex_document_with};
+pub use document_text::{text_document, text_document_with};
 pub use eom_cas::present::Shape;
 pub use latex::{latex, latex_symbol, latex_unit_vector, KATEX_COMPATIBILITY_MACROS};
-pub use outline::{Section, UnknownSection};
+pub use options::{Basis, DocumentOptions, Section, UnknownFrame, UnknownSection};
 pub use source::source;
 pub use text::{text, text_symbol, text_unit_vector, wrap};

@@ -8,121 +8,13 @@
 //! here; the equations of motion and what follows them are in
 //! [`crate::outline_motion`].
 
-use std::fmt;
-use std::str::FromStr;
-
 use eom_frames::Vector;
 use eom_mech::screw::Screw;
 use eom_mech::Derivation;
 
 use crate::formula::{Math, Named, Notation, ScrewKind};
+use crate::options::{DocumentOptions, Section};
 use crate::outline_motion;
-
-/// A section of the derivation, as `eom derive --only SECTION` names it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Section {
-    /// Rotation diagram, angular velocities, derivatives of the unit
-    /// vectors, kinematic screws, velocity and acceleration of the mass
-    /// center.
-    Kinematics,
-    /// Inertia operator, kinetic and dynamic screws.
-    Kinetics,
-    /// The action screw.
-    Actions,
-    /// The projected equations of motion.
-    Equations,
-    /// The first integrals.
-    Integrals,
-    /// The reaction components.
-    Reactions,
-    /// The approximations, their solutions, and the steady motions.
-    Approximations,
-    /// The solved form: mass matrix, forcing, accelerations, singular
-    /// configurations.
-    Solved,
-}
-
-impl Section {
-    /// Every section, in the exam's order.
-    pub const ALL: [Section; 8] = [
-        Section::Kinematics,
-        Section::Kinetics,
-        Section::Actions,
-        Section::Equations,
-        Section::Integrals,
-        Section::Reactions,
-        Section::Approximations,
-        Section::Solved,
-    ];
-
-    /// The name `--only` takes.
-    pub fn name(self) -> &'static str {
-        match self {
-            Section::Kinematics => "kinematics",
-            Section::Kinetics => "kinetics",
-            Section::Actions => "actions",
-            Section::Equations => "equations",
-            Section::Integrals => "integrals",
-            Section::Reactions => "reactions",
-            Section::Approximations => "approximations",
-            Section::Solved => "solved",
-        }
-    }
-
-    /// The heading the documents print.
-    pub fn title(self) -> &'static str {
-        match self {
-            Section::Kinematics => "Kinematics",
-            Section::Kinetics => "Kinetics",
-            Section::Actions => "Actions",
-            Section::Equations => "Equations of motion",
-            Section::Integrals => "First integrals",
-            Section::Reactions => "Reactions",
-            Section::Approximations => "Approximations and steady motions",
-            Section::Solved => "Solved form",
-        }
-    }
-
-    /// Whether `only` selects this section (`None` selects them all).
-    pub fn is_selected(self, only: Option<Section>) -> bool {
-        only.map_or(true, |s| s == self)
-    }
-}
-
-impl fmt::Display for Section {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// A name that is not a section's.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct UnknownSection(pub String);
-
-impl fmt::Display for UnknownSection {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let names: Vec<&str> = Section::ALL.iter().map(|s| s.name()).collect();
-        write!(
-            f,
-            "unknown section `{}`: expected one of {}",
-            self.0,
-            names.join(", ")
-        )
-    }
-}
-
-impl std::error::Error for UnknownSection {}
-
-impl FromStr for Section {
-    type Err = UnknownSection;
-
-    fn from_str(s: &str) -> Result<Section, UnknownSection> {
-        Section::ALL
-            .into_iter()
-            .find(|section| section.name() == s)
-            .ok_or_else(|| UnknownSection(s.to_string()))
-    }
-}
 
 /// A piece of prose: words, or a formula inline.
 #[derive(Clone, Debug, PartialEq)]
@@ -268,12 +160,13 @@ pub(crate) struct Outline {
     pub sections: Vec<SectionOutline>,
 }
 
-/// The outline of a derivation, or of one of its sections.
-pub(crate) fn outline(d: &Derivation, only: Option<Section>) -> Outline {
-    let n = Notation::new(d);
+/// The outline of a derivation, or of one of its sections, its vectors on
+/// the basis the options choose.
+pub(crate) fn outline(d: &Derivation, options: &DocumentOptions) -> Outline {
+    let n = Notation::new(d, options.basis);
     let sections = Section::ALL
         .into_iter()
-        .filter(|s| s.is_selected(only))
+        .filter(|s| s.is_selected(options.only))
         .map(|section| SectionOutline {
             section,
             parts: parts_of(&n, section)
@@ -450,12 +343,22 @@ fn kinematic_screws(n: &Notation<'_>) -> Part {
 fn center_motion(n: &Notation<'_>) -> Part {
     let k = &n.derivation.kinematics;
     let center = n.derivation.model.body.center.clone();
+    let mut sentence = vec![
+        Inline::from("The velocity of the mass center, the time derivative of its position from a fixed point, and its acceleration, the derivative of "),
+        Inline::Math(Math::name(Named::Velocity(center.clone()))),
+    ];
+    // The sentence says which basis the two are written on: the default
+    // keeps the exam's mixed one, a chosen basis is named.
+    match n.basis() {
+        None => sentence.push(" kept in the mixed basis that differentiation produces:".into()),
+        Some(frame) => {
+            sentence.push(", both resolved on the basis ".into());
+            sentence.extend(basis_words(n, frame));
+            sentence.push(":".into());
+        }
+    }
     let blocks = vec![
-        prose![
-            "The velocity of the mass center, the time derivative of its position from a fixed point, and its acceleration, the derivative of ",
-            Math::name(Named::Velocity(center.clone())),
-            " kept in the mixed basis that differentiation produces:",
-        ],
+        Block::Prose(sentence),
         Block::result(
             Math::name(Named::Velocity(center.clone())).equals(n.vector(&k.center_velocity)),
             None,
@@ -664,29 +567,4 @@ fn action_screw(n: &Notation<'_>) -> Part {
         },
     })));
     part("Action screw", blocks)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_section_reads_back_from_its_name() {
-        for s in Section::ALL {
-            assert_eq!(s.name().parse::<Section>(), Ok(s));
-            assert_eq!(s.to_string(), s.name());
-        }
-    }
-
-    #[test]
-    fn an_unknown_section_lists_the_names() {
-        let e = "dynamics".parse::<Section>().unwrap_err();
-        assert!(e.to_string().contains("kinematics, kinetics, actions"));
-    }
-
-    #[test]
-    fn no_selection_selects_every_section() {
-        assert!(Section::Solved.is_selected(None));
-        assert!(!Section::Solved.is_selected(Some(Section::Kinetics)));
-    }
 }

@@ -1,15 +1,21 @@
 //! Every formula of every model's LaTeX document renders with KaTeX:
 //! display formulas in display mode, inline ones inline, errors thrown,
 //! strict mode, with the crate's compatibility macros (Debian's KaTeX
-//! 0.16.4 lacks `\dddot`). One Node process renders them all.
+//! 0.16.4 lacks `\dddot`). One Node process renders them all. The
+//! documents are the default (mixed-basis) ones and those with every
+//! vector resolved on each frame's basis, whose coefficients are other
+//! sums than the exam's.
 
 mod documents_support;
 
 use std::io::Write;
 use std::process::{Command, Stdio};
 
+use std::collections::HashSet;
+
 use documents_support::*;
-use eom_emit::{latex_document, KATEX_COMPATIBILITY_MACROS};
+use eom_emit::KATEX_COMPATIBILITY_MACROS;
+use eom_emit::{latex_document, latex_document_with, Basis, DocumentOptions};
 
 const INSTALL_HINT: &str =
     "rendering needs Node and Debian's katex package (apt-get install -y katex)";
@@ -76,11 +82,30 @@ fn render_all(formulas: &[(String, bool)]) -> Vec<String> {
 #[test]
 fn every_formula_of_every_model_renders() {
     let mut formulas: Vec<(String, bool)> = Vec::new();
+    let mut seen: HashSet<(String, bool)> = HashSet::new();
+    let mut add = |latex: &str| {
+        let display = display_formulas(latex).into_iter().map(|f| (f, true));
+        let inline = inline_formulas(latex).into_iter().map(|f| (f, false));
+        for f in display.chain(inline) {
+            if seen.insert(f.clone()) {
+                formulas.push(f);
+            }
+        }
+    };
+    let mut resolved = 0;
     for d in all_derivations() {
-        let latex = latex_document(&d, None);
-        formulas.extend(display_formulas(&latex).into_iter().map(|f| (f, true)));
-        formulas.extend(inline_formulas(&latex).into_iter().map(|f| (f, false)));
+        add(&latex_document(&d, None));
+        for frame in d.model.tree.frames() {
+            let options = DocumentOptions {
+                basis: Basis::Frame(frame),
+                ..DocumentOptions::default()
+            };
+            let latex = latex_document_with(&d, &options);
+            resolved += usize::from(latex.contains("both resolved on the basis"));
+            add(&latex);
+        }
     }
+    assert!(resolved >= 20, "{resolved} resolved documents");
     assert!(formulas.len() > 200, "{} formulas", formulas.len());
     let failures = render_all(&formulas);
     assert!(

@@ -249,6 +249,14 @@ impl Plan {
                 order::product(factors)
             })
             .collect();
+        // Canonical signs can hide a common minus: −ψ̇² + ψ̇² cos²θ − θ̇²
+        // groups into −ψ̇² sin²θ − θ̇², which reads −(ψ̇² sin²θ + θ̇²).
+        let flipped = terms.len() >= 2 && terms.iter().all(Shape::is_negative);
+        let terms: Vec<Shape> = if flipped {
+            terms.into_iter().map(Shape::negate).collect()
+        } else {
+            terms
+        };
         let mut body = match terms.len() {
             0 => Shape::Number(Rational::from_integer(0.into())),
             1 => terms.into_iter().next().expect("one term"),
@@ -268,7 +276,7 @@ impl Plan {
                 other => Shape::Quotient(Box::new(other), Box::new(den.clone())),
             };
         }
-        if self.sign_negative {
+        if self.sign_negative != flipped {
             body.negate()
         } else {
             body

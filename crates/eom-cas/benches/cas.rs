@@ -118,12 +118,15 @@ fn benches(c: &mut Criterion) {
     let dt = |es: &[Expr]| es.iter().map(Expr::dt).collect::<Vec<_>>();
     c.bench_function("dt: heavy top", |b| b.iter(|| dt(black_box(&top))));
     c.bench_function("dt: 10x", |b| b.iter(|| dt(black_box(&large))));
-    let presenter = presenter();
+    // A fresh presenter each time: a presenter remembers what it presented,
+    // and the bench measures the searches.
     let present = |es: &[Expr]| {
+        let presenter = presenter();
         es.iter()
             .map(|e| presenter.present(e).shape)
             .collect::<Vec<_>>()
     };
+    let presenter = presenter();
     for (name, es) in [("heavy top", &top), ("10x", &large)] {
         for e in es {
             let shown = presenter.present(e);

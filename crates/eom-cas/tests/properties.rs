@@ -17,8 +17,8 @@
 //!
 //! `PROPTEST_CASES` sets the number of cases per property (256 by default).
 //! Sizes are bounded (see [`T::size`]) so that the whole file runs in
-//! seconds: some shapes are very slow today (the `known_issue_*` tests at
-//! the end, ignored, record them with the forms that do not cancel).
+//! seconds: some shapes are very slow today (quotients by roots; the
+//! crate's README lists them, with the forms that do not cancel).
 
 use std::f64::consts::FRAC_PI_2;
 use std::fmt;
@@ -510,8 +510,8 @@ fn trig() -> impl Strategy<Value = T> {
 /// positive rationals, 2 + cos x, 1 + p², sqrt(1 + p² + q²), products.
 fn positive() -> BoxedStrategy<T> {
     // At most one root per product: a product of two roots in a denominator
-    // makes the CAS's failed trial divisions very slow (see
-    // `known_issue_slow_quotient_by_two_roots`).
+    // makes the CAS's failed trial divisions very slow (the crate's README,
+    // "Known slow shapes").
     prop_oneof![
         3 => positive_factor(true),
         1 => (positive_factor(true), positive_factor(false)).prop_map(|(a, b)| mul(a, b)),

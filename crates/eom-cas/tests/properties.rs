@@ -599,8 +599,8 @@ fn symbol() -> impl Strategy<Value = Symbol> {
 /// A replacement for `s`: any small tree for a coordinate or time; a
 /// positive one for a parameter (parameters divide).
 /// (Kept small: substitution multiplies a denominator's power out, so a
-/// big replacement inside (1 + x²)² is slow; see
-/// `known_issue_substitution_keeps_denominator_powers`.)
+/// big replacement inside (1 + x²)² is slow: a known limit, in the crate's
+/// README.)
 fn replacement(s: &Symbol) -> BoxedStrategy<T> {
     match s {
         Symbol::Param(_) => positive_factor(true),
@@ -1119,8 +1119,7 @@ fn check_derivation(a: &T, b: &T, d: &T) -> Outcome {
     prop_assert!((&a + &b).dt().equals(&(a.dt() + b.dt())));
     // The quotient rule, written (a/d)' = (a' − (a/d)·d')/d so that both
     // sides keep d's factors (with d·d multiplied out, a root in d makes the
-    // comparison very slow: see
-    // `known_issue_slow_subtraction_with_a_root_in_the_denominator`).
+    // comparison very slow: a known limit, in the crate's README).
     let q = a.div(&d).unwrap();
     let quotient = q.dt();
     let rule = (a.dt() - &q * d.dt()).div(&d).unwrap();

@@ -393,6 +393,16 @@ fn inertia(n: &Notation<'_>) -> Part {
             n.frame_name(i.given_in)
         )));
     }
+    match n.tree().rotation(i.frame) {
+        Some((angle, axis)) if i.kept_by_rotation => {
+            sentence.push(Inline::Text(", and no higher: the rotation by ".into()));
+            sentence.push(Inline::Math(n.scalar(angle)));
+            sentence.push(Inline::Text(" about ".into()));
+            sentence.push(Inline::Math(Math::UnitVector(n.unit_name(axis))));
+            sentence.push(Inline::Text(" changes it".into()));
+        }
+        _ => {}
+    }
     sentence.push(Inline::Text(":".into()));
     let matrix = Math::Matrix {
         rows: n.matrix_rows(&i.matrix),

@@ -65,12 +65,13 @@ pub fn inertia_at(model: &Model, point: &str) -> Result<InertiaOperator, DeriveE
             at_point = inertia::add_matrices(&at_point, &term, 1);
         }
     }
-    let (frame, matrix) = inertia::simplest_frame(tree, &at_point, spec.frame);
+    let simplest = inertia::simplest_frame(tree, &at_point, spec.frame);
     Ok(InertiaOperator {
         at: point.to_string(),
-        frame,
-        matrix,
+        frame: simplest.frame,
+        matrix: simplest.matrix,
         given_in: spec.frame,
+        kept_by_rotation: simplest.kept_by_rotation,
     })
 }
 

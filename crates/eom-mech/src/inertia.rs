@@ -22,6 +22,9 @@ pub struct InertiaOperator {
     pub matrix: Matrix,
     /// The frame it was given in, when it was moved to `frame`.
     pub given_in: FrameId,
+    /// Whether `frame`'s own rotation (by a coordinate, from its parent)
+    /// would change the matrix: why it is not written higher up the tree.
+    pub kept_by_rotation: bool,
 }
 
 impl InertiaOperator {
@@ -98,11 +101,25 @@ pub fn check_constant_in_body(
     }
 }
 
+/// Where [`simplest_frame`] put the matrix, and why it stopped there.
+#[derive(Clone, Debug)]
+pub struct SimplestFrame {
+    /// The frame whose basis the matrix is written on.
+    pub frame: FrameId,
+    /// The matrix there.
+    pub matrix: Matrix,
+    /// Whether `frame`'s own rotation (by a coordinate) would change the
+    /// matrix: the reason it went no higher. `false` at the top of the tree
+    /// or below a fixed rotation.
+    pub kept_by_rotation: bool,
+}
+
 /// Moves the matrix up the tree while the rotation it crosses leaves it
 /// invariant (its angle does not appear in the moved matrix).
-pub fn simplest_frame(tree: &FrameTree, matrix: &Matrix, frame: FrameId) -> (FrameId, Matrix) {
+pub fn simplest_frame(tree: &FrameTree, matrix: &Matrix, frame: FrameId) -> SimplestFrame {
     let mut frame = frame;
     let mut matrix = matrix.clone();
+    let mut kept_by_rotation = false;
     while let (Some(parent), Some((angle, _))) = (tree.parent(frame), tree.rotation(frame)) {
         let angles: Vec<Symbol> = angle
             .symbols()
@@ -114,12 +131,17 @@ pub fn simplest_frame(tree: &FrameTree, matrix: &Matrix, frame: FrameId) -> (Fra
         }
         let moved = change_basis(tree, &matrix, frame, parent);
         if mentions_any(&moved, &angles) {
+            kept_by_rotation = true;
             break;
         }
         frame = parent;
         matrix = moved;
     }
-    (frame, matrix)
+    SimplestFrame {
+        frame,
+        matrix,
+        kept_by_rotation,
+    }
 }
 
 /// m(|r|² E − r rᵀ) on a basis where r has components `r`: the term the

@@ -128,6 +128,9 @@ pub enum Method {
         written: (String, String),
         /// Whether the parallel-axis theorem carried it between points.
         parallel_axes: bool,
+        /// The rotation that would change it, `angle about axis`, when that
+        /// is why it is written no higher up the tree.
+        kept_by: Option<String>,
     },
     /// The kinetic screw: resultant m v_G, moment I(ω) at a fixed point or
     /// the mass center, else I_G(ω) + PG × m v_G.
@@ -237,7 +240,7 @@ impl fmt::Display for Method {
                 "d/dt of the position {from}{point}, {from} being fixed in the referential"
             ),
             Method::AccelerationByDerivative => f.write_str("d/dt of the velocity"),
-            Method::Inertia { given, written, parallel_axes } => {
+            Method::Inertia { given, written, parallel_axes, kept_by } => {
                 write!(f, "given at {} on the basis of {}", given.0, given.1)?;
                 if *parallel_axes {
                     write!(f, "; carried to {} by the parallel-axis theorem", written.0)?;
@@ -247,6 +250,12 @@ impl fmt::Display for Method {
                         f,
                         "; moved to the basis of {}, which the rotations between them leave it invariant under",
                         written.1
+                    )?;
+                }
+                if let Some(rotation) = kept_by {
+                    write!(
+                        f,
+                        "; not moved higher: the rotation by {rotation} changes it"
                     )?;
                 }
                 Ok(())
@@ -461,6 +470,12 @@ fn kinetics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
                     tree.frame_name(k.inertia.frame).to_string(),
                 ),
                 parallel_axes: spec.at != k.inertia.at,
+                kept_by: k
+                    .inertia
+                    .kept_by_rotation
+                    .then(|| tree.rotation(k.inertia.frame))
+                    .flatten()
+                    .map(|(angle, axis)| format!("{angle} about {}", unit(tree, axis))),
             },
         ),
         step(

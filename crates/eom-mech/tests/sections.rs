@@ -57,7 +57,8 @@ fn the_heavy_top_says_how_each_result_was_obtained() {
         axis: "u".into(),
     }));
     assert!(kinematics.contains(&&Method::UnitVectorTransport { frame: "b".into() }));
-    // Given at O on 1's basis, written at O on b's: no parallel axes.
+    // Given at O on 1's basis, written at O on b's (the nutation θ would
+    // change it on a's): no parallel axes.
     let kinetics = methods(&sections, "kinetics");
     assert_eq!(
         kinetics[0],
@@ -65,6 +66,7 @@ fn the_heavy_top_says_how_each_result_was_obtained() {
             given: ("O".into(), "1".into()),
             written: ("O".into(), "b".into()),
             parallel_axes: false,
+            kept_by: Some("theta about u".into()),
         }
     );
     assert!(kinetics.contains(&&Method::DynamicScrew {
@@ -115,6 +117,7 @@ fn a_point_mass_carries_its_inertia_by_parallel_axes() {
             given,
             written,
             parallel_axes,
+            ..
         } => {
             assert_eq!(given.0, "G");
             assert_eq!(written.0, "O");
@@ -130,10 +133,16 @@ fn an_asymmetric_body_keeps_its_inertia_on_its_own_basis() {
     let sections = d.sections();
     let kinetics = methods(&sections, "kinetics");
     match kinetics[0] {
-        Method::Inertia { given, written, .. } => {
+        Method::Inertia {
+            given,
+            written,
+            kept_by,
+            ..
+        } => {
             assert_eq!(given.1, "1");
             assert_eq!(written.1, "1", "the spin φ changes diag(A, B, C)");
-            assert!(!kinetics[0].to_string().contains("moved"));
+            assert_eq!(kept_by.as_deref(), Some("phi about z1"));
+            assert!(kinetics[0].to_string().contains("not moved higher"));
         }
         other => panic!("{other:?}"),
     }

@@ -78,6 +78,11 @@ fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
             checked.equations.as_ref().map(|p| p.span).unwrap_or(body.span),
             Some("take moments at the joint's point, where the reaction has no moment"),
         ),
+        DeriveError::AxesCount { .. } | DeriveError::SingularEverywhere(_) => (
+            ErrorCode::Derivation,
+            checked.equations.as_ref().map(|p| p.span).unwrap_or(body.span),
+            Some("project on one independent axis per coordinate, e.g. each coordinate's rotation axis (the default)"),
+        ),
         DeriveError::NoDefaultAxis(_) => (
             ErrorCode::Derivation,
             body.span,

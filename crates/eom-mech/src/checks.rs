@@ -174,16 +174,18 @@ fn compare(
     on_motion: &dyn Fn(&Expr) -> Expr,
 ) -> (bool, Option<String>) {
     let tree = &d.model.tree;
-    let pairs: Vec<(Expr, Expr)> = match (l, r) {
-        (Value::Scalar(a), Value::Scalar(b)) => vec![(a, b)],
-        (a, b) => match (a.into_vector(), b.into_vector()) {
-            (Some(a), Some(b)) => {
-                let f = tree.referential();
-                tree.components(&a, f)
-                    .into_iter()
-                    .zip(tree.components(&b, f))
-                    .collect()
+    let (a, b) = match (l, r) {
+        (Value::Scalar(a), Value::Scalar(b)) => {
+            let difference = on_motion(&a.sub(&b));
+            if difference.is_zero() {
+                return (true, None);
             }
+            let reason = dimension_diagnosis(&d.model, &a, &b)
+                .unwrap_or_else(|| format!("the sides differ by {difference}"));
+            return (false, Some(reason));
+        }
+        (a, b) => match (a.into_vector(), b.into_vector()) {
+            (Some(a), Some(b)) => (a, b),
             _ => {
                 return (
                     false,
@@ -192,18 +194,38 @@ fn compare(
             }
         },
     };
-    for (a, b) in &pairs {
-        let difference = on_motion(&a.sub(b));
-        if difference.is_zero() {
-            continue;
-        }
-        let reason = match dimension_diagnosis(&d.model, a, b) {
-            Some(why) => why,
-            None => format!("the sides differ by {difference}"),
-        };
-        return (false, Some(reason));
+    let f = tree.referential();
+    let pairs: Vec<(Expr, Expr)> = tree
+        .components(&a, f)
+        .into_iter()
+        .zip(tree.components(&b, f))
+        .collect();
+    if pairs.iter().all(|(x, y)| on_motion(&x.sub(y)).is_zero()) {
+        return (true, None);
     }
-    (true, None)
+    let diagnosis = pairs
+        .iter()
+        .find_map(|(x, y)| dimension_diagnosis(&d.model, x, y));
+    let reason = diagnosis.unwrap_or_else(|| {
+        let difference = a.sub(&b).map_coefficients(|c| on_motion(&c));
+        format!("the sides differ by {}", vector_text(tree, &difference))
+    });
+    (false, Some(reason))
+}
+
+/// A vector in the model's syntax, term by term on its own bases.
+fn vector_text(tree: &eom_frames::FrameTree, v: &eom_frames::Vector) -> String {
+    let terms: Vec<String> = v
+        .terms()
+        .iter()
+        .filter(|(_, c)| !c.is_zero())
+        .map(|(e, c)| format!("({c})*{}", tree.unit_vector_name(*e)))
+        .collect();
+    if terms.is_empty() {
+        "0".into()
+    } else {
+        terms.join(" + ")
+    }
 }
 
 fn substitute_unknowns(d: &Derivation, v: Value) -> Value {
@@ -223,7 +245,8 @@ fn substitute_unknowns(d: &Derivation, v: Value) -> Value {
 /// "left side kg·m/s², right side m/s²: a factor kg is missing" when the
 /// two sides have different dimensions.
 fn dimension_diagnosis(model: &Model, a: &Expr, b: &Expr) -> Option<String> {
-    if !model.has_units() {
+    // Zero has every dimension: `x'' = 0` compares values only.
+    if !model.has_units() || a.is_zero() || b.is_zero() {
         return None;
     }
     let (da, db) = (dimension(model, a)?, dimension(model, b)?);

@@ -84,6 +84,12 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         Some(p) => p.axes.clone(),
         None => dynamics::default_axes(model)?,
     };
+    if axes.len() != model.coordinates.len() {
+        return Err(DeriveError::AxesCount {
+            axes: axes.len(),
+            coordinates: model.coordinates.len(),
+        });
+    }
     let equations = dynamics::project(tree, &kinetics, &action_screw, &axes);
     let unknowns = model.unknown_symbols();
     if let Some(eq) = equations
@@ -96,10 +102,36 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     }
     let residuals: Vec<Expr> = equations.iter().map(ProjectedEquation::residual).collect();
     let solved = solved::solve(&residuals, model.coordinate_symbols(2))?;
+    if solved.determinant.is_zero() {
+        return Err(DeriveError::SingularEverywhere(singular_reason(
+            model, &residuals,
+        )));
+    }
     let fixed = dynamics::is_fixed(model, &point);
     let energy = integrals::energy(model, &kinetics, &omega, &actions, fixed)?;
-    let mut integrals = integrals::find(&equations, kinetics.moment_is_derivative, &energy);
+    // Other axes only when the model lists every load: a motion imposed as
+    // a function of time is kept up by a torque it does not list, which the
+    // chosen projections avoid (they are the model's) but another axis may
+    // not.
+    let other_axes: Vec<UnitVector> = if integrals::imposed_motions(model).is_empty() {
+        tree.unit_vectors().filter(|e| !axes.contains(e)).collect()
+    } else {
+        Vec::new()
+    };
+    let other_projections = dynamics::project(tree, &kinetics, &action_screw, &other_axes);
+    let mut integrals = integrals::find(
+        &equations,
+        &other_projections,
+        kinetics.moment_is_derivative,
+        &energy,
+    );
     integrals::verify(&mut integrals, &solved);
+    // A conserved projection on an axis the equations do not use is offered
+    // only once proven on the motion.
+    integrals.retain(|i| match i.origin {
+        integrals::Origin::Projection(axis) => i.verified || axes.contains(&axis),
+        integrals::Origin::Energy => true,
+    });
     let reactions = reactions::solve(
         tree,
         &kinetics.dynamic_screw.resultant,
@@ -138,6 +170,33 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     };
     derivation.checks = checks::run(&derivation);
     Ok(derivation)
+}
+
+/// Why det M vanishes identically: a coordinate no equation's acceleration
+/// term involves, else dependent axes.
+fn singular_reason(model: &Model, residuals: &[Expr]) -> String {
+    let unused: Vec<&str> = model
+        .coordinates
+        .iter()
+        .filter(|c| {
+            let acceleration = Symbol::coord(&c.name, 2);
+            !residuals.iter().any(|r| r.mentions(&acceleration))
+        })
+        .map(|c| c.name.as_str())
+        .collect();
+    match unused.as_slice() {
+        [] => "the projection axes are not independent".to_string(),
+        [c] => format!(
+            "coordinate `{c}` moves nothing the equations see (is it an angle of a rotation?)"
+        ),
+        cs => format!(
+            "coordinates {} move nothing the equations see (are they angles of rotations?)",
+            cs.iter()
+                .map(|c| format!("`{c}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
 }
 
 fn kinematics_of(model: &Model, point: &str, omega: &Vector) -> Result<Kinematics, DeriveError> {

@@ -3,12 +3,12 @@
 //! than gravity does no work. Each is verified: its time derivative
 //! vanishes once the solved accelerations are substituted.
 
-use eom_cas::Expr;
+use eom_cas::{Expr, Symbol};
 use eom_frames::{UnitVector, Vector};
 
 use crate::dynamics::{Action, Kinetics, ProjectedEquation};
 use crate::kinematics;
-use crate::model::Model;
+use crate::model::{Model, PointKind};
 use crate::solved::SolvedForm;
 use crate::DeriveError;
 
@@ -70,11 +70,14 @@ pub fn energy(
         }
         None => Expr::zero(),
     };
-    let working_loads = actions
+    let mut working_loads: Vec<String> = actions
         .iter()
         .filter(|a| !a.is_gravity && !a.power.is_zero())
         .map(|a| a.label.clone())
         .collect();
+    // A motion imposed as a function of time (a frame turned by Ω t) is
+    // kept up by a load the model does not list, and that load works.
+    working_loads.extend(imposed_motions(model));
     Ok(Energy {
         kinetic,
         potential,
@@ -82,19 +85,63 @@ pub fn energy(
     })
 }
 
+/// The rotations and points whose motion the model imposes as a function
+/// of time, in words.
+pub fn imposed_motions(model: &Model) -> Vec<String> {
+    let tree = &model.tree;
+    let rotations = tree.frames().filter_map(|f| {
+        let (angle, _) = tree.rotation(f)?;
+        angle.mentions(&Symbol::Time).then(|| {
+            format!(
+                "the rotation of {}, imposed as a function of time,",
+                tree.frame_name(f)
+            )
+        })
+    });
+    let points = model.points.iter().filter_map(|p| match &p.kind {
+        PointKind::Offset { offset, .. }
+            if offset
+                .terms()
+                .iter()
+                .any(|(_, c)| c.mentions(&Symbol::Time)) =>
+        {
+            Some(format!(
+                "the motion of {}, imposed as a function of time,",
+                p.name
+            ))
+        }
+        _ => None,
+    });
+    rotations.chain(points).collect()
+}
+
 /// The first integrals of the projected equations and of the energy.
+///
+/// `equations` are the projections the model's equations use; `others`,
+/// projections on every other unit vector of the tree, which are not
+/// equations of motion but can still be conserved (H·z0 of a top whose
+/// equations are written on body axes). An integral equal, up to a constant
+/// factor, to one already found is not repeated.
 pub fn find(
     equations: &[ProjectedEquation],
+    others: &[ProjectedEquation],
     moment_is_derivative: bool,
     energy: &Energy,
 ) -> Vec<FirstIntegral> {
-    let mut out = Vec::new();
+    let mut out: Vec<FirstIntegral> = Vec::new();
     if moment_is_derivative {
-        for eq in equations {
+        for eq in equations.iter().chain(others) {
             // d/dt(H·X) − (dX/dt)·H = M·X: conserved when the last two cancel.
-            if eq.transport.add(&eq.actions).is_zero() && !eq.momentum.is_zero() {
+            if !eq.transport.add(&eq.actions).is_zero() || eq.momentum.is_zero() {
+                continue;
+            }
+            let expression = eq.momentum.without_constant_factors();
+            let known = out.iter().any(|i| {
+                i.expression.equals(&expression) || i.expression.equals(&expression.neg())
+            });
+            if !known {
                 out.push(FirstIntegral {
-                    expression: eq.momentum.without_constant_factors(),
+                    expression,
                     origin: Origin::Projection(eq.axis),
                     verified: false,
                 });

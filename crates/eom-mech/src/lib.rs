@@ -63,6 +63,17 @@ pub enum DeriveError {
     /// A coordinate that is not a rotation angle has no default axis.
     #[error("coordinate `{0}` is not a rotation angle, so it has no default projection axis; add an `equations moment at P on ...` statement")]
     NoDefaultAxis(String),
+    /// The projection axes are not one per coordinate.
+    #[error("{axes} projection axes for {coordinates} coordinates: the moment equation needs one axis per coordinate")]
+    AxesCount {
+        /// How many axes the `equations` statement gives.
+        axes: usize,
+        /// How many coordinates the model declares.
+        coordinates: usize,
+    },
+    /// The equations do not determine the accelerations in any state.
+    #[error("the projected equations do not determine the accelerations in any state (det M = 0 identically): {0}")]
+    SingularEverywhere(String),
     /// An equation of motion is not linear in the accelerations.
     #[error("equation {0} is not linear in the accelerations")]
     NotLinearInAccelerations(usize),

@@ -86,3 +86,145 @@ fn the_lagrange_check_rejects_a_wrong_equation() {
         eom_mech::lagrange::cross_check(&model, &d.energy, &d.actions, &omega, &d.solved).unwrap();
     assert!(right.agrees);
 }
+
+/// The heavy top's text with its `equations` line replaced.
+fn heavy_top_with(equations: &str, coordinates: &str) -> Result<eom_mech::Derivation, String> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/heavy_top.eom");
+    let text = std::fs::read_to_string(path).unwrap();
+    let text = text
+        .replace(
+            "equations moment at O on z0, u, z1      # optional; this is also the default here",
+            equations,
+        )
+        .replace("coordinates psi, theta, phi ", coordinates);
+    let checked = eom_lang::load("variant", text.as_bytes()).map_err(|d| d.render())?;
+    let model = eom_mech::lower(&checked).map_err(|d| d.render())?;
+    eom_mech::derive(&model).map_err(|e| e.to_string())
+}
+
+/// Projections that do not give one independent equation per coordinate
+/// are refused with a reason, never a panic or a non-square "mass matrix".
+#[test]
+fn projections_must_determine_every_acceleration() {
+    let plain = "coordinates psi, theta, phi ";
+    assert!(heavy_top_with("equations moment at O on z0, u, z1", plain).is_ok());
+    let four = heavy_top_with("equations moment at O on z0, u, z1, v", plain).unwrap_err();
+    assert!(
+        four.contains("4 projection axes for 3 coordinates"),
+        "{four}"
+    );
+    let two = heavy_top_with("equations moment at O on z0, u", plain).unwrap_err();
+    assert!(two.contains("2 projection axes for 3 coordinates"), "{two}");
+    let repeated = heavy_top_with("equations moment at O on z0, z0, u", plain).unwrap_err();
+    assert!(repeated.contains("not independent"), "{repeated}");
+    let extra = heavy_top_with(
+        "equations moment at O on z0, u, z1, v",
+        "coordinates psi, theta, phi, chi ",
+    )
+    .unwrap_err();
+    assert!(extra.contains("coordinate `chi` moves nothing"), "{extra}");
+}
+
+fn derive_text(text: &str) -> eom_mech::Derivation {
+    let checked =
+        eom_lang::load("inline", text.as_bytes()).unwrap_or_else(|d| panic!("{}", d.render()));
+    let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
+    eom_mech::derive(&model).unwrap()
+}
+
+/// First integrals belong to the motion, not to the axes the equations are
+/// written on: projected on x0, y0, z0 the top still has its spin integral.
+#[test]
+fn integrals_are_found_on_every_axis_of_the_tree() {
+    let on_fixed_axes = heavy_top_with(
+        "equations moment at O on x0, y0, z0",
+        "coordinates psi, theta, phi ",
+    )
+    .unwrap();
+    let default = heavy_top_with(
+        "equations moment at O on z0, u, z1",
+        "coordinates psi, theta, phi ",
+    )
+    .unwrap();
+    assert_eq!(on_fixed_axes.integrals.len(), 3);
+    for i in &default.integrals {
+        assert!(
+            on_fixed_axes
+                .integrals
+                .iter()
+                .any(|j| j.expression.equals(&i.expression)),
+            "{} missing",
+            i.expression
+        );
+    }
+    assert!(on_fixed_axes.integrals.iter().all(|i| i.verified));
+}
+
+/// A frame turned as a function of time is driven by a load the model does
+/// not list: T + V is not conserved and is not offered as an integral.
+#[test]
+fn an_imposed_rotation_works() {
+    let d = derive_text(
+        r#"model "Top on a turntable"
+referential 0 (x0, y0, z0)
+coordinates theta, phi
+parameters m [kg], g [m/s^2], l [m], A [kg*m^2], C [kg*m^2], Omega [1/s]
+frame a (u, v, z0)   = rotate 0 by Omega*t about z0
+frame b (u, w, z1)   = rotate a by theta about u
+frame 1 (x1, y1, z1) = rotate b by phi about z1
+point O fixed in 0
+body 1 {
+  mass m
+  center G = O + l*z1
+  inertia at O in 1 = diag(A, A, C)
+}
+gravity g along -z0
+equations moment at O on u, z1
+"#,
+    );
+    assert!(
+        d.integrals
+            .iter()
+            .all(|i| i.origin != eom_mech::integrals::Origin::Energy),
+        "energy listed"
+    );
+    assert!(d
+        .energy
+        .working_loads
+        .iter()
+        .any(|l| l.contains("rotation of a")));
+    assert!(d.integrals.iter().all(|i| i.verified));
+}
+
+/// A false check says what differs: a side written 0 has every dimension,
+/// and a vector difference is printed whole.
+#[test]
+fn a_failed_check_names_the_difference() {
+    let d = heavy_top_with(
+        "equations moment at O on z0, u, z1\ncheck equation theta'' = 0\ncheck omega(b) = psi'*z0 + theta'*w\ncheck equation A*theta'' = m*g*l*sin(theta)",
+        "coordinates psi, theta, phi ",
+    )
+    .unwrap();
+    let reasons: Vec<&str> = d
+        .checks
+        .iter()
+        .map(|c| c.reason.as_deref().unwrap_or(""))
+        .collect();
+    assert!(d.checks.iter().all(|c| !c.holds), "{reasons:?}");
+    assert!(
+        reasons[0].starts_with("the sides differ by"),
+        "{}",
+        reasons[0]
+    );
+    assert!(!reasons[0].contains("dimension"), "{}", reasons[0]);
+    assert!(
+        reasons[1].contains("*u") && reasons[1].contains("*w"),
+        "{}",
+        reasons[1]
+    );
+    assert!(
+        reasons[2].starts_with("the sides differ by"),
+        "{}",
+        reasons[2]
+    );
+}

@@ -207,7 +207,7 @@ fn compare(
         .iter()
         .find_map(|(x, y)| dimension_diagnosis(&d.model, x, y));
     let reason = diagnosis.unwrap_or_else(|| {
-        let difference = a.sub(&b).map_coefficients(|c| on_motion(&c));
+        let difference = a.sub(&b).map_coefficients(|c| on_motion(c));
         format!("the sides differ by {}", vector_text(tree, &difference))
     });
     (false, Some(reason))

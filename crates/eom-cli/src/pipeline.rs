@@ -56,7 +56,24 @@ pub fn derivation(path: Option<&Path>) -> Result<Derivation, Failure> {
     let (name, bytes) = read_model(path)?;
     let checked = eom_lang::load(&name, &bytes)?;
     let model = eom_mech::lower(&checked)?;
+    warn_of_implausible_inertia(&checked, &model);
     eom_mech::derive(&model).map_err(|e| Failure::from(positioned(&checked, &e)))
+}
+
+/// Warnings go to stderr at once: they never stop the command, and stdout
+/// stays the command's output alone.
+fn warn_of_implausible_inertia(checked: &eom_lang::Model, model: &eom_mech::Model) {
+    let warnings: Vec<Diagnostic> = eom_sim::plausibility::inertia_warnings(model)
+        .into_iter()
+        .map(|w| {
+            Diagnostic::new(ErrorCode::ImplausibleInertia, checked.body.inertia.span, w).with_help(
+                "check the inertia's point and the values of the mass, the lengths and the moments",
+            )
+        })
+        .collect();
+    if !warnings.is_empty() {
+        eprintln!("{}", Diagnostics::new(&checked.source, warnings).render());
+    }
 }
 
 /// A derivation error as a diagnostic pointing at the statement at fault.

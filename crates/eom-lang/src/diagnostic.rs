@@ -83,6 +83,14 @@ error_codes! {
     DuplicateStatement => "eom::duplicate_statement": "A statement that may appear once appears twice.",
     DuplicateValue => "eom::duplicate_value": "A name given two values in `values` or `initial`.",
     WrongValueTarget => "eom::wrong_value_target": "A `values` entry for a non-parameter, or an `initial` entry for a non-coordinate.",
+    ImplausibleInertia => "eom::implausible_inertia": "A warning: with the model's `values`, an inertia no real body has (a negative central moment, or central moments breaking the triangle inequality).",
+}
+
+impl ErrorCode {
+    /// Whether this code is a warning: reported, but the model is used.
+    pub fn is_warning(self) -> bool {
+        matches!(self, ErrorCode::ImplausibleInertia)
+    }
 }
 
 impl fmt::Display for ErrorCode {
@@ -176,8 +184,13 @@ impl Diagnostic {
     /// `file:line:col: error[code]: message`.
     pub fn one_line(&self) -> String {
         let name = self.source.as_ref().map_or("<model>", |s| s.name());
+        let kind = if self.code.is_warning() {
+            "warning"
+        } else {
+            "error"
+        };
         format!(
-            "{}:{}:{}: error[{}]: {}",
+            "{}:{}:{}: {kind}[{}]: {}",
             name, self.line, self.column, self.code, self.message
         )
     }
@@ -208,6 +221,14 @@ impl std::error::Error for Diagnostic {}
 impl miette::Diagnostic for Diagnostic {
     fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
         Some(Box::new(self.code.as_str()))
+    }
+
+    fn severity(&self) -> Option<miette::Severity> {
+        Some(if self.code.is_warning() {
+            miette::Severity::Warning
+        } else {
+            miette::Severity::Error
+        })
     }
 
     fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {

@@ -7,6 +7,7 @@
 
 pub mod build;
 pub mod numeric;
+pub mod plausibility;
 pub mod plot;
 pub mod run;
 pub mod table;

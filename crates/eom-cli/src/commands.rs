@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 use eom_emit::{Basis, DocumentOptions, Section};
-use eom_sim::{RunOptions, Settings};
+use eom_lang::{Diagnostic, Diagnostics, ErrorCode};
+use eom_sim::{RunOptions, Settings, SimError};
 
 use crate::pipeline::{self, Failure};
 use crate::{DeriveFormat, TableFormat};
@@ -98,17 +99,41 @@ pub struct SimulateArgs {
     /// Initial values overriding the model's `initial`: q=VALUE,q'=VALUE,...
     #[arg(long, value_name = "q=VALUE,...", value_delimiter = ',')]
     pub init: Vec<String>,
+    // The numeric options take values that start with a hyphen (`-1`,
+    // `-1e-6`, which clap's negative-number test misses), so that
+    // `--t-end -1` meets the real check ("--t-end must be positive")
+    // rather than clap's "unexpected argument".
     /// The final time T.
-    #[arg(long = "t-end", default_value_t = 1.0, value_name = "T")]
+    #[arg(
+        long = "t-end",
+        default_value_t = 1.0,
+        value_name = "T",
+        allow_hyphen_values = true
+    )]
     pub t_end: f64,
     /// How many samples from 0 to T inclusive.
-    #[arg(long, default_value_t = 11, value_name = "N")]
-    pub samples: usize,
+    #[arg(
+        long,
+        default_value_t = 11,
+        value_name = "N",
+        allow_hyphen_values = true
+    )]
+    pub samples: i64,
     /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-10, value_name = "R")]
+    #[arg(
+        long,
+        default_value_t = 1e-10,
+        value_name = "R",
+        allow_hyphen_values = true
+    )]
     pub rtol: f64,
     /// Absolute tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-12, value_name = "A")]
+    #[arg(
+        long,
+        default_value_t = 1e-12,
+        value_name = "A",
+        allow_hyphen_values = true
+    )]
     pub atol: f64,
     /// Output format of the table.
     #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
@@ -124,22 +149,16 @@ pub struct SimulateArgs {
 
 /// `eom simulate`.
 pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
+    let usage = |message: String| Failure::input(format!("error[eom::usage]: {message}"));
+    // A rate in --set (`psi'`) goes through with its primes: the model
+    // says whether it is a coordinate's, to point at --init.
     let settings = Settings {
         parameters: args
             .set
             .iter()
-            .map(|s| assignment(s, "--set"))
-            .collect::<Result<Vec<_>, _>>()?
-            .into_iter()
-            .map(|(name, primes, value)| {
-                if primes > 0 {
-                    Err(Failure::input(format!(
-                        "error[eom::usage]: --set takes parameters, not `{name}{}`",
-                        "'".repeat(primes as usize)
-                    )))
-                } else {
-                    Ok((name, value))
-                }
+            .map(|s| {
+                assignment(s, "--set")
+                    .map(|(name, primes, value)| (name + &"'".repeat(primes as usize), value))
             })
             .collect::<Result<Vec<_>, _>>()?,
         initial: args
@@ -148,22 +167,33 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
             .map(|s| assignment(s, "--init"))
             .collect::<Result<Vec<_>, _>>()?,
     };
+    let samples = usize::try_from(args.samples).map_err(|_| {
+        usage(format!(
+            "--samples must be at least 2 (t = 0 and t = T), not {}",
+            args.samples
+        ))
+    })?;
     let options = RunOptions {
         t_end: args.t_end,
-        samples: args.samples,
+        samples,
         rtol: args.rtol,
         atol: args.atol,
         progress: true,
     };
-    if !(options.rtol > 0.0 && options.atol > 0.0) {
-        return Err(Failure::input(
-            "error[eom::usage]: --rtol and --atol must be positive",
-        ));
-    }
+    options.check().map_err(|e| usage(e.to_string()))?;
     let d = pipeline::derivation(args.model.as_deref())?;
-    let usage = |e: eom_sim::SimError| Failure::input(format!("error[eom::usage]: {e}"));
-    let numeric = eom_sim::NumericModel::new(&d, &settings).map_err(usage)?;
-    let table = eom_sim::simulate(&numeric, &options).map_err(usage)?;
+    let failure = |e: SimError| match e {
+        SimError::Integrator(_) => Failure {
+            message: format!("error[eom::simulation]: {e}"),
+            code: 1,
+        },
+        SimError::NotFinite { .. } => {
+            not_finite_in_model(args.model.as_deref(), &e).unwrap_or_else(|| usage(e.to_string()))
+        }
+        _ => usage(e.to_string()),
+    };
+    let numeric = eom_sim::NumericModel::new(&d, &settings).map_err(failure)?;
+    let table = eom_sim::simulate(&numeric, &options).map_err(failure)?;
     let text = match args.format {
         TableFormat::Csv => table.csv(),
         TableFormat::Json => {
@@ -181,7 +211,10 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
             format!("{}\n", table.json(&d.model.title, &integrals))
         }
     };
-    if let Some(path) = &args.plot {
+    // A run stopped before its second sample has nothing to plot: its
+    // stop is the error to report, not the plot's.
+    let plottable = table.stopped.is_none() || table.rows.len() >= 2;
+    if let (Some(path), true) = (&args.plot, plottable) {
         eom_sim::plot::plot(&table, numeric.coordinates(), path)
             .map_err(|e| Failure::input(format!("error[eom::io]: {e}")))?;
     }
@@ -198,6 +231,37 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
     }
 }
 
+/// A value of the model's `values` or `initial` that is not a finite
+/// `f64`, as a diagnostic pointing at it (the model is read again: this
+/// is the error path only).
+fn not_finite_in_model(model: Option<&Path>, e: &SimError) -> Option<Failure> {
+    let SimError::NotFinite { kind, name, .. } = e else {
+        return None;
+    };
+    let (file, bytes) = pipeline::read_model(model).ok()?;
+    let checked = eom_lang::load(&file, &bytes).ok()?;
+    let span = if *kind == "parameter" {
+        let id = checked.parameter(name)?;
+        checked.values.iter().find(|v| v.parameter == id)?.span
+    } else {
+        let base = name.trim_end_matches('\'');
+        let order = (name.len() - base.len()) as u32;
+        let id = checked.coordinate(base)?;
+        checked
+            .initial
+            .iter()
+            .find(|v| v.coordinate == id && v.derivative == order)?
+            .span
+    };
+    let diagnostic = Diagnostic::new(ErrorCode::NumberOutOfRange, span, e.to_string()).with_help(
+        "an f64 holds magnitudes up to about 1.8e308: give a smaller value, or other units",
+    );
+    Some(Failure::from(Diagnostics::single(
+        &checked.source,
+        diagnostic,
+    )))
+}
+
 /// `name=value` or `name'=value`: the name, its primes and the number.
 fn assignment(s: &str, flag: &str) -> Result<(String, u32, f64), Failure> {
     let bad = |why: &str| {
@@ -212,9 +276,12 @@ fn assignment(s: &str, flag: &str) -> Result<(String, u32, f64), Failure> {
     if base.is_empty() || !base.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
         return Err(bad("not a name"));
     }
-    let value: f64 = value.trim().parse().map_err(|_| bad("not a number"))?;
+    let text = value.trim();
+    let value: f64 = text.parse().map_err(|_| bad("not a number"))?;
     if !value.is_finite() {
-        return Err(bad("not a finite number"));
+        return Err(Failure::input(format!(
+            "error[eom::usage]: {flag} {s}: `{name}` = {text} is not a finite number\n  help: an f64 holds magnitudes up to about 1.8e308"
+        )));
     }
     Ok((base.to_string(), primes, value))
 }

@@ -250,3 +250,263 @@ fn an_unknown_basis_is_a_usage_error_naming_the_frames() {
     let help = stdout(&eom(&["derive", "--help"]));
     assert!(help.contains("--basis <FRAME>"), "{help}");
 }
+
+/// A rotor on a ball joint whose axis keeps a constant tilt `beta` from the
+/// vertical: det M = A C sin²β, singular for β = 0 whatever the state.
+const TILT: &str = r#"model "Tilted rotor"
+
+referential 0 (x0, y0, z0)
+coordinates psi, phi
+parameters m [kg], g [m/s^2], l [m], A [kg*m^2], C [kg*m^2], beta [rad]
+
+frame a (u, v, z0)   = rotate 0 by psi about z0
+frame b (u, w, z1)   = rotate a by beta about u
+frame 1 (x1, y1, z1) = rotate b by phi about z1
+
+point O fixed in 0
+
+body 1 {
+  mass m
+  center G = O + l*z1
+  inertia at O in 1 = diag(A, A, C)
+}
+
+gravity g along -z0
+equations moment at O on z0, z1
+
+values m = 0.5, g = 9.81, l = 0.04, A = 1.2e-3, C = 4e-4, beta = 0.5
+initial psi' = 1, phi' = 150
+"#;
+
+/// Rows of a CSV table (the header line excluded).
+fn data_rows(o: &Output) -> usize {
+    stdout(o).lines().skip(1).count()
+}
+
+#[test]
+fn a_mass_matrix_singular_for_the_parameter_values_stops_at_the_start() {
+    let plot = std::env::temp_dir().join(format!("eom-cli-{}-c0.svg", std::process::id()));
+    let o = eom(&["simulate", "--set", "C=0", "--plot", plot.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("the mass matrix is singular for these values")
+            && err.contains("det M = 0")
+            && err.contains("C = 0")
+            && err.contains("t = 0"),
+        "{err}"
+    );
+    assert_eq!(data_rows(&o), 0, "no row: {}", stdout(&o));
+    let tilt = temp_model("tilt.eom", TILT);
+    let tilt = tilt.to_str().unwrap();
+    let o = eom(&["simulate", tilt]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(data_rows(&o), 11);
+    for beta in ["0", "3.141592653589793"] {
+        let o = eom(&["simulate", tilt, "--set", &format!("beta={beta}")]);
+        assert_eq!(o.status.code(), Some(1), "beta = {beta}: {}", stdout(&o));
+        let err = stderr(&o);
+        assert!(
+            err.contains("singular for these values") && err.contains("sin(beta) = 0"),
+            "beta = {beta}: {err}"
+        );
+        assert_eq!(data_rows(&o), 0, "{}", stdout(&o));
+    }
+    // Near the gimbal lock but not on it: the tapes, which divide by
+    // sin θ exactly, still answer; the parameter test must not preempt them.
+    let o = eom(&["simulate", "--init", "theta=1e-7", "--t-end", "0.1"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // There M = diag(m l² sin²θ, m l²) is computed with sin²θ = 1 − cos²θ,
+    // which is 0 in f64: M is not accurate enough there to tell (the rod
+    // swings through θ = 0 at t ≈ 0.5, where the tapes stop the run).
+    let pendulum = temp_model(
+        "pendulum.eom",
+        include_str!("../../../models/spherical_pendulum.eom"),
+    );
+    let o = eom(&[
+        "simulate",
+        pendulum.to_str().unwrap(),
+        "--init",
+        "theta=1e-9,psi'=0",
+        "--t-end",
+        "0.3",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(data_rows(&o), 11);
+}
+
+#[test]
+fn integrator_failures_are_sentences_with_the_right_time_and_no_rows() {
+    let o = eom(&["simulate", "--t-end", "1e300"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "nothing partial: {}", stdout(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("the integrator reached its step limit (100001 steps) at t = 79.7")
+            && err.contains("--t-end")
+            && !err.contains("MaxNumStepReached"),
+        "{err}"
+    );
+    let o = eom(&["simulate", "--init", "phi'=1e300"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "nothing partial: {}", stdout(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("t = 0") && err.contains("step size") && !err.contains("StepSizeUnderflow"),
+        "{err}"
+    );
+    let o = eom(&["simulate", "--t-end", "1e300", "--format", "json"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(o.stdout.is_empty(), "{}", stdout(&o));
+}
+
+#[test]
+fn a_table_too_large_for_memory_is_refused_before_integrating() {
+    let o = eom(&["simulate", "--samples", "100000000"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(o.stdout.is_empty());
+    let err = stderr(&o);
+    assert!(
+        err.contains("eom::usage") && err.contains("--samples") && err.contains("at most"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_model_value_that_is_not_a_finite_f64_is_bad_input_naming_it() {
+    let text = heavy_top().replace("m = 0.5", "m = 1e400");
+    let line = text.lines().position(|l| l.contains("m = 1e400")).unwrap() + 1;
+    let path = temp_model("huge_mass.eom", &text);
+    let o = eom(&["simulate", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "{}", stdout(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("parameter `m` = 1e400 is not a finite number"),
+        "{err}"
+    );
+    assert!(err.contains(&format!("huge_mass.eom:{line}:")), "{err}");
+    let text = heavy_top().replace("phi' = 150", "phi' = -2.5e999");
+    let path = temp_model("huge_rate.eom", &text);
+    let o = eom(&["simulate", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(o.stdout.is_empty());
+    let err = stderr(&o);
+    assert!(
+        err.contains("initial value `phi'` = -2.5e999 is not a finite number"),
+        "{err}"
+    );
+    let o = eom(&["simulate", "--set", "m=1e400"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("`m` = 1e400 is not a finite number"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn simulate_usage_errors_say_what_to_do() {
+    let cases: &[(&[&str], &[&str], &[&str])] = &[
+        (
+            &["--set", "psi=1"],
+            &["`psi` is a coordinate: set its initial value with --init psi="],
+            &[],
+        ),
+        (&["--set", "psi'=1"], &["`psi'`", "--init psi'="], &[]),
+        (
+            &["--init", "m=1"],
+            &["`m` is a parameter: use --set m="],
+            &[],
+        ),
+        (&["--set", "N=1"], &["`N`", "unknown"], &[]),
+        (
+            &["--set", "nope=1"],
+            &["`nope` is not a parameter", "m, g, l, A, C"],
+            &[],
+        ),
+        (
+            &["--init", "nope=1"],
+            &["`nope` is not a coordinate", "psi, theta, phi"],
+            &[],
+        ),
+        (&["--init", "theta''=1"], &["`theta''`"], &[]),
+        (&["--set", "m=1,m=2"], &["`m`", "twice"], &[]),
+        (&["--set", "m=1", "--set", "m=2"], &["`m`", "twice"], &[]),
+        (&["--init", "theta=1,theta=0.5"], &["`theta`", "twice"], &[]),
+        (
+            &["--t-end", "-1"],
+            &["--t-end must be positive"],
+            &["--samples", "unexpected"],
+        ),
+        (
+            &["--t-end", "0"],
+            &["--t-end must be positive"],
+            &["--samples"],
+        ),
+        (&["--t-end", "inf"], &["--t-end"], &["--samples"]),
+        (
+            &["--samples", "1"],
+            &["--samples must be at least 2"],
+            &["--t-end"],
+        ),
+        (
+            &["--samples", "-3"],
+            &["--samples must be at least 2"],
+            &["--t-end"],
+        ),
+        (
+            &["--rtol", "-1e-6"],
+            &["--rtol must be positive"],
+            &["--atol"],
+        ),
+        (&["--atol", "0"], &["--atol must be positive"], &["--rtol"]),
+    ];
+    for (args, wanted, unwanted) in cases {
+        let o = eom(&[&["simulate"][..], args].concat());
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(o.stdout.is_empty(), "{args:?}");
+        let err = stderr(&o);
+        assert!(err.contains("eom::usage"), "{args:?}: {err}");
+        for w in *wanted {
+            assert!(err.contains(w), "{args:?}: `{w}` missing from {err}");
+        }
+        for u in *unwanted {
+            assert!(!err.contains(u), "{args:?}: `{u}` in {err}");
+        }
+    }
+    // Negative numbers are values, not flags.
+    let o = eom(&["simulate", "--init", "theta=-0.5", "--samples", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn the_tip_is_seen_from_above_whatever_the_direction_of_gravity() {
+    let svg_labels = |model: Option<&str>, name: &str| {
+        let plot = std::env::temp_dir().join(format!("eom-cli-{}-{name}.svg", std::process::id()));
+        let mut args = vec![
+            "simulate",
+            "--samples",
+            "5",
+            "--plot",
+            plot.to_str().unwrap(),
+        ];
+        args.extend(model);
+        let o = eom(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let svg = std::fs::read_to_string(&plot).unwrap();
+        svg.lines()
+            .map(|l| l.trim().to_string())
+            .collect::<Vec<_>>()
+    };
+    let lines = svg_labels(None, "z0-up");
+    assert!(lines.iter().any(|l| l == "x0") && lines.iter().any(|l| l == "y0"));
+    let sideways = heavy_top().replace("gravity g along -z0", "gravity g along -x0");
+    let path = temp_model("gravity_x0.eom", &sideways);
+    let lines = svg_labels(Some(path.to_str().unwrap()), "x0-up");
+    assert!(
+        lines.iter().any(|l| l == "y0") && lines.iter().any(|l| l == "z0"),
+        "the plane normal to x0"
+    );
+    assert!(!lines.iter().any(|l| l == "x0"), "x0 is up: not an axis");
+}

@@ -14,30 +14,90 @@ pub mod table;
 
 use std::path::Path;
 
-pub use numeric::{NumericModel, Settings};
+pub use numeric::{NumericModel, Settings, TipView};
 pub use run::{simulate, RunOptions};
 pub use table::Table;
 
 use thiserror::Error;
 
-/// Why a simulation could not be set up.
+/// Why a simulation could not be set up, or could not go on.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum SimError {
     /// The mass matrix is singular for every state.
     #[error("the mass matrix is singular for every state: the equations cannot be solved for the accelerations")]
     SingularEverywhere,
-    /// `--set` or `--init` names something the model does not declare.
-    #[error("`{0}` is not a parameter or coordinate (rate) of the model")]
-    UnknownName(String),
+    /// `--set` names something that is not a parameter of the model.
+    #[error("`{name}` is not a parameter of the model (its parameters: {})", known.join(", "))]
+    NotAParameter {
+        /// The name given.
+        name: String,
+        /// The model's parameters.
+        known: Vec<String>,
+    },
+    /// `--init` names something that is not a coordinate of the model.
+    #[error("`{name}` is not a coordinate of the model (its coordinates: {})", known.join(", "))]
+    NotACoordinate {
+        /// The name given.
+        name: String,
+        /// The model's coordinates.
+        known: Vec<String>,
+    },
+    /// `--set` names a coordinate or a rate (`psi`, `psi'`).
+    #[error("{}", coordinate_set(.0))]
+    CoordinateSet(String),
+    /// `--init` names a parameter.
+    #[error("`{0}` is a parameter: use --set {0}=…")]
+    ParameterInitialized(String),
+    /// `--set` or `--init` names an unknown (a reaction component).
+    #[error(
+        "`{0}` is an unknown of the model (a reaction component, solved for): it takes no value"
+    )]
+    UnknownSet(String),
+    /// `--init` names a derivative of order 2 or more.
+    #[error("`{0}` is not an initial value: give a coordinate or its rate (`{1}` or `{1}'`)")]
+    NotAnInitialValue(String, String),
+    /// The same name given twice in `--set` or `--init`.
+    #[error("{flag} gives `{name}` twice: give each name once")]
+    Repeated {
+        /// `--set` or `--init`.
+        flag: &'static str,
+        /// The name, with its primes.
+        name: String,
+    },
+    /// A value of the model (`values`, `initial`) that is not a finite
+    /// `f64`.
+    #[error("{kind} `{name}` = {value} is not a finite number")]
+    NotFinite {
+        /// `parameter` or `initial value`.
+        kind: &'static str,
+        /// The name, with its primes for a rate.
+        name: String,
+        /// The exact value, in scientific notation.
+        value: String,
+    },
     /// A parameter without a value.
     #[error("parameter `{0}` has no value: give it in `values` or with --set {0}=VALUE")]
     MissingValue(String),
     /// Options out of range.
     #[error("{0}")]
     BadOptions(String),
+    /// The integrator could not go on (step limit, step size underflow,
+    /// stiffness): the run has no table.
+    #[error("{0}")]
+    Integrator(String),
     /// The plot could not be written.
     #[error("cannot write the plot: {0}")]
     Plot(String),
+}
+
+fn coordinate_set(name: &str) -> String {
+    let base = name.trim_end_matches('\'');
+    let what = if base == name {
+        "a coordinate".to_string()
+    } else {
+        format!("the rate of the coordinate `{base}`")
+    };
+    format!("`{name}` is {what}: set its initial value with --init {name}=…")
 }
 
 /// Reads, checks, derives and generates the Rust solver module of the model

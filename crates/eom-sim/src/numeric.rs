@@ -1,11 +1,12 @@
 //! The derived equations in numbers: a [`NumericModel`] evaluates the solved
-//! accelerations, the mass matrix's determinant (to detect singular
-//! configurations), the reactions, the first integrals and the tip of the
-//! body's axis at a state, for given parameter values.
+//! accelerations, the mass matrix and its determinant (to detect singular
+//! configurations, and parameter values that make it singular whatever the
+//! state), the reactions, the first integrals and the tip of the body's
+//! axis at a state, for given parameter values.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
-use eom_cas::{rational_to_f64, Expr, Symbol};
+use eom_cas::{rational_to_f64, Atom, Expr, Poly, Rational, Symbol};
 use eom_mech::Derivation;
 
 use crate::SimError;
@@ -27,6 +28,46 @@ pub struct Singular {
     pub reason: String,
 }
 
+/// The plane the plot projects the axis tip on: normal to gravity, seen
+/// from above (gravity pointing into the page), or without gravity the
+/// plane of the referential's first two unit vectors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TipView {
+    /// The plot's horizontal and vertical axes: two orthonormal vectors on
+    /// the referential's basis.
+    pub axes: [[f64; 3]; 2],
+    /// Their names: unit vectors of the referential (`y0`, `z0`), or a
+    /// combination of them (`0.7071 x0 - 0.7071 z0`) when gravity is along
+    /// none of them.
+    pub labels: [String; 2],
+    /// The plot's caption.
+    pub caption: String,
+}
+
+impl TipView {
+    /// The tip's coordinates in the plane.
+    pub fn project(&self, p: &[f64; 3]) -> (f64, f64) {
+        let dot = |a: &[f64; 3]| a.iter().zip(p).map(|(x, y)| x * y).sum::<f64>();
+        (dot(&self.axes[0]), dot(&self.axes[1]))
+    }
+}
+
+/// |det M| against the product of the norms of M's rows (Hadamard's
+/// bound, so the ratio is in [0, 1]): at or below this, M is singular to
+/// rounding.
+pub const SINGULAR_RATIO: f64 = 1e-12;
+
+/// The Hadamard ratio is decided against [`SINGULAR_RATIO`] only where the
+/// factors of det M in the coordinates leave at least this share of it
+/// (∏ (|f|/size)^k): its rounding error, about 1e-16, divided by the share,
+/// then stays well below the threshold.
+const TRUSTWORTHY_SHARE: f64 = 1e-3;
+
+/// A factor of det M that mentions no coordinate vanishes at the
+/// parameter values when it is this small against the sum of its terms'
+/// sizes (sines and cosines counted as 1).
+const VANISHING_FACTOR: f64 = 1e-10;
+
 /// The derived equations with numbers for the parameters. The hot path
 /// (accelerations, reactions, integrals) runs the same compiled tapes as
 /// the generated Rust module, so the interpreted and generated paths
@@ -41,12 +82,19 @@ pub struct NumericModel {
     parameters: HashMap<String, f64>,
     initial_values: HashMap<(String, u32), f64>,
     accelerations: Vec<Expr>,
-    mass_matrix: Vec<Vec<Expr>>,
-    determinant: Expr,
     singular_factors: Vec<(Expr, String)>,
+    /// The factors of det M made of parameters only: each as the model
+    /// writes it (`C`, `sin(beta)`), and its size at the parameter values
+    /// relative to its terms' (0 when it vanishes).
+    parameter_factors: Vec<(String, f64)>,
+    /// The factors of det M in the coordinates, with their multiplicities.
+    state_factors: StateFactors,
+    /// Whether M mentions t.
+    mass_matrix_in_time: bool,
     reactions: Vec<Expr>,
     integrals: Vec<Expr>,
     tip: Option<[Expr; 3]>,
+    tip_view: Option<TipView>,
 }
 
 impl NumericModel {
@@ -58,16 +106,54 @@ impl NumericModel {
             .accelerations
             .clone()
             .ok_or(SimError::SingularEverywhere)?;
-        let mut parameters: HashMap<String, f64> = model
-            .values
-            .iter()
-            .map(|(n, v)| (n.clone(), rational_to_f64(v)))
-            .collect();
+        let parameter_names: Vec<String> =
+            model.parameters.iter().map(|p| p.name.clone()).collect();
+        let coordinate_names: Vec<String> =
+            model.coordinates.iter().map(|c| c.name.clone()).collect();
+        let is_unknown = |name: &str| model.unknowns.iter().any(|u| u.name == name);
+        let mut parameters: HashMap<String, f64> = HashMap::new();
+        let mut set = HashSet::new();
         for (name, value) in &settings.parameters {
-            if !model.parameters.iter().any(|p| p.name == *name) {
-                return Err(SimError::UnknownName(name.clone()));
+            let base = name.trim_end_matches('\'');
+            if base == name && parameter_names.contains(name) {
+                if !set.insert(name.clone()) {
+                    return Err(SimError::Repeated {
+                        flag: "--set",
+                        name: name.clone(),
+                    });
+                }
+                if !value.is_finite() {
+                    return Err(SimError::NotFinite {
+                        kind: "parameter",
+                        name: name.clone(),
+                        value: value.to_string(),
+                    });
+                }
+                parameters.insert(name.clone(), *value);
+            } else if coordinate_names.iter().any(|c| c == base) {
+                return Err(SimError::CoordinateSet(name.clone()));
+            } else if is_unknown(base) {
+                return Err(SimError::UnknownSet(name.clone()));
+            } else {
+                return Err(SimError::NotAParameter {
+                    name: name.clone(),
+                    known: parameter_names.clone(),
+                });
             }
-            parameters.insert(name.clone(), *value);
+        }
+        for (name, value) in &model.values {
+            if parameters.contains_key(name) {
+                continue;
+            }
+            let v = rational_to_f64(value);
+            if !v.is_finite() {
+                return Err(SimError::NotFinite {
+                    kind: "parameter",
+                    name: name.clone(),
+                    value: scientific(value),
+                });
+            }
+            parameters.insert(name.clone(), v);
         }
         if let Some(missing) = model
             .parameters
@@ -77,19 +163,53 @@ impl NumericModel {
             return Err(SimError::MissingValue(missing.name.clone()));
         }
         let mut initial_values: HashMap<(String, u32), f64> = HashMap::new();
-        for (symbol, value) in &model.initial {
-            if let Symbol::Coord { name, order } = symbol {
-                initial_values.insert((name.to_string(), *order), rational_to_f64(value));
+        for (name, order, value) in &settings.initial {
+            let primed = format!("{name}{}", "'".repeat(*order as usize));
+            if coordinate_names.contains(name) {
+                if *order > 1 {
+                    return Err(SimError::NotAnInitialValue(primed, name.clone()));
+                }
+                if initial_values.contains_key(&(name.clone(), *order)) {
+                    return Err(SimError::Repeated {
+                        flag: "--init",
+                        name: primed,
+                    });
+                }
+                if !value.is_finite() {
+                    return Err(SimError::NotFinite {
+                        kind: "initial value",
+                        name: primed,
+                        value: value.to_string(),
+                    });
+                }
+                initial_values.insert((name.clone(), *order), *value);
+            } else if *order == 0 && parameter_names.contains(name) {
+                return Err(SimError::ParameterInitialized(name.clone()));
+            } else if is_unknown(name) {
+                return Err(SimError::UnknownSet(primed));
+            } else {
+                return Err(SimError::NotACoordinate {
+                    name: primed,
+                    known: coordinate_names.clone(),
+                });
             }
         }
-        for (name, order, value) in &settings.initial {
-            if !model.coordinates.iter().any(|c| c.name == *name) || *order > 1 {
-                return Err(SimError::UnknownName(format!(
-                    "{name}{}",
-                    "'".repeat(*order as usize)
-                )));
+        for (symbol, value) in &model.initial {
+            if let Symbol::Coord { name, order } = symbol {
+                let key = (name.to_string(), *order);
+                if initial_values.contains_key(&key) {
+                    continue;
+                }
+                let v = rational_to_f64(value);
+                if !v.is_finite() {
+                    return Err(SimError::NotFinite {
+                        kind: "initial value",
+                        name: format!("{name}{}", "'".repeat(*order as usize)),
+                        value: scientific(value),
+                    });
+                }
+                initial_values.insert(key, v);
             }
-            initial_values.insert((name.clone(), *order), *value);
         }
         let on_motion = |e: &Expr| d.solved.on_motion(e).unwrap_or_else(|| e.clone());
         let reactions = d
@@ -110,12 +230,13 @@ impl NumericModel {
             })
             .collect();
         let derived_values = program.derived_values(&parameter_values);
-        Ok(NumericModel {
+        let (parameter_factors, state_factors) = determinant_factors(&d.solved.determinant);
+        let mut numeric = NumericModel {
             program,
             parameter_values,
             derived_values,
             scratch: std::cell::RefCell::new(Vec::new()),
-            coordinates: model.coordinates.iter().map(|c| c.name.clone()).collect(),
+            coordinates: coordinate_names,
             unknowns: match &d.reactions {
                 Some(r) => r.values.iter().map(|(s, _)| s.to_string()).collect(),
                 None => Vec::new(),
@@ -123,18 +244,37 @@ impl NumericModel {
             parameters,
             initial_values,
             accelerations,
-            mass_matrix: d.solved.mass_matrix.clone(),
-            determinant: d.solved.determinant.clone(),
             singular_factors: d
                 .solved
                 .singularities
                 .iter()
                 .map(|s| (s.factor.clone(), describe(s)))
                 .collect(),
+            parameter_factors: Vec::new(),
+            state_factors,
+            mass_matrix_in_time: d
+                .solved
+                .mass_matrix
+                .iter()
+                .flatten()
+                .any(|e| e.mentions(&Symbol::Time)),
             reactions,
             integrals: d.integrals.iter().map(|i| i.expression.clone()).collect(),
             tip,
-        })
+            tip_view: None,
+        };
+        let state = numeric.initial_state();
+        numeric.parameter_factors = parameter_factors
+            .into_iter()
+            .map(|(factor, label)| {
+                let size = numeric.relative_size(&factor, 0.0, &state);
+                (label, size)
+            })
+            .collect();
+        if numeric.tip.is_some() {
+            numeric.tip_view = Some(numeric.view_of_tip(model, &state));
+        }
+        Ok(numeric)
     }
 
     /// The number of coordinates.
@@ -189,20 +329,60 @@ impl NumericModel {
         .unwrap_or(f64::NAN)
     }
 
+    /// |det M| over the product of the norms of M's rows at `state`, in
+    /// [0, 1] (Hadamard's inequality): M from the program's `mass_matrix`
+    /// tape, its determinant by elimination with partial pivoting on the
+    /// rows scaled to unit norm. NaN when M is not finite.
+    pub fn hadamard_ratio(&self, t: f64, state: &[f64]) -> f64 {
+        let n = self.dimension();
+        let Ok(entries) = self.run(&self.program.mass_matrix, t, state) else {
+            return f64::NAN;
+        };
+        if n == 0 || entries.len() != n * n || !entries.iter().all(|x| x.is_finite()) {
+            return f64::NAN;
+        }
+        let mut m: Vec<Vec<f64>> = entries.chunks(n).map(<[f64]>::to_vec).collect();
+        for row in &mut m {
+            let largest = row.iter().fold(0.0, |a: f64, x| a.max(x.abs()));
+            if largest == 0.0 {
+                return 0.0;
+            }
+            let norm = largest
+                * row
+                    .iter()
+                    .map(|x| (x / largest).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+            row.iter_mut().for_each(|x| *x /= norm);
+        }
+        let mut det = 1.0;
+        for k in 0..n {
+            let pivot = (k..n)
+                .max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))
+                .expect("a nonempty range");
+            if m[pivot][k] == 0.0 {
+                return 0.0;
+            }
+            m.swap(k, pivot);
+            let (done, rest) = m.split_at_mut(k + 1);
+            let row = &done[k];
+            det *= row[k];
+            for other in rest {
+                let f = other[k] / row[k];
+                for (x, y) in other.iter_mut().zip(row).skip(k) {
+                    *x -= f * y;
+                }
+            }
+        }
+        det.abs()
+    }
+
     /// Whether the mass matrix is singular at `state`: its determinant is
-    /// negligible against the product of its rows' sizes.
+    /// negligible against the product of its rows' norms
+    /// ([`SINGULAR_RATIO`]).
     pub fn singular(&self, t: f64, state: &[f64]) -> Option<Singular> {
-        let det = self.evaluate(&self.determinant, t, state);
-        let scale: f64 = self
-            .mass_matrix
-            .iter()
-            .map(|row| {
-                row.iter()
-                    .map(|m| self.evaluate(m, t, state).abs())
-                    .fold(0.0, f64::max)
-            })
-            .product();
-        if det.is_finite() && det.abs() > 1e-10 * scale && scale > 0.0 {
+        let ratio = self.hadamard_ratio(t, state);
+        if ratio > SINGULAR_RATIO {
             return None;
         }
         let reason = self
@@ -213,6 +393,123 @@ impl NumericModel {
             .next()
             .unwrap_or_else(|| "its determinant vanishes".to_string());
         Some(Singular { reason })
+    }
+
+    /// Whether the mass matrix depends on time explicitly (then whether the
+    /// parameter values make it singular can change during a run).
+    pub fn mass_matrix_depends_on_time(&self) -> bool {
+        self.mass_matrix_in_time
+    }
+
+    /// Whether the parameter values make the mass matrix singular whatever
+    /// the state: a factor of det M made of parameters only vanishes
+    /// (`C = 0`, `sin(beta) = 0`), or det M is negligible
+    /// ([`SINGULAR_RATIO`]) once the share of its factors in the
+    /// coordinates is taken out.
+    ///
+    /// Those factors are left to the tapes, which divide by them exactly
+    /// and guard them: near θ = 0 the heavy top's M is ill-conditioned, yet
+    /// its accelerations are still accurate. Near such a factor's zero the
+    /// computed M is not accurate enough to tell (sin²θ is evaluated as
+    /// 1 − cos²θ), so the test is made at `state` when its coordinate
+    /// factors leave it trustworthy, else at fixed generic values of the
+    /// coordinates: a singularity of the parameter values holds at every
+    /// state.
+    pub fn singular_for_values(&self, t: f64, state: &[f64]) -> Option<Singular> {
+        let vanishing: Vec<String> = self
+            .parameter_factors
+            .iter()
+            .filter(|(_, size)| *size <= VANISHING_FACTOR)
+            .map(|(factor, _)| format!("{factor} = 0"))
+            .collect();
+        if !vanishing.is_empty() {
+            return Some(Singular {
+                reason: format!("det M = 0 ({})", vanishing.join(", ")),
+            });
+        }
+        let n = self.dimension();
+        // Angles at least 0.37 from every multiple of π/2.
+        const GENERIC: [f64; 6] = [0.7, 2.3, 0.4, 1.2, 2.6, 0.9];
+        let generic = |p: usize| {
+            let mut probe = state.to_vec();
+            for (i, q) in probe.iter_mut().take(n).enumerate() {
+                *q = GENERIC[(i + 3 * p) % GENERIC.len()];
+            }
+            probe
+        };
+        let probes = std::iter::once(state.to_vec()).chain((1..=2).map(generic));
+        let mut found = None;
+        for probe in probes {
+            let ratio = self.hadamard_ratio(t, &probe);
+            if ratio > SINGULAR_RATIO {
+                // Regular at one state: not singular for the values.
+                return None;
+            }
+            if ratio.is_nan() {
+                continue;
+            }
+            let share: f64 = self
+                .state_factors
+                .iter()
+                .map(|(factor, k)| {
+                    self.relative_size(&Expr::from_poly(factor.clone()), t, &probe)
+                        .powi(*k)
+                })
+                .product();
+            if share.is_nan() || share < TRUSTWORTHY_SHARE {
+                continue;
+            }
+            if ratio / share > SINGULAR_RATIO {
+                return None;
+            }
+            found = Some(ratio);
+            break;
+        }
+        let ratio = found?;
+        let small: Vec<String> = self
+            .parameter_factors
+            .iter()
+            .filter(|(_, size)| *size < 1e-4)
+            .map(|(factor, _)| format!("{factor} ≈ 0"))
+            .collect();
+        let reason = match (ratio == 0.0, small.is_empty()) {
+            (true, true) => "det M = 0".to_string(),
+            (true, false) => format!("det M = 0 ({})", small.join(", ")),
+            (false, true) => format!(
+                "det M = 0 to rounding (|det M| is {ratio:.1e} of the product of its rows' norms)"
+            ),
+            (false, false) => format!(
+                "det M = 0 to rounding ({}: |det M| is {ratio:.1e} of the product of its rows' norms)",
+                small.join(", ")
+            ),
+        };
+        Some(Singular { reason })
+    }
+
+    /// |f| against the sum of the sizes of f's terms (each sine and cosine
+    /// counted as 1, so the ratio is at most 1): how nearly f vanishes,
+    /// whatever its unit.
+    fn relative_size(&self, f: &Expr, t: f64, state: &[f64]) -> f64 {
+        let value = self.evaluate(f, t, state).abs();
+        let mut scale = 0.0;
+        for term in f.numerator().terms() {
+            let mut size = rational_to_f64(&term.coef).abs();
+            for (atom, e) in term.mono.factors() {
+                size *= match atom {
+                    Atom::Sin(_) | Atom::Cos(_) => 1.0,
+                    other => self
+                        .evaluate(&Expr::from_poly(Poly::atom(other.clone())), t, state)
+                        .abs()
+                        .powi(*e),
+                };
+            }
+            scale += size;
+        }
+        if scale == 0.0 {
+            0.0
+        } else {
+            value / scale
+        }
     }
 
     /// Runs one of the program's tapes at `state`.
@@ -298,6 +595,138 @@ impl NumericModel {
     pub fn tip(&self, t: f64, state: &[f64]) -> Option<[f64; 3]> {
         let tip = self.tip.as_ref()?;
         Some(std::array::from_fn(|i| self.evaluate(&tip[i], t, state)))
+    }
+
+    /// The plane the plot projects the tip on, when there is a tip.
+    pub fn tip_view(&self) -> Option<TipView> {
+        self.tip_view.clone()
+    }
+
+    fn view_of_tip(&self, model: &eom_mech::Model, state: &[f64]) -> TipView {
+        let tree = &model.tree;
+        let referential = tree.referential();
+        let names = tree
+            .basis(referential)
+            .map(|e| tree.unit_vector_name(e).to_string());
+        let up = model.gravity.as_ref().and_then(|g| {
+            let c = tree.components(&g.direction, referential);
+            let c: [f64; 3] = std::array::from_fn(|i| -self.evaluate(&c[i], 0.0, state));
+            let norm = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+            (norm.is_finite() && norm > 0.0).then(|| c.map(|x| x / norm))
+        });
+        let unit = |k: usize| -> [f64; 3] { std::array::from_fn(|i| f64::from(u8::from(i == k))) };
+        let Some(up) = up else {
+            return TipView {
+                axes: [unit(0), unit(1)],
+                labels: [names[0].clone(), names[1].clone()],
+                caption: format!("axis tip on the plane ({}, {})", names[0], names[1]),
+            };
+        };
+        let caption = "axis tip seen from above".to_string();
+        if let Some(k) = (0..3).find(|&k| up[k].abs() > 1.0 - 1e-12) {
+            // Up is ±e_k: the next two unit vectors, in the order that
+            // makes (horizontal, vertical, up) right-handed.
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            let (i, j) = if up[k] > 0.0 { (i, j) } else { (j, i) };
+            return TipView {
+                axes: [unit(i), unit(j)],
+                labels: [names[i].clone(), names[j].clone()],
+                caption,
+            };
+        }
+        // Oblique gravity: the referential's unit vector farthest from the
+        // vertical, made horizontal, then up × it.
+        let k = (0..3)
+            .min_by(|&a, &b| up[a].abs().total_cmp(&up[b].abs()))
+            .expect("three axes");
+        let mut h = unit(k);
+        for (x, u) in h.iter_mut().zip(&up) {
+            *x -= up[k] * u;
+        }
+        let norm = h.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let h = h.map(|x| x / norm);
+        let v = [
+            up[1] * h[2] - up[2] * h[1],
+            up[2] * h[0] - up[0] * h[2],
+            up[0] * h[1] - up[1] * h[0],
+        ];
+        let label = |a: &[f64; 3]| {
+            let mut out = String::new();
+            for (c, name) in a.iter().zip(&names) {
+                if c.abs() < 1e-12 {
+                    continue;
+                }
+                let magnitude = format!("{:.4}", c.abs());
+                match (out.is_empty(), *c < 0.0) {
+                    (true, false) => out.push_str(&format!("{magnitude} {name}")),
+                    (true, true) => out.push_str(&format!("-{magnitude} {name}")),
+                    (false, false) => out.push_str(&format!(" + {magnitude} {name}")),
+                    (false, true) => out.push_str(&format!(" - {magnitude} {name}")),
+                }
+            }
+            out
+        };
+        TipView {
+            labels: [label(&h), label(&v)],
+            axes: [h, v],
+            caption,
+        }
+    }
+}
+
+/// Factors of det M in the coordinates, with their multiplicities.
+type StateFactors = Vec<(Poly, i32)>;
+
+/// The factors of det M with a positive multiplicity: those made of
+/// parameters only (as expressions, and as the model writes them), and
+/// those in the coordinates (with their multiplicities).
+fn determinant_factors(det: &Expr) -> (Vec<(Expr, String)>, StateFactors) {
+    let factored = det.factored();
+    let in_state = |e: &Expr| {
+        e.symbols()
+            .iter()
+            .any(|s| matches!(s, Symbol::Coord { .. } | Symbol::Time))
+    };
+    let mut parameters = Vec::new();
+    let mut state = Vec::new();
+    let atoms = factored
+        .monomial
+        .factors()
+        .iter()
+        .map(|(a, k)| (Poly::atom(a.clone()), *k));
+    for (p, k) in atoms.chain(factored.factors.iter().cloned()) {
+        if k <= 0 {
+            continue;
+        }
+        let e = Expr::from_poly(p.clone());
+        if in_state(&e) {
+            state.push((p, k));
+        } else {
+            let label = eom_cas::present::plain(&e).to_string();
+            parameters.push((e, label));
+        }
+    }
+    (parameters, state)
+}
+
+/// An exact value too large for an `f64`, in scientific notation with at
+/// most 16 significant digits (`1e400`, `-2.5e999`).
+fn scientific(r: &Rational) -> String {
+    let v = rational_to_f64(r);
+    if v.is_finite() {
+        return v.to_string();
+    }
+    let integer = r.to_integer().to_string();
+    let (sign, digits) = match integer.strip_prefix('-') {
+        Some(d) => ("-", d),
+        None => ("", integer.as_str()),
+    };
+    let exponent = digits.len() - 1;
+    let mantissa = digits[1..digits.len().min(16)].trim_end_matches('0');
+    if mantissa.is_empty() {
+        format!("{sign}{}e{exponent}", &digits[..1])
+    } else {
+        format!("{sign}{}.{mantissa}e{exponent}", &digits[..1])
     }
 }
 

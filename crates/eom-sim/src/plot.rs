@@ -1,9 +1,11 @@
 //! `--plot FILE.svg`: the coordinates against time and, for a body with a
-//! fixed point, the path of its axis tip (the mass center) seen from above,
-//! where the top's nutation loops show.
+//! fixed point, the path of its axis tip (the mass center) seen from above
+//! (projected on the plane normal to gravity, whichever way the model's
+//! gravity points), where the top's nutation loops show.
 
 use plotters::prelude::*;
 
+use crate::numeric::TipView;
 use crate::table::Table;
 use crate::SimError;
 
@@ -15,7 +17,11 @@ pub fn plot(table: &Table, coordinates: &[String], path: &std::path::Path) -> Re
     if table.rows.len() < 2 {
         return Err(SimError::Plot("fewer than two samples to plot".into()));
     }
-    let with_tip = table.tips.len() == table.rows.len();
+    let view = table
+        .tip_view
+        .as_ref()
+        .filter(|_| table.tips.len() == table.rows.len());
+    let with_tip = view.is_some();
     let width = if with_tip { 1200 } else { 800 };
     let height = 160 * coordinates.len().max(3) as u32;
     let root = SVGBackend::new(path, (width, height)).into_drawing_area();
@@ -26,8 +32,8 @@ pub fn plot(table: &Table, coordinates: &[String], path: &std::path::Path) -> Re
         (root.clone(), root.clone())
     };
     coordinates_against_time(&left, table, coordinates).map_err(|e| failed(&e))?;
-    if with_tip {
-        tip_from_above(&right, table).map_err(|e| failed(&e))?;
+    if let Some(view) = view {
+        tip_from_above(&right, table, view).map_err(|e| failed(&e))?;
     }
     root.present().map_err(|e| failed(&e))?;
     Ok(())
@@ -77,21 +83,27 @@ fn coordinates_against_time(
     Ok(())
 }
 
-fn tip_from_above(area: &Area<'_>, table: &Table) -> Result<(), Box<dyn std::error::Error>> {
-    let (x0, x1) = range(table.tips.iter().map(|p| p[0]));
-    let (y0, y1) = range(table.tips.iter().map(|p| p[1]));
+fn tip_from_above(
+    area: &Area<'_>,
+    table: &Table,
+    view: &TipView,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let points: Vec<(f64, f64)> = table.tips.iter().map(|p| view.project(p)).collect();
+    let (x0, x1) = range(points.iter().map(|p| p.0));
+    let (y0, y1) = range(points.iter().map(|p| p.1));
     let half = (x1 - x0).max(y1 - y0) / 2.0;
     let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
     let mut chart = ChartBuilder::on(area)
-        .caption("axis tip seen from above", ("sans-serif", 20))
+        .caption(&view.caption, ("sans-serif", 20))
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(50)
         .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)?;
-    chart.configure_mesh().x_desc("x").y_desc("y").draw()?;
-    chart.draw_series(LineSeries::new(
-        table.tips.iter().map(|p| (p[0], p[1])),
-        BLUE,
-    ))?;
+    chart
+        .configure_mesh()
+        .x_desc(view.labels[0].as_str())
+        .y_desc(view.labels[1].as_str())
+        .draw()?;
+    chart.draw_series(LineSeries::new(points, BLUE))?;
     Ok(())
 }

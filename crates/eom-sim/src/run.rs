@@ -1,14 +1,18 @@
 //! Adaptive, error-controlled integration (Dormand–Prince 5(4) from
 //! `ode_solvers`) of a [`NumericModel`], sampled at evenly spaced times, and
 //! stopped cleanly at a singular configuration: the rows before it are kept,
-//! none after, and no row ever holds a NaN.
+//! none after, and no row ever holds a NaN. Parameter values that make the
+//! mass matrix singular whatever the state stop the run at once; an
+//! integrator that cannot go on (step limit, step size underflow,
+//! stiffness) is an error in words, with no table.
 
 use std::cell::RefCell;
 use std::time::{Duration, Instant};
 
+use ode_solvers::dop_shared::IntegrationError;
 use ode_solvers::{DVector, Dopri5, System};
 
-use crate::numeric::NumericModel;
+use crate::numeric::{NumericModel, Singular};
 use crate::table::{Stop, Table};
 use crate::SimError;
 
@@ -25,6 +29,60 @@ pub struct RunOptions {
     pub atol: f64,
     /// Report progress on stderr when the run takes longer than a second.
     pub progress: bool,
+}
+
+/// The most numbers a table may hold (samples × columns): 20 million
+/// numbers take 160 MB, their CSV text about 450 MB more, and the
+/// integrator keeps every sampled state besides.
+pub const MAX_TABLE_NUMBERS: usize = 20_000_000;
+
+impl RunOptions {
+    /// Checks the options that do not depend on the model: each message
+    /// names the one option at fault.
+    pub fn check(&self) -> Result<(), SimError> {
+        let bad = |m: String| Err(SimError::BadOptions(m));
+        if !self.t_end.is_finite() {
+            return bad(format!(
+                "--t-end must be a finite number, not {}",
+                self.t_end
+            ));
+        }
+        if self.t_end <= 0.0 {
+            return bad(format!(
+                "--t-end must be positive, not {}",
+                short(self.t_end)
+            ));
+        }
+        if self.samples < 2 {
+            return bad(format!(
+                "--samples must be at least 2 (t = 0 and t = T), not {}",
+                self.samples
+            ));
+        }
+        for (flag, value) in [("--rtol", self.rtol), ("--atol", self.atol)] {
+            if !(value > 0.0 && value.is_finite()) {
+                return bad(format!(
+                    "{flag} must be positive and finite, not {}",
+                    short(value)
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks that a table of `columns` columns fits in memory
+    /// ([`MAX_TABLE_NUMBERS`]).
+    pub fn check_size(&self, columns: usize) -> Result<(), SimError> {
+        let columns = columns.max(1);
+        if self.samples.saturating_mul(columns) <= MAX_TABLE_NUMBERS {
+            return Ok(());
+        }
+        Err(SimError::BadOptions(format!(
+            "--samples {} is too many: a table of {columns} columns holds at most {} samples ({MAX_TABLE_NUMBERS} numbers) to fit comfortably in memory",
+            self.samples,
+            MAX_TABLE_NUMBERS / columns
+        )))
+    }
 }
 
 impl Default for RunOptions {
@@ -79,8 +137,9 @@ impl System<f64, DVector<f64>> for Equations<'_> {
             let mut last = self.last_report.borrow_mut();
             if last.elapsed() > Duration::from_millis(500) {
                 eprint!(
-                    "\rsimulating: t = {t:.3} of {:.3} ({:.0} %)",
-                    self.t_end,
+                    "\rsimulating: t = {} of {} ({:.0} %)",
+                    short(t),
+                    short(self.t_end),
                     100.0 * t / self.t_end
                 );
                 *last = Instant::now();
@@ -91,14 +150,22 @@ impl System<f64, DVector<f64>> for Equations<'_> {
 }
 
 /// Integrates from the model's initial state and samples the table.
+///
+/// A singular mass matrix stops the run: the table holds the rows before
+/// it and says why in [`Table::stopped`]. Options out of range, a table too
+/// large for memory and an integrator that cannot go on are errors.
 pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, SimError> {
-    if options.samples < 2 || options.t_end <= 0.0 || !options.t_end.is_finite() {
-        return Err(SimError::BadOptions(
-            "--t-end must be positive and --samples at least 2".into(),
-        ));
-    }
-    let y0 = DVector::from_vec(model.initial_state());
+    options.check()?;
     let mut table = Table::new(model);
+    options.check_size(table.columns.len())?;
+    let y0 = DVector::from_vec(model.initial_state());
+    if let Some(s) = model.singular_for_values(0.0, y0.as_slice()) {
+        table.stopped = Some(Stop {
+            time: 0.0,
+            reason: format!("the mass matrix is singular for these values: {}", s.reason),
+        });
+        return Ok(table);
+    }
     if let Err(s) = model.accelerations(0.0, y0.as_slice()) {
         table.stopped = Some(Stop {
             time: 0.0,
@@ -130,7 +197,14 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
         .borrow()
         .clone()
         .filter(|(t, _)| *t <= options.t_end);
+    if let (Err(e), None) = (&outcome, &singular) {
+        return Err(SimError::Integrator(integrator_failure(e)));
+    }
     let limit = singular.as_ref().map(|(t, _)| *t).unwrap_or(f64::INFINITY);
+    let mut stopped = singular.map(|(t, reason)| Stop {
+        time: t,
+        reason: format!("the mass matrix is singular: {reason}"),
+    });
     for (i, (t, y)) in stepper.x_out().iter().zip(stepper.y_out()).enumerate() {
         if *t >= limit || i >= options.samples {
             break;
@@ -143,21 +217,92 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
             i as f64 * dt
         };
         let state = y.as_slice();
-        match model.accelerations(t, state) {
+        // Singular for the values at the start means singular at every
+        // state; only a mass matrix that depends on t can become so later.
+        let for_values = if model.mass_matrix_depends_on_time() {
+            model.singular_for_values(t, state)
+        } else {
+            None
+        };
+        let singular = match for_values {
+            Some(s) => Err(Singular {
+                reason: format!("the mass matrix is singular for these values: {}", s.reason),
+            }),
+            None => model.accelerations(t, state).map_err(|s| Singular {
+                reason: format!("the mass matrix is singular: {}", s.reason),
+            }),
+        };
+        match singular {
             Ok(a) => table.push(t, state, &a, model),
-            Err(_) => break,
+            Err(s) => {
+                if stopped.is_none() {
+                    stopped = Some(Stop {
+                        time: t,
+                        reason: s.reason,
+                    });
+                }
+                break;
+            }
         }
     }
-    if let Some((t, reason)) = singular {
-        table.stopped = Some(Stop {
-            time: t,
-            reason: format!("the mass matrix is singular: {reason}"),
-        });
-    } else if let (Err(e), true) = (outcome, table.rows.len() < options.samples) {
-        table.stopped = Some(Stop {
-            time: table.rows.last().map(|r| r[0]).unwrap_or(0.0),
-            reason: format!("the integrator stopped: {e:?}"),
-        });
-    }
+    table.stopped = stopped;
     Ok(table)
+}
+
+/// An integrator's failure in words, with the time it reached.
+fn integrator_failure(e: &IntegrationError) -> String {
+    match e {
+        IntegrationError::MaxNumStepReached { x, n_step } => format!(
+            "the integrator reached its step limit ({n_step} steps) at t = {}; lower --t-end or loosen --rtol",
+            short(*x)
+        ),
+        IntegrationError::StepSizeUnderflow { x } => format!(
+            "the integrator's step size fell to zero at t = {}: the state changes too fast to follow (are the initial values or the parameters too large?); loosen --rtol and --atol, or change the values",
+            short(*x)
+        ),
+        IntegrationError::StiffnessDetected { x } => format!(
+            "the equations became stiff at t = {}: an explicit integrator cannot follow them; lower --t-end or loosen --rtol",
+            short(*x)
+        ),
+    }
+}
+
+/// A number with six significant digits, plain between 1e-4 and 1e6
+/// (`79.7135`, `0.25`), else in scientific notation (`1e300`).
+pub(crate) fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let trim = |s: &str| -> String {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s.to_string()
+        }
+    };
+    let exponent = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&exponent) {
+        let decimals = (5 - exponent).max(0) as usize;
+        trim(&format!("{x:.decimals$}"))
+    } else {
+        let s = format!("{x:.5e}");
+        let (mantissa, exponent) = s.split_once('e').expect("an exponent");
+        format!("{}e{exponent}", trim(mantissa))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short;
+
+    #[test]
+    fn short_numbers() {
+        assert_eq!(short(79.71349834821835), "79.7135");
+        assert_eq!(short(0.0), "0");
+        assert_eq!(short(1e300), "1e300");
+        assert_eq!(short(0.25), "0.25");
+        assert_eq!(short(-1.5e-7), "-1.5e-7");
+        assert_eq!(short(123456.7), "123457");
+        assert_eq!(short(1234567.0), "1.23457e6");
+    }
 }

@@ -2,7 +2,7 @@
 //! each acceleration (`psi''`), each unknown, each first integral (`I1`,
 //! `I2`, …), one row per sample; printed as CSV or JSON.
 
-use crate::numeric::NumericModel;
+use crate::numeric::{NumericModel, TipView};
 
 /// Why a run stopped before its end.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,6 +25,9 @@ pub struct Table {
     /// The mass center's (x, y, z) per row, when it is measured from a
     /// fixed point (for the plot of the axis tip).
     pub tips: Vec<[f64; 3]>,
+    /// The plane the plot projects the tips on (normal to gravity), when
+    /// there are tips.
+    pub tip_view: Option<TipView>,
 }
 
 impl Table {
@@ -35,6 +38,7 @@ impl Table {
             rows: Vec::new(),
             stopped: None,
             tips: Vec::new(),
+            tip_view: model.tip_view(),
         }
     }
 

@@ -89,3 +89,71 @@ fn overrides_replace_the_model_values() {
     };
     assert!(NumericModel::new(&d, &unknown).is_err());
 }
+
+fn derivation_of(text: &str) -> eom_mech::Derivation {
+    let checked = eom_lang::load("model.eom", text.as_bytes()).unwrap();
+    eom_mech::derive(&eom_mech::lower(&checked).unwrap()).unwrap()
+}
+
+#[test]
+fn a_mass_matrix_singular_for_the_parameter_values_stops_at_the_start() {
+    let d = heavy_top();
+    let settings = Settings {
+        parameters: vec![("C".into(), 0.0)],
+        initial: vec![],
+    };
+    let model = NumericModel::new(&d, &settings).unwrap();
+    let table = simulate(&model, &RunOptions::default()).unwrap();
+    let stop = table.stopped.expect("singular for C = 0");
+    assert_eq!(stop.time, 0.0);
+    assert!(
+        stop.reason.contains("singular for these values") && stop.reason.contains("C = 0"),
+        "{}",
+        stop.reason
+    );
+    assert!(table.rows.is_empty());
+}
+
+#[test]
+fn the_tip_is_projected_on_the_plane_normal_to_gravity() {
+    let text = include_str!("../../../models/heavy_top.eom");
+    let upright = NumericModel::new(&heavy_top(), &Settings::default()).unwrap();
+    let view = upright.tip_view().expect("a fixed point");
+    assert_eq!(view.labels, ["x0".to_string(), "y0".to_string()]);
+    let sideways = derivation_of(&text.replace("gravity g along -z0", "gravity g along -x0"));
+    let model = NumericModel::new(&sideways, &Settings::default()).unwrap();
+    let view = model.tip_view().expect("a fixed point");
+    assert_eq!(view.labels, ["y0".to_string(), "z0".to_string()]);
+    assert_eq!(view.axes, [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+    let table = simulate(&model, &RunOptions::default()).unwrap();
+    assert_eq!(table.tip_view.as_ref(), Some(&view));
+    let weightless = derivation_of(&text.replace("gravity g along -z0\n", ""));
+    let model = NumericModel::new(&weightless, &Settings::default()).unwrap();
+    let view = model.tip_view().expect("a fixed point");
+    assert_eq!(view.labels, ["x0".to_string(), "y0".to_string()]);
+    let oblique = derivation_of(&text.replace("gravity g along -z0", "gravity g along -x0 - z0"));
+    let model = NumericModel::new(&oblique, &Settings::default()).unwrap();
+    let view = model.tip_view().expect("a fixed point");
+    let up = [1.0 / 2f64.sqrt(), 0.0, 1.0 / 2f64.sqrt()];
+    let dot = |a: &[f64; 3], b: &[f64; 3]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    for axis in &view.axes {
+        assert!(dot(axis, &up).abs() < 1e-12 && (dot(axis, axis) - 1.0).abs() < 1e-12);
+    }
+    assert!(dot(&view.axes[0], &view.axes[1]).abs() < 1e-12);
+}
+
+#[test]
+fn integrator_failures_are_errors_in_words() {
+    let d = heavy_top();
+    let model = NumericModel::new(&d, &Settings::default()).unwrap();
+    let options = RunOptions {
+        t_end: 1e300,
+        progress: false,
+        ..RunOptions::default()
+    };
+    let e = simulate(&model, &options).unwrap_err().to_string();
+    assert!(
+        e.starts_with("the integrator reached its step limit (100001 steps) at t = 79.7"),
+        "{e}"
+    );
+}

@@ -179,8 +179,9 @@ impl<'d> Json<'d> {
     /// also proves the resolved terms equal it.
     fn vector(&self, v: &Vector) -> Value {
         let written = self.n.written(v);
-        let terms: Vec<Value> = written
-            .terms()
+        let terms: Vec<Value> = self
+            .n
+            .in_reading_order(&written)
             .iter()
             .map(|(e, c)| json!({ "unit_vector": self.n.unit_name(*e), "coefficient": self.expr(c) }))
             .collect();

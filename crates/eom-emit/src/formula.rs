@@ -273,10 +273,10 @@ impl<'d> Notation<'d> {
     /// The printed form of a vector already [`Notation::written`], its
     /// common factor pulled out when every component then is a single term.
     pub fn form_of_written(&self, v: &Vector) -> VectorForm {
-        let coefficients: Vec<Expr> = v.terms().iter().map(|(_, c)| c.clone()).collect();
+        let ordered = self.in_reading_order(v);
+        let coefficients: Vec<Expr> = ordered.iter().map(|(_, c)| c.clone()).collect();
         let (factor, rest) = self.presenter.common_factor(&coefficients);
-        let terms = v
-            .terms()
+        let terms = ordered
             .iter()
             .zip(&rest)
             .map(|((e, _), c)| (self.shape(c), self.unit_name(*e)))
@@ -287,10 +287,22 @@ impl<'d> Notation<'d> {
     /// The terms of a vector already [`Notation::written`], every
     /// coefficient as it is (for the machine-readable terms).
     pub fn terms_of_written(&self, v: &Vector) -> Vec<(String, Shape)> {
-        v.terms()
+        self.in_reading_order(v)
             .iter()
             .map(|(e, c)| (self.unit_name(*e), self.shape(c)))
             .collect()
+    }
+
+    /// The terms in the order they are read: on a chosen basis, the basis's
+    /// own order (x̂₁, ŷ₁, ẑ₁ even when ẑ₁ was born higher in the tree);
+    /// mixed, the derivation's.
+    pub(crate) fn in_reading_order(&self, v: &Vector) -> Vec<(UnitVector, Expr)> {
+        let mut terms: Vec<(UnitVector, Expr)> = v.terms().to_vec();
+        if let Some(frame) = self.basis() {
+            let tree = self.tree();
+            terms.sort_by_key(|(e, _)| tree.position_in(*e, frame).unwrap_or(usize::MAX));
+        }
+        terms
     }
 
     /// A vector as a formula, on the document's basis.

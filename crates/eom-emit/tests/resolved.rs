@@ -159,9 +159,19 @@ fn every_vector_resolved_on_a_frame_is_on_its_basis_and_the_same_vector() {
             for ((at, r), (mixed_at, x)) in resolved_vectors.iter().zip(&mixed_vectors) {
                 assert_eq!(at, mixed_at);
                 let what = format!("{} on {frame_name}, {at}", m.name);
-                for (unit, _) in terms(r) {
-                    assert!(basis.contains(&unit.as_str()), "{what}: {unit} in {r}");
-                }
+                let positions: Vec<usize> = terms(r)
+                    .iter()
+                    .map(|(unit, _)| {
+                        basis
+                            .iter()
+                            .position(|b| *b == unit.as_str())
+                            .unwrap_or_else(|| panic!("{what}: {unit} in {r}"))
+                    })
+                    .collect();
+                assert!(
+                    positions.windows(2).all(|w| w[0] < w[1]),
+                    "{what}: terms out of the basis's order: {r}"
+                );
                 let original = m.vector_from_terms(x);
                 let from_terms = m.vector_from_terms(r);
                 assert!(

@@ -228,3 +228,25 @@ fn a_failed_check_names_the_difference() {
         reasons[2]
     );
 }
+
+/// The canonical form writes sin²θ as 1 − cos²θ; the singular
+/// configurations are still found inside a sum: a top hanging below its
+/// joint has det M = (A + m l²)² C sin²θ.
+#[test]
+fn singular_configurations_are_found_inside_a_factor() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/heavy_top.eom");
+    let text = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("center G = O + l*z1", "center G = O - l*z1")
+        .replace("inertia at O in 1", "inertia at G in 1");
+    let d = derive_text(&text);
+    let theta = eom_cas::Symbol::coord("theta", 0);
+    assert!(
+        d.solved
+            .singularities
+            .iter()
+            .any(|s| s.zeros.as_ref().is_some_and(|(q, zeros)| *q == theta && zeros.len() == 2)),
+        "{:?}",
+        d.solved.singularities.iter().map(|s| s.factor.to_string()).collect::<Vec<_>>()
+    );
+}

@@ -86,7 +86,7 @@ pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<Solved
         numerators.iter().map(|n| n.div(&det)).collect()
     };
     Ok(SolvedForm {
-        singularities: singularities(&det, &angles_of(&accelerations_of)),
+        singularities: singularities(&det),
         accelerations_of,
         mass_matrix,
         forcing,
@@ -96,57 +96,17 @@ pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<Solved
     })
 }
 
-/// The coordinates themselves, from their accelerations.
-fn angles_of(accelerations: &[Symbol]) -> Vec<Symbol> {
-    accelerations
-        .iter()
-        .filter_map(|s| match s {
-            Symbol::Coord { name, .. } => Some(Symbol::coord(name, 0)),
-            _ => None,
-        })
-        .collect()
-}
-
-fn singularities(det: &Expr, angles: &[Symbol]) -> Vec<Singularity> {
+fn singularities(det: &Expr) -> Vec<Singularity> {
     let factored = det.factored();
     factored
         .factors
         .iter()
         .filter(|(_, k)| *k > 0)
-        .flat_map(|(p, _)| with_sines_split(Expr::from_poly(p.clone()), angles))
-        .fold(Vec::new(), |mut out: Vec<Singularity>, factor| {
-            if !out.iter().any(|s| s.factor.equals(&factor)) {
-                out.push(Singularity {
-                    zeros: trig_zeros(factor.numerator()),
-                    factor,
-                });
-            }
-            out
+        .map(|(p, _)| Singularity {
+            factor: Expr::from_poly(p.clone()),
+            zeros: trig_zeros(p),
         })
-}
-
-/// A factor with every sin²q it holds split off: the canonical form writes
-/// sin²q as 1 − cos²q, so (A + m l²)² sin²θ arrives as one sum, which would
-/// hide the singular configurations θ = 0, π.
-fn with_sines_split(factor: Expr, angles: &[Symbol]) -> Vec<Expr> {
-    let mut rest = factor;
-    let mut out = Vec::new();
-    for q in angles {
-        let sine = Expr::symbol(q.clone()).sin();
-        let square = sine.mul(&sine);
-        let mut found = false;
-        while let Some(quotient) = rest.div(&square).filter(Expr::is_polynomial) {
-            rest = quotient;
-            found = true;
-        }
-        if found {
-            out.push(sine);
-        }
-    }
-    if rest.as_rational().is_none() {
-        out.push(rest.without_constant_factors());
-    }
-    out
+        .collect()
 }
 
 /// The zeros of sin q (0, π) or cos q (π/2, 3π/2) for a coordinate q.

@@ -229,9 +229,9 @@ fn a_failed_check_names_the_difference() {
     );
 }
 
-/// The canonical form writes sin²θ as 1 − cos²θ; the singular
-/// configurations are still found inside a sum: a top hanging below its
-/// joint has det M = (A + m l²)² C sin²θ.
+/// The canonical form writes sin²θ as 1 − cos²θ; the factoring of det M
+/// still finds the singular configurations: a top hanging below its joint
+/// has det M = (A + m l²)² C sin²θ, which arrives as one expanded sum.
 #[test]
 fn singular_configurations_are_found_inside_a_factor() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/heavy_top.eom");

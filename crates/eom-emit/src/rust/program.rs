@@ -171,6 +171,9 @@ fn build(d: &Derivation, reading: bool) -> Program {
         }
     };
     let show = |e: &Expr| crate::source(&shape_of(e));
+    // Singular factors name the configuration a simulation stops at: few,
+    // and read by people, so always in the reading form.
+    let show_factor = |e: &Expr| crate::source(&presenter.present(e).shape);
     let parameters = parameters_of(d);
     let symbols: Vec<Symbol> = parameters.iter().map(|p| p.symbol.clone()).collect();
     let mut builder = Builder {
@@ -179,6 +182,7 @@ fn build(d: &Derivation, reading: bool) -> Program {
         coordinates: &coordinates,
         singular_factors: Vec::new(),
         show: &show,
+        show_factor: &show_factor,
     };
     let solved = &d.solved;
     let n = coordinates.len();
@@ -376,6 +380,7 @@ struct Builder<'a> {
     coordinates: &'a [String],
     singular_factors: Vec<SingularFactor>,
     show: &'a dyn Fn(&Expr) -> String,
+    show_factor: &'a dyn Fn(&Expr) -> String,
 }
 
 impl Builder<'_> {
@@ -481,7 +486,7 @@ impl Builder<'_> {
             .collect();
         self.singular_factors.push(SingularFactor {
             factor: factor.clone(),
-            source: (self.show)(factor),
+            source: (self.show_factor)(factor),
             coordinate: match coordinates.as_slice() {
                 [c] => Some((*c).clone()),
                 _ => None,

@@ -588,16 +588,15 @@ fn time_roots_and_fixed_tilts_compile_and_compute_correctly() {
 }
 
 #[test]
-fn a_mass_matrix_singular_everywhere_gives_singular_functions() {
-    let d = derive("degenerate.eom", DEGENERATE.as_bytes());
-    assert!(d.solved.accelerations.is_none());
-    let text = rust_module(&d, &RustOptions::default());
-    assert_eq!(
-        text.matches("Err(Singular { factor: \"det M\"").count(),
-        2,
-        "{text}"
-    );
-    compile_library("lib_degenerate", &text, None).unwrap_or_else(|e| panic!("{e}"));
+fn a_mass_matrix_singular_everywhere_is_refused_before_any_code() {
+    let checked = eom_lang::load("degenerate.eom", DEGENERATE.as_bytes()).unwrap();
+    let model = eom_mech::lower(&checked).unwrap();
+    let refused = eom_mech::derive(&model)
+        .err()
+        .expect("a degenerate model is refused");
+    let message = refused.to_string();
+    assert!(message.contains("det M = 0 identically"), "{message}");
+    assert!(message.contains("`psi`, `theta` move nothing"), "{message}");
 }
 
 #[test]

@@ -591,9 +591,7 @@ fn time_roots_and_fixed_tilts_compile_and_compute_correctly() {
 fn a_mass_matrix_singular_everywhere_is_refused_before_any_code() {
     let checked = eom_lang::load("degenerate.eom", DEGENERATE.as_bytes()).unwrap();
     let model = eom_mech::lower(&checked).unwrap();
-    let refused = eom_mech::derive(&model)
-        .err()
-        .expect("a degenerate model is refused");
+    let refused = eom_mech::derive(&model).expect_err("a degenerate model is refused");
     let message = refused.to_string();
     assert!(message.contains("det M = 0 identically"), "{message}");
     assert!(message.contains("`psi`, `theta` move nothing"), "{message}");

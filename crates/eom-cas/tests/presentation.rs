@@ -185,3 +185,36 @@ fn a_minus_common_to_every_group_is_pulled_out() {
     assert!(got.shape.value().unwrap().equals(&e));
     assert_eq!(got.shape.to_string(), "-l*(psi'^2*sin(theta)^2 + theta'^2)");
 }
+
+/// One base, one power: a factored content (`b sin θ sin φ`) times a
+/// cofactor presented as `sin²θ` reads `b sin³θ sin φ`, not
+/// `b sin θ sin²θ sin φ`. A node limit that stops the search between the
+/// factoring and the sin² = 1 − cos² rule on that class (as the default
+/// one does on a large model's solved accelerations) gives the same
+/// reading as an unhurried search, so the merge happens where the product
+/// is built.
+#[test]
+fn powers_of_one_base_are_merged_into_one() {
+    use eom_cas::present::SearchLimits;
+    let phi = d("phi", 0);
+    let sin2 = Expr::one() - theta().cos() * theta().cos();
+    let x = theta().sin() * phi.sin() * &sin2;
+    let e = d("psi", 1) * (p("a") * phi.cos() * phi.cos() + p("b") * &x)
+        + d("theta", 1) * p("c") * &sin2;
+    let order = SymbolOrder::new(["psi", "theta", "phi", "a", "b", "c"]);
+    for nodes in [52, 64, 82, SearchLimits::default().nodes] {
+        let limits = SearchLimits {
+            nodes,
+            ..SearchLimits::default()
+        };
+        let got = Presenter::new(order.clone())
+            .with_limits(limits)
+            .present(&e);
+        assert!(got.shape.value().unwrap().equals(&e));
+        assert_eq!(
+            got.shape.to_string(),
+            "(a*cos(phi)^2 + b*sin(theta)^3*sin(phi))*psi' + c*theta'*sin(theta)^2",
+            "{nodes} nodes"
+        );
+    }
+}

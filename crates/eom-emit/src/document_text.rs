@@ -54,9 +54,9 @@ fn render(o: &Outline) -> String {
         for p in &s.parts {
             out.push('\n');
             out.push_str(&underlined(&p.heading, '-'));
-            for b in &p.blocks {
+            for (i, b) in p.blocks.iter().enumerate() {
                 out.push('\n');
-                out.push_str(&block(b));
+                out.push_str(&block(b, &p.blocks[..i]));
             }
         }
         out.push('\n');
@@ -72,11 +72,12 @@ fn underlined(heading: &str, rule: char) -> String {
     format!("{heading}\n{line}\n")
 }
 
-fn block(b: &Block) -> String {
+/// One block of a part; `before` are the part's blocks printed above it.
+fn block(b: &Block, before: &[Block]) -> String {
     let lines = match b {
         Block::Prose(pieces) => fill(&prose(pieces)),
         Block::Formula(f) => formula(f),
-        Block::Screw(s) => screw(s),
+        Block::Screw(s) => screw(s, before),
     };
     let mut out = lines.join("\n");
     out.push('\n');
@@ -255,36 +256,63 @@ fn entries(cells: &[Vec<String>]) -> Vec<String> {
 }
 
 /// One side of a screw: `name = value` when it fits on a line, else the
-/// name alone (its value was displayed just before), else the value.
-fn side(s: &ScrewSide, room: usize) -> String {
-    let name = s.name.as_ref().map(inline);
-    let value = s.value.as_ref().map(inline);
-    match (name, value) {
-        (Some(n), Some(v)) if display_width(&n) + 3 + display_width(&v) <= room => {
-            format!("{n} = {v}")
+/// name alone when a formula above it in the part displays `name = … =
+/// value`, else `name = value` all the same, for [`wrap_formula`] to
+/// break (`{𝒜}`'s moment is displayed nowhere else).
+fn side(s: &ScrewSide, room: usize, before: &[Block]) -> String {
+    match (&s.name, &s.value) {
+        (Some(name), Some(value)) => {
+            let (n, v) = (inline(name), inline(value));
+            if display_width(&n) + 3 + display_width(&v) > room && displayed(name, value, before) {
+                n
+            } else {
+                format!("{n} = {v}")
+            }
         }
-        (Some(n), _) => n,
-        (None, Some(v)) => v,
+        (Some(x), None) | (None, Some(x)) => inline(x),
         (None, None) => "0".to_string(),
     }
 }
 
+/// Whether one of the formulas `before` reads `name = … = value`.
+fn displayed(name: &Math, value: &Math, before: &[Block]) -> bool {
+    before.iter().any(|b| match b {
+        Block::Formula(Formula {
+            math: Math::Chain(first, rest),
+            ..
+        }) => {
+            **first == *name
+                && rest
+                    .last()
+                    .is_some_and(|(r, last)| *r == Relation::Equal && last == value)
+        }
+        _ => false,
+    })
+}
+
 /// A screw as a brace of its two sides, `head = ⎧ ω = …` over
-/// `⎩ v(O) = 0`; `width` is the width the heads are padded to.
-fn screw_lines(head: &str, width: usize, row: &ScrewRow) -> Vec<String> {
+/// `⎩ v(O) = 0`; `width` is the width the heads are padded to. A side too
+/// long for its line continues under the side's first character.
+fn screw_lines(head: &str, width: usize, row: &ScrewRow, before: &[Block]) -> Vec<String> {
     let padding = " ".repeat(width - display_width(head));
     let head = format!("{FORMULA_INDENT}{head}{padding} = ");
     let pad = " ".repeat(display_width(&head));
     let indent = display_width(&head) + 2;
     let room = WIDTH.saturating_sub(indent);
     vec![
-        wrap_formula(&format!("{head}⎧ {}", side(&row.resultant, room)), indent),
-        wrap_formula(&format!("{pad}⎩ {}", side(&row.moment, room)), indent),
+        wrap_formula(
+            &format!("{head}⎧ {}", side(&row.resultant, room, before)),
+            indent,
+        ),
+        wrap_formula(
+            &format!("{pad}⎩ {}", side(&row.moment, room, before)),
+            indent,
+        ),
     ]
 }
 
 /// The loads' screws, then their sum, the heads aligned.
-fn screw(s: &ScrewDisplay) -> Vec<String> {
+fn screw(s: &ScrewDisplay, before: &[Block]) -> Vec<String> {
     let name = format!("{} at {}", inline(&s.name), s.total.point);
     let heads: Vec<String> = s
         .terms
@@ -297,7 +325,7 @@ fn screw(s: &ScrewDisplay) -> Vec<String> {
     heads
         .iter()
         .zip(rows)
-        .flat_map(|(head, row)| screw_lines(head, width, row))
+        .flat_map(|(head, row)| screw_lines(head, width, row, before))
         .collect()
 }
 

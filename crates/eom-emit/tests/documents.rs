@@ -329,3 +329,120 @@ fn the_heavy_top_json_has_its_equations_integrals_and_reactions() {
     assert_eq!(singular["factor"]["text"], "sin θ");
     assert_eq!(singular["zeros"][1]["source"], "pi");
 }
+
+/// The screws that the JSON of a section holds, each `{point, resultant,
+/// moment}`, with where they are.
+fn json_screws<'a>(v: &'a Value, path: &str, out: &mut Vec<(String, &'a Value)>) {
+    match v {
+        Value::Object(map) => {
+            if ["point", "resultant", "moment"]
+                .iter()
+                .all(|k| map.contains_key(*k))
+            {
+                out.push((path.to_string(), v));
+            }
+            for (k, x) in map {
+                json_screws(x, &format!("{path}.{k}"), out);
+            }
+        }
+        Value::Array(items) => {
+            for (i, x) in items.iter().enumerate() {
+                json_screws(x, &format!("{path}[{i}]"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Every screw of the derivation prints its moment in the text of its
+/// section (wrapped or not; white space aside), and its resultant too
+/// unless the exam names it `m v(G)`, `m a(G)` (the kinetic and dynamic
+/// screws, in kinetics).
+#[test]
+fn every_screw_value_is_printed_in_its_text_section() {
+    for d in all_derivations() {
+        for s in Section::ALL {
+            let text = text_document(&d, Some(s));
+            let printed = squeeze(&text);
+            let json = json_document(&d, Some(s));
+            let mut screws = Vec::new();
+            json_screws(&json, "", &mut screws);
+            let sides: &[&str] = if s == Section::Kinetics {
+                &["moment"]
+            } else {
+                &["resultant", "moment"]
+            };
+            for (path, screw) in screws {
+                for side in sides {
+                    let value = screw[*side]["text"].as_str().expect("a text");
+                    assert!(
+                        printed.contains(&squeeze(value)),
+                        "{}, --only {s}: {path}.{side} = {value} is not printed in\n{text}",
+                        d.model.title
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// A side of a displayed screw, `⎧ …` or `⎩ …`, and whether the next line
+/// continues it.
+fn screw_sides(part: &[&str]) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    for (i, line) in part.iter().enumerate() {
+        let Some((_, side)) = line.split_once(['⎧', '⎩']) else {
+            continue;
+        };
+        let mut side = side.trim().to_string();
+        for next in &part[i + 1..] {
+            let t = next.trim_start();
+            if !(t.starts_with("+ ") || t.starts_with("\u{2212} ")) {
+                break;
+            }
+            side.push(' ');
+            side.push_str(t);
+        }
+        out.push((i, side));
+    }
+    out
+}
+
+/// A screw's side written by its name alone (`⎩ H(O)`, `⎩ M(O)`, with no
+/// value after it) is the left side of a formula displayed above it in the
+/// same part: no screw drops a value the document shows nowhere else. The
+/// resultants `m v(G)`, `m a(G)` are products, not names.
+#[test]
+fn no_screw_side_is_a_bare_name_shown_nowhere_above() {
+    for d in all_derivations() {
+        for s in Section::ALL {
+            let text = text_document(&d, Some(s));
+            let lines: Vec<&str> = text.lines().collect();
+            // Parts: what follows a heading's `---` rule.
+            let mut starts: Vec<usize> = lines
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| !l.is_empty() && l.chars().all(|c| c == '-'))
+                .map(|(i, _)| i + 1)
+                .collect();
+            starts.push(lines.len());
+            for w in starts.windows(2) {
+                let part = &lines[w[0]..w[1]];
+                for (i, side) in screw_sides(part) {
+                    // A value has a unit vector (hatted) or is 0.
+                    let bare = side != "0" && !side.contains([' ', '\u{302}']);
+                    if !bare {
+                        continue;
+                    }
+                    let head = format!("  {side} = ");
+                    assert!(
+                        part[..i].iter().any(|l| l.starts_with(&head)),
+                        "{}, --only {s}: the screw side {side} is printed without its value:\n{}",
+                        d.model.title,
+                        part.join("\n")
+                    );
+                }
+            }
+        }
+    }
+}

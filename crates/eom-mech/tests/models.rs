@@ -242,11 +242,15 @@ fn singular_configurations_are_found_inside_a_factor() {
     let d = derive_text(&text);
     let theta = eom_cas::Symbol::coord("theta", 0);
     assert!(
+        d.solved.singularities.iter().any(|s| s
+            .zeros
+            .as_ref()
+            .is_some_and(|(q, zeros)| *q == theta && zeros.len() == 2)),
+        "{:?}",
         d.solved
             .singularities
             .iter()
-            .any(|s| s.zeros.as_ref().is_some_and(|(q, zeros)| *q == theta && zeros.len() == 2)),
-        "{:?}",
-        d.solved.singularities.iter().map(|s| s.factor.to_string()).collect::<Vec<_>>()
+            .map(|s| s.factor.to_string())
+            .collect::<Vec<_>>()
     );
 }

@@ -159,7 +159,9 @@ struct TermKey {
 }
 
 /// A product shape from factors: nested products flattened, unit factors
-/// dropped, the signs of negated factors lifted out front.
+/// dropped, the signs of negated factors lifted out front, and the powers
+/// of one base merged into one (`sin θ · sin²θ` is `sin³θ`: a factored
+/// content can bring a base its cofactor's shape also has).
 pub(crate) fn product(factors: Vec<Shape>) -> Shape {
     let mut negative = false;
     let mut out = Vec::new();
@@ -177,6 +179,7 @@ pub(crate) fn product(factors: Vec<Shape>) -> Shape {
             other => out.push(other),
         }
     }
+    let mut out = merge_powers(out);
     let p = match out.len() {
         0 => Shape::Number(One::one()),
         1 => out.pop().expect("one factor"),
@@ -187,4 +190,29 @@ pub(crate) fn product(factors: Vec<Shape>) -> Shape {
     } else {
         p
     }
+}
+
+/// The factors with equal bases (other than numbers) gathered into one
+/// power at the place of the first, exponents added; a base whose
+/// exponents cancel is dropped.
+fn merge_powers(factors: Vec<Shape>) -> Vec<Shape> {
+    let mut merged: Vec<(Shape, i32)> = Vec::with_capacity(factors.len());
+    for f in factors {
+        let (base, exponent) = match f {
+            Shape::Power(base, e) => (*base, e),
+            other => (other, 1),
+        };
+        let same = (!matches!(base, Shape::Number(_)))
+            .then(|| merged.iter_mut().find(|(b, _)| *b == base))
+            .flatten();
+        match same {
+            Some((_, e)) => *e += exponent,
+            None => merged.push((base, exponent)),
+        }
+    }
+    merged
+        .into_iter()
+        .filter(|(_, e)| *e != 0)
+        .map(|(base, e)| base.pow(e))
+        .collect()
 }

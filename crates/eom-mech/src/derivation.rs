@@ -114,7 +114,10 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     // chosen projections avoid (they are the model's) but another axis may
     // not.
     let other_axes: Vec<UnitVector> = if integrals::imposed_motions(model).is_empty() {
-        tree.unit_vectors().filter(|e| !axes.contains(e)).collect()
+        tree.unit_vectors()
+            .filter(|e| !axes.contains(e))
+            .filter(|e| integrals::may_be_conserved(tree, &kinetics, &action_screw, *e))
+            .collect()
     } else {
         Vec::new()
     };

@@ -4,11 +4,12 @@
 //! vanishes once the solved accelerations are substituted.
 
 use eom_cas::{Expr, Symbol};
-use eom_frames::{UnitVector, Vector};
+use eom_frames::{FrameTree, UnitVector, Vector};
 
 use crate::dynamics::{Action, Kinetics, ProjectedEquation};
 use crate::kinematics;
 use crate::model::{Model, PointKind};
+use crate::screw::Screw;
 use crate::solved::SolvedForm;
 use crate::DeriveError;
 
@@ -113,6 +114,23 @@ pub fn imposed_motions(model: &Model) -> Vec<String> {
         _ => None,
     });
     rotations.chain(points).collect()
+}
+
+/// Whether H·X can be conserved: (dX/dt)·H + M·X = 0, the test [`find`]
+/// makes, without projecting the dynamic moment (the costly part of a
+/// projection) on an axis that fails it, as nearly all do.
+pub fn may_be_conserved(
+    tree: &FrameTree,
+    kinetics: &Kinetics,
+    actions: &Screw,
+    axis: UnitVector,
+) -> bool {
+    let moment = tree.dot(&actions.moment, &Vector::unit(axis));
+    let transport = tree.dot(
+        &tree.unit_vector_derivative(axis),
+        &kinetics.kinetic_screw.moment,
+    );
+    moment.add(&transport).is_zero()
 }
 
 /// The first integrals of the projected equations and of the energy.

@@ -155,7 +155,7 @@ fn integral_block(n: &Notation<'_>, i: &FirstIntegral) -> Vec<Block> {
             ]);
             vec![
                 Block::text(format!(
-                    "The energy, since every load but gravity does no work; {}:",
+                    "The energy, since every load outside V does no work; {}:",
                     verified_words(i)
                 )),
                 Block::result(energy.equals(value).equals(Math::Constant), None),
@@ -164,12 +164,24 @@ fn integral_block(n: &Notation<'_>, i: &FirstIntegral) -> Vec<Block> {
     }
 }
 
+/// "The kinetic energy and the potential energy of gravity and push:".
+fn potential_words(conservative: &[String]) -> String {
+    match conservative {
+        [] => "The kinetic energy (no load has a potential):".into(),
+        [one] => format!("The kinetic energy and the potential energy of {one}:"),
+        [rest @ .., last] => format!(
+            "The kinetic energy and the potential energy of {} and {last}:",
+            rest.join(", ")
+        ),
+    }
+}
+
 /// The energies and every first integral found.
 pub(crate) fn integrals(n: &Notation<'_>) -> Part {
     let d = n.derivation;
     let energy = &d.energy;
     let mut blocks = vec![
-        Block::text("The kinetic energy and the potential energy of gravity:"),
+        Block::text(potential_words(&energy.conservative_loads)),
         Block::formula(Math::name(Named::KineticEnergy).equals(n.scalar(&energy.kinetic))),
         Block::formula(Math::name(Named::PotentialEnergy).equals(n.scalar(&energy.potential))),
     ];

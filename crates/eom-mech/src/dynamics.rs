@@ -19,8 +19,12 @@ pub struct Action {
     pub screw: Screw,
     /// Its power, F·v(P) + Γ·ω: zero for a load that does no work.
     pub power: Expr,
-    /// Whether it is gravity (conservative, with a potential).
+    /// Whether it is gravity.
     pub is_gravity: bool,
+    /// Its potential −F·OP, when it is a force constant in the referential
+    /// (gravity, a steady push): then it is conservative, and T + V counts
+    /// it instead of its work.
+    pub potential: Option<Expr>,
 }
 
 /// The kinetic quantities about the moment point.
@@ -123,13 +127,30 @@ pub fn kinetics(model: &Model, point: &str, omega: &Vector) -> Result<Kinetics, 
     })
 }
 
+/// What kind of force a load is.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Load {
+    Gravity,
+    Joint,
+    Applied,
+}
+
 /// Every load as a screw about `point`, with its power.
 pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>, DeriveError> {
     let tree = &model.tree;
     let force_at =
-        |label: String, at: &str, f: &Vector, is_gravity: bool| -> Result<Action, DeriveError> {
+        |label: String, at: &str, f: &Vector, kind: Load| -> Result<Action, DeriveError> {
             let r = kinematics::relative_position(model, point, at)?;
             let (v, _) = kinematics::velocity_and_acceleration(model, at)?;
+            // A reaction's unknowns are not constants of the motion, so a
+            // joint never has a potential, whatever its components.
+            let constant = kind != Load::Joint && tree.derivative(f).is_zero(tree);
+            let potential = if constant {
+                let (_, position) = kinematics::position(model, at)?;
+                Some(tree.dot(f, &position).neg())
+            } else {
+                None
+            };
             Ok(Action {
                 label,
                 screw: Screw {
@@ -138,7 +159,8 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
                     moment: tree.cross(&r, f),
                 },
                 power: tree.dot(f, &v),
-                is_gravity,
+                is_gravity: kind == Load::Gravity,
+                potential,
             })
         };
     let mut out = Vec::new();
@@ -148,7 +170,7 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
             "gravity".into(),
             &model.body.center,
             &weight,
-            true,
+            Load::Gravity,
         )?);
     }
     for j in &model.joints {
@@ -161,11 +183,11 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
             format!("joint at {}", j.at),
             &j.at,
             &reaction,
-            false,
+            Load::Joint,
         )?);
     }
     for f in &model.forces {
-        out.push(force_at(f.name.clone(), &f.at, &f.vector, false)?);
+        out.push(force_at(f.name.clone(), &f.at, &f.vector, Load::Applied)?);
     }
     for t in &model.torques {
         out.push(Action {
@@ -177,6 +199,7 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
             },
             power: tree.dot(&t.vector, omega),
             is_gravity: false,
+            potential: None,
         });
     }
     Ok(out)

@@ -38,8 +38,11 @@ pub struct FirstIntegral {
 pub struct Energy {
     /// T.
     pub kinetic: Expr,
-    /// V (gravity's), zero without gravity.
+    /// V: the sum of the potentials of the conservative loads (gravity, a
+    /// force constant in the referential), zero without them.
     pub potential: Expr,
+    /// The loads V accounts for, by label.
+    pub conservative_loads: Vec<String>,
     /// The loads that do work (by label), which make T + V not conserved.
     pub working_loads: Vec<String>,
 }
@@ -63,17 +66,18 @@ pub fn energy(
         let translation = tree.dot(&v, &v).mul(&model.body.mass);
         translation.add(&tree.dot(omega, &h)).mul(&half)
     };
-    let potential = match &model.gravity {
-        Some(g) => {
-            let (_, r) = kinematics::position(model, &model.body.center)?;
-            let field = g.direction.scale(&g.magnitude);
-            tree.dot(&field, &r).mul(&model.body.mass).neg()
-        }
-        None => Expr::zero(),
-    };
+    let potential = actions
+        .iter()
+        .filter_map(|a| a.potential.as_ref())
+        .fold(Expr::zero(), |v, p| v.add(p));
+    let conservative_loads = actions
+        .iter()
+        .filter(|a| a.potential.is_some())
+        .map(|a| a.label.clone())
+        .collect();
     let mut working_loads: Vec<String> = actions
         .iter()
-        .filter(|a| !a.is_gravity && !a.power.is_zero())
+        .filter(|a| a.potential.is_none() && !a.power.is_zero())
         .map(|a| a.label.clone())
         .collect();
     // A motion imposed as a function of time (a frame turned by Ω t) is
@@ -82,6 +86,7 @@ pub fn energy(
     Ok(Energy {
         kinetic,
         potential,
+        conservative_loads,
         working_loads,
     })
 }

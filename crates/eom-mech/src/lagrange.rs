@@ -1,5 +1,5 @@
 //! The Lagrange cross-check: the equations from L = T − V with the
-//! generalized forces of the loads that are not gravity must give the same
+//! generalized forces of the loads V does not account for must give the same
 //! accelerations as Newton–Euler. An independent route through the same
 //! kinematics: partial derivatives instead of screws.
 //!
@@ -67,7 +67,7 @@ pub fn cross_check(
     for (qi, rate) in q.iter().zip(&rates) {
         let mut generalized = Expr::zero();
         for (action, at) in actions.iter().zip(&points) {
-            if action.is_gravity {
+            if action.potential.is_some() {
                 continue;
             }
             generalized = generalized.add(&generalized_force(

@@ -182,7 +182,7 @@ pub enum Method {
     },
     /// T = ½ ω·H at a fixed point, else ½ m v_G² + ½ ω·H_G.
     KineticEnergy,
-    /// V = −m g·OG for uniform gravity.
+    /// V = −Σ F·OP over the forces constant in the referential.
     PotentialEnergy,
     /// The resultant equation m a_G = ΣF, resolved on a basis, solved
     /// linearly for the unknowns.
@@ -298,14 +298,16 @@ impl fmt::Display for Method {
             }
             Method::EnergyIntegral { verified } => {
                 f.write_str(
-                    "energy theorem: gravity derives from V and every other load has zero power, so T + V is constant",
+                    "energy theorem: the forces constant in the referential (gravity) derive from V and every other load has zero power, so T + V is constant",
                 )?;
                 verified_clause(f, *verified)
             }
             Method::KineticEnergy => f.write_str(
                 "½ ω·H at a fixed point, else ½ m v_G² + ½ ω·H_G",
             ),
-            Method::PotentialEnergy => f.write_str("gravity's potential, −m g·(position of G)"),
+            Method::PotentialEnergy => f.write_str(
+                "the potential −F·OP of each force constant in the referential (gravity's −m g·OG)",
+            ),
             Method::ResultantEquation { basis } => write!(
                 f,
                 "the resultant equation m a_G = ΣF resolved on the basis of {basis}, solved linearly for the unknowns"

@@ -254,3 +254,39 @@ fn singular_configurations_are_found_inside_a_factor() {
             .collect::<Vec<_>>()
     );
 }
+
+/// A force constant in the referential is conservative: a steady push at
+/// the tip enters V as −F·OP, and T + V is conserved.
+#[test]
+fn a_constant_force_has_a_potential() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/heavy_top.eom");
+    let text = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("l [m], A", "l [m], L [m], F [N], A")
+        .replace(
+            "point O fixed in 0",
+            "point O fixed in 0\npoint P = O + L*z1",
+        )
+        .replace(
+            "gravity g along -z0",
+            "gravity g along -z0\nforce push at P = F*x0",
+        );
+    let d = derive_text(&text);
+    assert!(
+        d.energy.working_loads.is_empty(),
+        "{:?}",
+        d.energy.working_loads
+    );
+    assert_eq!(d.energy.conservative_loads, ["gravity", "push"]);
+    assert!(d.energy.potential.mentions(&eom_cas::Symbol::param("F")));
+    let energy = d
+        .integrals
+        .iter()
+        .find(|i| i.origin == eom_mech::integrals::Origin::Energy)
+        .expect("T + V is conserved");
+    assert!(energy.verified);
+    assert!(d.lagrange.agrees);
+    // A push that turns with the body works: no potential, no energy integral.
+    let turning = derive_text(&text.replace("F*x0", "F*x1"));
+    assert_eq!(turning.energy.working_loads, ["push"]);
+}

@@ -159,3 +159,20 @@ fn every_model_gives_values_and_initial_conditions() {
         assert!(model.units_given, "{name}");
     }
 }
+
+/// Editors may save a byte-order mark first: it is skipped, and positions
+/// still point at the right line and column.
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/heavy_top.eom");
+    let text = std::fs::read(&path).unwrap();
+    let mut marked = "\u{FEFF}".as_bytes().to_vec();
+    marked.extend_from_slice(&text);
+    assert!(eom_lang::load("bom.eom", &marked).is_ok());
+    let broken = String::from_utf8(marked)
+        .unwrap()
+        .replace("gravity g along", "gravity q along");
+    let errors = eom_lang::load("bom.eom", broken.as_bytes()).unwrap_err();
+    let first = errors.first().unwrap();
+    assert!(first.one_line().contains(":21:"), "{}", first.one_line());
+}

@@ -122,9 +122,11 @@ impl<'d> Json<'d> {
     /// For each selected section, each result's name and the sentence
     /// saying how the derivation obtained it.
     fn how(&self, only: Option<Section>) -> Value {
-        let selected = |name: &str| match only {
-            Some(s) => s.name() == name,
-            None => true,
+        // `checks` is a section of the derivation, not of `--only`: shown
+        // with the whole document only.
+        let selected = |name: &str| {
+            name.parse::<Section>()
+                .map_or(only.is_none(), |s| s.is_selected(only))
         };
         let mut out = Map::new();
         for section in self.d().sections() {

@@ -208,24 +208,9 @@ fn compare(
         .find_map(|(x, y)| dimension_diagnosis(&d.model, x, y));
     let reason = diagnosis.unwrap_or_else(|| {
         let difference = a.sub(&b).map_coefficients(|c| on_motion(c));
-        format!("the sides differ by {}", vector_text(tree, &difference))
+        format!("the sides differ by {}", tree.show(&difference))
     });
     (false, Some(reason))
-}
-
-/// A vector in the model's syntax, term by term on its own bases.
-fn vector_text(tree: &eom_frames::FrameTree, v: &eom_frames::Vector) -> String {
-    let terms: Vec<String> = v
-        .terms()
-        .iter()
-        .filter(|(_, c)| !c.is_zero())
-        .map(|(e, c)| format!("({c})*{}", tree.unit_vector_name(*e)))
-        .collect();
-    if terms.is_empty() {
-        "0".into()
-    } else {
-        terms.join(" + ")
-    }
 }
 
 fn substitute_unknowns(d: &Derivation, v: Value) -> Value {

@@ -3,9 +3,9 @@
 //! the sum of the other two. The language specification asks for a warning,
 //! not an error, so this reports and never refuses.
 
-use eom_cas::{rational_to_f64, Expr, Symbol};
+use eom_cas::{rational_to_f64, Symbol};
 use eom_mech::Model;
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, SymmetricEigen};
 
 /// The warnings for `model`'s inertia, empty when it is plausible or when
 /// the values needed to decide are missing.
@@ -39,8 +39,8 @@ pub fn inertia_warnings(model: &Model) -> Vec<String> {
     out
 }
 
-/// The principal moments about the mass center, from the inertia as given
-/// (carried from its point by the parallel-axis theorem).
+/// The principal moments about the mass center: the derivation's own
+/// inertia operator at G (carried there by parallel axes), in numbers.
 fn central_moments(model: &Model) -> Option<[f64; 3]> {
     let value = |s: &Symbol| -> Option<f64> {
         let Symbol::Param(name) = s else { return None };
@@ -50,25 +50,12 @@ fn central_moments(model: &Model) -> Option<[f64; 3]> {
             .find(|(n, _)| n.as_str() == &**name)
             .map(|(_, v)| rational_to_f64(v))
     };
-    let number = |e: &Expr| e.eval(&value).ok().filter(|x| x.is_finite());
-    let spec = &model.body.inertia;
+    let central = eom_mech::dynamics::inertia_at(model, &model.body.center).ok()?;
     let mut matrix = Matrix3::zeros();
-    for (i, row) in spec.matrix.iter().enumerate() {
+    for (i, row) in central.matrix.iter().enumerate() {
         for (j, entry) in row.iter().enumerate() {
-            matrix[(i, j)] = number(entry)?;
+            matrix[(i, j)] = entry.eval(&value).ok().filter(|x| x.is_finite())?;
         }
-    }
-    if spec.at != model.body.center {
-        let offset =
-            eom_mech::kinematics::relative_position(model, &spec.at, &model.body.center).ok()?;
-        let components = model.tree.components(&offset, spec.frame);
-        let r = Vector3::new(
-            number(&components[0])?,
-            number(&components[1])?,
-            number(&components[2])?,
-        );
-        let mass = number(&model.body.mass)?;
-        matrix -= mass * (Matrix3::identity() * r.norm_squared() - r * r.transpose());
     }
     let eigen = SymmetricEigen::new(matrix);
     Some([

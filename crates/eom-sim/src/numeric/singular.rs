@@ -6,6 +6,8 @@
 
 use eom_cas::{rational_to_f64, Atom, Expr, Poly, Symbol};
 
+use nalgebra::DMatrix;
+
 use super::{NumericModel, Singular, SINGULAR_RATIO};
 
 /// The Hadamard ratio is decided against [`SINGULAR_RATIO`] only where the
@@ -32,40 +34,17 @@ impl NumericModel {
         if n == 0 || entries.len() != n * n || !entries.iter().all(|x| x.is_finite()) {
             return f64::NAN;
         }
-        let mut m: Vec<Vec<f64>> = entries.chunks(n).map(<[f64]>::to_vec).collect();
-        for row in &mut m {
-            let largest = row.iter().fold(0.0, |a: f64, x| a.max(x.abs()));
-            if largest == 0.0 {
+        // Rows scaled to unit norm, so that |det| is the Hadamard ratio;
+        // nalgebra's LU (partial pivoting) does the elimination.
+        let mut m = DMatrix::from_row_slice(n, n, &entries);
+        for mut row in m.row_iter_mut() {
+            let norm = row.norm();
+            if norm == 0.0 {
                 return 0.0;
             }
-            let norm = largest
-                * row
-                    .iter()
-                    .map(|x| (x / largest).powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-            row.iter_mut().for_each(|x| *x /= norm);
+            row /= norm;
         }
-        let mut det = 1.0;
-        for k in 0..n {
-            let pivot = (k..n)
-                .max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))
-                .expect("a nonempty range");
-            if m[pivot][k] == 0.0 {
-                return 0.0;
-            }
-            m.swap(k, pivot);
-            let (done, rest) = m.split_at_mut(k + 1);
-            let row = &done[k];
-            det *= row[k];
-            for other in rest {
-                let f = other[k] / row[k];
-                for (x, y) in other.iter_mut().zip(row).skip(k) {
-                    *x -= f * y;
-                }
-            }
-        }
-        det.abs()
+        m.determinant().abs()
     }
 
     /// Whether the mass matrix is singular at `state`: its determinant is

@@ -8,13 +8,129 @@
 //! sin² + cos² = 1, which the polynomial layer enforces by keeping every sine
 //! at power at most one.
 
+use std::cmp::Ordering;
+use std::collections::HashMap;
 use std::fmt;
-use std::sync::Arc;
+use std::hash::{BuildHasher, Hash, Hasher};
+use std::ops::Deref;
+use std::sync::Mutex;
+
+use rustc_hash::FxBuildHasher;
 
 use crate::Expr;
 
-/// A shared, immutable name. Cheap to clone and compare.
-pub type Name = Arc<str>;
+/// A shared, immutable name: interned once per process, so cloning is a
+/// copy and equality a pointer comparison. Names are the model's
+/// identifiers, a handful per model, and are never freed.
+///
+/// The order and the hash are those of the string, so the canonical form
+/// and every hash-map's order do not depend on which name happened to be
+/// interned first. (`ustr` was tried: it preallocates an 8 MiB table, which
+/// costs a short `eom` process more system time than interning saves.)
+#[derive(Clone, Copy)]
+pub struct Name(&'static Interned);
+
+/// A name's one allocation: its text and the hash of its text, computed
+/// once (canonical forms are hashed often, and names are most of them).
+struct Interned {
+    hash: u64,
+    text: Box<str>,
+}
+
+/// Every name interned so far, by text.
+static NAMES: Mutex<HashMap<&'static str, &'static Interned, FxBuildHasher>> =
+    Mutex::new(HashMap::with_hasher(FxBuildHasher));
+
+impl Name {
+    /// The interned copy of `s`.
+    pub fn new(s: &str) -> Name {
+        // A panic while the lock is held cannot leave the map inconsistent
+        // (an insertion is all or nothing), so a poisoned lock is usable.
+        let mut names = NAMES.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(interned) = names.get(s) {
+            return Name(interned);
+        }
+        let interned: &'static Interned = Box::leak(Box::new(Interned {
+            hash: FxBuildHasher.hash_one(s),
+            text: s.into(),
+        }));
+        names.insert(&interned.text, interned);
+        Name(interned)
+    }
+
+    /// The name as a string slice.
+    pub fn as_str(&self) -> &'static str {
+        &self.0.text
+    }
+}
+
+impl PartialEq for Name {
+    fn eq(&self, other: &Name) -> bool {
+        // Interning makes equal strings the same allocation.
+        std::ptr::eq(self.0, other.0)
+    }
+}
+
+impl Eq for Name {}
+
+impl Hash for Name {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        state.write_u64(self.0.hash);
+    }
+}
+
+impl Ord for Name {
+    fn cmp(&self, other: &Name) -> Ordering {
+        if self == other {
+            Ordering::Equal
+        } else {
+            self.as_str().cmp(other.as_str())
+        }
+    }
+}
+
+impl PartialOrd for Name {
+    fn partial_cmp(&self, other: &Name) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Deref for Name {
+    type Target = str;
+    fn deref(&self) -> &str {
+        self.as_str()
+    }
+}
+
+impl AsRef<str> for Name {
+    fn as_ref(&self) -> &str {
+        self.as_str()
+    }
+}
+
+impl From<&str> for Name {
+    fn from(s: &str) -> Name {
+        Name::new(s)
+    }
+}
+
+impl From<String> for Name {
+    fn from(s: String) -> Name {
+        Name::from(s.as_str())
+    }
+}
+
+impl fmt::Display for Name {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl fmt::Debug for Name {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(self.as_str(), f)
+    }
+}
 
 /// A named scalar quantity.
 ///
@@ -89,7 +205,7 @@ impl Symbol {
     pub fn derivative(&self) -> Option<Symbol> {
         match self {
             Symbol::Coord { name, order } => Some(Symbol::Coord {
-                name: name.clone(),
+                name: *name,
                 order: order + 1,
             }),
             _ => None,
@@ -187,5 +303,35 @@ impl Atom {
             Atom::Sin(a) | Atom::Cos(a) => a.to_expr().is_constant(),
             Atom::Root { base, .. } => base.is_constant(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::hash_map::DefaultHasher;
+
+    fn hash_of(n: Name) -> u64 {
+        let mut h = DefaultHasher::new();
+        n.hash(&mut h);
+        h.finish()
+    }
+
+    #[test]
+    fn names_are_interned_and_ordered_by_their_text() {
+        // Interned in reverse order: the order must still be the text's.
+        let late = Name::from("zz_interned_first");
+        let early = Name::from("aa_interned_second");
+        assert!(early < late);
+        assert_eq!(late.cmp(&late), Ordering::Equal);
+        let again = Name::from(String::from("zz_interned_first"));
+        assert_eq!(again, late);
+        assert!(std::ptr::eq(again.as_str(), late.as_str()));
+        assert_eq!(hash_of(again), hash_of(late));
+        assert_ne!(early, late);
+        assert_eq!(
+            format!("{late} {late:?}"),
+            "zz_interned_first \"zz_interned_first\""
+        );
     }
 }

@@ -41,6 +41,13 @@ fn gcd(mut a: u128, mut b: u128) -> u128 {
     a
 }
 
+fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
+}
+
 impl Rational {
     /// `numer / denom`, reduced. Panics when `denom` is zero, like
     /// `BigRational::new`.
@@ -78,6 +85,14 @@ impl Rational {
 
     /// `n / d` with `d ≠ 0`, reduced, small when it fits.
     fn from_i128(n: i128, d: i128) -> Rational {
+        // Most coefficients of a derivation are integers, and most of the
+        // rest fit a machine word: both skip the 128-bit division, which
+        // costs more than the rest of the operation.
+        if let (Ok(small_n), Ok(small_d)) = (i64::try_from(n), i64::try_from(d)) {
+            if small_n != i64::MIN && small_d != i64::MIN {
+                return Rational::from_i64(small_n, small_d);
+            }
+        }
         let g = gcd(n.unsigned_abs(), d.unsigned_abs()) as i128;
         let (mut n, mut d) = (n / g, d / g);
         if d < 0 {
@@ -89,6 +104,20 @@ impl Rational {
                 n.into(),
                 d.into(),
             )))),
+        }
+    }
+
+    /// `n / d` with `d ≠ 0` and neither `i64::MIN`, reduced.
+    fn from_i64(n: i64, d: i64) -> Rational {
+        if d == 1 {
+            return Rational(Repr::Small(n, 1));
+        }
+        let g = gcd_u64(n.unsigned_abs(), d.unsigned_abs()) as i64;
+        let (n, d) = (n / g, d / g);
+        if d < 0 {
+            Rational(Repr::Small(-n, -d))
+        } else {
+            Rational(Repr::Small(n, d))
         }
     }
 

@@ -12,6 +12,12 @@ mod pipeline;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+// A derivation makes and drops hundreds of thousands of small polynomials;
+// mimalloc serves them about a tenth faster than the system allocator
+// (measured on the heavy top, `cargo bench -p eom-cli`).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use clap::{Parser, Subcommand, ValueEnum};
 
 /// Exact equations of motion for rigid bodies, in the notation of a

@@ -19,6 +19,11 @@ use std::time::{Duration, Instant};
 
 use eom_top::heavy_top::{rhs, Parameters, Params, INITIAL_STATE, N};
 
+// The allocator of the `eom` binary, so that the in-process time is the
+// time of the code `eom derive` runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const HEAVY_TOP: &str = include_str!("../../../models/heavy_top.eom");
 
 /// Derivations run before timing (caches, page faults, allocator warm-up).

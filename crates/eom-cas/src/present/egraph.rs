@@ -9,7 +9,7 @@
 //! class's canonical value, and the analysis decides what they are equal to.
 //! Extraction then picks, per class, the shape of least [`ReadingCost`].
 
-use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+use rustc_hash::FxHashMap as HashMap;
 use std::time::{Duration, Instant};
 
 use egg::{
@@ -81,21 +81,28 @@ impl Language for Node {
 #[derive(Default)]
 pub(crate) struct Values {
     by_value: HashMap<Expr, Id>,
-    /// (rule, value) pairs already expanded, so a rule runs once per value.
-    done: HashSet<(Rule, Expr)>,
+}
+
+/// A class's data: its value, and the rules already expanded on it (a bit
+/// per rule), so that a rule runs once per value. One class per value, so
+/// the bits are the value's.
+#[derive(Debug)]
+pub(crate) struct ClassValue {
+    value: Expr,
+    done: u8,
 }
 
 type Graph = EGraph<Node, Values>;
 
 impl Analysis<Node> for Values {
-    type Data = Expr;
+    type Data = ClassValue;
 
-    fn make(egraph: &mut Graph, enode: &Node, _id: Id) -> Expr {
-        let v = |i: &Id| &egraph[*i].data;
-        match enode {
+    fn make(egraph: &mut Graph, enode: &Node, _id: Id) -> ClassValue {
+        let v = |i: &Id| &egraph[*i].data.value;
+        let value = match enode {
             Node::Num(r) => Expr::rational(r.clone()),
             Node::Sym(s) => Expr::symbol(s.clone()),
-            Node::Add(c) => c.iter().fold(Expr::zero(), |acc, i| acc.add(v(i))),
+            Node::Add(c) => sum(c.iter().map(v)),
             Node::Mul(c) => c.iter().fold(Expr::one(), |acc, i| acc.mul(v(i))),
             Node::Neg([a]) => v(a).neg(),
             Node::Pow([a], e) => v(a).powi(*e).unwrap_or_default(),
@@ -105,26 +112,49 @@ impl Analysis<Node> for Values {
                 .pow(&Rational::new(1.into(), (*i).into()))
                 .unwrap_or_default(),
             Node::Div([a, b]) => v(a).div(v(b)).unwrap_or_default(),
-        }
+        };
+        ClassValue { value, done: 0 }
     }
 
-    fn merge(&mut self, _a: &mut Expr, _b: Expr) -> DidMerge {
-        // Classes are only ever merged when their values are equal.
+    fn merge(&mut self, a: &mut ClassValue, b: ClassValue) -> DidMerge {
+        // Classes are only ever merged when their values are equal; what
+        // was done on either is done on both. The parents need no update.
+        a.done |= b.done;
         DidMerge(false, false)
     }
 
     fn modify(egraph: &mut Graph, id: Id) {
-        let value = egraph[id].data.clone();
-        match egraph.analysis.by_value.get(&value).copied() {
+        match egraph
+            .analysis
+            .by_value
+            .get(&egraph[id].data.value)
+            .copied()
+        {
             Some(other) if egraph.find(other) != egraph.find(id) => {
                 egraph.union(id, other);
             }
             Some(_) => {}
             None => {
+                let value = egraph[id].data.value.clone();
                 egraph.analysis.by_value.insert(value, id);
             }
         }
     }
+}
+
+/// The sum of the values: polynomials merged in one pass (a fold would
+/// copy the growing sum once per term), fractions added pairwise.
+fn sum<'a>(values: impl Iterator<Item = &'a Expr>) -> Expr {
+    let mut terms = Vec::new();
+    let mut fractions = Expr::zero();
+    for value in values {
+        if value.denominator().is_empty() {
+            terms.extend(value.numerator().terms().iter().cloned());
+        } else {
+            fractions = fractions.add(value);
+        }
+    }
+    Expr::from_poly(Poly::from_unsorted(terms)).add(&fractions)
 }
 
 /// Adds the plain shape of a canonical expression and returns its class.
@@ -248,6 +278,11 @@ const RULES: [Rule; 6] = [
 ];
 
 impl Rule {
+    /// This rule's bit in [`ClassValue::done`].
+    fn bit(self) -> u8 {
+        1 << self as u8
+    }
+
     fn name(self) -> &'static str {
         match self {
             Rule::Factor => "factor",
@@ -284,10 +319,10 @@ impl Searcher<Node, Values> for Rule {
         eclass: Id,
         _limit: usize,
     ) -> Option<SearchMatches<'_, Node>> {
-        let value = &egraph[eclass].data;
-        let applicable = value.is_polynomial()
-            && value.numerator().terms().len() >= 2
-            && !egraph.analysis.done.contains(&(*self, value.clone()));
+        let data = &egraph[eclass].data;
+        let applicable = data.done & self.bit() == 0
+            && data.value.is_polynomial()
+            && data.value.numerator().terms().len() >= 2;
         applicable.then(|| SearchMatches {
             eclass,
             substs: vec![Subst::default()],
@@ -309,16 +344,18 @@ impl Applier<Node, Values> for Rule {
         _ast: Option<&PatternAst<Node>>,
         _rule: egg::Symbol,
     ) -> Vec<Id> {
-        let value = egraph[eclass].data.clone();
-        if !egraph.analysis.done.insert((*self, value.clone())) {
+        let data = &mut egraph[eclass].data;
+        if data.done & self.bit() != 0 {
             return Vec::new();
         }
+        data.done |= self.bit();
+        let value = data.value.clone();
         let Some(id) = self.propose(egraph, value.numerator()) else {
             return Vec::new();
         };
         // The analysis computed the proposal's value independently; only an
         // equal value may join the class.
-        if egraph[id].data == value && egraph.union(eclass, id) {
+        if egraph[id].data.value == value && egraph.union(eclass, id) {
             vec![eclass]
         } else {
             Vec::new()

@@ -150,16 +150,6 @@ pub(crate) fn basis_cross(position: usize, v: &Components) -> Components {
     out
 }
 
-/// The image of `v` by the right-handed rotation of angle α (given by its
-/// sine and cosine) about the basis vector k at `axis` (Rodrigues):
-/// V' = V + sin α (k × V) + (1 − cos α) k × (k × V).
-pub(crate) fn rodrigues(axis: usize, sin: &Expr, cos: &Expr, v: &Components) -> Components {
-    let k_v = basis_cross(axis, v);
-    let k_k_v = basis_cross(axis, &k_v);
-    let versine = minus(&Expr::one(), cos);
-    add(&add(v, &scale(sin, &k_v)), &scale(&versine, &k_k_v))
-}
-
 /// sin and cos of an angle. A plain coordinate or parameter takes the
 /// short way to the atoms the canonical form would build (a test checks
 /// they are identical); anything else is expanded by `eom_cas`.

@@ -15,12 +15,20 @@ use crate::tree::{FrameId, UnitVector};
 use crate::FrameTree;
 
 /// M(parent, child) of the rotation by `angle` about the parent's unit
-/// vector at `position`: column i is the image of the parent's i-th unit
-/// vector, by Rodrigues' formula.
+/// vector k at `position`: column i is the image of the parent's i-th unit
+/// vector, k itself or, for v ⊥ k, Rodrigues' formula reduced to
+/// cos α v + sin α (k × v).
 pub(crate) fn elementary_rotation(position: usize, angle: &Expr) -> Matrix {
     let (sin, cos) = algebra::sin_cos(angle);
-    let columns =
-        [0, 1, 2].map(|i| algebra::rodrigues(position, &sin, &cos, &algebra::basis_vector(i)));
+    let columns = [0, 1, 2].map(|i| {
+        let v = algebra::basis_vector(i);
+        if i == position {
+            v
+        } else {
+            let k_v = algebra::basis_cross(position, &v);
+            algebra::add(&algebra::scale(&cos, &v), &algebra::scale(&sin, &k_v))
+        }
+    });
     algebra::from_columns(columns)
 }
 

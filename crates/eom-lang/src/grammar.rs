@@ -320,3 +320,37 @@ pub(crate) fn syntax_error(text: &str, error: pest::error::Error<Rule>) -> Diagn
     }
     diagnostic
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pest::Parser;
+
+    /// Whether the grammar's `keyword` rule takes the whole of `word`.
+    fn is_keyword(word: &str) -> bool {
+        EomParser::parse(Rule::keyword, word)
+            .is_ok_and(|mut pairs| pairs.next().is_some_and(|p| p.as_str() == word))
+    }
+
+    #[test]
+    fn the_grammar_reserves_exactly_the_keywords() {
+        for keyword in KEYWORDS {
+            assert!(is_keyword(keyword), "`{keyword}` is not reserved");
+            for suffix in ["s", "_", "0", "x"] {
+                let longer = format!("{keyword}{suffix}");
+                assert!(
+                    KEYWORDS.contains(&longer.as_str()) || !is_keyword(&longer),
+                    "`{longer}` is reserved"
+                );
+            }
+            // Every proper prefix is a name unless it is a keyword itself.
+            for end in 1..keyword.len() {
+                let prefix = &keyword[..end];
+                assert_eq!(is_keyword(prefix), KEYWORDS.contains(&prefix), "`{prefix}`");
+            }
+        }
+        for name in ["and", "internal", "a", "z1", "theta", "omega", "c"] {
+            assert!(!is_keyword(name), "`{name}` is reserved");
+        }
+    }
+}

@@ -120,7 +120,7 @@ pub fn simplest_frame(tree: &FrameTree, matrix: &Matrix, frame: FrameId) -> Simp
     let mut frame = frame;
     let mut matrix = matrix.clone();
     let mut kept_by_rotation = false;
-    while let (Some(parent), Some((angle, _))) = (tree.parent(frame), tree.rotation(frame)) {
+    while let (Some(parent), Some((angle, axis))) = (tree.parent(frame), tree.rotation(frame)) {
         let angles: Vec<Symbol> = angle
             .symbols()
             .into_iter()
@@ -128,6 +128,14 @@ pub fn simplest_frame(tree: &FrameTree, matrix: &Matrix, frame: FrameId) -> Simp
             .collect();
         if angles.is_empty() {
             break;
+        }
+        if tree
+            .position_in(axis, frame)
+            .is_some_and(|p| is_axisymmetric_about(&matrix, p))
+        {
+            // R M Rᵀ = M: the same matrix on the parent's basis.
+            frame = parent;
+            continue;
         }
         let moved = change_basis(tree, &matrix, frame, parent);
         if mentions_any(&moved, &angles) {
@@ -142,6 +150,25 @@ pub fn simplest_frame(tree: &FrameTree, matrix: &Matrix, frame: FrameId) -> Simp
         matrix,
         kept_by_rotation,
     }
+}
+
+/// Whether every rotation about the basis vector at `axis` leaves the
+/// matrix unchanged: equal moments about the two other basis vectors, no
+/// product of inertia involving them. Exact, and much cheaper than
+/// rotating the matrix to find out.
+fn is_axisymmetric_about(matrix: &Matrix, axis: usize) -> bool {
+    let (next, last) = ((axis + 1) % 3, (axis + 2) % 3);
+    matrix[next][next].equals(&matrix[last][last])
+        && [
+            (next, last),
+            (last, next),
+            (axis, next),
+            (next, axis),
+            (axis, last),
+            (last, axis),
+        ]
+        .iter()
+        .all(|&(i, j)| matrix[i][j].is_zero())
 }
 
 /// m(|r|² E − r rᵀ) on a basis where r has components `r`: the term the
@@ -159,4 +186,33 @@ pub fn parallel_axis_term(mass: &Expr, r: &[Expr; 3]) -> Matrix {
 /// The sum of two matrices (`sign` −1 for the difference).
 pub fn add_matrices(a: &Matrix, b: &Matrix, sign: i64) -> Matrix {
     std::array::from_fn(|i| std::array::from_fn(|j| a[i][j].add(&b[i][j].mul(&Expr::int(sign)))))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn diag(a: &str, b: &str, c: &str) -> Matrix {
+        let mut m: Matrix = Default::default();
+        m[0][0] = Expr::param(a);
+        m[1][1] = Expr::param(b);
+        m[2][2] = Expr::param(c);
+        m
+    }
+
+    #[test]
+    fn axisymmetry_needs_equal_transverse_moments_and_no_products() {
+        let top = diag("A", "A", "C");
+        assert!(is_axisymmetric_about(&top, 2));
+        assert!(!is_axisymmetric_about(&top, 0));
+        assert!(!is_axisymmetric_about(&top, 1));
+        let mut with_product = top.clone();
+        with_product[0][2] = Expr::param("E");
+        with_product[2][0] = Expr::param("E");
+        assert!(!is_axisymmetric_about(&with_product, 2));
+        // Equal values written differently are equal moments.
+        let mut rewritten = top;
+        rewritten[1][1] = Expr::param("A").mul(&Expr::int(2)).mul(&Expr::frac(1, 2));
+        assert!(is_axisymmetric_about(&rewritten, 2));
+    }
 }

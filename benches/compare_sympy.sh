@@ -8,7 +8,8 @@
 # Progress goes to stderr, the table to stdout. Needs python3 (with venv)
 # and network access to PyPI the first time; the virtual environment lives
 # in the cargo target directory and is reused. Tunable through the
-# environment: PYTHON, SYMPY_SPEC, EOM_RUNS, SYMPY_RUNS, SYMPY_REPEATS.
+# environment: PYTHON, SYMPY_SPEC, EOM_RUNS, EOM_TIMING_PROCESSES, SYMPY_RUNS,
+# SYMPY_REPEATS.
 # Not part of `cargo test`: it takes a minute or two and measures timings.
 set -euo pipefail
 
@@ -22,6 +23,7 @@ sympy_spec="${SYMPY_SPEC:-sympy==1.14.0}"
 eom_runs="${EOM_RUNS:-101}"
 sympy_runs="${SYMPY_RUNS:-3}"
 sympy_repeats="${SYMPY_REPEATS:-3}"
+eom_timing_processes="${EOM_TIMING_PROCESSES:-3}"
 
 log() { printf 'compare_sympy.sh: %s\n' "$*" >&2; }
 
@@ -46,8 +48,17 @@ timings="$target/release/examples/timings"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-log "timing eom's derivation and generated rhs in-process"
-"$timings" >"$work/eom_timings"
+log "timing eom's derivation and generated rhs in-process, best of $eom_timing_processes processes"
+# Several processes, the best of each line: one process in a few lands in a
+# slow mode of this virtual machine (the same binary's rhs reads 11 ns or
+# 16 ns, run to run), which best-of-batches inside one process cannot see.
+for ((i = 0; i < eom_timing_processes; i++)); do
+  "$timings" >"$work/eom_timings_$i"
+done
+cat "$work"/eom_timings_* |
+  awk '{ if (!($1 in best) || $2 < best[$1]) best[$1] = $2 } END { for (k in best) print k, best[k] }' \
+    >"$work/eom_timings"
+echo "processes $eom_timing_processes" >>"$work/eom_timings"
 
 # Wall time of "$@" run $runs times, one line of seconds per run, with
 # bash's own clock: no process is started to read it.

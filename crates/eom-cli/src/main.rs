@@ -13,8 +13,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 // A derivation makes and drops hundreds of thousands of small polynomials;
-// mimalloc serves them about a tenth faster than the system allocator
-// (measured on the heavy top, `cargo bench -p eom-cli`).
+// mimalloc serves them about a tenth faster than the system allocator.
+// Without transparent huge pages (the workspace enables `no_thp`): zeroing
+// a 2 MiB page on first touch cost a short `eom check` 0.4 ms.
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 

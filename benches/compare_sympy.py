@@ -199,6 +199,11 @@ def show(seconds):
     return f"{seconds / 1e-9:.3g} ns"
 
 
+def show_bytes(n):
+    """A size in MiB or KiB, 3-4 significant digits."""
+    return f"{n / 2**20:.4g} MiB" if n >= 2**20 else f"{n / 2**10:.4g} KiB"
+
+
 def ratio(r):
     """Whole numbers for large ratios, one decimal for small ones."""
     return f"{r:,.0f}" if r >= 100 else f"{r:.1f}"
@@ -215,13 +220,23 @@ def main():
     parser.add_argument("--eom-process", **runs_min_median)
     parser.add_argument("--eom-equations-process", **runs_min_median)
     parser.add_argument("--sympy-process", **runs_min_median)
+    # Peak resident memory of one whole process each, in KiB (GNU time's %M),
+    # measured by compare_sympy.sh; 0 when it could not measure it.
+    parser.add_argument("--eom-memory", type=float, default=0.0)
+    parser.add_argument("--sympy-memory", type=float, default=0.0)
     parser.add_argument("--seed", type=int, default=None)
     args = parser.parse_args()
 
     if args.derive_only:
         derive()
         return
-    required = ("timings_bin", "eom_timings", "eom_process", "eom_equations_process", "sympy_process")
+    required = (
+        "timings_bin",
+        "eom_timings",
+        "eom_process",
+        "eom_equations_process",
+        "sympy_process",
+    )
     for name in required:
         if getattr(args, name) is None:
             parser.error(f"--{name.replace('_', '-')} is required without --derive-only")
@@ -268,6 +283,10 @@ def main():
     for name, theirs, ours in rows:
         cells = f"{show(theirs):>10} | {show(ours):>10} | {ratio(theirs / ours):>10}×"
         print(f"| {name:<{width}} | {cells} |")
+    if args.eom_memory > 0 and args.sympy_memory > 0:
+        theirs, ours = args.sympy_memory * 1024, args.eom_memory * 1024
+        memory = f"{show_bytes(theirs):>10} | {show_bytes(ours):>10} | {ratio(theirs / ours):>10}×"
+        print(f"| {'peak memory, whole process':<{width}} | {memory} |")
     batches = eom["rhs_batches"]
     notes = [
         "derive, whole process: `python compare_sympy.py --derive-only` (import, Kane,",
@@ -287,6 +306,8 @@ def main():
         f"  eom's generated rhs, best of {batches:.0f} x {eom['rhs_calls'] / batches:.0f} calls"
         f" in each of {eom['processes']:.0f} processes"
         f" (median {show(eom['rhs_median_ns'] * 1e-9)})",
+        "peak memory: the maximum resident set of one `compare_sympy.py --derive-only`",
+        "  and of one `eom derive` (GNU time's %M; not shown without /usr/bin/time)",
         f"SymPy LUsolve + lambdify, not in the table: {show(sympy_solve)}",
         f"cross-check at a random state and parameters (seed {seed}):",
         f"  max |difference| {difference:.2e}, relative {relative:.2e} (limit {TOLERANCE:g})",

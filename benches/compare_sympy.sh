@@ -93,10 +93,27 @@ log "timing \`python compare_sympy.py --derive-only\` as a whole process, $sympy
 wall_times "$sympy_runs" "$work/sympy_process" "$venv_python" benches/compare_sympy.py --derive-only
 read -r -a sympy_process <<<"$(summary "$work/sympy_process")"
 
+# Peak resident memory in KiB of one run, 0 without GNU time. Measured from
+# a small parent: a child forked from a large one (Python with SymPy loaded)
+# reports the parent's size as its own peak.
+peak_memory() {
+  local out="$work/peak_memory"
+  if [[ -x /usr/bin/time ]] && /usr/bin/time -f %M -o "$out" "$@" >/dev/null 2>&1; then
+    tail -n 1 "$out"
+  else
+    echo 0
+  fi
+}
+log "measuring the peak memory of one whole process each"
+eom_memory="$(peak_memory "$eom" derive)"
+sympy_memory="$(peak_memory "$venv_python" benches/compare_sympy.py --derive-only)"
+
 "$venv_python" benches/compare_sympy.py \
   --repeats "$sympy_repeats" \
   --timings-bin "$timings" \
   --eom-timings "$work/eom_timings" \
   --eom-process "${eom_process[@]}" \
   --eom-equations-process "${eom_equations[@]}" \
-  --sympy-process "${sympy_process[@]}"
+  --sympy-process "${sympy_process[@]}" \
+  --eom-memory "$eom_memory" \
+  --sympy-memory "$sympy_memory"

@@ -298,13 +298,13 @@ def main():
         f"  what SymPy's run produces), median {show(eom_equations_median)}",
         f"derive, in-process: SymPy best of {args.repeats}, cache cleared before each;",
         f"  eom parse + lower + derive, best of {eom['derive_runs']:.0f}"
-        f" in each of {eom['processes']:.0f} processes"
+        f" in each of {eom.get('processes', 1):.0f} processes"
         f" (best median {show(eom['derive_median_ns'] * 1e-9)})",
         "rhs, per call: SymPy lambdify(modules='math', cse=True) of [u, M^-1 f],",
         f"  best of 5 x {sympy_calls // 5} calls; lambdify's default: lambdify(args, rhs)",
         "  (numpy, no cse);",
         f"  eom's generated rhs, best of {batches:.0f} x {eom['rhs_calls'] / batches:.0f} calls"
-        f" in each of {eom['processes']:.0f} processes"
+        f" in each of {eom.get('processes', 1):.0f} processes"
         f" (median {show(eom['rhs_median_ns'] * 1e-9)})",
         "peak memory: the maximum resident set of one `compare_sympy.py --derive-only`",
         "  and of one `eom derive` (GNU time's %M; not shown without /usr/bin/time)",

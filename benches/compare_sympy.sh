@@ -24,6 +24,12 @@ eom_runs="${EOM_RUNS:-101}"
 sympy_runs="${SYMPY_RUNS:-3}"
 sympy_repeats="${SYMPY_REPEATS:-3}"
 eom_timing_processes="${EOM_TIMING_PROCESSES:-3}"
+for count in "$eom_runs" "$eom_timing_processes" "$sympy_runs" "$sympy_repeats"; do
+  if ! [[ "$count" =~ ^[1-9][0-9]*$ ]]; then
+    echo "compare_sympy.sh: run counts must be whole numbers of at least 1, got '$count'" >&2
+    exit 2
+  fi
+done
 
 log() { printf 'compare_sympy.sh: %s\n' "$*" >&2; }
 
@@ -93,16 +99,21 @@ log "timing \`python compare_sympy.py --derive-only\` as a whole process, $sympy
 wall_times "$sympy_runs" "$work/sympy_process" "$venv_python" benches/compare_sympy.py --derive-only
 read -r -a sympy_process <<<"$(summary "$work/sympy_process")"
 
-# Peak resident memory in KiB of one run, 0 without GNU time. Measured from
-# a small parent: a child forked from a large one (Python with SymPy loaded)
-# reports the parent's size as its own peak.
+# Peak resident memory in KiB of one run, 0 without GNU time (the row is
+# then left out). Measured from a small parent: a child forked from a large
+# one (Python with SymPy loaded) reports the parent's size as its own peak.
 peak_memory() {
   local out="$work/peak_memory"
-  if [[ -x /usr/bin/time ]] && /usr/bin/time -f %M -o "$out" "$@" >/dev/null 2>&1; then
-    tail -n 1 "$out"
-  else
+  if [[ ! -x /usr/bin/time ]]; then
     echo 0
+    return
   fi
+  if ! /usr/bin/time -f %M -o "$out" "$@" >/dev/null 2>"$work/peak_memory_stderr"; then
+    echo "compare_sympy.sh: FAILED: $* exited with an error:" >&2
+    cat "$work/peak_memory_stderr" >&2
+    exit 1
+  fi
+  tail -n 1 "$out"
 }
 log "measuring the peak memory of one whole process each"
 eom_memory="$(peak_memory "$eom" derive)"

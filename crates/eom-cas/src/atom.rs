@@ -327,7 +327,10 @@ mod tests {
         let again = Name::from(String::from("zz_interned_first"));
         assert_eq!(again, late);
         assert!(std::ptr::eq(again.as_str(), late.as_str()));
-        assert_eq!(hash_of(again), hash_of(late));
+        // The hash is the text's, not the allocation's.
+        let mut text_hash = DefaultHasher::new();
+        text_hash.write_u64(FxBuildHasher.hash_one("zz_interned_first"));
+        assert_eq!(hash_of(again), text_hash.finish());
         assert_ne!(early, late);
         assert_eq!(
             format!("{late} {late:?}"),

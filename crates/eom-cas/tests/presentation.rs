@@ -218,3 +218,28 @@ fn powers_of_one_base_are_merged_into_one() {
         );
     }
 }
+
+/// Two expressions sharing their only sum: the second finds the sum's shape
+/// in the presenter's memory (no search), and reads exactly as a fresh
+/// presenter prints it.
+#[test]
+fn a_sum_shared_by_two_expressions_is_searched_once() {
+    let c2 = theta().cos() * theta().cos();
+    let coefficient = p("A") + (p("C") - p("A")) * c2;
+    let first = &coefficient * d("psi", 1);
+    let second = &coefficient * d("phi", 1) * p("m");
+    let shared = presenter();
+    let searched = shared.present(&first);
+    assert_ne!(searched.report.iterations, 0, "the first one searches");
+    let remembered = shared.present(&second);
+    assert_eq!(remembered.report.iterations, 0, "{:?}", remembered.report);
+    assert!(
+        matches!(&remembered.report.stop_reason, StopReason::Other(why) if why.contains("already")),
+        "{:?}",
+        remembered.report.stop_reason
+    );
+    let fresh = presenter().present(&second);
+    assert_ne!(fresh.report.iterations, 0);
+    assert_eq!(remembered.shape, fresh.shape);
+    assert!(remembered.shape.value().unwrap().equals(&second));
+}

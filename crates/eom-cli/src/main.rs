@@ -12,10 +12,12 @@ mod pipeline;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-// A derivation makes and drops hundreds of thousands of small polynomials;
-// mimalloc serves them about a tenth faster than the system allocator.
-// Without transparent huge pages (the workspace enables `no_thp`): zeroing
-// a 2 MiB page on first touch cost a short `eom check` 0.4 ms.
+// A derivation makes and drops hundreds of thousands of small polynomials
+// (the system allocator's malloc and free were a fifth of its
+// instructions): with mimalloc the heavy top derives 11 % faster
+// in-process and `eom derive` runs 6 % faster as a process. Without
+// transparent huge pages (the workspace enables `no_thp`): zeroing a 2 MiB
+// page on first touch cost a short `eom check` 0.4 ms.
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 

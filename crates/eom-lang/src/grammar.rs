@@ -343,6 +343,13 @@ mod tests {
                     "`{longer}` is reserved"
                 );
             }
+            // One letter changed, first or last: a name.
+            for changed in [
+                format!("q{}", &keyword[1..]),
+                format!("{}q", &keyword[..keyword.len() - 1]),
+            ] {
+                assert!(!is_keyword(&changed), "`{changed}` is reserved");
+            }
             // Every proper prefix is a name unless it is a keyword itself.
             for end in 1..keyword.len() {
                 let prefix = &keyword[..end];

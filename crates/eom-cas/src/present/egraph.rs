@@ -142,19 +142,17 @@ impl Analysis<Node> for Values {
     }
 }
 
-/// The sum of the values: polynomials merged in one pass (a fold would
-/// copy the growing sum once per term), fractions added pairwise.
-fn sum<'a>(values: impl Iterator<Item = &'a Expr>) -> Expr {
-    let mut terms = Vec::new();
-    let mut fractions = Expr::zero();
-    for value in values {
-        if value.denominator().is_empty() {
-            terms.extend(value.numerator().terms().iter().cloned());
-        } else {
-            fractions = fractions.add(value);
-        }
+/// The sum of the values. Polynomials are merged in one pass (a fold would
+/// copy the growing sum once per term); with a fraction among them, the
+/// fold in the children's order, so that the representation (equal values
+/// may factor their denominators differently) is the one it always was.
+fn sum<'a>(values: impl Iterator<Item = &'a Expr> + Clone) -> Expr {
+    if values.clone().all(|v| v.denominator().is_empty()) {
+        let terms = values.flat_map(|v| v.numerator().terms().iter().cloned());
+        Expr::from_poly(Poly::from_unsorted(terms.collect()))
+    } else {
+        values.fold(Expr::zero(), |acc, v| acc.add(v))
     }
-    Expr::from_poly(Poly::from_unsorted(terms)).add(&fractions)
 }
 
 /// Adds the plain shape of a canonical expression and returns its class.
@@ -267,6 +265,9 @@ pub(crate) enum Rule {
     /// A sum written as the negation of its opposite.
     Negate,
 }
+
+// Each rule has a bit in a class's `done: u8`.
+const _: () = assert!(RULES.len() <= 8);
 
 const RULES: [Rule; 6] = [
     Rule::Factor,

@@ -31,6 +31,16 @@ use crate::atom::{Atom, Symbol};
 use crate::poly::{Monomial, Poly, Term};
 use crate::{Expr, Rational};
 
+/// The report of a presentation that needed no e-graph search.
+fn no_search(why: &str) -> SearchReport {
+    SearchReport {
+        stop_reason: StopReason::Other(why.into()),
+        iterations: 0,
+        nodes: 0,
+        classes: 0,
+    }
+}
+
 /// A presented expression and how its search went.
 #[derive(Clone, Debug)]
 pub struct Presentation {
@@ -44,12 +54,17 @@ pub struct Presentation {
 ///
 /// A document presents the same expression many times (an angular velocity
 /// in the kinematics, the screws and the energy), so each result is kept:
-/// the search is deterministic, and the second time costs a lookup.
+/// the search is deterministic, and the second time costs a lookup. So is
+/// each coefficient's shape: different expressions share coefficients
+/// (A sin²θ + C cos²θ is in H·z₀, T and the mass matrix).
 #[derive(Clone, Debug, Default)]
 pub struct Presenter {
     order: SymbolOrder,
     limits: SearchLimits,
     presented: RefCell<HashMap<Expr, Presentation>>,
+    /// The e-graph's shape of each sum searched alone so far (`None` when
+    /// the search found none, and the plain form is used).
+    coefficients: RefCell<HashMap<Poly, Option<Shape>>>,
 }
 
 impl Presenter {
@@ -59,6 +74,7 @@ impl Presenter {
             order,
             limits: SearchLimits::default(),
             presented: RefCell::default(),
+            coefficients: RefCell::default(),
         }
     }
 
@@ -66,6 +82,7 @@ impl Presenter {
     pub fn with_limits(mut self, limits: SearchLimits) -> Presenter {
         self.limits = limits;
         self.presented.get_mut().clear();
+        self.coefficients.get_mut().clear();
         self
     }
 
@@ -107,16 +124,10 @@ impl Presenter {
             .filter(|p| p.terms().len() > 1)
             .cloned()
             .collect();
-        let (found, report) = if sums.is_empty() {
-            let report = SearchReport {
-                stop_reason: StopReason::Other("single terms: no search".into()),
-                iterations: 0,
-                nodes: 0,
-                classes: 0,
-            };
-            (Vec::new(), report)
-        } else {
-            egraph::best_shapes(&sums, self.limits)
+        let (found, report) = match sums.as_slice() {
+            [] => (Vec::new(), no_search("single terms: no search")),
+            [sum] => self.shape_of_sum(sum),
+            _ => egraph::best_shapes(&sums, self.limits),
         };
         let mut found = found.into_iter();
         let shapes = coefficients
@@ -131,6 +142,24 @@ impl Presenter {
             })
             .collect();
         (shapes, report)
+    }
+
+    /// The shape of an expression's only sum, searched once per presenter:
+    /// a sum alone in its e-graph comes out the same every time. (Sums
+    /// searched together share classes, and an equal-cost tie between
+    /// shapes may then go another way, so those are not remembered.)
+    fn shape_of_sum(&self, sum: &Poly) -> (Vec<Option<Shape>>, SearchReport) {
+        if let Some(shape) = self.coefficients.borrow().get(sum) {
+            return (vec![shape.clone()], no_search("a sum already searched"));
+        }
+        let (found, report) = egraph::best_shapes(std::slice::from_ref(sum), self.limits);
+        // A search stopped by the time limit depends on the machine's load:
+        // its plain form is not remembered.
+        if report.stop_reason != StopReason::TimeLimit {
+            let shape = found.first().cloned().flatten();
+            self.coefficients.borrow_mut().insert(sum.clone(), shape);
+        }
+        (found, report)
     }
 
     /// Presents the parts the grouping leaves plain: a denominator that is a

@@ -143,6 +143,22 @@ impl Expr {
         normalize(left.add(&right), common)
     }
 
+    /// The sum of many: polynomials merged in one pass (adding one by one
+    /// copies the growing sum once per term), fractions added in order.
+    pub fn sum<'a, I>(values: I) -> Expr
+    where
+        I: IntoIterator<Item = &'a Expr>,
+        I::IntoIter: Clone,
+    {
+        let values = values.into_iter();
+        if values.clone().all(|v| v.den.is_empty()) {
+            let terms = values.flat_map(|v| v.num.terms().iter().cloned());
+            Expr::from_poly(Poly::from_unsorted(terms.collect()))
+        } else {
+            values.fold(Expr::zero(), |acc, v| acc.add(v))
+        }
+    }
+
     /// Difference.
     pub fn sub(&self, other: &Expr) -> Expr {
         self.add(&other.neg())

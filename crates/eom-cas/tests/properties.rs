@@ -1044,6 +1044,19 @@ fn check_ring_laws(a: &T, b: &T, c: &T, x: &Angle, y: &Angle) -> Outcome {
     let (x, y) = (x.expr(), y.expr());
     prop_assert_eq!(&a + &b, &b + &a);
     prop_assert_eq!(&a * &b, &b * &a);
+    // A sum of many is the sum two by two (exactly the same data when every
+    // part is a polynomial; equal values otherwise).
+    let pairwise = (&a + &b) + &c;
+    let at_once = Expr::sum([&a, &b, &c]);
+    prop_assert!(
+        at_once.equals(&pairwise),
+        "sum [a, b, c] = {} ≠ {}",
+        at_once,
+        pairwise
+    );
+    if a.is_polynomial() && b.is_polynomial() && c.is_polynomial() {
+        prop_assert_eq!(&at_once, &pairwise);
+    }
     let polynomial = a.is_polynomial() && b.is_polynomial() && c.is_polynomial();
     let minus_one = Rational::from_integer((-1).into());
     let laws = [

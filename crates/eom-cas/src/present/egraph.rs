@@ -102,7 +102,7 @@ impl Analysis<Node> for Values {
         let value = match enode {
             Node::Num(r) => Expr::rational(r.clone()),
             Node::Sym(s) => Expr::symbol(s.clone()),
-            Node::Add(c) => sum(c.iter().map(v)),
+            Node::Add(c) => Expr::sum(c.iter().map(v)),
             Node::Mul(c) => c.iter().fold(Expr::one(), |acc, i| acc.mul(v(i))),
             Node::Neg([a]) => v(a).neg(),
             Node::Pow([a], e) => v(a).powi(*e).unwrap_or_default(),
@@ -139,19 +139,6 @@ impl Analysis<Node> for Values {
                 egraph.analysis.by_value.insert(value, id);
             }
         }
-    }
-}
-
-/// The sum of the values. Polynomials are merged in one pass (a fold would
-/// copy the growing sum once per term); with a fraction among them, the
-/// fold in the children's order, so that the representation (equal values
-/// may factor their denominators differently) is the one it always was.
-fn sum<'a>(values: impl Iterator<Item = &'a Expr> + Clone) -> Expr {
-    if values.clone().all(|v| v.denominator().is_empty()) {
-        let terms = values.flat_map(|v| v.numerator().terms().iter().cloned());
-        Expr::from_poly(Poly::from_unsorted(terms.collect()))
-    } else {
-        values.fold(Expr::zero(), |acc, v| acc.add(v))
     }
 }
 

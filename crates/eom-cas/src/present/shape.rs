@@ -95,11 +95,11 @@ impl Shape {
             Shape::Number(r) => Expr::rational(r.clone()),
             Shape::Symbol(s) => Expr::symbol(s.clone()),
             Shape::Sum(terms) => {
-                let mut acc = Expr::zero();
-                for t in terms {
-                    acc = acc.add(&t.value()?);
-                }
-                acc
+                let values = terms
+                    .iter()
+                    .map(Shape::value)
+                    .collect::<Option<Vec<Expr>>>()?;
+                Expr::sum(&values)
             }
             Shape::Neg(inner) => inner.value()?.neg(),
             Shape::Product(factors) => {

@@ -19,6 +19,7 @@ use std::fmt;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Rem, Sub, SubAssign};
 
 use num_bigint::BigInt;
+use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{Num, One, Signed, ToPrimitive, Zero};
 
@@ -32,20 +33,6 @@ enum Repr {
     Small(i64, i64),
     /// A value that does not fit `Small`.
     Big(Box<BigRational>),
-}
-
-fn gcd(mut a: u128, mut b: u128) -> u128 {
-    while b != 0 {
-        (a, b) = (b, a % b);
-    }
-    a
-}
-
-fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
-    while b != 0 {
-        (a, b) = (b, a % b);
-    }
-    a
 }
 
 impl Rational {
@@ -93,7 +80,7 @@ impl Rational {
                 return Rational::from_i64(small_n, small_d);
             }
         }
-        let g = gcd(n.unsigned_abs(), d.unsigned_abs()) as i128;
+        let g = n.unsigned_abs().gcd(&d.unsigned_abs()) as i128;
         let (mut n, mut d) = (n / g, d / g);
         if d < 0 {
             (n, d) = (-n, -d);
@@ -112,7 +99,7 @@ impl Rational {
         if d == 1 {
             return Rational(Repr::Small(n, 1));
         }
-        let g = gcd_u64(n.unsigned_abs(), d.unsigned_abs()) as i64;
+        let g = n.unsigned_abs().gcd(&d.unsigned_abs()) as i64;
         let (n, d) = (n / g, d / g);
         if d < 0 {
             Rational(Repr::Small(-n, -d))
@@ -195,33 +182,33 @@ impl Rational {
     fn binary(
         &self,
         other: &Rational,
-        small: impl FnOnce(i128, i128, i128, i128) -> Option<Rational>,
+        small: impl FnOnce(i128, i128, i128, i128) -> Rational,
         big: impl FnOnce(BigRational, BigRational) -> BigRational,
     ) -> Rational {
-        if let (Repr::Small(a, b), Repr::Small(c, d)) = (&self.0, &other.0) {
-            if let Some(r) = small((*a).into(), (*b).into(), (*c).into(), (*d).into()) {
-                return r;
+        match (&self.0, &other.0) {
+            (Repr::Small(a, b), Repr::Small(c, d)) => {
+                small((*a).into(), (*b).into(), (*c).into(), (*d).into())
             }
+            _ => Rational::from_big(big(self.to_big(), other.to_big())),
         }
-        Rational::from_big(big(self.to_big(), other.to_big()))
     }
 }
 
 // i64 operands make every i128 product and sum below exact: |a·d| < 2¹²⁶.
-fn small_add(a: i128, b: i128, c: i128, d: i128) -> Option<Rational> {
+fn small_add(a: i128, b: i128, c: i128, d: i128) -> Rational {
     if b == d {
-        return Some(Rational::from_i128(a + c, b));
+        return Rational::from_i128(a + c, b);
     }
-    Some(Rational::from_i128(a * d + c * b, b * d))
+    Rational::from_i128(a * d + c * b, b * d)
 }
 
-fn small_mul(a: i128, b: i128, c: i128, d: i128) -> Option<Rational> {
-    Some(Rational::from_i128(a * c, b * d))
+fn small_mul(a: i128, b: i128, c: i128, d: i128) -> Rational {
+    Rational::from_i128(a * c, b * d)
 }
 
-fn small_div(a: i128, b: i128, c: i128, d: i128) -> Option<Rational> {
+fn small_div(a: i128, b: i128, c: i128, d: i128) -> Rational {
     assert!(c != 0, "division by zero");
-    Some(Rational::from_i128(a * d, b * c))
+    Rational::from_i128(a * d, b * c)
 }
 
 impl Zero for Rational {

@@ -6,7 +6,7 @@ use std::str::FromStr;
 
 use eom_emit::{Basis, DocumentOptions, Section};
 use eom_lang::{Diagnostic, Diagnostics, ErrorCode};
-use eom_sim::{RunOptions, Settings, SimError};
+use eom_sim::{ModelValue, RunOptions, Settings, SimError};
 
 use crate::pipeline::{self, Failure};
 use crate::{DeriveFormat, TableFormat};
@@ -38,13 +38,8 @@ pub fn derive(
     let options = DocumentOptions {
         only: section,
         basis: match basis {
-            Some(name) => Basis::named(&d.model.tree, name).map_err(|e| {
-                Failure::input(format!(
-                    "error[eom::usage]: `{}` is not a frame of the model\n  help: use one of {}",
-                    e.name,
-                    e.frames.join(", ")
-                ))
-            })?,
+            Some(name) => Basis::named(&d.model.tree, name)
+                .map_err(|e| Failure::input(format!("error[eom::usage]: {e}")))?,
             None => Basis::Mixed,
         },
     };
@@ -181,14 +176,14 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
         progress: true,
     };
     options.check().map_err(|e| usage(e.to_string()))?;
-    let d = pipeline::derivation(args.model.as_deref())?;
+    let (checked, d) = pipeline::checked_derivation(args.model.as_deref())?;
     let failure = |e: SimError| match e {
         SimError::Integrator(_) => Failure {
             message: format!("error[eom::simulation]: {e}"),
             code: 1,
         },
         SimError::NotFinite { .. } => {
-            not_finite_in_model(args.model.as_deref(), &e).unwrap_or_else(|| usage(e.to_string()))
+            not_finite_in_model(&checked, &e).unwrap_or_else(|| usage(e.to_string()))
         }
         _ => usage(e.to_string()),
     };
@@ -232,26 +227,24 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
 }
 
 /// A value of the model's `values` or `initial` that is not a finite
-/// `f64`, as a diagnostic pointing at it (the model is read again: this
-/// is the error path only).
-fn not_finite_in_model(model: Option<&Path>, e: &SimError) -> Option<Failure> {
-    let SimError::NotFinite { kind, name, .. } = e else {
+/// `f64`, as a diagnostic pointing at it; `None` for a value a flag gave.
+fn not_finite_in_model(checked: &eom_lang::Model, e: &SimError) -> Option<Failure> {
+    let SimError::NotFinite { of, .. } = e else {
         return None;
     };
-    let (file, bytes) = pipeline::read_model(model).ok()?;
-    let checked = eom_lang::load(&file, &bytes).ok()?;
-    let span = if *kind == "parameter" {
-        let id = checked.parameter(name)?;
-        checked.values.iter().find(|v| v.parameter == id)?.span
-    } else {
-        let base = name.trim_end_matches('\'');
-        let order = (name.len() - base.len()) as u32;
-        let id = checked.coordinate(base)?;
-        checked
-            .initial
-            .iter()
-            .find(|v| v.coordinate == id && v.derivative == order)?
-            .span
+    let span = match of {
+        ModelValue::Parameter(name) => {
+            let id = checked.parameter(name)?;
+            checked.values.iter().find(|v| v.parameter == id)?.span
+        }
+        ModelValue::Initial { coordinate, order } => {
+            let id = checked.coordinate(coordinate)?;
+            checked
+                .initial
+                .iter()
+                .find(|v| v.coordinate == id && v.derivative == *order)?
+                .span
+        }
     };
     let diagnostic = Diagnostic::new(ErrorCode::NumberOutOfRange, span, e.to_string()).with_help(
         "an f64 holds magnitudes up to about 1.8e308: give a smaller value, or other units",

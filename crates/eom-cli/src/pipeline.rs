@@ -53,11 +53,19 @@ pub fn read_model(path: Option<&Path>) -> Result<(String, Vec<u8>), Failure> {
 
 /// Parses, checks, lowers and derives.
 pub fn derivation(path: Option<&Path>) -> Result<Derivation, Failure> {
+    checked_derivation(path).map(|(_, d)| d)
+}
+
+/// The checked model (its source and spans, for later diagnostics) and its
+/// derivation.
+pub fn checked_derivation(path: Option<&Path>) -> Result<(eom_lang::Model, Derivation), Failure> {
     let (name, bytes) = read_model(path)?;
     let checked = eom_lang::load(&name, &bytes)?;
     let model = eom_mech::lower(&checked)?;
     warn_of_implausible_inertia(&checked, &model);
-    eom_mech::derive(&model).map_err(|e| Failure::from(positioned(&checked, &e)))
+    let derivation =
+        eom_mech::derive(&model).map_err(|e| Failure::from(positioned(&checked, &e)))?;
+    Ok((checked, derivation))
 }
 
 /// Warnings go to stderr at once: they never stop the command, and stdout

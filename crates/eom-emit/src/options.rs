@@ -165,7 +165,7 @@ impl fmt::Display for UnknownFrame {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "unknown frame `{}`: the model's frames are {}",
+            "`{}` is not a frame of the model: use one of {}",
             self.name,
             self.frames.join(", ")
         )
@@ -258,7 +258,7 @@ mod tests {
         let e = Basis::named(&tree(), "b").unwrap_err();
         assert_eq!(
             e.to_string(),
-            "unknown frame `b`: the model's frames are 0, a"
+            "`b` is not a frame of the model: use one of 0, a"
         );
     }
 

@@ -2,7 +2,7 @@
 //! the equations of motion exactly, the accelerations where M is regular,
 //! and the configurations where it is singular.
 
-use eom_cas::{cramer, Expr, Poly, Symbol};
+use eom_cas::{cramer, Expr, Factored, Poly, Symbol};
 
 use crate::DeriveError;
 
@@ -27,6 +27,10 @@ pub struct SolvedForm {
     pub forcing: Vec<Expr>,
     /// det M.
     pub determinant: Expr,
+    /// det M factored, once: the singularities below are its factors that
+    /// can vanish on the motion, and the simulator reads its parameter
+    /// atoms too (A = 0 makes M singular for those values).
+    pub determinant_factors: Factored,
     /// det M · q̈ᵢ (Cramer's numerators): q̈ᵢ = numerators[i] / det M.
     pub numerators: Vec<Expr>,
     /// q̈ = M⁻¹ f, `None` when M is singular everywhere.
@@ -85,8 +89,10 @@ pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<Solved
     } else {
         numerators.iter().map(|n| n.div(&det)).collect()
     };
+    let determinant_factors = det.factored();
     Ok(SolvedForm {
-        singularities: singularities(&det),
+        singularities: singularities(&determinant_factors),
+        determinant_factors,
         accelerations_of,
         mass_matrix,
         forcing,
@@ -96,8 +102,7 @@ pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<Solved
     })
 }
 
-fn singularities(det: &Expr) -> Vec<Singularity> {
-    let factored = det.factored();
+fn singularities(factored: &Factored) -> Vec<Singularity> {
     factored
         .factors
         .iter()

@@ -107,45 +107,47 @@ fn the_heavy_top_says_how_each_result_was_obtained() {
     assert_eq!(accelerations, 3);
 }
 
+/// How the model's inertia operator was obtained: the first step of the
+/// kinetics.
+fn inertia_method(model: &str) -> Method {
+    let d = derive(model);
+    let sections = d.sections();
+    methods(&sections, "kinetics")[0].clone()
+}
+
 #[test]
 fn a_point_mass_carries_its_inertia_by_parallel_axes() {
-    let d = derive("spherical_pendulum");
-    let sections = d.sections();
-    let kinetics = methods(&sections, "kinetics");
-    match kinetics[0] {
-        Method::Inertia {
-            given,
-            written,
-            parallel_axes,
-            ..
-        } => {
-            assert_eq!(given.0, "G");
-            assert_eq!(written.0, "O");
-            assert!(parallel_axes);
-        }
-        other => panic!("{other:?}"),
-    }
+    let inertia = inertia_method("spherical_pendulum");
+    let Method::Inertia {
+        given,
+        written,
+        parallel_axes,
+        ..
+    } = &inertia
+    else {
+        panic!("{inertia:?}")
+    };
+    assert_eq!(given.0, "G");
+    assert_eq!(written.0, "O");
+    assert!(parallel_axes);
 }
 
 #[test]
 fn an_asymmetric_body_keeps_its_inertia_on_its_own_basis() {
-    let d = derive("asymmetric_top");
-    let sections = d.sections();
-    let kinetics = methods(&sections, "kinetics");
-    match kinetics[0] {
-        Method::Inertia {
-            given,
-            written,
-            kept_by,
-            ..
-        } => {
-            assert_eq!(given.1, "1");
-            assert_eq!(written.1, "1", "the spin φ changes diag(A, B, C)");
-            assert_eq!(kept_by.as_deref(), Some("phi about z1"));
-            assert!(kinetics[0].to_string().contains("not moved higher"));
-        }
-        other => panic!("{other:?}"),
-    }
+    let inertia = inertia_method("asymmetric_top");
+    let Method::Inertia {
+        given,
+        written,
+        kept_by,
+        ..
+    } = &inertia
+    else {
+        panic!("{inertia:?}")
+    };
+    assert_eq!(given.1, "1");
+    assert_eq!(written.1, "1", "the spin φ changes diag(A, B, C)");
+    assert_eq!(kept_by.as_deref(), Some("phi about z1"));
+    assert!(inertia.to_string().contains("not moved higher"));
 }
 
 #[test]

@@ -66,12 +66,10 @@ pub enum SimError {
     },
     /// A value of the model (`values`, `initial`) that is not a finite
     /// `f64`.
-    #[error("{kind} `{name}` = {value} is not a finite number")]
+    #[error("{of} = {value} is not a finite number")]
     NotFinite {
-        /// `parameter` or `initial value`.
-        kind: &'static str,
-        /// The name, with its primes for a rate.
-        name: String,
+        /// Whose value it is.
+        of: ModelValue,
         /// The exact value, in scientific notation.
         value: String,
     },
@@ -88,6 +86,34 @@ pub enum SimError {
     /// The plot could not be written.
     #[error("cannot write the plot: {0}")]
     Plot(String),
+}
+
+/// A value the model (or a flag) gives: a parameter's, or a coordinate's
+/// initial value or rate.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ModelValue {
+    /// The value of parameter `0`.
+    Parameter(String),
+    /// The initial `order`-th derivative of `coordinate`.
+    Initial {
+        /// The coordinate's name.
+        coordinate: String,
+        /// 0 for the value, 1 for the rate.
+        order: u32,
+    },
+}
+
+impl std::fmt::Display for ModelValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelValue::Parameter(name) => write!(f, "parameter `{name}`"),
+            ModelValue::Initial { coordinate, order } => write!(
+                f,
+                "initial value `{coordinate}{}`",
+                "'".repeat(*order as usize)
+            ),
+        }
+    }
 }
 
 fn coordinate_set(name: &str) -> String {

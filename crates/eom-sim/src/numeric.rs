@@ -8,8 +8,9 @@ use std::collections::{HashMap, HashSet};
 
 use eom_cas::{rational_to_f64, Expr, Rational, Symbol};
 use eom_mech::Derivation;
+use nalgebra::Vector3;
 
-use crate::SimError;
+use crate::{ModelValue, SimError};
 
 mod singular;
 
@@ -51,7 +52,8 @@ pub struct TipView {
 impl TipView {
     /// The tip's coordinates in the plane.
     pub fn project(&self, p: &[f64; 3]) -> (f64, f64) {
-        let dot = |a: &[f64; 3]| a.iter().zip(p).map(|(x, y)| x * y).sum::<f64>();
+        let p = Vector3::from(*p);
+        let dot = |a: &[f64; 3]| Vector3::from(*a).dot(&p);
         (dot(&self.axes[0]), dot(&self.axes[1]))
     }
 }
@@ -117,8 +119,7 @@ impl NumericModel {
                 }
                 if !value.is_finite() {
                     return Err(SimError::NotFinite {
-                        kind: "parameter",
-                        name: name.clone(),
+                        of: ModelValue::Parameter(name.clone()),
                         value: value.to_string(),
                     });
                 }
@@ -141,8 +142,7 @@ impl NumericModel {
             let v = rational_to_f64(value);
             if !v.is_finite() {
                 return Err(SimError::NotFinite {
-                    kind: "parameter",
-                    name: name.clone(),
+                    of: ModelValue::Parameter(name.clone()),
                     value: scientific(value),
                 });
             }
@@ -170,8 +170,10 @@ impl NumericModel {
                 }
                 if !value.is_finite() {
                     return Err(SimError::NotFinite {
-                        kind: "initial value",
-                        name: primed,
+                        of: ModelValue::Initial {
+                            coordinate: name.clone(),
+                            order: *order,
+                        },
                         value: value.to_string(),
                     });
                 }
@@ -196,8 +198,10 @@ impl NumericModel {
                 let v = rational_to_f64(value);
                 if !v.is_finite() {
                     return Err(SimError::NotFinite {
-                        kind: "initial value",
-                        name: format!("{name}{}", "'".repeat(*order as usize)),
+                        of: ModelValue::Initial {
+                            coordinate: name.to_string(),
+                            order: *order,
+                        },
                         value: scientific(value),
                     });
                 }
@@ -223,7 +227,7 @@ impl NumericModel {
             })
             .collect();
         let derived_values = program.derived_values(&parameter_values);
-        let (parameter_factors, state_factors) = determinant_factors(&d.solved.determinant);
+        let (parameter_factors, state_factors) = determinant_factors(&d.solved.determinant_factors);
         let mut numeric = NumericModel {
             program,
             parameter_values,
@@ -420,9 +424,9 @@ impl NumericModel {
             .map(|e| tree.unit_vector_name(e).to_string());
         let up = model.gravity.as_ref().and_then(|g| {
             let c = tree.components(&g.direction, referential);
-            let c: [f64; 3] = std::array::from_fn(|i| -self.evaluate(&c[i], 0.0, state));
-            let norm = c.iter().map(|x| x * x).sum::<f64>().sqrt();
-            (norm.is_finite() && norm > 0.0).then(|| c.map(|x| x / norm))
+            let c = Vector3::from_fn(|i, _| -self.evaluate(&c[i], 0.0, state));
+            let norm = c.norm();
+            (norm.is_finite() && norm > 0.0).then(|| c / norm)
         });
         let unit = |k: usize| -> [f64; 3] { std::array::from_fn(|i| f64::from(u8::from(i == k))) };
         let Some(up) = up else {
@@ -449,17 +453,9 @@ impl NumericModel {
         let k = (0..3)
             .min_by(|&a, &b| up[a].abs().total_cmp(&up[b].abs()))
             .expect("three axes");
-        let mut h = unit(k);
-        for (x, u) in h.iter_mut().zip(&up) {
-            *x -= up[k] * u;
-        }
-        let norm = h.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let h = h.map(|x| x / norm);
-        let v = [
-            up[1] * h[2] - up[2] * h[1],
-            up[2] * h[0] - up[0] * h[2],
-            up[0] * h[1] - up[1] * h[0],
-        ];
+        let h = (Vector3::from(unit(k)) - up * up[k]).normalize();
+        let v = up.cross(&h);
+        let (h, v): ([f64; 3], [f64; 3]) = (h.into(), v.into());
         let label = |a: &[f64; 3]| {
             let mut out = String::new();
             for (c, name) in a.iter().zip(&names) {

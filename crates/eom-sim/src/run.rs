@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use ode_solvers::dop_shared::IntegrationError;
 use ode_solvers::{DVector, Dopri5, System};
 
-use crate::numeric::{NumericModel, Singular};
+use crate::numeric::NumericModel;
 use crate::table::{Stop, Table};
 use crate::SimError;
 
@@ -159,18 +159,8 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
     let mut table = Table::new(model);
     options.check_size(table.columns.len())?;
     let y0 = DVector::from_vec(model.initial_state());
-    if let Some(s) = model.singular_for_values(0.0, y0.as_slice()) {
-        table.stopped = Some(Stop {
-            time: 0.0,
-            reason: format!("the mass matrix is singular for these values: {}", s.reason),
-        });
-        return Ok(table);
-    }
-    if let Err(s) = model.accelerations(0.0, y0.as_slice()) {
-        table.stopped = Some(Stop {
-            time: 0.0,
-            reason: format!("the mass matrix is singular at the start: {}", s.reason),
-        });
+    if let Err(reason) = accelerations_or_why(model, 0.0, y0.as_slice(), true, " at the start") {
+        table.stopped = Some(Stop { time: 0.0, reason });
         return Ok(table);
     }
     let dt = options.t_end / (options.samples - 1) as f64;
@@ -219,34 +209,43 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
         let state = y.as_slice();
         // Singular for the values at the start means singular at every
         // state; only a mass matrix that depends on t can become so later.
-        let for_values = if model.mass_matrix_depends_on_time() {
-            model.singular_for_values(t, state)
-        } else {
-            None
-        };
-        let singular = match for_values {
-            Some(s) => Err(Singular {
-                reason: format!("the mass matrix is singular for these values: {}", s.reason),
-            }),
-            None => model.accelerations(t, state).map_err(|s| Singular {
-                reason: format!("the mass matrix is singular: {}", s.reason),
-            }),
-        };
+        let singular =
+            accelerations_or_why(model, t, state, model.mass_matrix_depends_on_time(), "");
         match singular {
             Ok(a) => table.push(t, state, &a, model),
-            Err(s) => {
-                if stopped.is_none() {
-                    stopped = Some(Stop {
-                        time: t,
-                        reason: s.reason,
-                    });
-                }
+            Err(reason) => {
+                stopped.get_or_insert(Stop { time: t, reason });
                 break;
             }
         }
     }
     table.stopped = stopped;
     Ok(table)
+}
+
+/// The accelerations at `(t, state)`, or why the mass matrix is singular
+/// there (`where_` qualifies the place: " at the start"). With
+/// `for_values`, first whether it is singular for the parameter values,
+/// whatever the state.
+fn accelerations_or_why(
+    model: &NumericModel,
+    t: f64,
+    state: &[f64],
+    for_values: bool,
+    where_: &str,
+) -> Result<Vec<f64>, String> {
+    if let Some(s) = for_values
+        .then(|| model.singular_for_values(t, state))
+        .flatten()
+    {
+        return Err(format!(
+            "the mass matrix is singular for these values: {}",
+            s.reason
+        ));
+    }
+    model
+        .accelerations(t, state)
+        .map_err(|s| format!("the mass matrix is singular{where_}: {}", s.reason))
 }
 
 /// An integrator's failure in words, with the time it reached.

@@ -4,7 +4,7 @@
 //! factors made of parameters only). A run asks at its start, and at each
 //! sample when M depends on time explicitly.
 
-use eom_cas::{rational_to_f64, Atom, Expr, Poly, Symbol};
+use eom_cas::{rational_to_f64, Atom, Expr, Factored, Poly, Symbol};
 
 use nalgebra::DMatrix;
 
@@ -186,11 +186,11 @@ impl NumericModel {
 /// Factors of det M in the coordinates, with their multiplicities.
 pub(super) type StateFactors = Vec<(Poly, i32)>;
 
-/// The factors of det M with a positive multiplicity: those made of
-/// parameters only (as expressions, and as the model writes them), and
-/// those in the coordinates (with their multiplicities).
-pub(super) fn determinant_factors(det: &Expr) -> (Vec<(Expr, String)>, StateFactors) {
-    let factored = det.factored();
+/// The factors of det M (as the derivation factored it) with a positive
+/// multiplicity: those made of parameters only (as expressions, and as the
+/// model writes them), and those in the coordinates (with their
+/// multiplicities).
+pub(super) fn determinant_factors(factored: &Factored) -> (Vec<(Expr, String)>, StateFactors) {
     let in_state = |e: &Expr| {
         e.symbols()
             .iter()

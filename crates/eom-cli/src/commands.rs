@@ -6,6 +6,7 @@ use std::str::FromStr;
 
 use eom_emit::{Basis, DocumentOptions, Section};
 use eom_lang::{Diagnostic, Diagnostics, ErrorCode};
+use eom_sim::progress::Progress;
 use eom_sim::{ModelValue, RunOptions, Settings, SimError};
 
 use crate::pipeline::{self, Failure};
@@ -144,6 +145,9 @@ pub struct SimulateArgs {
 
 /// `eom simulate`.
 pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
+    // The command's clock: the integration reports its own progress, and
+    // writing a large table reports here once the command is past a second.
+    let mut progress = Progress::new(true);
     let usage = |message: String| Failure::input(format!("error[eom::usage]: {message}"));
     // A rate in --set (`psi'`) goes through with its primes: the model
     // says whether it is a coordinate's, to point at --init.
@@ -190,8 +194,9 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
     let numeric = eom_sim::NumericModel::new(&d, &settings).map_err(failure)?;
     let table = eom_sim::simulate(&numeric, &options).map_err(failure)?;
     let text = match args.format {
-        TableFormat::Csv => table.csv(),
+        TableFormat::Csv => table.csv_reporting(&mut progress),
         TableFormat::Json => {
+            progress.report(|| format!("writing: {} rows as JSON", table.rows.len()));
             let integrals: Vec<(String, String)> = d
                 .integrals
                 .iter()
@@ -210,9 +215,11 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
     // stop is the error to report, not the plot's.
     let plottable = table.stopped.is_none() || table.rows.len() >= 2;
     if let (Some(path), true) = (&args.plot, plottable) {
+        progress.report(|| format!("plotting {} rows", table.rows.len()));
         eom_sim::plot::plot(&table, numeric.coordinates(), path)
             .map_err(|e| Failure::input(format!("error[eom::io]: {e}")))?;
     }
+    progress.finish();
     write_output(args.output.as_deref(), &text)?;
     match &table.stopped {
         None => Ok(0),

@@ -510,3 +510,18 @@ fn the_tip_is_seen_from_above_whatever_the_direction_of_gravity() {
     );
     assert!(!lines.iter().any(|l| l == "x0"), "x0 is up: not an axis");
 }
+
+/// A short run says nothing on stderr (progress waits for a run's first
+/// second; its lines are tested in eom-sim's `progress`), and a long one's
+/// stdout is the table alone.
+#[test]
+fn a_short_run_is_quiet_and_stdout_holds_only_the_table() {
+    let short = eom(&["simulate"]);
+    assert_eq!(short.status.code(), Some(0));
+    assert!(stderr(&short).is_empty(), "{}", stderr(&short));
+    let long = eom(&["simulate", "--t-end", "10", "--samples", "200000"]);
+    assert_eq!(long.status.code(), Some(0), "{}", stderr(&long));
+    let out = stdout(&long);
+    assert!(!out.contains('\r'));
+    assert_eq!(out.lines().count(), 1 + 200_000);
+}

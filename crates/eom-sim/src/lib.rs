@@ -9,6 +9,7 @@ pub mod build;
 pub mod numeric;
 pub mod plausibility;
 pub mod plot;
+pub mod progress;
 pub mod run;
 pub mod table;
 

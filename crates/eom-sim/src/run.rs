@@ -7,12 +7,12 @@
 //! stiffness) is an error in words, with no table.
 
 use std::cell::RefCell;
-use std::time::{Duration, Instant};
 
 use ode_solvers::dop_shared::IntegrationError;
 use ode_solvers::{DVector, Dopri5, System};
 
 use crate::numeric::NumericModel;
+use crate::progress::Progress;
 use crate::table::{Stop, Table};
 use crate::SimError;
 
@@ -102,10 +102,8 @@ struct Equations<'a> {
     /// The first time a singular configuration was met, and why (owned by
     /// the caller: the stepper owns the system and does not give it back).
     singular: &'a RefCell<Option<(f64, String)>>,
-    started: Instant,
-    last_report: RefCell<Instant>,
+    progress: &'a RefCell<Progress>,
     t_end: f64,
-    progress: bool,
 }
 
 impl System<f64, DVector<f64>> for Equations<'_> {
@@ -133,18 +131,14 @@ impl System<f64, DVector<f64>> for Equations<'_> {
     }
 
     fn solout(&mut self, t: f64, _y: &DVector<f64>, _dy: &DVector<f64>) -> bool {
-        if self.progress && self.started.elapsed() > Duration::from_secs(1) {
-            let mut last = self.last_report.borrow_mut();
-            if last.elapsed() > Duration::from_millis(500) {
-                eprint!(
-                    "\rsimulating: t = {} of {} ({:.0} %)",
-                    short(t),
-                    short(self.t_end),
-                    100.0 * t / self.t_end
-                );
-                *last = Instant::now();
-            }
-        }
+        self.progress.borrow_mut().report(|| {
+            format!(
+                "simulating: t = {} of {} ({:.0} %)",
+                short(t),
+                short(self.t_end),
+                100.0 * t / self.t_end
+            )
+        });
         self.singular.borrow().is_some()
     }
 }
@@ -165,14 +159,12 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
     }
     let dt = options.t_end / (options.samples - 1) as f64;
     let singular_at = RefCell::new(None);
-    let started = Instant::now();
+    let progress = RefCell::new(Progress::new(options.progress));
     let equations = Equations {
         model,
         singular: &singular_at,
-        started,
-        last_report: RefCell::new(Instant::now()),
+        progress: &progress,
         t_end: options.t_end,
-        progress: options.progress,
     };
     // The dense output at exactly the final time is unreliable in
     // ode_solvers 0.6 (the last point can come from a stale step), so the
@@ -180,9 +172,8 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
     let beyond = options.t_end + 0.5 * dt;
     let mut stepper = Dopri5::new(equations, 0.0, beyond, dt, y0, options.rtol, options.atol);
     let outcome = stepper.integrate();
-    if options.progress && started.elapsed() > Duration::from_secs(1) {
-        eprintln!();
-    }
+    // The stepper is done with the system: its progress line is the table's.
+    let mut progress = progress.borrow_mut();
     let singular = singular_at
         .borrow()
         .clone()
@@ -199,6 +190,7 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
         if *t >= limit || i >= options.samples {
             break;
         }
+        progress.report(|| format!("tabulating: sample {} of {}", i + 1, options.samples));
         // The sample times are i·T/(N − 1); the dense output's own clock
         // only differs from them by rounding.
         let t = if i + 1 == options.samples {
@@ -219,6 +211,7 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
             }
         }
     }
+    progress.finish();
     table.stopped = stopped;
     Ok(table)
 }

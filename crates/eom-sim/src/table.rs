@@ -3,6 +3,7 @@
 //! `I2`, …), one row per sample; printed as CSV or JSON.
 
 use crate::numeric::{NumericModel, TipView};
+use crate::progress::Progress;
 
 /// Why a run stopped before its end.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,11 +60,24 @@ impl Table {
 
     /// The CSV text: a header line, then one line per row.
     pub fn csv(&self) -> String {
+        self.csv_reporting(&mut Progress::new(false))
+    }
+
+    /// [`Table::csv`], reporting the rows written on `progress` (a large
+    /// table takes seconds to format).
+    pub fn csv_reporting(&self, progress: &mut Progress) -> String {
         let mut out = self.columns.join(",");
         out.push('\n');
-        for row in &self.rows {
-            let cells: Vec<String> = row.iter().map(|x| number(*x)).collect();
-            out.push_str(&cells.join(","));
+        // Written in place: a string per cell made formatting a large table
+        // twice as slow.
+        for (k, row) in self.rows.iter().enumerate() {
+            progress.report(|| format!("writing: row {} of {}", k + 1, self.rows.len()));
+            for (i, x) in row.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                write_number(&mut out, *x);
+            }
             out.push('\n');
         }
         out
@@ -87,10 +101,19 @@ impl Table {
 
 /// A number with 15 significant digits (the CLI promises at least 12).
 pub fn number(x: f64) -> String {
+    let mut out = String::new();
+    write_number(&mut out, x);
+    out
+}
+
+/// [`number`], appended to `out`.
+fn write_number(out: &mut String, x: f64) {
+    use std::fmt::Write;
     if x == 0.0 {
-        return "0".into();
+        out.push('0');
+    } else {
+        write!(out, "{x:.14e}").expect("writing to a String cannot fail");
     }
-    format!("{x:.14e}")
 }
 
 fn columns(model: &NumericModel) -> Vec<String> {

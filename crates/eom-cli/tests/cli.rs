@@ -122,6 +122,58 @@ fn a_singular_start_exits_1_without_nan_rows() {
     assert!(err.contains("theta") && err.contains("t = 0"), "{err}");
 }
 
+/// A rotor whose tilt a motor drives, 1 + Ω t: det M = A C sin²(1 + Ω t)
+/// vanishes at t = π − 1 during the run.
+const DRIVEN_TILT: &str = r#"model "Rotor tilted by a motor"
+referential 0 (x0, y0, z0)
+coordinates psi, phi
+parameters m [kg], g [m/s^2], l [m], A [kg*m^2], C [kg*m^2], Omega [1/s]
+frame a (u, v, z0)   = rotate 0 by psi about z0
+frame b (u, w, z1)   = rotate a by Omega*t + 1 about u
+frame 1 (x1, y1, z1) = rotate b by phi about z1
+point O fixed in 0
+body 1 {
+  mass m
+  center G = O + l*z1
+  inertia at O in 1 = diag(A, A, C)
+}
+gravity g along -z0
+equations moment at O on z0, z1
+values m = 0.5, g = 9.81, l = 0.04, A = 1.2e-3, C = 4e-4, Omega = 1
+initial psi' = 1, phi' = 150
+"#;
+
+#[test]
+fn a_run_that_reaches_a_singular_configuration_stops_there_without_nan_rows() {
+    let path = temp_model("driven_tilt.eom", DRIVEN_TILT);
+    let o = eom(&[
+        "simulate",
+        path.to_str().unwrap(),
+        "--t-end",
+        "3",
+        "--samples",
+        "31",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    let at: f64 = err
+        .split("stopped at t = ")
+        .nth(1)
+        .and_then(|rest| rest.split(':').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("a time in {err}"));
+    let singular = std::f64::consts::PI - 1.0;
+    assert!(
+        (at - singular).abs() < 1e-6,
+        "stopped at {at}, not π − 1: {err}"
+    );
+    assert!(err.contains("sin(1 + Omega*t) = 0"), "{err}");
+    let out = stdout(&o);
+    assert!(!out.contains("NaN") && !out.contains("inf"), "{out}");
+    // The samples t = 0, 0.1, …, 2.1 come before π − 1; none after.
+    assert_eq!(out.lines().count(), 1 + 22, "{out}");
+}
+
 #[test]
 fn simulate_prints_the_specified_columns() {
     let o = eom(&[

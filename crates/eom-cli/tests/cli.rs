@@ -122,30 +122,23 @@ fn a_singular_start_exits_1_without_nan_rows() {
     assert!(err.contains("theta") && err.contains("t = 0"), "{err}");
 }
 
-/// A rotor whose tilt a motor drives, 1 + Ω t: det M = A C sin²(1 + Ω t)
-/// vanishes at t = π − 1 during the run.
-const DRIVEN_TILT: &str = r#"model "Rotor tilted by a motor"
-referential 0 (x0, y0, z0)
-coordinates psi, phi
-parameters m [kg], g [m/s^2], l [m], A [kg*m^2], C [kg*m^2], Omega [1/s]
-frame a (u, v, z0)   = rotate 0 by psi about z0
-frame b (u, w, z1)   = rotate a by Omega*t + 1 about u
-frame 1 (x1, y1, z1) = rotate b by phi about z1
-point O fixed in 0
-body 1 {
-  mass m
-  center G = O + l*z1
-  inertia at O in 1 = diag(A, A, C)
+/// [`TILT`] with its tilt driven by a motor, 1 + Ω t: det M =
+/// A C sin²(1 + Ω t) vanishes at t = π − 1 during the run.
+fn driven_tilt() -> String {
+    let driven = TILT
+        .replace("beta [rad]", "Omega [1/s]")
+        .replace(
+            "rotate a by beta about u",
+            "rotate a by Omega*t + 1 about u",
+        )
+        .replace("beta = 0.5", "Omega = 1");
+    assert!(!driven.contains("beta"), "every beta replaced: {driven}");
+    driven
 }
-gravity g along -z0
-equations moment at O on z0, z1
-values m = 0.5, g = 9.81, l = 0.04, A = 1.2e-3, C = 4e-4, Omega = 1
-initial psi' = 1, phi' = 150
-"#;
 
 #[test]
 fn a_run_that_reaches_a_singular_configuration_stops_there_without_nan_rows() {
-    let path = temp_model("driven_tilt.eom", DRIVEN_TILT);
+    let path = temp_model("driven_tilt.eom", &driven_tilt());
     let o = eom(&[
         "simulate",
         path.to_str().unwrap(),

@@ -17,10 +17,11 @@ use eom_cas::present::Shape;
 use eom_mech::Derivation;
 use num_traits::One;
 
+use crate::document::{Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide};
 use crate::formula::{Math, Named, Relation, ScrewKind, VectorForm};
 use crate::latex::{latex, latex_name, latex_unit_vector, KATEX_COMPATIBILITY_MACROS};
 use crate::options::{DocumentOptions, Section};
-use crate::outline::{self, Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide};
+use crate::outline;
 
 /// The whole derivation (or one section of it) as LaTeX, every vector in
 /// the mixed basis the derivation produced.
@@ -401,7 +402,7 @@ mod tests {
 
     #[test]
     fn a_document_with_a_third_derivative_names_the_fallback_macro() {
-        use crate::outline::{Part, SectionOutline};
+        use crate::document::{Part, SectionOutline};
         let jerk = eom_cas::Symbol::coord("phi", 3);
         let outline = Outline {
             title: "jerk".into(),

@@ -11,10 +11,11 @@ use std::ops::Range;
 use eom_cas::present::Shape;
 use eom_mech::Derivation;
 
+use crate::document::{Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide};
 use crate::formula::{Math, Named, Relation, ScrewKind, VectorForm};
 use crate::names::display_width;
 use crate::options::{DocumentOptions, Section};
-use crate::outline::{self, Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide};
+use crate::outline;
 use crate::text::{text, text_unit_vector};
 
 /// The width the document is laid out for.

@@ -31,6 +31,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod document;
 mod document_json;
 mod document_latex;
 mod document_text;

@@ -12,153 +12,13 @@ use eom_frames::Vector;
 use eom_mech::screw::Screw;
 use eom_mech::Derivation;
 
+use crate::document::{
+    basis_words, prose, Block, Inline, Outline, Part, ScrewDisplay, ScrewRow, ScrewSide,
+    SectionOutline,
+};
 use crate::formula::{Math, Named, Notation, ScrewKind};
 use crate::options::{DocumentOptions, Section};
 use crate::outline_motion;
-
-/// A piece of prose: words, or a formula inline.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) enum Inline {
-    /// Plain words.
-    Text(String),
-    /// A formula within the sentence.
-    Math(Math),
-}
-
-/// A displayed formula.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Formula {
-    /// What it writes.
-    pub math: Math,
-    /// Whether it is a final result (boxed in LaTeX).
-    pub boxed: bool,
-    /// Its equation number, `(2)`.
-    pub number: Option<usize>,
-}
-
-/// One side of a screw: what it is called and what it equals; a printer
-/// writes whichever it needs (the name alone, `m v_G`, when there is no
-/// value).
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct ScrewSide {
-    /// `ω`, `v_O`, `m a_G`.
-    pub name: Option<Math>,
-    /// The vector.
-    pub value: Option<Math>,
-}
-
-/// A screw at a point, possibly one load's.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct ScrewRow {
-    /// The load it is (`gravity`), for a term of a sum.
-    pub label: Option<String>,
-    /// The point its moment is about.
-    pub point: String,
-    /// The resultant.
-    pub resultant: ScrewSide,
-    /// The moment.
-    pub moment: ScrewSide,
-}
-
-/// A displayed screw: `{𝒜} = {load} + {load} = {total}`.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct ScrewDisplay {
-    /// `{𝒱_{1/0}}`.
-    pub name: Math,
-    /// The terms of a sum (the loads), empty for a single screw.
-    pub terms: Vec<ScrewRow>,
-    /// The screw.
-    pub total: ScrewRow,
-}
-
-/// A block of a part.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) enum Block {
-    /// A sentence.
-    Prose(Vec<Inline>),
-    /// A displayed formula.
-    Formula(Formula),
-    /// A displayed screw.
-    Screw(Box<ScrewDisplay>),
-}
-
-impl Block {
-    /// Prose of words only.
-    pub fn text(words: impl Into<String>) -> Block {
-        Block::Prose(vec![Inline::Text(words.into())])
-    }
-
-    /// A formula that is not a final result.
-    pub fn formula(math: Math) -> Block {
-        Block::Formula(Formula {
-            math,
-            boxed: false,
-            number: None,
-        })
-    }
-
-    /// A final result.
-    pub fn result(math: Math, number: Option<usize>) -> Block {
-        Block::Formula(Formula {
-            math,
-            boxed: true,
-            number,
-        })
-    }
-}
-
-/// Builds prose from words and inline formulas: `prose!["text", math, …]`.
-macro_rules! prose {
-    ($($piece:expr),* $(,)?) => {
-        $crate::outline::Block::Prose(vec![$($crate::outline::Inline::from($piece)),*])
-    };
-}
-pub(crate) use prose;
-
-impl From<&str> for Inline {
-    fn from(s: &str) -> Inline {
-        Inline::Text(s.to_string())
-    }
-}
-
-impl From<String> for Inline {
-    fn from(s: String) -> Inline {
-        Inline::Text(s)
-    }
-}
-
-impl From<Math> for Inline {
-    fn from(m: Math) -> Inline {
-        Inline::Math(m)
-    }
-}
-
-/// A headed part of a section.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Part {
-    /// The heading.
-    pub heading: String,
-    /// What it shows.
-    pub blocks: Vec<Block>,
-}
-
-/// A section with its parts.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct SectionOutline {
-    /// Which section.
-    pub section: Section,
-    /// Its parts (empty parts are left out).
-    pub parts: Vec<Part>,
-}
-
-/// The whole document: the model's title and the selected sections.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Outline {
-    /// The model's title.
-    pub title: String,
-    /// The sections, in the exam's order.
-    pub sections: Vec<SectionOutline>,
-}
 
 /// The outline of a derivation, or of one of its sections, its vectors on
 /// the basis the options choose.
@@ -200,13 +60,6 @@ fn parts_of(n: &Notation<'_>, section: Section) -> Vec<Part> {
     }
 }
 
-fn part(heading: &str, blocks: Vec<Block>) -> Part {
-    Part {
-        heading: heading.to_string(),
-        blocks,
-    }
-}
-
 /// The rotations, chained while each starts from the frame the previous
 /// one reached.
 fn rotation_diagram(n: &Notation<'_>) -> Part {
@@ -242,7 +95,7 @@ fn rotation_diagram(n: &Notation<'_>) -> Part {
         ));
         blocks.extend(chains.into_iter().map(Block::formula));
     }
-    part("Rotation diagram", blocks)
+    Part::new("Rotation diagram", blocks)
 }
 
 fn angular_velocities(n: &Notation<'_>) -> Part {
@@ -266,7 +119,7 @@ fn angular_velocities(n: &Notation<'_>) -> Part {
     blocks.push(Block::formula(
         Math::name(Named::AngularAcceleration).equals(n.vector(&k.angular_acceleration)),
     ));
-    part("Angular velocities", blocks)
+    Part::new("Angular velocities", blocks)
 }
 
 /// `(ψ̇ ẑ₀ + θ̇ û) × ŵ`: the angular velocity of the frame a unit vector
@@ -288,7 +141,7 @@ fn transport_of(n: &Notation<'_>, e: eom_frames::UnitVector) -> Option<Math> {
 fn unit_vector_derivatives(n: &Notation<'_>) -> Part {
     let derivatives = &n.derivation.kinematics.unit_vector_derivatives;
     if derivatives.is_empty() {
-        return part("Derivatives of the unit vectors", Vec::new());
+        return Part::new("Derivatives of the unit vectors", Vec::new());
     }
     let mut blocks = vec![Block::text(
         "d/dt of the unit vectors through the angular velocity of their frame:",
@@ -300,7 +153,7 @@ fn unit_vector_derivatives(n: &Notation<'_>) -> Part {
         }
         blocks.push(Block::formula(math.equals(n.vector(derivative))));
     }
-    part("Derivatives of the unit vectors", blocks)
+    Part::new("Derivatives of the unit vectors", blocks)
 }
 
 /// A screw whose two sides are named and valued.
@@ -337,7 +190,7 @@ fn kinematic_screws(n: &Notation<'_>) -> Part {
             },
         })));
     }
-    part("Kinematic screws", blocks)
+    Part::new("Kinematic screws", blocks)
 }
 
 fn center_motion(n: &Notation<'_>) -> Part {
@@ -368,16 +221,7 @@ fn center_motion(n: &Notation<'_>) -> Part {
             None,
         ),
     ];
-    part("Velocity and acceleration of the mass center", blocks)
-}
-
-/// "b (û, ŵ, ẑ₁)": a frame's name and its basis.
-pub(crate) fn basis_words(n: &Notation<'_>, frame: eom_frames::FrameId) -> Vec<Inline> {
-    let units = n.basis_names(frame).map(Math::UnitVector);
-    vec![
-        Inline::Text(format!("{} ", n.frame_name(frame))),
-        Inline::Math(Math::Tuple(units.into())),
-    ]
+    Part::new("Velocity and acceleration of the mass center", blocks)
 }
 
 fn inertia(n: &Notation<'_>) -> Part {
@@ -412,7 +256,7 @@ fn inertia(n: &Notation<'_>) -> Part {
         Block::Prose(sentence),
         Block::formula(Math::name(Named::Inertia(i.at.clone())).equals(matrix)),
     ];
-    part("Inertia operator", blocks)
+    Part::new("Inertia operator", blocks)
 }
 
 /// `m v_G`, `m a_G`: the mass times a named vector.
@@ -459,7 +303,7 @@ fn kinetic_screw(n: &Notation<'_>) -> Part {
             },
         })),
     ];
-    part("Kinetic screw", blocks)
+    Part::new("Kinetic screw", blocks)
 }
 
 /// The dynamic screw `{m a_G ; D}` at the screw's point.
@@ -521,7 +365,7 @@ fn dynamic_screw(n: &Notation<'_>) -> Part {
             total: dynamic_row(n, at_center),
         })));
     }
-    part("Dynamic screw", blocks)
+    Part::new("Dynamic screw", blocks)
 }
 
 fn vector_side(n: &Notation<'_>, name: Option<Math>, v: &Vector) -> ScrewSide {
@@ -576,5 +420,5 @@ fn action_screw(n: &Notation<'_>) -> Part {
             ),
         },
     })));
-    part("Action screw", blocks)
+    Part::new("Action screw", blocks)
 }

@@ -13,15 +13,8 @@ use eom_mech::approximation::{ApproximateSystem, SteadyMotion};
 use eom_mech::integrals::{FirstIntegral, Origin};
 use eom_mech::model::Quantity;
 
+use crate::document::{basis_words, prose, Block, Inline, Part};
 use crate::formula::{Math, Named, Notation, Relation};
-use crate::outline::{basis_words, prose, Block, Inline, Part};
-
-fn part(heading: impl Into<String>, blocks: Vec<Block>) -> Part {
-    Part {
-        heading: heading.into(),
-        blocks,
-    }
-}
 
 fn unit(n: &Notation<'_>, e: UnitVector) -> Math {
     Math::UnitVector(n.unit_name(e))
@@ -71,7 +64,7 @@ fn projection_rule(n: &Notation<'_>) -> Math {
 pub(crate) fn equations(n: &Notation<'_>) -> Part {
     let d = n.derivation;
     if d.equations.is_empty() {
-        return part("Projections of the moment equation", Vec::new());
+        return Part::new("Projections of the moment equation", Vec::new());
     }
     let axes: Vec<Math> = d.equations.iter().map(|e| unit(n, e.axis)).collect();
     let mut blocks = vec![
@@ -121,7 +114,7 @@ pub(crate) fn equations(n: &Notation<'_>) -> Part {
             }
         }
     }
-    part("Projections of the moment equation", blocks)
+    Part::new("Projections of the moment equation", blocks)
 }
 
 fn verified_words(i: &FirstIntegral) -> &'static str {
@@ -202,14 +195,14 @@ pub(crate) fn integrals(n: &Notation<'_>) -> Part {
     for i in &d.integrals {
         blocks.extend(integral_block(n, i));
     }
-    part("Energy and first integrals", blocks)
+    Part::new("Energy and first integrals", blocks)
 }
 
 /// The reaction components, numbered after the equations.
 pub(crate) fn reactions(n: &Notation<'_>) -> Part {
     let d = n.derivation;
     let Some(r) = &d.reactions else {
-        return part(
+        return Part::new(
             "Reaction components",
             vec![Block::text("The model has no unknowns.")],
         );
@@ -236,7 +229,7 @@ pub(crate) fn reactions(n: &Notation<'_>) -> Part {
             Some(first + i),
         ));
     }
-    part("Reaction components", blocks)
+    Part::new("Reaction components", blocks)
 }
 
 fn nonzero(n: &Notation<'_>, e: &Expr) -> Math {
@@ -304,7 +297,7 @@ fn approximation(n: &Notation<'_>, index: usize, a: &ApproximateSystem) -> Part 
                 .collect(),
         )));
     }
-    part(format!("Approximation {}", index + 1), blocks)
+    Part::new(format!("Approximation {}", index + 1), blocks)
 }
 
 fn steady_motion(n: &Notation<'_>, s: &SteadyMotion) -> Vec<Block> {
@@ -355,11 +348,11 @@ pub(crate) fn approximations(n: &Notation<'_>) -> Vec<Part> {
     for s in &d.steady_motions {
         blocks.extend(steady_motion(n, s));
     }
-    parts.push(part("Steady motions", blocks));
+    parts.push(Part::new("Steady motions", blocks));
     if parts.iter().all(|p| p.blocks.is_empty()) {
         parts.insert(
             0,
-            part(
+            Part::new(
                 "Approximations",
                 vec![Block::text(
                     "The model states no approximation and has no steady motion.",
@@ -440,7 +433,7 @@ pub(crate) fn solved(n: &Notation<'_>) -> Part {
         )),
     }
     blocks.extend(singular_configurations(n));
-    part("Mass matrix, forcing and accelerations", blocks)
+    Part::new("Mass matrix, forcing and accelerations", blocks)
 }
 
 /// The Lagrange cross-check and the model's `check` statements.
@@ -465,5 +458,5 @@ pub(crate) fn checks(n: &Notation<'_>) -> Part {
             c.label, c.line
         )));
     }
-    part("Checks", blocks)
+    Part::new("Checks", blocks)
 }

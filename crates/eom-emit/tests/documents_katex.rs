@@ -1,82 +1,45 @@
 //! Every formula of every model's LaTeX document renders with KaTeX:
 //! display formulas in display mode, inline ones inline, errors thrown,
-//! strict mode, with the crate's compatibility macros (Debian's KaTeX
-//! 0.16.4 lacks `\dddot`). One Node process renders them all. The
-//! documents are the default (mixed-basis) ones and those with every
-//! vector resolved on each frame's basis, whose coefficients are other
-//! sums than the exam's.
+//! with the crate's compatibility macros (the embedded KaTeX 0.16.4 lacks
+//! `\dddot`). KaTeX is the one the `eom-katex` crate embeds (through
+//! cargo): no Node, no system package. The documents are the default
+//! (mixed-basis) ones and those with every vector resolved on each frame's
+//! basis, whose coefficients are other sums than the exam's.
 
 mod documents_support;
-
-use std::io::Write;
-use std::process::{Command, Stdio};
 
 use std::collections::HashSet;
 
 use documents_support::*;
 use eom_emit::KATEX_COMPATIBILITY_MACROS;
 use eom_emit::{latex_document, latex_document_with, Basis, DocumentOptions};
+use eom_katex::{render, Layout, Markup};
 
-const INSTALL_HINT: &str =
-    "rendering needs Node and Debian's katex package (apt-get install -y katex)";
-
-/// Reads `[[formula, display], …]` on stdin, prints the errors, one JSON
-/// string each line.
-const RENDERER: &str = r#"
-const katex = require("katex");
-const input = JSON.parse(require("fs").readFileSync(0, "utf8"));
-const macros = input.macros;
-for (const [formula, display] of input.formulas) {
-  try {
-    katex.renderToString(formula, { displayMode: display, throwOnError: true, strict: "error", macros: { ...macros } });
-  } catch (e) {
-    console.log(JSON.stringify(formula + "\n    " + e.message));
-  }
-}
-console.log("done");
-"#;
-
-fn node_path() -> String {
-    match std::env::var("NODE_PATH") {
-        Ok(p) if !p.is_empty() => format!("{p}:/usr/share/nodejs"),
-        _ => "/usr/share/nodejs".to_string(),
-    }
-}
-
-/// The errors KaTeX reports, one per failing formula.
+/// The errors KaTeX reports, one per failing formula, rendered on two
+/// threads (each loads its own KaTeX).
 fn render_all(formulas: &[(String, bool)]) -> Vec<String> {
-    let macros: serde_json::Map<String, serde_json::Value> = KATEX_COMPATIBILITY_MACROS
-        .iter()
-        .map(|(n, e)| (n.to_string(), serde_json::Value::from(*e)))
-        .collect();
-    let input = serde_json::json!({ "formulas": formulas, "macros": macros });
-    let mut child = Command::new("node")
-        .arg("-e")
-        .arg(RENDERER)
-        .env("NODE_PATH", node_path())
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap_or_else(|e| panic!("cannot run node ({e}): {INSTALL_HINT}"));
-    child
-        .stdin
-        .take()
-        .expect("a piped stdin")
-        .write_all(input.to_string().as_bytes())
-        .expect("node reads the formulas");
-    let output = child.wait_with_output().expect("node finishes");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(
-        output.status.success() && stdout.lines().last() == Some("done"),
-        "the renderer failed: {}\n{INSTALL_HINT}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    stdout
-        .lines()
-        .filter(|l| *l != "done")
-        .map(|l| serde_json::from_str::<String>(l).unwrap_or_else(|_| l.to_string()))
-        .collect()
+    let render_one = |(formula, display): &(String, bool)| {
+        let layout = if *display {
+            Layout::Display
+        } else {
+            Layout::Inline
+        };
+        render(formula, layout, Markup::Mathml, KATEX_COMPATIBILITY_MACROS)
+            .err()
+            .map(|e| e.to_string())
+    };
+    std::thread::scope(|scope| {
+        let workers: Vec<_> = formulas
+            .chunks(formulas.len().div_ceil(2).max(1))
+            .map(|chunk| {
+                scope.spawn(move || chunk.iter().filter_map(render_one).collect::<Vec<_>>())
+            })
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().expect("a renderer thread"))
+            .collect()
+    })
 }
 
 #[test]

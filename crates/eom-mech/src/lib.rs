@@ -14,9 +14,12 @@
 pub mod approximation;
 pub mod checks;
 mod derivation;
+mod derive;
 pub mod dynamics;
+pub mod evaluate;
 pub mod inertia;
 pub mod integrals;
+pub mod kane;
 pub mod kinematics;
 pub mod lagrange;
 mod lower;
@@ -26,7 +29,8 @@ pub mod screw;
 pub mod sections;
 pub mod solved;
 
-pub use derivation::{derive, Derivation, Kinematics};
+pub use derivation::{Derivation, Kinematics};
+pub use derive::derive;
 pub use lower::{lower, lower_expression};
 pub use model::Model;
 

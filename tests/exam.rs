@@ -1,4 +1,4 @@
-//! The exam's results (shared/reference/heavy_top.md) equal the derived
+//! The exam's results (its printed solution, questions 1 to 5) equal the derived
 //! ones exactly: each comparison is a canonical zero test, not a string
 //! comparison, so it holds whatever the presentation.
 

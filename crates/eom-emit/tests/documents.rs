@@ -9,8 +9,7 @@ use documents_support::*;
 use eom_emit::{json_document, latex_document, text_document, Section};
 use serde_json::Value;
 
-/// The exam's formulas, as `shared/seeds/000_9fd9efe8be61f159.txt` prints
-/// them.
+/// The exam's formulas, as the exam's printed solution gives them.
 const EXAM_VELOCITY: &str = r"\boldsymbol{v}_G = l(\dot{\psi}\sin\theta\boldsymbol{\hat{u}}- \dot{\theta}\boldsymbol{\hat{w}})";
 const EXAM_ACCELERATION: &str = r"\boldsymbol{a}_G = l(\ddot{\psi}\sin\theta+ 2\dot{\psi}\dot{\theta}\cos\theta) \boldsymbol{\hat{u}} + l\dot{\psi}^2 \sin\theta\boldsymbol{\hat{v}}- l\ddot{\theta}\boldsymbol{\hat{w}}- l\dot{\theta}^2 \boldsymbol{\hat{z}}_1";
 const EXAM_PRECESSION: &str =

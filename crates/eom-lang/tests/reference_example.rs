@@ -1,4 +1,5 @@
-//! The reference example of LANGUAGE.md parses, checks, and means what it says.
+//! The reference example of the language reference (`docs/language.md`)
+//! parses, checks, and means what it says.
 
 use eom_lang::model::*;
 use eom_lang::units::Dimension;
@@ -26,14 +27,15 @@ fn unit_vector_names(model: &Model, frame: FrameId) -> Vec<&str> {
 }
 
 #[test]
-fn the_model_file_is_the_spec_example() {
-    let spec = include_str!("../../../../shared/spec/LANGUAGE.md");
-    let start = spec
-        .find("```\nmodel \"Heavy symmetric top\"")
-        .expect("example in spec")
-        + 4;
-    let end = start + spec[start..].find("```").expect("end of example");
-    assert_eq!(&spec[start..end], HEAVY_TOP);
+fn the_model_file_is_the_reference_example() {
+    let doc = include_str!("../../../docs/language.md");
+    let fence = "```eom\n";
+    let start = doc
+        .find(&format!("{fence}model \"Heavy symmetric top\""))
+        .expect("the heavy top in docs/language.md, in a block tagged eom")
+        + fence.len();
+    let end = start + doc[start..].find("\n```").expect("the end of the example") + 1;
+    assert_eq!(&doc[start..end], HEAVY_TOP);
 }
 
 #[test]

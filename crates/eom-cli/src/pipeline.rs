@@ -74,7 +74,7 @@ fn warn_of_implausible_inertia(checked: &eom_lang::Model, model: &eom_mech::Mode
     let warnings: Vec<Diagnostic> = eom_sim::plausibility::inertia_warnings(model)
         .into_iter()
         .map(|w| {
-            Diagnostic::new(ErrorCode::ImplausibleInertia, checked.body.inertia.span, w).with_help(
+            Diagnostic::new(ErrorCode::ImplausibleInertia, body_spans(checked).1, w).with_help(
                 "check the inertia's point and the values of the mass, the lengths and the moments",
             )
         })
@@ -84,36 +84,48 @@ fn warn_of_implausible_inertia(checked: &eom_lang::Model, model: &eom_mech::Mode
     }
 }
 
+/// The spans of the body (`body FRAME`) and of its inertia, for the
+/// diagnostics of a derivation (which lowering allows for one body only).
+fn body_spans(checked: &eom_lang::Model) -> (eom_lang::Span, eom_lang::Span) {
+    match checked.bodies.first() {
+        Some(body) => (
+            body.span,
+            body.inertia.as_ref().map_or(body.span, |i| i.span),
+        ),
+        None => Default::default(),
+    }
+}
+
 /// A derivation error as a diagnostic pointing at the statement at fault.
 fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
-    let body = &checked.body;
+    let (body_span, inertia_span) = body_spans(checked);
     let (code, span, help) = match e {
         DeriveError::InertiaNotConstant { .. } => (
             ErrorCode::InertiaNotConstant,
-            body.inertia.span,
+            inertia_span,
             Some("give the inertia in the body's own frame, or in a frame it rotates from only about an axis of symmetry"),
         ),
         DeriveError::Approximation(_) => (
             ErrorCode::Derivation,
-            checked.approximations.first().map(|a| a.span).unwrap_or(body.span),
+            checked.approximations.first().map(|a| a.span).unwrap_or(body_span),
             Some("write `approximate H(P) = VECTOR` with P the moment point"),
         ),
         DeriveError::UnknownsInMomentEquation(_) => (
             ErrorCode::Derivation,
-            checked.equations.as_ref().map(|p| p.span).unwrap_or(body.span),
+            checked.equations.as_ref().map(|p| p.span).unwrap_or(body_span),
             Some("take moments at the joint's point, where the reaction has no moment"),
         ),
         DeriveError::AxesCount { .. } | DeriveError::SingularEverywhere(_) => (
             ErrorCode::Derivation,
-            checked.equations.as_ref().map(|p| p.span).unwrap_or(body.span),
+            checked.equations.as_ref().map(|p| p.span).unwrap_or(body_span),
             Some("project on one independent axis per coordinate, e.g. each coordinate's rotation axis (the default)"),
         ),
         DeriveError::NoDefaultAxis(_) => (
             ErrorCode::Derivation,
-            body.span,
+            body_span,
             Some("add `equations moment at P on X1, X2, ...`"),
         ),
-        _ => (ErrorCode::Derivation, body.span, None),
+        _ => (ErrorCode::Derivation, body_span, None),
     };
     let mut d = Diagnostic::new(code, span, e.to_string());
     if let Some(h) = help {

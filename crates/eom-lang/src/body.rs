@@ -104,11 +104,12 @@ impl Resolver<'_> {
             return None;
         }
         Some(Body {
-            frame,
-            span: header,
+            name: frame_name.text.clone(),
+            frame: Some(frame),
             mass: mass??,
             center: center??,
-            inertia: inertia??,
+            inertia: Some(inertia??),
+            span: header,
         })
     }
 
@@ -222,17 +223,25 @@ fn same_expression(a: &syntax::Expr, b: &syntax::Expr) -> bool {
         (
             K::Call {
                 function: f,
+                point: p,
                 args: x,
             },
             K::Call {
                 function: g,
+                point: q,
                 args: y,
             },
         ) => {
             f.text == g.text
+                && match (p, q) {
+                    (Some(p), Some(q)) => same_expression(p, q),
+                    (None, None) => true,
+                    _ => false,
+                }
                 && x.len() == y.len()
                 && x.iter().zip(y).all(|(e, d)| same_expression(e, d))
         }
+        (K::All, K::All) => true,
         (K::Negate(x), K::Negate(y)) => same_expression(x, y),
         (K::Sum(x), K::Sum(y)) | (K::Product(x), K::Product(y)) => same_list(x, y),
         (K::Power(x, e), K::Power(y, d)) => same_expression(x, y) && same_expression(e, d),

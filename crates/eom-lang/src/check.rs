@@ -9,14 +9,15 @@
 use std::collections::{HashMap, HashSet};
 
 use crate::diagnostic::{closest_name, Diagnostic, Diagnostics, ErrorCode};
-use crate::expressions::ExprChecker;
+use crate::expressions::{Derivable, ExprChecker};
 use crate::model::*;
 use crate::resolve::{PointDecl, PointSource, Resolver};
 use crate::rotations::{build_frame_tree, FrameSpec};
 use crate::scope::{Scope, SymbolKind};
 use crate::source::Span;
 use crate::syntax::{
-    BodyItemKind, Declaration, Ident, Placement, Statement, StatementKind, SyntaxTree,
+    BodyItem, BodyItemKind, Declaration, Ident, Placement, SpeedDefinition, Statement,
+    StatementKind, SyntaxTree,
 };
 use crate::units::{Dimension, UNIT_NAMES};
 
@@ -44,6 +45,14 @@ pub fn check(tree: &SyntaxTree) -> Result<Model, Diagnostics> {
     }
 }
 
+/// A `body` or `particle` statement.
+enum BodyStatement<'t> {
+    /// `body FRAME { ... }`.
+    Rigid(&'t Ident, &'t Vec<BodyItem>),
+    /// `particle NAME ...`.
+    Particle(&'t Ident),
+}
+
 struct Checker<'t, 'e> {
     tree: &'t SyntaxTree,
     errors: &'e mut Vec<Diagnostic>,
@@ -61,7 +70,7 @@ impl<'t> Checker<'t, '_> {
             .collect()
     }
 
-    fn once<T>(&mut self, found: &[(&Statement, T)], what: &str) {
+    fn once<T>(&mut self, found: &[(&Statement, T)], what: &str, help: Option<&str>) {
         for (statement, _) in found.iter().skip(1) {
             self.errors.push(
                 Diagnostic::new(
@@ -71,7 +80,10 @@ impl<'t> Checker<'t, '_> {
                 )
                 .with_label("given again here")
                 .with_related(found[0].0.span, "first given here")
-                .with_help(format!("a model has at most one `{what}` statement")),
+                .with_help(help.map_or_else(
+                    || format!("a model has at most one `{what}` statement"),
+                    str::to_string,
+                )),
             );
         }
     }
@@ -105,7 +117,7 @@ impl<'t> Checker<'t, '_> {
             StatementKind::Model { title, .. } => Some(title.clone()),
             _ => None,
         });
-        self.once(&titles, "model");
+        self.once(&titles, "model", None);
 
         // Declarations and their units.
         let declared =
@@ -175,10 +187,13 @@ impl<'t> Checker<'t, '_> {
             silent: Default::default(),
             tree: frame_tree,
             coordinates,
+            speeds: Vec::new(),
             parameters,
             unknowns,
             units_given,
-            body_frame: None,
+            bodies: HashMap::new(),
+            frame_bodies: HashMap::new(),
+            broken_bodies: HashSet::new(),
             suggestions: std::cell::Cell::new(crate::diagnostic::SUGGESTION_BUDGET),
         };
         for spec in &specs {
@@ -189,28 +204,14 @@ impl<'t> Checker<'t, '_> {
             }
         }
 
-        // Bodies (before points: the first body's center is a point).
-        let bodies = self.of(|k| match k {
-            StatementKind::Body { frame, items } => Some((frame, items)),
+        // Bodies and particles, named in the frames' namespace; each gets its
+        // id in the order of the file.
+        let body_statements = self.of(|k| match k {
+            StatementKind::Body { frame, items } => Some(BodyStatement::Rigid(frame, items)),
+            StatementKind::Particle { name, .. } => Some(BodyStatement::Particle(name)),
             _ => None,
         });
-        for (statement, (frame, _)) in bodies.iter().skip(1) {
-            self.errors.push(
-                Diagnostic::new(
-                    ErrorCode::SecondBody,
-                    Span::new(statement.span.start, frame.span.end),
-                    "a second body: version 1 derives one body per model",
-                )
-                .with_label("second body")
-                .with_related(
-                    Span::new(bodies[0].0.span.start, bodies[0].1 .0.span.end),
-                    "the body of this model",
-                )
-                .with_help(
-                    "model one body per file; parts rigidly attached to each other form one body",
-                ),
-            );
-        }
+        let registered = self.register_bodies(&body_statements, &mut scope);
 
         // Points, in dependency order.
         let mut point_decls: Vec<PointDecl<'t>> = Vec::new();
@@ -225,7 +226,10 @@ impl<'t> Checker<'t, '_> {
                 });
             }
         }
-        if let Some((_, (_, items))) = bodies.first() {
+        for (_, body) in &body_statements {
+            let BodyStatement::Rigid(_, items) = body else {
+                continue;
+            };
             for item in items.iter() {
                 if let BodyItemKind::Center { name, position } = &item.kind {
                     point_decls.push(PointDecl {
@@ -239,10 +243,35 @@ impl<'t> Checker<'t, '_> {
         point_decls.sort_by_key(|d| d.name.span.start);
         let point_order = self.order_points(&point_decls);
 
+        // Speeds: one statement, whose names are symbols.
+        let speed_statements = self.of(|k| match k {
+            StatementKind::Speeds(definitions) => Some(definitions),
+            _ => None,
+        });
+        self.once(&speed_statements, "speeds", None);
+        let speed_definitions: &[SpeedDefinition] =
+            speed_statements.first().map_or(&[], |(_, d)| d.as_slice());
+        for (_, later) in speed_statements.iter().skip(1) {
+            scope
+                .silent
+                .extend(later.iter().map(|d| d.name.text.clone()));
+        }
+        scope.speeds = speed_definitions
+            .iter()
+            .map(|d| Symbol {
+                name: d.name.text.clone(),
+                span: d.name.span,
+                dimension: None,
+            })
+            .collect();
+
         // Every name, in text order.
         let mut names: Vec<(&Ident, SymbolKind)> = Vec::new();
         for (i, d) in coordinate_decls.iter().enumerate() {
             names.push((&d.name, SymbolKind::Coordinate(CoordinateId(i))));
+        }
+        for (i, d) in speed_definitions.iter().enumerate() {
+            names.push((&d.name, SymbolKind::Speed(SpeedId(i))));
         }
         for (i, d) in parameter_decls.iter().enumerate() {
             names.push((&d.name, SymbolKind::Parameter(ParameterId(i))));
@@ -290,61 +319,76 @@ impl<'t> Checker<'t, '_> {
             }
         }
 
-        let body_frame = match bodies.first() {
-            None => {
-                self.errors.push(
-                    Diagnostic::new(ErrorCode::NoBody, reference_name.span, "the model has no body")
-                        .with_label("a referential, but no body")
-                        .with_help("describe the moving body with `body FRAME { mass ..., center ..., inertia ... }`"),
-                );
-                None
-            }
-            Some((_, (frame, _))) => match scope.frame(frame) {
-                Ok(id) if id == Model::REFERENTIAL => {
-                    self.errors.push(
-                        Diagnostic::new(
-                            ErrorCode::BodyOnReferential,
-                            frame.span,
-                            "a body cannot be attached to the referential",
-                        )
-                        .with_label("the fixed frame")
-                        .with_help("attach the body to the last frame of its rotations"),
-                    );
-                    None
-                }
-                Ok(id) => Some(id),
-                Err(error) => {
-                    self.errors.extend(error);
-                    None
-                }
+        if body_statements.is_empty() {
+            self.errors.push(
+                Diagnostic::new(ErrorCode::NoBody, reference_name.span, "the model has no body")
+                    .with_label("a referential, but no body")
+                    .with_help("describe the moving body with `body FRAME { mass ..., center ..., inertia ... }` (or a point mass with `particle NAME mass m at P`)"),
+            );
+        }
+
+        // The speeds' definitions first: a speed's dimension is its
+        // definition's, and other statements use the speeds.
+        let mut speed_resolver = Resolver {
+            checker: ExprChecker {
+                scope: &scope,
+                errors: self.errors,
+                derivable: Derivable::Nothing,
+                in_speeds: false,
             },
         };
-        scope.body_frame = body_frame;
+        let speeds = speed_resolver.speeds(speed_definitions);
+        for (symbol, speed) in scope.speeds.iter_mut().zip(&speeds) {
+            symbol.dimension = speed.as_ref().and_then(|s| s.definition.dimension.clone());
+        }
+        if let Some((statement, definitions)) = speed_statements.first() {
+            let coordinates = scope.coordinates.len();
+            if definitions.len() != coordinates {
+                let plural =
+                    |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+                self.errors.push(
+                    Diagnostic::new(
+                        ErrorCode::SpeedCount,
+                        statement.span,
+                        format!(
+                            "{} for {}: a model has one speed per coordinate",
+                            plural(definitions.len(), "speed"),
+                            plural(coordinates, "coordinate")
+                        ),
+                    )
+                    .with_label(format!("{} here", plural(definitions.len(), "speed")))
+                    .with_help("define one speed per coordinate, or leave `speeds` out (the speeds are then the coordinates' rates)"),
+                );
+            }
+        }
 
         let mut resolver = Resolver {
             checker: ExprChecker {
                 scope: &scope,
                 errors: self.errors,
-                allow_derived: false,
+                derivable: Derivable::Nothing,
+                in_speeds: false,
             },
         };
         let frames = resolver.frames(&specs);
         let points = resolver.points(&point_decls, &point_order);
-        let body = bodies.first().and_then(|(statement, (frame, items))| {
-            resolver.body(
-                statement,
-                frame,
-                items,
-                body_frame?,
-                &point_decls,
-                &point_order,
-            )
-        });
+        let mut bodies = Vec::new();
+        for &(index, frame) in &registered {
+            let (statement, body) = &body_statements[index];
+            bodies.push(match (body, frame) {
+                (BodyStatement::Rigid(name, items), Some(frame)) => {
+                    resolver.body(statement, name, items, frame, &point_decls, &point_order)
+                }
+                _ => resolver.particle(statement),
+            });
+        }
         let mut joints = Vec::new();
         let mut gravities = Vec::new();
         let mut forces = Vec::new();
         let mut torques = Vec::new();
         let mut projections = Vec::new();
+        let mut isolations = Vec::new();
+        let mut methods = Vec::new();
         let mut approximations = Vec::new();
         let mut checks = Vec::new();
         let mut values = Vec::new();
@@ -352,7 +396,7 @@ impl<'t> Checker<'t, '_> {
         let mut value_names: HashMap<(String, u32), Span> = HashMap::new();
         let mut initial_names: HashMap<(String, u32), Span> = HashMap::new();
         for statement in &self.tree.statements {
-            resolver.checker.allow_derived = false;
+            resolver.checker.derivable = Derivable::Nothing;
             match &statement.kind {
                 StatementKind::Joint { .. } => joints.extend(resolver.joint(statement)),
                 StatementKind::Gravity { .. } => {
@@ -362,6 +406,12 @@ impl<'t> Checker<'t, '_> {
                 StatementKind::Torque { .. } => torques.extend(resolver.torque(statement)),
                 StatementKind::Equations { .. } => {
                     projections.push((statement, resolver.projections(statement)))
+                }
+                StatementKind::EquationsOf { .. } => {
+                    isolations.extend(resolver.isolation(statement))
+                }
+                StatementKind::Method { method, name_span } => {
+                    methods.push((statement, (*method, *name_span)))
                 }
                 StatementKind::Approximate { .. } => {
                     approximations.extend(resolver.approximation(statement))
@@ -384,8 +434,13 @@ impl<'t> Checker<'t, '_> {
                 _ => {}
             }
         }
-        self.once(&gravities, "gravity");
-        self.once(&projections, "equations");
+        self.once(&gravities, "gravity", None);
+        self.once(
+            &projections,
+            "equations",
+            Some("a model has at most one `equations moment at ...` statement (`equations of ...` may be repeated)"),
+        );
+        self.once(&methods, "method", None);
         if !self.errors.is_empty() {
             return None;
         }
@@ -406,17 +461,116 @@ impl<'t> Checker<'t, '_> {
             parameters,
             unknowns,
             points: points?,
-            body: body?,
+            bodies: bodies.into_iter().collect::<Option<Vec<_>>>()?,
             joints,
             gravity: gravities.into_iter().next().and_then(|(_, g)| g),
             forces,
             torques,
+            speeds: speeds.into_iter().collect::<Option<Vec<_>>>()?,
             equations: projections.into_iter().next().and_then(|(_, p)| p),
+            isolations,
+            method: methods.first().map(|(_, m)| *m),
             approximations,
             checks,
             values,
             initial,
         })
+    }
+
+    /// Enters every body and particle into the scope, in the order of the
+    /// file, and reports a body on the referential, a second body on a
+    /// frame, and a particle named like a frame or another particle. Returns
+    /// the statements registered (index into `statements`, and the rigid
+    /// body's frame), in id order.
+    fn register_bodies(
+        &mut self,
+        statements: &[(&'t Statement, BodyStatement<'t>)],
+        scope: &mut Scope,
+    ) -> Vec<(usize, Option<FrameId>)> {
+        let mut registered = Vec::new();
+        let mut headers: HashMap<FrameId, Span> = HashMap::new();
+        let mut particles: HashMap<&str, Span> = HashMap::new();
+        for (index, (statement, body)) in statements.iter().enumerate() {
+            let (name, frame) = match body {
+                BodyStatement::Rigid(frame, _) => {
+                    let header = Span::new(statement.span.start, frame.span.end);
+                    match scope.frame(frame) {
+                        Ok(id) if id == Model::REFERENTIAL => {
+                            self.errors.push(
+                                Diagnostic::new(
+                                    ErrorCode::BodyOnReferential,
+                                    frame.span,
+                                    "a body cannot be attached to the referential",
+                                )
+                                .with_label("the fixed frame")
+                                .with_help("attach the body to the last frame of its rotations"),
+                            );
+                            scope.broken_bodies.insert(frame.text.clone());
+                            continue;
+                        }
+                        Ok(id) => {
+                            if let Some(first) = headers.get(&id) {
+                                self.errors.push(
+                                    Diagnostic::new(
+                                        ErrorCode::SecondBodyOnFrame,
+                                        header,
+                                        format!("a second body on frame `{}`", frame.text),
+                                    )
+                                    .with_label("second body on this frame")
+                                    .with_related(*first, "the body of this frame")
+                                    .with_help("each body has its own frame: parts rigidly attached to each other form one body; a body turning relative to another needs a frame of its own"),
+                                );
+                                continue;
+                            }
+                            headers.insert(id, header);
+                            (frame, Some(id))
+                        }
+                        Err(error) => {
+                            self.errors.extend(error);
+                            scope.broken_bodies.insert(frame.text.clone());
+                            continue;
+                        }
+                    }
+                }
+                BodyStatement::Particle(name) => {
+                    let clash = if let Some(first) = particles.get(name.text.as_str()) {
+                        Some((
+                            format!("the particle `{}` is declared twice", name.text),
+                            *first,
+                            "first declared here",
+                            "give each particle its own name",
+                        ))
+                    } else if let Some(frame) = scope.tree.frame(&name.text) {
+                        Some((
+                            format!("`{}` is already the name of a frame", name.text),
+                            scope.tree.frames[frame.0].span,
+                            "the frame",
+                            "give the particle a name of its own: bodies are named by their frames, so frames and particles share one namespace",
+                        ))
+                    } else {
+                        None
+                    };
+                    if let Some((message, first, related, help)) = clash {
+                        self.errors.push(
+                            Diagnostic::new(ErrorCode::DuplicateBody, name.span, message)
+                                .with_label("this name is taken")
+                                .with_related(first, related)
+                                .with_help(help),
+                        );
+                        continue;
+                    }
+                    particles.insert(name.text.as_str(), name.span);
+                    (name, None)
+                }
+            };
+            let id = BodyId(registered.len());
+            scope.bodies.insert(name.text.clone(), (id, frame));
+            if let Some(frame) = frame {
+                scope.frame_bodies.insert(frame, id);
+            }
+            registered.push((index, frame));
+        }
+        registered
     }
 
     /// Symbols with their dimensions; reports unknown units and, when the

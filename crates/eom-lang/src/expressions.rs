@@ -45,11 +45,24 @@ pub(crate) struct Slot<'s> {
     pub(crate) dimension: Option<Dimension>,
 }
 
+/// Which derived quantities an expression may use where it stands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Derivable {
+    /// None (positions, mass data, angles, axes, reactions).
+    Nothing,
+    /// `omega`, `v` and `r` (loads and `speeds`).
+    Kinematic,
+    /// Every one (`approximate` and `check`).
+    Everything,
+}
+
 /// Checks expressions against a scope, collecting errors.
 pub(crate) struct ExprChecker<'a> {
     pub(crate) scope: &'a Scope,
     pub(crate) errors: &'a mut Vec<Diagnostic>,
-    pub(crate) allow_derived: bool,
+    pub(crate) derivable: Derivable,
+    /// Whether the expression defines a speed (then no speed may be used).
+    pub(crate) in_speeds: bool,
 }
 
 impl ExprChecker<'_> {
@@ -125,7 +138,25 @@ impl ExprChecker<'_> {
                 Some(self.typed(Node::Number(value.clone()), span, ty, dimension))
             }
             ExprKind::Variable(variable) => self.variable(variable),
-            ExprKind::Call { function, args } => self.call(function, args, span),
+            ExprKind::Call {
+                function,
+                point,
+                args,
+            } => self.call(function, point.as_deref(), args, span),
+            ExprKind::All => {
+                self.errors.push(
+                    Diagnostic::new(
+                        ErrorCode::WrongKind,
+                        span,
+                        "`all` names every body, and has no value in an expression",
+                    )
+                    .with_label("a set of bodies")
+                    .with_help(
+                        "`all` is an argument of `T`, `V`, `p`, `H` and `D`: `T(all)`, `H(O; all)`",
+                    ),
+                );
+                None
+            }
             ExprKind::Negate(inner) => {
                 let inner = self.expr(inner)?;
                 let dimension = inner.expr.dimension.clone();
@@ -172,9 +203,9 @@ impl ExprChecker<'_> {
                 Diagnostic::new(
                     ErrorCode::PrimeNotCoordinate,
                     span,
-                    format!("`{}` is {what}: only coordinates have time derivatives written with primes", variable.name),
+                    format!("`{}` is {what}: only coordinates and speeds have time derivatives written with primes", variable.name),
                 )
-                .with_label("not a coordinate")
+                .with_label("not a coordinate or a speed")
                 .with_help("derivatives of other quantities are derived by the engine, not written"),
             );
             None
@@ -222,6 +253,38 @@ impl ExprChecker<'_> {
                     ));
                 }
                 let node = Node::Coordinate {
+                    id,
+                    derivative: variable.primes,
+                };
+                Some(self.typed(node, span, Ty::Scalar, dimension))
+            }
+            Some(SymbolKind::Speed(id)) => {
+                if self.in_speeds {
+                    self.errors.push(
+                        Diagnostic::new(
+                            ErrorCode::SpeedInSpeeds,
+                            span,
+                            format!("the speed `{}` is used to define the speeds", variable.name),
+                        )
+                        .with_label("a speed")
+                        .with_help("define each speed from the coordinates and their rates (`w1 = dot(omega(1), x1)`, `u = x'`)"),
+                    );
+                    return None;
+                }
+                if variable.initial {
+                    self.errors.push(
+                        Diagnostic::new(
+                            ErrorCode::UnknownName,
+                            span,
+                            format!("`{}` is a speed: only coordinates have initial values `q_0` and `q'_0`", variable.name),
+                        )
+                        .with_label("no such initial value"),
+                    );
+                    return None;
+                }
+                let dimension =
+                    units(&self.scope.speeds[id.0].dimension).map(|d| d.per_time(variable.primes));
+                let node = Node::Speed {
                     id,
                     derivative: variable.primes,
                 };

@@ -21,16 +21,22 @@ const STATEMENT_KEYWORDS: &[&str] = &[
     "frame",
     "point",
     "body",
+    "particle",
     "joint",
     "gravity",
     "force",
     "torque",
+    "speeds",
     "equations",
+    "method",
     "approximate",
     "check",
     "values",
     "initial",
 ];
+
+/// Keywords reserved for statements the language does not have yet.
+const FUTURE_STATEMENTS: &[&str] = &["constraint", "rolling", "dependent", "linearize"];
 
 /// Every keyword of the language (they cannot be names).
 pub const KEYWORDS: &[&str] = &[
@@ -69,12 +75,24 @@ pub const KEYWORDS: &[&str] = &[
     "equation",
     "values",
     "initial",
+    "particle",
+    "revolute",
+    "prismatic",
+    "speeds",
+    "of",
+    "resultant",
+    "method",
+    "constraint",
+    "rolling",
+    "dependent",
+    "linearize",
+    "all",
 ];
 
 /// Functions and derived quantities, for the "no space before `(`" hint.
 const CALLABLE: &[&str] = &[
-    "sin", "cos", "tan", "sqrt", "dot", "cross", "omega", "alpha", "v", "a", "H", "D", "p", "T",
-    "V",
+    "sin", "cos", "tan", "sqrt", "dot", "cross", "omega", "alpha", "v", "a", "r", "H", "D", "p",
+    "T", "V",
 ];
 
 fn is_statement_keyword(rule: Rule) -> bool {
@@ -88,10 +106,13 @@ fn is_statement_keyword(rule: Rule) -> bool {
             | Rule::kw_frame
             | Rule::kw_point
             | Rule::kw_body
+            | Rule::kw_particle
             | Rule::kw_joint
             | Rule::kw_gravity
             | Rule::kw_force
             | Rule::kw_torque
+            | Rule::kw_speeds
+            | Rule::kw_method
             | Rule::kw_equations
             | Rule::kw_approximate
             | Rule::kw_check
@@ -134,6 +155,24 @@ fn describe(rule: Rule) -> String {
         Rule::mass_item => "`mass`",
         Rule::center_item => "`center`",
         Rule::inertia_item => "`inertia`",
+        Rule::joint_at => "`at`",
+        Rule::joint_reaction => "`reaction`",
+        Rule::joint_moment => "`moment`",
+        Rule::spherical_joint => "`spherical`",
+        Rule::revolute_joint => "`revolute`",
+        Rule::prismatic_joint => "`prismatic`",
+        Rule::fixed_joint => "`fixed`",
+        Rule::speed => "`NAME = EXPR`",
+        Rule::body_list => "a body name or `all`",
+        // An argument of a call: `all` or an expression.
+        Rule::all_bodies => "an expression",
+        Rule::isolation_moment => "`moment`",
+        Rule::isolation_resultant => "`resultant`",
+        Rule::method_name
+        | Rule::method_kane
+        | Rule::method_lagrange
+        | Rule::method_newton_euler => "`kane`, `lagrange` or `newton-euler`",
+        Rule::semicolon => "`;`",
         Rule::lparen => "`(`",
         Rule::rparen => "`)`",
         Rule::lbracket => "`[`",
@@ -306,6 +345,10 @@ pub(crate) fn syntax_error(text: &str, error: pest::error::Error<Rule>) -> Diagn
                 ))
             };
         }
+    } else if wants_statement && FUTURE_STATEMENTS.contains(&word) {
+        diagnostic = diagnostic.with_help(format!(
+            "`{word}` is reserved for a statement the language does not have yet"
+        ));
     } else if wants_statement && !word.is_empty() {
         let help = match closest_name(word, STATEMENT_KEYWORDS.iter().copied()) {
             Some(keyword) => format!("did you mean `{keyword}`?"),

@@ -32,6 +32,10 @@ ids! {
     UnknownId;
     /// Index into [`Model::points`].
     PointId;
+    /// Index into [`Model::bodies`].
+    BodyId;
+    /// Index into [`Model::speeds`].
+    SpeedId;
 }
 
 /// A checked model.
@@ -55,8 +59,8 @@ pub struct Model {
     pub unknowns: Vec<Symbol>,
     /// Points, each after the point it is measured from.
     pub points: Vec<Point>,
-    /// The body.
-    pub body: Body,
+    /// The bodies and particles, in the order of the file.
+    pub bodies: Vec<Body>,
     /// Joints.
     pub joints: Vec<Joint>,
     /// The uniform gravity field.
@@ -65,8 +69,17 @@ pub struct Model {
     pub forces: Vec<Force>,
     /// Applied torques.
     pub torques: Vec<Torque>,
-    /// The requested projections of the moment equation, if given.
+    /// The chosen generalized speeds (`speeds`), empty without the
+    /// statement.
+    pub speeds: Vec<Speed>,
+    /// The requested projections of the moment equation, if given
+    /// (`equations moment at ...`).
     pub equations: Option<Projections>,
+    /// The isolations (`equations of B1, ... moment at|resultant ...`), in
+    /// file order.
+    pub isolations: Vec<Isolation>,
+    /// `method ...`, with where its name is written.
+    pub method: Option<(Method, Span)>,
     /// `approximate` statements, in file order.
     pub approximations: Vec<Approximation>,
     /// `check` statements, in file order.
@@ -113,6 +126,24 @@ impl Model {
             .iter()
             .position(|p| p.name == name)
             .map(ParameterId)
+    }
+
+    /// The body or particle named `name`.
+    pub fn body(&self, name: &str) -> Option<BodyId> {
+        self.bodies.iter().position(|b| b.name == name).map(BodyId)
+    }
+
+    /// The body attached to `frame`.
+    pub fn body_on(&self, frame: FrameId) -> Option<BodyId> {
+        self.bodies
+            .iter()
+            .position(|b| b.frame == Some(frame))
+            .map(BodyId)
+    }
+
+    /// The speed named `name`.
+    pub fn speed(&self, name: &str) -> Option<SpeedId> {
+        self.speeds.iter().position(|s| s.name == name).map(SpeedId)
     }
 
     /// The unknown named `name`.
@@ -215,19 +246,22 @@ pub enum PointPlacement {
     },
 }
 
-/// The body and its mass data.
+/// A rigid body (`body FRAME { ... }`) or a particle (`particle NAME mass
+/// EXPR at POINT`), and its mass data.
 #[derive(Clone, Debug)]
 pub struct Body {
-    /// The frame it is attached to.
-    pub frame: FrameId,
-    /// `body FRAME`.
-    pub span: Span,
+    /// Its name: the frame's for a rigid body, the particle's own.
+    pub name: String,
+    /// The frame it is attached to; `None` for a particle.
+    pub frame: Option<FrameId>,
     /// Its mass.
     pub mass: Expr,
-    /// Its mass center.
+    /// Its mass center (a particle's point).
     pub center: PointId,
-    /// Its inertia.
-    pub inertia: Inertia,
+    /// Its inertia; `None` for a particle.
+    pub inertia: Option<Inertia>,
+    /// `body FRAME`, or the whole `particle` statement.
+    pub span: Span,
 }
 
 /// `inertia at POINT in FRAME = ...`.
@@ -246,11 +280,26 @@ pub struct Inertia {
     pub span: Span,
 }
 
-/// The kinds of joint.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The kinds of joint. Whether the frames and points allow the joint is
+/// the derivation's check, not the language's.
+#[derive(Clone, Debug)]
 pub enum JointKind {
-    /// A frictionless ball joint: a reaction force, no reaction moment.
+    /// A frictionless ball joint: the point of both frames has one velocity.
     Spherical,
+    /// A hinge: as spherical, and the frames turn relative to each other
+    /// about `axis` only.
+    Revolute {
+        /// The hinge's axis (a dimensionless vector).
+        axis: Expr,
+    },
+    /// A slider: the frames do not turn relative to each other, and the
+    /// second moves relative to the first along `axis` only.
+    Prismatic {
+        /// The sliding direction (a dimensionless vector).
+        axis: Expr,
+    },
+    /// A weld: the frames do not move relative to each other.
+    Fixed,
 }
 
 /// A joint.
@@ -258,14 +307,19 @@ pub enum JointKind {
 pub struct Joint {
     /// Which joint.
     pub kind: JointKind,
-    /// Where it is.
-    pub point: PointId,
+    /// Where it is (`at POINT`; optional for a prismatic joint only).
+    pub point: Option<PointId>,
     /// The frame that exerts the reaction.
     pub from: FrameId,
     /// The frame of the body it acts on.
     pub to: FrameId,
-    /// The force `from` exerts on the body at `point` (a force).
-    pub reaction: Expr,
+    /// The force `from` exerts on the body of `to` at `point` (a force),
+    /// written with the unknowns; `None` for an ideal joint whose reaction
+    /// is not asked for.
+    pub reaction: Option<Expr>,
+    /// The reaction moment about `point` (a torque), written with the
+    /// unknowns.
+    pub moment: Option<Expr>,
     /// The statement.
     pub span: Span,
 }
@@ -316,6 +370,69 @@ pub struct Projections {
     pub axes: Vec<Expr>,
     /// The statement.
     pub span: Span,
+}
+
+/// `u = EXPR` in `speeds`: a generalized speed.
+#[derive(Clone, Debug)]
+pub struct Speed {
+    /// Its name.
+    pub name: String,
+    /// Its definition, in the coordinates and their rates (its dimension is
+    /// the speed's).
+    pub definition: Expr,
+    /// The whole `u = EXPR`.
+    pub span: Span,
+}
+
+/// `equations of B1, B2, ... moment at P on ...` or `... resultant on ...`:
+/// Newton–Euler equations of an isolated set of bodies.
+#[derive(Clone, Debug)]
+pub struct Isolation {
+    /// The bodies isolated (`all` is every body, in order).
+    pub bodies: Vec<BodyId>,
+    /// Which equation, projected on which axes.
+    pub kind: IsolationKind,
+    /// The statement.
+    pub span: Span,
+}
+
+/// The two equations of an isolation.
+#[derive(Clone, Debug)]
+pub enum IsolationKind {
+    /// The moment equation about `point`.
+    Moment {
+        /// The moment point.
+        point: PointId,
+        /// The vectors to project on (dimensionless).
+        axes: Vec<Expr>,
+    },
+    /// The resultant (force) equation.
+    Resultant {
+        /// The vectors to project on (dimensionless).
+        axes: Vec<Expr>,
+    },
+}
+
+/// How to form the equations when no `equations` statement says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// `method kane`.
+    Kane,
+    /// `method lagrange`.
+    Lagrange,
+    /// `method newton-euler`.
+    NewtonEuler,
+}
+
+impl Method {
+    /// The word after `method`.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Method::Kane => "kane",
+            Method::Lagrange => "lagrange",
+            Method::NewtonEuler => "newton-euler",
+        }
+    }
 }
 
 /// `approximate QUANTITY = EXPR`.
@@ -434,6 +551,13 @@ pub enum Node {
         /// 0 or 1.
         derivative: u32,
     },
+    /// A speed's `derivative`-th time derivative (`w1'` is 1).
+    Speed {
+        /// The speed.
+        id: SpeedId,
+        /// How many primes.
+        derivative: u32,
+    },
     /// A parameter.
     Parameter(ParameterId),
     /// An unknown.
@@ -454,7 +578,8 @@ pub enum Node {
     Power(Box<Expr>, BigRational),
     /// `sin cos tan sqrt dot cross`.
     Function(Function, Vec<Expr>),
-    /// A derived quantity (only in `approximate` and `check`).
+    /// A derived quantity (in `approximate` and `check`; `omega`, `v` and
+    /// `r` also in loads and `speeds`).
     Derived(Derived),
 }
 
@@ -476,24 +601,37 @@ pub enum Function {
 }
 
 /// The derived quantities, all relative to the referential.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Derived {
     /// `omega(F)`: angular velocity of a frame.
     AngularVelocity(FrameId),
     /// `alpha(F)`: angular acceleration of a frame.
     AngularAcceleration(FrameId),
-    /// `v(P)`: velocity of a point.
-    Velocity(PointId),
+    /// `v(P)`: velocity of a point; `v(P, B)`: velocity of the point of
+    /// body B that coincides with P.
+    Velocity(PointId, Option<BodyId>),
     /// `a(P)`: acceleration of a point.
     Acceleration(PointId),
-    /// `H(P)`: angular momentum about a point.
-    AngularMomentum(PointId),
-    /// `D(P)`: dynamic moment about a point.
-    DynamicMoment(PointId),
-    /// `p(B)`: linear momentum of the body of frame B.
-    LinearMomentum(FrameId),
-    /// `T(B)`: kinetic energy of the body of frame B.
-    KineticEnergy(FrameId),
-    /// `V(B)`: potential energy of the body of frame B.
-    PotentialEnergy(FrameId),
+    /// `r(P, Q)`: the position of the first point from the second.
+    Position(PointId, PointId),
+    /// `H(P)`, `H(P; B1, ...)`: angular momentum about a point (`H(P)` is
+    /// that of every body).
+    AngularMomentum(PointId, BodySet),
+    /// `D(P)`, `D(P; B1, ...)`: dynamic moment about a point.
+    DynamicMoment(PointId, BodySet),
+    /// `p(B1, ...)`: linear momentum.
+    LinearMomentum(BodySet),
+    /// `T(B1, ...)`: kinetic energy.
+    KineticEnergy(BodySet),
+    /// `V(B1, ...)`: potential energy.
+    PotentialEnergy(BodySet),
+}
+
+/// The bodies a derived quantity is of.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum BodySet {
+    /// `all`, or no set given (`H(O)`): every body and particle.
+    All,
+    /// The bodies listed, in the order written (each once).
+    Some(Vec<BodyId>),
 }

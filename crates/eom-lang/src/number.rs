@@ -141,7 +141,7 @@ pub fn fold(expr: &Expr) -> Option<BigRational> {
             }
             small(num_traits::Pow::pow(&base, power))
         }
-        ExprKind::Variable(_) | ExprKind::Call { .. } => None,
+        ExprKind::Variable(_) | ExprKind::Call { .. } | ExprKind::All => None,
     }
 }
 

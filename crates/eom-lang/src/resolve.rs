@@ -1,5 +1,6 @@
 //! Resolution of each statement against the scope: frames' angles, points,
-//! joints, loads, projections, approximations, checks, values.
+//! particles, joints, loads, speeds, projections and isolations,
+//! approximations, checks, values.
 //!
 //! Each function checks one statement's names and expressions against the
 //! slot they fill, reports what is wrong, and returns the model's part when
@@ -7,13 +8,17 @@
 
 use std::collections::HashMap;
 
+use crate::calls::listed_twice;
 use crate::diagnostic::{Diagnostic, ErrorCode};
-use crate::expressions::{set_kind, ExprChecker, Slot, Ty};
+use crate::expressions::{set_kind, Derivable, ExprChecker, Slot, Ty};
 use crate::model::*;
 use crate::rotations::FrameSpec;
 use crate::scope::SymbolKind;
 use crate::source::Span;
-use crate::syntax::{Assignment, Ident, Position, Statement, StatementKind};
+use crate::syntax::{
+    Assignment, BodyReference, Ident, JointForm, Position, SpeedDefinition, Statement,
+    StatementKind,
+};
 use crate::units::Dimension;
 
 /// A point as declared, before its id is known.
@@ -141,15 +146,17 @@ impl Resolver<'_> {
 
     pub(crate) fn joint(&mut self, statement: &Statement) -> Option<Joint> {
         let StatementKind::Joint {
+            form,
             point,
             from,
             to,
             reaction,
+            moment,
         } = &statement.kind
         else {
             return None;
         };
-        let point = self.point(point);
+        let point = point.as_ref().map(|p| self.point(p));
         let from_id = self.frame(from);
         let to_id = self.frame(to);
         if from_id.is_some() && from_id == to_id {
@@ -167,14 +174,163 @@ impl Resolver<'_> {
             );
             return None;
         }
-        let slot = dimension_slot("the reaction", ValueKind::Vector, Dimension::force());
-        let reaction = self.checker.slot(reaction, &slot);
+        let axis_slot = dimension_slot(
+            "the axis of a joint",
+            ValueKind::Vector,
+            Dimension::dimensionless(),
+        );
+        let kind = match form {
+            JointForm::Spherical => Some(JointKind::Spherical),
+            JointForm::Revolute(axis) => self
+                .checker
+                .slot(axis, &axis_slot)
+                .map(|axis| JointKind::Revolute { axis }),
+            JointForm::Prismatic(axis) => self
+                .checker
+                .slot(axis, &axis_slot)
+                .map(|axis| JointKind::Prismatic { axis }),
+            JointForm::Fixed => Some(JointKind::Fixed),
+        };
+        let reaction = match reaction {
+            Some(r) => {
+                let slot = dimension_slot("the reaction", ValueKind::Vector, Dimension::force());
+                Some(self.checker.slot(r, &slot))
+            }
+            None => None,
+        };
+        let moment = match moment {
+            Some(m) => {
+                let slot = dimension_slot(
+                    "the reaction moment",
+                    ValueKind::Vector,
+                    Dimension::torque(),
+                );
+                Some(self.checker.slot(m, &slot))
+            }
+            None => None,
+        };
         Some(Joint {
-            kind: JointKind::Spherical,
-            point: point?,
+            kind: kind?,
+            point: point.map(|p| p.ok_or(())).transpose().ok()?,
             from: from_id?,
             to: to_id?,
-            reaction: reaction?,
+            reaction: reaction.map(|r| r.ok_or(())).transpose().ok()?,
+            moment: moment.map(|m| m.ok_or(())).transpose().ok()?,
+            span: statement.span,
+        })
+    }
+
+    /// `particle NAME mass EXPR at POINT`: a body without frame or inertia.
+    pub(crate) fn particle(&mut self, statement: &Statement) -> Option<Body> {
+        let StatementKind::Particle { name, mass, point } = &statement.kind else {
+            return None;
+        };
+        let slot = dimension_slot("the mass", ValueKind::Scalar, Dimension::mass());
+        let mass = self.checker.slot(mass, &slot);
+        let point = self.point(point);
+        Some(Body {
+            name: name.text.clone(),
+            frame: None,
+            mass: mass?,
+            center: point?,
+            inertia: None,
+            span: statement.span,
+        })
+    }
+
+    /// The definitions of `speeds`, each `None` when it failed a check.
+    pub(crate) fn speeds(&mut self, definitions: &[SpeedDefinition]) -> Vec<Option<Speed>> {
+        self.checker.derivable = Derivable::Kinematic;
+        self.checker.in_speeds = true;
+        let slot = Slot {
+            what: "a speed",
+            kind: ValueKind::Scalar,
+            dimension: None,
+        };
+        let speeds = definitions
+            .iter()
+            .map(|d| {
+                let definition = self.checker.slot(&d.definition, &slot)?;
+                Some(Speed {
+                    name: d.name.text.clone(),
+                    definition,
+                    span: d.span,
+                })
+            })
+            .collect();
+        self.checker.in_speeds = false;
+        self.checker.derivable = Derivable::Nothing;
+        speeds
+    }
+
+    /// `equations of B1, ... moment at P on ...` / `... resultant on ...`.
+    pub(crate) fn isolation(&mut self, statement: &Statement) -> Option<Isolation> {
+        let StatementKind::EquationsOf {
+            bodies,
+            point,
+            axes,
+        } = &statement.kind
+        else {
+            return None;
+        };
+        let mut ids = Vec::new();
+        let mut seen: HashMap<BodyId, Span> = HashMap::new();
+        let mut ok = true;
+        for body in bodies {
+            match body {
+                BodyReference::All(_) if bodies.len() == 1 => {
+                    let count = self.checker.scope.bodies.len();
+                    ids.extend((0..count).map(BodyId));
+                }
+                BodyReference::All(span) => {
+                    self.errors().push(
+                        Diagnostic::new(
+                            ErrorCode::WrongKind,
+                            *span,
+                            "`all` is every body: it stands alone in a set of bodies",
+                        )
+                        .with_label("`all` among other bodies")
+                        .with_help("write `equations of all ...`, or list the bodies"),
+                    );
+                    ok = false;
+                }
+                BodyReference::Named(name) => {
+                    let lookup = self.checker.scope.body(name);
+                    match self.checker.report(lookup) {
+                        Some(id) => match seen.get(&id) {
+                            Some(first) => {
+                                let error = listed_twice(name.span, *first);
+                                self.errors().push(error);
+                                ok = false;
+                            }
+                            None => {
+                                seen.insert(id, name.span);
+                                ids.push(id);
+                            }
+                        },
+                        None => ok = false,
+                    }
+                }
+            }
+        }
+        let point = point.as_ref().map(|p| self.point(p));
+        let slot = dimension_slot(
+            "a projection axis",
+            ValueKind::Vector,
+            Dimension::dimensionless(),
+        );
+        let axes: Vec<Option<Expr>> = axes.iter().map(|a| self.checker.slot(a, &slot)).collect();
+        let axes = axes.into_iter().collect::<Option<Vec<_>>>()?;
+        let kind = match point {
+            Some(point) => IsolationKind::Moment {
+                point: point?,
+                axes,
+            },
+            None => IsolationKind::Resultant { axes },
+        };
+        ok.then_some(Isolation {
+            bodies: ids,
+            kind,
             span: statement.span,
         })
     }
@@ -220,10 +376,12 @@ impl Resolver<'_> {
             return None;
         };
         let point = self.point(point);
+        self.checker.derivable = Derivable::Kinematic;
         let vector = self.checker.slot(
             vector,
             &dimension_slot("a force", ValueKind::Vector, Dimension::force()),
         );
+        self.checker.derivable = Derivable::Nothing;
         Some(Force {
             name: name.text.clone(),
             point: point?,
@@ -241,25 +399,42 @@ impl Resolver<'_> {
         else {
             return None;
         };
+        let scope = self.checker.scope;
+        if let Some((_, None)) = scope.bodies.get(&frame.text) {
+            if scope.tree.frame(&frame.text).is_none() {
+                self.errors().push(
+                    Diagnostic::new(
+                        ErrorCode::WrongKind,
+                        frame.span,
+                        format!("`{}` is a particle, which has no frame", frame.text),
+                    )
+                    .with_label("a particle")
+                    .with_help("a torque acts on a rigid body: name the frame of `body FRAME { ... }`; on a particle, apply a `force`"),
+                );
+                return None;
+            }
+        }
         let frame_id = self.frame(frame);
-        if let (Some(id), Some(body)) = (frame_id, self.checker.scope.body_frame) {
-            if id != body {
+        if let Some(id) = frame_id {
+            if !scope.frame_bodies.is_empty() && !scope.frame_bodies.contains_key(&id) {
                 self.errors().push(
                     Diagnostic::new(
                         ErrorCode::WrongKind,
                         frame.span,
                         format!("frame `{}` carries no body", frame.text),
                     )
-                    .with_label("not the body's frame")
-                    .with_help("a torque acts on the body: name the frame of `body FRAME { ... }`"),
+                    .with_label("not a body's frame")
+                    .with_help("a torque acts on a body: name the frame of a `body FRAME { ... }`"),
                 );
                 return None;
             }
         }
+        self.checker.derivable = Derivable::Kinematic;
         let vector = self.checker.slot(
             vector,
             &dimension_slot("a torque", ValueKind::Vector, Dimension::torque()),
         );
+        self.checker.derivable = Derivable::Nothing;
         Some(Torque {
             name: name.text.clone(),
             frame: frame_id?,
@@ -290,9 +465,9 @@ impl Resolver<'_> {
         let StatementKind::Approximate { quantity, value } = &statement.kind else {
             return None;
         };
-        self.checker.allow_derived = true;
+        self.checker.derivable = Derivable::Everything;
         let quantity_typed = self.checker.expr(quantity)?;
-        let Node::Derived(derived) = quantity_typed.expr.node else {
+        let Node::Derived(derived) = &quantity_typed.expr.node else {
             self.errors().push(
                 Diagnostic::new(
                     ErrorCode::NotAQuantity,
@@ -311,7 +486,7 @@ impl Resolver<'_> {
         };
         let value = self.checker.slot(value, &slot)?;
         Some(Approximation {
-            quantity: derived,
+            quantity: derived.clone(),
             quantity_expr: quantity_typed.expr,
             value,
             span: statement.span,
@@ -319,7 +494,7 @@ impl Resolver<'_> {
     }
 
     pub(crate) fn check(&mut self, statement: &Statement, text: &str) -> Option<Check> {
-        self.checker.allow_derived = true;
+        self.checker.derivable = Derivable::Everything;
         let kind = match &statement.kind {
             StatementKind::CheckIntegral { integral } => {
                 let slot = Slot {

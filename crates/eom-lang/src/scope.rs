@@ -1,7 +1,8 @@
 //! The names a model declares, and where each was declared.
 //!
-//! Two namespaces: frames (and the bodies named by them), and everything
-//! else (unit vectors, coordinates, parameters, unknowns, points, loads).
+//! Two namespaces: frames and bodies (a rigid body is named by its frame, a
+//! particle by a name that no frame has), and everything else (unit
+//! vectors, coordinates, speeds, parameters, unknowns, points, loads).
 //! Names are entered in text order so that "declared twice" always points at
 //! the later declaration.
 
@@ -9,7 +10,10 @@ use std::cell::Cell;
 use std::collections::{HashMap, HashSet};
 
 use crate::diagnostic::{closest_name, Diagnostic, ErrorCode};
-use crate::model::{CoordinateId, FrameId, ParameterId, PointId, Symbol, UnitVectorId, UnknownId};
+use crate::model::{
+    BodyId, CoordinateId, FrameId, Model, ParameterId, PointId, SpeedId, Symbol, UnitVectorId,
+    UnknownId,
+};
 use crate::rotations::FrameTree;
 use crate::source::Span;
 use crate::syntax::Ident;
@@ -18,6 +22,7 @@ use crate::syntax::Ident;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum SymbolKind {
     Coordinate(CoordinateId),
+    Speed(SpeedId),
     Parameter(ParameterId),
     Unknown(UnknownId),
     UnitVector(UnitVectorId),
@@ -31,6 +36,7 @@ impl SymbolKind {
     pub(crate) fn describe(self) -> &'static str {
         match self {
             SymbolKind::Coordinate(_) => "a coordinate",
+            SymbolKind::Speed(_) => "a speed",
             SymbolKind::Parameter(_) => "a parameter",
             SymbolKind::Unknown(_) => "an unknown",
             SymbolKind::UnitVector(_) => "a unit vector",
@@ -59,8 +65,15 @@ pub(crate) struct Scope {
     pub(crate) coordinates: Vec<Symbol>,
     pub(crate) parameters: Vec<Symbol>,
     pub(crate) unknowns: Vec<Symbol>,
+    /// Each speed's name, and its dimension (its definition's), once known.
+    pub(crate) speeds: Vec<Symbol>,
     pub(crate) units_given: bool,
-    pub(crate) body_frame: Option<FrameId>,
+    /// Bodies and particles by name, with the frame of a rigid body.
+    pub(crate) bodies: HashMap<String, (BodyId, Option<FrameId>)>,
+    /// The body attached to each frame that carries one.
+    pub(crate) frame_bodies: HashMap<FrameId, BodyId>,
+    /// Body names whose declaration failed a check (lookups stay silent).
+    pub(crate) broken_bodies: HashSet<String>,
     /// Hints left to compute (see [`crate::diagnostic::SUGGESTION_BUDGET`]).
     pub(crate) suggestions: Cell<usize>,
 }
@@ -145,6 +158,50 @@ impl Scope {
             diagnostic.code = ErrorCode::WrongKind;
             diagnostic.message = format!("`{}` is {}, not a frame", name.text, kind.describe());
             diagnostic.label = "a frame is expected here".to_string();
+        }
+        Err(Some(diagnostic))
+    }
+
+    /// The body or particle named `name`; `Err(None)` when it is silently
+    /// broken.
+    pub(crate) fn body(&self, name: &Ident) -> Result<BodyId, Option<Diagnostic>> {
+        if let Some((id, _)) = self.bodies.get(&name.text) {
+            return Ok(*id);
+        }
+        if self.broken_bodies.contains(&name.text) || self.tree.broken.contains(&name.text) {
+            return Err(None);
+        }
+        if let Some(frame) = self.tree.frame(&name.text) {
+            let diagnostic = if frame == Model::REFERENTIAL {
+                Diagnostic::new(ErrorCode::WrongKind, name.span, format!("`{}` is the referential, not a body", name.text))
+                    .with_label("not a body")
+                    .with_help("the referential's points are at rest; name a body by its frame, as in `body 1 { ... }`")
+            } else {
+                Diagnostic::new(
+                    ErrorCode::WrongKind,
+                    name.span,
+                    format!("frame `{}` carries no body", name.text),
+                )
+                .with_label("not a body")
+                .with_help("a body is named by the frame it is attached to, as in `body 1 { ... }`")
+            };
+            return Err(Some(diagnostic));
+        }
+        let mut diagnostic = Diagnostic::new(
+            ErrorCode::UnknownName,
+            name.span,
+            format!("unknown body `{}`", name.text),
+        )
+        .with_label("no body or particle has this name")
+        .with_optional_help(self.suggest(&name.text, self.bodies.keys().map(String::as_str)));
+        if let Some((kind, _)) = self.symbols.get(&name.text) {
+            diagnostic.code = ErrorCode::WrongKind;
+            diagnostic.message = format!("`{}` is {}, not a body", name.text, kind.describe());
+            diagnostic.label = "a body is expected here".to_string();
+            diagnostic.help = Some(
+                "a body is named by its frame (`body 1 { ... }`), a particle by its name (`particle B mass m at P`)"
+                    .to_string(),
+            );
         }
         Err(Some(diagnostic))
     }

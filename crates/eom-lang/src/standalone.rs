@@ -14,9 +14,12 @@ use std::collections::HashMap;
 use pest::Parser;
 
 use crate::diagnostic::{Diagnostic, Diagnostics, ErrorCode, SUGGESTION_BUDGET};
-use crate::expressions::ExprChecker;
+use crate::expressions::{Derivable, ExprChecker};
 use crate::grammar::{syntax_error, EomParser, Rule};
-use crate::model::{CoordinateId, Expr, Model, ParameterId, PointId, UnitVectorId, UnknownId};
+use crate::model::{
+    BodyId, CoordinateId, Expr, Model, ParameterId, PointId, SpeedId, Symbol, UnitVectorId,
+    UnknownId,
+};
 use crate::rotations::{FrameTree, TreeFrame, TreeRotation};
 use crate::scope::{Scope, SymbolKind};
 use crate::source::{SourceFile, Span};
@@ -44,7 +47,8 @@ pub fn parse_expression(model: &Model, text: &str) -> Result<Expr, Diagnostics> 
     let mut checker = ExprChecker {
         scope: &scope,
         errors: &mut errors,
-        allow_derived: true,
+        derivable: Derivable::Everything,
+        in_speeds: false,
     };
     let typed = checker.expr(&syntax);
     match typed {
@@ -82,6 +86,9 @@ fn scope_of(model: &Model) -> Scope {
     for (i, c) in model.coordinates.iter().enumerate() {
         enter(&c.name, SymbolKind::Coordinate(CoordinateId(i)), c.span);
     }
+    for (i, s) in model.speeds.iter().enumerate() {
+        enter(&s.name, SymbolKind::Speed(SpeedId(i)), s.span);
+    }
     for (i, p) in model.parameters.iter().enumerate() {
         enter(&p.name, SymbolKind::Parameter(ParameterId(i)), p.span);
     }
@@ -107,8 +114,29 @@ fn scope_of(model: &Model) -> Scope {
         coordinates: model.coordinates.clone(),
         parameters: model.parameters.clone(),
         unknowns: model.unknowns.clone(),
+        speeds: model
+            .speeds
+            .iter()
+            .map(|s| Symbol {
+                name: s.name.clone(),
+                span: s.span,
+                dimension: s.definition.dimension.clone(),
+            })
+            .collect(),
         units_given: model.units_given,
-        body_frame: Some(model.body.frame),
+        bodies: model
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| (b.name.clone(), (BodyId(i), b.frame)))
+            .collect(),
+        frame_bodies: model
+            .bodies
+            .iter()
+            .enumerate()
+            .filter_map(|(i, b)| Some((b.frame?, BodyId(i))))
+            .collect(),
+        broken_bodies: Default::default(),
         suggestions: Cell::new(SUGGESTION_BUDGET),
     }
 }

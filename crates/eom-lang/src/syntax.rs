@@ -85,16 +85,30 @@ pub enum StatementKind {
         /// The lines of the block.
         items: Vec<BodyItem>,
     },
-    /// `joint spherical at POINT between F1 and F2 reaction VECTOR`.
-    Joint {
-        /// Where the ball joint is.
+    /// `particle NAME mass EXPR at POINT`.
+    Particle {
+        /// Its name (a body name).
+        name: Ident,
+        /// Its mass.
+        mass: Expr,
+        /// Where it is.
         point: Ident,
+    },
+    /// `joint spherical|revolute|prismatic|fixed ... between F1 and F2
+    /// [reaction VECTOR] [moment VECTOR]`.
+    Joint {
+        /// Which joint, with its axis.
+        form: JointForm,
+        /// `at POINT` (optional for a prismatic joint only).
+        point: Option<Ident>,
         /// The frame that exerts the reaction.
         from: Ident,
         /// The frame of the body it acts on.
         to: Ident,
         /// The reaction force, written with the unknowns.
-        reaction: Expr,
+        reaction: Option<Expr>,
+        /// The reaction moment about the point, written with the unknowns.
+        moment: Option<Expr>,
     },
     /// `gravity EXPR along VECTOR`.
     Gravity {
@@ -120,6 +134,26 @@ pub enum StatementKind {
         frame: Ident,
         /// The torque.
         vector: Expr,
+    },
+    /// `speeds u1 = EXPR, u2 = EXPR, ...`.
+    Speeds(Vec<SpeedDefinition>),
+    /// `equations of B1, B2 moment at POINT on X1, ...` or
+    /// `equations of B1, ... resultant on X1, ...`.
+    EquationsOf {
+        /// The isolated bodies, as named (`all` included).
+        bodies: Vec<BodyReference>,
+        /// The moment point, for the moment equation; `None` for the
+        /// resultant.
+        point: Option<Ident>,
+        /// The projection vectors.
+        axes: Vec<Expr>,
+    },
+    /// `method kane|lagrange|newton-euler`.
+    Method {
+        /// The method.
+        method: crate::model::Method,
+        /// Where its name is written.
+        name_span: Span,
     },
     /// `equations moment at POINT on X1, X2, ...`.
     Equations {
@@ -158,6 +192,39 @@ pub enum StatementKind {
     Values(Vec<Assignment>),
     /// `initial q = NUMBER, q' = NUMBER, ...`.
     Initial(Vec<Assignment>),
+}
+
+/// The joint kinds as written, with the axis of those that have one.
+#[derive(Clone, Debug)]
+pub enum JointForm {
+    /// `joint spherical`.
+    Spherical,
+    /// `joint revolute ... about AXIS`.
+    Revolute(Expr),
+    /// `joint prismatic along AXIS ...`.
+    Prismatic(Expr),
+    /// `joint fixed`.
+    Fixed,
+}
+
+/// `u1 = EXPR` in `speeds`.
+#[derive(Clone, Debug)]
+pub struct SpeedDefinition {
+    /// The speed's name.
+    pub name: Ident,
+    /// Its definition.
+    pub definition: Expr,
+    /// The whole `u1 = EXPR`.
+    pub span: Span,
+}
+
+/// A body named in a list: its name, or `all`.
+#[derive(Clone, Debug)]
+pub enum BodyReference {
+    /// A body's (its frame's) or a particle's name.
+    Named(Ident),
+    /// `all`: every body and particle.
+    All(Span),
 }
 
 /// A declared name with its optional unit.
@@ -278,13 +345,18 @@ pub enum ExprKind {
     },
     /// A bare name.
     Variable(Variable),
-    /// `name(args)`: a function or a derived quantity.
+    /// `name(args)`: a function or a derived quantity; `H(O; 1, 2)` has a
+    /// point before its `;`.
     Call {
         /// The function name.
         function: Ident,
-        /// The arguments.
+        /// What comes before a `;` (the point of `H(O; 1, 2)`).
+        point: Option<Box<Expr>>,
+        /// The arguments (after the `;`, when there is one).
         args: Vec<Expr>,
     },
+    /// `all` as an argument: every body (`T(all)`).
+    All,
     /// `-x`.
     Negate(Box<Expr>),
     /// `a + b - c`: each term with whether it is subtracted (the first never is).

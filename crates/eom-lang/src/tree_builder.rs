@@ -14,6 +14,7 @@ use pest::iterators::{Pair, Pairs};
 use crate::diagnostic::{Diagnostic, ErrorCode};
 use crate::grammar::Rule;
 use crate::limits::{MAX_NESTING, MAX_NUMBER_DIGITS};
+use crate::model::Method;
 use crate::number::{parse_decimal, NumberError};
 use crate::source::Span;
 use crate::syntax::*;
@@ -102,6 +103,14 @@ fn is_noise(rule: Rule) -> bool {
             | kw_integral
             | kw_values
             | kw_initial
+            | kw_particle
+            | kw_revolute
+            | kw_prismatic
+            | kw_speeds
+            | kw_of
+            | kw_resultant
+            | kw_method
+            | kw_all
     )
 }
 
@@ -196,12 +205,61 @@ impl Builder {
                     items,
                 }
             }
-            Rule::joint_stmt => StatementKind::Joint {
-                point: ident(&parts[0]),
-                from: ident(&parts[1]),
-                to: ident(&parts[2]),
-                reaction: self.expr(parts[3].clone())?,
+            Rule::particle_stmt => StatementKind::Particle {
+                name: ident(&parts[0]),
+                mass: self.expr(parts[1].clone())?,
+                point: ident(&parts[2]),
             },
+            Rule::joint_stmt => self.joint(parts.first()?.clone())?,
+            Rule::speeds_stmt => {
+                let mut speeds = Vec::new();
+                for speed in parts {
+                    let span = tight_span(&speed);
+                    let inner: Parts<'_> = significant(speed.into_inner()).collect();
+                    speeds.push(SpeedDefinition {
+                        name: ident(inner.first()?),
+                        definition: self.expr(inner.get(1)?.clone())?,
+                        span,
+                    });
+                }
+                StatementKind::Speeds(speeds)
+            }
+            Rule::equations_of_stmt => {
+                let bodies = significant(parts.first()?.clone().into_inner())
+                    .map(|b| match b.as_rule() {
+                        Rule::all_bodies => BodyReference::All(b.as_span().into()),
+                        _ => BodyReference::Named(ident(&b)),
+                    })
+                    .collect();
+                let equation = parts.get(1)?;
+                let inner: Parts<'_> = significant(equation.clone().into_inner()).collect();
+                let (point, axes) = if equation.as_rule() == Rule::isolation_moment {
+                    (Some(ident(inner.first()?)), &inner[1..])
+                } else {
+                    (None, &inner[..])
+                };
+                let mut checked_axes = Vec::new();
+                for axis in axes {
+                    checked_axes.push(self.expr(axis.clone())?);
+                }
+                StatementKind::EquationsOf {
+                    bodies,
+                    point,
+                    axes: checked_axes,
+                }
+            }
+            Rule::method_stmt => {
+                let name = parts.first()?;
+                let method = match significant(name.clone().into_inner()).next()?.as_rule() {
+                    Rule::method_kane => Method::Kane,
+                    Rule::method_lagrange => Method::Lagrange,
+                    _ => Method::NewtonEuler,
+                };
+                StatementKind::Method {
+                    method,
+                    name_span: tight_span(name),
+                }
+            }
             Rule::gravity_stmt => StatementKind::Gravity {
                 magnitude: self.expr(parts[0].clone())?,
                 direction: self.expr(parts[1].clone())?,
@@ -246,6 +304,44 @@ impl Builder {
             _ => return None,
         };
         Some(Statement { kind, span })
+    }
+
+    fn joint(&mut self, pair: Pair<'_, Rule>) -> Option<StatementKind> {
+        let rule = pair.as_rule();
+        let mut point = None;
+        let mut frames = Vec::new();
+        let mut axis = None;
+        let mut reaction = None;
+        let mut moment = None;
+        for part in significant(pair.into_inner()) {
+            match part.as_rule() {
+                Rule::joint_at => point = Some(ident(&significant(part.into_inner()).next()?)),
+                Rule::frame_name => frames.push(ident(&part)),
+                Rule::expr => axis = Some(self.expr(part)?),
+                Rule::joint_reaction => {
+                    reaction = Some(self.expr(significant(part.into_inner()).next()?)?)
+                }
+                Rule::joint_moment => {
+                    moment = Some(self.expr(significant(part.into_inner()).next()?)?)
+                }
+                _ => {}
+            }
+        }
+        let form = match rule {
+            Rule::spherical_joint => JointForm::Spherical,
+            Rule::revolute_joint => JointForm::Revolute(axis?),
+            Rule::prismatic_joint => JointForm::Prismatic(axis?),
+            _ => JointForm::Fixed,
+        };
+        let [from, to]: [Ident; 2] = frames.try_into().ok()?;
+        Some(StatementKind::Joint {
+            form,
+            point,
+            from,
+            to,
+            reaction,
+            moment,
+        })
     }
 
     fn declarations(&mut self, parts: Parts<'_>) -> Option<Vec<Declaration>> {
@@ -457,14 +553,30 @@ impl Builder {
                         continue;
                     };
                     let mut args = Vec::new();
+                    let mut point = None;
                     let mut depth = 0;
                     for arg in parts {
-                        let built = self.flat_expr(arg, None)?;
-                        depth = depth.max(built.depth);
-                        args.push(built.expr);
+                        match arg.as_rule() {
+                            Rule::semicolon if args.len() == 1 && point.is_none() => {
+                                point = args.pop().map(Box::new);
+                            }
+                            Rule::semicolon => {
+                                return Err(misplaced_semicolon(arg.as_span().into()));
+                            }
+                            Rule::all_bodies => args.push(Expr {
+                                kind: ExprKind::All,
+                                span: arg.as_span().into(),
+                            }),
+                            _ => {
+                                let built = self.flat_expr(arg, None)?;
+                                depth = depth.max(built.depth);
+                                args.push(built.expr);
+                            }
+                        }
                     }
                     let kind = ExprKind::Call {
                         function: ident(&function),
+                        point,
                         args,
                     };
                     operand = Some(limited(Built {
@@ -610,6 +722,17 @@ fn variable(pair: &Pair<'_, Rule>) -> Variable {
         initial: primes > 0 && rest[primes..] == *"_0",
         span: pair.as_span().into(),
     }
+}
+
+/// A `;` in a call other than the one after its first argument.
+fn misplaced_semicolon(span: Span) -> Diagnostic {
+    Diagnostic::new(
+        ErrorCode::Syntax,
+        span,
+        "a `;` separates a point from the bodies, after the first argument",
+    )
+    .with_label("misplaced `;`")
+    .with_help("write the point, `;`, then the bodies: `H(O; 1, 2)`")
 }
 
 fn leaf(kind: ExprKind, span: Span) -> Built {

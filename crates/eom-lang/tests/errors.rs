@@ -203,11 +203,41 @@ error_case!(
     [(BodyItemTwice, 16, 3)]
 );
 error_case!(
-    second_body,
+    second_body_on_frame,
     format!(
-        "{HEAVY_TOP}body b {{\n  mass m\n  center H = O\n  inertia at O in b = diag(A, A, C)\n}}\n"
+        "{HEAVY_TOP}body 1 {{\n  mass m\n  center H = O\n  inertia at O in 1 = diag(A, A, C)\n}}\n"
     ),
-    [(SecondBody, 29, 1)]
+    [(SecondBodyOnFrame, 29, 1)]
+);
+error_case!(
+    duplicate_body,
+    format!("{HEAVY_TOP}particle 1 mass m at G\n"),
+    [(DuplicateBody, 29, 10)]
+);
+error_case!(
+    duplicate_particle,
+    format!("{HEAVY_TOP}particle B mass m at G\nparticle B mass m at O\n"),
+    [(DuplicateBody, 30, 10)]
+);
+error_case!(
+    unknown_body,
+    format!("{HEAVY_TOP}check T(2) = 0\n"),
+    [(UnknownName, 29, 9)]
+);
+error_case!(
+    body_listed_twice,
+    format!("{HEAVY_TOP}check T(1, 1) = 0\n"),
+    [(BodyListedTwice, 29, 12)]
+);
+error_case!(
+    speed_count,
+    format!("{HEAVY_TOP}speeds s1 = psi'\n"),
+    [(SpeedCount, 29, 1)]
+);
+error_case!(
+    speed_in_speeds,
+    format!("{HEAVY_TOP}speeds w1 = psi', w2 = theta' + w1, w3 = phi'\n"),
+    [(SpeedInSpeeds, 29, 33)]
 );
 error_case!(
     body_on_referential,

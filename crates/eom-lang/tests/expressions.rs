@@ -52,13 +52,22 @@ fn shape(expr: &eom_lang::syntax::Expr) -> String {
             "'".repeat(v.primes as usize),
             if v.initial { "_0" } else { "" }
         ),
-        ExprKind::Call { function, args } => {
+        ExprKind::Call {
+            function,
+            point,
+            args,
+        } => {
             format!(
-                "{}({})",
+                "{}({}{})",
                 function.text,
+                point
+                    .as_ref()
+                    .map(|p| format!("{}; ", shape(p)))
+                    .unwrap_or_default(),
                 args.iter().map(shape).collect::<Vec<_>>().join(", ")
             )
         }
+        ExprKind::All => "all".to_string(),
         ExprKind::Negate(inner) => format!("(neg {})", shape(inner)),
         ExprKind::Sum(terms) => format!("(+ {})", list(terms, "-", "")),
         ExprKind::Product(factors) => format!("(* {})", list(factors, "/", "")),
@@ -191,8 +200,8 @@ fn derived_quantities_resolve_their_argument() {
         .checks
         .iter()
         .filter_map(|c| match &c.kind {
-            CheckKind::Quantity { left, .. } => match left.node {
-                Node::Derived(d) => Some(d),
+            CheckKind::Quantity { left, .. } => match &left.node {
+                Node::Derived(d) => Some(d.clone()),
                 _ => None,
             },
             _ => None,
@@ -205,8 +214,8 @@ fn derived_quantities_resolve_their_argument() {
         [
             Derived::AngularVelocity(FrameId(3)),
             Derived::Acceleration(g),
-            Derived::LinearMomentum(FrameId(3)),
-            Derived::DynamicMoment(o)
+            Derived::LinearMomentum(BodySet::Some(vec![BodyId(0)])),
+            Derived::DynamicMoment(o, BodySet::All)
         ]
     );
     assert_eq!(
@@ -247,7 +256,7 @@ fn models_without_units_skip_unit_checks() {
     let model = eom_lang::load("m", source.as_bytes()).unwrap_or_else(|e| panic!("{}", e.render()));
     assert!(!model.units_given);
     assert!(model.parameters.iter().all(|p| p.dimension.is_none()));
-    assert!(model.body.mass.dimension.is_none());
+    assert!(model.bodies[0].mass.dimension.is_none());
 }
 
 #[test]
@@ -257,5 +266,5 @@ fn a_full_inertia_matrix_may_span_lines() {
         "[[A, 0, 0],\n                       [0, A, 0],   # symmetric\n                       [0, 0, C]]",
     );
     let model = eom_lang::load("m", source.as_bytes()).unwrap_or_else(|e| panic!("{}", e.render()));
-    assert!(!model.body.inertia.diagonal);
+    assert!(!model.bodies[0].inertia.as_ref().unwrap().diagonal);
 }

@@ -48,7 +48,8 @@ fn spherical_pendulum_is_a_point_mass_on_two_angles() {
     let model = load("spherical_pendulum.eom");
     assert_eq!(names(&model.coordinates, |c| &c.name), ["psi", "theta"]);
     assert_eq!(names(&model.frames, |f| &f.name), ["0", "a", "1"]);
-    let inertia = &model.body.inertia;
+    let body = &model.bodies[0];
+    let inertia = body.inertia.as_ref().unwrap();
     assert!(inertia.diagonal);
     for row in &inertia.matrix {
         for entry in row {
@@ -57,11 +58,11 @@ fn spherical_pendulum_is_a_point_mass_on_two_angles() {
             );
         }
     }
-    assert_eq!(inertia.point, model.body.center);
+    assert_eq!(inertia.point, body.center);
     let PointPlacement::Offset {
         offset: Some(offset),
         ..
-    } = &model.points[model.body.center.0].placement
+    } = &model.points[body.center.0].placement
     else {
         panic!("G = O - l*z1")
     };
@@ -98,14 +99,16 @@ fn free_body_uses_yaw_pitch_roll_axes() {
     assert!(model.joints.is_empty() && model.gravity.is_none());
     assert!(model.forces.is_empty() && model.torques.is_empty());
     // The mass center coincides with the fixed origin.
-    let center = &model.points[model.body.center.0];
+    let body = &model.bodies[0];
+    let inertia = body.inertia.as_ref().unwrap();
+    let center = &model.points[body.center.0];
     assert!(matches!(
         center.placement,
         PointPlacement::Offset { offset: None, .. }
     ));
-    assert_eq!(model.body.inertia.point, model.body.center);
+    assert_eq!(inertia.point, body.center);
     let diagonal: Vec<String> = (0..3)
-        .map(|i| match model.body.inertia.matrix[i][i].node {
+        .map(|i| match inertia.matrix[i][i].node {
             Node::Parameter(p) => model.parameters[p.0].name.clone(),
             ref other => panic!("{other:?}"),
         })
@@ -116,7 +119,8 @@ fn free_body_uses_yaw_pitch_roll_axes() {
 #[test]
 fn asymmetric_top_gives_its_inertia_in_the_body_frame() {
     let model = load("asymmetric_top.eom");
-    assert_eq!(model.frames[model.body.inertia.frame.0].name, "1");
+    let inertia = model.bodies[0].inertia.as_ref().unwrap();
+    assert_eq!(model.frames[inertia.frame.0].name, "1");
     assert_ne!(value(&model, "A"), value(&model, "B"));
     assert_eq!(value(&model, "B"), BigRational::new(1.into(), 1000.into()));
 }
@@ -132,7 +136,7 @@ fn viscous_top_has_a_friction_torque_on_its_spin() {
     assert_eq!(model.torques.len(), 1);
     let torque = &model.torques[0];
     assert_eq!(torque.name, "friction");
-    assert_eq!(torque.frame, model.body.frame);
+    assert_eq!(Some(torque.frame), model.bodies[0].frame);
     assert_eq!(torque.vector.dimension, Some(Dimension::torque()));
     assert_eq!(
         value(&model, "k"),

@@ -118,8 +118,10 @@ fn symbols_carry_their_units() {
 #[test]
 fn body_data() {
     let model = model();
-    let body = &model.body;
-    assert_eq!(model.frames[body.frame.0].name, "1");
+    assert_eq!(model.bodies.len(), 1);
+    let body = &model.bodies[0];
+    assert_eq!(body.name, "1");
+    assert_eq!(model.frames[body.frame.unwrap().0].name, "1");
     assert!(matches!(body.mass.node, Node::Parameter(ParameterId(0))));
     assert_eq!(body.mass.dimension, Some(Dimension::mass()));
     // O is fixed in 0; G = O + l*z1.
@@ -147,7 +149,7 @@ fn body_data() {
         }
         other => panic!("{other:?}"),
     }
-    let inertia = &body.inertia;
+    let inertia = body.inertia.as_ref().unwrap();
     assert_eq!(inertia.point, o);
     assert_eq!(model.frames[inertia.frame.0].name, "1");
     assert!(inertia.diagonal);
@@ -166,12 +168,14 @@ fn joint_and_gravity() {
     let model = model();
     assert_eq!(model.joints.len(), 1);
     let joint = &model.joints[0];
-    assert_eq!(joint.kind, JointKind::Spherical);
-    assert_eq!(model.points[joint.point.0].name, "O");
+    assert!(matches!(joint.kind, JointKind::Spherical));
+    assert_eq!(model.points[joint.point.unwrap().0].name, "O");
     assert_eq!((joint.from, joint.to), (FrameId(0), FrameId(3)));
-    assert_eq!(joint.reaction.kind, ValueKind::Vector);
-    assert_eq!(joint.reaction.dimension, Some(Dimension::force()));
-    let Node::Sum(terms) = &joint.reaction.node else {
+    let reaction = joint.reaction.as_ref().expect("a reaction");
+    assert!(joint.moment.is_none());
+    assert_eq!(reaction.kind, ValueKind::Vector);
+    assert_eq!(reaction.dimension, Some(Dimension::force()));
+    let Node::Sum(terms) = &reaction.node else {
         panic!("a sum")
     };
     assert_eq!(terms.len(), 3);
@@ -208,7 +212,7 @@ fn equations_and_approximation() {
     let approximation = &model.approximations[0];
     assert_eq!(
         approximation.quantity,
-        Derived::AngularMomentum(model.point("O").unwrap())
+        Derived::AngularMomentum(model.point("O").unwrap(), BodySet::All)
     );
     assert_eq!(approximation.value.kind, ValueKind::Vector);
     assert_eq!(

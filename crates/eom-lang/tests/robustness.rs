@@ -11,6 +11,7 @@ fn vocabulary() -> Vec<&'static str> {
     eom_lang::KEYWORDS
         .iter()
         .chain(OTHER_TOKENS)
+        .chain(VERSION_2_TOKENS)
         .copied()
         .collect()
 }
@@ -26,6 +27,28 @@ const OTHER_TOKENS: &[&str] = &[
     "0.5", "1.2e-3", "4e-4", "0.0", "1e99999", "+", "-", "*", "/", "^", "(", ")", "[", "]", "{",
     "}", ",", "=", "'", "\"top\"", "\"", "#", "# note\n", "\n", "\n\n", " ", "\t", "\r\n", "kg",
     "m/s^2", "[kg*m^2]", "[N]", "[m]", "[1]", "[rad]", "_", "é", "\u{0}",
+];
+
+/// Words and lines of systems of bodies.
+const VERSION_2_TOKENS: &[&str] = &[
+    ";",
+    "r",
+    "kane",
+    "lagrange",
+    "newton-euler",
+    "w1",
+    "w1'",
+    "bob",
+    "x [m]",
+    "H(O; 1)",
+    "T(all)",
+    "v(G, 1)",
+    "r(G, O)",
+    "\nbody 1 {\n",
+    "\nparticle bob mass m at G\n",
+    "\nspeeds w1 = psi', w2 = theta', w3 = phi'\n",
+    "\njoint revolute at O between 0 and 1 about z0 reaction N*z0\n",
+    "\nequations of 1, all moment at O on z0\n",
 ];
 
 fn cases(default: u32) -> u32 {

@@ -12,7 +12,7 @@
 use eom_cas::{Expr, Rational, Symbol};
 use eom_frames::{FrameId, FrameSpec, FrameTree, RotationSpec, UnitVector, Vector};
 use eom_lang::model as lang;
-use eom_lang::{Diagnostic, Diagnostics, ErrorCode};
+use eom_lang::{Diagnostic, Diagnostics, ErrorCode, Span};
 
 use crate::model::*;
 
@@ -43,7 +43,61 @@ pub fn lower_expression(
     lowering.model_expr(e)
 }
 
+// ---------------------------------------------------------------------------
+// Version 2 features that the derivation does not handle yet: a model that
+// uses one is refused here with `eom::not_derived_yet`. Delete (or shrink)
+// this function as the systems derivation lands.
+// ---------------------------------------------------------------------------
+
+/// The first version-2 feature of `m` that is not derived yet, as an error:
+/// anything beyond one rigid body with spherical joints that carry a
+/// reaction, without chosen speeds, isolations or a method.
+fn refuse_what_is_not_derived_yet(m: &lang::Model) -> Lowered<()> {
+    let refuse = |span: Span, what: &str| Err(not_derived_yet(span, what));
+    match m.bodies.as_slice() {
+        [body] if body.frame.is_none() => return refuse(body.span, "a particle"),
+        [_] => {}
+        [_, second, ..] => return refuse(second.span, "a model of several bodies"),
+        [] => return refuse(Span::at(0), "a model without a body"),
+    }
+    for j in &m.joints {
+        match (&j.kind, &j.reaction) {
+            (lang::JointKind::Spherical, Some(_)) => {}
+            (lang::JointKind::Spherical, None) => {
+                return refuse(j.span, "a joint without `reaction`")
+            }
+            (lang::JointKind::Revolute { .. }, _) => return refuse(j.span, "a revolute joint"),
+            (lang::JointKind::Prismatic { .. }, _) => return refuse(j.span, "a prismatic joint"),
+            (lang::JointKind::Fixed, _) => return refuse(j.span, "a fixed joint"),
+        }
+    }
+    if let Some(speed) = m.speeds.first() {
+        return refuse(speed.span, "chosen speeds");
+    }
+    if let Some(isolation) = m.isolations.first() {
+        return refuse(isolation.span, "`equations of` (isolated bodies)");
+    }
+    if let Some((_, span)) = m.method {
+        return refuse(span, "a chosen method");
+    }
+    Ok(())
+}
+
+/// `what` is not derived yet (see [`refuse_what_is_not_derived_yet`]).
+fn not_derived_yet(span: Span, what: &str) -> Diagnostic {
+    Diagnostic::new(
+        ErrorCode::NotDerivedYet,
+        span,
+        format!("{what}: not derived yet"),
+    )
+    .with_label("not derived yet")
+    .with_help("version 2 systems are being built; see docs/language.md")
+}
+
+// ---------------------------------------------------------------------------
+
 fn lower_items(m: &lang::Model) -> Lowered<Model> {
+    refuse_what_is_not_derived_yet(m)?;
     let mut lowering = Lowering {
         source: m,
         tree: None,
@@ -64,13 +118,17 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
     let joints = m
         .joints
         .iter()
-        .map(|j| {
-            Ok(Joint {
-                at: l.point_name(j.point),
+        .map(|j| match (j.point, &j.reaction) {
+            (Some(point), Some(reaction)) => Ok(Joint {
+                at: l.point_name(point),
                 from: l.frame(j.from),
                 on: l.frame(j.to),
-                reaction: l.vector(&j.reaction)?,
-            })
+                reaction: l.vector(reaction)?,
+            }),
+            _ => Err(not_derived_yet(
+                j.span,
+                "a joint without a point or a reaction",
+            )),
         })
         .collect::<Lowered<Vec<_>>>()?;
     let gravity = match &m.gravity {
@@ -87,7 +145,7 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
             Ok(Force {
                 name: f.name.clone(),
                 at: l.point_name(f.point),
-                vector: l.vector(&f.vector)?,
+                vector: l.load(&f.vector)?,
             })
         })
         .collect::<Lowered<Vec<_>>>()?;
@@ -98,7 +156,7 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
             Ok(Torque {
                 name: t.name.clone(),
                 on: l.frame(t.frame),
-                vector: l.vector(&t.vector)?,
+                vector: l.load(&t.vector)?,
             })
         })
         .collect::<Lowered<Vec<_>>>()?;
@@ -117,8 +175,15 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
         .approximations
         .iter()
         .map(|a| {
+            let ModelExpr::Quantity(quantity) = l.quantity(&a.quantity, a.quantity_expr.span)?
+            else {
+                return Err(not_derived_yet(
+                    a.quantity_expr.span,
+                    "an approximation of a position",
+                ));
+            };
             Ok(Approximation {
-                quantity: l.quantity(a.quantity),
+                quantity,
                 value: l.model_expr(&a.value)?,
                 label: m.source.text()[a.span.start..a.span.end].trim().to_string(),
             })
@@ -245,9 +310,19 @@ impl Lowering<'_> {
         })
     }
 
+    /// The one rigid body (the only kind of model lowered today).
+    fn the_body(&self) -> Lowered<(&lang::Body, lang::FrameId, &lang::Inertia)> {
+        match self.source.bodies.as_slice() {
+            [b] => match (b.frame, &b.inertia) {
+                (Some(frame), Some(inertia)) => Ok((b, frame, inertia)),
+                _ => Err(not_derived_yet(b.span, "a particle")),
+            },
+            _ => Err(not_derived_yet(Span::at(0), "a model of several bodies")),
+        }
+    }
+
     fn body(&self) -> Lowered<Body> {
-        let b = &self.source.body;
-        let i = &b.inertia;
+        let (b, frame, i) = self.the_body()?;
         let mut matrix: [[Expr; 3]; 3] = Default::default();
         for (r, row) in i.matrix.iter().enumerate() {
             for (c, entry) in row.iter().enumerate() {
@@ -255,7 +330,7 @@ impl Lowering<'_> {
             }
         }
         Ok(Body {
-            frame: self.frame(b.frame),
+            frame: self.frame(frame),
             mass: self.scalar(&b.mass)?,
             center: self.point_name(b.center),
             inertia: InertiaSpec {
@@ -277,19 +352,86 @@ impl Lowering<'_> {
         }
     }
 
-    fn quantity(&self, d: lang::Derived) -> Quantity {
+    /// A derived quantity of the one body: a set of bodies can only name
+    /// it; `v(P, B)` is `v(P)` for a point P fixed in it; `r(P, Q)` is a
+    /// plain vector.
+    fn quantity(&self, d: &lang::Derived, span: Span) -> Lowered<ModelExpr> {
         use lang::Derived as D;
-        match d {
-            D::AngularVelocity(f) => Quantity::AngularVelocity(self.frame(f)),
-            D::AngularAcceleration(f) => Quantity::AngularAcceleration(self.frame(f)),
-            D::Velocity(p) => Quantity::Velocity(self.point_name(p)),
-            D::Acceleration(p) => Quantity::Acceleration(self.point_name(p)),
-            D::AngularMomentum(p) => Quantity::AngularMomentum(self.point_name(p)),
-            D::DynamicMoment(p) => Quantity::DynamicMoment(self.point_name(p)),
-            D::LinearMomentum(f) => Quantity::Momentum(self.frame(f)),
-            D::KineticEnergy(f) => Quantity::KineticEnergy(self.frame(f)),
-            D::PotentialEnergy(f) => Quantity::PotentialEnergy(self.frame(f)),
+        let (b, body_frame, _) = self.the_body()?;
+        let body = self.frame(body_frame);
+        Ok(ModelExpr::Quantity(match d {
+            D::AngularVelocity(f) => Quantity::AngularVelocity(self.frame(*f)),
+            D::AngularAcceleration(f) => Quantity::AngularAcceleration(self.frame(*f)),
+            D::Velocity(p, None) => Quantity::Velocity(self.point_name(*p)),
+            D::Velocity(p, Some(_)) => {
+                let r = self.relative_position(*p, b.center, span)?;
+                let tree = self.tree();
+                if !tree.derivative_relative_to(&r, body).is_zero(tree) {
+                    return Err(not_derived_yet(
+                        span,
+                        "the velocity of the body's material point at a point moving in it",
+                    ));
+                }
+                Quantity::Velocity(self.point_name(*p))
+            }
+            D::Acceleration(p) => Quantity::Acceleration(self.point_name(*p)),
+            D::Position(p, q) => {
+                return Ok(ModelExpr::Vector(self.relative_position(*p, *q, span)?))
+            }
+            D::AngularMomentum(p, _) => Quantity::AngularMomentum(self.point_name(*p)),
+            D::DynamicMoment(p, _) => Quantity::DynamicMoment(self.point_name(*p)),
+            D::LinearMomentum(_) => Quantity::Momentum(body),
+            D::KineticEnergy(_) => Quantity::KineticEnergy(body),
+            D::PotentialEnergy(_) => Quantity::PotentialEnergy(body),
+        }))
+    }
+
+    /// The point `point` is placed from (through offsets), and its position
+    /// from it.
+    fn position_from_root(&self, point: lang::PointId) -> Lowered<(lang::PointId, Vector)> {
+        let mut offset = Vector::zero();
+        let mut current = point;
+        // The checker orders every point after its base: the walk ends.
+        for _ in 0..=self.source.points.len() {
+            match &self.source.points[current.0].placement {
+                lang::PointPlacement::FixedIn(_) => return Ok((current, offset)),
+                lang::PointPlacement::Offset { base, offset: o } => {
+                    if let Some(o) = o {
+                        offset = self.vector(o)?.add(&offset);
+                    }
+                    current = *base;
+                }
+            }
         }
+        Err(Diagnostic::new(
+            ErrorCode::PointCycle,
+            self.source.points[point.0].span,
+            "points are placed from each other in a loop",
+        ))
+    }
+
+    /// `r(P, Q)`: the vector from `from` to `to`.
+    fn relative_position(
+        &self,
+        to: lang::PointId,
+        from: lang::PointId,
+        span: Span,
+    ) -> Lowered<Vector> {
+        let (root_to, a) = self.position_from_root(to)?;
+        let (root_from, b) = self.position_from_root(from)?;
+        if root_to != root_from {
+            return Err(Diagnostic::new(
+                ErrorCode::Derivation,
+                span,
+                format!(
+                    "`{}` and `{}` are not placed from a common point: their relative position is not known",
+                    self.point_name(to),
+                    self.point_name(from)
+                ),
+            )
+            .with_help("place both points from one point, e.g. `point P = O + ...`"));
+        }
+        Ok(a.sub(&b))
     }
 
     fn check(&self, c: &lang::Check) -> Lowered<Check> {
@@ -319,6 +461,16 @@ impl Lowering<'_> {
                 e.span,
                 "a scalar is expected here",
             )),
+        }
+    }
+
+    /// A force or a torque: a vector, or, when it uses a derived quantity
+    /// other than `r`, not derived yet.
+    fn load(&self, e: &lang::Expr) -> Lowered<Vector> {
+        match self.model_expr(e)? {
+            ModelExpr::Vector(v) => Ok(v),
+            ModelExpr::Scalar(s) if s.is_zero() => Ok(Vector::zero()),
+            _ => Err(not_derived_yet(e.span, "a derived quantity in a load")),
         }
     }
 
@@ -358,6 +510,7 @@ impl Lowering<'_> {
                 &m.coordinates[id.0].name,
                 *derivative,
             ))),
+            N::Speed { .. } => return Err(not_derived_yet(e.span, "chosen speeds")),
             N::Parameter(id) => ModelExpr::Scalar(Expr::param(&m.parameters[id.0].name)),
             N::Unknown(id) => ModelExpr::Scalar(Expr::unknown(&m.unknowns[id.0].name)),
             N::UnitVector(id) => ModelExpr::Vector(Vector::unit(self.unit_vector(*id))),
@@ -400,7 +553,7 @@ impl Lowering<'_> {
                 }
             }
             N::Function(f, args) => self.function(*f, args, e)?,
-            N::Derived(d) => ModelExpr::Quantity(self.quantity(*d)),
+            N::Derived(d) => self.quantity(d, e.span)?,
         })
     }
 

@@ -53,10 +53,12 @@
 //!
 //! - Only a `body { ... }` block and an inertia matrix `[[...], ...]` may
 //!   span lines; anything else ends at the end of its line.
-//! - Frames (and the bodies named by them) have their own namespace; every
-//!   other name (unit vectors, coordinates, parameters, unknowns, points,
-//!   force and torque names) shares one, so a point `G` and a parameter `G`
-//!   clash. `and` (in `between F1 and F2`) is not a keyword.
+//! - Frames, the bodies named by them and particles have their own
+//!   namespace (a particle may not take a frame's name); every other name
+//!   (unit vectors, coordinates, speeds, parameters, unknowns, points, force
+//!   and torque names) shares one, so a point `G` and a parameter `G` clash.
+//!   `and` (in `between F1 and F2`) and the words after `method` (`kane`,
+//!   `lagrange`, `newton-euler`) are not keywords.
 //! - A coordinate without a unit is an angle (dimensionless) when the model
 //!   gives units; the all-or-none rule applies to parameters and unknowns.
 //!   A dimensionless parameter is written `[1]` or `[rad]`.
@@ -74,11 +76,19 @@
 //! - Inertia must be given in the body's frame or a frame on its rotation
 //!   chain (whether it is invariant there is checked by the derivation).
 //! - Derived quantities (`omega(F)`, `v(P)`, `H(P)`, `T(B)`, ...) are allowed
-//!   only in `approximate` and `check`; the left side of `approximate` must be
-//!   one. A `torque` and `p(B)`, `T(B)`, `V(B)` must name the body's frame.
+//!   in `approximate` and `check`, and `omega`, `v` and `r` also in loads and
+//!   `speeds`; the left side of `approximate` must be one. A `torque` names
+//!   the frame of a body; `p`, `T`, `V` take bodies and particles, each once,
+//!   or `all`; `H(P)` and `D(P)` are of every body, `H(P; B1, ...)` of those
+//!   listed.
+//! - A `joint` writes `reaction` before `moment`; a spherical joint has no
+//!   `moment`. Whether the frames allow the joint is the derivation's check.
+//! - `speeds` is one statement with one speed per coordinate; a speed may not
+//!   be used in the definitions of the speeds. Any number of `equations of`
+//!   statements may be given, besides at most one `equations moment at`.
 //! - The two sides of a `check` may differ in dimension (the check then
 //!   fails later, with a diagnosis), but not in kind (scalar vs vector).
-//! - A model with a referential but no body is an error
+//! - A model with a referential but no body or particle is an error
 //!   ([`ErrorCode::NoBody`]).
 #![warn(missing_docs)]
 // Diagnostics are the cold path and are built once per error: boxing them to

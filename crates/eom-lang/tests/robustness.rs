@@ -82,10 +82,18 @@ fn tokens() -> impl Strategy<Value = String> {
 
 /// The reference model with a few token-sized edits.
 fn mutated_model() -> impl Strategy<Value = String> {
+    mutated(HEAVY_TOP)
+}
+
+/// A model of every version-2 statement (the fuzzing seed).
+const SYSTEMS: &str = include_str!("../../../fuzz/seeds/systems.eom");
+
+/// `model` with a few token-sized edits.
+fn mutated(model: &'static str) -> impl Strategy<Value = String> {
     let words = vocabulary();
-    prop::collection::vec((0..HEAVY_TOP.len(), 0..words.len(), 0usize..4), 1..6).prop_map(
+    prop::collection::vec((0..model.len(), 0..words.len(), 0usize..4), 1..6).prop_map(
         move |edits| {
-            let mut text = HEAVY_TOP.to_string();
+            let mut text = model.to_string();
             for (at, token, removed) in edits {
                 let mut at = at.min(text.len());
                 while !text.is_char_boundary(at) {
@@ -130,6 +138,11 @@ proptest! {
 
     #[test]
     fn mutated_models_never_panic(text in mutated_model()) {
+        assert_well_formed(text.as_bytes());
+    }
+
+    #[test]
+    fn mutated_systems_never_panic(text in mutated(SYSTEMS)) {
         assert_well_formed(text.as_bytes());
     }
 }

@@ -137,7 +137,7 @@ struct Failure {
 }
 
 /// Loads, lowers and derives, as `eom check` does.
-fn pipeline(name: &str, text: &str) -> Result<eom_mech::Derivation, Failure> {
+fn pipeline(name: &str, text: &str) -> Result<eom_mech::Worked, Failure> {
     let of = |d: eom_lang::Diagnostics| Failure {
         codes: d.codes().iter().map(|c| c.as_str().to_string()).collect(),
         line: d.first().map(|e| e.line),
@@ -145,7 +145,7 @@ fn pipeline(name: &str, text: &str) -> Result<eom_mech::Derivation, Failure> {
     };
     let checked = eom_lang::load(name, text.as_bytes()).map_err(of)?;
     let model = eom_mech::lower(&checked).map_err(of)?;
-    eom_mech::derive(&model).map_err(|e| Failure {
+    eom_mech::derive_worked(&model).map_err(|e| Failure {
         codes: vec![derive_error_code(&e).as_str().to_string()],
         line: None,
         message: e.to_string(),
@@ -245,7 +245,7 @@ fn every_complete_model_derives_and_its_checks_hold() {
                 failure.message
             )),
             Ok(derivation) => {
-                for outcome in &derivation.checks {
+                for outcome in derivation.checks() {
                     checks += 1;
                     if !outcome.holds {
                         failures.push(format!(

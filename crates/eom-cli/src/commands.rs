@@ -9,6 +9,8 @@ use eom_lang::{Diagnostic, Diagnostics, ErrorCode};
 use eom_sim::progress::Progress;
 use eom_sim::{ModelValue, RunOptions, Settings, SimError};
 
+use eom_mech::Worked;
+
 use crate::pipeline::{self, Failure};
 use crate::{DeriveFormat, TableFormat};
 
@@ -35,14 +37,26 @@ pub fn derive(
             "error[eom::usage]: --basis does not apply to --format rust: the generated solver prints no vectors\n  help: use --basis with --format text, latex or json",
         ));
     }
-    let d = pipeline::derivation(model)?;
+    let (_, worked) = pipeline::checked_worked(model)?;
     let options = DocumentOptions {
         only: section,
         basis: match basis {
-            Some(name) => Basis::named(&d.model.tree, name)
+            Some(name) => Basis::named(&worked.model().tree, name)
                 .map_err(|e| Failure::input(format!("error[eom::usage]: {e}")))?,
             None => Basis::Mixed,
         },
+    };
+    let d = match (worked, format) {
+        (Worked::Exam(d), _) => *d,
+        (Worked::System(s), DeriveFormat::Text) => {
+            return write_output(output, &eom_emit::text_system_document(&s, &options)).map(|_| 0)
+        }
+        (Worked::System(s), DeriveFormat::Latex) => {
+            return write_output(output, &eom_emit::latex_system_document(&s, &options)).map(|_| 0)
+        }
+        (Worked::System(_), _) => return Err(Failure::input(
+            "error[eom::not_derived_yet]: --format json and --format rust of a system of bodies: not derived yet\n  help: use --format text or latex",
+        )),
     };
     let text = match format {
         DeriveFormat::Text => eom_emit::text_document_with(&d, &options),
@@ -64,9 +78,10 @@ pub fn derive(
 
 /// `eom check`.
 pub fn check(model: Option<&Path>) -> Result<u8, Failure> {
-    let d = pipeline::derivation(model)?;
+    let (_, worked) = pipeline::checked_worked(model)?;
+    let checks = worked.checks();
     let mut out = String::new();
-    for c in &d.checks {
+    for c in checks {
         let verdict = if c.holds { "holds" } else { "fails" };
         out.push_str(&format!("line {}: {verdict}: {}", c.line, c.label));
         if let Some(reason) = &c.reason {
@@ -74,10 +89,10 @@ pub fn check(model: Option<&Path>) -> Result<u8, Failure> {
         }
         out.push('\n');
     }
-    let failed = d.checks.iter().filter(|c| !c.holds).count();
+    let failed = checks.iter().filter(|c| !c.holds).count();
     out.push_str(&format!(
         "{} passed, {} failed\n",
-        d.checks.len() - failed,
+        checks.len() - failed,
         failed
     ));
     print!("{out}");

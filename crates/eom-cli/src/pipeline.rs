@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use eom_lang::{Diagnostic, Diagnostics, ErrorCode};
-use eom_mech::{Derivation, DeriveError};
+use eom_mech::{Derivation, DeriveError, Worked};
 
 /// The heavy-top model of the exam, used when no model path is given.
 pub const EMBEDDED_MODEL: &str = include_str!("../../../models/heavy_top.eom");
@@ -51,21 +51,36 @@ pub fn read_model(path: Option<&Path>) -> Result<(String, Vec<u8>), Failure> {
     }
 }
 
-/// Parses, checks, lowers and derives.
-pub fn derivation(path: Option<&Path>) -> Result<Derivation, Failure> {
-    checked_derivation(path).map(|(_, d)| d)
-}
-
 /// The checked model (its source and spans, for later diagnostics) and its
 /// derivation.
+/// A system of bodies is refused here with `eom::not_derived_yet`: what
+/// reads a [`Derivation`] (simulation, JSON, generated Rust) is the exam's
+/// alone for now.
 pub fn checked_derivation(path: Option<&Path>) -> Result<(eom_lang::Model, Derivation), Failure> {
+    match checked_worked(path)? {
+        (checked, Worked::Exam(d)) => Ok((checked, *d)),
+        (checked, Worked::System(_)) => Err(Failure::from(Diagnostics::single(
+            &checked.source,
+            Diagnostic::new(
+                ErrorCode::NotDerivedYet,
+                checked.bodies.get(1).map(|b| b.span).unwrap_or_default(),
+                "this output of a system of bodies is not derived yet",
+            )
+            .with_help("`eom derive` (text or LaTeX) and `eom check` derive systems; JSON, generated Rust and simulation are the next step"),
+        ))),
+    }
+}
+
+/// The checked model and its derivation, the exam's or a system's as the
+/// model's shape asks for.
+pub fn checked_worked(path: Option<&Path>) -> Result<(eom_lang::Model, Worked), Failure> {
     let (name, bytes) = read_model(path)?;
     let checked = eom_lang::load(&name, &bytes)?;
     let model = eom_mech::lower(&checked)?;
     warn_of_implausible_inertia(&checked, &model);
-    let derivation =
-        eom_mech::derive(&model).map_err(|e| Failure::from(positioned(&checked, &e)))?;
-    Ok((checked, derivation))
+    let worked =
+        eom_mech::derive_worked(&model).map_err(|e| Failure::from(positioned(&checked, &e)))?;
+    Ok((checked, worked))
 }
 
 /// Warnings go to stderr at once: they never stop the command, and stdout

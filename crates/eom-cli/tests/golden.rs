@@ -9,12 +9,20 @@
 //! - `basis-FRAME.txt`, `basis-FRAME.json`: `--basis FRAME` (and
 //!   `--format json --basis FRAME`) for every frame of the model, the names
 //!   after `referential` and `frame` in the model file;
+//! - `section-SECTION.txt`: `--only SECTION` for each of the eight
+//!   sections, so that a change in one section shows there alone;
+//! - `check.txt`: `eom check models/NAME.eom`; every check of every model
+//!   must hold (asserted, besides the bytes);
 //! - `simulate.csv`, `simulate.json`: `eom simulate models/NAME.eom` with
 //!   the default options, then `--format json`; `simulate.svg`: the file
 //!   `--plot` writes (plotters' SVG backend, deterministic run to run);
 //! - `FILE.exit`, only for a run that exits nonzero or says something on
 //!   stderr: its exit code and its stderr (less the progress line, which
 //!   depends on the clock); the run's stdout, if any, is still in `FILE`.
+//!
+//! Systems of bodies are in `models/systems/`, their goldens in
+//! `tests/golden/systems/` (`golden_systems!`); for the outputs a system
+//! does not have yet, the `.exit` file records the refusal.
 //!
 //! Each model has its own test (`golden!` below), which runs the binary for
 //! every output and compares it with the directory: a differing, missing or
@@ -65,6 +73,41 @@ golden!(
     spherical_pendulum,
     viscous_top,
 );
+
+/// One test per model of `models/systems/`; `SYSTEMS` lists them all.
+macro_rules! golden_systems {
+    ($($model:ident),* $(,)?) => {
+        const SYSTEMS: &[&str] = &[$(stringify!($model)),*];
+        mod systems {
+            $(
+                #[test]
+                fn $model() {
+                    super::check_model(concat!("systems/", stringify!($model)));
+                }
+            )*
+        }
+    };
+}
+
+golden_systems!(
+    double_pendulum,
+    gyroscope_gimbals,
+    spacecraft_wheel,
+    spatial_arm,
+    top_on_table,
+);
+
+/// The sections of `--only`.
+const SECTIONS: [&str; 8] = [
+    "kinematics",
+    "kinetics",
+    "actions",
+    "equations",
+    "integrals",
+    "reactions",
+    "approximations",
+    "solved",
+];
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -158,6 +201,11 @@ fn outputs(name: &str) -> Files {
         let json = eom(&["derive", &model, "--format", "json", "--basis", &frame]);
         record(&mut files, &format!("basis-{frame}.json"), &json);
     }
+    for section in SECTIONS {
+        let only = eom(&["derive", &model, "--only", section]);
+        record(&mut files, &format!("section-{section}.txt"), &only);
+    }
+    record(&mut files, "check.txt", &eom(&["check", &model]));
     record(&mut files, "simulate.csv", &eom(&["simulate", &model]));
     let json = eom(&["simulate", &model, "--format", "json"]);
     record(&mut files, "simulate.json", &json);
@@ -262,6 +310,11 @@ fn first_difference(golden: &[u8], actual: &[u8]) -> String {
 fn check_model(name: &str) {
     let dir = golden_root().join(name);
     let actual = outputs(name);
+    let checks = String::from_utf8_lossy(&actual["check.txt"]).into_owned();
+    assert!(
+        checks.ends_with(" 0 failed\n") && !actual.contains_key("check.txt.exit"),
+        "models/{name}.eom: a check fails:\n{checks}"
+    );
     if blessing() {
         std::fs::create_dir_all(&dir).unwrap();
         for file in golden_files(&dir).keys() {
@@ -313,8 +366,17 @@ fn every_model_has_goldens() {
             .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
             .collect()
     };
-    let models = stems(&workspace_root().join("models"), false);
-    let listed: BTreeSet<String> = MODELS.iter().map(|m| m.to_string()).collect();
+    let systems = |names: BTreeSet<String>| names.into_iter().map(|m| format!("systems/{m}"));
+    let mut models = stems(&workspace_root().join("models"), false);
+    models.extend(systems(stems(
+        &workspace_root().join("models/systems"),
+        false,
+    )));
+    let listed: BTreeSet<String> = MODELS
+        .iter()
+        .map(|m| m.to_string())
+        .chain(SYSTEMS.iter().map(|m| format!("systems/{m}")))
+        .collect();
     let mut problems = Vec::new();
     for m in models.difference(&listed) {
         problems.push(format!(
@@ -327,7 +389,9 @@ fn every_model_has_goldens() {
         ));
     }
     if !blessing() {
-        let dirs = stems(&golden_root(), true);
+        let mut dirs = stems(&golden_root(), true);
+        dirs.remove("systems");
+        dirs.extend(systems(stems(&golden_root().join("systems"), true)));
         for m in models.difference(&dirs) {
             problems.push(format!(
                 "models/{m}.eom has no tests/golden/{m}/: bless its goldens \

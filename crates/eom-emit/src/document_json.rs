@@ -256,7 +256,7 @@ impl<'d> Json<'d> {
             "angular_acceleration": self.vector(&k.angular_acceleration),
             "unit_vector_derivatives": derivatives,
             "kinematic_screws": screws,
-            "center": self.d().model.body.center,
+            "center": self.d().model.body().center,
             "center_velocity": self.vector(&k.center_velocity),
             "center_acceleration": self.vector(&k.center_acceleration),
         })

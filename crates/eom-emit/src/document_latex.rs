@@ -14,14 +14,16 @@
 //! so in a comment at its top.
 
 use eom_cas::present::Shape;
-use eom_mech::Derivation;
+use eom_mech::{Derivation, SystemDerivation};
 use num_traits::One;
 
 use crate::document::{Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide};
 use crate::formula::{Math, Named, Relation, ScrewKind, VectorForm};
-use crate::latex::{latex, latex_name, latex_unit_vector, KATEX_COMPATIBILITY_MACROS};
+use crate::latex::{
+    latex, latex_name, latex_symbol, latex_unit_vector, KATEX_COMPATIBILITY_MACROS,
+};
 use crate::options::{DocumentOptions, Section};
-use crate::outline;
+use crate::{outline, outline_system};
 
 /// The whole derivation (or one section of it) as LaTeX, every vector in
 /// the mixed basis the derivation produced.
@@ -32,6 +34,11 @@ pub fn latex_document(d: &Derivation, only: Option<Section>) -> String {
 /// The derivation as LaTeX, with the sections and the basis of `options`.
 pub fn latex_document_with(d: &Derivation, options: &DocumentOptions) -> String {
     render(&outline::outline(d, options))
+}
+
+/// A system's derivation (several bodies, Kane's method) as LaTeX.
+pub fn latex_system_document(d: &SystemDerivation, options: &DocumentOptions) -> String {
+    render(&outline_system::system_outline(d, options))
 }
 
 fn render(o: &Outline) -> String {
@@ -252,6 +259,13 @@ fn named(n: &Named) -> String {
         Named::Forcing => "f".into(),
         Named::Determinant => "\\det M".into(),
         Named::Vector(x) => format!("\\boldsymbol{{{x}}}"),
+        Named::Partial { of, speed } => format!(
+            "\\frac{{\\partial {}}}{{\\partial {}}}",
+            named(of),
+            latex_symbol(speed)
+        ),
+        Named::GeneralizedActive(r) => format!("F_{{{r}}}"),
+        Named::GeneralizedInertia(r) => format!("F^*_{{{r}}}"),
     }
 }
 

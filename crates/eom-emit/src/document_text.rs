@@ -9,14 +9,15 @@
 use std::ops::Range;
 
 use eom_cas::present::Shape;
-use eom_mech::Derivation;
+use eom_mech::{Derivation, SystemDerivation};
 
 use crate::document::{Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide};
 use crate::formula::{Math, Named, Relation, ScrewKind, VectorForm};
 use crate::names::display_width;
+use crate::names::unicode_subscript;
 use crate::options::{DocumentOptions, Section};
-use crate::outline;
-use crate::text::{text, text_unit_vector};
+use crate::text::{text, text_symbol, text_unit_vector};
+use crate::{outline, outline_system};
 
 /// The width the document is laid out for.
 const WIDTH: usize = 80;
@@ -34,6 +35,11 @@ pub fn text_document(d: &Derivation, only: Option<Section>) -> String {
 /// The derivation as Unicode text, with the sections and the basis of `options`.
 pub fn text_document_with(d: &Derivation, options: &DocumentOptions) -> String {
     render(&outline::outline(d, options))
+}
+
+/// A system's derivation (several bodies, Kane's method) as Unicode text.
+pub fn text_system_document(d: &SystemDerivation, options: &DocumentOptions) -> String {
+    render(&outline_system::system_outline(d, options))
 }
 
 fn render(o: &Outline) -> String {
@@ -507,6 +513,9 @@ fn named(n: &Named) -> String {
         Named::Forcing => "f".into(),
         Named::Determinant => "det M".into(),
         Named::Vector(x) => x.clone(),
+        Named::Partial { of, speed } => format!("∂{}/∂{}", named(of), text_symbol(speed)),
+        Named::GeneralizedActive(r) => format!("F{}", subscript_digits(*r)),
+        Named::GeneralizedInertia(r) => format!("F{}*", subscript_digits(*r)),
     }
 }
 
@@ -562,6 +571,11 @@ pub(crate) fn inline(m: &Math) -> String {
         Math::Rotations { bases, steps } => rotations(bases, steps).join("; "),
         Math::System(items) => items.iter().map(inline).collect::<Vec<_>>().join("; "),
     }
+}
+
+/// `12` as `₁₂`.
+fn subscript_digits(r: usize) -> String {
+    unicode_subscript(&r.to_string()).unwrap_or_else(|| r.to_string())
 }
 
 #[cfg(test)]

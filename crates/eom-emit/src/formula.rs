@@ -15,6 +15,7 @@ use std::borrow::Cow;
 use eom_cas::present::{Presenter, Shape, SymbolOrder};
 use eom_cas::{Expr, Symbol};
 use eom_frames::{FrameId, FrameTree, UnitVector, Vector};
+use eom_mech::checks::Answers;
 use eom_mech::Derivation;
 
 use crate::options::Basis;
@@ -71,6 +72,12 @@ pub(crate) enum Named {
     Determinant,
     /// A vector written by its letter alone, bold (`X` in `H_O·X`).
     Vector(String),
+    /// A partial velocity or partial angular velocity: ∂(quantity)/∂(speed).
+    Partial { of: Box<Named>, speed: Symbol },
+    /// Kane's generalized active force F_r (r from 1).
+    GeneralizedActive(usize),
+    /// Kane's generalized inertia force F_r* (r from 1).
+    GeneralizedInertia(usize),
 }
 
 /// The four screws of the exam.
@@ -196,20 +203,21 @@ impl Math {
     }
 }
 
-/// The presenter, the names and the basis of one derivation's document.
-pub(crate) struct Notation<'d> {
+/// The presenter, the names and the basis of one derivation's document:
+/// a version-1 [`Derivation`] or a system's.
+pub(crate) struct Notation<'d, D: Answers = Derivation> {
     presenter: Presenter,
     /// The basis vectors are written on.
     basis: Basis,
     /// The derivation whose expressions are presented.
-    pub derivation: &'d Derivation,
+    pub derivation: &'d D,
 }
 
-impl<'d> Notation<'d> {
+impl<'d, D: Answers> Notation<'d, D> {
     /// The notation of a derivation: its model's names in reading order,
     /// its vectors on `basis`.
-    pub fn new(derivation: &'d Derivation, basis: Basis) -> Notation<'d> {
-        let model = &derivation.model;
+    pub fn new(derivation: &'d D, basis: Basis) -> Notation<'d, D> {
+        let model = derivation.model();
         let names = model
             .coordinates
             .iter()
@@ -242,7 +250,7 @@ impl<'d> Notation<'d> {
 
     /// The frame tree.
     pub fn tree(&self) -> &'d FrameTree {
-        &self.derivation.model.tree
+        &self.derivation.model().tree
     }
 
     /// The presented shape of a scalar.
@@ -314,7 +322,7 @@ impl<'d> Notation<'d> {
     pub fn body_and_referential(&self) -> (String, String) {
         let tree = self.tree();
         (
-            self.frame_name(self.derivation.model.body.frame),
+            self.frame_name(self.derivation.model().body().frame),
             self.frame_name(tree.referential()),
         )
     }

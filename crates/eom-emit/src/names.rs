@@ -378,14 +378,8 @@ pub fn unicode_subscript(s: &str) -> Option<String> {
         .collect()
 }
 
-/// Whether a character is a combining mark, drawn over the character before
-/// it and taking no column of its own.
-pub fn is_combining(c: char) -> bool {
-    matches!(c, '\u{300}'..='\u{36F}' | '\u{20D0}'..='\u{20FF}')
-}
-
-/// The number of terminal columns a text takes: its characters less the
-/// combining marks.
+/// The number of terminal columns a text takes (a combining mark, such as
+/// the dot of ψ̇, takes none).
 pub fn display_width(text: &str) -> usize {
-    text.chars().filter(|&c| !is_combining(c)).count()
+    unicode_width::UnicodeWidthStr::width(text)
 }

@@ -195,7 +195,7 @@ fn kinematic_screws(n: &Notation<'_>) -> Part {
 
 fn center_motion(n: &Notation<'_>) -> Part {
     let k = &n.derivation.kinematics;
-    let center = n.derivation.model.body.center.clone();
+    let center = n.derivation.model.body().center.clone();
     let mut sentence = vec![
         Inline::from("The velocity of the mass center, the time derivative of its position from a fixed point, and its acceleration, the derivative of "),
         Inline::Math(Math::name(Named::Velocity(center.clone()))),
@@ -261,7 +261,7 @@ fn inertia(n: &Notation<'_>) -> Part {
 
 /// `m v_G`, `m a_G`: the mass times a named vector.
 fn mass_times(n: &Notation<'_>, vector: Named) -> Math {
-    let mass = n.scalar(&n.derivation.model.body.mass);
+    let mass = n.scalar(&n.derivation.model.body().mass);
     Math::Juxtapose(vec![mass, Math::name(vector)])
 }
 
@@ -279,7 +279,7 @@ fn kinetic_screw(n: &Notation<'_>) -> Part {
         ));
         "The angular momentum, the inertia operator applied to the angular velocity:".to_string()
     } else {
-        let center = &n.derivation.model.body.center;
+        let center = &n.derivation.model.body().center;
         format!("The angular momentum about {point}, from that about the mass center {center}:")
     };
     let blocks = vec![
@@ -295,7 +295,7 @@ fn kinetic_screw(n: &Notation<'_>) -> Part {
                 resultant: ScrewSide {
                     name: Some(mass_times(
                         n,
-                        Named::Velocity(n.derivation.model.body.center.clone()),
+                        Named::Velocity(n.derivation.model.body().center.clone()),
                     )),
                     value: None,
                 },
@@ -308,7 +308,7 @@ fn kinetic_screw(n: &Notation<'_>) -> Part {
 
 /// The dynamic screw `{m a_G ; D}` at the screw's point.
 fn dynamic_row(n: &Notation<'_>, screw: &Screw) -> ScrewRow {
-    let center = n.derivation.model.body.center.clone();
+    let center = n.derivation.model.body().center.clone();
     ScrewRow {
         label: None,
         point: screw.point.clone(),

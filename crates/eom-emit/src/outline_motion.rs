@@ -10,6 +10,7 @@
 use eom_cas::Expr;
 use eom_frames::UnitVector;
 use eom_mech::approximation::{ApproximateSystem, SteadyMotion};
+use eom_mech::checks::Answers;
 use eom_mech::integrals::{FirstIntegral, Origin};
 use eom_mech::model::Quantity;
 
@@ -207,12 +208,12 @@ pub(crate) fn reactions(n: &Notation<'_>) -> Part {
             vec![Block::text("The model has no unknowns.")],
         );
     };
-    let center = d.model.body.center.clone();
+    let center = d.model.body().center.clone();
     let mut sentence = vec![
         Inline::Text("From the resultant of the FTD, ".into()),
         Inline::Math(
             Math::Juxtapose(vec![
-                n.scalar(&d.model.body.mass),
+                n.scalar(&d.model.body().mass),
                 Math::name(Named::Acceleration(center)),
             ])
             .equals(Math::name(Named::ActionResultant)),
@@ -363,15 +364,15 @@ pub(crate) fn approximations(n: &Notation<'_>) -> Vec<Part> {
     parts
 }
 
-fn column(n: &Notation<'_>, entries: &[Expr]) -> Math {
+fn column<D: Answers>(n: &Notation<'_, D>, entries: &[Expr]) -> Math {
     Math::Matrix {
         rows: entries.iter().map(|e| vec![n.shape(e)]).collect(),
         basis: None,
     }
 }
 
-fn singular_configurations(n: &Notation<'_>) -> Vec<Block> {
-    let s = &n.derivation.solved;
+fn singular_configurations<D: Answers>(n: &Notation<'_, D>) -> Vec<Block> {
+    let s = n.derivation.solved();
     if s.singularities.is_empty() {
         return Vec::new();
     }
@@ -395,8 +396,8 @@ fn singular_configurations(n: &Notation<'_>) -> Vec<Block> {
 }
 
 /// M(q)·q̈ = f(q, q̇), the accelerations and the singular configurations.
-pub(crate) fn solved(n: &Notation<'_>) -> Part {
-    let s = &n.derivation.solved;
+pub(crate) fn solved<D: Answers>(n: &Notation<'_, D>) -> Part {
+    let s = n.derivation.solved();
     let rates: Vec<Math> = s
         .accelerations_of
         .iter()

@@ -1,7 +1,7 @@
 //! The generated Rust solver module: for every model it compiles with
 //! `-D warnings` (std, and no_std with libm), computes what the derivation
-//! says (against `Expr::eval`, to 1e-12, and bit for bit against the
-//! interpreted tape), survives hostile names, detects singular states; the
+//! says (against `Expr::eval`, to 1e-12, and bit for bit against the tape
+//! it prints, run by eom-tape's interpreter), survives hostile names, detects singular states; the
 //! heavy top's `rhs` costs at most 25 floating-point operations, counted in
 //! the generated text; the same input gives the same bytes.
 
@@ -10,8 +10,9 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 use eom_cas::{Expr, Symbol};
-use eom_emit::rust::{program, rust_module, Function, Program, RustOptions};
+use eom_emit::rust::{rust_module, RustOptions};
 use eom_mech::Derivation;
+use eom_tape::{program, Function, Program};
 
 mod rust_support;
 use rust_support::{count_flops, Random};
@@ -634,46 +635,5 @@ fn the_output_is_byte_identical() {
                 "{name}: output differs"
             );
         }
-    }
-}
-
-/// A tape's operations, outputs and guards (not its lookup map, whose
-/// debug order is arbitrary).
-fn tape_text(t: &eom_emit::rust::Tape) -> String {
-    format!("{:?} {:?} {:?}", t.dag.ops(), t.outputs, t.guards)
-}
-
-/// The simulator's program differs from the generated module's only in how
-/// its equations are written: the tapes are the same computation.
-#[test]
-fn the_evaluation_program_runs_the_same_tapes() {
-    for (name, d) in models() {
-        let printed = program(d);
-        let evaluated = eom_emit::rust::evaluation_program(d);
-        let tapes = |p: &Program| {
-            let functions = [
-                Some(&p.mass_matrix),
-                Some(&p.forcing),
-                Some(&p.determinant),
-                p.accelerations.as_ref(),
-                p.reactions.as_ref(),
-                Some(&p.first_integrals),
-                Some(&p.energy),
-            ];
-            let tapes: Vec<String> = functions
-                .iter()
-                .map(|f| f.map(|f| tape_text(&f.tape)).unwrap_or_default())
-                .collect();
-            (
-                tapes,
-                tape_text(&p.parameter_tape),
-                format!("{:?}", p.derived),
-            )
-        };
-        assert_eq!(tapes(&printed), tapes(&evaluated), "{name}");
-        assert_eq!(
-            printed.singular_factors.len(),
-            evaluated.singular_factors.len()
-        );
     }
 }

@@ -21,7 +21,7 @@ fn main() {
         eom_mech::derive(&model).unwrap();
     }
     println!("derive: {:?}", t.elapsed() / n);
-    let omega = model.tree.angular_velocity(model.body.frame);
+    let omega = model.tree.angular_velocity(model.body().frame);
     let t = Instant::now();
     for _ in 0..n {
         eom_mech::dynamics::kinetics(&model, "O", &omega).unwrap();

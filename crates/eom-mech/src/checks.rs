@@ -7,7 +7,36 @@ use num_rational::BigRational;
 
 use crate::derivation::Derivation;
 use crate::evaluate::{evaluate, Value};
-use crate::model::{CheckKind, Dimension, Model, ModelExpr};
+use crate::model::{CheckKind, Dimension, Model, ModelExpr, Quantity};
+use crate::solved::SolvedForm;
+
+/// What a check is decided against: a model, the derived quantities and
+/// solved unknowns of its derivation, and its solved accelerations.
+pub trait Answers {
+    /// The model.
+    fn model(&self) -> &Model;
+    /// The value of a derived quantity, when the derivation has it.
+    fn quantity(&self, q: &Quantity) -> Option<Value>;
+    /// The solved value of an unknown.
+    fn unknown(&self, s: &Symbol) -> Option<&Expr>;
+    /// The solved form, whose accelerations define the motion.
+    fn solved(&self) -> &SolvedForm;
+}
+
+impl Answers for Derivation {
+    fn model(&self) -> &Model {
+        &self.model
+    }
+    fn quantity(&self, q: &Quantity) -> Option<Value> {
+        Derivation::quantity(self, q)
+    }
+    fn unknown(&self, s: &Symbol) -> Option<&Expr> {
+        Derivation::unknown(self, s)
+    }
+    fn solved(&self) -> &SolvedForm {
+        &self.solved
+    }
+}
 
 /// How a check came out.
 #[derive(Clone, Debug)]
@@ -24,8 +53,8 @@ pub struct CheckOutcome {
 }
 
 /// Runs every check of the model against the derivation.
-pub fn run(d: &Derivation) -> Vec<CheckOutcome> {
-    d.model
+pub fn run(d: &impl Answers) -> Vec<CheckOutcome> {
+    d.model()
         .checks
         .iter()
         .map(|c| {
@@ -40,11 +69,11 @@ pub fn run(d: &Derivation) -> Vec<CheckOutcome> {
         .collect()
 }
 
-fn decide(d: &Derivation, kind: &CheckKind) -> (bool, Option<String>) {
-    let model = &d.model;
+fn decide(d: &impl Answers, kind: &CheckKind) -> (bool, Option<String>) {
+    let model = d.model();
     let eval =
         |e: &ModelExpr| evaluate(model, e, &|q| d.quantity(q)).map(|v| substitute_unknowns(d, v));
-    let on_motion = |e: &Expr| d.solved.on_motion(e).unwrap_or_else(|| e.clone());
+    let on_motion = |e: &Expr| d.solved().on_motion(e).unwrap_or_else(|| e.clone());
     match kind {
         CheckKind::Quantity(lhs, rhs) | CheckKind::Equation(lhs, rhs) => {
             let (Some(l), Some(r)) = (eval(lhs), eval(rhs)) else {
@@ -72,19 +101,19 @@ fn decide(d: &Derivation, kind: &CheckKind) -> (bool, Option<String>) {
 }
 
 fn compare(
-    d: &Derivation,
+    d: &impl Answers,
     l: Value,
     r: Value,
     on_motion: &dyn Fn(&Expr) -> Expr,
 ) -> (bool, Option<String>) {
-    let tree = &d.model.tree;
+    let tree = &d.model().tree;
     let (a, b) = match (l, r) {
         (Value::Scalar(a), Value::Scalar(b)) => {
             let difference = on_motion(&a.sub(&b));
             if difference.is_zero() {
                 return (true, None);
             }
-            let reason = dimension_diagnosis(&d.model, &a, &b)
+            let reason = dimension_diagnosis(d.model(), &a, &b)
                 .unwrap_or_else(|| format!("the sides differ by {difference}"));
             return (false, Some(reason));
         }
@@ -109,7 +138,7 @@ fn compare(
     }
     let diagnosis = pairs
         .iter()
-        .find_map(|(x, y)| dimension_diagnosis(&d.model, x, y));
+        .find_map(|(x, y)| dimension_diagnosis(d.model(), x, y));
     let reason = diagnosis.unwrap_or_else(|| {
         let difference = a.sub(&b).map_coefficients(|c| on_motion(c));
         format!("the sides differ by {}", tree.show(&difference))
@@ -117,7 +146,7 @@ fn compare(
     (false, Some(reason))
 }
 
-fn substitute_unknowns(d: &Derivation, v: Value) -> Value {
+fn substitute_unknowns(d: &impl Answers, v: Value) -> Value {
     let replace = |e: &Expr| {
         e.substitute(&|s| match s {
             Symbol::Unknown(_) => d.unknown(s).cloned(),

@@ -21,7 +21,7 @@ use crate::DeriveError;
 /// Derives everything the model asks for.
 pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     let tree = &model.tree;
-    let body = model.body.frame;
+    let body = model.body().frame;
     let point = dynamics::moment_point(model);
     let omega = tree.angular_velocity(body);
     let kinematics = kinematics_of(model, &point, &omega)?;
@@ -152,7 +152,7 @@ fn singular_reason(model: &Model, residuals: &[Expr]) -> String {
 
 fn kinematics_of(model: &Model, point: &str, omega: &Vector) -> Result<Kinematics, DeriveError> {
     let tree = &model.tree;
-    let center = &model.body.center;
+    let center = &model.body().center;
     let (center_velocity, center_acceleration) =
         kinematics::velocity_and_acceleration(model, center)?;
     let (point_velocity, _) = kinematics::velocity_and_acceleration(model, point)?;
@@ -175,8 +175,8 @@ fn kinematics_of(model: &Model, point: &str, omega: &Vector) -> Result<Kinematic
             .filter(|f| *f != tree.referential())
             .map(|f| (f, tree.angular_velocity(f)))
             .collect(),
-        angular_acceleration: tree.angular_acceleration(model.body.frame),
-        unit_vector_derivatives: kinematics::unit_vector_derivatives(tree, model.body.frame),
+        angular_acceleration: tree.angular_acceleration(model.body().frame),
+        unit_vector_derivatives: kinematics::unit_vector_derivatives(tree, model.body().frame),
         kinematic_screws,
         center_velocity,
         center_acceleration,

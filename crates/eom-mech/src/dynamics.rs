@@ -6,7 +6,7 @@ use eom_frames::{FrameTree, UnitVector, Vector};
 
 use crate::inertia::{self, InertiaOperator};
 use crate::kinematics;
-use crate::model::Model;
+use crate::model::{Body, Model};
 use crate::screw::Screw;
 use crate::DeriveError;
 
@@ -43,10 +43,15 @@ pub struct Kinetics {
     pub moment_is_derivative: bool,
 }
 
-/// The inertia operator about `point`, on the simplest basis.
+/// The inertia operator of the (version-1) body about `point`, on the
+/// simplest basis.
 pub fn inertia_at(model: &Model, point: &str) -> Result<InertiaOperator, DeriveError> {
+    inertia_of(model, model.body(), point)
+}
+
+/// The inertia operator of `body` about `point`, on the simplest basis.
+pub fn inertia_of(model: &Model, body: &Body, point: &str) -> Result<InertiaOperator, DeriveError> {
     let tree = &model.tree;
-    let body = &model.body;
     let spec = &body.inertia;
     inertia::check_constant_in_body(tree, &spec.matrix, spec.frame, body.frame)?;
     let components = |from: &str, to: &str| -> Result<[Expr; 3], DeriveError> {
@@ -89,8 +94,8 @@ pub fn is_fixed(model: &Model, point: &str) -> bool {
 /// The kinetic and dynamic screws about `point`.
 pub fn kinetics(model: &Model, point: &str, omega: &Vector) -> Result<Kinetics, DeriveError> {
     let tree = &model.tree;
-    let mass = &model.body.mass;
-    let center = &model.body.center;
+    let mass = &model.body().mass;
+    let center = &model.body().center;
     let (v_center, a_center) = kinematics::velocity_and_acceleration(model, center)?;
     let fixed = is_fixed(model, point);
     let (inertia, h, d) = if fixed || point == center {
@@ -165,16 +170,16 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
         };
     let mut out = Vec::new();
     if let Some(g) = &model.gravity {
-        let weight = g.direction.scale(&model.body.mass.mul(&g.magnitude));
+        let weight = g.direction.scale(&model.body().mass.mul(&g.magnitude));
         out.push(force_at(
             "gravity".into(),
-            &model.body.center,
+            &model.body().center,
             &weight,
             Load::Gravity,
         )?);
     }
     for j in &model.joints {
-        let reaction = if j.on == model.body.frame {
+        let reaction = if j.on == model.body().frame {
             j.reaction.clone()
         } else {
             j.reaction.neg()
@@ -291,5 +296,5 @@ pub fn moment_point(model: &Model) -> String {
         .iter()
         .map(|j| j.at.clone())
         .find(|p| is_fixed(model, p))
-        .unwrap_or_else(|| model.body.center.clone())
+        .unwrap_or_else(|| model.body().center.clone())
 }

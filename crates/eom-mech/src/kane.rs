@@ -292,7 +292,7 @@ pub fn system(model: &Model) -> Result<KaneSystem, KaneError> {
 
 fn body_motion(model: &Model) -> Result<BodyMotion, DeriveError> {
     let tree = &model.tree;
-    let body = &model.body;
+    let body = &model.body();
     let (center_velocity, center_acceleration) =
         kinematics::velocity_and_acceleration(model, &body.center)?;
     Ok(BodyMotion {
@@ -316,7 +316,7 @@ fn working_joints(model: &Model, speeds: &[Symbol]) -> Result<Vec<Load>, DeriveE
         if partials(&velocity, speeds).iter().all(|p| p.is_zero(tree)) {
             continue;
         }
-        let force = if j.on == model.body.frame {
+        let force = if j.on == model.body().frame {
             j.reaction.clone()
         } else {
             j.reaction.neg()

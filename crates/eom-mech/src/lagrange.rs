@@ -110,7 +110,7 @@ pub fn cross_check(
 fn load_points(model: &Model) -> Vec<Option<String>> {
     let mut out = Vec::new();
     if model.gravity.is_some() {
-        out.push(Some(model.body.center.clone()));
+        out.push(Some(model.body().center.clone()));
     }
     out.extend(model.joints.iter().map(|j| Some(j.at.clone())));
     out.extend(model.forces.iter().map(|f| Some(f.at.clone())));

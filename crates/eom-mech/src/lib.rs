@@ -19,6 +19,8 @@ pub mod dynamics;
 pub mod evaluate;
 pub mod inertia;
 pub mod integrals;
+pub mod isolation;
+pub mod joints;
 pub mod kane;
 pub mod kinematics;
 pub mod lagrange;
@@ -28,11 +30,15 @@ pub mod reactions;
 pub mod screw;
 pub mod sections;
 pub mod solved;
+pub mod system;
+mod worked;
 
 pub use derivation::{Derivation, Kinematics};
 pub use derive::derive;
 pub use lower::{lower, lower_expression};
 pub use model::Model;
+pub use system::{derive_system, SystemDerivation};
+pub use worked::{derive_worked, is_single_body, Worked};
 
 use thiserror::Error;
 
@@ -95,4 +101,51 @@ pub enum DeriveError {
     /// An approximation that cannot be applied.
     #[error("cannot apply the approximation `{0}`: only H(P) and D(P) at the moment point, by a vector, are supported")]
     Approximation(String),
+    /// A joint the kinematics do not allow.
+    #[error("{joint}: {difference}")]
+    JointNotAllowed {
+        /// The joint, as written.
+        joint: String,
+        /// What differs: "ω(2) − ω(1) has a component on x1, a revolute
+        /// joint about z0 allows none".
+        difference: String,
+    },
+    /// A mass center that moves in its body.
+    #[error("the mass center {center} is not fixed in body {body}: its position from {point} changes on the body's basis at the rate {motion}")]
+    CenterNotFixed {
+        /// The mass center.
+        center: String,
+        /// The body's frame.
+        body: String,
+        /// The point of the body it is measured from.
+        point: String,
+        /// Its velocity relative to the body.
+        motion: String,
+    },
+    /// A joint on a frame that carries no body, whose points are unknown.
+    #[error("frame `{frame}` carries no body, so the motion of its point at {point} is unknown; join bodies (or the referential)")]
+    NoPointOfFrame {
+        /// The frame.
+        frame: String,
+        /// The joint's point.
+        point: String,
+    },
+    /// A load on a frame that carries no body.
+    #[error("frame `{0}` carries no body for the torque to act on")]
+    NoBodyOnFrame(String),
+    /// A joint whose far side cannot be isolated alone.
+    #[error("{0}: its bodies cannot be isolated with this joint alone (they are also joined to the other side), so its reaction is not determined")]
+    NoIsolation(String),
+    /// A load with unknowns that works in some motion the speeds allow.
+    #[error("the load `{0}` involves the unknowns and works in a motion the speeds allow; Kane's method leaves out only the reactions of ideal joints")]
+    UnknownsInLoad(String),
+}
+
+impl From<kane::KaneError> for DeriveError {
+    fn from(e: kane::KaneError) -> DeriveError {
+        match e {
+            kane::KaneError::Derive(d) => d,
+            kane::KaneError::UnknownsInLoad(label) => DeriveError::UnknownsInLoad(label),
+        }
+    }
 }

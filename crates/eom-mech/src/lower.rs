@@ -50,26 +50,12 @@ pub fn lower_expression(
 // ---------------------------------------------------------------------------
 
 /// The first version-2 feature of `m` that is not derived yet, as an error:
-/// anything beyond one rigid body with spherical joints that carry a
-/// reaction, without chosen speeds, isolations or a method.
+/// chosen speeds, isolations (`equations of`) and a chosen method. Several
+/// bodies, particles and every kind of joint are derived.
 fn refuse_what_is_not_derived_yet(m: &lang::Model) -> Lowered<()> {
     let refuse = |span: Span, what: &str| Err(not_derived_yet(span, what));
-    match m.bodies.as_slice() {
-        [body] if body.frame.is_none() => return refuse(body.span, "a particle"),
-        [_] => {}
-        [_, second, ..] => return refuse(second.span, "a model of several bodies"),
-        [] => return refuse(Span::at(0), "a model without a body"),
-    }
-    for j in &m.joints {
-        match (&j.kind, &j.reaction) {
-            (lang::JointKind::Spherical, Some(_)) => {}
-            (lang::JointKind::Spherical, None) => {
-                return refuse(j.span, "a joint without `reaction`")
-            }
-            (lang::JointKind::Revolute { .. }, _) => return refuse(j.span, "a revolute joint"),
-            (lang::JointKind::Prismatic { .. }, _) => return refuse(j.span, "a prismatic joint"),
-            (lang::JointKind::Fixed, _) => return refuse(j.span, "a fixed joint"),
-        }
+    if m.bodies.is_empty() {
+        return refuse(Span::at(0), "a model without a body");
     }
     if let Some(speed) = m.speeds.first() {
         return refuse(speed.span, "chosen speeds");
@@ -114,22 +100,11 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
         .iter()
         .map(|p| l.point(p))
         .collect::<Lowered<Vec<_>>>()?;
-    let body = l.body()?;
+    let (bodies, particles) = l.bodies()?;
     let joints = m
         .joints
         .iter()
-        .map(|j| match (j.point, &j.reaction) {
-            (Some(point), Some(reaction)) => Ok(Joint {
-                at: l.point_name(point),
-                from: l.frame(j.from),
-                on: l.frame(j.to),
-                reaction: l.vector(reaction)?,
-            }),
-            _ => Err(not_derived_yet(
-                j.span,
-                "a joint without a point or a reaction",
-            )),
-        })
+        .map(|j| l.joint(j))
         .collect::<Lowered<Vec<_>>>()?;
     let gravity = match &m.gravity {
         Some(g) => Some(Gravity {
@@ -200,7 +175,8 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
         parameters: m.parameters.iter().map(declared).collect(),
         unknowns: m.unknowns.iter().map(declared).collect(),
         points,
-        body,
+        bodies,
+        particles,
         joints,
         gravity,
         forces,
@@ -310,19 +286,24 @@ impl Lowering<'_> {
         })
     }
 
-    /// The one rigid body (the only kind of model lowered today).
-    fn the_body(&self) -> Lowered<(&lang::Body, lang::FrameId, &lang::Inertia)> {
-        match self.source.bodies.as_slice() {
-            [b] => match (b.frame, &b.inertia) {
-                (Some(frame), Some(inertia)) => Ok((b, frame, inertia)),
-                _ => Err(not_derived_yet(b.span, "a particle")),
-            },
-            _ => Err(not_derived_yet(Span::at(0), "a model of several bodies")),
+    /// The rigid bodies and the particles.
+    fn bodies(&self) -> Lowered<(Vec<Body>, Vec<Particle>)> {
+        let mut bodies = Vec::new();
+        let mut particles = Vec::new();
+        for b in &self.source.bodies {
+            match (b.frame, &b.inertia) {
+                (Some(frame), Some(inertia)) => bodies.push(self.body(b, frame, inertia)?),
+                _ => particles.push(Particle {
+                    name: b.name.clone(),
+                    mass: self.scalar(&b.mass)?,
+                    at: self.point_name(b.center),
+                }),
+            }
         }
+        Ok((bodies, particles))
     }
 
-    fn body(&self) -> Lowered<Body> {
-        let (b, frame, i) = self.the_body()?;
+    fn body(&self, b: &lang::Body, frame: lang::FrameId, i: &lang::Inertia) -> Lowered<Body> {
         let mut matrix: [[Expr; 3]; 3] = Default::default();
         for (r, row) in i.matrix.iter().enumerate() {
             for (c, entry) in row.iter().enumerate() {
@@ -341,6 +322,46 @@ impl Lowering<'_> {
         })
     }
 
+    /// A joint; a slider without `at` acts at the mass center of the body
+    /// it moves.
+    fn joint(&self, j: &lang::Joint) -> Lowered<Joint> {
+        let kind = match &j.kind {
+            lang::JointKind::Spherical => JointKind::Spherical,
+            lang::JointKind::Revolute { axis } => JointKind::Revolute(self.vector(axis)?),
+            lang::JointKind::Prismatic { axis } => JointKind::Prismatic(self.vector(axis)?),
+            lang::JointKind::Fixed => JointKind::Fixed,
+        };
+        let at = match j.point {
+            Some(p) => self.point_name(p),
+            None => self
+                .source
+                .bodies
+                .iter()
+                .find(|b| b.frame == Some(j.to))
+                .map(|b| self.point_name(b.center))
+                .ok_or_else(|| {
+                    Diagnostic::new(
+                        ErrorCode::Derivation,
+                        j.span,
+                        "a prismatic joint without `at` acts at the mass center of the body it moves, and this frame carries no body",
+                    )
+                    .with_help("give the joint's point: `at P`")
+                })?,
+        };
+        let optional = |v: &Option<lang::Expr>| match v {
+            Some(e) => self.vector(e),
+            None => Ok(Vector::zero()),
+        };
+        Ok(Joint {
+            kind,
+            at,
+            from: self.frame(j.from),
+            on: self.frame(j.to),
+            reaction: optional(&j.reaction)?,
+            moment: optional(&j.moment)?,
+        })
+    }
+
     fn axis(&self, e: &lang::Expr) -> Lowered<UnitVector> {
         match &e.node {
             lang::Node::UnitVector(u) => Ok(self.unit_vector(*u)),
@@ -352,26 +373,16 @@ impl Lowering<'_> {
         }
     }
 
-    /// A derived quantity of the one body: a set of bodies can only name
-    /// it; `v(P, B)` is `v(P)` for a point P fixed in it; `r(P, Q)` is a
-    /// plain vector.
+    /// A derived quantity: `v(P, B)` is `v(P)` for a point P fixed in B;
+    /// `r(P, Q)` is a plain vector.
     fn quantity(&self, d: &lang::Derived, span: Span) -> Lowered<ModelExpr> {
         use lang::Derived as D;
-        let (b, body_frame, _) = self.the_body()?;
-        let body = self.frame(body_frame);
         Ok(ModelExpr::Quantity(match d {
             D::AngularVelocity(f) => Quantity::AngularVelocity(self.frame(*f)),
             D::AngularAcceleration(f) => Quantity::AngularAcceleration(self.frame(*f)),
             D::Velocity(p, None) => Quantity::Velocity(self.point_name(*p)),
-            D::Velocity(p, Some(_)) => {
-                let r = self.relative_position(*p, b.center, span)?;
-                let tree = self.tree();
-                if !tree.derivative_relative_to(&r, body).is_zero(tree) {
-                    return Err(not_derived_yet(
-                        span,
-                        "the velocity of the body's material point at a point moving in it",
-                    ));
-                }
+            D::Velocity(p, Some(b)) => {
+                self.require_fixed_in(*p, &self.source.bodies[b.0], span)?;
                 Quantity::Velocity(self.point_name(*p))
             }
             D::Acceleration(p) => Quantity::Acceleration(self.point_name(*p)),
@@ -380,10 +391,41 @@ impl Lowering<'_> {
             }
             D::AngularMomentum(p, _) => Quantity::AngularMomentum(self.point_name(*p)),
             D::DynamicMoment(p, _) => Quantity::DynamicMoment(self.point_name(*p)),
-            D::LinearMomentum(_) => Quantity::Momentum(body),
-            D::KineticEnergy(_) => Quantity::KineticEnergy(body),
-            D::PotentialEnergy(_) => Quantity::PotentialEnergy(body),
+            D::LinearMomentum(set) => Quantity::Momentum(self.body_set(set)),
+            D::KineticEnergy(set) => Quantity::KineticEnergy(self.body_set(set)),
+            D::PotentialEnergy(set) => Quantity::PotentialEnergy(self.body_set(set)),
         }))
+    }
+
+    fn body_set(&self, set: &lang::BodySet) -> BodySet {
+        match set {
+            lang::BodySet::All => BodySet::All,
+            lang::BodySet::Some(ids) => BodySet::Named(
+                ids.iter()
+                    .map(|b| self.source.bodies[b.0].name.clone())
+                    .collect(),
+            ),
+        }
+    }
+
+    /// `v(P, B)` is computed as `v(P)`, which it is when P is fixed in B.
+    fn require_fixed_in(&self, p: lang::PointId, body: &lang::Body, span: Span) -> Lowered<()> {
+        let fixed = match body.frame {
+            None => p == body.center,
+            Some(frame) => {
+                let r = self.relative_position(p, body.center, span)?;
+                let tree = self.tree();
+                tree.derivative_relative_to(&r, self.frame(frame))
+                    .is_zero(tree)
+            }
+        };
+        if fixed {
+            return Ok(());
+        }
+        Err(not_derived_yet(
+            span,
+            "the velocity of a body's material point at a point moving in it",
+        ))
     }
 
     /// The point `point` is placed from (through offsets), and its position

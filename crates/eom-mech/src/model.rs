@@ -64,17 +64,47 @@ pub struct Body {
     pub inertia: InertiaSpec,
 }
 
-/// A frictionless spherical joint.
+/// What a joint lets the body of `on` do relative to the frame `from`.
+#[derive(Clone, Debug)]
+pub enum JointKind {
+    /// A ball joint: the two material points at its point move together.
+    Spherical,
+    /// A hinge: as a ball joint, and the relative rotation is about the axis.
+    Revolute(Vector),
+    /// A slider: no relative rotation, relative motion along the axis only.
+    Prismatic(Vector),
+    /// A weld: no relative motion.
+    Fixed,
+}
+
+/// A frictionless joint.
 #[derive(Clone, Debug)]
 pub struct Joint {
+    /// What it allows.
+    pub kind: JointKind,
     /// Where it acts.
     pub at: String,
     /// The frame that exerts the reaction.
     pub from: FrameId,
     /// The frame of the body it acts on.
     pub on: FrameId,
-    /// The reaction force, written with the unknowns.
+    /// The reaction force, written with the unknowns (zero when not asked
+    /// for).
     pub reaction: Vector,
+    /// The reaction moment about `at`, written with the unknowns (zero when
+    /// not asked for).
+    pub moment: Vector,
+}
+
+/// A point mass.
+#[derive(Clone, Debug)]
+pub struct Particle {
+    /// Its name.
+    pub name: String,
+    /// Its mass.
+    pub mass: Expr,
+    /// The point it is at.
+    pub at: String,
 }
 
 /// A uniform gravity field.
@@ -132,12 +162,31 @@ pub enum Quantity {
     AngularMomentum(String),
     /// `D(P)`.
     DynamicMoment(String),
-    /// `p(B)`.
-    Momentum(FrameId),
-    /// `T(B)`.
-    KineticEnergy(FrameId),
-    /// `V(B)`.
-    PotentialEnergy(FrameId),
+    /// `p(B, …)`.
+    Momentum(BodySet),
+    /// `T(B, …)`.
+    KineticEnergy(BodySet),
+    /// `V(B, …)`.
+    PotentialEnergy(BodySet),
+}
+
+/// The bodies a derived quantity sums over.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BodySet {
+    /// Every body and particle (`T(all)`).
+    All,
+    /// The bodies and particles named (a body by its frame's name).
+    Named(Vec<String>),
+}
+
+impl BodySet {
+    /// Whether the set holds the body or particle named `name`.
+    pub fn contains(&self, name: &str) -> bool {
+        match self {
+            BodySet::All => true,
+            BodySet::Named(names) => names.iter().any(|n| n == name),
+        }
+    }
 }
 
 /// An expression of checks and approximations: ordinary scalars and
@@ -232,8 +281,10 @@ pub struct Model {
     pub unknowns: Vec<Declared>,
     /// The points.
     pub points: Vec<Point>,
-    /// The body.
-    pub body: Body,
+    /// The bodies, in declaration order (version 1 has one).
+    pub bodies: Vec<Body>,
+    /// The point masses.
+    pub particles: Vec<Particle>,
     /// The joints.
     pub joints: Vec<Joint>,
     /// The gravity field, if any.
@@ -255,6 +306,11 @@ pub struct Model {
 }
 
 impl Model {
+    /// The body of a version-1 model: the first (and only) one.
+    pub fn body(&self) -> &Body {
+        &self.bodies[0]
+    }
+
     /// The coordinate symbols of order `order`, in declaration order.
     pub fn coordinate_symbols(&self, order: u32) -> Vec<Symbol> {
         self.coordinates

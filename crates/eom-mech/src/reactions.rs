@@ -17,7 +17,7 @@ pub struct Reactions {
 
 /// The frame whose basis holds every unit vector of `v`, preferring the
 /// one nearest the referential; the referential when none does.
-fn basis_of(tree: &FrameTree, v: &Vector) -> FrameId {
+pub(crate) fn basis_of(tree: &FrameTree, v: &Vector) -> FrameId {
     tree.frames()
         .find(|f| {
             let basis = tree.basis(*f);
@@ -70,7 +70,7 @@ pub fn solve(
 }
 
 /// `n` rows whose square submatrix is regular, trying row subsets in order.
-fn independent_rows(rows: &[Vec<Expr>], n: usize) -> Option<Vec<usize>> {
+pub(crate) fn independent_rows(rows: &[Vec<Expr>], n: usize) -> Option<Vec<usize>> {
     if n > rows.len() {
         return None;
     }

@@ -438,8 +438,8 @@ fn kinematics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
         "velocity of the mass center",
         Value::Vector(&k.center_velocity),
         Method::VelocityByDerivative {
-            point: d.model.body.center.clone(),
-            from: fixed_origin(d, &d.model.body.center),
+            point: d.model.body().center.clone(),
+            from: fixed_origin(d, &d.model.body().center),
         },
     ));
     steps.push(step(
@@ -459,7 +459,7 @@ fn fixed_origin(d: &Derivation, point: &str) -> String {
 
 fn kinetics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
     let k = &d.kinetics;
-    let spec = &d.model.body.inertia;
+    let spec = &d.model.body().inertia;
     let direct = k.moment_is_derivative;
     vec![
         step(

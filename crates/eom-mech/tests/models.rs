@@ -71,7 +71,7 @@ fn the_lagrange_check_rejects_a_wrong_equation() {
     let checked = eom_lang::load("heavy_top", &std::fs::read(path).unwrap()).unwrap();
     let model = eom_mech::lower(&checked).unwrap();
     let d = eom_mech::derive(&model).unwrap();
-    let omega = model.tree.angular_velocity(model.body.frame);
+    let omega = model.tree.angular_velocity(model.body().frame);
     let mut residuals: Vec<eom_cas::Expr> = d.equations.iter().map(|e| e.residual()).collect();
     let extra = eom_cas::Expr::param("m")
         * eom_cas::Expr::param("g")

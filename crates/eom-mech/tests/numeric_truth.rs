@@ -69,6 +69,8 @@ fn offset(name: &str, base: &str, v: Vector) -> Point {
 /// A ball joint at `at` whose reaction X x0 + Y y0 + Z z0 acts on the body.
 fn ball_joint(tree: &FrameTree, at: &str, body: &str) -> Joint {
     Joint {
+        kind: JointKind::Spherical,
+        moment: Vector::zero(),
         at: at.into(),
         from: tree.referential(),
         on: tree.frame(body).unwrap(),
@@ -97,7 +99,8 @@ fn euler_body_model(title: &str, inertia_at: &str, center: Vector, params: &[&st
         parameters: declared(params),
         unknowns: declared(&["X", "Y", "Z"]),
         points: vec![fixed("O", &tree), offset("G", "O", center)],
-        body: Body {
+        particles: vec![],
+        bodies: vec![Body {
             frame: tree.frame("1").unwrap(),
             mass: p("m"),
             center: "G".into(),
@@ -106,7 +109,7 @@ fn euler_body_model(title: &str, inertia_at: &str, center: Vector, params: &[&st
                 frame: tree.frame("1").unwrap(),
                 matrix: diagonal(p("A"), p("B"), p("C")),
             },
-        },
+        }],
         joints: vec![ball_joint(&tree, "O", "1")],
         gravity: gravity(&tree),
         forces: vec![],
@@ -234,7 +237,8 @@ fn spherical_pendulum() -> Model {
             fixed("O", &tree),
             offset("G", "O", Vector::term(unit(&tree, "z1"), p("l"))),
         ],
-        body: Body {
+        particles: vec![],
+        bodies: vec![Body {
             frame: b,
             mass: p("m"),
             center: "G".into(),
@@ -243,7 +247,7 @@ fn spherical_pendulum() -> Model {
                 frame: b,
                 matrix: diagonal(Expr::zero(), Expr::zero(), Expr::zero()),
             },
-        },
+        }],
         joints: vec![ball_joint(&tree, "O", "b")],
         gravity: gravity(&tree),
         forces: vec![],
@@ -279,7 +283,8 @@ fn pendulum_on_a_turntable() -> Model {
             fixed("O", &tree),
             offset("G", "O", Vector::term(unit(&tree, "z1"), p("l"))),
         ],
-        body: Body {
+        particles: vec![],
+        bodies: vec![Body {
             frame: b,
             mass: p("m"),
             center: "G".into(),
@@ -288,7 +293,7 @@ fn pendulum_on_a_turntable() -> Model {
                 frame: b,
                 matrix: diagonal(p("A"), p("A"), Expr::zero()),
             },
-        },
+        }],
         joints: vec![ball_joint(&tree, "O", "b")],
         gravity: gravity(&tree),
         forces: vec![],

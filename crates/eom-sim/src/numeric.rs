@@ -68,7 +68,7 @@ pub const SINGULAR_RATIO: f64 = 1e-12;
 /// the generated Rust module, so the interpreted and generated paths
 /// compute the same operations in the same order.
 pub struct NumericModel {
-    program: eom_emit::rust::Program,
+    program: eom_tape::Program,
     parameter_values: Vec<f64>,
     derived_values: Vec<f64>,
     scratch: std::cell::RefCell<Vec<f64>>,
@@ -214,10 +214,10 @@ impl NumericModel {
             .as_ref()
             .map(|r| r.values.iter().map(|(_, v)| on_motion(v)).collect())
             .unwrap_or_default();
-        let tip = eom_mech::kinematics::position(model, &model.body.center)
+        let tip = eom_mech::kinematics::position(model, &model.body().center)
             .ok()
             .map(|(_, r)| model.tree.components(&r, model.tree.referential()));
-        let program = eom_emit::rust::evaluation_program(d);
+        let program = eom_tape::evaluation_program(d);
         let parameter_values: Vec<f64> = program
             .parameters
             .iter()
@@ -327,12 +327,7 @@ impl NumericModel {
     }
 
     /// Runs one of the program's tapes at `state`.
-    fn run(
-        &self,
-        f: &eom_emit::rust::Function,
-        t: f64,
-        state: &[f64],
-    ) -> Result<Vec<f64>, Singular> {
+    fn run(&self, f: &eom_tape::Function, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
         let n = self.coordinates.len();
         let (q, qd) = state.split_at(n);
         let mut scratch = self.scratch.borrow_mut();

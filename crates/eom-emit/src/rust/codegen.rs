@@ -9,7 +9,8 @@
 //! needed gets `sin()` alone. Guards are printed as soon as the value they
 //! check is computed, in order, each returning the function's error.
 
-use super::dag::{Guard, Leaf, Node, Op, Tape};
+use eom_tape::{Guard, Leaf, Node, Op, Tape};
+
 use super::identifiers::{float_literal, Namespace};
 
 /// How an input is read.

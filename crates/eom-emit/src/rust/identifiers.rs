@@ -13,15 +13,13 @@
 //! turn a `let` into a pattern match against a constant, and never inject
 //! code: only identifier characters survive.
 //!
-//! Derived constants are named after their value (`C_over_A`,
-//! `A_minus_C_over_A`, `m_g_l_over_A`), from the presented shape.
+//! What a name says comes from `eom_tape::stems`, which the tapes use too
+//! (a derived constant is named after its value, `C_over_A`, by the
+//! program that creates it; a parameter after its symbol, `phi_dot_0`):
+//! a stem is a name, not yet an identifier, and this module is what makes
+//! it a Rust one, so the tapes never depend on the printer.
 
 use std::collections::BTreeSet;
-
-use num_traits::Signed as _;
-
-use eom_cas::present::Shape;
-use eom_cas::Symbol;
 
 /// Rust's keywords in every edition, strict, reserved and weak.
 pub const KEYWORDS: &[&str] = &[
@@ -210,96 +208,6 @@ impl Namespace {
     /// Whether a name is taken.
     pub fn is_taken(&self, name: &str) -> bool {
         self.taken.contains(name)
-    }
-}
-
-/// The identifier of a symbol's own value: `theta`, `phi_0` for an
-/// initial value, `phi_dot_0` for an initial rate.
-pub fn symbol_stem(s: &Symbol) -> String {
-    match s {
-        Symbol::Param(n) | Symbol::Unknown(n) => n.to_string(),
-        Symbol::Coord { name, order } => format!("{name}{}", "_dot".repeat(*order as usize)),
-        Symbol::Initial { name, order } => {
-            format!("{name}{}_0", "_dot".repeat(*order as usize))
-        }
-        Symbol::Time => "t".into(),
-        Symbol::Pi => "pi".into(),
-    }
-}
-
-/// The longest name made from a shape; longer ones are numbered instead.
-const LONGEST_NAME: usize = 40;
-
-/// A name that says what a constant is (`C_over_A`, `A_minus_C_over_A`),
-/// or `None` when the shape is too large for one.
-pub fn name_of_shape(shape: &Shape) -> Option<String> {
-    let name = spell(shape)?;
-    (name.len() <= LONGEST_NAME).then_some(name)
-}
-
-fn spell(shape: &Shape) -> Option<String> {
-    Some(match shape {
-        Shape::Number(r) => number_word(r),
-        Shape::Symbol(s) => symbol_stem(s),
-        Shape::Sum(terms) => {
-            let mut out = String::new();
-            for (i, t) in terms.iter().enumerate() {
-                match t {
-                    Shape::Neg(inner) => {
-                        out.push_str(if i == 0 { "minus_" } else { "_minus_" });
-                        out.push_str(&spell(inner)?);
-                    }
-                    t => {
-                        if i > 0 {
-                            out.push_str("_plus_");
-                        }
-                        out.push_str(&spell(t)?);
-                    }
-                }
-            }
-            out
-        }
-        Shape::Neg(inner) => format!("minus_{}", spell(inner)?),
-        Shape::Product(factors) => factors
-            .iter()
-            .map(spell)
-            .collect::<Option<Vec<_>>>()?
-            .join("_"),
-        Shape::Power(base, e) => match e {
-            2 => format!("{}_sq", spell(base)?),
-            3 => format!("{}_cubed", spell(base)?),
-            e if *e < 0 => format!("{}_pow_minus_{}", spell(base)?, e.abs()),
-            e => format!("{}_pow_{e}", spell(base)?),
-        },
-        Shape::Quotient(n, d) => format!("{}_over_{}", spell(n)?, spell(d)?),
-        Shape::Sin(a) => format!("sin_{}", spell(a)?),
-        Shape::Cos(a) => format!("cos_{}", spell(a)?),
-        Shape::Root(b, 2) => format!("sqrt_{}", spell(b)?),
-        Shape::Root(b, 3) => format!("cbrt_{}", spell(b)?),
-        Shape::Root(b, i) => format!("root_{i}_{}", spell(b)?),
-    })
-}
-
-/// A number as a word: `two`, `half`, `n12`, `n3_4ths`.
-fn number_word(r: &eom_cas::Rational) -> String {
-    const SMALL: [&str; 10] = [
-        "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine",
-    ];
-    if r.is_integer() {
-        let n = r.numer().to_string();
-        return match n.parse::<usize>().ok().and_then(|i| SMALL.get(i)) {
-            Some(word) => word.to_string(),
-            None => format!("n{n}"),
-        };
-    }
-    match (
-        r.numer().to_string().as_str(),
-        r.denom().to_string().as_str(),
-    ) {
-        ("1", "2") => "half".into(),
-        ("1", "3") => "third".into(),
-        ("1", "4") => "quarter".into(),
-        (n, d) => format!("n{n}_{d}ths"),
     }
 }
 

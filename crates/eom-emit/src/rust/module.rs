@@ -5,14 +5,20 @@
 //! The text has no inner attributes or inner doc comments, so it can be
 //! both a module file and the body of `mod m { include!(…); }`.
 
-use super::codegen::{LeafText, Printer};
-use super::dag::{Guard, Leaf, Tape};
-use super::identifiers::{float_literal, float_text, string_literal, Namespace};
-use super::program::{Function, Program};
-use super::RustOptions;
+use eom_tape::{Function, Guard, Leaf, Node, Op, Program, Tape, SINGULAR_TOLERANCE};
 
-/// The relative size below which a denominator counts as zero.
-pub const SINGULAR_TOLERANCE: f64 = 1e-10;
+use super::codegen::{LeafText, Printer};
+use super::identifiers::{float_literal, float_text, string_literal, Namespace};
+
+/// Options of the generated module.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RustOptions {
+    /// Call the `libm` crate's functions (`libm::sincos`, `libm::sqrt`,
+    /// `libm::fabs`) instead of `f64` methods, and implement no `std`
+    /// trait, so that the module builds in a `no_std` crate that depends on
+    /// `libm`.
+    pub libm: bool,
+}
 
 /// The module's text.
 pub fn write(program: &Program, options: &RustOptions) -> String {
@@ -46,7 +52,7 @@ impl Fields {
         let parameters = program
             .parameters
             .iter()
-            .map(|p| ns.claim(&super::identifiers::symbol_stem(&p.symbol)))
+            .map(|p| ns.claim(&eom_tape::stems::symbol_stem(&p.symbol)))
             .collect();
         let derived = program.derived_names.iter().map(|n| ns.claim(n)).collect();
         Fields {
@@ -81,7 +87,7 @@ fn reads(tapes: &[&Tape]) -> Reads {
     for tape in tapes {
         let live = tape.live();
         for (op, l) in tape.dag.ops().iter().zip(live) {
-            if let (super::dag::Op::Leaf(leaf), true) = (op, l) {
+            if let (Op::Leaf(leaf), true) = (op, l) {
                 match leaf {
                     Leaf::Parameter(_) | Leaf::Derived(_) => r.p = true,
                     Leaf::Time => r.t = true,
@@ -653,7 +659,7 @@ enum Shape<'a> {
 }
 
 /// The q'' nodes of a reactions tape, named `{coordinate}_ddot`.
-fn acceleration_nodes(f: &Function, names: &[String]) -> Vec<(super::dag::Node, String)> {
+fn acceleration_nodes(f: &Function, names: &[String]) -> Vec<(Node, String)> {
     f.accelerations
         .iter()
         .copied()

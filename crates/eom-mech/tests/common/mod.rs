@@ -57,7 +57,8 @@ pub fn heavy_top() -> Model {
                 },
             },
         ],
-        body: Body {
+        particles: vec![],
+        bodies: vec![Body {
             frame: frame("1"),
             mass: p("m"),
             center: "G".into(),
@@ -70,8 +71,10 @@ pub fn heavy_top() -> Model {
                     [zero(), zero(), p("C")],
                 ],
             },
-        },
+        }],
         joints: vec![Joint {
+            kind: JointKind::Spherical,
+            moment: Vector::zero(),
             at: "O".into(),
             from: frame("0"),
             on: frame("1"),

@@ -263,7 +263,7 @@ impl<'m> Mechanics<'m> {
 
     /// ω of the body from the skew part of Ṙ·Rᵀ.
     fn angular_velocity(&self, s: &State) -> Vector3<f64> {
-        let body = self.model.body.frame.index();
+        let body = self.model.body().frame.index();
         let r = self.rotations(s)[body];
         let r_dot = derivative(|h| self.rotations(&s.along(h))[body], STEP);
         let w = r_dot * r.transpose();
@@ -280,17 +280,17 @@ impl<'m> Mechanics<'m> {
     }
 
     fn mass(&self, s: &State) -> f64 {
-        self.value(&self.model.body.mass, s)
+        self.value(&self.model.body().mass, s)
     }
 
     /// The inertia operator about the mass center, on the referential.
     fn inertia_at_center(&self, s: &State) -> Matrix3<f64> {
-        let spec = &self.model.body.inertia;
+        let spec = &self.model.body().inertia;
         let given = Matrix3::from_fn(|i, j| self.value(&spec.matrix[i][j], s));
         let r_f = self.rotations(s)[spec.frame.index()];
         let mut inertia = r_f * given * r_f.transpose();
-        if spec.at != self.model.body.center {
-            let r = self.relative(&spec.at, &self.model.body.center, s);
+        if spec.at != self.model.body().center {
+            let r = self.relative(&spec.at, &self.model.body().center, s);
             let parallel =
                 (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * self.mass(s);
             inertia -= parallel;
@@ -300,7 +300,7 @@ impl<'m> Mechanics<'m> {
 
     /// H_P = I_G ω + PG × m v_G.
     fn angular_momentum(&self, point: &str, s: &State) -> Vector3<f64> {
-        let center = &self.model.body.center;
+        let center = &self.model.body().center;
         let omega = self.angular_velocity(s);
         let pg = self.relative(point, center, s);
         self.inertia_at_center(s) * omega + pg.cross(&(self.velocity(center, s) * self.mass(s)))
@@ -323,7 +323,7 @@ impl<'m> Mechanics<'m> {
         if let Some(g) = &model.gravity {
             let weight = self.vector(&rotations, &g.direction, s)
                 * (self.mass(s) * self.value(&g.magnitude, s));
-            m += self.relative(point, &model.body.center, s).cross(&weight);
+            m += self.relative(point, &model.body().center, s).cross(&weight);
         }
         for f in &model.forces {
             let force = self.vector(&rotations, &f.vector, s);
@@ -356,7 +356,7 @@ fn numeric_equations(mech: &Mechanics, point: &str, axes: &[UnitVector], s: &Sta
         .iter()
         .zip(&s.qd)
         .fold(dh_dt, |acc, (d, qd)| acc + d * *qd);
-    let center = &mech.model.body.center;
+    let center = &mech.model.body().center;
     let transport = mech
         .velocity(point, s)
         .cross(&(mech.velocity(center, s) * mech.mass(s)));

@@ -385,3 +385,51 @@ impl Tape {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_operations_are_one_node_and_signs_become_subtractions() {
+        let mut dag = Dag::new();
+        let a = Signed::plus(dag.leaf(Leaf::Coordinate(0)));
+        let b = Signed::plus(dag.leaf(Leaf::Rate(0)));
+        let ab = dag.product(a, b);
+        assert_eq!(dag.product(b, a), ab);
+        assert_eq!(dag.leaf(Leaf::Coordinate(0)), a.node);
+        let difference = dag.sum(a, b.negated());
+        assert_eq!(dag.op(difference.node), &Op::Sub(a.node, b.node));
+        let mark = dag.checkpoint();
+        let trial = dag.sum(ab, a);
+        assert_eq!(dag.flops_since(mark), 1);
+        dag.rollback(mark);
+        assert_eq!(dag.len(), mark);
+        assert_eq!(dag.sum(ab, a), trial, "a rolled-back node is made anew");
+    }
+
+    #[test]
+    fn a_tape_evaluates_in_one_pass_and_its_guard_fails_at_zero() {
+        let mut dag = Dag::new();
+        let x = dag.leaf(Leaf::Coordinate(0));
+        let sin = dag.add_op(Op::Sin(x));
+        let one = dag.number(&Rational::from(1)).node;
+        let quotient = dag.add_op(Op::Div(one, sin));
+        let threshold = dag.add_op(Op::Tolerance);
+        let tape = Tape {
+            dag,
+            outputs: vec![quotient],
+            guards: vec![Guard {
+                node: sin,
+                threshold,
+                factor: 0,
+            }],
+        };
+        assert_eq!(tape.flops(), 1);
+        let mut values = Vec::new();
+        let at = |q: f64| move |_: Leaf| q;
+        assert_eq!(tape.evaluate(&at(0.5), 1e-10, &mut values), Ok(()));
+        assert_eq!(values[quotient.index()], 1.0 / 0.5f64.sin());
+        assert_eq!(tape.evaluate(&at(0.0), 1e-10, &mut values), Err(0));
+    }
+}

@@ -2,8 +2,8 @@
 //! has, as a [`Tape`] over the state, and the constants its `Params`
 //! precomputes, as a tape over the parameters.
 //!
-//! This is the data both back ends read: [`super::rust_module`] prints it as
-//! Rust, and a simulator can evaluate the same tapes directly
+//! This is the data both back ends read: eom-emit's `rust_module` prints it
+//! as Rust, and a simulator can evaluate the same tapes directly
 //! ([`Tape::evaluate`]). All the functions of one program share one pool
 //! of precomputed constants; each function's subexpressions are shared
 //! within it (one DAG per function, so each function stays straight-line
@@ -18,7 +18,12 @@ use eom_mech::Derivation;
 use super::constants::{self, ConstantPool, Derived, StateInputs};
 use super::dag::{Dag, Guard, Leaf, Node, Op, Signed, Tape};
 use super::extract::{Denominator, Extractor};
-use super::identifiers;
+use super::stems;
+
+/// The relative size below which a denominator counts as zero: the value
+/// of [`Op::Tolerance`] when a program is evaluated, and the generated
+/// module's `SINGULAR_TOLERANCE`.
+pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 
 /// A parameter of the program: a model parameter, or an initial value the
 /// equations mention.
@@ -107,7 +112,7 @@ impl Program {
             other => unreachable!("the parameter tape reads no {other:?}"),
         };
         self.parameter_tape
-            .evaluate(&input, super::SINGULAR_TOLERANCE, &mut values)
+            .evaluate(&input, SINGULAR_TOLERANCE, &mut values)
             .expect("the parameter tape has no guards");
         self.parameter_tape
             .outputs
@@ -139,7 +144,7 @@ impl Program {
             Leaf::Time => t,
         };
         let tape = &function.tape;
-        match tape.evaluate(&input, super::SINGULAR_TOLERANCE, scratch) {
+        match tape.evaluate(&input, SINGULAR_TOLERANCE, scratch) {
             Ok(()) => Ok(tape.outputs.iter().map(|o| scratch[o.index()]).collect()),
             Err(g) => Err(&self.singular_factors[tape.guards[g].factor]),
         }
@@ -170,10 +175,10 @@ fn build(d: &Derivation, reading: bool) -> Program {
             eom_cas::present::plain(e)
         }
     };
-    let show = |e: &Expr| crate::source(&shape_of(e));
+    let show = |e: &Expr| shape_of(e).to_string();
     // Singular factors name the configuration a simulation stops at: few,
     // and read by people, so always in the reading form.
-    let show_factor = |e: &Expr| crate::source(&presenter.present(e).shape);
+    let show_factor = |e: &Expr| presenter.present(e).shape.to_string();
     let parameters = parameters_of(d);
     let symbols: Vec<Symbol> = parameters.iter().map(|p| p.symbol.clone()).collect();
     let mut builder = Builder {
@@ -234,8 +239,8 @@ fn build(d: &Derivation, reading: bool) -> Program {
         .map(|v| match v {
             Derived::Constant(e) => {
                 let shape = shape_of(e);
-                let name = identifiers::name_of_shape(&shape).unwrap_or_else(|| "k".into());
-                (crate::source(&shape), name)
+                let name = stems::name_of_shape(&shape).unwrap_or_else(|| "k".into());
+                (shape.to_string(), name)
             }
             Derived::Threshold(cs) => {
                 let terms: Vec<String> = cs.iter().map(|c| format!("|{}|", show(c))).collect();

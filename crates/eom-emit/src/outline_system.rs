@@ -1,0 +1,307 @@
+//! The outline of a system's derivation (several bodies, Kane's method),
+//! in the same sections and vocabulary as a single body's: per body its
+//! kinematics and screws, the loads, Kane's equations with the partial
+//! velocities that form them, the energy and first integrals, the joints'
+//! reactions from their isolations, and the solved form. The text and
+//! LaTeX printers print it as they print a single body's.
+
+use eom_cas::Symbol;
+use eom_mech::system::{IntegralOrigin, SystemBody, SystemDerivation};
+
+use crate::document::{prose, Block, Inline, Outline, Part, SectionOutline};
+use crate::formula::{Math, Named, Notation};
+use crate::options::{DocumentOptions, Section};
+use crate::outline_motion;
+
+type SystemNotation<'d> = Notation<'d, SystemDerivation>;
+
+/// The outline of a system's derivation, or of one of its sections.
+pub(crate) fn system_outline(d: &SystemDerivation, options: &DocumentOptions) -> Outline {
+    let n = Notation::new(d, options.basis);
+    let sections = Section::ALL
+        .into_iter()
+        .filter(|s| s.is_selected(options.only))
+        .map(|section| SectionOutline {
+            section,
+            parts: parts_of(&n, section)
+                .into_iter()
+                .filter(|p| !p.blocks.is_empty())
+                .collect(),
+        })
+        .filter(|s| !s.parts.is_empty())
+        .collect();
+    Outline {
+        title: d.model.title.clone(),
+        sections,
+    }
+}
+
+fn parts_of(n: &SystemNotation<'_>, section: Section) -> Vec<Part> {
+    let d = n.derivation;
+    match section {
+        Section::Kinematics => d.bodies.iter().map(|b| body_kinematics(n, b)).collect(),
+        Section::Kinetics => d.bodies.iter().map(|b| body_kinetics(n, b)).collect(),
+        Section::Actions => vec![actions(n)],
+        Section::Equations => kane(n),
+        Section::Integrals => vec![integrals(n)],
+        Section::Reactions => vec![reactions(n)],
+        Section::Approximations => Vec::new(),
+        Section::Solved => vec![outline_motion::solved(n), checks(n)],
+    }
+}
+
+fn body_heading(b: &SystemBody) -> String {
+    match b.frame {
+        Some(_) => format!("Body {}", b.name),
+        None => format!("Particle {}", b.name),
+    }
+}
+
+fn omega_name(n: &SystemNotation<'_>, b: &SystemBody) -> Option<Named> {
+    let frame = b.frame?;
+    Some(Named::FrameAngularVelocity {
+        frame: n.frame_name(frame),
+        referential: n.frame_name(n.tree().referential()),
+    })
+}
+
+fn body_kinematics(n: &SystemNotation<'_>, b: &SystemBody) -> Part {
+    let motion = &b.motion;
+    let mut blocks = Vec::new();
+    if let Some(omega) = omega_name(n, b) {
+        blocks.push(Block::text(
+            "Its angular velocity, the sum of the rotation rates down its chain of frames:",
+        ));
+        blocks.push(Block::formula(
+            Math::name(omega).equals(n.vector(&motion.omega)),
+        ));
+    }
+    blocks.push(prose![format!(
+        "The velocity and acceleration of {}, time derivatives of its position from a fixed point:",
+        b.center
+    ),]);
+    blocks.push(Block::formula(
+        Math::name(Named::Velocity(b.center.clone())).equals(n.vector(&motion.center_velocity)),
+    ));
+    blocks.push(Block::formula(
+        Math::name(Named::Acceleration(b.center.clone()))
+            .equals(n.vector(&motion.center_acceleration)),
+    ));
+    Part::new(body_heading(b), blocks)
+}
+
+fn body_kinetics(n: &SystemNotation<'_>, b: &SystemBody) -> Part {
+    let mass = n.scalar(&b.mass);
+    let center = b.center.clone();
+    let mut blocks = vec![
+        Block::text("Linear momentum and mass times acceleration:"),
+        Block::formula(
+            Math::Juxtapose(vec![
+                mass.clone(),
+                Math::name(Named::Velocity(center.clone())),
+            ])
+            .equals(n.vector(&b.kinetic_screw.resultant)),
+        ),
+        Block::formula(
+            Math::Juxtapose(vec![mass, Math::name(Named::Acceleration(center.clone()))])
+                .equals(n.vector(&b.dynamic_screw.resultant)),
+        ),
+    ];
+    if b.frame.is_some() {
+        let inertia = &b.motion.central_inertia;
+        blocks.push(Block::text(
+            "The central inertia operator, and the angular momentum and dynamic moment about the mass center (D = I(α) + ω × I(ω)):",
+        ));
+        blocks.push(Block::formula(
+            Math::name(Named::Inertia(center.clone())).equals(Math::Matrix {
+                rows: n.matrix_rows(&inertia.matrix),
+                basis: Some(n.frame_name(inertia.frame)),
+            }),
+        ));
+        blocks.push(Block::formula(
+            Math::name(Named::AngularMomentum(center.clone()))
+                .equals(n.vector(&b.kinetic_screw.moment)),
+        ));
+        blocks.push(Block::formula(
+            Math::name(Named::DynamicMoment(center)).equals(n.vector(&b.dynamic_screw.moment)),
+        ));
+    }
+    Part::new(body_heading(b), blocks)
+}
+
+fn actions(n: &SystemNotation<'_>) -> Part {
+    let model = &n.derivation.model;
+    let mut blocks = Vec::new();
+    if let Some(g) = &model.gravity {
+        blocks.push(Block::text(
+            "Gravity acts on every body at its mass center: its mass times the field",
+        ));
+        blocks.push(Block::formula(n.vector(&g.direction.scale(&g.magnitude))));
+    }
+    for f in &model.forces {
+        blocks.push(Block::text(format!("The force {} at {}:", f.name, f.at)));
+        blocks.push(Block::formula(n.vector(&f.vector)));
+    }
+    for t in &model.torques {
+        blocks.push(Block::text(format!(
+            "The torque {} on {}:",
+            t.name,
+            n.frame_name(t.on)
+        )));
+        blocks.push(Block::formula(n.vector(&t.vector)));
+    }
+    if !model.joints.is_empty() {
+        blocks.push(Block::text(
+            "The joints are ideal and allowed by the kinematics (checked): their reactions do no work in any motion the coordinates allow, so they drop out of Kane's equations.",
+        ));
+    }
+    Part::new("Loads", blocks)
+}
+
+fn speed_name(speed: &Symbol) -> Math {
+    Math::symbol(speed.clone())
+}
+
+/// For each speed: the partial angular velocities and velocities, F_r and
+/// F_r*, and the equation −F_r* = F_r.
+fn kane(n: &SystemNotation<'_>) -> Vec<Part> {
+    let d = n.derivation;
+    let k = &d.kane;
+    let mut intro = vec![prose![
+        "Kane's method with the speeds ",
+        Math::Tuple(k.speeds.iter().map(speed_name).collect()),
+        ": for each speed, the generalized active force F_r = Σ F·∂v/∂u_r + Σ M·∂ω/∂u_r and the generalized inertia force F_r* = −Σ (m a_G·∂v_G/∂u_r + D_G·∂ω/∂u_r); the equation is F_r + F_r* = 0, written −F_r* = F_r.",
+    ]];
+    intro.push(Block::text(if d.lagrange_agrees {
+        "Lagrange's inertia terms d/dt(∂T/∂q̇) − ∂T/∂q equal −F_r*, and gravity's generalized forces equal −∂V/∂q, term by term: both methods give these equations."
+    } else {
+        "Lagrange's equations do NOT agree with Kane's term by term."
+    }));
+    let mut parts = vec![Part::new("Kane's method", intro)];
+    for (r, speed) in k.speeds.iter().enumerate() {
+        let mut blocks = Vec::new();
+        for (b, (w, v)) in d.bodies.iter().zip(
+            k.partial_angular_velocities[r]
+                .iter()
+                .zip(&k.partial_velocities[r]),
+        ) {
+            if let Some(omega) = omega_name(n, b) {
+                blocks.push(Block::formula(
+                    Math::name(Named::Partial {
+                        of: Box::new(omega),
+                        speed: speed.clone(),
+                    })
+                    .equals(n.vector(w)),
+                ));
+            }
+            blocks.push(Block::formula(
+                Math::name(Named::Partial {
+                    of: Box::new(Named::Velocity(b.center.clone())),
+                    speed: speed.clone(),
+                })
+                .equals(n.vector(v)),
+            ));
+        }
+        let number = r + 1;
+        blocks.push(Block::formula(
+            Math::name(Named::GeneralizedActive(number)).equals(n.scalar(&k.active[r])),
+        ));
+        blocks.push(Block::formula(
+            Math::name(Named::GeneralizedInertia(number)).equals(n.scalar(&k.inertia[r])),
+        ));
+        blocks.push(Block::result(
+            n.scalar(&k.inertia[r].neg()).equals(n.scalar(&k.active[r])),
+            Some(number),
+        ));
+        parts.push(Part::new(
+            format!("Speed {}", crate::text::text_symbol(speed)),
+            blocks,
+        ));
+    }
+    parts
+}
+
+fn integrals(n: &SystemNotation<'_>) -> Part {
+    let d = n.derivation;
+    let mut blocks = vec![
+        Block::text("The kinetic energy of the bodies, and the potential energy of gravity:"),
+        Block::formula(Math::name(Named::KineticEnergy).equals(n.scalar(&d.kinetic_energy))),
+        Block::formula(Math::name(Named::PotentialEnergy).equals(n.scalar(&d.potential_energy))),
+    ];
+    if d.integrals.is_empty() {
+        blocks.push(Block::text("No first integral was found."));
+    }
+    for i in &d.integrals {
+        let value = n.scalar(&i.value);
+        match &i.origin {
+            IntegralOrigin::Energy => {
+                blocks.push(Block::text(
+                    "The energy, since only gravity works and nothing is imposed as a function of time; verified: its time derivative vanishes once the solved accelerations are substituted:",
+                ));
+                let energy = Math::Sum(vec![
+                    Math::name(Named::KineticEnergy),
+                    Math::name(Named::PotentialEnergy),
+                ]);
+                blocks.push(Block::result(
+                    energy.equals(value).equals(Math::Constant),
+                    None,
+                ));
+            }
+            IntegralOrigin::Momentum(q) => {
+                blocks.push(prose![
+                    "The momentum conjugate to ",
+                    Math::symbol(q.clone()),
+                    ", on which L = T − V does not depend; verified on the motion:",
+                ]);
+                blocks.push(Block::result(value.equals(Math::Constant), None));
+            }
+        }
+    }
+    Part::new("Energy and first integrals", blocks)
+}
+
+fn reactions(n: &SystemNotation<'_>) -> Part {
+    let d = n.derivation;
+    if d.reactions.is_empty() {
+        return Part::new(
+            "Reaction components",
+            vec![Block::text("No joint asks for its reaction.")],
+        );
+    }
+    let mut blocks = Vec::new();
+    let mut number = d.kane.speeds.len();
+    for r in &d.reactions {
+        let joint = &d.model.joints[r.joint];
+        let label = eom_mech::joints::joint_label(n.tree(), joint);
+        blocks.push(Block::Prose(vec![Inline::Text(format!(
+            "For the {label}: isolating {}, the resultant equation and the moment equation about {}, with the solved accelerations:",
+            r.isolated.join(", "),
+            joint.at
+        ))]));
+        for (unknown, value) in &r.values {
+            number += 1;
+            blocks.push(Block::result(
+                Math::symbol(unknown.clone()).equals(n.scalar(value)),
+                Some(number),
+            ));
+        }
+    }
+    Part::new("Reaction components", blocks)
+}
+
+fn checks(n: &SystemNotation<'_>) -> Part {
+    let blocks = n
+        .derivation
+        .checks
+        .iter()
+        .map(|c| {
+            let outcome = match (&c.holds, &c.reason) {
+                (true, _) => "holds".to_string(),
+                (false, Some(why)) => format!("fails: {why}"),
+                (false, None) => "fails".to_string(),
+            };
+            Block::text(format!("`{}` (line {}) {outcome}.", c.label, c.line))
+        })
+        .collect();
+    Part::new("Checks", blocks)
+}

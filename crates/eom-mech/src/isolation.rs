@@ -1,0 +1,192 @@
+//! The unknowns of a joint, solved from an isolation: the bodies on the far
+//! side of the joint (those its `on` frame reaches through the other
+//! joints) isolated together, their resultant and moment equations about
+//! the joint's point written with the joint's reaction, the solved
+//! accelerations substituted, and the equations solved for the joint's
+//! unknowns. The joints inside the isolated set act between its bodies and
+//! cancel; a joint that crosses its boundary would bring its own unknown
+//! reactions, so the isolation is refused.
+
+use std::collections::BTreeSet;
+
+use eom_cas::{solve_linear, Expr, Symbol};
+use eom_frames::{FrameId, Vector};
+
+use crate::joints;
+use crate::kinematics;
+use crate::model::{Joint, Model};
+use crate::reactions::{basis_of, independent_rows};
+use crate::solved::SolvedForm;
+use crate::system::SystemBody;
+use crate::DeriveError;
+
+/// A joint's unknowns, solved.
+#[derive(Clone, Debug)]
+pub struct JointReactions {
+    /// The joint's index in the model.
+    pub joint: usize,
+    /// The bodies isolated (names, as in the model).
+    pub isolated: Vec<String>,
+    /// Each unknown with its value (in q, q̇), in declaration order.
+    pub values: Vec<(Symbol, Expr)>,
+}
+
+/// The unknowns of every joint that carries some.
+pub fn solve_joints(
+    model: &Model,
+    bodies: &[SystemBody],
+    solved: &SolvedForm,
+) -> Result<Vec<JointReactions>, DeriveError> {
+    let mut out = Vec::new();
+    for (index, joint) in model.joints.iter().enumerate() {
+        let unknowns = unknowns_of(model, joint);
+        if unknowns.is_empty() {
+            continue;
+        }
+        out.push(solve_joint(model, bodies, solved, index, &unknowns)?);
+    }
+    Ok(out)
+}
+
+fn unknowns_of(model: &Model, joint: &Joint) -> Vec<Symbol> {
+    let mentioned = |s: &Symbol| {
+        [&joint.reaction, &joint.moment]
+            .iter()
+            .any(|v| v.terms().iter().any(|(_, c)| c.mentions(s)))
+    };
+    model
+        .unknown_symbols()
+        .into_iter()
+        .filter(mentioned)
+        .collect()
+}
+
+/// The frames the `on` side of joint `index` reaches without crossing it.
+fn far_side(model: &Model, index: usize) -> BTreeSet<FrameId> {
+    let mut side = BTreeSet::from([model.joints[index].on]);
+    loop {
+        let before = side.len();
+        for (k, j) in model.joints.iter().enumerate() {
+            if k == index {
+                continue;
+            }
+            if side.contains(&j.from) || side.contains(&j.on) {
+                side.insert(j.from);
+                side.insert(j.on);
+            }
+        }
+        if side.len() == before {
+            return side;
+        }
+    }
+}
+
+fn solve_joint(
+    model: &Model,
+    bodies: &[SystemBody],
+    solved: &SolvedForm,
+    index: usize,
+    unknowns: &[Symbol],
+) -> Result<JointReactions, DeriveError> {
+    let tree = &model.tree;
+    let joint = &model.joints[index];
+    let label = joints::joint_label(tree, joint);
+    let side = far_side(model, index);
+    if side.contains(&tree.referential()) || side.contains(&joint.from) {
+        return Err(DeriveError::NoIsolation(label));
+    }
+    let isolated: Vec<&SystemBody> = bodies
+        .iter()
+        .filter(|b| b.frame.is_some_and(|f| side.contains(&f)))
+        .collect();
+    let (resultant, moment) = residuals(model, &isolated, &side, joint)?;
+    let on_motion = |e: Expr| solved.on_motion(&e).unwrap_or(e);
+    let mut rows = Vec::new();
+    let mut rhs = Vec::new();
+    for v in [&resultant, &moment] {
+        let with_unknowns = Vector::from_terms(
+            v.terms()
+                .iter()
+                .filter(|(_, c)| unknowns.iter().any(|u| c.mentions(u)))
+                .cloned(),
+        );
+        let basis = basis_of(tree, &with_unknowns);
+        for component in tree.components(v, basis) {
+            let (coefficients, rest) = on_motion(component)
+                .linear_split(unknowns)
+                .ok_or(DeriveError::ReactionsNotLinear)?;
+            // Σ cⱼ uⱼ + rest = 0  ⇒  Σ cⱼ uⱼ = −rest
+            rows.push(coefficients);
+            rhs.push(rest.neg());
+        }
+    }
+    let chosen =
+        independent_rows(&rows, unknowns.len()).ok_or(DeriveError::ReactionsUndetermined)?;
+    let m: Vec<Vec<Expr>> = chosen.iter().map(|&i| rows[i].clone()).collect();
+    let b: Vec<Expr> = chosen.iter().map(|&i| rhs[i].clone()).collect();
+    let x = solve_linear(&m, &b).map_err(|_| DeriveError::ReactionsUndetermined)?;
+    Ok(JointReactions {
+        joint: index,
+        isolated: isolated.iter().map(|b| b.name.clone()).collect(),
+        values: unknowns.iter().cloned().zip(x).collect(),
+    })
+}
+
+/// The isolated set's resultant and moment equations about the joint's
+/// point A, each as a vector that vanishes: Σ m a_G − Σ F − R and
+/// Σ (D_G + AG × m a_G) − Σ M_A(F) − M.
+fn residuals(
+    model: &Model,
+    isolated: &[&SystemBody],
+    side: &BTreeSet<FrameId>,
+    joint: &Joint,
+) -> Result<(Vector, Vector), DeriveError> {
+    let tree = &model.tree;
+    let at = &joint.at;
+    let arm = |point: &str| kinematics::relative_position(model, at, point);
+    let mut resultant = joint.reaction.neg();
+    let mut moment = joint.moment.neg();
+    let g = model
+        .gravity
+        .as_ref()
+        .map(|g| g.direction.scale(&g.magnitude));
+    for b in isolated {
+        let r = arm(&b.center)?;
+        let inertial = &b.dynamic_screw.resultant;
+        resultant = resultant.add(inertial);
+        moment = moment
+            .add(&b.dynamic_screw.moment)
+            .add(&tree.cross(&r, inertial));
+        if let Some(g) = &g {
+            let weight = g.scale(&b.mass);
+            resultant = resultant.sub(&weight);
+            moment = moment.sub(&tree.cross(&r, &weight));
+        }
+    }
+    for f in &model.forces {
+        if acts_on_side(model, &f.at, side)? {
+            resultant = resultant.sub(&f.vector);
+            moment = moment.sub(&tree.cross(&arm(&f.at)?, &f.vector));
+        }
+    }
+    for t in model.torques.iter().filter(|t| side.contains(&t.on)) {
+        moment = moment.sub(&t.vector);
+    }
+    Ok((resultant, moment))
+}
+
+/// Whether the material point at `point` of some frame of the side moves
+/// as the point itself: the point is fixed in that body.
+fn acts_on_side(model: &Model, point: &str, side: &BTreeSet<FrameId>) -> Result<bool, DeriveError> {
+    let (v, _) = kinematics::velocity_and_acceleration(model, point)?;
+    for frame in side {
+        if joints::body_on(model, *frame).is_none() {
+            continue;
+        }
+        let material = joints::material_velocity(model, point, *frame)?;
+        if material.sub(&v).is_zero(&model.tree) {
+            return Ok(true);
+        }
+    }
+    Ok(false)
+}

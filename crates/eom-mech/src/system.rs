@@ -1,0 +1,411 @@
+//! The derivation of a system of bodies, as a worked solution: per body its
+//! kinematics and its kinetic and dynamic screws at the mass center;
+//! Kane's equations, one per generalized speed, with the partial velocities
+//! and partial angular velocities that form them; the solved form; first
+//! integrals verified on the motion; the reactions of the joints that carry
+//! unknowns, each from an isolation; the Lagrange cross-check; and the
+//! model's checks.
+//!
+//! A version-1 model (one rigid body about a fixed point) keeps the exam's
+//! derivation in [`crate::derive`]; this is the derivation of everything
+//! else. The speeds are the coordinates' rates.
+
+use eom_cas::{Expr, Symbol};
+use eom_frames::{FrameId, Vector};
+
+use crate::checks::{self, Answers, CheckOutcome};
+use crate::dynamics;
+use crate::evaluate::Value;
+use crate::inertia::InertiaOperator;
+use crate::isolation::{self, JointReactions};
+use crate::joints;
+use crate::kane::{self, BodyMotion, KaneEquations, KaneSystem, Load};
+use crate::kinematics;
+use crate::model::{BodySet, Model, Quantity};
+use crate::screw::Screw;
+use crate::solved::{self, SolvedForm};
+use crate::DeriveError;
+
+/// One body's (or particle's) motion and kinetics.
+#[derive(Clone, Debug)]
+pub struct SystemBody {
+    /// The body's frame name, or the particle's name.
+    pub name: String,
+    /// Its frame, `None` for a particle.
+    pub frame: Option<FrameId>,
+    /// Its mass center (the particle's point).
+    pub center: String,
+    /// Its mass.
+    pub mass: Expr,
+    /// ω, α, v_G, a_G and the central inertia.
+    pub motion: BodyMotion,
+    /// {m v_G ; H_G}.
+    pub kinetic_screw: Screw,
+    /// {m a_G ; D_G}.
+    pub dynamic_screw: Screw,
+}
+
+/// A first integral of a system, verified on the motion.
+#[derive(Clone, Debug)]
+pub struct SystemIntegral {
+    /// The conserved expression.
+    pub value: Expr,
+    /// Why it is conserved.
+    pub origin: IntegralOrigin,
+    /// Whether its time derivative vanishes on the solved accelerations.
+    pub verified: bool,
+}
+
+/// Where a first integral of a system comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum IntegralOrigin {
+    /// T + V, no load but conservative ones working.
+    Energy,
+    /// ∂L/∂q̇ of a coordinate L does not depend on, on which no other load
+    /// works.
+    Momentum(Symbol),
+}
+
+/// The whole derivation of a system.
+#[derive(Clone, Debug)]
+pub struct SystemDerivation {
+    /// The model.
+    pub model: Model,
+    /// Every body, then every particle.
+    pub bodies: Vec<SystemBody>,
+    /// Kane's equations F_r + F_r* = 0.
+    pub kane: KaneEquations,
+    /// M(q)·q̈ = f(q, q̇), from Kane's equations.
+    pub solved: SolvedForm,
+    /// T.
+    pub kinetic_energy: Expr,
+    /// V, from gravity.
+    pub potential_energy: Expr,
+    /// The first integrals found.
+    pub integrals: Vec<SystemIntegral>,
+    /// The unknowns of each joint that carries them.
+    pub reactions: Vec<JointReactions>,
+    /// Whether Lagrange's inertia terms and gravity's generalized forces
+    /// equal Kane's exactly (term by term, before any acceleration is
+    /// solved).
+    pub lagrange_agrees: bool,
+    /// The model's `check` statements.
+    pub checks: Vec<CheckOutcome>,
+}
+
+/// Derives a system of bodies with Kane's method.
+pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
+    joints::check(model)?;
+    let tree = &model.tree;
+    let speeds = model.coordinate_symbols(1);
+    let bodies = system_bodies(model)?;
+    let kane_system = KaneSystem {
+        speeds: speeds.clone(),
+        bodies: bodies.iter().map(|b| b.motion.clone()).collect(),
+        gravity: gravity_field(model),
+        loads: loads(model)?,
+    };
+    let kane = kane::equations(tree, &kane_system)?;
+    // −(F_r + F_r*) = 0: the mass matrix of −F_r* is positive definite.
+    let equations: Vec<Expr> = kane.residuals().iter().map(Expr::neg).collect();
+    let solved = solved::solve(&equations, model.coordinate_symbols(2))?;
+    if solved.determinant.is_zero() {
+        return Err(DeriveError::SingularEverywhere(
+            "Kane's equations do not determine the accelerations".to_string(),
+        ));
+    }
+    let kinetic_energy = kinetic_energy(model, &bodies);
+    let potential_energy = potential_energy(model, &bodies)?;
+    let lagrange_agrees =
+        lagrange_agrees(model, &bodies, &kane, &kinetic_energy, &potential_energy);
+    let integrals = integrals(model, &kinetic_energy, &potential_energy, &solved);
+    let reactions = isolation::solve_joints(model, &bodies, &solved)?;
+    let mut derivation = SystemDerivation {
+        model: model.clone(),
+        bodies,
+        kane,
+        solved,
+        kinetic_energy,
+        potential_energy,
+        integrals,
+        reactions,
+        lagrange_agrees,
+        checks: Vec::new(),
+    };
+    derivation.checks = checks::run(&derivation);
+    Ok(derivation)
+}
+
+fn system_bodies(model: &Model) -> Result<Vec<SystemBody>, DeriveError> {
+    let tree = &model.tree;
+    let mut out = Vec::new();
+    for body in &model.bodies {
+        let inertia = dynamics::inertia_of(model, body, &body.center)?;
+        let omega = tree.angular_velocity(body.frame);
+        out.push(system_body(
+            model,
+            tree.frame_name(body.frame).to_string(),
+            Some(body.frame),
+            &body.center,
+            &body.mass,
+            omega,
+            inertia,
+        )?);
+    }
+    for particle in &model.particles {
+        let referential = tree.referential();
+        let zero = || [Expr::zero(), Expr::zero(), Expr::zero()];
+        let inertia = InertiaOperator {
+            at: particle.at.clone(),
+            frame: referential,
+            matrix: [zero(), zero(), zero()],
+            given_in: referential,
+            kept_by_rotation: false,
+        };
+        out.push(system_body(
+            model,
+            particle.name.clone(),
+            None,
+            &particle.at,
+            &particle.mass,
+            Vector::zero(),
+            inertia,
+        )?);
+    }
+    Ok(out)
+}
+
+fn system_body(
+    model: &Model,
+    name: String,
+    frame: Option<FrameId>,
+    center: &str,
+    mass: &Expr,
+    omega: Vector,
+    central_inertia: InertiaOperator,
+) -> Result<SystemBody, DeriveError> {
+    let tree = &model.tree;
+    let (v, a) = kinematics::velocity_and_acceleration(model, center)?;
+    let alpha = tree.derivative(&omega);
+    let h = central_inertia.apply(tree, &omega);
+    let d = central_inertia
+        .apply(tree, &alpha)
+        .add(&tree.cross(&omega, &h));
+    let screw = |resultant: Vector, moment: Vector| Screw {
+        point: center.to_string(),
+        resultant,
+        moment,
+    };
+    Ok(SystemBody {
+        name,
+        frame,
+        center: center.to_string(),
+        mass: mass.clone(),
+        kinetic_screw: screw(v.scale(mass), h),
+        dynamic_screw: screw(a.scale(mass), d),
+        motion: BodyMotion {
+            frame: frame.unwrap_or_else(|| tree.referential()),
+            mass: mass.clone(),
+            omega,
+            alpha,
+            center_velocity: v,
+            center_acceleration: a,
+            central_inertia,
+        },
+    })
+}
+
+fn gravity_field(model: &Model) -> Option<Vector> {
+    model
+        .gravity
+        .as_ref()
+        .map(|g| g.direction.scale(&g.magnitude))
+}
+
+/// The applied forces and torques. Ideal joints are absent: the joints'
+/// kinematics are checked, so their reactions do no work.
+fn loads(model: &Model) -> Result<Vec<Load>, DeriveError> {
+    let mut out = Vec::new();
+    for f in &model.forces {
+        out.push(Load::Force {
+            label: f.name.clone(),
+            force: f.vector.clone(),
+            velocity: kinematics::velocity_and_acceleration(model, &f.at)?.0,
+        });
+    }
+    for t in &model.torques {
+        let body = model
+            .bodies
+            .iter()
+            .position(|b| b.frame == t.on)
+            .ok_or_else(|| DeriveError::NoBodyOnFrame(model.tree.frame_name(t.on).to_string()))?;
+        out.push(Load::Torque {
+            label: t.name.clone(),
+            torque: t.vector.clone(),
+            body,
+        });
+    }
+    Ok(out)
+}
+
+/// T = Σ ½ m v_G² + ½ ω·H_G.
+fn kinetic_energy(model: &Model, bodies: &[SystemBody]) -> Expr {
+    let tree = &model.tree;
+    let half = Expr::frac(1, 2);
+    bodies.iter().fold(Expr::zero(), |total, b| {
+        let translation = tree.dot(&b.motion.center_velocity, &b.kinetic_screw.resultant);
+        let rotation = tree.dot(&b.motion.omega, &b.kinetic_screw.moment);
+        total.add(&translation.add(&rotation).mul(&half))
+    })
+}
+
+/// V = −Σ m g·OG, from a fixed point O.
+fn potential_energy(model: &Model, bodies: &[SystemBody]) -> Result<Expr, DeriveError> {
+    let Some(g) = gravity_field(model) else {
+        return Ok(Expr::zero());
+    };
+    let tree = &model.tree;
+    let mut total = Expr::zero();
+    for b in bodies {
+        let (_, r) = kinematics::position(model, &b.center)?;
+        total = total.sub(&tree.dot(&g.scale(&b.mass), &r));
+    }
+    Ok(total)
+}
+
+/// Lagrange's inertia terms d/dt ∂T/∂q̇ − ∂T/∂q are Kane's −F_r*, and
+/// gravity's generalized force Σ m g·∂v_G/∂q̇ is −∂V/∂q, exactly (term by
+/// term, before any acceleration is solved): the two methods give the same
+/// equations.
+fn lagrange_agrees(
+    model: &Model,
+    bodies: &[SystemBody],
+    kane: &KaneEquations,
+    t: &Expr,
+    v: &Expr,
+) -> bool {
+    let tree = &model.tree;
+    let g = gravity_field(model).unwrap_or_else(Vector::zero);
+    let coordinates = model.coordinate_symbols(0);
+    let rates = model.coordinate_symbols(1);
+    coordinates
+        .iter()
+        .zip(&rates)
+        .enumerate()
+        .all(|(r, (q, qd))| {
+            let inertial = t.partial(qd).dt().sub(&t.partial(q));
+            let gravity = bodies
+                .iter()
+                .zip(&kane.partial_velocities[r])
+                .fold(Expr::zero(), |s, (b, pv)| {
+                    s.add(&tree.dot(&g.scale(&b.mass), pv))
+                });
+            inertial.add(&kane.inertia[r]).is_zero() && gravity.add(&v.partial(q)).is_zero()
+        })
+}
+
+/// T + V when only gravity works and nothing is imposed as a function of
+/// time; the momentum ∂L/∂q̇ of each coordinate L does not depend on and
+/// no other load works through. Each kept only when verified.
+fn integrals(model: &Model, t: &Expr, v: &Expr, solved: &SolvedForm) -> Vec<SystemIntegral> {
+    let no_other_loads = model.forces.is_empty() && model.torques.is_empty();
+    let timeless = !t.mentions(&Symbol::Time) && !v.mentions(&Symbol::Time);
+    let lagrangian = t.sub(v);
+    let mut out = Vec::new();
+    if no_other_loads && timeless {
+        out.push((t.add(v), IntegralOrigin::Energy));
+    }
+    if no_other_loads {
+        for (q, qd) in model
+            .coordinate_symbols(0)
+            .iter()
+            .zip(model.coordinate_symbols(1))
+        {
+            if lagrangian.partial(q).is_zero() {
+                out.push((lagrangian.partial(&qd), IntegralOrigin::Momentum(q.clone())));
+            }
+        }
+    }
+    out.into_iter()
+        .filter(|(value, _)| !value.is_constant())
+        .map(|(value, origin)| SystemIntegral {
+            verified: solved.vanishes_on_motion(&value.dt()),
+            value,
+            origin,
+        })
+        .filter(|i| i.verified)
+        .collect()
+}
+
+impl SystemDerivation {
+    fn body_set<'a>(&'a self, set: &'a BodySet) -> impl Iterator<Item = &'a SystemBody> {
+        self.bodies.iter().filter(move |b| set.contains(&b.name))
+    }
+}
+
+impl Answers for SystemDerivation {
+    fn model(&self) -> &Model {
+        &self.model
+    }
+
+    fn quantity(&self, q: &Quantity) -> Option<Value> {
+        let model = &self.model;
+        let tree = &model.tree;
+        Some(match q {
+            Quantity::AngularVelocity(f) => Value::Vector(tree.angular_velocity(*f)),
+            Quantity::AngularAcceleration(f) => Value::Vector(tree.angular_acceleration(*f)),
+            Quantity::Velocity(p) => {
+                Value::Vector(kinematics::velocity_and_acceleration(model, p).ok()?.0)
+            }
+            Quantity::Acceleration(p) => {
+                Value::Vector(kinematics::velocity_and_acceleration(model, p).ok()?.1)
+            }
+            Quantity::Momentum(set) => Value::Vector(
+                self.body_set(set)
+                    .fold(Vector::zero(), |s, b| s.add(&b.kinetic_screw.resultant)),
+            ),
+            Quantity::KineticEnergy(set) => Value::Scalar(kinetic_energy(
+                model,
+                &self.body_set(set).cloned().collect::<Vec<_>>(),
+            )),
+            Quantity::PotentialEnergy(set) => Value::Scalar(
+                potential_energy(model, &self.body_set(set).cloned().collect::<Vec<_>>()).ok()?,
+            ),
+            Quantity::AngularMomentum(p) => Value::Vector(self.moment_about(p, false)?),
+            Quantity::DynamicMoment(p) => Value::Vector(self.moment_about(p, true)?),
+        })
+    }
+
+    fn unknown(&self, s: &Symbol) -> Option<&Expr> {
+        self.reactions
+            .iter()
+            .flat_map(|r| &r.values)
+            .find(|(u, _)| u == s)
+            .map(|(_, v)| v)
+    }
+
+    fn solved(&self) -> &SolvedForm {
+        &self.solved
+    }
+}
+
+impl SystemDerivation {
+    /// H(P) or D(P) of all the bodies: each screw at its mass center moved
+    /// to P.
+    fn moment_about(&self, point: &str, dynamic: bool) -> Option<Vector> {
+        let tree = &self.model.tree;
+        let mut total = Vector::zero();
+        for b in &self.bodies {
+            let screw = if dynamic {
+                &b.dynamic_screw
+            } else {
+                &b.kinetic_screw
+            };
+            let r = kinematics::relative_position(&self.model, point, &b.center).ok()?;
+            total = total
+                .add(&screw.moment)
+                .add(&tree.cross(&r, &screw.resultant));
+        }
+        Some(total)
+    }
+}

@@ -1,0 +1,284 @@
+//! The tapes of every model, run by their own interpreter: each function
+//! computes what the derivation says (against `Expr::eval`, to 1e-12 of
+//! the terms' size) at random states, its guards stop it where a factor of
+//! det M vanishes, and the evaluation program's tapes are the printed
+//! program's, operation for operation. (That the generated Rust computes
+//! the same bits as these tapes is eom-emit's `rust_module` test.)
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use eom_cas::{Expr, Symbol};
+use eom_mech::Derivation;
+use eom_tape::{evaluation_program, program, Function, Program, Tape};
+
+/// Every model of `models/`, by file stem.
+fn models() -> &'static [(String, Derivation)] {
+    static MODELS: OnceLock<Vec<(String, Derivation)>> = OnceLock::new();
+    MODELS.get_or_init(|| {
+        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models");
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "eom"))
+            .collect();
+        paths.sort();
+        assert!(paths.len() >= 5, "{paths:?}");
+        paths
+            .iter()
+            .map(|p| {
+                let name = p.display().to_string();
+                let text = std::fs::read(p).unwrap();
+                let checked =
+                    eom_lang::load(&name, &text).unwrap_or_else(|d| panic!("{}", d.render()));
+                let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
+                let d = eom_mech::derive(&model).unwrap_or_else(|e| panic!("{name}: {e}"));
+                (p.file_stem().unwrap().to_string_lossy().to_string(), d)
+            })
+            .collect()
+    })
+}
+
+/// xorshift64*: deterministic, no dependency.
+struct Random(u64);
+
+impl Random {
+    fn new(seed: u64) -> Random {
+        Random(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1)
+    }
+
+    /// Uniform in [lo, hi).
+    fn between(&mut self, lo: f64, hi: f64) -> f64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        let unit = (x.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * unit
+    }
+}
+
+/// One evaluation point: parameter values, time, q and q̇.
+struct Point {
+    parameters: Vec<f64>,
+    t: f64,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+}
+
+/// The value of every symbol at a point (q̈ from the solved form).
+fn values_at<'a>(
+    p: &'a Program,
+    pt: &'a Point,
+    d: &'a Derivation,
+) -> impl Fn(&Symbol) -> Option<f64> + 'a {
+    move |s: &Symbol| {
+        if let Some(i) = p.parameters.iter().position(|x| x.symbol == *s) {
+            return Some(pt.parameters[i]);
+        }
+        match s {
+            Symbol::Time => Some(pt.t),
+            Symbol::Coord { name, order } => {
+                let i = p.coordinates.iter().position(|c| **c == **name)?;
+                match order {
+                    0 => Some(pt.q[i]),
+                    1 => Some(pt.qd[i]),
+                    2 => {
+                        let acc = d.solved.accelerations.as_ref()?;
+                        acc[i].eval(&values_at(p, pt, d)).ok()
+                    }
+                    _ => None,
+                }
+            }
+            _ => None,
+        }
+    }
+}
+
+/// Σ|terms| of the numerator over |denominator|: the size rounding errors
+/// are relative to.
+fn magnitude(e: &Expr, value: &dyn Fn(&Symbol) -> Option<f64>) -> f64 {
+    let mut sum = 0.0;
+    for t in e.numerator().terms() {
+        let term = Expr::from_poly(eom_cas::Poly::from_terms(vec![t.clone()]));
+        sum += term.eval(value).unwrap().abs();
+    }
+    let mut den = 1.0;
+    for (f, k) in e.denominator() {
+        den *= Expr::from_poly(f.clone())
+            .eval(value)
+            .unwrap()
+            .powi(*k as i32);
+    }
+    sum / den.abs()
+}
+
+fn run(p: &Program, f: &Function, pt: &Point) -> Result<Vec<f64>, String> {
+    let derived = p.derived_values(&pt.parameters);
+    p.evaluate(
+        f,
+        &pt.parameters,
+        &derived,
+        pt.t,
+        &pt.q,
+        &pt.qd,
+        &mut Vec::new(),
+    )
+    .map_err(|s| s.source.clone())
+}
+
+/// Each function of the program at each point against the derivation's
+/// expressions; returns the failures.
+fn check(name: &str, d: &Derivation, p: &Program, points: &[Point]) -> Vec<String> {
+    let s = &d.solved;
+    let entries: Vec<Expr> = s.mass_matrix.iter().flatten().cloned().collect();
+    let integrals: Vec<Expr> = d.integrals.iter().map(|i| i.expression.clone()).collect();
+    let energy = [d.energy.kinetic.clone(), d.energy.potential.clone()];
+    let reactions: Option<Vec<Expr>> = d
+        .reactions
+        .as_ref()
+        .map(|r| r.values.iter().map(|(_, v)| v.clone()).collect());
+    let mut functions: Vec<(&str, &Function, &[Expr])> = vec![
+        ("mass matrix", &p.mass_matrix, &entries),
+        ("forcing", &p.forcing, &s.forcing),
+        (
+            "determinant",
+            &p.determinant,
+            std::slice::from_ref(&s.determinant),
+        ),
+        ("first integrals", &p.first_integrals, &integrals),
+        ("energy", &p.energy, &energy),
+    ];
+    if let (Some(f), Some(acc)) = (&p.accelerations, &s.accelerations) {
+        functions.push(("accelerations", f, acc));
+    }
+    if let (Some(f), Some(r)) = (&p.reactions, &reactions) {
+        functions.push(("reactions", f, r));
+    }
+    let mut failures = Vec::new();
+    for (k, pt) in points.iter().enumerate() {
+        let value = values_at(p, pt, d);
+        for (label, f, exprs) in &functions {
+            let got = match run(p, f, pt) {
+                Ok(got) => got,
+                Err(factor) => {
+                    failures.push(format!("{name} point {k}: {label} singular at {factor}"));
+                    continue;
+                }
+            };
+            assert_eq!(got.len(), exprs.len(), "{name} {label}");
+            for (i, (v, e)) in got.iter().zip(exprs.iter()).enumerate() {
+                let want = e.eval(&value).unwrap();
+                let scale = magnitude(e, &value).max(1e-300);
+                if (v - want).abs() > 1e-12 * scale {
+                    failures.push(format!(
+                        "{name} point {k}: {label}[{i}] = {v:e}, symbolic {want:e}"
+                    ));
+                }
+            }
+        }
+    }
+    failures
+}
+
+#[test]
+fn every_models_tapes_compute_what_the_derivation_says() {
+    let mut failures = Vec::new();
+    for (name, d) in models() {
+        let p = evaluation_program(d);
+        let n = p.coordinates.len();
+        let mut random = Random::new(0x7a9e ^ name.len() as u64);
+        let points: Vec<Point> = (0..12)
+            .map(|_| Point {
+                parameters: p
+                    .parameters
+                    .iter()
+                    .map(|_| random.between(0.5, 2.0))
+                    .collect(),
+                t: random.between(0.0, 3.0),
+                q: (0..n).map(|_| random.between(0.3, 1.2)).collect(),
+                qd: (0..n).map(|_| random.between(-3.0, 3.0)).collect(),
+            })
+            .collect();
+        failures.extend(check(name, d, &p, &points));
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
+fn the_guards_stop_where_a_factor_of_det_m_vanishes() {
+    let mut checked = 0;
+    for (name, d) in models() {
+        let p = evaluation_program(d);
+        let Some(accelerations) = &p.accelerations else {
+            continue;
+        };
+        for singularity in &d.solved.singularities {
+            let Some((Symbol::Coord { name: q, .. }, zeros)) = &singularity.zeros else {
+                continue;
+            };
+            let i = p.coordinates.iter().position(|c| **c == **q).unwrap();
+            let n = p.coordinates.len();
+            for zero in zeros {
+                let mut pt = Point {
+                    parameters: p
+                        .parameters
+                        .iter()
+                        .map(|x| x.default.as_ref().map_or(1.0, eom_cas::rational_to_f64))
+                        .collect(),
+                    t: 0.0,
+                    q: vec![0.4; n],
+                    qd: vec![1.5; n],
+                };
+                pt.q[i] = zero.eval(&|_| None).unwrap();
+                let factor = run(&p, accelerations, &pt).expect_err(name);
+                let known = p.singular_factors.iter().find(|f| f.source == factor);
+                assert!(known.is_some(), "{name}: {factor} is no singular factor");
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 2, "{checked} singular states checked");
+}
+
+/// A tape's operations, outputs and guards (not its lookup map, whose
+/// debug order is arbitrary).
+fn tape_text(t: &Tape) -> String {
+    format!("{:?} {:?} {:?}", t.dag.ops(), t.outputs, t.guards)
+}
+
+/// The simulator's program differs from the generated module's only in how
+/// its equations are written: the tapes are the same computation.
+#[test]
+fn the_evaluation_program_runs_the_same_tapes() {
+    for (name, d) in models() {
+        let printed = program(d);
+        let evaluated = evaluation_program(d);
+        let tapes = |p: &Program| {
+            let functions = [
+                Some(&p.mass_matrix),
+                Some(&p.forcing),
+                Some(&p.determinant),
+                p.accelerations.as_ref(),
+                p.reactions.as_ref(),
+                Some(&p.first_integrals),
+                Some(&p.energy),
+            ];
+            let tapes: Vec<String> = functions
+                .iter()
+                .map(|f| f.map(|f| tape_text(&f.tape)).unwrap_or_default())
+                .collect();
+            (
+                tapes,
+                tape_text(&p.parameter_tape),
+                format!("{:?}", p.derived),
+            )
+        };
+        assert_eq!(tapes(&printed), tapes(&evaluated), "{name}");
+        assert_eq!(
+            printed.singular_factors.len(),
+            evaluated.singular_factors.len()
+        );
+    }
+}

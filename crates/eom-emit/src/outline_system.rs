@@ -39,7 +39,10 @@ pub(crate) fn system_outline(d: &SystemDerivation, options: &DocumentOptions) ->
 fn parts_of(n: &SystemNotation<'_>, section: Section) -> Vec<Part> {
     let d = n.derivation;
     match section {
-        Section::Kinematics => d.bodies.iter().map(|b| body_kinematics(n, b)).collect(),
+        Section::Kinematics => speeds(n)
+            .into_iter()
+            .chain(d.bodies.iter().map(|b| body_kinematics(n, b)))
+            .collect(),
         Section::Kinetics => d.bodies.iter().map(|b| body_kinetics(n, b)).collect(),
         Section::Actions => vec![actions(n)],
         Section::Equations => kane(n),
@@ -65,20 +68,74 @@ fn omega_name(n: &SystemNotation<'_>, b: &SystemBody) -> Option<Named> {
     })
 }
 
+/// The chosen speeds, and the rates they give (the kinematic differential
+/// equations), when the model chooses them.
+fn speeds(n: &SystemNotation<'_>) -> Option<Part> {
+    let speeds = n.derivation.model.speeds.as_ref()?;
+    let mut blocks = vec![Block::text(
+        "The generalized speeds, linear in the coordinates' rates:",
+    )];
+    for (u, d) in speeds.symbols(0).into_iter().zip(&speeds.definitions) {
+        blocks.push(Block::formula(
+            Math::symbol(u).equals(n.scalar(&d.definition)),
+        ));
+    }
+    blocks.push(Block::text(
+        "Solved for the rates, the kinematic differential equations:",
+    ));
+    for (q, rate) in n
+        .derivation
+        .model
+        .coordinate_symbols(1)
+        .into_iter()
+        .zip(&speeds.rates)
+    {
+        blocks.push(Block::formula(Math::symbol(q).equals(n.scalar(rate))));
+    }
+    let vanishing: Vec<Math> = speeds
+        .determinant_factors
+        .factors
+        .iter()
+        .filter(|(_, k)| *k > 0)
+        .map(|(p, _)| n.scalar(&eom_cas::Expr::from_poly(p.clone())))
+        .collect();
+    match vanishing.len() {
+        0 => {}
+        1 => blocks.push(prose![
+            "The speeds determine the rates except where ",
+            vanishing.into_iter().next().expect("one"),
+            " vanishes.",
+        ]),
+        _ => blocks.push(prose![
+            "The speeds determine the rates except where one of these vanishes: ",
+            Math::Tuple(vanishing),
+            ".",
+        ]),
+    }
+    Some(Part::new("Generalized speeds", blocks))
+}
+
 fn body_kinematics(n: &SystemNotation<'_>, b: &SystemBody) -> Part {
     let motion = &b.motion;
     let mut blocks = Vec::new();
     if let Some(omega) = omega_name(n, b) {
-        blocks.push(Block::text(
-            "Its angular velocity, the sum of the rotation rates down its chain of frames:",
-        ));
+        blocks.push(Block::text(if n.derivation.model.speeds.is_some() {
+            "Its angular velocity, the sum of the rotation rates down its chain of frames, written in the speeds:"
+        } else {
+            "Its angular velocity, the sum of the rotation rates down its chain of frames:"
+        }));
         blocks.push(Block::formula(
             Math::name(omega).equals(n.vector(&motion.omega)),
         ));
     }
     blocks.push(prose![format!(
-        "The velocity and acceleration of {}, time derivatives of its position from a fixed point:",
-        b.center
+        "The velocity and acceleration of {}, time derivatives of its position from a fixed point{}:",
+        b.center,
+        if n.derivation.model.speeds.is_some() {
+            ", written in the speeds"
+        } else {
+            ""
+        }
     ),]);
     blocks.push(Block::formula(
         Math::name(Named::Velocity(b.center.clone())).equals(n.vector(&motion.center_velocity)),
@@ -172,7 +229,9 @@ fn kane(n: &SystemNotation<'_>) -> Vec<Part> {
         Math::Tuple(k.speeds.iter().map(speed_name).collect()),
         ": for each speed, the generalized active force F_r = Σ F·∂v/∂u_r + Σ M·∂ω/∂u_r and the generalized inertia force F_r* = −Σ (m a_G·∂v_G/∂u_r + D_G·∂ω/∂u_r); the equation is F_r + F_r* = 0, written −F_r* = F_r.",
     ]];
-    intro.push(Block::text(if d.lagrange_agrees {
+    intro.push(Block::text(if d.lagrange_agrees && d.model.speeds.is_some() {
+        "Lagrange's inertia terms d/dt(∂T/∂q̇ⱼ) − ∂T/∂qⱼ equal −Σ_r (∂u_r/∂q̇ⱼ) F_r*, and gravity's generalized forces equal −∂V/∂qⱼ, term by term: both methods give these equations."
+    } else if d.lagrange_agrees {
         "Lagrange's inertia terms d/dt(∂T/∂q̇) − ∂T/∂q equal −F_r*, and gravity's generalized forces equal −∂V/∂q, term by term: both methods give these equations."
     } else {
         "Lagrange's equations do NOT agree with Kane's term by term."

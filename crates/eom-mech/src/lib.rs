@@ -30,6 +30,7 @@ pub mod reactions;
 pub mod screw;
 pub mod sections;
 pub mod solved;
+pub mod speeds;
 pub mod system;
 mod worked;
 

@@ -14,7 +14,9 @@ use eom_frames::{FrameId, FrameSpec, FrameTree, RotationSpec, UnitVector, Vector
 use eom_lang::model as lang;
 use eom_lang::{Diagnostic, Diagnostics, ErrorCode, Span};
 
+use crate::evaluate::{evaluate, Value};
 use crate::model::*;
+use crate::speeds::{SpeedDefinition, SpeedError, Speeds};
 
 struct Lowering<'a> {
     source: &'a lang::Model,
@@ -25,7 +27,12 @@ type Lowered<T> = Result<T, Diagnostic>;
 
 /// Lowers a checked model. Never panics.
 pub fn lower(source: &lang::Model) -> Result<Model, Diagnostics> {
-    lower_items(source).map_err(|d| Diagnostics::single(&source.source, d))
+    lower_items(source)
+        .and_then(|mut model| {
+            resolve_kinematic_quantities(source, &mut model)?;
+            Ok(model)
+        })
+        .map_err(|d| Diagnostics::single(&source.source, d))
 }
 
 /// Lowers one checked expression of `checked` (such as
@@ -50,15 +57,12 @@ pub fn lower_expression(
 // ---------------------------------------------------------------------------
 
 /// The first version-2 feature of `m` that is not derived yet, as an error:
-/// chosen speeds, isolations (`equations of`) and a chosen method. Several
-/// bodies, particles and every kind of joint are derived.
+/// isolations (`equations of`) and a chosen method. Several bodies,
+/// particles, every kind of joint and chosen speeds are derived.
 fn refuse_what_is_not_derived_yet(m: &lang::Model) -> Lowered<()> {
     let refuse = |span: Span, what: &str| Err(not_derived_yet(span, what));
     if m.bodies.is_empty() {
         return refuse(Span::at(0), "a model without a body");
-    }
-    if let Some(speed) = m.speeds.first() {
-        return refuse(speed.span, "chosen speeds");
     }
     if let Some(isolation) = m.isolations.first() {
         return refuse(isolation.span, "`equations of` (isolated bodies)");
@@ -120,7 +124,7 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
             Ok(Force {
                 name: f.name.clone(),
                 at: l.point_name(f.point),
-                vector: l.load(&f.vector)?,
+                vector: l.load(&f.vector)?.unwrap_or_else(Vector::zero),
             })
         })
         .collect::<Lowered<Vec<_>>>()?;
@@ -131,7 +135,7 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
             Ok(Torque {
                 name: t.name.clone(),
                 on: l.frame(t.frame),
-                vector: l.load(&t.vector)?,
+                vector: l.load(&t.vector)?.unwrap_or_else(Vector::zero),
             })
         })
         .collect::<Lowered<Vec<_>>>()?;
@@ -202,8 +206,101 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
                 (Symbol::coord(name, v.derivative), v.value.clone().into())
             })
             .collect(),
+        speeds: None,
         tree: lowering.tree.take().expect("built above"),
     })
+}
+
+/// The loads and speeds that use `omega(F)` and `v(P)`, evaluated on the
+/// lowered model (whose points they need), and the speeds inverted: a
+/// definition that is not linear in the rates, or speeds that do not
+/// determine them, are errors at the statement.
+fn resolve_kinematic_quantities(m: &lang::Model, model: &mut Model) -> Lowered<()> {
+    let lowering = Lowering {
+        source: m,
+        tree: Some(model.tree.clone()),
+    };
+    let kinematic = |e: &lang::Expr| -> Lowered<Value> {
+        let lowered = lowering.model_expr(e)?;
+        evaluate(model, &lowered, &|q| kinematic_quantity(model, q)).ok_or_else(|| {
+            Diagnostic::new(
+                ErrorCode::Derivation,
+                e.span,
+                "this expression's derived quantities could not be evaluated",
+            )
+            .with_help("loads and speeds may use `omega(F)`, `v(P)`, `v(P, B)` and `r(P, Q)`")
+        })
+    };
+    let vector = |e: &lang::Expr| -> Lowered<Vector> {
+        kinematic(e)?.into_vector().ok_or_else(|| {
+            Diagnostic::new(ErrorCode::TypeMismatch, e.span, "a vector is expected here")
+        })
+    };
+    let mut forces = Vec::new();
+    for (f, lowered) in m.forces.iter().zip(&model.forces) {
+        forces.push(match lowering.load(&f.vector)? {
+            Some(_) => lowered.vector.clone(),
+            None => vector(&f.vector)?,
+        });
+    }
+    let mut torques = Vec::new();
+    for (t, lowered) in m.torques.iter().zip(&model.torques) {
+        torques.push(match lowering.load(&t.vector)? {
+            Some(_) => lowered.vector.clone(),
+            None => vector(&t.vector)?,
+        });
+    }
+    let mut definitions = Vec::new();
+    for speed in &m.speeds {
+        let definition = kinematic(&speed.definition)?.into_scalar().ok_or_else(|| {
+            Diagnostic::new(
+                ErrorCode::TypeMismatch,
+                speed.definition.span,
+                "a speed is a scalar",
+            )
+            .with_help("project a vector on an axis: `w1 = dot(omega(1), x1)`")
+        })?;
+        definitions.push(SpeedDefinition {
+            name: speed.name.clone(),
+            definition,
+        });
+    }
+    for (force, vector) in model.forces.iter_mut().zip(forces) {
+        force.vector = vector;
+    }
+    for (torque, vector) in model.torques.iter_mut().zip(torques) {
+        torque.vector = vector;
+    }
+    if !definitions.is_empty() {
+        let speeds = Speeds::new(model, definitions.clone()).map_err(|e| {
+            let span = e
+                .speed(&definitions)
+                .map_or_else(|| m.speeds[0].span.to(m.speeds[m.speeds.len() - 1].span), |i| m.speeds[i].span);
+            let code = match e {
+                SpeedError::NotLinear(_) => ErrorCode::SpeedNotLinear,
+                SpeedError::Singular(_) => ErrorCode::SpeedsSingular,
+            };
+            Diagnostic::new(code, span, e.to_string()).with_help(match e {
+                SpeedError::NotLinear(_) => "a speed is a combination of the rates with coefficients in the coordinates and time",
+                SpeedError::Singular(_) => "choose speeds from which every rate can be solved",
+            })
+        })?;
+        model.speeds = Some(speeds);
+    }
+    Ok(())
+}
+
+/// What loads and speeds may use: ω(F) and v(P).
+fn kinematic_quantity(model: &Model, q: &Quantity) -> Option<Value> {
+    match q {
+        Quantity::AngularVelocity(f) => Some(Value::Vector(model.tree.angular_velocity(*f))),
+        Quantity::Velocity(p) => Some(Value::Vector(
+            crate::kinematics::velocity_and_acceleration(model, p)
+                .ok()?
+                .0,
+        )),
+        _ => None,
+    }
 }
 
 impl Lowering<'_> {
@@ -508,11 +605,13 @@ impl Lowering<'_> {
 
     /// A force or a torque: a vector, or, when it uses a derived quantity
     /// other than `r`, not derived yet.
-    fn load(&self, e: &lang::Expr) -> Lowered<Vector> {
+    /// A load's vector, or `None` when it uses derived quantities, which
+    /// [`resolve_kinematic_quantities`] evaluates once the points are known.
+    fn load(&self, e: &lang::Expr) -> Lowered<Option<Vector>> {
         match self.model_expr(e)? {
-            ModelExpr::Vector(v) => Ok(v),
-            ModelExpr::Scalar(s) if s.is_zero() => Ok(Vector::zero()),
-            _ => Err(not_derived_yet(e.span, "a derived quantity in a load")),
+            ModelExpr::Vector(v) => Ok(Some(v)),
+            ModelExpr::Scalar(s) if s.is_zero() => Ok(Some(Vector::zero())),
+            _ => Ok(None),
         }
     }
 
@@ -552,7 +651,9 @@ impl Lowering<'_> {
                 &m.coordinates[id.0].name,
                 *derivative,
             ))),
-            N::Speed { .. } => return Err(not_derived_yet(e.span, "chosen speeds")),
+            N::Speed { id, derivative } => {
+                ModelExpr::Scalar(Expr::coord(&m.speeds[id.0].name, *derivative))
+            }
             N::Parameter(id) => ModelExpr::Scalar(Expr::param(&m.parameters[id.0].name)),
             N::Unknown(id) => ModelExpr::Scalar(Expr::unknown(&m.unknowns[id.0].name)),
             N::UnitVector(id) => ModelExpr::Vector(Vector::unit(self.unit_vector(*id))),

@@ -299,6 +299,8 @@ pub struct Model {
     pub approximations: Vec<Approximation>,
     /// The checks.
     pub checks: Vec<Check>,
+    /// The chosen speeds, `None` when the speeds are the rates.
+    pub speeds: Option<crate::speeds::Speeds>,
     /// Default parameter values for simulation.
     pub values: Vec<(String, Rational)>,
     /// Default initial values (`q_0` as `Symbol::Coord{q, 0}`, rates as order 1).

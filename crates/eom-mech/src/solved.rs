@@ -4,6 +4,7 @@
 
 use eom_cas::{cramer, Expr, Factored, Poly, Symbol};
 
+use crate::speeds::Speeds;
 use crate::DeriveError;
 
 /// Where the mass matrix is singular: a factor of its determinant.
@@ -37,6 +38,9 @@ pub struct SolvedForm {
     pub accelerations: Option<Vec<Expr>>,
     /// The factors of det M that can vanish.
     pub singularities: Vec<Singularity>,
+    /// The chosen speeds, when the unknowns are their rates: a rate q̇ or an
+    /// acceleration q̈ met on the motion is first written in the speeds.
+    pub speeds: Option<Speeds>,
 }
 
 impl SolvedForm {
@@ -45,6 +49,7 @@ impl SolvedForm {
     /// equation) this multiplies through by det M and stays polynomial:
     /// Σ gᵢ·Nᵢ + h·det M = 0.
     pub fn vanishes_on_motion(&self, e: &Expr) -> bool {
+        let e = &self.in_speeds(e);
         match e.linear_split(&self.accelerations_of) {
             Some((g, h)) if self.accelerations.is_some() => {
                 let total = g
@@ -62,13 +67,23 @@ impl SolvedForm {
     /// Replaces every q̈ in `e` by its solved value.
     pub fn on_motion(&self, e: &Expr) -> Option<Expr> {
         let acc = self.accelerations.as_ref()?;
-        e.substitute(&|s| {
-            self.accelerations_of
-                .iter()
-                .position(|q| q == s)
-                .map(|i| acc[i].clone())
-        })
-        .ok()
+        self.in_speeds(e)
+            .substitute(&|s| {
+                self.accelerations_of
+                    .iter()
+                    .position(|q| q == s)
+                    .map(|i| acc[i].clone())
+            })
+            .ok()
+    }
+}
+
+impl SolvedForm {
+    fn in_speeds(&self, e: &Expr) -> Expr {
+        match &self.speeds {
+            Some(speeds) => speeds.in_speeds(e),
+            None => e.clone(),
+        }
     }
 }
 
@@ -99,6 +114,7 @@ pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<Solved
         determinant: det,
         numerators,
         accelerations,
+        speeds: None,
     })
 }
 

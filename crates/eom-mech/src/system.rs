@@ -24,6 +24,7 @@ use crate::kinematics;
 use crate::model::{BodySet, Model, Quantity};
 use crate::screw::Screw;
 use crate::solved::{self, SolvedForm};
+use crate::speeds::{simplest_writing, Speeds};
 use crate::DeriveError;
 
 /// One body's (or particle's) motion and kinetics.
@@ -97,28 +98,43 @@ pub struct SystemDerivation {
 pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
     joints::check(model)?;
     let tree = &model.tree;
-    let speeds = model.coordinate_symbols(1);
-    let bodies = system_bodies(model)?;
+    let kinematics = SpeedKinematics(model.speeds.as_ref());
+    let bodies = system_bodies(model, &kinematics)?;
     let kane_system = KaneSystem {
-        speeds: speeds.clone(),
+        speeds: kinematics.speed_symbols(model, 0),
         bodies: bodies.iter().map(|b| b.motion.clone()).collect(),
         gravity: gravity_field(model),
-        loads: loads(model)?,
+        loads: loads(model, &kinematics)?,
     };
     let kane = kane::equations(tree, &kane_system)?;
     // −(F_r + F_r*) = 0: the mass matrix of −F_r* is positive definite.
     let equations: Vec<Expr> = kane.residuals().iter().map(Expr::neg).collect();
-    let solved = solved::solve(&equations, model.coordinate_symbols(2))?;
+    let mut solved = solved::solve(&equations, kinematics.speed_symbols(model, 1))?;
     if solved.determinant.is_zero() {
         return Err(DeriveError::SingularEverywhere(
             "Kane's equations do not determine the accelerations".to_string(),
         ));
     }
+    solved.speeds = model.speeds.clone();
     let kinetic_energy = kinetic_energy(model, &bodies);
     let potential_energy = potential_energy(model, &bodies)?;
-    let lagrange_agrees =
-        lagrange_agrees(model, &bodies, &kane, &kinetic_energy, &potential_energy);
-    let integrals = integrals(model, &kinetic_energy, &potential_energy, &solved);
+    let kinetic_energy_in_rates = kinematics.in_rates(&kinetic_energy);
+    let lagrange_agrees = lagrange_agrees(
+        model,
+        &kinematics,
+        &bodies,
+        &kane,
+        &kinetic_energy_in_rates,
+        &potential_energy,
+    );
+    let integrals = integrals(
+        model,
+        &kinematics,
+        &kinetic_energy,
+        &kinetic_energy_in_rates,
+        &potential_energy,
+        &solved,
+    );
     let reactions = isolation::solve_joints(model, &bodies, &solved)?;
     let mut derivation = SystemDerivation {
         model: model.clone(),
@@ -136,7 +152,10 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
     Ok(derivation)
 }
 
-fn system_bodies(model: &Model) -> Result<Vec<SystemBody>, DeriveError> {
+fn system_bodies(
+    model: &Model,
+    kinematics: &SpeedKinematics<'_>,
+) -> Result<Vec<SystemBody>, DeriveError> {
     let tree = &model.tree;
     let mut out = Vec::new();
     for body in &model.bodies {
@@ -144,6 +163,7 @@ fn system_bodies(model: &Model) -> Result<Vec<SystemBody>, DeriveError> {
         let omega = tree.angular_velocity(body.frame);
         out.push(system_body(
             model,
+            kinematics,
             tree.frame_name(body.frame).to_string(),
             Some(body.frame),
             &body.center,
@@ -164,6 +184,7 @@ fn system_bodies(model: &Model) -> Result<Vec<SystemBody>, DeriveError> {
         };
         out.push(system_body(
             model,
+            kinematics,
             particle.name.clone(),
             None,
             &particle.at,
@@ -175,8 +196,10 @@ fn system_bodies(model: &Model) -> Result<Vec<SystemBody>, DeriveError> {
     Ok(out)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn system_body(
     model: &Model,
+    speeds: &SpeedKinematics<'_>,
     name: String,
     frame: Option<FrameId>,
     center: &str,
@@ -185,8 +208,21 @@ fn system_body(
     central_inertia: InertiaOperator,
 ) -> Result<SystemBody, DeriveError> {
     let tree = &model.tree;
-    let (v, a) = kinematics::velocity_and_acceleration(model, center)?;
-    let alpha = tree.derivative(&omega);
+    let (v, a, omega, alpha) = match speeds.0 {
+        None => {
+            let (v, a) = kinematics::velocity_and_acceleration(model, center)?;
+            let alpha = tree.derivative(&omega);
+            (v, a, omega, alpha)
+        }
+        Some(speeds) => {
+            let (v, _) = kinematics::velocity_and_acceleration(model, center)?;
+            let v = simplest_writing(tree, &speeds.vector_in_speeds(&v));
+            let omega = simplest_writing(tree, &speeds.vector_in_speeds(&omega));
+            let a = simplest_writing(tree, &speeds.derivative(tree, &v));
+            let alpha = simplest_writing(tree, &speeds.derivative(tree, &omega));
+            (v, a, omega, alpha)
+        }
+    };
     let h = central_inertia.apply(tree, &omega);
     let d = central_inertia
         .apply(tree, &alpha)
@@ -224,13 +260,13 @@ fn gravity_field(model: &Model) -> Option<Vector> {
 
 /// The applied forces and torques. Ideal joints are absent: the joints'
 /// kinematics are checked, so their reactions do no work.
-fn loads(model: &Model) -> Result<Vec<Load>, DeriveError> {
+fn loads(model: &Model, speeds: &SpeedKinematics<'_>) -> Result<Vec<Load>, DeriveError> {
     let mut out = Vec::new();
     for f in &model.forces {
         out.push(Load::Force {
             label: f.name.clone(),
-            force: f.vector.clone(),
-            velocity: kinematics::velocity_and_acceleration(model, &f.at)?.0,
+            force: speeds.vector(&f.vector),
+            velocity: speeds.vector(&kinematics::velocity_and_acceleration(model, &f.at)?.0),
         });
     }
     for t in &model.torques {
@@ -241,7 +277,7 @@ fn loads(model: &Model) -> Result<Vec<Load>, DeriveError> {
             .ok_or_else(|| DeriveError::NoBodyOnFrame(model.tree.frame_name(t.on).to_string()))?;
         out.push(Load::Torque {
             label: t.name.clone(),
-            torque: t.vector.clone(),
+            torque: speeds.vector(&t.vector),
             body,
         });
     }
@@ -273,12 +309,14 @@ fn potential_energy(model: &Model, bodies: &[SystemBody]) -> Result<Expr, Derive
     Ok(total)
 }
 
-/// Lagrange's inertia terms d/dt ∂T/∂q̇ − ∂T/∂q are Kane's −F_r*, and
-/// gravity's generalized force Σ m g·∂v_G/∂q̇ is −∂V/∂q, exactly (term by
-/// term, before any acceleration is solved): the two methods give the same
-/// equations.
+/// Lagrange's inertia terms d/dt ∂T/∂q̇ⱼ − ∂T/∂qⱼ are −Σᵣ Wᵣⱼ F_r* (Kane's
+/// generalized inertia forces in the speeds, F_r = Σⱼ ∂q̇ⱼ/∂uᵣ F_j), and
+/// gravity's generalized forces are −∂V/∂qⱼ, exactly (term by term, before
+/// any acceleration is solved): the two methods give the same equations.
+/// `t` is T in the rates; W is the identity when the speeds are the rates.
 fn lagrange_agrees(
     model: &Model,
+    speeds: &SpeedKinematics<'_>,
     bodies: &[SystemBody],
     kane: &KaneEquations,
     t: &Expr,
@@ -288,29 +326,51 @@ fn lagrange_agrees(
     let g = gravity_field(model).unwrap_or_else(Vector::zero);
     let coordinates = model.coordinate_symbols(0);
     let rates = model.coordinate_symbols(1);
+    let gravity: Vec<Expr> = kane
+        .partial_velocities
+        .iter()
+        .map(|partials| {
+            bodies
+                .iter()
+                .zip(partials)
+                .fold(Expr::zero(), |s, (b, pv)| {
+                    s.add(&tree.dot(&g.scale(&b.mass), pv))
+                })
+        })
+        .collect();
+    let w = speeds.matrix(model);
+    let transposed = |j: usize, per_speed: &[Expr]| {
+        per_speed
+            .iter()
+            .zip(&w)
+            .fold(Expr::zero(), |s, (f, row)| s.add(&row[j].mul(f)))
+    };
     coordinates
         .iter()
         .zip(&rates)
         .enumerate()
-        .all(|(r, (q, qd))| {
-            let inertial = t.partial(qd).dt().sub(&t.partial(q));
-            let gravity = bodies
-                .iter()
-                .zip(&kane.partial_velocities[r])
-                .fold(Expr::zero(), |s, (b, pv)| {
-                    s.add(&tree.dot(&g.scale(&b.mass), pv))
-                });
-            inertial.add(&kane.inertia[r]).is_zero() && gravity.add(&v.partial(q)).is_zero()
+        .all(|(j, (q, qd))| {
+            let inertial = speeds.expr(&t.partial(qd).dt().sub(&t.partial(q)));
+            inertial.add(&transposed(j, &kane.inertia)).is_zero()
+                && transposed(j, &gravity).add(&v.partial(q)).is_zero()
         })
 }
 
 /// T + V when only gravity works and nothing is imposed as a function of
 /// time; the momentum ∂L/∂q̇ of each coordinate L does not depend on and
-/// no other load works through. Each kept only when verified.
-fn integrals(model: &Model, t: &Expr, v: &Expr, solved: &SolvedForm) -> Vec<SystemIntegral> {
+/// no other load works through. Each kept only when verified. `t` is T in
+/// the speeds, `t_in_rates` the same in the rates (for the momenta).
+fn integrals(
+    model: &Model,
+    speeds: &SpeedKinematics<'_>,
+    t: &Expr,
+    t_in_rates: &Expr,
+    v: &Expr,
+    solved: &SolvedForm,
+) -> Vec<SystemIntegral> {
     let no_other_loads = model.forces.is_empty() && model.torques.is_empty();
     let timeless = !t.mentions(&Symbol::Time) && !v.mentions(&Symbol::Time);
-    let lagrangian = t.sub(v);
+    let lagrangian = t_in_rates.sub(v);
     let mut out = Vec::new();
     if no_other_loads && timeless {
         out.push((t.add(v), IntegralOrigin::Energy));
@@ -322,7 +382,8 @@ fn integrals(model: &Model, t: &Expr, v: &Expr, solved: &SolvedForm) -> Vec<Syst
             .zip(model.coordinate_symbols(1))
         {
             if lagrangian.partial(q).is_zero() {
-                out.push((lagrangian.partial(&qd), IntegralOrigin::Momentum(q.clone())));
+                let momentum = speeds.expr(&lagrangian.partial(&qd));
+                out.push((momentum, IntegralOrigin::Momentum(q.clone())));
             }
         }
     }
@@ -335,6 +396,61 @@ fn integrals(model: &Model, t: &Expr, v: &Expr, solved: &SolvedForm) -> Vec<Syst
         })
         .filter(|i| i.verified)
         .collect()
+}
+
+/// The chosen speeds when there are, else the rates: what the kinematics
+/// are written in.
+struct SpeedKinematics<'m>(Option<&'m Speeds>);
+
+impl SpeedKinematics<'_> {
+    /// The speeds (order 0) or their rates (order 1).
+    fn speed_symbols(&self, model: &Model, order: u32) -> Vec<Symbol> {
+        match self.0 {
+            Some(speeds) => speeds.symbols(order),
+            None => model.coordinate_symbols(order + 1),
+        }
+    }
+
+    fn expr(&self, e: &Expr) -> Expr {
+        self.0.map_or_else(|| e.clone(), |s| s.in_speeds(e))
+    }
+
+    fn vector(&self, v: &Vector) -> Vector {
+        self.0.map_or_else(|| v.clone(), |s| s.vector_in_speeds(v))
+    }
+
+    /// An expression in the speeds written in the rates, uᵢ by its
+    /// definition.
+    fn in_rates(&self, e: &Expr) -> Expr {
+        let Some(speeds) = self.0 else {
+            return e.clone();
+        };
+        e.substitute(&|s| {
+            speeds
+                .definitions
+                .iter()
+                .find(|d| Symbol::coord(&d.name, 0) == *s)
+                .map(|d| d.definition.clone())
+        })
+        .expect("the speeds' definitions divide by nothing that vanishes")
+    }
+
+    /// W = ∂u/∂q̇, the identity when the speeds are the rates.
+    fn matrix(&self, model: &Model) -> Vec<Vec<Expr>> {
+        match self.0 {
+            Some(speeds) => speeds.matrix.clone(),
+            None => {
+                let n = model.coordinates.len();
+                (0..n)
+                    .map(|i| {
+                        (0..n)
+                            .map(|j| if i == j { Expr::one() } else { Expr::zero() })
+                            .collect()
+                    })
+                    .collect()
+            }
+        }
+    }
 }
 
 impl SystemDerivation {

@@ -35,12 +35,13 @@ impl Worked {
 }
 
 /// Whether the model is what version 1 derives: one rigid body, no
-/// particle, ball joints only, and the moment equation's axes given or
+/// particle, ball joints only, no chosen speeds, and the moment equation's axes given or
 /// every coordinate a rotation angle (a top on a table, whose tip's
 /// position is a coordinate, is a system).
 pub fn is_single_body(model: &Model) -> bool {
     model.bodies.len() == 1
         && model.particles.is_empty()
+        && model.speeds.is_none()
         && model
             .joints
             .iter()

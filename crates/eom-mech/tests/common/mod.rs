@@ -97,6 +97,7 @@ pub fn heavy_top() -> Model {
             label: "approximate H(O) = C*phi'*z1".into(),
         }],
         checks: vec![],
+        speeds: None,
         values: vec![("m".into(), Rational::new(1.into(), 2.into()))],
         initial: vec![(Symbol::coord("theta", 0), Rational::new(1.into(), 2.into()))],
         tree,

@@ -1,0 +1,181 @@
+//! Chosen generalized speeds: u = W(q, t)·q̇ + b(q, t), and the kinematic
+//! differential equations q̇ = W⁻¹·(u − b) that replace the rates in every
+//! velocity, so that Kane's method differentiates in the speeds.
+//!
+//! A speed is written as a time-dependent symbol of its own name
+//! (`Symbol::Coord { name: "w1", order }`): its derivative is its rate
+//! (ẇ₁), exactly as for a coordinate, so the CAS needs no new atom. The
+//! speeds and the coordinates share one namespace (the checker sees to
+//! it), so the two kinds never collide. Without a `speeds` statement there
+//! is no [`Speeds`]: the speeds are the rates and nothing is replaced.
+
+use eom_cas::{solve_linear, Expr, Factored, Symbol};
+use eom_frames::{FrameTree, Vector};
+use thiserror::Error;
+
+use crate::model::Model;
+
+/// One chosen speed: its name and its definition in q, q̇ and t.
+#[derive(Clone, Debug)]
+pub struct SpeedDefinition {
+    /// Its name (`w1`).
+    pub name: String,
+    /// Its definition, with every derived quantity evaluated.
+    pub definition: Expr,
+}
+
+/// Why the speeds' definitions do not define speeds.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+pub enum SpeedError {
+    /// A definition that is not linear in the rates (or mentions an
+    /// acceleration).
+    #[error("speed `{0}` is not linear in the coordinates' rates")]
+    NotLinear(String),
+    /// W is singular for every configuration.
+    #[error("the speeds do not determine the rates: det W = 0 for every configuration ({0})")]
+    Singular(String),
+}
+
+impl SpeedError {
+    /// The index of the speed the error is about, when it is about one.
+    pub fn speed(&self, speeds: &[SpeedDefinition]) -> Option<usize> {
+        match self {
+            SpeedError::NotLinear(name) => speeds.iter().position(|s| &s.name == name),
+            SpeedError::Singular(_) => None,
+        }
+    }
+}
+
+/// The chosen speeds and the kinematic differential equations.
+#[derive(Clone, Debug)]
+pub struct Speeds {
+    /// The definitions, in the statement's order.
+    pub definitions: Vec<SpeedDefinition>,
+    /// W: `matrix[i][j] = ∂uᵢ/∂q̇ⱼ`.
+    pub matrix: Vec<Vec<Expr>>,
+    /// det W, factored: where the speeds stop determining the rates.
+    pub determinant_factors: Factored,
+    /// q̇ⱼ in the speeds, in coordinate order.
+    pub rates: Vec<Expr>,
+    /// q̈ⱼ in the speeds and their rates, in coordinate order.
+    pub accelerations: Vec<Expr>,
+    coordinates: Vec<String>,
+}
+
+impl Speeds {
+    /// Reads W and b off the definitions and inverts them.
+    pub fn new(model: &Model, definitions: Vec<SpeedDefinition>) -> Result<Speeds, SpeedError> {
+        let rates = model.coordinate_symbols(1);
+        let accelerations = model.coordinate_symbols(2);
+        let mut matrix = Vec::new();
+        let mut right = Vec::new();
+        for d in &definitions {
+            let not_linear = || SpeedError::NotLinear(d.name.clone());
+            if accelerations.iter().any(|a| d.definition.mentions(a)) {
+                return Err(not_linear());
+            }
+            let (row, offset) = d.definition.linear_split(&rates).ok_or_else(not_linear)?;
+            if row.iter().any(|w| rates.iter().any(|r| w.mentions(r))) {
+                return Err(not_linear());
+            }
+            matrix.push(row);
+            right.push(Expr::coord(&d.name, 0).sub(&offset));
+        }
+        let determinant = eom_cas::determinant(&matrix);
+        let determinant_factors = determinant.factored();
+        let solved_rates = solve_linear(&matrix, &right).map_err(|_| {
+            SpeedError::Singular(
+                definitions
+                    .iter()
+                    .map(|d| d.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            )
+        })?;
+        let mut speeds = Speeds {
+            coordinates: model.coordinates.iter().map(|c| c.name.clone()).collect(),
+            definitions,
+            matrix,
+            determinant_factors,
+            rates: solved_rates,
+            accelerations: Vec::new(),
+        };
+        speeds.accelerations = speeds.rates.iter().map(|r| speeds.dt(r)).collect();
+        Ok(speeds)
+    }
+
+    /// The speeds' symbols.
+    pub fn symbols(&self, order: u32) -> Vec<Symbol> {
+        self.definitions
+            .iter()
+            .map(|d| Symbol::coord(&d.name, order))
+            .collect()
+    }
+
+    /// `e` with every rate q̇ (and acceleration q̈) written in the speeds.
+    pub fn in_speeds(&self, e: &Expr) -> Expr {
+        e.substitute(&|s| match s {
+            Symbol::Coord { name, order } if *order == 1 || *order == 2 => {
+                let j = self
+                    .coordinates
+                    .iter()
+                    .position(|c| c.as_str() == name.as_ref())?;
+                Some(if *order == 1 {
+                    self.rates[j].clone()
+                } else {
+                    self.accelerations.get(j)?.clone()
+                })
+            }
+            _ => None,
+        })
+        .expect("the rates' denominators are factors of det W, which is not identically zero")
+    }
+
+    /// A vector with every rate written in the speeds.
+    pub fn vector_in_speeds(&self, v: &Vector) -> Vector {
+        v.map_coefficients(|c| self.in_speeds(c))
+    }
+
+    /// The time derivative of an expression in q and u, in q, u and u̇.
+    pub fn dt(&self, e: &Expr) -> Expr {
+        self.in_speeds(&e.dt())
+    }
+
+    /// The derivative of a vector in the referential, in q, u and u̇.
+    pub fn derivative(&self, tree: &FrameTree, v: &Vector) -> Vector {
+        self.vector_in_speeds(&tree.derivative(v))
+    }
+
+    /// ∂q̇ⱼ/∂uᵣ, the matrix W⁻¹ read off the rates.
+    pub fn inverse(&self) -> Vec<Vec<Expr>> {
+        let speeds = self.symbols(0);
+        self.rates
+            .iter()
+            .map(|rate| speeds.iter().map(|u| rate.partial(u)).collect())
+            .collect()
+    }
+}
+
+/// The simplest writing of a vector in the speeds: as it is, or resolved
+/// on the basis of one frame (ω(1) = w₁ x̂₁ + w₂ ŷ₁ + w₃ ẑ₁ when the speeds
+/// are ω(1)'s components on frame 1), the one of fewest terms.
+pub fn simplest_writing(tree: &FrameTree, v: &Vector) -> Vector {
+    let mut best = v.clone();
+    let mut best_size = writing_size(&best);
+    for frame in tree.frames() {
+        let candidate = tree.resolve(v, frame);
+        let size = writing_size(&candidate);
+        if size < best_size {
+            best = candidate;
+            best_size = size;
+        }
+    }
+    best
+}
+
+fn writing_size(v: &Vector) -> usize {
+    v.terms()
+        .iter()
+        .map(|(_, c)| c.numerator().terms().len() + c.denominator().len())
+        .sum()
+}

@@ -1,0 +1,1440 @@
+//! Numeric truth for systems of bodies: for every model of `models/systems/`,
+//! the accelerations of the derivation's solved form M(q)·q̈ = f(q, q̇), and
+//! the joint reactions it solves, agree with an independent `f64`
+//! computation at random states.
+//!
+//! # What the truth side computes
+//!
+//! It reads the lowered model only (frame tree, points, bodies, particles,
+//! gravity, forces, torques, the joints' reaction vectors and which bodies
+//! they join, the chosen speeds' definitions), never the derivation's
+//! kinematics, screws, Kane's partial velocities or equations:
+//!
+//! - **Pose.** Each frame's rotation matrix to the referential, R_F = R_parent
+//!   · `Rotation3::from_axis_angle(axis, angle)` (the axis is the parent's
+//!   basis vector the rotation turns about, the angle its `Expr` evaluated at
+//!   the state), and each point's position from its fixed point, summing its
+//!   offsets' coefficients times their unit vectors (a column of the
+//!   rotation matrix of the frame the unit vector is born in).
+//! - **Velocities.** Along the straight path q + q̇ s, t + s (s the path
+//!   parameter), by central finite differences of the pose: v_P is d r_P/ds
+//!   and ω_F the axial vector of the skew matrix Ṙ_F R_Fᵀ.
+//! - **Jacobians.** ∂r_P/∂q_j and J_ω,j = axial(∂R_F/∂q_j · R_Fᵀ), by central
+//!   finite differences in each coordinate.
+//! - **Lagrange, numerically.** With I_G the central inertia on the
+//!   referential (R·I·Rᵀ of the given matrix, moved to the mass center by
+//!   the parallel-axis theorem when given elsewhere),
+//!   T = Σ ½ m v_G² + ½ ω·I_G ω over bodies and particles, the generalized
+//!   momenta p_i = ∂T/∂q̇_i = Σ m ∂r_G/∂q_i·v_G + J_ω,i·I_G ω (exact: v and ω
+//!   are affine in q̇), the mass matrix
+//!   M_ij = Σ m ∂r_G/∂q_i·∂r_G/∂q_j + J_ω,i·I_G J_ω,j, and
+//!   d/dt p_i = Σ_j M_ij q̈_j + b_i with b_i = d/ds p_i(q + q̇ s, q̇, t + s).
+//!   Lagrange's equations d/dt ∂T/∂q̇ − ∂T/∂q = Q are then
+//!   M q̈ = Q + ∂T/∂q − b, ∂T/∂q by finite differences of T, and
+//!   Q_i = Σ m g·∂r_G/∂q_i + Σ F·∂r_P/∂q_i + Σ τ·J_ω,i (gravity at each mass
+//!   center, each force at its point, each torque on its body's frame);
+//!   solved for q̈ with nalgebra. The derivation uses Kane's method: the two
+//!   share nothing but the model.
+//! - **Reactions.** For each joint whose unknowns the derivation solves, the
+//!   bodies on its far side (those its `on` frame reaches through the other
+//!   joints), plus the particles and forces whose point is fixed in one of
+//!   them (its velocity is the body's material velocity there), are
+//!   isolated with Newton–Euler: with a_G = Σ_j ∂r_G/∂q_j q̈_j + d/ds v_G
+//!   and α = Σ_j J_ω,j q̈_j + d/ds ω (q̈ the truth side's own),
+//!   R = Σ m (a_G − g) − Σ F and, about the joint's point A,
+//!   M_A = Σ [I_G α + ω × I_G ω + AG × m (a_G − g)] − Σ AP × F − Σ τ.
+//!   The joint's reaction vector (and moment, when it has one) with the
+//!   derivation's values of its unknowns must equal them.
+//! - **Chosen speeds.** When the model chooses speeds u = W(q, t) q̇ + b(q, t)
+//!   (its `speeds` statement, as lowered: each definition in q, q̇, t), the
+//!   solved form is in u̇: the truth side's q̈ is carried to
+//!   u̇ = W q̈ + c, W_ij = ∂u_i/∂q̇_j and c = d/ds u along the straight path,
+//!   by finite differences of the definitions, and the derivation's u̇ is
+//!   evaluated at the speeds' values at the state.
+//!
+//! # Tolerances
+//!
+//! Finite differences use the 8th-order central stencil with step 1e-2 in a
+//! coordinate and 1e-2 / max(1, Σ|q̇_i|) in the path parameter (so that the
+//! stencil sees every angle turn by at most 0.04 rad whatever the rates). Its
+//! truncation error is ~(0.04)⁸/630 ≈ 1e-14 relative, its rounding error
+//! ~ε/h per level (≈ 2e-14) and ~ε/h² for the two nested levels of b and
+//! ∂T/∂q (≈ 2e-12), amplified by the mass matrix's conditioning. The
+//! comparison asks [`TOLERANCE`] = 1e-6, the bound set for a
+//! finite-difference truth (1e-9 would be for exact Jacobians): two to five
+//! orders above the error met (the worst per model is printed: 1e-11 to
+//! 4e-9, the largest near the spacecraft's pitch singularity), so it never
+//! flakes, and one to three below what a wrong term gives (a mass off by
+//! one part in a thousand, a length or a reaction component off by one
+//! part in ten thousand, are caught: see the tests at the end).
+//!
+//! The error is measured in a unit-consistent way: each coordinate's
+//! acceleration is weighted by √M_ii (with chosen speeds, the diagonal of
+//! the speeds' mass matrix W⁻ᵀ M W⁻¹), so that x'' in metres and θ'' in
+//! radians are compared by the generalized momentum rate they carry and the
+//! measure does not change with units; and it is relative to the largest
+//! of the weighted q̈, M⁻¹Q and M⁻¹(∂T/∂q − b) (the accelerations the
+//! loads alone and the velocity terms alone would give), so a state where
+//! the two nearly cancel does not turn finite-difference noise into a
+//! failure. A reaction's error is relative to the sum of the magnitudes of
+//! the terms it sums (Σ m|a_G| + Σ m|g| + Σ |F|, and for a moment the same
+//! with the arms). States whose numeric mass matrix, scaled to a unit
+//! diagonal, has |det| below [`SINGULAR`] times Hadamard's bound (the
+//! product of its rows' norms) are skipped as near-singular, where the
+//! finite-difference error is amplified.
+//!
+//! # States
+//!
+//! With the model's `values`: its `initial` state, then [`CASES`] random
+//! states (coordinates uniform in [−π, π], rates in [−2, 2], time in
+//! [0, 1]); then [`PARAMETER_SETS`] random parameter sets (each value
+//! uniform in [0.5, 2], resampled until every body's central inertia is
+//! that of a real body), [`STATES_PER_SET`] random states each, so that
+//! equal values in the model (m1 = m2 = 1, l1 = l2 = 1) cannot hide a
+//! swapped parameter. Seeded per model (SplitMix64, from the test helpers
+//! of `numeric/mod.rs`).
+
+#[allow(dead_code)]
+mod numeric;
+
+use std::collections::{BTreeSet, HashMap};
+use std::fmt::Write as _;
+use std::ops::{Add, Mul, Sub};
+use std::path::{Path, PathBuf};
+
+use eom_cas::{Expr, Symbol};
+use eom_frames::{FrameId, UnitVector, Vector};
+use eom_mech::isolation::JointReactions;
+use eom_mech::model::{InertiaSpec, Model, PointKind};
+use eom_mech::solved::SolvedForm;
+use eom_mech::Worked;
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
+use numeric::SplitMix64;
+
+/// Relative tolerance of every comparison (see the module's notes).
+const TOLERANCE: f64 = 1e-6;
+
+/// The finite-difference step in a coordinate, and the path step's base.
+const STEP: f64 = 1e-2;
+
+/// States whose mass matrix, scaled to a unit diagonal, has |det| below
+/// this fraction of Hadamard's bound are skipped.
+const SINGULAR: f64 = 1e-3;
+
+/// Random states with the model's values (besides its initial state).
+const CASES: usize = 40;
+
+/// Random parameter sets, and states with each.
+const PARAMETER_SETS: usize = 8;
+const STATES_PER_SET: usize = 5;
+
+/// 8th-order central stencil for f′(0): Σₖ cₖ (f(kh) − f(−kh)) / h.
+const STENCIL: [f64; 4] = [4.0 / 5.0, -1.0 / 5.0, 4.0 / 105.0, -1.0 / 280.0];
+
+fn derivative<V>(f: impl Fn(f64) -> V, h: f64) -> V
+where
+    V: Add<Output = V> + Sub<Output = V> + Mul<f64, Output = V>,
+{
+    let mut acc = (f(h) - f(-h)) * STENCIL[0];
+    for (k, c) in STENCIL.iter().enumerate().skip(1) {
+        let s = (k + 1) as f64 * h;
+        acc = acc + (f(s) - f(-s)) * *c;
+    }
+    acc * (1.0 / h)
+}
+
+/// The axial vector of (the skew part of) a matrix: w with W x = w × x.
+fn axial(w: &Matrix3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        w[(2, 1)] - w[(1, 2)],
+        w[(0, 2)] - w[(2, 0)],
+        w[(1, 0)] - w[(0, 1)],
+    ) * 0.5
+}
+
+/// Coordinates, rates and time.
+#[derive(Clone, Debug)]
+struct State {
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    t: f64,
+}
+
+impl State {
+    /// At s along the straight path q + q̇ s, t + s (the same q̇).
+    fn along(&self, s: f64) -> State {
+        State {
+            q: self
+                .q
+                .iter()
+                .zip(&self.qd)
+                .map(|(q, v)| q + v * s)
+                .collect(),
+            qd: self.qd.clone(),
+            t: self.t + s,
+        }
+    }
+
+    fn with_q(&self, j: usize, e: f64) -> State {
+        let mut out = self.clone();
+        out.q[j] += e;
+        out
+    }
+
+    fn with_qd(&self, j: usize, e: f64) -> State {
+        let mut out = self.clone();
+        out.qd[j] += e;
+        out
+    }
+
+    /// The step in the path parameter: no angle turns by more than 4·STEP
+    /// across the stencil.
+    fn path_step(&self) -> f64 {
+        STEP / self.qd.iter().map(|v| v.abs()).sum::<f64>().max(1.0)
+    }
+}
+
+/// A body or a particle.
+struct Mass<'m> {
+    name: String,
+    /// The body's frame, `None` for a particle.
+    frame: Option<FrameId>,
+    /// Index of the mass center's point in [`Truth::points`].
+    center: usize,
+    mass: &'m Expr,
+    inertia: Option<&'m InertiaSpec>,
+}
+
+/// The model with numbers for its parameters.
+struct Truth<'m> {
+    model: &'m Model,
+    params: HashMap<String, f64>,
+    coordinates: HashMap<String, usize>,
+    /// The chosen speeds' names and definitions in q, q̇ and t (none when
+    /// the speeds are the rates).
+    speeds: Vec<(&'m str, &'m Expr)>,
+    /// Point names, in the model's order, and the fixed point each is
+    /// measured from.
+    points: Vec<(&'m str, String)>,
+    masses: Vec<Mass<'m>>,
+}
+
+/// The numeric Lagrange equations at a state.
+struct Lagrange {
+    mass_matrix: DMatrix<f64>,
+    /// Q.
+    loads: DVector<f64>,
+    /// ∂T/∂q − b.
+    velocity_terms: DVector<f64>,
+}
+
+impl Lagrange {
+    fn forcing(&self) -> DVector<f64> {
+        &self.loads + &self.velocity_terms
+    }
+}
+
+impl<'m> Truth<'m> {
+    fn new(model: &'m Model, params: HashMap<String, f64>) -> Truth<'m> {
+        for p in &model.parameters {
+            assert!(params.contains_key(&p.name), "no value for `{}`", p.name);
+        }
+        let coordinates = model
+            .coordinates
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.name.clone(), i))
+            .collect();
+        let points: Vec<(&str, String)> = model
+            .points
+            .iter()
+            .map(|p| (p.name.as_str(), origin(model, &p.name)))
+            .collect();
+        let index = |name: &str| {
+            points
+                .iter()
+                .position(|(n, _)| *n == name)
+                .unwrap_or_else(|| panic!("point `{name}` is not defined"))
+        };
+        let mut masses: Vec<Mass> = model
+            .bodies
+            .iter()
+            .map(|b| Mass {
+                name: model.tree.frame_name(b.frame).to_string(),
+                frame: Some(b.frame),
+                center: index(&b.center),
+                mass: &b.mass,
+                inertia: Some(&b.inertia),
+            })
+            .collect();
+        masses.extend(model.particles.iter().map(|p| Mass {
+            name: p.name.clone(),
+            frame: None,
+            center: index(&p.at),
+            mass: &p.mass,
+            inertia: None,
+        }));
+        let speeds = model.speeds.as_ref().map_or_else(Vec::new, |sp| {
+            sp.definitions
+                .iter()
+                .map(|d| (d.name.as_str(), &d.definition))
+                .collect()
+        });
+        Truth {
+            model,
+            params,
+            coordinates,
+            speeds,
+            points,
+            masses,
+        }
+    }
+
+    fn n(&self) -> usize {
+        self.model.coordinates.len()
+    }
+
+    fn point_index(&self, name: &str) -> usize {
+        self.points
+            .iter()
+            .position(|(n, _)| *n == name)
+            .unwrap_or_else(|| panic!("point `{name}` is not defined"))
+    }
+
+    /// The value of `e` at the state; unknowns from `unknowns`.
+    fn value_with(&self, e: &Expr, s: &State, unknowns: &dyn Fn(&str) -> Option<f64>) -> f64 {
+        let bind = |symbol: &Symbol| match symbol {
+            Symbol::Param(n) => self.params.get(&**n).copied(),
+            Symbol::Coord { name, order: 0 } => match self.coordinates.get(&**name) {
+                Some(&i) => Some(s.q[i]),
+                // A chosen speed: its definition at the state.
+                None => self
+                    .speeds
+                    .iter()
+                    .find(|(n, _)| *n == &**name)
+                    .map(|(_, d)| self.value(d, s)),
+            },
+            Symbol::Coord { name, order: 1 } => self.coordinates.get(&**name).map(|&i| s.qd[i]),
+            Symbol::Time => Some(s.t),
+            Symbol::Unknown(n) => unknowns(n),
+            _ => None,
+        };
+        e.eval(&bind)
+            .unwrap_or_else(|err| panic!("cannot evaluate `{e}` numerically: {err}"))
+    }
+
+    fn value(&self, e: &Expr, s: &State) -> f64 {
+        self.value_with(e, s, &|_| None)
+    }
+
+    fn mass(&self, m: &Mass, s: &State) -> f64 {
+        self.value(m.mass, s)
+    }
+
+    // ----- the pose: every frame's rotation and every point's position,
+    // packed in one vector (9 per frame, column-major, then 3 per point) so
+    // that one finite difference differentiates them all.
+
+    fn frame_count(&self) -> usize {
+        self.model.tree.frame_count()
+    }
+
+    fn pose(&self, s: &State) -> DVector<f64> {
+        let tree = &self.model.tree;
+        let mut rotations: Vec<Matrix3<f64>> = Vec::with_capacity(tree.frame_count());
+        for frame in tree.frames() {
+            assert_eq!(frame.index(), rotations.len(), "frames in index order");
+            let r = match (tree.parent(frame), tree.rotation(frame)) {
+                (Some(parent), Some((angle, axis))) => {
+                    let position = tree
+                        .position_in(axis, parent)
+                        .expect("a rotation axis is a unit vector of the parent");
+                    let axis = Unit::new_unchecked(Vector3::ith(position, 1.0));
+                    let turn = Rotation3::from_axis_angle(&axis, self.value(angle, s));
+                    rotations[parent.index()] * turn.into_inner()
+                }
+                _ => Matrix3::identity(),
+            };
+            rotations.push(r);
+        }
+        let frames = rotations.len();
+        let mut out = DVector::zeros(9 * frames + 3 * self.points.len());
+        for (k, r) in rotations.iter().enumerate() {
+            out.rows_mut(9 * k, 9).copy_from_slice(r.as_slice());
+        }
+        for k in 0..self.points.len() {
+            let r = self.position(&rotations, k, s);
+            out.rows_mut(9 * frames + 3 * k, 3).copy_from(&r);
+        }
+        out
+    }
+
+    fn unit(&self, rotations: &[Matrix3<f64>], e: UnitVector) -> Vector3<f64> {
+        let tree = &self.model.tree;
+        let born = tree.born_in(e);
+        let position = tree
+            .position_in(e, born)
+            .expect("listed by its birth frame");
+        rotations[born.index()].column(position).into_owned()
+    }
+
+    fn vector_with(
+        &self,
+        rotations: &[Matrix3<f64>],
+        v: &Vector,
+        s: &State,
+        unknowns: &dyn Fn(&str) -> Option<f64>,
+    ) -> Vector3<f64> {
+        v.terms().iter().fold(Vector3::zeros(), |acc, (e, c)| {
+            acc + self.unit(rotations, *e) * self.value_with(c, s, unknowns)
+        })
+    }
+
+    /// Point `k`'s position from its fixed point.
+    fn position(&self, rotations: &[Matrix3<f64>], k: usize, s: &State) -> Vector3<f64> {
+        let mut offset = Vector3::zeros();
+        let mut current = self.points[k].0;
+        loop {
+            let p = self.model.point(current).expect("points are checked");
+            match &p.kind {
+                PointKind::Fixed(_) => return offset,
+                PointKind::Offset { base, offset: o } => {
+                    offset += self.vector_with(rotations, o, s, &|_| None);
+                    current = base;
+                }
+            }
+        }
+    }
+
+    fn rotations_of(&self, pose: &DVector<f64>) -> Vec<Matrix3<f64>> {
+        (0..self.frame_count()).map(|k| rotation(pose, k)).collect()
+    }
+
+    fn point_of(&self, pose: &DVector<f64>, k: usize) -> Vector3<f64> {
+        let base = 9 * self.frame_count() + 3 * k;
+        Vector3::new(pose[base], pose[base + 1], pose[base + 2])
+    }
+
+    /// The vector from point `from` to point `to` (indices).
+    fn arm(&self, pose: &DVector<f64>, from: usize, to: usize) -> Vector3<f64> {
+        assert_eq!(
+            self.points[from].1, self.points[to].1,
+            "`{}` and `{}` are measured from different fixed points",
+            self.points[from].0, self.points[to].0
+        );
+        self.point_of(pose, to) - self.point_of(pose, from)
+    }
+
+    /// d pose / ds along the straight path: Ṙ of every frame, v of every
+    /// point.
+    fn pose_rate(&self, s: &State) -> DVector<f64> {
+        derivative(|e| self.pose(&s.along(e)), s.path_step())
+    }
+
+    /// ∂ pose / ∂q_j for every j.
+    fn pose_jacobians(&self, s: &State) -> Vec<DVector<f64>> {
+        (0..self.n())
+            .map(|j| derivative(|e| self.pose(&s.with_q(j, e)), STEP))
+            .collect()
+    }
+
+    /// axial(dR_F · R_Fᵀ): ω_F from Ṙ, or J_ω,j from ∂R/∂q_j.
+    fn angular(&self, pose: &DVector<f64>, d: &DVector<f64>, frame: usize) -> Vector3<f64> {
+        let w = rotation(d, frame) * rotation(pose, frame).transpose();
+        let asymmetry = (w + w.transpose()).norm();
+        assert!(
+            asymmetry < 1e-8 * (1.0 + w.norm()),
+            "dR·Rᵀ is not skew ({asymmetry:e}): the finite differences are off"
+        );
+        axial(&w)
+    }
+
+    /// Every frame's ω then every point's v, packed (3 each).
+    fn velocities(&self, s: &State) -> DVector<f64> {
+        let pose = self.pose(s);
+        let rate = self.pose_rate(s);
+        let frames = self.frame_count();
+        let mut out = DVector::zeros(3 * (frames + self.points.len()));
+        for k in 0..frames {
+            out.rows_mut(3 * k, 3)
+                .copy_from(&self.angular(&pose, &rate, k));
+        }
+        for k in 0..self.points.len() {
+            out.rows_mut(3 * (frames + k), 3)
+                .copy_from(&self.point_of(&rate, k));
+        }
+        out
+    }
+
+    /// The central inertia of a body on the referential's basis.
+    fn central_inertia(&self, m: &Mass, pose: &DVector<f64>, s: &State) -> Matrix3<f64> {
+        let Some(spec) = m.inertia else {
+            return Matrix3::zeros();
+        };
+        let given = Matrix3::from_fn(|i, j| self.value(&spec.matrix[i][j], s));
+        let r_f = rotation(pose, spec.frame.index());
+        let mut inertia = r_f * given * r_f.transpose();
+        let at = self.point_index(&spec.at);
+        if at != m.center {
+            let r = self.arm(pose, at, m.center);
+            let parallel =
+                (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * self.mass(m, s);
+            inertia -= parallel;
+        }
+        inertia
+    }
+
+    /// ω of a mass (zero for a particle) from the packed velocities.
+    fn omega_of(&self, m: &Mass, velocities: &DVector<f64>) -> Vector3<f64> {
+        m.frame
+            .map_or_else(Vector3::zeros, |f| triple(velocities, f.index()))
+    }
+
+    fn velocity_of(&self, m: &Mass, velocities: &DVector<f64>) -> Vector3<f64> {
+        triple(velocities, self.frame_count() + m.center)
+    }
+
+    /// Per coordinate j, per mass: (∂r_G/∂q_j, J_ω,j).
+    fn mass_jacobians(
+        &self,
+        pose: &DVector<f64>,
+        jacobians: &[DVector<f64>],
+    ) -> Vec<Vec<(Vector3<f64>, Vector3<f64>)>> {
+        jacobians
+            .iter()
+            .map(|d| {
+                self.masses
+                    .iter()
+                    .map(|m| {
+                        let jv = self.point_of(d, m.center);
+                        let jw = m
+                            .frame
+                            .map_or_else(Vector3::zeros, |f| self.angular(pose, d, f.index()));
+                        (jv, jw)
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn kinetic_energy(&self, s: &State) -> f64 {
+        let pose = self.pose(s);
+        let velocities = self.velocities(s);
+        self.masses
+            .iter()
+            .map(|m| {
+                let v = self.velocity_of(m, &velocities);
+                let w = self.omega_of(m, &velocities);
+                let i = self.central_inertia(m, &pose, s);
+                0.5 * (self.mass(m, s) * v.norm_squared() + w.dot(&(i * w)))
+            })
+            .sum()
+    }
+
+    /// p_i = ∂T/∂q̇_i.
+    fn momenta(&self, s: &State) -> DVector<f64> {
+        let pose = self.pose(s);
+        let velocities = self.velocities(s);
+        let jac = self.mass_jacobians(&pose, &self.pose_jacobians(s));
+        DVector::from_fn(self.n(), |i, _| {
+            self.masses
+                .iter()
+                .enumerate()
+                .map(|(b, m)| {
+                    let (jv, jw) = jac[i][b];
+                    let v = self.velocity_of(m, &velocities);
+                    let w = self.omega_of(m, &velocities);
+                    let inertia = self.central_inertia(m, &pose, s);
+                    self.mass(m, s) * jv.dot(&v) + jw.dot(&(inertia * w))
+                })
+                .sum()
+        })
+    }
+
+    /// The speeds' rates as u̇ = W q̈ + c at the state, from the speeds'
+    /// definitions u = W q̇ + b: W_ij = ∂u_i/∂q̇_j and c = d/ds u along the
+    /// straight path, by finite differences. W = 1, c = 0 without chosen
+    /// speeds.
+    fn speed_map(&self, s: &State) -> (DMatrix<f64>, DVector<f64>) {
+        let n = self.n();
+        if self.speeds.is_empty() {
+            return (DMatrix::identity(n, n), DVector::zeros(n));
+        }
+        assert_eq!(self.speeds.len(), n, "one speed per coordinate");
+        let u = |st: &State| {
+            DVector::from_iterator(n, self.speeds.iter().map(|(_, d)| self.value(d, st)))
+        };
+        let mut w = DMatrix::zeros(n, n);
+        for j in 0..n {
+            w.set_column(j, &derivative(|e| u(&s.with_qd(j, e)), STEP));
+        }
+        (w, derivative(|e| u(&s.along(e)), s.path_step()))
+    }
+
+    /// The names of the accelerations compared: q'' or, with chosen
+    /// speeds, u'.
+    fn acceleration_names(&self) -> Vec<String> {
+        if self.speeds.is_empty() {
+            self.model
+                .coordinates
+                .iter()
+                .map(|c| format!("{}''", c.name))
+                .collect()
+        } else {
+            self.speeds.iter().map(|(n, _)| format!("{n}'")).collect()
+        }
+    }
+
+    fn lagrange(&self, s: &State) -> Lagrange {
+        let n = self.n();
+        let pose = self.pose(s);
+        let rotations = self.rotations_of(&pose);
+        let jacobians = self.pose_jacobians(s);
+        let jac = self.mass_jacobians(&pose, &jacobians);
+        let mass_matrix = DMatrix::from_fn(n, n, |i, j| {
+            self.masses
+                .iter()
+                .enumerate()
+                .map(|(b, m)| {
+                    let (vi, wi) = jac[i][b];
+                    let (vj, wj) = jac[j][b];
+                    let inertia = self.central_inertia(m, &pose, s);
+                    self.mass(m, s) * vi.dot(&vj) + wi.dot(&(inertia * wj))
+                })
+                .sum()
+        });
+        // A load with unknowns that the derivation accepts does no work in
+        // any motion, so its generalized force vanishes whatever they are:
+        // give them an arbitrary value, which checks that claim too.
+        let arbitrary = |_: &str| Some(1.0);
+        let gravity = self.model.gravity.as_ref().map(|g| {
+            self.vector_with(&rotations, &g.direction, s, &arbitrary) * self.value(&g.magnitude, s)
+        });
+        let mut loads = DVector::zeros(n);
+        for i in 0..n {
+            if let Some(g) = &gravity {
+                for (b, m) in self.masses.iter().enumerate() {
+                    loads[i] += self.mass(m, s) * g.dot(&jac[i][b].0);
+                }
+            }
+            for f in &self.model.forces {
+                let force = self.vector_with(&rotations, &f.vector, s, &arbitrary);
+                let at = self.point_index(&f.at);
+                loads[i] += force.dot(&self.point_of(&jacobians[i], at));
+            }
+            for t in &self.model.torques {
+                let torque = self.vector_with(&rotations, &t.vector, s, &arbitrary);
+                loads[i] += torque.dot(&self.angular(&pose, &jacobians[i], t.on.index()));
+            }
+        }
+        let b = derivative(|e| self.momenta(&s.along(e)), s.path_step());
+        let dt_dq = DVector::from_fn(n, |j, _| {
+            derivative(|e| self.kinetic_energy(&s.with_q(j, e)), STEP)
+        });
+        Lagrange {
+            mass_matrix,
+            loads,
+            velocity_terms: dt_dq - b,
+        }
+    }
+
+    /// Whether the point `k` is fixed in the body of mass `m`: its velocity
+    /// is the body's material velocity there, v_G + ω × GP (the state's
+    /// rates are random, so a relative motion would show).
+    fn fixed_in(&self, k: usize, m: &Mass, pose: &DVector<f64>, velocities: &DVector<f64>) -> bool {
+        let Some(_) = m.frame else { return false };
+        let w = self.omega_of(m, velocities);
+        let gp = self.arm(pose, m.center, k);
+        let material = self.velocity_of(m, velocities) + w.cross(&gp);
+        let v = triple(velocities, self.frame_count() + k);
+        let scale = 1.0 + v.norm() + material.norm();
+        (v - material).norm() < 1e-8 * scale
+    }
+
+    /// Newton–Euler of the bodies on the far side of joint `index`: the
+    /// reaction force and its moment about the joint's point that the
+    /// isolated part needs, with their scales, and the bodies isolated.
+    fn isolation(&self, index: usize, s: &State, qdd: &DVector<f64>) -> Isolation {
+        let model = self.model;
+        let joint = &model.joints[index];
+        let side = far_side(model, index);
+        let pose = self.pose(s);
+        let rotations = self.rotations_of(&pose);
+        let velocities = self.velocities(s);
+        let accelerations0 = derivative(|e| self.velocities(&s.along(e)), s.path_step());
+        let jacobians = self.pose_jacobians(s);
+        let jac = self.mass_jacobians(&pose, &jacobians);
+        let bodies: Vec<&Mass> = self
+            .masses
+            .iter()
+            .filter(|m| m.frame.is_some_and(|f| side.contains(&f)))
+            .collect();
+        let in_side = |k: usize| {
+            bodies
+                .iter()
+                .any(|b| self.fixed_in(k, b, &pose, &velocities))
+        };
+        let particles: Vec<&Mass> = self
+            .masses
+            .iter()
+            .filter(|m| m.frame.is_none() && in_side(m.center))
+            .collect();
+        let a = self.point_index(&joint.at);
+        let g = self
+            .model
+            .gravity
+            .as_ref()
+            .map_or_else(Vector3::zeros, |g| {
+                self.vector_with(&rotations, &g.direction, s, &|_| None)
+                    * self.value(&g.magnitude, s)
+            });
+        let mut out = Isolation {
+            bodies: bodies.iter().map(|b| b.name.clone()).collect(),
+            force: Vector3::zeros(),
+            moment: Vector3::zeros(),
+            force_scale: 0.0,
+            moment_scale: 0.0,
+        };
+        for m in bodies.iter().chain(&particles) {
+            let b = self
+                .masses
+                .iter()
+                .position(|x| std::ptr::eq(x, *m))
+                .expect("one of the masses");
+            let (mut a_g, mut alpha) = (
+                self.velocity_of(m, &accelerations0),
+                self.omega_of(m, &accelerations0),
+            );
+            for (j, q) in qdd.iter().enumerate() {
+                a_g += jac[j][b].0 * *q;
+                alpha += jac[j][b].1 * *q;
+            }
+            let mass = self.mass(m, s);
+            let w = self.omega_of(m, &velocities);
+            let inertia = self.central_inertia(m, &pose, s);
+            let arm = self.arm(&pose, a, m.center);
+            let inertial = a_g * mass;
+            let weight = g * mass;
+            let spin = inertia * alpha + w.cross(&(inertia * w));
+            out.force += inertial - weight;
+            out.moment += spin + arm.cross(&(inertial - weight));
+            out.force_scale += inertial.norm() + weight.norm();
+            out.moment_scale += spin.norm() + arm.norm() * (inertial.norm() + weight.norm());
+        }
+        for f in &model.forces {
+            let k = self.point_index(&f.at);
+            if !in_side(k) {
+                continue;
+            }
+            let force = self.vector_with(&rotations, &f.vector, s, &|u| {
+                panic!("force `{}` has the unknown `{u}` in an isolation", f.name)
+            });
+            let arm = self.arm(&pose, a, k);
+            out.force -= force;
+            out.moment -= arm.cross(&force);
+            out.force_scale += force.norm();
+            out.moment_scale += arm.norm() * force.norm();
+        }
+        for t in model.torques.iter().filter(|t| side.contains(&t.on)) {
+            let torque = self.vector_with(&rotations, &t.vector, s, &|_| None);
+            out.moment -= torque;
+            out.moment_scale += torque.norm();
+        }
+        out
+    }
+}
+
+/// What an isolated part needs from its joint.
+struct Isolation {
+    bodies: Vec<String>,
+    force: Vector3<f64>,
+    moment: Vector3<f64>,
+    force_scale: f64,
+    moment_scale: f64,
+}
+
+fn rotation(pose: &DVector<f64>, frame: usize) -> Matrix3<f64> {
+    Matrix3::from_column_slice(&pose.as_slice()[9 * frame..9 * frame + 9])
+}
+
+fn triple(v: &DVector<f64>, k: usize) -> Vector3<f64> {
+    Vector3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2])
+}
+
+/// The fixed point a point is measured from.
+fn origin(model: &Model, point: &str) -> String {
+    let mut current = point.to_string();
+    for _ in 0..=model.points.len() {
+        let p = model
+            .point(&current)
+            .unwrap_or_else(|| panic!("point `{current}` is not defined"));
+        match &p.kind {
+            PointKind::Fixed(frame) => {
+                assert_eq!(
+                    *frame,
+                    model.tree.referential(),
+                    "point `{current}` is fixed in a moving frame"
+                );
+                return current;
+            }
+            PointKind::Offset { base, .. } => current = base.clone(),
+        }
+    }
+    panic!("point `{point}` is defined through itself")
+}
+
+/// The frames the `on` side of joint `index` reaches through the other
+/// joints.
+fn far_side(model: &Model, index: usize) -> BTreeSet<FrameId> {
+    let mut side = BTreeSet::from([model.joints[index].on]);
+    loop {
+        let before = side.len();
+        for (k, j) in model.joints.iter().enumerate() {
+            if k != index && (side.contains(&j.from) || side.contains(&j.on)) {
+                side.insert(j.from);
+                side.insert(j.on);
+            }
+        }
+        if side.len() == before {
+            break;
+        }
+    }
+    assert!(
+        !side.contains(&model.tree.referential()) && !side.contains(&model.joints[index].from),
+        "joint {index}'s far side reaches its near side: it cannot be isolated"
+    );
+    side
+}
+
+/// |det N| over Hadamard's bound (the product of its rows' norms) for
+/// N = D^(−1/2) M D^(−1/2), D = diag M: the mass matrix with unit diagonal,
+/// so that the measure does not depend on the coordinates' units (a top on
+/// a table mixes 0.5 kg with 4e-4 kg·m²). Zero when a diagonal entry is not
+/// positive.
+fn hadamard_ratio(m: &DMatrix<f64>) -> f64 {
+    let n = m.nrows();
+    if (0..n).any(|i| m[(i, i)].is_nan() || m[(i, i)] <= 0.0) {
+        return 0.0;
+    }
+    let normalized = DMatrix::from_fn(n, n, |i, j| m[(i, j)] / (m[(i, i)] * m[(j, j)]).sqrt());
+    let bound: f64 = normalized.row_iter().map(|r| r.norm()).product();
+    normalized.determinant().abs() / bound
+}
+
+/// Whether every body's central inertia is that of a real body (principal
+/// moments ≥ 0 with the triangle inequality) and every mass is positive.
+fn realizable(truth: &Truth, s: &State) -> bool {
+    let pose = truth.pose(s);
+    truth.masses.iter().all(|m| {
+        let inertia = truth.central_inertia(m, &pose, s);
+        let scale = 1e-12 * (1.0 + inertia.norm());
+        let mut l: Vec<f64> = SymmetricEigen::new(inertia)
+            .eigenvalues
+            .iter()
+            .copied()
+            .collect();
+        l.sort_by(f64::total_cmp);
+        truth.mass(m, s) > 0.0 && l[0] >= -scale && l[2] <= l[0] + l[1] + scale
+    })
+}
+
+/// What the derivation claims, as numbers at a state.
+struct Claims<'d> {
+    /// q̈ at the state, given the parameter values.
+    accelerations: &'d dyn Fn(&Truth, &State) -> Vec<f64>,
+    /// The joints' unknowns solved.
+    reactions: &'d [JointReactions],
+    /// For the report: M and f as derived.
+    solved: Option<&'d SolvedForm>,
+}
+
+/// The worst errors met, for the summary.
+#[derive(Default)]
+struct Worst {
+    accelerations: f64,
+    reactions: f64,
+    states: usize,
+    reaction_checks: usize,
+    skipped: usize,
+}
+
+/// Which parameter values a run uses, for reports.
+#[derive(Clone, Copy, Debug)]
+enum Values {
+    Model,
+    Random(usize),
+}
+
+impl std::fmt::Display for Values {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Values::Model => write!(f, "the model's values"),
+            Values::Random(k) => write!(f, "random parameter set {k}"),
+        }
+    }
+}
+
+fn compare_at(
+    truth: &Truth,
+    claims: &Claims,
+    s: &State,
+    values: Values,
+    worst: &mut Worst,
+) -> bool {
+    let model = truth.model;
+    let n = truth.n();
+    let lagrange = truth.lagrange(s);
+    let m = &lagrange.mass_matrix;
+    if hadamard_ratio(m) < SINGULAR {
+        worst.skipped += 1;
+        return false;
+    }
+    let lu = m.clone().lu();
+    let solve = |b: &DVector<f64>| {
+        lu.solve(b)
+            .expect("a regular mass matrix (Hadamard ratio checked)")
+    };
+    let qdd = solve(&lagrange.forcing());
+    // In the speeds (u̇ = W q̈ + c; the identity when they are the rates),
+    // where the derivation's solved form is, with the speeds' mass matrix
+    // M_u = W⁻ᵀ M W⁻¹ for the weights.
+    let (w, c) = truth.speed_map(s);
+    let Some(w_inverse) = w.clone().try_inverse() else {
+        worst.skipped += 1;
+        return false;
+    };
+    let expected = &w * &qdd + &c;
+    let from_loads = &w * solve(&lagrange.loads);
+    let from_velocities = &w * solve(&lagrange.velocity_terms) + &c;
+    let m_u = w_inverse.transpose() * m * &w_inverse;
+    let got = (claims.accelerations)(truth, s);
+    assert_eq!(got.len(), n, "one acceleration per coordinate");
+    let weight: Vec<f64> = (0..n).map(|i| m_u[(i, i)].max(0.0).sqrt()).collect();
+    let weighted = |v: &DVector<f64>| (0..n).map(|i| (weight[i] * v[i]).abs()).fold(0.0, f64::max);
+    let scale = weighted(&expected)
+        .max(weighted(&from_loads))
+        .max(weighted(&from_velocities));
+    let difference = DVector::from_fn(n, |i, _| got[i] - expected[i]);
+    let error = if scale > 0.0 {
+        weighted(&difference) / scale
+    } else {
+        weighted(&difference)
+    };
+    let error = if error.is_nan() { f64::INFINITY } else { error };
+    worst.accelerations = worst.accelerations.max(error);
+    if error > TOLERANCE {
+        let mut report = String::new();
+        let _ = writeln!(
+            report,
+            "symbolic and numeric accelerations disagree for `{}` ({values}): relative error {error:e} > {TOLERANCE:e}",
+            model.title
+        );
+        report_state(&mut report, truth, s);
+        for (i, name) in truth.acceleration_names().iter().enumerate() {
+            let _ = writeln!(
+                report,
+                "  {name}: derived {:.12e}, Lagrange (numeric) {:.12e}",
+                got[i], expected[i]
+            );
+        }
+        if let Some(solved) = claims.solved {
+            // M_u u̇ = f_u with f_u = W⁻ᵀ (f + M W⁻¹ c): Kane's rows.
+            let f_u = w_inverse.transpose() * (lagrange.forcing() + m * &w_inverse * &c);
+            let value = |e: &Expr| truth.value(e, s);
+            for i in 0..n {
+                let row: Vec<f64> = solved.mass_matrix[i].iter().map(value).collect();
+                let _ = writeln!(
+                    report,
+                    "  row {i}: M derived {row:.9?} numeric {:.9?}; f derived {:.9e} numeric {:.9e}",
+                    m_u.row(i).iter().collect::<Vec<_>>(),
+                    value(&solved.forcing[i]),
+                    f_u[i]
+                );
+            }
+        }
+        panic!("{report}");
+    }
+    for r in claims.reactions {
+        compare_reaction(truth, r, s, &qdd, values, worst);
+    }
+    worst.states += 1;
+    true
+}
+
+fn report_state(report: &mut String, truth: &Truth, s: &State) {
+    let mut params: Vec<_> = truth.params.iter().collect();
+    params.sort_by(|a, b| a.0.cmp(b.0));
+    let _ = writeln!(report, "  parameters: {params:?}");
+    for (i, c) in truth.model.coordinates.iter().enumerate() {
+        let _ = writeln!(
+            report,
+            "  {0} = {1:.17}, {0}' = {2:.17}",
+            c.name, s.q[i], s.qd[i]
+        );
+    }
+    for (name, definition) in &truth.speeds {
+        let _ = writeln!(report, "  {name} = {:.17}", truth.value(definition, s));
+    }
+    let _ = writeln!(report, "  t = {:.17}", s.t);
+}
+
+fn compare_reaction(
+    truth: &Truth,
+    reactions: &JointReactions,
+    s: &State,
+    qdd: &DVector<f64>,
+    values: Values,
+    worst: &mut Worst,
+) {
+    let model = truth.model;
+    let joint = &model.joints[reactions.joint];
+    let derived: HashMap<String, f64> = reactions
+        .values
+        .iter()
+        .map(|(u, e)| {
+            let Symbol::Unknown(name) = u else {
+                panic!("a joint's unknown is an unknown: {u:?}")
+            };
+            (name.as_str().to_string(), truth.value(e, s))
+        })
+        .collect();
+    let isolation = truth.isolation(reactions.joint, s, qdd);
+    let mut ours = isolation.bodies.clone();
+    let mut theirs = reactions.isolated.clone();
+    ours.sort();
+    theirs.sort();
+    assert_eq!(
+        ours, theirs,
+        "`{}`: joint {} isolates other bodies than the derivation's",
+        model.title, reactions.joint
+    );
+    let pose = truth.pose(s);
+    let rotations = truth.rotations_of(&pose);
+    let unknown = |u: &str| {
+        Some(*derived.get(u).unwrap_or_else(|| {
+            panic!(
+                "the unknown `{u}` of joint {} is not solved",
+                reactions.joint
+            )
+        }))
+    };
+    // The derivation determines the unknowns from the components on the
+    // unit vectors the joint's reaction (moment) is written on: those are
+    // what it claims. A moment not written is not claimed (a hinge's moment
+    // across its axis is then left out, not said to be zero).
+    for (what, written, needed, scale) in [
+        (
+            "reaction",
+            &joint.reaction,
+            isolation.force,
+            isolation.force_scale,
+        ),
+        (
+            "moment",
+            &joint.moment,
+            isolation.moment,
+            isolation.moment_scale,
+        ),
+    ] {
+        if written.has_no_terms() {
+            continue;
+        }
+        let derived_vector = truth.vector_with(&rotations, written, s, &unknown);
+        let span = projector(
+            written
+                .terms()
+                .iter()
+                .map(|(e, _)| truth.unit(&rotations, *e)),
+        );
+        let error = (span * (derived_vector - needed)).norm() / scale.max(f64::MIN_POSITIVE);
+        let error = if error.is_nan() { f64::INFINITY } else { error };
+        worst.reactions = worst.reactions.max(error);
+        if error > TOLERANCE {
+            let mut report = String::new();
+            let _ = writeln!(
+                report,
+                "derived and numeric {what} of joint {} disagree for `{}` ({values}): relative error {error:e} > {TOLERANCE:e}",
+                reactions.joint, model.title
+            );
+            report_state(&mut report, truth, s);
+            let mut unknowns: Vec<_> = derived.iter().collect();
+            unknowns.sort_by(|a, b| a.0.cmp(b.0));
+            let _ = writeln!(report, "  derived unknowns: {unknowns:?}");
+            let _ = writeln!(
+                report,
+                "  on the referential's basis: derived {:.12?}, Newton–Euler of {:?} {:.12?} (compared on the unit vectors it is written on)",
+                derived_vector.as_slice(),
+                isolation.bodies,
+                needed.as_slice()
+            );
+            panic!("{report}");
+        }
+    }
+    worst.reaction_checks += 1;
+}
+
+/// The orthogonal projector on the span of some vectors.
+fn projector(vectors: impl Iterator<Item = Vector3<f64>>) -> Matrix3<f64> {
+    let columns: Vec<Vector3<f64>> = vectors.collect();
+    let a = nalgebra::Matrix3xX::from_columns(&columns);
+    let svd = a.svd(true, false);
+    let u = svd.u.expect("U asked for");
+    let mut out = Matrix3::zeros();
+    for (k, sigma) in svd.singular_values.iter().enumerate() {
+        if *sigma > 1e-9 {
+            let column = u.column(k);
+            out += column * column.transpose();
+        }
+    }
+    out
+}
+
+fn random_state(n: usize, rng: &mut SplitMix64) -> State {
+    State {
+        q: (0..n)
+            .map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI))
+            .collect(),
+        qd: (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect(),
+        t: rng.uniform(0.0, 1.0),
+    }
+}
+
+fn model_values(model: &Model, rng: &mut SplitMix64) -> HashMap<String, f64> {
+    model
+        .parameters
+        .iter()
+        .map(|p| {
+            let value = model
+                .values
+                .iter()
+                .find(|(n, _)| *n == p.name)
+                .map_or_else(|| rng.uniform(0.5, 2.0), |(_, v)| v.to_f64());
+            (p.name.clone(), value)
+        })
+        .collect()
+}
+
+fn initial_state(model: &Model) -> State {
+    let value = |name: &str, order: u32| {
+        model
+            .initial
+            .iter()
+            .find(|(s, _)| *s == Symbol::coord(name, order))
+            .map_or(0.0, |(_, v)| v.to_f64())
+    };
+    State {
+        q: model
+            .coordinates
+            .iter()
+            .map(|c| value(&c.name, 0))
+            .collect(),
+        qd: model
+            .coordinates
+            .iter()
+            .map(|c| value(&c.name, 1))
+            .collect(),
+        t: 0.0,
+    }
+}
+
+/// Compares the claims with the truth side at the model's initial state
+/// and [`CASES`] random states with its values, then at
+/// [`STATES_PER_SET`] random states for each of [`PARAMETER_SETS`] random
+/// parameter sets; panics at the first disagreement.
+fn assert_agrees(model: &Model, claims: &Claims, seed: u64) -> Worst {
+    let n = model.coordinates.len();
+    let mut rng = SplitMix64::new(seed);
+    let mut worst = Worst::default();
+    let values = model_values(model, &mut rng);
+    let truth = Truth::new(model, values);
+    compare_at(
+        &truth,
+        claims,
+        &initial_state(model),
+        Values::Model,
+        &mut worst,
+    );
+    let mut done = 0;
+    let mut attempts = 0;
+    while done < CASES {
+        attempts += 1;
+        assert!(
+            attempts <= 20 * CASES,
+            "only {done} usable states in {attempts}"
+        );
+        if compare_at(
+            &truth,
+            claims,
+            &random_state(n, &mut rng),
+            Values::Model,
+            &mut worst,
+        ) {
+            done += 1;
+        }
+    }
+    for set in 0..PARAMETER_SETS {
+        let mut tries = 0;
+        let truth = loop {
+            tries += 1;
+            assert!(tries <= 1000, "no realizable random parameters");
+            let params = model
+                .parameters
+                .iter()
+                .map(|p| (p.name.clone(), rng.uniform(0.5, 2.0)))
+                .collect();
+            let truth = Truth::new(model, params);
+            if realizable(&truth, &random_state(n, &mut rng)) {
+                break truth;
+            }
+        };
+        let mut done = 0;
+        let mut attempts = 0;
+        while done < STATES_PER_SET {
+            attempts += 1;
+            assert!(
+                attempts <= 20 * STATES_PER_SET,
+                "only {done} usable states in {attempts}"
+            );
+            let s = random_state(n, &mut rng);
+            if compare_at(&truth, claims, &s, Values::Random(set), &mut worst) {
+                done += 1;
+            }
+        }
+    }
+    worst
+}
+
+fn systems_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/systems")
+}
+
+fn load(name: &str) -> Model {
+    let path = systems_dir().join(format!("{name}.eom"));
+    let text = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let checked = eom_lang::load(&path.display().to_string(), &text)
+        .unwrap_or_else(|d| panic!("{}", d.render()));
+    eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()))
+}
+
+/// The solved form and reactions of a model's derivation.
+fn derive(model: &Model) -> (SolvedForm, Vec<JointReactions>) {
+    match eom_mech::derive_worked(model)
+        .unwrap_or_else(|e| panic!("cannot derive `{}`: {e}", model.title))
+    {
+        Worked::System(d) => (d.solved, d.reactions),
+        Worked::Exam(d) => (d.solved, Vec::new()),
+    }
+}
+
+/// A stable seed from a model's name (FNV-1a).
+fn seed(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// The derived accelerations as a claim: each evaluated at the state.
+fn evaluated(accelerations: &[Expr]) -> impl Fn(&Truth, &State) -> Vec<f64> + '_ {
+    move |truth, s| accelerations.iter().map(|e| truth.value(e, s)).collect()
+}
+
+fn solved_accelerations<'a>(model: &Model, solved: &'a SolvedForm) -> &'a [Expr] {
+    let expected = model
+        .speeds
+        .as_ref()
+        .map_or_else(|| model.coordinate_symbols(2), |sp| sp.symbols(1));
+    assert_eq!(
+        solved.accelerations_of, expected,
+        "`{}`: the solved form is not in the speeds' rates (the coordinates' accelerations without chosen speeds)",
+        model.title
+    );
+    solved
+        .accelerations
+        .as_deref()
+        .unwrap_or_else(|| panic!("`{}`: no solved accelerations", model.title))
+}
+
+/// The whole check of one model of `models/systems/`.
+fn check_system(name: &str) {
+    let model = load(name);
+    let (solved, reactions) = derive(&model);
+    let accelerations = evaluated(solved_accelerations(&model, &solved));
+    let claims = Claims {
+        accelerations: &accelerations,
+        reactions: &reactions,
+        solved: Some(&solved),
+    };
+    let worst = assert_agrees(&model, &claims, seed(name));
+    eprintln!(
+        "{name}: {} states agree (worst relative error {:.1e}), {} reaction checks (worst {:.1e}), {} near-singular skipped",
+        worst.states, worst.accelerations, worst.reaction_checks, worst.reactions, worst.skipped
+    );
+}
+
+/// One test per model of `models/systems/`; `SYSTEMS` lists them all.
+macro_rules! system_truth {
+    ($($model:ident),* $(,)?) => {
+        const SYSTEMS: &[&str] = &[$(stringify!($model)),*];
+        $(
+            #[test]
+            fn $model() {
+                check_system(stringify!($model));
+            }
+        )*
+    };
+}
+
+system_truth!(
+    double_pendulum,
+    euler_equations,
+    gyroscope_gimbals,
+    spacecraft_wheel,
+    spatial_arm,
+    top_on_table,
+);
+
+/// A model added to `models/systems/` must come with its test above.
+#[test]
+fn every_system_model_has_a_truth_test() {
+    let files: BTreeSet<String> = std::fs::read_dir(systems_dir())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "eom"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    let tested: BTreeSet<String> = SYSTEMS.iter().map(|s| s.to_string()).collect();
+    let untested: Vec<_> = files.difference(&tested).collect();
+    let missing: Vec<_> = tested.difference(&files).collect();
+    assert!(
+        untested.is_empty() && missing.is_empty(),
+        "models/systems without a `system_truth!` entry: {untested:?}; entries without a model: {missing:?}"
+    );
+}
+
+/// The truth side alone reproduces the published double pendulum (the
+/// model's `check equation`s, solved by hand with Cramer's rule): the
+/// numeric Lagrange equations are right independently of the derivation.
+#[test]
+fn numeric_side_reproduces_the_published_double_pendulum() {
+    let model = load("double_pendulum");
+    let published = |truth: &Truth, s: &State| {
+        let p = |n: &str| truth.params[n];
+        let (m1, m2, l1, l2, g) = (p("m1"), p("m2"), p("l1"), p("l2"), p("g"));
+        let (q1, q2, w1, w2) = (s.q[0], s.q[1], s.qd[0], s.qd[1]);
+        let m11 = m1 * l1 * l1 / 3.0 + m2 * l1 * l1 + m2 * l1 * l2 * q2.cos() + m2 * l2 * l2 / 3.0;
+        let m12 = m2 * l2 * (3.0 * l1 * q2.cos() + 2.0 * l2) / 6.0;
+        let m22 = m2 * l2 * l2 / 3.0;
+        let f1 = -g * l1 * m1 * q1.cos() / 2.0
+            - g * l1 * m2 * q1.cos()
+            - g * l2 * m2 * (q1 + q2).cos() / 2.0
+            + l1 * l2 * m2 * w1 * w2 * q2.sin()
+            + l1 * l2 * m2 * w2 * w2 * q2.sin() / 2.0;
+        let f2 = -l2 * m2 * (g * (q1 + q2).cos() + l1 * w1 * w1 * q2.sin()) / 2.0;
+        let det = m11 * m22 - m12 * m12;
+        vec![(f1 * m22 - m12 * f2) / det, (m11 * f2 - m12 * f1) / det]
+    };
+    let claims = Claims {
+        accelerations: &published,
+        reactions: &[],
+        solved: None,
+    };
+    assert_agrees(&model, &claims, 1);
+}
+
+/// The truth side alone, through the speeds' map u̇ = W q̈ + c, reproduces
+/// Euler's equations A ω̇₁ = (B − C) ω₂ ω₃ and its companions for the speeds
+/// ωᵢ = ω(1)·x̂ᵢ (the model's `check equation`s).
+#[test]
+fn numeric_side_reproduces_eulers_equations() {
+    let model = load("euler_equations");
+    let euler = |truth: &Truth, s: &State| {
+        let p = |n: &str| truth.params[n];
+        let (a, b, c) = (p("A"), p("B"), p("C"));
+        let w: Vec<f64> = truth
+            .speeds
+            .iter()
+            .map(|(_, d)| truth.value(d, s))
+            .collect();
+        vec![
+            (b - c) * w[1] * w[2] / a,
+            (c - a) * w[2] * w[0] / b,
+            (a - b) * w[0] * w[1] / c,
+        ]
+    };
+    let claims = Claims {
+        accelerations: &euler,
+        reactions: &[],
+        solved: None,
+    };
+    assert_agrees(&model, &claims, 5);
+}
+
+/// The comparison can fail: the spatial arm's derived accelerations with
+/// the forearm's length l3 one part in ten thousand too long.
+#[test]
+#[should_panic(expected = "symbolic and numeric accelerations disagree")]
+fn a_perturbed_parameter_in_the_derived_accelerations_is_caught() {
+    let model = load("spatial_arm");
+    let (solved, reactions) = derive(&model);
+    let l3 = Symbol::param("l3");
+    let longer = Expr::param("l3").mul(&Expr::frac(10_001, 10_000));
+    let perturbed: Vec<Expr> = solved_accelerations(&model, &solved)
+        .iter()
+        .map(|e| {
+            e.substitute(&|s| (*s == l3).then(|| longer.clone()))
+                .unwrap()
+        })
+        .collect();
+    let accelerations = evaluated(&perturbed);
+    let claims = Claims {
+        accelerations: &accelerations,
+        reactions: &reactions,
+        solved: None,
+    };
+    assert_agrees(&model, &claims, 2);
+}
+
+/// The comparison can fail: the truth side fed a top one part in a
+/// thousand heavier than the one derived.
+#[test]
+#[should_panic(expected = "symbolic and numeric accelerations disagree")]
+fn a_wrong_mass_on_the_numeric_side_is_caught() {
+    let model = load("top_on_table");
+    let (solved, reactions) = derive(&model);
+    let mut heavier = model.clone();
+    heavier.bodies[0].mass = heavier.bodies[0].mass.clone().mul(&Expr::frac(1001, 1000));
+    let accelerations = evaluated(solved_accelerations(&model, &solved));
+    let claims = Claims {
+        accelerations: &accelerations,
+        reactions: &reactions,
+        solved: Some(&solved),
+    };
+    assert_agrees(&heavier, &claims, 3);
+}
+
+/// The reaction check can fail: the double pendulum's X one part in ten
+/// thousand too large.
+#[test]
+#[should_panic(expected = "derived and numeric reaction of joint 1 disagree")]
+fn a_perturbed_reaction_is_caught() {
+    let model = load("double_pendulum");
+    let (solved, mut reactions) = derive(&model);
+    assert!(
+        !reactions.is_empty(),
+        "the double pendulum solves a reaction"
+    );
+    for r in &mut reactions {
+        for (u, value) in &mut r.values {
+            if *u == Symbol::unknown("X") {
+                *value = value.clone().mul(&Expr::frac(10_001, 10_000));
+            }
+        }
+    }
+    let accelerations = evaluated(solved_accelerations(&model, &solved));
+    let claims = Claims {
+        accelerations: &accelerations,
+        reactions: &reactions,
+        solved: Some(&solved),
+    };
+    assert_agrees(&model, &claims, 4);
+}

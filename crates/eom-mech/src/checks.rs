@@ -83,14 +83,15 @@ fn decide(d: &impl Answers, kind: &CheckKind) -> (bool, Option<String>) {
         }
         CheckKind::Integral(e) => match eval(e) {
             Some(Value::Scalar(s)) => {
-                let rate = on_motion(&s.dt());
-                if rate.is_zero() {
+                let rate = s.dt();
+                if d.solved().vanishes_on_motion(&rate) {
                     (true, None)
                 } else {
                     (
                         false,
                         Some(format!(
-                            "its time derivative on the motion is {rate}, not 0"
+                            "its time derivative on the motion is {}, not 0",
+                            on_motion(&rate)
                         )),
                     )
                 }
@@ -109,12 +110,11 @@ fn compare(
     let tree = &d.model().tree;
     let (a, b) = match (l, r) {
         (Value::Scalar(a), Value::Scalar(b)) => {
-            let difference = on_motion(&a.sub(&b));
-            if difference.is_zero() {
+            if d.solved().vanishes_on_motion(&a.sub(&b)) {
                 return (true, None);
             }
             let reason = dimension_diagnosis(d.model(), &a, &b)
-                .unwrap_or_else(|| format!("the sides differ by {difference}"));
+                .unwrap_or_else(|| format!("the sides differ by {}", on_motion(&a.sub(&b))));
             return (false, Some(reason));
         }
         (a, b) => match (a.into_vector(), b.into_vector()) {
@@ -133,7 +133,10 @@ fn compare(
         .into_iter()
         .zip(tree.components(&b, f))
         .collect();
-    if pairs.iter().all(|(x, y)| on_motion(&x.sub(y)).is_zero()) {
+    if pairs
+        .iter()
+        .all(|(x, y)| d.solved().vanishes_on_motion(&x.sub(y)))
+    {
         return (true, None);
     }
     let diagnosis = pairs

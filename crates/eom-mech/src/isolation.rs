@@ -29,6 +29,10 @@ pub struct JointReactions {
     pub isolated: Vec<String>,
     /// Each unknown with its value (in q, q̇), in declaration order.
     pub values: Vec<(Symbol, Expr)>,
+    /// The same values before the accelerations are replaced by their
+    /// solved values (in q, q̇, q̈): what a check is decided with, since
+    /// they stay linear in q̈ and free of det M.
+    pub in_accelerations: Vec<Expr>,
 }
 
 /// The unknowns of every joint that carries some.
@@ -112,7 +116,7 @@ fn solve_joint(
         );
         let basis = basis_of(tree, &with_unknowns);
         for component in tree.components(v, basis) {
-            let (coefficients, rest) = on_motion(component)
+            let (coefficients, rest) = component
                 .linear_split(unknowns)
                 .ok_or(DeriveError::ReactionsNotLinear)?;
             // Σ cⱼ uⱼ + rest = 0  ⇒  Σ cⱼ uⱼ = −rest
@@ -128,7 +132,12 @@ fn solve_joint(
     Ok(JointReactions {
         joint: index,
         isolated: isolated.iter().map(|b| b.name.clone()).collect(),
-        values: unknowns.iter().cloned().zip(x).collect(),
+        values: unknowns
+            .iter()
+            .cloned()
+            .zip(x.iter().cloned().map(on_motion))
+            .collect(),
+        in_accelerations: x,
     })
 }
 

@@ -64,17 +64,31 @@ impl SolvedForm {
         }
     }
 
-    /// Replaces every q̈ in `e` by its solved value.
+    /// Replaces every q̈ in `e` by its solved value. For `e` linear in q̈
+    /// this is (Σ gᵢ·Nᵢ + h·det M)/det M, one division instead of one per
+    /// term.
     pub fn on_motion(&self, e: &Expr) -> Option<Expr> {
         let acc = self.accelerations.as_ref()?;
-        self.in_speeds(e)
-            .substitute(&|s| {
-                self.accelerations_of
-                    .iter()
-                    .position(|q| q == s)
-                    .map(|i| acc[i].clone())
-            })
-            .ok()
+        let e = self.in_speeds(e);
+        if let Some((g, h)) = e.linear_split(&self.accelerations_of) {
+            if g.iter().all(Expr::is_zero) {
+                return Some(h);
+            }
+            let numerator = g
+                .iter()
+                .zip(&self.numerators)
+                .fold(h.mul(&self.determinant), |sum, (gi, ni)| {
+                    sum.add(&gi.mul(ni))
+                });
+            return numerator.div(&self.determinant);
+        }
+        e.substitute(&|s| {
+            self.accelerations_of
+                .iter()
+                .position(|q| q == s)
+                .map(|i| acc[i].clone())
+        })
+        .ok()
     }
 }
 

@@ -493,11 +493,10 @@ impl Answers for SystemDerivation {
     }
 
     fn unknown(&self, s: &Symbol) -> Option<&Expr> {
-        self.reactions
-            .iter()
-            .flat_map(|r| &r.values)
-            .find(|(u, _)| u == s)
-            .map(|(_, v)| v)
+        self.reactions.iter().find_map(|r| {
+            let i = r.values.iter().position(|(u, _)| u == s)?;
+            Some(&r.in_accelerations[i])
+        })
     }
 
     fn solved(&self) -> &SolvedForm {

@@ -54,8 +54,13 @@ pub fn derive(
         (Worked::System(s), DeriveFormat::Latex) => {
             return write_output(output, &eom_emit::latex_system_document(&s, &options)).map(|_| 0)
         }
-        (Worked::System(_), _) => return Err(Failure::input(
-            "error[eom::not_derived_yet]: --format json and --format rust of a system of bodies: not derived yet\n  help: use --format text or latex",
+        (Worked::System(s), DeriveFormat::Json) => {
+            let document = eom_emit::json_system_document(&s, &options);
+            let json = serde_json::to_string_pretty(&document).expect("a document serializes");
+            return write_output(output, &format!("{json}\n")).map(|_| 0);
+        }
+        (Worked::System(_), DeriveFormat::Rust) => return Err(Failure::input(
+            "error[eom::not_derived_yet]: --format rust of a system of bodies: not derived yet\n  help: use --format text, latex or json",
         )),
     };
     let text = match format {

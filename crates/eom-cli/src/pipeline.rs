@@ -54,8 +54,8 @@ pub fn read_model(path: Option<&Path>) -> Result<(String, Vec<u8>), Failure> {
 /// The checked model (its source and spans, for later diagnostics) and its
 /// derivation.
 /// A system of bodies is refused here with `eom::not_derived_yet`: what
-/// reads a [`Derivation`] (simulation, JSON, generated Rust) is the exam's
-/// alone for now.
+/// reads a [`Derivation`] (simulation, generated Rust) is the exam's alone
+/// for now.
 pub fn checked_derivation(path: Option<&Path>) -> Result<(eom_lang::Model, Derivation), Failure> {
     match checked_worked(path)? {
         (checked, Worked::Exam(d)) => Ok((checked, *d)),
@@ -66,7 +66,7 @@ pub fn checked_derivation(path: Option<&Path>) -> Result<(eom_lang::Model, Deriv
                 checked.bodies.get(1).map(|b| b.span).unwrap_or_default(),
                 "this output of a system of bodies is not derived yet",
             )
-            .with_help("`eom derive` (text or LaTeX) and `eom check` derive systems; JSON, generated Rust and simulation are the next step"),
+            .with_help("`eom derive` (text, LaTeX or JSON) and `eom check` derive systems; generated Rust and simulation are the next step"),
         ))),
     }
 }

@@ -570,3 +570,57 @@ fn a_short_run_is_quiet_and_stdout_holds_only_the_table() {
     assert!(!out.contains('\r'));
     assert_eq!(out.lines().count(), 1 + 200_000);
 }
+
+/// A system's JSON is its outline: `--only` keeps one section (none for
+/// the approximations a system does not have), `--basis` says its frame;
+/// the generated Rust of a system is still refused.
+#[test]
+fn a_system_derives_to_json_by_section_and_on_a_basis() {
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/systems/double_pendulum.eom"
+    );
+    let sections = [
+        "kinematics",
+        "kinetics",
+        "actions",
+        "equations",
+        "integrals",
+        "reactions",
+        "approximations",
+        "solved",
+    ];
+    for section in sections {
+        let o = eom(&["derive", model, "--format", "json", "--only", section]);
+        assert_eq!(o.status.code(), Some(0), "{section}: {}", stderr(&o));
+        let json: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+        assert_eq!(json["title"], "Double pendulum");
+        let names: Vec<&str> = json["sections"]
+            .as_array()
+            .expect("sections")
+            .iter()
+            .map(|s| s["name"].as_str().expect("a name"))
+            .collect();
+        let expected: &[&str] = if section == "approximations" {
+            &[]
+        } else {
+            &[section]
+        };
+        assert_eq!(names, expected, "--only {section}");
+    }
+    let o = eom(&["derive", model, "--format", "json", "--basis", "1"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    assert_eq!(
+        json["resolved_on"],
+        serde_json::json!({ "frame": "1", "unit_vectors": ["x1", "y1", "z0"] })
+    );
+    let rust = eom(&["derive", model, "--format", "rust"]);
+    assert_eq!(rust.status.code(), Some(2));
+    assert!(rust.stdout.is_empty());
+    assert!(
+        stderr(&rust).contains("eom::not_derived_yet"),
+        "{}",
+        stderr(&rust)
+    );
+}

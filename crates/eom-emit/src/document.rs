@@ -1,7 +1,9 @@
 //! The vocabulary of the derivation document: an [`Outline`] of sections,
 //! each a list of [`Part`]s, each a list of [`Block`]s (sentences, displayed
 //! formulas, screws). [`crate::outline`] and [`crate::outline_motion`] build
-//! it from a derivation; the text and LaTeX printers print it.
+//! it from a derivation (`outline_system` from a system's); the text and
+//! LaTeX printers print it, and [`crate::outline_json`] serializes a
+//! system's as its JSON.
 
 use crate::formula::{Math, Notation};
 use crate::options::Section;

@@ -1,5 +1,9 @@
 //! The derivation as machine-readable JSON: [`json_document`].
 //!
+//! This is a single body's (version-1) JSON, a walk of its own over the
+//! exam's derivation, kept byte-identical; a system's JSON is its document
+//! outline serialized ([`crate::outline_json`]).
+//!
 //! One object: the model's `title`, its `point`, `coordinates`,
 //! `parameters` and `unknowns`, then one member per selected section
 //! (`kinematics`, `kinetics`, `actions`, `equations`, `integrals`,
@@ -479,7 +483,7 @@ fn vector_source(terms: &[(String, Shape)]) -> String {
 }
 
 /// `coefficient*unit`, the unit a plain name, the sign kept in front.
-fn times_unit(coefficient: &Shape, unit: &str) -> Shape {
+pub(crate) fn times_unit(coefficient: &Shape, unit: &str) -> Shape {
     match coefficient {
         Shape::Neg(inner) => Shape::Neg(Box::new(times_unit(inner, unit))),
         Shape::Number(r) if r.is_one() => Shape::param(unit),

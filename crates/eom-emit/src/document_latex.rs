@@ -152,7 +152,7 @@ fn screw_matrix(row: &ScrewRow) -> String {
 }
 
 /// `\{{\cal A}\} = {load} + {load} = {total}`.
-fn screw(s: &ScrewDisplay) -> String {
+pub(crate) fn screw(s: &ScrewDisplay) -> String {
     let mut out = format!("{} = ", math(&s.name));
     if !s.terms.is_empty() {
         let terms: Vec<String> = s.terms.iter().map(screw_matrix).collect();

@@ -14,7 +14,11 @@
 //! ([`latex_document`]) and JSON ([`json_document`]); the `_with` variants
 //! take [`DocumentOptions`]: the sections, and the [`Basis`] the vectors
 //! are written on (the exam's mixed basis by default, or every vector
-//! resolved on one frame's).
+//! resolved on one frame's). A system of bodies prints as text
+//! ([`text_system_document`]) and LaTeX ([`latex_system_document`]) from
+//! one outline of its worked solution, and as JSON
+//! ([`json_system_document`]) by serializing that outline
+//! ([`outline_json`], where the JSON's shape is described).
 //!
 //! ```
 //! use eom_cas::present::Shape;
@@ -40,6 +44,7 @@ pub mod latex;
 pub mod names;
 mod options;
 mod outline;
+pub mod outline_json;
 mod outline_motion;
 mod outline_system;
 mod reading;
@@ -53,5 +58,6 @@ pub use document_text::{text_document, text_document_with, text_system_document}
 pub use eom_cas::present::Shape;
 pub use latex::{latex, latex_symbol, latex_unit_vector, KATEX_COMPATIBILITY_MACROS};
 pub use options::{Basis, DocumentOptions, Section, UnknownFrame, UnknownSection};
+pub use outline_json::json_system_document;
 pub use source::source;
 pub use text::{text, text_symbol, text_unit_vector, wrap};

@@ -4,20 +4,30 @@
 //! `\dddot`). KaTeX is the one the `eom-katex` crate embeds (through
 //! cargo): no Node, no system package. The documents are the default
 //! (mixed-basis) ones and those with every vector resolved on each frame's
-//! basis, whose coefficients are other sums than the exam's.
+//! basis, whose coefficients are other sums than the exam's, of every model
+//! of `models/` and, printed from their outline, of every system of
+//! `models/systems/`.
 
 mod documents_support;
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use documents_support::*;
 use eom_emit::KATEX_COMPATIBILITY_MACROS;
-use eom_emit::{latex_document, latex_document_with, Basis, DocumentOptions};
+use eom_emit::{
+    latex_document, latex_document_with, latex_system_document, Basis, DocumentOptions,
+};
 use eom_katex::{render, Layout, Markup};
 
 /// The errors KaTeX reports, one per failing formula, rendered on two
 /// threads (each loads its own KaTeX).
 fn render_all(formulas: &[(String, bool)]) -> Vec<String> {
+    failing(formulas).into_iter().map(|(_, e)| e).collect()
+}
+
+/// Each failing formula's index and KaTeX's error, in order, rendered on
+/// two threads (each loads its own KaTeX).
+fn failing(formulas: &[(String, bool)]) -> Vec<(usize, String)> {
     let render_one = |(formula, display): &(String, bool)| {
         let layout = if *display {
             Layout::Display
@@ -28,11 +38,19 @@ fn render_all(formulas: &[(String, bool)]) -> Vec<String> {
             .err()
             .map(|e| e.to_string())
     };
+    let chunk = formulas.len().div_ceil(2).max(1);
     std::thread::scope(|scope| {
         let workers: Vec<_> = formulas
-            .chunks(formulas.len().div_ceil(2).max(1))
-            .map(|chunk| {
-                scope.spawn(move || chunk.iter().filter_map(render_one).collect::<Vec<_>>())
+            .chunks(chunk)
+            .enumerate()
+            .map(|(c, formulas)| {
+                scope.spawn(move || {
+                    formulas
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(i, f)| render_one(f).map(|e| (c * chunk + i, e)))
+                        .collect::<Vec<_>>()
+                })
             })
             .collect();
         workers
@@ -79,6 +97,61 @@ fn every_formula_of_every_model_renders() {
     );
 }
 
+/// Every formula of every system's LaTeX document (display formulas in
+/// display mode, inline ones inline), mixed and resolved on each frame:
+/// a formula KaTeX refuses fails the test, named with the first document
+/// that prints it.
+#[test]
+fn every_formula_of_every_system_renders() {
+    let mut formulas: Vec<(String, bool)> = Vec::new();
+    let mut first_seen: HashMap<(String, bool), String> = HashMap::new();
+    let mut documents = 0;
+    let mut display = 0;
+    for path in system_paths() {
+        let d = derive_system_file(&path);
+        let name = path.file_stem().expect("a file name").to_string_lossy();
+        let bases = std::iter::once((Basis::Mixed, "mixed".to_string())).chain(
+            d.model.tree.frames().map(|f| {
+                (
+                    Basis::Frame(f),
+                    format!("--basis {}", d.model.tree.frame_name(f)),
+                )
+            }),
+        );
+        for (basis, label) in bases {
+            let options = DocumentOptions {
+                basis,
+                ..DocumentOptions::default()
+            };
+            let latex = latex_system_document(&d, &options);
+            documents += 1;
+            let shown = display_formulas(&latex);
+            assert!(!shown.is_empty(), "{name} ({label}): no display formula");
+            display += shown.len();
+            let shown = shown.into_iter().map(|f| (f, true));
+            let inline = inline_formulas(&latex).into_iter().map(|f| (f, false));
+            for f in shown.chain(inline) {
+                if !first_seen.contains_key(&f) {
+                    first_seen.insert(f.clone(), format!("{name} ({label})"));
+                    formulas.push(f);
+                }
+            }
+        }
+    }
+    assert!(documents >= 20, "{documents} documents");
+    assert!(display > 500, "{display} display formulas");
+    let failures: Vec<String> = failing(&formulas)
+        .into_iter()
+        .map(|(i, e)| format!("{}: {e}", first_seen[&formulas[i]]))
+        .collect();
+    assert!(
+        failures.is_empty(),
+        "KaTeX rejects {} formula(s) of the systems' documents:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
 #[test]
 fn the_renderer_reports_errors() {
     let failures = render_all(&[
@@ -87,4 +160,9 @@ fn the_renderer_reports_errors() {
         (r"\dddot{\phi}".to_string(), false),
     ]);
     assert_eq!(failures.len(), 2, "{failures:?}");
+    let formulas: Vec<(String, bool)> = ["x", r"\frac{1}{", "y", "z", r"x^2^3"]
+        .map(|f| (f.to_string(), true))
+        .into();
+    let at: Vec<usize> = failing(&formulas).into_iter().map(|(i, _)| i).collect();
+    assert_eq!(at, [1, 4]);
 }

@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use eom_mech::Derivation;
+use eom_mech::{Derivation, SystemDerivation, Worked};
 
 /// The workspace's `models/` directory.
 pub fn models_dir() -> PathBuf {
@@ -42,6 +42,31 @@ pub fn derivation(name: &str) -> Derivation {
 /// Every model's derivation.
 pub fn all_derivations() -> Vec<Derivation> {
     model_paths().iter().map(|p| derive_file(p)).collect()
+}
+
+/// Every model file of `models/systems/` (several bodies), sorted by name.
+pub fn system_paths() -> Vec<PathBuf> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(models_dir().join("systems"))
+        .expect("the systems directory")
+        .map(|e| e.expect("a directory entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "eom"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 5, "systems: {paths:?}");
+    paths
+}
+
+/// The derivation of a system's model file (which must derive as one).
+pub fn derive_system_file(path: &Path) -> SystemDerivation {
+    let name = path.display().to_string();
+    let text = std::fs::read(path).expect("a model file");
+    let checked = eom_lang::load(&name, &text).unwrap_or_else(|e| panic!("{}", e.render()));
+    let model = eom_mech::lower(&checked).unwrap_or_else(|e| panic!("{}", e.render()));
+    match eom_mech::derive_worked(&model) {
+        Ok(Worked::System(d)) => *d,
+        Ok(Worked::Exam(_)) => panic!("{name}: derived as a single body"),
+        Err(e) => panic!("{name}: {e}"),
+    }
 }
 
 /// The text with every white-space character removed.

@@ -45,7 +45,7 @@ fn parts_of(n: &SystemNotation<'_>, section: Section) -> Vec<Part> {
             .collect(),
         Section::Kinetics => d.bodies.iter().map(|b| body_kinetics(n, b)).collect(),
         Section::Actions => vec![actions(n)],
-        Section::Equations => kane(n),
+        Section::Equations => kane(n).into_iter().chain(isolations(n)).collect(),
         Section::Integrals => vec![integrals(n)],
         Section::Reactions => vec![reactions(n)],
         Section::Approximations => Vec::new(),
@@ -346,6 +346,43 @@ fn reactions(n: &SystemNotation<'_>) -> Part {
         }
     }
     Part::new("Reaction components", blocks)
+}
+
+/// The Newton–Euler equations of the isolations the model asks for, each
+/// with its cross-check against Kane's.
+fn isolations(n: &SystemNotation<'_>) -> Option<Part> {
+    let d = n.derivation;
+    if d.isolations.is_empty() {
+        return None;
+    }
+    let mut blocks = Vec::new();
+    for isolation in &d.isolations {
+        let boundary: Vec<String> = isolation
+            .boundary
+            .iter()
+            .map(|&j| eom_mech::joints::joint_label(n.tree(), &d.model.joints[j]))
+            .collect();
+        blocks.push(Block::text(format!(
+            "`{}`: the isolated bodies' inertial terms equal the loads on them{}, projected:",
+            isolation.label,
+            if boundary.is_empty() {
+                String::new()
+            } else {
+                format!(" and the reactions of the {}", boundary.join(", the "))
+            }
+        )));
+        for e in &isolation.equations {
+            blocks.push(Block::formula(
+                n.scalar(&e.inertial).equals(n.scalar(&e.applied)),
+            ));
+            blocks.push(Block::text(if e.agrees {
+                "Cross-checked: with the joints' unknowns solved, it holds on the motion Kane's equations give."
+            } else {
+                "It does NOT hold on the motion Kane's equations give, with the joints' unknowns solved (an ideal joint on the boundary whose reaction is not declared may enter it)."
+            }));
+        }
+    }
+    Some(Part::new("Newton–Euler isolations", blocks))
 }
 
 fn checks(n: &SystemNotation<'_>) -> Part {

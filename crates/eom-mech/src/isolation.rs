@@ -6,6 +6,11 @@
 //! unknowns. The joints inside the isolated set act between its bodies and
 //! cancel; a joint that crosses its boundary would bring its own unknown
 //! reactions, so the isolation is refused.
+//!
+//! The isolations a model asks for (`equations of B1, ... moment at P on
+//! ...`) are the same equations for the named set, with the reactions of
+//! every joint on its boundary, projected on the axes given and
+//! cross-checked against Kane's equations ([`isolated_equations`]).
 
 use std::collections::BTreeSet;
 
@@ -14,7 +19,7 @@ use eom_frames::{FrameId, Vector};
 
 use crate::joints;
 use crate::kinematics;
-use crate::model::{Joint, Model};
+use crate::model::{Isolation, Joint, Model};
 use crate::reactions::{basis_of, independent_rows};
 use crate::solved::SolvedForm;
 use crate::system::SystemBody;
@@ -150,11 +155,24 @@ fn residuals(
     side: &BTreeSet<FrameId>,
     joint: &Joint,
 ) -> Result<(Vector, Vector), DeriveError> {
+    // The reaction acts at A: it has no moment about A.
+    let (resultant, moment) = set_residuals(model, isolated, side, &joint.at)?;
+    Ok((resultant.sub(&joint.reaction), moment.sub(&joint.moment)))
+}
+
+/// Σ m a_G − Σ F and Σ (D_G + AG × m a_G) − Σ M_A(F) of a set of bodies
+/// (gravity, forces at points of its bodies, torques on them), without any
+/// joint's reaction.
+fn set_residuals(
+    model: &Model,
+    isolated: &[&SystemBody],
+    side: &BTreeSet<FrameId>,
+    at: &str,
+) -> Result<(Vector, Vector), DeriveError> {
     let tree = &model.tree;
-    let at = &joint.at;
     let arm = |point: &str| kinematics::relative_position(model, at, point);
-    let mut resultant = joint.reaction.neg();
-    let mut moment = joint.moment.neg();
+    let mut resultant = Vector::zero();
+    let mut moment = Vector::zero();
     let g = model
         .gravity
         .as_ref()
@@ -198,4 +216,129 @@ fn acts_on_side(model: &Model, point: &str, side: &BTreeSet<FrameId>) -> Result<
         }
     }
     Ok(false)
+}
+
+/// The equations of one `equations of ...` statement, projected, each
+/// cross-checked against Kane's.
+#[derive(Clone, Debug)]
+pub struct IsolatedEquations {
+    /// The statement as written.
+    pub label: String,
+    /// The joints whose reactions act on the set from outside, with a
+    /// declared reaction or not.
+    pub boundary: Vec<usize>,
+    /// One equation per axis.
+    pub equations: Vec<IsolatedEquation>,
+}
+
+/// One projected Newton–Euler equation: `inertial = applied`.
+#[derive(Clone, Debug)]
+pub struct IsolatedEquation {
+    /// The axis.
+    pub axis: Vector,
+    /// The projection of Σ m a_G (or Σ D + AG × m a_G).
+    pub inertial: Expr,
+    /// The projection of the loads and the boundary joints' reactions.
+    pub applied: Expr,
+    /// Whether it holds on Kane's motion once the unknowns are solved.
+    pub agrees: bool,
+}
+
+/// The equations of an isolation: the set's resultant or moment equation,
+/// the boundary joints' reactions included (a joint between a body of the
+/// set and one outside acts with +R on its `on` side), projected and
+/// cross-checked.
+pub fn isolated_equations(
+    model: &Model,
+    bodies: &[SystemBody],
+    isolation: &Isolation,
+    solved: &SolvedForm,
+    unknown: &dyn Fn(&Symbol) -> Option<Expr>,
+) -> Result<IsolatedEquations, DeriveError> {
+    let tree = &model.tree;
+    let isolated: Vec<&SystemBody> = bodies
+        .iter()
+        .filter(|b| isolation.bodies.contains(&b.name))
+        .collect();
+    let side: BTreeSet<FrameId> = isolated.iter().filter_map(|b| b.frame).collect();
+    let at = match &isolation.moment_at {
+        Some(p) => p.clone(),
+        None => isolated
+            .first()
+            .map(|b| b.center.clone())
+            .ok_or_else(|| DeriveError::NoIsolation(isolation.label.clone()))?,
+    };
+    let (mut resultant, mut moment) = set_residuals(model, &isolated, &side, &at)?;
+    let mut boundary = Vec::new();
+    for (index, joint) in model.joints.iter().enumerate() {
+        let sign = match (side.contains(&joint.on), side.contains(&joint.from)) {
+            (true, false) => Expr::one(),
+            (false, true) => Expr::int(-1),
+            _ => continue,
+        };
+        boundary.push(index);
+        let arm = kinematics::relative_position(model, &at, &joint.at)?;
+        let reaction = joint.reaction.scale(&sign);
+        resultant = resultant.sub(&reaction);
+        moment = moment
+            .sub(&joint.moment.scale(&sign))
+            .sub(&tree.cross(&arm, &reaction));
+    }
+    let residual = if isolation.moment_at.is_some() {
+        moment
+    } else {
+        resultant
+    };
+    let inertial_part = inertial(model, &isolated, &at, isolation.moment_at.is_some())?;
+    let equations = isolation
+        .axes
+        .iter()
+        .map(|axis| {
+            let total = tree.dot(&residual, axis);
+            let inertial = tree.dot(&inertial_part, axis);
+            let solved_unknowns = total
+                .substitute(&|s| match s {
+                    Symbol::Unknown(_) => unknown(s),
+                    _ => None,
+                })
+                .unwrap_or_else(|_| total.clone());
+            let agrees = !model
+                .unknown_symbols()
+                .iter()
+                .any(|u| solved_unknowns.mentions(u))
+                && solved.vanishes_on_motion(&solved_unknowns);
+            IsolatedEquation {
+                axis: axis.clone(),
+                applied: inertial.sub(&total),
+                inertial,
+                agrees,
+            }
+        })
+        .collect();
+    Ok(IsolatedEquations {
+        label: isolation.label.clone(),
+        boundary,
+        equations,
+    })
+}
+
+/// Σ m a_G, or Σ (D_G + AG × m a_G) about `at`.
+fn inertial(
+    model: &Model,
+    isolated: &[&SystemBody],
+    at: &str,
+    moment: bool,
+) -> Result<Vector, DeriveError> {
+    let tree = &model.tree;
+    let mut total = Vector::zero();
+    for b in isolated {
+        let screw = &b.dynamic_screw;
+        total = total.add(&if moment {
+            let arm = kinematics::relative_position(model, at, &b.center)?;
+            screw.moment.add(&tree.cross(&arm, &screw.resultant))
+        } else {
+            screw.resultant.clone()
+        });
+    }
+    Ok(total)
 }

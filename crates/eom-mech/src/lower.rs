@@ -57,18 +57,18 @@ pub fn lower_expression(
 // ---------------------------------------------------------------------------
 
 /// The first version-2 feature of `m` that is not derived yet, as an error:
-/// isolations (`equations of`) and a chosen method. Several bodies,
-/// particles, every kind of joint and chosen speeds are derived.
+/// `method lagrange` and `method newton-euler`. Several bodies, particles,
+/// every kind of joint, chosen speeds, isolations and `method kane` are
+/// derived.
 fn refuse_what_is_not_derived_yet(m: &lang::Model) -> Lowered<()> {
     let refuse = |span: Span, what: &str| Err(not_derived_yet(span, what));
     if m.bodies.is_empty() {
         return refuse(Span::at(0), "a model without a body");
     }
-    if let Some(isolation) = m.isolations.first() {
-        return refuse(isolation.span, "`equations of` (isolated bodies)");
-    }
-    if let Some((_, span)) = m.method {
-        return refuse(span, "a chosen method");
+    if let Some((method, span)) = m.method {
+        if method != lang::Method::Kane {
+            return refuse(span, &format!("`method {}`", method.keyword()));
+        }
     }
     Ok(())
 }
@@ -207,6 +207,14 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
             })
             .collect(),
         speeds: None,
+        isolations: m
+            .isolations
+            .iter()
+            .map(|i| l.isolation(i))
+            .collect::<Lowered<Vec<_>>>()?,
+        kane_asked: m
+            .method
+            .is_some_and(|(method, _)| method == lang::Method::Kane),
         tree: lowering.tree.take().expect("built above"),
     })
 }
@@ -416,6 +424,27 @@ impl Lowering<'_> {
                 frame: self.frame(i.frame),
                 matrix,
             },
+        })
+    }
+
+    fn isolation(&self, i: &lang::Isolation) -> Lowered<Isolation> {
+        let m = self.source;
+        let (moment_at, axes) = match &i.kind {
+            lang::IsolationKind::Moment { point, axes } => (Some(self.point_name(*point)), axes),
+            lang::IsolationKind::Resultant { axes } => (None, axes),
+        };
+        Ok(Isolation {
+            label: m.source.text()[i.span.start..i.span.end].trim().to_string(),
+            bodies: i
+                .bodies
+                .iter()
+                .map(|b| m.bodies[b.0].name.clone())
+                .collect(),
+            moment_at,
+            axes: axes
+                .iter()
+                .map(|a| self.vector(a))
+                .collect::<Lowered<Vec<_>>>()?,
         })
     }
 

@@ -301,6 +301,10 @@ pub struct Model {
     pub checks: Vec<Check>,
     /// The chosen speeds, `None` when the speeds are the rates.
     pub speeds: Option<crate::speeds::Speeds>,
+    /// The Newton–Euler isolations asked for (`equations of ...`).
+    pub isolations: Vec<Isolation>,
+    /// `method kane` asked for: a single body is then derived as a system.
+    pub kane_asked: bool,
     /// Default parameter values for simulation.
     pub values: Vec<(String, Rational)>,
     /// Default initial values (`q_0` as `Symbol::Coord{q, 0}`, rates as order 1).
@@ -361,4 +365,17 @@ impl Model {
     pub fn has_units(&self) -> bool {
         self.parameters.iter().any(|p| p.dimension.is_some())
     }
+}
+
+/// `equations of B1, ... moment at P on ...` or `... resultant on ...`.
+#[derive(Clone, Debug)]
+pub struct Isolation {
+    /// The statement as written.
+    pub label: String,
+    /// The bodies' and particles' names.
+    pub bodies: Vec<String>,
+    /// The moment point, `None` for the resultant equation.
+    pub moment_at: Option<String>,
+    /// The axes projected on.
+    pub axes: Vec<Vector>,
 }

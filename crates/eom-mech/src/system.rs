@@ -17,7 +17,7 @@ use crate::checks::{self, Answers, CheckOutcome};
 use crate::dynamics;
 use crate::evaluate::Value;
 use crate::inertia::InertiaOperator;
-use crate::isolation::{self, JointReactions};
+use crate::isolation::{self, IsolatedEquations, JointReactions};
 use crate::joints;
 use crate::kane::{self, BodyMotion, KaneEquations, KaneSystem, Load};
 use crate::kinematics;
@@ -86,6 +86,8 @@ pub struct SystemDerivation {
     pub integrals: Vec<SystemIntegral>,
     /// The unknowns of each joint that carries them.
     pub reactions: Vec<JointReactions>,
+    /// The Newton–Euler isolations the model asks for, cross-checked.
+    pub isolations: Vec<IsolatedEquations>,
     /// Whether Lagrange's inertia terms and gravity's generalized forces
     /// equal Kane's exactly (term by term, before any acceleration is
     /// solved).
@@ -136,6 +138,17 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         &solved,
     );
     let reactions = isolation::solve_joints(model, &bodies, &solved)?;
+    let unknown = |s: &Symbol| {
+        reactions.iter().find_map(|r| {
+            let i = r.values.iter().position(|(u, _)| u == s)?;
+            Some(r.in_accelerations[i].clone())
+        })
+    };
+    let isolations = model
+        .isolations
+        .iter()
+        .map(|i| isolation::isolated_equations(model, &bodies, i, &solved, &unknown))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut derivation = SystemDerivation {
         model: model.clone(),
         bodies,
@@ -145,6 +158,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         potential_energy,
         integrals,
         reactions,
+        isolations,
         lagrange_agrees,
         checks: Vec::new(),
     };

@@ -98,6 +98,8 @@ pub fn heavy_top() -> Model {
         }],
         checks: vec![],
         speeds: None,
+        isolations: Vec::new(),
+        kane_asked: false,
         values: vec![("m".into(), Rational::new(1.into(), 2.into()))],
         initial: vec![(Symbol::coord("theta", 0), Rational::new(1.into(), 2.into()))],
         tree,

@@ -91,6 +91,7 @@ macro_rules! golden_systems {
 
 golden_systems!(
     double_pendulum,
+    euler_equations,
     gyroscope_gimbals,
     spacecraft_wheel,
     spatial_arm,

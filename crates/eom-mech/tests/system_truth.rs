@@ -99,7 +99,7 @@ mod numeric;
 
 use std::collections::{BTreeSet, HashMap};
 use std::fmt::Write as _;
-use std::ops::{Add, Mul, Sub};
+use std::ops::Mul;
 use std::path::{Path, PathBuf};
 
 use eom_cas::{Expr, Symbol};
@@ -109,7 +109,7 @@ use eom_mech::model::{InertiaSpec, Model, PointKind};
 use eom_mech::solved::SolvedForm;
 use eom_mech::Worked;
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
-use numeric::SplitMix64;
+use numeric::{derivative, SplitMix64, State};
 
 /// Relative tolerance of every comparison (see the module's notes).
 const TOLERANCE: f64 = 1e-6;
@@ -128,21 +128,6 @@ const CASES: usize = 40;
 const PARAMETER_SETS: usize = 8;
 const STATES_PER_SET: usize = 5;
 
-/// 8th-order central stencil for f′(0): Σₖ cₖ (f(kh) − f(−kh)) / h.
-const STENCIL: [f64; 4] = [4.0 / 5.0, -1.0 / 5.0, 4.0 / 105.0, -1.0 / 280.0];
-
-fn derivative<V>(f: impl Fn(f64) -> V, h: f64) -> V
-where
-    V: Add<Output = V> + Sub<Output = V> + Mul<f64, Output = V>,
-{
-    let mut acc = (f(h) - f(-h)) * STENCIL[0];
-    for (k, c) in STENCIL.iter().enumerate().skip(1) {
-        let s = (k + 1) as f64 * h;
-        acc = acc + (f(s) - f(-s)) * *c;
-    }
-    acc * (1.0 / h)
-}
-
 /// The axial vector of (the skew part of) a matrix: w with W x = w × x.
 fn axial(w: &Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(
@@ -152,41 +137,7 @@ fn axial(w: &Matrix3<f64>) -> Vector3<f64> {
     ) * 0.5
 }
 
-/// Coordinates, rates and time.
-#[derive(Clone, Debug)]
-struct State {
-    q: Vec<f64>,
-    qd: Vec<f64>,
-    t: f64,
-}
-
 impl State {
-    /// At s along the straight path q + q̇ s, t + s (the same q̇).
-    fn along(&self, s: f64) -> State {
-        State {
-            q: self
-                .q
-                .iter()
-                .zip(&self.qd)
-                .map(|(q, v)| q + v * s)
-                .collect(),
-            qd: self.qd.clone(),
-            t: self.t + s,
-        }
-    }
-
-    fn with_q(&self, j: usize, e: f64) -> State {
-        let mut out = self.clone();
-        out.q[j] += e;
-        out
-    }
-
-    fn with_qd(&self, j: usize, e: f64) -> State {
-        let mut out = self.clone();
-        out.qd[j] += e;
-        out
-    }
-
     /// The step in the path parameter: no angle turns by more than 4·STEP
     /// across the stencil.
     fn path_step(&self) -> f64 {

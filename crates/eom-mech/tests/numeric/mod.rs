@@ -60,9 +60,9 @@ pub const SINGULAR: f64 = 1e-2;
 /// 8th-order central stencil for f′(0): Σₖ cₖ (f(kh) − f(−kh)) / h.
 const STENCIL: [f64; 4] = [4.0 / 5.0, -1.0 / 5.0, 4.0 / 105.0, -1.0 / 280.0];
 
-fn derivative<V>(f: impl Fn(f64) -> V, h: f64) -> V
+pub fn derivative<V>(f: impl Fn(f64) -> V, h: f64) -> V
 where
-    V: Copy + Add<Output = V> + Sub<Output = V> + Mul<f64, Output = V>,
+    V: Add<Output = V> + Sub<Output = V> + Mul<f64, Output = V>,
 {
     let mut acc = (f(h) - f(-h)) * STENCIL[0];
     for (k, c) in STENCIL.iter().enumerate().skip(1) {
@@ -99,15 +99,15 @@ impl SplitMix64 {
 
 /// Coordinates, rates and time: where the kinematics is evaluated.
 #[derive(Clone, Debug)]
-struct State {
-    q: Vec<f64>,
-    qd: Vec<f64>,
-    t: f64,
+pub struct State {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub t: f64,
 }
 
 impl State {
     /// The state at s along the straight path q + q̇ s, t + s (same q̇).
-    fn along(&self, s: f64) -> State {
+    pub fn along(&self, s: f64) -> State {
         State {
             q: self
                 .q
@@ -120,13 +120,13 @@ impl State {
         }
     }
 
-    fn with_q(&self, j: usize, s: f64) -> State {
+    pub fn with_q(&self, j: usize, s: f64) -> State {
         let mut out = self.clone();
         out.q[j] += s;
         out
     }
 
-    fn with_qd(&self, j: usize, s: f64) -> State {
+    pub fn with_qd(&self, j: usize, s: f64) -> State {
         let mut out = self.clone();
         out.qd[j] += s;
         out

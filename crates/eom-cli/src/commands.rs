@@ -10,6 +10,7 @@ use eom_sim::progress::Progress;
 use eom_sim::{ModelValue, RunOptions, Settings, SimError};
 
 use eom_mech::Worked;
+use eom_sim::Solution;
 
 use crate::pipeline::{self, Failure};
 use crate::{DeriveFormat, TableFormat};
@@ -200,7 +201,13 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
         progress: true,
     };
     options.check().map_err(|e| usage(e.to_string()))?;
-    let (checked, d) = pipeline::checked_derivation(args.model.as_deref())?;
+    let (checked, worked) = pipeline::checked_simulable(args.model.as_deref())?;
+    // A single body's derivation or a system's: the simulator reads either
+    // through the parts they share.
+    let d: &dyn Solution = match &worked {
+        Worked::Exam(d) => &**d,
+        Worked::System(s) => &**s,
+    };
     let failure = |e: SimError| match e {
         SimError::Integrator(_) => Failure {
             message: format!("error[eom::simulation]: {e}"),
@@ -211,24 +218,24 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
         }
         _ => usage(e.to_string()),
     };
-    let numeric = eom_sim::NumericModel::new(&d, &settings).map_err(failure)?;
+    let numeric = eom_sim::NumericModel::new(d, &settings).map_err(failure)?;
     let table = eom_sim::simulate(&numeric, &options).map_err(failure)?;
     let text = match args.format {
         TableFormat::Csv => table.csv_reporting(&mut progress),
         TableFormat::Json => {
             progress.report(|| format!("writing: {} rows as JSON", table.rows.len()));
             let integrals: Vec<(String, String)> = d
-                .integrals
-                .iter()
+                .integrals()
+                .into_iter()
                 .enumerate()
                 .map(|(i, integral)| {
                     (
                         format!("I{}", i + 1),
-                        eom_cas::present::plain(&integral.expression).to_string(),
+                        eom_cas::present::plain(integral).to_string(),
                     )
                 })
                 .collect();
-            format!("{}\n", table.json(&d.model.title, &integrals))
+            format!("{}\n", table.json(&d.model().title, &integrals))
         }
     };
     // A run stopped before its second sample has nothing to plot: its

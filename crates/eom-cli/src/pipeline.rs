@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use eom_lang::{Diagnostic, Diagnostics, ErrorCode};
-use eom_mech::{Derivation, DeriveError, Worked};
+use eom_mech::{DeriveError, Worked};
 
 /// The heavy-top model of the exam, used when no model path is given.
 pub const EMBEDDED_MODEL: &str = include_str!("../../../models/heavy_top.eom");
@@ -51,24 +51,30 @@ pub fn read_model(path: Option<&Path>) -> Result<(String, Vec<u8>), Failure> {
     }
 }
 
-/// The checked model (its source and spans, for later diagnostics) and its
-/// derivation.
-/// A system of bodies is refused here with `eom::not_derived_yet`: what
-/// reads a [`Derivation`] (simulation, generated Rust) is the exam's alone
-/// for now.
-pub fn checked_derivation(path: Option<&Path>) -> Result<(eom_lang::Model, Derivation), Failure> {
-    match checked_worked(path)? {
-        (checked, Worked::Exam(d)) => Ok((checked, *d)),
-        (checked, Worked::System(_)) => Err(Failure::from(Diagnostics::single(
+/// The checked model (its source and spans, for later diagnostics) and a
+/// derivation `eom simulate` can integrate: a single body's, or a system's
+/// whose speeds are the coordinates' rates. A system with chosen speeds is
+/// refused here with `eom::not_derived_yet`, at its `speeds` statement.
+pub fn checked_simulable(path: Option<&Path>) -> Result<(eom_lang::Model, Worked), Failure> {
+    let (checked, worked) = checked_worked(path)?;
+    if worked.model().speeds.is_some() {
+        let span = checked
+            .speeds
+            .first()
+            .map(|s| s.span)
+            .or_else(|| checked.bodies.first().map(|b| b.span))
+            .unwrap_or_default();
+        return Err(Failure::from(Diagnostics::single(
             &checked.source,
             Diagnostic::new(
                 ErrorCode::NotDerivedYet,
-                checked.bodies.get(1).map(|b| b.span).unwrap_or_default(),
-                "this output of a system of bodies is not derived yet",
+                span,
+                "a system with chosen speeds cannot be simulated yet",
             )
-            .with_help("`eom derive` (text, LaTeX or JSON) and `eom check` derive systems; generated Rust and simulation are the next step"),
-        ))),
+            .with_help("`eom simulate` integrates systems whose speeds are the coordinates' rates: without the `speeds` statement, the same system simulates in q and q'"),
+        )));
     }
+    Ok((checked, worked))
 }
 
 /// The checked model and its derivation, the exam's or a system's as the

@@ -624,3 +624,49 @@ fn a_system_derives_to_json_by_section_and_on_a_basis() {
         stderr(&rust)
     );
 }
+
+/// A system whose speeds are the coordinates' rates simulates with the
+/// columns CLI.md gives a single body (t, q, q', q'', the unknowns, the
+/// integrals), as CSV, JSON and a plot; a system with chosen speeds is
+/// refused as not derived yet, saying why.
+#[test]
+fn a_system_simulates_with_the_specified_columns() {
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/systems/double_pendulum.eom"
+    );
+    let o = eom(&["simulate", model, "--t-end", "0.2", "--samples", "3"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    let mut lines = out.lines();
+    assert_eq!(lines.next().unwrap(), "t,q1,q2,q1',q2',q1'',q2'',X,Y,I1");
+    assert_eq!(lines.count(), 3);
+    let o = eom(&["simulate", model, "--format", "json", "--samples", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["model"], "Double pendulum");
+    assert_eq!(
+        v["columns"],
+        serde_json::json!(["t", "q1", "q2", "q1'", "q2'", "q1''", "q2''", "X", "Y", "I1"])
+    );
+    assert!(v["stopped"].is_null());
+    assert_eq!(v["rows"].as_array().unwrap().len(), 2);
+    assert_eq!(v["integrals"][0]["name"], "I1");
+    let plot = std::env::temp_dir().join(format!("eom-system-{}.svg", std::process::id()));
+    let o = eom(&["simulate", model, "--plot", plot.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    let _ = std::fs::remove_file(&plot);
+    assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
+
+    let speeds = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/systems/euler_equations.eom"
+    );
+    let o = eom(&["simulate", speeds]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty());
+    let e = stderr(&o);
+    assert!(e.contains("eom::not_derived_yet"), "{e}");
+    assert!(e.contains("chosen speeds cannot be simulated yet"), "{e}");
+}

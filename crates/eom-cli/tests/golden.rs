@@ -212,7 +212,14 @@ fn outputs(name: &str) -> Files {
     record(&mut files, "simulate.json", &json);
     // The plot goes to a file: the path is not in the SVG, only its bytes
     // are kept (the run's stdout is simulate.csv's).
-    let svg = std::env::temp_dir().join(format!("eom-golden-{}-{name}.svg", std::process::id()));
+    // A system's name holds a `/` (`systems/NAME`): flattened, so that the
+    // file is in the temporary directory itself.
+    let file = format!(
+        "eom-golden-{}-{}.svg",
+        std::process::id(),
+        name.replace('/', "-")
+    );
+    let svg = std::env::temp_dir().join(file);
     let _ = std::fs::remove_file(&svg);
     let plot = eom(&["simulate", &model, "--plot", svg.to_str().unwrap()]);
     if plot.status.success() {

@@ -15,6 +15,9 @@ pub mod table;
 
 use std::path::Path;
 
+/// What a [`NumericModel`] is built from: a single body's derivation or a
+/// system's (eom-tape's trait, re-exported).
+pub use eom_tape::Solution;
 pub use numeric::{NumericModel, Settings, TipView};
 pub use run::{simulate, RunOptions};
 pub use table::Table;
@@ -24,6 +27,9 @@ use thiserror::Error;
 /// Why a simulation could not be set up, or could not go on.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum SimError {
+    /// A system with chosen speeds (`speeds`): its state is not (q, q̇).
+    #[error("a system with chosen speeds cannot be simulated yet: its state is in the speeds, not the coordinates' rates")]
+    ChosenSpeeds,
     /// The mass matrix is singular for every state.
     #[error("the mass matrix is singular for every state: the equations cannot be solved for the accelerations")]
     SingularEverywhere,

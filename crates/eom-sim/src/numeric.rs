@@ -7,7 +7,7 @@
 use std::collections::{HashMap, HashSet};
 
 use eom_cas::{rational_to_f64, Expr, Rational, Symbol};
-use eom_mech::Derivation;
+use eom_tape::Solution;
 use nalgebra::Vector3;
 
 use crate::{ModelValue, SimError};
@@ -93,11 +93,17 @@ pub struct NumericModel {
 }
 
 impl NumericModel {
-    /// Prepares the derivation's equations for evaluation.
-    pub fn new(d: &Derivation, settings: &Settings) -> Result<NumericModel, SimError> {
-        let model = &d.model;
-        let accelerations = d
-            .solved
+    /// Prepares the derivation's equations for evaluation: a single body's
+    /// ([`eom_mech::Derivation`]) or a system's
+    /// ([`eom_mech::SystemDerivation`]) whose speeds are the coordinates'
+    /// rates (chosen speeds are refused: [`SimError::ChosenSpeeds`]).
+    pub fn new<S: Solution + ?Sized>(d: &S, settings: &Settings) -> Result<NumericModel, SimError> {
+        let model = d.model();
+        let solved = d.solved();
+        if model.speeds.is_some() || solved.speeds.is_some() {
+            return Err(SimError::ChosenSpeeds);
+        }
+        let accelerations = solved
             .accelerations
             .clone()
             .ok_or(SimError::SingularEverywhere)?;
@@ -208,14 +214,17 @@ impl NumericModel {
                 initial_values.insert(key, v);
             }
         }
-        let on_motion = |e: &Expr| d.solved.on_motion(e).unwrap_or_else(|| e.clone());
-        let reactions = d
-            .reactions
+        let on_motion = |e: &Expr| solved.on_motion(e).unwrap_or_else(|| e.clone());
+        let solved_reactions = d.reactions();
+        let reactions = solved_reactions
             .as_ref()
-            .map(|r| r.values.iter().map(|(_, v)| on_motion(v)).collect())
+            .map(|r| r.iter().map(|(_, v)| on_motion(v)).collect())
             .unwrap_or_default();
-        let tip = eom_mech::kinematics::position(model, &model.body().center)
-            .ok()
+        // The axis tip of a single body about a fixed point; a system's
+        // bodies have none.
+        let tip = eom_mech::is_single_body(model)
+            .then(|| eom_mech::kinematics::position(model, &model.body().center).ok())
+            .flatten()
             .map(|(_, r)| model.tree.components(&r, model.tree.referential()));
         let program = eom_tape::evaluation_program(d);
         let parameter_values: Vec<f64> = program
@@ -227,36 +236,34 @@ impl NumericModel {
             })
             .collect();
         let derived_values = program.derived_values(&parameter_values);
-        let (parameter_factors, state_factors) = determinant_factors(&d.solved.determinant_factors);
+        let (parameter_factors, state_factors) = determinant_factors(&solved.determinant_factors);
         let mut numeric = NumericModel {
             program,
             parameter_values,
             derived_values,
             scratch: std::cell::RefCell::new(Vec::new()),
             coordinates: coordinate_names,
-            unknowns: match &d.reactions {
-                Some(r) => r.values.iter().map(|(s, _)| s.to_string()).collect(),
+            unknowns: match &solved_reactions {
+                Some(r) => r.iter().map(|(s, _)| s.to_string()).collect(),
                 None => Vec::new(),
             },
             parameters,
             initial_values,
             accelerations,
-            singular_factors: d
-                .solved
+            singular_factors: solved
                 .singularities
                 .iter()
                 .map(|s| (s.factor.clone(), describe(s)))
                 .collect(),
             parameter_factors: Vec::new(),
             state_factors,
-            mass_matrix_in_time: d
-                .solved
+            mass_matrix_in_time: solved
                 .mass_matrix
                 .iter()
                 .flatten()
                 .any(|e| e.mentions(&Symbol::Time)),
             reactions,
-            integrals: d.integrals.iter().map(|i| i.expression.clone()).collect(),
+            integrals: d.integrals().into_iter().cloned().collect(),
             tip,
             tip_view: None,
         };

@@ -2,7 +2,10 @@
 //! floating-point operations, shared by the generated Rust and the
 //! simulator.
 //!
-//! [`program()`] compiles a [`Derivation`](eom_mech::Derivation) into a [`Program`]: one
+//! [`program()`] compiles a [`Derivation`](eom_mech::Derivation) or a
+//! [`SystemDerivation`](eom_mech::SystemDerivation) (both [`Solution`]s:
+//! the model, the solved form, the unknowns' values, the first integrals,
+//! T and V) into a [`Program`]: one
 //! [`Function`] per function of the generated solver module (the mass
 //! matrix, the forcing, det M, the accelerations, the reactions, the first
 //! integrals, the energy), each a [`Tape`] over the state, and a tape over
@@ -90,6 +93,7 @@ mod constants;
 mod dag;
 mod extract;
 mod program;
+mod source;
 pub mod stems;
 
 pub use constants::Derived;
@@ -97,3 +101,4 @@ pub use dag::{Dag, Guard, Leaf, Node, Op, Signed, Tape};
 pub use program::{
     evaluation_program, program, Function, Parameter, Program, SingularFactor, SINGULAR_TOLERANCE,
 };
+pub use source::Solution;

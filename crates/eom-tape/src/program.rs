@@ -13,7 +13,8 @@ use num_traits::{One, Zero};
 
 use eom_cas::present::{Presenter, SymbolOrder};
 use eom_cas::{Expr, Rational, Symbol};
-use eom_mech::Derivation;
+
+use super::source::Solution;
 
 use super::constants::{self, ConstantPool, Derived, StateInputs};
 use super::dag::{Dag, Guard, Leaf, Node, Op, Signed, Tape};
@@ -151,21 +152,22 @@ impl Program {
     }
 }
 
-/// Builds the program of a derivation, its equations written as the
-/// documents write them (the generated module's comments).
-pub fn program(d: &Derivation) -> Program {
+/// Builds the program of a derivation (a single body's or a system's,
+/// through [`Solution`]), its equations written as the documents write
+/// them (the generated module's comments).
+pub fn program<S: Solution + ?Sized>(d: &S) -> Program {
     build(d, true)
 }
 
 /// The same tapes, their equations written in the plain canonical form: for
 /// an interpreter that runs the tapes and never prints the equations, this
 /// skips choosing their printed shapes, most of the cost of [`program`].
-pub fn evaluation_program(d: &Derivation) -> Program {
+pub fn evaluation_program<S: Solution + ?Sized>(d: &S) -> Program {
     build(d, false)
 }
 
-fn build(d: &Derivation, reading: bool) -> Program {
-    let model = &d.model;
+fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
+    let model = d.model();
     let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.clone()).collect();
     let presenter = presenter_of(d);
     let shape_of = |e: &Expr| {
@@ -189,7 +191,7 @@ fn build(d: &Derivation, reading: bool) -> Program {
         show: &show,
         show_factor: &show_factor,
     };
-    let solved = &d.solved;
+    let solved = d.solved();
     let n = coordinates.len();
     let entries: Vec<Expr> = solved.mass_matrix.iter().flatten().cloned().collect();
     let mut mass_matrix = builder.function(&entries, false, None, |k| {
@@ -203,16 +205,16 @@ fn build(d: &Derivation, reading: bool) -> Program {
         .as_ref()
         .map(|acc| builder.function(acc, true, None, |i| format!("{}''", coordinates[i])));
     let reaction_names: Vec<String> = model.unknowns.iter().map(|u| u.name.clone()).collect();
-    let mut reactions = match (&d.reactions, &solved.accelerations) {
+    let mut reactions = match (d.reactions(), &solved.accelerations) {
         (Some(r), Some(acc)) => {
-            let values: Vec<Expr> = r.values.iter().map(|(_, v)| v.clone()).collect();
+            let values: Vec<Expr> = r.iter().map(|(_, v)| (*v).clone()).collect();
             Some(builder.function(&values, true, Some(acc), |i| reaction_names[i].clone()))
         }
         _ => None,
     };
-    let integrals: Vec<Expr> = d.integrals.iter().map(|i| i.expression.clone()).collect();
+    let integrals: Vec<Expr> = d.integrals().into_iter().cloned().collect();
     let mut first_integrals = builder.function(&integrals, false, None, |i| format!("I{}", i + 1));
-    let energy = [d.energy.kinetic.clone(), d.energy.potential.clone()];
+    let energy = [d.kinetic_energy().clone(), d.potential_energy().clone()];
     let mut energy = builder.function(&energy, false, None, |i| ["T", "V"][i].into());
     let Builder {
         mut pool,
@@ -275,8 +277,8 @@ fn build(d: &Derivation, reading: bool) -> Program {
 }
 
 /// The reading presenter in the model's declaration order.
-fn presenter_of(d: &Derivation) -> Presenter {
-    let m = &d.model;
+fn presenter_of<S: Solution + ?Sized>(d: &S) -> Presenter {
+    let m = d.model();
     let names: Vec<&str> = m
         .coordinates
         .iter()
@@ -288,8 +290,8 @@ fn presenter_of(d: &Derivation) -> Presenter {
 }
 
 /// The model's parameters, then the initial values any output mentions.
-fn parameters_of(d: &Derivation) -> Vec<Parameter> {
-    let m = &d.model;
+fn parameters_of<S: Solution + ?Sized>(d: &S) -> Vec<Parameter> {
+    let m = d.model();
     let mut out: Vec<Parameter> = m
         .parameters
         .iter()
@@ -303,7 +305,8 @@ fn parameters_of(d: &Derivation) -> Vec<Parameter> {
                 .map(|(_, v)| v.clone()),
         })
         .collect();
-    let s = &d.solved;
+    let s = d.solved();
+    let reactions = d.reactions().unwrap_or_default();
     let mut mentioned: Vec<Symbol> = s
         .mass_matrix
         .iter()
@@ -311,13 +314,9 @@ fn parameters_of(d: &Derivation) -> Vec<Parameter> {
         .chain(&s.forcing)
         .chain(std::iter::once(&s.determinant))
         .chain(s.accelerations.iter().flatten())
-        .chain(
-            d.reactions
-                .iter()
-                .flat_map(|r| r.values.iter().map(|(_, v)| v)),
-        )
-        .chain(d.integrals.iter().map(|i| &i.expression))
-        .chain([&d.energy.kinetic, &d.energy.potential])
+        .chain(reactions.iter().map(|(_, v)| *v))
+        .chain(d.integrals())
+        .chain([d.kinetic_energy(), d.potential_energy()])
         .flat_map(Expr::symbols)
         .filter(|s| matches!(s, Symbol::Initial { .. }))
         .collect();
@@ -342,11 +341,11 @@ fn parameters_of(d: &Derivation) -> Vec<Parameter> {
     out
 }
 
-fn initial_state(d: &Derivation, coordinates: &[String]) -> Vec<Rational> {
+fn initial_state<S: Solution + ?Sized>(d: &S, coordinates: &[String]) -> Vec<Rational> {
     (0..2)
         .flat_map(|order| {
             coordinates.iter().map(move |c| {
-                d.model
+                d.model()
                     .initial
                     .iter()
                     .find(|(q, _)| *q == Symbol::coord(c, order))

@@ -1,4 +1,6 @@
-//! The tapes of every model, run by their own interpreter: each function
+//! The tapes of every model (those of `models/`, and the systems of
+//! `models/systems/` whose speeds are the coordinates' rates, through the
+//! same [`Solution`] trait), run by their own interpreter: each function
 //! computes what the derivation says (against `Expr::eval`, to 1e-12 of
 //! the terms' size) at random states, its guards stop it where a factor of
 //! det M vanishes, and the evaluation program's tapes are the printed
@@ -9,33 +11,67 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use eom_cas::{Expr, Symbol};
-use eom_mech::Derivation;
-use eom_tape::{evaluation_program, program, Function, Program, Tape};
+use eom_mech::Worked;
+use eom_tape::{evaluation_program, program, Function, Program, Solution, Tape};
 
-/// Every model of `models/`, by file stem.
-fn models() -> &'static [(String, Derivation)] {
-    static MODELS: OnceLock<Vec<(String, Derivation)>> = OnceLock::new();
+type Derived = Box<dyn Solution + Send + Sync>;
+
+/// The models of `dir` (relative to the workspace), sorted.
+fn paths_in(dir: &str) -> Vec<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(dir);
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "eom"))
+        .collect();
+    paths.sort();
+    paths
+}
+
+/// Every model of `models/` and every system of `models/systems/` without
+/// chosen speeds, by file stem (systems as `systems/NAME`).
+fn models() -> &'static [(String, Derived)] {
+    static MODELS: OnceLock<Vec<(String, Derived)>> = OnceLock::new();
     MODELS.get_or_init(|| {
-        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models");
-        let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .filter(|p| p.extension().is_some_and(|e| e == "eom"))
-            .collect();
-        paths.sort();
-        assert!(paths.len() >= 5, "{paths:?}");
-        paths
-            .iter()
-            .map(|p| {
-                let name = p.display().to_string();
-                let text = std::fs::read(p).unwrap();
-                let checked =
-                    eom_lang::load(&name, &text).unwrap_or_else(|d| panic!("{}", d.render()));
-                let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
-                let d = eom_mech::derive(&model).unwrap_or_else(|e| panic!("{name}: {e}"));
-                (p.file_stem().unwrap().to_string_lossy().to_string(), d)
-            })
-            .collect()
+        let singles = paths_in("models");
+        let systems = paths_in("models/systems");
+        assert!(singles.len() >= 5, "{singles:?}");
+        assert!(systems.len() >= 5, "{systems:?}");
+        let mut out = Vec::new();
+        for p in singles.iter().chain(&systems) {
+            let name = p.display().to_string();
+            let text = std::fs::read(p).unwrap();
+            let checked = eom_lang::load(&name, &text).unwrap_or_else(|d| panic!("{}", d.render()));
+            let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
+            if model.speeds.is_some() {
+                continue;
+            }
+            let stem = p.file_stem().unwrap().to_string_lossy().to_string();
+            let d: Derived = match eom_mech::derive_worked(&model) {
+                Ok(Worked::Exam(d)) => d,
+                Ok(Worked::System(s)) => s,
+                Err(e) => panic!("{name}: {e}"),
+            };
+            let is_system = systems.contains(p);
+            out.push((
+                if is_system {
+                    format!("systems/{stem}")
+                } else {
+                    stem
+                },
+                d,
+            ));
+        }
+        assert!(
+            out.iter()
+                .filter(|(n, _)| n.starts_with("systems/"))
+                .count()
+                >= 4,
+            "the systems without chosen speeds are among the models"
+        );
+        out
     })
 }
 
@@ -71,7 +107,7 @@ struct Point {
 fn values_at<'a>(
     p: &'a Program,
     pt: &'a Point,
-    d: &'a Derivation,
+    d: &'a dyn Solution,
 ) -> impl Fn(&Symbol) -> Option<f64> + 'a {
     move |s: &Symbol| {
         if let Some(i) = p.parameters.iter().position(|x| x.symbol == *s) {
@@ -85,7 +121,7 @@ fn values_at<'a>(
                     0 => Some(pt.q[i]),
                     1 => Some(pt.qd[i]),
                     2 => {
-                        let acc = d.solved.accelerations.as_ref()?;
+                        let acc = d.solved().accelerations.as_ref()?;
                         acc[i].eval(&values_at(p, pt, d)).ok()
                     }
                     _ => None,
@@ -130,15 +166,14 @@ fn run(p: &Program, f: &Function, pt: &Point) -> Result<Vec<f64>, String> {
 
 /// Each function of the program at each point against the derivation's
 /// expressions; returns the failures.
-fn check(name: &str, d: &Derivation, p: &Program, points: &[Point]) -> Vec<String> {
-    let s = &d.solved;
+fn check(name: &str, d: &dyn Solution, p: &Program, points: &[Point]) -> Vec<String> {
+    let s = d.solved();
     let entries: Vec<Expr> = s.mass_matrix.iter().flatten().cloned().collect();
-    let integrals: Vec<Expr> = d.integrals.iter().map(|i| i.expression.clone()).collect();
-    let energy = [d.energy.kinetic.clone(), d.energy.potential.clone()];
+    let integrals: Vec<Expr> = d.integrals().into_iter().cloned().collect();
+    let energy = [d.kinetic_energy().clone(), d.potential_energy().clone()];
     let reactions: Option<Vec<Expr>> = d
-        .reactions
-        .as_ref()
-        .map(|r| r.values.iter().map(|(_, v)| v.clone()).collect());
+        .reactions()
+        .map(|r| r.iter().map(|(_, v)| (*v).clone()).collect());
     let mut functions: Vec<(&str, &Function, &[Expr])> = vec![
         ("mass matrix", &p.mass_matrix, &entries),
         ("forcing", &p.forcing, &s.forcing),
@@ -186,6 +221,7 @@ fn check(name: &str, d: &Derivation, p: &Program, points: &[Point]) -> Vec<Strin
 fn every_models_tapes_compute_what_the_derivation_says() {
     let mut failures = Vec::new();
     for (name, d) in models() {
+        let d = &**d;
         let p = evaluation_program(d);
         let n = p.coordinates.len();
         let mut random = Random::new(0x7a9e ^ name.len() as u64);
@@ -210,11 +246,11 @@ fn every_models_tapes_compute_what_the_derivation_says() {
 fn the_guards_stop_where_a_factor_of_det_m_vanishes() {
     let mut checked = 0;
     for (name, d) in models() {
-        let p = evaluation_program(d);
+        let p = evaluation_program(&**d);
         let Some(accelerations) = &p.accelerations else {
             continue;
         };
-        for singularity in &d.solved.singularities {
+        for singularity in &d.solved().singularities {
             let Some((Symbol::Coord { name: q, .. }, zeros)) = &singularity.zeros else {
                 continue;
             };
@@ -253,8 +289,8 @@ fn tape_text(t: &Tape) -> String {
 #[test]
 fn the_evaluation_program_runs_the_same_tapes() {
     for (name, d) in models() {
-        let printed = program(d);
-        let evaluated = evaluation_program(d);
+        let printed = program(&**d);
+        let evaluated = evaluation_program(&**d);
         let tapes = |p: &Program| {
             let functions = [
                 Some(&p.mass_matrix),

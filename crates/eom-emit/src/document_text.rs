@@ -484,6 +484,8 @@ fn vector(v: &VectorForm) -> String {
     }
     match (&v.factor, v.terms.is_empty()) {
         (_, true) => "0".to_string(),
+        // A bare fraction reads as a factor only in parentheses: (1/2)(…).
+        (Some(f @ Shape::Number(r)), false) if !r.is_integer() => format!("({})({out})", text(f)),
         (Some(f), false) => format!("{}({out})", text(f)),
         (None, false) => out,
     }

@@ -49,7 +49,7 @@ fn parts_of(n: &SystemNotation<'_>, section: Section) -> Vec<Part> {
         Section::Integrals => vec![integrals(n)],
         Section::Reactions => vec![reactions(n)],
         Section::Approximations => Vec::new(),
-        Section::Solved => vec![outline_motion::solved(n), checks(n)],
+        Section::Solved => vec![solved(n), checks(n)],
     }
 }
 
@@ -383,6 +383,18 @@ fn isolations(n: &SystemNotation<'_>) -> Option<Part> {
         }
     }
     Some(Part::new("Newton–Euler isolations", blocks))
+}
+
+/// The solved form; when no factor of det M can vanish, saying so.
+fn solved(n: &SystemNotation<'_>) -> Part {
+    let mut part = outline_motion::solved(n);
+    let s = &n.derivation.solved;
+    if s.singularities.is_empty() && s.accelerations.is_some() {
+        part.blocks.push(Block::text(
+            "No factor of det M vanishes while the parameters are positive: the mass matrix is regular in every configuration.",
+        ));
+    }
+    part
 }
 
 fn checks(n: &SystemNotation<'_>) -> Part {

@@ -163,3 +163,89 @@ fn trig_zeros(p: &Poly) -> Option<(Symbol, Vec<Expr>)> {
         _ => None,
     }
 }
+
+/// Whether `factor` is positive for every configuration once every
+/// parameter is positive: grouped by their monomial of parameters, each
+/// group's trigonometric part has a lower bound at least 0, one of them
+/// above 0 (each power of a sine or cosine lies in [0, 1] when even,
+/// [−1, 1] when odd), and nothing but parameters, sines and cosines
+/// appears. `4 m₁ + 12 m₂ − 9 m₂ cos²q₂`
+/// is (4) m₁ + (12 − 9 cos²q₂) m₂ ≥ 4 m₁ + 3 m₂ > 0.
+pub fn positive_for_positive_parameters(factor: &Expr) -> bool {
+    use eom_cas::{Atom, Rational};
+    if !factor.denominator().is_empty() {
+        return false;
+    }
+    let mut groups: Vec<(Vec<(Atom, i32)>, Rational)> = Vec::new();
+    for term in factor.numerator().terms() {
+        let mut parameters = Vec::new();
+        let mut trig_bounds = (Rational::from_integer(1.into()), true);
+        for (atom, exponent) in term.mono.factors() {
+            match atom {
+                Atom::Symbol(Symbol::Param(_)) => parameters.push((atom.clone(), *exponent)),
+                Atom::Sin(_) | Atom::Cos(_) => {
+                    trig_bounds.0 = Rational::from_integer(0.into());
+                    trig_bounds.1 &= exponent % 2 == 0;
+                }
+                _ => return false,
+            }
+        }
+        // The term's trigonometric part t lies in [lo, 1]; c·t ≥ c·lo for
+        // c > 0 and ≥ c for c < 0.
+        let (lo, even) = trig_bounds;
+        let lo = if even {
+            lo
+        } else {
+            Rational::from_integer((-1).into())
+        };
+        let bound = if term.coef > Rational::from_integer(0.into()) {
+            &term.coef * &lo
+        } else {
+            term.coef.clone()
+        };
+        match groups.iter_mut().find(|(p, _)| *p == parameters) {
+            Some((_, total)) => *total = &*total + &bound,
+            None => groups.push((parameters, bound)),
+        }
+    }
+    let zero = Rational::from_integer(0.into());
+    groups.iter().all(|(_, b)| *b >= zero) && groups.iter().any(|(_, b)| *b > zero)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::positive_for_positive_parameters as positive;
+    use eom_cas::Expr;
+
+    fn p(name: &str) -> Expr {
+        Expr::param(name)
+    }
+
+    #[test]
+    fn a_sum_of_masses_with_a_bounded_cosine_is_positive() {
+        let c2 = Expr::coord("q2", 0).cos().powi(2).unwrap();
+        let det = p("m1")
+            .mul(&Expr::int(4))
+            .add(&p("m2").mul(&Expr::int(12)))
+            .sub(&p("m2").mul(&c2).mul(&Expr::int(9)));
+        assert!(positive(&det));
+        // m₂ (12 − 13 cos² q₂) vanishes at cos² q₂ = 12/13.
+        let vanishing = p("m2")
+            .mul(&Expr::int(12))
+            .sub(&p("m2").mul(&c2).mul(&Expr::int(13)));
+        assert!(!positive(&vanishing));
+        // m l² sin²θ + A, stored as m l² − m l² cos²θ + A.
+        let s2 = Expr::coord("theta", 0).sin().powi(2).unwrap();
+        assert!(positive(
+            &p("m").mul(&p("l").powi(2).unwrap()).mul(&s2).add(&p("A"))
+        ));
+        assert!(!positive(&p("m").mul(&s2)));
+    }
+
+    #[test]
+    fn sines_and_coordinates_are_not_positive() {
+        assert!(!positive(&Expr::coord("q", 0).sin()));
+        assert!(!positive(&p("A").sub(&p("C"))));
+        assert!(!positive(&p("m").add(&Expr::coord("x", 0))));
+    }
+}

@@ -118,6 +118,9 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         ));
     }
     solved.speeds = model.speeds.clone();
+    solved
+        .singularities
+        .retain(|s| !solved::positive_for_positive_parameters(&s.factor));
     let kinetic_energy = kinetic_energy(model, &bodies);
     let potential_energy = potential_energy(model, &bodies)?;
     let kinetic_energy_in_rates = kinematics.in_rates(&kinetic_energy);

@@ -60,9 +60,13 @@ pub fn derive(
             let json = serde_json::to_string_pretty(&document).expect("a document serializes");
             return write_output(output, &format!("{json}\n")).map(|_| 0);
         }
-        (Worked::System(_), DeriveFormat::Rust) => return Err(Failure::input(
-            "error[eom::not_derived_yet]: --format rust of a system of bodies: not derived yet\n  help: use --format text, latex or json",
+        (Worked::System(s), DeriveFormat::Rust) if s.model.speeds.is_some() => return Err(Failure::input(
+            "error[eom::not_derived_yet]: --format rust of a system with chosen speeds: not derived yet\n  help: use --format text, latex or json, or leave `speeds` out (the speeds are then the rates)",
         )),
+        (Worked::System(s), DeriveFormat::Rust) => {
+            let module = eom_emit::rust::rust_module(&*s, &eom_emit::rust::RustOptions::default());
+            return write_output(output, &module).map(|_| 0);
+        }
     };
     let text = match format {
         DeriveFormat::Text => eom_emit::text_document_with(&d, &options),

@@ -573,7 +573,7 @@ fn a_short_run_is_quiet_and_stdout_holds_only_the_table() {
 
 /// A system's JSON is its outline: `--only` keeps one section (none for
 /// the approximations a system does not have), `--basis` says its frame;
-/// the generated Rust of a system is still refused.
+/// the generated Rust of a system is printed, and refused for chosen speeds.
 #[test]
 fn a_system_derives_to_json_by_section_and_on_a_basis() {
     let model = concat!(
@@ -616,12 +616,19 @@ fn a_system_derives_to_json_by_section_and_on_a_basis() {
         serde_json::json!({ "frame": "1", "unit_vectors": ["x1", "y1", "z0"] })
     );
     let rust = eom(&["derive", model, "--format", "rust"]);
-    assert_eq!(rust.status.code(), Some(2));
-    assert!(rust.stdout.is_empty());
+    assert_eq!(rust.status.code(), Some(0), "{}", stderr(&rust));
+    assert!(stdout(&rust).contains("pub fn accelerations"));
+    let euler = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/systems/euler_equations.eom"
+    );
+    let refused = eom(&["derive", euler, "--format", "rust"]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(refused.stdout.is_empty());
     assert!(
-        stderr(&rust).contains("eom::not_derived_yet"),
+        stderr(&refused).contains("eom::not_derived_yet"),
         "{}",
-        stderr(&rust)
+        stderr(&refused)
     );
 }
 

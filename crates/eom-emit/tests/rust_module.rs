@@ -11,8 +11,8 @@ use std::sync::OnceLock;
 
 use eom_cas::{Expr, Symbol};
 use eom_emit::rust::{rust_module, RustOptions};
-use eom_mech::Derivation;
-use eom_tape::{program, Function, Program};
+use eom_mech::{Derivation, SystemDerivation, Worked};
+use eom_tape::{program, Function, Program, Solution};
 
 mod rust_support;
 use rust_support::{count_flops, Random};
@@ -111,6 +111,39 @@ fn models() -> &'static [(String, Derivation)] {
                 )
             })
             .collect()
+    })
+}
+
+/// Every system of `models/systems/` whose speeds are the rates (the
+/// generated code integrates q and q̇), by file stem.
+fn systems() -> &'static [(String, SystemDerivation)] {
+    static SYSTEMS: OnceLock<Vec<(String, SystemDerivation)>> = OnceLock::new();
+    SYSTEMS.get_or_init(|| {
+        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/systems");
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "eom"))
+            .collect();
+        paths.sort();
+        let systems: Vec<(String, SystemDerivation)> = paths
+            .iter()
+            .filter_map(|p| {
+                let name = p.display().to_string();
+                let text = std::fs::read(p).unwrap();
+                let checked = eom_lang::load(&name, &text).unwrap();
+                let model = eom_mech::lower(&checked).unwrap();
+                if model.speeds.is_some() {
+                    return None;
+                }
+                let Worked::System(d) = eom_mech::derive_worked(&model).unwrap() else {
+                    panic!("{name} is not a system");
+                };
+                Some((p.file_stem().unwrap().to_string_lossy().to_string(), *d))
+            })
+            .collect();
+        assert!(systems.len() >= 4, "{}", systems.len());
+        systems
     })
 }
 
@@ -239,6 +272,19 @@ fn every_model_compiles_without_warnings() {
 }
 
 #[test]
+fn every_system_compiles_without_warnings_and_computes_what_its_derivation_says() {
+    let mut failures = Vec::new();
+    for (name, d) in systems() {
+        let text = rust_module(d, &RustOptions::default());
+        if let Err(e) = compile_library(&format!("lib_system_{name}"), &text, None) {
+            failures.push(e);
+        }
+        failures.extend(check_against_derivation(&format!("system_{name}"), d));
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
 fn every_model_compiles_in_no_std_with_libm() {
     let Some(rlib) = libm() else {
         eprintln!("libm 0.2 is not in cargo's registry: the no_std compile is skipped");
@@ -356,10 +402,10 @@ fn run_harness(name: &str, module: &str, points: &[Point]) -> Vec<String> {
 }
 
 /// The value of every symbol at a point.
-fn values_at<'a>(
+fn values_at<'a, S: Solution>(
     p: &'a Program,
     pt: &'a Point,
-    d: &'a Derivation,
+    d: &'a S,
 ) -> impl Fn(&Symbol) -> Option<f64> + 'a {
     let n = p.coordinates.len();
     move |s: &Symbol| {
@@ -374,7 +420,7 @@ fn values_at<'a>(
                     0 => Some(pt.state[i]),
                     1 => Some(pt.state[n + i]),
                     2 => {
-                        let acc = d.solved.accelerations.as_ref()?;
+                        let acc = d.solved().accelerations.as_ref()?;
                         acc[i].eval(&values_at(p, pt, d)).ok()
                     }
                     _ => None,
@@ -414,13 +460,13 @@ fn interpret(p: &Program, f: &Function, pt: &Point) -> Result<Vec<f64>, String> 
 
 /// Checks one model's generated code against the symbolic derivation and
 /// the interpreter; returns the failures.
-fn check_against_derivation(name: &str, d: &Derivation) -> Vec<String> {
+fn check_against_derivation<S: Solution>(name: &str, d: &S) -> Vec<String> {
     let p = program(d);
     let module = rust_module(d, &RustOptions::default());
     let pts = points(&p, 12, 0x5eed ^ name.len() as u64);
     let lines = run_harness(&format!("harness_{name}"), &module, &pts);
     let mut failures = Vec::new();
-    let s = &d.solved;
+    let s = d.solved();
     for (k, pt) in pts.iter().enumerate() {
         let value = values_at(&p, pt, d);
         let got = |label: &str| -> Option<Vec<String>> {
@@ -485,17 +531,17 @@ fn check_against_derivation(name: &str, d: &Derivation) -> Vec<String> {
             std::slice::from_ref(&s.determinant),
             Some(&p.determinant),
         );
-        let integrals: Vec<Expr> = d.integrals.iter().map(|i| i.expression.clone()).collect();
+        let integrals: Vec<Expr> = d.integrals().into_iter().cloned().collect();
         compare("first_integrals", &integrals, Some(&p.first_integrals));
         compare(
             "energy",
-            &[d.energy.kinetic.clone(), d.energy.potential.clone()],
+            &[d.kinetic_energy().clone(), d.potential_energy().clone()],
             Some(&p.energy),
         );
         if singular {
             for label in ["accelerations", "reactions", "rhs"] {
                 let words = got(label).unwrap_or_default();
-                let expected = if label == "reactions" && d.reactions.is_none() {
+                let expected = if label == "reactions" && d.reactions().is_none() {
                     "".to_string()
                 } else {
                     "singular".to_string()
@@ -510,13 +556,13 @@ fn check_against_derivation(name: &str, d: &Derivation) -> Vec<String> {
         }
         let acc = s.accelerations.as_ref().unwrap();
         compare("accelerations", acc, p.accelerations.as_ref());
-        if let Some(r) = &d.reactions {
-            let values: Vec<Expr> = r.values.iter().map(|(_, v)| v.clone()).collect();
+        if let Some(r) = d.reactions() {
+            let values: Vec<Expr> = r.iter().map(|(_, v)| (*v).clone()).collect();
             compare("reactions", &values, p.reactions.as_ref());
         }
         let n = p.coordinates.len();
         let rates: Vec<Expr> = d
-            .model
+            .model()
             .coordinates
             .iter()
             .map(|c| Expr::coord(&c.name, 1))

@@ -67,12 +67,11 @@ mod module;
 
 pub use module::RustOptions;
 
-use eom_mech::Derivation;
-
-/// The generated solver module of a derivation, as Rust source text.
+/// The generated solver module of a derivation (a single body's or a
+/// system's), as Rust source text.
 ///
 /// The text has no inner attributes, so it works both as a module file and
 /// inside `mod m { include!(concat!(env!("OUT_DIR"), "/model.rs")); }`.
-pub fn rust_module(d: &Derivation, options: &RustOptions) -> String {
+pub fn rust_module<S: eom_tape::Solution>(d: &S, options: &RustOptions) -> String {
     module::write(&eom_tape::program(d), options)
 }

@@ -211,6 +211,10 @@ pub(crate) struct Notation<'d, D: Answers = Derivation> {
     basis: Basis,
     /// The derivation whose expressions are presented.
     pub derivation: &'d D,
+    /// Whether a vector written on one frame's basis alone is read in that
+    /// basis's order in a mixed document too (systems; version-1
+    /// documents keep the derivation's order, byte for byte).
+    single_basis_in_its_order: bool,
 }
 
 impl<'d, D: Answers> Notation<'d, D> {
@@ -228,6 +232,7 @@ impl<'d, D: Answers> Notation<'d, D> {
             presenter: Presenter::new(SymbolOrder::new(names)),
             basis,
             derivation,
+            single_basis_in_its_order: false,
         }
     }
 
@@ -306,11 +311,30 @@ impl<'d, D: Answers> Notation<'d, D> {
     /// mixed, the derivation's.
     pub(crate) fn in_reading_order(&self, v: &Vector) -> Vec<(UnitVector, Expr)> {
         let mut terms: Vec<(UnitVector, Expr)> = v.terms().to_vec();
-        if let Some(frame) = self.basis() {
-            let tree = self.tree();
+        let tree = self.tree();
+        let single = || {
+            tree.frames().find(|&f| {
+                terms
+                    .iter()
+                    .all(|(e, _)| tree.position_in(*e, f).is_some())
+            })
+        };
+        let frame = match self.basis() {
+            Some(frame) => Some(frame),
+            None if self.single_basis_in_its_order && terms.len() > 1 => single(),
+            None => None,
+        };
+        if let Some(frame) = frame {
             terms.sort_by_key(|(e, _)| tree.position_in(*e, frame).unwrap_or(usize::MAX));
         }
         terms
+    }
+
+    /// This notation, reading a vector on one frame's basis alone in that
+    /// basis's order even in a mixed document (ω(1) = w₁ x̂₁ + w₂ ŷ₁ + w₃ ẑ₁).
+    pub fn reading_single_bases_in_order(mut self) -> Self {
+        self.single_basis_in_its_order = true;
+        self
     }
 
     /// A vector as a formula, on the document's basis.

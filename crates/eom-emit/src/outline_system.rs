@@ -17,7 +17,7 @@ type SystemNotation<'d> = Notation<'d, SystemDerivation>;
 
 /// The outline of a system's derivation, or of one of its sections.
 pub(crate) fn system_outline(d: &SystemDerivation, options: &DocumentOptions) -> Outline {
-    let n = Notation::new(d, options.basis);
+    let n = Notation::new(d, options.basis).reading_single_bases_in_order();
     let sections = Section::ALL
         .into_iter()
         .filter(|s| s.is_selected(options.only))

@@ -152,14 +152,9 @@ fn pipeline(name: &str, text: &str) -> Result<eom_mech::Worked, Failure> {
     })
 }
 
-/// The code `eom` reports a derivation error under (as the command line's
-/// pipeline positions it: inertia not constant has its own code, every other
-/// derivation error is `eom::derivation`).
+/// The code `eom` reports a derivation error under.
 fn derive_error_code(e: &eom_mech::DeriveError) -> ErrorCode {
-    match e {
-        eom_mech::DeriveError::InertiaNotConstant { .. } => ErrorCode::InertiaNotConstant,
-        _ => ErrorCode::Derivation,
-    }
+    e.code()
 }
 
 fn is_known_code(code: &str) -> bool {

@@ -121,6 +121,16 @@ fn body_spans(checked: &eom_lang::Model) -> (eom_lang::Span, eom_lang::Span) {
 fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
     let (body_span, inertia_span) = body_spans(checked);
     let (code, span, help) = match e {
+        DeriveError::JointNotAllowed { index, .. } => (
+            e.code(),
+            checked.joints.get(*index).map_or(body_span, |j| j.span),
+            Some("make the joint what the frames allow, or the frames what the joint says"),
+        ),
+        DeriveError::CenterNotFixed { body_index, .. } => (
+            e.code(),
+            checked.bodies.get(*body_index).map_or(body_span, |b| b.span),
+            Some("measure the mass center from a point of its body along the body's own unit vectors"),
+        ),
         DeriveError::InertiaNotConstant { .. } => (
             ErrorCode::InertiaNotConstant,
             inertia_span,

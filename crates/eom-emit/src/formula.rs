@@ -313,11 +313,8 @@ impl<'d, D: Answers> Notation<'d, D> {
         let mut terms: Vec<(UnitVector, Expr)> = v.terms().to_vec();
         let tree = self.tree();
         let single = || {
-            tree.frames().find(|&f| {
-                terms
-                    .iter()
-                    .all(|(e, _)| tree.position_in(*e, f).is_some())
-            })
+            tree.frames()
+                .find(|&f| terms.iter().all(|(e, _)| tree.position_in(*e, f).is_some()))
         };
         let frame = match self.basis() {
             Some(frame) => Some(frame),

@@ -74,6 +74,8 @@ error_codes! {
     BodyListedTwice => "eom::body_listed_twice": "A body named twice in one set of bodies (`T(1, 1)`, `equations of 1, 1 ...`).",
     SpeedCount => "eom::speed_count": "A `speeds` statement that does not define one speed per coordinate.",
     SpeedInSpeeds => "eom::speed_in_speeds": "A speed used in the definition of the speeds.",
+    JointNotAllowed => "eom::joint_not_allowed": "A joint the kinematics do not allow (a revolute joint whose frames turn about another axis, a ball joint whose point moves apart).",
+    CenterNotFixed => "eom::center_not_fixed": "A mass center that moves in its body.",
     SpeedNotLinear => "eom::speed_not_linear": "A speed whose definition is not linear in the coordinates' rates.",
     SpeedsSingular => "eom::speeds_singular": "Speeds from which the coordinates' rates cannot be solved (det W = 0 for every configuration).",
     NotDerivedYet => "eom::not_derived_yet": "A model that checks, with a version-2 feature the derivation does not handle yet.",

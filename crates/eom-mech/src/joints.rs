@@ -39,17 +39,28 @@ pub fn body_on(model: &Model, frame: FrameId) -> Option<&Body> {
     model.bodies.iter().find(|b| b.frame == frame)
 }
 
-/// Checks every joint against the kinematics, then every mass center.
+/// Checks every mass center, then every joint against the kinematics (a
+/// joint's material velocities are read from its bodies' mass centers, so
+/// those must be fixed in them first).
 pub fn check(model: &Model) -> Result<(), DeriveError> {
-    for joint in &model.joints {
-        check_joint(model, joint)?;
-    }
     for joint in &model.joints {
         for frame in [joint.from, joint.on] {
             if let Some(body) = body_on(model, frame) {
                 check_center_fixed(model, body, &joint.at)?;
             }
         }
+    }
+    for (index, joint) in model.joints.iter().enumerate() {
+        check_joint(model, joint).map_err(|e| match e {
+            DeriveError::JointNotAllowed {
+                joint, difference, ..
+            } => DeriveError::JointNotAllowed {
+                index,
+                joint,
+                difference,
+            },
+            other => other,
+        })?;
     }
     Ok(())
 }
@@ -71,6 +82,7 @@ fn check_joint(model: &Model, joint: &Joint) -> Result<(), DeriveError> {
         p = joint.at
     );
     let fail = |what: String, vector: &Vector, allows: &str| DeriveError::JointNotAllowed {
+        index: 0,
         joint: joint_label(tree, joint),
         difference: format!(
             "{what} has a component on {}, {allows}",
@@ -177,6 +189,11 @@ fn check_center_fixed(model: &Model, body: &Body, point: &str) -> Result<(), Der
         return Ok(());
     }
     Err(DeriveError::CenterNotFixed {
+        body_index: model
+            .bodies
+            .iter()
+            .position(|b| b.frame == body.frame)
+            .unwrap_or(0),
         center: body.center.clone(),
         body: tree.frame_name(body.frame).to_string(),
         point: point.to_string(),

@@ -105,6 +105,8 @@ pub enum DeriveError {
     /// A joint the kinematics do not allow.
     #[error("{joint}: {difference}")]
     JointNotAllowed {
+        /// The joint's index in the model.
+        index: usize,
         /// The joint, as written.
         joint: String,
         /// What differs: "ω(2) − ω(1) has a component on x1, a revolute
@@ -114,6 +116,8 @@ pub enum DeriveError {
     /// A mass center that moves in its body.
     #[error("the mass center {center} is not fixed in body {body}: its position from {point} changes on the body's basis at the rate {motion}")]
     CenterNotFixed {
+        /// The body's index in the model.
+        body_index: usize,
         /// The mass center.
         center: String,
         /// The body's frame.
@@ -140,6 +144,21 @@ pub enum DeriveError {
     /// A load with unknowns that works in some motion the speeds allow.
     #[error("the load `{0}` involves the unknowns and works in a motion the speeds allow; Kane's method leaves out only the reactions of ideal joints")]
     UnknownsInLoad(String),
+}
+
+impl DeriveError {
+    /// The code the error is reported under: its own for what the model
+    /// says wrongly (an inertia, a joint, a mass center),
+    /// `eom::derivation` for the rest.
+    pub fn code(&self) -> eom_lang::ErrorCode {
+        use eom_lang::ErrorCode;
+        match self {
+            DeriveError::InertiaNotConstant { .. } => ErrorCode::InertiaNotConstant,
+            DeriveError::JointNotAllowed { .. } => ErrorCode::JointNotAllowed,
+            DeriveError::CenterNotFixed { .. } => ErrorCode::CenterNotFixed,
+            _ => ErrorCode::Derivation,
+        }
+    }
 }
 
 impl From<kane::KaneError> for DeriveError {

@@ -74,6 +74,7 @@ error_codes! {
     BodyListedTwice => "eom::body_listed_twice": "A body named twice in one set of bodies (`T(1, 1)`, `equations of 1, 1 ...`).",
     SpeedCount => "eom::speed_count": "A `speeds` statement that does not define one speed per coordinate.",
     SpeedInSpeeds => "eom::speed_in_speeds": "A speed used in the definition of the speeds.",
+    ValueNotConstant => "eom::value_not_constant": "A value in `values` or `initial` that is not a constant expression (it names a parameter or a coordinate, divides by zero, ...).",
     JointNotAllowed => "eom::joint_not_allowed": "A joint the kinematics do not allow (a revolute joint whose frames turn about another axis, a ball joint whose point moves apart).",
     CenterNotFixed => "eom::center_not_fixed": "A mass center that moves in its body.",
     SpeedNotLinear => "eom::speed_not_linear": "A speed whose definition is not linear in the coordinates' rates.",

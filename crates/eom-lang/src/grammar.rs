@@ -145,7 +145,6 @@ fn describe(rule: Rule) -> String {
         }
         Rule::unit_one => "`1`",
         Rule::unit_exponent | Rule::integer | Rule::natural => "an integer exponent",
-        Rule::signed_number => "a number",
         Rule::assignment => "`NAME = NUMBER`",
         Rule::basis => "a basis `(e1, e2, e3)`",
         Rule::position => "a point name",

@@ -98,6 +98,7 @@
 mod body;
 mod calls;
 mod check;
+mod constant;
 pub mod diagnostic;
 mod expressions;
 mod grammar;

@@ -11,6 +11,7 @@ use num_rational::BigRational;
 use num_traits::{One, Zero};
 use pest::iterators::{Pair, Pairs};
 
+use crate::constant::{constant_value, NotConstant};
 use crate::diagnostic::{Diagnostic, ErrorCode};
 use crate::grammar::Rule;
 use crate::limits::{MAX_NESTING, MAX_NUMBER_DIGITS};
@@ -363,22 +364,22 @@ impl Builder {
         for assignment in parts {
             let mut inner = significant(assignment.into_inner());
             let target = variable(&inner.next()?);
-            let number = inner.next()?;
-            let value_span: Span = number.as_span().into();
-            let mut negative = false;
-            let mut value = None;
-            for part in significant(number.into_inner()) {
-                match part.as_rule() {
-                    Rule::minus => negative = true,
-                    Rule::number => value = Some(self.number(&part)?),
-                    _ => {}
+            let expression = self.expr(inner.next()?)?;
+            let value = match constant_value(&expression) {
+                Ok(value) => value,
+                Err(NotConstant { span, why }) => {
+                    self.errors.push(
+                        Diagnostic::new(ErrorCode::ValueNotConstant, span, why)
+                            .with_label("not a constant")
+                            .with_help("write a number or a constant expression: `1/3`, `pi/10`, `sqrt(2)/2`"),
+                    );
+                    return None;
                 }
-            }
-            let value = value?;
+            };
             assignments.push(Assignment {
                 target,
-                value: if negative { -value } else { value },
-                value_span,
+                value,
+                value_span: expression.span,
             });
         }
         Some(assignments)

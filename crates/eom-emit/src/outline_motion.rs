@@ -247,7 +247,9 @@ fn approximate_moment_name(n: &Notation<'_>, index: usize) -> Math {
         .get(index)
         .map(|a| &a.quantity)
     {
-        Some(Quantity::AngularMomentum(p)) => Math::name(Named::AngularMomentum(p.clone())).rate(),
+        Some(Quantity::AngularMomentum(p, _)) => {
+            Math::name(Named::AngularMomentum(p.clone())).rate()
+        }
         _ => Math::name(Named::DynamicMoment(point)),
     }
 }

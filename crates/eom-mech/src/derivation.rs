@@ -88,13 +88,13 @@ impl Derivation {
                     .ok()?
                     .1,
             ),
-            Quantity::AngularMomentum(p) if *p == self.point => {
+            Quantity::AngularMomentum(p, _) if *p == self.point => {
                 Value::Vector(self.kinetics.kinetic_screw.moment.clone())
             }
-            Quantity::DynamicMoment(p) if *p == self.point => {
+            Quantity::DynamicMoment(p, _) if *p == self.point => {
                 Value::Vector(self.kinetics.dynamic_screw.moment.clone())
             }
-            Quantity::AngularMomentum(p) => {
+            Quantity::AngularMomentum(p, _) => {
                 let r = kinematics::relative_position(&self.model, p, &self.point).ok()?;
                 let s = Screw {
                     point: self.point.clone(),
@@ -103,7 +103,7 @@ impl Derivation {
                 };
                 Value::Vector(s.transported(tree, p, &r).moment)
             }
-            Quantity::DynamicMoment(p) => {
+            Quantity::DynamicMoment(p, _) => {
                 let r = kinematics::relative_position(&self.model, p, &self.point).ok()?;
                 Value::Vector(self.kinetics.dynamic_screw.transported(tree, p, &r).moment)
             }

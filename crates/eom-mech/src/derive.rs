@@ -195,12 +195,12 @@ fn approximations_of(
             .and_then(|v| v.into_vector())
             .ok_or_else(|| DeriveError::Approximation(a.label.clone()))?;
         let dynamic_moment = match &a.quantity {
-            Quantity::AngularMomentum(p)
+            Quantity::AngularMomentum(p, _)
                 if *p == kinetics.kinetic_screw.point && kinetics.moment_is_derivative =>
             {
                 tree.derivative(&value)
             }
-            Quantity::DynamicMoment(p) if *p == kinetics.dynamic_screw.point => value.clone(),
+            Quantity::DynamicMoment(p, _) if *p == kinetics.dynamic_screw.point => value.clone(),
             _ => return Err(DeriveError::Approximation(a.label.clone())),
         };
         let basis = approximation::home_frame(tree, &value);

@@ -104,6 +104,13 @@ fn solve_joint(
     if side.contains(&tree.referential()) || side.contains(&joint.from) {
         return Err(DeriveError::NoIsolation(label));
     }
+    // A body joined to nothing, or a particle (which no joint names), may
+    // press on the far side without any declared joint: the isolation
+    // would miss its load, so the reaction is refused rather than wrong.
+    let joined = |f: FrameId| model.joints.iter().any(|j| j.from == f || j.on == f);
+    if !model.particles.is_empty() || model.bodies.iter().any(|b| !joined(b.frame)) {
+        return Err(DeriveError::UndeclaredContact(label));
+    }
     let isolated: Vec<&SystemBody> = bodies
         .iter()
         .filter(|b| b.frame.is_some_and(|f| side.contains(&f)))

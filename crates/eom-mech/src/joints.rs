@@ -44,7 +44,13 @@ pub fn body_on(model: &Model, frame: FrameId) -> Option<&Body> {
 /// those must be fixed in them first).
 pub fn check(model: &Model) -> Result<(), DeriveError> {
     for joint in &model.joints {
-        for frame in [joint.from, joint.on] {
+        // A slider's point is a point of the body it moves, not of the one
+        // it slides on.
+        let frames = match joint.kind {
+            JointKind::Prismatic(_) => vec![joint.on],
+            _ => vec![joint.from, joint.on],
+        };
+        for frame in frames {
             if let Some(body) = body_on(model, frame) {
                 check_center_fixed(model, body, &joint.at)?;
             }

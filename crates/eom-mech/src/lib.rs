@@ -141,6 +141,10 @@ pub enum DeriveError {
     /// A joint whose far side cannot be isolated alone.
     #[error("{0}: its bodies cannot be isolated with this joint alone (they are also joined to the other side), so its reaction is not determined")]
     NoIsolation(String),
+    /// A reaction asked for in a model with a particle, or a body joined to
+    /// no other, whose loads on the isolated bodies no joint declares.
+    #[error("{0}: its reaction is not determined here: a particle, or a body joined to no other body, may act on the isolated bodies through no declared joint; give every body its joints, or leave the reaction out")]
+    UndeclaredContact(String),
     /// A load with unknowns that works in some motion the speeds allow.
     #[error("the load `{0}` involves the unknowns and works in a motion the speeds allow; Kane's method leaves out only the reactions of ideal joints")]
     UnknownsInLoad(String),

@@ -515,8 +515,12 @@ impl Lowering<'_> {
             D::Position(p, q) => {
                 return Ok(ModelExpr::Vector(self.relative_position(*p, *q, span)?))
             }
-            D::AngularMomentum(p, _) => Quantity::AngularMomentum(self.point_name(*p)),
-            D::DynamicMoment(p, _) => Quantity::DynamicMoment(self.point_name(*p)),
+            D::AngularMomentum(p, set) => {
+                Quantity::AngularMomentum(self.point_name(*p), self.body_set(set))
+            }
+            D::DynamicMoment(p, set) => {
+                Quantity::DynamicMoment(self.point_name(*p), self.body_set(set))
+            }
             D::LinearMomentum(set) => Quantity::Momentum(self.body_set(set)),
             D::KineticEnergy(set) => Quantity::KineticEnergy(self.body_set(set)),
             D::PotentialEnergy(set) => Quantity::PotentialEnergy(self.body_set(set)),

@@ -158,10 +158,10 @@ pub enum Quantity {
     Velocity(String),
     /// `a(P)`.
     Acceleration(String),
-    /// `H(P)`.
-    AngularMomentum(String),
-    /// `D(P)`.
-    DynamicMoment(String),
+    /// `H(P)` or `H(P; B, …)`.
+    AngularMomentum(String, BodySet),
+    /// `D(P)` or `D(P; B, …)`.
+    DynamicMoment(String, BodySet),
     /// `p(B, …)`.
     Momentum(BodySet),
     /// `T(B, …)`.

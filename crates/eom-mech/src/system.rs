@@ -504,8 +504,8 @@ impl Answers for SystemDerivation {
             Quantity::PotentialEnergy(set) => Value::Scalar(
                 potential_energy(model, &self.body_set(set).cloned().collect::<Vec<_>>()).ok()?,
             ),
-            Quantity::AngularMomentum(p) => Value::Vector(self.moment_about(p, false)?),
-            Quantity::DynamicMoment(p) => Value::Vector(self.moment_about(p, true)?),
+            Quantity::AngularMomentum(p, set) => Value::Vector(self.moment_about(p, set, false)?),
+            Quantity::DynamicMoment(p, set) => Value::Vector(self.moment_about(p, set, true)?),
         })
     }
 
@@ -522,12 +522,12 @@ impl Answers for SystemDerivation {
 }
 
 impl SystemDerivation {
-    /// H(P) or D(P) of all the bodies: each screw at its mass center moved
-    /// to P.
-    fn moment_about(&self, point: &str, dynamic: bool) -> Option<Vector> {
+    /// H(P) or D(P) of a set of bodies: each screw at its mass center
+    /// moved to P.
+    fn moment_about(&self, point: &str, set: &BodySet, dynamic: bool) -> Option<Vector> {
         let tree = &self.model.tree;
         let mut total = Vector::zero();
-        for b in &self.bodies {
+        for b in self.body_set(set) {
             let screw = if dynamic {
                 &b.dynamic_screw
             } else {

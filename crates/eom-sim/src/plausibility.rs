@@ -50,7 +50,9 @@ fn central_moments(model: &Model) -> Option<[f64; 3]> {
             .find(|(n, _)| n.as_str() == &**name)
             .map(|(_, v)| rational_to_f64(v))
     };
-    let central = eom_mech::dynamics::inertia_at(model, &model.body().center).ok()?;
+    // A model of particles only has no inertia to check.
+    let body = model.bodies.first()?;
+    let central = eom_mech::dynamics::inertia_of(model, body, &body.center).ok()?;
     let mut matrix = Matrix3::zeros();
     for (i, row) in central.matrix.iter().enumerate() {
         for (j, entry) in row.iter().enumerate() {

@@ -92,7 +92,7 @@ pub fn heavy_top() -> Model {
         torques: vec![],
         equations: None,
         approximations: vec![Approximation {
-            quantity: Quantity::AngularMomentum("O".into()),
+            quantity: Quantity::AngularMomentum("O".into(), BodySet::All),
             value: ModelExpr::Vector(Vector::term(e("z1"), p("C") * Expr::coord("phi", 1))),
             label: "approximate H(O) = C*phi'*z1".into(),
         }],

@@ -145,6 +145,9 @@ pub enum DeriveError {
     /// no other, whose loads on the isolated bodies no joint declares.
     #[error("{0}: its reaction is not determined here: a particle, or a body joined to no other body, may act on the isolated bodies through no declared joint; give every body its joints, or leave the reaction out")]
     UndeclaredContact(String),
+    /// A system's unknown that no joint's reaction or moment uses.
+    #[error("the unknown `{0}` is declared, but no joint's reaction or moment uses it; use it in a joint's `reaction` or `moment`, or leave it out")]
+    UnusedUnknown(String),
     /// A load with unknowns that works in some motion the speeds allow.
     #[error("the load `{0}` involves the unknowns and works in a motion the speeds allow; Kane's method leaves out only the reactions of ideal joints")]
     UnknownsInLoad(String),

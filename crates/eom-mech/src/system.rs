@@ -141,6 +141,14 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         &solved,
     );
     let reactions = isolation::solve_joints(model, &bodies, &solved)?;
+    if let Some(unused) = model.unknowns.iter().find(|u| {
+        let s = Symbol::unknown(&u.name);
+        !reactions
+            .iter()
+            .any(|r| r.values.iter().any(|(v, _)| *v == s))
+    }) {
+        return Err(DeriveError::UnusedUnknown(unused.name.clone()));
+    }
     let unknown = |s: &Symbol| {
         reactions.iter().find_map(|r| {
             let i = r.values.iter().position(|(u, _)| u == s)?;

@@ -88,6 +88,22 @@ initial q1 = 0.5, s = 0.3
 check X*x0 + Y*y0 = m1*a(G1) + m2*a(S) + (m1 + m2)*g*y0
 "##;
 
+const UNUSED_UNKNOWN: &str = r##"referential 0 (x0, y0, z0)
+coordinates q
+parameters m [kg], l [m], g [m/s^2]
+unknowns X [N], Y [N]
+frame 1 (x1, y1, z0) = rotate 0 by q about z0
+point O fixed in 0
+body 1 {
+  mass m
+  center G = O + l*x1
+  inertia at G in 1 = diag(0, 0, 0)
+}
+joint revolute at O between 0 and 1 about z0 reaction X*x0
+gravity g along -y0
+method kane
+"##;
+
 #[test]
 fn the_angular_momentum_of_a_set_counts_its_bodies_only() {
     all_checks_hold(ROD_AND_PARTICLE);
@@ -115,5 +131,13 @@ fn a_reaction_a_loose_particle_presses_on_is_refused_not_wrong() {
     assert!(matches!(
         derived(ROD_WITH_A_LOOSE_PARTICLE),
         Err(DeriveError::UndeclaredContact(_))
+    ));
+}
+
+#[test]
+fn an_unknown_no_joint_uses_is_an_error() {
+    assert!(matches!(
+        derived(UNUSED_UNKNOWN),
+        Err(DeriveError::UnusedUnknown(name)) if name == "Y"
     ));
 }

@@ -40,6 +40,18 @@ pub struct JointReactions {
     pub in_accelerations: Vec<Expr>,
 }
 
+/// The value of unknown `s` before the accelerations are replaced (in q,
+/// q̇, q̈), when a joint's isolation solved it.
+pub fn unknown_in_accelerations<'r>(
+    reactions: &'r [JointReactions],
+    s: &Symbol,
+) -> Option<&'r Expr> {
+    reactions.iter().find_map(|r| {
+        let i = r.values.iter().position(|(u, _)| u == s)?;
+        Some(&r.in_accelerations[i])
+    })
+}
+
 /// The unknowns of every joint that carries some.
 pub fn solve_joints(
     model: &Model,

@@ -124,7 +124,8 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
             Ok(Force {
                 name: f.name.clone(),
                 at: l.point_name(f.point),
-                vector: l.load(&f.vector)?.unwrap_or_else(Vector::zero),
+                // Evaluated with the points: resolve_kinematic_quantities.
+                vector: Vector::zero(),
             })
         })
         .collect::<Lowered<Vec<_>>>()?;
@@ -135,7 +136,7 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
             Ok(Torque {
                 name: t.name.clone(),
                 on: l.frame(t.frame),
-                vector: l.load(&t.vector)?.unwrap_or_else(Vector::zero),
+                vector: Vector::zero(),
             })
         })
         .collect::<Lowered<Vec<_>>>()?;
@@ -219,8 +220,9 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
     })
 }
 
-/// The loads and speeds that use `omega(F)` and `v(P)`, evaluated on the
-/// lowered model (whose points they need), and the speeds inverted: a
+/// The loads (which may use `omega(F)` and `v(P)`) and the speeds,
+/// evaluated on the lowered model, whose points they need; the speeds
+/// inverted: a
 /// definition that is not linear in the rates, or speeds that do not
 /// determine them, are errors at the statement.
 fn resolve_kinematic_quantities(m: &lang::Model, model: &mut Model) -> Lowered<()> {
@@ -244,20 +246,16 @@ fn resolve_kinematic_quantities(m: &lang::Model, model: &mut Model) -> Lowered<(
             Diagnostic::new(ErrorCode::TypeMismatch, e.span, "a vector is expected here")
         })
     };
-    let mut forces = Vec::new();
-    for (f, lowered) in m.forces.iter().zip(&model.forces) {
-        forces.push(match lowering.load(&f.vector)? {
-            Some(_) => lowered.vector.clone(),
-            None => vector(&f.vector)?,
-        });
-    }
-    let mut torques = Vec::new();
-    for (t, lowered) in m.torques.iter().zip(&model.torques) {
-        torques.push(match lowering.load(&t.vector)? {
-            Some(_) => lowered.vector.clone(),
-            None => vector(&t.vector)?,
-        });
-    }
+    let forces = m
+        .forces
+        .iter()
+        .map(|f| vector(&f.vector))
+        .collect::<Lowered<Vec<_>>>()?;
+    let torques = m
+        .torques
+        .iter()
+        .map(|t| vector(&t.vector))
+        .collect::<Lowered<Vec<_>>>()?;
     let mut definitions = Vec::new();
     for speed in &m.speeds {
         let definition = kinematic(&speed.definition)?.into_scalar().ok_or_else(|| {
@@ -638,16 +636,6 @@ impl Lowering<'_> {
 
     /// A force or a torque: a vector, or, when it uses a derived quantity
     /// other than `r`, not derived yet.
-    /// A load's vector, or `None` when it uses derived quantities, which
-    /// [`resolve_kinematic_quantities`] evaluates once the points are known.
-    fn load(&self, e: &lang::Expr) -> Lowered<Option<Vector>> {
-        match self.model_expr(e)? {
-            ModelExpr::Vector(v) => Ok(Some(v)),
-            ModelExpr::Scalar(s) if s.is_zero() => Ok(Some(Vector::zero())),
-            _ => Ok(None),
-        }
-    }
-
     fn vector(&self, e: &lang::Expr) -> Lowered<Vector> {
         match self.model_expr(e)? {
             ModelExpr::Vector(v) => Ok(v),

@@ -49,18 +49,10 @@ impl SolvedForm {
     /// equation) this multiplies through by det M and stays polynomial:
     /// Σ gᵢ·Nᵢ + h·det M = 0.
     pub fn vanishes_on_motion(&self, e: &Expr) -> bool {
-        let e = &self.in_speeds(e);
-        match e.linear_split(&self.accelerations_of) {
-            Some((g, h)) if self.accelerations.is_some() => {
-                let total = g
-                    .iter()
-                    .zip(&self.numerators)
-                    .fold(h.mul(&self.determinant), |acc, (gi, ni)| {
-                        acc.add(&gi.mul(ni))
-                    });
-                total.is_zero()
-            }
-            _ => self.on_motion(e).is_some_and(|x| x.is_zero()),
+        let e = self.in_speeds(e);
+        match self.times_determinant_on_motion(&e) {
+            Some(total) => total.is_zero(),
+            None => self.on_motion(&e).is_some_and(|x| x.is_zero()),
         }
     }
 
@@ -70,17 +62,8 @@ impl SolvedForm {
     pub fn on_motion(&self, e: &Expr) -> Option<Expr> {
         let acc = self.accelerations.as_ref()?;
         let e = self.in_speeds(e);
-        if let Some((g, h)) = e.linear_split(&self.accelerations_of) {
-            if g.iter().all(Expr::is_zero) {
-                return Some(h);
-            }
-            let numerator = g
-                .iter()
-                .zip(&self.numerators)
-                .fold(h.mul(&self.determinant), |sum, (gi, ni)| {
-                    sum.add(&gi.mul(ni))
-                });
-            return numerator.div(&self.determinant);
+        if let Some(total) = self.times_determinant_on_motion(&e) {
+            return total.div(&self.determinant);
         }
         e.substitute(&|s| {
             self.accelerations_of
@@ -93,6 +76,20 @@ impl SolvedForm {
 }
 
 impl SolvedForm {
+    /// det M · e on the motion, Σ gᵢ·Nᵢ + h·det M, for `e` = Σ gᵢ q̈ᵢ + h
+    /// (q̈ in no denominator) when the accelerations are solved.
+    fn times_determinant_on_motion(&self, e: &Expr) -> Option<Expr> {
+        self.accelerations.as_ref()?;
+        let (g, h) = e.linear_split(&self.accelerations_of)?;
+        Some(
+            g.iter()
+                .zip(&self.numerators)
+                .fold(h.mul(&self.determinant), |sum, (gi, ni)| {
+                    sum.add(&gi.mul(ni))
+                }),
+        )
+    }
+
     fn in_speeds(&self, e: &Expr) -> Expr {
         match &self.speeds {
             Some(speeds) => speeds.in_speeds(e),

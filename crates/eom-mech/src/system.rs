@@ -142,19 +142,11 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
     );
     let reactions = isolation::solve_joints(model, &bodies, &solved)?;
     if let Some(unused) = model.unknowns.iter().find(|u| {
-        let s = Symbol::unknown(&u.name);
-        !reactions
-            .iter()
-            .any(|r| r.values.iter().any(|(v, _)| *v == s))
+        isolation::unknown_in_accelerations(&reactions, &Symbol::unknown(&u.name)).is_none()
     }) {
         return Err(DeriveError::UnusedUnknown(unused.name.clone()));
     }
-    let unknown = |s: &Symbol| {
-        reactions.iter().find_map(|r| {
-            let i = r.values.iter().position(|(u, _)| u == s)?;
-            Some(r.in_accelerations[i].clone())
-        })
-    };
+    let unknown = |s: &Symbol| isolation::unknown_in_accelerations(&reactions, s).cloned();
     let isolations = model
         .isolations
         .iter()
@@ -518,10 +510,7 @@ impl Answers for SystemDerivation {
     }
 
     fn unknown(&self, s: &Symbol) -> Option<&Expr> {
-        self.reactions.iter().find_map(|r| {
-            let i = r.values.iter().position(|(u, _)| u == s)?;
-            Some(&r.in_accelerations[i])
-        })
+        isolation::unknown_in_accelerations(&self.reactions, s)
     }
 
     fn solved(&self) -> &SolvedForm {

@@ -44,6 +44,7 @@ pub mod latex;
 pub mod names;
 mod options;
 mod outline;
+mod outline_constraints;
 pub mod outline_json;
 mod outline_motion;
 mod outline_system;

@@ -11,9 +11,10 @@ use eom_mech::system::{IntegralOrigin, SystemBody, SystemDerivation};
 use crate::document::{prose, Block, Inline, Outline, Part, SectionOutline};
 use crate::formula::{Math, Named, Notation};
 use crate::options::{DocumentOptions, Section};
+use crate::outline_constraints;
 use crate::outline_motion;
 
-type SystemNotation<'d> = Notation<'d, SystemDerivation>;
+pub(crate) type SystemNotation<'d> = Notation<'d, SystemDerivation>;
 
 /// The outline of a system's derivation, or of one of its sections.
 pub(crate) fn system_outline(d: &SystemDerivation, options: &DocumentOptions) -> Outline {
@@ -41,6 +42,7 @@ fn parts_of(n: &SystemNotation<'_>, section: Section) -> Vec<Part> {
     match section {
         Section::Kinematics => speeds(n)
             .into_iter()
+            .chain(outline_constraints::constraints(n))
             .chain(d.bodies.iter().map(|b| body_kinematics(n, b)))
             .collect(),
         Section::Kinetics => d.bodies.iter().map(|b| body_kinetics(n, b)).collect(),
@@ -71,11 +73,11 @@ fn omega_name(n: &SystemNotation<'_>, b: &SystemBody) -> Option<Named> {
 /// The chosen speeds, and the rates they give (the kinematic differential
 /// equations), when the model chooses them.
 fn speeds(n: &SystemNotation<'_>) -> Option<Part> {
-    let speeds = n.derivation.model.speeds.as_ref()?;
+    let speeds = n.derivation.model.speeds.as_ref().filter(|s| s.chosen)?;
     let mut blocks = vec![Block::text(
         "The generalized speeds, linear in the coordinates' rates:",
     )];
-    for (u, d) in speeds.symbols(0).into_iter().zip(&speeds.definitions) {
+    for (u, d) in speeds.all_symbols(0).into_iter().zip(&speeds.definitions) {
         blocks.push(Block::formula(
             Math::symbol(u).equals(n.scalar(&d.definition)),
         ));
@@ -229,9 +231,12 @@ fn kane(n: &SystemNotation<'_>) -> Vec<Part> {
         Math::Tuple(k.speeds.iter().map(speed_name).collect()),
         ": for each speed, the generalized active force F_r = Σ F·∂v/∂u_r + Σ M·∂ω/∂u_r and the generalized inertia force F_r* = −Σ (m a_G·∂v_G/∂u_r + D_G·∂ω/∂u_r); the equation is F_r + F_r* = 0, written −F_r* = F_r.",
     ]];
-    intro.push(Block::text(if d.lagrange_agrees && d.model.speeds.is_some() {
+    let chosen = d.model.speeds.as_ref().is_some_and(|s| s.chosen);
+    intro.push(Block::text(if d.lagrange_agrees.is_none() {
+        "The speeds are the independent ones the constraints leave, so the partial velocities are the constrained ones and the reactions of the constraints do no work; Lagrange's equations without multipliers do not apply, and the cross-check is numeric (tests)."
+    } else if d.lagrange_agrees == Some(true) && chosen {
         "Lagrange's inertia terms d/dt(∂T/∂q̇ⱼ) − ∂T/∂qⱼ equal −Σ_r (∂u_r/∂q̇ⱼ) F_r*, and gravity's generalized forces equal −∂V/∂qⱼ, term by term: both methods give these equations."
-    } else if d.lagrange_agrees {
+    } else if d.lagrange_agrees == Some(true) {
         "Lagrange's inertia terms d/dt(∂T/∂q̇) − ∂T/∂q equal −F_r*, and gravity's generalized forces equal −∂V/∂q, term by term: both methods give these equations."
     } else {
         "Lagrange's equations do NOT agree with Kane's term by term."

@@ -390,6 +390,9 @@ impl<'t> Checker<'t, '_> {
         let mut isolations = Vec::new();
         let mut methods = Vec::new();
         let mut approximations = Vec::new();
+        let mut constraints = Vec::new();
+        let mut rollings = Vec::new();
+        let mut dependents = Vec::new();
         let mut checks = Vec::new();
         let mut values = Vec::new();
         let mut initial = Vec::new();
@@ -416,6 +419,15 @@ impl<'t> Checker<'t, '_> {
                 StatementKind::Approximate { .. } => {
                     approximations.extend(resolver.approximation(statement))
                 }
+                StatementKind::Constraint { .. } => constraints.extend(
+                    resolver.constraint(statement, self.tree.source.slice(statement.span)),
+                ),
+                StatementKind::Rolling { .. } => rollings.extend(
+                    resolver.rolling(statement, self.tree.source.slice(statement.span)),
+                ),
+                StatementKind::Dependent(_) => {
+                    dependents.push((statement, resolver.dependent(statement)))
+                }
                 StatementKind::Check { .. }
                 | StatementKind::CheckEquation { .. }
                 | StatementKind::CheckIntegral { .. } => {
@@ -441,6 +453,7 @@ impl<'t> Checker<'t, '_> {
             Some("a model has at most one `equations moment at ...` statement (`equations of ...` may be repeated)"),
         );
         self.once(&methods, "method", None);
+        self.once(&dependents, "dependent", Some("list every dependent coordinate and speed in one `dependent` statement"));
         if !self.errors.is_empty() {
             return None;
         }
@@ -471,6 +484,9 @@ impl<'t> Checker<'t, '_> {
             isolations,
             method: methods.first().map(|(_, m)| *m),
             approximations,
+            constraints,
+            rollings,
+            dependent: dependents.into_iter().next().map(|(_, d)| d).unwrap_or_default(),
             checks,
             values,
             initial,

@@ -113,6 +113,9 @@ fn is_statement_keyword(rule: Rule) -> bool {
             | Rule::kw_torque
             | Rule::kw_speeds
             | Rule::kw_method
+            | Rule::kw_constraint
+            | Rule::kw_rolling
+            | Rule::kw_dependent
             | Rule::kw_equations
             | Rule::kw_approximate
             | Rule::kw_check

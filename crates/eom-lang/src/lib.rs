@@ -99,6 +99,7 @@ mod body;
 mod calls;
 mod check;
 mod constant;
+mod constraints;
 pub mod diagnostic;
 mod expressions;
 mod grammar;

@@ -80,6 +80,13 @@ pub struct Model {
     pub isolations: Vec<Isolation>,
     /// `method ...`, with where its name is written.
     pub method: Option<(Method, Span)>,
+    /// `constraint` statements, in file order.
+    pub constraints: Vec<Constraint>,
+    /// `rolling` statements, in file order.
+    pub rollings: Vec<Rolling>,
+    /// `dependent`: what the constraints eliminate, as named; empty when the
+    /// engine chooses.
+    pub dependent: Vec<Dependent>,
     /// `approximate` statements, in file order.
     pub approximations: Vec<Approximation>,
     /// `check` statements, in file order.
@@ -445,6 +452,58 @@ pub struct Approximation {
     /// Its replacement (same kind and dimension).
     pub value: Expr,
     /// The statement.
+    pub span: Span,
+}
+
+/// `constraint LEFT = RIGHT`: both sides scalars, or both vectors, of one
+/// dimension; they may use `omega`, `v` and `r`.
+#[derive(Clone, Debug)]
+pub struct Constraint {
+    /// The left side.
+    pub left: Expr,
+    /// The right side.
+    pub right: Expr,
+    /// The statement.
+    pub span: Span,
+    /// The statement's text, for reports.
+    pub text: String,
+}
+
+/// `rolling B on F at P [reaction VECTOR]`.
+#[derive(Clone, Debug)]
+pub struct Rolling {
+    /// The rolling body.
+    pub body: BodyId,
+    /// The body it rolls on; `None` for the referential.
+    pub on: Option<BodyId>,
+    /// The contact point.
+    pub point: PointId,
+    /// The force the surface exerts on the body at the contact (a force,
+    /// written with the unknowns).
+    pub reaction: Option<Expr>,
+    /// The statement.
+    pub span: Span,
+    /// The statement's text, for reports.
+    pub text: String,
+}
+
+/// One name of `dependent`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DependentName {
+    /// A coordinate a holonomic constraint eliminates (`q3`).
+    Coordinate(CoordinateId),
+    /// A coordinate's rate, eliminated as a speed (`x'`).
+    Rate(CoordinateId),
+    /// A chosen speed (`u4`).
+    Speed(SpeedId),
+}
+
+/// A name of `dependent`, where it is written.
+#[derive(Clone, Copy, Debug)]
+pub struct Dependent {
+    /// What it names.
+    pub name: DependentName,
+    /// Where.
     pub span: Span,
 }
 

@@ -162,6 +162,26 @@ pub enum StatementKind {
         /// The projection vectors.
         axes: Vec<Expr>,
     },
+    /// `constraint EXPR = EXPR`: a scalar relation, or a vector one (three).
+    Constraint {
+        /// The left side.
+        left: Expr,
+        /// The right side.
+        right: Expr,
+    },
+    /// `rolling B on F at P [reaction VECTOR]`.
+    Rolling {
+        /// The rolling body.
+        body: Ident,
+        /// The body or referential it rolls on.
+        on: Ident,
+        /// The contact point.
+        point: Ident,
+        /// The force `on` exerts on `body` at the contact, with unknowns.
+        reaction: Option<Expr>,
+    },
+    /// `dependent q, x', ...`: what the constraints eliminate.
+    Dependent(Vec<Variable>),
     /// `approximate QUANTITY = EXPR`.
     Approximate {
         /// The quantity replaced.

@@ -112,6 +112,9 @@ fn is_noise(rule: Rule) -> bool {
             | kw_resultant
             | kw_method
             | kw_all
+            | kw_constraint
+            | kw_rolling
+            | kw_dependent
     )
 }
 
@@ -285,6 +288,23 @@ impl Builder {
                     axes,
                 }
             }
+            Rule::constraint_stmt => StatementKind::Constraint {
+                left: self.expr(parts[0].clone())?,
+                right: self.expr(parts[1].clone())?,
+            },
+            Rule::rolling_stmt => {
+                let reaction = match parts.get(3) {
+                    Some(r) => Some(self.expr(significant(r.clone().into_inner()).last()?)?),
+                    None => None,
+                };
+                StatementKind::Rolling {
+                    body: ident(&parts[0]),
+                    on: ident(&parts[1]),
+                    point: ident(&parts[2]),
+                    reaction,
+                }
+            }
+            Rule::dependent_stmt => StatementKind::Dependent(parts.iter().map(variable).collect()),
             Rule::approximate_stmt => StatementKind::Approximate {
                 quantity: self.expr(parts[0].clone())?,
                 value: self.expr(parts[1].clone())?,

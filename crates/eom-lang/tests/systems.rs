@@ -612,15 +612,52 @@ fn speeds_are_counted_and_defined_without_speeds() {
 }
 
 #[test]
-fn future_statements_are_reserved() {
+fn linearize_is_reserved_and_constraint_words_are_keywords() {
+    let broken = format!("{DOUBLE_PENDULUM}linearize q1 = 0\n");
+    let errors = eom_lang::load("m.eom", broken.as_bytes()).unwrap_err();
+    assert_eq!(errors.codes(), [ErrorCode::Syntax]);
+    let help = errors.items()[0].help.as_deref().unwrap_or_default();
+    assert!(help.contains("reserved"), "linearize: {help}");
     for word in ["constraint", "rolling", "dependent", "linearize"] {
-        let broken = format!("{DOUBLE_PENDULUM}{word} q1 = 0\n");
-        let errors = eom_lang::load("m.eom", broken.as_bytes()).unwrap_err();
-        assert_eq!(errors.codes(), [ErrorCode::Syntax]);
-        let help = errors.items()[0].help.as_deref().unwrap_or_default();
-        assert!(help.contains("reserved"), "{word}: {help}");
         let broken = format!("{DOUBLE_PENDULUM}parameters {word}\n");
         assert_eq!(codes(&broken), [ErrorCode::KeywordAsName], "{word}");
+    }
+}
+
+#[test]
+fn constraint_statements_are_checked() {
+    let model = pendulum_with(
+        "constraint dot(v(P), x0) = 0\nconstraint l1*x1 = l1*x0\nrolling 2 on 0 at P reaction X*x0\nrolling 2 on 1 at P\ndependent q2', q1",
+    );
+    assert_eq!(model.constraints.len(), 2);
+    assert_eq!(model.constraints[0].left.kind, ValueKind::Scalar);
+    assert_eq!(model.constraints[1].left.kind, ValueKind::Vector);
+    assert_eq!(model.rollings.len(), 2);
+    assert_eq!(model.rollings[0].on, None);
+    assert!(model.rollings[0].reaction.is_some());
+    assert!(model.rollings[1].on.is_some());
+    let names: Vec<DependentName> = model.dependent.iter().map(|d| d.name).collect();
+    assert_eq!(
+        names,
+        [
+            DependentName::Rate(CoordinateId(1)),
+            DependentName::Coordinate(CoordinateId(0))
+        ]
+    );
+    for (line, code) in [
+        ("constraint dot(v(P), x0) = x0", ErrorCode::TypeMismatch),
+        ("constraint q1 = l1", ErrorCode::UnitMismatch),
+        ("rolling 2 on 2 at P", ErrorCode::JointFrames),
+        ("rolling 3 on 0 at P", ErrorCode::UnknownName),
+        ("rolling 2 on 0 at P reaction X", ErrorCode::TypeMismatch),
+        ("dependent g", ErrorCode::WrongKind),
+        ("dependent q1''", ErrorCode::WrongKind),
+        ("dependent w", ErrorCode::UnknownName),
+        ("dependent q1\ndependent q2", ErrorCode::DuplicateStatement),
+        ("constraint H(O) = 0", ErrorCode::DerivedOutsideCheck),
+    ] {
+        let broken = format!("{DOUBLE_PENDULUM}{line}\n");
+        assert_eq!(codes(&broken), [code], "{line}");
     }
 }
 

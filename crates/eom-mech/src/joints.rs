@@ -48,6 +48,8 @@ pub fn check(model: &Model) -> Result<(), DeriveError> {
         // it slides on.
         let frames = match joint.kind {
             JointKind::Prismatic(_) => vec![joint.on],
+            // A contact point moves in both bodies.
+            JointKind::Rolling => continue,
             _ => vec![joint.from, joint.on],
         };
         for frame in frames {
@@ -73,6 +75,10 @@ pub fn check(model: &Model) -> Result<(), DeriveError> {
 
 fn check_joint(model: &Model, joint: &Joint) -> Result<(), DeriveError> {
     let tree = &model.tree;
+    if matches!(joint.kind, JointKind::Rolling) {
+        // Its kinematics are the model's constraints.
+        return Ok(());
+    }
     let w1 = tree.angular_velocity(joint.from);
     let w2 = tree.angular_velocity(joint.on);
     let relative_rotation = w2.sub(&w1);
@@ -96,6 +102,7 @@ fn check_joint(model: &Model, joint: &Joint) -> Result<(), DeriveError> {
         ),
     };
     match &joint.kind {
+        JointKind::Rolling => {}
         JointKind::Spherical | JointKind::Revolute(_) | JointKind::Fixed => {
             if !relative_velocity.is_zero(tree) {
                 return Err(fail(
@@ -118,7 +125,7 @@ fn check_joint(model: &Model, joint: &Joint) -> Result<(), DeriveError> {
         }
     }
     match &joint.kind {
-        JointKind::Spherical => Ok(()),
+        JointKind::Spherical | JointKind::Rolling => Ok(()),
         JointKind::Revolute(axis) => {
             if tree.cross(&relative_rotation, axis).is_zero(tree) {
                 return Ok(());
@@ -154,6 +161,14 @@ pub fn joint_label(tree: &FrameTree, joint: &Joint) -> String {
         JointKind::Revolute(_) => "revolute",
         JointKind::Prismatic(_) => "prismatic",
         JointKind::Fixed => "fixed",
+        JointKind::Rolling => {
+            return format!(
+                "rolling {} on {} at {}",
+                tree.frame_name(joint.on),
+                tree.frame_name(joint.from),
+                joint.at
+            )
+        }
     };
     format!(
         "joint {kind} at {} between {} and {}",

@@ -13,6 +13,7 @@
 
 pub mod approximation;
 pub mod checks;
+pub mod constraints;
 mod derivation;
 mod derive;
 pub mod dynamics;

@@ -14,6 +14,7 @@ use eom_frames::{FrameId, FrameSpec, FrameTree, RotationSpec, UnitVector, Vector
 use eom_lang::model as lang;
 use eom_lang::{Diagnostic, Diagnostics, ErrorCode, Span};
 
+use crate::constraints::{self, ConstraintError};
 use crate::evaluate::{evaluate, Value};
 use crate::model::*;
 use crate::speeds::{SpeedDefinition, SpeedError, Speeds};
@@ -105,11 +106,14 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
         .map(|p| l.point(p))
         .collect::<Lowered<Vec<_>>>()?;
     let (bodies, particles) = l.bodies()?;
-    let joints = m
+    let mut joints = m
         .joints
         .iter()
         .map(|j| l.joint(j))
         .collect::<Lowered<Vec<_>>>()?;
+    for r in &m.rollings {
+        joints.push(l.rolling_contact(r)?);
+    }
     let gravity = match &m.gravity {
         Some(g) => Some(Gravity {
             magnitude: l.scalar(&g.magnitude)?,
@@ -208,6 +212,9 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
             })
             .collect(),
         speeds: None,
+        constraints: Vec::new(),
+        dependent: m.dependent.iter().map(|d| l.dependent(d.name)).collect(),
+        constrained: None,
         isolations: m
             .isolations
             .iter()
@@ -266,10 +273,7 @@ fn resolve_kinematic_quantities(m: &lang::Model, model: &mut Model) -> Lowered<(
             )
             .with_help("project a vector on an axis: `w1 = dot(omega(1), x1)`")
         })?;
-        definitions.push(SpeedDefinition {
-            name: speed.name.clone(),
-            definition,
-        });
+        definitions.push(SpeedDefinition::chosen(&speed.name, definition));
     }
     for (force, vector) in model.forces.iter_mut().zip(forces) {
         force.vector = vector;
@@ -293,6 +297,53 @@ fn resolve_kinematic_quantities(m: &lang::Model, model: &mut Model) -> Lowered<(
         })?;
         model.speeds = Some(speeds);
     }
+    constrain(m, &lowering, model)
+}
+
+/// The constraints lowered and classified, the dependent speeds eliminated
+/// from the speeds (the rates without `speeds`); errors at the statement.
+fn constrain(m: &lang::Model, lowering: &Lowering<'_>, model: &mut Model) -> Lowered<()> {
+    let relations = lowering.constraint_relations(model)?;
+    if relations.is_empty() {
+        return match m.dependent.first() {
+            Some(d) => Err(Diagnostic::new(
+                ErrorCode::DependentNotEliminable,
+                d.span,
+                "`dependent` names what the constraints eliminate, and the model has no constraint",
+            )
+            .with_help("add the `constraint` or `rolling` statements, or remove `dependent`")),
+            None => Ok(()),
+        };
+    }
+    model.constraints = relations.iter().map(|(r, _)| r.clone()).collect();
+    let speeds = model.speeds.clone().unwrap_or_else(|| Speeds::rates(model));
+    let (constrained, speeds) = constraints::classify(model, &speeds).map_err(|e| {
+        let (code, span, help) = match &e {
+            ConstraintError::NotLinear(_, i) => (
+                ErrorCode::ConstraintNotLinear,
+                relations[*i].1,
+                "a velocity constraint is linear in the rates, with coefficients in the coordinates and time",
+            ),
+            ConstraintError::Redundant(_, i) => (
+                ErrorCode::ConstraintRedundant,
+                relations[*i].1,
+                "remove it: the constraints before it already impose it",
+            ),
+            ConstraintError::Contradictory(_, i) => (
+                ErrorCode::ConstraintContradictory,
+                relations[*i].1,
+                "no motion satisfies the constraints together: check the signs and the points",
+            ),
+            ConstraintError::NotEliminable(..) => (
+                ErrorCode::DependentNotEliminable,
+                m.dependent.first().map_or(relations[0].1, |d| d.span),
+                "name speeds (or coordinates) that the constraints involve, one per constraint, or leave `dependent` out",
+            ),
+        };
+        Diagnostic::new(code, span, e.to_string()).with_help(help)
+    })?;
+    model.speeds = Some(speeds);
+    model.constrained = Some(constrained);
     Ok(())
 }
 
@@ -446,6 +497,125 @@ impl Lowering<'_> {
         })
     }
 
+    /// A `rolling` statement as a joint: the contact, with its reaction
+    /// (zero when not asked for); its kinematics are constraints.
+    fn rolling_contact(&self, r: &lang::Rolling) -> Lowered<Joint> {
+        let frame_of = |b: lang::BodyId| {
+            self.source.bodies[b.0].frame.ok_or_else(|| {
+                Diagnostic::new(
+                    ErrorCode::Derivation,
+                    r.span,
+                    format!(
+                        "particle `{}` cannot roll: it has no extent",
+                        self.source.bodies[b.0].name
+                    ),
+                )
+                .with_help(
+                    "rolling contact is between rigid bodies (or a body and the referential)",
+                )
+            })
+        };
+        let on = frame_of(r.body)?;
+        let from = match r.on {
+            Some(b) => frame_of(b)?,
+            None => lang::Model::REFERENTIAL,
+        };
+        Ok(Joint {
+            kind: JointKind::Rolling,
+            at: self.point_name(r.point),
+            from: self.frame(from),
+            on: self.frame(on),
+            reaction: match &r.reaction {
+                Some(e) => self.vector(e)?,
+                None => Vector::zero(),
+            },
+            moment: Vector::zero(),
+        })
+    }
+
+    /// A `dependent` name as the symbol the constraints' elimination uses.
+    fn dependent(&self, name: lang::DependentName) -> Symbol {
+        match name {
+            lang::DependentName::Coordinate(c) => {
+                Symbol::coord(&self.source.coordinates[c.0].name, 0)
+            }
+            lang::DependentName::Rate(c) => Symbol::coord(&self.source.coordinates[c.0].name, 1),
+            lang::DependentName::Speed(u) => Symbol::coord(&self.source.speeds[u.0].name, 0),
+        }
+    }
+
+    /// Every relation of the `constraint` and `rolling` statements, in file
+    /// order, each with the span it is reported at: a vector relation as
+    /// its three components on the referential's basis.
+    fn constraint_relations(&self, model: &Model) -> Lowered<Vec<(ConstraintRelation, Span)>> {
+        let tree = self.tree();
+        let mut out = Vec::new();
+        let mut push = |label: &str, span: Span, value: Value, from_rolling: bool| {
+            let line = self.source.source.line_column(span.start).line;
+            match value {
+                Value::Scalar(residual) => out.push((
+                    ConstraintRelation {
+                        label: label.to_string(),
+                        line,
+                        residual,
+                        from_rolling,
+                    },
+                    span,
+                )),
+                Value::Vector(v) => {
+                    let referential = tree.referential();
+                    let basis = tree.basis(referential);
+                    for (axis, residual) in basis.iter().zip(tree.components(&v, referential)) {
+                        out.push((
+                            ConstraintRelation {
+                                label: format!("{label}, along {}", tree.unit_vector_name(*axis)),
+                                line,
+                                residual,
+                                from_rolling,
+                            },
+                            span,
+                        ));
+                    }
+                }
+            }
+        };
+        let evaluate = |e: ModelExpr, span: Span| {
+            evaluate(model, &e, &|q| kinematic_quantity(model, q)).ok_or_else(|| {
+                Diagnostic::new(
+                    ErrorCode::Derivation,
+                    span,
+                    "this constraint's derived quantities could not be evaluated",
+                )
+                .with_help("constraints may use `omega(F)`, `v(P)`, `v(P, B)` and `r(P, Q)`")
+            })
+        };
+        let mut statements: Vec<(Span, &str, ModelExpr, bool)> = Vec::new();
+        for c in &self.source.constraints {
+            let residual = ModelExpr::Sub(
+                Box::new(self.model_expr(&c.left)?),
+                Box::new(self.model_expr(&c.right)?),
+            );
+            statements.push((c.span, c.text.trim(), residual, false));
+        }
+        for r in &self.source.rollings {
+            let body = self.material_velocity(r.point, r.body, r.span)?;
+            let residual = match r.on {
+                Some(surface) => ModelExpr::Sub(
+                    Box::new(body),
+                    Box::new(self.material_velocity(r.point, surface, r.span)?),
+                ),
+                None => body,
+            };
+            statements.push((r.span, r.text.trim(), residual, true));
+        }
+        statements.sort_by_key(|(span, ..)| span.start);
+        for (span, label, residual, from_rolling) in statements {
+            let value = evaluate(residual, span)?;
+            push(label, span, value, from_rolling);
+        }
+        Ok(out)
+    }
+
     /// A joint; a slider without `at` acts at the mass center of the body
     /// it moves.
     fn joint(&self, j: &lang::Joint) -> Lowered<Joint> {
@@ -505,10 +675,7 @@ impl Lowering<'_> {
             D::AngularVelocity(f) => Quantity::AngularVelocity(self.frame(*f)),
             D::AngularAcceleration(f) => Quantity::AngularAcceleration(self.frame(*f)),
             D::Velocity(p, None) => Quantity::Velocity(self.point_name(*p)),
-            D::Velocity(p, Some(b)) => {
-                self.require_fixed_in(*p, &self.source.bodies[b.0], span)?;
-                Quantity::Velocity(self.point_name(*p))
-            }
+            D::Velocity(p, Some(b)) => return self.material_velocity(*p, *b, span),
             D::Acceleration(p) => Quantity::Acceleration(self.point_name(*p)),
             D::Position(p, q) => {
                 return Ok(ModelExpr::Vector(self.relative_position(*p, *q, span)?))
@@ -536,24 +703,43 @@ impl Lowering<'_> {
         }
     }
 
-    /// `v(P, B)` is computed as `v(P)`, which it is when P is fixed in B.
-    fn require_fixed_in(&self, p: lang::PointId, body: &lang::Body, span: Span) -> Lowered<()> {
-        let fixed = match body.frame {
-            None => p == body.center,
-            Some(frame) => {
-                let r = self.relative_position(p, body.center, span)?;
-                let tree = self.tree();
-                tree.derivative_relative_to(&r, self.frame(frame))
-                    .is_zero(tree)
+    /// `v(P, B)`, the velocity of B's material point at P: `v(P)` when P
+    /// is fixed in B, else v(G) + ω(B) × GP (P moving in B, as a rolling
+    /// contact does).
+    fn material_velocity(
+        &self,
+        p: lang::PointId,
+        b: lang::BodyId,
+        span: Span,
+    ) -> Lowered<ModelExpr> {
+        let body = &self.source.bodies[b.0];
+        let Some(frame) = body.frame else {
+            if p == body.center {
+                return Ok(ModelExpr::Quantity(Quantity::Velocity(self.point_name(p))));
             }
+            return Err(Diagnostic::new(
+                ErrorCode::Derivation,
+                span,
+                format!(
+                    "particle `{}` has no material point at `{}`",
+                    body.name,
+                    self.point_name(p)
+                ),
+            )
+            .with_help("a particle is one point: write `v(P)` of its own point"));
         };
-        if fixed {
-            return Ok(());
+        let r = self.relative_position(p, body.center, span)?;
+        let tree = self.tree();
+        if tree
+            .derivative_relative_to(&r, self.frame(frame))
+            .is_zero(tree)
+        {
+            return Ok(ModelExpr::Quantity(Quantity::Velocity(self.point_name(p))));
         }
-        Err(not_derived_yet(
-            span,
-            "the velocity of a body's material point at a point moving in it",
-        ))
+        let center = ModelExpr::Quantity(Quantity::Velocity(self.point_name(body.center)));
+        let omega = ModelExpr::Quantity(Quantity::AngularVelocity(self.frame(frame)));
+        let carried = ModelExpr::Cross(Box::new(omega), Box::new(ModelExpr::Vector(r)));
+        Ok(ModelExpr::Add(Box::new(center), Box::new(carried)))
     }
 
     /// The point `point` is placed from (through offsets), and its position

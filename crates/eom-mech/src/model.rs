@@ -75,6 +75,10 @@ pub enum JointKind {
     Prismatic(Vector),
     /// A weld: no relative motion.
     Fixed,
+    /// Rolling without slipping at a contact point that moves in both
+    /// bodies: its kinematics are constraints of the model
+    /// ([`Model::constraints`]), not checked as a joint's.
+    Rolling,
 }
 
 /// A frictionless joint.
@@ -301,6 +305,16 @@ pub struct Model {
     pub checks: Vec<Check>,
     /// The chosen speeds, `None` when the speeds are the rates.
     pub speeds: Option<crate::speeds::Speeds>,
+    /// The constraints, one scalar relation each (a vector `constraint` or
+    /// a `rolling` gives three), in file order.
+    pub constraints: Vec<ConstraintRelation>,
+    /// `dependent`: the coordinates (order 0), rates (order 1) or chosen
+    /// speeds (order 0 of the speed's name) the constraints eliminate;
+    /// empty when the engine chooses.
+    pub dependent: Vec<Symbol>,
+    /// What the constraints are, once classified, and the speeds they
+    /// leave; `None` without constraints.
+    pub constrained: Option<crate::constraints::Constrained>,
     /// The Newton–Euler isolations asked for (`equations of ...`).
     pub isolations: Vec<Isolation>,
     /// `method kane` asked for: a single body is then derived as a system.
@@ -365,6 +379,21 @@ impl Model {
     pub fn has_units(&self) -> bool {
         self.parameters.iter().any(|p| p.dimension.is_some())
     }
+}
+
+/// One scalar relation of a `constraint` or `rolling` statement.
+#[derive(Clone, Debug)]
+pub struct ConstraintRelation {
+    /// The statement as written, with the component of a vector one
+    /// (`rolling 1 on 0 at P, along x0`).
+    pub label: String,
+    /// Its line in the model file.
+    pub line: usize,
+    /// Left side minus right side, in q, q̇ and t: zero on the motion.
+    pub residual: Expr,
+    /// Whether it is a component of a `rolling` statement: one that the
+    /// holonomic constraints imply is then dropped, not an error.
+    pub from_rolling: bool,
 }
 
 /// `equations of B1, ... moment at P on ...` or `... resultant on ...`.

@@ -18,10 +18,29 @@ use crate::model::Model;
 /// One chosen speed: its name and its definition in q, q̇ and t.
 #[derive(Clone, Debug)]
 pub struct SpeedDefinition {
-    /// Its name (`w1`).
+    /// Its name (`w1`), or the coordinate's whose rate it is.
     pub name: String,
     /// Its definition, with every derived quantity evaluated.
     pub definition: Expr,
+    /// The order of its own symbol: 0 for a chosen speed, 1 for a
+    /// coordinate's rate.
+    pub order: u32,
+}
+
+impl SpeedDefinition {
+    /// A chosen speed `name = definition`.
+    pub fn chosen(name: &str, definition: Expr) -> SpeedDefinition {
+        SpeedDefinition {
+            name: name.to_string(),
+            definition,
+            order: 0,
+        }
+    }
+
+    /// The speed (order 0) or its `order`-th derivative.
+    pub fn symbol(&self, order: u32) -> Symbol {
+        Symbol::coord(&self.name, self.order + order)
+    }
 }
 
 /// Why the speeds' definitions do not define speeds.
@@ -59,6 +78,13 @@ pub struct Speeds {
     pub rates: Vec<Expr>,
     /// q̈ⱼ in the speeds and their rates, in coordinate order.
     pub accelerations: Vec<Expr>,
+    /// Whether the speeds are chosen (`speeds`), not the rates.
+    pub chosen: bool,
+    /// The indices of the independent speeds in [`Speeds::definitions`].
+    pub independent: Vec<usize>,
+    /// Each dependent speed's index, with its value in the independent
+    /// speeds (and q, t).
+    pub dependent: Vec<(usize, Expr)>,
     coordinates: Vec<String>,
 }
 
@@ -94,6 +120,9 @@ impl Speeds {
         })?;
         let mut speeds = Speeds {
             coordinates: model.coordinates.iter().map(|c| c.name.clone()).collect(),
+            chosen: true,
+            independent: (0..definitions.len()).collect(),
+            dependent: Vec::new(),
             definitions,
             matrix,
             determinant_factors,
@@ -104,12 +133,81 @@ impl Speeds {
         Ok(speeds)
     }
 
-    /// The speeds' symbols.
-    pub fn symbols(&self, order: u32) -> Vec<Symbol> {
-        self.definitions
+    /// The coordinates' rates as the speeds: u = q̇, W the identity.
+    pub fn rates(model: &Model) -> Speeds {
+        let definitions: Vec<SpeedDefinition> = model
+            .coordinates
             .iter()
-            .map(|d| Symbol::coord(&d.name, order))
+            .map(|c| SpeedDefinition {
+                name: c.name.clone(),
+                definition: Expr::coord(&c.name, 1),
+                order: 1,
+            })
+            .collect();
+        let n = definitions.len();
+        let identity = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| if i == j { Expr::one() } else { Expr::zero() })
+                    .collect()
+            })
+            .collect();
+        Speeds {
+            rates: model
+                .coordinate_symbols(1)
+                .into_iter()
+                .map(Expr::symbol)
+                .collect(),
+            accelerations: model
+                .coordinate_symbols(2)
+                .into_iter()
+                .map(Expr::symbol)
+                .collect(),
+            coordinates: model.coordinates.iter().map(|c| c.name.clone()).collect(),
+            matrix: identity,
+            determinant_factors: Expr::one().factored(),
+            chosen: false,
+            independent: (0..n).collect(),
+            dependent: Vec::new(),
+            definitions,
+        }
+    }
+
+    /// The speeds with `dependent` (an index into the definitions, its
+    /// value in the other speeds) eliminated from the rates.
+    pub fn constrained(mut self, dependent: Vec<(usize, Expr)>) -> Speeds {
+        let symbols: Vec<Symbol> = self.definitions.iter().map(|d| d.symbol(0)).collect();
+        let replace = |e: &Expr| {
+            e.substitute(&|s| {
+                let i = symbols.iter().position(|u| u == s)?;
+                dependent
+                    .iter()
+                    .find(|(k, _)| *k == i)
+                    .map(|(_, v)| v.clone())
+            })
+            .expect("a dependent speed's value divides by nothing")
+        };
+        self.rates = self.rates.iter().map(replace).collect();
+        self.independent = (0..self.definitions.len())
+            .filter(|i| dependent.iter().all(|(k, _)| k != i))
+            .collect();
+        self.dependent = dependent;
+        self.accelerations = Vec::new();
+        self.accelerations = self.rates.iter().map(|r| self.dt(r)).collect();
+        self
+    }
+
+    /// The independent speeds' symbols (all of them without constraints).
+    pub fn symbols(&self, order: u32) -> Vec<Symbol> {
+        self.independent
+            .iter()
+            .map(|&i| self.definitions[i].symbol(order))
             .collect()
+    }
+
+    /// Every speed's symbol, dependent ones included, in definition order.
+    pub fn all_symbols(&self, order: u32) -> Vec<Symbol> {
+        self.definitions.iter().map(|d| d.symbol(order)).collect()
     }
 
     /// `e` with every rate q̇ (and acceleration q̈) written in the speeds.

@@ -90,8 +90,9 @@ pub struct SystemDerivation {
     pub isolations: Vec<IsolatedEquations>,
     /// Whether Lagrange's inertia terms and gravity's generalized forces
     /// equal Kane's exactly (term by term, before any acceleration is
-    /// solved).
-    pub lagrange_agrees: bool,
+    /// solved); `None` for a constrained system, whose Lagrange equations
+    /// would need the constraints' multipliers.
+    pub lagrange_agrees: Option<bool>,
     /// The model's `check` statements.
     pub checks: Vec<CheckOutcome>,
 }
@@ -124,14 +125,16 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
     let kinetic_energy = kinetic_energy(model, &bodies);
     let potential_energy = potential_energy(model, &bodies)?;
     let kinetic_energy_in_rates = kinematics.in_rates(&kinetic_energy);
-    let lagrange_agrees = lagrange_agrees(
-        model,
-        &kinematics,
-        &bodies,
-        &kane,
-        &kinetic_energy_in_rates,
-        &potential_energy,
-    );
+    let lagrange_agrees = model.constrained.is_none().then(|| {
+        lagrange_agrees(
+            model,
+            &kinematics,
+            &bodies,
+            &kane,
+            &kinetic_energy_in_rates,
+            &potential_energy,
+        )
+    });
     let integrals = integrals(
         model,
         &kinematics,
@@ -446,7 +449,7 @@ impl SpeedKinematics<'_> {
             speeds
                 .definitions
                 .iter()
-                .find(|d| Symbol::coord(&d.name, 0) == *s)
+                .find(|d| d.symbol(0) == *s)
                 .map(|d| d.definition.clone())
         })
         .expect("the speeds' definitions divide by nothing that vanishes")

@@ -46,7 +46,7 @@ fn the_angular_velocity_is_the_speeds_on_the_body_basis() {
             "a component of ω(1) is not a speed: {c}"
         );
     }
-    assert!(d.lagrange_agrees);
+    assert_eq!(d.lagrange_agrees, Some(true));
     assert!(d.checks.iter().all(|c| c.holds), "{:?}", d.checks);
 }
 

@@ -1,0 +1,92 @@
+//! The outline of a constrained system's constraints: each relation as an
+//! equation, holonomic or velocity, the ones dropped and why, and the
+//! dependent speeds, chosen by `dependent` or by the engine, as functions
+//! of the independent ones.
+
+use eom_mech::constraints::{Constrained, DropReason};
+
+use crate::document::{prose, Block, Part};
+use crate::formula::Math;
+use crate::outline_system::SystemNotation;
+
+/// The "Constraints" part, when the model has constraints.
+pub(crate) fn constraints(n: &SystemNotation<'_>) -> Option<Part> {
+    let c = n.derivation.model.constrained.as_ref()?;
+    let mut blocks = Vec::new();
+    if !c.holonomic.is_empty() {
+        blocks.push(Block::text(
+            "Holonomic constraints, kept implicit: each is differentiated, and its coordinate stays in the state (the simulator reports its residual).",
+        ));
+        for h in &c.holonomic {
+            blocks.push(prose![format!("{}:", h.label)]);
+            blocks.push(Block::formula(
+                n.scalar(&h.residual).equals(Math::zero()),
+            ));
+        }
+    }
+    let stated: Vec<_> = c.velocity.iter().filter(|v| v.derivative_of.is_none()).collect();
+    if !stated.is_empty() {
+        blocks.push(Block::text(
+            "Velocity constraints, linear in the speeds:",
+        ));
+        for v in stated {
+            blocks.push(prose![format!("{}:", v.label)]);
+            blocks.push(Block::formula(
+                n.scalar(&v.residual).equals(Math::zero()),
+            ));
+        }
+    }
+    dropped(c, &mut blocks);
+    dependent(n, c, &mut blocks);
+    Some(Part::new("Constraints", blocks))
+}
+
+fn dropped(c: &Constrained, blocks: &mut Vec<Block>) {
+    for d in &c.dropped {
+        let why = match d.reason {
+            DropReason::Identity => "holds identically by the kinematics, and is dropped",
+            DropReason::ImpliedByHolonomic => {
+                "is the time derivative of the holonomic constraints, and is dropped"
+            }
+        };
+        blocks.push(prose![format!("{} {why}.", d.label)]);
+    }
+}
+
+fn dependent(n: &SystemNotation<'_>, c: &Constrained, blocks: &mut Vec<Block>) {
+    if c.dependent_speeds.is_empty() {
+        return;
+    }
+    let names = Math::Tuple(
+        c.dependent_speeds
+            .iter()
+            .map(|(u, _)| Math::symbol(u.clone()))
+            .collect(),
+    );
+    blocks.push(if c.chosen_by_engine {
+        prose![
+            "The engine chose the dependent speeds ",
+            names,
+            " (for each constraint, the speed with the simplest coefficient that does not vanish; `dependent` chooses otherwise). Solved from the constraints:",
+        ]
+    } else {
+        prose!["The dependent speeds ", names, ", solved from the constraints:"]
+    });
+    for (u, value) in &c.dependent_speeds {
+        blocks.push(Block::formula(
+            Math::symbol(u.clone()).equals(n.scalar(value)),
+        ));
+    }
+    let independent = n
+        .derivation
+        .kane
+        .speeds
+        .iter()
+        .map(|u| Math::symbol(u.clone()))
+        .collect();
+    blocks.push(prose![
+        "Every velocity below is written in the independent speeds ",
+        Math::Tuple(independent),
+        ".",
+    ]);
+}

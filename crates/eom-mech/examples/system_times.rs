@@ -1,15 +1,19 @@
-//! Times the derivation of every system model (a profiling aid).
+//! Times the lowering (constraints included) and the derivation of every
+//! system and constrained model, or of those whose path contains the
+//! argument (a profiling aid).
 use std::time::Instant;
 
 fn main() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/systems");
-    let mut paths: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models");
+    let mut paths: Vec<_> = ["systems", "constraints"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(format!("{root}/{d}")).unwrap())
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "eom"))
         .collect();
     paths.sort();
     let only = std::env::args().nth(1);
+    let runs: u32 = std::env::args().nth(2).and_then(|n| n.parse().ok()).unwrap_or(20);
     for path in paths {
         if only
             .as_ref()
@@ -19,16 +23,17 @@ fn main() {
         }
         let text = std::fs::read(&path).unwrap();
         let checked = eom_lang::load("model.eom", &text).unwrap();
-        let model = eom_mech::lower(&checked).unwrap();
-        let n = 20;
         let t = Instant::now();
-        for _ in 0..n {
+        let model = eom_mech::lower(&checked).unwrap();
+        let lowered = t.elapsed();
+        let t = Instant::now();
+        for _ in 0..runs {
             eom_mech::derive_worked(&model).unwrap();
         }
         println!(
-            "{}: derive {:?}",
+            "{}: lower {lowered:?}, derive {:?}",
             path.file_stem().unwrap().to_string_lossy(),
-            t.elapsed() / n
+            t.elapsed() / runs
         );
     }
 }

@@ -100,6 +100,9 @@ pub enum ConstraintError {
     /// A relation the earlier ones contradict.
     #[error("`{0}` contradicts the constraints before it (no motion satisfies them all)")]
     Contradictory(String, usize),
+    /// A relation of parameters alone that is not identically true.
+    #[error("`{0}` relates no coordinate, rate or time, and does not hold identically: no configuration satisfies it")]
+    Unsatisfiable(String, usize),
     /// A `dependent` name the constraints cannot eliminate.
     #[error("the constraints cannot eliminate `{0}`: {1}")]
     NotEliminable(String, String),

@@ -329,7 +329,7 @@ fn constrain(m: &lang::Model, lowering: &Lowering<'_>, model: &mut Model) -> Low
                 relations[*i].1,
                 "remove it: the constraints before it already impose it",
             ),
-            ConstraintError::Contradictory(_, i) => (
+            ConstraintError::Contradictory(_, i) | ConstraintError::Unsatisfiable(_, i) => (
                 ErrorCode::ConstraintContradictory,
                 relations[*i].1,
                 "no motion satisfies the constraints together: check the signs and the points",

@@ -1,7 +1,10 @@
 //! The whole derivation of the heavy top (questions 1 to 5, the solved form,
 //! the Lagrange cross-check), and the pipeline from text; the derivation of
 //! systems (Kane's method, reactions, integrals, the Lagrange cross-check and
-//! the model's checks): the double pendulum and the gyroscope in gimbals.
+//! the model's checks): the double pendulum and the gyroscope in gimbals;
+//! constrained systems from their text (the constraints are classified and
+//! the dependent speeds eliminated when the model is lowered): the rolling
+//! disc and the four-bar linkage.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -44,5 +47,28 @@ fn systems(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, derivation, systems);
+fn constrained(c: &mut Criterion) {
+    let models = [
+        (
+            "text to derivation, rolling disc",
+            include_str!("../../../models/constraints/rolling_disc.eom"),
+        ),
+        (
+            "text to derivation, four-bar linkage",
+            include_str!("../../../models/constraints/four_bar.eom"),
+        ),
+    ];
+    for (name, text) in models {
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                let checked =
+                    eom_lang::load("model.eom", std::hint::black_box(text).as_bytes()).unwrap();
+                let model = eom_mech::lower(&checked).unwrap();
+                eom_mech::derive_worked(&model).unwrap()
+            })
+        });
+    }
+}
+
+criterion_group!(benches, derivation, systems, constrained);
 criterion_main!(benches);

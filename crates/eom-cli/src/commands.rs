@@ -319,7 +319,7 @@ fn assignment(s: &str, flag: &str) -> Result<(String, u32, f64), Failure> {
 
 /// Writes to stdout, or to `path` through a temporary file renamed into
 /// place, so that no partial file is ever left.
-fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
+pub(crate) fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
     match path {
         None => {
             print!("{text}");

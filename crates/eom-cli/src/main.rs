@@ -1,4 +1,4 @@
-//! `eom`: derive, check and simulate the equations of motion of a rigid
+//! `eom`: derive, check, simulate and report the equations of motion of a rigid
 //! body described in a `.eom` model file. Without a model path every
 //! command uses the exam's heavy symmetric top, embedded in the binary.
 //!
@@ -8,6 +8,7 @@
 
 mod commands;
 mod pipeline;
+mod report;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -68,6 +69,17 @@ enum Command {
     /// Integrate the derived equations (adaptive, error-controlled
     /// Dormand–Prince) and print N evenly spaced samples from t = 0 to T.
     Simulate(commands::SimulateArgs),
+    /// One self-contained HTML page: the whole worked solution with its
+    /// formulas typeset, each step with how it was obtained, the model's
+    /// source, and the plots of a simulation of the model's values. It
+    /// runs no script and needs no network.
+    Report {
+        /// The model file (default: the embedded heavy top).
+        model: Option<PathBuf>,
+        /// The HTML file to write.
+        #[arg(short = 'o', long = "output", value_name = "FILE.html")]
+        output: PathBuf,
+    },
 }
 
 /// Formats of `derive`.
@@ -110,6 +122,7 @@ fn main() -> ExitCode {
         ),
         Command::Check { model } => commands::check(model.as_deref()),
         Command::Simulate(args) => commands::simulate(args),
+        Command::Report { model, output } => report::report(model.as_deref(), &output),
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -124,7 +124,7 @@ fn block(b: &Block) -> String {
     }
 }
 
-fn formula(f: &Formula) -> String {
+pub(crate) fn formula(f: &Formula) -> String {
     let mut out = math(&f.math);
     if f.boxed {
         out = format!("\\boxed{{ {out} }}");

@@ -18,7 +18,8 @@
 //! ([`text_system_document`]) and LaTeX ([`latex_system_document`]) from
 //! one outline of its worked solution, and as JSON
 //! ([`json_system_document`]) by serializing that outline
-//! ([`outline_json`], where the JSON's shape is described).
+//! ([`outline_json`], where the JSON's shape is described). Either prints
+//! as one self-contained HTML page, the report ([`html`]).
 //!
 //! ```
 //! use eom_cas::present::Shape;
@@ -40,6 +41,7 @@ mod document_json;
 mod document_latex;
 mod document_text;
 mod formula;
+pub mod html;
 pub mod latex;
 pub mod names;
 mod options;

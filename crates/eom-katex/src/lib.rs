@@ -16,11 +16,23 @@
 //! non-strict warnings go to a console the embedded engine does not have.
 //! What strict mode would refuse in eom's output is Unicode in math, so
 //! [`render`] refuses any formula that is not ASCII itself.
+//!
+//! A page of formulas goes through [`render_all`]: identical formulas are
+//! rendered once, and the rest are shared between the calling thread and
+//! helper threads that live as long as the process, each with its own
+//! KaTeX (see `batch.rs` for why and what it measures). [`warm_up`] lets a
+//! caller have the helpers load their KaTeX while it does other work.
+
+mod batch;
+mod stylesheet;
+
+pub use batch::{render_all, warm_up};
+pub use stylesheet::stylesheet;
 
 use katex::{Opts, OutputType};
 
 /// How a formula is set: in a line of text, or on a line of its own.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Layout {
     Inline,
     Display,

@@ -13,10 +13,20 @@ const COLORS: [RGBColor; 6] = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
 
 /// Writes the SVG.
 pub fn plot(table: &Table, coordinates: &[String], path: &std::path::Path) -> Result<(), SimError> {
-    let failed = |e: &dyn std::fmt::Display| SimError::Plot(format!("{}: {e}", path.display()));
     if table.rows.len() < 2 {
         return Err(SimError::Plot("fewer than two samples to plot".into()));
     }
+    let svg =
+        svg(table, coordinates).map_err(|e| SimError::Plot(format!("{}: {e}", path.display())))?;
+    std::fs::write(path, svg).map_err(|e| SimError::Plot(format!("{}: {e}", path.display())))
+}
+
+/// The plot of [`plot`] as an SVG document, for a page to inline.
+pub fn svg(table: &Table, coordinates: &[String]) -> Result<String, SimError> {
+    if table.rows.len() < 2 {
+        return Err(SimError::Plot("fewer than two samples to plot".into()));
+    }
+    let failed = |e: &dyn std::fmt::Display| SimError::Plot(e.to_string());
     let view = table
         .tip_view
         .as_ref()
@@ -24,19 +34,86 @@ pub fn plot(table: &Table, coordinates: &[String], path: &std::path::Path) -> Re
     let with_tip = view.is_some();
     let width = if with_tip { 1200 } else { 800 };
     let height = 160 * coordinates.len().max(3) as u32;
-    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| failed(&e))?;
-    let (left, right) = if with_tip {
-        root.split_horizontally(760)
-    } else {
-        (root.clone(), root.clone())
-    };
-    coordinates_against_time(&left, table, coordinates).map_err(|e| failed(&e))?;
-    if let Some(view) = view {
-        tip_from_above(&right, table, view).map_err(|e| failed(&e))?;
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| failed(&e))?;
+        let (left, right) = if with_tip {
+            root.split_horizontally(760)
+        } else {
+            (root.clone(), root.clone())
+        };
+        coordinates_against_time(&left, table, coordinates).map_err(|e| failed(&e))?;
+        if let Some(view) = view {
+            tip_from_above(&right, table, view).map_err(|e| failed(&e))?;
+        }
+        root.present().map_err(|e| failed(&e))?;
     }
-    root.present().map_err(|e| failed(&e))?;
-    Ok(())
+    Ok(out)
+}
+
+/// How far each first integral drifts from its initial value over the
+/// run, relative to that value (to its scale when it starts at zero): the
+/// integrator's error, which the exact derivation says should be zero.
+/// `integrals` are the names of the table's last columns.
+pub fn drift_svg(table: &Table, integrals: &[String]) -> Result<String, SimError> {
+    if table.rows.len() < 2 || integrals.is_empty() {
+        return Err(SimError::Plot("nothing to plot".into()));
+    }
+    let failed = |e: &dyn std::fmt::Display| SimError::Plot(e.to_string());
+    let first = table.columns.len() - integrals.len();
+    let drifts: Vec<Vec<(f64, f64)>> = (first..table.columns.len())
+        .map(|c| {
+            let start = table.rows[0][c];
+            let scale = table
+                .rows
+                .iter()
+                .map(|r| r[c].abs())
+                .fold(start.abs(), f64::max)
+                .max(f64::MIN_POSITIVE);
+            table
+                .rows
+                .iter()
+                .map(|r| (r[0], (r[c] - start) / scale))
+                .collect()
+        })
+        .collect();
+    let (lo, hi) = range(drifts.iter().flatten().map(|p| p.1));
+    let t_end = table.rows.last().map(|r| r[0]).unwrap_or(1.0);
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (800, 320)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| failed(&e))?;
+        let mut chart = ChartBuilder::on(&root)
+            .margin(12)
+            .x_label_area_size(35)
+            .y_label_area_size(80)
+            .build_cartesian_2d(0.0..t_end, lo..hi)
+            .map_err(|e| failed(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("t [s]")
+            .y_desc("relative drift")
+            .y_label_formatter(&|v| format!("{v:.1e}"))
+            .draw()
+            .map_err(|e| failed(&e))?;
+        for (i, (name, points)) in integrals.iter().zip(drifts).enumerate() {
+            let color = COLORS[i % COLORS.len()];
+            chart
+                .draw_series(LineSeries::new(points, color))
+                .map_err(|e| failed(&e))?
+                .label(name.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| failed(&e))?;
+        root.present().map_err(|e| failed(&e))?;
+    }
+    Ok(out)
 }
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;

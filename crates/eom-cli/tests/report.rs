@@ -102,11 +102,15 @@ fn a_model_with_errors_writes_nothing() {
 fn every_model_s_page_is_written() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models");
     let dir = temp_dir("all");
+    // Every folder of models/, as the browser test takes them.
     let mut models = Vec::new();
-    for sub in ["", "systems"] {
-        for entry in std::fs::read_dir(PathBuf::from(root).join(sub)).unwrap() {
+    let mut folders = vec![PathBuf::from(root)];
+    while let Some(folder) = folders.pop() {
+        for entry in std::fs::read_dir(folder).unwrap() {
             let path = entry.unwrap().path();
-            if path.extension().is_some_and(|e| e == "eom") {
+            if path.is_dir() {
+                folders.push(path);
+            } else if path.extension().is_some_and(|e| e == "eom") {
                 models.push(path);
             }
         }

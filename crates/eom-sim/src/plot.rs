@@ -82,7 +82,7 @@ pub fn drift_svg(table: &Table, integrals: &[String]) -> Result<String, SimError
     let t_end = table.rows.last().map(|r| r[0]).unwrap_or(1.0);
     let mut out = String::new();
     {
-        let root = SVGBackend::with_string(&mut out, (800, 320)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut out, (1200, 400)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| failed(&e))?;
         let mut chart = ChartBuilder::on(&root)
             .margin(12)
@@ -94,7 +94,14 @@ pub fn drift_svg(table: &Table, integrals: &[String]) -> Result<String, SimError
             .configure_mesh()
             .x_desc("t [s]")
             .y_desc("relative drift")
-            .y_label_formatter(&|v| format!("{v:.1e}"))
+            // A tick that is zero up to rounding reads 0, not -2.0e-28.
+            .y_label_formatter(&|v| {
+                if v.abs() < 1e-6 * (hi - lo) {
+                    "0".to_string()
+                } else {
+                    format!("{v:.1e}")
+                }
+            })
             .draw()
             .map_err(|e| failed(&e))?;
         for (i, (name, points)) in integrals.iter().zip(drifts).enumerate() {

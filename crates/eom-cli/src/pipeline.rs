@@ -52,29 +52,10 @@ pub fn read_model(path: Option<&Path>) -> Result<(String, Vec<u8>), Failure> {
 }
 
 /// The checked model (its source and spans, for later diagnostics) and a
-/// derivation `eom simulate` can integrate: a single body's, or a system's
-/// whose speeds are the coordinates' rates. A system with chosen speeds is
-/// refused here with `eom::not_derived_yet`, at its `speeds` statement.
+/// derivation `eom simulate` can integrate: a single body's, or a
+/// system's, whose state is (q, q̇), or (q, u) with speeds.
 pub fn checked_simulable(path: Option<&Path>) -> Result<(eom_lang::Model, Worked), Failure> {
-    let (checked, worked) = checked_worked(path)?;
-    if worked.model().speeds.is_some() {
-        let span = checked
-            .speeds
-            .first()
-            .map(|s| s.span)
-            .or_else(|| checked.bodies.first().map(|b| b.span))
-            .unwrap_or_default();
-        return Err(Failure::from(Diagnostics::single(
-            &checked.source,
-            Diagnostic::new(
-                ErrorCode::NotDerivedYet,
-                span,
-                "a system with chosen speeds cannot be simulated yet",
-            )
-            .with_help("`eom simulate` integrates systems whose speeds are the coordinates' rates: without the `speeds` statement, the same system simulates in q and q'"),
-        )));
-    }
-    Ok((checked, worked))
+    checked_worked(path)
 }
 
 /// The checked model and its derivation, the exam's or a system's as the

@@ -634,8 +634,10 @@ fn a_system_derives_to_json_by_section_and_on_a_basis() {
 
 /// A system whose speeds are the coordinates' rates simulates with the
 /// columns CLI.md gives a single body (t, q, q', q'', the unknowns, the
-/// integrals), as CSV, JSON and a plot; a system with chosen speeds is
-/// refused as not derived yet, saying why.
+/// integrals), as CSV, JSON and a plot; a system with chosen speeds with
+/// the speeds and their derivatives before the rates; a constrained one
+/// with version 1's columns, refusing a dependent rate that disagrees
+/// with the constraints.
 #[test]
 fn a_system_simulates_with_the_specified_columns() {
     let model = concat!(
@@ -670,10 +672,69 @@ fn a_system_simulates_with_the_specified_columns() {
         env!("CARGO_MANIFEST_DIR"),
         "/../../models/systems/euler_equations.eom"
     );
-    let o = eom(&["simulate", speeds]);
+    let header = |o: &std::process::Output| stdout(o).lines().next().unwrap_or("").to_string();
+    let o = eom(&["simulate", speeds, "--samples", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        header(&o),
+        "t,psi,theta,phi,w1,w2,w3,w1',w2',w3',psi',theta',phi',I1,I2"
+    );
+    let o = eom(&["simulate", speeds, "--format", "json", "--samples", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["columns"][4], "w1");
+    assert_eq!(v["columns"][7], "w1'");
+    // A speed's initial value from the command line.
+    let o = eom(&["simulate", speeds, "--init", "w1=0.25", "--samples", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let first: Vec<String> = stdout(&o)
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(String::from)
+        .collect();
+    assert_eq!(first[4].parse::<f64>().unwrap(), 0.25);
+    // A speed and a rate at once: which one the start follows is unclear.
+    let o = eom(&["simulate", speeds, "--init", "w1=0.25,psi'=1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty());
+    assert!(
+        stderr(&o).contains("either in the speeds or in the rates"),
+        "{}",
+        stderr(&o)
+    );
+
+    // Constraints without `speeds`: version 1's columns, every rate and
+    // acceleration, the dependent ones from the constraints.
+    let rolling = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/constraints/rolling_disc.eom"
+    );
+    let o = eom(&["simulate", rolling, "--samples", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let columns = header(&o);
+    // Then the contact's unknowns, when the model asks for them.
+    assert!(
+        columns
+            .starts_with("t,x,y,psi,theta,phi,x',y',psi',theta',phi',x'',y'',psi'',theta'',phi'',"),
+        "{columns}"
+    );
+    assert!(columns.ends_with(",I1"), "{columns}");
+    // x' = r φ̇ cos ψ = 0.1·20 at the start: 2 agrees, 1 does not.
+    let o = eom(&["simulate", rolling, "--init", "x'=2", "--samples", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = eom(&["simulate", rolling, "--init", "x'=1"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(o.stdout.is_empty());
     let e = stderr(&o);
-    assert!(e.contains("eom::not_derived_yet"), "{e}");
-    assert!(e.contains("chosen speeds cannot be simulated yet"), "{e}");
+    assert!(e.contains("`x'` = 1 disagrees with the constraints"), "{e}");
+    assert!(e.contains("the constraint `rolling 1 on 0 at P"), "{e}");
+    assert!(e.contains(", along x0`"), "{e}");
+    let plot = std::env::temp_dir().join(format!("eom-rolling-{}.svg", std::process::id()));
+    let o = eom(&["simulate", rolling, "--plot", plot.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    let _ = std::fs::remove_file(&plot);
+    assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
 }

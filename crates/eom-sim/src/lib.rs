@@ -27,9 +27,46 @@ use thiserror::Error;
 /// Why a simulation could not be set up, or could not go on.
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum SimError {
-    /// A system with chosen speeds (`speeds`): its state is not (q, q̇).
-    #[error("a system with chosen speeds cannot be simulated yet: its state is in the speeds, not the coordinates' rates")]
-    ChosenSpeeds,
+    /// An initial rate (the model's or `--init`'s) that the speeds do not
+    /// reproduce: a dependent rate the constraints determine otherwise.
+    #[error("{}", inconsistent_rate(.rate, *.given, *.computed, .by.as_deref()))]
+    InconsistentRate {
+        /// The rate, with its prime (`x'`).
+        rate: String,
+        /// The value given.
+        given: f64,
+        /// The value the other initial values and the constraints give.
+        computed: f64,
+        /// The constraint that determines it, as written, when one does.
+        by: Option<String>,
+    },
+    /// An initial coordinate that a holonomic constraint determines
+    /// otherwise, or that no coordinate near it satisfies.
+    #[error("{}", inconsistent_coordinate(.coordinate, *.given, *.computed, .by))]
+    InconsistentCoordinate {
+        /// The coordinate.
+        coordinate: String,
+        /// Its initial value.
+        given: f64,
+        /// The value that satisfies the constraint, when one was found.
+        computed: Option<f64>,
+        /// The constraint, as written.
+        by: String,
+    },
+    /// `--init` gives both a chosen speed and a coordinate's rate.
+    #[error("--init gives the speed `{speed}` and the rate `{rate}`: give the initial motion either in the speeds or in the rates (the model's rates give the speeds --init leaves out)")]
+    SpeedAndRate {
+        /// The speed given.
+        speed: String,
+        /// The rate given.
+        rate: String,
+    },
+    /// `--init` gives a speed the constraints eliminate.
+    #[error("`{0}` is a dependent speed: the constraints determine it from the independent ones, so it takes no initial value")]
+    DependentSpeed(String),
+    /// The speeds' definitions cannot be evaluated at the initial state.
+    #[error("the speeds cannot be computed from the initial rates: {0} = 0 at the start")]
+    SingularSpeeds(String),
     /// The mass matrix is singular for every state.
     #[error("the mass matrix is singular for every state: the equations cannot be solved for the accelerations")]
     SingularEverywhere,
@@ -41,14 +78,20 @@ pub enum SimError {
         /// The model's parameters.
         known: Vec<String>,
     },
-    /// `--init` names something that is not a coordinate of the model.
-    #[error("`{name}` is not a coordinate of the model (its coordinates: {})", known.join(", "))]
+    /// `--init` names something that is not a coordinate of the model
+    /// (nor one of its chosen speeds).
+    #[error("`{name}` is not a coordinate of the model (its coordinates: {}{})", known.join(", "), speeds_known(speeds))]
     NotACoordinate {
         /// The name given.
         name: String,
         /// The model's coordinates.
         known: Vec<String>,
+        /// Its chosen speeds, which `--init` also takes.
+        speeds: Vec<String>,
     },
+    /// `--set` names a chosen speed (`w1`).
+    #[error("`{0}` is a speed: set its initial value with --init {base}=…", base = .0.trim_end_matches('\''))]
+    SpeedSet(String),
     /// `--set` names a coordinate or a rate (`psi`, `psi'`).
     #[error("{}", coordinate_set(.0))]
     CoordinateSet(String),
@@ -120,6 +163,35 @@ impl std::fmt::Display for ModelValue {
                 "'".repeat(*order as usize)
             ),
         }
+    }
+}
+
+fn inconsistent_rate(rate: &str, given: f64, computed: f64, by: Option<&str>) -> String {
+    let by = match by {
+        Some(label) => format!("the constraint `{label}`"),
+        None => "the constraints".to_string(),
+    };
+    format!(
+        "initial value `{rate}` = {given} disagrees with the constraints: {by} and the other initial values give {rate} = {computed}; leave `{rate}` out (it follows from the constraints) or give {computed}"
+    )
+}
+
+fn inconsistent_coordinate(q: &str, given: f64, computed: Option<f64>, by: &str) -> String {
+    match computed {
+        Some(v) => format!(
+            "initial value `{q}` = {given} disagrees with the constraint `{by}`, which gives {q} = {v} from the other initial values; leave `{q}` out (it follows from the constraint) or give {v}"
+        ),
+        None => format!(
+            "no initial value of `{q}` near {given} satisfies the constraint `{by}` with the other initial values: give initial values that satisfy it"
+        ),
+    }
+}
+
+fn speeds_known(speeds: &[String]) -> String {
+    if speeds.is_empty() {
+        String::new()
+    } else {
+        format!("; its speeds: {}", speeds.join(", "))
     }
 }
 

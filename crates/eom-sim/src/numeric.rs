@@ -3,6 +3,12 @@
 //! configurations, and parameter values that make it singular whatever the
 //! state), the reactions, the first integrals and the tip of the body's
 //! axis at a state, for given parameter values.
+//!
+//! The state is (q, q̇), or (q, u) when the derivation has speeds (chosen
+//! ones, or the independent rates the constraints leave): its derivative
+//! is then (q̇(q, u, t), u̇) from the kinematic equations and the solved
+//! form, and its initial speeds follow from the initial rates through the
+//! speeds' definitions.
 
 use std::collections::{HashMap, HashSet};
 
@@ -22,7 +28,8 @@ pub struct Settings {
     /// `p = value` overrides of the model's `values`.
     pub parameters: Vec<(String, f64)>,
     /// `q = value` / `q' = value` overrides of the model's `initial`
-    /// (`(name, derivative order, value)`).
+    /// (`(name, derivative order, value)`); with chosen speeds, `w1 =
+    /// value` sets a speed's initial value.
     pub initial: Vec<(String, u32, f64)>,
 }
 
@@ -90,19 +97,28 @@ pub struct NumericModel {
     integrals: Vec<Expr>,
     tip: Option<[Expr; 3]>,
     tip_view: Option<TipView>,
+    /// The independent speeds' symbols when the state is (q, u); empty
+    /// when it is (q, q̇).
+    speed_symbols: Vec<Symbol>,
+    /// The initial state, (q, q̇) or (q, u).
+    initial: Vec<f64>,
 }
 
 impl NumericModel {
     /// Prepares the derivation's equations for evaluation: a single body's
     /// ([`eom_mech::Derivation`]) or a system's
-    /// ([`eom_mech::SystemDerivation`]) whose speeds are the coordinates'
-    /// rates (chosen speeds are refused: [`SimError::ChosenSpeeds`]).
+    /// ([`eom_mech::SystemDerivation`]), whose state is (q, q̇), or (q, u)
+    /// with speeds.
     pub fn new<S: Solution + ?Sized>(d: &S, settings: &Settings) -> Result<NumericModel, SimError> {
         let model = d.model();
         let solved = d.solved();
-        if model.speeds.is_some() || solved.speeds.is_some() {
-            return Err(SimError::ChosenSpeeds);
-        }
+        let speeds = solved.speeds.as_ref();
+        // The names `--init` may give a speed's value by: the chosen
+        // speeds' (a rate speed is given as the rate it is).
+        let chosen_speeds: Vec<String> = speeds
+            .filter(|s| s.chosen)
+            .map(|s| s.definitions.iter().map(|d| d.name.clone()).collect())
+            .unwrap_or_default();
         let accelerations = solved
             .accelerations
             .clone()
@@ -132,6 +148,8 @@ impl NumericModel {
                 parameters.insert(name.clone(), *value);
             } else if coordinate_names.iter().any(|c| c == base) {
                 return Err(SimError::CoordinateSet(name.clone()));
+            } else if chosen_speeds.iter().any(|c| c == base) {
+                return Err(SimError::SpeedSet(name.clone()));
             } else if is_unknown(base) {
                 return Err(SimError::UnknownSet(name.clone()));
             } else {
@@ -162,9 +180,21 @@ impl NumericModel {
             return Err(SimError::MissingValue(missing.name.clone()));
         }
         let mut initial_values: HashMap<(String, u32), f64> = HashMap::new();
+        let mut given_speeds: Vec<(String, f64)> = Vec::new();
         for (name, order, value) in &settings.initial {
             let primed = format!("{name}{}", "'".repeat(*order as usize));
-            if coordinate_names.contains(name) {
+            if chosen_speeds.contains(name) {
+                if *order > 0 {
+                    return Err(SimError::NotAnInitialValue(primed, name.clone()));
+                }
+                if given_speeds.iter().any(|(n, _)| n == name) {
+                    return Err(SimError::Repeated {
+                        flag: "--init",
+                        name: primed,
+                    });
+                }
+                given_speeds.push((name.clone(), *value));
+            } else if coordinate_names.contains(name) {
                 if *order > 1 {
                     return Err(SimError::NotAnInitialValue(primed, name.clone()));
                 }
@@ -192,9 +222,41 @@ impl NumericModel {
                 return Err(SimError::NotACoordinate {
                     name: primed,
                     known: coordinate_names.clone(),
+                    speeds: chosen_speeds.clone(),
                 });
             }
         }
+        // A speed and a rate on the same command line: which would the
+        // initial motion follow? The model's rates give the speeds the
+        // command line leaves out.
+        let command_line_rate = settings
+            .initial
+            .iter()
+            .find(|(name, order, _)| *order == 1 && coordinate_names.contains(name));
+        if let (Some((speed, _)), Some((rate, _, _))) = (given_speeds.first(), command_line_rate) {
+            return Err(SimError::SpeedAndRate {
+                speed: speed.clone(),
+                rate: format!("{rate}'"),
+            });
+        }
+        // The rates the user gave (the model's or the command line's),
+        // checked against the constraints once the speeds are known.
+        let given_rates: Vec<(String, f64)> = coordinate_names
+            .iter()
+            .filter_map(|c| {
+                let key = (c.clone(), 1);
+                let from_model = model
+                    .initial
+                    .iter()
+                    .find(|(s, _)| *s == Symbol::coord(c, 1))
+                    .map(|(_, v)| rational_to_f64(v));
+                initial_values
+                    .get(&key)
+                    .copied()
+                    .or(from_model)
+                    .map(|v| (c.clone(), v))
+            })
+            .collect();
         for (symbol, value) in &model.initial {
             if let Symbol::Coord { name, order } = symbol {
                 let key = (name.to_string(), *order);
@@ -266,7 +328,10 @@ impl NumericModel {
             integrals: d.integrals().into_iter().cloned().collect(),
             tip,
             tip_view: None,
+            speed_symbols: speeds.map(|s| s.symbols(0)).unwrap_or_default(),
+            initial: Vec::new(),
         };
+        numeric.initial = numeric.initial_of(d, &given_speeds, &given_rates)?;
         let state = numeric.initial_state();
         numeric.parameter_factors = parameter_factors
             .into_iter()
@@ -286,6 +351,116 @@ impl NumericModel {
         self.coordinates.len()
     }
 
+    /// The number of speeds: the state's second half (the coordinates'
+    /// count without speeds) and the size of M.
+    pub fn speed_count(&self) -> usize {
+        match &self.program.kinematics {
+            Some(k) => k.speeds.len(),
+            None => self.coordinates.len(),
+        }
+    }
+
+    /// The length of the state: coordinates, then rates or speeds.
+    pub fn state_len(&self) -> usize {
+        self.coordinates.len() + self.speed_count()
+    }
+
+    /// The table's columns after `t` (CLI.md): the coordinates, then with
+    /// chosen speeds each speed, its derivative and each coordinate's
+    /// rate, else each rate and each acceleration; then the unknowns, the
+    /// first integrals and the residuals of the holonomic constraints.
+    pub fn columns(&self) -> Vec<String> {
+        let q = &self.coordinates;
+        let primed = |c: &String, k: usize| format!("{c}{}", "'".repeat(k));
+        let mut out: Vec<String> = q.clone();
+        match &self.program.kinematics {
+            Some(k) if k.chosen => {
+                out.extend(k.speeds.iter().cloned());
+                out.extend(k.speeds.iter().map(|u| primed(u, 1)));
+                out.extend(q.iter().map(|c| primed(c, 1)));
+            }
+            _ => {
+                out.extend(q.iter().map(|c| primed(c, 1)));
+                out.extend(q.iter().map(|c| primed(c, 2)));
+            }
+        }
+        out.extend(self.unknowns.iter().cloned());
+        out.extend((1..=self.integrals.len()).map(|i| format!("I{i}")));
+        out.extend((1..=self.holonomic_count()).map(|i| format!("c{i}")));
+        out
+    }
+
+    /// How many holonomic constraints are kept implicit (a column `c1`,
+    /// … each).
+    pub fn holonomic_count(&self) -> usize {
+        self.program
+            .kinematics
+            .as_ref()
+            .map_or(0, |k| k.holonomic.tape.outputs.len())
+    }
+
+    /// The values of [`NumericModel::columns`] at `(t, state)`, given the
+    /// accelerations there (u̇ with speeds); NaN where a value is not
+    /// defined.
+    pub fn sample(&self, t: f64, state: &[f64], accelerations: &[f64]) -> Vec<f64> {
+        let n = self.coordinates.len();
+        let mut row = Vec::new();
+        row.extend_from_slice(&state[..n]);
+        let nan = |k: usize| vec![f64::NAN; k];
+        match &self.program.kinematics {
+            None => {
+                row.extend_from_slice(&state[n..]);
+                row.extend_from_slice(accelerations);
+            }
+            Some(k) => {
+                let rates = self.rates(t, state).unwrap_or_else(|_| nan(n));
+                if k.chosen {
+                    row.extend_from_slice(&state[n..]);
+                    row.extend_from_slice(accelerations);
+                    row.extend(rates);
+                } else {
+                    row.extend(rates);
+                    let qdd = match &k.coordinate_accelerations {
+                        Some(f) => self.run(f, t, state).unwrap_or_else(|_| nan(n)),
+                        None => nan(n),
+                    };
+                    row.extend(qdd);
+                }
+            }
+        }
+        row.extend(self.reactions(t, state));
+        row.extend(self.integrals(t, state));
+        row.extend(self.holonomic_residuals(t, state));
+        row
+    }
+
+    /// q̇ at `state`: the state's second half, or with speeds the
+    /// kinematic equations' q̇(q, u, t); or why they are not defined.
+    pub fn rates(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
+        let n = self.coordinates.len();
+        let Some(k) = &self.program.kinematics else {
+            return Ok(state[n..].to_vec());
+        };
+        let rates = self.run(&k.rates, t, state)?;
+        if rates.iter().all(|x| x.is_finite()) {
+            Ok(rates)
+        } else {
+            Err(Singular {
+                reason: "a rate is not finite".into(),
+            })
+        }
+    }
+
+    /// The residuals f(q, t) of the holonomic constraints kept implicit.
+    pub fn holonomic_residuals(&self, t: f64, state: &[f64]) -> Vec<f64> {
+        match &self.program.kinematics {
+            Some(k) => self
+                .run(&k.holonomic, t, state)
+                .unwrap_or_else(|_| vec![f64::NAN; self.holonomic_count()]),
+            None => Vec::new(),
+        }
+    }
+
     /// The coordinates' names.
     pub fn coordinates(&self) -> &[String] {
         &self.coordinates
@@ -301,8 +476,24 @@ impl NumericModel {
         self.integrals.len()
     }
 
-    /// The initial state (q then q̇), missing values 0.
+    /// The initial state: q then q̇, or q then u with speeds; missing
+    /// values 0.
     pub fn initial_state(&self) -> Vec<f64> {
+        self.initial.clone()
+    }
+
+    /// The initial state from the initial values: (q, q̇), or (q, u) with
+    /// u = W(q)·q̇ + b at t = 0 (a rate not given counts 0), each speed
+    /// `--init` gives replacing its value. A rate given that the speeds
+    /// then do not reproduce (a dependent rate the constraints determine
+    /// otherwise) is an error, not silently replaced: the run would not
+    /// start where the user said.
+    fn initial_of<S: Solution + ?Sized>(
+        &self,
+        d: &S,
+        given_speeds: &[(String, f64)],
+        given_rates: &[(String, f64)],
+    ) -> Result<Vec<f64>, SimError> {
         let value = |order: u32| {
             self.coordinates.iter().map(move |c| {
                 self.initial_values
@@ -311,18 +502,198 @@ impl NumericModel {
                     .unwrap_or(0.0)
             })
         };
-        value(0).chain(value(1)).collect()
+        let mut q: Vec<f64> = value(0).collect();
+        let qd: Vec<f64> = value(1).collect();
+        if let Some(c) = &d.model().constrained {
+            self.satisfy_holonomic(&c.holonomic, &mut q)?;
+        }
+        let q = q;
+        let Some(kinematics) = &self.program.kinematics else {
+            return Ok(q.into_iter().chain(qd).collect());
+        };
+        let at_start = |f: &eom_tape::Function, second: &[f64]| {
+            let mut scratch = self.scratch.borrow_mut();
+            self.program
+                .evaluate(
+                    f,
+                    &self.parameter_values,
+                    &self.derived_values,
+                    0.0,
+                    &q,
+                    second,
+                    &mut scratch,
+                )
+                .map_err(|factor| SimError::SingularSpeeds(factor.source.clone()))
+        };
+        let mut u = at_start(&kinematics.speeds_of_rates, &qd)?;
+        for (name, v) in given_speeds {
+            let i = kinematics
+                .speeds
+                .iter()
+                .position(|s| s == name)
+                .ok_or_else(|| SimError::DependentSpeed(name.clone()))?;
+            u[i] = *v;
+        }
+        // Rates singular at the start (Euler angles at gimbal lock) are the
+        // run's to report, at t = 0.
+        if let (true, Ok(rates)) = (given_speeds.is_empty(), at_start(&kinematics.rates, &u)) {
+            for (name, given) in given_rates {
+                let j = self
+                    .coordinates
+                    .iter()
+                    .position(|c| c == name)
+                    .expect("a coordinate");
+                let computed = rates[j];
+                if (given - computed).abs() > 1e-9 * computed.abs().max(1.0) {
+                    let by = d
+                        .model()
+                        .constrained
+                        .as_ref()
+                        .and_then(|c| {
+                            c.velocity
+                                .iter()
+                                .find(|v| v.eliminates == Symbol::coord(name, 1))
+                        })
+                        .map(|v| v.label.clone());
+                    return Err(SimError::InconsistentRate {
+                        rate: format!("{name}'"),
+                        given: *given,
+                        computed,
+                        by,
+                    });
+                }
+            }
+        }
+        Ok(q.into_iter().chain(u).collect())
+    }
+
+    /// Solves the holonomic constraints f(q, 0) = 0 for the coordinates
+    /// they determine (Newton's method from the initial values, the other
+    /// coordinates held), so that the run starts on them. A determined
+    /// coordinate the user gave (the model's `initial` or `--init`) that
+    /// the constraints move is an error, like a dependent rate.
+    fn satisfy_holonomic(
+        &self,
+        holonomic: &[eom_mech::constraints::Holonomic],
+        q: &mut [f64],
+    ) -> Result<(), SimError> {
+        if holonomic.is_empty() {
+            return Ok(());
+        }
+        let n = self.coordinates.len();
+        let index = |s: &Symbol| match s {
+            Symbol::Coord { name, order: 0 } => self.coordinates.iter().position(|c| **c == **name),
+            _ => None,
+        };
+        let determined: Vec<usize> = holonomic
+            .iter()
+            .map(|h| index(&h.coordinate).expect("a holonomic constraint determines a coordinate"))
+            .collect();
+        let jacobian: Vec<Vec<Expr>> = holonomic
+            .iter()
+            .map(|h| {
+                holonomic
+                    .iter()
+                    .map(|g| h.residual.partial(&g.coordinate))
+                    .collect()
+            })
+            .collect();
+        let state = |q: &[f64]| {
+            let mut s = q.to_vec();
+            s.resize(n + self.speed_count(), 0.0);
+            s
+        };
+        let given = q.to_vec();
+        let k = holonomic.len();
+        let residuals = |q: &[f64]| -> nalgebra::DVector<f64> {
+            let at = state(q);
+            nalgebra::DVector::from_iterator(
+                k,
+                holonomic
+                    .iter()
+                    .map(|h| self.evaluate(&h.residual, 0.0, &at)),
+            )
+        };
+        let converged = |q: &[f64]| {
+            let at = state(q);
+            holonomic
+                .iter()
+                .all(|h| self.relative_size(&h.residual, 0.0, &at) <= 1e-15)
+        };
+        // Levenberg–Marquardt: Newton's steps where the Jacobian allows,
+        // shorter steps along the gradient where it is singular (a
+        // four-bar's loop equations at q = 0, where every rod is along x0).
+        let mut damping = 1e-3;
+        for _ in 0..200 {
+            if converged(q) {
+                break;
+            }
+            let f = residuals(q);
+            let at = state(q);
+            let j =
+                nalgebra::DMatrix::from_fn(k, k, |r, c| self.evaluate(&jacobian[r][c], 0.0, &at));
+            let normal = j.transpose() * &j;
+            let gradient = j.transpose() * &f;
+            let mut improved = false;
+            for _ in 0..40 {
+                let damped = &normal + nalgebra::DMatrix::identity(k, k) * damping;
+                let Some(step) = damped.lu().solve(&gradient) else {
+                    damping *= 4.0;
+                    continue;
+                };
+                let mut trial = q.to_vec();
+                for (l, &i) in determined.iter().enumerate() {
+                    trial[i] -= step[l];
+                }
+                if residuals(&trial).norm_squared() < f.norm_squared() {
+                    q.copy_from_slice(&trial);
+                    damping = (damping / 3.0).max(1e-15);
+                    improved = true;
+                    break;
+                }
+                damping *= 4.0;
+            }
+            if !improved {
+                break;
+            }
+        }
+        let at = state(q);
+        for (h, &i) in holonomic.iter().zip(&determined) {
+            let residual = self.relative_size(&h.residual, 0.0, &at);
+            let name = &self.coordinates[i];
+            let user_gave = self.initial_values.contains_key(&(name.clone(), 0));
+            let moved = (q[i] - given[i]).abs() > 1e-9 * given[i].abs().max(1.0);
+            // NaN is no solution either.
+            let solved = residual <= 1e-12;
+            if !solved || (user_gave && moved) {
+                return Err(SimError::InconsistentCoordinate {
+                    coordinate: name.clone(),
+                    given: given[i],
+                    computed: solved.then_some(q[i]),
+                    by: h.label.clone(),
+                });
+            }
+        }
+        Ok(())
     }
 
     fn evaluate(&self, e: &Expr, t: f64, state: &[f64]) -> f64 {
         let n = self.coordinates.len();
         e.eval(&|s| match s {
             Symbol::Param(p) => self.parameters.get(&**p).copied(),
-            Symbol::Coord { name, order } if *order <= 1 => self
-                .coordinates
+            s if self.speed_symbols.contains(s) => self
+                .speed_symbols
                 .iter()
-                .position(|c| **c == **name)
-                .map(|i| state[i + *order as usize * n]),
+                .position(|u| u == s)
+                .map(|k| state[n + k]),
+            Symbol::Coord { name, order }
+                if *order == 0 || (*order == 1 && self.speed_symbols.is_empty()) =>
+            {
+                self.coordinates
+                    .iter()
+                    .position(|c| **c == **name)
+                    .map(|i| state[i + *order as usize * n])
+            }
             Symbol::Initial { name, order } => self
                 .initial_values
                 .get(&(name.to_string(), *order))
@@ -356,7 +727,7 @@ impl NumericModel {
             })
     }
 
-    /// q̈ at `state`, or why it is not defined.
+    /// q̈ at `state` (u̇ with speeds), or why it is not defined.
     pub fn accelerations(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
         // The tape guards every denominator it divides by; without one,
         // test the determinant before evaluating.

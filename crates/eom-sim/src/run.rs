@@ -110,21 +110,17 @@ impl System<f64, DVector<f64>> for Equations<'_> {
     fn system(&self, t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) {
         let n = self.model.dimension();
         let state = y.as_slice();
-        match self.model.accelerations(t, state) {
-            Ok(a) => {
-                for i in 0..n {
-                    dy[i] = state[n + i];
-                    dy[n + i] = a[i];
-                }
+        match derivative(self.model, t, state) {
+            Ok((rates, a)) => {
+                dy.as_mut_slice()[..n].copy_from_slice(&rates);
+                dy.as_mut_slice()[n..].copy_from_slice(&a);
             }
-            Err(s) => {
+            Err(reason) => {
                 // Keep the integrator finite; the step is discarded by solout.
-                for i in 0..2 * n {
-                    dy[i] = 0.0;
-                }
+                dy.fill(0.0);
                 let mut first = self.singular.borrow_mut();
                 if first.as_ref().is_none_or(|(t0, _)| t < *t0) {
-                    *first = Some((t, s.reason));
+                    *first = Some((t, reason));
                 }
             }
         }
@@ -182,10 +178,7 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
         return Err(SimError::Integrator(integrator_failure(e)));
     }
     let limit = singular.as_ref().map(|(t, _)| *t).unwrap_or(f64::INFINITY);
-    let mut stopped = singular.map(|(t, reason)| Stop {
-        time: t,
-        reason: format!("the mass matrix is singular: {reason}"),
-    });
+    let mut stopped = singular.map(|(t, reason)| Stop { time: t, reason });
     for (i, (t, y)) in stepper.x_out().iter().zip(stepper.y_out()).enumerate() {
         if *t >= limit || i >= options.samples {
             break;
@@ -216,10 +209,23 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
     Ok(table)
 }
 
-/// The accelerations at `(t, state)`, or why the mass matrix is singular
-/// there (`where_` qualifies the place: " at the start"). With
-/// `for_values`, first whether it is singular for the parameter values,
-/// whatever the state.
+/// The state's derivative at `(t, state)`: the rates (the state's second
+/// half, or the kinematic equations' q̇(q, u) with speeds) and the
+/// accelerations (u̇ with speeds), or why one of them is not defined.
+fn derivative(model: &NumericModel, t: f64, state: &[f64]) -> Result<(Vec<f64>, Vec<f64>), String> {
+    let a = model
+        .accelerations(t, state)
+        .map_err(|s| format!("the mass matrix is singular: {}", s.reason))?;
+    let rates = model
+        .rates(t, state)
+        .map_err(|s| format!("the kinematic equations are singular: {}", s.reason))?;
+    Ok((rates, a))
+}
+
+/// The accelerations at `(t, state)`, or why the mass matrix (or, with
+/// speeds, the kinematic equations) is singular there (`where_` qualifies
+/// the place: " at the start"). With `for_values`, first whether it is
+/// singular for the parameter values, whatever the state.
 fn accelerations_or_why(
     model: &NumericModel,
     t: f64,
@@ -236,9 +242,13 @@ fn accelerations_or_why(
             s.reason
         ));
     }
-    model
+    let a = model
         .accelerations(t, state)
-        .map_err(|s| format!("the mass matrix is singular{where_}: {}", s.reason))
+        .map_err(|s| format!("the mass matrix is singular{where_}: {}", s.reason))?;
+    model
+        .rates(t, state)
+        .map_err(|s| format!("the kinematic equations are singular{where_}: {}", s.reason))?;
+    Ok(a)
 }
 
 /// An integrator's failure in words, with the time it reached.

@@ -1,6 +1,9 @@
 //! The simulation table: columns `t`, each coordinate, each rate (`psi'`),
 //! each acceleration (`psi''`), each unknown, each first integral (`I1`,
-//! `I2`, …), one row per sample; printed as CSV or JSON.
+//! `I2`, …), one row per sample; printed as CSV or JSON. With chosen
+//! speeds the speeds (`w1`) and their derivatives (`w1'`) come before the
+//! coordinates' rates; each holonomic constraint adds its residual
+//! (`c1`, …) last ([`NumericModel::columns`]).
 
 use crate::numeric::{NumericModel, TipView};
 use crate::progress::Progress;
@@ -46,10 +49,7 @@ impl Table {
     /// Appends the sample at `t`.
     pub fn push(&mut self, t: f64, state: &[f64], accelerations: &[f64], model: &NumericModel) {
         let mut row = vec![t];
-        row.extend_from_slice(state);
-        row.extend_from_slice(accelerations);
-        row.extend(model.reactions(t, state));
-        row.extend(model.integrals(t, state));
+        row.extend(model.sample(t, state, accelerations));
         if row.iter().all(|x| x.is_finite()) {
             self.rows.push(row);
             if let Some(tip) = model.tip(t, state) {
@@ -117,12 +117,7 @@ fn write_number(out: &mut String, x: f64) {
 }
 
 fn columns(model: &NumericModel) -> Vec<String> {
-    let q = model.coordinates();
     let mut out = vec!["t".to_string()];
-    out.extend(q.iter().cloned());
-    out.extend(q.iter().map(|c| format!("{c}'")));
-    out.extend(q.iter().map(|c| format!("{c}''")));
-    out.extend(model.unknown_names().iter().cloned());
-    out.extend((1..=model.integral_count()).map(|i| format!("I{i}")));
+    out.extend(model.columns());
     out
 }

@@ -1,10 +1,10 @@
 //! The simulator on systems of bodies (`models/systems/`): the double
 //! pendulum conserves its energy, the columns are CLI.md's, the reactions
-//! are the joint's, and a system with chosen speeds is refused.
+//! are the joint's. Systems with speeds are `speeds.rs`'s.
 
 use eom_cas::{Expr, Symbol};
 use eom_mech::{SystemDerivation, Worked};
-use eom_sim::{simulate, NumericModel, RunOptions, Settings, SimError, Solution};
+use eom_sim::{simulate, NumericModel, RunOptions, Settings, Solution};
 
 fn system(name: &str) -> SystemDerivation {
     let path = format!(
@@ -133,12 +133,4 @@ fn every_system_without_chosen_speeds_runs() {
         assert_eq!(table.columns.len(), width, "{name}");
         assert!(table.rows.iter().flatten().all(|x| x.is_finite()), "{name}");
     }
-}
-
-#[test]
-fn chosen_speeds_are_refused() {
-    let d = system("euler_equations");
-    assert!(d.model.speeds.is_some());
-    let refused = NumericModel::new(&d, &Settings::default()).err();
-    assert_eq!(refused, Some(SimError::ChosenSpeeds));
 }

@@ -95,8 +95,23 @@ pub struct StateInputs<'a> {
     pub coordinates: &'a [String],
     /// Where precomputed constants go.
     pub pool: &'a mut ConstantPool,
-    /// The nodes of q̈, once computed (for the reactions).
+    /// The nodes of q̈ (of u̇ with speeds), once computed (for the
+    /// reactions).
     pub accelerations: Option<Vec<Signed>>,
+    /// With speeds: the state's second half is the independent speeds, not
+    /// the rates.
+    pub speeds: Option<SpeedInputs<'a>>,
+}
+
+/// The independent speeds of a state (q, u): speed `i` is [`Leaf::Rate`]`(i)`
+/// and its derivative the i-th solved acceleration, whether it is a chosen
+/// speed (`w1`, `w1'`) or a coordinate's rate (`psi'`, `psi''`).
+#[derive(Clone, Copy)]
+pub struct SpeedInputs<'a> {
+    /// The speeds' symbols (order 0 of the speed).
+    pub symbols: &'a [Symbol],
+    /// Their derivatives' symbols.
+    pub derivatives: &'a [Symbol],
 }
 
 impl StateInputs<'_> {
@@ -108,12 +123,38 @@ impl StateInputs<'_> {
     }
 }
 
+impl StateInputs<'_> {
+    /// An input of a state (q, u): a coordinate, a speed, a speed's
+    /// derivative or the time. Every rate that is not a speed was written
+    /// in the speeds before (a dependent rate, a chosen speed's q̇).
+    fn in_speeds(&self, dag: &mut Dag, speeds: SpeedInputs<'_>, symbol: &Symbol) -> Signed {
+        if let Some(i) = speeds.symbols.iter().position(|s| s == symbol) {
+            return Signed::plus(dag.leaf(Leaf::Rate(i)));
+        }
+        if let Some(i) = speeds.derivatives.iter().position(|s| s == symbol) {
+            return self
+                .accelerations
+                .as_ref()
+                .expect("accelerations are computed before they are used")[i];
+        }
+        let leaf = match symbol {
+            Symbol::Coord { name, order: 0 } => Leaf::Coordinate(self.coordinate(name)),
+            Symbol::Time => Leaf::Time,
+            other => panic!("`{other}` is not an input of the state (q, u)"),
+        };
+        Signed::plus(dag.leaf(leaf))
+    }
+}
+
 impl Inputs for StateInputs<'_> {
     fn is_constant(&self, atom: &Atom) -> bool {
         atom.is_constant()
     }
 
     fn symbol(&mut self, dag: &mut Dag, symbol: &Symbol) -> Signed {
+        if let Some(speeds) = self.speeds {
+            return self.in_speeds(dag, speeds, symbol);
+        }
         let leaf = match symbol {
             Symbol::Coord { name, order: 0 } => Leaf::Coordinate(self.coordinate(name)),
             Symbol::Coord { name, order: 1 } => Leaf::Rate(self.coordinate(name)),

@@ -35,7 +35,10 @@ pub enum Leaf {
     Derived(usize),
     /// The coordinate q_i.
     Coordinate(usize),
-    /// The rate q̇_i.
+    /// The second half of the state, i-th entry: the rate q̇_i, or, in a
+    /// program with speeds ([`Kinematics`](crate::Kinematics)), the i-th
+    /// independent speed u_i (in its `speeds_of_rates` function alone,
+    /// the rate q̇_i again).
     Rate(usize),
     /// The time t.
     Time,

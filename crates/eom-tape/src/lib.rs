@@ -99,6 +99,7 @@ pub mod stems;
 pub use constants::Derived;
 pub use dag::{Dag, Guard, Leaf, Node, Op, Signed, Tape};
 pub use program::{
-    evaluation_program, program, Function, Parameter, Program, SingularFactor, SINGULAR_TOLERANCE,
+    evaluation_program, program, Function, Kinematics, Parameter, Program, SingularFactor,
+    SINGULAR_TOLERANCE,
 };
 pub use source::Solution;

@@ -16,7 +16,7 @@ use eom_cas::{Expr, Rational, Symbol};
 
 use super::source::Solution;
 
-use super::constants::{self, ConstantPool, Derived, StateInputs};
+use super::constants::{self, ConstantPool, Derived, SpeedInputs, StateInputs};
 use super::dag::{Dag, Guard, Leaf, Node, Op, Signed, Tape};
 use super::extract::{Denominator, Extractor};
 use super::stems;
@@ -62,6 +62,32 @@ pub struct Function {
     pub accelerations: Vec<Node>,
 }
 
+/// The kinematics of a program whose state is (q, u), u the independent
+/// speeds (chosen ones, `w1`, or the rates the constraints leave, `psi'`):
+/// the kinematic equations q̇ = rates(q, u, t) the integration needs beside
+/// u̇, and what a table reports of the coordinates' motion.
+#[derive(Clone, Debug)]
+pub struct Kinematics {
+    /// The independent speeds' names, in state order: `w1`, or the rate
+    /// `psi'` when the speeds are the coordinates' rates.
+    pub speeds: Vec<String>,
+    /// Whether the speeds are chosen (`speeds`), not rates.
+    pub chosen: bool,
+    /// q̇ = rates(q, u, t), one output per coordinate (a dependent rate
+    /// from the constraints).
+    pub rates: Function,
+    /// q̈ in q, u and u̇, one output per coordinate, with u̇ computed
+    /// first; `None` when M is singular everywhere.
+    pub coordinate_accelerations: Option<Function>,
+    /// The independent speeds from the coordinates and their rates,
+    /// u = W(q, t)·q̇ + b(q, t): an initial state from initial rates. Its
+    /// [`Leaf::Rate`]`(j)` is the rate q̇_j, not a speed.
+    pub speeds_of_rates: Function,
+    /// The residuals f(q, t) of the holonomic constraints kept implicit
+    /// (`c1`, `c2`, …), zero on the motion.
+    pub holonomic: Function,
+}
+
 /// Everything the generated module computes.
 #[derive(Clone, Debug)]
 pub struct Program {
@@ -99,8 +125,13 @@ pub struct Program {
     pub energy: Function,
     /// The factors the guards check.
     pub singular_factors: Vec<SingularFactor>,
-    /// The initial state [q, q̇].
+    /// The model's initial values [q, q̇] (with speeds, the state's speeds
+    /// follow from them by [`Kinematics::speeds_of_rates`]).
     pub initial_state: Vec<Rational>,
+    /// With speeds, the state is (q, u): the speeds, the kinematic
+    /// equations and the constraints' residuals; `None` when the state is
+    /// (q, q̇).
+    pub kinematics: Option<Kinematics>,
 }
 
 impl Program {
@@ -124,8 +155,9 @@ impl Program {
 
     /// Evaluates a function of the state, as the generated code does: its
     /// outputs, or the singular factor that vanished. `derived` comes
-    /// from [`Program::derived_values`]; `scratch` is reused between
-    /// calls.
+    /// from [`Program::derived_values`]; `qd` is the state's second half
+    /// (the rates, or the speeds in a program with [`Kinematics`]);
+    /// `scratch` is reused between calls.
     #[allow(clippy::too_many_arguments)]
     pub fn evaluate(
         &self,
@@ -183,39 +215,77 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
     let show_factor = |e: &Expr| presenter.present(e).shape.to_string();
     let parameters = parameters_of(d);
     let symbols: Vec<Symbol> = parameters.iter().map(|p| p.symbol.clone()).collect();
+    let solved = d.solved();
+    // With speeds the state is (q, u): every expression is first written
+    // in the speeds (no rate that is not a speed is left), and the tapes
+    // read speed i as the state's (n + i)-th entry.
+    let speeds = solved.speeds.as_ref();
+    let speed_symbols = speeds.map(|s| (s.symbols(0), s.symbols(1)));
+    let in_speeds = |e: &Expr| match speeds {
+        Some(s) => s.in_speeds(e),
+        None => e.clone(),
+    };
     let mut builder = Builder {
         pool: ConstantPool::default(),
         symbols: &symbols,
         coordinates: &coordinates,
+        speeds: speed_symbols.as_ref().map(|(u, du)| SpeedInputs {
+            symbols: u,
+            derivatives: du,
+        }),
         singular_factors: Vec::new(),
         show: &show,
         show_factor: &show_factor,
     };
-    let solved = d.solved();
-    let n = coordinates.len();
-    let entries: Vec<Expr> = solved.mass_matrix.iter().flatten().cloned().collect();
+    // The size of M: one row per speed (per coordinate without speeds).
+    let n = solved.forcing.len();
+    let entries: Vec<Expr> = solved.mass_matrix.iter().flatten().map(in_speeds).collect();
     let mut mass_matrix = builder.function(&entries, false, None, |k| {
         format!("M[{}][{}]", k / n, k % n)
     });
-    let mut forcing = builder.function(&solved.forcing, false, None, |i| format!("f[{i}]"));
-    let determinant = std::slice::from_ref(&solved.determinant);
-    let mut determinant = builder.function(determinant, false, None, |_| "det M".into());
-    let mut accelerations = solved
+    let forcing_values: Vec<Expr> = solved.forcing.iter().map(in_speeds).collect();
+    let mut forcing = builder.function(&forcing_values, false, None, |i| format!("f[{i}]"));
+    let determinant = [in_speeds(&solved.determinant)];
+    let mut determinant = builder.function(&determinant, false, None, |_| "det M".into());
+    let speed_names: Vec<String> = match speeds {
+        Some(s) => s
+            .independent
+            .iter()
+            .map(|&i| primed(&s.definitions[i].name, s.definitions[i].order))
+            .collect(),
+        None => coordinates.iter().map(|c| primed(c, 1)).collect(),
+    };
+    let solved_accelerations: Option<Vec<Expr>> = solved
         .accelerations
         .as_ref()
-        .map(|acc| builder.function(acc, true, None, |i| format!("{}''", coordinates[i])));
+        .map(|acc| acc.iter().map(in_speeds).collect());
+    let mut accelerations = solved_accelerations
+        .as_ref()
+        .map(|acc| builder.function(acc, true, None, |i| format!("{}'", speed_names[i])));
     let reaction_names: Vec<String> = model.unknowns.iter().map(|u| u.name.clone()).collect();
-    let mut reactions = match (d.reactions(), &solved.accelerations) {
+    let mut reactions = match (d.reactions(), &solved_accelerations) {
         (Some(r), Some(acc)) => {
-            let values: Vec<Expr> = r.iter().map(|(_, v)| (*v).clone()).collect();
+            let values: Vec<Expr> = r.iter().map(|(_, v)| in_speeds(v)).collect();
             Some(builder.function(&values, true, Some(acc), |i| reaction_names[i].clone()))
         }
         _ => None,
     };
-    let integrals: Vec<Expr> = d.integrals().into_iter().cloned().collect();
+    let integrals: Vec<Expr> = d.integrals().into_iter().map(in_speeds).collect();
     let mut first_integrals = builder.function(&integrals, false, None, |i| format!("I{}", i + 1));
-    let energy = [d.kinetic_energy().clone(), d.potential_energy().clone()];
+    let energy = [
+        in_speeds(d.kinetic_energy()),
+        in_speeds(d.potential_energy()),
+    ];
     let mut energy = builder.function(&energy, false, None, |i| ["T", "V"][i].into());
+    let mut kinematics = speeds.map(|s| {
+        kinematics_of(
+            &mut builder,
+            d,
+            s,
+            speed_names.clone(),
+            solved_accelerations.as_deref(),
+        )
+    });
     let Builder {
         mut pool,
         singular_factors,
@@ -232,6 +302,16 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
     ]
     .into_iter()
     .flatten()
+    .chain(kinematics.iter_mut().flat_map(|k| {
+        [
+            Some(&mut k.rates),
+            k.coordinate_accelerations.as_mut(),
+            Some(&mut k.speeds_of_rates),
+            Some(&mut k.holonomic),
+        ]
+        .into_iter()
+        .flatten()
+    }))
     .collect();
     prune_constants(&mut pool, &mut functions);
     let derived = pool.values().to_vec();
@@ -273,6 +353,62 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
         first_integrals,
         energy,
         singular_factors,
+        kinematics,
+    }
+}
+
+/// `name` with `order` primes (`psi'`).
+fn primed(name: &str, order: u32) -> String {
+    format!("{name}{}", "'".repeat(order as usize))
+}
+
+/// The functions of a state (q, u): the kinematic equations, the
+/// coordinates' accelerations, the speeds from the rates and the
+/// holonomic constraints' residuals.
+fn kinematics_of<S: Solution + ?Sized>(
+    builder: &mut Builder<'_>,
+    d: &S,
+    speeds: &eom_mech::speeds::Speeds,
+    names: Vec<String>,
+    accelerations: Option<&[Expr]>,
+) -> Kinematics {
+    let model = d.model();
+    let coordinate = |j: usize| model.coordinates[j].name.clone();
+    let rate_values: Vec<Expr> = speeds.rates.iter().map(|e| speeds.in_speeds(e)).collect();
+    // A rate divides by det W (Euler angles' sin θ): guarded, so that a
+    // run stops where the speeds stop determining the rates.
+    let rates = builder.function(&rate_values, true, None, |j| primed(&coordinate(j), 1));
+    let coordinate_accelerations = accelerations.map(|acc| {
+        let values: Vec<Expr> = speeds
+            .accelerations()
+            .iter()
+            .map(|e| speeds.in_speeds(e))
+            .collect();
+        builder.function(&values, true, Some(acc), |j| primed(&coordinate(j), 2))
+    });
+    // The definitions are in q and q̇: this one function reads the state's
+    // second half as the rates.
+    let definitions: Vec<Expr> = speeds
+        .independent
+        .iter()
+        .map(|&i| speeds.definitions[i].definition.clone())
+        .collect();
+    let in_speeds = builder.speeds.take();
+    let speeds_of_rates = builder.function(&definitions, true, None, |i| names[i].clone());
+    builder.speeds = in_speeds;
+    let residuals: Vec<Expr> = model
+        .constrained
+        .iter()
+        .flat_map(|c| c.holonomic.iter().map(|h| h.residual.clone()))
+        .collect();
+    let holonomic = builder.function(&residuals, false, None, |i| format!("c{}", i + 1));
+    Kinematics {
+        speeds: names,
+        chosen: speeds.chosen,
+        rates,
+        coordinate_accelerations,
+        speeds_of_rates,
+        holonomic,
     }
 }
 
@@ -317,6 +453,17 @@ fn parameters_of<S: Solution + ?Sized>(d: &S) -> Vec<Parameter> {
         .chain(reactions.iter().map(|(_, v)| *v))
         .chain(d.integrals())
         .chain([d.kinetic_energy(), d.potential_energy()])
+        .chain(s.speeds.iter().flat_map(|u| {
+            u.rates
+                .iter()
+                .chain(u.accelerations())
+                .chain(u.definitions.iter().map(|d| &d.definition))
+        }))
+        .chain(
+            m.constrained
+                .iter()
+                .flat_map(|c| c.holonomic.iter().map(|h| &h.residual)),
+        )
         .flat_map(Expr::symbols)
         .filter(|s| matches!(s, Symbol::Initial { .. }))
         .collect();
@@ -382,6 +529,8 @@ struct Builder<'a> {
     pool: ConstantPool,
     symbols: &'a [Symbol],
     coordinates: &'a [String],
+    /// The speeds, when the state's second half is them.
+    speeds: Option<SpeedInputs<'a>>,
     singular_factors: Vec<SingularFactor>,
     show: &'a dyn Fn(&Expr) -> String,
     show_factor: &'a dyn Fn(&Expr) -> String,
@@ -425,6 +574,7 @@ impl Builder<'_> {
             coordinates: self.coordinates,
             pool: &mut self.pool,
             accelerations: None,
+            speeds: self.speeds,
         };
         let mut x = Extractor::new(&mut dag, &mut inputs);
         let mut requests: Vec<Denominator> = Vec::new();

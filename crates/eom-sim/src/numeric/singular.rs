@@ -27,7 +27,8 @@ impl NumericModel {
     /// tape, its determinant by elimination with partial pivoting on the
     /// rows scaled to unit norm. NaN when M is not finite.
     pub fn hadamard_ratio(&self, t: f64, state: &[f64]) -> f64 {
-        let n = self.dimension();
+        // M has a row per speed.
+        let n = self.speed_count();
         let Ok(entries) = self.run(&self.program.mass_matrix, t, state) else {
             return f64::NAN;
         };

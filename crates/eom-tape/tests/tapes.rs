@@ -4,7 +4,9 @@
 //! computes what the derivation says (against `Expr::eval`, to 1e-12 of
 //! the terms' size) at random states, its guards stop it where a factor of
 //! det M vanishes, and the evaluation program's tapes are the printed
-//! program's, operation for operation. (That the generated Rust computes
+//! program's, operation for operation. The programs of a state (q, u)
+//! (chosen speeds, constraints) are checked the same way in the speeds.
+//! (That the generated Rust computes
 //! the same bits as these tapes is eom-emit's `rust_module` test.)
 
 use std::path::PathBuf;
@@ -316,5 +318,231 @@ fn the_evaluation_program_runs_the_same_tapes() {
             printed.singular_factors.len(),
             evaluated.singular_factors.len()
         );
+    }
+}
+
+/// Every model whose state is (q, u): the systems with `speeds` and the
+/// constrained models of `models/constraints/`, by path.
+fn speed_models() -> &'static [(String, eom_mech::SystemDerivation)] {
+    static MODELS: OnceLock<Vec<(String, eom_mech::SystemDerivation)>> = OnceLock::new();
+    MODELS.get_or_init(|| {
+        let mut out = Vec::new();
+        for p in paths_in("models/systems")
+            .iter()
+            .chain(&paths_in("models/constraints"))
+        {
+            let name = p.display().to_string();
+            let text = std::fs::read(p).unwrap();
+            let checked = eom_lang::load(&name, &text).unwrap_or_else(|d| panic!("{}", d.render()));
+            let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
+            if model.speeds.is_none() {
+                continue;
+            }
+            match eom_mech::derive_worked(&model) {
+                Ok(Worked::System(s)) => out.push((name, *s)),
+                Ok(Worked::Exam(_)) => panic!("{name}: speeds make a system"),
+                Err(e) => panic!("{name}: {e}"),
+            }
+        }
+        assert!(
+            out.iter()
+                .any(|(_, d)| d.solved.speeds.as_ref().unwrap().chosen),
+            "a model with chosen speeds"
+        );
+        assert!(
+            out.iter()
+                .any(|(_, d)| !d.solved.speeds.as_ref().unwrap().chosen),
+            "a constrained model whose speeds are rates"
+        );
+        out
+    })
+}
+
+/// A symbol's value at a point.
+type Values<'a> = Box<dyn Fn(&Symbol) -> Option<f64> + 'a>;
+
+/// The value of every symbol at a state (q, u), `pt.qd` the independent
+/// speeds: a speed's derivative `udot` (the accelerations tape's, checked
+/// on its own: evaluated again through the expressions, an ill-conditioned
+/// solved form's rounding would be counted against the functions that use
+/// it), a coordinate's rate and acceleration from the kinematic equations.
+fn values_in_speeds<'a>(
+    p: &'a Program,
+    pt: &'a Point,
+    udot: &'a [f64],
+    d: &'a eom_mech::SystemDerivation,
+) -> Values<'a> {
+    let speeds = d.solved.speeds.as_ref().unwrap();
+    Box::new(move |s: &Symbol| {
+        let value = values_in_speeds(p, pt, udot, d);
+        if let Some(i) = p.parameters.iter().position(|x| x.symbol == *s) {
+            return Some(pt.parameters[i]);
+        }
+        if let Some(k) = speeds.symbols(0).iter().position(|u| u == s) {
+            return Some(pt.qd[k]);
+        }
+        if let Some(k) = speeds.symbols(1).iter().position(|u| u == s) {
+            return udot.get(k).copied();
+        }
+        match s {
+            Symbol::Time => Some(pt.t),
+            Symbol::Coord { name, order } => {
+                let j = p.coordinates.iter().position(|c| **c == **name)?;
+                match order {
+                    0 => Some(pt.q[j]),
+                    1 => speeds.rates[j].eval(&value).ok(),
+                    2 => speeds.accelerations()[j].eval(&value).ok(),
+                    _ => None,
+                }
+            }
+            _ => None,
+        }
+    })
+}
+
+/// With speeds, every function reads the state (q, u) and computes what
+/// the derivation says there: the solved form's, the kinematic equations,
+/// every coordinate's acceleration, the holonomic residuals; and the
+/// speeds from the rates are the definitions, at (q, q̇).
+#[test]
+fn the_tapes_of_a_state_in_the_speeds_compute_what_the_derivation_says() {
+    let mut failures = Vec::new();
+    for (name, d) in speed_models() {
+        let p = evaluation_program(d);
+        let k = p.kinematics.as_ref().expect("a program with speeds");
+        let speeds = d.solved.speeds.as_ref().unwrap();
+        let n = p.coordinates.len();
+        let m = k.speeds.len();
+        assert_eq!(m, speeds.symbols(0).len(), "{name}");
+        assert_eq!(p.forcing.tape.outputs.len(), m, "{name}: M is m × m");
+        let mut random = Random::new(0x5eed ^ name.len() as u64);
+        let entries: Vec<Expr> = d.solved.mass_matrix.iter().flatten().cloned().collect();
+        let integrals: Vec<Expr> = d.integrals().into_iter().cloned().collect();
+        let energy = [d.kinetic_energy().clone(), d.potential_energy().clone()];
+        let reactions: Vec<Expr> = d
+            .reactions()
+            .map(|r| r.iter().map(|(_, v)| (*v).clone()).collect())
+            .unwrap_or_default();
+        let holonomic: Vec<Expr> = d
+            .model
+            .constrained
+            .iter()
+            .flat_map(|c| c.holonomic.iter().map(|h| h.residual.clone()))
+            .collect();
+        let mut functions: Vec<(&str, &Function, &[Expr])> = vec![
+            ("mass matrix", &p.mass_matrix, &entries),
+            ("forcing", &p.forcing, &d.solved.forcing),
+            ("first integrals", &p.first_integrals, &integrals),
+            ("energy", &p.energy, &energy),
+            ("rates", &k.rates, &speeds.rates),
+            ("holonomic", &k.holonomic, &holonomic),
+        ];
+        if let Some(acc) = &d.solved.accelerations {
+            functions.push(("accelerations", p.accelerations.as_ref().unwrap(), acc));
+            functions.push((
+                "coordinate accelerations",
+                k.coordinate_accelerations.as_ref().unwrap(),
+                speeds.accelerations(),
+            ));
+        }
+        if let Some(f) = &p.reactions {
+            functions.push(("reactions", f, &reactions));
+        }
+        let definitions: Vec<Expr> = speeds
+            .independent
+            .iter()
+            .map(|&i| speeds.definitions[i].definition.clone())
+            .collect();
+        let mut skipped = 0;
+        for point in 0..12 {
+            let pt = Point {
+                parameters: p
+                    .parameters
+                    .iter()
+                    .map(|_| random.between(0.5, 2.0))
+                    .collect(),
+                t: random.between(0.0, 3.0),
+                q: (0..n).map(|_| random.between(0.3, 1.2)).collect(),
+                qd: (0..m).map(|_| random.between(-3.0, 3.0)).collect(),
+            };
+            // A random state off a holonomic constraint (a four-bar's loop
+            // left open) can make M singular: such a state is skipped.
+            let udot = match &p.accelerations {
+                Some(f) => match run(&p, f, &pt) {
+                    Ok(udot) => udot,
+                    Err(_) => {
+                        skipped += 1;
+                        continue;
+                    }
+                },
+                None => Vec::new(),
+            };
+            let value = values_in_speeds(&p, &pt, &udot, d);
+            for (label, f, exprs) in &functions {
+                match run(&p, f, &pt) {
+                    Ok(got) => {
+                        failures.extend(differences(name, point, label, &got, exprs, &value))
+                    }
+                    Err(factor) => failures.push(format!(
+                        "{name} point {point}: {label} singular at {factor}"
+                    )),
+                }
+            }
+            // The speeds from the rates read q̇ in the state's second half.
+            let rates = Point {
+                parameters: pt.parameters.clone(),
+                t: pt.t,
+                q: pt.q.clone(),
+                qd: (0..n).map(|_| random.between(-3.0, 3.0)).collect(),
+            };
+            let at_rates = values_at(&p, &rates, d);
+            match run(&p, &k.speeds_of_rates, &rates) {
+                Ok(got) => failures.extend(differences(
+                    name,
+                    point,
+                    "speeds of rates",
+                    &got,
+                    &definitions,
+                    &at_rates,
+                )),
+                Err(factor) => failures.push(format!(
+                    "{name} point {point}: speeds of rates singular at {factor}"
+                )),
+            }
+        }
+        assert!(skipped <= 3, "{name}: {skipped} of 12 states singular");
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+/// Where a function's outputs differ from its expressions' values by more
+/// than 1e-12 of their terms' size.
+fn differences(
+    name: &str,
+    point: usize,
+    label: &str,
+    got: &[f64],
+    exprs: &[Expr],
+    value: &dyn Fn(&Symbol) -> Option<f64>,
+) -> Vec<String> {
+    assert_eq!(got.len(), exprs.len(), "{name} {label}");
+    let mut out = Vec::new();
+    for (i, (v, e)) in got.iter().zip(exprs).enumerate() {
+        let want = e.eval(value).unwrap();
+        let scale = magnitude(e, value).max(1e-300);
+        if (v - want).abs() > 1e-12 * scale {
+            out.push(format!(
+                "{name} point {point}: {label}[{i}] = {v:e}, symbolic {want:e}"
+            ));
+        }
+    }
+    out
+}
+
+/// A model without speeds has no kinematics: its state is (q, q̇).
+#[test]
+fn a_state_in_the_rates_has_no_kinematics() {
+    for (name, d) in models() {
+        assert!(evaluation_program(&**d).kinematics.is_none(), "{name}");
     }
 }

@@ -85,510 +85,47 @@
 //!
 //! # States
 //!
-//! With the model's `values`: its `initial` state, then [`CASES`] random
-//! states (coordinates uniform in [−π, π], rates in [−2, 2], time in
-//! [0, 1]); then [`PARAMETER_SETS`] random parameter sets (each value
-//! uniform in [0.5, 2], resampled until every body's central inertia is
-//! that of a real body), [`STATES_PER_SET`] random states each, so that
-//! equal values in the model (m1 = m2 = 1, l1 = l2 = 1) cannot hide a
-//! swapped parameter. Seeded per model (SplitMix64, from the test helpers
+//! With the model's `values`: its `initial` state, then [`system::CASES`]
+//! random states (coordinates uniform in [−π, π], rates in [−2, 2], time
+//! in [0, 1]); then [`system::PARAMETER_SETS`] random parameter sets (each
+//! value uniform in [0.5, 2], resampled until every body's central inertia
+//! is that of a real body), [`system::STATES_PER_SET`] random states each,
+//! so that equal values in the model (m1 = m2 = 1, l1 = l2 = 1) cannot hide
+//! a swapped parameter. Seeded per model (SplitMix64, from the test helpers
 //! of `numeric/mod.rs`).
+//!
+//! The pose, the Lagrange equations, the speeds' map and the states are in
+//! `numeric/system.rs`, shared with `constrained_truth.rs` (which adds the
+//! constraints' multipliers); the joint reactions' isolations are here.
 
 #[allow(dead_code)]
 mod numeric;
+#[allow(dead_code)]
+#[path = "numeric/system.rs"]
+mod system;
 
 use std::collections::{BTreeSet, HashMap};
 use std::fmt::Write as _;
 use std::ops::Mul;
-use std::path::{Path, PathBuf};
 
 use eom_cas::{Expr, Symbol};
-use eom_frames::{FrameId, UnitVector, Vector};
+use eom_frames::FrameId;
 use eom_mech::isolation::JointReactions;
-use eom_mech::model::{InertiaSpec, Model, PointKind};
+use eom_mech::model::Model;
 use eom_mech::solved::SolvedForm;
 use eom_mech::Worked;
-use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
-use numeric::{derivative, SplitMix64, State};
+use nalgebra::{DVector, Matrix3, Vector3};
+use numeric::{derivative, State};
+use system::{
+    hadamard_ratio, model_names, relative, report_state, seed, triple, visit_states, weighted,
+    Mass, Truth, Values, SINGULAR,
+};
 
 /// Relative tolerance of every comparison (see the module's notes).
 const TOLERANCE: f64 = 1e-6;
 
-/// The finite-difference step in a coordinate, and the path step's base.
-const STEP: f64 = 1e-2;
-
-/// States whose mass matrix, scaled to a unit diagonal, has |det| below
-/// this fraction of Hadamard's bound are skipped.
-const SINGULAR: f64 = 1e-3;
-
-/// Random states with the model's values (besides its initial state).
-const CASES: usize = 40;
-
-/// Random parameter sets, and states with each.
-const PARAMETER_SETS: usize = 8;
-const STATES_PER_SET: usize = 5;
-
-/// The axial vector of (the skew part of) a matrix: w with W x = w × x.
-fn axial(w: &Matrix3<f64>) -> Vector3<f64> {
-    Vector3::new(
-        w[(2, 1)] - w[(1, 2)],
-        w[(0, 2)] - w[(2, 0)],
-        w[(1, 0)] - w[(0, 1)],
-    ) * 0.5
-}
-
-impl State {
-    /// The step in the path parameter: no angle turns by more than 4·STEP
-    /// across the stencil.
-    fn path_step(&self) -> f64 {
-        STEP / self.qd.iter().map(|v| v.abs()).sum::<f64>().max(1.0)
-    }
-}
-
-/// A body or a particle.
-struct Mass<'m> {
-    name: String,
-    /// The body's frame, `None` for a particle.
-    frame: Option<FrameId>,
-    /// Index of the mass center's point in [`Truth::points`].
-    center: usize,
-    mass: &'m Expr,
-    inertia: Option<&'m InertiaSpec>,
-}
-
-/// The model with numbers for its parameters.
-struct Truth<'m> {
-    model: &'m Model,
-    params: HashMap<String, f64>,
-    coordinates: HashMap<String, usize>,
-    /// The chosen speeds' names and definitions in q, q̇ and t (none when
-    /// the speeds are the rates).
-    speeds: Vec<(&'m str, &'m Expr)>,
-    /// Point names, in the model's order, and the fixed point each is
-    /// measured from.
-    points: Vec<(&'m str, String)>,
-    masses: Vec<Mass<'m>>,
-}
-
-/// The numeric Lagrange equations at a state.
-struct Lagrange {
-    mass_matrix: DMatrix<f64>,
-    /// Q.
-    loads: DVector<f64>,
-    /// ∂T/∂q − b.
-    velocity_terms: DVector<f64>,
-}
-
-impl Lagrange {
-    fn forcing(&self) -> DVector<f64> {
-        &self.loads + &self.velocity_terms
-    }
-}
-
-impl<'m> Truth<'m> {
-    fn new(model: &'m Model, params: HashMap<String, f64>) -> Truth<'m> {
-        for p in &model.parameters {
-            assert!(params.contains_key(&p.name), "no value for `{}`", p.name);
-        }
-        let coordinates = model
-            .coordinates
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (c.name.clone(), i))
-            .collect();
-        let points: Vec<(&str, String)> = model
-            .points
-            .iter()
-            .map(|p| (p.name.as_str(), origin(model, &p.name)))
-            .collect();
-        let index = |name: &str| {
-            points
-                .iter()
-                .position(|(n, _)| *n == name)
-                .unwrap_or_else(|| panic!("point `{name}` is not defined"))
-        };
-        let mut masses: Vec<Mass> = model
-            .bodies
-            .iter()
-            .map(|b| Mass {
-                name: model.tree.frame_name(b.frame).to_string(),
-                frame: Some(b.frame),
-                center: index(&b.center),
-                mass: &b.mass,
-                inertia: Some(&b.inertia),
-            })
-            .collect();
-        masses.extend(model.particles.iter().map(|p| Mass {
-            name: p.name.clone(),
-            frame: None,
-            center: index(&p.at),
-            mass: &p.mass,
-            inertia: None,
-        }));
-        let speeds = model.speeds.as_ref().map_or_else(Vec::new, |sp| {
-            sp.definitions
-                .iter()
-                .map(|d| (d.name.as_str(), &d.definition))
-                .collect()
-        });
-        Truth {
-            model,
-            params,
-            coordinates,
-            speeds,
-            points,
-            masses,
-        }
-    }
-
-    fn n(&self) -> usize {
-        self.model.coordinates.len()
-    }
-
-    fn point_index(&self, name: &str) -> usize {
-        self.points
-            .iter()
-            .position(|(n, _)| *n == name)
-            .unwrap_or_else(|| panic!("point `{name}` is not defined"))
-    }
-
-    /// The value of `e` at the state; unknowns from `unknowns`.
-    fn value_with(&self, e: &Expr, s: &State, unknowns: &dyn Fn(&str) -> Option<f64>) -> f64 {
-        let bind = |symbol: &Symbol| match symbol {
-            Symbol::Param(n) => self.params.get(&**n).copied(),
-            Symbol::Coord { name, order: 0 } => match self.coordinates.get(&**name) {
-                Some(&i) => Some(s.q[i]),
-                // A chosen speed: its definition at the state.
-                None => self
-                    .speeds
-                    .iter()
-                    .find(|(n, _)| *n == &**name)
-                    .map(|(_, d)| self.value(d, s)),
-            },
-            Symbol::Coord { name, order: 1 } => self.coordinates.get(&**name).map(|&i| s.qd[i]),
-            Symbol::Time => Some(s.t),
-            Symbol::Unknown(n) => unknowns(n),
-            _ => None,
-        };
-        e.eval(&bind)
-            .unwrap_or_else(|err| panic!("cannot evaluate `{e}` numerically: {err}"))
-    }
-
-    fn value(&self, e: &Expr, s: &State) -> f64 {
-        self.value_with(e, s, &|_| None)
-    }
-
-    fn mass(&self, m: &Mass, s: &State) -> f64 {
-        self.value(m.mass, s)
-    }
-
-    // ----- the pose: every frame's rotation and every point's position,
-    // packed in one vector (9 per frame, column-major, then 3 per point) so
-    // that one finite difference differentiates them all.
-
-    fn frame_count(&self) -> usize {
-        self.model.tree.frame_count()
-    }
-
-    fn pose(&self, s: &State) -> DVector<f64> {
-        let tree = &self.model.tree;
-        let mut rotations: Vec<Matrix3<f64>> = Vec::with_capacity(tree.frame_count());
-        for frame in tree.frames() {
-            assert_eq!(frame.index(), rotations.len(), "frames in index order");
-            let r = match (tree.parent(frame), tree.rotation(frame)) {
-                (Some(parent), Some((angle, axis))) => {
-                    let position = tree
-                        .position_in(axis, parent)
-                        .expect("a rotation axis is a unit vector of the parent");
-                    let axis = Unit::new_unchecked(Vector3::ith(position, 1.0));
-                    let turn = Rotation3::from_axis_angle(&axis, self.value(angle, s));
-                    rotations[parent.index()] * turn.into_inner()
-                }
-                _ => Matrix3::identity(),
-            };
-            rotations.push(r);
-        }
-        let frames = rotations.len();
-        let mut out = DVector::zeros(9 * frames + 3 * self.points.len());
-        for (k, r) in rotations.iter().enumerate() {
-            out.rows_mut(9 * k, 9).copy_from_slice(r.as_slice());
-        }
-        for k in 0..self.points.len() {
-            let r = self.position(&rotations, k, s);
-            out.rows_mut(9 * frames + 3 * k, 3).copy_from(&r);
-        }
-        out
-    }
-
-    fn unit(&self, rotations: &[Matrix3<f64>], e: UnitVector) -> Vector3<f64> {
-        let tree = &self.model.tree;
-        let born = tree.born_in(e);
-        let position = tree
-            .position_in(e, born)
-            .expect("listed by its birth frame");
-        rotations[born.index()].column(position).into_owned()
-    }
-
-    fn vector_with(
-        &self,
-        rotations: &[Matrix3<f64>],
-        v: &Vector,
-        s: &State,
-        unknowns: &dyn Fn(&str) -> Option<f64>,
-    ) -> Vector3<f64> {
-        v.terms().iter().fold(Vector3::zeros(), |acc, (e, c)| {
-            acc + self.unit(rotations, *e) * self.value_with(c, s, unknowns)
-        })
-    }
-
-    /// Point `k`'s position from its fixed point.
-    fn position(&self, rotations: &[Matrix3<f64>], k: usize, s: &State) -> Vector3<f64> {
-        let mut offset = Vector3::zeros();
-        let mut current = self.points[k].0;
-        loop {
-            let p = self.model.point(current).expect("points are checked");
-            match &p.kind {
-                PointKind::Fixed(_) => return offset,
-                PointKind::Offset { base, offset: o } => {
-                    offset += self.vector_with(rotations, o, s, &|_| None);
-                    current = base;
-                }
-            }
-        }
-    }
-
-    fn rotations_of(&self, pose: &DVector<f64>) -> Vec<Matrix3<f64>> {
-        (0..self.frame_count()).map(|k| rotation(pose, k)).collect()
-    }
-
-    fn point_of(&self, pose: &DVector<f64>, k: usize) -> Vector3<f64> {
-        let base = 9 * self.frame_count() + 3 * k;
-        Vector3::new(pose[base], pose[base + 1], pose[base + 2])
-    }
-
-    /// The vector from point `from` to point `to` (indices).
-    fn arm(&self, pose: &DVector<f64>, from: usize, to: usize) -> Vector3<f64> {
-        assert_eq!(
-            self.points[from].1, self.points[to].1,
-            "`{}` and `{}` are measured from different fixed points",
-            self.points[from].0, self.points[to].0
-        );
-        self.point_of(pose, to) - self.point_of(pose, from)
-    }
-
-    /// d pose / ds along the straight path: Ṙ of every frame, v of every
-    /// point.
-    fn pose_rate(&self, s: &State) -> DVector<f64> {
-        derivative(|e| self.pose(&s.along(e)), s.path_step())
-    }
-
-    /// ∂ pose / ∂q_j for every j.
-    fn pose_jacobians(&self, s: &State) -> Vec<DVector<f64>> {
-        (0..self.n())
-            .map(|j| derivative(|e| self.pose(&s.with_q(j, e)), STEP))
-            .collect()
-    }
-
-    /// axial(dR_F · R_Fᵀ): ω_F from Ṙ, or J_ω,j from ∂R/∂q_j.
-    fn angular(&self, pose: &DVector<f64>, d: &DVector<f64>, frame: usize) -> Vector3<f64> {
-        let w = rotation(d, frame) * rotation(pose, frame).transpose();
-        let asymmetry = (w + w.transpose()).norm();
-        assert!(
-            asymmetry < 1e-8 * (1.0 + w.norm()),
-            "dR·Rᵀ is not skew ({asymmetry:e}): the finite differences are off"
-        );
-        axial(&w)
-    }
-
-    /// Every frame's ω then every point's v, packed (3 each).
-    fn velocities(&self, s: &State) -> DVector<f64> {
-        let pose = self.pose(s);
-        let rate = self.pose_rate(s);
-        let frames = self.frame_count();
-        let mut out = DVector::zeros(3 * (frames + self.points.len()));
-        for k in 0..frames {
-            out.rows_mut(3 * k, 3)
-                .copy_from(&self.angular(&pose, &rate, k));
-        }
-        for k in 0..self.points.len() {
-            out.rows_mut(3 * (frames + k), 3)
-                .copy_from(&self.point_of(&rate, k));
-        }
-        out
-    }
-
-    /// The central inertia of a body on the referential's basis.
-    fn central_inertia(&self, m: &Mass, pose: &DVector<f64>, s: &State) -> Matrix3<f64> {
-        let Some(spec) = m.inertia else {
-            return Matrix3::zeros();
-        };
-        let given = Matrix3::from_fn(|i, j| self.value(&spec.matrix[i][j], s));
-        let r_f = rotation(pose, spec.frame.index());
-        let mut inertia = r_f * given * r_f.transpose();
-        let at = self.point_index(&spec.at);
-        if at != m.center {
-            let r = self.arm(pose, at, m.center);
-            let parallel =
-                (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * self.mass(m, s);
-            inertia -= parallel;
-        }
-        inertia
-    }
-
-    /// ω of a mass (zero for a particle) from the packed velocities.
-    fn omega_of(&self, m: &Mass, velocities: &DVector<f64>) -> Vector3<f64> {
-        m.frame
-            .map_or_else(Vector3::zeros, |f| triple(velocities, f.index()))
-    }
-
-    fn velocity_of(&self, m: &Mass, velocities: &DVector<f64>) -> Vector3<f64> {
-        triple(velocities, self.frame_count() + m.center)
-    }
-
-    /// Per coordinate j, per mass: (∂r_G/∂q_j, J_ω,j).
-    fn mass_jacobians(
-        &self,
-        pose: &DVector<f64>,
-        jacobians: &[DVector<f64>],
-    ) -> Vec<Vec<(Vector3<f64>, Vector3<f64>)>> {
-        jacobians
-            .iter()
-            .map(|d| {
-                self.masses
-                    .iter()
-                    .map(|m| {
-                        let jv = self.point_of(d, m.center);
-                        let jw = m
-                            .frame
-                            .map_or_else(Vector3::zeros, |f| self.angular(pose, d, f.index()));
-                        (jv, jw)
-                    })
-                    .collect()
-            })
-            .collect()
-    }
-
-    fn kinetic_energy(&self, s: &State) -> f64 {
-        let pose = self.pose(s);
-        let velocities = self.velocities(s);
-        self.masses
-            .iter()
-            .map(|m| {
-                let v = self.velocity_of(m, &velocities);
-                let w = self.omega_of(m, &velocities);
-                let i = self.central_inertia(m, &pose, s);
-                0.5 * (self.mass(m, s) * v.norm_squared() + w.dot(&(i * w)))
-            })
-            .sum()
-    }
-
-    /// p_i = ∂T/∂q̇_i.
-    fn momenta(&self, s: &State) -> DVector<f64> {
-        let pose = self.pose(s);
-        let velocities = self.velocities(s);
-        let jac = self.mass_jacobians(&pose, &self.pose_jacobians(s));
-        DVector::from_fn(self.n(), |i, _| {
-            self.masses
-                .iter()
-                .enumerate()
-                .map(|(b, m)| {
-                    let (jv, jw) = jac[i][b];
-                    let v = self.velocity_of(m, &velocities);
-                    let w = self.omega_of(m, &velocities);
-                    let inertia = self.central_inertia(m, &pose, s);
-                    self.mass(m, s) * jv.dot(&v) + jw.dot(&(inertia * w))
-                })
-                .sum()
-        })
-    }
-
-    /// The speeds' rates as u̇ = W q̈ + c at the state, from the speeds'
-    /// definitions u = W q̇ + b: W_ij = ∂u_i/∂q̇_j and c = d/ds u along the
-    /// straight path, by finite differences. W = 1, c = 0 without chosen
-    /// speeds.
-    fn speed_map(&self, s: &State) -> (DMatrix<f64>, DVector<f64>) {
-        let n = self.n();
-        if self.speeds.is_empty() {
-            return (DMatrix::identity(n, n), DVector::zeros(n));
-        }
-        assert_eq!(self.speeds.len(), n, "one speed per coordinate");
-        let u = |st: &State| {
-            DVector::from_iterator(n, self.speeds.iter().map(|(_, d)| self.value(d, st)))
-        };
-        let mut w = DMatrix::zeros(n, n);
-        for j in 0..n {
-            w.set_column(j, &derivative(|e| u(&s.with_qd(j, e)), STEP));
-        }
-        (w, derivative(|e| u(&s.along(e)), s.path_step()))
-    }
-
-    /// The names of the accelerations compared: q'' or, with chosen
-    /// speeds, u'.
-    fn acceleration_names(&self) -> Vec<String> {
-        if self.speeds.is_empty() {
-            self.model
-                .coordinates
-                .iter()
-                .map(|c| format!("{}''", c.name))
-                .collect()
-        } else {
-            self.speeds.iter().map(|(n, _)| format!("{n}'")).collect()
-        }
-    }
-
-    fn lagrange(&self, s: &State) -> Lagrange {
-        let n = self.n();
-        let pose = self.pose(s);
-        let rotations = self.rotations_of(&pose);
-        let jacobians = self.pose_jacobians(s);
-        let jac = self.mass_jacobians(&pose, &jacobians);
-        let mass_matrix = DMatrix::from_fn(n, n, |i, j| {
-            self.masses
-                .iter()
-                .enumerate()
-                .map(|(b, m)| {
-                    let (vi, wi) = jac[i][b];
-                    let (vj, wj) = jac[j][b];
-                    let inertia = self.central_inertia(m, &pose, s);
-                    self.mass(m, s) * vi.dot(&vj) + wi.dot(&(inertia * wj))
-                })
-                .sum()
-        });
-        // A load with unknowns that the derivation accepts does no work in
-        // any motion, so its generalized force vanishes whatever they are:
-        // give them an arbitrary value, which checks that claim too.
-        let arbitrary = |_: &str| Some(1.0);
-        let gravity = self.model.gravity.as_ref().map(|g| {
-            self.vector_with(&rotations, &g.direction, s, &arbitrary) * self.value(&g.magnitude, s)
-        });
-        let mut loads = DVector::zeros(n);
-        for i in 0..n {
-            if let Some(g) = &gravity {
-                for (b, m) in self.masses.iter().enumerate() {
-                    loads[i] += self.mass(m, s) * g.dot(&jac[i][b].0);
-                }
-            }
-            for f in &self.model.forces {
-                let force = self.vector_with(&rotations, &f.vector, s, &arbitrary);
-                let at = self.point_index(&f.at);
-                loads[i] += force.dot(&self.point_of(&jacobians[i], at));
-            }
-            for t in &self.model.torques {
-                let torque = self.vector_with(&rotations, &t.vector, s, &arbitrary);
-                loads[i] += torque.dot(&self.angular(&pose, &jacobians[i], t.on.index()));
-            }
-        }
-        let b = derivative(|e| self.momenta(&s.along(e)), s.path_step());
-        let dt_dq = DVector::from_fn(n, |j, _| {
-            derivative(|e| self.kinetic_energy(&s.with_q(j, e)), STEP)
-        });
-        Lagrange {
-            mass_matrix,
-            loads,
-            velocity_terms: dt_dq - b,
-        }
-    }
-
+/// What the truth side needs for the joint reactions.
+impl Truth<'_> {
     /// Whether the point `k` is fixed in the body of mass `m`: its velocity
     /// is the body's material velocity there, v_G + ω × GP (the state's
     /// rates are random, so a relative motion would show).
@@ -704,36 +241,6 @@ struct Isolation {
     moment_scale: f64,
 }
 
-fn rotation(pose: &DVector<f64>, frame: usize) -> Matrix3<f64> {
-    Matrix3::from_column_slice(&pose.as_slice()[9 * frame..9 * frame + 9])
-}
-
-fn triple(v: &DVector<f64>, k: usize) -> Vector3<f64> {
-    Vector3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2])
-}
-
-/// The fixed point a point is measured from.
-fn origin(model: &Model, point: &str) -> String {
-    let mut current = point.to_string();
-    for _ in 0..=model.points.len() {
-        let p = model
-            .point(&current)
-            .unwrap_or_else(|| panic!("point `{current}` is not defined"));
-        match &p.kind {
-            PointKind::Fixed(frame) => {
-                assert_eq!(
-                    *frame,
-                    model.tree.referential(),
-                    "point `{current}` is fixed in a moving frame"
-                );
-                return current;
-            }
-            PointKind::Offset { base, .. } => current = base.clone(),
-        }
-    }
-    panic!("point `{point}` is defined through itself")
-}
-
 /// The frames the `on` side of joint `index` reaches through the other
 /// joints.
 fn far_side(model: &Model, index: usize) -> BTreeSet<FrameId> {
@@ -757,38 +264,6 @@ fn far_side(model: &Model, index: usize) -> BTreeSet<FrameId> {
     side
 }
 
-/// |det N| over Hadamard's bound (the product of its rows' norms) for
-/// N = D^(−1/2) M D^(−1/2), D = diag M: the mass matrix with unit diagonal,
-/// so that the measure does not depend on the coordinates' units (a top on
-/// a table mixes 0.5 kg with 4e-4 kg·m²). Zero when a diagonal entry is not
-/// positive.
-fn hadamard_ratio(m: &DMatrix<f64>) -> f64 {
-    let n = m.nrows();
-    if (0..n).any(|i| m[(i, i)].is_nan() || m[(i, i)] <= 0.0) {
-        return 0.0;
-    }
-    let normalized = DMatrix::from_fn(n, n, |i, j| m[(i, j)] / (m[(i, i)] * m[(j, j)]).sqrt());
-    let bound: f64 = normalized.row_iter().map(|r| r.norm()).product();
-    normalized.determinant().abs() / bound
-}
-
-/// Whether every body's central inertia is that of a real body (principal
-/// moments ≥ 0 with the triangle inequality) and every mass is positive.
-fn realizable(truth: &Truth, s: &State) -> bool {
-    let pose = truth.pose(s);
-    truth.masses.iter().all(|m| {
-        let inertia = truth.central_inertia(m, &pose, s);
-        let scale = 1e-12 * (1.0 + inertia.norm());
-        let mut l: Vec<f64> = SymmetricEigen::new(inertia)
-            .eigenvalues
-            .iter()
-            .copied()
-            .collect();
-        l.sort_by(f64::total_cmp);
-        truth.mass(m, s) > 0.0 && l[0] >= -scale && l[2] <= l[0] + l[1] + scale
-    })
-}
-
 /// What the derivation claims, as numbers at a state.
 struct Claims<'d> {
     /// q̈ at the state, given the parameter values.
@@ -807,22 +282,6 @@ struct Worst {
     states: usize,
     reaction_checks: usize,
     skipped: usize,
-}
-
-/// Which parameter values a run uses, for reports.
-#[derive(Clone, Copy, Debug)]
-enum Values {
-    Model,
-    Random(usize),
-}
-
-impl std::fmt::Display for Values {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Values::Model => write!(f, "the model's values"),
-            Values::Random(k) => write!(f, "random parameter set {k}"),
-        }
-    }
 }
 
 fn compare_at(
@@ -861,17 +320,11 @@ fn compare_at(
     let got = (claims.accelerations)(truth, s);
     assert_eq!(got.len(), n, "one acceleration per coordinate");
     let weight: Vec<f64> = (0..n).map(|i| m_u[(i, i)].max(0.0).sqrt()).collect();
-    let weighted = |v: &DVector<f64>| (0..n).map(|i| (weight[i] * v[i]).abs()).fold(0.0, f64::max);
-    let scale = weighted(&expected)
-        .max(weighted(&from_loads))
-        .max(weighted(&from_velocities));
+    let scale = weighted(&weight, &expected)
+        .max(weighted(&weight, &from_loads))
+        .max(weighted(&weight, &from_velocities));
     let difference = DVector::from_fn(n, |i, _| got[i] - expected[i]);
-    let error = if scale > 0.0 {
-        weighted(&difference) / scale
-    } else {
-        weighted(&difference)
-    };
-    let error = if error.is_nan() { f64::INFINITY } else { error };
+    let error = relative(&weight, &difference, scale);
     worst.accelerations = worst.accelerations.max(error);
     if error > TOLERANCE {
         let mut report = String::new();
@@ -910,23 +363,6 @@ fn compare_at(
     }
     worst.states += 1;
     true
-}
-
-fn report_state(report: &mut String, truth: &Truth, s: &State) {
-    let mut params: Vec<_> = truth.params.iter().collect();
-    params.sort_by(|a, b| a.0.cmp(b.0));
-    let _ = writeln!(report, "  parameters: {params:?}");
-    for (i, c) in truth.model.coordinates.iter().enumerate() {
-        let _ = writeln!(
-            report,
-            "  {0} = {1:.17}, {0}' = {2:.17}",
-            c.name, s.q[i], s.qd[i]
-        );
-    }
-    for (name, definition) in &truth.speeds {
-        let _ = writeln!(report, "  {name} = {:.17}", truth.value(definition, s));
-    }
-    let _ = writeln!(report, "  t = {:.17}", s.t);
 }
 
 fn compare_reaction(
@@ -1040,131 +476,18 @@ fn projector(vectors: impl Iterator<Item = Vector3<f64>>) -> Matrix3<f64> {
     out
 }
 
-fn random_state(n: usize, rng: &mut SplitMix64) -> State {
-    State {
-        q: (0..n)
-            .map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI))
-            .collect(),
-        qd: (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect(),
-        t: rng.uniform(0.0, 1.0),
-    }
-}
-
-fn model_values(model: &Model, rng: &mut SplitMix64) -> HashMap<String, f64> {
-    model
-        .parameters
-        .iter()
-        .map(|p| {
-            let value = model
-                .values
-                .iter()
-                .find(|(n, _)| *n == p.name)
-                .map_or_else(|| rng.uniform(0.5, 2.0), |(_, v)| v.to_f64());
-            (p.name.clone(), value)
-        })
-        .collect()
-}
-
-fn initial_state(model: &Model) -> State {
-    let value = |name: &str, order: u32| {
-        model
-            .initial
-            .iter()
-            .find(|(s, _)| *s == Symbol::coord(name, order))
-            .map_or(0.0, |(_, v)| v.to_f64())
-    };
-    State {
-        q: model
-            .coordinates
-            .iter()
-            .map(|c| value(&c.name, 0))
-            .collect(),
-        qd: model
-            .coordinates
-            .iter()
-            .map(|c| value(&c.name, 1))
-            .collect(),
-        t: 0.0,
-    }
-}
-
-/// Compares the claims with the truth side at the model's initial state
-/// and [`CASES`] random states with its values, then at
-/// [`STATES_PER_SET`] random states for each of [`PARAMETER_SETS`] random
-/// parameter sets; panics at the first disagreement.
+/// Compares the claims with the truth side at the states of
+/// [`visit_states`]; panics at the first disagreement.
 fn assert_agrees(model: &Model, claims: &Claims, seed: u64) -> Worst {
-    let n = model.coordinates.len();
-    let mut rng = SplitMix64::new(seed);
     let mut worst = Worst::default();
-    let values = model_values(model, &mut rng);
-    let truth = Truth::new(model, values);
-    compare_at(
-        &truth,
-        claims,
-        &initial_state(model),
-        Values::Model,
-        &mut worst,
-    );
-    let mut done = 0;
-    let mut attempts = 0;
-    while done < CASES {
-        attempts += 1;
-        assert!(
-            attempts <= 20 * CASES,
-            "only {done} usable states in {attempts}"
-        );
-        if compare_at(
-            &truth,
-            claims,
-            &random_state(n, &mut rng),
-            Values::Model,
-            &mut worst,
-        ) {
-            done += 1;
-        }
-    }
-    for set in 0..PARAMETER_SETS {
-        let mut tries = 0;
-        let truth = loop {
-            tries += 1;
-            assert!(tries <= 1000, "no realizable random parameters");
-            let params = model
-                .parameters
-                .iter()
-                .map(|p| (p.name.clone(), rng.uniform(0.5, 2.0)))
-                .collect();
-            let truth = Truth::new(model, params);
-            if realizable(&truth, &random_state(n, &mut rng)) {
-                break truth;
-            }
-        };
-        let mut done = 0;
-        let mut attempts = 0;
-        while done < STATES_PER_SET {
-            attempts += 1;
-            assert!(
-                attempts <= 20 * STATES_PER_SET,
-                "only {done} usable states in {attempts}"
-            );
-            let s = random_state(n, &mut rng);
-            if compare_at(&truth, claims, &s, Values::Random(set), &mut worst) {
-                done += 1;
-            }
-        }
-    }
+    visit_states(model, seed, |truth, s, values| {
+        compare_at(truth, claims, s, values, &mut worst)
+    });
     worst
 }
 
-fn systems_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/systems")
-}
-
 fn load(name: &str) -> Model {
-    let path = systems_dir().join(format!("{name}.eom"));
-    let text = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let checked = eom_lang::load(&path.display().to_string(), &text)
-        .unwrap_or_else(|d| panic!("{}", d.render()));
-    eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()))
+    system::load("systems", name)
 }
 
 /// The solved form and reactions of a model's derivation.
@@ -1175,13 +498,6 @@ fn derive(model: &Model) -> (SolvedForm, Vec<JointReactions>) {
         Worked::System(d) => (d.solved, d.reactions),
         Worked::Exam(d) => (d.solved, Vec::new()),
     }
-}
-
-/// A stable seed from a model's name (FNV-1a).
-fn seed(name: &str) -> u64 {
-    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
 }
 
 /// The derived accelerations as a claim: each evaluated at the state.
@@ -1247,12 +563,7 @@ system_truth!(
 /// A model added to `models/systems/` must come with its test above.
 #[test]
 fn every_system_model_has_a_truth_test() {
-    let files: BTreeSet<String> = std::fs::read_dir(systems_dir())
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "eom"))
-        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
-        .collect();
+    let files: BTreeSet<String> = model_names("systems").into_iter().collect();
     let tested: BTreeSet<String> = SYSTEMS.iter().map(|s| s.to_string()).collect();
     let untested: Vec<_> = files.difference(&tested).collect();
     let missing: Vec<_> = tested.difference(&files).collect();

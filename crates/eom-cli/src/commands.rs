@@ -1,4 +1,4 @@
-//! The three commands. Each builds its whole output before writing it, so
+//! The commands. Each builds its whole output before writing it, so
 //! a failure leaves stdout (or the `-o` file) untouched.
 
 use std::path::{Path, PathBuf};
@@ -60,9 +60,6 @@ pub fn derive(
             let json = serde_json::to_string_pretty(&document).expect("a document serializes");
             return write_output(output, &format!("{json}\n")).map(|_| 0);
         }
-        (Worked::System(s), DeriveFormat::Rust) if s.model.speeds.is_some() => return Err(Failure::input(
-            "error[eom::not_derived_yet]: --format rust of a system with chosen speeds: not derived yet\n  help: use --format text, latex or json, or leave `speeds` out (the speeds are then the rates)",
-        )),
         (Worked::System(s), DeriveFormat::Rust) => {
             let module = eom_emit::rust::rust_module(&*s, &eom_emit::rust::RustOptions::default());
             return write_output(output, &module).map(|_| 0);
@@ -317,9 +314,17 @@ fn assignment(s: &str, flag: &str) -> Result<(String, u32, f64), Failure> {
     Ok((base.to_string(), primes, value))
 }
 
+/// `eom report`: the page built whole, then written through a temporary
+/// file.
+pub fn report(model: Option<&Path>, output: &Path) -> Result<u8, Failure> {
+    let page = crate::report::report_page(model)?;
+    write_output(Some(output), &page)?;
+    Ok(0)
+}
+
 /// Writes to stdout, or to `path` through a temporary file renamed into
 /// place, so that no partial file is ever left.
-pub(crate) fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
+fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
     match path {
         None => {
             print!("{text}");

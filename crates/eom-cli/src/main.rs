@@ -122,7 +122,7 @@ fn main() -> ExitCode {
         ),
         Command::Check { model } => commands::check(model.as_deref()),
         Command::Simulate(args) => commands::simulate(args),
-        Command::Report { model, output } => report::report(model.as_deref(), &output),
+        Command::Report { model, output } => commands::report(model.as_deref(), &output),
     };
     match result {
         Ok(code) => ExitCode::from(code),

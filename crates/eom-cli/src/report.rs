@@ -1,4 +1,5 @@
-//! `eom report`: the worked solution as one self-contained HTML page.
+//! `eom report`: the worked solution as one self-contained HTML page
+//! ([`report_page`]; `commands::report` writes it).
 //!
 //! This command gathers what the page shows (the derivation, the model's
 //! text, a simulation of the model's values and its plots) and hands it to
@@ -13,7 +14,6 @@ use eom_emit::html::{self, Placement, Plot, Report, Simulation, Typesetter};
 use eom_mech::Worked;
 use eom_sim::{RunOptions, Settings, Solution};
 
-use crate::commands::write_output;
 use crate::pipeline::{self, Failure};
 
 /// The simulation the page plots: the model's values and initial state
@@ -76,13 +76,6 @@ pub fn report_page(model: Option<&Path>) -> Result<String, Failure> {
         message: format!("error[eom::report]: {e}"),
         code: 1,
     })
-}
-
-/// `eom report`.
-pub fn report(model: Option<&Path>, output: &Path) -> Result<u8, Failure> {
-    let page = report_page(model)?;
-    write_output(Some(output), &page)?;
-    Ok(0)
 }
 
 fn simulation(worked: &Worked) -> Simulation {

@@ -187,8 +187,19 @@ fn page(
         },
     );
     let asked: Vec<(&str, Placement)> = wanted.iter().map(|(f, p)| (f.as_str(), *p)).collect();
+    let results = typesetter.typeset(&asked);
+    if results.len() != asked.len() {
+        return Err(TypesetError {
+            formula: String::new(),
+            reason: format!(
+                "{} formulas asked for, {} typeset",
+                asked.len(),
+                results.len()
+            ),
+        });
+    }
     let mut typeset = Vec::with_capacity(asked.len());
-    for ((formula, _), result) in asked.iter().zip(typesetter.typeset(&asked)) {
+    for ((formula, _), result) in asked.iter().zip(results) {
         typeset.push(result.map_err(|reason| TypesetError {
             formula: formula.to_string(),
             reason,
@@ -367,11 +378,11 @@ fn block(out: &mut Page, b: &Block, math: &mut Math<'_>) {
         Block::Formula(f) => {
             let class = if f.boxed { "formula result" } else { "formula" };
             let markup = math(&document_latex::formula(f), Placement::Display);
-            let _ = write!(out.html, "<div class=\"{class}\">{markup}</div>\n");
+            let _ = writeln!(out.html, "<div class=\"{class}\">{markup}</div>");
         }
         Block::Screw(s) => {
             let markup = math(&document_latex::screw(s), Placement::Display);
-            let _ = write!(out.html, "<div class=\"formula\">{markup}</div>\n");
+            let _ = writeln!(out.html, "<div class=\"formula\">{markup}</div>");
         }
     }
 }
@@ -442,7 +453,7 @@ fn stability(out: &mut Page, analyses: &[StabilityAnalysis], math: &mut Math<'_>
             out.push("</p>\n");
             for f in formulas {
                 let markup = math(f, Placement::Display);
-                let _ = write!(out.html, "<div class=\"formula\">{markup}</div>\n");
+                let _ = writeln!(out.html, "<div class=\"formula\">{markup}</div>");
             }
         }
         if let Some(p) = &a.sweep {

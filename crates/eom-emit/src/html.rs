@@ -305,9 +305,11 @@ fn contents(out: &mut Page, outline: &Outline, report: &Report<'_>) {
 
 /// The model as written, one numbered line per line (the numbers are the
 /// diagnostics' and `eom check`'s, and are not copied with the text).
+/// Folded: the page opens on the derivation, as the text output does, and
+/// the model is a click away.
 fn model_source(out: &mut Page, report: &Report<'_>) {
     out.push(
-        "<details class=\"section\" id=\"model\" open>\n<summary><h2>The model</h2></summary>\n",
+        "<details class=\"section\" id=\"model\">\n<summary><h2>The model</h2></summary>\n",
     );
     out.push("<p class=\"file\"><code>");
     out.text(report.source_name);

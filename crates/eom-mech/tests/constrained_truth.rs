@@ -100,9 +100,10 @@
 //! ≈ 1e-14, rounding ≈ 2e-14 per level, ≈ 2e-12 for the nested levels of b,
 //! ∂T/∂q, the holonomic c and the contacts' c), and the worst error met per
 //! model, printed by each test, is 2e-11 to 1e-10, two orders below it. A
-//! radius one part in ten thousand off in the derived accelerations or
-//! rates, and an inertia one part in a thousand off on the truth side, are
-//! caught (the tests at the end).
+//! radius one part in ten thousand off in the rolling disc's derived
+//! accelerations or rates, the four-bar's coupler as much off in its
+//! accelerations, and the disc's inertia one part in a thousand off on the
+//! truth side, are caught (the tests at the end).
 
 #[allow(dead_code)]
 mod numeric;
@@ -868,17 +869,17 @@ fn unlisted_models_agree() {
     }
 }
 
-/// The derived accelerations (or rates) with the rolling disc's radius
-/// one part in ten thousand too long.
-fn disc_with_longer_radius(perturb_rates: bool) {
-    let model = load(FOLDER, "rolling_disc");
+/// The derived accelerations (or rates) of model `name` with the length
+/// `length` one part in ten thousand too long.
+fn with_longer(name: &str, length: &str, perturb_rates: bool) {
+    let model = load(FOLDER, name);
     let (accelerations, speeds) = derive(&model);
-    let r = Symbol::param("r");
-    let longer = Expr::param("r").mul(&Expr::frac(10_001, 10_000));
+    let symbol = Symbol::param(length);
+    let longer = Expr::param(length).mul(&Expr::frac(10_001, 10_000));
     let perturb = |es: &[Expr]| -> Vec<Expr> {
         es.iter()
             .map(|e| {
-                e.substitute(&|s| (*s == r).then(|| longer.clone()))
+                e.substitute(&|s| (*s == symbol).then(|| longer.clone()))
                     .unwrap()
             })
             .collect()
@@ -897,18 +898,26 @@ fn disc_with_longer_radius(perturb_rates: bool) {
     assert_agrees(&model, &claims, 2);
 }
 
-/// The comparison of the accelerations can fail.
+/// The comparison of the accelerations can fail: the rolling disc's
+/// radius.
 #[test]
 #[should_panic(expected = "derived and numeric accelerations disagree")]
 fn a_perturbed_length_in_the_derived_accelerations_is_caught() {
-    disc_with_longer_radius(false);
+    with_longer("rolling_disc", "r", false);
 }
 
-/// The comparison of the rates can fail.
+/// The comparison of the rates can fail: the rolling disc's radius.
 #[test]
 #[should_panic(expected = "derived and numeric rates disagree")]
 fn a_perturbed_length_in_the_derived_rates_is_caught() {
-    disc_with_longer_radius(true);
+    with_longer("rolling_disc", "r", true);
+}
+
+/// With holonomic constraints too: the four-bar's coupler.
+#[test]
+#[should_panic(expected = "derived and numeric accelerations disagree")]
+fn a_perturbed_length_in_the_four_bars_accelerations_is_caught() {
+    with_longer("four_bar", "l2", false);
 }
 
 /// The truth side fed a disc whose inertia is one part in a thousand

@@ -291,7 +291,7 @@ fn not_finite_in_model(checked: &eom_lang::Model, e: &SimError) -> Option<Failur
 }
 
 /// `name=value` or `name'=value`: the name, its primes and the number.
-fn assignment(s: &str, flag: &str) -> Result<(String, u32, f64), Failure> {
+pub(crate) fn assignment(s: &str, flag: &str) -> Result<(String, u32, f64), Failure> {
     let bad = |why: &str| {
         Failure::input(format!(
             "error[eom::usage]: {flag} {s}: {why}\n  help: write NAME=NUMBER, e.g. {flag} theta=0.5"
@@ -324,7 +324,7 @@ pub fn report(model: Option<&Path>, output: &Path) -> Result<u8, Failure> {
 
 /// Writes to stdout, or to `path` through a temporary file renamed into
 /// place, so that no partial file is ever left.
-fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
+pub(crate) fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
     match path {
         None => {
             print!("{text}");

@@ -9,6 +9,7 @@
 mod commands;
 mod pipeline;
 mod report;
+mod stability;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -69,6 +70,11 @@ enum Command {
     /// Integrate the derived equations (adaptive, error-controlled
     /// Dormand–Prince) and print N evenly spaced samples from t = 0 to T.
     Simulate(commands::SimulateArgs),
+    /// The eigenvalues of a `linearize` statement's perturbation at the
+    /// model's values, or along a sweep of one parameter: the stability
+    /// table (CSV or JSON), and with --plot the eigenvalues against the
+    /// swept parameter.
+    Stability(stability::StabilityArgs),
     /// One self-contained HTML page: the whole worked solution with its
     /// formulas typeset, each step with how it was obtained, the model's
     /// source, and the plots of a simulation of the model's values. It
@@ -122,6 +128,7 @@ fn main() -> ExitCode {
         ),
         Command::Check { model } => commands::check(model.as_deref()),
         Command::Simulate(args) => commands::simulate(args),
+        Command::Stability(args) => stability::stability(args),
         Command::Report { model, output } => commands::report(model.as_deref(), &output),
     };
     match result {

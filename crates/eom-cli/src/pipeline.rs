@@ -107,6 +107,11 @@ fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
             checked.joints.get(*index).map_or(body_span, |j| j.span),
             Some("make the joint what the frames allow, or the frames what the joint says"),
         ),
+        DeriveError::Linearize { index, .. } => (
+            e.code(),
+            checked.linearizations.get(*index).map_or(body_span, |l| l.span),
+            Some("hold every coordinate the equations depend on, at values that make the nominal a motion"),
+        ),
         DeriveError::CenterNotFixed { body_index, .. } => (
             e.code(),
             checked.bodies.get(*body_index).map_or(body_span, |b| b.span),

@@ -117,6 +117,10 @@ impl<'d> Json<'d> {
             out.insert("resolved_on".into(), self.basis(frame));
         }
         for section in Section::ALL.into_iter().filter(|s| s.is_selected(only)) {
+            // Without a `linearize` statement there is no such section.
+            if section == Section::Linearization && self.d().linearizations.is_empty() {
+                continue;
+            }
             out.insert(section.name().into(), self.section(section));
         }
         out.insert("how".into(), self.how(only));
@@ -157,6 +161,13 @@ impl<'d> Json<'d> {
             Section::Reactions => self.reactions(),
             Section::Approximations => self.approximations(),
             Section::Solved => self.solved(),
+            Section::Linearization => Value::Array(
+                self.d()
+                    .linearizations
+                    .iter()
+                    .map(|l| crate::linearization_json::linearization(l, &|e| self.expr(e)))
+                    .collect(),
+            ),
         }
     }
 

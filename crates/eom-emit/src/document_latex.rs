@@ -275,6 +275,7 @@ fn relation_sign(r: Relation) -> &'static str {
         Relation::Approximately => "\\approx",
         Relation::NotEqual => "\\neq",
         Relation::AtLeast => "\\geq",
+        Relation::Greater => ">",
     }
 }
 

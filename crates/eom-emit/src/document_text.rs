@@ -449,6 +449,7 @@ fn relation_sign(r: Relation) -> &'static str {
         Relation::Approximately => "≈",
         Relation::NotEqual => "≠",
         Relation::AtLeast => "≥",
+        Relation::Greater => ">",
     }
 }
 

@@ -104,6 +104,8 @@ pub(crate) enum Relation {
     NotEqual,
     /// `≥`.
     AtLeast,
+    /// `>`.
+    Greater,
 }
 
 /// What a formula writes.

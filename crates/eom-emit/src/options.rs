@@ -35,11 +35,13 @@ pub enum Section {
     /// The solved form: mass matrix, forcing, accelerations, singular
     /// configurations.
     Solved,
+    /// The analyses of the `linearize` statements (absent without one).
+    Linearization,
 }
 
 impl Section {
     /// Every section, in the exam's order.
-    pub const ALL: [Section; 8] = [
+    pub const ALL: [Section; 9] = [
         Section::Kinematics,
         Section::Kinetics,
         Section::Actions,
@@ -48,6 +50,7 @@ impl Section {
         Section::Reactions,
         Section::Approximations,
         Section::Solved,
+        Section::Linearization,
     ];
 
     /// The name `--only` takes.
@@ -61,6 +64,7 @@ impl Section {
             Section::Reactions => "reactions",
             Section::Approximations => "approximations",
             Section::Solved => "solved",
+            Section::Linearization => "linearization",
         }
     }
 
@@ -75,6 +79,7 @@ impl Section {
             Section::Reactions => "Reactions",
             Section::Approximations => "Approximations and steady motions",
             Section::Solved => "Solved form",
+            Section::Linearization => "Linearization and stability",
         }
     }
 

@@ -18,6 +18,7 @@ use crate::document::{
 };
 use crate::formula::{Math, Named, Notation, ScrewKind};
 use crate::options::{DocumentOptions, Section};
+use crate::outline_linearization;
 use crate::outline_motion;
 
 /// The outline of a derivation, or of one of its sections, its vectors on
@@ -34,6 +35,9 @@ pub(crate) fn outline(d: &Derivation, options: &DocumentOptions) -> Outline {
                 .filter(|p| !p.blocks.is_empty())
                 .collect(),
         })
+        // Without a `linearize` statement there is no such section (the
+        // exam's eight are printed even when empty).
+        .filter(|s| s.section != Section::Linearization || !s.parts.is_empty())
         .collect();
     Outline {
         title: d.model.title.clone(),
@@ -57,6 +61,7 @@ fn parts_of(n: &Notation<'_>, section: Section) -> Vec<Part> {
         Section::Reactions => vec![outline_motion::reactions(n)],
         Section::Approximations => outline_motion::approximations(n),
         Section::Solved => vec![outline_motion::solved(n), outline_motion::checks(n)],
+        Section::Linearization => outline_linearization::parts(n, &n.derivation.linearizations),
     }
 }
 

@@ -19,21 +19,19 @@ pub(crate) fn constraints(n: &SystemNotation<'_>) -> Option<Part> {
         ));
         for h in &c.holonomic {
             blocks.push(prose![format!("{}:", h.label)]);
-            blocks.push(Block::formula(
-                n.scalar(&h.residual).equals(Math::zero()),
-            ));
+            blocks.push(Block::formula(n.scalar(&h.residual).equals(Math::zero())));
         }
     }
-    let stated: Vec<_> = c.velocity.iter().filter(|v| v.derivative_of.is_none()).collect();
+    let stated: Vec<_> = c
+        .velocity
+        .iter()
+        .filter(|v| v.derivative_of.is_none())
+        .collect();
     if !stated.is_empty() {
-        blocks.push(Block::text(
-            "Velocity constraints, linear in the speeds:",
-        ));
+        blocks.push(Block::text("Velocity constraints, linear in the speeds:"));
         for v in stated {
             blocks.push(prose![format!("{}:", v.label)]);
-            blocks.push(Block::formula(
-                n.scalar(&v.residual).equals(Math::zero()),
-            ));
+            blocks.push(Block::formula(n.scalar(&v.residual).equals(Math::zero())));
         }
     }
     dropped(c, &mut blocks);

@@ -562,6 +562,7 @@ fn relation_name(r: Relation) -> &'static str {
         Relation::Approximately => "approximately",
         Relation::NotEqual => "not_equal",
         Relation::AtLeast => "at_least",
+        Relation::Greater => "greater",
     }
 }
 

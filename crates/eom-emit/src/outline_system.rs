@@ -12,6 +12,7 @@ use crate::document::{prose, Block, Inline, Outline, Part, SectionOutline};
 use crate::formula::{Math, Named, Notation};
 use crate::options::{DocumentOptions, Section};
 use crate::outline_constraints;
+use crate::outline_linearization;
 use crate::outline_motion;
 
 pub(crate) type SystemNotation<'d> = Notation<'d, SystemDerivation>;
@@ -52,6 +53,7 @@ fn parts_of(n: &SystemNotation<'_>, section: Section) -> Vec<Part> {
         Section::Reactions => vec![reactions(n)],
         Section::Approximations => Vec::new(),
         Section::Solved => vec![solved(n), checks(n)],
+        Section::Linearization => outline_linearization::parts(n, &d.linearizations),
     }
 }
 

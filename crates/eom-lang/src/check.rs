@@ -393,6 +393,7 @@ impl<'t> Checker<'t, '_> {
         let mut constraints = Vec::new();
         let mut rollings = Vec::new();
         let mut dependents = Vec::new();
+        let mut linearizations = Vec::new();
         let mut checks = Vec::new();
         let mut values = Vec::new();
         let mut initial = Vec::new();
@@ -419,11 +420,12 @@ impl<'t> Checker<'t, '_> {
                 StatementKind::Approximate { .. } => {
                     approximations.extend(resolver.approximation(statement))
                 }
-                StatementKind::Constraint { .. } => constraints.extend(
-                    resolver.constraint(statement, self.tree.source.slice(statement.span)),
-                ),
-                StatementKind::Rolling { .. } => rollings.extend(
-                    resolver.rolling(statement, self.tree.source.slice(statement.span)),
+                StatementKind::Constraint { .. } => constraints
+                    .extend(resolver.constraint(statement, self.tree.source.slice(statement.span))),
+                StatementKind::Rolling { .. } => rollings
+                    .extend(resolver.rolling(statement, self.tree.source.slice(statement.span))),
+                StatementKind::Linearize(_) => linearizations.extend(
+                    resolver.linearization(statement, self.tree.source.slice(statement.span)),
                 ),
                 StatementKind::Dependent(_) => {
                     dependents.push((statement, resolver.dependent(statement)))
@@ -453,7 +455,11 @@ impl<'t> Checker<'t, '_> {
             Some("a model has at most one `equations moment at ...` statement (`equations of ...` may be repeated)"),
         );
         self.once(&methods, "method", None);
-        self.once(&dependents, "dependent", Some("list every dependent coordinate and speed in one `dependent` statement"));
+        self.once(
+            &dependents,
+            "dependent",
+            Some("list every dependent coordinate and speed in one `dependent` statement"),
+        );
         if !self.errors.is_empty() {
             return None;
         }
@@ -486,7 +492,12 @@ impl<'t> Checker<'t, '_> {
             approximations,
             constraints,
             rollings,
-            dependent: dependents.into_iter().next().map(|(_, d)| d).unwrap_or_default(),
+            linearizations,
+            dependent: dependents
+                .into_iter()
+                .next()
+                .map(|(_, d)| d)
+                .unwrap_or_default(),
             checks,
             values,
             initial,

@@ -83,6 +83,8 @@ error_codes! {
     ConstraintRedundant => "eom::constraint_redundant": "A constraint that the constraints before it imply.",
     ConstraintContradictory => "eom::constraint_contradictory": "A constraint that contradicts the constraints before it, or that no configuration satisfies.",
     DependentNotEliminable => "eom::dependent_not_eliminable": "A `dependent` name that the constraints cannot eliminate.",
+    NotAMotion => "eom::not_a_motion": "A `linearize` nominal motion that is not a motion of the system (an equation fails, whatever the nominal's constants).",
+    NominalIncomplete => "eom::nominal_incomplete": "A `linearize` that leaves out a coordinate the equations depend on (a coordinate left out must be cyclic).",
     NotDerivedYet => "eom::not_derived_yet": "A model that checks, with a version-2 feature the derivation does not handle yet.",
     BodyOnReferential => "eom::body_on_referential": "A body attached to the referential.",
     InertiaAsymmetric => "eom::inertia_asymmetric": "An inertia matrix that is not symmetric.",

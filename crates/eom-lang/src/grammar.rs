@@ -29,14 +29,15 @@ const STATEMENT_KEYWORDS: &[&str] = &[
     "speeds",
     "equations",
     "method",
+    "constraint",
+    "rolling",
+    "dependent",
+    "linearize",
     "approximate",
     "check",
     "values",
     "initial",
 ];
-
-/// Keywords reserved for statements the language does not have yet.
-const FUTURE_STATEMENTS: &[&str] = &["constraint", "rolling", "dependent", "linearize"];
 
 /// Every keyword of the language (they cannot be names).
 pub const KEYWORDS: &[&str] = &[
@@ -116,6 +117,7 @@ fn is_statement_keyword(rule: Rule) -> bool {
             | Rule::kw_constraint
             | Rule::kw_rolling
             | Rule::kw_dependent
+            | Rule::kw_linearize
             | Rule::kw_equations
             | Rule::kw_approximate
             | Rule::kw_check
@@ -347,10 +349,6 @@ pub(crate) fn syntax_error(text: &str, error: pest::error::Error<Rule>) -> Diagn
                 ))
             };
         }
-    } else if wants_statement && FUTURE_STATEMENTS.contains(&word) {
-        diagnostic = diagnostic.with_help(format!(
-            "`{word}` is reserved for a statement the language does not have yet"
-        ));
     } else if wants_statement && !word.is_empty() {
         let help = match closest_name(word, STATEMENT_KEYWORDS.iter().copied()) {
             Some(keyword) => format!("did you mean `{keyword}`?"),

@@ -105,6 +105,7 @@ mod expressions;
 mod grammar;
 pub mod limits;
 pub mod model;
+mod nominal;
 pub mod number;
 mod resolve;
 pub mod rotations;

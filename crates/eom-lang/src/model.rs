@@ -87,6 +87,8 @@ pub struct Model {
     /// `dependent`: what the constraints eliminate, as named; empty when the
     /// engine chooses.
     pub dependent: Vec<Dependent>,
+    /// `linearize` statements, in file order.
+    pub linearizations: Vec<Linearization>,
     /// `approximate` statements, in file order.
     pub approximations: Vec<Approximation>,
     /// `check` statements, in file order.
@@ -504,6 +506,39 @@ pub struct Dependent {
     /// What it names.
     pub name: DependentName,
     /// Where.
+    pub span: Span,
+}
+
+/// `linearize about ...`: a nominal motion to linearize about.
+#[derive(Clone, Debug)]
+pub struct Linearization {
+    /// What the nominal motion holds, in the order written.
+    pub nominal: Vec<NominalValue>,
+    /// The statement.
+    pub span: Span,
+    /// The statement's text, for reports.
+    pub text: String,
+}
+
+/// What a nominal value holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NominalTarget {
+    /// A coordinate, held at its value.
+    Coordinate(CoordinateId),
+    /// A coordinate's rate, held constant.
+    Rate(CoordinateId),
+    /// A chosen speed, held constant.
+    Speed(SpeedId),
+}
+
+/// `q = EXPR` of a nominal motion.
+#[derive(Clone, Debug)]
+pub struct NominalValue {
+    /// What it holds.
+    pub target: NominalTarget,
+    /// Its value: parameters, initial values and numbers.
+    pub value: Expr,
+    /// `q = EXPR`.
     pub span: Span,
 }
 

@@ -182,6 +182,8 @@ pub enum StatementKind {
     },
     /// `dependent q, x', ...`: what the constraints eliminate.
     Dependent(Vec<Variable>),
+    /// `linearize about q = EXPR, q' = EXPR, ...`.
+    Linearize(Vec<Nominal>),
     /// `approximate QUANTITY = EXPR`.
     Approximate {
         /// The quantity replaced.
@@ -212,6 +214,15 @@ pub enum StatementKind {
     Values(Vec<Assignment>),
     /// `initial q = NUMBER, q' = NUMBER, ...`.
     Initial(Vec<Assignment>),
+}
+
+/// `q = EXPR` or `q' = EXPR` in `linearize about`.
+#[derive(Clone, Debug)]
+pub struct Nominal {
+    /// The coordinate, rate or speed held.
+    pub target: Variable,
+    /// Its nominal value.
+    pub value: Expr,
 }
 
 /// The joint kinds as written, with the axis of those that have one.

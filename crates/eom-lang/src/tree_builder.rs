@@ -115,6 +115,7 @@ fn is_noise(rule: Rule) -> bool {
             | kw_constraint
             | kw_rolling
             | kw_dependent
+            | kw_linearize
     )
 }
 
@@ -305,6 +306,17 @@ impl Builder {
                 }
             }
             Rule::dependent_stmt => StatementKind::Dependent(parts.iter().map(variable).collect()),
+            Rule::linearize_stmt => {
+                let mut nominal = Vec::new();
+                for pair in parts {
+                    let inner: Parts<'_> = significant(pair.into_inner()).collect();
+                    nominal.push(Nominal {
+                        target: variable(inner.first()?),
+                        value: self.expr(inner.get(1)?.clone())?,
+                    });
+                }
+                StatementKind::Linearize(nominal)
+            }
             Rule::approximate_stmt => StatementKind::Approximate {
                 quantity: self.expr(parts[0].clone())?,
                 value: self.expr(parts[1].clone())?,

@@ -1,6 +1,6 @@
 //! Times the lowering (constraints included) and the derivation of every
 //! system and constrained model, or of those whose path contains the
-//! argument (a profiling aid).
+//! argument, or the model file it names (a profiling aid).
 use std::time::Instant;
 
 fn main() {
@@ -13,7 +13,14 @@ fn main() {
         .collect();
     paths.sort();
     let only = std::env::args().nth(1);
-    let runs: u32 = std::env::args().nth(2).and_then(|n| n.parse().ok()).unwrap_or(20);
+    // A path of a model file outside models/ is timed alone.
+    if let Some(file) = only.as_ref().filter(|o| o.ends_with(".eom")) {
+        paths = vec![std::path::PathBuf::from(file)];
+    }
+    let runs: u32 = std::env::args()
+        .nth(2)
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(20);
     for path in paths {
         if only
             .as_ref()

@@ -67,6 +67,8 @@ pub struct Derivation {
     pub solved: SolvedForm,
     /// The Lagrange cross-check.
     pub lagrange: LagrangeCheck,
+    /// The analyses of the model's `linearize` statements.
+    pub linearizations: Vec<crate::linearize::Linearization>,
     /// The model's `check` statements.
     pub checks: Vec<CheckOutcome>,
 }

@@ -102,6 +102,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         .collect();
     let steady_motions = approximation::steady_motions(model, &dynamic_residuals);
     let lagrange = lagrange::cross_check(model, &energy, &actions, &omega, &solved)?;
+    let linearizations = crate::linearize::linearize_all(model, &solved)?;
     let mut derivation = Derivation {
         model: model.clone(),
         point,
@@ -117,6 +118,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         steady_motions,
         solved,
         lagrange,
+        linearizations,
         checks: Vec::new(),
     };
     derivation.checks = checks::run(&derivation);

@@ -25,6 +25,7 @@ pub mod joints;
 pub mod kane;
 pub mod kinematics;
 pub mod lagrange;
+pub mod linearize;
 mod lower;
 pub mod model;
 pub mod reactions;
@@ -103,6 +104,14 @@ pub enum DeriveError {
     /// An approximation that cannot be applied.
     #[error("cannot apply the approximation `{0}`: only H(P) and D(P) at the moment point, by a vector, are supported")]
     Approximation(String),
+    /// A `linearize` statement that cannot be analysed.
+    #[error("{error}")]
+    Linearize {
+        /// The statement's index in the model.
+        index: usize,
+        /// Why.
+        error: linearize::LinearizeError,
+    },
     /// A joint the kinematics do not allow.
     #[error("{joint}: {difference}")]
     JointNotAllowed {
@@ -164,6 +173,12 @@ impl DeriveError {
             DeriveError::InertiaNotConstant { .. } => ErrorCode::InertiaNotConstant,
             DeriveError::JointNotAllowed { .. } => ErrorCode::JointNotAllowed,
             DeriveError::CenterNotFixed { .. } => ErrorCode::CenterNotFixed,
+            DeriveError::Linearize { error, .. } => match error {
+                linearize::LinearizeError::NotCyclic(_) => ErrorCode::NominalIncomplete,
+                linearize::LinearizeError::NotAMotion(_) => ErrorCode::NotAMotion,
+                linearize::LinearizeError::NotConstant(_) => ErrorCode::ValueNotConstant,
+                linearize::LinearizeError::Unsupported(_) => ErrorCode::Derivation,
+            },
             _ => ErrorCode::Derivation,
         }
     }

@@ -216,6 +216,11 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
         constraints: Vec::new(),
         dependent: m.dependent.iter().map(|d| l.dependent(d.name)).collect(),
         constrained: None,
+        linearizations: m
+            .linearizations
+            .iter()
+            .map(|n| l.nominal_motion(n))
+            .collect::<Lowered<Vec<_>>>()?,
         isolations: m
             .isolations
             .iter()
@@ -448,6 +453,30 @@ impl Lowering<'_> {
                 .iter()
                 .map(|a| self.vector(a))
                 .collect::<Lowered<Vec<_>>>()?,
+        })
+    }
+
+    /// A `linearize` statement: each target as a symbol, each value lowered.
+    fn nominal_motion(&self, n: &lang::Linearization) -> Lowered<NominalMotion> {
+        let held = n
+            .nominal
+            .iter()
+            .map(|v| {
+                let name = |c: lang::CoordinateId| &self.source.coordinates[c.0].name;
+                let target = match v.target {
+                    lang::NominalTarget::Coordinate(c) => Symbol::coord(name(c), 0),
+                    lang::NominalTarget::Rate(c) => Symbol::coord(name(c), 1),
+                    lang::NominalTarget::Speed(u) => {
+                        Symbol::coord(&self.source.speeds[u.0].name, 0)
+                    }
+                };
+                Ok((target, self.scalar(&v.value)?))
+            })
+            .collect::<Lowered<Vec<_>>>()?;
+        Ok(NominalMotion {
+            label: n.text.trim().to_string(),
+            line: self.source.source.line_column(n.span.start).line,
+            held,
         })
     }
 

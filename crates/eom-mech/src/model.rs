@@ -315,6 +315,8 @@ pub struct Model {
     /// What the constraints are, once classified, and the speeds they
     /// leave; `None` without constraints.
     pub constrained: Option<crate::constraints::Constrained>,
+    /// The nominal motions of the `linearize` statements.
+    pub linearizations: Vec<NominalMotion>,
     /// The Newton–Euler isolations asked for (`equations of ...`).
     pub isolations: Vec<Isolation>,
     /// `method kane` asked for: a single body is then derived as a system.
@@ -379,6 +381,18 @@ impl Model {
     pub fn has_units(&self) -> bool {
         self.parameters.iter().any(|p| p.dimension.is_some())
     }
+}
+
+/// `linearize about ...`: what the nominal motion holds.
+#[derive(Clone, Debug)]
+pub struct NominalMotion {
+    /// The statement as written.
+    pub label: String,
+    /// Its line in the model file.
+    pub line: usize,
+    /// Each coordinate (order 0), rate (order 1) or chosen speed (order 0
+    /// of its name) held, with its value.
+    pub held: Vec<(Symbol, Expr)>,
 }
 
 /// One scalar relation of a `constraint` or `rolling` statement.

@@ -11,6 +11,7 @@
 
 use eom_cas::{solve_linear, Expr, Factored, Symbol};
 use eom_frames::{FrameTree, Vector};
+use std::sync::OnceLock;
 use thiserror::Error;
 
 use crate::model::Model;
@@ -76,8 +77,11 @@ pub struct Speeds {
     pub determinant_factors: Factored,
     /// q̇ⱼ in the speeds, in coordinate order.
     pub rates: Vec<Expr>,
-    /// q̈ⱼ in the speeds and their rates, in coordinate order.
-    pub accelerations: Vec<Expr>,
+    /// q̈ⱼ in the speeds and their rates, in coordinate order, computed
+    /// when first asked for ([`Speeds::accelerations`]): with constraints
+    /// they differentiate the dependent speeds' rational functions, which
+    /// a derivation in the speeds never needs.
+    accelerations: OnceLock<Vec<Expr>>,
     /// Whether the speeds are chosen (`speeds`), not the rates.
     pub chosen: bool,
     /// The indices of the independent speeds in [`Speeds::definitions`].
@@ -118,7 +122,7 @@ impl Speeds {
                     .join(", "),
             )
         })?;
-        let mut speeds = Speeds {
+        let speeds = Speeds {
             coordinates: model.coordinates.iter().map(|c| c.name.clone()).collect(),
             chosen: true,
             independent: (0..definitions.len()).collect(),
@@ -127,9 +131,8 @@ impl Speeds {
             matrix,
             determinant_factors,
             rates: solved_rates,
-            accelerations: Vec::new(),
+            accelerations: OnceLock::new(),
         };
-        speeds.accelerations = speeds.rates.iter().map(|r| speeds.dt(r)).collect();
         Ok(speeds)
     }
 
@@ -158,11 +161,7 @@ impl Speeds {
                 .into_iter()
                 .map(Expr::symbol)
                 .collect(),
-            accelerations: model
-                .coordinate_symbols(2)
-                .into_iter()
-                .map(Expr::symbol)
-                .collect(),
+            accelerations: OnceLock::new(),
             coordinates: model.coordinates.iter().map(|c| c.name.clone()).collect(),
             matrix: identity,
             determinant_factors: Expr::one().factored(),
@@ -192,9 +191,35 @@ impl Speeds {
             .filter(|i| dependent.iter().all(|(k, _)| k != i))
             .collect();
         self.dependent = dependent;
-        self.accelerations = Vec::new();
-        self.accelerations = self.rates.iter().map(|r| self.dt(r)).collect();
+        self.accelerations = OnceLock::new();
         self
+    }
+
+    /// q̈ⱼ in the speeds and their rates, in coordinate order: the time
+    /// derivatives of the rates.
+    pub fn accelerations(&self) -> &[Expr] {
+        self.accelerations.get_or_init(|| {
+            self.rates
+                .iter()
+                .map(|r| self.in_rates_of_speeds(&r.dt()))
+                .collect()
+        })
+    }
+
+    /// `e` (in q, q̇, u and u̇) with every rate q̇ written in the speeds;
+    /// an acceleration q̈ is left as it is.
+    fn in_rates_of_speeds(&self, e: &Expr) -> Expr {
+        e.substitute(&|s| match s {
+            Symbol::Coord { name, order: 1 } => {
+                let j = self
+                    .coordinates
+                    .iter()
+                    .position(|c| c.as_str() == name.as_ref())?;
+                Some(self.rates[j].clone())
+            }
+            _ => None,
+        })
+        .expect("the rates' denominators are factors of det W, which is not identically zero")
     }
 
     /// The independent speeds' symbols (all of them without constraints).
@@ -221,7 +246,7 @@ impl Speeds {
                 Some(if *order == 1 {
                     self.rates[j].clone()
                 } else {
-                    self.accelerations.get(j)?.clone()
+                    self.accelerations()[j].clone()
                 })
             }
             _ => None,

@@ -93,6 +93,8 @@ pub struct SystemDerivation {
     /// solved); `None` for a constrained system, whose Lagrange equations
     /// would need the constraints' multipliers.
     pub lagrange_agrees: Option<bool>,
+    /// The analyses of the model's `linearize` statements.
+    pub linearizations: Vec<crate::linearize::Linearization>,
     /// The model's `check` statements.
     pub checks: Vec<CheckOutcome>,
 }
@@ -155,6 +157,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         .iter()
         .map(|i| isolation::isolated_equations(model, &bodies, i, &solved, &unknown))
         .collect::<Result<Vec<_>, _>>()?;
+    let linearizations = crate::linearize::linearize_all(model, &solved)?;
     let mut derivation = SystemDerivation {
         model: model.clone(),
         bodies,
@@ -166,6 +169,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         reactions,
         isolations,
         lagrange_agrees,
+        linearizations,
         checks: Vec::new(),
     };
     derivation.checks = checks::run(&derivation);

@@ -11,6 +11,7 @@ pub mod plausibility;
 pub mod plot;
 pub mod progress;
 pub mod run;
+pub mod sweep;
 pub mod table;
 
 use std::path::Path;

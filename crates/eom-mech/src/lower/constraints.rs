@@ -67,7 +67,10 @@ impl Lowering<'_> {
     /// Every relation of the `constraint` and `rolling` statements, in file
     /// order, each with the span it is reported at: a vector relation as
     /// its three components on the referential's basis.
-    pub(super) fn constraint_relations(&self, model: &Model) -> Lowered<Vec<(ConstraintRelation, Span)>> {
+    pub(super) fn constraint_relations(
+        &self,
+        model: &Model,
+    ) -> Lowered<Vec<(ConstraintRelation, Span)>> {
         let tree = self.tree();
         let mut out = Vec::new();
         let mut push = |label: &str, span: Span, value: Value, from_rolling: bool| {
@@ -139,7 +142,11 @@ impl Lowering<'_> {
 
 /// The constraints lowered and classified, the dependent speeds eliminated
 /// from the speeds (the rates without `speeds`); errors at the statement.
-pub(super) fn constrain(m: &lang::Model, lowering: &Lowering<'_>, model: &mut Model) -> Lowered<()> {
+pub(super) fn constrain(
+    m: &lang::Model,
+    lowering: &Lowering<'_>,
+    model: &mut Model,
+) -> Lowered<()> {
     let relations = lowering.constraint_relations(model)?;
     if relations.is_empty() {
         return match m.dependent.first() {

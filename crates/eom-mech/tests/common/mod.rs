@@ -101,6 +101,7 @@ pub fn heavy_top() -> Model {
         constraints: Vec::new(),
         dependent: Vec::new(),
         constrained: None,
+        linearizations: Vec::new(),
         isolations: Vec::new(),
         kane_asked: false,
         values: vec![("m".into(), Rational::new(1.into(), 2.into()))],

@@ -1,0 +1,239 @@
+//! `eom stability`: the numeric eigenvalues of one `linearize` statement at
+//! the model's values (overridden by `--set`), or along a sweep of one
+//! parameter, as the stability table of CLI.md (CSV or JSON), and
+//! `--plot`: the eigenvalues against the swept parameter, the values where
+//! the verdict changes marked (and printed on stderr).
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+use eom_cas::Symbol;
+use eom_mech::linearize::Linearization;
+use eom_mech::Worked;
+use eom_sim::sweep::{self, SweepRow};
+use serde_json::json;
+
+use crate::commands::{assignment, write_output};
+use crate::pipeline::{self, Failure};
+use crate::TableFormat;
+
+/// The arguments of `eom stability`.
+#[derive(clap::Args)]
+pub struct StabilityArgs {
+    /// The model file (default: the embedded heavy top).
+    pub model: Option<PathBuf>,
+    /// Which `linearize` statement, from 1 (default: the first).
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub linearization: usize,
+    /// Parameter values overriding the model's `values`: p=VALUE,...
+    #[arg(long, value_name = "p=VALUE,...", value_delimiter = ',')]
+    pub set: Vec<String>,
+    /// N evenly spaced values of one parameter, FROM and TO included.
+    #[arg(long, value_name = "p=FROM:TO:N", allow_hyphen_values = true)]
+    pub sweep: Option<String>,
+    /// Output format of the table.
+    #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
+    pub format: TableFormat,
+    /// Write an SVG of the eigenvalues against the swept parameter.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Write to this file instead of stdout.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+fn usage(message: String) -> Failure {
+    Failure::input(format!("error[eom::usage]: {message}"))
+}
+
+/// A parameter swept: its name and values.
+struct Sweep {
+    parameter: String,
+    values: Vec<f64>,
+}
+
+fn parse_sweep(s: &str) -> Result<Sweep, Failure> {
+    let bad = |why: &str| {
+        usage(format!(
+            "--sweep {s}: {why}\n  help: write p=FROM:TO:N, e.g. --sweep w=0:200:101"
+        ))
+    };
+    let (name, range) = s.split_once('=').ok_or_else(|| bad("expected `=`"))?;
+    let parts: Vec<&str> = range.split(':').collect();
+    let [from, to, n] = parts.as_slice() else {
+        return Err(bad("expected FROM:TO:N"));
+    };
+    let number = |t: &str| t.trim().parse::<f64>().ok().filter(|x| x.is_finite());
+    let (from, to) = (
+        number(from).ok_or_else(|| bad("FROM is not a number"))?,
+        number(to).ok_or_else(|| bad("TO is not a number"))?,
+    );
+    let n: usize = n.trim().parse().map_err(|_| bad("N is not a count"))?;
+    if n < 2 {
+        return Err(bad("N must be at least 2"));
+    }
+    let step = (to - from) / (n - 1) as f64;
+    Ok(Sweep {
+        parameter: name.trim().to_string(),
+        values: (0..n).map(|i| from + step * i as f64).collect(),
+    })
+}
+
+/// Runs the command.
+pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
+    let sweep = args.sweep.as_deref().map(parse_sweep).transpose()?;
+    if args.plot.is_some() && sweep.is_none() {
+        return Err(usage(
+            "--plot draws a sweep: give --sweep p=FROM:TO:N".into(),
+        ));
+    }
+    if let Some(p) = &args.plot {
+        if p.extension().is_none_or(|e| e != "svg") {
+            return Err(usage(format!(
+                "--plot {}: the plot is an SVG file (FILE.svg)",
+                p.display()
+            )));
+        }
+    }
+    let (_, worked) = pipeline::checked_worked(args.model.as_deref())?;
+    let (model, linearizations) = match &worked {
+        Worked::Exam(d) => (&d.model, &d.linearizations),
+        Worked::System(s) => (&s.model, &s.linearizations),
+    };
+    if linearizations.is_empty() {
+        return Err(usage("the model has no `linearize` statement".into()));
+    }
+    let k = args.linearization;
+    let l = k
+        .checked_sub(1)
+        .and_then(|i| linearizations.get(i))
+        .ok_or_else(|| {
+            usage(format!(
+                "--linearization {k}: the model has {} `linearize` statement(s), numbered from 1",
+                linearizations.len()
+            ))
+        })?;
+    let mut parameters: HashMap<String, f64> = model
+        .values
+        .iter()
+        .map(|(p, v)| (p.clone(), eom_cas::rational_to_f64(v)))
+        .collect();
+    let known = |name: &str| model.parameters.iter().any(|p| p.name == name);
+    for s in &args.set {
+        let (name, primes, value) = assignment(s, "--set")?;
+        if primes > 0 || !known(&name) {
+            return Err(usage(format!(
+                "--set {s}: `{name}` is not a parameter of the model"
+            )));
+        }
+        parameters.insert(name, value);
+    }
+    if let Some(sw) = &sweep {
+        if !known(&sw.parameter) {
+            return Err(usage(format!(
+                "--sweep: `{}` is not a parameter of the model",
+                sw.parameter
+            )));
+        }
+    }
+    let initial: HashMap<Symbol, f64> = model
+        .initial
+        .iter()
+        .map(|(s, v)| (s.clone(), eom_cas::rational_to_f64(v)))
+        .collect();
+    let values: Vec<Option<f64>> = match &sweep {
+        Some(sw) => sw.values.iter().copied().map(Some).collect(),
+        None => vec![None],
+    };
+    let mut rows = Vec::new();
+    for value in values {
+        if let (Some(v), Some(sw)) = (value, &sweep) {
+            parameters.insert(sw.parameter.clone(), v);
+        }
+        let (eigenvalues, verdict) = l.eigenvalues_at(&parameters, &initial).map_err(|why| {
+            usage(format!(
+                "cannot compute the eigenvalues{}: {why}",
+                match value {
+                    Some(v) => format!(" at {v}"),
+                    None => String::new(),
+                }
+            ))
+        })?;
+        rows.push(SweepRow {
+            value: value.unwrap_or(f64::NAN),
+            eigenvalues,
+            verdict: verdict.word(),
+        });
+    }
+    let parameter = sweep.as_ref().map(|s| s.parameter.clone());
+    let text = match args.format {
+        TableFormat::Csv => csv(parameter.as_deref(), &rows),
+        TableFormat::Json => json_table(&model.title, k, l, parameter.as_deref(), &rows),
+    };
+    if let (Some(path), Some(p)) = (&args.plot, &parameter) {
+        let svg = sweep::svg(p, &rows).map_err(|e| usage(e.to_string()))?;
+        write_output(Some(path), &svg)?;
+        for (x, before, after) in sweep::changes(&rows) {
+            eprintln!("{p} ≈ {x:.12}: {before} → {after}");
+        }
+    }
+    write_output(args.output.as_deref(), &text)?;
+    Ok(0)
+}
+
+fn number(x: f64) -> String {
+    format!("{x:.12e}")
+}
+
+fn csv(parameter: Option<&str>, rows: &[SweepRow]) -> String {
+    let width = rows.iter().map(|r| r.eigenvalues.len()).max().unwrap_or(0);
+    let mut header = vec![parameter.unwrap_or("value").to_string(), "verdict".into()];
+    for i in 1..=width {
+        header.push(format!("re{i}"));
+        header.push(format!("im{i}"));
+    }
+    let mut out = header.join(",") + "\n";
+    for r in rows {
+        let mut cells = vec![
+            if r.value.is_nan() {
+                String::new()
+            } else {
+                number(r.value)
+            },
+            r.verdict.to_string(),
+        ];
+        for (re, im) in &r.eigenvalues {
+            cells.push(number(*re));
+            cells.push(number(*im));
+        }
+        out += &(cells.join(",") + "\n");
+    }
+    out
+}
+
+fn json_table(
+    title: &str,
+    k: usize,
+    l: &Linearization,
+    parameter: Option<&str>,
+    rows: &[SweepRow],
+) -> String {
+    let rows: Vec<_> = rows
+        .iter()
+        .map(|r| {
+            json!({
+                "value": if r.value.is_nan() { serde_json::Value::Null } else { json!(r.value) },
+                "verdict": r.verdict,
+                "eigenvalues": r.eigenvalues.iter().map(|(re, im)| json!([re, im])).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let doc = json!({
+        "model": title,
+        "linearization": k,
+        "variables": l.variables.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+        "parameter": parameter,
+        "rows": rows,
+    });
+    serde_json::to_string_pretty(&doc).expect("JSON of numbers and strings") + "\n"
+}

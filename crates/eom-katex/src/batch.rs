@@ -12,11 +12,17 @@
 //! KaTeX while the caller derives and simulates.
 //!
 //! Work is handed out one formula at a time from a shared queue, longest
-//! first, so that a thread still loading KaTeX simply takes fewer.
+//! first, so that a thread still loading KaTeX simply takes fewer; once
+//! the queue is empty the caller renders what the helpers still hold
+//! instead of waiting for them, so a helper that is not getting the
+//! processor never holds the page up. Threads only help when cores are
+//! free: on this 2-core machine with both kept busy by other builds (load
+//! 4.8), the heavy top's 69 formulas took 333 ms with `render_all` against
+//! 244 ms one after another on one thread (eom-katex's bench).
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc::{self, Receiver, Sender};
+use std::sync::mpsc::{self, Sender};
 use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::{render, Layout, Markup, RenderError};
@@ -60,25 +66,17 @@ pub fn render_all(
     });
     // Only as many helpers as there are formulas beyond the caller's first.
     let wanted = job.formulas.len().saturating_sub(1);
-    let done: Vec<Receiver<()>> = helpers()
-        .iter()
-        .take(wanted)
-        .filter_map(|h| {
-            let (tx, rx) = mpsc::channel();
-            h.lock()
-                .ok()?
-                .send(Task::Render(Arc::clone(&job), tx))
-                .ok()?;
-            Some(rx)
-        })
-        .collect();
-    job.work();
-    for rx in done {
-        // An error is a helper gone (it panicked): what it held is
-        // rendered below.
-        let _ = rx.recv();
+    for h in helpers().iter().take(wanted) {
+        if let Ok(h) = h.lock() {
+            let _ = h.send(Task::Render(Arc::clone(&job)));
+        }
     }
-    // Anything a lost helper left undone, the caller renders.
+    job.work();
+    // The queue is empty: what a helper still holds, the caller renders
+    // too rather than wait for it. The last formulas handed out are the
+    // shortest, so this costs little on an idle machine, and on a busy one
+    // a helper that is not getting the processor (or has panicked) never
+    // makes the page slower than the caller alone.
     job.work_left();
     let results = job.results.lock().unwrap_or_else(|e| e.into_inner());
     slots
@@ -131,7 +129,8 @@ impl Job {
         }
     }
 
-    /// Renders whatever has no result yet (a helper's, lost).
+    /// Renders whatever has no result yet (a helper's, still in progress or
+    /// lost).
     fn work_left(&self) {
         let missing: Vec<usize> = {
             let results = self.results.lock().unwrap_or_else(|e| e.into_inner());
@@ -152,15 +151,20 @@ impl Job {
     fn render(&self, i: usize, macros: &[(&str, &str)]) {
         let (formula, layout) = &self.formulas[i];
         let result = render(formula, *layout, self.markup, macros);
-        self.results.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(result);
+        // A formula rendered twice (by a helper and by the caller) renders
+        // the same: the first result stays.
+        let mut results = self.results.lock().unwrap_or_else(|e| e.into_inner());
+        if results[i].is_none() {
+            results[i] = Some(result);
+        }
     }
 }
 
 enum Task {
     /// Load the thread's KaTeX.
     Load,
-    /// Take formulas from the job, then say so.
-    Render(Arc<Job>, Sender<()>),
+    /// Take formulas from the job.
+    Render(Arc<Job>),
 }
 
 /// The helper threads, started on first use.
@@ -181,10 +185,7 @@ fn helpers() -> &'static [Mutex<Sender<Task>>] {
                                 Task::Load => {
                                     let _ = render("x", Layout::Inline, Markup::Mathml, &[]);
                                 }
-                                Task::Render(job, done) => {
-                                    job.work();
-                                    let _ = done.send(());
-                                }
+                                Task::Render(job) => job.work(),
                             }
                         }
                     })

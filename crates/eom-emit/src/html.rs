@@ -308,9 +308,7 @@ fn contents(out: &mut Page, outline: &Outline, report: &Report<'_>) {
 /// Folded: the page opens on the derivation, as the text output does, and
 /// the model is a click away.
 fn model_source(out: &mut Page, report: &Report<'_>) {
-    out.push(
-        "<details class=\"section\" id=\"model\">\n<summary><h2>The model</h2></summary>\n",
-    );
+    out.push("<details class=\"section\" id=\"model\">\n<summary><h2>The model</h2></summary>\n");
     out.push("<p class=\"file\"><code>");
     out.text(report.source_name);
     out.push("</code></p>\n<pre class=\"source\"><code>");

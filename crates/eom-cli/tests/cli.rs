@@ -573,7 +573,7 @@ fn a_short_run_is_quiet_and_stdout_holds_only_the_table() {
 
 /// A system's JSON is its outline: `--only` keeps one section (none for
 /// the approximations a system does not have), `--basis` says its frame;
-/// the generated Rust of a system is printed, and refused for chosen speeds.
+/// the generated Rust of a system is printed, with chosen speeds too.
 #[test]
 fn a_system_derives_to_json_by_section_and_on_a_basis() {
     let model = concat!(
@@ -622,14 +622,13 @@ fn a_system_derives_to_json_by_section_and_on_a_basis() {
         env!("CARGO_MANIFEST_DIR"),
         "/../../models/systems/euler_equations.eom"
     );
-    let refused = eom(&["derive", euler, "--format", "rust"]);
-    assert_eq!(refused.status.code(), Some(2));
-    assert!(refused.stdout.is_empty());
-    assert!(
-        stderr(&refused).contains("eom::not_derived_yet"),
-        "{}",
-        stderr(&refused)
-    );
+    // With chosen speeds the state is [q, u]: the module has the speeds
+    // and the kinematic equations.
+    let rust = eom(&["derive", euler, "--format", "rust"]);
+    assert_eq!(rust.status.code(), Some(0), "{}", stderr(&rust));
+    let module = stdout(&rust);
+    assert!(module.contains("pub const SPEEDS: [&str; NU] = [\"w1\", \"w2\", \"w3\"];"));
+    assert!(module.contains("pub fn rates("));
 }
 
 /// A system whose speeds are the coordinates' rates simulates with the

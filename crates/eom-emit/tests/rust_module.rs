@@ -683,3 +683,64 @@ fn the_output_is_byte_identical() {
         }
     }
 }
+
+/// Every system whose state is [q, u] (`models/systems/` with `speeds`,
+/// and `models/constraints/`), by path.
+fn systems_with_speeds() -> Vec<(String, SystemDerivation)> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models");
+    let mut paths: Vec<PathBuf> = ["systems", "constraints"]
+        .iter()
+        .flat_map(|dir| std::fs::read_dir(root.join(dir)).unwrap())
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "eom"))
+        .collect();
+    paths.sort();
+    let out: Vec<(String, SystemDerivation)> = paths
+        .iter()
+        .filter_map(|p| {
+            let name = p.display().to_string();
+            let checked = eom_lang::load(&name, &std::fs::read(p).unwrap()).unwrap();
+            let model = eom_mech::lower(&checked).unwrap();
+            model.speeds.as_ref()?;
+            let Worked::System(d) = eom_mech::derive_worked(&model).unwrap() else {
+                panic!("{name} is not a system");
+            };
+            Some((p.file_stem().unwrap().to_string_lossy().to_string(), *d))
+        })
+        .collect();
+    assert!(out.len() >= 2, "{}", out.len());
+    out
+}
+
+/// The generated module of a state [q, u] compiles without warnings, with
+/// `std` and in `no_std` with libm, and has the kinematic equations; what
+/// it computes is eom-sim's `generated_speeds` test (against the
+/// simulator's interpreted tapes).
+#[test]
+fn every_system_with_speeds_compiles_without_warnings() {
+    let rlib = libm();
+    let mut failures = Vec::new();
+    for (name, d) in systems_with_speeds() {
+        let text = rust_module(&d, &RustOptions::default());
+        for item in [
+            "pub const NU: usize",
+            "pub fn rates(",
+            "pub fn initial_state(p: &Params) -> Result<[f64; N + NU], Singular>",
+            "pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU])",
+        ] {
+            if !text.contains(item) {
+                failures.push(format!("{name}: no `{item}`"));
+            }
+        }
+        if let Err(e) = compile_library(&format!("lib_speeds_{name}"), &text, None) {
+            failures.push(e);
+        }
+        if let Some(rlib) = rlib {
+            let text = rust_module(&d, &RustOptions { libm: true });
+            if let Err(e) = compile_library(&format!("libm_speeds_{name}"), &text, Some(rlib)) {
+                failures.push(e);
+            }
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}

@@ -14,6 +14,15 @@
 //!   `rhs` for an ODE solver (state = q then q̇); `reactions` (with q̈ from
 //!   the accelerations); `first_integrals`; `energy`.
 //!
+//! A system with speeds (chosen ones, or the independent rates constraints
+//! leave) has the state [q, u]: `NU` and `SPEEDS`; the functions read u
+//! where they read q' otherwise, M is NU × NU and `accelerations` is u';
+//! `rates` (the kinematic equations q' = rates(q, u)), `rhs` = [rates,
+//! accelerations], `coordinate_accelerations` (q''), `speeds` (u from q
+//! and q'), `initial_state` (from `INITIAL_COORDINATES` and
+//! `INITIAL_RATES`) and `constraint_residuals` (the holonomic constraints
+//! kept implicit). A model without speeds prints exactly as before.
+//!
 //! Each function is documented with the equations it computes, in the
 //! model's syntax. Its body is straight-line code: this module only prints.
 //! What to compute, and in which order, is the derivation's program

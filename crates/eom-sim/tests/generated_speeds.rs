@@ -1,0 +1,177 @@
+//! The generated Rust of systems whose state is (q, u), compiled and run:
+//! its `initial_state` is the simulator's, and fourth-order Runge–Kutta on
+//! its `rhs` gives the state that the same steps on the interpreted tapes
+//! give (the same operations, so to rounding of the last bits), and that
+//! the adaptive integrator reaches at rtol 1e-12 (to 1e-10). Euler's
+//! equations (chosen speeds) and the rolling disc (constraints). Needs
+//! `rustc`, as the generated modules' other tests do.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use eom_mech::{SystemDerivation, Worked};
+use eom_sim::{simulate, NumericModel, RunOptions, Settings};
+
+fn model(relative: &str) -> SystemDerivation {
+    let path = format!("{}/../../models/{relative}.eom", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read(&path).unwrap();
+    let checked = eom_lang::load(&path, &text).unwrap_or_else(|d| panic!("{}", d.render()));
+    let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
+    match eom_mech::derive_worked(&model).unwrap() {
+        Worked::System(s) => *s,
+        Worked::Exam(_) => panic!("{relative} is a system"),
+    }
+}
+
+/// The steps of RK4, written once for both paths: `f` is the right-hand
+/// side, the harness's `rhs` or the interpreter's.
+const RK4: &str = "fn rk4(f: &dyn Fn(&[f64]) -> Vec<f64>, y: &[f64], h: f64) -> Vec<f64> {
+    let shifted = |k: &[f64], c: f64| -> Vec<f64> { y.iter().zip(k).map(|(a, b)| a + c * b).collect() };
+    let k1 = f(y);
+    let k2 = f(&shifted(&k1, h / 2.0));
+    let k3 = f(&shifted(&k2, h / 2.0));
+    let k4 = f(&shifted(&k3, h));
+    (0..y.len())
+        .map(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+        .collect()
+}
+";
+
+fn rk4(f: &dyn Fn(&[f64]) -> Vec<f64>, y: &[f64], h: f64) -> Vec<f64> {
+    let shifted =
+        |k: &[f64], c: f64| -> Vec<f64> { y.iter().zip(k).map(|(a, b)| a + c * b).collect() };
+    let k1 = f(y);
+    let k2 = f(&shifted(&k1, h / 2.0));
+    let k3 = f(&shifted(&k2, h / 2.0));
+    let k4 = f(&shifted(&k3, h));
+    (0..y.len())
+        .map(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+        .collect()
+}
+
+/// Compiles the module with a harness that prints its initial state, then
+/// the state after `steps` RK4 steps of `h` (time-independent models: the
+/// harness calls `rhs` at t = 0, as the interpreted steps do).
+fn run_generated(name: &str, module: &str, h: f64, steps: usize) -> (Vec<f64>, Vec<f64>) {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("generated_speeds")
+        .join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("model.rs"), module).unwrap();
+    let main = format!(
+        "mod model {{\n    include!(\"model.rs\");\n}}\nuse model::*;\n\n{RK4}\nfn main() {{
+    let p = Params::default();
+    let y0 = initial_state(&p).unwrap();
+    let show = |y: &[f64]| println!(\"{{}}\", y.iter().map(|x| format!(\"{{x:?}}\")).collect::<Vec<_>>().join(\" \"));
+    show(&y0);
+    let f = |y: &[f64]| rhs(&p, 0.0, &y.try_into().unwrap()).unwrap().to_vec();
+    let mut y = y0.to_vec();
+    for _ in 0..{steps} {{
+        y = rk4(&f, &y, {h:?});
+    }}
+    show(&y);
+}}
+"
+    );
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    let binary = dir.join("harness");
+    let compiled = Command::new("rustc")
+        .args(["--edition", "2021", "-O", "-o"])
+        .arg(&binary)
+        .arg(dir.join("main.rs"))
+        .output()
+        .expect("rustc runs");
+    assert!(
+        compiled.status.success(),
+        "{}",
+        String::from_utf8_lossy(&compiled.stderr)
+    );
+    let out = Command::new(&binary).output().expect("the harness runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines().map(|l| {
+        l.split(' ')
+            .map(|x| x.parse::<f64>().unwrap())
+            .collect::<Vec<f64>>()
+    });
+    (lines.next().unwrap(), lines.next().unwrap())
+}
+
+fn check(relative: &str, h: f64, steps: usize) {
+    let d = model(relative);
+    let module = eom_emit::rust::rust_module(&d, &eom_emit::rust::RustOptions::default());
+    let name = relative.replace('/', "-");
+    let (initial, last) = run_generated(&name, &module, h, steps);
+    let numeric = NumericModel::new(&d, &Settings::default()).unwrap();
+    let y0 = numeric.initial_state();
+    assert_eq!(initial, y0, "{relative}: the initial state (q, u)");
+    let n = numeric.dimension();
+    let interpreted = |y: &[f64]| -> Vec<f64> {
+        let mut out = numeric.rates(0.0, y).unwrap();
+        out.extend(numeric.accelerations(0.0, y).unwrap());
+        assert_eq!(out.len(), y.len());
+        out
+    };
+    let mut y = y0.clone();
+    for _ in 0..steps {
+        y = rk4(&interpreted, &y, h);
+    }
+    let mut bits: f64 = 0.0;
+    for (a, b) in last.iter().zip(&y) {
+        bits = bits.max((a - b).abs() / b.abs().max(1.0));
+    }
+    // The tapes are the generated code's operations; only a libm call could
+    // round differently (std's sin and cos are the same functions).
+    assert!(
+        bits <= 1e-13,
+        "{relative}: generated vs interpreted RK4 {bits:e}"
+    );
+    let t_end = h * steps as f64;
+    let table = simulate(
+        &numeric,
+        &RunOptions {
+            t_end,
+            samples: 2,
+            rtol: 1e-12,
+            atol: 1e-12,
+            progress: false,
+        },
+    )
+    .unwrap();
+    let row = table.rows.last().unwrap();
+    // The table's q, then with chosen speeds u (rate speeds: the rates,
+    // every coordinate's, the independent ones the state's speeds).
+    let speeds: Vec<f64> = if d.solved.speeds.as_ref().unwrap().chosen {
+        row[1 + n..1 + n + (last.len() - n)].to_vec()
+    } else {
+        let independent = &d.solved.speeds.as_ref().unwrap().independent;
+        independent.iter().map(|&j| row[1 + n + j]).collect()
+    };
+    let adaptive: Vec<f64> = row[1..1 + n].iter().copied().chain(speeds).collect();
+    let mut worst: f64 = 0.0;
+    for (a, b) in last.iter().zip(&adaptive) {
+        worst = worst.max((a - b).abs() / b.abs().max(1.0));
+    }
+    eprintln!(
+        "{relative}: generated RK4 vs interpreted RK4 {bits:e}, vs adaptive rtol 1e-12 {worst:e}"
+    );
+    assert!(
+        worst <= 1e-10,
+        "{relative}: generated vs adaptive {worst:e}"
+    );
+}
+
+#[test]
+fn eulers_equations_generated_agree_with_the_interpreter() {
+    check("systems/euler_equations", 1e-3, 2000);
+}
+
+#[test]
+fn the_rolling_disc_generated_agrees_with_the_interpreter() {
+    // φ̇ = 20: a step of 1e-4 keeps RK4's error near 1e-12 over 1 s.
+    check("constraints/rolling_disc", 1e-4, 10_000);
+}

@@ -200,7 +200,7 @@ pub fn linearize(
     let zero_roots = polynomial.iter().take_while(|c| c.is_zero()).count();
     let reduced = &polynomial[zero_roots..];
     let even = reduced.iter().skip(1).step_by(2).all(Expr::is_zero);
-    let stability = stability_conditions(reduced, even);
+    let stability = stability_conditions(reduced, even, &|a| is_positive_parameter(model, a));
     let form = if model.speeds.is_none() {
         second_order_form(model, &held, &mass, &f_q, &f_u)
     } else {
@@ -374,12 +374,15 @@ fn cyclic_coordinates(
         if state.held.iter().any(|(h, _)| *h == q) {
             continue;
         }
+        // The reduced equations and the held coordinates' rates: a heading
+        // in the rates of x and y (themselves cyclic) does not count.
+        let held_rates = state.held.iter().map(|(h, _)| system.rate_of(model, h));
         let depends = solved
             .mass_matrix
             .iter()
             .flatten()
             .chain(&solved.forcing)
-            .chain(&system.rates)
+            .chain(held_rates)
             .any(|e| !e.partial(&q).is_zero());
         if depends {
             return Err(LinearizeError::NotCyclic(q.to_string()));
@@ -545,11 +548,15 @@ fn second_order_form(
 /// Routh–Hurwitz for a monic polynomial of degree at most four; for an
 /// even one, its roots in s² real and negative (degree at most four in
 /// s). `coefficients` constant term first.
-fn stability_conditions(coefficients: &[Expr], even: bool) -> Option<Vec<Condition>> {
+fn stability_conditions(
+    coefficients: &[Expr],
+    even: bool,
+    positive_atom: &dyn Fn(&eom_cas::Atom) -> bool,
+) -> Option<Vec<Condition>> {
     let degree = coefficients.len().checked_sub(1)?;
     let a = |i: usize| coefficients[i].clone();
     let positive = |e: Expr, why| Condition {
-        positive: without_positive_factors(&e),
+        positive: without_positive_factors(&e, positive_atom),
         why,
     };
     if even && degree >= 2 {
@@ -591,9 +598,22 @@ fn stability_conditions(coefficients: &[Expr], even: bool) -> Option<Vec<Conditi
     Some(out)
 }
 
+/// A parameter that is a mass, a length or a moment of inertia (by its
+/// unit): positive. Without units nothing is known of its sign.
+fn is_positive_parameter(model: &Model, atom: &eom_cas::Atom) -> bool {
+    use crate::model::Dimension;
+    let eom_cas::Atom::Symbol(s @ Symbol::Param(_)) = atom else {
+        return false;
+    };
+    model.dimension_of(s).is_some_and(|d| {
+        [Dimension::mass(), Dimension::length(), Dimension::new(1, 2, 0)].contains(&d)
+    })
+}
+
 /// `e` with the factors that cannot change its sign dropped: positive
-/// numbers, even powers, and the parameters' squares.
-fn without_positive_factors(e: &Expr) -> Expr {
+/// numbers, even powers, and `positive_atom`s (masses, lengths, moments of
+/// inertia).
+fn without_positive_factors(e: &Expr, positive_atom: &dyn Fn(&eom_cas::Atom) -> bool) -> Expr {
     let factored = e.factored();
     let mut out = if factored.constant < eom_cas::Rational::from_integer(0.into()) {
         Expr::int(-1)
@@ -601,15 +621,20 @@ fn without_positive_factors(e: &Expr) -> Expr {
         Expr::one()
     };
     for (atom, k) in factored.monomial.factors() {
-        if k % 2 != 0 {
+        if k % 2 != 0 && !positive_atom(atom) {
             let power = eom_cas::Monomial::atom(atom.clone(), k.signum());
             let one = eom_cas::Rational::from_integer(1.into());
             out = out.mul(&Expr::from_poly(eom_cas::Poly::term(power, one)));
         }
     }
     for (p, k) in &factored.factors {
-        if k % 2 != 0 {
-            let f = Expr::from_poly(p.clone());
+        let f = Expr::from_poly(p.clone());
+        let of_positive_atoms = f
+            .symbols()
+            .into_iter()
+            .all(|s| positive_atom(&eom_cas::Atom::Symbol(s)));
+        let positive = of_positive_atoms && crate::solved::positive_for_positive_parameters(&f);
+        if k % 2 != 0 && !positive {
             out = if *k > 0 {
                 out.mul(&f)
             } else {

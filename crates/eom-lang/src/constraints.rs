@@ -92,7 +92,9 @@ impl Resolver<'_> {
                     format!("body `{}` rolling on itself", on.text),
                 )
                 .with_label("the same body")
-                .with_help("a body rolls on another body or on the referential: `rolling 1 on 0 at P`"),
+                .with_help(
+                    "a body rolls on another body or on the referential: `rolling 1 on 0 at P`",
+                ),
             );
             return None;
         }
@@ -111,7 +113,10 @@ impl Resolver<'_> {
         let StatementKind::Dependent(names) = &statement.kind else {
             return Vec::new();
         };
-        names.iter().filter_map(|v| self.dependent_name(v)).collect()
+        names
+            .iter()
+            .filter_map(|v| self.dependent_name(v))
+            .collect()
     }
 
     fn dependent_name(&mut self, v: &Variable) -> Option<Dependent> {

@@ -63,9 +63,11 @@ pub fn report_page(model: Option<&Path>) -> Result<String, Failure> {
         source_name: &source_name,
         source: checked.source.text(),
         simulation,
-        // The language has no `linearize` yet, so there is no analysis to
-        // show; once eom-mech derives them, they go here, each with its
-        // sweep plotted by eom-sim.
+        // A model's `linearize` analyses are section 9 of the outline and
+        // print with it. Their sweeps are not drawn: what to sweep and over
+        // which range is `eom stability --sweep p=FROM:TO:N`'s to say, and
+        // a model states neither; once it can, each sweep's plot
+        // (`eom_sim::sweep::svg`) goes here.
         stability: &[],
     };
     let page = match &worked {

@@ -136,3 +136,26 @@ fn every_model_s_page_is_written() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_linearized_model_s_page_has_its_stability_section() {
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/stability/sleeping_top.eom"
+    );
+    let dir = temp_dir("stability");
+    let page = dir.join("sleeping_top.html");
+    let o = eom(&["report", model, "-o", page.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let html = std::fs::read_to_string(&page).unwrap();
+    let stability = html
+        .find("<h2>9. Linearization and stability</h2>")
+        .expect("section 9");
+    assert!(stability < html.find("<h2>Simulation</h2>").unwrap());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -90,10 +90,12 @@ pub enum Simulation {
     NotRun(String),
 }
 
-/// One stability analysis (a `linearize` statement of the model): its
-/// formulas and its sweep. The language has no `linearize` yet, so no
-/// caller makes one: this is where the analyses will be printed, after
-/// the simulation, each a folded section of its own.
+/// A stability sweep beside the derivation: a sentence, formulas and the
+/// eigenvalues swept over a parameter. The analyses of `linearize` are in
+/// the outline (its section 9) and print with it; this is the place for
+/// their sweeps, which a model does not yet say how to make (the command
+/// line's `eom stability --sweep` is told), so no caller makes one yet.
+/// Printed after the simulation, under "Stability".
 #[derive(Clone, Debug, PartialEq)]
 pub struct StabilityAnalysis {
     /// Its heading.
@@ -113,7 +115,7 @@ pub struct Report<'a> {
     pub source: &'a str,
     /// The simulation of the model's values and initial state.
     pub simulation: Simulation,
-    /// The analyses of the model's `linearize` statements, in order.
+    /// The stability sweeps, in order.
     pub stability: &'a [StabilityAnalysis],
 }
 

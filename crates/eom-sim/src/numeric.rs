@@ -102,6 +102,20 @@ pub struct NumericModel {
     speed_symbols: Vec<Symbol>,
     /// The initial state, (q, q̇) or (q, u).
     initial: Vec<f64>,
+    /// The holonomic constraints kept implicit.
+    holonomic: Vec<HolonomicConstraint>,
+    /// ∂fᵢ/∂q of each holonomic constraint's residual by each one's
+    /// determined coordinate.
+    holonomic_jacobian: Vec<Vec<Expr>>,
+}
+
+/// A holonomic constraint f(q, t) = 0 and the coordinate it determines.
+struct HolonomicConstraint {
+    residual: Expr,
+    /// The coordinate's index.
+    coordinate: usize,
+    /// The constraint as written.
+    label: String,
 }
 
 impl NumericModel {
@@ -330,7 +344,37 @@ impl NumericModel {
             tip_view: None,
             speed_symbols: speeds.map(|s| s.symbols(0)).unwrap_or_default(),
             initial: Vec::new(),
+            holonomic: Vec::new(),
+            holonomic_jacobian: Vec::new(),
         };
+        if let Some(c) = &model.constrained {
+            let coordinate_of = |s: &Symbol| {
+                numeric
+                    .coordinates
+                    .iter()
+                    .position(|c| Symbol::coord(c, 0) == *s)
+                    .expect("a holonomic constraint determines a coordinate")
+            };
+            numeric.holonomic = c
+                .holonomic
+                .iter()
+                .map(|h| HolonomicConstraint {
+                    residual: h.residual.clone(),
+                    coordinate: coordinate_of(&h.coordinate),
+                    label: h.label.clone(),
+                })
+                .collect();
+            numeric.holonomic_jacobian = c
+                .holonomic
+                .iter()
+                .map(|h| {
+                    c.holonomic
+                        .iter()
+                        .map(|g| h.residual.partial(&g.coordinate))
+                        .collect()
+                })
+                .collect();
+        }
         numeric.initial = numeric.initial_of(d, &given_speeds, &given_rates)?;
         let state = numeric.initial_state();
         numeric.parameter_factors = parameter_factors
@@ -504,9 +548,7 @@ impl NumericModel {
         };
         let mut q: Vec<f64> = value(0).collect();
         let qd: Vec<f64> = value(1).collect();
-        if let Some(c) = &d.model().constrained {
-            self.satisfy_holonomic(&c.holonomic, &mut q)?;
-        }
+        self.satisfy_holonomic(&mut q)?;
         let q = q;
         let Some(kinematics) = &self.program.kinematics else {
             return Ok(q.into_iter().chain(qd).collect());
@@ -568,97 +610,16 @@ impl NumericModel {
     }
 
     /// Solves the holonomic constraints f(q, 0) = 0 for the coordinates
-    /// they determine (Newton's method from the initial values, the other
-    /// coordinates held), so that the run starts on them. A determined
-    /// coordinate the user gave (the model's `initial` or `--init`) that
-    /// the constraints move is an error, like a dependent rate.
-    fn satisfy_holonomic(
-        &self,
-        holonomic: &[eom_mech::constraints::Holonomic],
-        q: &mut [f64],
-    ) -> Result<(), SimError> {
-        if holonomic.is_empty() {
-            return Ok(());
-        }
-        let n = self.coordinates.len();
-        let index = |s: &Symbol| match s {
-            Symbol::Coord { name, order: 0 } => self.coordinates.iter().position(|c| **c == **name),
-            _ => None,
-        };
-        let determined: Vec<usize> = holonomic
-            .iter()
-            .map(|h| index(&h.coordinate).expect("a holonomic constraint determines a coordinate"))
-            .collect();
-        let jacobian: Vec<Vec<Expr>> = holonomic
-            .iter()
-            .map(|h| {
-                holonomic
-                    .iter()
-                    .map(|g| h.residual.partial(&g.coordinate))
-                    .collect()
-            })
-            .collect();
-        let state = |q: &[f64]| {
-            let mut s = q.to_vec();
-            s.resize(n + self.speed_count(), 0.0);
-            s
-        };
+    /// they determine, the other coordinates held, so that the run starts
+    /// on them. A determined coordinate the user gave (the model's
+    /// `initial` or `--init`) that the constraints move is an error, like a
+    /// dependent rate.
+    fn satisfy_holonomic(&self, q: &mut [f64]) -> Result<(), SimError> {
         let given = q.to_vec();
-        let k = holonomic.len();
-        let residuals = |q: &[f64]| -> nalgebra::DVector<f64> {
-            let at = state(q);
-            nalgebra::DVector::from_iterator(
-                k,
-                holonomic
-                    .iter()
-                    .map(|h| self.evaluate(&h.residual, 0.0, &at)),
-            )
-        };
-        let converged = |q: &[f64]| {
-            let at = state(q);
-            holonomic
-                .iter()
-                .all(|h| self.relative_size(&h.residual, 0.0, &at) <= 1e-15)
-        };
-        // Levenberg–Marquardt: Newton's steps where the Jacobian allows,
-        // shorter steps along the gradient where it is singular (a
-        // four-bar's loop equations at q = 0, where every rod is along x0).
-        let mut damping = 1e-3;
-        for _ in 0..200 {
-            if converged(q) {
-                break;
-            }
-            let f = residuals(q);
-            let at = state(q);
-            let j =
-                nalgebra::DMatrix::from_fn(k, k, |r, c| self.evaluate(&jacobian[r][c], 0.0, &at));
-            let normal = j.transpose() * &j;
-            let gradient = j.transpose() * &f;
-            let mut improved = false;
-            for _ in 0..40 {
-                let damped = &normal + nalgebra::DMatrix::identity(k, k) * damping;
-                let Some(step) = damped.lu().solve(&gradient) else {
-                    damping *= 4.0;
-                    continue;
-                };
-                let mut trial = q.to_vec();
-                for (l, &i) in determined.iter().enumerate() {
-                    trial[i] -= step[l];
-                }
-                if residuals(&trial).norm_squared() < f.norm_squared() {
-                    q.copy_from_slice(&trial);
-                    damping = (damping / 3.0).max(1e-15);
-                    improved = true;
-                    break;
-                }
-                damping *= 4.0;
-            }
-            if !improved {
-                break;
-            }
-        }
-        let at = state(q);
-        for (h, &i) in holonomic.iter().zip(&determined) {
+        self.solve_holonomic(0.0, q);
+        let at = self.with_zero_speeds(q);
+        for h in &self.holonomic {
+            let i = h.coordinate;
             let residual = self.relative_size(&h.residual, 0.0, &at);
             let name = &self.coordinates[i];
             let user_gave = self.initial_values.contains_key(&(name.clone(), 0));
@@ -675,6 +636,82 @@ impl NumericModel {
             }
         }
         Ok(())
+    }
+
+    /// Puts `state` back on the holonomic constraints at `t`: their
+    /// coordinates solved again, the others and the speeds held (the
+    /// velocity constraints hold exactly, through the dependent speeds;
+    /// only the coordinates drift, by the integrator's error).
+    pub fn project(&self, t: f64, state: &mut [f64]) {
+        let n = self.coordinates.len();
+        self.solve_holonomic(t, &mut state[..n]);
+    }
+
+    fn with_zero_speeds(&self, q: &[f64]) -> Vec<f64> {
+        let mut s = q.to_vec();
+        s.resize(self.state_len(), 0.0);
+        s
+    }
+
+    /// Levenberg–Marquardt on f(q, t) = 0 over the determined coordinates:
+    /// Newton's steps where the Jacobian allows, shorter steps along the
+    /// gradient where it is singular (a four-bar's loop equations at q = 0,
+    /// where every rod is along x0). Leaves `q` where it stopped.
+    fn solve_holonomic(&self, t: f64, q: &mut [f64]) {
+        let k = self.holonomic.len();
+        if k == 0 {
+            return;
+        }
+        let residuals = |q: &[f64]| -> nalgebra::DVector<f64> {
+            let at = self.with_zero_speeds(q);
+            nalgebra::DVector::from_iterator(
+                k,
+                self.holonomic
+                    .iter()
+                    .map(|h| self.evaluate(&h.residual, t, &at)),
+            )
+        };
+        let converged = |q: &[f64]| {
+            let at = self.with_zero_speeds(q);
+            self.holonomic
+                .iter()
+                .all(|h| self.relative_size(&h.residual, t, &at) <= 1e-15)
+        };
+        let mut damping = 1e-3;
+        for _ in 0..200 {
+            if converged(q) {
+                break;
+            }
+            let f = residuals(q);
+            let at = self.with_zero_speeds(q);
+            let j = nalgebra::DMatrix::from_fn(k, k, |r, c| {
+                self.evaluate(&self.holonomic_jacobian[r][c], t, &at)
+            });
+            let normal = j.transpose() * &j;
+            let gradient = j.transpose() * &f;
+            let mut improved = false;
+            for _ in 0..40 {
+                let damped = &normal + nalgebra::DMatrix::identity(k, k) * damping;
+                let Some(step) = damped.lu().solve(&gradient) else {
+                    damping *= 4.0;
+                    continue;
+                };
+                let mut trial = q.to_vec();
+                for (l, h) in self.holonomic.iter().enumerate() {
+                    trial[h.coordinate] -= step[l];
+                }
+                if residuals(&trial).norm_squared() < f.norm_squared() {
+                    q.copy_from_slice(&trial);
+                    damping = (damping / 3.0).max(1e-15);
+                    improved = true;
+                    break;
+                }
+                damping *= 4.0;
+            }
+            if !improved {
+                break;
+            }
+        }
     }
 
     fn evaluate(&self, e: &Expr, t: f64, state: &[f64]) -> f64 {

@@ -104,7 +104,19 @@ struct Equations<'a> {
     singular: &'a RefCell<Option<(f64, String)>>,
     progress: &'a RefCell<Progress>,
     t_end: f64,
+    /// Whether a holonomic constraint's residual passed [`DRIFT_LIMIT`] at
+    /// the end of a step (then the stepper stops, for the state to be put
+    /// back on the constraints).
+    drifted: &'a RefCell<bool>,
+    /// Whether to watch the holonomic residuals.
+    watch_drift: bool,
 }
+
+/// A holonomic constraint's residual past which a run puts its state back
+/// on the constraints: below CLI.md's 1e-9, and seldom reached (the
+/// velocity constraints hold exactly; the coordinates drift only by the
+/// integrator's error, 4e-10 over a four-bar's 60 s at rtol 1e-10).
+const DRIFT_LIMIT: f64 = 2e-10;
 
 impl System<f64, DVector<f64>> for Equations<'_> {
     fn system(&self, t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) {
@@ -126,7 +138,17 @@ impl System<f64, DVector<f64>> for Equations<'_> {
         }
     }
 
-    fn solout(&mut self, t: f64, _y: &DVector<f64>, _dy: &DVector<f64>) -> bool {
+    fn solout(&mut self, t: f64, y: &DVector<f64>, _dy: &DVector<f64>) -> bool {
+        if self.watch_drift
+            && self
+                .model
+                .holonomic_residuals(t, y.as_slice())
+                .iter()
+                .any(|c| c.abs() > DRIFT_LIMIT)
+        {
+            *self.drifted.borrow_mut() = true;
+            return true;
+        }
         self.progress.borrow_mut().report(|| {
             format!(
                 "simulating: t = {} of {} ({:.0} %)",
@@ -148,50 +170,104 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
     options.check()?;
     let mut table = Table::new(model);
     options.check_size(table.columns.len())?;
-    let y0 = DVector::from_vec(model.initial_state());
-    if let Err(reason) = accelerations_or_why(model, 0.0, y0.as_slice(), true, " at the start") {
+    let y0 = model.initial_state();
+    if let Err(reason) = accelerations_or_why(model, 0.0, &y0, true, " at the start") {
         table.stopped = Some(Stop { time: 0.0, reason });
         return Ok(table);
     }
     let dt = options.t_end / (options.samples - 1) as f64;
+    let sample_time = |i: usize| {
+        // The sample times are i·T/(N − 1); the dense output's own clock
+        // only differs from them by rounding.
+        if i + 1 == options.samples {
+            options.t_end
+        } else {
+            i as f64 * dt
+        }
+    };
     let singular_at = RefCell::new(None);
     let progress = RefCell::new(Progress::new(options.progress));
-    let equations = Equations {
+    let drifted = RefCell::new(false);
+    let equations = |watch_drift: bool| Equations {
         model,
         singular: &singular_at,
         progress: &progress,
         t_end: options.t_end,
+        drifted: &drifted,
+        watch_drift,
     };
-    // The dense output at exactly the final time is unreliable in
-    // ode_solvers 0.6 (the last point can come from a stale step), so the
-    // run goes half a sample further and the samples past T are dropped.
+    // The sampled states, and the integrator's failure if any. The dense
+    // output at exactly the final time is unreliable in ode_solvers 0.6
+    // (the last point can come from a stale step), so the run goes half a
+    // sample further and the samples past T are dropped.
     let beyond = options.t_end + 0.5 * dt;
-    let mut stepper = Dopri5::new(equations, 0.0, beyond, dt, y0, options.rtol, options.atol);
-    let outcome = stepper.integrate();
+    let mut states: Vec<(f64, Vec<f64>)> = Vec::new();
+    let failure;
+    let mut y = y0;
+    let mut first = 0;
+    let mut watch_drift = model.holonomic_count() > 0;
+    // One stretch without holonomic constraints; with them, a new stretch
+    // from the last sample whenever a residual drifts past DRIFT_LIMIT,
+    // that sample put back on the constraints (its other coordinates and
+    // the speeds held, so the velocity constraints still hold).
+    loop {
+        *drifted.borrow_mut() = false;
+        let start = DVector::from_vec(y.clone());
+        let t0 = sample_time(first);
+        let mut stepper = Dopri5::new(
+            equations(watch_drift),
+            t0,
+            beyond,
+            dt,
+            start,
+            options.rtol,
+            options.atol,
+        );
+        let outcome = stepper.integrate();
+        let outputs: Vec<&DVector<f64>> = stepper
+            .y_out()
+            .iter()
+            .take(options.samples - first)
+            .collect();
+        let drift = *drifted.borrow() && singular_at.borrow().is_none();
+        if drift && outputs.len() < 2 {
+            // Past the limit within one sample of a projected state (loose
+            // tolerances): integrate on, the residuals in the table.
+            watch_drift = false;
+            continue;
+        }
+        if !drift {
+            failure = outcome.err();
+            for (k, out) in outputs.iter().enumerate() {
+                states.push((sample_time(first + k), out.as_slice().to_vec()));
+            }
+            break;
+        }
+        let last = outputs.len() - 1;
+        for (k, out) in outputs[..last].iter().enumerate() {
+            states.push((sample_time(first + k), out.as_slice().to_vec()));
+        }
+        first += last;
+        y = outputs[last].as_slice().to_vec();
+        model.project(sample_time(first), &mut y);
+    }
     // The stepper is done with the system: its progress line is the table's.
     let mut progress = progress.borrow_mut();
     let singular = singular_at
         .borrow()
         .clone()
         .filter(|(t, _)| *t <= options.t_end);
-    if let (Err(e), None) = (&outcome, &singular) {
+    if let (Some(e), None) = (&failure, &singular) {
         return Err(SimError::Integrator(integrator_failure(e)));
     }
     let limit = singular.as_ref().map(|(t, _)| *t).unwrap_or(f64::INFINITY);
     let mut stopped = singular.map(|(t, reason)| Stop { time: t, reason });
-    for (i, (t, y)) in stepper.x_out().iter().zip(stepper.y_out()).enumerate() {
-        if *t >= limit || i >= options.samples {
+    for (i, (t, state)) in states.iter().enumerate() {
+        if *t >= limit {
             break;
         }
         progress.report(|| format!("tabulating: sample {} of {}", i + 1, options.samples));
-        // The sample times are i·T/(N − 1); the dense output's own clock
-        // only differs from them by rounding.
-        let t = if i + 1 == options.samples {
-            options.t_end
-        } else {
-            i as f64 * dt
-        };
-        let state = y.as_slice();
+        let t = *t;
         // Singular for the values at the start means singular at every
         // state; only a mass matrix that depends on t can become so later.
         let singular =

@@ -349,3 +349,43 @@ fn a_holonomic_constraint_starts_satisfied_and_stays_so() {
         Some(SimError::InconsistentCoordinate { computed: Some(v), .. }) if (v - 0.25).abs() < 1e-15
     ));
 }
+
+/// The four-bar's loop closes through two holonomic constraints kept
+/// implicit: over a minute at the default tolerances the run keeps their
+/// residuals below CLI.md's 1e-9 (the coordinates, which drift by the
+/// integrator's error, are put back on the constraints when they pass
+/// 2e-10), and the energy holds.
+#[test]
+fn the_four_bar_stays_closed_over_a_minute() {
+    let d = model("constraints/four_bar");
+    assert_eq!(d.model.constrained.as_ref().unwrap().holonomic.len(), 2);
+    let numeric = NumericModel::new(&d, &Settings::default()).unwrap();
+    let options = RunOptions {
+        t_end: 60.0,
+        samples: 601,
+        ..RunOptions::default()
+    };
+    let table = simulate(&numeric, &options).unwrap();
+    assert!(table.stopped.is_none(), "{:?}", table.stopped);
+    assert_eq!(table.rows.len(), 601);
+    let (c1, c2, i1) = (
+        column(&table, "c1"),
+        column(&table, "c2"),
+        column(&table, "I1"),
+    );
+    let e0 = table.rows[0][i1];
+    let mut residual: f64 = 0.0;
+    let mut drift: f64 = 0.0;
+    for row in &table.rows {
+        residual = residual.max(row[c1].abs()).max(row[c2].abs());
+        drift = drift.max((row[i1] - e0).abs() / e0.abs());
+    }
+    eprintln!("four-bar over 60 s: holonomic residual {residual:e}, energy drift {drift:e}");
+    assert!(residual < 1e-9, "holonomic residual {residual:e}");
+    assert!(drift < 1e-8, "relative energy drift {drift:e}");
+    // The crank turns through the whole run.
+    assert!(table
+        .rows
+        .iter()
+        .any(|r| (r[1] - table.rows[0][1]).abs() > 1.0));
+}

@@ -114,7 +114,8 @@ pub struct SimulateArgs {
     /// Parameter values overriding the model's `values`: p=VALUE,...
     #[arg(long, value_name = "p=VALUE,...", value_delimiter = ',')]
     pub set: Vec<String>,
-    /// Initial values overriding the model's `initial`: q=VALUE,q'=VALUE,...
+    /// Initial values overriding the model's `initial`: q=VALUE,q'=VALUE,... (a chosen
+    /// speed as w1=VALUE; a rate the constraints determine must agree with them)
     #[arg(long, value_name = "q=VALUE,...", value_delimiter = ',')]
     pub init: Vec<String>,
     // The numeric options take values that start with a hyphen (`-1`,

@@ -20,8 +20,10 @@
 //!   stderr: its exit code and its stderr (less the progress line, which
 //!   depends on the clock); the run's stdout, if any, is still in `FILE`.
 //!
-//! Systems of bodies are in `models/systems/`, their goldens in
-//! `tests/golden/systems/` (`golden_systems!`); for the outputs a system
+//! Systems of bodies are in `models/systems/`, constrained systems in
+//! `models/constraints/`, models with `linearize` in `models/stability/`;
+//! their goldens in `tests/golden/DIR/` (`golden_in!`), with
+//! `section-linearization.txt` besides; for the outputs a system
 //! does not have yet, the `.exit` file records the refusal.
 //!
 //! Each model has its own test (`golden!` below), which runs the binary for
@@ -74,29 +76,52 @@ golden!(
     viscous_top,
 );
 
-/// One test per model of `models/systems/`; `SYSTEMS` lists them all.
-macro_rules! golden_systems {
-    ($($model:ident),* $(,)?) => {
-        const SYSTEMS: &[&str] = &[$(stringify!($model)),*];
-        mod systems {
+/// One test per model of `models/DIR/`, in a module named DIR; the list
+/// names them all (`DIR/NAME`).
+macro_rules! golden_in {
+    ($dir:ident, $list:ident: $($model:ident),* $(,)?) => {
+        const $list: &[&str] = &[$(concat!(stringify!($dir), "/", stringify!($model))),*];
+        mod $dir {
             $(
                 #[test]
                 fn $model() {
-                    super::check_model(concat!("systems/", stringify!($model)));
+                    super::check_model(concat!(stringify!($dir), "/", stringify!($model)));
                 }
             )*
         }
     };
 }
 
-golden_systems!(
-    double_pendulum,
+golden_in!(
+    systems,
+    SYSTEMS: double_pendulum,
     euler_equations,
     gyroscope_gimbals,
     spacecraft_wheel,
     spatial_arm,
     top_on_table,
 );
+
+golden_in!(
+    constraints,
+    CONSTRAINTS: chaplygin_sleigh,
+    four_bar,
+    rolling_ball,
+    rolling_disc,
+    tilted_wheel,
+);
+
+golden_in!(
+    stability,
+    STABILITY: double_pendulum,
+    heavy_top_precession,
+    platform_pendulum,
+    rolling_disc_upright,
+    sleeping_top,
+);
+
+/// The directories of `models/` with models of their own.
+const MODEL_DIRS: [&str; 3] = ["systems", "constraints", "stability"];
 
 /// The sections of `--only`.
 const SECTIONS: [&str; 8] = [
@@ -202,7 +227,12 @@ fn outputs(name: &str) -> Files {
         let json = eom(&["derive", &model, "--format", "json", "--basis", &frame]);
         record(&mut files, &format!("basis-{frame}.json"), &json);
     }
-    for section in SECTIONS {
+    // The linearization section came with version 2: a version-1 model's
+    // golden directory keeps its eight.
+    let sections = SECTIONS
+        .iter()
+        .chain(name.contains('/').then_some(&"linearization"));
+    for section in sections {
         let only = eom(&["derive", &model, "--only", section]);
         record(&mut files, &format!("section-{section}.txt"), &only);
     }
@@ -374,16 +404,17 @@ fn every_model_has_goldens() {
             .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
             .collect()
     };
-    let systems = |names: BTreeSet<String>| names.into_iter().map(|m| format!("systems/{m}"));
     let mut models = stems(&workspace_root().join("models"), false);
-    models.extend(systems(stems(
-        &workspace_root().join("models/systems"),
-        false,
-    )));
+    for dir in MODEL_DIRS {
+        let found = stems(&workspace_root().join("models").join(dir), false);
+        models.extend(found.into_iter().map(|m| format!("{dir}/{m}")));
+    }
     let listed: BTreeSet<String> = MODELS
         .iter()
+        .chain(SYSTEMS)
+        .chain(CONSTRAINTS)
+        .chain(STABILITY)
         .map(|m| m.to_string())
-        .chain(SYSTEMS.iter().map(|m| format!("systems/{m}")))
         .collect();
     let mut problems = Vec::new();
     for m in models.difference(&listed) {
@@ -398,8 +429,11 @@ fn every_model_has_goldens() {
     }
     if !blessing() {
         let mut dirs = stems(&golden_root(), true);
-        dirs.remove("systems");
-        dirs.extend(systems(stems(&golden_root().join("systems"), true)));
+        for dir in MODEL_DIRS {
+            dirs.remove(dir);
+            let found = stems(&golden_root().join(dir), true);
+            dirs.extend(found.into_iter().map(|m| format!("{dir}/{m}")));
+        }
         for m in models.difference(&dirs) {
             problems.push(format!(
                 "models/{m}.eom has no tests/golden/{m}/: bless its goldens \

@@ -30,7 +30,7 @@ pub(crate) fn outline(d: &Derivation, options: &DocumentOptions) -> Outline {
         .filter(|s| s.is_selected(options.only))
         .map(|section| SectionOutline {
             section,
-            parts: parts_of(&n, section)
+            parts: parts_of(&n, section, options.only)
                 .into_iter()
                 .filter(|p| !p.blocks.is_empty())
                 .collect(),
@@ -45,7 +45,7 @@ pub(crate) fn outline(d: &Derivation, options: &DocumentOptions) -> Outline {
     }
 }
 
-fn parts_of(n: &Notation<'_>, section: Section) -> Vec<Part> {
+fn parts_of(n: &Notation<'_>, section: Section, only: Option<Section>) -> Vec<Part> {
     match section {
         Section::Kinematics => vec![
             rotation_diagram(n),
@@ -61,7 +61,9 @@ fn parts_of(n: &Notation<'_>, section: Section) -> Vec<Part> {
         Section::Reactions => vec![outline_motion::reactions(n)],
         Section::Approximations => outline_motion::approximations(n),
         Section::Solved => vec![outline_motion::solved(n), outline_motion::checks(n)],
-        Section::Linearization => outline_linearization::parts(n, &n.derivation.linearizations),
+        Section::Linearization => {
+            outline_linearization::parts(n, &n.derivation.linearizations, only.is_some())
+        }
     }
 }
 

@@ -11,8 +11,21 @@ use eom_mech::linearize::{LinearForm, Linearization, Verdict};
 use crate::document::{prose, Block, Part};
 use crate::formula::{Math, Named, Notation, Relation};
 
-/// One part per analysis.
-pub(crate) fn parts<D: Answers>(n: &Notation<'_, D>, all: &[Linearization]) -> Vec<Part> {
+/// One part per analysis; when the section is `asked` for alone and the
+/// model has none, a part that says so.
+pub(crate) fn parts<D: Answers>(
+    n: &Notation<'_, D>,
+    all: &[Linearization],
+    asked: bool,
+) -> Vec<Part> {
+    if all.is_empty() && asked {
+        return vec![Part::new(
+            "Linearization",
+            vec![Block::text(
+                "The model has no `linearize` statement: write `linearize about q = ..., q' = ...` to analyse a nominal motion.",
+            )],
+        )];
+    }
     all.iter()
         .enumerate()
         .map(|(i, l)| part(n, l, if all.len() > 1 { Some(i + 1) } else { None }))

@@ -25,7 +25,7 @@ pub(crate) fn system_outline(d: &SystemDerivation, options: &DocumentOptions) ->
         .filter(|s| s.is_selected(options.only))
         .map(|section| SectionOutline {
             section,
-            parts: parts_of(&n, section)
+            parts: parts_of(&n, section, options.only)
                 .into_iter()
                 .filter(|p| !p.blocks.is_empty())
                 .collect(),
@@ -38,7 +38,7 @@ pub(crate) fn system_outline(d: &SystemDerivation, options: &DocumentOptions) ->
     }
 }
 
-fn parts_of(n: &SystemNotation<'_>, section: Section) -> Vec<Part> {
+fn parts_of(n: &SystemNotation<'_>, section: Section, only: Option<Section>) -> Vec<Part> {
     let d = n.derivation;
     match section {
         Section::Kinematics => speeds(n)
@@ -53,7 +53,9 @@ fn parts_of(n: &SystemNotation<'_>, section: Section) -> Vec<Part> {
         Section::Reactions => vec![reactions(n)],
         Section::Approximations => Vec::new(),
         Section::Solved => vec![solved(n), checks(n)],
-        Section::Linearization => outline_linearization::parts(n, &d.linearizations),
+        Section::Linearization => {
+            outline_linearization::parts(n, &d.linearizations, only.is_some())
+        }
     }
 }
 

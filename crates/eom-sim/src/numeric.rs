@@ -404,6 +404,11 @@ impl NumericModel {
         }
     }
 
+    /// Whether the state is (q, u), the derivation's speeds not the rates.
+    pub fn has_speeds(&self) -> bool {
+        self.program.kinematics.is_some()
+    }
+
     /// The length of the state: coordinates, then rates or speeds.
     pub fn state_len(&self) -> usize {
         self.coordinates.len() + self.speed_count()

@@ -120,13 +120,8 @@ const DRIFT_LIMIT: f64 = 2e-10;
 
 impl System<f64, DVector<f64>> for Equations<'_> {
     fn system(&self, t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) {
-        let n = self.model.dimension();
-        let state = y.as_slice();
-        match derivative(self.model, t, state) {
-            Ok((rates, a)) => {
-                dy.as_mut_slice()[..n].copy_from_slice(&rates);
-                dy.as_mut_slice()[n..].copy_from_slice(&a);
-            }
+        match derivative(self.model, t, y.as_slice(), dy.as_mut_slice()) {
+            Ok(()) => {}
             Err(reason) => {
                 // Keep the integrator finite; the step is discarded by solout.
                 dy.fill(0.0);
@@ -285,17 +280,26 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
     Ok(table)
 }
 
-/// The state's derivative at `(t, state)`: the rates (the state's second
-/// half, or the kinematic equations' q̇(q, u) with speeds) and the
-/// accelerations (u̇ with speeds), or why one of them is not defined.
-fn derivative(model: &NumericModel, t: f64, state: &[f64]) -> Result<(Vec<f64>, Vec<f64>), String> {
+/// The state's derivative at `(t, state)` into `dy`: the rates (the
+/// state's second half, or with speeds the kinematic equations' q̇(q, u))
+/// and the accelerations (u̇ with speeds), or why one of them is not
+/// defined.
+fn derivative(model: &NumericModel, t: f64, state: &[f64], dy: &mut [f64]) -> Result<(), String> {
+    let n = model.dimension();
     let a = model
         .accelerations(t, state)
         .map_err(|s| format!("the mass matrix is singular: {}", s.reason))?;
-    let rates = model
-        .rates(t, state)
-        .map_err(|s| format!("the kinematic equations are singular: {}", s.reason))?;
-    Ok((rates, a))
+    if model.has_speeds() {
+        let rates = model
+            .rates(t, state)
+            .map_err(|s| format!("the kinematic equations are singular: {}", s.reason))?;
+        dy[..n].copy_from_slice(&rates);
+    } else {
+        // (q, q̇): the rates are the state's; no vector to allocate.
+        dy[..n].copy_from_slice(&state[n..]);
+    }
+    dy[n..].copy_from_slice(&a);
+    Ok(())
 }
 
 /// The accelerations at `(t, state)`, or why the mass matrix (or, with

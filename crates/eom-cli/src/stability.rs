@@ -174,7 +174,7 @@ pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
         let svg = sweep::svg(p, &rows).map_err(|e| usage(e.to_string()))?;
         write_output(Some(path), &svg)?;
         for (x, before, after) in sweep::changes(&rows) {
-            eprintln!("{p} ≈ {x:.12}: {before} → {after}");
+            eprintln!("{p} ≈ {x}: {before} → {after}");
         }
     }
     write_output(args.output.as_deref(), &text)?;

@@ -117,8 +117,12 @@ impl<'d> Json<'d> {
             out.insert("resolved_on".into(), self.basis(frame));
         }
         for section in Section::ALL.into_iter().filter(|s| s.is_selected(only)) {
-            // Without a `linearize` statement there is no such section.
-            if section == Section::Linearization && self.d().linearizations.is_empty() {
+            // Without a `linearize` statement there is no such section,
+            // unless it is asked for alone.
+            if section == Section::Linearization
+                && only.is_none()
+                && self.d().linearizations.is_empty()
+            {
                 continue;
             }
             out.insert(section.name().into(), self.section(section));

@@ -112,6 +112,22 @@ pub(crate) fn build(d: &SystemDerivation, options: &DocumentOptions) -> (Documen
                 .to_vec(),
         }),
     };
+    let notation = crate::formula::Notation::new(d, options.basis);
+    let expression = |e: &eom_cas::Expr| {
+        let shape = notation.shape(e);
+        serde_json::json!({ "source": source(&shape), "latex": latex(&shape), "text": text(&shape) })
+    };
+    let linearizations = if options
+        .only
+        .is_none_or(|s| s == DocumentSection::Linearization)
+    {
+        d.linearizations
+            .iter()
+            .map(|l| crate::linearization_json::linearization(l, &expression))
+            .collect()
+    } else {
+        Vec::new()
+    };
     let document = Document {
         title: outline.title.clone(),
         coordinates: names(&model.coordinates),
@@ -119,6 +135,7 @@ pub(crate) fn build(d: &SystemDerivation, options: &DocumentOptions) -> (Documen
         unknowns: names(&model.unknowns),
         resolved_on,
         sections: builder.sections(&outline),
+        linearizations,
     };
     (document, builder)
 }
@@ -139,6 +156,12 @@ pub struct Document {
     pub resolved_on: Option<ResolvedOn>,
     /// The selected sections, in the documents' order.
     pub sections: Vec<Section>,
+    /// Each `linearize` analysis with the fields of CLI.md (`nominal`,
+    /// `condition`, `cyclic`, `variables`, the matrices,
+    /// `characteristic_polynomial`, `stability_conditions`, `eigenvalues`,
+    /// `verdict`), absent without the statement.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub linearizations: Vec<serde_json::Value>,
 }
 
 /// The frame whose basis the vectors are resolved on.

@@ -141,11 +141,20 @@ fn the_heavy_top_text_has_its_conditions_and_singular_configurations() {
     }
 }
 
+/// The sections a whole document prints: the exam's eight, and the
+/// linearization when the model has a `linearize` statement.
+fn printed_sections(d: &eom_mech::Derivation) -> Vec<Section> {
+    Section::ALL
+        .into_iter()
+        .filter(|s| *s != Section::Linearization || !d.linearizations.is_empty())
+        .collect()
+}
+
 #[test]
 fn sections_come_in_the_exams_order() {
     for d in all_derivations() {
         let text = text_document(&d, None);
-        let positions: Vec<usize> = Section::ALL
+        let positions: Vec<usize> = printed_sections(&d)
             .iter()
             .enumerate()
             .map(|(i, s)| {
@@ -292,9 +301,16 @@ fn check_expressions(v: &Value, count: &mut usize) {
 fn every_json_expression_has_its_three_notations() {
     for d in all_derivations() {
         let json = json_document(&d, None);
-        for s in Section::ALL {
+        for s in printed_sections(&d) {
             assert!(json.get(s.name()).is_some(), "{}: no {s}", d.model.title);
         }
+        let linearization = json.get(Section::Linearization.name());
+        assert_eq!(
+            linearization.is_some(),
+            !d.linearizations.is_empty(),
+            "{}: a linearization section without `linearize`, or none with it",
+            d.model.title
+        );
         let mut count = 0;
         check_expressions(&json, &mut count);
         assert!(count > 100, "{}: {count} expressions", d.model.title);

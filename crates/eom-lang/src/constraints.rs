@@ -108,6 +108,26 @@ impl Resolver<'_> {
         })
     }
 
+    /// What `v` names, or an `eom::unknown_name` error (none for a name
+    /// already reported broken) with `help`.
+    pub(crate) fn declared_kind(&mut self, v: &Variable, help: &str) -> Option<SymbolKind> {
+        if let Some((kind, _)) = self.checker.scope.symbols.get(&v.name) {
+            return Some(*kind);
+        }
+        if !self.checker.scope.silent.contains(&v.name) {
+            self.errors().push(
+                Diagnostic::new(
+                    ErrorCode::UnknownName,
+                    v.span,
+                    format!("unknown name `{}`", v.name),
+                )
+                .with_label("not declared")
+                .with_help(help),
+            );
+        }
+        None
+    }
+
     /// `dependent q, x', u`: coordinates, rates or chosen speeds.
     pub(crate) fn dependent(&mut self, statement: &Statement) -> Vec<Dependent> {
         let StatementKind::Dependent(names) = &statement.kind else {
@@ -120,21 +140,11 @@ impl Resolver<'_> {
     }
 
     fn dependent_name(&mut self, v: &Variable) -> Option<Dependent> {
-        let Some((kind, _)) = self.checker.scope.symbols.get(&v.name) else {
-            if !self.checker.scope.silent.contains(&v.name) {
-                self.errors().push(
-                    Diagnostic::new(
-                        ErrorCode::UnknownName,
-                        v.span,
-                        format!("unknown name `{}`", v.name),
-                    )
-                    .with_label("not declared")
-                    .with_help("`dependent` names coordinates (`q3`), rates (`x'`) or speeds"),
-                );
-            }
-            return None;
-        };
-        let name = match (*kind, v.primes, v.initial) {
+        let kind = self.declared_kind(
+            v,
+            "`dependent` names coordinates (`q3`), rates (`x'`) or speeds",
+        )?;
+        let name = match (kind, v.primes, v.initial) {
             (SymbolKind::Coordinate(c), 0, false) => DependentName::Coordinate(c),
             (SymbolKind::Coordinate(c), 1, false) => DependentName::Rate(c),
             (SymbolKind::Speed(s), 0, false) => DependentName::Speed(s),

@@ -46,22 +46,12 @@ impl Resolver<'_> {
         seen: &mut HashMap<(String, u32), Span>,
     ) -> Option<NominalValue> {
         let target = &n.target;
+        let kind = self.declared_kind(
+            target,
+            "a nominal motion holds coordinates (`theta = ...`), rates (`psi' = ...`) or speeds",
+        )?;
         let scope = self.checker.scope;
-        let Some((kind, _)) = scope.symbols.get(&target.name) else {
-            if !scope.silent.contains(&target.name) {
-                self.errors().push(
-                    Diagnostic::new(
-                        ErrorCode::UnknownName,
-                        target.span,
-                        format!("unknown name `{}`", target.name),
-                    )
-                    .with_label("not declared")
-                    .with_help("a nominal motion holds coordinates (`theta = ...`), rates (`psi' = ...`) or speeds"),
-                );
-            }
-            return None;
-        };
-        let (what, dimension) = match (*kind, target.primes, target.initial) {
+        let (what, dimension) = match (kind, target.primes, target.initial) {
             (SymbolKind::Coordinate(c), 0 | 1, false) => (
                 if target.primes == 0 {
                     NominalTarget::Coordinate(c)

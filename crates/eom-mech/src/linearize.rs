@@ -606,7 +606,12 @@ fn is_positive_parameter(model: &Model, atom: &eom_cas::Atom) -> bool {
         return false;
     };
     model.dimension_of(s).is_some_and(|d| {
-        [Dimension::mass(), Dimension::length(), Dimension::new(1, 2, 0)].contains(&d)
+        [
+            Dimension::mass(),
+            Dimension::length(),
+            Dimension::new(1, 2, 0),
+        ]
+        .contains(&d)
     })
 }
 

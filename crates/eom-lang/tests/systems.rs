@@ -612,12 +612,25 @@ fn speeds_are_counted_and_defined_without_speeds() {
 }
 
 #[test]
-fn linearize_is_reserved_and_constraint_words_are_keywords() {
-    let broken = format!("{DOUBLE_PENDULUM}linearize q1 = 0\n");
-    let errors = eom_lang::load("m.eom", broken.as_bytes()).unwrap_err();
-    assert_eq!(errors.codes(), [ErrorCode::Syntax]);
-    let help = errors.items()[0].help.as_deref().unwrap_or_default();
-    assert!(help.contains("reserved"), "linearize: {help}");
+fn constraint_and_linearize_words_are_keywords() {
+    let model = pendulum_with("linearize about q1 = 0, q2' = sqrt(g/l1), q2 = 0");
+    assert_eq!(model.linearizations.len(), 1);
+    assert_eq!(model.linearizations[0].nominal.len(), 3);
+    assert_eq!(
+        model.linearizations[0].nominal[1].target,
+        NominalTarget::Rate(CoordinateId(1))
+    );
+    for (line, code) in [
+        ("linearize q1 = 0", ErrorCode::Syntax),
+        ("linearize about g = 0", ErrorCode::WrongValueTarget),
+        ("linearize about q1'' = 0", ErrorCode::WrongValueTarget),
+        ("linearize about q1 = 0, q1 = 1", ErrorCode::DuplicateValue),
+        ("linearize about q1' = l1", ErrorCode::UnitMismatch),
+        ("linearize about q3 = 0", ErrorCode::UnknownName),
+    ] {
+        let broken = format!("{DOUBLE_PENDULUM}{line}\n");
+        assert_eq!(codes(&broken), [code], "{line}");
+    }
     for word in ["constraint", "rolling", "dependent", "linearize"] {
         let broken = format!("{DOUBLE_PENDULUM}parameters {word}\n");
         assert_eq!(codes(&broken), [ErrorCode::KeywordAsName], "{word}");

@@ -119,7 +119,7 @@ pub(crate) fn build(d: &SystemDerivation, options: &DocumentOptions) -> (Documen
     };
     let linearizations = if options
         .only
-        .is_none_or(|s| s == DocumentSection::Linearization)
+        .map_or(true, |s| s == DocumentSection::Linearization)
     {
         d.linearizations
             .iter()

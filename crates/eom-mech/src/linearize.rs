@@ -690,11 +690,9 @@ impl Linearization {
                 a[(i, j)] = e.eval(&value).map_err(|e| format!("{e}"))?;
             }
         }
-        let mut roots: Vec<(f64, f64)> = a
-            .complex_eigenvalues()
-            .iter()
-            .map(|z| (z.re, z.im))
-            .collect();
+        let mut roots = eigenvalues_of(a).ok_or_else(|| {
+            "the eigenvalue iteration did not converge at these values".to_string()
+        })?;
         // The zero roots of the neighbouring steady motions: the ones
         // nearest zero.
         roots.sort_by(|x, y| x.0.hypot(x.1).total_cmp(&y.0.hypot(y.1)));
@@ -722,4 +720,30 @@ impl Linearization {
         };
         Ok((roots, verdict))
     }
+}
+
+/// The eigenvalues of `a` by the real Schur form, with a bounded number of
+/// iterations: nalgebra's `complex_eigenvalues` loops for ever on some
+/// matrices (the sleeping top's at w = 1.6). A failure to converge is
+/// retried with the matrix balanced by a tiny shift of scale, which leaves
+/// the eigenvalues unchanged but not the iteration's path; `None` when
+/// that fails too.
+fn eigenvalues_of(a: nalgebra::DMatrix<f64>) -> Option<Vec<(f64, f64)>> {
+    let norm = a.norm().max(f64::MIN_POSITIVE);
+    let attempt = |m: nalgebra::DMatrix<f64>| {
+        nalgebra::linalg::Schur::try_new(m, f64::EPSILON * norm, 100_000).map(|schur| {
+            schur
+                .complex_eigenvalues()
+                .iter()
+                .map(|z| (z.re, z.im))
+                .collect::<Vec<_>>()
+        })
+    };
+    attempt(a.clone()).or_else(|| {
+        // A similarity transform by a diagonal matrix: same eigenvalues.
+        let n = a.nrows();
+        let d = nalgebra::DVector::from_fn(n, |i, _| 1.0 + 1e-3 * (i as f64 + 1.0));
+        let scaled = nalgebra::DMatrix::from_fn(n, n, |i, j| a[(i, j)] * d[i] / d[j]);
+        attempt(scaled)
+    })
 }

@@ -100,6 +100,10 @@ pub enum ConstraintError {
     /// A relation the earlier ones contradict.
     #[error("`{0}` contradicts the constraints before it (no motion satisfies them all)")]
     Contradictory(String, usize),
+    /// A holonomic relation whose time derivative the ones before it imply:
+    /// redundant with them, or contradicting them.
+    #[error("`{0}` is redundant with the constraints before it, or contradicts them: its time derivative is implied by theirs")]
+    DependentHolonomic(String, usize),
     /// A relation of parameters alone that is not identically true.
     #[error("`{0}` relates no coordinate, rate or time, and does not hold identically: no configuration satisfies it")]
     Unsatisfiable(String, usize),
@@ -159,12 +163,15 @@ pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds),
                 label: relation.label.clone(),
                 reason: DropReason::Identity,
             }),
-            Kind::Holonomic => holonomic.push(Holonomic {
-                label: relation.label.clone(),
-                residual: relation.residual.clone(),
-                // Set by the elimination below.
-                coordinate: Symbol::Time,
-            }),
+            Kind::Holonomic => holonomic.push((
+                index,
+                Holonomic {
+                    label: relation.label.clone(),
+                    residual: relation.residual.clone(),
+                    // Set by the elimination below.
+                    coordinate: Symbol::Time,
+                },
+            )),
             Kind::Velocity => velocity.push(index),
         }
     }
@@ -193,12 +200,12 @@ pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds),
         .filter_map(|q| all_speeds.iter().position(|u| is_rate_of(u, q)))
         .collect();
     let mut used_coordinates = Vec::new();
-    for (k, h) in holonomic.iter_mut().enumerate() {
+    for (k, (index, h)) in holonomic.iter_mut().enumerate() {
         let residual = speeds.in_speeds(&h.residual.dt());
         let row = row_of(&residual, &all_speeds)
             .expect("the derivative of f(q, t) is linear in the rates");
         let Some(pivot) = eliminator.accept(row, &named) else {
-            return Err(redundant_or_contradictory(model, &h.label));
+            return Err(ConstraintError::DependentHolonomic(h.label.clone(), *index));
         };
         h.coordinate = match &all_speeds[pivot] {
             Symbol::Coord { name, order: 1 } => Symbol::coord(name, 0),
@@ -269,7 +276,7 @@ pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds),
         .map(|(i, v)| (all_speeds[*i].clone(), v.clone()))
         .collect();
     let constrained = Constrained {
-        holonomic,
+        holonomic: holonomic.into_iter().map(|(_, h)| h).collect(),
         velocity: kept,
         dropped,
         dependent_speeds,
@@ -453,15 +460,6 @@ impl Eliminator<'_> {
             })
             .collect()
     }
-}
-
-fn redundant_or_contradictory(model: &Model, label: &str) -> ConstraintError {
-    let index = model
-        .constraints
-        .iter()
-        .position(|c| c.label == label)
-        .unwrap_or(0);
-    ConstraintError::Redundant(label.to_string(), index)
 }
 
 fn not_eliminable(s: &Symbol, why: &str) -> ConstraintError {

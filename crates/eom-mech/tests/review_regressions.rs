@@ -141,3 +141,23 @@ fn an_unknown_no_joint_uses_is_an_error() {
         Err(DeriveError::UnusedUnknown(name)) if name == "Y"
     ));
 }
+
+/// A holonomic constraint repeated is reported at the repetition (the
+/// error used to be looked up by its text, and pointed at the first).
+#[test]
+fn a_repeated_holonomic_constraint_is_reported_where_it_is_repeated() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/constraints/tilted_wheel.eom"
+    );
+    let text = std::fs::read_to_string(path).expect("the model is in the repository");
+    let repeated = format!("{text}constraint dot(r(PF, O), z0) = 0\n");
+    let checked = eom_lang::load("wheel.eom", repeated.as_bytes()).expect("checks");
+    let errors = eom_mech::lower(&checked).expect_err("a repeated constraint is an error");
+    assert_eq!(errors.codes(), [eom_lang::ErrorCode::ConstraintRedundant]);
+    let line = errors.items()[0].span.start;
+    assert!(
+        line >= text.len(),
+        "reported at offset {line}, before the repetition"
+    );
+}

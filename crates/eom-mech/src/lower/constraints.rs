@@ -168,7 +168,7 @@ pub(super) fn constrain(
                 relations[*i].1,
                 "a velocity constraint is linear in the rates, with coefficients in the coordinates and time",
             ),
-            ConstraintError::Redundant(_, i) => (
+            ConstraintError::Redundant(_, i) | ConstraintError::DependentHolonomic(_, i) => (
                 ErrorCode::ConstraintRedundant,
                 relations[*i].1,
                 "remove it: the constraints before it already impose it",

@@ -145,12 +145,15 @@ pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
         Some(sw) => sw.values.iter().copied().map(Some).collect(),
         None => vec![None],
     };
+    // A compiled once, evaluated at each value (a sweep of 1000 values
+    // walked the exact expressions for a second).
+    let mut spectrum = sweep::Spectrum::new(l);
     let mut rows = Vec::new();
     for value in values {
         if let (Some(v), Some(sw)) = (value, &sweep) {
             parameters.insert(sw.parameter.clone(), v);
         }
-        let (eigenvalues, verdict) = l.eigenvalues_at(&parameters, &initial).map_err(|why| {
+        let (eigenvalues, verdict) = spectrum.at(&parameters, &initial).map_err(|why| {
             usage(format!(
                 "cannot compute the eigenvalues{}: {why}",
                 match value {

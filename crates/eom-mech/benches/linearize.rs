@@ -1,8 +1,9 @@
 //! Linearization and stability: the sleeping top's whole derivation with
 //! its `linearize` analysis (nominal checked, cyclic coordinates, matrices,
 //! characteristic polynomial, stability conditions, eigenvalues), the
-//! analysis alone on its solved form, and a sweep of 1000 values of the
-//! spin through the eigenvalues.
+//! analysis alone on its solved form, and the eigenvalues at one value of
+//! the spin from the exact expressions (`eigenvalues_at`; a sweep compiles
+//! A once instead: eom-sim's `benches/sweep.rs`).
 
 use std::collections::HashMap;
 
@@ -35,14 +36,15 @@ fn linearization(c: &mut Criterion) {
         .map(|(p, v)| (p.clone(), eom_cas::rational_to_f64(v)))
         .collect();
     let initial = HashMap::new();
-    c.bench_function("sweep sleeping top, 1000 spins", |b| {
-        b.iter(|| {
-            for i in 0..1000 {
-                parameters.insert("w".to_string(), 200.0 * f64::from(i) / 999.0);
-                std::hint::black_box(l.eigenvalues_at(&parameters, &initial).expect("evaluates"));
-            }
-        })
-    });
+    parameters.insert("w".to_string(), 150.0);
+    c.bench_function(
+        "eigenvalues of the sleeping top at one spin, exact expressions",
+        |b| {
+            b.iter(|| {
+                std::hint::black_box(l.eigenvalues_at(&parameters, &initial).expect("evaluates"))
+            })
+        },
+    );
 }
 
 criterion_group!(benches, linearization);

@@ -655,6 +655,12 @@ impl Linearization {
     /// initial values `q_0`, keyed by the coordinate's symbol of that
     /// order, as [`Model::initial`] is), the zero roots left out, sorted by real
     /// then imaginary part, with the verdict; `Err` names a value missing.
+    ///
+    /// This evaluates the exact expressions at each call; a sweep over
+    /// many values compiles them once instead (eom-tape's
+    /// `linearization_tape`, eom-sim's `sweep::Spectrum`), and both end in
+    /// [`Linearization::check_conditions`] and [`Linearization::spectrum`],
+    /// so the two paths decide the same way.
     pub fn eigenvalues_at(
         &self,
         parameters: &HashMap<String, f64>,
@@ -666,15 +672,44 @@ impl Linearization {
             Symbol::Initial { name, order } => initial.get(&Symbol::coord(name, *order)).copied(),
             _ => None,
         };
-        for c in &self.conditions {
-            // The numerator's value against the sum of its terms' sizes.
-            let terms: Vec<f64> = c
-                .numerator()
-                .terms()
-                .iter()
-                .map(|t| Expr::from_poly(eom_cas::Poly::from_terms(vec![t.clone()])).eval(&value))
-                .collect::<Result<_, _>>()
-                .map_err(|e| format!("{e}"))?;
+        let terms: Vec<Vec<f64>> = self
+            .condition_terms()
+            .iter()
+            .map(|c| c.iter().map(|t| t.eval(&value)).collect::<Result<_, _>>())
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("{e}"))?;
+        self.check_conditions(&terms)?;
+        let n = self.first_order.len();
+        let mut a = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for (i, row) in self.first_order.iter().enumerate() {
+            for (j, e) in row.iter().enumerate() {
+                a[(i, j)] = e.eval(&value).map_err(|e| format!("{e}"))?;
+            }
+        }
+        self.spectrum(a)
+    }
+
+    /// The terms of each condition's numerator, each its own expression,
+    /// so that a condition's residual is judged against the size of its
+    /// terms ([`Linearization::check_conditions`]).
+    pub fn condition_terms(&self) -> Vec<Vec<Expr>> {
+        self.conditions
+            .iter()
+            .map(|c| {
+                c.numerator()
+                    .terms()
+                    .iter()
+                    .map(|t| Expr::from_poly(eom_cas::Poly::from_terms(vec![t.clone()])))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Whether values satisfy the nominal's conditions, given the values of
+    /// [`Linearization::condition_terms`]: each numerator's value within
+    /// 1e-9 of the sum of its terms' sizes.
+    pub fn check_conditions(&self, terms: &[Vec<f64>]) -> Result<(), String> {
+        for (c, terms) in self.conditions.iter().zip(terms) {
             let residual: f64 = terms.iter().sum();
             let size: f64 = terms.iter().map(|t| t.abs()).sum();
             if residual.abs() > 1e-9 * size {
@@ -683,12 +718,18 @@ impl Linearization {
                 ));
             }
         }
-        let n = self.first_order.len();
-        let mut a = nalgebra::DMatrix::<f64>::zeros(n, n);
-        for (i, row) in self.first_order.iter().enumerate() {
-            for (j, e) in row.iter().enumerate() {
-                a[(i, j)] = e.eval(&value).map_err(|e| format!("{e}"))?;
-            }
+        Ok(())
+    }
+
+    /// The eigenvalues of a numeric first-order matrix `a` (A at some
+    /// values), the zero roots left out, sorted by real then imaginary
+    /// part, with the verdict.
+    pub fn spectrum(
+        &self,
+        a: nalgebra::DMatrix<f64>,
+    ) -> Result<(Vec<(f64, f64)>, Verdict), String> {
+        if a.iter().any(|x| !x.is_finite()) {
+            return Err("the first-order matrix has an entry that is not finite at these values (a division by zero)".to_string());
         }
         let mut roots = eigenvalues_of(a).ok_or_else(|| {
             "the eigenvalue iteration did not converge at these values".to_string()

@@ -1,11 +1,72 @@
 //! `eom stability --sweep p=FROM:TO:N --plot FILE.svg`: the real (blue) and
 //! imaginary (red) parts of every eigenvalue against the swept parameter (the
 //! picture of a bicycle's weave and capsize speeds), with the values where
-//! the verdict changes marked.
+//! the verdict changes marked; and [`Spectrum`], the eigenvalues of a
+//! linearization at many parameter values, through its A compiled once
+//! into a tape (eom-tape's `linearization_tape`).
 
+use std::collections::HashMap;
+
+use eom_cas::Symbol;
+use eom_mech::linearize::{Linearization, Verdict};
+use eom_tape::LinearizationTape;
 use plotters::prelude::*;
 
 use crate::SimError;
+
+/// A linearization's eigenvalues and verdict at any parameter values: A
+/// and the nominal's conditions compiled once, evaluated per value, then
+/// `Linearization::check_conditions` and `Linearization::spectrum`, so
+/// each value means what `Linearization::eigenvalues_at` says of it
+/// (which walks the exact expressions at every call: 0.97 ms a value for
+/// the sleeping top, against microseconds here).
+pub struct Spectrum<'a> {
+    linearization: &'a Linearization,
+    tape: LinearizationTape,
+    scratch: Vec<f64>,
+    inputs: Vec<f64>,
+}
+
+impl<'a> Spectrum<'a> {
+    /// Compiles `l`.
+    pub fn new(l: &'a Linearization) -> Spectrum<'a> {
+        let tape = eom_tape::linearization_tape(l);
+        Spectrum {
+            linearization: l,
+            inputs: vec![0.0; tape.symbols.len()],
+            tape,
+            scratch: Vec::new(),
+        }
+    }
+
+    /// The eigenvalues (the zero roots left out, sorted by real then
+    /// imaginary part) and the verdict with these parameters and initial
+    /// values (keyed as `Linearization::eigenvalues_at` takes them); `Err`
+    /// names a value missing, a condition the values fail, or an
+    /// iteration that did not converge.
+    pub fn at(
+        &mut self,
+        parameters: &HashMap<String, f64>,
+        initial: &HashMap<Symbol, f64>,
+    ) -> Result<(Vec<(f64, f64)>, Verdict), String> {
+        for (slot, s) in self.inputs.iter_mut().zip(&self.tape.symbols) {
+            let value = match s {
+                Symbol::Param(p) => parameters.get(&**p).copied(),
+                // The model's initial values are keyed by the coordinate.
+                Symbol::Initial { name, order } => {
+                    initial.get(&Symbol::coord(name, *order)).copied()
+                }
+                _ => None,
+            };
+            *slot = value.ok_or_else(|| format!("no value for `{s}`"))?;
+        }
+        let (a, conditions) = self.tape.evaluate(&self.inputs, &mut self.scratch);
+        self.linearization.check_conditions(&conditions)?;
+        let n = self.tape.order;
+        self.linearization
+            .spectrum(nalgebra::DMatrix::from_row_slice(n, n, &a))
+    }
+}
 
 /// One value of the swept parameter: the eigenvalues (re, im) and the
 /// verdict's word.

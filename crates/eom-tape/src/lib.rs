@@ -92,12 +92,14 @@
 mod constants;
 mod dag;
 mod extract;
+mod linearization;
 mod program;
 mod source;
 pub mod stems;
 
 pub use constants::Derived;
 pub use dag::{Dag, Guard, Leaf, Node, Op, Signed, Tape};
+pub use linearization::{linearization_tape, LinearizationTape};
 pub use program::{
     evaluation_program, program, Function, Kinematics, Parameter, Program, SingularFactor,
     SINGULAR_TOLERANCE,

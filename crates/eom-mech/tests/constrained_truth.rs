@@ -8,8 +8,8 @@
 //! # What the truth side computes
 //!
 //! It reads the lowered model only: the unconstrained Lagrange equations
-//! M q̈ = Q + ∂T/∂q − b of `numeric/system.rs` (every coordinate free; see
-//! `system_truth.rs` for how M, Q, ∂T/∂q and b are computed), and the
+//! M q̈ = Q + ∂T/∂q − b of `numeric/system.rs` (every coordinate free; its
+//! module comment says how M, Q, ∂T/∂q and b are computed), and the
 //! constraints:
 //!
 //! - a `constraint` relation without rates is holonomic, f(q, t) = 0; its
@@ -47,9 +47,9 @@
 //!
 //! # States
 //!
-//! Drawn as `system_truth.rs` draws them (the model's initial state and
-//! random ones with its values, then random parameter sets: see
-//! `visit_states`), then made admissible without asking the derivation
+//! Drawn by `visit_states` (`numeric/system.rs`: the model's initial
+//! state and random ones with its values, then random parameter sets),
+//! then made admissible without asking the derivation
 //! which coordinates or speeds are dependent: Newton's iteration with the
 //! minimum-norm step q ← q − J⁺ f takes q onto f(q, t) = 0 (a state where it
 //! does not converge is skipped), and the rates are projected onto the
@@ -94,9 +94,10 @@
 //!
 //! # Tolerance
 //!
-//! [`TOLERANCE`] = 1e-8, a hundred times below `system_truth.rs`'s 1e-6:
-//! the finite differences are the same (8th-order central stencil, step
-//! 1e-2 in a coordinate, 1e-2 / max(1, Σ|q̇|) along the path; truncation
+//! [`TOLERANCE`] = 1e-8, set for a finite-difference truth (the exact
+//! Newton–Euler truth of `system_truth.rs` asks 1e-9): the finite
+//! differences are those of `numeric/system.rs` (8th-order central
+//! stencil, step 1e-2 in a coordinate, 1e-2 / max(1, Σ|q̇|) along the path; truncation
 //! ≈ 1e-14, rounding ≈ 2e-14 per level, ≈ 2e-12 for the nested levels of b,
 //! ∂T/∂q, the holonomic c and the contacts' c), and the worst error met per
 //! model, printed by each test, is 2e-11 to 1e-10, two orders below it. A

@@ -1,105 +1,84 @@
-//! Numeric truth for systems of bodies: for every model of `models/systems/`,
-//! the accelerations of the derivation's solved form M(q)·q̈ = f(q, q̇), and
-//! the joint reactions it solves, agree with an independent `f64`
-//! computation at random states.
+//! Numeric truth for systems of bodies: for every system model of
+//! `models/systems/` and `models/stability/`, the accelerations of the
+//! derivation's solved form and the joint reactions it solves agree, to
+//! [`TOLERANCE`] = 1e-9 relative, with an independent Newton–Euler
+//! computation in `f64` (nalgebra), each body isolated, at random states.
 //!
-//! # What the truth side computes
+//! # What the truth side computes (`numeric/newton_euler.rs`)
 //!
-//! It reads the lowered model only (frame tree, points, bodies, particles,
-//! gravity, forces, torques, the joints' reaction vectors and which bodies
-//! they join, the chosen speeds' definitions), never the derivation's
-//! kinematics, screws, Kane's partial velocities or equations:
+//! It reads the lowered model only (frame tree, points, bodies, gravity,
+//! forces, torques, the joints' kinds, points and the bodies they join, the
+//! chosen speeds' definitions), never the derivation's kinematics, screws,
+//! Kane's partial velocities or equations:
 //!
-//! - **Pose.** Each frame's rotation matrix to the referential, R_F = R_parent
-//!   · `Rotation3::from_axis_angle(axis, angle)` (the axis is the parent's
-//!   basis vector the rotation turns about, the angle its `Expr` evaluated at
-//!   the state), and each point's position from its fixed point, summing its
-//!   offsets' coefficients times their unit vectors (a column of the
-//!   rotation matrix of the frame the unit vector is born in).
-//! - **Velocities.** Along the straight path q + q̇ s, t + s (s the path
-//!   parameter), by central finite differences of the pose: v_P is d r_P/ds
-//!   and ω_F the axial vector of the skew matrix Ṙ_F R_Fᵀ.
-//! - **Jacobians.** ∂r_P/∂q_j and J_ω,j = axial(∂R_F/∂q_j · R_Fᵀ), by central
-//!   finite differences in each coordinate.
-//! - **Lagrange, numerically.** With I_G the central inertia on the
-//!   referential (R·I·Rᵀ of the given matrix, moved to the mass center by
-//!   the parallel-axis theorem when given elsewhere),
-//!   T = Σ ½ m v_G² + ½ ω·I_G ω over bodies and particles, the generalized
-//!   momenta p_i = ∂T/∂q̇_i = Σ m ∂r_G/∂q_i·v_G + J_ω,i·I_G ω (exact: v and ω
-//!   are affine in q̇), the mass matrix
-//!   M_ij = Σ m ∂r_G/∂q_i·∂r_G/∂q_j + J_ω,i·I_G J_ω,j, and
-//!   d/dt p_i = Σ_j M_ij q̈_j + b_i with b_i = d/ds p_i(q + q̇ s, q̇, t + s).
-//!   Lagrange's equations d/dt ∂T/∂q̇ − ∂T/∂q = Q are then
-//!   M q̈ = Q + ∂T/∂q − b, ∂T/∂q by finite differences of T, and
-//!   Q_i = Σ m g·∂r_G/∂q_i + Σ F·∂r_P/∂q_i + Σ τ·J_ω,i (gravity at each mass
-//!   center, each force at its point, each torque on its body's frame);
-//!   solved for q̈ with nalgebra. The derivation uses Kane's method: the two
-//!   share nothing but the model.
-//! - **Reactions.** For each joint whose unknowns the derivation solves, the
-//!   bodies on its far side (those its `on` frame reaches through the other
-//!   joints), plus the particles and forces whose point is fixed in one of
-//!   them (its velocity is the body's material velocity there), are
-//!   isolated with Newton–Euler: with a_G = Σ_j ∂r_G/∂q_j q̈_j + d/ds v_G
-//!   and α = Σ_j J_ω,j q̈_j + d/ds ω (q̈ the truth side's own),
-//!   R = Σ m (a_G − g) − Σ F and, about the joint's point A,
-//!   M_A = Σ [I_G α + ω × I_G ω + AG × m (a_G − g)] − Σ AP × F − Σ τ.
-//!   The joint's reaction vector (and moment, when it has one) with the
-//!   derivation's values of its unknowns must equal them.
-//! - **Chosen speeds.** When the model chooses speeds u = W(q, t) q̇ + b(q, t)
-//!   (its `speeds` statement, as lowered: each definition in q, q̇, t), the
-//!   solved form is in u̇: the truth side's q̈ is carried to
-//!   u̇ = W q̈ + c, W_ij = ∂u_i/∂q̇_j and c = d/ds u along the straight path,
-//!   by finite differences of the definitions, and the derivation's u̇ is
-//!   evaluated at the speeds' values at the state.
+//! - **Exact kinematics.** Every symbol is given a second-order Taylor jet
+//!   in a path parameter s (`numeric/jet.rs`): along the motion,
+//!   q + q̇ s + q̈ s²/2 and t + s. Each frame's rotation is
+//!   R_F = R_parent · (the elementary rotation about its axis by its angle)
+//!   on jets, each point's position the sum of its offsets' coefficients
+//!   times unit vectors (columns of the R of the frame they are born in).
+//!   Then ω = axial(Ṙ Rᵀ), α = axial(R̈ Rᵀ + Ṙ Ṙᵀ), v and a of every point
+//!   are the jets' first and second derivatives: exact, no finite
+//!   differences. One pass with q̈ = 0 gives α₀ and a₀, one pass per
+//!   coordinate (q + e_j s) the partial velocities J_ω,j and J_v,j, so that
+//!   α = α₀ + Σ J_ω,j q̈_j and a = a₀ + Σ J_v,j q̈_j.
+//! - **Each body isolated.** With I_G the central inertia on the
+//!   referential (R·I·Rᵀ of the given matrix, by the parallel-axis theorem
+//!   when given elsewhere), six equations per body:
+//!   m a_G = m g + Σ F + Σ R and
+//!   I_G α + ω × I_G ω = Σ GP × F + Σ τ + Σ (N + GA × R), the sums over its loads and the joints acting on it
+//!   (a joint's force R at its point A and moment N on its `on` body, the
+//!   opposite on its `from` body). A joint's unknowns are the wrench it can
+//!   exert without working: a hinge about e any force and a moment ⊥ e, a
+//!   ball joint any force, a slider along e a force ⊥ e and any moment, a
+//!   weld both. A body no joint acts on is kept to its motion by the
+//!   coordinates themselves (a free body's fixed mass center, the tip of a
+//!   top on a table): its unknown wrench is the orthogonal complement of
+//!   its partial twists (J_v,j(G); J_ω,j), a basis from the eigenvectors of
+//!   Σ_j t_j t_jᵀ. The system is square (asserted) and solved, q̈ and every
+//!   unknown together, by LU.
+//! - **Chosen speeds.** The solved form is then in u̇: the truth's q̈ is
+//!   carried to u̇ = d/ds u(q(s), q̇(s), t(s)) by the jets, and the
+//!   derivation's u̇ is evaluated at the speeds' values at the state.
 //!
-//! # Tolerances
+//! The derivation's accelerations and reactions are evaluated in
+//! double-double (`numeric/precise.rs`), so the comparison measures the
+//! expressions, not their `f64` rounding.
 //!
-//! Finite differences use the 8th-order central stencil with step 1e-2 in a
-//! coordinate and 1e-2 / max(1, Σ|q̇_i|) in the path parameter (so that the
-//! stencil sees every angle turn by at most 0.04 rad whatever the rates). Its
-//! truncation error is ~(0.04)⁸/630 ≈ 1e-14 relative, its rounding error
-//! ~ε/h per level (≈ 2e-14) and ~ε/h² for the two nested levels of b and
-//! ∂T/∂q (≈ 2e-12), amplified by the mass matrix's conditioning. The
-//! comparison asks [`TOLERANCE`] = 1e-6, the bound set for a
-//! finite-difference truth (1e-9 would be for exact Jacobians): two to five
-//! orders above the error met (the worst per model is printed: 1e-11 to
-//! 4e-9, the largest near the spacecraft's pitch singularity), so it never
-//! flakes, and one to three below what a wrong term gives (a mass off by
-//! one part in a thousand, a length or a reaction component off by one
-//! part in ten thousand, are caught: see the tests at the end).
+//! # Measure and tolerance
 //!
-//! The error is measured in a unit-consistent way: each coordinate's
-//! acceleration is weighted by √M_ii (with chosen speeds, the diagonal of
-//! the speeds' mass matrix W⁻ᵀ M W⁻¹), so that x'' in metres and θ'' in
-//! radians are compared by the generalized momentum rate they carry and the
-//! measure does not change with units; and it is relative to the largest
-//! of the weighted q̈, M⁻¹Q and M⁻¹(∂T/∂q − b) (the accelerations the
-//! loads alone and the velocity terms alone would give), so a state where
-//! the two nearly cancel does not turn finite-difference noise into a
-//! failure. A reaction's error is relative to the sum of the magnitudes of
-//! the terms it sums (Σ m|a_G| + Σ m|g| + Σ |F|, and for a moment the same
-//! with the arms). States whose numeric mass matrix, scaled to a unit
-//! diagonal, has |det| below [`SINGULAR`] times Hadamard's bound (the
-//! product of its rows' norms) are skipped as near-singular, where the
-//! finite-difference error is amplified.
+//! Each coordinate's acceleration is weighted by √M_ii (with chosen speeds,
+//! the diagonal of the speeds' mass matrix W⁻ᵀ M W⁻¹, M = Σ m J_vᵀ J_v +
+//! J_ωᵀ I J_ω), so that x'' in metres and θ'' in radians are compared by
+//! the generalized momentum rate they carry; the error is relative to the
+//! largest of the weighted u̇ and of the parts the loads alone and the
+//! velocity terms alone give (so a state where the two nearly cancel is
+//! not measured against nothing). A reaction's error is relative to the sum
+//! of the magnitudes of the terms the isolations balance (Σ m|a_G| + |F|,
+//! and for a moment the same with the arms plus |I α| + |ω × I ω|),
+//! compared on the unit vectors the joint's reaction is written on. States
+//! whose mass matrix, scaled to a unit diagonal, has |det| below
+//! `SINGULAR` times Hadamard's bound are skipped. Only rounding separates
+//! the two sides: the worst error per model (printed by each test) is
+//! 1e-15 to 1e-12 (the largest the top on the table's, whose inertia is
+//! 1e-3 of its mass times its length squared), three orders or more below
+//! [`TOLERANCE`]; a length or a reaction off by one part in ten million,
+//! a mass by one in a million, are caught (the tests at the end).
 //!
-//! # States
-//!
-//! With the model's `values`: its `initial` state, then [`system::CASES`]
-//! random states (coordinates uniform in [−π, π], rates in [−2, 2], time
-//! in [0, 1]); then [`system::PARAMETER_SETS`] random parameter sets (each
-//! value uniform in [0.5, 2], resampled until every body's central inertia
-//! is that of a real body), [`system::STATES_PER_SET`] random states each,
-//! so that equal values in the model (m1 = m2 = 1, l1 = l2 = 1) cannot hide
-//! a swapped parameter. Seeded per model (SplitMix64, from the test helpers
-//! of `numeric/mod.rs`).
-//!
-//! The pose, the Lagrange equations, the speeds' map and the states are in
-//! `numeric/system.rs`, shared with `constrained_truth.rs` (which adds the
-//! constraints' multipliers); the joint reactions' isolations are here.
+//! States are drawn as by the constrained truth (`numeric/system.rs`):
+//! the model's initial state and random states with its values, then
+//! random parameter sets. The numeric Lagrange equations of
+//! `numeric/system.rs` (finite differences, the constrained truth's basis)
+//! are checked against Newton–Euler here too, at their own 1e-6.
 
+#[path = "numeric/jet.rs"]
+mod jet;
+#[path = "numeric/newton_euler.rs"]
+mod newton_euler;
 #[allow(dead_code)]
 mod numeric;
+#[path = "numeric/precise.rs"]
+mod precise;
 #[allow(dead_code)]
 #[path = "numeric/system.rs"]
 mod system;
@@ -109,169 +88,27 @@ use std::fmt::Write as _;
 use std::ops::Mul;
 
 use eom_cas::{Expr, Symbol};
-use eom_frames::FrameId;
 use eom_mech::isolation::JointReactions;
 use eom_mech::model::Model;
 use eom_mech::solved::SolvedForm;
 use eom_mech::Worked;
 use nalgebra::{DVector, Matrix3, Vector3};
-use numeric::{derivative, State};
+use newton_euler::NewtonEuler;
+use numeric::State;
 use system::{
-    hadamard_ratio, model_names, relative, report_state, seed, triple, visit_states, weighted,
-    Mass, Truth, Values, SINGULAR,
+    hadamard_ratio, model_names, relative, report_state, seed, visit_states, weighted, Truth,
+    Values, SINGULAR,
 };
 
 /// Relative tolerance of every comparison (see the module's notes).
-const TOLERANCE: f64 = 1e-6;
-
-/// What the truth side needs for the joint reactions.
-impl Truth<'_> {
-    /// Whether the point `k` is fixed in the body of mass `m`: its velocity
-    /// is the body's material velocity there, v_G + ω × GP (the state's
-    /// rates are random, so a relative motion would show).
-    fn fixed_in(&self, k: usize, m: &Mass, pose: &DVector<f64>, velocities: &DVector<f64>) -> bool {
-        let Some(_) = m.frame else { return false };
-        let w = self.omega_of(m, velocities);
-        let gp = self.arm(pose, m.center, k);
-        let material = self.velocity_of(m, velocities) + w.cross(&gp);
-        let v = triple(velocities, self.frame_count() + k);
-        let scale = 1.0 + v.norm() + material.norm();
-        (v - material).norm() < 1e-8 * scale
-    }
-
-    /// Newton–Euler of the bodies on the far side of joint `index`: the
-    /// reaction force and its moment about the joint's point that the
-    /// isolated part needs, with their scales, and the bodies isolated.
-    fn isolation(&self, index: usize, s: &State, qdd: &DVector<f64>) -> Isolation {
-        let model = self.model;
-        let joint = &model.joints[index];
-        let side = far_side(model, index);
-        let pose = self.pose(s);
-        let rotations = self.rotations_of(&pose);
-        let velocities = self.velocities(s);
-        let accelerations0 = derivative(|e| self.velocities(&s.along(e)), s.path_step());
-        let jacobians = self.pose_jacobians(s);
-        let jac = self.mass_jacobians(&pose, &jacobians);
-        let bodies: Vec<&Mass> = self
-            .masses
-            .iter()
-            .filter(|m| m.frame.is_some_and(|f| side.contains(&f)))
-            .collect();
-        let in_side = |k: usize| {
-            bodies
-                .iter()
-                .any(|b| self.fixed_in(k, b, &pose, &velocities))
-        };
-        let particles: Vec<&Mass> = self
-            .masses
-            .iter()
-            .filter(|m| m.frame.is_none() && in_side(m.center))
-            .collect();
-        let a = self.point_index(&joint.at);
-        let g = self
-            .model
-            .gravity
-            .as_ref()
-            .map_or_else(Vector3::zeros, |g| {
-                self.vector_with(&rotations, &g.direction, s, &|_| None)
-                    * self.value(&g.magnitude, s)
-            });
-        let mut out = Isolation {
-            bodies: bodies.iter().map(|b| b.name.clone()).collect(),
-            force: Vector3::zeros(),
-            moment: Vector3::zeros(),
-            force_scale: 0.0,
-            moment_scale: 0.0,
-        };
-        for m in bodies.iter().chain(&particles) {
-            let b = self
-                .masses
-                .iter()
-                .position(|x| std::ptr::eq(x, *m))
-                .expect("one of the masses");
-            let (mut a_g, mut alpha) = (
-                self.velocity_of(m, &accelerations0),
-                self.omega_of(m, &accelerations0),
-            );
-            for (j, q) in qdd.iter().enumerate() {
-                a_g += jac[j][b].0 * *q;
-                alpha += jac[j][b].1 * *q;
-            }
-            let mass = self.mass(m, s);
-            let w = self.omega_of(m, &velocities);
-            let inertia = self.central_inertia(m, &pose, s);
-            let arm = self.arm(&pose, a, m.center);
-            let inertial = a_g * mass;
-            let weight = g * mass;
-            let spin = inertia * alpha + w.cross(&(inertia * w));
-            out.force += inertial - weight;
-            out.moment += spin + arm.cross(&(inertial - weight));
-            out.force_scale += inertial.norm() + weight.norm();
-            out.moment_scale += spin.norm() + arm.norm() * (inertial.norm() + weight.norm());
-        }
-        for f in &model.forces {
-            let k = self.point_index(&f.at);
-            if !in_side(k) {
-                continue;
-            }
-            let force = self.vector_with(&rotations, &f.vector, s, &|u| {
-                panic!("force `{}` has the unknown `{u}` in an isolation", f.name)
-            });
-            let arm = self.arm(&pose, a, k);
-            out.force -= force;
-            out.moment -= arm.cross(&force);
-            out.force_scale += force.norm();
-            out.moment_scale += arm.norm() * force.norm();
-        }
-        for t in model.torques.iter().filter(|t| side.contains(&t.on)) {
-            let torque = self.vector_with(&rotations, &t.vector, s, &|_| None);
-            out.moment -= torque;
-            out.moment_scale += torque.norm();
-        }
-        out
-    }
-}
-
-/// What an isolated part needs from its joint.
-struct Isolation {
-    bodies: Vec<String>,
-    force: Vector3<f64>,
-    moment: Vector3<f64>,
-    force_scale: f64,
-    moment_scale: f64,
-}
-
-/// The frames the `on` side of joint `index` reaches through the other
-/// joints.
-fn far_side(model: &Model, index: usize) -> BTreeSet<FrameId> {
-    let mut side = BTreeSet::from([model.joints[index].on]);
-    loop {
-        let before = side.len();
-        for (k, j) in model.joints.iter().enumerate() {
-            if k != index && (side.contains(&j.from) || side.contains(&j.on)) {
-                side.insert(j.from);
-                side.insert(j.on);
-            }
-        }
-        if side.len() == before {
-            break;
-        }
-    }
-    assert!(
-        !side.contains(&model.tree.referential()) && !side.contains(&model.joints[index].from),
-        "joint {index}'s far side reaches its near side: it cannot be isolated"
-    );
-    side
-}
+const TOLERANCE: f64 = 1e-9;
 
 /// What the derivation claims, as numbers at a state.
 struct Claims<'d> {
-    /// q̈ at the state, given the parameter values.
+    /// u̇ (q̈ without chosen speeds) at the state.
     accelerations: &'d dyn Fn(&Truth, &State) -> Vec<f64>,
     /// The joints' unknowns solved.
     reactions: &'d [JointReactions],
-    /// For the report: M and f as derived.
-    solved: Option<&'d SolvedForm>,
 }
 
 /// The worst errors met, for the summary.
@@ -284,6 +121,30 @@ struct Worst {
     skipped: usize,
 }
 
+/// The truth's u̇, with the scale it is compared at and the weights.
+struct Expected {
+    rates: DVector<f64>,
+    weights: Vec<f64>,
+    scale: f64,
+}
+
+fn expected(truth: &Truth, s: &State, ne: &NewtonEuler) -> Option<Expected> {
+    let n = truth.n();
+    let (rates, w) = truth.speed_rates(s, ne.qdd.as_slice());
+    let (bias, _) = truth.speed_rates(s, &vec![0.0; n]);
+    let w_inverse = w.clone().try_inverse()?;
+    let m_u = w_inverse.transpose() * &ne.mass_matrix * &w_inverse;
+    let weights: Vec<f64> = (0..n).map(|i| m_u[(i, i)].max(0.0).sqrt()).collect();
+    let scale = weighted(&weights, &rates)
+        .max(weighted(&weights, &(&w * &ne.from_loads)))
+        .max(weighted(&weights, &(&w * &ne.from_velocities + bias)));
+    Some(Expected {
+        rates,
+        weights,
+        scale,
+    })
+}
+
 fn compare_at(
     truth: &Truth,
     claims: &Claims,
@@ -291,112 +152,73 @@ fn compare_at(
     values: Values,
     worst: &mut Worst,
 ) -> bool {
-    let model = truth.model;
-    let n = truth.n();
-    let lagrange = truth.lagrange(s);
-    let m = &lagrange.mass_matrix;
-    if hadamard_ratio(m) < SINGULAR {
+    let ne = truth.newton_euler(s);
+    if hadamard_ratio(&ne.mass_matrix) < SINGULAR {
         worst.skipped += 1;
         return false;
     }
-    let lu = m.clone().lu();
-    let solve = |b: &DVector<f64>| {
-        lu.solve(b)
-            .expect("a regular mass matrix (Hadamard ratio checked)")
-    };
-    let qdd = solve(&lagrange.forcing());
-    // In the speeds (u̇ = W q̈ + c; the identity when they are the rates),
-    // where the derivation's solved form is, with the speeds' mass matrix
-    // M_u = W⁻ᵀ M W⁻¹ for the weights.
-    let (w, c) = truth.speed_map(s);
-    let Some(w_inverse) = w.clone().try_inverse() else {
+    let Some(want) = expected(truth, s, &ne) else {
         worst.skipped += 1;
         return false;
     };
-    let expected = &w * &qdd + &c;
-    let from_loads = &w * solve(&lagrange.loads);
-    let from_velocities = &w * solve(&lagrange.velocity_terms) + &c;
-    let m_u = w_inverse.transpose() * m * &w_inverse;
     let got = (claims.accelerations)(truth, s);
-    assert_eq!(got.len(), n, "one acceleration per coordinate");
-    let weight: Vec<f64> = (0..n).map(|i| m_u[(i, i)].max(0.0).sqrt()).collect();
-    let scale = weighted(&weight, &expected)
-        .max(weighted(&weight, &from_loads))
-        .max(weighted(&weight, &from_velocities));
-    let difference = DVector::from_fn(n, |i, _| got[i] - expected[i]);
-    let error = relative(&weight, &difference, scale);
+    assert_eq!(got.len(), truth.n(), "one acceleration per coordinate");
+    let difference = DVector::from_fn(truth.n(), |i, _| got[i] - want.rates[i]);
+    let error = relative(&want.weights, &difference, want.scale);
     worst.accelerations = worst.accelerations.max(error);
     if error > TOLERANCE {
         let mut report = String::new();
         let _ = writeln!(
             report,
             "symbolic and numeric accelerations disagree for `{}` ({values}): relative error {error:e} > {TOLERANCE:e}",
-            model.title
+            truth.model.title
         );
         report_state(&mut report, truth, s);
         for (i, name) in truth.acceleration_names().iter().enumerate() {
             let _ = writeln!(
                 report,
-                "  {name}: derived {:.12e}, Lagrange (numeric) {:.12e}",
-                got[i], expected[i]
+                "  {name}: derived {:.15e}, Newton–Euler (numeric) {:.15e}",
+                got[i], want.rates[i]
             );
-        }
-        if let Some(solved) = claims.solved {
-            // M_u u̇ = f_u with f_u = W⁻ᵀ (f + M W⁻¹ c): Kane's rows.
-            let f_u = w_inverse.transpose() * (lagrange.forcing() + m * &w_inverse * &c);
-            let value = |e: &Expr| truth.value(e, s);
-            for i in 0..n {
-                let row: Vec<f64> = solved.mass_matrix[i].iter().map(value).collect();
-                let _ = writeln!(
-                    report,
-                    "  row {i}: M derived {row:.9?} numeric {:.9?}; f derived {:.9e} numeric {:.9e}",
-                    m_u.row(i).iter().collect::<Vec<_>>(),
-                    value(&solved.forcing[i]),
-                    f_u[i]
-                );
-            }
         }
         panic!("{report}");
     }
     for r in claims.reactions {
-        compare_reaction(truth, r, s, &qdd, values, worst);
+        compare_reaction(truth, r, s, &ne, values, worst);
     }
     worst.states += 1;
     true
 }
 
-fn compare_reaction(
-    truth: &Truth,
-    reactions: &JointReactions,
-    s: &State,
-    qdd: &DVector<f64>,
-    values: Values,
-    worst: &mut Worst,
-) {
-    let model = truth.model;
-    let joint = &model.joints[reactions.joint];
-    let derived: HashMap<String, f64> = reactions
+/// The derivation's unknowns of one joint, in double-double, at the state.
+fn derived_unknowns(truth: &Truth, reactions: &JointReactions, s: &State) -> HashMap<String, f64> {
+    let binding = truth.binding(s, &|_| None);
+    reactions
         .values
         .iter()
         .map(|(u, e)| {
             let Symbol::Unknown(name) = u else {
                 panic!("a joint's unknown is an unknown: {u:?}")
             };
-            (name.as_str().to_string(), truth.value(e, s))
+            (
+                name.as_str().to_string(),
+                precise::eval(e, &binding).to_f64(),
+            )
         })
-        .collect();
-    let isolation = truth.isolation(reactions.joint, s, qdd);
-    let mut ours = isolation.bodies.clone();
-    let mut theirs = reactions.isolated.clone();
-    ours.sort();
-    theirs.sort();
-    assert_eq!(
-        ours, theirs,
-        "`{}`: joint {} isolates other bodies than the derivation's",
-        model.title, reactions.joint
-    );
-    let pose = truth.pose(s);
-    let rotations = truth.rotations_of(&pose);
+        .collect()
+}
+
+fn compare_reaction(
+    truth: &Truth,
+    reactions: &JointReactions,
+    s: &State,
+    ne: &NewtonEuler,
+    values: Values,
+    worst: &mut Worst,
+) {
+    let model = truth.model;
+    let joint = &model.joints[reactions.joint];
+    let derived = derived_unknowns(truth, reactions, s);
     let unknown = |u: &str| {
         Some(*derived.get(u).unwrap_or_else(|| {
             panic!(
@@ -405,6 +227,7 @@ fn compare_reaction(
             )
         }))
     };
+    let truth_side = &ne.reactions[reactions.joint];
     // The derivation determines the unknowns from the components on the
     // unit vectors the joint's reaction (moment) is written on: those are
     // what it claims. A moment not written is not claimed (a hinge's moment
@@ -413,25 +236,26 @@ fn compare_reaction(
         (
             "reaction",
             &joint.reaction,
-            isolation.force,
-            isolation.force_scale,
+            truth_side.force,
+            truth_side.force_scale,
         ),
         (
             "moment",
             &joint.moment,
-            isolation.moment,
-            isolation.moment_scale,
+            truth_side.moment,
+            truth_side.moment_scale,
         ),
     ] {
         if written.has_no_terms() {
             continue;
         }
-        let derived_vector = truth.vector_with(&rotations, written, s, &unknown);
+        let k = &ne.kinematics;
+        let derived_vector = truth.vector_at(k, written, s, &unknown);
         let span = projector(
             written
                 .terms()
                 .iter()
-                .map(|(e, _)| truth.unit(&rotations, *e)),
+                .map(|(e, _)| truth.unit(&k.rotations, *e)),
         );
         let error = (span * (derived_vector - needed)).norm() / scale.max(f64::MIN_POSITIVE);
         let error = if error.is_nan() { f64::INFINITY } else { error };
@@ -444,14 +268,10 @@ fn compare_reaction(
                 reactions.joint, model.title
             );
             report_state(&mut report, truth, s);
-            let mut unknowns: Vec<_> = derived.iter().collect();
-            unknowns.sort_by(|a, b| a.0.cmp(b.0));
-            let _ = writeln!(report, "  derived unknowns: {unknowns:?}");
             let _ = writeln!(
                 report,
-                "  on the referential's basis: derived {:.12?}, Newton–Euler of {:?} {:.12?} (compared on the unit vectors it is written on)",
+                "  on the referential's basis: derived {:.15?}, Newton–Euler {:.15?} (compared on the unit vectors it is written on)",
                 derived_vector.as_slice(),
-                isolation.bodies,
                 needed.as_slice()
             );
             panic!("{report}");
@@ -486,10 +306,6 @@ fn assert_agrees(model: &Model, claims: &Claims, seed: u64) -> Worst {
     worst
 }
 
-fn load(name: &str) -> Model {
-    system::load("systems", name)
-}
-
 /// The solved form and reactions of a model's derivation.
 fn derive(model: &Model) -> (SolvedForm, Vec<JointReactions>) {
     match eom_mech::derive_worked(model)
@@ -500,9 +316,16 @@ fn derive(model: &Model) -> (SolvedForm, Vec<JointReactions>) {
     }
 }
 
-/// The derived accelerations as a claim: each evaluated at the state.
+/// The derived accelerations as a claim: each evaluated at the state in
+/// double-double.
 fn evaluated(accelerations: &[Expr]) -> impl Fn(&Truth, &State) -> Vec<f64> + '_ {
-    move |truth, s| accelerations.iter().map(|e| truth.value(e, s)).collect()
+    move |truth, s| {
+        let binding = truth.binding(s, &|_| None);
+        accelerations
+            .iter()
+            .map(|e| precise::eval(e, &binding).to_f64())
+            .collect()
+    }
 }
 
 fn solved_accelerations<'a>(model: &Model, solved: &'a SolvedForm) -> &'a [Expr] {
@@ -521,31 +344,34 @@ fn solved_accelerations<'a>(model: &Model, solved: &'a SolvedForm) -> &'a [Expr]
         .unwrap_or_else(|| panic!("`{}`: no solved accelerations", model.title))
 }
 
-/// The whole check of one model of `models/systems/`.
-fn check_system(name: &str) {
-    let model = load(name);
+/// The whole check of one model of `models/<folder>/`.
+fn check_system(folder: &str, name: &str) {
+    let model = system::load(folder, name);
     let (solved, reactions) = derive(&model);
     let accelerations = evaluated(solved_accelerations(&model, &solved));
     let claims = Claims {
         accelerations: &accelerations,
         reactions: &reactions,
-        solved: Some(&solved),
     };
     let worst = assert_agrees(&model, &claims, seed(name));
     eprintln!(
-        "{name}: {} states agree (worst relative error {:.1e}), {} reaction checks (worst {:.1e}), {} near-singular skipped",
+        "{folder}/{name}: {} states agree (worst relative error {:.1e}), {} reaction checks (worst {:.1e}), {} near-singular skipped",
         worst.states, worst.accelerations, worst.reaction_checks, worst.reactions, worst.skipped
+    );
+    assert!(
+        worst.reaction_checks > 0 || reactions.is_empty(),
+        "the reactions were never compared"
     );
 }
 
-/// One test per model of `models/systems/`; `SYSTEMS` lists them all.
+/// One test per system model; `SYSTEMS` lists those of `models/systems/`.
 macro_rules! system_truth {
     ($($model:ident),* $(,)?) => {
         const SYSTEMS: &[&str] = &[$(stringify!($model)),*];
         $(
             #[test]
             fn $model() {
-                check_system(stringify!($model));
+                check_system("systems", stringify!($model));
             }
         )*
     };
@@ -560,6 +386,14 @@ system_truth!(
     top_on_table,
 );
 
+/// `models/stability/`'s one system of several bodies (the others are a
+/// single body about a fixed point, derived as an exam and checked by
+/// `numeric_truth.rs`, or rolling, checked by `constrained_truth.rs`).
+#[test]
+fn stability_double_pendulum() {
+    check_system("stability", "double_pendulum");
+}
+
 /// A model added to `models/systems/` must come with its test above.
 #[test]
 fn every_system_model_has_a_truth_test() {
@@ -573,12 +407,48 @@ fn every_system_model_has_a_truth_test() {
     );
 }
 
+/// The two numeric truths agree: Newton–Euler (exact kinematics) and the
+/// finite-difference Lagrange equations of `numeric/system.rs`, which the
+/// constrained truth builds on, at their 1e-6, for every system model.
+#[test]
+fn newton_euler_and_numeric_lagrange_agree() {
+    for name in SYSTEMS {
+        let model = system::load("systems", name);
+        let mut worst: f64 = 0.0;
+        visit_states(&model, seed(name) ^ 1, |truth, s, _| {
+            let ne = truth.newton_euler(s);
+            if hadamard_ratio(&ne.mass_matrix) < SINGULAR {
+                return false;
+            }
+            let lagrange = truth.lagrange(s);
+            let Some(qdd) = lagrange.mass_matrix.clone().lu().solve(&lagrange.forcing()) else {
+                return false;
+            };
+            let weights: Vec<f64> = (0..truth.n())
+                .map(|i| ne.mass_matrix[(i, i)].sqrt())
+                .collect();
+            let scale = weighted(&weights, &ne.qdd)
+                .max(weighted(&weights, &ne.from_loads))
+                .max(weighted(&weights, &ne.from_velocities));
+            let error = relative(&weights, &(&qdd - &ne.qdd), scale);
+            assert!(
+                error < 1e-6,
+                "`{name}`: Lagrange and Newton–Euler differ by {error:e}"
+            );
+            worst = worst.max(error);
+            true
+        });
+        eprintln!("{name}: Lagrange (finite differences) within {worst:.1e} of Newton–Euler");
+    }
+}
+
 /// The truth side alone reproduces the published double pendulum (the
 /// model's `check equation`s, solved by hand with Cramer's rule): the
-/// numeric Lagrange equations are right independently of the derivation.
+/// numeric Newton–Euler equations are right independently of the
+/// derivation.
 #[test]
 fn numeric_side_reproduces_the_published_double_pendulum() {
-    let model = load("double_pendulum");
+    let model = system::load("systems", "double_pendulum");
     let published = |truth: &Truth, s: &State| {
         let p = |n: &str| truth.params[n];
         let (m1, m2, l1, l2, g) = (p("m1"), p("m2"), p("l1"), p("l2"), p("g"));
@@ -598,17 +468,16 @@ fn numeric_side_reproduces_the_published_double_pendulum() {
     let claims = Claims {
         accelerations: &published,
         reactions: &[],
-        solved: None,
     };
     assert_agrees(&model, &claims, 1);
 }
 
-/// The truth side alone, through the speeds' map u̇ = W q̈ + c, reproduces
-/// Euler's equations A ω̇₁ = (B − C) ω₂ ω₃ and its companions for the speeds
+/// The truth side alone, through the speeds u̇ = d/ds u, reproduces Euler's
+/// equations A ω̇₁ = (B − C) ω₂ ω₃ and its companions for the speeds
 /// ωᵢ = ω(1)·x̂ᵢ (the model's `check equation`s).
 #[test]
 fn numeric_side_reproduces_eulers_equations() {
-    let model = load("euler_equations");
+    let model = system::load("systems", "euler_equations");
     let euler = |truth: &Truth, s: &State| {
         let p = |n: &str| truth.params[n];
         let (a, b, c) = (p("A"), p("B"), p("C"));
@@ -626,60 +495,65 @@ fn numeric_side_reproduces_eulers_equations() {
     let claims = Claims {
         accelerations: &euler,
         reactions: &[],
-        solved: None,
     };
     assert_agrees(&model, &claims, 5);
 }
 
+/// The derived accelerations with parameter `name` scaled by `factor`.
+fn perturbed(model: &Model, solved: &SolvedForm, name: &str, factor: Expr) -> Vec<Expr> {
+    let p = Symbol::param(name);
+    let scaled = Expr::param(name).mul(&factor);
+    solved_accelerations(model, solved)
+        .iter()
+        .map(|e| {
+            e.substitute(&|s| (*s == p).then(|| scaled.clone()))
+                .unwrap()
+        })
+        .collect()
+}
+
 /// The comparison can fail: the spatial arm's derived accelerations with
-/// the forearm's length l3 one part in ten thousand too long.
+/// the forearm's length l3 one part in ten million too long.
 #[test]
 #[should_panic(expected = "symbolic and numeric accelerations disagree")]
 fn a_perturbed_parameter_in_the_derived_accelerations_is_caught() {
-    let model = load("spatial_arm");
+    let model = system::load("systems", "spatial_arm");
     let (solved, reactions) = derive(&model);
-    let l3 = Symbol::param("l3");
-    let longer = Expr::param("l3").mul(&Expr::frac(10_001, 10_000));
-    let perturbed: Vec<Expr> = solved_accelerations(&model, &solved)
-        .iter()
-        .map(|e| {
-            e.substitute(&|s| (*s == l3).then(|| longer.clone()))
-                .unwrap()
-        })
-        .collect();
+    let perturbed = perturbed(&model, &solved, "l3", Expr::frac(10_000_001, 10_000_000));
     let accelerations = evaluated(&perturbed);
     let claims = Claims {
         accelerations: &accelerations,
         reactions: &reactions,
-        solved: None,
     };
     assert_agrees(&model, &claims, 2);
 }
 
 /// The comparison can fail: the truth side fed a top one part in a
-/// thousand heavier than the one derived.
+/// million heavier than the one derived.
 #[test]
 #[should_panic(expected = "symbolic and numeric accelerations disagree")]
 fn a_wrong_mass_on_the_numeric_side_is_caught() {
-    let model = load("top_on_table");
+    let model = system::load("systems", "top_on_table");
     let (solved, reactions) = derive(&model);
     let mut heavier = model.clone();
-    heavier.bodies[0].mass = heavier.bodies[0].mass.clone().mul(&Expr::frac(1001, 1000));
+    heavier.bodies[0].mass = heavier.bodies[0]
+        .mass
+        .clone()
+        .mul(&Expr::frac(1_000_001, 1_000_000));
     let accelerations = evaluated(solved_accelerations(&model, &solved));
     let claims = Claims {
         accelerations: &accelerations,
         reactions: &reactions,
-        solved: Some(&solved),
     };
     assert_agrees(&heavier, &claims, 3);
 }
 
 /// The reaction check can fail: the double pendulum's X one part in ten
-/// thousand too large.
+/// million too large.
 #[test]
 #[should_panic(expected = "derived and numeric reaction of joint 1 disagree")]
 fn a_perturbed_reaction_is_caught() {
-    let model = load("double_pendulum");
+    let model = system::load("systems", "double_pendulum");
     let (solved, mut reactions) = derive(&model);
     assert!(
         !reactions.is_empty(),
@@ -688,7 +562,7 @@ fn a_perturbed_reaction_is_caught() {
     for r in &mut reactions {
         for (u, value) in &mut r.values {
             if *u == Symbol::unknown("X") {
-                *value = value.clone().mul(&Expr::frac(10_001, 10_000));
+                *value = value.clone().mul(&Expr::frac(10_000_001, 10_000_000));
             }
         }
     }
@@ -696,7 +570,6 @@ fn a_perturbed_reaction_is_caught() {
     let claims = Claims {
         accelerations: &accelerations,
         reactions: &reactions,
-        solved: Some(&solved),
     };
     assert_agrees(&model, &claims, 4);
 }

@@ -1,11 +1,28 @@
-//! The numeric Lagrange side of the systems' truth tests, shared by
-//! `system_truth.rs` (unconstrained systems) and `constrained_truth.rs`
-//! (the same equations with the constraints' multipliers): a model's pose,
-//! velocities, Jacobians, mass matrix, generalized forces and velocity
-//! terms in `f64`, from the lowered model alone, and the random states and
-//! parameter sets the tests draw. `system_truth.rs`'s module comment
-//! explains the method and its tolerances.
-
+//! The numeric Lagrange side of the constrained truth
+//! (`constrained_truth.rs`, which adds the constraints' multipliers) and of
+//! the cross-check of the two numeric truths in `system_truth.rs`: a
+//! model's pose, velocities, Jacobians, mass matrix, generalized forces and
+//! velocity terms in `f64`, from the lowered model alone, and the random
+//! states and parameter sets both tests draw.
+//!
+//! - **Pose.** Each frame's rotation matrix to the referential, R_F = R_parent
+//!   · `Rotation3::from_axis_angle(axis, angle)`, and each point's position
+//!   from its fixed point, summing its offsets' coefficients times their
+//!   unit vectors.
+//! - **Velocities and Jacobians.** Along the straight path q + q̇ s, t + s,
+//!   by 8th-order central finite differences of the pose (step 1e-2 in a
+//!   coordinate, 1e-2 / max(1, Σ|q̇_i|) along the path): v_P = d r_P/ds,
+//!   ω_F = axial(Ṙ_F R_Fᵀ), ∂r_P/∂q_j and J_ω,j = axial(∂R_F/∂q_j · R_Fᵀ).
+//! - **Lagrange.** T = Σ ½ m v_G² + ½ ω·I_G ω, the mass matrix
+//!   M_ij = Σ m ∂r_G/∂q_i·∂r_G/∂q_j + J_ω,i·I_G J_ω,j, the momenta
+//!   p_i = ∂T/∂q̇_i, b_i = d/ds p_i along the path, ∂T/∂q by finite
+//!   differences of T, and Q_i = Σ m g·∂r_G/∂q_i + Σ F·∂r_P/∂q_i + Σ τ·J_ω,i,
+//!   so that M q̈ = Q + ∂T/∂q − b. The nested differences (b, ∂T/∂q) make
+//!   its rounding error about 1e-12 relative, amplified by M's conditioning:
+//!   against the exact Newton–Euler truth it agrees to 1e-10 (measured in
+//!   `system_truth.rs`).
+//! - **Chosen speeds.** u̇ = W q̈ + c with W = ∂u/∂q̇ and c = d/ds u along the
+//!   path, by finite differences of the definitions.
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -6,7 +6,7 @@
 //! LaTeX printers print it as they print a single body's.
 
 use eom_cas::Symbol;
-use eom_mech::system::{IntegralOrigin, SystemBody, SystemDerivation};
+use eom_mech::system::{IntegralOrigin, JointPointMotion, SystemBody, SystemDerivation};
 
 use crate::document::{prose, Block, Inline, Outline, Part, SectionOutline};
 use crate::formula::{Math, Named, Notation};
@@ -150,7 +150,25 @@ fn body_kinematics(n: &SystemNotation<'_>, b: &SystemBody) -> Part {
         Math::name(Named::Acceleration(b.center.clone()))
             .equals(n.vector(&motion.center_acceleration)),
     ));
+    for p in &b.joint_points {
+        blocks.extend(joint_point(n, b, p));
+    }
     Part::new(body_heading(b), blocks)
+}
+
+/// The body's material point at a joint's point, carried from the mass
+/// center: v(P, B) = v(G) + ω × GP, a(P, B) = a(G) + α × GP + ω × (ω × GP).
+fn joint_point(n: &SystemNotation<'_>, b: &SystemBody, p: &JointPointMotion) -> [Block; 3] {
+    let label = eom_mech::joints::joint_label(n.tree(), &n.derivation.model.joints[p.joint]);
+    let (point, center) = (&p.point, &b.center);
+    let name = format!("{point}, {}", b.name);
+    [
+        Block::text(format!(
+            "Its point at {point} ({label}), as a point of the body: v({name}) = v({center}) + ω × {center}{point} and a({name}) = a({center}) + α × {center}{point} + ω × (ω × {center}{point}):"
+        )),
+        Block::formula(Math::name(Named::Velocity(name.clone())).equals(n.vector(&p.velocity))),
+        Block::formula(Math::name(Named::Acceleration(name)).equals(n.vector(&p.acceleration))),
+    ]
 }
 
 fn body_kinetics(n: &SystemNotation<'_>, b: &SystemBody) -> Part {

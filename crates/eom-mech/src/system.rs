@@ -44,6 +44,23 @@ pub struct SystemBody {
     pub kinetic_screw: Screw,
     /// {m a_G ; D_G}.
     pub dynamic_screw: Screw,
+    /// The velocity and acceleration of its material point at each of its
+    /// joints' points, in the joints' order (none for a particle).
+    pub joint_points: Vec<JointPointMotion>,
+}
+
+/// The motion of a body's material point at a joint's point P:
+/// v(P, B) = v(G) + ω × GP and a(P, B) = a(G) + α × GP + ω × (ω × GP).
+#[derive(Clone, Debug)]
+pub struct JointPointMotion {
+    /// The joint's index in the model (the first at the point).
+    pub joint: usize,
+    /// The joint's point.
+    pub point: String,
+    /// v(P, B).
+    pub velocity: Vector,
+    /// a(P, B).
+    pub acceleration: Vector,
 }
 
 /// A first integral of a system, verified on the motion.
@@ -185,7 +202,7 @@ fn system_bodies(
     for body in &model.bodies {
         let inertia = dynamics::inertia_of(model, body, &body.center)?;
         let omega = tree.angular_velocity(body.frame);
-        out.push(system_body(
+        let mut b = system_body(
             model,
             kinematics,
             tree.frame_name(body.frame).to_string(),
@@ -194,7 +211,9 @@ fn system_bodies(
             &body.mass,
             omega,
             inertia,
-        )?);
+        )?;
+        b.joint_points = joint_points(model, kinematics, body.frame, &b)?;
+        out.push(b);
     }
     for particle in &model.particles {
         let referential = tree.referential();
@@ -263,6 +282,7 @@ fn system_body(
         mass: mass.clone(),
         kinetic_screw: screw(v.scale(mass), h),
         dynamic_screw: screw(a.scale(mass), d),
+        joint_points: Vec::new(),
         motion: BodyMotion {
             frame: frame.unwrap_or_else(|| tree.referential()),
             mass: mass.clone(),
@@ -273,6 +293,41 @@ fn system_body(
             central_inertia,
         },
     })
+}
+
+/// The motion of the body's material point at each point where one of its
+/// joints acts, from its mass center's: the rigid-body transport, so that
+/// the point need not be defined in the body's frame (a slider's point on
+/// the body it slides on, a rolling contact).
+fn joint_points(
+    model: &Model,
+    speeds: &SpeedKinematics<'_>,
+    frame: FrameId,
+    b: &SystemBody,
+) -> Result<Vec<JointPointMotion>, DeriveError> {
+    let tree = &model.tree;
+    let m = &b.motion;
+    let mut out: Vec<JointPointMotion> = Vec::new();
+    for (k, joint) in model.joints.iter().enumerate() {
+        let listed = out.iter().any(|p| p.point == joint.at);
+        if listed || (joint.on != frame && joint.from != frame) {
+            continue;
+        }
+        let r = kinematics::relative_position(model, &b.center, &joint.at)?;
+        let w_r = tree.cross(&m.omega, &r);
+        let velocity = m.center_velocity.add(&w_r);
+        let acceleration = m
+            .center_acceleration
+            .add(&tree.cross(&m.alpha, &r))
+            .add(&tree.cross(&m.omega, &w_r));
+        out.push(JointPointMotion {
+            joint: k,
+            point: joint.at.clone(),
+            velocity: speeds.simplest(tree, &velocity),
+            acceleration: speeds.simplest(tree, &acceleration),
+        });
+    }
+    Ok(out)
 }
 
 fn gravity_field(model: &Model) -> Option<Vector> {
@@ -441,6 +496,13 @@ impl SpeedKinematics<'_> {
 
     fn vector(&self, v: &Vector) -> Vector {
         self.0.map_or_else(|| v.clone(), |s| s.vector_in_speeds(v))
+    }
+
+    /// A vector already in the speeds in its simplest basis (as computed
+    /// when the speeds are the rates).
+    fn simplest(&self, tree: &eom_frames::FrameTree, v: &Vector) -> Vector {
+        self.0
+            .map_or_else(|| v.clone(), |_| simplest_writing(tree, v))
     }
 
     /// An expression in the speeds written in the rates, uᵢ by its

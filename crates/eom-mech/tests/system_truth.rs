@@ -83,7 +83,7 @@ mod precise;
 #[path = "numeric/system.rs"]
 mod system;
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::ops::Mul;
 
@@ -91,6 +91,7 @@ use eom_cas::{Expr, Symbol};
 use eom_mech::isolation::JointReactions;
 use eom_mech::model::Model;
 use eom_mech::solved::SolvedForm;
+use eom_mech::system::SystemBody;
 use eom_mech::Worked;
 use nalgebra::{DVector, Matrix3, Vector3};
 use newton_euler::NewtonEuler;
@@ -109,6 +110,9 @@ struct Claims<'d> {
     accelerations: &'d dyn Fn(&Truth, &State) -> Vec<f64>,
     /// The joints' unknowns solved.
     reactions: &'d [JointReactions],
+    /// The derived bodies, for their joint points' motion (none when only
+    /// accelerations are claimed).
+    bodies: &'d [SystemBody],
 }
 
 /// The worst errors met, for the summary.
@@ -116,6 +120,8 @@ struct Claims<'d> {
 struct Worst {
     accelerations: f64,
     reactions: f64,
+    joint_points: f64,
+    joint_point_checks: usize,
     states: usize,
     reaction_checks: usize,
     skipped: usize,
@@ -185,6 +191,9 @@ fn compare_at(
     }
     for r in claims.reactions {
         compare_reaction(truth, r, s, &ne, values, worst);
+    }
+    for b in claims.bodies {
+        compare_joint_points(truth, b, s, &ne, &want.rates, values, worst);
     }
     worst.states += 1;
     true
@@ -268,6 +277,13 @@ fn compare_reaction(
                 reactions.joint, model.title
             );
             report_state(&mut report, truth, s);
+            for f in shared_forces(truth, &joint.at) {
+                let _ = writeln!(
+                    report,
+                    "  note: force `{f}` acts at {}, a point of both bodies of the joint; the truth puts it on the first body declared that holds it, and an isolation that counts it on every side holding the point disagrees",
+                    joint.at
+                );
+            }
             let _ = writeln!(
                 report,
                 "  on the referential's basis: derived {:.15?}, Newton–Euler {:.15?} (compared on the unit vectors it is written on)",
@@ -278,6 +294,83 @@ fn compare_reaction(
         }
     }
     worst.reaction_checks += 1;
+}
+
+/// A derived vector at the state, its coefficients in double-double with
+/// the rates' derivatives bound too: q̈ from the truth and, with chosen
+/// speeds, u̇ (`rates`).
+fn derived_vector(
+    truth: &Truth,
+    k: &newton_euler::Kinematics,
+    v: &eom_frames::Vector,
+    s: &State,
+    qdd: &DVector<f64>,
+    rates: &DVector<f64>,
+) -> Vector3<f64> {
+    let base = truth.binding(s, &|_| None);
+    let speed = |name: &str| truth.speeds.iter().position(|(n, _)| *n == name);
+    let binding = |symbol: &Symbol| match symbol {
+        Symbol::Coord { name, order: 2 } => truth.coordinates.get(&**name).map(|&i| qdd[i]),
+        Symbol::Coord { name, order: 1 } if speed(name).is_some() => speed(name).map(|i| rates[i]),
+        _ => base(symbol),
+    };
+    v.terms().iter().fold(Vector3::zeros(), |acc, (e, c)| {
+        acc + truth.unit(&k.rotations, *e) * precise::eval(c, &binding).to_f64()
+    })
+}
+
+/// Each joint point's derived v(P, B) and a(P, B) against the body's
+/// material point there in the exact kinematics: v(G) + ω × GP and
+/// a(G) + α × GP + ω × (ω × GP), with the truth's accelerations.
+fn compare_joint_points(
+    truth: &Truth,
+    b: &SystemBody,
+    s: &State,
+    ne: &NewtonEuler,
+    rates: &DVector<f64>,
+    values: Values,
+    worst: &mut Worst,
+) {
+    let Some(frame) = b.frame else { return };
+    let (k, qdd) = (&ne.kinematics, ne.qdd.as_slice());
+    let (f, g) = (frame.index(), truth.point_index(&b.center));
+    let (w, alpha) = (k.omega[f], k.alpha(f, qdd));
+    for p in &b.joint_points {
+        let r = k.arm(truth, g, truth.point_index(&p.point));
+        let w_r = w.cross(&r);
+        let velocity = k.velocity[g] + w_r;
+        let acceleration = k.acceleration(g, qdd) + alpha.cross(&r) + w.cross(&w_r);
+        let scales = [
+            k.velocity[g].norm() + w_r.norm(),
+            k.acceleration(g, qdd).norm() + alpha.norm() * r.norm() + w.norm() * w_r.norm(),
+        ];
+        for ((what, derived), (needed, scale)) in [("v", &p.velocity), ("a", &p.acceleration)]
+            .into_iter()
+            .zip([velocity, acceleration].into_iter().zip(scales))
+        {
+            let got = derived_vector(truth, k, derived, s, &ne.qdd, rates);
+            let error = (got - needed).norm() / scale.max(f64::MIN_POSITIVE);
+            let error = if error.is_nan() { f64::INFINITY } else { error };
+            worst.joint_points = worst.joint_points.max(error);
+            assert!(
+                error <= TOLERANCE,
+                "derived and numeric {what}({}, {}) disagree for `{}` ({values}): relative error {error:e} > {TOLERANCE:e}; derived {:.15?}, exact kinematics {:.15?}",
+                p.point, b.name, truth.model.title, got.as_slice(), needed.as_slice()
+            );
+            worst.joint_point_checks += 1;
+        }
+    }
+}
+
+/// The forces applied at a joint's point `at` (for a failure's report).
+fn shared_forces<'m>(truth: &Truth<'m>, at: &str) -> Vec<&'m str> {
+    truth
+        .model
+        .forces
+        .iter()
+        .filter(|f| f.at == at)
+        .map(|f| f.name.as_str())
+        .collect()
 }
 
 /// The orthogonal projector on the span of some vectors.
@@ -306,13 +399,13 @@ fn assert_agrees(model: &Model, claims: &Claims, seed: u64) -> Worst {
     worst
 }
 
-/// The solved form and reactions of a model's derivation.
-fn derive(model: &Model) -> (SolvedForm, Vec<JointReactions>) {
+/// The solved form, reactions and bodies of a model's derivation.
+fn derive(model: &Model) -> (SolvedForm, Vec<JointReactions>, Vec<SystemBody>) {
     match eom_mech::derive_worked(model)
         .unwrap_or_else(|e| panic!("cannot derive `{}`: {e}", model.title))
     {
-        Worked::System(d) => (d.solved, d.reactions),
-        Worked::Exam(d) => (d.solved, Vec::new()),
+        Worked::System(d) => (d.solved, d.reactions, d.bodies),
+        Worked::Exam(d) => (d.solved, Vec::new(), Vec::new()),
     }
 }
 
@@ -347,16 +440,22 @@ fn solved_accelerations<'a>(model: &Model, solved: &'a SolvedForm) -> &'a [Expr]
 /// The whole check of one model of `models/<folder>/`.
 fn check_system(folder: &str, name: &str) {
     let model = system::load(folder, name);
-    let (solved, reactions) = derive(&model);
+    let (solved, reactions, bodies) = derive(&model);
     let accelerations = evaluated(solved_accelerations(&model, &solved));
     let claims = Claims {
         accelerations: &accelerations,
         reactions: &reactions,
+        bodies: &bodies,
     };
     let worst = assert_agrees(&model, &claims, seed(name));
     eprintln!(
-        "{folder}/{name}: {} states agree (worst relative error {:.1e}), {} reaction checks (worst {:.1e}), {} near-singular skipped",
-        worst.states, worst.accelerations, worst.reaction_checks, worst.reactions, worst.skipped
+        "{folder}/{name}: {} states agree (worst relative error {:.1e}), {} reaction checks (worst {:.1e}), {} joint-point v and a (worst {:.1e}), {} near-singular skipped",
+        worst.states, worst.accelerations, worst.reaction_checks, worst.reactions, worst.joint_point_checks, worst.joint_points, worst.skipped
+    );
+    let joint_points: usize = bodies.iter().map(|b| b.joint_points.len()).sum();
+    assert!(
+        joint_points == 0 || worst.joint_point_checks > 0,
+        "the joint points were never compared"
     );
     assert!(
         worst.reaction_checks > 0 || reactions.is_empty(),
@@ -394,17 +493,25 @@ fn stability_double_pendulum() {
     check_system("stability", "double_pendulum");
 }
 
-/// A model added to `models/systems/` must come with its test above.
+/// Every other system model of `models/systems/` and `models/stability/`
+/// (one added without its named test above): those that derive as a
+/// system, without constraints (`constrained_truth.rs` has those).
 #[test]
-fn every_system_model_has_a_truth_test() {
-    let files: BTreeSet<String> = model_names("systems").into_iter().collect();
-    let tested: BTreeSet<String> = SYSTEMS.iter().map(|s| s.to_string()).collect();
-    let untested: Vec<_> = files.difference(&tested).collect();
-    let missing: Vec<_> = tested.difference(&files).collect();
-    assert!(
-        untested.is_empty() && missing.is_empty(),
-        "models/systems without a `system_truth!` entry: {untested:?}; entries without a model: {missing:?}"
-    );
+fn every_other_system_model() {
+    let listed = |folder: &str, name: &str| match folder {
+        "systems" => SYSTEMS.contains(&name),
+        _ => name == "double_pendulum",
+    };
+    for folder in ["systems", "stability"] {
+        for name in model_names(folder) {
+            let model = system::load(folder, &name);
+            let system = matches!(eom_mech::derive_worked(&model), Ok(Worked::System(_)));
+            if listed(folder, &name) || !system || model.constrained.is_some() {
+                continue;
+            }
+            check_system(folder, &name);
+        }
+    }
 }
 
 /// The two numeric truths agree: Newton–Euler (exact kinematics) and the
@@ -468,6 +575,7 @@ fn numeric_side_reproduces_the_published_double_pendulum() {
     let claims = Claims {
         accelerations: &published,
         reactions: &[],
+        bodies: &[],
     };
     assert_agrees(&model, &claims, 1);
 }
@@ -495,6 +603,7 @@ fn numeric_side_reproduces_eulers_equations() {
     let claims = Claims {
         accelerations: &euler,
         reactions: &[],
+        bodies: &[],
     };
     assert_agrees(&model, &claims, 5);
 }
@@ -518,12 +627,13 @@ fn perturbed(model: &Model, solved: &SolvedForm, name: &str, factor: Expr) -> Ve
 #[should_panic(expected = "symbolic and numeric accelerations disagree")]
 fn a_perturbed_parameter_in_the_derived_accelerations_is_caught() {
     let model = system::load("systems", "spatial_arm");
-    let (solved, reactions) = derive(&model);
+    let (solved, reactions, bodies) = derive(&model);
     let perturbed = perturbed(&model, &solved, "l3", Expr::frac(10_000_001, 10_000_000));
     let accelerations = evaluated(&perturbed);
     let claims = Claims {
         accelerations: &accelerations,
         reactions: &reactions,
+        bodies: &bodies,
     };
     assert_agrees(&model, &claims, 2);
 }
@@ -534,7 +644,7 @@ fn a_perturbed_parameter_in_the_derived_accelerations_is_caught() {
 #[should_panic(expected = "symbolic and numeric accelerations disagree")]
 fn a_wrong_mass_on_the_numeric_side_is_caught() {
     let model = system::load("systems", "top_on_table");
-    let (solved, reactions) = derive(&model);
+    let (solved, reactions, bodies) = derive(&model);
     let mut heavier = model.clone();
     heavier.bodies[0].mass = heavier.bodies[0]
         .mass
@@ -544,6 +654,7 @@ fn a_wrong_mass_on_the_numeric_side_is_caught() {
     let claims = Claims {
         accelerations: &accelerations,
         reactions: &reactions,
+        bodies: &bodies,
     };
     assert_agrees(&heavier, &claims, 3);
 }
@@ -554,7 +665,7 @@ fn a_wrong_mass_on_the_numeric_side_is_caught() {
 #[should_panic(expected = "derived and numeric reaction of joint 1 disagree")]
 fn a_perturbed_reaction_is_caught() {
     let model = system::load("systems", "double_pendulum");
-    let (solved, mut reactions) = derive(&model);
+    let (solved, mut reactions, bodies) = derive(&model);
     assert!(
         !reactions.is_empty(),
         "the double pendulum solves a reaction"
@@ -570,6 +681,31 @@ fn a_perturbed_reaction_is_caught() {
     let claims = Claims {
         accelerations: &accelerations,
         reactions: &reactions,
+        bodies: &bodies,
     };
     assert_agrees(&model, &claims, 4);
+}
+
+/// The joint points' check can fail: the spatial arm's a(E, 3) one part in
+/// ten million too large.
+#[test]
+#[should_panic(expected = "derived and numeric a(E, 3) disagree")]
+fn a_perturbed_joint_point_acceleration_is_caught() {
+    let model = system::load("systems", "spatial_arm");
+    let (solved, reactions, mut bodies) = derive(&model);
+    let point = bodies
+        .iter_mut()
+        .find(|b| b.name == "3")
+        .and_then(|b| b.joint_points.iter_mut().find(|p| p.point == "E"))
+        .expect("the forearm's elbow");
+    point.acceleration = point
+        .acceleration
+        .scale(&Expr::frac(10_000_001, 10_000_000));
+    let accelerations = evaluated(solved_accelerations(&model, &solved));
+    let claims = Claims {
+        accelerations: &accelerations,
+        reactions: &reactions,
+        bodies: &bodies,
+    };
+    assert_agrees(&model, &claims, 6);
 }

@@ -323,6 +323,8 @@ impl Truth<'_> {
 /// inertia, the loads on it.
 struct Isolated {
     frame: usize,
+    /// A particle: no inertia, and no joint acts on it.
+    particle: bool,
     center: usize,
     mass: f64,
     inertia: Matrix3<f64>,
@@ -395,12 +397,11 @@ fn complement(k: &Kinematics, frame: usize, center: usize) -> Vec<Vector6<f64>> 
 }
 
 impl Truth<'_> {
+    /// The bodies and particles isolated, with their given loads. A
+    /// particle is a body without inertia on the referential's frame: its
+    /// six equations are then m a = F + R and 0 = M, whose unknown moment
+    /// the complement of its partial twists (J_v; 0) supplies.
     fn isolated(&self, k: &Kinematics, s: &State) -> Vec<Isolated> {
-        assert!(
-            self.model.particles.is_empty(),
-            "`{}`: the Newton–Euler truth isolates rigid bodies; no model has a particle yet",
-            self.model.title
-        );
         let g = self
             .model
             .gravity
@@ -408,13 +409,15 @@ impl Truth<'_> {
             .map_or_else(Vector3::zeros, |g| {
                 self.vector_at(k, &g.direction, s, &|_| None) * self.value(&g.magnitude, s)
             });
+        let referential = self.model.tree.referential().index();
         let mut bodies: Vec<Isolated> = self
             .masses
             .iter()
             .map(|m| {
                 let mass = self.mass(m, s);
                 Isolated {
-                    frame: m.frame.expect("a body").index(),
+                    frame: m.frame.map_or(referential, |f| f.index()),
+                    particle: m.frame.is_none(),
                     center: m.center,
                     mass,
                     inertia: self.inertia_at(m, k, s),
@@ -423,6 +426,14 @@ impl Truth<'_> {
                 }
             })
             .collect();
+        for b in bodies.iter().filter(|b| b.particle) {
+            let rigid: Vec<&Isolated> = bodies.iter().filter(|x| !x.particle).collect();
+            assert!(
+                self.holding(k, &rigid, b.center).is_none(),
+                "`{}`: a particle fixed in a body is not isolated on its own; no model has one yet",
+                self.model.title
+            );
+        }
         for f in &self.model.forces {
             let at = self.point_index(&f.at);
             let b = self.body_holding(k, &bodies, at, &f.name);
@@ -436,29 +447,40 @@ impl Truth<'_> {
         for t in &self.model.torques {
             let b = bodies
                 .iter()
-                .position(|x| x.frame == t.on.index())
+                .position(|x| !x.particle && x.frame == t.on.index())
                 .unwrap_or_else(|| panic!("torque `{}` on a frame without a body", t.name));
             bodies[b].moment += self.vector_at(k, &t.vector, s, &|_| None);
         }
         bodies
     }
 
-    /// The first body in which point `at` is fixed (its velocity is the
-    /// body's material velocity v_G + ω × GP at a random state).
+    /// The first body, in the model's order, in which point `at` is fixed
+    /// (its velocity is the body's material velocity v_G + ω × GP at a
+    /// random state): the body a force there acts on. A force at a joint's
+    /// point is held by both bodies, and the language does not say which
+    /// it acts on; the first declared is the one a model's text names
+    /// first (the cart a pendulum hangs from).
     fn body_holding(&self, k: &Kinematics, bodies: &[Isolated], at: usize, what: &str) -> usize {
-        bodies
-            .iter()
-            .position(|b| {
-                let material =
-                    k.velocity[b.center] + k.omega[b.frame].cross(&k.arm(self, b.center, at));
-                let v = k.velocity[at];
-                (v - material).norm() < 1e-12 * (1.0 + v.norm() + material.norm())
-            })
+        let all: Vec<&Isolated> = bodies.iter().collect();
+        self.holding(k, &all, at)
             .unwrap_or_else(|| panic!("the point of `{what}` is fixed in no body"))
     }
 
+    fn holding(&self, k: &Kinematics, bodies: &[&Isolated], at: usize) -> Option<usize> {
+        bodies.iter().position(|b| {
+            let material =
+                k.velocity[b.center] + k.omega[b.frame].cross(&k.arm(self, b.center, at));
+            let v = k.velocity[at];
+            (v - material).norm() < 1e-12 * (1.0 + v.norm() + material.norm())
+        })
+    }
+
     fn joint_unknowns(&self, k: &Kinematics, s: &State, bodies: &[Isolated]) -> Vec<JointUnknowns> {
-        let body_of = |f: FrameId| bodies.iter().position(|b| b.frame == f.index());
+        let body_of = |f: FrameId| {
+            bodies
+                .iter()
+                .position(|b| !b.particle && b.frame == f.index())
+        };
         let axes = [Vector3::x(), Vector3::y(), Vector3::z()].to_vec();
         self.model
             .joints

@@ -72,7 +72,10 @@ golden!(
     cardan_products,
     free_body_zyx,
     heavy_top,
+    rotating_shaft_rod,
     spherical_pendulum,
+    torque_free_body,
+    torsion_pendulum,
     viscous_top,
 );
 
@@ -94,12 +97,15 @@ macro_rules! golden_in {
 
 golden_in!(
     systems,
-    SYSTEMS: double_pendulum,
+    SYSTEMS: cart_pendulum,
+    double_pendulum,
+    elastic_pendulum,
     euler_equations,
     gyroscope_gimbals,
     spacecraft_wheel,
     spatial_arm,
     top_on_table,
+    welded_pendulum,
 );
 
 golden_in!(
@@ -107,7 +113,9 @@ golden_in!(
     CONSTRAINTS: chaplygin_sleigh,
     four_bar,
     rolling_ball,
+    rolling_cylinder,
     rolling_disc,
+    slider_crank,
     tilted_wheel,
 );
 

@@ -46,6 +46,9 @@ fn dropped(c: &Constrained, blocks: &mut Vec<Block>) {
             DropReason::ImpliedByHolonomic => {
                 "is the time derivative of the holonomic constraints, and is dropped"
             }
+            DropReason::ImpliedByOtherComponents => {
+                "is implied by the other components of its statement, and is dropped"
+            }
         };
         blocks.push(prose![format!("{} {why}.", d.label)]);
     }

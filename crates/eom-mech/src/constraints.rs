@@ -20,6 +20,7 @@
 //! tie. Deterministic, and stated in the derivation.
 
 use std::cmp::Reverse;
+use std::collections::HashMap;
 
 use eom_cas::{Expr, Symbol};
 use thiserror::Error;
@@ -61,6 +62,10 @@ pub enum DropReason {
     Identity,
     /// It is implied by the holonomic constraints' time derivatives.
     ImpliedByHolonomic,
+    /// A component of a vector relation that its other components imply
+    /// (a wheel rolling in a plane: resolved on the referential's axes,
+    /// two components are multiples of one relation).
+    ImpliedByOtherComponents,
 }
 
 /// A relation dropped, with why.
@@ -220,6 +225,10 @@ pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds),
         });
     }
     let holonomic_rows = eliminator.accepted.clone();
+    // Each vector statement's components reduced among themselves: the
+    // rank of the statement, whose dependent components are no error of
+    // the user's (they did not write them one by one).
+    let mut own_rows: HashMap<usize, Vec<(usize, Row)>> = HashMap::new();
     for index in velocity {
         let relation = &model.constraints[index];
         let residual = speeds.in_speeds(&relation.residual);
@@ -240,6 +249,22 @@ pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds),
             });
             continue;
         }
+        let own = own_rows.entry(relation.line).or_default();
+        let self_reduced = row.reduced(own);
+        if self_reduced.is_zero() {
+            if !self_reduced.offset.is_zero() {
+                return Err(ConstraintError::Contradictory(
+                    relation.label.clone(),
+                    index,
+                ));
+            }
+            dropped.push(Dropped {
+                label: relation.label.clone(),
+                reason: DropReason::ImpliedByOtherComponents,
+            });
+            continue;
+        }
+        push_own(own, self_reduced, &all_speeds);
         let reduced = row.reduced(&eliminator.accepted);
         if reduced.is_zero() {
             return Err(if reduced.offset.is_zero() {
@@ -379,6 +404,20 @@ fn pivot_cost(c: &Expr, index: usize) -> (u8, usize, Reverse<usize>) {
     };
     let size = c.numerator().terms().len() + c.denominator().len();
     (class, size, Reverse(index))
+}
+
+/// Adds a reduced component to its statement's rows, pivoting anywhere.
+fn push_own(own: &mut Vec<(usize, Row)>, row: Row, speeds: &[Symbol]) {
+    let mut local = Eliminator {
+        speeds,
+        accepted: std::mem::take(own),
+        given: &[],
+    };
+    let pivot = local
+        .choose(&row)
+        .expect("a row that does not reduce to zero has a free pivot");
+    local.push(row, pivot);
+    *own = local.accepted;
 }
 
 struct Eliminator<'a> {

@@ -850,7 +850,9 @@ constrained_truth!(
     chaplygin_sleigh,
     four_bar,
     rolling_ball,
+    rolling_cylinder,
     rolling_disc,
+    slider_crank,
     tilted_wheel,
 );
 

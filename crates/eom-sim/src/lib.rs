@@ -41,16 +41,14 @@ pub enum SimError {
         /// The constraint that determines it, as written, when one does.
         by: Option<String>,
     },
-    /// An initial coordinate that a holonomic constraint determines
-    /// otherwise, or that no coordinate near it satisfies.
-    #[error("{}", inconsistent_coordinate(.coordinate, *.given, *.computed, .by))]
+    /// A coordinate a holonomic constraint determines, for which no value
+    /// near its first guess satisfies the constraint.
+    #[error("no initial value of `{coordinate}` near {given} satisfies the constraint `{by}` with the other initial values: give initial values that satisfy it")]
     InconsistentCoordinate {
         /// The coordinate.
         coordinate: String,
-        /// Its initial value.
+        /// Its first guess: the given initial value, or 0.
         given: f64,
-        /// The value that satisfies the constraint, when one was found.
-        computed: Option<f64>,
         /// The constraint, as written.
         by: String,
     },
@@ -175,17 +173,6 @@ fn inconsistent_rate(rate: &str, given: f64, computed: f64, by: Option<&str>) ->
     format!(
         "initial value `{rate}` = {given} disagrees with the constraints: {by} and the other initial values give {rate} = {computed}; leave `{rate}` out (it follows from the constraints) or give {computed}"
     )
-}
-
-fn inconsistent_coordinate(q: &str, given: f64, computed: Option<f64>, by: &str) -> String {
-    match computed {
-        Some(v) => format!(
-            "initial value `{q}` = {given} disagrees with the constraint `{by}`, which gives {q} = {v} from the other initial values; leave `{q}` out (it follows from the constraint) or give {v}"
-        ),
-        None => format!(
-            "no initial value of `{q}` near {given} satisfies the constraint `{by}` with the other initial values: give initial values that satisfy it"
-        ),
-    }
 }
 
 fn speeds_known(speeds: &[String]) -> String {

@@ -616,26 +616,22 @@ impl NumericModel {
 
     /// Solves the holonomic constraints f(q, 0) = 0 for the coordinates
     /// they determine, the other coordinates held, so that the run starts
-    /// on them. A determined coordinate the user gave (the model's
-    /// `initial` or `--init`) that the constraints move is an error, like a
-    /// dependent rate.
+    /// on them. A determined coordinate's given value (the model's
+    /// `initial` or `--init`) is the first guess, as LANGUAGE.md says: it
+    /// picks the assembly (a four-bar's open or crossed branch) and need
+    /// not satisfy the constraint to sixteen digits. No solution near the
+    /// guess is an error.
     fn satisfy_holonomic(&self, q: &mut [f64]) -> Result<(), SimError> {
         let given = q.to_vec();
         self.solve_holonomic(0.0, q);
         let at = self.with_zero_speeds(q);
         for h in &self.holonomic {
             let i = h.coordinate;
-            let residual = self.relative_size(&h.residual, 0.0, &at);
-            let name = &self.coordinates[i];
-            let user_gave = self.initial_values.contains_key(&(name.clone(), 0));
-            let moved = (q[i] - given[i]).abs() > 1e-9 * given[i].abs().max(1.0);
             // NaN is no solution either.
-            let solved = residual <= 1e-12;
-            if !solved || (user_gave && moved) {
+            if !(self.relative_size(&h.residual, 0.0, &at) <= 1e-12) {
                 return Err(SimError::InconsistentCoordinate {
-                    coordinate: name.clone(),
+                    coordinate: self.coordinates[i].clone(),
                     given: given[i],
-                    computed: solved.then_some(q[i]),
                     by: h.label.clone(),
                 });
             }

@@ -338,16 +338,16 @@ fn a_holonomic_constraint_starts_satisfied_and_stays_so() {
     eprintln!("locked pendulum over 5 s: holonomic residual {worst:e}");
     assert!(worst < 1e-9, "holonomic residual {worst:e}");
     assert!(table.rows.iter().any(|r| r[1] < 0.0), "it swings");
-    // Given, q2 must agree with the constraint.
+    // Given, q2 is the first guess of the solution: the run starts on the
+    // constraint whatever the guess.
     let given = |q2: f64| Settings {
         parameters: Vec::new(),
         initial: vec![("q2".into(), 0, q2)],
     };
-    assert!(NumericModel::new(&d, &given(0.25)).is_ok());
-    assert!(matches!(
-        NumericModel::new(&d, &given(0.3)).err(),
-        Some(SimError::InconsistentCoordinate { computed: Some(v), .. }) if (v - 0.25).abs() < 1e-15
-    ));
+    for guess in [0.25, 0.3, -2.0] {
+        let numeric = NumericModel::new(&d, &given(guess)).unwrap();
+        assert!((numeric.initial_state()[1] - 0.25).abs() < 1e-15, "from {guess}");
+    }
 }
 
 /// The four-bar's loop closes through two holonomic constraints kept

@@ -27,8 +27,8 @@ use std::cell::RefCell;
 use eom_cas::present::Shape;
 use eom_cas::{Expr, Symbol};
 use eom_frames::{FrameId, UnitVector, Vector};
-use eom_mech::approximation::{ApproximateSystem, SteadyMotion};
-use eom_mech::integrals::Origin;
+use eom_mech::approximation::{ApproximateSystem, RootCondition, SteadyMotion};
+use eom_mech::integrals::{Imposed, Origin};
 use eom_mech::screw::Screw;
 use eom_mech::Derivation;
 use num_traits::One;
@@ -349,6 +349,7 @@ impl<'d> Json<'d> {
                 let (origin, axis) = match &i.origin {
                     Origin::Projection(axis) => ("projection", Some(self.unit(*axis))),
                     Origin::Energy => ("energy", None),
+                    Origin::Jacobi => ("jacobi", None),
                 };
                 json!({
                     "expression": self.expr(&i.expression),
@@ -359,11 +360,24 @@ impl<'d> Json<'d> {
             })
             .collect();
         let e = &d.energy;
+        let imposed: Vec<Value> = e
+            .imposed
+            .iter()
+            .map(|m| match m {
+                Imposed::Rotation {
+                    frame,
+                    constant_rate,
+                } => json!({"rotation": frame, "constant_rate": constant_rate}),
+                Imposed::Point(p) => json!({"point": p}),
+            })
+            .collect();
         json!({
             "energy": {
                 "kinetic": self.expr(&e.kinetic),
                 "potential": self.expr(&e.potential),
+                "conservative_loads": e.conservative_loads,
                 "working_loads": e.working_loads,
+                "imposed_motions": imposed,
             },
             "first_integrals": integrals,
         })
@@ -412,6 +426,17 @@ impl<'d> Json<'d> {
             "assumptions": self.exprs(&s.assumptions),
             "slow_root": s.slow_root.as_ref().map(|(x, v)| json!({ "rate": self.symbol(x), "value": self.expr(v) })),
             "real_when": s.real_when.as_ref().map(|(l, r)| json!({ "left": self.expr(l), "right": self.expr(r) })),
+            "roots": s.roots.iter().map(|root| {
+                let condition = match &root.condition {
+                    RootCondition::Always => json!({ "kind": "always" }),
+                    RootCondition::NonZero(b) => json!({ "kind": "nonzero", "value": self.expr(b) }),
+                    RootCondition::Slow => json!({ "kind": "slow" }),
+                    RootCondition::Fast(a) => json!({ "kind": "fast", "nonzero": self.expr(a) }),
+                    RootCondition::AtLeast(l, r) => json!({ "kind": "at_least", "left": self.expr(l), "right": self.expr(r) }),
+                };
+                json!({ "of": self.expr(&root.of), "value": self.expr(&root.value), "condition": condition })
+            }).collect::<Vec<_>>(),
+            "impossible": s.impossible,
         })
     }
 
@@ -565,7 +590,8 @@ mod tests {
         let json = Json::new(d, basis);
         let document = json.document(None);
         let printed = json.printed();
-        assert!(printed.len() > 100, "{name}: {} expressions", printed.len());
+        // A one-coordinate pendulum prints some 80 expressions, a top 300.
+        assert!(printed.len() > 50, "{name}: {} expressions", printed.len());
         let mut recorded = HashSet::new();
         for p in &printed {
             match p {

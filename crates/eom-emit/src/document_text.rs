@@ -512,6 +512,7 @@ fn named(n: &Named) -> String {
         },
         Named::KineticEnergy => "T".into(),
         Named::PotentialEnergy => "V".into(),
+        Named::Jacobi => "h".into(),
         Named::MassMatrix => "M".into(),
         Named::Forcing => "f".into(),
         Named::Determinant => "det M".into(),

@@ -64,6 +64,8 @@ pub(crate) enum Named {
     KineticEnergy,
     /// Potential energy `V`.
     PotentialEnergy,
+    /// Jacobi's integral `h`.
+    Jacobi,
     /// The mass matrix `M`.
     MassMatrix,
     /// The forcing `f`.
@@ -333,6 +335,16 @@ impl<'d, D: Answers> Notation<'d, D> {
     /// basis's order even in a mixed document (ω(1) = w₁ x̂₁ + w₂ ŷ₁ + w₃ ẑ₁).
     pub fn reading_single_bases_in_order(mut self) -> Self {
         self.single_basis_in_its_order = true;
+        self
+    }
+
+    /// This notation, writing the differences of each triple's names in
+    /// their cyclic order (`SymbolOrder::with_cycle`).
+    pub fn with_cycles(mut self, cycles: &[[&str; 3]]) -> Self {
+        let order = cycles
+            .iter()
+            .fold(self.presenter.order().clone(), |o, c| o.with_cycle(*c));
+        self.presenter = Presenter::new(order);
         self
     }
 

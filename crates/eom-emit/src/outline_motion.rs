@@ -9,9 +9,9 @@
 
 use eom_cas::Expr;
 use eom_frames::UnitVector;
-use eom_mech::approximation::{ApproximateSystem, SteadyMotion};
+use eom_mech::approximation::{ApproximateSystem, RootCondition, SteadyMotion};
 use eom_mech::checks::Answers;
-use eom_mech::integrals::{FirstIntegral, Origin};
+use eom_mech::integrals::{FirstIntegral, Imposed, Origin};
 use eom_mech::model::Quantity;
 
 use crate::document::{basis_words, prose, Block, Inline, Part};
@@ -142,6 +142,22 @@ fn integral_block(n: &Notation<'_>, i: &FirstIntegral) -> Vec<Block> {
                 Block::result(value.equals(Math::Constant), None),
             ]
         }
+        Origin::Jacobi => {
+            let motions = imposed_words(&n.derivation.energy.imposed);
+            let lagrangian = lagrangian_letter(n);
+            vec![
+                Block::text(format!(
+                    "Jacobi's integral h = Σ q̇ ∂{lagrangian}/∂q̇ − {lagrangian}, since {motions} (its upkeep does no virtual work), every other load derives from V or does no work, and {lagrangian} = T − V has no explicit time; {}:",
+                    verified_words(i)
+                )),
+                Block::result(
+                    Math::name(Named::Jacobi)
+                        .equals(value)
+                        .equals(Math::Constant),
+                    None,
+                ),
+            ]
+        }
         Origin::Energy => {
             let energy = Math::Sum(vec![
                 Math::name(Named::KineticEnergy),
@@ -155,6 +171,42 @@ fn integral_block(n: &Notation<'_>, i: &FirstIntegral) -> Vec<Block> {
                 Block::result(energy.equals(value).equals(Math::Constant), None),
             ]
         }
+    }
+}
+
+/// "the rotation of a (at a constant rate) is imposed as a function of
+/// time", "the rotation of a and the motion of P are imposed …".
+fn imposed_words(imposed: &[Imposed]) -> String {
+    let names: Vec<String> = imposed
+        .iter()
+        .map(|m| match m {
+            Imposed::Rotation {
+                frame,
+                constant_rate: true,
+            } => format!("the rotation of {frame} (at a constant rate)"),
+            Imposed::Rotation { frame, .. } => format!("the rotation of {frame}"),
+            Imposed::Point(p) => format!("the motion of {p}"),
+        })
+        .collect();
+    let verb = if names.len() == 1 { "is" } else { "are" };
+    format!("{} {verb} imposed as a function of time", and_list(&names))
+}
+
+/// "a", "a and b", "a, b and c".
+fn and_list(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+    }
+}
+
+/// The Lagrangian's letter: ℒ when a parameter is named L, else L.
+fn lagrangian_letter(n: &Notation<'_>) -> &'static str {
+    if n.derivation.model.parameters.iter().any(|p| p.name == "L") {
+        "ℒ"
+    } else {
+        "L"
     }
 }
 
@@ -179,15 +231,20 @@ pub(crate) fn integrals(n: &Notation<'_>) -> Part {
         Block::formula(Math::name(Named::KineticEnergy).equals(n.scalar(&energy.kinetic))),
         Block::formula(Math::name(Named::PotentialEnergy).equals(n.scalar(&energy.potential))),
     ];
-    if !energy.working_loads.is_empty() {
-        let verb = if energy.working_loads.len() == 1 {
-            "does"
-        } else {
-            "do"
-        };
+    // The loads by name, then the motions imposed as functions of time,
+    // whose upkeep (a load the model does not list) works.
+    let mut working: Vec<String> = energy.working_loads.clone();
+    working.extend(energy.imposed.iter().map(|m| match m {
+        Imposed::Rotation { frame, .. } => {
+            format!("the rotation of {frame}, imposed as a function of time,")
+        }
+        Imposed::Point(p) => format!("the motion of {p}, imposed as a function of time,"),
+    }));
+    if !working.is_empty() {
+        let verb = if working.len() == 1 { "does" } else { "do" };
         blocks.push(Block::text(format!(
             "The energy is not conserved: {} {verb} work.",
-            energy.working_loads.join(", ")
+            working.join(", ")
         )));
     }
     if d.integrals.is_empty() {
@@ -305,6 +362,12 @@ fn approximation(n: &Notation<'_>, index: usize, a: &ApproximateSystem) -> Part 
 
 fn steady_motion(n: &Notation<'_>, s: &SteadyMotion) -> Vec<Block> {
     let mut blocks = Vec::new();
+    if s.impossible {
+        blocks.push(Block::text(
+            "An equation of motion cannot hold with every acceleration zero: there is no steady motion.",
+        ));
+        return blocks;
+    }
     let mut sentence: Vec<Inline> = vec!["An equation of motion becomes".into()];
     if !s.assumptions.is_empty() {
         sentence.push(", dividing by ".into());
@@ -315,17 +378,36 @@ fn steady_motion(n: &Notation<'_>, s: &SteadyMotion) -> Vec<Block> {
     sentence.push(":".into());
     blocks.push(Block::Prose(sentence));
     blocks.push(Block::formula(n.scalar(&s.relation).equals(Math::zero())));
-    if let Some((rate, value)) = &s.slow_root {
-        blocks.push(Block::text(
-            "Its slow root, written so that it holds also when the leading coefficient vanishes:",
-        ));
+    for root in &s.roots {
+        let words = match &root.condition {
+            RootCondition::Always => prose!["A root:"],
+            RootCondition::NonZero(b) => prose!["A root, where ", Inline::Math(nonzero(n, b)), ":"],
+            RootCondition::Slow => prose![
+                "Its slow root, written so that it holds also when the leading coefficient vanishes:"
+            ],
+            RootCondition::Fast(a) if s.slow_root.is_some() => {
+                prose!["Its fast root, where ", Inline::Math(nonzero(n, a)), ":"]
+            }
+            RootCondition::Fast(a) => prose!["A root, where ", Inline::Math(nonzero(n, a)), ":"],
+            RootCondition::AtLeast(left, right) => prose![
+                "A configuration, which exists when ",
+                Inline::Math(n.scalar(left).related(Relation::AtLeast, n.scalar(right))),
+                ":"
+            ],
+        };
+        blocks.push(words);
         blocks.push(Block::result(
-            Math::symbol(rate.clone()).equals(n.scalar(value)),
+            n.scalar(&root.of).equals(n.scalar(&root.value)),
             None,
         ));
     }
     if let Some((left, right)) = &s.real_when {
-        blocks.push(Block::text("It is real when"));
+        let words = if s.roots.len() > 1 {
+            "They are real when"
+        } else {
+            "It is real when"
+        };
+        blocks.push(Block::text(words));
         blocks.push(Block::formula(
             n.scalar(left).related(Relation::AtLeast, n.scalar(right)),
         ));
@@ -447,8 +529,13 @@ pub(crate) fn checks(n: &Notation<'_>) -> Part {
     } else {
         "do not give the same accelerations as the FTD."
     };
+    let conservative = match d.energy.conservative_loads.as_slice() {
+        [] => "gravity".to_string(),
+        loads => and_list(loads),
+    };
     let mut blocks = vec![Block::text(format!(
-        "Lagrange's equations, from L = T - V and the generalized forces of the loads other than gravity, {agreement}"
+        "Lagrange's equations, from {} = T - V and the generalized forces of the loads other than {conservative}, {agreement}",
+        lagrangian_letter(n)
     ))];
     for c in &d.checks {
         let outcome = match (&c.holds, &c.reason) {

@@ -82,6 +82,9 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     integrals.retain(|i| match i.origin {
         integrals::Origin::Projection(axis) => i.verified || axes.contains(&axis),
         integrals::Origin::Energy => true,
+        // Jacobi's integral rests on the imposed motion's load doing no
+        // virtual work; offered only once proven.
+        integrals::Origin::Jacobi => i.verified,
     });
     let reactions = reactions::solve(
         tree,

@@ -7,6 +7,7 @@ use eom_frames::{FrameTree, UnitVector, Vector};
 use crate::inertia::{self, InertiaOperator};
 use crate::kinematics;
 use crate::model::{Body, Model};
+use crate::potential;
 use crate::screw::Screw;
 use crate::DeriveError;
 
@@ -21,9 +22,11 @@ pub struct Action {
     pub power: Expr,
     /// Whether it is gravity.
     pub is_gravity: bool,
-    /// Its potential −F·OP, when it is a force constant in the referential
-    /// (gravity, a steady push): then it is conservative, and T + V counts
-    /// it instead of its work.
+    /// Its potential: −F·OP for a force constant in the referential
+    /// (gravity, a steady push), else V(q) with dV/dt = −power when the
+    /// power is exact in the coordinates (a torsion or linear spring,
+    /// [`crate::potential`]): then it is conservative, and T + V counts it
+    /// instead of its work.
     pub potential: Option<Expr>,
 }
 
@@ -150,9 +153,13 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
             // A reaction's unknowns are not constants of the motion, so a
             // joint never has a potential, whatever its components.
             let constant = kind != Load::Joint && tree.derivative(f).is_zero(tree);
+            let power = tree.dot(f, &v);
             let potential = if constant {
                 let (_, position) = kinematics::position(model, at)?;
                 Some(tree.dot(f, &position).neg())
+            } else if kind == Load::Applied {
+                // A spring's force: conservative when its power is exact.
+                potential::from_power(&power, &model.coordinate_symbols(0))
             } else {
                 None
             };
@@ -163,7 +170,7 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
                     resultant: f.clone(),
                     moment: tree.cross(&r, f),
                 },
-                power: tree.dot(f, &v),
+                power,
                 is_gravity: kind == Load::Gravity,
                 potential,
             })
@@ -195,6 +202,10 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
         out.push(force_at(f.name.clone(), &f.at, &f.vector, Load::Applied)?);
     }
     for t in &model.torques {
+        let power = tree.dot(&t.vector, omega);
+        // A torsion spring's torque −k θ u: conservative when its power is
+        // exact.
+        let potential = potential::from_power(&power, &model.coordinate_symbols(0));
         out.push(Action {
             label: t.name.clone(),
             screw: Screw {
@@ -202,9 +213,9 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
                 resultant: Vector::zero(),
                 moment: t.vector.clone(),
             },
-            power: tree.dot(&t.vector, omega),
+            power,
             is_gravity: false,
-            potential: None,
+            potential,
         });
     }
     Ok(out)

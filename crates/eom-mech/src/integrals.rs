@@ -1,7 +1,9 @@
 //! First integrals, found rather than listed: a projection whose equation
-//! reduces to d/dt(H·X) = 0, and the energy T + V when every load other
-//! than gravity does no work. Each is verified: its time derivative
-//! vanishes once the solved accelerations are substituted.
+//! reduces to d/dt(H·X) = 0, the energy T + V when every load outside V
+//! does no work, and Jacobi's integral h = Σ q̇ ∂ℒ/∂q̇ − ℒ when the only
+//! work is that of a motion imposed as a function of time and ℒ = T − V has
+//! no explicit time. Each is verified: its time derivative vanishes once
+//! the solved accelerations are substituted.
 
 use eom_cas::{Expr, Symbol};
 use eom_frames::{FrameTree, UnitVector, Vector};
@@ -20,6 +22,24 @@ pub enum Origin {
     Projection(UnitVector),
     /// Conservation of energy.
     Energy,
+    /// Jacobi's integral h = Σ q̇ ∂ℒ/∂q̇ − ℒ (a rotation imposed at a
+    /// constant rate, ℒ without explicit time).
+    Jacobi,
+}
+
+/// A motion the model imposes as a function of time: kept up by a load the
+/// model does not list, which does work.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Imposed {
+    /// The rotation of a frame (`frame a = rotate 0 by Omega*t …`).
+    Rotation {
+        /// The frame's name.
+        frame: String,
+        /// Whether its angle's second derivative is zero.
+        constant_rate: bool,
+    },
+    /// The motion of the named point (`point P = O + a*sin(w*t)*x0`).
+    Point(String),
 }
 
 /// A first integral: `expression = const` along every motion.
@@ -45,6 +65,11 @@ pub struct Energy {
     pub conservative_loads: Vec<String>,
     /// The loads that do work (by label), which make T + V not conserved.
     pub working_loads: Vec<String>,
+    /// The motions imposed as functions of time, whose upkeep works too.
+    pub imposed: Vec<Imposed>,
+    /// h = Σ q̇ ∂ℒ/∂q̇ − ℒ, when motions are imposed, no listed load
+    /// works and ℒ = T − V has no explicit time.
+    pub jacobi: Option<Expr>,
 }
 
 /// T = ½ ω·H_P for a fixed point P, else ½ m v_G² + ½ ω·H_G.
@@ -75,33 +100,46 @@ pub fn energy(
         .filter(|a| a.potential.is_some())
         .map(|a| a.label.clone())
         .collect();
-    let mut working_loads: Vec<String> = actions
+    // A joint's power is F·v(P): zero at a fixed point whatever the
+    // rotations imposed; a listed load with power works.
+    let working_loads: Vec<String> = actions
         .iter()
         .filter(|a| a.potential.is_none() && !a.power.is_zero())
         .map(|a| a.label.clone())
         .collect();
     // A motion imposed as a function of time (a frame turned by Ω t) is
     // kept up by a load the model does not list, and that load works.
-    working_loads.extend(imposed_motions(model));
+    let imposed = imposed_motions(model);
+    let lagrangian = kinetic.sub(&potential);
+    let jacobi =
+        (working_loads.is_empty() && !imposed.is_empty() && !lagrangian.mentions(&Symbol::Time))
+            .then(|| {
+                model
+                    .coordinate_symbols(1)
+                    .iter()
+                    .fold(lagrangian.neg(), |h, rate| {
+                        h.add(&Expr::symbol(rate.clone()).mul(&lagrangian.partial(rate)))
+                    })
+            });
     Ok(Energy {
         kinetic,
         potential,
         conservative_loads,
         working_loads,
+        imposed,
+        jacobi,
     })
 }
 
 /// The rotations and points whose motion the model imposes as a function
-/// of time, in words.
-pub fn imposed_motions(model: &Model) -> Vec<String> {
+/// of time.
+pub fn imposed_motions(model: &Model) -> Vec<Imposed> {
     let tree = &model.tree;
     let rotations = tree.frames().filter_map(|f| {
         let (angle, _) = tree.rotation(f)?;
-        angle.mentions(&Symbol::Time).then(|| {
-            format!(
-                "the rotation of {}, imposed as a function of time,",
-                tree.frame_name(f)
-            )
+        angle.mentions(&Symbol::Time).then(|| Imposed::Rotation {
+            frame: tree.frame_name(f).to_string(),
+            constant_rate: angle.dt().dt().is_zero(),
         })
     });
     let points = model.points.iter().filter_map(|p| match &p.kind {
@@ -111,10 +149,7 @@ pub fn imposed_motions(model: &Model) -> Vec<String> {
                 .iter()
                 .any(|(_, c)| c.mentions(&Symbol::Time)) =>
         {
-            Some(format!(
-                "the motion of {}, imposed as a function of time,",
-                p.name
-            ))
+            Some(Imposed::Point(p.name.clone()))
         }
         _ => None,
     });
@@ -171,10 +206,17 @@ pub fn find(
             }
         }
     }
-    if energy.working_loads.is_empty() {
+    if energy.working_loads.is_empty() && energy.imposed.is_empty() {
         out.push(FirstIntegral {
             expression: energy.kinetic.add(&energy.potential),
             origin: Origin::Energy,
+            verified: false,
+        });
+    }
+    if let Some(h) = &energy.jacobi {
+        out.push(FirstIntegral {
+            expression: h.clone(),
+            origin: Origin::Jacobi,
             verified: false,
         });
     }

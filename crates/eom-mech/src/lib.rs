@@ -28,6 +28,7 @@ pub mod lagrange;
 pub mod linearize;
 mod lower;
 pub mod model;
+pub mod potential;
 pub mod reactions;
 pub mod screw;
 pub mod sections;

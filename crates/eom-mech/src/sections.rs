@@ -180,10 +180,20 @@ pub enum Method {
         /// Whether d/dt vanished on the equations of motion.
         verified: bool,
     },
+    /// h = Σ q̇ ∂ℒ/∂q̇ − ℒ = const: only an imposed motion works, and ℒ
+    /// has no explicit time.
+    JacobiIntegral {
+        /// Whether d/dt vanished on the equations of motion.
+        verified: bool,
+    },
     /// T = ½ ω·H at a fixed point, else ½ m v_G² + ½ ω·H_G.
     KineticEnergy,
-    /// V = −Σ F·OP over the forces constant in the referential.
-    PotentialEnergy,
+    /// V = −Σ F·OP over the forces constant in the referential, plus the
+    /// potentials found from the exact powers of the other loads.
+    PotentialEnergy {
+        /// Whether some load's potential was found from its power.
+        from_power: bool,
+    },
     /// The resultant equation m a_G = ΣF, resolved on a basis, solved
     /// linearly for the unknowns.
     ResultantEquation {
@@ -305,9 +315,23 @@ impl fmt::Display for Method {
             Method::KineticEnergy => f.write_str(
                 "½ ω·H at a fixed point, else ½ m v_G² + ½ ω·H_G",
             ),
-            Method::PotentialEnergy => f.write_str(
-                "the potential −F·OP of each force constant in the referential (gravity's −m g·OG)",
-            ),
+            Method::JacobiIntegral { verified } => {
+                f.write_str(
+                    "Jacobi's integral: the motion imposed as a function of time is kept up by a load that does no virtual work, every listed load derives from V or has zero power, and ℒ = T − V has no explicit time, so h = Σ q̇ ∂ℒ/∂q̇ − ℒ is constant",
+                )?;
+                verified_clause(f, *verified)
+            }
+            Method::PotentialEnergy { from_power } => {
+                f.write_str(
+                    "the potential −F·OP of each force constant in the referential (gravity's −m g·OG)",
+                )?;
+                if *from_power {
+                    f.write_str(
+                        ", and of each other load whose power is exact in the coordinates the V(q) with dV/dt = −power (integrated, then proved by differentiating)",
+                    )?;
+                }
+                Ok(())
+            }
             Method::ResultantEquation { basis } => write!(
                 f,
                 "the resultant equation m a_G = ΣF resolved on the basis of {basis}, solved linearly for the unknowns"
@@ -317,7 +341,7 @@ impl fmt::Display for Method {
                 "the derivation redone with {label}, the moment equation resolved on the basis of {basis} and solved, stating the factors assumed nonzero"
             ),
             Method::SteadyMotion => f.write_str(
-                "every rate constant and every non-cyclic angle fixed in the equations that are not integrals; a rate of degree two taken at its slow root",
+                "every rate constant and every non-cyclic angle fixed in the equations that are not integrals; every factor solved for a rate it is linear in (where its coefficient is not zero), a rate of degree two by its slow and fast roots, a relation without rates for the cosine it is linear in",
             ),
             Method::MassMatrix => f.write_str(
                 "the coefficient of each acceleration in each equation (the equations are linear in them)",
@@ -553,7 +577,12 @@ fn integrals<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
         step(
             "potential energy",
             Value::Scalar(&d.energy.potential),
-            Method::PotentialEnergy,
+            Method::PotentialEnergy {
+                from_power: d.actions.iter().any(|a| {
+                    let f = &a.screw.resultant;
+                    a.potential.is_some() && (f.is_zero(tree) || !tree.derivative(f).is_zero(tree))
+                }),
+            },
         ),
     ];
     for i in &d.integrals {
@@ -571,6 +600,12 @@ fn integrals<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
             Origin::Energy => (
                 "energy integral".to_string(),
                 Method::EnergyIntegral {
+                    verified: i.verified,
+                },
+            ),
+            Origin::Jacobi => (
+                "Jacobi integral".to_string(),
+                Method::JacobiIntegral {
                     verified: i.verified,
                 },
             ),

@@ -188,11 +188,14 @@ equations moment at O on u, z1
             .all(|i| i.origin != eom_mech::integrals::Origin::Energy),
         "energy listed"
     );
-    assert!(d
-        .energy
-        .working_loads
-        .iter()
-        .any(|l| l.contains("rotation of a")));
+    assert!(d.energy.working_loads.is_empty());
+    assert_eq!(
+        d.energy.imposed,
+        [eom_mech::integrals::Imposed::Rotation {
+            frame: "a".into(),
+            constant_rate: true
+        }]
+    );
     assert!(d.integrals.iter().all(|i| i.verified));
 }
 

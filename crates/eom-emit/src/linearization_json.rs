@@ -1,7 +1,11 @@
 //! One `linearize` analysis as JSON, the fields CLI.md gives: `nominal`,
 //! `condition`, `cyclic`, `variables`, the matrices (`M`, `C`, `K`, or
-//! `A`), `characteristic_polynomial`, `stability_conditions` and, with
-//! values, `eigenvalues` and `verdict`. The expressions are written by the
+//! `A`), `characteristic_polynomial`, `stability_conditions`, for an even
+//! polynomial `frequencies` (ω² of each root in s²) and `limits` (each
+//! `{parameter, power, square, oscillating, frequency}`: a root in s² ≈
+//! `square` as `parameter` → ∞, `oscillating` when it is negative (ω² ≈
+//! −`square`), `frequency` ω ≈ … when its root is exact, else null) and,
+//! with values, `eigenvalues` and `verdict`. The expressions are written by the
 //! caller's document (`{source, latex, text}`), so both JSON documents
 //! share this shape.
 
@@ -58,6 +62,14 @@ pub(crate) fn linearization(l: &Linearization, expr: &dyn Fn(&Expr) -> Value) ->
                 .map(|c| json!({ "positive": expr(&c.positive), "why": c.why }))
                 .collect::<Vec<_>>()
         }),
+        "frequencies": l.frequencies.iter().map(|f| json!({ "squared": expr(f) })).collect::<Vec<_>>(),
+        "limits": l.limits.iter().map(|limit| json!({
+            "parameter": limit.parameter.to_string(),
+            "power": limit.power,
+            "square": expr(&limit.square),
+            "oscillating": limit.oscillating,
+            "frequency": limit.frequency.as_ref().map(expr),
+        })).collect::<Vec<_>>(),
         "eigenvalues": l.eigenvalues.as_ref().map(|(roots, _)| {
             roots.iter().map(|(re, im)| json!([re, im])).collect::<Vec<_>>()
         }),

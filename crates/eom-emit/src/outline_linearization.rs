@@ -1,8 +1,10 @@
 //! The outline of the `linearize` analyses, one part each: the nominal
 //! motion and the condition it needs, the cyclic coordinates, the linear
 //! equations of the perturbation (M, C, K or A) with its variables, the
-//! characteristic polynomial, the stability conditions in closed form and,
-//! with the model's values, the eigenvalues and the verdict.
+//! characteristic polynomial, the stability conditions in closed form, for
+//! a conservative gyroscopic system its exact frequencies and their limits
+//! as a rate grows (the fast top's ω ≈ C ω₃ / A) and, with the model's
+//! values, the eigenvalues and the verdict.
 
 use eom_cas::{Expr, Symbol};
 use eom_mech::checks::Answers;
@@ -44,6 +46,7 @@ fn part<D: Answers>(n: &Notation<'_, D>, l: &Linearization, number: Option<usize
     equations(n, l, &mut blocks);
     polynomial(n, l, &mut blocks);
     stability(n, l, &mut blocks);
+    frequencies(n, l, &mut blocks);
     eigenvalues(l, &mut blocks);
     let heading = match number {
         Some(k) => format!("Linearization {k}"),
@@ -164,6 +167,82 @@ fn stability<D: Answers>(n: &Notation<'_, D>, l: &Linearization, blocks: &mut Ve
             None,
         ));
         blocks.push(Block::text(format!("({})", c.why)));
+    }
+}
+
+/// The exact frequencies (ω² of each root in s²) and the limits of the
+/// roots as a rate grows.
+fn frequencies<D: Answers>(n: &Notation<'_, D>, l: &Linearization, blocks: &mut Vec<Block>) {
+    let s = Expr::symbol(l.variable.clone());
+    let s_squared = s.mul(&s);
+    if !l.frequencies.is_empty() {
+        blocks.push(prose![
+            "The roots in ",
+            n.scalar(&s_squared),
+            " are −ω², the natural frequencies ω (",
+            n.scalar(&s),
+            " = ±iω; real where the conditions above hold):",
+        ]);
+        if let [f] = l.frequencies.as_slice() {
+            let omega = Expr::param("omega");
+            blocks.push(Block::result(
+                n.scalar(&omega.mul(&omega)).equals(n.scalar(f)),
+                None,
+            ));
+        } else {
+            // Two roots: the quadratic formula in the coefficients printed
+            // above (the exact expressions, written out, are the JSON's).
+            let a = |j: usize| Expr::param(&format!("a_{}", l.zero_roots + 2 * j));
+            let discriminant = a(1)
+                .mul(&a(1))
+                .sub(&a(0).scale(&eom_cas::Rational::from(4)));
+            let half = eom_cas::Rational::small(1, 2);
+            for (k, sign) in [(1, -1), (2, 1)] {
+                let root = discriminant.sqrt().scale(&eom_cas::Rational::from(sign));
+                let omega = Expr::param(&format!("omega_{k}"));
+                blocks.push(Block::result(
+                    n.scalar(&omega.mul(&omega))
+                        .equals(n.scalar(&a(1).add(&root).scale(&half))),
+                    None,
+                ));
+            }
+        }
+    }
+    if l.limits.is_empty() {
+        return;
+    }
+    blocks.push(Block::text(
+        "As a rate grows without bound (the other parameters and the nominal's constants held), the leading term of each root in s² (the Newton polygon of the polynomial in that rate, each leading coefficient checked exactly); the exact root's ratio to it tends to 1:",
+    ));
+    for limit in &l.limits {
+        let p = Math::symbol(limit.parameter.clone());
+        let omega = Expr::param("omega");
+        match (&limit.frequency, limit.oscillating) {
+            (Some(f), _) => {
+                blocks.push(prose!["as ", p, " → ∞, a frequency"]);
+                blocks.push(Block::result(
+                    n.scalar(&omega)
+                        .related(Relation::Approximately, n.scalar(f)),
+                    None,
+                ));
+            }
+            (None, true) => {
+                blocks.push(prose!["as ", p, " → ∞, a frequency"]);
+                blocks.push(Block::result(
+                    n.scalar(&omega.mul(&omega))
+                        .related(Relation::Approximately, n.scalar(&limit.square.neg())),
+                    None,
+                ));
+            }
+            (None, false) => {
+                blocks.push(prose!["as ", p, " → ∞, a positive root in s² (unstable)"]);
+                blocks.push(Block::result(
+                    n.scalar(&s_squared)
+                        .related(Relation::Approximately, n.scalar(&limit.square)),
+                    None,
+                ));
+            }
+        }
     }
 }
 

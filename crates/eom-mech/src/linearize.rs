@@ -20,7 +20,11 @@
 //!    the stability conditions of the rest in closed form: Routh–Hurwitz
 //!    up to degree four, or, for an even polynomial, every root in s²
 //!    real and negative;
-//! 5. with numbers for every parameter, the eigenvalues of the first-order
+//! 5. for an even polynomial (a conservative gyroscopic system), the
+//!    exact frequencies and the leading term of each root as a rate grows
+//!    without bound (`frequencies.rs`: the fast top's nutation
+//!    ω ≈ C ω₃ / A);
+//! 6. with numbers for every parameter, the eigenvalues of the first-order
 //!    matrix A (nalgebra) and the verdict.
 
 use std::collections::HashMap;
@@ -30,6 +34,9 @@ use thiserror::Error;
 
 use crate::model::{Model, NominalMotion};
 use crate::solved::SolvedForm;
+
+mod frequencies;
+pub use frequencies::Limit;
 
 /// Why a nominal motion cannot be linearized about.
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
@@ -130,6 +137,14 @@ pub struct Linearization {
     /// Whether the reduced polynomial is even (a conservative gyroscopic
     /// system): its stability is then marginal at best.
     pub even: bool,
+    /// For an even polynomial of degree two or four (zero roots aside),
+    /// ω² of each root in s² (s = ±iω), exactly, in increasing order when
+    /// they are real.
+    pub frequencies: Vec<Expr>,
+    /// For an even polynomial, the leading term of roots in s² as a rate
+    /// grows without bound, each verified exactly (`frequencies.rs` says
+    /// which rates and when a limit is stated).
+    pub limits: Vec<Limit>,
     /// With the model's values: the eigenvalues (re, im), sorted, the zero
     /// roots left out, and the verdict.
     pub eigenvalues: Option<(Vec<(f64, f64)>, Verdict)>,
@@ -200,7 +215,8 @@ pub fn linearize(
     let zero_roots = polynomial.iter().take_while(|c| c.is_zero()).count();
     let reduced = &polynomial[zero_roots..];
     let even = reduced.iter().skip(1).step_by(2).all(Expr::is_zero);
-    let stability = stability_conditions(reduced, even, &|a| is_positive_parameter(model, a));
+    let positive_atom = |a: &eom_cas::Atom| is_positive_parameter(model, a);
+    let stability = stability_conditions(reduced, even, &positive_atom);
     let form = if model.speeds.is_none() {
         second_order_form(model, &held, &mass, &f_q, &f_u)
     } else {
@@ -214,6 +230,15 @@ pub fn linearize(
             .cloned()
             .zip(state.speeds.iter().cloned()),
     );
+    let (frequencies, limits) = if even {
+        let rates = frequencies::growing_parameters(model, &nominal_values);
+        (
+            frequencies::exact_frequencies(reduced),
+            frequencies::limits(reduced, &rates, &positive_atom),
+        )
+    } else {
+        (Vec::new(), Vec::new())
+    };
     let mut out = Linearization {
         label: nominal.label.clone(),
         nominal: nominal_values,
@@ -230,6 +255,8 @@ pub fn linearize(
         zero_roots,
         stability,
         even,
+        frequencies,
+        limits,
         eigenvalues: None,
     };
     let values: HashMap<String, f64> = model

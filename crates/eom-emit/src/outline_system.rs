@@ -19,7 +19,10 @@ pub(crate) type SystemNotation<'d> = Notation<'d, SystemDerivation>;
 
 /// The outline of a system's derivation, or of one of its sections.
 pub(crate) fn system_outline(d: &SystemDerivation, options: &DocumentOptions) -> Outline {
-    let n = Notation::new(d, options.basis).reading_single_bases_in_order();
+    let cycles = principal_cycles(d);
+    let n = Notation::new(d, options.basis)
+        .reading_single_bases_in_order()
+        .with_cycles(&cycles);
     let sections = Section::ALL
         .into_iter()
         .filter(|s| s.is_selected(options.only))
@@ -36,6 +39,28 @@ pub(crate) fn system_outline(d: &SystemDerivation, options: &DocumentOptions) ->
         title: d.model.title.clone(),
         sections,
     }
+}
+
+/// The principal moments of every body whose inertia is diag(A, B, C) of
+/// three parameters: their differences read in the cycle of the body's
+/// axes, as Euler's equations write them (A ẇ₁ − (B − C) w₂ w₃ = 0, and
+/// B ẇ₂ − (C − A) w₃ w₁, C ẇ₃ − (A − B) w₁ w₂).
+fn principal_cycles(d: &SystemDerivation) -> Vec<[&str; 3]> {
+    d.model
+        .bodies
+        .iter()
+        .filter_map(|b| {
+            let m = &b.inertia.matrix;
+            let off_diagonal = (0..3).all(|i| (0..3).all(|j| i == j || m[i][j].is_zero()));
+            let name = |i: usize| match m[i][i].as_symbol() {
+                Some(Symbol::Param(n)) => Some(n.as_str()),
+                _ => None,
+            };
+            off_diagonal
+                .then(|| Some([name(0)?, name(1)?, name(2)?]))
+                .flatten()
+        })
+        .collect()
 }
 
 fn parts_of(n: &SystemNotation<'_>, section: Section, only: Option<Section>) -> Vec<Part> {

@@ -5,7 +5,10 @@
 //! order), unknowns, time, then sin and cos. Terms: by their dynamic
 //! variables, higher derivatives first, then coordinate order, terms with no
 //! dynamic variable last; and a sum starts with a positive term when it has
-//! one (`C − A`, not `−A + C`).
+//! one (`C − A`, not `−A + C`). A difference of two names of a cycle (a
+//! body's principal moments A, B, C) is written in the cycle's order,
+//! B − C, C − A, A − B, its sign carried by the product it is a factor of:
+//! `A ẇ₁ − (B − C) w₂ w₃`, Euler's form, not `A ẇ₁ + (C − B) w₂ w₃`.
 
 use std::collections::HashMap;
 
@@ -20,6 +23,8 @@ use super::shape::Shape;
 #[derive(Clone, Debug, Default)]
 pub struct SymbolOrder {
     ranks: HashMap<String, usize>,
+    /// Triples of names in cyclic order: each name's successor.
+    successors: HashMap<String, String>,
 }
 
 impl SymbolOrder {
@@ -31,7 +36,90 @@ impl SymbolOrder {
             let next = ranks.len();
             ranks.entry(n.to_string()).or_insert(next);
         }
-        SymbolOrder { ranks }
+        SymbolOrder {
+            ranks,
+            successors: HashMap::new(),
+        }
+    }
+
+    /// This order, writing the differences of the three names in their
+    /// cyclic order (b − c, c − a, a − b). A name already in a cycle keeps
+    /// its first one.
+    pub fn with_cycle(mut self, [a, b, c]: [&str; 3]) -> SymbolOrder {
+        let distinct = a != b && b != c && c != a;
+        let free = [a, b, c].iter().all(|n| !self.successors.contains_key(*n));
+        if distinct && free {
+            for (x, y) in [(a, b), (b, c), (c, a)] {
+                self.successors.insert(x.to_string(), y.to_string());
+            }
+        }
+        self
+    }
+
+    /// The terms of a sum, each product with a difference written against
+    /// a cycle turned to it, its sign changed (`+ (C − B) w` is
+    /// `− (B − C) w`); unless that would leave no positive term to start
+    /// the sum with, where one was.
+    fn along_cycles(&self, terms: Vec<Shape>) -> Vec<Shape> {
+        if self.successors.is_empty() {
+            return terms;
+        }
+        let turned: Vec<Shape> = terms.iter().map(|t| self.turned_term(t)).collect();
+        let positive = |ts: &[Shape]| ts.iter().any(|t| !t.is_negative());
+        if positive(&terms) && !positive(&turned) {
+            terms
+        } else {
+            turned
+        }
+    }
+
+    /// A term (a product, or a negated one) with its differences in their
+    /// cycles' order, negated once per difference turned.
+    fn turned_term(&self, t: &Shape) -> Shape {
+        let (negative, product) = match t {
+            Shape::Neg(inner) => (true, &**inner),
+            other => (false, other),
+        };
+        let Shape::Product(factors) = product else {
+            return t.clone();
+        };
+        let mut flips = negative;
+        let factors = factors
+            .iter()
+            .map(|f| match self.against_cycle(f) {
+                Some(turned) => {
+                    flips = !flips;
+                    turned
+                }
+                None => f.clone(),
+            })
+            .collect();
+        let p = Shape::Product(factors);
+        if flips {
+            p.negate()
+        } else {
+            p
+        }
+    }
+
+    /// `y − x` when the factor is the difference `x − y` of two names of a
+    /// cycle written against it (y's successor is x), else `None`.
+    fn against_cycle(&self, factor: &Shape) -> Option<Shape> {
+        let Shape::Sum(terms) = factor else {
+            return None;
+        };
+        let [Shape::Symbol(Symbol::Param(x)), Shape::Neg(y)] = terms.as_slice() else {
+            return None;
+        };
+        let Shape::Symbol(Symbol::Param(y)) = &**y else {
+            return None;
+        };
+        (self.successors.get(&**y)? == &**x).then(|| {
+            Shape::Sum(vec![
+                Shape::Symbol(Symbol::Param(*y)),
+                Shape::Symbol(Symbol::Param(*x)).negate(),
+            ])
+        })
     }
 
     fn rank(&self, name: &str) -> (usize, String) {
@@ -120,7 +208,8 @@ impl SymbolOrder {
     pub fn arrange(&self, s: Shape) -> Shape {
         match s {
             Shape::Sum(terms) => {
-                let mut terms: Vec<Shape> = terms.into_iter().map(|t| self.arrange(t)).collect();
+                let terms: Vec<Shape> = terms.into_iter().map(|t| self.arrange(t)).collect();
+                let mut terms = self.along_cycles(terms);
                 terms.sort_by_cached_key(|t| self.term_key(t));
                 if terms.first().is_some_and(Shape::is_negative) {
                     if let Some(i) = terms.iter().position(|t| !t.is_negative()) {
@@ -215,4 +304,45 @@ fn merge_powers(factors: Vec<Shape>) -> Vec<Shape> {
         .filter(|(_, e)| *e != 0)
         .map(|(base, e)| base.pow(e))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn param(n: &str) -> Shape {
+        Shape::param(n)
+    }
+
+    fn difference(a: &str, b: &str) -> Shape {
+        Shape::Sum(vec![param(a), param(b).negate()])
+    }
+
+    /// In a sum, `+ (C − B) w` is turned to `− (B − C) w` and `(C − A) w`
+    /// kept; nothing changes without a cycle; a sum keeps a positive term
+    /// first.
+    #[test]
+    fn differences_follow_the_cycle() {
+        let order = SymbolOrder::new(["A", "B", "C", "w", "u"]);
+        let cyclic = order.clone().with_cycle(["A", "B", "C"]);
+        let term = |a, b| Shape::Product(vec![param("w"), difference(a, b)]);
+        let sum = |t: Shape| Shape::Sum(vec![param("u"), t]);
+        // `same(x, y)`: x presented with the cycle reads as y without.
+        let same = |x: Shape, y: Shape| assert_eq!(cyclic.arrange(x), order.arrange(y));
+        let kept = |x: Shape| same(x.clone(), x);
+        same(sum(term("C", "B")), sum(term("B", "C").negate()));
+        same(sum(term("B", "A").negate()), sum(term("A", "B")));
+        kept(sum(term("C", "A")));
+        assert_eq!(
+            order.arrange(sum(term("C", "B"))).to_string(),
+            "w*(C - B) + u"
+        );
+        // A product alone, or the one positive term of a sum, is kept.
+        kept(term("C", "B"));
+        kept(Shape::Sum(vec![term("C", "B"), param("u").negate()]));
+        // Two differences turned: the sign is kept.
+        let both = Shape::Product(vec![difference("C", "B"), difference("B", "A")]);
+        let turned = Shape::Product(vec![difference("B", "C"), difference("A", "B")]);
+        same(sum(both), sum(turned));
+    }
 }

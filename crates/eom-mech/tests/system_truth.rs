@@ -280,7 +280,7 @@ fn compare_reaction(
             for f in shared_forces(truth, &joint.at) {
                 let _ = writeln!(
                     report,
-                    "  note: force `{f}` acts at {}, a point of both bodies of the joint; the truth puts it on the first body declared that holds it, and an isolation that counts it on every side holding the point disagrees",
+                    "  note: force `{f}` acts at {}, a point of both bodies of the joint; the truth puts it on the body farther from the referential",
                     joint.at
                 );
             }

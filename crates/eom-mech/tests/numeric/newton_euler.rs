@@ -454,16 +454,37 @@ impl Truth<'_> {
         bodies
     }
 
-    /// The first body, in the model's order, in which point `at` is fixed
-    /// (its velocity is the body's material velocity v_G + ω × GP at a
-    /// random state): the body a force there acts on. A force at a joint's
-    /// point is held by both bodies, and the language does not say which
-    /// it acts on; the first declared is the one a model's text names
-    /// first (the cart a pendulum hangs from).
+    /// The body a force at point `at` acts on: one in which the point is
+    /// fixed (its velocity is the body's material velocity v_G + ω × GP at
+    /// a random state), the farthest from the referential through the
+    /// joints when several are. A force at a joint's point is held by both
+    /// bodies and the language does not say which it acts on; the
+    /// derivation's isolations count it on the joint's far side (the
+    /// isolated part holds the point), which is this choice.
     fn body_holding(&self, k: &Kinematics, bodies: &[Isolated], at: usize, what: &str) -> usize {
-        let all: Vec<&Isolated> = bodies.iter().collect();
-        self.holding(k, &all, at)
+        let holders: Vec<usize> = (0..bodies.len())
+            .filter(|&b| self.holding(k, &[&bodies[b]], at).is_some())
+            .collect();
+        holders
+            .into_iter()
+            .max_by_key(|&b| (self.depth(bodies[b].frame), usize::MAX - b))
             .unwrap_or_else(|| panic!("the point of `{what}` is fixed in no body"))
+    }
+
+    /// The number of joints from the body on `frame` back to the
+    /// referential (each joint's `on` to its `from`).
+    fn depth(&self, frame: usize) -> usize {
+        let joints = &self.model.joints;
+        let mut f = frame;
+        let mut d = 0;
+        while let Some(j) = joints.iter().find(|j| j.on.index() == f) {
+            d += 1;
+            f = j.from.index();
+            if d > joints.len() {
+                break;
+            }
+        }
+        d
     }
 
     fn holding(&self, k: &Kinematics, bodies: &[&Isolated], at: usize) -> Option<usize> {

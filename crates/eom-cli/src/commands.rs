@@ -158,7 +158,8 @@ pub struct SimulateArgs {
     #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
     pub format: TableFormat,
     /// Also write an SVG plot: coordinates against time and the path of
-    /// the axis tip seen from above.
+    /// the axis tip seen from above (the tip of the body's axis when its
+    /// mass center is the fixed point). FILE must end in .svg.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
     /// Write the table to this file instead of stdout.
@@ -203,6 +204,16 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
         progress: true,
     };
     options.check().map_err(|e| usage(e.to_string()))?;
+    // The plot is SVG only: another extension is refused before the run,
+    // rather than written as SVG under a name that says otherwise.
+    if let Some(p) = &args.plot {
+        if p.extension().is_none_or(|e| !e.eq_ignore_ascii_case("svg")) {
+            return Err(usage(format!(
+                "--plot {}: the plot is an SVG file (FILE.svg); no other format is written",
+                p.display()
+            )));
+        }
+    }
     let (checked, worked) = pipeline::checked_simulable(args.model.as_deref())?;
     // A single body's derivation or a system's: the simulator reads either
     // through the parts they share.

@@ -105,6 +105,7 @@ golden_in!(
     spacecraft_wheel,
     spatial_arm,
     top_on_table,
+    two_link_arm,
     welded_pendulum,
 );
 
@@ -181,12 +182,14 @@ fn frames(source: &str) -> Vec<String> {
         .collect()
 }
 
-/// stderr without the progress line (`\r`-started and rewritten in place,
-/// shown only for a run past its first second).
+/// stderr without the progress line (`\r`-started, rewritten in place and
+/// blanked at the end, shown only for a run past its first second): what
+/// follows the last `\r` of a line is what the terminal shows.
 fn stderr_without_progress(stderr: &[u8]) -> String {
     String::from_utf8_lossy(stderr)
         .split_inclusive('\n')
-        .filter(|line| !line.starts_with('\r'))
+        .map(|line| line.rsplit('\r').next().unwrap_or(line))
+        .filter(|line| !line.is_empty())
         .collect()
 }
 

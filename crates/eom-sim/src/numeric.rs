@@ -96,6 +96,8 @@ pub struct NumericModel {
     reactions: Vec<Expr>,
     integrals: Vec<Expr>,
     tip: Option<[Expr; 3]>,
+    /// The unit vector whose tip `tip` is, when it is not the mass center.
+    tip_axis: Option<String>,
     tip_view: Option<TipView>,
     /// The independent speeds' symbols when the state is (q, u); empty
     /// when it is (q, q̇).
@@ -296,12 +298,26 @@ impl NumericModel {
             .as_ref()
             .map(|r| r.iter().map(|(_, v)| on_motion(v)).collect())
             .unwrap_or_default();
-        // The axis tip of a single body about a fixed point; a system's
-        // bodies have none.
-        let tip = eom_mech::is_single_body(model)
+        // The axis tip of a single body about a fixed point: its mass
+        // center, or, when the mass center is the fixed point (a body held
+        // at its center, which would plot one point), the tip of the unit
+        // vector the body's own rotation is about (z1 of Euler's angles).
+        // A system's bodies have none.
+        let tree = &model.tree;
+        let (tip, tip_axis) = match eom_mech::is_single_body(model)
             .then(|| eom_mech::kinematics::position(model, &model.body().center).ok())
             .flatten()
-            .map(|(_, r)| model.tree.components(&r, model.tree.referential()));
+        {
+            Some((_, r)) if r.is_zero(tree) => match tree.rotation(model.body().frame) {
+                Some((_, axis)) => (
+                    Some(tree.components(&eom_frames::Vector::unit(axis), tree.referential())),
+                    Some(tree.unit_vector_name(axis).to_string()),
+                ),
+                None => (None, None),
+            },
+            Some((_, r)) => (Some(tree.components(&r, tree.referential())), None),
+            None => (None, None),
+        };
         let program = eom_tape::evaluation_program(d);
         let parameter_values: Vec<f64> = program
             .parameters
@@ -341,6 +357,7 @@ impl NumericModel {
             reactions,
             integrals: d.integrals().into_iter().cloned().collect(),
             tip,
+            tip_axis,
             tip_view: None,
             speed_symbols: speeds.map(|s| s.symbols(0)).unwrap_or_default(),
             initial: Vec::new(),
@@ -827,7 +844,29 @@ impl NumericModel {
         self.tip_view.clone()
     }
 
+    /// The view of the tip, its axes labelled with their unit: metres for
+    /// the mass center (when the model has units), a unit vector's
+    /// components otherwise.
     fn view_of_tip(&self, model: &eom_mech::Model, state: &[f64]) -> TipView {
+        let mut view = self.plain_view_of_tip(model, state);
+        match &self.tip_axis {
+            Some(axis) => {
+                for label in &mut view.labels {
+                    *label = format!("{label} component of {axis}");
+                }
+                view.caption = view.caption.replace("axis tip", &format!("tip of {axis}"));
+            }
+            None if model.has_units() => {
+                for label in &mut view.labels {
+                    *label = format!("{label} [m]");
+                }
+            }
+            None => {}
+        }
+        view
+    }
+
+    fn plain_view_of_tip(&self, model: &eom_mech::Model, state: &[f64]) -> TipView {
         let tree = &model.tree;
         let referential = tree.referential();
         let names = tree

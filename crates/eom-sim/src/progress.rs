@@ -1,6 +1,7 @@
 //! Progress on stderr for a run longer than a second: one line, rewritten
-//! in place at most twice a second, ended when the run is (or when the
-//! progress is dropped, so that an error never continues its line).
+//! in place at most twice a second, and blanked when the run ends (or when
+//! the progress is dropped), so that nothing of it stays on the terminal
+//! and an error that follows starts at the line's beginning.
 
 use std::io::Write;
 use std::time::{Duration, Instant};
@@ -52,10 +53,11 @@ impl Progress {
         }
     }
 
-    /// Ends the line, if a report was shown.
+    /// Blanks the line and returns to its start, if a report was shown.
     pub fn finish(&mut self) {
         if self.last.take().is_some() {
-            let _ = writeln!(self.out);
+            let _ = write!(self.out, "\r{}\r", " ".repeat(self.width));
+            let _ = self.out.flush();
             self.width = 0;
         }
     }
@@ -109,7 +111,11 @@ mod tests {
         drop(p);
         assert_eq!(
             text(&sink),
-            format!("\rwriting: row 10 of 20\rplotting{}\n", " ".repeat(13))
+            format!(
+                "\rwriting: row 10 of 20\rplotting{}\r{}\r",
+                " ".repeat(13),
+                " ".repeat(8)
+            )
         );
     }
 

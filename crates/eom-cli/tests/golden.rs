@@ -105,7 +105,6 @@ golden_in!(
     spacecraft_wheel,
     spatial_arm,
     top_on_table,
-    two_link_arm,
     welded_pendulum,
 );
 

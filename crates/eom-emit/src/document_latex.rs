@@ -267,6 +267,8 @@ fn named(n: &Named) -> String {
         ),
         Named::GeneralizedActive(r) => format!("F_{{{r}}}"),
         Named::GeneralizedInertia(r) => format!("F^*_{{{r}}}"),
+        Named::TimeDerivative(of) => format!("\\frac{{d}}{{dt}}{}", named(of)),
+        Named::GeneralizedForce(q) => format!("Q_{{{}}}", latex_symbol(q)),
     }
 }
 

@@ -520,6 +520,8 @@ fn named(n: &Named) -> String {
         Named::Partial { of, speed } => format!("∂{}/∂{}", named(of), text_symbol(speed)),
         Named::GeneralizedActive(r) => format!("F{}", subscript_digits(*r)),
         Named::GeneralizedInertia(r) => format!("F{}*", subscript_digits(*r)),
+        Named::TimeDerivative(of) => format!("d/dt({})", named(of)),
+        Named::GeneralizedForce(q) => format!("Q({})", text_symbol(q)),
     }
 }
 

@@ -80,6 +80,10 @@ pub(crate) enum Named {
     GeneralizedActive(usize),
     /// Kane's generalized inertia force F_r* (r from 1).
     GeneralizedInertia(usize),
+    /// The time derivative of a named quantity, d/dt(∂T/∂q̇).
+    TimeDerivative(Box<Named>),
+    /// Lagrange's generalized force Q_q of the loads V leaves out.
+    GeneralizedForce(Symbol),
 }
 
 /// The four screws of the exam.

@@ -48,6 +48,7 @@ pub mod names;
 mod options;
 mod outline;
 mod outline_constraints;
+mod outline_lagrange;
 pub mod outline_json;
 mod outline_linearization;
 mod outline_motion;

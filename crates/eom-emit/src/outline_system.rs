@@ -12,6 +12,7 @@ use crate::document::{prose, Block, Inline, Outline, Part, SectionOutline};
 use crate::formula::{Math, Named, Notation};
 use crate::options::{DocumentOptions, Section};
 use crate::outline_constraints;
+use crate::outline_lagrange;
 use crate::outline_linearization;
 use crate::outline_motion;
 
@@ -73,7 +74,13 @@ fn parts_of(n: &SystemNotation<'_>, section: Section, only: Option<Section>) -> 
             .collect(),
         Section::Kinetics => d.bodies.iter().map(|b| body_kinetics(n, b)).collect(),
         Section::Actions => vec![actions(n)],
-        Section::Equations => kane(n).into_iter().chain(isolations(n)).collect(),
+        Section::Equations => match &d.lagrange {
+            Some(l) => outline_lagrange::parts(n, l),
+            None => kane(n),
+        }
+        .into_iter()
+        .chain(isolations(n))
+        .collect(),
         Section::Integrals => vec![integrals(n)],
         Section::Reactions => vec![reactions(n)],
         Section::Approximations => Vec::new(),

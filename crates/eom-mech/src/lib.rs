@@ -25,6 +25,7 @@ pub mod joints;
 pub mod kane;
 pub mod kinematics;
 pub mod lagrange;
+pub mod lagrange_system;
 pub mod linearize;
 mod lower;
 pub mod model;

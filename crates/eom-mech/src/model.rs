@@ -319,8 +319,9 @@ pub struct Model {
     pub linearizations: Vec<NominalMotion>,
     /// The Newton–Euler isolations asked for (`equations of ...`).
     pub isolations: Vec<Isolation>,
-    /// `method kane` asked for: a single body is then derived as a system.
-    pub kane_asked: bool,
+    /// The `method` asked for, if any: a single body is then derived as a
+    /// system.
+    pub method: Option<Method>,
     /// Default parameter values for simulation.
     pub values: Vec<(String, Rational)>,
     /// Default initial values (`q_0` as `Symbol::Coord{q, 0}`, rates as order 1).
@@ -381,6 +382,15 @@ impl Model {
     pub fn has_units(&self) -> bool {
         self.parameters.iter().any(|p| p.dimension.is_some())
     }
+}
+
+/// How a system's equations are formed (`method`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Kane's method (the default for systems).
+    Kane,
+    /// Lagrange's equations, cross-checked by Kane's.
+    Lagrange,
 }
 
 /// `linearize about ...`: what the nominal motion holds.

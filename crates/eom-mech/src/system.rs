@@ -21,7 +21,8 @@ use crate::isolation::{self, IsolatedEquations, JointReactions};
 use crate::joints;
 use crate::kane::{self, BodyMotion, KaneEquations, KaneSystem, Load};
 use crate::kinematics;
-use crate::model::{BodySet, Model, Quantity};
+use crate::lagrange_system::{self, LagrangeEquations, LagrangeTerms};
+use crate::model::{BodySet, Method, Model, Quantity};
 use crate::screw::Screw;
 use crate::solved::{self, SolvedForm};
 use crate::speeds::{simplest_writing, Speeds};
@@ -110,13 +111,17 @@ pub struct SystemDerivation {
     /// solved); `None` for a constrained system, whose Lagrange equations
     /// would need the constraints' multipliers.
     pub lagrange_agrees: Option<bool>,
+    /// Lagrange's equations, when the model asks for `method lagrange`:
+    /// then the solved form is theirs, and Kane's cross-check them.
+    pub lagrange: Option<LagrangeEquations>,
     /// The analyses of the model's `linearize` statements.
     pub linearizations: Vec<crate::linearize::Linearization>,
     /// The model's `check` statements.
     pub checks: Vec<CheckOutcome>,
 }
 
-/// Derives a system of bodies with Kane's method.
+/// Derives a system of bodies with Kane's method, or Lagrange's when the
+/// model asks for it.
 pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
     joints::check(model)?;
     let tree = &model.tree;
@@ -129,27 +134,35 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         loads: loads(model, &kinematics)?,
     };
     let kane = kane::equations(tree, &kane_system)?;
-    // −(F_r + F_r*) = 0: the mass matrix of −F_r* is positive definite.
-    let equations: Vec<Expr> = kane.residuals().iter().map(Expr::neg).collect();
+    let kinetic_energy = kinetic_energy(model, &bodies);
+    let potential_energy = potential_energy(model, &bodies)?;
+    let kinetic_energy_in_rates = kinematics.in_rates(&kinetic_energy);
+    let gravity = gravity_shares(model, &bodies, &kane);
+    let lagrange = (model.method == Some(Method::Lagrange)).then(|| {
+        let others: Vec<Expr> = kane.active.iter().zip(&gravity).map(|(f, g)| f.sub(g)).collect();
+        lagrange_system::equations(model, &kinetic_energy_in_rates, &potential_energy, &others)
+    });
+    let equations: Vec<Expr> = match &lagrange {
+        Some(l) => l.terms.iter().map(LagrangeTerms::residual).collect(),
+        // −(F_r + F_r*) = 0: the mass matrix of −F_r* is positive definite.
+        None => kane.residuals().iter().map(Expr::neg).collect(),
+    };
     let mut solved = solved::solve(&equations, kinematics.speed_symbols(model, 1))?;
     if solved.determinant.is_zero() {
         return Err(DeriveError::SingularEverywhere(
-            "Kane's equations do not determine the accelerations".to_string(),
+            "the equations of motion do not determine the accelerations".to_string(),
         ));
     }
     solved.speeds = model.speeds.clone();
     solved
         .singularities
         .retain(|s| !solved::positive_for_positive_parameters(&s.factor));
-    let kinetic_energy = kinetic_energy(model, &bodies);
-    let potential_energy = potential_energy(model, &bodies)?;
-    let kinetic_energy_in_rates = kinematics.in_rates(&kinetic_energy);
     let lagrange_agrees = model.constrained.is_none().then(|| {
         lagrange_agrees(
             model,
             &kinematics,
-            &bodies,
             &kane,
+            &gravity,
             &kinetic_energy_in_rates,
             &potential_energy,
         )
@@ -186,6 +199,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         reactions,
         isolations,
         lagrange_agrees,
+        lagrange,
         linearizations,
         checks: Vec::new(),
     };
@@ -396,27 +410,13 @@ fn potential_energy(model: &Model, bodies: &[SystemBody]) -> Result<Expr, Derive
 fn lagrange_agrees(
     model: &Model,
     speeds: &SpeedKinematics<'_>,
-    bodies: &[SystemBody],
     kane: &KaneEquations,
+    gravity: &[Expr],
     t: &Expr,
     v: &Expr,
 ) -> bool {
-    let tree = &model.tree;
-    let g = gravity_field(model).unwrap_or_else(Vector::zero);
     let coordinates = model.coordinate_symbols(0);
     let rates = model.coordinate_symbols(1);
-    let gravity: Vec<Expr> = kane
-        .partial_velocities
-        .iter()
-        .map(|partials| {
-            bodies
-                .iter()
-                .zip(partials)
-                .fold(Expr::zero(), |s, (b, pv)| {
-                    s.add(&tree.dot(&g.scale(&b.mass), pv))
-                })
-        })
-        .collect();
     let w = speeds.matrix(model);
     let transposed = |j: usize, per_speed: &[Expr]| {
         per_speed
@@ -431,8 +431,25 @@ fn lagrange_agrees(
         .all(|(j, (q, qd))| {
             let inertial = speeds.expr(&t.partial(qd).dt().sub(&t.partial(q)));
             inertial.add(&transposed(j, &kane.inertia)).is_zero()
-                && transposed(j, &gravity).add(&v.partial(q)).is_zero()
+                && transposed(j, gravity).add(&v.partial(q)).is_zero()
         })
+}
+
+/// Gravity's share of each generalized active force: Σ m g·∂v_G/∂u_r.
+fn gravity_shares(model: &Model, bodies: &[SystemBody], kane: &KaneEquations) -> Vec<Expr> {
+    let tree = &model.tree;
+    let g = gravity_field(model).unwrap_or_else(Vector::zero);
+    kane.partial_velocities
+        .iter()
+        .map(|partials| {
+            bodies
+                .iter()
+                .zip(partials)
+                .fold(Expr::zero(), |s, (b, pv)| {
+                    s.add(&tree.dot(&g.scale(&b.mass), pv))
+                })
+        })
+        .collect()
 }
 
 /// T + V when only gravity works and nothing is imposed as a function of

@@ -35,8 +35,7 @@ impl Worked {
 }
 
 /// Whether the model is what version 1 derives: one rigid body, no
-/// particle, ball joints only, no chosen speeds, isolations or `method
-/// kane`, and the moment equation's axes given or
+/// particle, ball joints only, no chosen speeds, isolations or `method`, and the moment equation's axes given or
 /// every coordinate a rotation angle (a top on a table, whose tip's
 /// position is a coordinate, is a system).
 pub fn is_single_body(model: &Model) -> bool {
@@ -44,7 +43,7 @@ pub fn is_single_body(model: &Model) -> bool {
         && model.particles.is_empty()
         && model.speeds.is_none()
         && model.isolations.is_empty()
-        && !model.kane_asked
+        && model.method.is_none()
         && model
             .joints
             .iter()

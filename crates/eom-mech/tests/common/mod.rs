@@ -103,7 +103,7 @@ pub fn heavy_top() -> Model {
         constrained: None,
         linearizations: Vec::new(),
         isolations: Vec::new(),
-        kane_asked: false,
+        method: None,
         values: vec![("m".into(), Rational::new(1.into(), 2.into()))],
         initial: vec![(Symbol::coord("theta", 0), Rational::new(1.into(), 2.into()))],
         tree,

@@ -792,14 +792,20 @@ impl Linearization {
 
 /// The eigenvalues of `a` by the real Schur form, with a bounded number of
 /// iterations: nalgebra's `complex_eigenvalues` loops for ever on some
-/// matrices (the sleeping top's at w = 1.6). A failure to converge is
-/// retried with the matrix balanced by a tiny shift of scale, which leaves
-/// the eigenvalues unchanged but not the iteration's path; `None` when
-/// that fails too.
+/// matrices (the sleeping top's at w = 1.6), and its Schur iteration can
+/// stall on others, depending on the last bit of an entry (the sleeping
+/// top's A at w = 87.29 with 122.625 converges only after a retry, with
+/// 122.62500000000001 at once). The bound is LAPACK's (`dhseqr`: 30
+/// iterations per eigenvalue, at least 300): one that has not converged
+/// by then will not, and is retried with the matrix scaled by a diagonal
+/// similarity, which leaves the eigenvalues unchanged but not the
+/// iteration's path (two different scalings); `None` when all fail.
 fn eigenvalues_of(a: nalgebra::DMatrix<f64>) -> Option<Vec<(f64, f64)>> {
     let norm = a.norm().max(f64::MIN_POSITIVE);
+    let n = a.nrows();
+    let iterations = 30 * n.max(10);
     let attempt = |m: nalgebra::DMatrix<f64>| {
-        nalgebra::linalg::Schur::try_new(m, f64::EPSILON * norm, 100_000).map(|schur| {
+        nalgebra::linalg::Schur::try_new(m, f64::EPSILON * norm, iterations).map(|schur| {
             schur
                 .complex_eigenvalues()
                 .iter()
@@ -807,11 +813,12 @@ fn eigenvalues_of(a: nalgebra::DMatrix<f64>) -> Option<Vec<(f64, f64)>> {
                 .collect::<Vec<_>>()
         })
     };
-    attempt(a.clone()).or_else(|| {
-        // A similarity transform by a diagonal matrix: same eigenvalues.
-        let n = a.nrows();
-        let d = nalgebra::DVector::from_fn(n, |i, _| 1.0 + 1e-3 * (i as f64 + 1.0));
-        let scaled = nalgebra::DMatrix::from_fn(n, n, |i, j| a[(i, j)] * d[i] / d[j]);
-        attempt(scaled)
-    })
+    // A similarity transform by a diagonal matrix: same eigenvalues.
+    let scaled = |step: f64| {
+        let d = nalgebra::DVector::from_fn(n, |i, _| 1.0 + step * (i as f64 + 1.0));
+        nalgebra::DMatrix::from_fn(n, n, |i, j| a[(i, j)] * d[i] / d[j])
+    };
+    attempt(a.clone())
+        .or_else(|| attempt(scaled(1e-3)))
+        .or_else(|| attempt(scaled(0.37)))
 }

@@ -112,6 +112,11 @@ fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
             checked.linearizations.get(*index).map_or(body_span, |l| l.span),
             Some("hold every coordinate the equations depend on, at values that make the nominal a motion"),
         ),
+        DeriveError::NewtonEulerNotApplicable(_) => (
+            e.code(),
+            checked.method.map_or(body_span, |(_, span)| span),
+            Some("use `method kane` (the default); `equations of ...` statements add isolations it cross-checks"),
+        ),
         DeriveError::CenterNotFixed { body_index, .. } => (
             e.code(),
             checked.bodies.get(*body_index).map_or(body_span, |b| b.span),
@@ -127,7 +132,33 @@ fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
             checked.approximations.first().map(|a| a.span).unwrap_or(body_span),
             Some("write `approximate H(P) = VECTOR` with P the moment point"),
         ),
-        DeriveError::UnknownsInMomentEquation(_) => (
+        DeriveError::UnknownsInMomentEquation {
+            torque: Some(index),
+            free_axes,
+            ..
+        } => {
+            let help = format!(
+                "a single body's derivation does not solve for a torque's unknown: a torque that keeps a rotation imposed (`rotate ... by Omega*t`) need not be written, since the projections on axes perpendicular to it{} do not involve it; remove it and project on those",
+                match free_axes.as_slice() {
+                    [] => String::new(),
+                    axes => format!(
+                        " ({})",
+                        axes.iter().map(|a| format!("`{a}`")).collect::<Vec<_>>().join(", ")
+                    ),
+                }
+            );
+            let mut d = Diagnostic::new(
+                ErrorCode::Derivation,
+                checked.torques.get(*index).map_or(body_span, |t| t.span),
+                e.to_string(),
+            )
+            .with_label("this torque has an unknown");
+            if let Some(p) = &checked.equations {
+                d = d.with_related(p.span, "projected here");
+            }
+            return Diagnostics::single(&checked.source, d.with_help(help));
+        }
+        DeriveError::UnknownsInMomentEquation { .. } => (
             ErrorCode::Derivation,
             checked.equations.as_ref().map(|p| p.span).unwrap_or(body_span),
             Some("take moments at the joint's point, where the reaction has no moment"),

@@ -9,7 +9,7 @@ use crate::number::fold;
 use crate::scope::{Scope, SymbolKind};
 use crate::source::Span;
 use crate::syntax::{self, ExprKind, Variable};
-use crate::units::{missing_factor, Dimension};
+use crate::units::{missing_factor_among, Dimension};
 
 /// The kind an expression has before its place decides: a bare literal `0`
 /// fits both a scalar and a vector slot.
@@ -116,7 +116,9 @@ impl ExprChecker<'_> {
                         format!("{} must be {want_text}, but this is {have_text}", slot.what),
                     )
                     .with_label(format!("this is {have}"))
-                    .with_optional_help(missing_factor(have, want)),
+                    .with_optional_help(missing_factor_among(have, want, &|n| {
+                        self.scope.symbols.contains_key(n)
+                    })),
                 );
                 return None;
             }
@@ -424,7 +426,7 @@ impl ExprChecker<'_> {
                             )
                             .with_label(format!("this is {have}"))
                             .with_related(*first_span, format!("this is {first}"))
-                            .with_optional_help(missing_factor(have, first)),
+                            .with_optional_help(missing_factor_among(have, first, &|n| self.scope.symbols.contains_key(n))),
                         );
                         return None;
                     }

@@ -577,6 +577,13 @@ pub enum CheckKind {
         /// The claimed first integral (a scalar).
         integral: Expr,
     },
+    /// A check whose expressions combine quantities of different
+    /// dimensions (`T(1) + theta`): not an input error, but a check that
+    /// fails with this reason, so the other checks still report.
+    Malformed {
+        /// What is wrong, with the hint.
+        reason: String,
+    },
 }
 
 /// `p = NUMBER` in `values`.

@@ -493,7 +493,42 @@ impl Resolver<'_> {
         })
     }
 
+    /// A `check` statement; a dimension error inside it makes it a
+    /// [`CheckKind::Malformed`] check (it fails, the others still report)
+    /// instead of an input error.
     pub(crate) fn check(&mut self, statement: &Statement, text: &str) -> Option<Check> {
+        let before = self.errors().len();
+        let checked = self.check_statement(statement, text);
+        let new = &self.errors()[before..];
+        if checked.is_some()
+            || new.is_empty()
+            || !new.iter().all(|d| d.code == ErrorCode::UnitMismatch)
+        {
+            return checked;
+        }
+        let reasons: Vec<String> = self
+            .errors()
+            .drain(before..)
+            .map(|d| {
+                let at = d.span.start.saturating_sub(statement.span.start)
+                    ..d.span.end.saturating_sub(statement.span.start);
+                let text = text.get(at).unwrap_or(text);
+                match &d.help {
+                    Some(help) => format!("a dimension error at `{text}`: {} ({help})", d.message),
+                    None => format!("a dimension error at `{text}`: {}", d.message),
+                }
+            })
+            .collect();
+        Some(Check {
+            kind: CheckKind::Malformed {
+                reason: reasons.join("; "),
+            },
+            span: statement.span,
+            text: text.to_string(),
+        })
+    }
+
+    fn check_statement(&mut self, statement: &Statement, text: &str) -> Option<Check> {
         self.checker.derivable = Derivable::Everything;
         let kind = match &statement.kind {
             StatementKind::CheckIntegral { integral } => {

@@ -173,19 +173,68 @@ impl fmt::Debug for Dimension {
 /// What a quantity with dimension `have` lacks to be `want`, as a factor
 /// ("a factor kg is missing"), when the two differ.
 pub fn missing_factor(have: &Dimension, want: &Dimension) -> Option<String> {
+    missing_factor_among(have, want, &|_| false)
+}
+
+/// [`missing_factor`], with each unit spelled out after its symbol when a
+/// symbol of it is also a name of the model (`declared`): with a
+/// parameter named m, "a factor m (metre) is missing", not "a factor m".
+pub fn missing_factor_among(
+    have: &Dimension,
+    want: &Dimension,
+    declared: &dyn Fn(&str) -> bool,
+) -> Option<String> {
     if have == want {
         return None;
     }
     let factor = want.over(have);
     let inverse = have.over(want);
+    let named = |d: &Dimension| {
+        let text = d.to_string();
+        let ambiguous = ["kg", "m", "s"]
+            .iter()
+            .zip(&d.exponents)
+            .any(|(unit, e)| !e.is_zero() && declared(unit));
+        if ambiguous {
+            format!("{text} ({})", spelled(&text))
+        } else {
+            text
+        }
+    };
     let text = if factor.exponents.iter().all(|e| !e.is_negative()) {
-        format!("a factor {factor} is missing")
+        format!("a factor {} is missing", named(&factor))
     } else if inverse.exponents.iter().all(|e| !e.is_negative()) {
-        format!("there is an extra factor {inverse}")
+        format!("there is an extra factor {}", named(&inverse))
     } else {
-        format!("they differ by a factor {factor}")
+        format!("they differ by a factor {}", named(&factor))
     };
     Some(text)
+}
+
+/// A dimension's text with its unit symbols written as words
+/// (`kg·m/s²` is `kilogram·metre/second²`).
+fn spelled(text: &str) -> String {
+    let mut out = String::new();
+    let mut word = String::new();
+    let flush = |word: &mut String, out: &mut String| {
+        out.push_str(match word.as_str() {
+            "kg" => "kilogram",
+            "m" => "metre",
+            "s" => "second",
+            other => other,
+        });
+        word.clear();
+    };
+    for c in text.chars() {
+        if c.is_ascii_alphabetic() {
+            word.push(c);
+        } else {
+            flush(&mut word, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut word, &mut out);
+    out
 }
 
 #[cfg(test)]
@@ -213,5 +262,21 @@ mod tests {
             Some("there is an extra factor kg")
         );
         assert_eq!(missing_factor(&Dimension::mass(), &Dimension::mass()), None);
+        // A parameter named m makes "a factor m" ambiguous: the unit is
+        // spelled out; a unit no name clashes with is not.
+        let m = |name: &str| name == "m";
+        assert_eq!(
+            missing_factor_among(&Dimension::force(), &Dimension::new(1, 2, -2), &m).as_deref(),
+            Some("a factor m (metre) is missing")
+        );
+        assert_eq!(
+            missing_factor_among(&Dimension::acceleration(), &Dimension::force(), &m).as_deref(),
+            Some("a factor kg is missing")
+        );
+        assert_eq!(
+            missing_factor_among(&Dimension::new(1, 1, 0), &Dimension::dimensionless(), &m)
+                .as_deref(),
+            Some("there is an extra factor kg·m (kilogram·metre)")
+        );
     }
 }

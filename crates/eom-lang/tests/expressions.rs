@@ -22,7 +22,7 @@ fn last_check(extra: &str) -> Check {
 fn sides(check: &Check) -> (&Expr, &Expr) {
     match &check.kind {
         CheckKind::Quantity { left, right } | CheckKind::Equation { left, right } => (left, right),
-        CheckKind::Integral { .. } => panic!("not a two-sided check"),
+        CheckKind::Integral { .. } | CheckKind::Malformed { .. } => panic!("not a two-sided check"),
     }
 }
 
@@ -142,8 +142,14 @@ fn names_with_primes_and_initial_values() {
         )
     ));
     assert_eq!(left.dimension, Some(Dimension::new(0, 0, -2)));
-    // psi'' is 1/s², and the sum is not homogeneous here: that is an error.
-    assert!(top_plus("check integral psi'' + t").is_err());
+    // psi'' is 1/s², and the sum is not homogeneous here: inside a check
+    // that is a check that fails (issue 18), saying where, not an input
+    // error; elsewhere it is an input error.
+    let CheckKind::Malformed { reason } = last_check("check integral psi'' + t").kind else {
+        panic!("a malformed check")
+    };
+    assert!(reason.contains("a dimension error at `t`"), "{reason}");
+    assert!(top_plus("force push at G = (psi'' + t)*m*l*z0").is_err());
 }
 
 #[test]

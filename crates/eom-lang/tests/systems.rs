@@ -288,9 +288,13 @@ check w2 = dot(omega(2), z0)",
             derivative: 0
         }
     ));
-    // A speed's dimension is its definition's: adding it to a length fails.
+    // A speed's dimension is its definition's: adding it to a length fails
+    // (inside a check, the check fails rather than the input: issue 18).
     let broken = format!("{DOUBLE_PENDULUM}speeds w1 = q1', w2 = q2'\ncheck w1 + l1 = 0\n");
-    assert_eq!(codes(&broken), [ErrorCode::UnitMismatch]);
+    let CheckKind::Malformed { reason } = &load(&broken).checks[0].kind else {
+        panic!("a dimension error in a check")
+    };
+    assert!(reason.contains("at `l1`"), "{reason}");
 }
 
 #[test]

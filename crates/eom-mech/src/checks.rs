@@ -98,6 +98,7 @@ fn decide(d: &impl Answers, kind: &CheckKind) -> (bool, Option<String>) {
             }
             _ => (false, Some("an integral must be a scalar".into())),
         },
+        CheckKind::Malformed(reason) => (false, Some(reason.clone())),
     }
 }
 
@@ -174,7 +175,12 @@ fn dimension_diagnosis(model: &Model, a: &Expr, b: &Expr) -> Option<String> {
     if da == db {
         return None;
     }
-    let why = eom_lang::units::missing_factor(&db, &da)?;
+    let declared = |name: &str| {
+        [&model.parameters, &model.coordinates, &model.unknowns]
+            .iter()
+            .any(|list| list.iter().any(|d| d.name == name))
+    };
+    let why = eom_lang::units::missing_factor_among(&db, &da, &declared)?;
     Some(format!("left side {da}, right side {db}: {why}"))
 }
 

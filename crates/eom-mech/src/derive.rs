@@ -44,9 +44,32 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         .iter()
         .find(|e| unknowns.iter().any(|u| e.residual().mentions(u)))
     {
-        return Err(DeriveError::UnknownsInMomentEquation(
-            tree.unit_vector_name(eq.axis).to_string(),
-        ));
+        let has_unknown = |e: &Expr| unknowns.iter().any(|u| e.mentions(u));
+        let projected =
+            |a: &dynamics::Action, axis: UnitVector| tree.dot(&a.screw.moment, &Vector::unit(axis));
+        let culprit = actions.iter().find(|a| has_unknown(&projected(a, eq.axis)));
+        let torque = culprit.and_then(|a| {
+            let first = actions.len() - model.torques.len();
+            actions
+                .iter()
+                .position(|b| std::ptr::eq(a, b))
+                .and_then(|i| i.checked_sub(first))
+        });
+        let free_axes = tree
+            .unit_vectors()
+            .filter(|e| !actions.iter().any(|a| has_unknown(&projected(a, *e))))
+            .map(|e| tree.unit_vector_name(e).to_string())
+            .collect();
+        return Err(DeriveError::UnknownsInMomentEquation {
+            axis: tree.unit_vector_name(eq.axis).to_string(),
+            load: match (culprit, torque) {
+                (Some(a), Some(_)) => format!("torque `{}`", a.label),
+                (Some(a), None) => format!("the {}", a.label),
+                (None, _) => "a load".to_string(),
+            },
+            torque,
+            free_axes,
+        });
     }
     let residuals: Vec<Expr> = equations.iter().map(ProjectedEquation::residual).collect();
     let solved = solved::solve(&residuals, model.coordinate_symbols(2))?;

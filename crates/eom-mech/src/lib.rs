@@ -26,6 +26,7 @@ pub mod kane;
 pub mod kinematics;
 pub mod lagrange;
 pub mod lagrange_system;
+pub mod newton_euler;
 pub mod linearize;
 mod lower;
 pub mod model;
@@ -92,11 +93,19 @@ pub enum DeriveError {
     /// An equation of motion is not linear in the accelerations.
     #[error("equation {0} is not linear in the accelerations")]
     NotLinearInAccelerations(usize),
-    /// The unknowns appear in a moment equation.
-    #[error(
-        "the moment equation on `{0}` involves the unknowns; take moments at the joint's point"
-    )]
-    UnknownsInMomentEquation(String),
+    /// The unknowns appear in a moment equation: through `load`'s moment
+    /// on `axis`.
+    #[error("the moment equation on `{axis}` involves the unknowns of {load}, which it cannot solve for")]
+    UnknownsInMomentEquation {
+        /// The projection axis.
+        axis: String,
+        /// The load whose moment brings them (`torque motor`, `joint at O`).
+        load: String,
+        /// The index of the torque statement, when the load is a torque.
+        torque: Option<usize>,
+        /// The unit vectors on which no load's moment has an unknown.
+        free_axes: Vec<String>,
+    },
     /// The resultant equation is not linear in the unknowns.
     #[error("the resultant equation is not linear in the unknowns")]
     ReactionsNotLinear,
@@ -163,6 +172,10 @@ pub enum DeriveError {
     /// A load with unknowns that works in some motion the speeds allow.
     #[error("the load `{0}` involves the unknowns and works in a motion the speeds allow; Kane's method leaves out only the reactions of ideal joints")]
     UnknownsInLoad(String),
+    /// `method newton-euler` on a model whose joints do not give one
+    /// reaction-free isolation equation per coordinate.
+    #[error("`method newton-euler` cannot choose the isolations: {0}")]
+    NewtonEulerNotApplicable(String),
 }
 
 impl DeriveError {

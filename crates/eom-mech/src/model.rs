@@ -257,6 +257,9 @@ pub enum CheckKind {
     Equation(ModelExpr, ModelExpr),
     /// `check integral EXPR`.
     Integral(ModelExpr),
+    /// A check that cannot be decided (a dimension error inside it): it
+    /// fails with this reason.
+    Malformed(String),
 }
 
 /// A check statement.
@@ -391,6 +394,9 @@ pub enum Method {
     Kane,
     /// Lagrange's equations, cross-checked by Kane's.
     Lagrange,
+    /// Newton–Euler equations of the isolations beyond each joint,
+    /// cross-checked by Kane's.
+    NewtonEuler,
 }
 
 /// `linearize about ...`: what the nominal motion holds.

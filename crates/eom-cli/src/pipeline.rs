@@ -112,6 +112,11 @@ fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
             checked.linearizations.get(*index).map_or(body_span, |l| l.span),
             Some("hold every coordinate the equations depend on, at values that make the nominal a motion"),
         ),
+        DeriveError::NewtonEulerNotApplicable(_) => (
+            e.code(),
+            checked.method.map_or(body_span, |(_, span)| span),
+            Some("use `method kane` (the default); `equations of ...` statements add isolations it cross-checks"),
+        ),
         DeriveError::CenterNotFixed { body_index, .. } => (
             e.code(),
             checked.bodies.get(*body_index).map_or(body_span, |b| b.span),

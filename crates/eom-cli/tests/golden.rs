@@ -105,6 +105,7 @@ golden_in!(
     spacecraft_wheel,
     spatial_arm,
     top_on_table,
+    triple_pendulum,
     two_link_arm,
     welded_pendulum,
 );

@@ -6,6 +6,7 @@
 //! LaTeX printers print it as they print a single body's.
 
 use eom_cas::Symbol;
+use eom_mech::isolation::IsolatedEquations;
 use eom_mech::system::{IntegralOrigin, JointPointMotion, SystemBody, SystemDerivation};
 
 use crate::document::{prose, Block, Inline, Outline, Part, SectionOutline};
@@ -74,9 +75,10 @@ fn parts_of(n: &SystemNotation<'_>, section: Section, only: Option<Section>) -> 
             .collect(),
         Section::Kinetics => d.bodies.iter().map(|b| body_kinetics(n, b)).collect(),
         Section::Actions => vec![actions(n)],
-        Section::Equations => match &d.lagrange {
-            Some(l) => outline_lagrange::parts(n, l),
-            None => kane(n),
+        Section::Equations => match (&d.lagrange, &d.newton_euler) {
+            (Some(l), _) => outline_lagrange::parts(n, l),
+            (None, Some(isolations)) => newton_euler(n, isolations),
+            (None, None) => kane(n),
         }
         .into_iter()
         .chain(isolations(n))
@@ -416,32 +418,66 @@ fn isolations(n: &SystemNotation<'_>) -> Option<Part> {
     }
     let mut blocks = Vec::new();
     for isolation in &d.isolations {
-        let boundary: Vec<String> = isolation
-            .boundary
-            .iter()
-            .map(|&j| eom_mech::joints::joint_label(n.tree(), &d.model.joints[j]))
-            .collect();
-        blocks.push(Block::text(format!(
-            "`{}`: the isolated bodies' inertial terms equal the loads on them{}, projected:",
-            isolation.label,
-            if boundary.is_empty() {
-                String::new()
-            } else {
-                format!(" and the reactions of the {}", boundary.join(", the "))
-            }
-        )));
-        for e in &isolation.equations {
-            blocks.push(Block::formula(
-                n.scalar(&e.inertial).equals(n.scalar(&e.applied)),
-            ));
-            blocks.push(Block::text(if e.agrees {
-                "Cross-checked: with the joints' unknowns solved, it holds on the motion Kane's equations give."
-            } else {
-                "It does NOT hold on the motion Kane's equations give, with the joints' unknowns solved (an ideal joint on the boundary whose reaction is not declared may enter it)."
-            }));
-        }
+        isolation_blocks(n, isolation, None, &mut blocks);
     }
     Some(Part::new("Newton–Euler isolations", blocks))
+}
+
+/// `method newton-euler`: the isolations beyond each joint, whose
+/// equations, numbered, are the equations of motion.
+fn newton_euler(n: &SystemNotation<'_>, isolations: &[IsolatedEquations]) -> Vec<Part> {
+    let mut blocks = vec![Block::text(
+        "Newton–Euler: for each joint, the bodies beyond it isolated together, their moment equation about the joint's point projected on the axes the joint turns about (the resultant equation on a slider's axis). The joint's reaction has no moment about its point and no component along those axes, and the joints inside the set cancel: each equation is free of reactions. The solved form below is Kane's, which these equations are cross-checked against.",
+    )];
+    let mut number = 0;
+    for isolation in isolations {
+        isolation_blocks(n, isolation, Some(&mut number), &mut blocks);
+    }
+    vec![Part::new("Newton–Euler equations", blocks)]
+}
+
+/// One isolation's equations, each with its cross-check; numbered from
+/// `number` + 1 when they are the equations of motion.
+fn isolation_blocks(
+    n: &SystemNotation<'_>,
+    isolation: &IsolatedEquations,
+    mut number: Option<&mut usize>,
+    blocks: &mut Vec<Block>,
+) {
+    let d = n.derivation;
+    let boundary: Vec<String> = isolation
+        .boundary
+        .iter()
+        .map(|&j| eom_mech::joints::joint_label(n.tree(), &d.model.joints[j]))
+        .collect();
+    let label = if number.is_some() {
+        format!("Isolating {}", isolation.label)
+    } else {
+        format!("`{}`", isolation.label)
+    };
+    blocks.push(Block::text(format!(
+        "{label}: the isolated bodies' inertial terms equal the loads on them{}, projected:",
+        if boundary.is_empty() {
+            String::new()
+        } else {
+            format!(" and the reactions of the {}", boundary.join(", the "))
+        }
+    )));
+    for e in &isolation.equations {
+        let equation = n.scalar(&e.inertial).equals(n.scalar(&e.applied));
+        match number.as_deref_mut() {
+            Some(k) => {
+                *k += 1;
+                blocks.push(Block::result(equation, Some(*k)));
+            }
+            None => blocks.push(Block::formula(equation)),
+        }
+        blocks.push(Block::text(if e.agrees {
+            "Cross-checked: with the joints' unknowns solved, it holds on the motion Kane's equations give."
+        } else {
+            "It does NOT hold on the motion Kane's equations give, with the joints' unknowns solved (an ideal joint on the boundary whose reaction is not declared may enter it)."
+        }));
+    }
 }
 
 /// The solved form; when no factor of det M can vanish, saying so.

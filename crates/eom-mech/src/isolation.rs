@@ -83,7 +83,7 @@ fn unknowns_of(model: &Model, joint: &Joint) -> Vec<Symbol> {
 }
 
 /// The frames the `on` side of joint `index` reaches without crossing it.
-fn far_side(model: &Model, index: usize) -> BTreeSet<FrameId> {
+pub(crate) fn far_side(model: &Model, index: usize) -> BTreeSet<FrameId> {
     let mut side = BTreeSet::from([model.joints[index].on]);
     loop {
         let before = side.len();

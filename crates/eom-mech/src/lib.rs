@@ -26,6 +26,7 @@ pub mod kane;
 pub mod kinematics;
 pub mod lagrange;
 pub mod lagrange_system;
+pub mod newton_euler;
 pub mod linearize;
 mod lower;
 pub mod model;
@@ -171,6 +172,10 @@ pub enum DeriveError {
     /// A load with unknowns that works in some motion the speeds allow.
     #[error("the load `{0}` involves the unknowns and works in a motion the speeds allow; Kane's method leaves out only the reactions of ideal joints")]
     UnknownsInLoad(String),
+    /// `method newton-euler` on a model whose joints do not give one
+    /// reaction-free isolation equation per coordinate.
+    #[error("`method newton-euler` cannot choose the isolations: {0}")]
+    NewtonEulerNotApplicable(String),
 }
 
 impl DeriveError {

@@ -59,33 +59,36 @@ pub fn lower_expression(
 // ---------------------------------------------------------------------------
 
 /// The first version-2 feature of `m` that is not derived yet, as an error:
-/// `method newton-euler`, and `method lagrange` where Lagrange's equations
-/// would need multipliers (constraints) or are not in the rates (chosen
-/// speeds). Several bodies, particles, every kind of joint, chosen speeds,
-/// isolations, `method kane` and `method lagrange` are derived.
+/// `method lagrange` or `method newton-euler` where their equations would
+/// need multipliers (constraints) or are not in the rates (chosen speeds).
+/// Several bodies, particles, every kind of joint, chosen speeds,
+/// isolations and the three methods are derived.
 fn refuse_what_is_not_derived_yet(m: &lang::Model) -> Lowered<()> {
-    let refuse = |span: Span, what: &str| Err(not_derived_yet(span, what));
     if m.bodies.is_empty() {
-        return refuse(Span::at(0), "a model without a body");
+        return Err(not_derived_yet(Span::at(0), "a model without a body"));
     }
-    match m.method {
-        Some((lang::Method::NewtonEuler, span)) => refuse(span, "`method newton-euler`"),
-        Some((lang::Method::Lagrange, span))
-            if !m.constraints.is_empty() || !m.rollings.is_empty() =>
-        {
-            Err(not_derived_yet(
-                span,
-                "`method lagrange` with constraints (Lagrange's multipliers)",
-            )
-            .with_help("use `method kane` (the default): its equations leave the constraint forces out"))
-        }
-        Some((lang::Method::Lagrange, span)) if !m.speeds.is_empty() => Err(not_derived_yet(
+    let Some((method, span)) = m.method else {
+        return Ok(());
+    };
+    if method == lang::Method::Kane {
+        return Ok(());
+    }
+    let what = |why: &str| format!("`method {}` with {why}", method.keyword());
+    if !m.constraints.is_empty() || !m.rollings.is_empty() {
+        return Err(
+            not_derived_yet(span, &what("constraints (their forces would need multipliers)")).with_help(
+                "use `method kane` (the default): its equations leave the constraint forces out",
+            ),
+        );
+    }
+    if !m.speeds.is_empty() {
+        return Err(not_derived_yet(
             span,
-            "`method lagrange` with chosen speeds (Lagrange's equations are in the rates)",
+            &what("chosen speeds (its equations are in the rates)"),
         )
-        .with_help("use `method kane` (the default) with `speeds`, or drop `speeds`")),
-        _ => Ok(()),
+        .with_help("use `method kane` (the default) with `speeds`, or drop `speeds`"));
     }
+    Ok(())
 }
 
 /// `what` is not derived yet (see [`refuse_what_is_not_derived_yet`]).
@@ -241,8 +244,8 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
             .collect::<Lowered<Vec<_>>>()?,
         method: m.method.map(|(method, _)| match method {
             lang::Method::Lagrange => Method::Lagrange,
-            // Refused above until it is derived.
-            lang::Method::Kane | lang::Method::NewtonEuler => Method::Kane,
+            lang::Method::NewtonEuler => Method::NewtonEuler,
+            lang::Method::Kane => Method::Kane,
         }),
         tree: lowering.tree.take().expect("built above"),
     })

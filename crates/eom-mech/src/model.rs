@@ -394,6 +394,9 @@ pub enum Method {
     Kane,
     /// Lagrange's equations, cross-checked by Kane's.
     Lagrange,
+    /// Newton–Euler equations of the isolations beyond each joint,
+    /// cross-checked by Kane's.
+    NewtonEuler,
 }
 
 /// `linearize about ...`: what the nominal motion holds.

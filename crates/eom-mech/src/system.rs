@@ -114,6 +114,10 @@ pub struct SystemDerivation {
     /// Lagrange's equations, when the model asks for `method lagrange`:
     /// then the solved form is theirs, and Kane's cross-check them.
     pub lagrange: Option<LagrangeEquations>,
+    /// The isolations beyond each joint, when the model asks for `method
+    /// newton-euler`: its equations of motion, each cross-checked on the
+    /// motion of Kane's (which give the solved form).
+    pub newton_euler: Option<Vec<IsolatedEquations>>,
     /// The analyses of the model's `linearize` statements.
     pub linearizations: Vec<crate::linearize::Linearization>,
     /// The model's `check` statements.
@@ -187,6 +191,15 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         .iter()
         .map(|i| isolation::isolated_equations(model, &bodies, i, &solved, &unknown))
         .collect::<Result<Vec<_>, _>>()?;
+    let newton_euler = match model.method {
+        Some(Method::NewtonEuler) => Some(
+            crate::newton_euler::joint_isolations(model)?
+                .iter()
+                .map(|i| isolation::isolated_equations(model, &bodies, i, &solved, &unknown))
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+        _ => None,
+    };
     let linearizations = crate::linearize::linearize_all(model, &solved)?;
     let mut derivation = SystemDerivation {
         model: model.clone(),
@@ -200,6 +213,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         isolations,
         lagrange_agrees,
         lagrange,
+        newton_euler,
         linearizations,
         checks: Vec::new(),
     };

@@ -110,3 +110,46 @@ fn lagrange_with_constraints_or_chosen_speeds_is_refused_at_the_statement() {
     assert_eq!(code, ErrorCode::NotDerivedYet);
     assert!(speeds[at..].starts_with("lagrange"), "{}", &speeds[at..]);
 }
+
+const SPATIAL_ARM: &str = include_str!("../../../models/systems/spatial_arm.eom");
+const SPHERICAL_PENDULUM: &str = include_str!("../../../models/spherical_pendulum.eom");
+const TOP_ON_TABLE: &str = include_str!("../../../models/systems/top_on_table.eom");
+
+fn with_method(model: &str, method: &str) -> String {
+    format!("{}\nmethod {method}\n", model.replace("method kane", ""))
+}
+
+#[test]
+fn newton_euler_gives_one_reaction_free_equation_per_coordinate() {
+    // A ball joint's equations are its rotation axes' projections.
+    let spherical = SPHERICAL_PENDULUM.replace("equations moment at O on z0, u", "");
+    for model in [DOUBLE_PENDULUM, SPATIAL_ARM, spherical.as_str()] {
+        let d = system(&with_method(model, "newton-euler"));
+        let isolations = d.newton_euler.as_ref().expect("Newton–Euler isolations");
+        let equations: Vec<_> = isolations.iter().flat_map(|i| &i.equations).collect();
+        assert_eq!(equations.len(), d.model.coordinates.len());
+        let unknowns = d.model.unknown_symbols();
+        for e in equations {
+            assert!(e.agrees, "{}", e.applied);
+            assert!(unknowns.iter().all(|u| !e.applied.mentions(u)), "{}", e.applied);
+            // Each is a true equation of the motion, not an identity.
+            assert!(!e.inertial.is_zero());
+        }
+    }
+}
+
+#[test]
+fn newton_euler_is_refused_where_no_joint_moves_a_coordinate() {
+    let checked = eom_lang::load("method.eom", with_method(TOP_ON_TABLE, "newton-euler").as_bytes())
+        .unwrap();
+    let model = eom_mech::lower(&checked).unwrap();
+    let e = derive_worked(&model).err().expect("refused");
+    assert!(
+        matches!(e, eom_mech::DeriveError::NewtonEulerNotApplicable(_)),
+        "{e}"
+    );
+    let rolling = with_method(ROLLING_DISC, "newton-euler");
+    let (code, at) = lowering_error(&rolling);
+    assert_eq!(code, ErrorCode::NotDerivedYet);
+    assert!(rolling[at..].starts_with("newton-euler"));
+}

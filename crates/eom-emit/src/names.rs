@@ -180,8 +180,34 @@ struct Decoration {
     unit_vector: bool,
 }
 
-fn latex_decorated(name: &str, decoration: Decoration) -> String {
+/// A unit vector's name parts: as [`split_name`], and a name of a Latin
+/// letter and more lowercase letters (`xa`, `zb`) is the letter with the
+/// rest as its subscript, x̂ₐ, as a textbook writes it, rather than an
+/// upright word under one hat.
+fn unit_vector_parts(name: &str) -> NameParts<'_> {
     let parts = split_name(name);
+    let mut chars = name.chars();
+    let latin_then_lowercase = chars.next().is_some_and(|c| c.is_ascii_alphabetic())
+        && name.len() > 1
+        && chars.all(|c| c.is_ascii_lowercase());
+    if matches!(parts.subscript, Subscript::None)
+        && latin_then_lowercase
+        && greek_letter(name).is_none()
+    {
+        return NameParts {
+            base: &name[..1],
+            subscript: Subscript::AfterUnderscore(&name[1..]),
+        };
+    }
+    parts
+}
+
+fn latex_decorated(name: &str, decoration: Decoration) -> String {
+    let parts = if decoration.unit_vector {
+        unit_vector_parts(name)
+    } else {
+        split_name(name)
+    };
     let base = latex_word(parts.base);
     let mut out = if decoration.unit_vector {
         format!("\\boldsymbol{{\\hat{{{base}}}}}")
@@ -213,7 +239,11 @@ fn latex_decorated(name: &str, decoration: Decoration) -> String {
 }
 
 fn text_decorated(name: &str, decoration: Decoration) -> String {
-    let parts = split_name(name);
+    let parts = if decoration.unit_vector {
+        unit_vector_parts(name)
+    } else {
+        split_name(name)
+    };
     let mut out = text_word(parts.base);
     if decoration.unit_vector {
         out.push(COMBINING_CIRCUMFLEX);
@@ -232,7 +262,18 @@ fn text_decorated(name: &str, decoration: Decoration) -> String {
         subscript.push('0');
     }
     if !subscript.is_empty() {
-        match unicode_subscript(&subscript) {
+        // The letters of a unit vector named like `xa` take Unicode's
+        // subscript letters (x̂ₐ) where it has them; written subscripts
+        // keep `_` (F_u, ê_r), as they always did.
+        let letters = decoration.unit_vector
+            && matches!(split_name(name).subscript, Subscript::None)
+            && !matches!(parts.subscript, Subscript::None);
+        let small = if letters {
+            unicode_subscript(&subscript).or_else(|| letter_subscript(&subscript))
+        } else {
+            unicode_subscript(&subscript)
+        };
+        match small {
             Some(small) => out.push_str(&small),
             None => {
                 out.push('_');
@@ -374,6 +415,34 @@ pub fn unicode_subscript(s: &str) -> Option<String> {
             '0'..='9' => Some(DIGITS[c as usize - '0' as usize]),
             ',' => Some(','),
             _ => None,
+        })
+        .collect()
+}
+
+/// `s` in Unicode's subscript letters, when each of its letters has one.
+fn letter_subscript(s: &str) -> Option<String> {
+    s.chars()
+        .map(|c| {
+            Some(match c {
+                'a' => 'ₐ',
+                'e' => 'ₑ',
+                'h' => 'ₕ',
+                'i' => 'ᵢ',
+                'j' => 'ⱼ',
+                'k' => 'ₖ',
+                'l' => 'ₗ',
+                'm' => 'ₘ',
+                'n' => 'ₙ',
+                'o' => 'ₒ',
+                'p' => 'ₚ',
+                'r' => 'ᵣ',
+                's' => 'ₛ',
+                't' => 'ₜ',
+                'u' => 'ᵤ',
+                'v' => 'ᵥ',
+                'x' => 'ₓ',
+                _ => return None,
+            })
         })
         .collect()
 }

@@ -92,3 +92,20 @@ fn combining_marks_take_no_column() {
     assert_eq!(display_width("ψ\u{307}\u{b2} θ\u{308}"), 4);
     assert_eq!(display_width(&text_unit_vector("z1")), 2);
 }
+
+/// A unit vector named like `xa` prints as a textbook writes it, the
+/// letter with the rest as subscript (issue 18): x̂ₐ, `\hat{x}_{a}`; names
+/// with digits, an underscore, a Greek letter or a capital after the first
+/// letter keep their form.
+#[test]
+fn unit_vectors_named_letter_then_letters_take_a_subscript() {
+    assert_eq!(text_unit_vector("xa"), "x\u{302}ₐ");
+    assert_eq!(latex_unit_vector("xa"), "\\boldsymbol{\\hat{x}}_{a}");
+    assert_eq!(latex_unit_vector("zab"), "\\boldsymbol{\\hat{z}}_{\\mathrm{ab}}");
+    assert_eq!(text_unit_vector("z1"), "z\u{302}₁");
+    assert_eq!(text_unit_vector("u"), "u\u{302}");
+    assert_eq!(latex_unit_vector("x_b"), "\\boldsymbol{\\hat{x}}_{b}");
+    assert_eq!(latex_unit_vector("nu"), "\\boldsymbol{\\hat{\\nu}}");
+    assert_eq!(latex_unit_vector("xA"), "\\boldsymbol{\\hat{\\mathrm{xA}}}");
+    assert_eq!(text_unit_vector("e_r"), "e\u{302}_r");
+}

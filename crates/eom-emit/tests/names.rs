@@ -101,7 +101,10 @@ fn combining_marks_take_no_column() {
 fn unit_vectors_named_letter_then_letters_take_a_subscript() {
     assert_eq!(text_unit_vector("xa"), "x\u{302}ₐ");
     assert_eq!(latex_unit_vector("xa"), "\\boldsymbol{\\hat{x}}_{a}");
-    assert_eq!(latex_unit_vector("zab"), "\\boldsymbol{\\hat{z}}_{\\mathrm{ab}}");
+    assert_eq!(
+        latex_unit_vector("zab"),
+        "\\boldsymbol{\\hat{z}}_{\\mathrm{ab}}"
+    );
     assert_eq!(text_unit_vector("z1"), "z\u{302}₁");
     assert_eq!(text_unit_vector("u"), "u\u{302}");
     assert_eq!(latex_unit_vector("x_b"), "\\boldsymbol{\\hat{x}}_{b}");

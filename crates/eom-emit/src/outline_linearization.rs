@@ -219,7 +219,7 @@ fn frequencies<D: Answers>(n: &Notation<'_, D>, l: &Linearization, blocks: &mut 
         let omega = Expr::param("omega");
         match (&limit.frequency, limit.oscillating) {
             (Some(f), _) => {
-                blocks.push(prose!["as ", p, " → ∞, a frequency"]);
+                blocks.push(prose!["As ", p, " → ∞, a frequency:"]);
                 blocks.push(Block::result(
                     n.scalar(&omega)
                         .related(Relation::Approximately, n.scalar(f)),
@@ -227,7 +227,7 @@ fn frequencies<D: Answers>(n: &Notation<'_, D>, l: &Linearization, blocks: &mut 
                 ));
             }
             (None, true) => {
-                blocks.push(prose!["as ", p, " → ∞, a frequency"]);
+                blocks.push(prose!["As ", p, " → ∞, a frequency:"]);
                 blocks.push(Block::result(
                     n.scalar(&omega.mul(&omega))
                         .related(Relation::Approximately, n.scalar(&limit.square.neg())),
@@ -235,7 +235,7 @@ fn frequencies<D: Answers>(n: &Notation<'_, D>, l: &Linearization, blocks: &mut 
                 ));
             }
             (None, false) => {
-                blocks.push(prose!["as ", p, " → ∞, a positive root in s² (unstable)"]);
+                blocks.push(prose!["As ", p, " → ∞, a positive root in s² (unstable):"]);
                 blocks.push(Block::result(
                     n.scalar(&s_squared)
                         .related(Relation::Approximately, n.scalar(&limit.square)),

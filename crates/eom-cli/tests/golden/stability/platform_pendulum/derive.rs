@@ -10,7 +10,7 @@ pub const PARAMETERS: [&str; 4] = ["m", "g", "L", "Omega"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 0] = [];
+pub const FIRST_INTEGRALS: [&str; 1] = ["(1/6)*m*L*(L*theta'^2 - (3*g*cos(theta) + L*Omega^2*sin(theta)^2))"];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 0] = [];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -84,10 +84,12 @@ pub struct Params {
     n3_2ths_g_over_L: f64,
     /// `Omega^2`.
     Omega_sq: f64,
-    /// `m*L^2*Omega^2`.
-    m_L_sq_Omega_sq: f64,
+    /// `(1/6)*m*L^2*Omega^2`.
+    n1_6ths_m_L_sq_Omega_sq: f64,
     /// `(1/6)*m*L^2`.
     n1_6ths_m_L_sq: f64,
+    /// `m*L^2*Omega^2`.
+    m_L_sq_Omega_sq: f64,
 }
 
 impl Params {
@@ -107,8 +109,9 @@ impl Params {
             third_m_L_sq_Omega_sq: 0.3333333333333333 * w1_w2,
             n3_2ths_g_over_L: parameters.g * 1.5 / parameters.L,
             Omega_sq: w2,
-            m_L_sq_Omega_sq: w1_w2,
+            n1_6ths_m_L_sq_Omega_sq: w1_w2 * 0.16666666666666666,
             n1_6ths_m_L_sq: w1 * 0.16666666666666666,
+            m_L_sq_Omega_sq: w1_w2,
         }
     }
 
@@ -235,10 +238,15 @@ pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
+/// - `I1 = (1/6)*m*L*(L*theta'^2 - (3*g*cos(theta) + L*Omega^2*sin(theta)^2))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [f64; 0] {
-    []
+pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 1] {
+    let theta = q[0];
+    let theta_dot = qd[0];
+    let cos_theta = theta.cos();
+    let I1 = cos_theta * (cos_theta * p.n1_6ths_m_L_sq_Omega_sq - p.half_m_g_L) + (p.n1_6ths_m_L_sq * (theta_dot * theta_dot) - p.n1_6ths_m_L_sq_Omega_sq);
+    [I1]
 }
 
 /// The kinetic and potential energy:

@@ -544,16 +544,20 @@ fn the_tip_is_seen_from_above_whatever_the_direction_of_gravity() {
             .map(|l| l.trim().to_string())
             .collect::<Vec<_>>()
     };
+    // The mass center's axes are in m (issue 18).
     let lines = svg_labels(None, "z0-up");
-    assert!(lines.iter().any(|l| l == "x0") && lines.iter().any(|l| l == "y0"));
+    assert!(lines.iter().any(|l| l == "x0 [m]") && lines.iter().any(|l| l == "y0 [m]"));
     let sideways = heavy_top().replace("gravity g along -z0", "gravity g along -x0");
     let path = temp_model("gravity_x0.eom", &sideways);
     let lines = svg_labels(Some(path.to_str().unwrap()), "x0-up");
     assert!(
-        lines.iter().any(|l| l == "y0") && lines.iter().any(|l| l == "z0"),
+        lines.iter().any(|l| l == "y0 [m]") && lines.iter().any(|l| l == "z0 [m]"),
         "the plane normal to x0"
     );
-    assert!(!lines.iter().any(|l| l == "x0"), "x0 is up: not an axis");
+    assert!(
+        !lines.iter().any(|l| l == "x0 [m]"),
+        "x0 is up: not an axis"
+    );
 }
 
 /// A short run says nothing on stderr (progress waits for a run's first

@@ -144,10 +144,9 @@ fn integral_block(n: &Notation<'_>, i: &FirstIntegral) -> Vec<Block> {
         }
         Origin::Jacobi => {
             let motions = imposed_words(&n.derivation.energy.imposed);
-            let lagrangian = lagrangian_letter(n);
             vec![
                 Block::text(format!(
-                    "Jacobi's integral h = Σ q̇ ∂{lagrangian}/∂q̇ − {lagrangian}, since {motions} (its upkeep does no virtual work), every other load derives from V or does no work, and {lagrangian} = T − V has no explicit time; {}:",
+                    "Jacobi's integral h, the sum of each rate times the partial derivative of the Lagrangian T - V with respect to it, minus the Lagrangian: {motions} (its upkeep does no virtual work), every other load derives from V or does no work, and the Lagrangian has no explicit time; {}:",
                     verified_words(i)
                 )),
                 Block::result(
@@ -198,15 +197,6 @@ fn and_list(items: &[String]) -> String {
         [] => String::new(),
         [one] => one.clone(),
         [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
-    }
-}
-
-/// The Lagrangian's letter: ℒ when a parameter is named L, else L.
-fn lagrangian_letter(n: &Notation<'_>) -> &'static str {
-    if n.derivation.model.parameters.iter().any(|p| p.name == "L") {
-        "ℒ"
-    } else {
-        "L"
     }
 }
 
@@ -534,8 +524,13 @@ pub(crate) fn checks(n: &Notation<'_>) -> Part {
         loads => and_list(loads),
     };
     let mut blocks = vec![Block::text(format!(
-        "Lagrange's equations, from {} = T - V and the generalized forces of the loads other than {conservative}, {agreement}",
-        lagrangian_letter(n)
+        "Lagrange's equations, from {} and the generalized forces of the loads other than {conservative}, {agreement}",
+        // A parameter named L would read as the Lagrangian: say the word.
+        if d.model.parameters.iter().any(|p| p.name == "L") {
+            "the Lagrangian T - V"
+        } else {
+            "L = T - V"
+        }
     ))];
     for c in &d.checks {
         let outcome = match (&c.holds, &c.reason) {

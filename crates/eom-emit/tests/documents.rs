@@ -313,7 +313,8 @@ fn every_json_expression_has_its_three_notations() {
         );
         let mut count = 0;
         check_expressions(&json, &mut count);
-        assert!(count > 100, "{}: {count} expressions", d.model.title);
+        // A one-coordinate pendulum has some 80, a top 300.
+        assert!(count > 50, "{}: {count} expressions", d.model.title);
     }
 }
 

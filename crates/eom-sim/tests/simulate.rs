@@ -119,18 +119,18 @@ fn the_tip_is_projected_on_the_plane_normal_to_gravity() {
     let text = include_str!("../../../models/heavy_top.eom");
     let upright = NumericModel::new(&heavy_top(), &Settings::default()).unwrap();
     let view = upright.tip_view().expect("a fixed point");
-    assert_eq!(view.labels, ["x0".to_string(), "y0".to_string()]);
+    assert_eq!(view.labels, ["x0 [m]".to_string(), "y0 [m]".to_string()]);
     let sideways = derivation_of(&text.replace("gravity g along -z0", "gravity g along -x0"));
     let model = NumericModel::new(&sideways, &Settings::default()).unwrap();
     let view = model.tip_view().expect("a fixed point");
-    assert_eq!(view.labels, ["y0".to_string(), "z0".to_string()]);
+    assert_eq!(view.labels, ["y0 [m]".to_string(), "z0 [m]".to_string()]);
     assert_eq!(view.axes, [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
     let table = simulate(&model, &RunOptions::default()).unwrap();
     assert_eq!(table.tip_view.as_ref(), Some(&view));
     let weightless = derivation_of(&text.replace("gravity g along -z0\n", ""));
     let model = NumericModel::new(&weightless, &Settings::default()).unwrap();
     let view = model.tip_view().expect("a fixed point");
-    assert_eq!(view.labels, ["x0".to_string(), "y0".to_string()]);
+    assert_eq!(view.labels, ["x0 [m]".to_string(), "y0 [m]".to_string()]);
     let oblique = derivation_of(&text.replace("gravity g along -z0", "gravity g along -x0 - z0"));
     let model = NumericModel::new(&oblique, &Settings::default()).unwrap();
     let view = model.tip_view().expect("a fixed point");
@@ -140,6 +140,30 @@ fn the_tip_is_projected_on_the_plane_normal_to_gravity() {
         assert!(dot(axis, &up).abs() < 1e-12 && (dot(axis, axis) - 1.0).abs() < 1e-12);
     }
     assert!(dot(&view.axes[0], &view.axes[1]).abs() < 1e-12);
+    // Held at its mass center, the body's axis tip is plotted (issue 18):
+    // a unit vector, whose components the axes say, moving in the plane.
+    // (spun about z1 alone it would stay put: precessing, z1 moves).
+    let centered = derivation_of(
+        &text
+            .replace("center G = O + l*z1", "center G = O")
+            .replace("initial theta = 0.5,", "initial theta = 0.5, psi' = 3,"),
+    );
+    let model = NumericModel::new(&centered, &Settings::default()).unwrap();
+    let view = model.tip_view().expect("a fixed point");
+    assert_eq!(
+        view.labels,
+        [
+            "x0 component of z1".to_string(),
+            "y0 component of z1".to_string()
+        ]
+    );
+    let table = simulate(&model, &RunOptions::default()).unwrap();
+    let (first, last) = (table.tips[0], *table.tips.last().unwrap());
+    assert!((dot(&first, &first) - 1.0).abs() < 1e-9, "a unit vector");
+    assert!(
+        dot(&first, &last) < 1.0 - 1e-6,
+        "the tip moves: {first:?} {last:?}"
+    );
 }
 
 #[test]

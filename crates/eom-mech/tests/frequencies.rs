@@ -208,8 +208,8 @@ fn every_limit_is_the_limit_of_an_exact_root() {
 
 #[test]
 fn the_fast_top_nutates_at_c_w3_over_a() {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/stability/heavy_top_precession.eom");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../models/stability/heavy_top_precession.eom");
     let (model, ls) = derive(&path);
     let l = &ls[0];
     let s3 = Symbol::param("s3");
@@ -223,7 +223,10 @@ fn the_fast_top_nutates_at_c_w3_over_a() {
         .div(&Expr::param("A"))
         .unwrap();
     assert!(
-        limit.frequency.as_ref().is_some_and(|f| f.equals(&expected)),
+        limit
+            .frequency
+            .as_ref()
+            .is_some_and(|f| f.equals(&expected)),
         "{limit:?}"
     );
     let mut v = Values::of(&model);

@@ -6,7 +6,7 @@ pub const N: usize = 2;
 /// The coordinates, in the order of q (and of q' after them in the state).
 pub const COORDINATES: [&str; N] = ["x", "theta"];
 /// The parameters, in the order of [`Parameters`].
-pub const PARAMETERS: [&str; 5] = ["M", "m", "l", "g", "F"];
+pub const PARAMETERS: [&str; 6] = ["M", "m", "l", "h", "g", "F"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 4] = ["X", "Y", "N", "Mz"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
@@ -28,6 +28,8 @@ pub struct Parameters {
     pub m: f64,
     /// `l` [m].
     pub l: f64,
+    /// `h` [m].
+    pub h: f64,
     /// `g` [m/s²].
     pub g: f64,
     /// `F` [kg·m/s²].
@@ -36,19 +38,20 @@ pub struct Parameters {
 
 impl Parameters {
     /// The parameters from their values in the order of [`PARAMETERS`].
-    pub fn from_values(values: [f64; 5]) -> Parameters {
+    pub fn from_values(values: [f64; 6]) -> Parameters {
         Parameters {
             M: values[0],
             m: values[1],
             l: values[2],
-            g: values[3],
-            F: values[4],
+            h: values[3],
+            g: values[4],
+            F: values[5],
         }
     }
 
     /// The values in the order of [`PARAMETERS`].
-    pub fn values(&self) -> [f64; 5] {
-        [self.M, self.m, self.l, self.g, self.F]
+    pub fn values(&self) -> [f64; 6] {
+        [self.M, self.m, self.l, self.h, self.g, self.F]
     }
 }
 
@@ -60,6 +63,7 @@ impl Default for Parameters {
             M: 1.0,
             m: 0.2,
             l: 0.5,
+            h: 0.1,
             g: 9.81,
             F: 0.0,
         }
@@ -76,6 +80,8 @@ pub struct Params {
     m: f64,
     /// `l`.
     l: f64,
+    /// `h`.
+    h: f64,
     /// `g`.
     g: f64,
     /// `F`.
@@ -100,20 +106,26 @@ pub struct Params {
     F_over_l: f64,
     /// `tolerance*(|M + m| + |m|)`.
     singular_threshold: f64,
-    /// `M*m*l`.
-    M_m_l: f64,
     /// `M*m*g`.
     M_m_g: f64,
-    /// `M*F`.
-    M_F: f64,
     /// `m*F`.
     m_F: f64,
+    /// `M*m*l`.
+    M_m_l: f64,
     /// `M*g*(M + m)`.
     M_g_M_plus_m: f64,
+    /// `M*m*h*g`.
+    M_m_h_g: f64,
+    /// `m*h*F`.
+    m_h_F: f64,
+    /// `M*m*l*h`.
+    M_m_l_h: f64,
     /// `(1/2)*m*l^2`.
     half_m_l_sq: f64,
     /// `(1/2)*(M + m)`.
     half_M_plus_m: f64,
+    /// `M*h*g`.
+    M_h_g: f64,
 }
 
 impl Params {
@@ -124,10 +136,15 @@ impl Params {
         let w2 = parameters.m * parameters.l;
         let w3 = parameters.l * w2;
         let w4 = parameters.m * parameters.g;
+        let w5 = parameters.M * w4;
+        let w6 = parameters.m * parameters.F;
+        let w7 = parameters.M * w2;
+        let w8 = parameters.M * parameters.g;
         Params {
             M: parameters.M,
             m: parameters.m,
             l: parameters.l,
+            h: parameters.h,
             g: parameters.g,
             F: parameters.F,
             M_plus_m: w1,
@@ -140,13 +157,16 @@ impl Params {
             g_M_plus_m_over_l: w1 * parameters.g / parameters.l,
             F_over_l: parameters.F / parameters.l,
             singular_threshold: (w1.abs() + parameters.m.abs()) * SINGULAR_TOLERANCE,
-            M_m_l: parameters.M * w2,
-            M_m_g: parameters.M * w4,
-            M_F: parameters.M * parameters.F,
-            m_F: parameters.m * parameters.F,
-            M_g_M_plus_m: w1 * (parameters.M * parameters.g),
+            M_m_g: w5,
+            m_F: w6,
+            M_m_l: w7,
+            M_g_M_plus_m: w1 * w8,
+            M_m_h_g: w5 * parameters.h,
+            m_h_F: w6 * parameters.h,
+            M_m_l_h: w7 * parameters.h,
             half_m_l_sq: w3 * 0.5,
             half_M_plus_m: parameters.M * 0.5 + parameters.m * 0.5,
+            M_h_g: w8 * parameters.h,
         }
     }
 
@@ -156,6 +176,7 @@ impl Params {
             M: self.M,
             m: self.m,
             l: self.l,
+            h: self.h,
             g: self.g,
             F: self.F,
         }
@@ -287,27 +308,31 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The reaction components ([`REACTIONS`]), with q'' from the accelerations:
 ///
-/// - `X = -M*(m*l*theta'^2*sin(theta) + (m*g*sin(theta)*cos(theta) + F))/(M + m*sin(theta)^2)`
+/// - `X = m*((F*sin(theta)^2 - M*g*sin(theta)*cos(theta)) - M*l*theta'^2*sin(theta))/(M + m*sin(theta)^2)`
 /// - `Y = m*(M*l*theta'^2*cos(theta) + (M*g*cos(theta) - F*sin(theta))*cos(theta))/(M + m*sin(theta)^2)`
 /// - `N = (M*m*l*theta'^2*cos(theta) + (M*g*(M + m) - m*F*sin(theta)*cos(theta)))/(M + m*sin(theta)^2)`
-/// - `Mz = 0`
+/// - `Mz = m*h*((F*sin(theta)^2 - M*g*sin(theta)*cos(theta)) - M*l*theta'^2*sin(theta))/(M + m*sin(theta)^2)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 4], Singular> {
     let theta = q[1];
     let theta_dot = qd[1];
     let (sin_theta, cos_theta) = theta.sin_cos();
-    let w1 = p.M_plus_m - p.m * (cos_theta * cos_theta);
+    let theta_dot_sq = theta_dot * theta_dot;
+    let cos_theta_sq = cos_theta * cos_theta;
+    let w1 = p.M_plus_m - p.m * cos_theta_sq;
     if w1.abs() <= p.singular_threshold || w1.is_nan() {
         return Err(Singular { factor: "M + m*sin(theta)^2", coordinate_hint: Some("theta"), value: w1 });
     }
-    let w2 = theta_dot * theta_dot * p.M_m_l;
+    let w2 = theta_dot_sq * p.M_m_l;
     let w3 = w2 + cos_theta * p.M_m_g;
-    let w4 = sin_theta * p.m_F;
-    let X = -((sin_theta * w3 + p.M_F) / w1);
-    let Y = cos_theta * (w3 - w4) / w1;
-    let N_2 = (cos_theta * (w2 - w4) + p.M_g_M_plus_m) / w1;
-    Ok([X, Y, N_2, 0.0])
+    let w4 = 1.0 - cos_theta_sq;
+    let w5 = sin_theta * p.m_F;
+    let X = (p.m_F * w4 - sin_theta * w3) / w1;
+    let Y = cos_theta * (w3 - w5) / w1;
+    let N_2 = (cos_theta * (w2 - w5) + p.M_g_M_plus_m) / w1;
+    let Mz = (w4 * p.m_h_F - sin_theta * (theta_dot_sq * p.M_m_l_h + cos_theta * p.M_m_h_g)) / w1;
+    Ok([X, Y, N_2, Mz])
 }
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
@@ -321,7 +346,7 @@ pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [
 /// The kinetic and potential energy:
 ///
 /// - `T = (1/2)*((M + m)*x'^2 + 2*m*l*x'*theta'*cos(theta) + m*l^2*theta'^2)`
-/// - `V = -m*l*g*cos(theta)`
+/// - `V = g*(M*h - m*l*cos(theta))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
@@ -330,7 +355,7 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let theta_dot = qd[1];
     let cos_theta = theta.cos();
     let kinetic = theta_dot * (p.m_l * (x_dot * cos_theta) + theta_dot * p.half_m_l_sq) + p.half_M_plus_m * (x_dot * x_dot);
-    let potential = -(cos_theta * p.m_l_g);
+    let potential = p.M_h_g - cos_theta * p.m_l_g;
     Energy { kinetic, potential }
 }
 

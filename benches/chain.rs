@@ -18,14 +18,21 @@ use std::fmt::Write;
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let (kind, n) = match (args.next(), args.next().and_then(|n| n.parse::<usize>().ok())) {
+    let (kind, n) = match (
+        args.next(),
+        args.next().and_then(|n| n.parse::<usize>().ok()),
+    ) {
         (Some(kind), Some(n)) if n >= 1 && (kind == "spatial" || kind == "planar") => (kind, n),
         _ => {
             eprintln!("usage: chain spatial|planar N   (N ≥ 1 links)");
             std::process::exit(2);
         }
     };
-    let model = if kind == "spatial" { spatial(n) } else { planar(n) };
+    let model = if kind == "spatial" {
+        spatial(n)
+    } else {
+        planar(n)
+    };
     print!("{model}");
 }
 
@@ -34,9 +41,7 @@ fn spatial(n: usize) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "model \"Chain of {n} links on ball joints\"\n");
     let _ = writeln!(s, "referential 0 (x0, y0, z0)              # z0 up");
-    let angles: Vec<String> = (1..=n)
-        .map(|i| format!("a{i}, b{i}, c{i}"))
-        .collect();
+    let angles: Vec<String> = (1..=n).map(|i| format!("a{i}, b{i}, c{i}")).collect();
     let _ = writeln!(s, "coordinates {}", angles.join(", "));
     let _ = writeln!(
         s,
@@ -44,9 +49,18 @@ fn spatial(n: usize) -> String {
     );
     for i in 1..=n {
         let p = i - 1;
-        let _ = writeln!(s, "frame A{i} (x{p}, yA{i}, zA{i}) = rotate {p} by a{i} about x{p}");
-        let _ = writeln!(s, "frame B{i} (xB{i}, yA{i}, zB{i}) = rotate A{i} by b{i} about yA{i}");
-        let _ = writeln!(s, "frame {i} (x{i}, y{i}, zB{i}) = rotate B{i} by c{i} about zB{i}");
+        let _ = writeln!(
+            s,
+            "frame A{i} (x{p}, yA{i}, zA{i}) = rotate {p} by a{i} about x{p}"
+        );
+        let _ = writeln!(
+            s,
+            "frame B{i} (xB{i}, yA{i}, zB{i}) = rotate A{i} by b{i} about yA{i}"
+        );
+        let _ = writeln!(
+            s,
+            "frame {i} (x{i}, y{i}, zB{i}) = rotate B{i} by c{i} about zB{i}"
+        );
     }
     let _ = writeln!(s, "\npoint P0 fixed in 0");
     for i in 1..n {
@@ -65,7 +79,10 @@ fn spatial(n: usize) -> String {
     }
     let _ = writeln!(s, "gravity g along -z0\n");
     let _ = writeln!(s, "check integral T(all) + V(all)\n");
-    let _ = writeln!(s, "values m = 1, l = 0.5, Ixx = 0.03, Iyy = 0.02, Izz = 0.01, g = 9.81");
+    let _ = writeln!(
+        s,
+        "values m = 1, l = 0.5, Ixx = 0.03, Iyy = 0.02, Izz = 0.01, g = 9.81"
+    );
     let _ = writeln!(s, "initial a1 = 0.3, b1 = 0.2, c1' = 1");
     s
 }
@@ -79,7 +96,11 @@ fn planar(n: usize) -> String {
     let _ = writeln!(s, "coordinates {}", coordinates.join(", "));
     let _ = writeln!(s, "parameters m [kg], l [m], g [m/s^2]\n");
     for i in 1..=n {
-        let _ = writeln!(s, "frame {i} (x{i}, y{i}, z0) = rotate {} by q{i} about z0", i - 1);
+        let _ = writeln!(
+            s,
+            "frame {i} (x{i}, y{i}, z0) = rotate {} by q{i} about z0",
+            i - 1
+        );
     }
     let _ = writeln!(s, "\npoint P0 fixed in 0");
     for i in 1..n {
@@ -94,7 +115,12 @@ fn planar(n: usize) -> String {
     }
     let _ = writeln!(s);
     for i in 1..=n {
-        let _ = writeln!(s, "joint revolute at P{} between {} and {i} about z0", i - 1, i - 1);
+        let _ = writeln!(
+            s,
+            "joint revolute at P{} between {} and {i} about z0",
+            i - 1,
+            i - 1
+        );
     }
     let _ = writeln!(s, "gravity g along -y0\n");
     let _ = writeln!(s, "check integral T(all) + V(all)\n");

@@ -48,10 +48,12 @@ fn coordinate_blocks(n: &SystemNotation<'_>, t: &LagrangeTerms, number: usize) -
     let mut blocks = vec![
         Block::formula(Math::name(momentum.clone()).equals(n.scalar(&t.momentum))),
         Block::formula(
-            Math::name(Named::TimeDerivative(Box::new(momentum))).equals(n.scalar(&t.momentum_rate)),
+            Math::name(Named::TimeDerivative(Box::new(momentum)))
+                .equals(n.scalar(&t.momentum_rate)),
         ),
         Block::formula(
-            Math::name(partial(Named::KineticEnergy, &t.coordinate)).equals(n.scalar(&t.kinetic_partial)),
+            Math::name(partial(Named::KineticEnergy, &t.coordinate))
+                .equals(n.scalar(&t.kinetic_partial)),
         ),
         Block::formula(
             Math::name(partial(Named::PotentialEnergy, &t.coordinate))
@@ -70,7 +72,8 @@ fn coordinate_blocks(n: &SystemNotation<'_>, t: &LagrangeTerms, number: usize) -
         ));
     }
     blocks.push(Block::result(
-        n.scalar(&t.inertial_side()).equals(n.scalar(&t.generalized_force)),
+        n.scalar(&t.inertial_side())
+            .equals(n.scalar(&t.generalized_force)),
         Some(number),
     ));
     blocks

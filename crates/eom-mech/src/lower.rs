@@ -75,11 +75,13 @@ fn refuse_what_is_not_derived_yet(m: &lang::Model) -> Lowered<()> {
     }
     let what = |why: &str| format!("`method {}` with {why}", method.keyword());
     if !m.constraints.is_empty() || !m.rollings.is_empty() {
-        return Err(
-            not_derived_yet(span, &what("constraints (their forces would need multipliers)")).with_help(
-                "use `method kane` (the default): its equations leave the constraint forces out",
-            ),
-        );
+        return Err(not_derived_yet(
+            span,
+            &what("constraints (their forces would need multipliers)"),
+        )
+        .with_help(
+            "use `method kane` (the default): its equations leave the constraint forces out",
+        ));
     }
     if !m.speeds.is_empty() {
         return Err(not_derived_yet(

@@ -30,21 +30,33 @@ pub fn joint_isolations(model: &Model) -> Result<Vec<Isolation>, DeriveError> {
     let tree = &model.tree;
     let refuse = |why: String| Err(DeriveError::NewtonEulerNotApplicable(why));
     if !model.particles.is_empty() {
-        return refuse("a particle is joined to nothing, so no isolation would carry the loads on it".into());
+        return refuse(
+            "a particle is joined to nothing, so no isolation would carry the loads on it".into(),
+        );
     }
     let mut isolations = Vec::new();
     for (index, joint) in model.joints.iter().enumerate() {
         let (moment_at, axes) = match &joint.kind {
             JointKind::Revolute(axis) => (Some(joint.at.clone()), vec![axis.clone()]),
             JointKind::Prismatic(axis) => (None, vec![axis.clone()]),
-            JointKind::Spherical => (Some(joint.at.clone()), rotation_axes(model, joint.from, joint.on)),
+            JointKind::Spherical => (
+                Some(joint.at.clone()),
+                rotation_axes(model, joint.from, joint.on),
+            ),
             JointKind::Fixed => continue,
-            JointKind::Rolling => return refuse("rolling contacts are constraints, whose forces Kane's method leaves out".into()),
+            JointKind::Rolling => {
+                return refuse(
+                    "rolling contacts are constraints, whose forces Kane's method leaves out"
+                        .into(),
+                )
+            }
         };
         let label = joint_label(tree, joint);
         let side = far_side(model, index);
         if side.contains(&tree.referential()) || side.contains(&joint.from) {
-            return refuse(format!("the bodies beyond the {label} are also joined to the other side (a closed loop)"));
+            return refuse(format!(
+                "the bodies beyond the {label} are also joined to the other side (a closed loop)"
+            ));
         }
         let bodies: Vec<String> = model
             .bodies

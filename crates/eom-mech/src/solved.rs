@@ -132,13 +132,19 @@ pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<Solved
 fn singularities(factored: &Factored) -> Vec<Singularity> {
     // A coordinate in the monomial part (a length r in det M = m² r²)
     // vanishes somewhere too; parameters there are the simulator's to check.
-    let coordinates = factored.monomial.factors().iter().filter_map(|(atom, k)| match atom {
-        eom_cas::Atom::Symbol(q @ Symbol::Coord { order: 0, .. }) if *k > 0 => Some(Singularity {
-            factor: Expr::symbol(q.clone()),
-            zeros: None,
-        }),
-        _ => None,
-    });
+    let coordinates = factored
+        .monomial
+        .factors()
+        .iter()
+        .filter_map(|(atom, k)| match atom {
+            eom_cas::Atom::Symbol(q @ Symbol::Coord { order: 0, .. }) if *k > 0 => {
+                Some(Singularity {
+                    factor: Expr::symbol(q.clone()),
+                    zeros: None,
+                })
+            }
+            _ => None,
+        });
     let polynomials = factored
         .factors
         .iter()

@@ -143,7 +143,12 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
     let kinetic_energy_in_rates = kinematics.in_rates(&kinetic_energy);
     let gravity = gravity_shares(model, &bodies, &kane);
     let lagrange = (model.method == Some(Method::Lagrange)).then(|| {
-        let others: Vec<Expr> = kane.active.iter().zip(&gravity).map(|(f, g)| f.sub(g)).collect();
+        let others: Vec<Expr> = kane
+            .active
+            .iter()
+            .zip(&gravity)
+            .map(|(f, g)| f.sub(g))
+            .collect();
         lagrange_system::equations(model, &kinetic_energy_in_rates, &potential_energy, &others)
     });
     let equations: Vec<Expr> = match &lagrange {

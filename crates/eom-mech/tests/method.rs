@@ -26,7 +26,7 @@ fn double_pendulum(method: &str) -> String {
 
 fn lowering_error(text: &str) -> (ErrorCode, usize) {
     let checked = eom_lang::load("method.eom", text.as_bytes()).unwrap();
-    let errors = eom_mech::lower(&checked).err().expect("refused");
+    let errors = eom_mech::lower(&checked).expect_err("refused");
     let d = errors.first().expect("one error");
     (d.code, d.span.start)
 }
@@ -57,7 +57,12 @@ fn lagranges_equations_give_kanes_solved_form() {
         &lagrange.solved.mass_matrix,
         &kane_torque.solved.mass_matrix
     ));
-    for (f, g) in lagrange.solved.forcing.iter().zip(&kane_torque.solved.forcing) {
+    for (f, g) in lagrange
+        .solved
+        .forcing
+        .iter()
+        .zip(&kane_torque.solved.forcing)
+    {
         assert!(f.sub(g).is_zero(), "{f} ≠ {g}");
     }
     // The torque and its reaction work through q2 alone, and are no part
@@ -105,7 +110,10 @@ fn lagrange_with_constraints_or_chosen_speeds_is_refused_at_the_statement() {
     let (code, at) = lowering_error(&text);
     assert_eq!(code, ErrorCode::NotDerivedYet, "{}", &text[at..]);
     assert!(text[at..].starts_with("lagrange"), "{}", &text[at..]);
-    let speeds = format!("{}\nspeeds u1 = q1', u2 = q1' + q2'\n", double_pendulum("lagrange"));
+    let speeds = format!(
+        "{}\nspeeds u1 = q1', u2 = q1' + q2'\n",
+        double_pendulum("lagrange")
+    );
     let (code, at) = lowering_error(&speeds);
     assert_eq!(code, ErrorCode::NotDerivedYet);
     assert!(speeds[at..].starts_with("lagrange"), "{}", &speeds[at..]);
@@ -131,7 +139,11 @@ fn newton_euler_gives_one_reaction_free_equation_per_coordinate() {
         let unknowns = d.model.unknown_symbols();
         for e in equations {
             assert!(e.agrees, "{}", e.applied);
-            assert!(unknowns.iter().all(|u| !e.applied.mentions(u)), "{}", e.applied);
+            assert!(
+                unknowns.iter().all(|u| !e.applied.mentions(u)),
+                "{}",
+                e.applied
+            );
             // Each is a true equation of the motion, not an identity.
             assert!(!e.inertial.is_zero());
         }
@@ -140,10 +152,13 @@ fn newton_euler_gives_one_reaction_free_equation_per_coordinate() {
 
 #[test]
 fn newton_euler_is_refused_where_no_joint_moves_a_coordinate() {
-    let checked = eom_lang::load("method.eom", with_method(TOP_ON_TABLE, "newton-euler").as_bytes())
-        .unwrap();
+    let checked = eom_lang::load(
+        "method.eom",
+        with_method(TOP_ON_TABLE, "newton-euler").as_bytes(),
+    )
+    .unwrap();
     let model = eom_mech::lower(&checked).unwrap();
-    let e = derive_worked(&model).err().expect("refused");
+    let e = derive_worked(&model).expect_err("refused");
     assert!(
         matches!(e, eom_mech::DeriveError::NewtonEulerNotApplicable(_)),
         "{e}"

@@ -644,8 +644,9 @@ impl NumericModel {
         let at = self.with_zero_speeds(q);
         for h in &self.holonomic {
             let i = h.coordinate;
+            let residual = self.relative_size(&h.residual, 0.0, &at);
             // NaN is no solution either.
-            if !(self.relative_size(&h.residual, 0.0, &at) <= 1e-12) {
+            if residual.is_nan() || residual > 1e-12 {
                 return Err(SimError::InconsistentCoordinate {
                     coordinate: self.coordinates[i].clone(),
                     given: given[i],

@@ -346,7 +346,10 @@ fn a_holonomic_constraint_starts_satisfied_and_stays_so() {
     };
     for guess in [0.25, 0.3, -2.0] {
         let numeric = NumericModel::new(&d, &given(guess)).unwrap();
-        assert!((numeric.initial_state()[1] - 0.25).abs() < 1e-15, "from {guess}");
+        assert!(
+            (numeric.initial_state()[1] - 0.25).abs() < 1e-15,
+            "from {guess}"
+        );
     }
 }
 

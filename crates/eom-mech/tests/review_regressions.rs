@@ -161,3 +161,42 @@ fn a_repeated_holonomic_constraint_is_reported_where_it_is_repeated() {
         "reported at offset {line}, before the repetition"
     );
 }
+
+/// Issue 18: a compound pendulum on a ball joint, its inertia A at G and
+/// G at d from O. det M = (m d² + A)(m d² cos²β + A) never vanishes for a
+/// body, so no singular configuration is listed; sin θ in a top's det M
+/// still is.
+#[test]
+fn factors_positive_for_positive_parameters_are_not_singular_configurations() {
+    let compound = r##"referential 0 (x0, y0, z0)
+coordinates theta, beta
+parameters m [kg], d [m], A [kg*m^2], g [m/s^2]
+frame 1 (x1, y1, z0) = rotate 0 by theta about z0
+frame 2 (x2, y1, z2) = rotate 1 by beta about y1
+point O fixed in 0
+body 2 {
+  mass m
+  center G = O - d*x2
+  inertia at G in 2 = diag(A, A, A)
+}
+joint spherical at O between 0 and 2
+gravity g along -y0
+"##;
+    let Worked::Exam(d) = derived(compound).unwrap() else {
+        panic!("one body about a fixed point is derived as the exam");
+    };
+    assert!(
+        !d.solved.determinant_factors.factors.is_empty(),
+        "det M has a factor of the state"
+    );
+    assert!(
+        d.solved.singularities.is_empty(),
+        "{:?}",
+        d.solved.singularities
+    );
+    let heavy_top = include_str!("../../../models/heavy_top.eom");
+    let Worked::Exam(top) = derived(heavy_top).unwrap() else {
+        panic!("the heavy top is the exam");
+    };
+    assert_eq!(top.solved.singularities.len(), 1, "sin θ = 0");
+}

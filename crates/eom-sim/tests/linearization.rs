@@ -80,13 +80,15 @@
 //! changed by one part in 10⁷ on the numeric side only, are caught.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
 
 use eom_cas::{rational_to_f64, Expr, Symbol};
 use eom_mech::linearize::{LinearForm, Linearization, Verdict};
 use eom_mech::{Model, Worked};
 use eom_sim::{NumericModel, Settings, Solution};
 use nalgebra::DMatrix;
+
+mod common;
+use common::{derive_file, linearized_model_files, models_dir};
 
 /// The agreement asked for, relative to each quantity's scale.
 const TOLERANCE: f64 = 1e-9;
@@ -102,54 +104,21 @@ const WEIGHTS: [f64; 4] = [4.0 / 5.0, -1.0 / 5.0, 4.0 / 105.0, -1.0 / 280.0];
 /// times the tolerance.
 const PERTURBATION: f64 = 1e-7;
 
-fn models_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models")
-}
-
-/// Whether a model's text has a `linearize` statement (comments aside).
-fn has_linearize(text: &str) -> bool {
-    text.lines().any(|l| {
-        let l = l.trim_start();
-        l.strip_prefix("linearize")
-            .is_some_and(|rest| rest.starts_with(char::is_whitespace))
-    })
-}
-
 /// Every model under `models/` with a `linearize`, as its path relative
 /// to `models/` without `.eom` (`stability/sleeping_top`), sorted.
 fn linearized_models() -> Vec<String> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        for entry in std::fs::read_dir(dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                walk(&path, out);
-            } else if path.extension().is_some_and(|e| e == "eom") {
-                out.push(path);
-            }
-        }
-    }
     let root = models_dir();
-    let mut files = Vec::new();
-    walk(&root, &mut files);
-    let mut out: Vec<String> = files
+    linearized_model_files()
         .iter()
-        .filter(|p| has_linearize(&std::fs::read_to_string(p).unwrap()))
         .map(|p| {
             let relative = p.strip_prefix(&root).unwrap().with_extension("");
             relative.to_string_lossy().replace('\\', "/")
         })
-        .collect();
-    out.sort();
-    out
+        .collect()
 }
 
 fn derive(name: &str) -> Worked {
-    let path = models_dir().join(format!("{name}.eom"));
-    let text = std::fs::read(&path).unwrap();
-    let shown = path.display().to_string();
-    let checked = eom_lang::load(&shown, &text).unwrap_or_else(|d| panic!("{}", d.render()));
-    let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
-    eom_mech::derive_worked(&model).unwrap_or_else(|e| panic!("{name}: {e}"))
+    derive_file(&models_dir().join(format!("{name}.eom")))
 }
 
 fn parts(w: &Worked) -> (&dyn Solution, &[Linearization]) {

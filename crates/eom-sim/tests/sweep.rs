@@ -10,49 +10,17 @@
 //! caught, so the comparison can fail.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use eom_cas::{rational_to_f64, Symbol};
 use eom_mech::linearize::{Linearization, Verdict};
 use eom_mech::Worked;
 use eom_sim::sweep::Spectrum;
 
+mod common;
+use common::{derive_file as derive, linearized_model_files as models};
+
 type Answer = Result<(Vec<(f64, f64)>, Verdict), String>;
-
-fn models() -> Vec<PathBuf> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        for entry in std::fs::read_dir(dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                walk(&path, out);
-            } else if path.extension().is_some_and(|e| e == "eom") {
-                out.push(path);
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models"),
-        &mut out,
-    );
-    out.sort();
-    out.into_iter()
-        .filter(|p| {
-            std::fs::read_to_string(p)
-                .unwrap()
-                .lines()
-                .any(|l| l.trim_start().starts_with("linearize "))
-        })
-        .collect()
-}
-
-fn derive(path: &Path) -> Worked {
-    let text = std::fs::read(path).unwrap();
-    let shown = path.display().to_string();
-    let checked = eom_lang::load(&shown, &text).unwrap_or_else(|d| panic!("{}", d.render()));
-    let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
-    eom_mech::derive_worked(&model).unwrap_or_else(|e| panic!("{shown}: {e}"))
-}
 
 /// How far apart two answers are (0 when both refuse alike), or why they
 /// cannot be compared.

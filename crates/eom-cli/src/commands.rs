@@ -207,7 +207,7 @@ pub fn simulate(args: SimulateArgs) -> Result<u8, Failure> {
     // The plot is SVG only: another extension is refused before the run,
     // rather than written as SVG under a name that says otherwise.
     if let Some(p) = &args.plot {
-        if p.extension().is_none_or(|e| !e.eq_ignore_ascii_case("svg")) {
+        if !is_svg(p) {
             return Err(usage(format!(
                 "--plot {}: the plot is an SVG file (FILE.svg); no other format is written",
                 p.display()
@@ -303,6 +303,12 @@ fn not_finite_in_model(checked: &eom_lang::Model, e: &SimError) -> Option<Failur
 }
 
 /// `name=value` or `name'=value`: the name, its primes and the number.
+/// Whether a plot's file name says SVG, the one format plots are written in.
+pub(crate) fn is_svg(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
+}
+
 pub(crate) fn assignment(s: &str, flag: &str) -> Result<(String, u32, f64), Failure> {
     let bad = |why: &str| {
         Failure::input(format!(

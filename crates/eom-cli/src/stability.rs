@@ -13,7 +13,7 @@ use eom_mech::Worked;
 use eom_sim::sweep::{self, SweepRow};
 use serde_json::json;
 
-use crate::commands::{assignment, write_output};
+use crate::commands::{assignment, is_svg, write_output};
 use crate::pipeline::{self, Failure};
 use crate::TableFormat;
 
@@ -88,7 +88,7 @@ pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
         ));
     }
     if let Some(p) = &args.plot {
-        if p.extension().is_none_or(|e| e != "svg") {
+        if !is_svg(p) {
             return Err(usage(format!(
                 "--plot {}: the plot is an SVG file (FILE.svg)",
                 p.display()

@@ -430,7 +430,8 @@ impl<'d> Json<'d> {
                 let condition = match &root.condition {
                     RootCondition::Always => json!({ "kind": "always" }),
                     RootCondition::NonZero(b) => json!({ "kind": "nonzero", "value": self.expr(b) }),
-                    RootCondition::Slow => json!({ "kind": "slow" }),
+                    RootCondition::Slow(b) if b.as_rational().is_some() => json!({ "kind": "slow" }),
+                    RootCondition::Slow(b) => json!({ "kind": "slow", "while_positive": self.expr(b) }),
                     RootCondition::Fast(a) => json!({ "kind": "fast", "nonzero": self.expr(a) }),
                     RootCondition::AtLeast(l, r) => json!({ "kind": "at_least", "left": self.expr(l), "right": self.expr(r) }),
                 };

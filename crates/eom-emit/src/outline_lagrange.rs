@@ -20,11 +20,10 @@ pub(crate) fn parts(n: &SystemNotation<'_>, l: &LagrangeEquations) -> Vec<Part> 
         Block::formula(Math::name(Named::KineticEnergy).equals(n.scalar(&d.kinetic_energy))),
         Block::formula(Math::name(Named::PotentialEnergy).equals(n.scalar(&d.potential_energy))),
     ];
-    intro.push(Block::text(if d.lagrange_agrees == Some(true) {
-        "Kane's method agrees term by term: its generalized inertia forces are −(d/dt(∂T/∂q̇) − ∂T/∂q), and gravity's share of its active forces is −∂V/∂q."
-    } else {
-        "Kane's method does NOT agree with these equations term by term."
-    }));
+    // The derivation refuses a model where Kane's disagree.
+    intro.push(Block::text(
+        "Kane's method agrees term by term: its generalized inertia forces are −(d/dt(∂T/∂q̇) − ∂T/∂q), and gravity's share of its active forces is −∂V/∂q.",
+    ));
     let mut parts = vec![Part::new("Lagrange's equations", intro)];
     for (j, terms) in l.terms.iter().enumerate() {
         parts.push(Part::new(

@@ -372,8 +372,13 @@ fn steady_motion(n: &Notation<'_>, s: &SteadyMotion) -> Vec<Block> {
         let words = match &root.condition {
             RootCondition::Always => prose!["A root:"],
             RootCondition::NonZero(b) => prose!["A root, where ", Inline::Math(nonzero(n, b)), ":"],
-            RootCondition::Slow => prose![
+            RootCondition::Slow(b) if b.as_rational().is_some() => prose![
                 "Its slow root, written so that it holds also when the leading coefficient vanishes:"
+            ],
+            RootCondition::Slow(b) => prose![
+                "Its slow root, written so that it holds also when the leading coefficient vanishes while ",
+                Inline::Math(n.scalar(b).related(Relation::Greater, Math::zero())),
+                ":"
             ],
             RootCondition::Fast(a) if s.slow_root.is_some() => {
                 prose!["Its fast root, where ", Inline::Math(nonzero(n, a)), ":"]

@@ -253,9 +253,10 @@ pub enum RootCondition {
     /// Where the coefficient solved by is not zero.
     NonZero(Expr),
     /// The slow root of a quadratic, written so that it holds also where
-    /// the leading coefficient vanishes; real under
-    /// [`SteadyMotion::real_when`].
-    Slow,
+    /// the leading coefficient vanishes while this factor of the linear
+    /// coefficient is positive (φ̇ in C φ̇; 1 when it always is); real
+    /// under [`SteadyMotion::real_when`].
+    Slow(Expr),
     /// The fast root of a quadratic: where the leading coefficient is not
     /// zero, real under [`SteadyMotion::real_when`].
     Fast(Expr),
@@ -522,7 +523,7 @@ fn roots_of(relation: &Expr, model: &Model) -> (Vec<SteadyRoot>, Option<(Expr, E
                     out.push(SteadyRoot {
                         of: Expr::symbol(x.clone()),
                         value: slow,
-                        condition: RootCondition::Slow,
+                        condition: RootCondition::Slow(essential(b, model)),
                     });
                     out.push(SteadyRoot {
                         of: Expr::symbol(x.clone()),
@@ -570,7 +571,9 @@ fn cosine_root(f: &Expr, model: &Model) -> Option<SteadyRoot> {
         let x = Expr::symbol(q.clone());
         let cos = x.cos();
         // b = ∂f/∂(cos q) read off the terms: f − b cos q must be free of q.
-        let b = cos_coefficient(f, &q)?;
+        let Some(b) = cos_coefficient(f, &q) else {
+            continue;
+        };
         if b.is_zero() {
             continue;
         }

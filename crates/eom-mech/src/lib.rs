@@ -172,6 +172,10 @@ pub enum DeriveError {
     /// A load with unknowns that works in some motion the speeds allow.
     #[error("the load `{0}` involves the unknowns and works in a motion the speeds allow; Kane's method leaves out only the reactions of ideal joints")]
     UnknownsInLoad(String),
+    /// The equations the model's `method` asks for disagree with Kane's
+    /// cross-check: a fault of the engine, never printed as a result.
+    #[error("{0} disagree with Kane's equations on this model: the engine is at fault (please report it with the model); `method kane` derives it")]
+    CrossCheckFailed(String),
     /// `method newton-euler` on a model whose joints do not give one
     /// reaction-free isolation equation per coordinate.
     #[error("`method newton-euler` cannot choose the isolations: {0}")]

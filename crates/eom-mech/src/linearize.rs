@@ -739,7 +739,9 @@ impl Linearization {
         for (c, terms) in self.conditions.iter().zip(terms) {
             let residual: f64 = terms.iter().sum();
             let size: f64 = terms.iter().map(|t| t.abs()).sum();
-            if residual.abs() > 1e-9 * size {
+            // A term that is not a number (√ of a negative, 0/0) satisfies
+            // nothing.
+            if residual.is_nan() || residual.abs() > 1e-9 * size {
                 return Err(format!(
                     "the values do not satisfy the nominal's condition {c} = 0 (its numerator is {residual:e})"
                 ));

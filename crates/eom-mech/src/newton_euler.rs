@@ -37,11 +37,16 @@ pub fn joint_isolations(model: &Model) -> Result<Vec<Isolation>, DeriveError> {
     let mut isolations = Vec::new();
     for (index, joint) in model.joints.iter().enumerate() {
         let (moment_at, axes) = match &joint.kind {
+            // A hinge no coordinate turns (a rotation imposed as a function
+            // of time) gives no equation of motion.
+            JointKind::Revolute(_) if !turned_by_a_coordinate(model, joint.from, joint.on) => {
+                continue
+            }
             JointKind::Revolute(axis) => (Some(joint.at.clone()), vec![axis.clone()]),
             JointKind::Prismatic(axis) => (None, vec![axis.clone()]),
             JointKind::Spherical => (
                 Some(joint.at.clone()),
-                rotation_axes(model, joint.from, joint.on),
+                coordinate_axes(model, joint.from, joint.on),
             ),
             JointKind::Fixed => continue,
             JointKind::Rolling => {
@@ -81,17 +86,33 @@ pub fn joint_isolations(model: &Model) -> Result<Vec<Isolation>, DeriveError> {
     Ok(isolations)
 }
 
-/// The axes of the elementary rotations from `from` down to `to`, in the
-/// order they are applied; empty when `to` does not descend from `from`.
-fn rotation_axes(model: &Model, from: FrameId, to: FrameId) -> Vec<Vector> {
+/// Whether a coordinate's rate enters ω(to) − ω(from).
+fn turned_by_a_coordinate(model: &Model, from: FrameId, to: FrameId) -> bool {
     let tree = &model.tree;
+    let relative = tree.angular_velocity(to).sub(&tree.angular_velocity(from));
+    let rates = model.coordinate_symbols(1);
+    relative
+        .terms()
+        .iter()
+        .any(|(_, c)| rates.iter().any(|r| c.mentions(r)))
+}
+
+/// The axes of the elementary rotations from `from` down to `to` that a
+/// coordinate turns (not a fixed tilt, not a rotation imposed in time), in
+/// the order they are applied; empty when `to` does not descend from
+/// `from`.
+fn coordinate_axes(model: &Model, from: FrameId, to: FrameId) -> Vec<Vector> {
+    let tree = &model.tree;
+    let coordinates = model.coordinate_symbols(0);
     let mut axes = Vec::new();
     let mut frame = to;
     while frame != from {
-        let (Some(parent), Some((_, axis))) = (tree.parent(frame), tree.rotation(frame)) else {
+        let (Some(parent), Some((angle, axis))) = (tree.parent(frame), tree.rotation(frame)) else {
             return Vec::new();
         };
-        axes.push(Vector::unit(axis));
+        if coordinates.iter().any(|q| angle.mentions(q)) {
+            axes.push(Vector::unit(axis));
+        }
         frame = parent;
     }
     axes.reverse();

@@ -196,6 +196,9 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         .iter()
         .map(|i| isolation::isolated_equations(model, &bodies, i, &solved, &unknown))
         .collect::<Result<Vec<_>, _>>()?;
+    if model.method == Some(Method::Lagrange) && lagrange_agrees != Some(true) {
+        return Err(DeriveError::CrossCheckFailed("Lagrange's equations".into()));
+    }
     let newton_euler = match model.method {
         Some(Method::NewtonEuler) => Some(
             crate::newton_euler::joint_isolations(model)?
@@ -205,6 +208,17 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         ),
         _ => None,
     };
+    if let Some(isolations) = &newton_euler {
+        if isolations
+            .iter()
+            .flat_map(|i| &i.equations)
+            .any(|e| !e.agrees)
+        {
+            return Err(DeriveError::CrossCheckFailed(
+                "the Newton–Euler equations".into(),
+            ));
+        }
+    }
     let linearizations = crate::linearize::linearize_all(model, &solved)?;
     let mut derivation = SystemDerivation {
         model: model.clone(),

@@ -176,3 +176,21 @@ fn the_conical_pendulum_has_two_opposite_roots() {
         assert!((v - expected).abs() < 1e-12, "{v} against {expected}");
     }
 }
+
+/// The heavy top's slow root 2 m g l/(C φ̇ + √Δ) tends to m g l/(C φ̇) as
+/// the leading coefficient vanishes only while C φ̇ > 0 (for φ̇ < 0 its
+/// denominator vanishes instead): the condition it carries is φ̇ > 0.
+#[test]
+fn the_slow_root_says_which_sign_it_needs() {
+    let d = derive(&source("heavy_top"));
+    let slow = d
+        .steady_motions
+        .iter()
+        .flat_map(|s| &s.roots)
+        .find_map(|r| match &r.condition {
+            RootCondition::Slow(b) => Some(b.clone()),
+            _ => None,
+        })
+        .expect("the heavy top's relation is a quadratic in ψ̇");
+    assert!(slow.sub(&Expr::coord("phi", 1)).is_zero(), "{slow}");
+}

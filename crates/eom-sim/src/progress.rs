@@ -40,7 +40,8 @@ impl Progress {
     /// Shows `line()` in place of the previous report, once the run is past
     /// its first second and half a second after the last report.
     pub fn report(&mut self, line: impl FnOnce() -> String) {
-        let due = self.last.is_none_or(|last| last.elapsed() >= self.every);
+        // `is_none_or` is newer than the crates' MSRV (1.80).
+        let due = !matches!(self.last, Some(last) if last.elapsed() < self.every);
         if self.enabled && due && self.started.elapsed() >= self.quiet_for {
             let line = line();
             let length = line.chars().count();

@@ -126,7 +126,7 @@ impl System<f64, DVector<f64>> for Equations<'_> {
                 // Keep the integrator finite; the step is discarded by solout.
                 dy.fill(0.0);
                 let mut first = self.singular.borrow_mut();
-                if first.as_ref().is_none_or(|(t0, _)| t < *t0) {
+                if !matches!(&*first, Some((t0, _)) if t >= *t0) {
                     *first = Some((t, reason));
                 }
             }

@@ -352,10 +352,20 @@ fn approximation(n: &Notation<'_>, index: usize, a: &ApproximateSystem) -> Part 
 
 fn steady_motion(n: &Notation<'_>, s: &SteadyMotion) -> Vec<Block> {
     let mut blocks = Vec::new();
-    if s.impossible {
+    if s.impossible && s.relation.as_rational().is_some() {
         blocks.push(Block::text(
             "An equation of motion cannot hold with every acceleration zero: there is no steady motion.",
         ));
+        return blocks;
+    }
+    if s.impossible {
+        // What is left (a torque Γ = 0, or sin θ = 0) holds for some
+        // values: say so rather than that there is no steady motion.
+        blocks.push(prose![
+            "With every acceleration zero, an equation of motion leaves ",
+            Inline::Math(n.scalar(&s.relation).equals(Math::zero())),
+            ": there is no steady motion unless it holds.",
+        ]);
         return blocks;
     }
     let mut sentence: Vec<Inline> = vec!["An equation of motion becomes".into()];

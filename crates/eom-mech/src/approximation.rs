@@ -295,6 +295,9 @@ pub fn steady_motions(model: &Model, residuals: &[Expr]) -> Vec<SteadyMotion> {
                 .symbols()
                 .iter()
                 .any(|s| matches!(s, Symbol::Coord { .. }));
+        // What cannot hold is the whole relation, the factors set aside
+        // above included (a torque Γ, a sin θ): it is kept to be shown.
+        let relation = if impossible { steady.clone() } else { relation };
         let root = slow_root(&relation, model);
         let (roots, reality) = if impossible {
             (Vec::new(), None)

@@ -110,6 +110,13 @@ fn a_constant_spin_torque_has_no_steady_motion() {
         .iter()
         .filter(|s| s.impossible)
         .all(|s| s.roots.is_empty()));
+    // What cannot hold is Γ = 0, not 1 = 0: it holds without the motor.
+    let gam = eom_cas::Symbol::param("Gam");
+    assert!(d
+        .steady_motions
+        .iter()
+        .filter(|s| s.impossible)
+        .all(|s| s.relation.mentions(&gam)));
 }
 
 proptest! {

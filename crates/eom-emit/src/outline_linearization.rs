@@ -172,19 +172,43 @@ fn stability<D: Answers>(n: &Notation<'_, D>, l: &Linearization, blocks: &mut Ve
 
 /// The exact frequencies (ω² of each root in s²) and the limits of the
 /// roots as a rate grows.
+/// `name` when the model declares no such name, else with `_n` appended
+/// (ω_n): a frequency's letter never reads as one of the model's names.
+fn free_name<D: Answers>(n: &Notation<'_, D>, name: &str) -> String {
+    let model = n.derivation.model();
+    let taken = |x: &str| {
+        model.parameters.iter().any(|p| p.name == x)
+            || model.coordinates.iter().any(|c| c.name == x)
+            || model.unknowns.iter().any(|u| u.name == x)
+    };
+    let mut out = name.to_string();
+    while taken(&out) {
+        out.push('_');
+        out.push('n');
+    }
+    out
+}
+
 fn frequencies<D: Answers>(n: &Notation<'_, D>, l: &Linearization, blocks: &mut Vec<Block>) {
     let s = Expr::symbol(l.variable.clone());
     let s_squared = s.mul(&s);
+    let frequency = Expr::param(&free_name(n, "omega"));
     if !l.frequencies.is_empty() {
         blocks.push(prose![
             "The roots in ",
             n.scalar(&s_squared),
-            " are −ω², the natural frequencies ω (",
+            " are ",
+            n.scalar(&frequency.mul(&frequency).neg()),
+            ", the natural frequencies ",
+            n.scalar(&frequency),
+            " (",
             n.scalar(&s),
-            " = ±iω; real where the conditions above hold):",
+            " = ±i",
+            n.scalar(&frequency),
+            "; real where the conditions above hold):",
         ]);
         if let [f] = l.frequencies.as_slice() {
-            let omega = Expr::param("omega");
+            let omega = Expr::param(&free_name(n, "omega"));
             blocks.push(Block::result(
                 n.scalar(&omega.mul(&omega)).equals(n.scalar(f)),
                 None,
@@ -192,14 +216,21 @@ fn frequencies<D: Answers>(n: &Notation<'_, D>, l: &Linearization, blocks: &mut 
         } else {
             // Two roots: the quadratic formula in the coefficients printed
             // above (the exact expressions, written out, are the JSON's).
-            let a = |j: usize| Expr::param(&format!("a_{}", l.zero_roots + 2 * j));
+            let letter = if (0..=l.zero_roots + 2)
+                .all(|k| free_name(n, &format!("a_{k}")) == format!("a_{k}"))
+            {
+                "a"
+            } else {
+                "c"
+            };
+            let a = |j: usize| Expr::param(&format!("{letter}_{}", l.zero_roots + 2 * j));
             let discriminant = a(1)
                 .mul(&a(1))
                 .sub(&a(0).scale(&eom_cas::Rational::from(4)));
             let half = eom_cas::Rational::small(1, 2);
             for (k, sign) in [(1, -1), (2, 1)] {
                 let root = discriminant.sqrt().scale(&eom_cas::Rational::from(sign));
-                let omega = Expr::param(&format!("omega_{k}"));
+                let omega = Expr::param(&free_name(n, &format!("omega_{k}")));
                 blocks.push(Block::result(
                     n.scalar(&omega.mul(&omega))
                         .equals(n.scalar(&a(1).add(&root).scale(&half))),
@@ -214,9 +245,9 @@ fn frequencies<D: Answers>(n: &Notation<'_, D>, l: &Linearization, blocks: &mut 
     blocks.push(Block::text(
         "As a rate grows without bound (the other parameters and the nominal's constants held), the leading term of each root in s² (the Newton polygon of the polynomial in that rate, each leading coefficient checked exactly); the exact root's ratio to it tends to 1:",
     ));
+    let omega = Expr::param(&free_name(n, "omega"));
     for limit in &l.limits {
         let p = Math::symbol(limit.parameter.clone());
-        let omega = Expr::param("omega");
         match (&limit.frequency, limit.oscillating) {
             (Some(f), _) => {
                 blocks.push(prose!["As ", p, " → ∞, a frequency:"]);

@@ -176,13 +176,8 @@ fn stability<D: Answers>(n: &Notation<'_, D>, l: &Linearization, blocks: &mut Ve
 /// (ω_n): a frequency's letter never reads as one of the model's names.
 fn free_name<D: Answers>(n: &Notation<'_, D>, name: &str) -> String {
     let model = n.derivation.model();
-    let taken = |x: &str| {
-        model.parameters.iter().any(|p| p.name == x)
-            || model.coordinates.iter().any(|c| c.name == x)
-            || model.unknowns.iter().any(|u| u.name == x)
-    };
     let mut out = name.to_string();
-    while taken(&out) {
+    while model.declares(&out) {
         out.push('_');
         out.push('n');
     }

@@ -362,25 +362,12 @@ fn without_trig_factors(e: &Expr) -> (Expr, Vec<Expr>) {
 /// A parameter that is a mass, a length, a moment of inertia (by its
 /// unit) or the magnitude of gravity: positive.
 fn is_positive_parameter(model: &Model, s: &Symbol) -> bool {
-    use crate::model::Dimension;
-    if !matches!(s, Symbol::Param(_)) {
-        return false;
-    }
-    if model
-        .gravity
-        .as_ref()
-        .is_some_and(|g| g.magnitude.as_symbol() == Some(s))
-    {
-        return true;
-    }
-    model.dimension_of(s).is_some_and(|d| {
-        [
-            Dimension::mass(),
-            Dimension::length(),
-            Dimension::new(1, 2, 0),
-        ]
-        .contains(&d)
-    })
+    // Gravity's magnitude too: a steady motion's condition reads g > 0.
+    model.is_positive_parameter(s)
+        || model
+            .gravity
+            .as_ref()
+            .is_some_and(|g| g.magnitude.as_symbol() == Some(s))
 }
 
 /// Whether `e` is ≥ 0 wherever it is defined, structurally: every term of

@@ -47,14 +47,13 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         let has_unknown = |e: &Expr| unknowns.iter().any(|u| e.mentions(u));
         let projected =
             |a: &dynamics::Action, axis: UnitVector| tree.dot(&a.screw.moment, &Vector::unit(axis));
-        let culprit = actions.iter().find(|a| has_unknown(&projected(a, eq.axis)));
-        let torque = culprit.and_then(|a| {
-            let first = actions.len() - model.torques.len();
-            actions
-                .iter()
-                .position(|b| std::ptr::eq(a, b))
-                .and_then(|i| i.checked_sub(first))
-        });
+        let culprit_index = actions
+            .iter()
+            .position(|a| has_unknown(&projected(a, eq.axis)));
+        let culprit = culprit_index.map(|i| &actions[i]);
+        // `dynamics::actions` lists the torques last, in model order.
+        let first_torque = actions.len() - model.torques.len();
+        let torque = culprit_index.and_then(|i| i.checked_sub(first_torque));
         let free_axes = tree
             .unit_vectors()
             .filter(|e| !actions.iter().any(|a| has_unknown(&projected(a, *e))))

@@ -215,7 +215,8 @@ pub fn linearize(
     let zero_roots = polynomial.iter().take_while(|c| c.is_zero()).count();
     let reduced = &polynomial[zero_roots..];
     let even = reduced.iter().skip(1).step_by(2).all(Expr::is_zero);
-    let positive_atom = |a: &eom_cas::Atom| is_positive_parameter(model, a);
+    let positive_atom =
+        |a: &eom_cas::Atom| matches!(a, eom_cas::Atom::Symbol(s) if model.is_positive_parameter(s));
     let stability = stability_conditions(reduced, even, &positive_atom);
     let form = if model.speeds.is_none() {
         second_order_form(model, &held, &mass, &f_q, &f_u)
@@ -456,11 +457,7 @@ fn conditions(
 }
 
 fn polynomial_variable(model: &Model) -> Symbol {
-    let taken = |n: &str| {
-        model.parameters.iter().any(|p| p.name == n)
-            || model.coordinates.iter().any(|c| c.name == n)
-    };
-    Symbol::param(if taken("s") { "lambda" } else { "s" })
+    Symbol::param(if model.declares("s") { "lambda" } else { "s" })
 }
 
 /// det P(s) / det M₀, coefficients constant term first.
@@ -623,23 +620,6 @@ fn stability_conditions(
         _ => {}
     }
     Some(out)
-}
-
-/// A parameter that is a mass, a length or a moment of inertia (by its
-/// unit): positive. Without units nothing is known of its sign.
-fn is_positive_parameter(model: &Model, atom: &eom_cas::Atom) -> bool {
-    use crate::model::Dimension;
-    let eom_cas::Atom::Symbol(s @ Symbol::Param(_)) = atom else {
-        return false;
-    };
-    model.dimension_of(s).is_some_and(|d| {
-        [
-            Dimension::mass(),
-            Dimension::length(),
-            Dimension::new(1, 2, 0),
-        ]
-        .contains(&d)
-    })
 }
 
 /// `e` with the factors that cannot change its sign dropped: positive

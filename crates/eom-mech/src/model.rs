@@ -358,6 +358,28 @@ impl Model {
         self.points.iter().find(|p| p.name == name)
     }
 
+    /// Whether `s` is a parameter that is positive by what it measures: a
+    /// mass, a length or a moment of inertia (by its unit).
+    pub fn is_positive_parameter(&self, s: &Symbol) -> bool {
+        matches!(s, Symbol::Param(_))
+            && self.dimension_of(s).is_some_and(|d| {
+                [
+                    Dimension::mass(),
+                    Dimension::length(),
+                    Dimension::new(1, 2, 0),
+                ]
+                .contains(&d)
+            })
+    }
+
+    /// Whether the model declares `name` (a parameter, a coordinate or an
+    /// unknown), so that a name the derivation makes up must avoid it.
+    pub fn declares(&self, name: &str) -> bool {
+        [&self.parameters, &self.coordinates, &self.unknowns]
+            .iter()
+            .any(|list| list.iter().any(|d| d.name == name))
+    }
+
     /// The dimension of a symbol, when units are given.
     pub fn dimension_of(&self, s: &Symbol) -> Option<Dimension> {
         let find = |list: &[Declared], n: &str| {

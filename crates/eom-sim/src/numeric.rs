@@ -849,13 +849,16 @@ impl NumericModel {
     /// the mass center (when the model has units), a unit vector's
     /// components otherwise.
     fn view_of_tip(&self, model: &eom_mech::Model, state: &[f64]) -> TipView {
-        let mut view = self.plain_view_of_tip(model, state);
+        let subject = match &self.tip_axis {
+            Some(axis) => format!("tip of {axis}"),
+            None => "axis tip".to_string(),
+        };
+        let mut view = self.plain_view_of_tip(model, state, &subject);
         match &self.tip_axis {
             Some(axis) => {
                 for label in &mut view.labels {
                     *label = format!("{label} component of {axis}");
                 }
-                view.caption = view.caption.replace("axis tip", &format!("tip of {axis}"));
             }
             None if model.has_units() => {
                 for label in &mut view.labels {
@@ -867,7 +870,9 @@ impl NumericModel {
         view
     }
 
-    fn plain_view_of_tip(&self, model: &eom_mech::Model, state: &[f64]) -> TipView {
+    /// The plane of the view, its axes named by the referential's unit
+    /// vectors, and its caption about `subject` (what the plot traces).
+    fn plain_view_of_tip(&self, model: &eom_mech::Model, state: &[f64], subject: &str) -> TipView {
         let tree = &model.tree;
         let referential = tree.referential();
         let names = tree
@@ -884,10 +889,10 @@ impl NumericModel {
             return TipView {
                 axes: [unit(0), unit(1)],
                 labels: [names[0].clone(), names[1].clone()],
-                caption: format!("axis tip on the plane ({}, {})", names[0], names[1]),
+                caption: format!("{subject} on the plane ({}, {})", names[0], names[1]),
             };
         };
-        let caption = "axis tip seen from above".to_string();
+        let caption = format!("{subject} seen from above");
         if let Some(k) = (0..3).find(|&k| up[k].abs() > 1.0 - 1e-12) {
             // Up is ±e_k: the next two unit vectors, in the order that
             // makes (horizontal, vertical, up) right-handed.

@@ -101,9 +101,11 @@ fn dt_angle(angle: &Angle, d: SymbolDerivative<'_>) -> Expr {
     }
 }
 
-/// The derivative of a polynomial by the product rule, term by term.
+/// The derivative of a polynomial by the product rule, term by term; the
+/// pieces summed at once (adding each to a growing sum would merge it
+/// again every time, quadratic in the number of terms).
 fn dt_poly(p: &Poly, d: SymbolDerivative<'_>) -> Expr {
-    let mut acc = Expr::zero();
+    let mut pieces = Vec::new();
     for t in p.terms() {
         let factors = t.mono.factors();
         for (i, (atom, e)) in factors.iter().enumerate() {
@@ -119,8 +121,8 @@ fn dt_poly(p: &Poly, d: SymbolDerivative<'_>) -> Expr {
             }
             let coef = &t.coef * Rational::from_integer((*e).into());
             let rest = Expr::from_poly(Poly::term(Monomial(rest), coef));
-            acc = acc.add(&rest.mul(&da));
+            pieces.push(rest.mul(&da));
         }
     }
-    acc
+    Expr::sum(&pieces)
 }

@@ -108,6 +108,14 @@ impl Rational {
         }
     }
 
+    /// (numerator, denominator) when both fit in machine integers.
+    pub fn as_small(&self) -> Option<(i64, i64)> {
+        match &self.0 {
+            Repr::Small(n, d) => Some((*n, *d)),
+            Repr::Big(_) => None,
+        }
+    }
+
     /// The reduced numerator (its sign is the number's).
     pub fn numer(&self) -> BigInt {
         match &self.0 {

@@ -44,26 +44,36 @@ impl Expr {
     }
 }
 
+/// The terms rebuilt one by one and summed at once (adding each to a
+/// growing sum would merge it again every time, quadratic in the number of
+/// terms); a term with nothing replaced is kept as it is.
 fn substitute_poly(
     p: &Poly,
     value: &dyn Fn(&Symbol) -> Option<Expr>,
 ) -> Result<Expr, DivisionByZero> {
-    let mut total = Expr::zero();
+    let mut pieces = Vec::with_capacity(p.terms().len());
     for t in p.terms() {
         let mut kept = Vec::new();
-        let mut product = Expr::rational(t.coef.clone());
+        let mut product: Option<Expr> = None;
         for (atom, e) in t.mono.factors() {
             match substitute_atom(atom, value)? {
                 None => kept.push((atom.clone(), *e)),
                 Some(replaced) => {
-                    product = product.mul(&replaced.powi(*e).ok_or(DivisionByZero)?);
+                    let power = replaced.powi(*e).ok_or(DivisionByZero)?;
+                    product = Some(match product {
+                        Some(p) => p.mul(&power),
+                        None => power,
+                    });
                 }
             }
         }
-        let rest = Expr::from_poly(Poly::term(Monomial(kept), Rational::from_integer(1.into())));
-        total = total.add(&product.mul(&rest));
+        let rest = Expr::from_poly(Poly::term(Monomial(kept), t.coef.clone()));
+        pieces.push(match product {
+            Some(p) => p.mul(&rest),
+            None => rest,
+        });
     }
-    Ok(total)
+    Ok(Expr::sum(&pieces))
 }
 
 /// The atom's new value, or `None` when it is unchanged.

@@ -243,3 +243,44 @@ fn a_sum_shared_by_two_expressions_is_searched_once() {
     assert_eq!(remembered.shape, fresh.shape);
     assert!(remembered.shape.value().unwrap().equals(&second));
 }
+
+/// A sum larger than the term limit is not searched: it is printed in the
+/// plain form, and the report says how many terms it had.
+#[test]
+fn a_sum_over_the_term_limit_is_printed_plain() {
+    use eom_cas::present::SearchLimits;
+    let c2 = theta().cos() * theta().cos();
+    let e = p("A") * d("psi", 1) + (p("C") - p("A")) * d("psi", 1) * c2;
+    let limited = presenter().with_limits(SearchLimits {
+        terms: 2,
+        ..SearchLimits::default()
+    });
+    let got = limited.present(&e);
+    assert_eq!(got.report.stop_reason, StopReason::TermLimit(3));
+    assert!(got.shape.value().unwrap().equals(&e));
+    assert_ne!(
+        presenter().present(&e).shape,
+        got.shape,
+        "a search reads it better"
+    );
+}
+
+/// Once a presenter's searches have built their budget of nodes, every
+/// further sum is printed plain, and the report says so.
+#[test]
+fn a_spent_node_budget_prints_the_rest_plain() {
+    use eom_cas::present::SearchLimits;
+    let c2 = theta().cos() * theta().cos();
+    let first = p("A") * d("psi", 1) + (p("C") - p("A")) * d("psi", 1) * c2.clone();
+    let second = p("B") * d("psi", 1) + (p("C") - p("B")) * d("psi", 1) * c2;
+    let frugal = presenter().with_limits(SearchLimits {
+        total_nodes: 1,
+        ..SearchLimits::default()
+    });
+    let searched = frugal.present(&first);
+    assert!(searched.report.nodes > 0, "the first search runs");
+    let plain = frugal.present(&second);
+    assert!(matches!(plain.report.stop_reason, StopReason::BudgetSpent(n) if n >= 1));
+    assert!(plain.shape.value().unwrap().equals(&second));
+    assert_ne!(presenter().present(&second).shape, plain.shape);
+}

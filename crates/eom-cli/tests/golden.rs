@@ -102,6 +102,7 @@ golden_in!(
     elastic_pendulum,
     euler_equations,
     gyroscope_gimbals,
+    rod_chain,
     spacecraft_wheel,
     spatial_arm,
     top_on_table,

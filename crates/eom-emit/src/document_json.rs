@@ -459,7 +459,7 @@ impl<'d> Json<'d> {
     fn solved(&self) -> Value {
         let d = self.d();
         let s = &d.solved;
-        let accelerations = s.accelerations.as_ref().map(|a| {
+        let accelerations = s.accelerations().map(|a| {
             s.accelerations_of
                 .iter()
                 .zip(a)
@@ -467,7 +467,7 @@ impl<'d> Json<'d> {
                 .collect::<Vec<_>>()
         });
         let singularities: Vec<Value> = s
-            .singularities
+            .singularities()
             .iter()
             .map(|x| {
                 let (coordinate, zeros) = match &x.zeros {
@@ -494,7 +494,7 @@ impl<'d> Json<'d> {
             "accelerations_vector": Json::math(&Math::Tuple(rates)),
             "mass_matrix": self.matrix(&s.mass_matrix),
             "forcing": self.exprs(&s.forcing),
-            "determinant": self.expr(&s.determinant),
+            "determinant": s.determinant().map(|det| self.expr(det)),
             "accelerations": accelerations,
             "singularities": singularities,
             "lagrange": {

@@ -462,13 +462,13 @@ fn column<D: Answers>(n: &Notation<'_, D>, entries: &[Expr]) -> Math {
 
 fn singular_configurations<D: Answers>(n: &Notation<'_, D>) -> Vec<Block> {
     let s = n.derivation.solved();
-    if s.singularities.is_empty() {
+    if s.singularities().is_empty() {
         return Vec::new();
     }
     let mut blocks = vec![Block::text(
         "The mass matrix is singular where a factor of its determinant vanishes:",
     )];
-    for singularity in &s.singularities {
+    for singularity in s.singularities() {
         let vanishes = n.scalar(&singularity.factor).equals(Math::zero());
         blocks.push(Block::formula(match &singularity.zeros {
             Some((q, zeros)) => Math::Labeled(
@@ -483,6 +483,9 @@ fn singular_configurations<D: Answers>(n: &Notation<'_, D>) -> Vec<Block> {
     }
     blocks
 }
+
+/// Why a solved form beyond three speeds stops at M and f.
+const NUMERIC_SOLVE: &str = "With more than three speeds the accelerations are not written out (Cramer's numerators grow like n!). The mass matrix is symmetric, and positive definite wherever the kinetic energy is: the simulator and the generated code solve for the accelerations by Cholesky in each state. The first integrals and the checks are decided exactly at three random states: M and f evaluated in the integers modulo a 61-bit prime and solved there, where an expression that is not zero vanishes at all three only with a negligible probability (Schwartz and Zippel's bound).";
 
 /// M(q)·q̈ = f(q, q̇), the accelerations and the singular configurations.
 pub(crate) fn solved<D: Answers>(n: &Notation<'_, D>) -> Part {
@@ -504,23 +507,23 @@ pub(crate) fn solved<D: Answers>(n: &Notation<'_, D>) -> Part {
             basis: None,
         })),
         Block::formula(Math::name(Named::Forcing).equals(column(n, &s.forcing))),
-        Block::formula(Math::name(Named::Determinant).equals(n.scalar(&s.determinant))),
     ];
-    match &s.accelerations {
-        Some(accelerations) => {
+    match s.cramer.as_ref() {
+        Some(cramer) => {
+            blocks.push(Block::formula(
+                Math::name(Named::Determinant).equals(n.scalar(&cramer.determinant)),
+            ));
             blocks.push(Block::text(
                 "Where the determinant is not zero, the accelerations:",
             ));
-            for (q, value) in s.accelerations_of.iter().zip(accelerations) {
+            for (q, value) in s.accelerations_of.iter().zip(&cramer.accelerations) {
                 blocks.push(Block::result(
                     Math::symbol(q.clone()).equals(n.scalar(value)),
                     None,
                 ));
             }
         }
-        None => blocks.push(Block::text(
-            "The mass matrix is singular everywhere: the accelerations are not determined.",
-        )),
+        None => blocks.push(Block::text(NUMERIC_SOLVE)),
     }
     blocks.extend(singular_configurations(n));
     Part::new("Mass matrix, forcing and accelerations", blocks)

@@ -390,11 +390,17 @@ fn reactions(n: &SystemNotation<'_>) -> Part {
     }
     let mut blocks = Vec::new();
     let mut number = d.kane.speeds.len();
+    // Beyond three speeds the accelerations stay as symbols: their values
+    // come from M and f, solved numerically.
+    let accelerations = match d.solved.cramer {
+        Some(_) => "with the solved accelerations",
+        None => "in the accelerations (which M and f give)",
+    };
     for r in &d.reactions {
         let joint = &d.model.joints[r.joint];
         let label = eom_mech::joints::joint_label(n.tree(), joint);
         blocks.push(Block::Prose(vec![Inline::Text(format!(
-            "For the {label}: isolating {}, the resultant equation and the moment equation about {}, with the solved accelerations:",
+            "For the {label}: isolating {}, the resultant equation and the moment equation about {}, {accelerations}:",
             r.isolated.join(", "),
             joint.at
         ))]));
@@ -484,7 +490,10 @@ fn isolation_blocks(
 fn solved(n: &SystemNotation<'_>) -> Part {
     let mut part = outline_motion::solved(n);
     let s = &n.derivation.solved;
-    if s.singularities.is_empty() && s.accelerations.is_some() {
+    if s.cramer
+        .as_ref()
+        .is_some_and(|c| c.singularities.is_empty())
+    {
         part.blocks.push(Block::text(
             "No factor of det M vanishes while the parameters are positive: the mass matrix is regular in every configuration.",
         ));

@@ -1,7 +1,10 @@
 //! The generated Rust solver module: for every model it compiles with
 //! `-D warnings` (std, and no_std with libm), computes what the derivation
 //! says (against `Expr::eval`, to 1e-12, and bit for bit against the tape
-//! it prints, run by eom-tape's interpreter), survives hostile names, detects singular states; the
+//! it prints, run by eom-tape's interpreter; beyond three speeds, where it
+//! solves M q'' = f by Cholesky, against nalgebra's LU to 1e-9, on the
+//! systems with more than three coordinates and a 5-rod chain), survives
+//! hostile names, detects singular states; the
 //! heavy top's `rhs` costs at most 25 floating-point operations, counted in
 //! the generated text; the same input gives the same bytes.
 
@@ -189,7 +192,8 @@ fn run(cmd: &mut Command) -> Result<String, String> {
     }
 }
 
-/// The libm crate from cargo's registry, compiled once into an rlib.
+/// The libm crate from cargo's registry (a dev-dependency, so cargo has
+/// fetched it), compiled once into an rlib.
 fn libm() -> Option<&'static Path> {
     static LIBM: OnceLock<Option<PathBuf>> = OnceLock::new();
     LIBM.get_or_init(|| {
@@ -212,7 +216,9 @@ fn libm() -> Option<&'static Path> {
             })
             .collect();
         sources.sort();
-        let source = sources.pop()?;
+        let source = sources
+            .pop()
+            .expect("libm 0.2, a dev-dependency, is in cargo's registry");
         let out = scratch("libm");
         run(Command::new("rustc")
             .args([
@@ -273,11 +279,18 @@ fn every_model_compiles_without_warnings() {
 
 #[test]
 fn every_system_compiles_without_warnings_and_computes_what_its_derivation_says() {
+    let rlib = libm();
     let mut failures = Vec::new();
     for (name, d) in systems() {
         let text = rust_module(d, &RustOptions::default());
         if let Err(e) = compile_library(&format!("lib_system_{name}"), &text, None) {
             failures.push(e);
+        }
+        if let Some(rlib) = rlib {
+            let text = rust_module(d, &RustOptions { libm: true });
+            if let Err(e) = compile_library(&format!("libm_system_{name}"), &text, Some(rlib)) {
+                failures.push(e);
+            }
         }
         failures.extend(check_against_derivation(&format!("system_{name}"), d));
     }
@@ -358,8 +371,10 @@ fn array(values: &[f64]) -> String {
 }
 
 /// A program that prints every function at every point, one line each:
-/// `label v1 v2 …`, or `label singular FACTOR HINT`.
-fn harness(points: &[Point]) -> String {
+/// `label v1 v2 …`, or `label singular FACTOR HINT` (`determinant` only
+/// when the module has one: beyond three speeds it solves M q'' = f
+/// numerically and has none).
+fn harness(points: &[Point], determinant: bool) -> String {
     let mut main = String::from(
         "#![allow(clippy::all)]\nmod model {\n    include!(\"model.rs\");\n}\nuse model::*;\n\n",
     );
@@ -375,8 +390,13 @@ fn harness(points: &[Point]) -> String {
             array(&pt.state[..n]),
             array(&pt.state[n..]),
         ));
+        if determinant {
+            main.push_str(&format!(
+                "        show(\"{k} determinant\", &[determinant(&p, t, &q, &qd)]);\n"
+            ));
+        }
         main.push_str(&format!(
-            "        let m = mass_matrix(&p, t, &q, &qd);\n        show(\"{k} mass_matrix\", &m.concat());\n        show(\"{k} forcing\", &forcing(&p, t, &q, &qd));\n        show(\"{k} determinant\", &[determinant(&p, t, &q, &qd)]);\n        show(\"{k} first_integrals\", &first_integrals(&p, t, &q, &qd));\n        let e = energy(&p, t, &q, &qd);\n        show(\"{k} energy\", &[e.kinetic, e.potential]);\n        for (label, r) in [(\"accelerations\", accelerations(&p, t, &q, &qd).map(|a| a.to_vec())), (\"reactions\", reactions(&p, t, &q, &qd).map(|a| a.to_vec())), (\"rhs\", rhs(&p, t, &state).map(|a| a.to_vec()))] {{\n            match r {{\n                Ok(v) => show(&format!(\"{k} {{label}}\"), &v),\n                Err(s) => println!(\"{k} {{label}} singular {{}} {{:?}}\", s.factor, s.coordinate_hint),\n            }}\n        }}\n    }}\n"
+            "        let m = mass_matrix(&p, t, &q, &qd);\n        show(\"{k} mass_matrix\", &m.concat());\n        show(\"{k} forcing\", &forcing(&p, t, &q, &qd));\n        show(\"{k} first_integrals\", &first_integrals(&p, t, &q, &qd));\n        let e = energy(&p, t, &q, &qd);\n        show(\"{k} energy\", &[e.kinetic, e.potential]);\n        for (label, r) in [(\"accelerations\", accelerations(&p, t, &q, &qd).map(|a| a.to_vec())), (\"reactions\", reactions(&p, t, &q, &qd).map(|a| a.to_vec())), (\"rhs\", rhs(&p, t, &state).map(|a| a.to_vec()))] {{\n            match r {{\n                Ok(v) => show(&format!(\"{k} {{label}}\"), &v),\n                Err(s) => println!(\"{k} {{label}} singular {{}} {{:?}}\", s.factor, s.coordinate_hint),\n            }}\n        }}\n    }}\n"
         ));
     }
     main.push_str("}\n");
@@ -387,7 +407,8 @@ fn harness(points: &[Point]) -> String {
 fn run_harness(name: &str, module: &str, points: &[Point]) -> Vec<String> {
     let dir = scratch(name);
     std::fs::write(dir.join("model.rs"), module).unwrap();
-    std::fs::write(dir.join("main.rs"), harness(points)).unwrap();
+    let determinant = module.contains("pub fn determinant(");
+    std::fs::write(dir.join("main.rs"), harness(points, determinant)).unwrap();
     let binary = dir.join("harness");
     run(Command::new("rustc")
         .args(["--edition", "2021", "-o"])
@@ -401,11 +422,14 @@ fn run_harness(name: &str, module: &str, points: &[Point]) -> Vec<String> {
         .collect()
 }
 
-/// The value of every symbol at a point.
+/// The value of every symbol at a point; q'' from the closed-form
+/// accelerations, or beyond three speeds from `solved` (M q'' = f solved
+/// numerically at the point).
 fn values_at<'a, S: Solution>(
     p: &'a Program,
     pt: &'a Point,
     d: &'a S,
+    solved: Option<&'a [f64]>,
 ) -> impl Fn(&Symbol) -> Option<f64> + 'a {
     let n = p.coordinates.len();
     move |s: &Symbol| {
@@ -419,10 +443,13 @@ fn values_at<'a, S: Solution>(
                 match order {
                     0 => Some(pt.state[i]),
                     1 => Some(pt.state[n + i]),
-                    2 => {
-                        let acc = d.solved().accelerations.as_ref()?;
-                        acc[i].eval(&values_at(p, pt, d)).ok()
-                    }
+                    2 => match solved {
+                        Some(a) => a.get(i).copied(),
+                        None => {
+                            let acc = d.solved().accelerations()?;
+                            acc[i].eval(&values_at(p, pt, d, None)).ok()
+                        }
+                    },
                     _ => None,
                 }
             }
@@ -458,6 +485,63 @@ fn interpret(p: &Program, f: &Function, pt: &Point) -> Result<Vec<f64>, String> 
         .map_err(|s| s.source.clone())
 }
 
+/// The function evaluated by the interpreter at a point, reading the
+/// accelerations it has as inputs (beyond three speeds) from `accelerations`.
+fn interpret_with(
+    p: &Program,
+    f: &Function,
+    pt: &Point,
+    accelerations: &[f64],
+) -> Result<Vec<f64>, String> {
+    let derived = p.derived_values(&pt.parameters);
+    let n = p.coordinates.len();
+    let (q, qd) = pt.state.split_at(n);
+    p.evaluate_with_accelerations(
+        f,
+        &pt.parameters,
+        &derived,
+        (pt.t, q, qd),
+        accelerations,
+        &mut Vec::new(),
+    )
+    .map_err(|s| s.source.clone())
+}
+
+/// M q'' = f at a point, M and f of the derivation evaluated by
+/// `Expr::eval` and solved by nalgebra's LU (partial pivoting): the
+/// independent reference of the generated Cholesky solve.
+fn solve_numerically(
+    s: &eom_mech::solved::SolvedForm,
+    value: &dyn Fn(&Symbol) -> Option<f64>,
+) -> Vec<f64> {
+    let n = s.forcing.len();
+    let entries: Vec<f64> = s
+        .mass_matrix
+        .iter()
+        .flatten()
+        .map(|e| e.eval(value).unwrap())
+        .collect();
+    let f: Vec<f64> = s.forcing.iter().map(|e| e.eval(value).unwrap()).collect();
+    nalgebra::DMatrix::from_row_slice(n, n, &entries)
+        .lu()
+        .solve(&nalgebra::DVector::from_vec(f))
+        .expect("M is regular at a random point")
+        .as_slice()
+        .to_vec()
+}
+
+/// Whether `got` is `want` to `tolerance` relative to `scale` (each
+/// entry's, at least the largest entry of `want`).
+fn close(got: &[f64], want: &[f64], scales: &[f64], tolerance: f64) -> bool {
+    let largest = want.iter().fold(0.0_f64, |m, w| m.max(w.abs()));
+    got.len() == want.len()
+        && got
+            .iter()
+            .zip(want)
+            .zip(scales)
+            .all(|((g, w), s)| (g - w).abs() <= tolerance * s.max(largest).max(1e-300))
+}
+
 /// Checks one model's generated code against the symbolic derivation and
 /// the interpreter; returns the failures.
 fn check_against_derivation<S: Solution>(name: &str, d: &S) -> Vec<String> {
@@ -468,7 +552,7 @@ fn check_against_derivation<S: Solution>(name: &str, d: &S) -> Vec<String> {
     let mut failures = Vec::new();
     let s = d.solved();
     for (k, pt) in pts.iter().enumerate() {
-        let value = values_at(&p, pt, d);
+        let value = values_at(&p, pt, d, None);
         let got = |label: &str| -> Option<Vec<String>> {
             let prefix = format!("{k} {label}");
             lines
@@ -491,7 +575,7 @@ fn check_against_derivation<S: Solution>(name: &str, d: &S) -> Vec<String> {
                 .then(|| words.iter().map(|w| w.parse().unwrap()).collect())
         };
         let singular = s
-            .singularities
+            .singularities()
             .iter()
             .any(|f| f.factor.eval(&value).unwrap().abs() < 1e-9);
         let mut compare = |label: &str, exprs: &[Expr], function: Option<&Function>| {
@@ -526,11 +610,9 @@ fn check_against_derivation<S: Solution>(name: &str, d: &S) -> Vec<String> {
         let entries: Vec<Expr> = s.mass_matrix.iter().flatten().cloned().collect();
         compare("mass_matrix", &entries, Some(&p.mass_matrix));
         compare("forcing", &s.forcing, Some(&p.forcing));
-        compare(
-            "determinant",
-            std::slice::from_ref(&s.determinant),
-            Some(&p.determinant),
-        );
+        if let (Some(det), Some(f)) = (s.determinant(), &p.determinant) {
+            compare("determinant", std::slice::from_ref(det), Some(f));
+        }
         let integrals: Vec<Expr> = d.integrals().into_iter().cloned().collect();
         compare("first_integrals", &integrals, Some(&p.first_integrals));
         compare(
@@ -554,7 +636,60 @@ fn check_against_derivation<S: Solution>(name: &str, d: &S) -> Vec<String> {
             }
             continue;
         }
-        let acc = s.accelerations.as_ref().unwrap();
+        let Some(acc) = s.accelerations() else {
+            // Beyond three speeds the generated `accelerations` solves
+            // M q'' = f by Cholesky: against nalgebra's LU on the
+            // derivation's M and f, and the reactions (which read q'') at
+            // those accelerations, symbolically and bit for bit against
+            // the interpreter given the compiled accelerations.
+            let want = solve_numerically(s, &value);
+            let n = p.coordinates.len();
+            let Some(a) = numbers("accelerations") else {
+                failures.push(format!(
+                    "{name} point {k}: accelerations failed: {:?}",
+                    got("accelerations")
+                ));
+                continue;
+            };
+            if !close(&a, &want, &vec![0.0; n], 1e-9) {
+                failures.push(format!(
+                    "{name} point {k}: accelerations {a:?}, nalgebra's LU {want:?}"
+                ));
+            }
+            let rates: Vec<f64> = pt.state[n..].iter().chain(&want).copied().collect();
+            let scales: Vec<f64> = pt.state[n..]
+                .iter()
+                .map(|_| 0.0)
+                .chain(
+                    want.iter()
+                        .map(|_| want.iter().fold(0.0_f64, |m, w| m.max(w.abs()))),
+                )
+                .collect();
+            match numbers("rhs") {
+                Some(r) if close(&r, &rates, &scales, 1e-9) && r[..n] == pt.state[n..] => {}
+                other => failures.push(format!("{name} point {k}: rhs {other:?}, want {rates:?}")),
+            }
+            if let (Some(r), Some(function)) = (d.reactions(), &p.reactions) {
+                let solved = values_at(&p, pt, d, Some(&want));
+                let exprs: Vec<&Expr> = r.iter().map(|(_, v)| *v).collect();
+                let wanted: Vec<f64> = exprs.iter().map(|e| e.eval(&solved).unwrap()).collect();
+                let scales: Vec<f64> = exprs.iter().map(|e| magnitude(e, &solved)).collect();
+                match numbers("reactions") {
+                    Some(got) if close(&got, &wanted, &scales, 1e-9) => {
+                        match interpret_with(&p, function, pt, &a) {
+                            Ok(interpreted) if interpreted == got => {}
+                            other => failures.push(format!(
+                                "{name} point {k}: reactions: compiled {got:?}, interpreted {other:?}"
+                            )),
+                        }
+                    }
+                    other => failures.push(format!(
+                        "{name} point {k}: reactions {other:?}, symbolic at the solved accelerations {wanted:?}"
+                    )),
+                }
+            }
+            continue;
+        };
         compare("accelerations", acc, p.accelerations.as_ref());
         if let Some(r) = d.reactions() {
             let values: Vec<Expr> = r.iter().map(|(_, v)| (*v).clone()).collect();
@@ -743,4 +878,208 @@ fn every_system_with_speeds_compiles_without_warnings() {
         }
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+/// The planar chain of `n` uniform rods of the scale benchmarks
+/// (benches/chain.rs's `planar`, the same text); with `reaction`, the force
+/// of rod n − 1 on rod n (X, Y on rod n − 1's axes) is an unknown, found
+/// from rod n's resultant: its value reads the accelerations.
+fn planar_chain(n: usize, reaction: bool) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(s, "model \"Planar chain of {n} rods\"\n");
+    let _ = writeln!(s, "referential 0 (x0, y0, z0)              # y0 up");
+    let coordinates: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
+    let _ = writeln!(s, "coordinates {}", coordinates.join(", "));
+    let _ = writeln!(s, "parameters m [kg], l [m], g [m/s^2]\n");
+    if reaction {
+        let _ = writeln!(s, "unknowns X [N], Y [N]\n");
+    }
+    for i in 1..=n {
+        let _ = writeln!(
+            s,
+            "frame {i} (x{i}, y{i}, z0) = rotate {} by q{i} about z0",
+            i - 1
+        );
+    }
+    let _ = writeln!(s, "\npoint P0 fixed in 0");
+    for i in 1..n {
+        let _ = writeln!(s, "point P{i} = P{} + l*x{i}", i - 1);
+    }
+    for i in 1..=n {
+        let _ = writeln!(
+            s,
+            "\nbody {i} {{\n  mass m\n  center G{i} = P{} + l/2*x{i}\n  inertia at G{i} in {i} = diag(0, m*l^2/12, m*l^2/12)\n}}",
+            i - 1
+        );
+    }
+    let _ = writeln!(s);
+    for i in 1..=n {
+        let joint = format!(
+            "joint revolute at P{} between {} and {i} about z0",
+            i - 1,
+            i - 1
+        );
+        if reaction && i == n {
+            let _ = writeln!(s, "{joint} reaction X*x{} + Y*y{}", n - 1, n - 1);
+        } else {
+            let _ = writeln!(s, "{joint}");
+        }
+    }
+    let _ = writeln!(s, "gravity g along -y0\n");
+    if reaction {
+        let _ = writeln!(s, "equations of {n} resultant on x{}, y{}", n - 1, n - 1);
+        let _ = writeln!(s, "method kane\n");
+    }
+    let _ = writeln!(s, "check integral T(all) + V(all)\n");
+    let _ = writeln!(s, "values m = 1, l = 0.5, g = 9.81");
+    let _ = writeln!(s, "initial q1 = 0.5");
+    s
+}
+
+fn system(name: &str, text: &str) -> SystemDerivation {
+    let checked =
+        eom_lang::load(name, text.as_bytes()).unwrap_or_else(|d| panic!("{}", d.render()));
+    let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
+    match eom_mech::derive_worked(&model).unwrap_or_else(|e| panic!("{name}: {e}")) {
+        Worked::System(d) => *d,
+        Worked::Exam(_) => panic!("{name} is a system"),
+    }
+}
+
+/// Beyond three speeds the module solves M q'' = f by Cholesky: the 5-rod
+/// chain (and the same chain with the last joint's force as an unknown,
+/// whose `reactions` call `accelerations` first) compiles without warnings,
+/// with std and in no_std with libm, and computes what nalgebra's LU gives.
+#[test]
+fn a_five_rod_chain_solves_its_mass_matrix_numerically() {
+    let rlib = libm();
+    let mut failures = Vec::new();
+    for (name, reaction) in [("rods5", false), ("rods5_reaction", true)] {
+        let d = system(&format!("{name}.eom"), &planar_chain(5, reaction));
+        let p = program(&d);
+        assert!(
+            p.accelerations.is_none() && p.determinant.is_none(),
+            "{name}"
+        );
+        let text = rust_module(&d, &RustOptions::default());
+        for wanted in [
+            "pub fn accelerations(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {",
+            "    let mut m = mass_matrix(p, t, q, qd);",
+            "inverse[i] = 1.0 / pivot.sqrt();",
+            "factor: NOT_POSITIVE_DEFINITE",
+        ] {
+            assert!(text.contains(wanted), "{name}: no `{wanted}` in\n{text}");
+        }
+        assert!(!text.contains("pub fn determinant("), "{name}");
+        if reaction {
+            let reactions = text.split("pub fn reactions(").nth(1).unwrap();
+            assert!(
+                reactions.starts_with(
+                    "p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 2], Singular> {\n    let qdd = accelerations(p, t, q, qd)?;\n"
+                ),
+                "{reactions}"
+            );
+            assert!(reactions.contains("let q5_ddot = qdd[4];"), "{reactions}");
+        }
+        if let Err(e) = compile_library(&format!("lib_{name}"), &text, None) {
+            failures.push(e);
+        }
+        if let Some(rlib) = rlib {
+            let text = rust_module(&d, &RustOptions { libm: true });
+            assert!(text.contains("inverse[i] = 1.0 / libm::sqrt(pivot);"));
+            if let Err(e) = compile_library(&format!("libm_{name}"), &text, Some(rlib)) {
+                failures.push(e);
+            }
+        }
+        failures.extend(check_against_derivation(name, &d));
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+/// The top on the table upright (θ = 0): ψ and φ turn about the same axis,
+/// M is singular, and the generated Cholesky refuses it.
+#[test]
+fn an_upright_top_on_the_table_is_not_positive_definite() {
+    let (_, d) = systems()
+        .iter()
+        .find(|(n, _)| n == "top_on_table")
+        .expect("models/systems/top_on_table.eom");
+    let p = program(d);
+    assert!(
+        p.accelerations.is_none(),
+        "the top on the table has 5 speeds"
+    );
+    let module = rust_module(d, &RustOptions::default());
+    let mut state = vec![0.1, -0.2, 0.4, 0.0, 0.3, 0.5, 0.1, 2.0, -1.0, 150.0];
+    let regular = Point {
+        parameters: vec![1.0, 9.81, 0.1, 1e-3, 4e-4],
+        t: 0.0,
+        state: state.clone(),
+    };
+    state[3] = 0.0;
+    let upright = Point {
+        parameters: regular.parameters.clone(),
+        t: 0.0,
+        state,
+    };
+    let mut tilted = Point {
+        parameters: regular.parameters.clone(),
+        t: 0.0,
+        state: regular.state.clone(),
+    };
+    tilted.state[3] = 0.4;
+    let lines = run_harness("harness_top_upright", &module, &[upright, tilted]);
+    for label in ["accelerations", "rhs"] {
+        let line = format!("0 {label} singular a pivot of its Cholesky factorization None");
+        assert!(lines.contains(&line), "no `{line}` in {lines:#?}");
+        assert!(
+            lines
+                .iter()
+                .any(|l| l.starts_with(&format!("1 {label} ")) && !l.contains("singular")),
+            "{lines:#?}"
+        );
+    }
+}
+
+/// A numeric-mode system with speeds: the spacecraft with its wheel, in
+/// the body's angular velocity components and the wheel's rate (4
+/// speeds). `coordinate_accelerations` calls `accelerations` first; the
+/// module compiles without warnings, with std and in no_std with libm.
+#[test]
+fn four_chosen_speeds_solve_their_mass_matrix_numerically() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/systems/spacecraft_wheel.eom"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    let text: String = text
+        .lines()
+        .filter(|l| !l.starts_with("check equation"))
+        .map(|l| {
+            if l.starts_with("joint revolute at O between 1 and 2") {
+                format!("{l}\nspeeds w1 = dot(omega(1), xb), w2 = dot(omega(1), y1), w3 = dot(omega(1), z1), w4 = beta'\n")
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    let d = system("spacecraft_speeds.eom", &text);
+    let p = program(&d);
+    assert!(p.accelerations.is_none() && p.kinematics.is_some());
+    let module = rust_module(&d, &RustOptions::default());
+    for wanted in [
+        "pub fn accelerations(p: &Params, t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; NU], Singular> {",
+        "    let mut m = mass_matrix(p, t, q, u);",
+        "pub fn coordinate_accelerations(p: &Params, t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {\n    let ud = accelerations(p, t, q, u)?;\n",
+        "let w4_dot = ud[3];",
+    ] {
+        assert!(module.contains(wanted), "no `{wanted}` in\n{module}");
+    }
+    compile_library("lib_spacecraft_speeds", &module, None).unwrap_or_else(|e| panic!("{e}"));
+    if let Some(rlib) = libm() {
+        let module = rust_module(&d, &RustOptions { libm: true });
+        compile_library("libm_spacecraft_speeds", &module, Some(rlib))
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
 }

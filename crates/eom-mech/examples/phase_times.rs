@@ -36,7 +36,8 @@ fn main() {
     let residuals: Vec<_> = d.equations.iter().map(|e| e.residual()).collect();
     let t = Instant::now();
     for _ in 0..n {
-        eom_mech::solved::solve(&residuals, model.coordinate_symbols(2)).unwrap();
+        eom_mech::solved::solve(&residuals, model.coordinate_symbols(2), None, String::new)
+            .unwrap();
     }
     println!("solve: {:?}", t.elapsed() / n);
     let t = Instant::now();

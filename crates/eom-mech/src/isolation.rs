@@ -128,7 +128,7 @@ fn solve_joint(
         .filter(|b| b.frame.is_some_and(|f| side.contains(&f)))
         .collect();
     let (resultant, moment) = residuals(model, &isolated, &side, joint)?;
-    let on_motion = |e: Expr| solved.on_motion(&e).unwrap_or(e);
+    let on_motion = |e: Expr| solved.on_motion(&e).unwrap_or_else(|| solved.in_speeds(&e));
     let mut rows = Vec::new();
     let mut rhs = Vec::new();
     for v in [&resultant, &moment] {

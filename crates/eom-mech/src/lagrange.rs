@@ -93,11 +93,7 @@ pub fn cross_check(
         matrix.push(row);
     }
     let det = determinant(&matrix);
-    let agrees = if newton_euler.determinant.is_zero() {
-        det.is_zero()
-    } else {
-        !det.is_zero() && residuals.iter().all(|r| newton_euler.vanishes_on_motion(r))
-    };
+    let agrees = !det.is_zero() && residuals.iter().all(|r| newton_euler.vanishes_on_motion(r));
     Ok(LagrangeCheck {
         residuals,
         determinant: det,

@@ -32,6 +32,7 @@ pub mod model;
 pub mod newton_euler;
 pub mod potential;
 pub mod reactions;
+pub mod sampled;
 pub mod screw;
 pub mod sections;
 pub mod solved;

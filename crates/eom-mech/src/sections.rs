@@ -669,7 +669,7 @@ fn solved(d: &Derivation) -> Vec<Step<'_>> {
         ),
         step("forcing", Value::List(&s.forcing), Method::Forcing),
     ];
-    if let Some(accelerations) = &s.accelerations {
+    if let Some(accelerations) = s.accelerations() {
         steps.extend(
             s.accelerations_of
                 .iter()
@@ -677,7 +677,7 @@ fn solved(d: &Derivation) -> Vec<Step<'_>> {
                 .map(|(q, a)| step(q.to_string(), Value::Solved(q, a), Method::Cramer)),
         );
     }
-    steps.extend(s.singularities.iter().map(|x| {
+    steps.extend(s.singularities().iter().map(|x| {
         step(
             "singular configuration",
             Value::Singularity(x),

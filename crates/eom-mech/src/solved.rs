@@ -17,6 +17,12 @@ pub struct Singularity {
     pub zeros: Option<(Symbol, Vec<Expr>)>,
 }
 
+/// The most speeds whose accelerations are solved in closed form (Cramer's
+/// rule, read by a student); beyond, numbers solve M·u̇ = f (M symmetric
+/// positive definite: Cholesky), and identities on the motion are decided
+/// at random exact states ([`crate::sampled`]).
+pub const SYMBOLIC_SPEEDS: usize = 3;
+
 /// M(q)·q̈ = f(q, q̇).
 #[derive(Clone, Debug)]
 pub struct SolvedForm {
@@ -26,7 +32,17 @@ pub struct SolvedForm {
     pub mass_matrix: Vec<Vec<Expr>>,
     /// f(q, q̇).
     pub forcing: Vec<Expr>,
-    /// det M.
+    /// The accelerations in closed form, up to [`SYMBOLIC_SPEEDS`] speeds.
+    pub cramer: Option<Cramer>,
+    /// The chosen speeds, when the unknowns are their rates: a rate q̇ or an
+    /// acceleration q̈ met on the motion is first written in the speeds.
+    pub speeds: Option<Speeds>,
+}
+
+/// q̈ = M⁻¹ f by Cramer's rule.
+#[derive(Clone, Debug)]
+pub struct Cramer {
+    /// det M, not zero.
     pub determinant: Expr,
     /// det M factored, once: the singularities below are its factors that
     /// can vanish on the motion, and the simulator reads its parameter
@@ -34,44 +50,69 @@ pub struct SolvedForm {
     pub determinant_factors: Factored,
     /// det M · q̈ᵢ (Cramer's numerators): q̈ᵢ = numerators[i] / det M.
     pub numerators: Vec<Expr>,
-    /// q̈ = M⁻¹ f, `None` when M is singular everywhere.
-    pub accelerations: Option<Vec<Expr>>,
+    /// q̈ = M⁻¹ f.
+    pub accelerations: Vec<Expr>,
     /// The factors of det M that can vanish.
     pub singularities: Vec<Singularity>,
-    /// The chosen speeds, when the unknowns are their rates: a rate q̇ or an
-    /// acceleration q̈ met on the motion is first written in the speeds.
-    pub speeds: Option<Speeds>,
 }
 
 impl SolvedForm {
+    /// det M, when the accelerations are solved in closed form.
+    pub fn determinant(&self) -> Option<&Expr> {
+        self.cramer.as_ref().map(|c| &c.determinant)
+    }
+
+    /// q̈ = M⁻¹ f in closed form, up to [`SYMBOLIC_SPEEDS`] speeds.
+    pub fn accelerations(&self) -> Option<&[Expr]> {
+        self.cramer.as_ref().map(|c| c.accelerations.as_slice())
+    }
+
+    /// The configurations where M is singular, when det M is formed.
+    pub fn singularities(&self) -> &[Singularity] {
+        self.cramer.as_ref().map_or(&[], |c| &c.singularities)
+    }
+
     /// Whether `e` vanishes once the accelerations are the solved ones.
     /// For `e` linear in q̈ (a time derivative of a first integral, an
-    /// equation) this multiplies through by det M and stays polynomial:
-    /// Σ gᵢ·Nᵢ + h·det M = 0.
+    /// equation) and closed-form accelerations this multiplies through by
+    /// det M and stays polynomial: Σ gᵢ·Nᵢ + h·det M = 0. Beyond
+    /// [`SYMBOLIC_SPEEDS`] it is decided at random exact states.
     pub fn vanishes_on_motion(&self, e: &Expr) -> bool {
         let e = self.in_speeds(e);
+        if self.cramer.is_none() {
+            return crate::sampled::vanishes_on_motion(self, &e);
+        }
         match self.times_determinant_on_motion(&e) {
             Some(total) => total.is_zero(),
             None => self.on_motion(&e).is_some_and(|x| x.is_zero()),
         }
     }
 
-    /// Replaces every q̈ in `e` by its solved value. For `e` linear in q̈
-    /// this is (Σ gᵢ·Nᵢ + h·det M)/det M, one division instead of one per
-    /// term.
+    /// Replaces every q̈ in `e` by its solved value, when solved in closed
+    /// form. For `e` linear in q̈ this is (Σ gᵢ·Nᵢ + h·det M)/det M, one
+    /// division instead of one per term.
     pub fn on_motion(&self, e: &Expr) -> Option<Expr> {
-        let acc = self.accelerations.as_ref()?;
+        let cramer = self.cramer.as_ref()?;
         let e = self.in_speeds(e);
         if let Some(total) = self.times_determinant_on_motion(&e) {
-            return total.div(&self.determinant);
+            return total.div(&cramer.determinant);
         }
         e.substitute(&|s| {
             self.accelerations_of
                 .iter()
                 .position(|q| q == s)
-                .map(|i| acc[i].clone())
+                .map(|i| cramer.accelerations[i].clone())
         })
         .ok()
+    }
+
+    /// Whether M is singular in every state: det M = 0 identically, or,
+    /// beyond [`SYMBOLIC_SPEEDS`], at every random exact state tried.
+    pub fn singular_everywhere(&self) -> bool {
+        match &self.cramer {
+            Some(c) => c.determinant.is_zero(),
+            None => crate::sampled::singular_everywhere(self),
+        }
     }
 }
 
@@ -79,18 +120,20 @@ impl SolvedForm {
     /// det M · e on the motion, Σ gᵢ·Nᵢ + h·det M, for `e` = Σ gᵢ q̈ᵢ + h
     /// (q̈ in no denominator) when the accelerations are solved.
     fn times_determinant_on_motion(&self, e: &Expr) -> Option<Expr> {
-        self.accelerations.as_ref()?;
+        let cramer = self.cramer.as_ref()?;
         let (g, h) = e.linear_split(&self.accelerations_of)?;
         Some(
             g.iter()
-                .zip(&self.numerators)
-                .fold(h.mul(&self.determinant), |sum, (gi, ni)| {
+                .zip(&cramer.numerators)
+                .fold(h.mul(&cramer.determinant), |sum, (gi, ni)| {
                     sum.add(&gi.mul(ni))
                 }),
         )
     }
 
-    fn in_speeds(&self, e: &Expr) -> Expr {
+    /// `e` with every rate and acceleration written in the chosen speeds,
+    /// when there are chosen speeds.
+    pub fn in_speeds(&self, e: &Expr) -> Expr {
         match &self.speeds {
             Some(speeds) => speeds.in_speeds(e),
             None => e.clone(),
@@ -98,8 +141,17 @@ impl SolvedForm {
     }
 }
 
-/// Reads M and f off the residuals (dynamic − actions) of the equations.
-pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<SolvedForm, DeriveError> {
+/// Reads M and f off the residuals (dynamic − actions) of the equations,
+/// and solves them by Cramer's rule up to [`SYMBOLIC_SPEEDS`] speeds (the
+/// chosen `speeds`, when the unknowns are their rates);
+/// `SingularEverywhere`, saying `why_singular`, when M is singular in
+/// every state.
+pub fn solve(
+    residuals: &[Expr],
+    accelerations_of: Vec<Symbol>,
+    speeds: Option<Speeds>,
+    why_singular: impl FnOnce() -> String,
+) -> Result<SolvedForm, DeriveError> {
     let mut mass_matrix = Vec::new();
     let mut forcing = Vec::new();
     for (i, r) in residuals.iter().enumerate() {
@@ -109,24 +161,36 @@ pub fn solve(residuals: &[Expr], accelerations_of: Vec<Symbol>) -> Result<Solved
         mass_matrix.push(row);
         forcing.push(rest.neg());
     }
-    let (numerators, det) = cramer(&mass_matrix, &forcing);
-    let accelerations = if det.is_zero() {
-        None
-    } else {
-        numerators.iter().map(|n| n.div(&det)).collect()
-    };
-    let determinant_factors = det.factored();
-    Ok(SolvedForm {
-        singularities: singularities(&determinant_factors),
-        determinant_factors,
+    let mut solved = SolvedForm {
         accelerations_of,
         mass_matrix,
         forcing,
-        determinant: det,
+        cramer: None,
+        speeds,
+    };
+    if solved.forcing.len() > SYMBOLIC_SPEEDS {
+        if solved.singular_everywhere() {
+            return Err(DeriveError::SingularEverywhere(why_singular()));
+        }
+        return Ok(solved);
+    }
+    let (numerators, determinant) = cramer(&solved.mass_matrix, &solved.forcing);
+    let Some(accelerations) = numerators
+        .iter()
+        .map(|n| n.div(&determinant))
+        .collect::<Option<Vec<_>>>()
+    else {
+        return Err(DeriveError::SingularEverywhere(why_singular()));
+    };
+    let determinant_factors = determinant.factored();
+    solved.cramer = Some(Cramer {
+        singularities: singularities(&determinant_factors),
+        determinant_factors,
+        determinant,
         numerators,
         accelerations,
-        speeds: None,
-    })
+    });
+    Ok(solved)
 }
 
 fn singularities(factored: &Factored) -> Vec<Singularity> {

@@ -156,16 +156,16 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         // −(F_r + F_r*) = 0: the mass matrix of −F_r* is positive definite.
         None => kane.residuals().iter().map(Expr::neg).collect(),
     };
-    let mut solved = solved::solve(&equations, kinematics.speed_symbols(model, 1))?;
-    if solved.determinant.is_zero() {
-        return Err(DeriveError::SingularEverywhere(
-            "the equations of motion do not determine the accelerations".to_string(),
-        ));
+    let mut solved = solved::solve(
+        &equations,
+        kinematics.speed_symbols(model, 1),
+        model.speeds.clone(),
+        || "the equations of motion do not determine the accelerations".to_string(),
+    )?;
+    if let Some(c) = &mut solved.cramer {
+        c.singularities
+            .retain(|s| !solved::positive_for_positive_parameters(&s.factor));
     }
-    solved.speeds = model.speeds.clone();
-    solved
-        .singularities
-        .retain(|s| !solved::positive_for_positive_parameters(&s.factor));
     let lagrange_agrees = model.constrained.is_none().then(|| {
         lagrange_agrees(
             model,

@@ -783,7 +783,8 @@ fn derive(model: &Model) -> (Vec<Expr>, Speeds) {
         model.title
     );
     let accelerations = solved
-        .accelerations
+        .cramer
+        .map(|c| c.accelerations)
         .unwrap_or_else(|| panic!("`{}`: no solved accelerations", model.title));
     (accelerations, speeds)
 }

@@ -122,8 +122,8 @@ fn steady_precession_and_its_slow_root() {
 #[test]
 fn solved_form_is_singular_at_theta_zero_and_pi() {
     let der = eom_mech::derive(&heavy_top()).unwrap();
-    let sing = &der.solved.singularities;
+    let sing = &der.solved.singularities();
     assert_eq!(sing.len(), 1, "{sing:?}");
     assert!(sing[0].factor.equals(&th().sin()));
-    assert!(der.solved.accelerations.is_some());
+    assert!(der.solved.accelerations().is_some());
 }

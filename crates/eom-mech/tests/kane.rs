@@ -122,7 +122,14 @@ fn regularity(derivation: &Derivation, at: &HashMap<Symbol, f64>) -> f64 {
         .iter()
         .map(|row| row.iter().map(|e| value(e, at).powi(2)).sum::<f64>().sqrt())
         .product();
-    value(&solved.determinant, at).abs() / bound
+    value(
+        solved
+            .determinant()
+            .expect("a single body has at most three coordinates"),
+        at,
+    )
+    .abs()
+        / bound
 }
 
 /// The largest |F_r + F_r*| at random states, with q̈ the Newton–Euler
@@ -134,7 +141,7 @@ fn largest_relative_residual(
     kane: &KaneEquations,
     seed: u64,
 ) -> f64 {
-    let accelerations = derivation.solved.accelerations.as_ref().unwrap();
+    let accelerations = derivation.solved.accelerations().unwrap();
     let of = &derivation.solved.accelerations_of;
     let split: Vec<(Vec<Expr>, Expr)> = kane
         .residuals()

@@ -31,7 +31,7 @@ fn every_model_derives_and_agrees_with_lagrange() {
             path.display()
         );
         assert!(
-            derivation.solved.accelerations.is_some(),
+            derivation.solved.accelerations().is_some(),
             "{}",
             path.display()
         );
@@ -78,7 +78,8 @@ fn the_lagrange_check_rejects_a_wrong_equation() {
         * eom_cas::Expr::param("l")
         * eom_cas::Expr::coord("theta", 0).sin();
     residuals[1] = &residuals[1] - &extra;
-    let wrong = eom_mech::solved::solve(&residuals, model.coordinate_symbols(2)).unwrap();
+    let wrong = eom_mech::solved::solve(&residuals, model.coordinate_symbols(2), None, String::new)
+        .unwrap();
     let check =
         eom_mech::lagrange::cross_check(&model, &d.energy, &d.actions, &omega, &wrong).unwrap();
     assert!(!check.agrees);
@@ -245,13 +246,13 @@ fn singular_configurations_are_found_inside_a_factor() {
     let d = derive_text(&text);
     let theta = eom_cas::Symbol::coord("theta", 0);
     assert!(
-        d.solved.singularities.iter().any(|s| s
+        d.solved.singularities().iter().any(|s| s
             .zeros
             .as_ref()
             .is_some_and(|(q, zeros)| *q == theta && zeros.len() == 2)),
         "{:?}",
         d.solved
-            .singularities
+            .singularities()
             .iter()
             .map(|s| s.factor.to_string())
             .collect::<Vec<_>>()

@@ -389,7 +389,7 @@ fn numeric_side_reproduces_the_exam_theta_equation() {
         - (p("C") - p("A")) * &psid * &psid * &s * &c
         - p("C") * &psid * &phid * &s;
     let theta_dd = rhs.div(&p("A")).unwrap();
-    derivation.solved.accelerations.as_mut().unwrap()[1] = theta_dd;
+    derivation.solved.cramer.as_mut().unwrap().accelerations[1] = theta_dd;
     assert_accelerations_agree(&model, &derivation, CASES, 9);
 }
 
@@ -399,7 +399,7 @@ fn numeric_side_reproduces_the_exam_theta_equation() {
 fn a_perturbed_acceleration_is_caught() {
     let model = asymmetric_top();
     let mut derivation = eom_mech::derive(&model).unwrap();
-    let acc = derivation.solved.accelerations.as_mut().unwrap();
+    let acc = &mut derivation.solved.cramer.as_mut().unwrap().accelerations;
     acc[1] = acc[1].mul(&Expr::frac(1_000_001, 1_000_000));
     assert_accelerations_agree(&model, &derivation, CASES, 10);
 }

@@ -186,17 +186,23 @@ gravity g along -y0
         panic!("one body about a fixed point is derived as the exam");
     };
     assert!(
-        !d.solved.determinant_factors.factors.is_empty(),
+        !d.solved
+            .cramer
+            .as_ref()
+            .unwrap()
+            .determinant_factors
+            .factors
+            .is_empty(),
         "det M has a factor of the state"
     );
     assert!(
-        d.solved.singularities.is_empty(),
+        d.solved.singularities().is_empty(),
         "{:?}",
-        d.solved.singularities
+        d.solved.singularities()
     );
     let heavy_top = include_str!("../../../models/heavy_top.eom");
     let Worked::Exam(top) = derived(heavy_top).unwrap() else {
         panic!("the heavy top is the exam");
     };
-    assert_eq!(top.solved.singularities.len(), 1, "sin θ = 0");
+    assert_eq!(top.solved.singularities().len(), 1, "sin θ = 0");
 }

@@ -108,6 +108,9 @@ const TOLERANCE: f64 = 1e-9;
 struct Claims<'d> {
     /// u̇ (q̈ without chosen speeds) at the state.
     accelerations: &'d dyn Fn(&Truth, &State) -> Vec<f64>,
+    /// Their symbols, which the reactions mention when the accelerations
+    /// are solved numerically (beyond three speeds).
+    accelerations_of: &'d [Symbol],
     /// The joints' unknowns solved.
     reactions: &'d [JointReactions],
     /// The derived bodies, for their joint points' motion (none when only
@@ -189,8 +192,12 @@ fn compare_at(
         }
         panic!("{report}");
     }
+    let solved_at = |symbol: &Symbol| {
+        let i = claims.accelerations_of.iter().position(|a| a == symbol)?;
+        Some(got[i])
+    };
     for r in claims.reactions {
-        compare_reaction(truth, r, s, &ne, values, worst);
+        compare_reaction(truth, r, s, &solved_at, &ne, values, worst);
     }
     for b in claims.bodies {
         compare_joint_points(truth, b, s, &ne, &want.rates, values, worst);
@@ -200,8 +207,14 @@ fn compare_at(
 }
 
 /// The derivation's unknowns of one joint, in double-double, at the state.
-fn derived_unknowns(truth: &Truth, reactions: &JointReactions, s: &State) -> HashMap<String, f64> {
-    let binding = truth.binding(s, &|_| None);
+fn derived_unknowns(
+    truth: &Truth,
+    reactions: &JointReactions,
+    s: &State,
+    solved_at: &dyn Fn(&Symbol) -> Option<f64>,
+) -> HashMap<String, f64> {
+    let state = truth.binding(s, &|_| None);
+    let binding = |symbol: &Symbol| solved_at(symbol).or_else(|| state(symbol));
     reactions
         .values
         .iter()
@@ -221,13 +234,14 @@ fn compare_reaction(
     truth: &Truth,
     reactions: &JointReactions,
     s: &State,
+    solved_at: &dyn Fn(&Symbol) -> Option<f64>,
     ne: &NewtonEuler,
     values: Values,
     worst: &mut Worst,
 ) {
     let model = truth.model;
     let joint = &model.joints[reactions.joint];
-    let derived = derived_unknowns(truth, reactions, s);
+    let derived = derived_unknowns(truth, reactions, s, solved_at);
     let unknown = |u: &str| {
         Some(*derived.get(u).unwrap_or_else(|| {
             panic!(
@@ -409,19 +423,27 @@ fn derive(model: &Model) -> (SolvedForm, Vec<JointReactions>, Vec<SystemBody>) {
     }
 }
 
-/// The derived accelerations as a claim: each evaluated at the state in
-/// double-double.
-fn evaluated(accelerations: &[Expr]) -> impl Fn(&Truth, &State) -> Vec<f64> + '_ {
+/// The derived accelerations as a claim, in double-double at the state:
+/// the closed forms, or beyond three speeds M and f, solved by LU.
+fn evaluated(solved: &SolvedForm) -> impl Fn(&Truth, &State) -> Vec<f64> + '_ {
     move |truth, s| {
         let binding = truth.binding(s, &|_| None);
-        accelerations
-            .iter()
-            .map(|e| precise::eval(e, &binding).to_f64())
-            .collect()
+        let value = |e: &Expr| precise::eval(&solved.in_speeds(e), &binding).to_f64();
+        if let Some(accelerations) = solved.accelerations() {
+            return accelerations.iter().map(value).collect();
+        }
+        let n = solved.forcing.len();
+        let m = nalgebra::DMatrix::from_fn(n, n, |i, j| value(&solved.mass_matrix[i][j]));
+        let f = DVector::from_iterator(n, solved.forcing.iter().map(value));
+        m.lu()
+            .solve(&f)
+            .expect("M is regular at the states compared")
+            .as_slice()
+            .to_vec()
     }
 }
 
-fn solved_accelerations<'a>(model: &Model, solved: &'a SolvedForm) -> &'a [Expr] {
+fn assert_solved_in_speeds(model: &Model, solved: &SolvedForm) {
     let expected = model
         .speeds
         .as_ref()
@@ -431,19 +453,17 @@ fn solved_accelerations<'a>(model: &Model, solved: &'a SolvedForm) -> &'a [Expr]
         "`{}`: the solved form is not in the speeds' rates (the coordinates' accelerations without chosen speeds)",
         model.title
     );
-    solved
-        .accelerations
-        .as_deref()
-        .unwrap_or_else(|| panic!("`{}`: no solved accelerations", model.title))
 }
 
 /// The whole check of one model of `models/<folder>/`.
 fn check_system(folder: &str, name: &str) {
     let model = system::load(folder, name);
     let (solved, reactions, bodies) = derive(&model);
-    let accelerations = evaluated(solved_accelerations(&model, &solved));
+    assert_solved_in_speeds(&model, &solved);
+    let accelerations = evaluated(&solved);
     let claims = Claims {
         accelerations: &accelerations,
+        accelerations_of: &solved.accelerations_of,
         reactions: &reactions,
         bodies: &bodies,
     };
@@ -480,6 +500,7 @@ system_truth!(
     double_pendulum,
     euler_equations,
     gyroscope_gimbals,
+    rod_chain,
     spacecraft_wheel,
     spatial_arm,
     top_on_table,
@@ -574,6 +595,7 @@ fn numeric_side_reproduces_the_published_double_pendulum() {
     };
     let claims = Claims {
         accelerations: &published,
+        accelerations_of: &[],
         reactions: &[],
         bodies: &[],
     };
@@ -602,23 +624,29 @@ fn numeric_side_reproduces_eulers_equations() {
     };
     let claims = Claims {
         accelerations: &euler,
+        accelerations_of: &[],
         reactions: &[],
         bodies: &[],
     };
     assert_agrees(&model, &claims, 5);
 }
 
-/// The derived accelerations with parameter `name` scaled by `factor`.
-fn perturbed(model: &Model, solved: &SolvedForm, name: &str, factor: Expr) -> Vec<Expr> {
+/// The derived solved form with parameter `name` scaled by `factor`.
+fn perturbed(solved: &SolvedForm, name: &str, factor: Expr) -> SolvedForm {
     let p = Symbol::param(name);
     let scaled = Expr::param(name).mul(&factor);
-    solved_accelerations(model, solved)
-        .iter()
-        .map(|e| {
-            e.substitute(&|s| (*s == p).then(|| scaled.clone()))
-                .unwrap()
-        })
-        .collect()
+    let scale = |e: &mut Expr| {
+        *e = e
+            .substitute(&|s| (*s == p).then(|| scaled.clone()))
+            .unwrap();
+    };
+    let mut out = solved.clone();
+    out.mass_matrix.iter_mut().flatten().for_each(scale);
+    out.forcing.iter_mut().for_each(scale);
+    if let Some(c) = &mut out.cramer {
+        c.accelerations.iter_mut().for_each(scale);
+    }
+    out
 }
 
 /// The comparison can fail: the spatial arm's derived accelerations with
@@ -628,10 +656,11 @@ fn perturbed(model: &Model, solved: &SolvedForm, name: &str, factor: Expr) -> Ve
 fn a_perturbed_parameter_in_the_derived_accelerations_is_caught() {
     let model = system::load("systems", "spatial_arm");
     let (solved, reactions, bodies) = derive(&model);
-    let perturbed = perturbed(&model, &solved, "l3", Expr::frac(10_000_001, 10_000_000));
+    let perturbed = perturbed(&solved, "l3", Expr::frac(10_000_001, 10_000_000));
     let accelerations = evaluated(&perturbed);
     let claims = Claims {
         accelerations: &accelerations,
+        accelerations_of: &solved.accelerations_of,
         reactions: &reactions,
         bodies: &bodies,
     };
@@ -650,9 +679,11 @@ fn a_wrong_mass_on_the_numeric_side_is_caught() {
         .mass
         .clone()
         .mul(&Expr::frac(1_000_001, 1_000_000));
-    let accelerations = evaluated(solved_accelerations(&model, &solved));
+    assert_solved_in_speeds(&model, &solved);
+    let accelerations = evaluated(&solved);
     let claims = Claims {
         accelerations: &accelerations,
+        accelerations_of: &solved.accelerations_of,
         reactions: &reactions,
         bodies: &bodies,
     };
@@ -677,9 +708,11 @@ fn a_perturbed_reaction_is_caught() {
             }
         }
     }
-    let accelerations = evaluated(solved_accelerations(&model, &solved));
+    assert_solved_in_speeds(&model, &solved);
+    let accelerations = evaluated(&solved);
     let claims = Claims {
         accelerations: &accelerations,
+        accelerations_of: &solved.accelerations_of,
         reactions: &reactions,
         bodies: &bodies,
     };
@@ -701,9 +734,11 @@ fn a_perturbed_joint_point_acceleration_is_caught() {
     point.acceleration = point
         .acceleration
         .scale(&Expr::frac(10_000_001, 10_000_000));
-    let accelerations = evaluated(solved_accelerations(&model, &solved));
+    assert_solved_in_speeds(&model, &solved);
+    let accelerations = evaluated(&solved);
     let claims = Claims {
         accelerations: &accelerations,
+        accelerations_of: &solved.accelerations_of,
         reactions: &reactions,
         bodies: &bodies,
     };

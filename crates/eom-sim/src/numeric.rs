@@ -14,7 +14,7 @@ use std::collections::{HashMap, HashSet};
 
 use eom_cas::{rational_to_f64, Expr, Rational, Symbol};
 use eom_tape::Solution;
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, DVector, Vector3};
 
 use crate::{ModelValue, SimError};
 
@@ -83,7 +83,6 @@ pub struct NumericModel {
     unknowns: Vec<String>,
     parameters: HashMap<String, f64>,
     initial_values: HashMap<(String, u32), f64>,
-    accelerations: Vec<Expr>,
     singular_factors: Vec<(Expr, String)>,
     /// The factors of det M made of parameters only: each as the model
     /// writes it (`C`, `sin(beta)`), and its size at the parameter values
@@ -135,10 +134,6 @@ impl NumericModel {
             .filter(|s| s.chosen)
             .map(|s| s.definitions.iter().map(|d| d.name.clone()).collect())
             .unwrap_or_default();
-        let accelerations = solved
-            .accelerations
-            .clone()
-            .ok_or(SimError::SingularEverywhere)?;
         let parameter_names: Vec<String> =
             model.parameters.iter().map(|p| p.name.clone()).collect();
         let coordinate_names: Vec<String> =
@@ -328,7 +323,14 @@ impl NumericModel {
             })
             .collect();
         let derived_values = program.derived_values(&parameter_values);
-        let (parameter_factors, state_factors) = determinant_factors(&solved.determinant_factors);
+        // Beyond three speeds det M is not formed: its singularities are
+        // found by the numbers alone.
+        let no_factors = eom_cas::Expr::one().factored();
+        let factored = solved
+            .cramer
+            .as_ref()
+            .map_or(&no_factors, |c| &c.determinant_factors);
+        let (parameter_factors, state_factors) = determinant_factors(factored);
         let mut numeric = NumericModel {
             program,
             parameter_values,
@@ -341,9 +343,8 @@ impl NumericModel {
             },
             parameters,
             initial_values,
-            accelerations,
             singular_factors: solved
-                .singularities
+                .singularities()
                 .iter()
                 .map(|s| (s.factor.clone(), describe(s)))
                 .collect(),
@@ -487,7 +488,9 @@ impl NumericModel {
                 } else {
                     row.extend(rates);
                     let qdd = match &k.coordinate_accelerations {
-                        Some(f) => self.run(f, t, state).unwrap_or_else(|_| nan(n)),
+                        Some(f) => self
+                            .run_with(f, t, state, accelerations)
+                            .unwrap_or_else(|_| nan(n)),
                         None => nan(n),
                     };
                     row.extend(qdd);
@@ -703,14 +706,14 @@ impl NumericModel {
             }
             let f = residuals(q);
             let at = self.with_zero_speeds(q);
-            let j = nalgebra::DMatrix::from_fn(k, k, |r, c| {
+            let j = DMatrix::from_fn(k, k, |r, c| {
                 self.evaluate(&self.holonomic_jacobian[r][c], t, &at)
             });
             let normal = j.transpose() * &j;
             let gradient = j.transpose() * &f;
             let mut improved = false;
             for _ in 0..40 {
-                let damped = &normal + nalgebra::DMatrix::identity(k, k) * damping;
+                let damped = &normal + DMatrix::identity(k, k) * damping;
                 let Some(step) = damped.lu().solve(&gradient) else {
                     damping *= 4.0;
                     continue;
@@ -762,17 +765,28 @@ impl NumericModel {
 
     /// Runs one of the program's tapes at `state`.
     fn run(&self, f: &eom_tape::Function, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
+        self.run_with(f, t, state, &[])
+    }
+
+    /// Runs a tape that may read the accelerations at `state` as inputs
+    /// (solved numerically when the program has no closed form).
+    fn run_with(
+        &self,
+        f: &eom_tape::Function,
+        t: f64,
+        state: &[f64],
+        accelerations: &[f64],
+    ) -> Result<Vec<f64>, Singular> {
         let n = self.coordinates.len();
         let (q, qd) = state.split_at(n);
         let mut scratch = self.scratch.borrow_mut();
         self.program
-            .evaluate(
+            .evaluate_with_accelerations(
                 f,
                 &self.parameter_values,
                 &self.derived_values,
-                t,
-                q,
-                qd,
+                (t, q, qd),
+                accelerations,
                 &mut scratch,
             )
             .map_err(|factor| Singular {
@@ -789,15 +803,7 @@ impl NumericModel {
         // test the determinant before evaluating.
         let a = match &self.program.accelerations {
             Some(f) => self.run(f, t, state)?,
-            None => {
-                if let Some(s) = self.singular(t, state) {
-                    return Err(s);
-                }
-                self.accelerations
-                    .iter()
-                    .map(|e| self.evaluate(e, t, state))
-                    .collect()
-            }
+            None => self.solve_mass_matrix(t, state)?,
         };
         if a.iter().all(|x| x.is_finite()) {
             Ok(a)
@@ -808,11 +814,34 @@ impl NumericModel {
         }
     }
 
+    /// u̇ from M·u̇ = f at `state`, for a program without closed-form
+    /// accelerations: M is symmetric positive definite (Kane's and
+    /// Lagrange's equations), so by Cholesky, once the determinant's
+    /// Hadamard ratio says M is regular there.
+    fn solve_mass_matrix(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
+        if let Some(s) = self.singular(t, state) {
+            return Err(s);
+        }
+        let n = self.speed_count();
+        let m = self.run(&self.program.mass_matrix, t, state)?;
+        let f = self.run(&self.program.forcing, t, state)?;
+        let cholesky = DMatrix::from_row_slice(n, n, &m)
+            .cholesky()
+            .ok_or_else(|| Singular {
+                reason: "the mass matrix is not positive definite (Cholesky fails)".into(),
+            })?;
+        Ok(cholesky.solve(&DVector::from_vec(f)).as_slice().to_vec())
+    }
+
     /// The unknowns (reactions) at `state`.
     pub fn reactions(&self, t: f64, state: &[f64]) -> Vec<f64> {
+        let solved_here = match &self.program.accelerations {
+            Some(_) => Ok(Vec::new()),
+            None => self.solve_mass_matrix(t, state),
+        };
         match &self.program.reactions {
-            Some(f) => self
-                .run(f, t, state)
+            Some(f) => solved_here
+                .and_then(|a| self.run_with(f, t, state, &a))
                 .unwrap_or_else(|_| vec![f64::NAN; self.reactions.len()]),
             None => self
                 .reactions

@@ -3,7 +3,9 @@
 //! its `rhs` gives the state that the same steps on the interpreted tapes
 //! give (the same operations, so to rounding of the last bits), and that
 //! the adaptive integrator reaches at rtol 1e-12 (to 1e-10). Euler's
-//! equations (chosen speeds) and the rolling disc (constraints). Needs
+//! equations (chosen speeds), the rolling disc (constraints) and the
+//! spacecraft with its wheel in 4 chosen speeds (beyond three, M u' = f
+//! solved numerically by both paths). Needs
 //! `rustc`, as the generated modules' other tests do.
 
 use std::path::PathBuf;
@@ -102,11 +104,14 @@ fn run_generated(name: &str, module: &str, h: f64, steps: usize) -> (Vec<f64>, V
 }
 
 fn check(relative: &str, h: f64, steps: usize) {
-    let d = model(relative);
-    let module = eom_emit::rust::rust_module(&d, &eom_emit::rust::RustOptions::default());
+    check_derivation(relative, &model(relative), h, steps);
+}
+
+fn check_derivation(relative: &str, d: &SystemDerivation, h: f64, steps: usize) {
+    let module = eom_emit::rust::rust_module(d, &eom_emit::rust::RustOptions::default());
     let name = relative.replace('/', "-");
     let (initial, last) = run_generated(&name, &module, h, steps);
-    let numeric = NumericModel::new(&d, &Settings::default()).unwrap();
+    let numeric = NumericModel::new(d, &Settings::default()).unwrap();
     let y0 = numeric.initial_state();
     assert_eq!(initial, y0, "{relative}: the initial state (q, u)");
     let n = numeric.dimension();
@@ -125,7 +130,9 @@ fn check(relative: &str, h: f64, steps: usize) {
         bits = bits.max((a - b).abs() / b.abs().max(1.0));
     }
     // The tapes are the generated code's operations; only a libm call could
-    // round differently (std's sin and cos are the same functions).
+    // round differently (std's sin and cos are the same functions). Beyond
+    // three speeds both solve M u' = f by Cholesky, the generated code its
+    // own and the simulator nalgebra's: the same to rounding.
     assert!(
         bits <= 1e-13,
         "{relative}: generated vs interpreted RK4 {bits:e}"
@@ -174,4 +181,39 @@ fn eulers_equations_generated_agree_with_the_interpreter() {
 fn the_rolling_disc_generated_agrees_with_the_interpreter() {
     // φ̇ = 20: a step of 1e-4 keeps RK4's error near 1e-12 over 1 s.
     check("constraints/rolling_disc", 1e-4, 10_000);
+}
+
+#[test]
+fn four_chosen_speeds_generated_agree_with_the_interpreter() {
+    // The spacecraft with its wheel in the body's angular velocity
+    // components and the wheel's rate: 4 speeds, so M u' = f is solved
+    // numerically, by the generated module's Cholesky and by the
+    // simulator's.
+    let path = format!(
+        "{}/../../models/systems/spacecraft_wheel.eom",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text: String = std::fs::read_to_string(&path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with("check equation"))
+        .map(|l| {
+            if l.starts_with("joint revolute at O between 1 and 2") {
+                format!("{l}\nspeeds w1 = dot(omega(1), xb), w2 = dot(omega(1), y1), w3 = dot(omega(1), z1), w4 = beta'\n")
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    let checked = eom_lang::load("spacecraft_speeds.eom", text.as_bytes())
+        .unwrap_or_else(|d| panic!("{}", d.render()));
+    let model = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
+    let Worked::System(d) = eom_mech::derive_worked(&model).unwrap() else {
+        panic!("a system");
+    };
+    assert!(
+        d.solved.accelerations().is_none(),
+        "4 speeds: no closed form"
+    );
+    check_derivation("systems/spacecraft_speeds", &d, 1e-2, 2000);
 }

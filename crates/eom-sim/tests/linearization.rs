@@ -851,9 +851,11 @@ fn a_parameter_changed_on_the_numeric_side_is_caught() {
             let mut caught_any = false;
             let solved = solution.solved();
             let equations: Vec<&Expr> = solved
-                .accelerations
-                .iter()
+                .accelerations()
+                .into_iter()
                 .flatten()
+                .chain(solved.mass_matrix.iter().flatten())
+                .chain(&solved.forcing)
                 .chain(solved.speeds.iter().flat_map(|sp| &sp.rates))
                 .collect();
             for p in &solution.model().parameters {

@@ -120,6 +120,7 @@ fn every_system_without_chosen_speeds_runs() {
     for name in [
         "double_pendulum",
         "gyroscope_gimbals",
+        "rod_chain",
         "spacecraft_wheel",
         "spatial_arm",
         "top_on_table",

@@ -42,6 +42,11 @@ pub enum Leaf {
     Rate(usize),
     /// The time t.
     Time,
+    /// The i-th acceleration (q̈_i, or u̇_i with speeds), solved numerically
+    /// from M and f before the function runs: an input of the reactions and
+    /// the coordinates' accelerations when the program has no closed-form
+    /// accelerations (beyond three speeds).
+    Acceleration(usize),
 }
 
 /// One floating-point operation.

@@ -58,8 +58,21 @@ pub struct Function {
     /// `psi'' = …`, one per output.
     pub equations: Vec<String>,
     /// The nodes of q̈, when the function computes them first (the
-    /// reactions do), in coordinate order.
+    /// reactions do), in coordinate order; [`Leaf::Acceleration`] leaves
+    /// when they are solved numerically before it runs.
     pub accelerations: Vec<Node>,
+}
+
+/// How a function reads the accelerations its values mention.
+#[derive(Clone, Copy)]
+enum AccelerationsIn<'e> {
+    /// Its values mention none.
+    None,
+    /// Computed first from these closed forms.
+    Solved(&'e [Expr]),
+    /// Inputs ([`Leaf::Acceleration`]), this many, solved numerically from
+    /// M and f by the caller.
+    Inputs(usize),
 }
 
 /// The kinematics of a program whose state is (q, u), u the independent
@@ -77,7 +90,8 @@ pub struct Kinematics {
     /// from the constraints).
     pub rates: Function,
     /// q̈ in q, u and u̇, one output per coordinate, with u̇ computed
-    /// first; `None` when M is singular everywhere.
+    /// first (or read as [`Leaf::Acceleration`] inputs when solved
+    /// numerically).
     pub coordinate_accelerations: Option<Function>,
     /// The independent speeds from the coordinates and their rates,
     /// u = W(q, t)·q̇ + b(q, t): an initial state from initial rates. Its
@@ -111,9 +125,10 @@ pub struct Program {
     pub mass_matrix: Function,
     /// f(q, q̇).
     pub forcing: Function,
-    /// det M.
-    pub determinant: Function,
-    /// q̈, `None` when M is singular everywhere.
+    /// det M, when the accelerations are solved in closed form.
+    pub determinant: Option<Function>,
+    /// q̈ in closed form, up to three speeds (beyond, M·q̈ = f is solved
+    /// numerically).
     pub accelerations: Option<Function>,
     /// The unknowns' names.
     pub reaction_names: Vec<String>,
@@ -169,12 +184,28 @@ impl Program {
         qd: &[f64],
         scratch: &mut Vec<f64>,
     ) -> Result<Vec<f64>, &SingularFactor> {
+        self.evaluate_with_accelerations(function, parameters, derived, (t, q, qd), &[], scratch)
+    }
+
+    /// [`Program::evaluate`] for a function that reads the accelerations
+    /// as inputs ([`Leaf::Acceleration`]), solved from M and f at the state
+    /// (t, q, qd) by the caller.
+    pub fn evaluate_with_accelerations(
+        &self,
+        function: &Function,
+        parameters: &[f64],
+        derived: &[f64],
+        (t, q, qd): (f64, &[f64], &[f64]),
+        accelerations: &[f64],
+        scratch: &mut Vec<f64>,
+    ) -> Result<Vec<f64>, &SingularFactor> {
         let input = |l: Leaf| match l {
             Leaf::Parameter(i) => parameters[i],
             Leaf::Derived(i) => derived[i],
             Leaf::Coordinate(i) => q[i],
             Leaf::Rate(i) => qd[i],
             Leaf::Time => t,
+            Leaf::Acceleration(i) => accelerations[i],
         };
         let tape = &function.tape;
         match tape.evaluate(&input, SINGULAR_TOLERANCE, scratch) {
@@ -240,13 +271,18 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
     // The size of M: one row per speed (per coordinate without speeds).
     let n = solved.forcing.len();
     let entries: Vec<Expr> = solved.mass_matrix.iter().flatten().map(in_speeds).collect();
-    let mut mass_matrix = builder.function(&entries, false, None, |k| {
+    let mut mass_matrix = builder.function(&entries, false, AccelerationsIn::None, |k| {
         format!("M[{}][{}]", k / n, k % n)
     });
     let forcing_values: Vec<Expr> = solved.forcing.iter().map(in_speeds).collect();
-    let mut forcing = builder.function(&forcing_values, false, None, |i| format!("f[{i}]"));
-    let determinant = [in_speeds(&solved.determinant)];
-    let mut determinant = builder.function(&determinant, false, None, |_| "det M".into());
+    let mut forcing = builder.function(&forcing_values, false, AccelerationsIn::None, |i| {
+        format!("f[{i}]")
+    });
+    let mut determinant = solved.determinant().map(|det| {
+        builder.function(&[in_speeds(det)], false, AccelerationsIn::None, |_| {
+            "det M".into()
+        })
+    });
     let speed_names: Vec<String> = match speeds {
         Some(s) => s
             .independent
@@ -256,36 +292,37 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
         None => coordinates.iter().map(|c| primed(c, 1)).collect(),
     };
     let solved_accelerations: Option<Vec<Expr>> = solved
-        .accelerations
-        .as_ref()
+        .accelerations()
         .map(|acc| acc.iter().map(in_speeds).collect());
-    let mut accelerations = solved_accelerations
-        .as_ref()
-        .map(|acc| builder.function(acc, true, None, |i| format!("{}'", speed_names[i])));
+    let mut accelerations = solved_accelerations.as_ref().map(|acc| {
+        builder.function(acc, true, AccelerationsIn::None, |i| {
+            format!("{}'", speed_names[i])
+        })
+    });
     let reaction_names: Vec<String> = model.unknowns.iter().map(|u| u.name.clone()).collect();
-    let mut reactions = match (d.reactions(), &solved_accelerations) {
-        (Some(r), Some(acc)) => {
-            let values: Vec<Expr> = r.iter().map(|(_, v)| in_speeds(v)).collect();
-            Some(builder.function(&values, true, Some(acc), |i| reaction_names[i].clone()))
-        }
-        _ => None,
+    let accelerations_in = match &solved_accelerations {
+        Some(acc) => AccelerationsIn::Solved(acc),
+        None => AccelerationsIn::Inputs(n),
     };
+    let mut reactions = d.reactions().map(|r| {
+        let values: Vec<Expr> = r.iter().map(|(_, v)| in_speeds(v)).collect();
+        builder.function(&values, true, accelerations_in, |i| {
+            reaction_names[i].clone()
+        })
+    });
     let integrals: Vec<Expr> = d.integrals().into_iter().map(in_speeds).collect();
-    let mut first_integrals = builder.function(&integrals, false, None, |i| format!("I{}", i + 1));
+    let mut first_integrals = builder.function(&integrals, false, AccelerationsIn::None, |i| {
+        format!("I{}", i + 1)
+    });
     let energy = [
         in_speeds(d.kinetic_energy()),
         in_speeds(d.potential_energy()),
     ];
-    let mut energy = builder.function(&energy, false, None, |i| ["T", "V"][i].into());
-    let mut kinematics = speeds.map(|s| {
-        kinematics_of(
-            &mut builder,
-            d,
-            s,
-            speed_names.clone(),
-            solved_accelerations.as_deref(),
-        )
+    let mut energy = builder.function(&energy, false, AccelerationsIn::None, |i| {
+        ["T", "V"][i].into()
     });
+    let mut kinematics =
+        speeds.map(|s| kinematics_of(&mut builder, d, s, speed_names.clone(), accelerations_in));
     let Builder {
         mut pool,
         singular_factors,
@@ -294,7 +331,7 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
     let mut functions: Vec<&mut Function> = [
         Some(&mut mass_matrix),
         Some(&mut forcing),
-        Some(&mut determinant),
+        determinant.as_mut(),
         accelerations.as_mut(),
         reactions.as_mut(),
         Some(&mut first_integrals),
@@ -370,22 +407,23 @@ fn kinematics_of<S: Solution + ?Sized>(
     d: &S,
     speeds: &eom_mech::speeds::Speeds,
     names: Vec<String>,
-    accelerations: Option<&[Expr]>,
+    accelerations: AccelerationsIn<'_>,
 ) -> Kinematics {
     let model = d.model();
     let coordinate = |j: usize| model.coordinates[j].name.clone();
     let rate_values: Vec<Expr> = speeds.rates.iter().map(|e| speeds.in_speeds(e)).collect();
     // A rate divides by det W (Euler angles' sin θ): guarded, so that a
     // run stops where the speeds stop determining the rates.
-    let rates = builder.function(&rate_values, true, None, |j| primed(&coordinate(j), 1));
-    let coordinate_accelerations = accelerations.map(|acc| {
-        let values: Vec<Expr> = speeds
-            .accelerations()
-            .iter()
-            .map(|e| speeds.in_speeds(e))
-            .collect();
-        builder.function(&values, true, Some(acc), |j| primed(&coordinate(j), 2))
+    let rates = builder.function(&rate_values, true, AccelerationsIn::None, |j| {
+        primed(&coordinate(j), 1)
     });
+    let values: Vec<Expr> = speeds
+        .accelerations()
+        .iter()
+        .map(|e| speeds.in_speeds(e))
+        .collect();
+    let coordinate_accelerations =
+        Some(builder.function(&values, true, accelerations, |j| primed(&coordinate(j), 2)));
     // The definitions are in q and q̇: this one function reads the state's
     // second half as the rates.
     let definitions: Vec<Expr> = speeds
@@ -394,14 +432,18 @@ fn kinematics_of<S: Solution + ?Sized>(
         .map(|&i| speeds.definitions[i].definition.clone())
         .collect();
     let in_speeds = builder.speeds.take();
-    let speeds_of_rates = builder.function(&definitions, true, None, |i| names[i].clone());
+    let speeds_of_rates = builder.function(&definitions, true, AccelerationsIn::None, |i| {
+        names[i].clone()
+    });
     builder.speeds = in_speeds;
     let residuals: Vec<Expr> = model
         .constrained
         .iter()
         .flat_map(|c| c.holonomic.iter().map(|h| h.residual.clone()))
         .collect();
-    let holonomic = builder.function(&residuals, false, None, |i| format!("c{}", i + 1));
+    let holonomic = builder.function(&residuals, false, AccelerationsIn::None, |i| {
+        format!("c{}", i + 1)
+    });
     Kinematics {
         speeds: names,
         chosen: speeds.chosen,
@@ -448,8 +490,8 @@ fn parameters_of<S: Solution + ?Sized>(d: &S) -> Vec<Parameter> {
         .iter()
         .flatten()
         .chain(&s.forcing)
-        .chain(std::iter::once(&s.determinant))
-        .chain(s.accelerations.iter().flatten())
+        .chain(s.determinant())
+        .chain(s.accelerations().into_iter().flatten())
         .chain(reactions.iter().map(|(_, v)| *v))
         .chain(d.integrals())
         .chain([d.kinetic_energy(), d.potential_energy()])
@@ -543,7 +585,7 @@ impl Builder<'_> {
         &mut self,
         values: &[Expr],
         guarded: bool,
-        accelerations: Option<&[Expr]>,
+        accelerations: AccelerationsIn<'_>,
         name: impl Fn(usize) -> String,
     ) -> Function {
         let (tape, accelerations) = self.tape(values, guarded, accelerations);
@@ -565,7 +607,7 @@ impl Builder<'_> {
         &mut self,
         values: &[Expr],
         guarded: bool,
-        accelerations: Option<&[Expr]>,
+        accelerations: AccelerationsIn<'_>,
     ) -> (Tape, Vec<Node>) {
         let mut dag = Dag::new();
         let mut guards = Vec::new();
@@ -578,14 +620,23 @@ impl Builder<'_> {
         };
         let mut x = Extractor::new(&mut dag, &mut inputs);
         let mut requests: Vec<Denominator> = Vec::new();
-        if let Some(acc) = accelerations {
-            let mut nodes = Vec::new();
-            for e in acc {
-                let (v, dens) = x.expr(e);
-                requests.extend(dens);
-                nodes.push(Signed::plus(x.dag.materialize(v)));
+        match accelerations {
+            AccelerationsIn::None => {}
+            AccelerationsIn::Solved(acc) => {
+                let mut nodes = Vec::new();
+                for e in acc {
+                    let (v, dens) = x.expr(e);
+                    requests.extend(dens);
+                    nodes.push(Signed::plus(x.dag.materialize(v)));
+                }
+                x.inputs.accelerations = Some(nodes);
             }
-            x.inputs.accelerations = Some(nodes);
+            AccelerationsIn::Inputs(n) => {
+                let nodes = (0..n)
+                    .map(|i| Signed::plus(x.dag.leaf(Leaf::Acceleration(i))))
+                    .collect();
+                x.inputs.accelerations = Some(nodes);
+            }
         }
         let mut outputs = Vec::new();
         for e in values {

@@ -122,10 +122,10 @@ fn values_at<'a>(
                 match order {
                     0 => Some(pt.q[i]),
                     1 => Some(pt.qd[i]),
-                    2 => {
-                        let acc = d.solved().accelerations.as_ref()?;
-                        acc[i].eval(&values_at(p, pt, d)).ok()
-                    }
+                    2 => match d.solved().accelerations() {
+                        Some(acc) => acc[i].eval(&values_at(p, pt, d)).ok(),
+                        None => numeric_accelerations(p, pt, d).map(|a| a[i]),
+                    },
                     _ => None,
                 }
             }
@@ -152,15 +152,54 @@ fn magnitude(e: &Expr, value: &dyn Fn(&Symbol) -> Option<f64>) -> f64 {
     sum / den.abs()
 }
 
-fn run(p: &Program, f: &Function, pt: &Point) -> Result<Vec<f64>, String> {
+/// Beyond three speeds: q̈ from the derivation's M and f at the point,
+/// solved by Gaussian elimination with partial pivoting.
+fn numeric_accelerations(p: &Program, pt: &Point, d: &dyn Solution) -> Option<Vec<f64>> {
+    let value = values_at(p, pt, d);
+    let solved = d.solved();
+    let mut m: Vec<Vec<f64>> = solved
+        .mass_matrix
+        .iter()
+        .map(|row| row.iter().map(|e| e.eval(&value).ok()).collect())
+        .collect::<Option<_>>()?;
+    let mut x: Vec<f64> = solved
+        .forcing
+        .iter()
+        .map(|e| e.eval(&value).ok())
+        .collect::<Option<_>>()?;
+    let n = x.len();
+    for c in 0..n {
+        let pivot = (c..n).max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))?;
+        m.swap(c, pivot);
+        x.swap(c, pivot);
+        for r in c + 1..n {
+            let factor = m[r][c] / m[c][c];
+            let above = m[c].clone();
+            for (entry, a) in m[r].iter_mut().zip(above).skip(c) {
+                *entry -= factor * a;
+            }
+            x[r] -= factor * x[c];
+        }
+    }
+    for r in (0..n).rev() {
+        let tail: f64 = (r + 1..n).map(|k| m[r][k] * x[k]).sum();
+        x[r] = (x[r] - tail) / m[r][r];
+    }
+    Some(x)
+}
+
+fn run(p: &Program, f: &Function, pt: &Point, d: &dyn Solution) -> Result<Vec<f64>, String> {
     let derived = p.derived_values(&pt.parameters);
-    p.evaluate(
+    let accelerations = match p.accelerations {
+        Some(_) => Vec::new(),
+        None => numeric_accelerations(p, pt, d).unwrap_or_default(),
+    };
+    p.evaluate_with_accelerations(
         f,
         &pt.parameters,
         &derived,
-        pt.t,
-        &pt.q,
-        &pt.qd,
+        (pt.t, &pt.q, &pt.qd),
+        &accelerations,
         &mut Vec::new(),
     )
     .map_err(|s| s.source.clone())
@@ -179,15 +218,13 @@ fn check(name: &str, d: &dyn Solution, p: &Program, points: &[Point]) -> Vec<Str
     let mut functions: Vec<(&str, &Function, &[Expr])> = vec![
         ("mass matrix", &p.mass_matrix, &entries),
         ("forcing", &p.forcing, &s.forcing),
-        (
-            "determinant",
-            &p.determinant,
-            std::slice::from_ref(&s.determinant),
-        ),
         ("first integrals", &p.first_integrals, &integrals),
         ("energy", &p.energy, &energy),
     ];
-    if let (Some(f), Some(acc)) = (&p.accelerations, &s.accelerations) {
+    if let (Some(f), Some(det)) = (&p.determinant, s.determinant()) {
+        functions.push(("determinant", f, std::slice::from_ref(det)));
+    }
+    if let (Some(f), Some(acc)) = (&p.accelerations, s.accelerations()) {
         functions.push(("accelerations", f, acc));
     }
     if let (Some(f), Some(r)) = (&p.reactions, &reactions) {
@@ -197,7 +234,7 @@ fn check(name: &str, d: &dyn Solution, p: &Program, points: &[Point]) -> Vec<Str
     for (k, pt) in points.iter().enumerate() {
         let value = values_at(p, pt, d);
         for (label, f, exprs) in &functions {
-            let got = match run(p, f, pt) {
+            let got = match run(p, f, pt, d) {
                 Ok(got) => got,
                 Err(factor) => {
                     failures.push(format!("{name} point {k}: {label} singular at {factor}"));
@@ -252,7 +289,7 @@ fn the_guards_stop_where_a_factor_of_det_m_vanishes() {
         let Some(accelerations) = &p.accelerations else {
             continue;
         };
-        for singularity in &d.solved().singularities {
+        for singularity in d.solved().singularities() {
             let Some((Symbol::Coord { name: q, .. }, zeros)) = &singularity.zeros else {
                 continue;
             };
@@ -270,7 +307,7 @@ fn the_guards_stop_where_a_factor_of_det_m_vanishes() {
                     qd: vec![1.5; n],
                 };
                 pt.q[i] = zero.eval(&|_| None).unwrap();
-                let factor = run(&p, accelerations, &pt).expect_err(name);
+                let factor = run(&p, accelerations, &pt, &**d).expect_err(name);
                 let known = p.singular_factors.iter().find(|f| f.source == factor);
                 assert!(known.is_some(), "{name}: {factor} is no singular factor");
                 checked += 1;
@@ -297,7 +334,7 @@ fn the_evaluation_program_runs_the_same_tapes() {
             let functions = [
                 Some(&p.mass_matrix),
                 Some(&p.forcing),
-                Some(&p.determinant),
+                p.determinant.as_ref(),
                 p.accelerations.as_ref(),
                 p.reactions.as_ref(),
                 Some(&p.first_integrals),
@@ -437,7 +474,7 @@ fn the_tapes_of_a_state_in_the_speeds_compute_what_the_derivation_says() {
             ("rates", &k.rates, &speeds.rates),
             ("holonomic", &k.holonomic, &holonomic),
         ];
-        if let Some(acc) = &d.solved.accelerations {
+        if let Some(acc) = d.solved.accelerations() {
             functions.push(("accelerations", p.accelerations.as_ref().unwrap(), acc));
             functions.push((
                 "coordinate accelerations",
@@ -468,7 +505,7 @@ fn the_tapes_of_a_state_in_the_speeds_compute_what_the_derivation_says() {
             // A random state off a holonomic constraint (a four-bar's loop
             // left open) can make M singular: such a state is skipped.
             let udot = match &p.accelerations {
-                Some(f) => match run(&p, f, &pt) {
+                Some(f) => match run(&p, f, &pt, d) {
                     Ok(udot) => udot,
                     Err(_) => {
                         skipped += 1;
@@ -479,7 +516,7 @@ fn the_tapes_of_a_state_in_the_speeds_compute_what_the_derivation_says() {
             };
             let value = values_in_speeds(&p, &pt, &udot, d);
             for (label, f, exprs) in &functions {
-                match run(&p, f, &pt) {
+                match run(&p, f, &pt, d) {
                     Ok(got) => {
                         failures.extend(differences(name, point, label, &got, exprs, &value))
                     }
@@ -496,7 +533,7 @@ fn the_tapes_of_a_state_in_the_speeds_compute_what_the_derivation_says() {
                 qd: (0..n).map(|_| random.between(-3.0, 3.0)).collect(),
             };
             let at_rates = values_at(&p, &rates, d);
-            match run(&p, &k.speeds_of_rates, &rates) {
+            match run(&p, &k.speeds_of_rates, &rates, d) {
                 Ok(got) => failures.extend(differences(
                     name,
                     point,

@@ -592,6 +592,13 @@ impl CostFunction<Node> for Reading {
 /// time limit is a safety net only.
 #[derive(Clone, Copy, Debug)]
 pub struct SearchLimits {
+    /// Most terms of the sums handed to one search: a larger input is
+    /// printed plain, since the rules' work grows with it and the reading a
+    /// search finds for a sum of hundreds of terms is not one anybody reads
+    /// (a ten-link chain's mass matrix).
+    pub terms: usize,
+    /// Most e-nodes all the searches of one presenter build together.
+    pub total_nodes: usize,
     /// Most e-nodes.
     pub nodes: usize,
     /// Most rule iterations.
@@ -604,6 +611,8 @@ pub struct SearchLimits {
 impl Default for SearchLimits {
     fn default() -> Self {
         SearchLimits {
+            terms: 400,
+            total_nodes: 250_000,
             nodes: 20_000,
             iterations: 6,
             time: Duration::from_secs(5),
@@ -622,6 +631,13 @@ pub enum StopReason {
     NodeLimit(usize),
     /// The time limit fired: the plain canonical form was used instead.
     TimeLimit,
+    /// The input had this many terms, more than
+    /// [`SearchLimits::terms`]: not searched, the plain form is used.
+    TermLimit(usize),
+    /// The presenter's searches had built this many nodes
+    /// ([`SearchLimits::total_nodes`]): not searched, the plain form is
+    /// used.
+    BudgetSpent(usize),
     /// The search was not needed (a single term) or failed.
     Other(String),
 }
@@ -649,6 +665,16 @@ pub(crate) fn best_shapes(
     roots: &[Poly],
     limits: SearchLimits,
 ) -> (Vec<Option<Shape>>, SearchReport) {
+    let terms: usize = roots.iter().map(|p| p.terms().len()).sum();
+    if terms > limits.terms {
+        let report = SearchReport {
+            stop_reason: StopReason::TermLimit(terms),
+            iterations: 0,
+            nodes: 0,
+            classes: 0,
+        };
+        return (vec![None; roots.len()], report);
+    }
     let mut graph = Graph::new(Values::default());
     let ids: Vec<Id> = roots.iter().map(|p| add_poly(&mut graph, p)).collect();
     let rules: Vec<Rewrite<Node, Values>> = RULES

@@ -65,6 +65,9 @@ pub struct Presenter {
     /// The e-graph's shape of each sum searched alone so far (`None` when
     /// the search found none, and the plain form is used).
     coefficients: RefCell<HashMap<Poly, Option<Shape>>>,
+    /// The e-nodes the searches have built so far, against
+    /// [`SearchLimits::total_nodes`].
+    spent: std::cell::Cell<usize>,
 }
 
 impl Presenter {
@@ -75,6 +78,7 @@ impl Presenter {
             limits: SearchLimits::default(),
             presented: RefCell::default(),
             coefficients: RefCell::default(),
+            spent: std::cell::Cell::new(0),
         }
     }
 
@@ -83,6 +87,7 @@ impl Presenter {
         self.limits = limits;
         self.presented.get_mut().clear();
         self.coefficients.get_mut().clear();
+        self.spent.set(0);
         self
     }
 
@@ -127,7 +132,7 @@ impl Presenter {
         let (found, report) = match sums.as_slice() {
             [] => (Vec::new(), no_search("single terms: no search")),
             [sum] => self.shape_of_sum(sum),
-            _ => egraph::best_shapes(&sums, self.limits),
+            _ => self.best_shapes(&sums),
         };
         let mut found = found.into_iter();
         let shapes = coefficients
@@ -152,13 +157,32 @@ impl Presenter {
         if let Some(shape) = self.coefficients.borrow().get(sum) {
             return (vec![shape.clone()], no_search("a sum already searched"));
         }
-        let (found, report) = egraph::best_shapes(std::slice::from_ref(sum), self.limits);
+        let (found, report) = self.best_shapes(std::slice::from_ref(sum));
         // A search stopped by the time limit depends on the machine's load:
         // its plain form is not remembered.
         if report.stop_reason != StopReason::TimeLimit {
             let shape = found.first().cloned().flatten();
             self.coefficients.borrow_mut().insert(sum.clone(), shape);
         }
+        (found, report)
+    }
+
+    /// One search, within what is left of the presenter's node budget:
+    /// once it is spent, every further sum is printed plain, so that a
+    /// document of hundreds of large sums (a chain of ten links) is printed
+    /// in seconds, the same way every time.
+    fn best_shapes(&self, sums: &[Poly]) -> (Vec<Option<Shape>>, SearchReport) {
+        if self.spent.get() >= self.limits.total_nodes {
+            let report = SearchReport {
+                stop_reason: StopReason::BudgetSpent(self.spent.get()),
+                iterations: 0,
+                nodes: 0,
+                classes: 0,
+            };
+            return (vec![None; sums.len()], report);
+        }
+        let (found, report) = egraph::best_shapes(sums, self.limits);
+        self.spent.set(self.spent.get() + report.nodes);
         (found, report)
     }
 

@@ -131,6 +131,7 @@ pub const MODULE_ITEMS: &[&str] = &[
     "FIRST_INTEGRALS",
     "SINGULAR_FACTORS",
     "SINGULAR_TOLERANCE",
+    "NOT_POSITIVE_DEFINITE",
     "INITIAL_STATE",
     "Parameters",
     "Params",

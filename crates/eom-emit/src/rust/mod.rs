@@ -14,6 +14,17 @@
 //!   `rhs` for an ODE solver (state = q then q̇); `reactions` (with q̈ from
 //!   the accelerations); `first_integrals`; `energy`.
 //!
+//! Beyond three speeds the derivation forms no closed-form accelerations
+//! (`eom_mech::solved::SYMBOLIC_SPEEDS`): the module has no `determinant`,
+//! and `accelerations` solves M q'' = f at the state by an in-place
+//! Cholesky factorization of the generated `mass_matrix` (fixed-size
+//! arrays, no allocation, `sqrt` through `libm` with that option), failing
+//! with `Singular { factor: NOT_POSITIVE_DEFINITE, .. }` where a pivot is
+//! not above `SINGULAR_TOLERANCE` times its diagonal entry; `reactions` and
+//! `coordinate_accelerations`, whose tapes read the accelerations as inputs
+//! (`eom_tape::Leaf::Acceleration`), call it first. This solve is the one
+//! computation the printer writes itself rather than printing a tape.
+//!
 //! A system with speeds (chosen ones, or the independent rates constraints
 //! leave) has the state [q, u]: `NU` and `SPEEDS`; the functions read u
 //! where they read q' otherwise, M is NU × NU and `accelerations` is u';

@@ -10,6 +10,11 @@ use eom_tape::{Function, Guard, Leaf, Node, Op, Program, Tape, SINGULAR_TOLERANC
 use super::codegen::{LeafText, Printer};
 use super::identifiers::{float_literal, float_text, string_literal, Namespace};
 
+/// The `factor` of the generated `Singular` where the mass matrix is not
+/// positive definite (beyond three speeds, where `accelerations` solves
+/// M·q̈ = f by Cholesky).
+const NOT_POSITIVE_DEFINITE: &str = "a pivot of its Cholesky factorization";
+
 /// Options of the generated module.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RustOptions {
@@ -146,6 +151,8 @@ struct Reads {
     t: bool,
     q: bool,
     qd: bool,
+    /// The numerically solved accelerations (beyond three speeds).
+    accelerations: bool,
 }
 
 fn reads(tapes: &[&Tape]) -> Reads {
@@ -154,6 +161,7 @@ fn reads(tapes: &[&Tape]) -> Reads {
         t: false,
         q: false,
         qd: false,
+        accelerations: false,
     };
     for tape in tapes {
         let live = tape.live();
@@ -164,6 +172,7 @@ fn reads(tapes: &[&Tape]) -> Reads {
                     Leaf::Time => r.t = true,
                     Leaf::Coordinate(_) => r.q = true,
                     Leaf::Rate(_) => r.qd = true,
+                    Leaf::Acceleration(_) => r.accelerations = true,
                 }
             }
         }
@@ -263,6 +272,20 @@ pub const SINGULAR_TOLERANCE: f64 = {tolerance};
             tolerance = float_text(SINGULAR_TOLERANCE),
             initial = self.initial_constants(&initial),
         );
+        // Beyond three speeds M q'' = f is solved numerically.
+        let text = match &p.accelerations {
+            Some(_) => text,
+            None => text.replace(
+                "/// Below this size relative to its scale",
+                &format!(
+                    "/// What [`Singular`] reports where the mass matrix is not positive definite
+/// (a pivot of its Cholesky factorization vanished: [`accelerations`]).
+pub const NOT_POSITIVE_DEFINITE: &str = {};
+/// Below this size relative to its scale",
+                    string_literal(NOT_POSITIVE_DEFINITE)
+                ),
+            ),
+        };
         let text = match p.kinematics {
             None => text,
             // The state's second half is the speeds, and a rate's
@@ -456,9 +479,9 @@ pub const INITIAL_RATES: [f64; N] = [{qd}];
     }
 
     fn singular(&mut self) {
+        let numeric = self.program.accelerations.is_none();
         if self.program.kinematics.is_some() {
-            self.line(
-                "/// The mass matrix or the kinematic equations are singular (or nearly) at
+            let text = "/// The mass matrix or the kinematic equations are singular (or nearly) at
 /// this state: a factor of a denominator (of det M, or of det W where the
 /// speeds stop determining the rates) vanished.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -474,6 +497,50 @@ pub struct Singular {
 impl core::fmt::Display for Singular {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(f, \"a denominator vanishes: {} = {:e}\", self.factor, self.value)?;
+        if let Some(q) = self.coordinate_hint {
+            write!(f, \" (at this value of {q})\")?;
+        }
+        Ok(())
+    }
+}
+";
+            let text = if numeric {
+                text.replace(
+                    "speeds stop determining the rates) vanished.",
+                    "speeds stop determining the rates) vanished, or the mass matrix is not\n/// positive definite (a pivot of its Cholesky factorization vanished).",
+                )
+                .replace(
+                    "(one of [`SINGULAR_FACTORS`])",
+                    "(one of [`SINGULAR_FACTORS`]), or\n    /// [`NOT_POSITIVE_DEFINITE`]",
+                )
+                .replace("The factor's value at this state.", "The factor's value (the pivot's) at this state.")
+            } else {
+                text.to_string()
+            };
+            self.line(&text);
+            if !self.options.libm {
+                self.line("impl std::error::Error for Singular {}");
+                self.line("");
+            }
+            return;
+        }
+        if numeric {
+            self.line(
+                "/// The mass matrix is singular (or nearly) at this state: it is not
+/// positive definite, a pivot of its Cholesky factorization vanished.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Singular {
+    /// What vanished: [`NOT_POSITIVE_DEFINITE`].
+    pub factor: &'static str,
+    /// The coordinate the factor depends on, when it depends on one only.
+    pub coordinate_hint: Option<&'static str>,
+    /// The pivot's value at this state.
+    pub value: f64,
+}
+
+impl core::fmt::Display for Singular {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, \"the mass matrix is singular: {} = {:e}\", self.factor, self.value)?;
         if let Some(q) = self.coordinate_hint {
             write!(f, \" (at this value of {q})\")?;
         }
@@ -584,14 +651,16 @@ impl Energy {
             &forces,
             Shape::Array,
         );
-        self.function(
-            "The determinant of the mass matrix:",
-            "determinant",
-            "f64",
-            &p.determinant,
-            &[],
-            Shape::Single,
-        );
+        if let Some(determinant) = &p.determinant {
+            self.function(
+                "The determinant of the mass matrix:",
+                "determinant",
+                "f64",
+                determinant,
+                &[],
+                Shape::Single,
+            );
+        }
         self.accelerations();
         if p.kinematics.is_some() {
             self.kinematics();
@@ -642,12 +711,78 @@ impl Energy {
                     Shape::Ok,
                 )
             }
-            None => self.always_singular(
-                "The mass matrix is singular at every state.",
-                "accelerations",
-                &ty,
-            ),
+            None => self.solved_accelerations(),
         }
+    }
+
+    /// Beyond three speeds the program has no closed-form accelerations:
+    /// `accelerations` solves M·x = f at the state, M and f from the
+    /// generated `mass_matrix` and `forcing`, by an in-place Cholesky
+    /// factorization M = L·Lᵀ (M is symmetric positive definite: Kane's and
+    /// Lagrange's equations), then L·y = f and Lᵀ·x = y. Fixed-size arrays,
+    /// no allocation; a pivot not above `SINGULAR_TOLERANCE` times its
+    /// diagonal entry of M (or NaN) is [`NOT_POSITIVE_DEFINITE`]: relative
+    /// to its own entry, the test does not depend on the units of the
+    /// speeds.
+    fn solved_accelerations(&mut self) {
+        let (len, qd) = (self.state.len, self.state.name);
+        let (what, unknown) = match self.program.kinematics {
+            None => ("accelerations q''", "q''"),
+            Some(_) => ("speeds' derivatives u'", "u'"),
+        };
+        let sqrt = if self.options.libm {
+            "libm::sqrt(pivot)"
+        } else {
+            "pivot.sqrt()"
+        };
+        self.line(&format!(
+            "/// The {what} = M⁻¹ f, solved numerically (beyond three speeds the
+/// derivation forms no closed form): M = L Lᵀ by Cholesky, M being symmetric
+/// positive definite, then L y = f and Lᵀ {unknown} = y; or [`Singular`]
+/// ([`NOT_POSITIVE_DEFINITE`]) where a pivot is not above
+/// [`SINGULAR_TOLERANCE`] times its diagonal entry of M (the squared sine of
+/// the angle between a row and the rows before, in M's inner product).
+#[inline]
+#[allow(clippy::needless_range_loop)]
+pub fn accelerations(p: &Params, t: f64, q: &[f64; N], {qd}: &[f64; {len}]) -> Result<[f64; {len}], Singular> {{
+    let mut m = mass_matrix(p, t, q, {qd});
+    let mut x = forcing(p, t, q, {qd});
+    // L in the lower triangle of m, the reciprocals of its diagonal apart.
+    let mut inverse = [0.0_f64; {len}];
+    for i in 0..{len} {{
+        for j in 0..i {{
+            let mut sum = m[i][j];
+            for k in 0..j {{
+                sum -= m[i][k] * m[j][k];
+            }}
+            m[i][j] = sum * inverse[j];
+        }}
+        let mut pivot = m[i][i];
+        for k in 0..i {{
+            pivot -= m[i][k] * m[i][k];
+        }}
+        if pivot <= SINGULAR_TOLERANCE * m[i][i] || pivot.is_nan() {{
+            return Err(Singular {{ factor: NOT_POSITIVE_DEFINITE, coordinate_hint: None, value: pivot }});
+        }}
+        inverse[i] = 1.0 / {sqrt};
+    }}
+    // L y = f, then Lᵀ x = y, in place.
+    for i in 0..{len} {{
+        for k in 0..i {{
+            x[i] -= m[i][k] * x[k];
+        }}
+        x[i] *= inverse[i];
+    }}
+    for i in (0..{len}).rev() {{
+        for k in i + 1..{len} {{
+            x[i] -= m[k][i] * x[k];
+        }}
+        x[i] *= inverse[i];
+    }}
+    Ok(x)
+}}
+"
+        ));
     }
 
     /// With speeds: the kinematic equations q' = rates(q, u), every
@@ -868,16 +1003,27 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
         let program = self.program;
         let fields = self.fields;
         let r = reads(&[&f.tape]);
+        // Accelerations read as inputs are solved first, from the state.
+        let solved = r.accelerations;
         let (pn, tn, qn, qdn) = (
-            unused("p", r.p),
-            unused("t", r.t),
-            unused("q", r.q),
-            unused(self.state.name, r.qd),
+            unused("p", r.p || solved),
+            unused("t", r.t || solved),
+            unused("q", r.q || solved),
+            unused(self.state.name, r.qd || solved),
         );
         let mut arguments = vec![pn.as_str(), tn.as_str(), qn.as_str(), qdn.as_str()];
         arguments.extend(self.state.reserved);
         let mut names = Namespace::for_locals(&arguments);
         let state = &self.state;
+        let solved = solved.then(|| {
+            let name = names.claim(match program.kinematics {
+                None => "qdd",
+                Some(_) => "ud",
+            });
+            let call = format!("let {name} = accelerations(p, t, q, {})?;", state.name);
+            (name, call)
+        });
+        let acceleration_local = solved.as_ref().map(|(name, _)| name.as_str());
         let leaf = |l: Leaf| match l {
             Leaf::Parameter(i) => LeafText::Inline(format!("p.{}", fields.parameters[i])),
             Leaf::Derived(i) => LeafText::Inline(format!("p.{}", fields.derived[i])),
@@ -890,6 +1036,13 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
                 init: format!("{}[{i}]", state.name),
             },
             Leaf::Time => LeafText::Inline("t".into()),
+            Leaf::Acceleration(i) => LeafText::Local {
+                hint: state.derivatives[i].clone(),
+                init: format!(
+                    "{}[{i}]",
+                    acceleration_local.expect("a function reading the accelerations solves them")
+                ),
+            },
         };
         let on_failure = |g: &Guard, value: &str| {
             let factor = &program.singular_factors[g.factor];
@@ -930,6 +1083,9 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
             "pub fn {name}({pn}: &Params, {tn}: f64, {qn}: &[f64; N], {qdn}: &[f64; {}]) -> {ty} {{",
             self.state.len
         ));
+        if let Some((_, call)) = &solved {
+            self.line(&format!("    {call}"));
+        }
         for l in printed.lines.iter().flat_map(|l| l.lines()) {
             self.line(&format!("    {l}"));
         }

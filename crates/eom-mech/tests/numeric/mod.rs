@@ -415,8 +415,7 @@ pub fn assert_accelerations_agree(model: &Model, derivation: &Derivation, cases:
     let n = model.coordinates.len();
     let accelerations = derivation
         .solved
-        .accelerations
-        .as_ref()
+        .accelerations()
         .expect("the derivation has no solved accelerations");
     assert_eq!(accelerations.len(), n, "one acceleration per coordinate");
     assert_eq!(derivation.equations.len(), n, "one equation per coordinate");
@@ -447,7 +446,7 @@ pub fn assert_accelerations_agree(model: &Model, derivation: &Derivation, cases:
             continue;
         }
         let symbolic = |e: &Expr| mech.value(e, &s);
-        let det = symbolic(&derivation.solved.determinant);
+        let det = symbolic(derivation.solved.determinant().unwrap());
         let rows: Vec<Vec<f64>> = derivation
             .solved
             .mass_matrix

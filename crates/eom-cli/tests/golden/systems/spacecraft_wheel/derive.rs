@@ -12,7 +12,10 @@ pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 0] = [];
 /// The factors of det M whose vanishing [`Singular`] reports.
-pub const SINGULAR_FACTORS: [&str; 1] = ["cos(theta)"];
+pub const SINGULAR_FACTORS: [&str; 0] = [];
+/// What [`Singular`] reports where the mass matrix is not positive definite
+/// (a pivot of its Cholesky factorization vanished: [`accelerations`]).
+pub const NOT_POSITIVE_DEFINITE: &str = "a pivot of its Cholesky factorization";
 /// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 /// The model's initial state [q, q'] (missing values are 0).
@@ -114,36 +117,6 @@ pub struct Params {
     two_A_minus_B: f64,
     /// `A - B + C + Jw`.
     A_minus_B_plus_C_plus_Jw: f64,
-    /// `C*Jw*(A*B + A*Iw + B*Iw + Iw^2)`.
-    C_Jw_A_B_plus_A_Iw_plus_B_Iw_plus_Iw_sq: f64,
-    /// `(A^2*C - A^2*B - A^2*Iw + A*B^2 - A*C^2 - A*C*Jw + 2*A*C*Iw - A*Iw^2 + B^2*Iw + B*Iw^2 - C^2*Iw - C*Jw*Iw + C*Iw^2)/(C*(A*B + A*Iw + B*Iw + Iw^2))`.
-    k: f64,
-    /// `Gam/C`.
-    Gam_over_C: f64,
-    /// `Jw*(A + Iw)/(A*B + A*Iw + B*Iw + Iw^2)`.
-    k_2: f64,
-    /// `(A^2 + A*B - A*C - A*Jw + 3*A*Iw + B*Iw - C*Iw - Jw*Iw + 2*Iw^2)/(A*B + A*Iw + B*Iw + Iw^2)`.
-    k_3: f64,
-    /// `(A*B - A^2 + A*C + A*Jw - A*Iw + B*Iw + C*Iw + Jw*Iw)/(A*B + A*Iw + B*Iw + Iw^2)`.
-    k_4: f64,
-    /// `(A - B + C)/C`.
-    A_minus_B_plus_C_over_C: f64,
-    /// `(A - B)/C`.
-    A_minus_B_over_C: f64,
-    /// `(A^2*C - A^2*B - A^2*Iw + A*B^2 - A*C^2 - A*C*Jw + 2*A*C*Iw - A*Iw^2 - B^2*C + B^2*Iw + B*C^2 + B*C*Jw - 2*B*C*Iw + B*Iw^2)/(C*(A*B + A*Iw + B*Iw + Iw^2))`.
-    k_5: f64,
-    /// `(A^2*C - A^2*B - A^2*Iw + A*B^2 - A*C^2 - A*C*Jw + 2*A*C*Iw - A*Iw^2 - 2*B^2*C + B^2*Iw + 2*B*C^2 + 2*B*C*Jw - 4*B*C*Iw + B*Iw^2 + C^2*Iw + C*Jw*Iw - C*Iw^2)/(C*(A*B + A*Iw + B*Iw + Iw^2))`.
-    k_6: f64,
-    /// `Jw*(B + Iw)/(A*B + A*Iw + B*Iw + Iw^2)`.
-    k_7: f64,
-    /// `(B*C - B^2 + B*Jw - 2*B*Iw + C*Iw + Jw*Iw - Iw^2)/(A*B + A*Iw + B*Iw + Iw^2)`.
-    k_8: f64,
-    /// `Jw*(A - B)/(A*B + A*Iw + B*Iw + Iw^2)`.
-    k_9: f64,
-    /// `(A*C - A^2 + A*Jw - 2*A*Iw + B^2 - B*C - B*Jw + 2*B*Iw)/(A*B + A*Iw + B*Iw + Iw^2)`.
-    k_10: f64,
-    /// `Gam*(C + Jw)/(C*Jw)`.
-    Gam_C_plus_Jw_over_C_Jw: f64,
     /// `(1/2)*(A - B)`.
     half_A_minus_B: f64,
     /// `(1/2)*(B - C - Jw + Iw)`.
@@ -158,32 +131,13 @@ impl Params {
     /// Computes the constants for these parameters.
     #[allow(non_snake_case)]
     pub fn new(parameters: Parameters) -> Params {
-        let w1 = parameters.B + parameters.Iw;
-        let w2 = parameters.A - parameters.B;
-        let w3 = parameters.Iw + parameters.A;
-        let w4 = parameters.C + parameters.Jw;
-        let w5 = parameters.B * 2.0;
-        let w6 = parameters.C * 2.0;
-        let w7 = parameters.Iw * 2.0;
-        let w8 = parameters.Jw * 2.0;
-        let w9 = parameters.B + parameters.A;
-        let w10 = parameters.C + parameters.A;
-        let w11 = parameters.C * parameters.Jw;
-        let w12 = parameters.Iw * w1;
-        let w13 = w1 * parameters.A + w12;
-        let w14 = parameters.A * (parameters.C * (parameters.A + w7 - parameters.Jw - parameters.C) + (parameters.B * (parameters.B - parameters.A) - parameters.Iw * w3));
-        let w15 = parameters.Iw - parameters.Jw - parameters.C;
-        let w16 = parameters.C * w13;
-        let w17 = parameters.Jw * w3;
-        let w18 = parameters.C * w3;
-        let w19 = w4 - w7;
-        let w20 = w19 - parameters.B;
-        let w21 = parameters.B * w20;
-        let w22 = parameters.A * 0.5;
-        let w23 = parameters.B * 0.5;
-        let w24 = parameters.C * 0.5;
-        let w25 = parameters.Iw * 0.5;
-        let w26 = parameters.Jw * 0.5;
+        let w1 = parameters.B * 2.0;
+        let w2 = parameters.Iw * 2.0;
+        let w3 = parameters.A * 0.5;
+        let w4 = parameters.B * 0.5;
+        let w5 = parameters.C * 0.5;
+        let w6 = parameters.Iw * 0.5;
+        let w7 = parameters.Jw * 0.5;
         Params {
             m: parameters.m,
             mw: parameters.mw,
@@ -193,33 +147,18 @@ impl Params {
             Jw: parameters.Jw,
             Iw: parameters.Iw,
             Gam: parameters.Gam,
-            B_minus_C_minus_Jw_plus_Iw: w1 - parameters.C - parameters.Jw,
-            A_minus_B: w2,
-            A_plus_Iw: w3,
-            C_plus_Jw: w4,
-            two_B_minus_C_minus_Jw_plus_Iw: w5 + w7 - w6 - w8,
-            A_plus_B_minus_C_minus_Jw_plus_two_Iw: w7 + w9 - parameters.C - parameters.Jw,
-            two_A_minus_B: parameters.A * 2.0 - w5,
-            A_minus_B_plus_C_plus_Jw: parameters.Jw + w10 - parameters.B,
-            C_Jw_A_B_plus_A_Iw_plus_B_Iw_plus_Iw_sq: w11 * w13,
-            k: (w14 + parameters.Iw * (parameters.C * w15 + parameters.B * w1)) / w16,
-            Gam_over_C: parameters.Gam / parameters.C,
-            k_2: w17 / w13,
-            k_3: (parameters.Iw * (w7 + (parameters.B + parameters.A * 3.0)) + parameters.A * w9 - w17 - w18) / w13,
-            k_4: (parameters.B * w3 + (w18 + (w17 - parameters.A * w3))) / w13,
-            A_minus_B_plus_C_over_C: (w10 - parameters.B) / parameters.C,
-            A_minus_B_over_C: w2 / parameters.C,
-            k_5: (w14 + parameters.B * (w12 + parameters.C * w20)) / w16,
-            k_6: (w14 + (parameters.B * (w12 + parameters.C * (w6 + w8 - parameters.Iw * 4.0 - w5)) - w15 * (parameters.C * parameters.Iw))) / w16,
-            k_7: parameters.Jw * w1 / w13,
-            k_8: (w21 + parameters.Iw * (w4 - parameters.Iw)) / w13,
-            k_9: parameters.Jw * w2 / w13,
-            k_10: (parameters.A * (w19 - parameters.A) - w21) / w13,
-            Gam_C_plus_Jw_over_C_Jw: w4 * parameters.Gam / w11,
-            half_A_minus_B: w22 - w23,
-            half_B_minus_C_minus_Jw_plus_Iw: w23 + w25 - w24 - w26,
-            half_A_plus_Iw: w22 + w25,
-            half_C_plus_Jw: w24 + w26,
+            B_minus_C_minus_Jw_plus_Iw: parameters.B + parameters.Iw - parameters.C - parameters.Jw,
+            A_minus_B: parameters.A - parameters.B,
+            A_plus_Iw: parameters.Iw + parameters.A,
+            C_plus_Jw: parameters.C + parameters.Jw,
+            two_B_minus_C_minus_Jw_plus_Iw: w1 + w2 - parameters.C * 2.0 - parameters.Jw * 2.0,
+            A_plus_B_minus_C_minus_Jw_plus_two_Iw: w2 + (parameters.B + parameters.A) - parameters.C - parameters.Jw,
+            two_A_minus_B: parameters.A * 2.0 - w1,
+            A_minus_B_plus_C_plus_Jw: parameters.Jw + (parameters.C + parameters.A) - parameters.B,
+            half_A_minus_B: w3 - w4,
+            half_B_minus_C_minus_Jw_plus_Iw: w4 + w6 - w5 - w7,
+            half_A_plus_Iw: w3 + w6,
+            half_C_plus_Jw: w5 + w7,
         }
     }
 
@@ -251,15 +190,15 @@ impl Default for Params {
     }
 }
 
-/// The mass matrix is singular (or nearly) at this state: a factor of its
-/// determinant, a denominator of the accelerations, vanished.
+/// The mass matrix is singular (or nearly) at this state: it is not
+/// positive definite, a pivot of its Cholesky factorization vanished.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Singular {
-    /// The factor, in the model's syntax (one of [`SINGULAR_FACTORS`]).
+    /// What vanished: [`NOT_POSITIVE_DEFINITE`].
     pub factor: &'static str,
     /// The coordinate the factor depends on, when it depends on one only.
     pub coordinate_hint: Option<&'static str>,
-    /// The factor's value at this state.
+    /// The pivot's value at this state.
     pub value: f64,
 }
 
@@ -361,54 +300,50 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     [f0, f1, f2, f3]
 }
 
-/// The determinant of the mass matrix:
-///
-/// - `det M = C*Jw*(A*B + A*Iw + B*Iw + Iw^2)*cos(theta)^2`
+/// The accelerations q'' = M⁻¹ f, solved numerically (beyond three speeds the
+/// derivation forms no closed form): M = L Lᵀ by Cholesky, M being symmetric
+/// positive definite, then L y = f and Lᵀ q'' = y; or [`Singular`]
+/// ([`NOT_POSITIVE_DEFINITE`]) where a pivot is not above
+/// [`SINGULAR_TOLERANCE`] times its diagonal entry of M (the squared sine of
+/// the angle between a row and the rows before, in M's inner product).
 #[inline]
-#[allow(non_snake_case)]
-pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
-    let theta = q[1];
-    let cos_theta = theta.cos();
-    p.C_Jw_A_B_plus_A_Iw_plus_B_Iw_plus_Iw_sq * (cos_theta * cos_theta)
-}
-
-/// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
-///
-/// - `psi'' = ((A^2*C - A^2*B - A^2*Iw + A*B^2 - A*C^2 - A*C*Jw + 2*A*C*Iw - A*Iw^2 + B^2*Iw + B*Iw^2 - C^2*Iw - C*Jw*Iw + C*Iw^2)*psi'^2*sin(theta)*sin(phi)*cos(theta)*cos(phi) + ((A*B^2 - A^2*B - A^2*Iw + A*B*C + A*C*Iw - A*Iw^2 + B^2*Iw + B*C*Iw + B*Iw^2 + C*Iw^2)*cos(phi)^2 + C*(A*B - A^2 + A*C + A*Jw - A*Iw + B*Iw + C*Iw + Jw*Iw)*sin(phi)^2)*psi'*theta'*sin(theta) + (A^2*B - A^2*C + A^2*Iw - A*B^2 + A*C^2 + A*C*Jw - 2*A*C*Iw + A*Iw^2 - B^2*Iw - B*Iw^2 + C^2*Iw + C*Jw*Iw - C*Iw^2)*psi'*phi'*sin(phi)*cos(theta)*cos(phi) - C*Jw*(A + Iw)*psi'*beta'*sin(theta)*sin(phi) + ((A^2*B + A^2*Iw - A*B^2 + A*B*C + A*C*Iw + A*Iw^2 - B^2*Iw + B*C*Iw - B*Iw^2 + C*Iw^2)*cos(phi)^2 + C*(A^2 + A*B - A*C - A*Jw + 3*A*Iw + B*Iw - C*Iw - Jw*Iw + 2*Iw^2)*sin(phi)^2)*theta'*phi' + C*Jw*(A + Iw)*phi'*beta'*sin(phi) - Gam*(A*B + A*Iw + B*Iw + Iw^2)*cos(phi))/(C*(A*B + A*Iw + B*Iw + Iw^2)*cos(theta))`
-/// - `theta'' = (((A^2*B + A^2*Iw - A*B^2 + A*Iw^2 - B^2*Iw - B*Iw^2)*sin(phi)^2 + C*(A^2 - A*C - A*Jw + 2*A*Iw - C*Iw - Jw*Iw + Iw^2)*cos(phi)^2)*psi'^2*sin(theta)*cos(theta) + (A^2*B - A^2*C + A^2*Iw - A*B^2 + A*C^2 + A*C*Jw - 2*A*C*Iw + A*Iw^2 - B^2*Iw - B*Iw^2 + C^2*Iw + C*Jw*Iw - C*Iw^2)*psi'*theta'*sin(theta)*sin(phi)*cos(phi) - ((A^2*B + A^2*Iw - A*B^2 + A*B*C + A*C*Iw + A*Iw^2 - B^2*Iw + B*C*Iw - B*Iw^2 + C*Iw^2)*sin(phi)^2 + C*(A^2 + A*B - A*C - A*Jw + 3*A*Iw + B*Iw - C*Iw - Jw*Iw + 2*Iw^2)*cos(phi)^2)*psi'*phi'*cos(theta) - C*Jw*(A + Iw)*psi'*beta'*sin(theta)*cos(phi) + (A^2*C - A^2*B - A^2*Iw + A*B^2 - A*C^2 - A*C*Jw + 2*A*C*Iw - A*Iw^2 + B^2*Iw + B*Iw^2 - C^2*Iw - C*Jw*Iw + C*Iw^2)*theta'*phi'*sin(phi)*cos(phi) + C*Jw*(A + Iw)*phi'*beta'*cos(phi) + Gam*(A*B + A*Iw + B*Iw + Iw^2)*sin(phi))/(C*(A*B + A*Iw + B*Iw + Iw^2))`
-/// - `phi'' = ((A^2*C*sin(theta)^2 - A^2*B*sin(theta)^2 - A^2*Iw*sin(theta)^2 + A*B^2*sin(theta)^2 - A*C^2*sin(theta)^2 - A*C*Jw*sin(theta)^2 + 2*A*C*Iw*sin(theta)^2 - A*Iw^2*sin(theta)^2 + B^2*C*cos(theta)^2 + B^2*Iw*sin(theta)^2 - B*C^2*cos(theta)^2 - B*C*Jw*cos(theta)^2 + 2*B*C*Iw*cos(theta)^2 + B*Iw^2*sin(theta)^2 - C^2*Iw - C*Jw*Iw + C*Iw^2)*psi'^2*sin(phi)*cos(theta)*cos(phi) + (((A*B^2 - A^2*B - A^2*Iw + A*B*C + A*C*Iw - A*Iw^2 + B^2*Iw + B*C*Iw + B*Iw^2 + C*Iw^2)*sin(theta)^2 + C*(A*B + A*Iw + B^2 - B*C - B*Jw + 3*B*Iw - C*Iw - Jw*Iw + 2*Iw^2)*cos(theta)^2)*cos(phi)^2 + C*((A*B - A^2 + A*C + A*Jw - A*Iw + B*Iw + C*Iw + Jw*Iw)*sin(theta)^2 + (A*B + A*Iw - B^2 + B*C + B*Jw - B*Iw + C*Iw + Jw*Iw)*cos(theta)^2)*sin(phi)^2)*psi'*theta' + (A^2*B - A^2*C + A^2*Iw - A*B^2 + A*C^2 + A*C*Jw - 2*A*C*Iw + A*Iw^2 - B^2*Iw - B*Iw^2 + C^2*Iw + C*Jw*Iw - C*Iw^2)*psi'*phi'*sin(theta)*sin(phi)*cos(theta)*cos(phi) - C*Jw*(A*sin(theta)^2 + B*cos(theta)^2 + Iw)*psi'*beta'*sin(phi) + C*(B*C - B^2 + B*Jw - 2*B*Iw + C*Iw + Jw*Iw - Iw^2)*theta'^2*sin(phi)*cos(theta)*cos(phi) + ((A^2*B + A^2*Iw - A*B^2 + A*B*C + A*C*Iw + A*Iw^2 - B^2*Iw + B*C*Iw - B*Iw^2 + C*Iw^2)*cos(phi)^2 + C*(A^2 + A*B - A*C - A*Jw + 3*A*Iw + B*Iw - C*Iw - Jw*Iw + 2*Iw^2)*sin(phi)^2)*theta'*phi'*sin(theta) - C*Jw*(B + Iw)*theta'*beta'*cos(theta)*cos(phi) + C*Jw*(A + Iw)*phi'*beta'*sin(theta)*sin(phi) - Gam*(A*B + A*Iw + B*Iw + Iw^2)*sin(theta)*cos(phi))/(C*(A*B + A*Iw + B*Iw + Iw^2)*cos(theta))`
-/// - `beta'' = (Jw*(A - B)*psi'^2*sin(theta)*sin(phi)*cos(theta) + Jw*(A - B)*psi'*theta'*sin(theta)*cos(phi) + Jw*(B - A)*psi'*phi'*sin(phi)*cos(theta) + Jw*(B - A)*theta'*phi'*cos(phi) + Gam*(C + Jw))/(C*Jw)`
-#[inline]
-#[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
-    let theta = q[1];
-    let phi = q[2];
-    let psi_dot = qd[0];
-    let theta_dot = qd[1];
-    let phi_dot = qd[2];
-    let beta_dot = qd[3];
-    let (sin_phi, cos_phi) = phi.sin_cos();
-    let (sin_theta, cos_theta) = theta.sin_cos();
-    if cos_theta.abs() <= SINGULAR_TOLERANCE || cos_theta.is_nan() {
-        return Err(Singular { factor: "cos(theta)", coordinate_hint: Some("theta"), value: cos_theta });
+#[allow(clippy::needless_range_loop)]
+pub fn accelerations(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+    let mut m = mass_matrix(p, t, q, qd);
+    let mut x = forcing(p, t, q, qd);
+    // L in the lower triangle of m, the reciprocals of its diagonal apart.
+    let mut inverse = [0.0_f64; N];
+    for i in 0..N {
+        for j in 0..i {
+            let mut sum = m[i][j];
+            for k in 0..j {
+                sum -= m[i][k] * m[j][k];
+            }
+            m[i][j] = sum * inverse[j];
+        }
+        let mut pivot = m[i][i];
+        for k in 0..i {
+            pivot -= m[i][k] * m[i][k];
+        }
+        if pivot <= SINGULAR_TOLERANCE * m[i][i] || pivot.is_nan() {
+            return Err(Singular { factor: NOT_POSITIVE_DEFINITE, coordinate_hint: None, value: pivot });
+        }
+        inverse[i] = 1.0 / pivot.sqrt();
     }
-    let cos_phi_theta_dot = cos_phi * theta_dot;
-    let w1 = psi_dot * sin_phi * cos_theta + cos_phi_theta_dot;
-    let w2 = cos_phi * (p.k * w1);
-    let sin_phi_beta_dot = sin_phi * beta_dot;
-    let w3 = p.k_2 * sin_phi_beta_dot;
-    let w4 = w3 + theta_dot * p.k_3;
-    let w5 = theta_dot * p.k_4 - w3;
-    let psi_dot_sin_theta = psi_dot * sin_theta;
-    let w6 = phi_dot - psi_dot_sin_theta;
-    let w7 = p.k * w6;
-    let phi_dot_sin_theta = phi_dot * sin_theta;
-    let w8 = w1 * p.A_minus_B_over_C;
-    let psi_ddot = (phi_dot * (w4 - w2) + (psi_dot * (sin_theta * (w2 + w5)) - cos_phi * p.Gam_over_C)) / cos_theta;
-    let theta_ddot = cos_phi * (beta_dot * (p.k_2 * w6) + (theta_dot * (sin_phi * w7) - w7 * (cos_theta * (cos_phi * psi_dot)))) + (psi_dot * (cos_theta * (psi_dot_sin_theta * p.A_minus_B_over_C - phi_dot * p.A_minus_B_plus_C_over_C)) + sin_phi * p.Gam_over_C);
-    let phi_ddot = (cos_phi * (cos_theta * (psi_dot * (sin_phi * (psi_dot * (p.k - p.k_5 * (cos_theta * cos_theta)) - p.k * phi_dot_sin_theta) - p.k_6 * (cos_theta * cos_phi_theta_dot)) + theta_dot * (p.k_8 * (sin_phi * theta_dot) - beta_dot * p.k_7)) + (theta_dot * (cos_phi * (p.k * (psi_dot - phi_dot_sin_theta))) - sin_theta * p.Gam_over_C)) + (psi_dot * (w5 + cos_theta * (cos_theta * (sin_phi_beta_dot * p.k_9 - theta_dot * p.k_10))) + w4 * phi_dot_sin_theta)) / cos_theta;
-    let beta_ddot = psi_dot * (sin_theta * w8) + p.Gam_C_plus_Jw_over_C_Jw - phi_dot * w8;
-    Ok([psi_ddot, theta_ddot, phi_ddot, beta_ddot])
+    // L y = f, then Lᵀ x = y, in place.
+    for i in 0..N {
+        for k in 0..i {
+            x[i] -= m[i][k] * x[k];
+        }
+        x[i] *= inverse[i];
+    }
+    for i in (0..N).rev() {
+        for k in i + 1..N {
+            x[i] -= m[k][i] * x[k];
+        }
+        x[i] *= inverse[i];
+    }
+    Ok(x)
 }
 
 /// The right-hand side of the first-order system: d/dt [q, q'] = [q', q''].

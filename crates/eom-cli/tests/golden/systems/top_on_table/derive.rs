@@ -12,7 +12,10 @@ pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 4] = ["(1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((m*l^2 + A)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (m*l^2 + A)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))", "m*(x' + l*psi'*sin(theta)*cos(psi) + l*theta'*sin(psi)*cos(theta))", "m*(y' + l*psi'*sin(psi)*sin(theta) - l*theta'*cos(psi)*cos(theta))", "C*(psi'*cos(theta) + phi')"];
 /// The factors of det M whose vanishing [`Singular`] reports.
-pub const SINGULAR_FACTORS: [&str; 1] = ["m*l^2 - 2*m*l^2*cos(theta)^2 + m*l^2*cos(theta)^4 + A - A*cos(theta)^2"];
+pub const SINGULAR_FACTORS: [&str; 0] = [];
+/// What [`Singular`] reports where the mass matrix is not positive definite
+/// (a pivot of its Cholesky factorization vanished: [`accelerations`]).
+pub const NOT_POSITIVE_DEFINITE: &str = "a pivot of its Cholesky factorization";
 /// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 /// The model's initial state [q, q'] (missing values are 0).
@@ -92,48 +95,6 @@ pub struct Params {
     two_m_l_sq_plus_A_minus_C: f64,
     /// `m*g*l`.
     m_g_l: f64,
-    /// `m^2*A*C*(2*m*l^2 + A)`.
-    m_sq_A_C_two_m_l_sq_plus_A: f64,
-    /// `m^3*l^2*A*C`.
-    m_cubed_l_sq_A_C: f64,
-    /// `m^2*A*C*(m*l^2 + A)`.
-    m_sq_A_C_m_l_sq_plus_A: f64,
-    /// `m*l^3*C/A`.
-    m_l_cubed_C_over_A: f64,
-    /// `l*(m*l^2 + A - C)`.
-    l_m_l_sq_plus_A_minus_C: f64,
-    /// `l*C`.
-    l_C: f64,
-    /// `l*C*(2*m*l^2 + A)/A`.
-    l_C_two_m_l_sq_plus_A_over_A: f64,
-    /// `m*g*l^2`.
-    m_g_l_sq: f64,
-    /// `l*(m*l^2 + A)`.
-    l_m_l_sq_plus_A: f64,
-    /// `l*(2*m*l^2 + 2*A - C)`.
-    l_two_m_l_sq_plus_two_A_minus_C: f64,
-    /// `l*C*(m*l^2 + A)/A`.
-    l_C_m_l_sq_plus_A_over_A: f64,
-    /// `2*m*l^2 + A`.
-    two_m_l_sq_plus_A: f64,
-    /// `m*l^2`.
-    m_l_sq: f64,
-    /// `m*l^2*C/A`.
-    m_l_sq_C_over_A: f64,
-    /// `m*l^2*(C - 2*A)/A`.
-    m_l_sq_C_minus_two_A_over_A: f64,
-    /// `(m*l^2*C - 2*m*l^2*A - 2*A^2 + A*C)/A`.
-    k: f64,
-    /// `C*(m*l^2 + A)/A`.
-    C_m_l_sq_plus_A_over_A: f64,
-    /// `A - C`.
-    A_minus_C: f64,
-    /// `m*l^2*(C - A)/A`.
-    m_l_sq_C_minus_A_over_A: f64,
-    /// `(m*l^2*C - A^2 + A*C)/A`.
-    m_l_sq_C_minus_A_sq_plus_A_C_over_A: f64,
-    /// `tolerance*(|m*l^2 + A| + |2*m*l^2 + A| + |m*l^2|)`.
-    singular_threshold: f64,
     /// `(1/2)*(m*l^2 + A - C)`.
     half_m_l_sq_plus_A_minus_C: f64,
     /// `(1/2)*(m*l^2 + A)`.
@@ -149,18 +110,8 @@ impl Params {
         let w1 = parameters.l * parameters.m;
         let w2 = parameters.l * w1;
         let w3 = parameters.A + w2;
-        let w4 = w3 - parameters.C;
-        let w5 = parameters.A * 2.0;
-        let w6 = w2 * 2.0;
-        let w7 = w5 + w6;
-        let w8 = w1 * parameters.g;
-        let w9 = parameters.m * (parameters.m * (parameters.A * parameters.C));
-        let w10 = parameters.A + w6;
-        let w11 = parameters.l * parameters.C;
-        let w12 = w3 * parameters.C;
-        let w13 = parameters.A - parameters.C;
-        let w14 = parameters.C * 0.5;
-        let w15 = parameters.A * 0.5 + w2 * 0.5;
+        let w4 = parameters.C * 0.5;
+        let w5 = parameters.A * 0.5 + w2 * 0.5;
         Params {
             m: parameters.m,
             g: parameters.g,
@@ -169,34 +120,13 @@ impl Params {
             C: parameters.C,
             m_l: w1,
             m_l_sq_plus_A: w3,
-            m_l_sq_plus_A_minus_C: w4,
+            m_l_sq_plus_A_minus_C: w3 - parameters.C,
             two_m_l: w1 * 2.0,
-            two_m_l_sq_plus_A_minus_C: w7 - parameters.C * 2.0,
-            m_g_l: w8,
-            m_sq_A_C_two_m_l_sq_plus_A: w9 * w10,
-            m_cubed_l_sq_A_C: w2 * w9,
-            m_sq_A_C_m_l_sq_plus_A: w3 * w9,
-            m_l_cubed_C_over_A: w2 * w11 / parameters.A,
-            l_m_l_sq_plus_A_minus_C: parameters.l * w4,
-            l_C: w11,
-            l_C_two_m_l_sq_plus_A_over_A: w10 * w11 / parameters.A,
-            m_g_l_sq: parameters.l * w8,
-            l_m_l_sq_plus_A: parameters.l * w3,
-            l_two_m_l_sq_plus_two_A_minus_C: parameters.l * (w7 - parameters.C),
-            l_C_m_l_sq_plus_A_over_A: w3 * w11 / parameters.A,
-            two_m_l_sq_plus_A: w10,
-            m_l_sq: w2,
-            m_l_sq_C_over_A: w2 * parameters.C / parameters.A,
-            m_l_sq_C_minus_two_A_over_A: w2 * (parameters.C - w5) / parameters.A,
-            k: (w12 - parameters.A * w7) / parameters.A,
-            C_m_l_sq_plus_A_over_A: w12 / parameters.A,
-            A_minus_C: w13,
-            m_l_sq_C_minus_A_over_A: -(w2 * w13 / parameters.A),
-            m_l_sq_C_minus_A_sq_plus_A_C_over_A: (w12 - parameters.A * parameters.A) / parameters.A,
-            singular_threshold: (w3.abs() + w10.abs() + w2.abs()) * SINGULAR_TOLERANCE,
-            half_m_l_sq_plus_A_minus_C: w15 - w14,
-            half_m_l_sq_plus_A: w15,
-            half_C: w14,
+            two_m_l_sq_plus_A_minus_C: parameters.A * 2.0 + w2 * 2.0 - parameters.C * 2.0,
+            m_g_l: w1 * parameters.g,
+            half_m_l_sq_plus_A_minus_C: w5 - w4,
+            half_m_l_sq_plus_A: w5,
+            half_C: w4,
         }
     }
 
@@ -225,15 +155,15 @@ impl Default for Params {
     }
 }
 
-/// The mass matrix is singular (or nearly) at this state: a factor of its
-/// determinant, a denominator of the accelerations, vanished.
+/// The mass matrix is singular (or nearly) at this state: it is not
+/// positive definite, a pivot of its Cholesky factorization vanished.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Singular {
-    /// The factor, in the model's syntax (one of [`SINGULAR_FACTORS`]).
+    /// What vanished: [`NOT_POSITIVE_DEFINITE`].
     pub factor: &'static str,
     /// The coordinate the factor depends on, when it depends on one only.
     pub coordinate_hint: Option<&'static str>,
-    /// The factor's value at this state.
+    /// The pivot's value at this state.
     pub value: f64,
 }
 
@@ -338,67 +268,50 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     [f0, f1, f2, f3, f4]
 }
 
-/// The determinant of the mass matrix:
-///
-/// - `det M = m^2*A*C*(m*l^2*sin(theta)^4 + A*sin(theta)^2)`
+/// The accelerations q'' = M⁻¹ f, solved numerically (beyond three speeds the
+/// derivation forms no closed form): M = L Lᵀ by Cholesky, M being symmetric
+/// positive definite, then L y = f and Lᵀ q'' = y; or [`Singular`]
+/// ([`NOT_POSITIVE_DEFINITE`]) where a pivot is not above
+/// [`SINGULAR_TOLERANCE`] times its diagonal entry of M (the squared sine of
+/// the angle between a row and the rows before, in M's inner product).
 #[inline]
-#[allow(non_snake_case)]
-pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
-    let theta = q[3];
-    let cos_theta = theta.cos();
-    cos_theta * (cos_theta * (p.m_cubed_l_sq_A_C * (cos_theta * cos_theta) - p.m_sq_A_C_two_m_l_sq_plus_A)) + p.m_sq_A_C_m_l_sq_plus_A
-}
-
-/// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
-///
-/// - `x'' = l*(A*((m*l^2 + A)*sin(theta)^4 + C*sin(theta)^2*cos(theta)^2)*psi'^2*sin(psi)*sin(theta) - C*(m*l^2*sin(theta)^4 + A*sin(theta)^2)*psi'*theta'*cos(psi)*cos(theta) + A*C*psi'*phi'*sin(psi)*sin(theta)^3*cos(theta) + A*(m*l^2 + A)*theta'^2*sin(psi)*sin(theta)^3 - C*(m*l^2*sin(theta)^4 + A*sin(theta)^2)*theta'*phi'*cos(psi) - m*g*l*A*sin(psi)*sin(theta)^3*cos(theta))/(A*(m*l^2 - 2*m*l^2*cos(theta)^2 + m*l^2*cos(theta)^4 + A - A*cos(theta)^2))`
-/// - `y'' = l*(m*g*l*A*sin(theta)^3*cos(psi)*cos(theta) - A*((m*l^2 + A)*sin(theta)^4 + C*sin(theta)^2*cos(theta)^2)*psi'^2*sin(theta)*cos(psi) - C*(m*l^2*sin(theta)^4 + A*sin(theta)^2)*psi'*theta'*sin(psi)*cos(theta) - A*C*psi'*phi'*sin(theta)^3*cos(psi)*cos(theta) - A*(m*l^2 + A)*theta'^2*sin(theta)^3*cos(psi) - C*(m*l^2*sin(theta)^4 + A*sin(theta)^2)*theta'*phi'*sin(psi))/(A*(m*l^2 - 2*m*l^2*cos(theta)^2 + m*l^2*cos(theta)^4 + A - A*cos(theta)^2))`
-/// - `psi'' = ((m*l^2*(C - 2*A)*sin(theta)^2 + A*(C - 2*A))*psi'*theta'*sin(theta)*cos(theta) + C*(m*l^2*sin(theta)^2 + A)*theta'*phi'*sin(theta))/(A*(m*l^2 - 2*m*l^2*cos(theta)^2 + m*l^2*cos(theta)^4 + A - A*cos(theta)^2))`
-/// - `theta'' = ((A - C)*psi'^2*sin(theta)^3*cos(theta) - C*psi'*phi'*sin(theta)^3 - m*l^2*theta'^2*sin(theta)^3*cos(theta) + m*g*l*sin(theta)^3)/(m*l^2*sin(theta)^4 + A*sin(theta)^2)`
-/// - `phi'' = ((m*l^2*A*(sin(theta)^4 + 2*sin(theta)^2*cos(theta)^2) - m*l^2*C*sin(theta)^2*cos(theta)^2 + A^2*(1 + cos(theta)^2) - A*C*cos(theta)^2)*psi'*theta'*sin(theta) - C*(m*l^2*sin(theta)^2 + A)*theta'*phi'*sin(theta)*cos(theta))/(A*(m*l^2 - 2*m*l^2*cos(theta)^2 + m*l^2*cos(theta)^4 + A - A*cos(theta)^2))`
-#[inline]
-#[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
-    let psi = q[2];
-    let theta = q[3];
-    let psi_dot = qd[2];
-    let theta_dot = qd[3];
-    let phi_dot = qd[4];
-    let (sin_theta, cos_theta) = theta.sin_cos();
-    let (sin_psi, cos_psi) = psi.sin_cos();
-    let theta_dot_cos_psi = theta_dot * cos_psi;
-    let w1 = cos_theta * theta_dot_cos_psi;
-    let w2 = psi_dot * sin_psi * sin_theta;
-    let sin_psi_phi_dot = sin_psi * phi_dot;
-    let w3 = p.l_C * (sin_theta * sin_psi_phi_dot);
-    let sin_psi_sin_theta = sin_psi * sin_theta;
-    let w4 = p.m_g_l_sq * sin_psi_sin_theta;
-    let cos_psi_phi_dot = cos_psi * phi_dot;
-    let w5 = p.l_m_l_sq_plus_A * (theta_dot * sin_psi_sin_theta);
-    let psi_dot_w2 = psi_dot * w2;
-    let cos_theta_sq = cos_theta * cos_theta;
-    let w6 = cos_theta * (cos_theta * (p.m_l_sq * cos_theta_sq - p.two_m_l_sq_plus_A)) + p.m_l_sq_plus_A;
-    if w6.abs() <= p.singular_threshold || w6.is_nan() {
-        return Err(Singular { factor: "m*l^2 - 2*m*l^2*cos(theta)^2 + m*l^2*cos(theta)^4 + A - A*cos(theta)^2", coordinate_hint: Some("theta"), value: w6 });
+#[allow(clippy::needless_range_loop)]
+pub fn accelerations(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+    let mut m = mass_matrix(p, t, q, qd);
+    let mut x = forcing(p, t, q, qd);
+    // L in the lower triangle of m, the reciprocals of its diagonal apart.
+    let mut inverse = [0.0_f64; N];
+    for i in 0..N {
+        for j in 0..i {
+            let mut sum = m[i][j];
+            for k in 0..j {
+                sum -= m[i][k] * m[j][k];
+            }
+            m[i][j] = sum * inverse[j];
+        }
+        let mut pivot = m[i][i];
+        for k in 0..i {
+            pivot -= m[i][k] * m[i][k];
+        }
+        if pivot <= SINGULAR_TOLERANCE * m[i][i] || pivot.is_nan() {
+            return Err(Singular { factor: NOT_POSITIVE_DEFINITE, coordinate_hint: None, value: pivot });
+        }
+        inverse[i] = 1.0 / pivot.sqrt();
     }
-    let theta_dot_sin_psi = theta_dot * sin_psi;
-    let w7 = cos_theta * theta_dot_sin_psi;
-    let w8 = cos_psi * (psi_dot * sin_theta);
-    let w9 = p.l_C * (sin_theta * cos_psi_phi_dot);
-    let cos_psi_sin_theta = cos_psi * sin_theta;
-    let w10 = p.m_g_l_sq * cos_psi_sin_theta;
-    let w11 = p.l_m_l_sq_plus_A * (theta_dot * cos_psi_sin_theta);
-    let psi_dot_w8 = psi_dot * w8;
-    let theta_dot_sin_theta = theta_dot * sin_theta;
-    let w12 = phi_dot * (p.C_m_l_sq_plus_A_over_A - cos_theta_sq * p.m_l_sq_C_over_A);
-    let cos_theta_psi_dot = cos_theta * psi_dot;
-    let w13 = cos_theta_sq - 1.0;
-    let x_ddot = (cos_theta * (cos_theta * (cos_theta * (psi_dot * (cos_theta * (p.l_m_l_sq_plus_A_minus_C * w2 - p.m_l_cubed_C_over_A * w1) + (theta_dot_cos_psi * p.l_C_two_m_l_sq_plus_A_over_A - w3)) + (w4 - p.m_l_cubed_C_over_A * (w1 * phi_dot))) + (theta_dot * (p.l_C_two_m_l_sq_plus_A_over_A * cos_psi_phi_dot - w5) - p.l_two_m_l_sq_plus_two_A_minus_C * psi_dot_w2)) + (psi_dot * (w3 - theta_dot_cos_psi * p.l_C_m_l_sq_plus_A_over_A) - w4)) + (theta_dot * (w5 - cos_psi_phi_dot * p.l_C_m_l_sq_plus_A_over_A) + p.l_m_l_sq_plus_A * psi_dot_w2)) / w6;
-    let y_ddot = (cos_theta * (cos_theta * (cos_theta * (psi_dot * (w9 + p.l_C_two_m_l_sq_plus_A_over_A * theta_dot_sin_psi - cos_theta * (p.m_l_cubed_C_over_A * w7 + p.l_m_l_sq_plus_A_minus_C * w8)) - (p.m_l_cubed_C_over_A * (phi_dot * w7) + w10)) + (theta_dot * (sin_psi_phi_dot * p.l_C_two_m_l_sq_plus_A_over_A + w11) + p.l_two_m_l_sq_plus_two_A_minus_C * psi_dot_w8)) + (w10 - psi_dot * (w9 + p.l_C_m_l_sq_plus_A_over_A * theta_dot_sin_psi))) - (theta_dot * (w11 + sin_psi_phi_dot * p.l_C_m_l_sq_plus_A_over_A) + p.l_m_l_sq_plus_A * psi_dot_w8)) / w6;
-    let psi_ddot = theta_dot_sin_theta * (w12 + cos_theta_psi_dot * (p.k - cos_theta_sq * p.m_l_sq_C_minus_two_A_over_A)) / w6;
-    let theta_ddot = sin_theta * (psi_dot * (phi_dot * (p.C * w13) - cos_theta_psi_dot * (w13 * p.A_minus_C)) + (theta_dot * (cos_theta * theta_dot * (p.m_l_sq * w13)) - w13 * p.m_g_l)) / w6;
-    let phi_ddot = theta_dot_sin_theta * (cos_theta * (cos_theta_psi_dot * (cos_theta_sq * p.m_l_sq_C_minus_A_over_A - p.m_l_sq_C_minus_A_sq_plus_A_C_over_A) - w12) + psi_dot * p.m_l_sq_plus_A) / w6;
-    Ok([x_ddot, y_ddot, psi_ddot, theta_ddot, phi_ddot])
+    // L y = f, then Lᵀ x = y, in place.
+    for i in 0..N {
+        for k in 0..i {
+            x[i] -= m[i][k] * x[k];
+        }
+        x[i] *= inverse[i];
+    }
+    for i in (0..N).rev() {
+        for k in i + 1..N {
+            x[i] -= m[k][i] * x[k];
+        }
+        x[i] *= inverse[i];
+    }
+    Ok(x)
 }
 
 /// The right-hand side of the first-order system: d/dt [q, q'] = [q', q''].

@@ -139,6 +139,11 @@ pub(crate) struct Part {
 pub(crate) struct SectionOutline {
     /// Which section.
     pub section: Section,
+    /// Its number in the document: its place among the sections a
+    /// document of its kind has (the exam's eight and the linearization;
+    /// a system's, which has no approximations, one fewer), whichever are
+    /// printed.
+    pub number: usize,
     /// Its parts (empty parts are left out).
     pub parts: Vec<Part>,
 }

@@ -44,11 +44,7 @@ pub fn latex_system_document(d: &SystemDerivation, options: &DocumentOptions) ->
 fn render(o: &Outline) -> String {
     let mut body = String::new();
     for s in &o.sections {
-        let number = Section::ALL
-            .iter()
-            .position(|x| *x == s.section)
-            .unwrap_or(0)
-            + 1;
+        let number = s.number;
         body.push_str(&format!("\\section*{{{number}. {}}}\n", s.section.title()));
         for p in &s.parts {
             body.push_str(&format!("\n\\subsection*{{{}}}\n", escape(&p.heading)));
@@ -426,6 +422,7 @@ mod tests {
             title: "jerk".into(),
             sections: vec![SectionOutline {
                 section: Section::Solved,
+                number: 8,
                 parts: vec![Part {
                     heading: "Rates".into(),
                     blocks: vec![Block::formula(Math::symbol(jerk).equals(Math::zero()))],

@@ -49,11 +49,7 @@ fn render(o: &Outline) -> String {
         out.push('\n');
     }
     for s in &o.sections {
-        let number = Section::ALL
-            .iter()
-            .position(|x| *x == s.section)
-            .unwrap_or(0)
-            + 1;
+        let number = s.number;
         out.push_str(&underlined(
             &format!("{number}. {}", s.section.title()),
             '=',

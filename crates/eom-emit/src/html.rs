@@ -282,10 +282,6 @@ fn write_page(
     );
 }
 
-fn section_number(s: Section) -> usize {
-    Section::ALL.iter().position(|x| *x == s).unwrap_or(0) + 1
-}
-
 fn contents(out: &mut Page, outline: &Outline, report: &Report<'_>) {
     out.push("<nav aria-label=\"Contents\">\n<ol class=\"contents\">\n");
     out.push("<li><a href=\"#model\">The model</a></li>\n");
@@ -294,7 +290,7 @@ fn contents(out: &mut Page, outline: &Outline, report: &Report<'_>) {
             out.html,
             "<li><a href=\"#{}\">{}. {}</a></li>",
             s.section.name(),
-            section_number(s.section),
+            s.number,
             s.section.title()
         );
     }
@@ -332,7 +328,7 @@ fn section(
         out.html,
         "<details class=\"section\" id=\"{}\" open>\n<summary><h2>{}. {}</h2></summary>\n",
         s.section.name(),
-        section_number(s.section),
+        s.number,
         s.section.title()
     );
     for p in &s.parts {
@@ -547,6 +543,7 @@ mod tests {
             title: "T".into(),
             sections: vec![SectionOutline {
                 section: Section::Solved,
+                number: 8,
                 parts: vec![Part::new(
                     "P",
                     vec![

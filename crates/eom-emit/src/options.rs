@@ -53,6 +53,11 @@ impl Section {
         Section::Linearization,
     ];
 
+    /// Its number among the sections a document has (1 for the first).
+    pub fn number_among(self, sections: &[Section]) -> usize {
+        sections.iter().position(|x| *x == self).unwrap_or(0) + 1
+    }
+
     /// The name `--only` takes.
     pub fn name(self) -> &'static str {
         match self {

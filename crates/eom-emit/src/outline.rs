@@ -30,6 +30,7 @@ pub(crate) fn outline(d: &Derivation, options: &DocumentOptions) -> Outline {
         .filter(|s| s.is_selected(options.only))
         .map(|section| SectionOutline {
             section,
+            number: section.number_among(&Section::ALL),
             parts: parts_of(&n, section, options.only)
                 .into_iter()
                 .filter(|p| !p.blocks.is_empty())

@@ -407,11 +407,7 @@ impl Builder {
             .iter()
             .map(|s| Section {
                 name: s.section.name().to_string(),
-                number: DocumentSection::ALL
-                    .iter()
-                    .position(|x| *x == s.section)
-                    .unwrap_or(0)
-                    + 1,
+                number: s.number,
                 title: s.section.title().to_string(),
                 parts: s
                     .parts

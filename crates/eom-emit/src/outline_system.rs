@@ -19,31 +19,24 @@ use crate::outline_motion;
 
 pub(crate) type SystemNotation<'d> = Notation<'d, SystemDerivation>;
 
-/// The sections a system's document has: the exam's but the
-/// approximations (a system's steady motions are found by linearizing).
-const SYSTEM_SECTIONS: [Section; 8] = [
-    Section::Kinematics,
-    Section::Kinetics,
-    Section::Actions,
-    Section::Equations,
-    Section::Integrals,
-    Section::Reactions,
-    Section::Solved,
-    Section::Linearization,
-];
-
 /// The outline of a system's derivation, or of one of its sections.
 pub(crate) fn system_outline(d: &SystemDerivation, options: &DocumentOptions) -> Outline {
     let cycles = principal_cycles(d);
     let n = Notation::new(d, options.basis)
         .reading_single_bases_in_order()
         .with_cycles(&cycles);
+    // A system's document has the exam's sections but the approximations
+    // (its steady motions are found by linearizing): numbered without it.
+    let numbered: Vec<Section> = Section::ALL
+        .into_iter()
+        .filter(|s| *s != Section::Approximations)
+        .collect();
     let sections = Section::ALL
         .into_iter()
         .filter(|s| s.is_selected(options.only))
         .map(|section| SectionOutline {
             section,
-            number: section.number_among(&SYSTEM_SECTIONS),
+            number: section.number_among(&numbered),
             parts: parts_of(&n, section, options.only)
                 .into_iter()
                 .filter(|p| !p.blocks.is_empty())

@@ -479,106 +479,11 @@ pub const INITIAL_RATES: [f64; N] = [{qd}];
     }
 
     fn singular(&mut self) {
-        let numeric = self.program.accelerations.is_none();
-        if self.program.kinematics.is_some() {
-            let text = "/// The mass matrix or the kinematic equations are singular (or nearly) at
-/// this state: a factor of a denominator (of det M, or of det W where the
-/// speeds stop determining the rates) vanished.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Singular {
-    /// The factor, in the model's syntax (one of [`SINGULAR_FACTORS`]).
-    pub factor: &'static str,
-    /// The coordinate the factor depends on, when it depends on one only.
-    pub coordinate_hint: Option<&'static str>,
-    /// The factor's value at this state.
-    pub value: f64,
-}
-
-impl core::fmt::Display for Singular {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        write!(f, \"a denominator vanishes: {} = {:e}\", self.factor, self.value)?;
-        if let Some(q) = self.coordinate_hint {
-            write!(f, \" (at this value of {q})\")?;
-        }
-        Ok(())
-    }
-}
-";
-            let text = if numeric {
-                text.replace(
-                    "speeds stop determining the rates) vanished.",
-                    "speeds stop determining the rates) vanished, or the mass matrix is not\n/// positive definite (a pivot of its Cholesky factorization vanished).",
-                )
-                .replace(
-                    "(one of [`SINGULAR_FACTORS`])",
-                    "(one of [`SINGULAR_FACTORS`]), or\n    /// [`NOT_POSITIVE_DEFINITE`]",
-                )
-                .replace("The factor's value at this state.", "The factor's value (the pivot's) at this state.")
-            } else {
-                text.to_string()
-            };
-            self.line(&text);
-            if !self.options.libm {
-                self.line("impl std::error::Error for Singular {}");
-                self.line("");
-            }
-            return;
-        }
-        if numeric {
-            self.line(
-                "/// The mass matrix is singular (or nearly) at this state: it is not
-/// positive definite, a pivot of its Cholesky factorization vanished.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Singular {
-    /// What vanished: [`NOT_POSITIVE_DEFINITE`].
-    pub factor: &'static str,
-    /// The coordinate the factor depends on, when it depends on one only.
-    pub coordinate_hint: Option<&'static str>,
-    /// The pivot's value at this state.
-    pub value: f64,
-}
-
-impl core::fmt::Display for Singular {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        write!(f, \"the mass matrix is singular: {} = {:e}\", self.factor, self.value)?;
-        if let Some(q) = self.coordinate_hint {
-            write!(f, \" (at this value of {q})\")?;
-        }
-        Ok(())
-    }
-}
-",
-            );
-            if !self.options.libm {
-                self.line("impl std::error::Error for Singular {}");
-                self.line("");
-            }
-            return;
-        }
-        self.line(
-            "/// The mass matrix is singular (or nearly) at this state: a factor of its
-/// determinant, a denominator of the accelerations, vanished.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Singular {
-    /// The factor, in the model's syntax (one of [`SINGULAR_FACTORS`]).
-    pub factor: &'static str,
-    /// The coordinate the factor depends on, when it depends on one only.
-    pub coordinate_hint: Option<&'static str>,
-    /// The factor's value at this state.
-    pub value: f64,
-}
-
-impl core::fmt::Display for Singular {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        write!(f, \"the mass matrix is singular: {} = {:e}\", self.factor, self.value)?;
-        if let Some(q) = self.coordinate_hint {
-            write!(f, \" (at this value of {q})\")?;
-        }
-        Ok(())
-    }
-}
-",
+        let docs = SingularDocs::of(
+            self.program.kinematics.is_some(),
+            self.program.accelerations.is_none(),
         );
+        self.line(&docs.type_text());
         if !self.options.libm {
             self.line("impl std::error::Error for Singular {}");
             self.line("");
@@ -1109,6 +1014,90 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
         self.line(&format!("    {body}"));
         self.line("}");
         self.line("");
+    }
+}
+
+/// What the generated `Singular` says of itself: when it is returned,
+/// what its factor and value are, and how its message opens. Four kinds:
+/// with or without speeds (det W can vanish too), with closed-form
+/// accelerations (a denominator's factor) or solved by Cholesky (a pivot).
+struct SingularDocs {
+    summary: &'static str,
+    factor: &'static str,
+    value: &'static str,
+    message: &'static str,
+}
+
+impl SingularDocs {
+    fn of(speeds: bool, cholesky: bool) -> SingularDocs {
+        const FACTOR: &str = "The factor, in the model's syntax (one of [`SINGULAR_FACTORS`]).";
+        const VALUE: &str = "The factor's value at this state.";
+        match (speeds, cholesky) {
+            (true, false) => SingularDocs {
+                summary: "The mass matrix or the kinematic equations are singular (or nearly) at
+/// this state: a factor of a denominator (of det M, or of det W where the
+/// speeds stop determining the rates) vanished.",
+                factor: FACTOR,
+                value: VALUE,
+                message: "a denominator vanishes",
+            },
+            (true, true) => SingularDocs {
+                summary: "The mass matrix or the kinematic equations are singular (or nearly) at
+/// this state: a factor of a denominator (of det M, or of det W where the
+/// speeds stop determining the rates) vanished, or the mass matrix is not
+/// positive definite (a pivot of its Cholesky factorization vanished).",
+                factor: "The factor, in the model's syntax (one of [`SINGULAR_FACTORS`]), or
+    /// [`NOT_POSITIVE_DEFINITE`].",
+                value: "The factor's value (the pivot's) at this state.",
+                message: "a denominator vanishes",
+            },
+            (false, true) => SingularDocs {
+                summary: "The mass matrix is singular (or nearly) at this state: it is not
+/// positive definite, a pivot of its Cholesky factorization vanished.",
+                factor: "What vanished: [`NOT_POSITIVE_DEFINITE`].",
+                value: "The pivot's value at this state.",
+                message: "the mass matrix is singular",
+            },
+            (false, false) => SingularDocs {
+                summary: "The mass matrix is singular (or nearly) at this state: a factor of its
+/// determinant, a denominator of the accelerations, vanished.",
+                factor: FACTOR,
+                value: VALUE,
+                message: "the mass matrix is singular",
+            },
+        }
+    }
+
+    fn type_text(&self) -> String {
+        let SingularDocs {
+            summary,
+            factor,
+            value,
+            message,
+        } = self;
+        format!(
+            "/// {summary}
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Singular {{
+    /// {factor}
+    pub factor: &'static str,
+    /// The coordinate the factor depends on, when it depends on one only.
+    pub coordinate_hint: Option<&'static str>,
+    /// {value}
+    pub value: f64,
+}}
+
+impl core::fmt::Display for Singular {{
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {{
+        write!(f, \"{message}: {{}} = {{:e}}\", self.factor, self.value)?;
+        if let Some(q) = self.coordinate_hint {{
+            write!(f, \" (at this value of {{q}})\")?;
+        }}
+        Ok(())
+    }}
+}}
+"
+        )
     }
 }
 

@@ -26,18 +26,21 @@ impl FrameTree {
         self.from_components(frame, &c)
     }
 
-    /// `a · b`.
+    /// `a · b`: the products of the terms summed at once (adding each to a
+    /// growing sum merges it again every time), each with its two small
+    /// factors (a unit vectors' product and, usually, a partial velocity's
+    /// coefficient) multiplied first.
     pub fn dot(&self, a: &Vector, b: &Vector) -> Expr {
-        let mut sum = Expr::zero();
+        let mut pieces = Vec::new();
         for (e, ce) in a.terms() {
             for (f, cf) in b.terms() {
                 let d = self.unit_dot(*e, *f);
                 if !d.is_zero() {
-                    sum = algebra::plus(&sum, &algebra::product(&algebra::product(ce, cf), &d));
+                    pieces.push(algebra::product(ce, &algebra::product(cf, &d)));
                 }
             }
         }
-        sum
+        Expr::sum(&pieces)
     }
 
     /// `a × b`, each term pair kept on a basis of its left unit vector.

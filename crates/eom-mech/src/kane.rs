@@ -218,12 +218,12 @@ fn inertia_force(
     velocities: &[Vector],
     angular_velocities: &[Vector],
 ) -> Expr {
-    effective
+    let pieces: Vec<Expr> = effective
         .iter()
         .zip(velocities.iter().zip(angular_velocities))
-        .fold(Expr::zero(), |acc, ((force, moment), (v, w))| {
-            acc.sub(&tree.dot(force, v)).sub(&tree.dot(moment, w))
-        })
+        .flat_map(|((force, moment), (v, w))| [tree.dot(force, v), tree.dot(moment, w)])
+        .collect();
+    Expr::sum(&pieces).neg()
 }
 
 /// F_r: gravity on every body, then each load, for the speed `u` whose

@@ -184,6 +184,69 @@ impl Field for Modular {
     }
 }
 
+/// A value and its time derivative together (forward-mode
+/// differentiation): evaluating an expression in duals whose atoms carry
+/// their derivatives gives the expression's derivative too, without
+/// forming it. Not a field where the value is zero (no inverse), which
+/// [`Field::inverse`] reports as `None`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Dual<F> {
+    /// The value.
+    pub value: F,
+    /// Its derivative.
+    pub derivative: F,
+}
+
+impl<F: Field> Field for Dual<F> {
+    fn zero() -> Self {
+        Dual {
+            value: F::zero(),
+            derivative: F::zero(),
+        }
+    }
+    fn one() -> Self {
+        Dual {
+            value: F::one(),
+            derivative: F::zero(),
+        }
+    }
+    fn of_rational(r: &Rational) -> Option<Self> {
+        Some(Dual {
+            value: F::of_rational(r)?,
+            derivative: F::zero(),
+        })
+    }
+    fn plus(&self, other: &Self) -> Self {
+        Dual {
+            value: self.value.plus(&other.value),
+            derivative: self.derivative.plus(&other.derivative),
+        }
+    }
+    fn minus(&self, other: &Self) -> Self {
+        Dual {
+            value: self.value.minus(&other.value),
+            derivative: self.derivative.minus(&other.derivative),
+        }
+    }
+    fn times(&self, other: &Self) -> Self {
+        Dual {
+            value: self.value.times(&other.value),
+            derivative: self
+                .derivative
+                .times(&other.value)
+                .plus(&self.value.times(&other.derivative)),
+        }
+    }
+    fn inverse(&self) -> Option<Self> {
+        let inverse = self.value.inverse()?;
+        let derivative = F::zero().minus(&self.derivative.times(&inverse.times(&inverse)));
+        Some(Dual {
+            value: inverse,
+            derivative,
+        })
+    }
+}
+
 /// A point (cos q, sin q) of the unit circle, in a field.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UnitPoint<F> {
@@ -303,6 +366,20 @@ mod tests {
             "an inverse"
         );
         assert_eq!(Modular::zero().inverse(), None);
+    }
+
+    #[test]
+    fn duals_carry_the_product_and_quotient_rules() {
+        // d/dt (x²/(1 + x)) at x = 3, ẋ = 2: (x² + 2x)/(1 + x)² · ẋ = 15/8.
+        let x = Expr::coord("x", 0);
+        let e = x.mul(&x).div(&Expr::one().add(&x)).unwrap();
+        let at = Dual {
+            value: Rational::small(3, 1),
+            derivative: Rational::small(2, 1),
+        };
+        let got = e.eval_in(&mut |_| Some(at.clone())).unwrap();
+        assert_eq!(got.value, Rational::small(9, 4));
+        assert_eq!(got.derivative, Rational::small(15, 8));
     }
 
     #[test]

@@ -46,7 +46,7 @@ mod trig;
 pub use algebra::Factored;
 pub use atom::{Angle, Atom, Name, Symbol};
 pub use eval::{rational_to_f64, EvalError};
-pub use exact::{Field, Modular, UnitPoint};
+pub use exact::{Dual, Field, Modular, UnitPoint};
 pub use expr::Expr;
 pub use linear::{cramer, determinant, solve_linear, SingularSystem};
 pub use poly::{Monomial, Poly, Term};

@@ -485,7 +485,7 @@ fn singular_configurations<D: Answers>(n: &Notation<'_, D>) -> Vec<Block> {
 }
 
 /// Why a solved form beyond three speeds stops at M and f.
-const NUMERIC_SOLVE: &str = "With more than three speeds the accelerations are not written out (Cramer's numerators grow like n!). The mass matrix is symmetric, and positive definite wherever the kinetic energy is: the simulator and the generated code solve for the accelerations by Cholesky in each state. The first integrals and the checks are decided exactly at three random states: M and f evaluated in the integers modulo a 61-bit prime and solved there, where an expression that is not zero vanishes at all three only with a negligible probability (Schwartz and Zippel's bound).";
+const NUMERIC_SOLVE: &str = "With more than three speeds the accelerations are not written out (Cramer's numerators grow like n!). The mass matrix is symmetric, and positive definite wherever the kinetic energy is: the simulator and the generated code solve for the accelerations by Cholesky in each state. The first integrals and the checks are decided in exact arithmetic at three random states (M and f evaluated in the integers modulo a 61-bit prime and solved there): an expression that is not zero vanishes at all three only with a negligible probability (Schwartz and Zippel's bound).";
 
 /// M(q)·q̈ = f(q, q̇), the accelerations and the singular configurations.
 pub(crate) fn solved<D: Answers>(n: &Notation<'_, D>) -> Part {
@@ -526,7 +526,11 @@ pub(crate) fn solved<D: Answers>(n: &Notation<'_, D>) -> Part {
         None => blocks.push(Block::text(NUMERIC_SOLVE)),
     }
     blocks.extend(singular_configurations(n));
-    Part::new("Mass matrix, forcing and accelerations", blocks)
+    let heading = match s.cramer {
+        Some(_) => "Mass matrix, forcing and accelerations",
+        None => "Mass matrix and forcing",
+    };
+    Part::new(heading, blocks)
 }
 
 /// The Lagrange cross-check and the model's `check` statements.

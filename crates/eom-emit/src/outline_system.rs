@@ -362,9 +362,10 @@ fn integrals(n: &SystemNotation<'_>) -> Part {
         let value = n.scalar(&i.value);
         match &i.origin {
             IntegralOrigin::Energy => {
-                blocks.push(Block::text(
-                    "The energy, since only gravity works and nothing is imposed as a function of time; verified: its time derivative vanishes once the solved accelerations are substituted:",
-                ));
+                blocks.push(Block::text(match d.solved.cramer {
+                    Some(_) => "The energy, since only gravity works and nothing is imposed as a function of time; verified: its time derivative vanishes once the solved accelerations are substituted:",
+                    None => "The energy, since only gravity works and nothing is imposed as a function of time; verified: its time derivative vanishes at random states of the motion, in exact arithmetic:",
+                }));
                 let energy = Math::Sum(vec![
                     Math::name(Named::KineticEnergy),
                     Math::name(Named::PotentialEnergy),

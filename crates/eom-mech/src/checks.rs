@@ -73,7 +73,12 @@ fn decide(d: &impl Answers, kind: &CheckKind) -> (bool, Option<String>) {
     let model = d.model();
     let eval =
         |e: &ModelExpr| evaluate(model, e, &|q| d.quantity(q)).map(|v| substitute_unknowns(d, v));
-    let on_motion = |e: &Expr| d.solved().on_motion(e).unwrap_or_else(|| e.clone());
+    // Beyond three speeds the accelerations stay as symbols (in the speeds).
+    let on_motion = |e: &Expr| {
+        d.solved()
+            .on_motion(e)
+            .unwrap_or_else(|| d.solved().in_speeds(e))
+    };
     match kind {
         CheckKind::Quantity(lhs, rhs) | CheckKind::Equation(lhs, rhs) => {
             let (Some(l), Some(r)) = (eval(lhs), eval(rhs)) else {
@@ -83,15 +88,14 @@ fn decide(d: &impl Answers, kind: &CheckKind) -> (bool, Option<String>) {
         }
         CheckKind::Integral(e) => match eval(e) {
             Some(Value::Scalar(s)) => {
-                let rate = s.dt();
-                if d.solved().vanishes_on_motion(&rate) {
+                if d.solved().constant_on_motion(&s) {
                     (true, None)
                 } else {
                     (
                         false,
                         Some(format!(
                             "its time derivative on the motion is {}, not 0",
-                            on_motion(&rate)
+                            on_motion(&s.dt())
                         )),
                     )
                 }

@@ -71,15 +71,9 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         });
     }
     let residuals: Vec<Expr> = equations.iter().map(ProjectedEquation::residual).collect();
-    let mut solved = solved::solve(&residuals, model.coordinate_symbols(2), None, || {
+    let solved = solved::solve(&residuals, model.coordinate_symbols(2), None, || {
         singular_reason(model, &residuals)
     })?;
-    // m d² + A never vanishes for a body: no singular configuration (the
-    // simulator still reads every factor of det M, parameters' included).
-    if let Some(c) = &mut solved.cramer {
-        c.singularities
-            .retain(|s| !solved::positive_for_positive_parameters(&s.factor));
-    }
     let fixed = dynamics::is_fixed(model, &point);
     let energy = integrals::energy(model, &kinetics, &omega, &actions, fixed)?;
     // Other axes only when the model lists every load: a motion imposed as

@@ -226,6 +226,6 @@ pub fn find(
 /// Marks each integral verified when d/dt of it vanishes on the motion.
 pub fn verify(integrals: &mut [FirstIntegral], solved: &SolvedForm) {
     for i in integrals {
-        i.verified = solved.vanishes_on_motion(&i.expression.dt());
+        i.verified = solved.constant_on_motion(&i.expression);
     }
 }

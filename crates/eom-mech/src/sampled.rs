@@ -10,15 +10,18 @@
 //! that u̇. A rational function that is not zero vanishes at a random point
 //! with probability at most its degree over 2⁶¹ (Schwartz–Zippel), so
 //! [`STATES`] states that all give zero decide that it vanishes; one that
-//! does not proves it does not. Sines and cosines of anything but an
-//! integer combination of angles, and roots, get values of their own: that
-//! forgets relations, so it can only turn a true identity into "does not
-//! vanish", never the reverse. The states come from a fixed seed: a
-//! derivation prints the same every time.
+//! does not shows it does not vanish as a function of the values drawn.
+//! Square roots are square roots modulo p (a draw where the radicand has
+//! none is skipped); sines and cosines of anything but an integer
+//! combination of angles (and π/2), and other roots, get values of their
+//! own: that forgets relations, so it can only turn a true identity into
+//! "does not vanish", never the reverse. The argument assumes no
+//! coefficient of the model is a multiple of 2⁶¹ − 1. The states come from
+//! a fixed seed: a derivation prints the same every time.
 
 use std::collections::HashMap;
 
-use eom_cas::{Angle, Atom, Expr, Field, Modular, Rational, Symbol};
+use eom_cas::{Angle, Atom, Dual, Expr, Field, Modular, Rational, Symbol};
 
 type Point = eom_cas::UnitPoint<Modular>;
 
@@ -52,6 +55,52 @@ pub fn vanishes_on_motion(solved: &SolvedForm, e: &Expr) -> bool {
     false
 }
 
+/// Whether `e` (written in the speeds) is constant on the motion: its time
+/// derivative, evaluated forward (each atom with its rate, the speeds'
+/// rates solved from M and f) without forming it, vanishes at [`STATES`]
+/// random states. `None` when `e` holds an atom whose rate is not known
+/// here (a dependent chosen speed, an acceleration): the caller then
+/// differentiates it.
+pub fn constant_on_motion(solved: &SolvedForm, e: &Expr) -> Option<bool> {
+    let mut found = 0;
+    for draw in 0..DRAWS {
+        let mut state = RandomState::new(draw as u64);
+        let Some(accelerations) = state.accelerations(solved) else {
+            continue;
+        };
+        let rates = Rates {
+            solved,
+            accelerations: &accelerations,
+        };
+        match state.dual(e, &rates) {
+            Evaluated::Value(v) if v.derivative.is_zero_element() => found += 1,
+            Evaluated::Value(_) => return Some(false),
+            Evaluated::Undefined => continue,
+            Evaluated::UnknownRate => return None,
+        }
+        if found == STATES {
+            return Some(true);
+        }
+    }
+    Some(false)
+}
+
+/// How a forward evaluation came out.
+enum Evaluated {
+    Value(Dual<Modular>),
+    /// A denominator vanished at this state.
+    Undefined,
+    /// An atom's rate is not known here.
+    UnknownRate,
+}
+
+/// The rate of each symbol at a state: the speeds' (or rates') from the
+/// solved accelerations, the coordinates' from the kinematic equations.
+struct Rates<'s> {
+    solved: &'s SolvedForm,
+    accelerations: &'s [Modular],
+}
+
 /// Whether M is singular at every one of [`STATES`] random configurations.
 pub fn singular_everywhere(solved: &SolvedForm) -> bool {
     (0..STATES as u64).all(|draw| {
@@ -70,7 +119,9 @@ struct RandomState {
     seed: u64,
     symbols: HashMap<Symbol, Modular>,
     angles: HashMap<Symbol, Point>,
-    others: HashMap<String, Modular>,
+    /// The values of angles that are no integer combination, and of roots
+    /// that are no square roots, each its own.
+    others: HashMap<Atom, Modular>,
 }
 
 impl RandomState {
@@ -89,20 +140,16 @@ impl RandomState {
 
     /// u̇ from M·u̇ = f at this state, `None` where M is singular.
     fn accelerations(&mut self, solved: &SolvedForm) -> Option<Vec<Modular>> {
-        let in_speeds = |e: &Expr| match &solved.speeds {
-            Some(s) => s.in_speeds(e),
-            None => e.clone(),
-        };
         let m: Vec<Vec<Expr>> = solved
             .mass_matrix
             .iter()
-            .map(|row| row.iter().map(in_speeds).collect())
+            .map(|row| row.iter().map(|e| solved.in_speeds(e)).collect())
             .collect();
         let m = self.matrix(&m)?;
         let f = solved
             .forcing
             .iter()
-            .map(|e| self.value(&in_speeds(e)))
+            .map(|e| self.value(&solved.in_speeds(e)))
             .collect::<Option<Vec<_>>>()?;
         solve(m, f)
     }
@@ -122,7 +169,106 @@ impl RandomState {
             Atom::Symbol(s) => Some(self.symbol(s)),
             Atom::Sin(a) => Some(self.angle(a)?.sin),
             Atom::Cos(a) => Some(self.angle(a)?.cos),
-            Atom::Root { .. } => Some(self.other(format!("{atom:?}"))),
+            Atom::Root { base, index } => self.root(atom, base, *index),
+        }
+    }
+
+    /// A square root modulo p (p ≡ 3 mod 4: b^((p+1)/4), either sign
+    /// serves, the canonical form using r² = b alone), `None` where the
+    /// radicand has none; other roots their own value.
+    fn root(&mut self, atom: &Atom, base: &Expr, index: u32) -> Option<Modular> {
+        if index != 2 {
+            return Some(self.other(atom.clone()));
+        }
+        let b = self.value(base)?;
+        let r = b.power(((Modular::MODULUS + 1) / 4) as i64)?;
+        (r.times(&r) == b).then_some(r)
+    }
+
+    /// `e` and its time derivative at this state, evaluated forward.
+    fn dual(&mut self, e: &Expr, rates: &Rates<'_>) -> Evaluated {
+        let mut unknown_rate = false;
+        let value = e.eval_in(&mut |a| {
+            let v = self.dual_atom(a, rates);
+            unknown_rate |= v.is_none();
+            v
+        });
+        match value {
+            Some(v) => Evaluated::Value(v),
+            None if unknown_rate => Evaluated::UnknownRate,
+            None => Evaluated::Undefined,
+        }
+    }
+
+    fn dual_atom(&mut self, atom: &Atom, rates: &Rates<'_>) -> Option<Dual<Modular>> {
+        let zero = Modular::zero();
+        match atom {
+            Atom::Symbol(s) => Some(Dual {
+                value: self.symbol(s),
+                derivative: self.rate(s, rates)?,
+            }),
+            Atom::Sin(a) | Atom::Cos(a) => {
+                let point = self.angle(a).unwrap_or(Point {
+                    cos: zero,
+                    sin: zero,
+                });
+                let angle_rate = match a {
+                    Angle::Symbol(s) => self.rate(s, rates)?,
+                    Angle::Opaque(e) => match self.dual(e, rates) {
+                        Evaluated::Value(v) => v.derivative,
+                        _ => return None,
+                    },
+                };
+                Some(match atom {
+                    Atom::Sin(_) => Dual {
+                        value: point.sin,
+                        derivative: point.cos.times(&angle_rate),
+                    },
+                    _ => Dual {
+                        value: point.cos,
+                        derivative: zero.minus(&point.sin.times(&angle_rate)),
+                    },
+                })
+            }
+            // r = b^(1/k): ṙ = r ḃ/(k b).
+            Atom::Root { base, index } => {
+                let Evaluated::Value(b) = self.dual(base, rates) else {
+                    return None;
+                };
+                let r = self.root(atom, base, *index)?;
+                let k = Modular::of_i64(i64::from(*index));
+                let derivative = r.times(&b.derivative).times(&k.times(&b.value).inverse()?);
+                Some(Dual {
+                    value: r,
+                    derivative,
+                })
+            }
+        }
+    }
+
+    /// ṡ at this state, `None` where it is not known here.
+    fn rate(&mut self, s: &Symbol, rates: &Rates<'_>) -> Option<Modular> {
+        let solved = rates.solved;
+        match s {
+            Symbol::Param(_) | Symbol::Pi | Symbol::Initial { .. } => return Some(Modular::zero()),
+            Symbol::Time => return Some(Modular::one()),
+            _ => {}
+        }
+        let derivative = s.derivative()?;
+        if let Some(i) = solved
+            .accelerations_of
+            .iter()
+            .position(|a| *a == derivative)
+        {
+            return Some(rates.accelerations[i]);
+        }
+        match (s, &solved.speeds) {
+            (Symbol::Coord { name, order: 0 }, Some(speeds)) => {
+                let rate = speeds.rate_of_coordinate(name)?.clone();
+                self.value(&rate)
+            }
+            (Symbol::Coord { order: 0, .. }, None) => Some(self.symbol(&derivative)),
+            _ => None,
         }
     }
 
@@ -141,7 +287,7 @@ impl RandomState {
             Angle::Opaque(e) => match self.combination(e) {
                 Some(p) => Some(p),
                 None => {
-                    let t = self.other(format!("angle {e}"));
+                    let t = self.other(Atom::Sin(a.clone()));
                     Point::of_parameter(&t)
                 }
             },
@@ -187,7 +333,7 @@ impl RandomState {
         Some(total)
     }
 
-    fn other(&mut self, key: String) -> Modular {
+    fn other(&mut self, key: Atom) -> Modular {
         if let Some(v) = self.others.get(&key) {
             return *v;
         }

@@ -88,6 +88,18 @@ impl SolvedForm {
         }
     }
 
+    /// Whether `e` (a first integral) is constant on the motion: d/dt of it
+    /// vanishes there. Beyond [`SYMBOLIC_SPEEDS`] its derivative is
+    /// evaluated forward at random exact states rather than formed.
+    pub fn constant_on_motion(&self, e: &Expr) -> bool {
+        if self.cramer.is_none() {
+            if let Some(decided) = crate::sampled::constant_on_motion(self, &self.in_speeds(e)) {
+                return decided;
+            }
+        }
+        self.vanishes_on_motion(&e.dt())
+    }
+
     /// Replaces every q̈ in `e` by its solved value, when solved in closed
     /// form. For `e` linear in q̈ this is (Σ gᵢ·Nᵢ + h·det M)/det M, one
     /// division instead of one per term.
@@ -183,8 +195,12 @@ pub fn solve(
         return Err(DeriveError::SingularEverywhere(why_singular()));
     };
     let determinant_factors = determinant.factored();
+    // m d² + A never vanishes for a body: no singular configuration (the
+    // simulator still reads every factor of det M, parameters' included).
+    let mut singular = singularities(&determinant_factors);
+    singular.retain(|s| !positive_for_positive_parameters(&s.factor));
     solved.cramer = Some(Cramer {
-        singularities: singularities(&determinant_factors),
+        singularities: singular,
         determinant_factors,
         determinant,
         numerators,

@@ -222,6 +222,13 @@ impl Speeds {
         .expect("the rates' denominators are factors of det W, which is not identically zero")
     }
 
+    /// q̇ of the coordinate `name`, in the speeds; `None` for a name that is
+    /// no coordinate.
+    pub fn rate_of_coordinate(&self, name: &str) -> Option<&Expr> {
+        let j = self.coordinates.iter().position(|c| c == name)?;
+        Some(&self.rates[j])
+    }
+
     /// The independent speeds' symbols (all of them without constraints).
     pub fn symbols(&self, order: u32) -> Vec<Symbol> {
         self.independent

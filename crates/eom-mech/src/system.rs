@@ -156,16 +156,12 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         // −(F_r + F_r*) = 0: the mass matrix of −F_r* is positive definite.
         None => kane.residuals().iter().map(Expr::neg).collect(),
     };
-    let mut solved = solved::solve(
+    let solved = solved::solve(
         &equations,
         kinematics.speed_symbols(model, 1),
         model.speeds.clone(),
         || "the equations of motion do not determine the accelerations".to_string(),
     )?;
-    if let Some(c) = &mut solved.cramer {
-        c.singularities
-            .retain(|s| !solved::positive_for_positive_parameters(&s.factor));
-    }
     let lagrange_agrees = model.constrained.is_none().then(|| {
         lagrange_agrees(
             model,
@@ -519,7 +515,7 @@ fn integrals(
     out.into_iter()
         .filter(|(value, _)| !value.is_constant())
         .map(|(value, origin)| SystemIntegral {
-            verified: solved.vanishes_on_motion(&value.dt()),
+            verified: solved.constant_on_motion(&value),
             value,
             origin,
         })

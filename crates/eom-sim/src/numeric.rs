@@ -497,7 +497,7 @@ impl NumericModel {
                 }
             }
         }
-        row.extend(self.reactions(t, state));
+        row.extend(self.reactions_given(t, state, accelerations));
         row.extend(self.integrals(t, state));
         row.extend(self.holonomic_residuals(t, state));
         row
@@ -816,20 +816,28 @@ impl NumericModel {
 
     /// u̇ from M·u̇ = f at `state`, for a program without closed-form
     /// accelerations: M is symmetric positive definite (Kane's and
-    /// Lagrange's equations), so by Cholesky, once the determinant's
-    /// Hadamard ratio says M is regular there.
+    /// Lagrange's equations), so by Cholesky, with the generated code's
+    /// test (a pivot not above `SINGULAR_TOLERANCE` times its diagonal
+    /// entry of M is singular), M and f evaluated once.
     fn solve_mass_matrix(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
-        if let Some(s) = self.singular(t, state) {
-            return Err(s);
-        }
         let n = self.speed_count();
         let m = self.run(&self.program.mass_matrix, t, state)?;
         let f = self.run(&self.program.forcing, t, state)?;
-        let cholesky = DMatrix::from_row_slice(n, n, &m)
-            .cholesky()
-            .ok_or_else(|| Singular {
-                reason: "the mass matrix is not positive definite (Cholesky fails)".into(),
-            })?;
+        if m.iter().chain(&f).any(|v| !v.is_finite()) {
+            return Err(Singular {
+                reason: "an entry of the mass matrix or the forcing is not finite".into(),
+            });
+        }
+        let not_positive_definite = || Singular {
+            reason: "a pivot of its Cholesky factorization vanishes".into(),
+        };
+        let m = DMatrix::from_row_slice(n, n, &m);
+        let diagonal = m.diagonal();
+        let cholesky = m.cholesky().ok_or_else(not_positive_definite)?;
+        let l = cholesky.l_dirty();
+        if (0..n).any(|i| l[(i, i)] * l[(i, i)] <= eom_tape::SINGULAR_TOLERANCE * diagonal[i]) {
+            return Err(not_positive_definite());
+        }
         Ok(cholesky.solve(&DVector::from_vec(f)).as_slice().to_vec())
     }
 
@@ -839,9 +847,18 @@ impl NumericModel {
             Some(_) => Ok(Vec::new()),
             None => self.solve_mass_matrix(t, state),
         };
+        match solved_here {
+            Ok(a) => self.reactions_given(t, state, &a),
+            Err(_) => vec![f64::NAN; self.reactions.len()],
+        }
+    }
+
+    /// The unknowns at `state`, given the accelerations there (read when
+    /// they are solved numerically, beyond three speeds).
+    fn reactions_given(&self, t: f64, state: &[f64], accelerations: &[f64]) -> Vec<f64> {
         match &self.program.reactions {
-            Some(f) => solved_here
-                .and_then(|a| self.run_with(f, t, state, &a))
+            Some(f) => self
+                .run_with(f, t, state, accelerations)
                 .unwrap_or_else(|_| vec![f64::NAN; self.reactions.len()]),
             None => self
                 .reactions

@@ -205,7 +205,9 @@ impl Program {
             Leaf::Coordinate(i) => q[i],
             Leaf::Rate(i) => qd[i],
             Leaf::Time => t,
-            Leaf::Acceleration(i) => accelerations[i],
+            // Missing accelerations (a caller of `evaluate` on a function
+            // that reads them) poison the outputs rather than panic.
+            Leaf::Acceleration(i) => accelerations.get(i).copied().unwrap_or(f64::NAN),
         };
         let tape = &function.tape;
         match tape.evaluate(&input, SINGULAR_TOLERANCE, scratch) {

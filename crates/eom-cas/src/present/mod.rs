@@ -182,7 +182,13 @@ impl Presenter {
             return (vec![None; sums.len()], report);
         }
         let (found, report) = egraph::best_shapes(sums, self.limits);
-        self.spent.set(self.spent.get() + report.nodes);
+        // A search the clock stopped is charged its whole node limit, so
+        // that what is searched next never depends on the machine's load.
+        let charged = match report.stop_reason {
+            StopReason::TimeLimit => self.limits.nodes,
+            _ => report.nodes,
+        };
+        self.spent.set(self.spent.get() + charged);
         (found, report)
     }
 

@@ -132,6 +132,7 @@ pub const MODULE_ITEMS: &[&str] = &[
     "SINGULAR_FACTORS",
     "SINGULAR_TOLERANCE",
     "NOT_POSITIVE_DEFINITE",
+    "NOT_FINITE",
     "INITIAL_STATE",
     "Parameters",
     "Params",

@@ -14,6 +14,7 @@ use super::identifiers::{float_literal, float_text, string_literal, Namespace};
 /// positive definite (beyond three speeds, where `accelerations` solves
 /// M·q̈ = f by Cholesky).
 const NOT_POSITIVE_DEFINITE: &str = "a pivot of its Cholesky factorization";
+const NOT_FINITE: &str = "an entry of the mass matrix or the forcing";
 
 /// Options of the generated module.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -256,7 +257,7 @@ pub const REACTIONS: [&str; {nr}] = [{reactions}];
 pub const FIRST_INTEGRALS: [&str; {ni}] = [{integrals}];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; {nf}] = [{factors}];
-/// Below this size relative to its scale, a denominator counts as zero.
+{cholesky}/// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = {tolerance};
 {initial}",
             n = p.coordinates.len(),
@@ -271,21 +272,22 @@ pub const SINGULAR_TOLERANCE: f64 = {tolerance};
             factors = list(&factors),
             tolerance = float_text(SINGULAR_TOLERANCE),
             initial = self.initial_constants(&initial),
-        );
-        // Beyond three speeds M q'' = f is solved numerically.
-        let text = match &p.accelerations {
-            Some(_) => text,
-            None => text.replace(
-                "/// Below this size relative to its scale",
-                &format!(
+            cholesky = match &p.accelerations {
+                Some(_) => String::new(),
+                // Beyond three speeds M q'' = f is solved numerically.
+                None => format!(
                     "/// What [`Singular`] reports where the mass matrix is not positive definite
 /// (a pivot of its Cholesky factorization vanished: [`accelerations`]).
 pub const NOT_POSITIVE_DEFINITE: &str = {};
-/// Below this size relative to its scale",
-                    string_literal(NOT_POSITIVE_DEFINITE)
+/// What [`Singular`] reports where an entry of M or f is not finite (one of
+/// their denominators vanishes).
+pub const NOT_FINITE: &str = {};
+",
+                    string_literal(NOT_POSITIVE_DEFINITE),
+                    string_literal(NOT_FINITE)
                 ),
-            ),
-        };
+            },
+        );
         let text = match p.kinematics {
             None => text,
             // The state's second half is the speeds, and a rate's
@@ -652,6 +654,9 @@ impl Energy {
 pub fn accelerations(p: &Params, t: f64, q: &[f64; N], {qd}: &[f64; {len}]) -> Result<[f64; {len}], Singular> {{
     let mut m = mass_matrix(p, t, q, {qd});
     let mut x = forcing(p, t, q, {qd});
+    if m.iter().flatten().chain(x.iter()).any(|v| !v.is_finite()) {{
+        return Err(Singular {{ factor: NOT_FINITE, coordinate_hint: None, value: f64::NAN }});
+    }}
     // L in the lower triangle of m, the reciprocals of its diagonal apart.
     let mut inverse = [0.0_f64; {len}];
     for i in 0..{len} {{
@@ -1047,15 +1052,17 @@ impl SingularDocs {
 /// speeds stop determining the rates) vanished, or the mass matrix is not
 /// positive definite (a pivot of its Cholesky factorization vanished).",
                 factor: "The factor, in the model's syntax (one of [`SINGULAR_FACTORS`]), or
-    /// [`NOT_POSITIVE_DEFINITE`].",
+    /// [`NOT_POSITIVE_DEFINITE`] or [`NOT_FINITE`].",
                 value: "The factor's value (the pivot's) at this state.",
-                message: "a denominator vanishes",
+                message: "singular at this state",
             },
             (false, true) => SingularDocs {
                 summary: "The mass matrix is singular (or nearly) at this state: it is not
-/// positive definite, a pivot of its Cholesky factorization vanished.",
-                factor: "What vanished: [`NOT_POSITIVE_DEFINITE`].",
-                value: "The pivot's value at this state.",
+/// positive definite, a pivot of its Cholesky factorization vanished; or an
+/// entry of M or f, or a reaction's denominator, is not defined there.",
+                factor: "What vanished: [`NOT_POSITIVE_DEFINITE`], [`NOT_FINITE`], or one of
+    /// [`SINGULAR_FACTORS`] (a reaction's denominator).",
+                value: "Its value at this state.",
                 message: "the mass matrix is singular",
             },
             (false, false) => SingularDocs {

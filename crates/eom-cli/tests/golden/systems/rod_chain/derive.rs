@@ -16,6 +16,9 @@ pub const SINGULAR_FACTORS: [&str; 0] = [];
 /// What [`Singular`] reports where the mass matrix is not positive definite
 /// (a pivot of its Cholesky factorization vanished: [`accelerations`]).
 pub const NOT_POSITIVE_DEFINITE: &str = "a pivot of its Cholesky factorization";
+/// What [`Singular`] reports where an entry of M or f is not finite (one of
+/// their denominators vanishes).
+pub const NOT_FINITE: &str = "an entry of the mass matrix or the forcing";
 /// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 /// The model's initial state [q, q'] (missing values are 0).
@@ -153,14 +156,16 @@ impl Default for Params {
 }
 
 /// The mass matrix is singular (or nearly) at this state: it is not
-/// positive definite, a pivot of its Cholesky factorization vanished.
+/// positive definite, a pivot of its Cholesky factorization vanished; or an
+/// entry of M or f, or a reaction's denominator, is not defined there.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Singular {
-    /// What vanished: [`NOT_POSITIVE_DEFINITE`].
+    /// What vanished: [`NOT_POSITIVE_DEFINITE`], [`NOT_FINITE`], or one of
+    /// [`SINGULAR_FACTORS`] (a reaction's denominator).
     pub factor: &'static str,
     /// The coordinate the factor depends on, when it depends on one only.
     pub coordinate_hint: Option<&'static str>,
-    /// The pivot's value at this state.
+    /// Its value at this state.
     pub value: f64,
 }
 
@@ -326,6 +331,9 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
 pub fn accelerations(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
     let mut m = mass_matrix(p, t, q, qd);
     let mut x = forcing(p, t, q, qd);
+    if m.iter().flatten().chain(x.iter()).any(|v| !v.is_finite()) {
+        return Err(Singular { factor: NOT_FINITE, coordinate_hint: None, value: f64::NAN });
+    }
     // L in the lower triangle of m, the reciprocals of its diagonal apart.
     let mut inverse = [0.0_f64; N];
     for i in 0..N {

@@ -449,6 +449,23 @@ mod tests {
     }
 
     #[test]
+    fn a_constant_of_the_motion_is_found_without_forming_its_derivative() {
+        let s = oscillators();
+        let (m, k) = (Expr::param("m"), Expr::param("k"));
+        let (x, xd) = (Expr::coord("x", 0), Expr::coord("x", 1));
+        let energy = m.mul(&xd.powi(2).unwrap()).add(&k.mul(&x.powi(2).unwrap()));
+        assert_eq!(constant_on_motion(&s, &energy), Some(true));
+        // √(energy) and sin of it are constant too; x alone is not.
+        let root = energy.pow(&Rational::small(1, 2)).unwrap();
+        assert_eq!(constant_on_motion(&s, &root), Some(true));
+        assert_eq!(constant_on_motion(&s, &energy.sin()), Some(true));
+        assert_eq!(constant_on_motion(&s, &x), Some(false));
+        // An acceleration's rate is not known here: the caller forms d/dt.
+        assert_eq!(constant_on_motion(&s, &Expr::coord("x", 2)), None);
+        assert!(s.constant_on_motion(&energy) && !s.constant_on_motion(&x));
+    }
+
+    #[test]
     fn a_matrix_without_the_last_speed_is_singular_everywhere() {
         let residuals: Vec<Expr> = ["x", "y", "z", "w"]
             .iter()

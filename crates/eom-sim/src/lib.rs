@@ -66,9 +66,6 @@ pub enum SimError {
     /// The speeds' definitions cannot be evaluated at the initial state.
     #[error("the speeds cannot be computed from the initial rates: {0} = 0 at the start")]
     SingularSpeeds(String),
-    /// The mass matrix is singular for every state.
-    #[error("the mass matrix is singular for every state: the equations cannot be solved for the accelerations")]
-    SingularEverywhere,
     /// `--set` names something that is not a parameter of the model.
     #[error("`{name}` is not a parameter of the model (its parameters: {})", known.join(", "))]
     NotAParameter {

@@ -487,12 +487,9 @@ impl NumericModel {
                     row.extend(rates);
                 } else {
                     row.extend(rates);
-                    let qdd = match &k.coordinate_accelerations {
-                        Some(f) => self
-                            .run_with(f, t, state, accelerations)
-                            .unwrap_or_else(|_| nan(n)),
-                        None => nan(n),
-                    };
+                    let qdd = self
+                        .run_with(&k.coordinate_accelerations, t, state, accelerations)
+                        .unwrap_or_else(|_| nan(n));
                     row.extend(qdd);
                 }
             }

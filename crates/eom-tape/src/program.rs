@@ -92,7 +92,7 @@ pub struct Kinematics {
     /// q̈ in q, u and u̇, one output per coordinate, with u̇ computed
     /// first (or read as [`Leaf::Acceleration`] inputs when solved
     /// numerically).
-    pub coordinate_accelerations: Option<Function>,
+    pub coordinate_accelerations: Function,
     /// The independent speeds from the coordinates and their rates,
     /// u = W(q, t)·q̇ + b(q, t): an initial state from initial rates. Its
     /// [`Leaf::Rate`]`(j)` is the rate q̇_j, not a speed.
@@ -344,7 +344,7 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
     .chain(kinematics.iter_mut().flat_map(|k| {
         [
             Some(&mut k.rates),
-            k.coordinate_accelerations.as_mut(),
+            Some(&mut k.coordinate_accelerations),
             Some(&mut k.speeds_of_rates),
             Some(&mut k.holonomic),
         ]
@@ -425,7 +425,7 @@ fn kinematics_of<S: Solution + ?Sized>(
         .map(|e| speeds.in_speeds(e))
         .collect();
     let coordinate_accelerations =
-        Some(builder.function(&values, true, accelerations, |j| primed(&coordinate(j), 2)));
+        builder.function(&values, true, accelerations, |j| primed(&coordinate(j), 2));
     // The definitions are in q and q̇: this one function reads the state's
     // second half as the rates.
     let definitions: Vec<Expr> = speeds

@@ -478,7 +478,7 @@ fn the_tapes_of_a_state_in_the_speeds_compute_what_the_derivation_says() {
             functions.push(("accelerations", p.accelerations.as_ref().unwrap(), acc));
             functions.push((
                 "coordinate accelerations",
-                k.coordinate_accelerations.as_ref().unwrap(),
+                &k.coordinate_accelerations,
                 speeds.accelerations(),
             ));
         }

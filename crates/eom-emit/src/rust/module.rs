@@ -711,25 +711,16 @@ pub fn accelerations(p: &Params, t: f64, q: &[f64; N], {qd}: &[f64; {len}]) -> R
             &dots,
             Shape::Ok,
         );
-        match &k.coordinate_accelerations {
-            Some(f) => {
-                let hints = self.state.derivatives.clone();
-                self.function_with(
-                    "The coordinates' accelerations q'', with u' from the accelerations:",
-                    "coordinate_accelerations",
-                    "Result<[f64; N], Singular>",
-                    f,
-                    &ddots,
-                    Shape::Ok,
-                    &hints,
-                );
-            }
-            None => self.always_singular(
-                "The mass matrix is singular at every state.",
-                "coordinate_accelerations",
-                "[f64; N]",
-            ),
-        }
+        let hints = self.state.derivatives.clone();
+        self.function_with(
+            "The coordinates' accelerations q'', with u' from the accelerations:",
+            "coordinate_accelerations",
+            "Result<[f64; N], Singular>",
+            &k.coordinate_accelerations,
+            &ddots,
+            Shape::Ok,
+            &hints,
+        );
         // The speeds' definitions read the rates: this function's second
         // argument is q', not u.
         let in_speeds = std::mem::replace(

@@ -23,71 +23,125 @@ use std::collections::HashMap;
 
 use eom_cas::{Angle, Atom, Dual, Expr, Field, Modular, Rational, Symbol};
 
-type Point = eom_cas::UnitPoint<Modular>;
+use crate::speeds::Speeds;
 
-use crate::solved::SolvedForm;
+type Point = eom_cas::UnitPoint<Modular>;
 
 /// The states at which an identity must vanish.
 pub const STATES: usize = 3;
-/// The draws allowed to find them: a draw is skipped where M is singular or
-/// the expression's denominator vanishes.
+/// The regular states kept: an identity skips those where its own
+/// denominator vanishes, and needs [`STATES`] of them.
+pub const KEPT: usize = 2 * STATES;
+/// The draws allowed to find them: a draw is skipped where M is singular.
 pub const DRAWS: usize = 12;
 
-/// Whether `e` (written in the speeds) vanishes at [`STATES`] random states
-/// of the motion.
-pub fn vanishes_on_motion(solved: &SolvedForm, e: &Expr) -> bool {
-    let mut found = 0;
-    for draw in 0..DRAWS {
-        let mut state = RandomState::new(draw as u64);
-        let Some(accelerations) = state.accelerations(solved) else {
-            continue;
-        };
-        state.set(&solved.accelerations_of, accelerations);
-        match state.value(e) {
-            Some(v) if v.is_zero_element() => found += 1,
-            Some(_) => return false,
-            None => continue,
-        }
-        if found == STATES {
-            return true;
-        }
-    }
-    false
+/// The equations the states are drawn for: M·u̇ = f, the unknowns' symbols,
+/// and the chosen speeds the motion's rates are written in.
+#[derive(Clone, Copy)]
+pub struct Motion<'a> {
+    /// M.
+    pub mass_matrix: &'a [Vec<Expr>],
+    /// f.
+    pub forcing: &'a [Expr],
+    /// u̇ (q̈ without speeds), the unknowns.
+    pub accelerations_of: &'a [Symbol],
+    /// The speeds, when the unknowns are their rates.
+    pub speeds: Option<&'a Speeds>,
 }
 
-/// Whether `e` (written in the speeds) is constant on the motion: its time
-/// derivative, evaluated forward (each atom with its rate, the speeds'
-/// rates solved from M and f) without forming it, vanishes at [`STATES`]
-/// random states. `None` when `e` holds an atom whose rate is not known
-/// here (a dependent chosen speed, an acceleration): the caller then
-/// differentiates it.
-pub fn constant_on_motion(solved: &SolvedForm, e: &Expr) -> Option<bool> {
-    let mut found = 0;
-    for draw in 0..DRAWS {
-        let mut state = RandomState::new(draw as u64);
-        let Some(accelerations) = state.accelerations(solved) else {
-            continue;
-        };
-        let rates = Rates {
-            solved,
-            accelerations: &accelerations,
-        };
-        match state.dual(e, &rates) {
-            Evaluated::Value(v) if v.derivative.is_zero_element() => found += 1,
-            Evaluated::Value(_) => return Some(false),
-            Evaluated::Undefined => continue,
-            Evaluated::UnknownRate => return None,
-        }
-        if found == STATES {
-            return Some(true);
+impl Motion<'_> {
+    fn in_speeds(&self, e: &Expr) -> Expr {
+        match self.speeds {
+            Some(s) => s.in_speeds(e),
+            None => e.clone(),
         }
     }
-    Some(false)
 }
 
-/// How a forward evaluation came out.
-enum Evaluated {
-    Value(Dual<Modular>),
+/// The random states of one motion where M is regular, each with its
+/// accelerations solved, drawn once and read by every identity.
+#[derive(Clone, Debug, Default)]
+pub struct States {
+    states: Vec<(RandomState, Vec<Modular>)>,
+}
+
+impl States {
+    /// Up to [`KEPT`] regular states among [`DRAWS`] draws; none when M is
+    /// singular everywhere.
+    pub fn draw(motion: Motion<'_>) -> States {
+        let states = (0..DRAWS as u64)
+            .filter_map(|draw| {
+                let mut state = RandomState::new(draw);
+                let accelerations = state.accelerations(motion)?;
+                state.set(motion.accelerations_of, &accelerations);
+                Some((state, accelerations))
+            })
+            .take(KEPT)
+            .collect();
+        States { states }
+    }
+
+    /// Whether M is singular at every state drawn.
+    pub fn singular_everywhere(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    /// Whether `e` (written in the speeds) vanishes at [`STATES`] of the
+    /// states.
+    pub fn vanishes(&self, e: &Expr) -> bool {
+        self.decide(|state, _| match state.value(e) {
+            Some(v) => Evaluated::Value(v),
+            None => Evaluated::Undefined,
+        })
+        .unwrap_or(false)
+    }
+
+    /// Whether `e` (written in the speeds) is constant on the motion: its
+    /// time derivative, evaluated forward (each atom with its rate, the
+    /// speeds' rates the solved accelerations) without forming it, vanishes
+    /// at [`STATES`] of the states. `None` when `e` holds an atom whose
+    /// rate is not known here (a dependent chosen speed, an acceleration):
+    /// the caller then differentiates it.
+    pub fn constant(&self, motion: Motion<'_>, e: &Expr) -> Option<bool> {
+        self.decide(|state, accelerations| {
+            let rates = Rates {
+                motion,
+                accelerations,
+            };
+            match state.dual(e, &rates) {
+                Evaluated::Value(v) => Evaluated::Value(v.derivative),
+                Evaluated::Undefined => Evaluated::Undefined,
+                Evaluated::UnknownRate => Evaluated::UnknownRate,
+            }
+        })
+    }
+
+    /// Zero at [`STATES`] states where `value` is defined: true; nonzero at
+    /// one: false; an unknown rate: `None`.
+    fn decide(
+        &self,
+        value: impl Fn(&mut RandomState, &[Modular]) -> Evaluated<Modular>,
+    ) -> Option<bool> {
+        let mut found = 0;
+        for (state, accelerations) in &self.states {
+            // Each identity draws its own atoms beyond M's and f's.
+            match value(&mut state.clone(), accelerations) {
+                Evaluated::Value(v) if v.is_zero_element() => found += 1,
+                Evaluated::Value(_) => return Some(false),
+                Evaluated::Undefined => continue,
+                Evaluated::UnknownRate => return None,
+            }
+            if found == STATES {
+                return Some(true);
+            }
+        }
+        Some(false)
+    }
+}
+
+/// How an evaluation came out.
+enum Evaluated<T> {
+    Value(T),
     /// A denominator vanished at this state.
     Undefined,
     /// An atom's rate is not known here.
@@ -97,27 +151,17 @@ enum Evaluated {
 /// The rate of each symbol at a state: the speeds' (or rates') from the
 /// solved accelerations, the coordinates' from the kinematic equations.
 struct Rates<'s> {
-    solved: &'s SolvedForm,
+    motion: Motion<'s>,
     accelerations: &'s [Modular],
 }
 
-/// Whether M is singular at every one of [`STATES`] random configurations.
-pub fn singular_everywhere(solved: &SolvedForm) -> bool {
-    (0..STATES as u64).all(|draw| {
-        RandomState::new(draw)
-            .matrix(&solved.mass_matrix)
-            .and_then(|m| {
-                let n = m.len();
-                solve(m, vec![Modular::zero(); n])
-            })
-            .is_none()
-    })
-}
-
 /// One random state: the values drawn so far, by atom.
+#[derive(Clone, Debug)]
 struct RandomState {
     seed: u64,
     symbols: HashMap<Symbol, Modular>,
+    /// The rates met so far (a coordinate's from the kinematic equations).
+    rates: HashMap<Symbol, Modular>,
     angles: HashMap<Symbol, Point>,
     /// The values of angles that are no integer combination, and of roots
     /// that are no square roots, each its own.
@@ -129,35 +173,34 @@ impl RandomState {
         RandomState {
             seed: 0x5eed_0fe0_u64 ^ draw.wrapping_mul(0x9e37_79b9_7f4a_7c15),
             symbols: HashMap::new(),
+            rates: HashMap::new(),
             angles: HashMap::new(),
             others: HashMap::new(),
         }
     }
 
-    fn set(&mut self, symbols: &[Symbol], values: Vec<Modular>) {
-        self.symbols.extend(symbols.iter().cloned().zip(values));
+    fn set(&mut self, symbols: &[Symbol], values: &[Modular]) {
+        self.symbols
+            .extend(symbols.iter().cloned().zip(values.iter().copied()));
     }
 
     /// u̇ from M·u̇ = f at this state, `None` where M is singular.
-    fn accelerations(&mut self, solved: &SolvedForm) -> Option<Vec<Modular>> {
-        let m: Vec<Vec<Expr>> = solved
+    fn accelerations(&mut self, motion: Motion<'_>) -> Option<Vec<Modular>> {
+        let m = motion
             .mass_matrix
             .iter()
-            .map(|row| row.iter().map(|e| solved.in_speeds(e)).collect())
-            .collect();
-        let m = self.matrix(&m)?;
-        let f = solved
+            .map(|row| {
+                row.iter()
+                    .map(|e| self.value(&motion.in_speeds(e)))
+                    .collect()
+            })
+            .collect::<Option<Vec<Vec<_>>>>()?;
+        let f = motion
             .forcing
             .iter()
-            .map(|e| self.value(&solved.in_speeds(e)))
+            .map(|e| self.value(&motion.in_speeds(e)))
             .collect::<Option<Vec<_>>>()?;
         solve(m, f)
-    }
-
-    fn matrix(&mut self, m: &[Vec<Expr>]) -> Option<Vec<Vec<Modular>>> {
-        m.iter()
-            .map(|row| row.iter().map(|e| self.value(e)).collect())
-            .collect()
     }
 
     fn value(&mut self, e: &Expr) -> Option<Modular> {
@@ -186,7 +229,7 @@ impl RandomState {
     }
 
     /// `e` and its time derivative at this state, evaluated forward.
-    fn dual(&mut self, e: &Expr, rates: &Rates<'_>) -> Evaluated {
+    fn dual(&mut self, e: &Expr, rates: &Rates<'_>) -> Evaluated<Dual<Modular>> {
         let mut unknown_rate = false;
         let value = e.eval_in(&mut |a| {
             let v = self.dual_atom(a, rates);
@@ -248,21 +291,30 @@ impl RandomState {
 
     /// ṡ at this state, `None` where it is not known here.
     fn rate(&mut self, s: &Symbol, rates: &Rates<'_>) -> Option<Modular> {
-        let solved = rates.solved;
+        if let Some(r) = self.rates.get(s) {
+            return Some(*r);
+        }
+        let r = self.new_rate(s, rates)?;
+        self.rates.insert(s.clone(), r);
+        Some(r)
+    }
+
+    fn new_rate(&mut self, s: &Symbol, rates: &Rates<'_>) -> Option<Modular> {
+        let motion = rates.motion;
         match s {
             Symbol::Param(_) | Symbol::Pi | Symbol::Initial { .. } => return Some(Modular::zero()),
             Symbol::Time => return Some(Modular::one()),
             _ => {}
         }
         let derivative = s.derivative()?;
-        if let Some(i) = solved
+        if let Some(i) = motion
             .accelerations_of
             .iter()
             .position(|a| *a == derivative)
         {
             return Some(rates.accelerations[i]);
         }
-        match (s, &solved.speeds) {
+        match (s, motion.speeds) {
             (Symbol::Coord { name, order: 0 }, Some(speeds)) => {
                 let rate = speeds.rate_of_coordinate(name)?.clone();
                 self.value(&rate)
@@ -322,10 +374,10 @@ impl RandomState {
                 return None;
             };
             let point = if *s == Symbol::Pi {
-                let halves = (&term.coef * &Rational::from(2i64)).to_integer_if_exact()?;
+                let halves = small_integer(&(&term.coef * &Rational::from(2i64)))?;
                 quarter_turn().multiple(halves)
             } else {
-                let k = term.coef.to_integer_if_exact()?;
+                let k = small_integer(&term.coef)?;
                 self.angle_symbol(s)?.multiple(k)
             };
             total = total.add(&point);
@@ -360,18 +412,11 @@ fn quarter_turn() -> Point {
     }
 }
 
-trait ExactInteger {
-    fn to_integer_if_exact(&self) -> Option<i64>;
-}
-
-impl ExactInteger for Rational {
-    fn to_integer_if_exact(&self) -> Option<i64> {
-        use num_traits::ToPrimitive;
-        if self.is_integer() {
-            self.to_integer().to_i64()
-        } else {
-            None
-        }
+/// `r` when it is an integer of machine size.
+fn small_integer(r: &Rational) -> Option<i64> {
+    match r.as_small() {
+        Some((n, 1)) => Some(n),
+        _ => None,
     }
 }
 
@@ -410,7 +455,11 @@ fn solve(mut m: Vec<Vec<Modular>>, mut b: Vec<Modular>) -> Option<Vec<Modular>> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solved;
+    use crate::solved::{self, SolvedForm};
+
+    fn constant_on_motion(s: &SolvedForm, e: &Expr) -> Option<bool> {
+        s.sampled.as_ref().unwrap().constant(s.motion(), e)
+    }
 
     /// Two uncoupled oscillators m ẍ = −k x, m ÿ = −k y past the closed-form
     /// limit by two dummies z, w with ż̈ = 0.

@@ -4,6 +4,7 @@
 
 use eom_cas::{cramer, Expr, Factored, Poly, Symbol};
 
+use crate::sampled::{Motion, States};
 use crate::speeds::Speeds;
 use crate::DeriveError;
 
@@ -37,6 +38,10 @@ pub struct SolvedForm {
     /// The chosen speeds, when the unknowns are their rates: a rate q̇ or an
     /// acceleration q̈ met on the motion is first written in the speeds.
     pub speeds: Option<Speeds>,
+    /// Without closed-form accelerations, the random states identities on
+    /// the motion are decided at, drawn once from M and f (which are not to
+    /// change after).
+    pub sampled: Option<States>,
 }
 
 /// q̈ = M⁻¹ f by Cramer's rule.
@@ -79,8 +84,8 @@ impl SolvedForm {
     /// [`SYMBOLIC_SPEEDS`] it is decided at random exact states.
     pub fn vanishes_on_motion(&self, e: &Expr) -> bool {
         let e = self.in_speeds(e);
-        if self.cramer.is_none() {
-            return crate::sampled::vanishes_on_motion(self, &e);
+        if let Some(states) = &self.sampled {
+            return states.vanishes(&e);
         }
         match self.times_determinant_on_motion(&e) {
             Some(total) => total.is_zero(),
@@ -92,8 +97,8 @@ impl SolvedForm {
     /// vanishes there. Beyond [`SYMBOLIC_SPEEDS`] its derivative is
     /// evaluated forward at random exact states rather than formed.
     pub fn constant_on_motion(&self, e: &Expr) -> bool {
-        if self.cramer.is_none() {
-            if let Some(decided) = crate::sampled::constant_on_motion(self, &self.in_speeds(e)) {
+        if let Some(states) = &self.sampled {
+            if let Some(decided) = states.constant(self.motion(), &self.in_speeds(e)) {
                 return decided;
             }
         }
@@ -118,12 +123,13 @@ impl SolvedForm {
         .ok()
     }
 
-    /// Whether M is singular in every state: det M = 0 identically, or,
-    /// beyond [`SYMBOLIC_SPEEDS`], at every random exact state tried.
-    pub fn singular_everywhere(&self) -> bool {
-        match &self.cramer {
-            Some(c) => c.determinant.is_zero(),
-            None => crate::sampled::singular_everywhere(self),
+    /// M·u̇ = f, as the random states read it.
+    pub(crate) fn motion(&self) -> Motion<'_> {
+        Motion {
+            mass_matrix: &self.mass_matrix,
+            forcing: &self.forcing,
+            accelerations_of: &self.accelerations_of,
+            speeds: self.speeds.as_ref(),
         }
     }
 }
@@ -179,11 +185,14 @@ pub fn solve(
         forcing,
         cramer: None,
         speeds,
+        sampled: None,
     };
     if solved.forcing.len() > SYMBOLIC_SPEEDS {
-        if solved.singular_everywhere() {
+        let states = States::draw(solved.motion());
+        if states.singular_everywhere() {
             return Err(DeriveError::SingularEverywhere(why_singular()));
         }
+        solved.sampled = Some(states);
         return Ok(solved);
     }
     let (numerators, determinant) = cramer(&solved.mass_matrix, &solved.forcing);

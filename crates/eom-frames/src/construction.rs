@@ -1,5 +1,5 @@
-//! [`FrameTree::build`]: checks the rotations, then lays the frames out in
-//! tree order, numbers the unit vectors in presentation order, and
+//! [`FrameTree::build`]: checks the rotations (the one validator,
+//! [`validate`](crate::validate)), then lays the frames out in tree order, numbers the unit vectors in presentation order, and
 //! precomputes what every later question needs from each rotation: its
 //! matrix by Rodrigues' formula and the frame's angular velocity on its
 //! own basis.
@@ -12,7 +12,8 @@ use eom_cas::Expr;
 use crate::algebra::{self, Components};
 use crate::rotation::elementary_rotation;
 use crate::tree::{Frame, FrameId, Rotation, UnitVector, UnitVectorEntry};
-use crate::{checks, FrameError, FrameSpec, FrameTree, RotationSpec};
+use crate::validate::{validate, Name, RotationNames, Validation};
+use crate::{FrameError, FrameSpec, FrameTree, RotationSpec};
 
 impl FrameTree {
     /// Builds the tree from the referential and the rotations, given in any
@@ -20,14 +21,14 @@ impl FrameTree {
     ///
     /// On failure, every fault found, sorted by the index of the offending
     /// rotation (faults of the referential first): duplicate frames,
-    /// unknown parents, cycles, frames cut off by those, axes not in the
-    /// parent or not kept at their position, and names reused for a
+    /// unknown parents, cycles and the frames hanging from them, axes not
+    /// in the parent or not kept at their position, and names reused for a
     /// different vector.
     pub fn build(
         referential: FrameSpec,
         rotations: Vec<RotationSpec>,
     ) -> Result<FrameTree, Vec<FrameError>> {
-        let order = checks::check(&referential, &rotations)?;
+        let order = checked_order(&referential, &rotations)?;
         let mut tree = FrameTree::rooted_at(referential);
         let mut rotations: Vec<Option<RotationSpec>> = rotations.into_iter().map(Some).collect();
         for i in order {
@@ -141,4 +142,89 @@ impl FrameTree {
         });
         id
     }
+}
+
+/// Where a name is written: in rotation `rotation` (`None`: the
+/// referential), at `slot`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Place {
+    pub rotation: Option<usize>,
+    pub slot: Slot,
+}
+
+/// Which name of a rotation (or of the referential).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Slot {
+    Frame,
+    Basis(usize),
+    Parent,
+    Axis,
+}
+
+/// The rotations' indices depth first from the referential, siblings in
+/// the order given; or every fault.
+fn checked_order(
+    referential: &FrameSpec,
+    rotations: &[RotationSpec],
+) -> Result<Vec<usize>, Vec<FrameError>> {
+    let at = |rotation: Option<usize>, slot| Place { rotation, slot };
+    fn named(text: &str, at: Place) -> Name<'_, Place> {
+        Name { text, at }
+    }
+    fn basis(names: &[String; 3], rotation: Option<usize>) -> [Name<'_, Place>; 3] {
+        [0, 1, 2].map(|k| {
+            named(
+                &names[k],
+                Place {
+                    rotation,
+                    slot: Slot::Basis(k),
+                },
+            )
+        })
+    }
+    let specs: Vec<RotationNames<'_, Place>> = rotations
+        .iter()
+        .enumerate()
+        .map(|(i, r)| RotationNames {
+            name: named(&r.name, at(Some(i), Slot::Frame)),
+            basis: basis(&r.basis, Some(i)),
+            parent: named(&r.parent, at(Some(i), Slot::Parent)),
+            axis: named(&r.axis, at(Some(i), Slot::Axis)),
+        })
+        .collect();
+    let validation = validate(
+        (
+            named(&referential.name, at(None, Slot::Frame)),
+            basis(&referential.basis, None),
+        ),
+        &specs,
+    );
+    if validation.faults.is_empty() {
+        return Ok(depth_first(&validation));
+    }
+    let mut errors: Vec<FrameError> = validation
+        .faults
+        .iter()
+        .map(|f| FrameError::of_fault(f, referential, rotations, &validation))
+        .collect();
+    errors.sort_by_key(FrameError::rotation);
+    Err(errors)
+}
+
+/// The checked frames' rotations depth first, children in the order given.
+fn depth_first(validation: &Validation<'_, Place>) -> Vec<usize> {
+    let frames = &validation.frames;
+    let mut children = vec![Vec::new(); frames.len()];
+    for (f, frame) in frames.iter().enumerate() {
+        if let Some(r) = frame.rotation {
+            children[r.parent].push(f);
+        }
+    }
+    let mut order = Vec::new();
+    let mut stack: Vec<usize> = children[0].iter().rev().copied().collect();
+    while let Some(f) = stack.pop() {
+        order.extend(frames[f].rotation.map(|r| r.spec));
+        stack.extend(children[f].iter().rev());
+    }
+    order
 }

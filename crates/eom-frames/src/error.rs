@@ -11,6 +11,10 @@
 
 use thiserror::Error;
 
+use crate::construction::{Place, Slot};
+use crate::validate::{Fault, Validation};
+use crate::{FrameSpec, RotationSpec};
+
 /// A fault in the referential or in one rotation.
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
 pub enum FrameError {
@@ -107,16 +111,15 @@ pub enum FrameError {
         /// Their rotations' indices, in the same order.
         rotations: Vec<usize>,
     },
-    /// A frame whose chain of parents is cut, upstream, by a cycle or an
-    /// unknown parent.
+    /// A frame whose chain of parents runs into a cycle (one cut by an
+    /// unknown parent is not reported again: the parent is).
     #[error("frame `{frame}` cannot be reached from the referential: its ancestor `{blocked_by}` is not")]
     Unreachable {
         /// Index of the rotation.
         rotation: usize,
         /// The unreachable frame.
         frame: String,
-        /// The ancestor where the chain is cut (a frame of a cycle, or one
-        /// with an unknown parent).
+        /// The frame of the cycle where the chain enters it.
         blocked_by: String,
     },
 }
@@ -149,6 +152,99 @@ impl FrameError {
             | FrameError::AxisMoved { frame, .. }
             | FrameError::NameReused { frame, .. }
             | FrameError::Unreachable { frame, .. } => frame,
+        }
+    }
+}
+
+impl FrameError {
+    /// The error a fault of [`validate`](crate::validate) is, named from
+    /// the rotations it was found in.
+    pub(crate) fn of_fault(
+        fault: &Fault<'_, Place>,
+        referential: &FrameSpec,
+        rotations: &[RotationSpec],
+        validation: &Validation<'_, Place>,
+    ) -> FrameError {
+        let frame = |i: usize| rotations[i].name.clone();
+        let frame_at = |r: Option<usize>| r.map_or_else(|| referential.name.clone(), frame);
+        let slot = |p: &Place| match p.slot {
+            Slot::Basis(k) => k,
+            _ => 0,
+        };
+        match fault {
+            Fault::DuplicateFrame { rotation, first } => FrameError::DuplicateFrame {
+                rotation: *rotation,
+                frame: frame(*rotation),
+                first_rotation: *first,
+            },
+            Fault::UnknownParent { rotation } => FrameError::UnknownParent {
+                rotation: *rotation,
+                frame: frame(*rotation),
+                parent: rotations[*rotation].parent.clone(),
+            },
+            Fault::Cycle { members } => {
+                // Members are each the child of the next: listed here each
+                // the parent of the next, from the smallest index.
+                let mut order: Vec<usize> = members.iter().rev().copied().collect();
+                let smallest = (0..order.len()).min_by_key(|&i| order[i]).unwrap_or(0);
+                order.rotate_left(smallest);
+                FrameError::Cycle {
+                    rotation: order[0],
+                    frames: order.iter().map(|&i| frame(i)).collect(),
+                    rotations: order,
+                }
+            }
+            Fault::Unreachable { rotation, chain } => FrameError::Unreachable {
+                rotation: *rotation,
+                frame: frame(*rotation),
+                blocked_by: frame(*chain.last().unwrap_or(rotation)),
+            },
+            Fault::UnitVectorReused {
+                rotation: None,
+                name,
+                first,
+            } => FrameError::ReferentialNameRepeated {
+                frame: referential.name.clone(),
+                name: name.text.to_string(),
+                first: slot(first),
+                second: slot(&name.at),
+            },
+            Fault::UnitVectorReused {
+                rotation: Some(rotation),
+                name,
+                first,
+            } => FrameError::NameReused {
+                rotation: *rotation,
+                frame: frame(*rotation),
+                name: name.text.to_string(),
+                position: slot(&name.at),
+                first_frame: frame_at(first.rotation),
+                first_rotation: first.rotation,
+            },
+            Fault::AxisNotInParent { rotation, parent } => {
+                let r = &rotations[*rotation];
+                let basis = validation.frames[*parent].basis;
+                FrameError::AxisNotInParent {
+                    rotation: *rotation,
+                    frame: r.name.clone(),
+                    parent: r.parent.clone(),
+                    axis: r.axis.clone(),
+                    parent_basis: basis.map(|b| validation.unit_vectors[b].name.text.to_string()),
+                }
+            }
+            Fault::AxisMoved {
+                rotation,
+                axis_index,
+            } => {
+                let r = &rotations[*rotation];
+                FrameError::AxisMoved {
+                    rotation: *rotation,
+                    frame: r.name.clone(),
+                    axis: r.axis.clone(),
+                    parent_position: *axis_index,
+                    child_position: r.basis.iter().position(|n| *n == r.axis),
+                }
+            }
         }
     }
 }

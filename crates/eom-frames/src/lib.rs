@@ -51,7 +51,6 @@
 #![warn(missing_docs)]
 
 mod algebra;
-mod checks;
 mod construction;
 mod display;
 mod error;
@@ -60,6 +59,7 @@ mod products;
 mod rotation;
 mod spec;
 mod tree;
+pub mod validate;
 mod vector;
 
 pub use display::VectorDisplay;

@@ -143,24 +143,19 @@ fn a_frame_defined_twice() {
     );
 }
 
+/// The frames below an unknown parent are not blamed again: the model
+/// language shows one error, at the parent's name.
 #[test]
-fn an_unknown_parent_and_the_frames_it_cuts_off() {
+fn an_unknown_parent_is_reported_once() {
     let mut r = top_rotations();
     r[1] = rot("b", ["u", "w", "z1"], "c", "u");
     assert_eq!(
         errors_of(r),
-        [
-            FrameError::UnknownParent {
-                rotation: 1,
-                frame: "b".into(),
-                parent: "c".into()
-            },
-            FrameError::Unreachable {
-                rotation: 2,
-                frame: "1".into(),
-                blocked_by: "b".into()
-            },
-        ]
+        [FrameError::UnknownParent {
+            rotation: 1,
+            frame: "b".into(),
+            parent: "c".into()
+        }]
     );
 }
 

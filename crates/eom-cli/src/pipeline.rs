@@ -101,6 +101,7 @@ fn body_spans(checked: &eom_lang::Model) -> (eom_lang::Span, eom_lang::Span) {
 /// A derivation error as a diagnostic pointing at the statement at fault.
 fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
     let (body_span, inertia_span) = body_spans(checked);
+    let point_span = |p: eom_mech::PointId| checked.points.get(p.0).map_or(body_span, |p| p.span);
     let (code, span, help) = match e {
         DeriveError::JointNotAllowed { index, .. } => (
             e.code(),
@@ -168,6 +169,23 @@ fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
             checked.equations.as_ref().map(|p| p.span).unwrap_or(body_span),
             Some("project on one independent axis per coordinate, e.g. each coordinate's rotation axis (the default)"),
         ),
+        DeriveError::PointInMovingFrame { point, .. } => (
+            ErrorCode::Derivation,
+            point_span(*point),
+            Some("place the point from a point fixed in the referential, along the moving frame's unit vectors (`point P = O + l*x1`)"),
+        ),
+        DeriveError::PointCycle { point, .. } => (
+            ErrorCode::PointCycle,
+            point_span(*point),
+            Some("place one of the points from a fixed point"),
+        ),
+        DeriveError::UnrelatedPoints { points: (from, to), names } => {
+            let d = Diagnostic::new(ErrorCode::Derivation, point_span(*from), e.to_string())
+                .with_label(format!("`{}`", names.0))
+                .with_related(point_span(*to), format!("`{}`, placed from another fixed point", names.1))
+                .with_help("place both points from one fixed point (`point P = O + ...`), so that the vector between them is known");
+            return Diagnostics::single(&checked.source, d);
+        }
         DeriveError::NoDefaultAxis(_) => (
             ErrorCode::Derivation,
             body_span,

@@ -95,6 +95,57 @@ fn inertia_not_constant_in_the_body_is_bad_input() {
     assert!(o.stdout.is_empty());
 }
 
+/// A pendulum whose joint or mass center uses `point`: the derivation's
+/// errors about points are shown at the point's own statement.
+fn pendulum_with(point: &str, center: &str, joint_at: &str) -> String {
+    format!(
+        "model \"p\"\nreferential 0 (x0, y0, z0)\ncoordinates theta\nparameters m [kg], l [m], g [m/s^2]\n\
+         frame 1 (x1, y1, z0) = rotate 0 by theta about z0\npoint O fixed in 0\n{point}\n\
+         body 1 {{\n  mass m\n  center G = {center}\n  inertia at G in 1 = diag(0, m*l^2/12, m*l^2/12)\n}}\n\
+         joint revolute at {joint_at} between 0 and 1 about z0\ngravity g along -y0\n"
+    )
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).unwrap() + 1
+}
+
+#[test]
+fn a_point_fixed_in_a_moving_frame_is_shown_where_it_is_declared() {
+    let text = pendulum_with("point Q fixed in 1", "Q + l*x1", "O");
+    let path = temp_model("moving_point.eom", &text);
+    let o = eom(&["derive", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "nothing partial on stdout");
+    let err = stderr(&o);
+    let line = line_of(&text, "point Q fixed in 1");
+    assert!(err.contains(&format!("moving_point.eom:{line}:")), "{err}");
+    assert!(
+        err.contains("fixed in the moving frame `1`") && err.contains("help:"),
+        "{err}"
+    );
+}
+
+#[test]
+fn points_from_two_fixed_points_are_both_shown() {
+    let text = pendulum_with("point P fixed in 0", "O + l*x1", "P");
+    let path = temp_model("unrelated_points.eom", &text);
+    let o = eom(&["derive", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "nothing partial on stdout");
+    let err = stderr(&o);
+    let line = line_of(&text, "point P fixed in 0");
+    assert!(
+        err.contains(&format!("unrelated_points.eom:{line}:")),
+        "{err}"
+    );
+    assert!(err.contains("placed from another fixed point"), "{err}");
+    assert!(
+        err.contains("not measured from the same fixed point"),
+        "{err}"
+    );
+}
+
 #[test]
 fn a_failing_check_exits_1_and_says_why() {
     let text = heavy_top() + "check F_u = l*(psi''*sin(theta) + 2*psi'*theta'*cos(theta))\n";

@@ -109,7 +109,7 @@ impl<'d> Json<'d> {
         };
         let mut out = Map::new();
         out.insert("title".into(), json!(model.title));
-        out.insert("point".into(), json!(self.d().point));
+        out.insert("point".into(), json!(self.d().point_name()));
         out.insert("coordinates".into(), json!(names(&model.coordinates)));
         out.insert("parameters".into(), json!(names(&model.parameters)));
         out.insert("unknowns".into(), json!(names(&model.unknowns)));
@@ -275,7 +275,7 @@ impl<'d> Json<'d> {
             "angular_acceleration": self.vector(&k.angular_acceleration),
             "unit_vector_derivatives": derivatives,
             "kinematic_screws": screws,
-            "center": self.d().model.body().center,
+            "center": self.d().model.point_name(self.d().model.body().center),
             "center_velocity": self.vector(&k.center_velocity),
             "center_acceleration": self.vector(&k.center_acceleration),
         })

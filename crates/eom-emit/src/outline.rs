@@ -203,7 +203,11 @@ fn kinematic_screws(n: &Notation<'_>) -> Part {
 
 fn center_motion(n: &Notation<'_>) -> Part {
     let k = &n.derivation.kinematics;
-    let center = n.derivation.model.body().center.clone();
+    let center = n
+        .derivation
+        .model
+        .point_name(n.derivation.model.body().center)
+        .to_string();
     let mut sentence = vec![
         Inline::from("The velocity of the mass center, the time derivative of its position from a fixed point, and its acceleration, the derivative of "),
         Inline::Math(Math::name(Named::Velocity(center.clone()))),
@@ -287,7 +291,10 @@ fn kinetic_screw(n: &Notation<'_>) -> Part {
         ));
         "The angular momentum, the inertia operator applied to the angular velocity:".to_string()
     } else {
-        let center = &n.derivation.model.body().center;
+        let center = n
+            .derivation
+            .model
+            .point_name(n.derivation.model.body().center);
         format!("The angular momentum about {point}, from that about the mass center {center}:")
     };
     let blocks = vec![
@@ -303,7 +310,12 @@ fn kinetic_screw(n: &Notation<'_>) -> Part {
                 resultant: ScrewSide {
                     name: Some(mass_times(
                         n,
-                        Named::Velocity(n.derivation.model.body().center.clone()),
+                        Named::Velocity(
+                            n.derivation
+                                .model
+                                .point_name(n.derivation.model.body().center)
+                                .to_string(),
+                        ),
                     )),
                     value: None,
                 },
@@ -316,7 +328,11 @@ fn kinetic_screw(n: &Notation<'_>) -> Part {
 
 /// The dynamic screw `{m a_G ; D}` at the screw's point.
 fn dynamic_row(n: &Notation<'_>, screw: &Screw) -> ScrewRow {
-    let center = n.derivation.model.body().center.clone();
+    let center = n
+        .derivation
+        .model
+        .point_name(n.derivation.model.body().center)
+        .to_string();
     ScrewRow {
         label: None,
         point: screw.point.clone(),

@@ -39,12 +39,14 @@ fn integral_of<'d>(n: &Notation<'d>, axis: UnitVector) -> Option<&'d FirstIntegr
 }
 
 fn momentum(n: &Notation<'_>) -> Math {
-    Math::name(Named::AngularMomentum(n.derivation.point.clone()))
+    Math::name(Named::AngularMomentum(
+        n.derivation.point_name().to_string(),
+    ))
 }
 
 /// `H_O·X` projected and `M_O·X`, for the general statement.
 fn projection_rule(n: &Notation<'_>) -> Math {
-    let point = n.derivation.point.clone();
+    let point = n.derivation.point_name().to_string();
     let x = || Math::name(Named::Vector("X".into()));
     let actions = Math::name(Named::ActionMoment(point.clone())).dot(x());
     if n.derivation.kinetics.moment_is_derivative {
@@ -72,7 +74,7 @@ pub(crate) fn equations(n: &Notation<'_>) -> Part {
         prose![
             format!(
                 "The FTD, dynamic screw = action screw, resolved at {}: its moment projected on ",
-                d.point
+                d.point_name()
             ),
             Math::name(Named::Vector("X".into())).equals(Math::List(axes)),
             " gives one equation per coordinate, free of the reactions,",
@@ -255,7 +257,7 @@ pub(crate) fn reactions(n: &Notation<'_>) -> Part {
             vec![Block::text("The model has no unknowns.")],
         );
     };
-    let center = d.model.body().center.clone();
+    let center = d.model.point_name(d.model.body().center).to_string();
     let mut sentence = vec![
         Inline::Text("From the resultant of the FTD, ".into()),
         Inline::Math(
@@ -286,7 +288,7 @@ fn nonzero(n: &Notation<'_>, e: &Expr) -> Math {
 
 /// `approximate H(O) = …` replaces H, so the moment is its derivative.
 fn approximate_moment_name(n: &Notation<'_>, index: usize) -> Math {
-    let point = n.derivation.point.clone();
+    let point = n.derivation.point_name().to_string();
     match n
         .derivation
         .model
@@ -294,9 +296,10 @@ fn approximate_moment_name(n: &Notation<'_>, index: usize) -> Math {
         .get(index)
         .map(|a| &a.quantity)
     {
-        Some(Quantity::AngularMomentum(p, _)) => {
-            Math::name(Named::AngularMomentum(p.clone())).rate()
-        }
+        Some(Quantity::AngularMomentum(p, _)) => Math::name(Named::AngularMomentum(
+            n.derivation.model.point_name(*p).to_string(),
+        ))
+        .rate(),
         _ => Math::name(Named::DynamicMoment(point)),
     }
 }

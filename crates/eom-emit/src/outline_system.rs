@@ -8,6 +8,7 @@
 use eom_cas::Symbol;
 use eom_mech::isolation::IsolatedEquations;
 use eom_mech::system::{IntegralOrigin, JointPointMotion, SystemBody, SystemDerivation};
+use eom_mech::PointId;
 
 use crate::document::{prose, Block, Inline, Outline, Part, SectionOutline};
 use crate::formula::{Math, Named, Notation};
@@ -18,6 +19,10 @@ use crate::outline_linearization;
 use crate::outline_motion;
 
 pub(crate) type SystemNotation<'d> = Notation<'d, SystemDerivation>;
+
+fn point(n: &SystemNotation<'_>, p: PointId) -> String {
+    n.derivation.model.point_name(p).to_string()
+}
 
 /// The outline of a system's derivation, or of one of its sections.
 pub(crate) fn system_outline(d: &SystemDerivation, options: &DocumentOptions) -> Outline {
@@ -177,7 +182,7 @@ fn body_kinematics(n: &SystemNotation<'_>, b: &SystemBody) -> Part {
     }
     blocks.push(prose![format!(
         "The velocity and acceleration of {}, time derivatives of its position from a fixed point{}:",
-        b.center,
+        point(n, b.center),
         if n.derivation.model.speeds.is_some() {
             ", written in the speeds"
         } else {
@@ -185,10 +190,10 @@ fn body_kinematics(n: &SystemNotation<'_>, b: &SystemBody) -> Part {
         }
     ),]);
     blocks.push(Block::formula(
-        Math::name(Named::Velocity(b.center.clone())).equals(n.vector(&motion.center_velocity)),
+        Math::name(Named::Velocity(point(n, b.center))).equals(n.vector(&motion.center_velocity)),
     ));
     blocks.push(Block::formula(
-        Math::name(Named::Acceleration(b.center.clone()))
+        Math::name(Named::Acceleration(point(n, b.center)))
             .equals(n.vector(&motion.center_acceleration)),
     ));
     for p in &b.joint_points {
@@ -200,8 +205,9 @@ fn body_kinematics(n: &SystemNotation<'_>, b: &SystemBody) -> Part {
 /// The body's material point at a joint's point, carried from the mass
 /// center: v(P, B) = v(G) + ω × GP, a(P, B) = a(G) + α × GP + ω × (ω × GP).
 fn joint_point(n: &SystemNotation<'_>, b: &SystemBody, p: &JointPointMotion) -> [Block; 3] {
-    let label = eom_mech::joints::joint_label(n.tree(), &n.derivation.model.joints[p.joint]);
-    let (point, center) = (&p.point, &b.center);
+    let label =
+        eom_mech::joints::joint_label(&n.derivation.model, &n.derivation.model.joints[p.joint]);
+    let (point, center) = (point(n, p.point), point(n, b.center));
     let name = format!("{point}, {}", b.name);
     [
         Block::text(format!(
@@ -214,7 +220,7 @@ fn joint_point(n: &SystemNotation<'_>, b: &SystemBody, p: &JointPointMotion) -> 
 
 fn body_kinetics(n: &SystemNotation<'_>, b: &SystemBody) -> Part {
     let mass = n.scalar(&b.mass);
-    let center = b.center.clone();
+    let center = point(n, b.center);
     let mut blocks = vec![
         Block::text("Linear momentum and mass times acceleration:"),
         Block::formula(
@@ -261,7 +267,11 @@ fn actions(n: &SystemNotation<'_>) -> Part {
         blocks.push(Block::formula(n.vector(&g.direction.scale(&g.magnitude))));
     }
     for f in &model.forces {
-        blocks.push(Block::text(format!("The force {} at {}:", f.name, f.at)));
+        blocks.push(Block::text(format!(
+            "The force {} at {}:",
+            f.name,
+            point(n, f.at)
+        )));
         blocks.push(Block::formula(n.vector(&f.vector)));
     }
     for t in &model.torques {
@@ -323,7 +333,7 @@ fn kane(n: &SystemNotation<'_>) -> Vec<Part> {
             }
             blocks.push(Block::formula(
                 Math::name(Named::Partial {
-                    of: Box::new(Named::Velocity(b.center.clone())),
+                    of: Box::new(Named::Velocity(point(n, b.center))),
                     speed: speed.clone(),
                 })
                 .equals(n.vector(v)),
@@ -406,11 +416,11 @@ fn reactions(n: &SystemNotation<'_>) -> Part {
     };
     for r in &d.reactions {
         let joint = &d.model.joints[r.joint];
-        let label = eom_mech::joints::joint_label(n.tree(), joint);
+        let label = eom_mech::joints::joint_label(&n.derivation.model, joint);
         blocks.push(Block::Prose(vec![Inline::Text(format!(
             "For the {label}: isolating {}, the resultant equation and the moment equation about {}, {accelerations}:",
             r.isolated.join(", "),
-            joint.at
+            point(n, joint.at)
         ))]));
         for (unknown, value) in &r.values {
             number += 1;
@@ -462,7 +472,7 @@ fn isolation_blocks(
     let boundary: Vec<String> = isolation
         .boundary
         .iter()
-        .map(|&j| eom_mech::joints::joint_label(n.tree(), &d.model.joints[j]))
+        .map(|&j| eom_mech::joints::joint_label(&n.derivation.model, &d.model.joints[j]))
         .collect();
     let label = if number.is_some() {
         format!("Isolating {}", isolation.label)

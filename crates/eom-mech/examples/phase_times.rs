@@ -24,7 +24,12 @@ fn main() {
     let omega = model.tree.angular_velocity(model.body().frame);
     let t = Instant::now();
     for _ in 0..n {
-        eom_mech::dynamics::kinetics(&model, "O", &omega).unwrap();
+        eom_mech::dynamics::kinetics(
+            &model,
+            model.point_named("O").expect("the top has O"),
+            &omega,
+        )
+        .unwrap();
     }
     println!("kinetics: {:?}", t.elapsed() / n);
     let d = eom_mech::derive(&model).unwrap();

@@ -12,7 +12,7 @@ use crate::evaluate::Value;
 use crate::integrals::{Energy, FirstIntegral};
 use crate::kinematics::{self, RotationStep};
 use crate::lagrange::LagrangeCheck;
-use crate::model::{Model, Quantity};
+use crate::model::{Model, PointId, Quantity};
 use crate::reactions::Reactions;
 use crate::screw::Screw;
 use crate::solved::SolvedForm;
@@ -42,7 +42,7 @@ pub struct Derivation {
     /// The model it was derived from.
     pub model: Model,
     /// The moment point.
-    pub point: String,
+    pub point: PointId,
     /// Question 1.
     pub kinematics: Kinematics,
     /// Question 2 and the dynamic screw.
@@ -74,6 +74,11 @@ pub struct Derivation {
 }
 
 impl Derivation {
+    /// The moment point's name.
+    pub fn point_name(&self) -> &str {
+        self.model.point_name(self.point)
+    }
+
     /// The value of a derived quantity, when the derivation has it.
     pub fn quantity(&self, q: &Quantity) -> Option<Value> {
         let tree = &self.model.tree;
@@ -81,12 +86,12 @@ impl Derivation {
             Quantity::AngularVelocity(f) => Value::Vector(tree.angular_velocity(*f)),
             Quantity::AngularAcceleration(f) => Value::Vector(tree.angular_acceleration(*f)),
             Quantity::Velocity(p) => Value::Vector(
-                kinematics::velocity_and_acceleration(&self.model, p)
+                kinematics::velocity_and_acceleration(&self.model, *p)
                     .ok()?
                     .0,
             ),
             Quantity::Acceleration(p) => Value::Vector(
-                kinematics::velocity_and_acceleration(&self.model, p)
+                kinematics::velocity_and_acceleration(&self.model, *p)
                     .ok()?
                     .1,
             ),
@@ -97,17 +102,22 @@ impl Derivation {
                 Value::Vector(self.kinetics.dynamic_screw.moment.clone())
             }
             Quantity::AngularMomentum(p, _) => {
-                let r = kinematics::relative_position(&self.model, p, &self.point).ok()?;
+                let r = kinematics::relative_position(&self.model, *p, self.point).ok()?;
                 let s = Screw {
-                    point: self.point.clone(),
+                    point: self.point_name().to_string(),
                     resultant: self.kinetics.kinetic_screw.resultant.clone(),
                     moment: self.kinetics.kinetic_screw.moment.clone(),
                 };
-                Value::Vector(s.transported(tree, p, &r).moment)
+                Value::Vector(s.transported(tree, self.model.point_name(*p), &r).moment)
             }
             Quantity::DynamicMoment(p, _) => {
-                let r = kinematics::relative_position(&self.model, p, &self.point).ok()?;
-                Value::Vector(self.kinetics.dynamic_screw.transported(tree, p, &r).moment)
+                let r = kinematics::relative_position(&self.model, *p, self.point).ok()?;
+                Value::Vector(
+                    self.kinetics
+                        .dynamic_screw
+                        .transported(tree, self.model.point_name(*p), &r)
+                        .moment,
+                )
             }
             Quantity::Momentum(_) => Value::Vector(self.kinetics.kinetic_screw.resultant.clone()),
             Quantity::KineticEnergy(_) => Value::Scalar(self.energy.kinetic.clone()),

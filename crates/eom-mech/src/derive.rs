@@ -12,7 +12,7 @@ use crate::evaluate;
 use crate::integrals;
 use crate::kinematics;
 use crate::lagrange;
-use crate::model::{Model, Quantity};
+use crate::model::{Model, PointId, Quantity};
 use crate::reactions;
 use crate::screw::Screw;
 use crate::solved;
@@ -24,10 +24,10 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     let body = model.body().frame;
     let point = dynamics::moment_point(model);
     let omega = tree.angular_velocity(body);
-    let kinematics = kinematics_of(model, &point, &omega)?;
-    let kinetics = dynamics::kinetics(model, &point, &omega)?;
-    let actions = dynamics::actions(model, &point, &omega)?;
-    let action_screw = dynamics::total(&actions, &point);
+    let kinematics = kinematics_of(model, point, &omega)?;
+    let kinetics = dynamics::kinetics(model, point, &omega)?;
+    let actions = dynamics::actions(model, point, &omega)?;
+    let action_screw = dynamics::total(&actions, model.point_name(point));
     let axes = match &model.equations {
         Some(p) => p.axes.clone(),
         None => dynamics::default_axes(model)?,
@@ -74,7 +74,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     let solved = solved::solve(&residuals, model.coordinate_symbols(2), None, || {
         singular_reason(model, &residuals)
     })?;
-    let fixed = dynamics::is_fixed(model, &point);
+    let fixed = dynamics::is_fixed(model, point);
     let energy = integrals::energy(model, &kinetics, &omega, &actions, fixed)?;
     // Other axes only when the model lists every load: a motion imposed as
     // a function of time is kept up by a torque it does not list, which the
@@ -174,20 +174,20 @@ fn singular_reason(model: &Model, residuals: &[Expr]) -> String {
     }
 }
 
-fn kinematics_of(model: &Model, point: &str, omega: &Vector) -> Result<Kinematics, DeriveError> {
+fn kinematics_of(model: &Model, point: PointId, omega: &Vector) -> Result<Kinematics, DeriveError> {
     let tree = &model.tree;
-    let center = &model.body().center;
+    let center = model.body().center;
     let (center_velocity, center_acceleration) =
         kinematics::velocity_and_acceleration(model, center)?;
     let (point_velocity, _) = kinematics::velocity_and_acceleration(model, point)?;
     let mut kinematic_screws = vec![Screw {
-        point: point.to_string(),
+        point: model.point_name(point).to_string(),
         resultant: omega.clone(),
         moment: point_velocity,
     }];
     if point != center {
         kinematic_screws.push(Screw {
-            point: center.clone(),
+            point: model.point_name(center).to_string(),
             resultant: omega.clone(),
             moment: center_velocity.clone(),
         });
@@ -220,11 +220,16 @@ fn approximations_of(
             .ok_or_else(|| DeriveError::Approximation(a.label.clone()))?;
         let dynamic_moment = match &a.quantity {
             Quantity::AngularMomentum(p, _)
-                if *p == kinetics.kinetic_screw.point && kinetics.moment_is_derivative =>
+                if model.point_name(*p) == kinetics.kinetic_screw.point
+                    && kinetics.moment_is_derivative =>
             {
                 tree.derivative(&value)
             }
-            Quantity::DynamicMoment(p, _) if *p == kinetics.dynamic_screw.point => value.clone(),
+            Quantity::DynamicMoment(p, _)
+                if model.point_name(*p) == kinetics.dynamic_screw.point =>
+            {
+                value.clone()
+            }
             _ => return Err(DeriveError::Approximation(a.label.clone())),
         };
         let basis = approximation::home_frame(tree, &value);

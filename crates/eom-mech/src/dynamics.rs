@@ -6,7 +6,7 @@ use eom_frames::{FrameTree, UnitVector, Vector};
 
 use crate::inertia::{self, InertiaOperator};
 use crate::kinematics;
-use crate::model::{Body, Model};
+use crate::model::{Body, Model, PointId};
 use crate::potential;
 use crate::screw::Screw;
 use crate::DeriveError;
@@ -48,16 +48,20 @@ pub struct Kinetics {
 
 /// The inertia operator of the (version-1) body about `point`, on the
 /// simplest basis.
-pub fn inertia_at(model: &Model, point: &str) -> Result<InertiaOperator, DeriveError> {
+pub fn inertia_at(model: &Model, point: PointId) -> Result<InertiaOperator, DeriveError> {
     inertia_of(model, model.body(), point)
 }
 
 /// The inertia operator of `body` about `point`, on the simplest basis.
-pub fn inertia_of(model: &Model, body: &Body, point: &str) -> Result<InertiaOperator, DeriveError> {
+pub fn inertia_of(
+    model: &Model,
+    body: &Body,
+    point: PointId,
+) -> Result<InertiaOperator, DeriveError> {
     let tree = &model.tree;
     let spec = &body.inertia;
     inertia::check_constant_in_body(tree, &spec.matrix, spec.frame, body.frame)?;
-    let components = |from: &str, to: &str| -> Result<[Expr; 3], DeriveError> {
+    let components = |from: PointId, to: PointId| -> Result<[Expr; 3], DeriveError> {
         let r = kinematics::relative_position(model, from, to)?;
         Ok(tree.components(&r, spec.frame))
     };
@@ -67,19 +71,19 @@ pub fn inertia_of(model: &Model, body: &Body, point: &str) -> Result<InertiaOper
     let mut at_point = spec.matrix.clone();
     if spec.at != point {
         if spec.at != body.center {
-            let r = components(&spec.at, &body.center)?;
+            let r = components(spec.at, body.center)?;
             let term = inertia::parallel_axis_term(&body.mass, &r);
             at_point = inertia::add_matrices(&at_point, &term, -1);
         }
         if point != body.center {
-            let r = components(point, &body.center)?;
+            let r = components(point, body.center)?;
             let term = inertia::parallel_axis_term(&body.mass, &r);
             at_point = inertia::add_matrices(&at_point, &term, 1);
         }
     }
     let simplest = inertia::simplest_frame(tree, &at_point, spec.frame);
     Ok(InertiaOperator {
-        at: point.to_string(),
+        at: model.point_name(point).to_string(),
         frame: simplest.frame,
         matrix: simplest.matrix,
         given_in: spec.frame,
@@ -88,17 +92,17 @@ pub fn inertia_of(model: &Model, body: &Body, point: &str) -> Result<InertiaOper
 }
 
 /// Whether a point is at rest in the referential.
-pub fn is_fixed(model: &Model, point: &str) -> bool {
+pub fn is_fixed(model: &Model, point: PointId) -> bool {
     kinematics::position(model, point)
         .map(|(_, r)| model.tree.derivative(&r).is_zero(&model.tree))
         .unwrap_or(false)
 }
 
 /// The kinetic and dynamic screws about `point`.
-pub fn kinetics(model: &Model, point: &str, omega: &Vector) -> Result<Kinetics, DeriveError> {
+pub fn kinetics(model: &Model, point: PointId, omega: &Vector) -> Result<Kinetics, DeriveError> {
     let tree = &model.tree;
     let mass = &model.body().mass;
-    let center = &model.body().center;
+    let center = model.body().center;
     let (v_center, a_center) = kinematics::velocity_and_acceleration(model, center)?;
     let fixed = is_fixed(model, point);
     let (inertia, h, d) = if fixed || point == center {
@@ -117,7 +121,7 @@ pub fn kinetics(model: &Model, point: &str, omega: &Vector) -> Result<Kinetics, 
         (inertia, h, d)
     };
     let dynamic = Screw {
-        point: point.to_string(),
+        point: model.point_name(point).to_string(),
         resultant: a_center.scale(mass),
         moment: d,
     };
@@ -125,11 +129,11 @@ pub fn kinetics(model: &Model, point: &str, omega: &Vector) -> Result<Kinetics, 
     Ok(Kinetics {
         inertia,
         kinetic_screw: Screw {
-            point: point.to_string(),
+            point: model.point_name(point).to_string(),
             resultant: v_center.scale(mass),
             moment: h,
         },
-        dynamic_screw_at_center: dynamic.transported(tree, center, &to_point),
+        dynamic_screw_at_center: dynamic.transported(tree, model.point_name(center), &to_point),
         dynamic_screw: dynamic,
         moment_is_derivative: fixed || point == center,
     })
@@ -144,10 +148,10 @@ enum Load {
 }
 
 /// Every load as a screw about `point`, with its power.
-pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>, DeriveError> {
+pub fn actions(model: &Model, point: PointId, omega: &Vector) -> Result<Vec<Action>, DeriveError> {
     let tree = &model.tree;
     let force_at =
-        |label: String, at: &str, f: &Vector, kind: Load| -> Result<Action, DeriveError> {
+        |label: String, at: PointId, f: &Vector, kind: Load| -> Result<Action, DeriveError> {
             let r = kinematics::relative_position(model, point, at)?;
             let (v, _) = kinematics::velocity_and_acceleration(model, at)?;
             // A reaction's unknowns are not constants of the motion, so a
@@ -166,7 +170,7 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
             Ok(Action {
                 label,
                 screw: Screw {
-                    point: point.to_string(),
+                    point: model.point_name(point).to_string(),
                     resultant: f.clone(),
                     moment: tree.cross(&r, f),
                 },
@@ -180,7 +184,7 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
         let weight = g.direction.scale(&model.body().mass.mul(&g.magnitude));
         out.push(force_at(
             "gravity".into(),
-            &model.body().center,
+            model.body().center,
             &weight,
             Load::Gravity,
         )?);
@@ -192,14 +196,14 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
             j.reaction.neg()
         };
         out.push(force_at(
-            format!("joint at {}", j.at),
-            &j.at,
+            format!("joint at {}", model.point_name(j.at)),
+            j.at,
             &reaction,
             Load::Joint,
         )?);
     }
     for f in &model.forces {
-        out.push(force_at(f.name.clone(), &f.at, &f.vector, Load::Applied)?);
+        out.push(force_at(f.name.clone(), f.at, &f.vector, Load::Applied)?);
     }
     for t in &model.torques {
         let power = tree.dot(&t.vector, omega);
@@ -209,7 +213,7 @@ pub fn actions(model: &Model, point: &str, omega: &Vector) -> Result<Vec<Action>
         out.push(Action {
             label: t.name.clone(),
             screw: Screw {
-                point: point.to_string(),
+                point: model.point_name(point).to_string(),
                 resultant: Vector::zero(),
                 moment: t.vector.clone(),
             },
@@ -298,14 +302,14 @@ pub fn default_axes(model: &Model) -> Result<Vec<UnitVector>, DeriveError> {
 
 /// The moment point: the `equations` statement's, else the fixed point of
 /// a joint, else the mass center.
-pub fn moment_point(model: &Model) -> String {
+pub fn moment_point(model: &Model) -> PointId {
     if let Some(p) = &model.equations {
-        return p.at.clone();
+        return p.at;
     }
     model
         .joints
         .iter()
-        .map(|j| j.at.clone())
-        .find(|p| is_fixed(model, p))
-        .unwrap_or_else(|| model.body().center.clone())
+        .map(|j| j.at)
+        .find(|p| is_fixed(model, *p))
+        .unwrap_or(model.body().center)
 }

@@ -85,8 +85,8 @@ pub fn energy(
     let kinetic = if point_is_fixed {
         tree.dot(omega, &kinetics.kinetic_screw.moment).mul(&half)
     } else {
-        let (v, _) = kinematics::velocity_and_acceleration(model, &model.body().center)?;
-        let inertia = crate::dynamics::inertia_at(model, &model.body().center)?;
+        let (v, _) = kinematics::velocity_and_acceleration(model, model.body().center)?;
+        let inertia = crate::dynamics::inertia_at(model, model.body().center)?;
         let h = inertia.apply(tree, omega);
         let translation = tree.dot(&v, &v).mul(&model.body().mass);
         translation.add(&tree.dot(omega, &h)).mul(&half)

@@ -24,6 +24,7 @@ use crate::reactions::{basis_of, independent_rows};
 use crate::solved::SolvedForm;
 use crate::system::SystemBody;
 use crate::DeriveError;
+use crate::PointId;
 
 /// A joint's unknowns, solved.
 #[derive(Clone, Debug)]
@@ -111,7 +112,7 @@ fn solve_joint(
 ) -> Result<JointReactions, DeriveError> {
     let tree = &model.tree;
     let joint = &model.joints[index];
-    let label = joints::joint_label(tree, joint);
+    let label = joints::joint_label(model, joint);
     let side = far_side(model, index);
     if side.contains(&tree.referential()) || side.contains(&joint.from) {
         return Err(DeriveError::NoIsolation(label));
@@ -175,7 +176,7 @@ fn residuals(
     joint: &Joint,
 ) -> Result<(Vector, Vector), DeriveError> {
     // The reaction acts at A: it has no moment about A.
-    let (resultant, moment) = set_residuals(model, isolated, side, &joint.at)?;
+    let (resultant, moment) = set_residuals(model, isolated, side, joint.at)?;
     Ok((resultant.sub(&joint.reaction), moment.sub(&joint.moment)))
 }
 
@@ -186,10 +187,10 @@ fn set_residuals(
     model: &Model,
     isolated: &[&SystemBody],
     side: &BTreeSet<FrameId>,
-    at: &str,
+    at: PointId,
 ) -> Result<(Vector, Vector), DeriveError> {
     let tree = &model.tree;
-    let arm = |point: &str| kinematics::relative_position(model, at, point);
+    let arm = |point: PointId| kinematics::relative_position(model, at, point);
     let mut resultant = Vector::zero();
     let mut moment = Vector::zero();
     let g = model
@@ -197,7 +198,7 @@ fn set_residuals(
         .as_ref()
         .map(|g| g.direction.scale(&g.magnitude));
     for b in isolated {
-        let r = arm(&b.center)?;
+        let r = arm(b.center)?;
         let inertial = &b.dynamic_screw.resultant;
         resultant = resultant.add(inertial);
         moment = moment
@@ -210,9 +211,9 @@ fn set_residuals(
         }
     }
     for f in &model.forces {
-        if acts_on_side(model, &f.at, side)? {
+        if acts_on_side(model, f.at, side)? {
             resultant = resultant.sub(&f.vector);
-            moment = moment.sub(&tree.cross(&arm(&f.at)?, &f.vector));
+            moment = moment.sub(&tree.cross(&arm(f.at)?, &f.vector));
         }
     }
     for t in model.torques.iter().filter(|t| side.contains(&t.on)) {
@@ -223,7 +224,11 @@ fn set_residuals(
 
 /// Whether the material point at `point` of some frame of the side moves
 /// as the point itself: the point is fixed in that body.
-fn acts_on_side(model: &Model, point: &str, side: &BTreeSet<FrameId>) -> Result<bool, DeriveError> {
+fn acts_on_side(
+    model: &Model,
+    point: PointId,
+    side: &BTreeSet<FrameId>,
+) -> Result<bool, DeriveError> {
     let (v, _) = kinematics::velocity_and_acceleration(model, point)?;
     for frame in side {
         if joints::body_on(model, *frame).is_none() {
@@ -281,13 +286,13 @@ pub fn isolated_equations(
         .collect();
     let side: BTreeSet<FrameId> = isolated.iter().filter_map(|b| b.frame).collect();
     let at = match &isolation.moment_at {
-        Some(p) => p.clone(),
+        Some(p) => *p,
         None => isolated
             .first()
-            .map(|b| b.center.clone())
+            .map(|b| b.center)
             .ok_or_else(|| DeriveError::NoIsolation(isolation.label.clone()))?,
     };
-    let (mut resultant, mut moment) = set_residuals(model, &isolated, &side, &at)?;
+    let (mut resultant, mut moment) = set_residuals(model, &isolated, &side, at)?;
     let mut boundary = Vec::new();
     for (index, joint) in model.joints.iter().enumerate() {
         let sign = match (side.contains(&joint.on), side.contains(&joint.from)) {
@@ -296,7 +301,7 @@ pub fn isolated_equations(
             _ => continue,
         };
         boundary.push(index);
-        let arm = kinematics::relative_position(model, &at, &joint.at)?;
+        let arm = kinematics::relative_position(model, at, joint.at)?;
         let reaction = joint.reaction.scale(&sign);
         resultant = resultant.sub(&reaction);
         moment = moment
@@ -308,7 +313,7 @@ pub fn isolated_equations(
     } else {
         resultant
     };
-    let inertial_part = inertial(model, &isolated, &at, isolation.moment_at.is_some())?;
+    let inertial_part = inertial(model, &isolated, at, isolation.moment_at.is_some())?;
     let equations = isolation
         .axes
         .iter()
@@ -345,7 +350,7 @@ pub fn isolated_equations(
 fn inertial(
     model: &Model,
     isolated: &[&SystemBody],
-    at: &str,
+    at: PointId,
     moment: bool,
 ) -> Result<Vector, DeriveError> {
     let tree = &model.tree;
@@ -353,7 +358,7 @@ fn inertial(
     for b in isolated {
         let screw = &b.dynamic_screw;
         total = total.add(&if moment {
-            let arm = kinematics::relative_position(model, at, &b.center)?;
+            let arm = kinematics::relative_position(model, at, b.center)?;
             screw.moment.add(&tree.cross(&arm, &screw.resultant))
         } else {
             screw.resultant.clone()

@@ -12,13 +12,14 @@ use eom_frames::{FrameId, FrameTree, UnitVector, Vector};
 use crate::kinematics;
 use crate::model::{Body, Joint, JointKind, Model};
 use crate::DeriveError;
+use crate::PointId;
 
 /// The velocity of the material point of frame `frame` that coincides with
 /// `point` now: zero in the referential, v(Q) + ω × QP from a point Q fixed
 /// in the frame (the mass center of the body on it).
 pub fn material_velocity(
     model: &Model,
-    point: &str,
+    point: PointId,
     frame: FrameId,
 ) -> Result<Vector, DeriveError> {
     let tree = &model.tree;
@@ -27,10 +28,10 @@ pub fn material_velocity(
     }
     let body = body_on(model, frame).ok_or_else(|| DeriveError::NoPointOfFrame {
         frame: tree.frame_name(frame).to_string(),
-        point: point.to_string(),
+        point: model.point_name(point).to_string(),
     })?;
-    let (v_center, _) = kinematics::velocity_and_acceleration(model, &body.center)?;
-    let r = kinematics::relative_position(model, &body.center, point)?;
+    let (v_center, _) = kinematics::velocity_and_acceleration(model, body.center)?;
+    let r = kinematics::relative_position(model, body.center, point)?;
     Ok(v_center.add(&tree.cross(&tree.angular_velocity(frame), &r)))
 }
 
@@ -54,7 +55,7 @@ pub fn check(model: &Model) -> Result<(), DeriveError> {
         };
         for frame in frames {
             if let Some(body) = body_on(model, frame) {
-                check_center_fixed(model, body, &joint.at)?;
+                check_center_fixed(model, body, joint.at)?;
             }
         }
     }
@@ -82,8 +83,8 @@ fn check_joint(model: &Model, joint: &Joint) -> Result<(), DeriveError> {
     let w1 = tree.angular_velocity(joint.from);
     let w2 = tree.angular_velocity(joint.on);
     let relative_rotation = w2.sub(&w1);
-    let v1 = material_velocity(model, &joint.at, joint.from)?;
-    let v2 = material_velocity(model, &joint.at, joint.on)?;
+    let v1 = material_velocity(model, joint.at, joint.from)?;
+    let v2 = material_velocity(model, joint.at, joint.on)?;
     let relative_velocity = v2.sub(&v1);
     let name = |f: FrameId| tree.frame_name(f).to_string();
     let omega_difference = format!("ω({}) − ω({})", name(joint.on), name(joint.from));
@@ -91,11 +92,11 @@ fn check_joint(model: &Model, joint: &Joint) -> Result<(), DeriveError> {
         "v({p}, {}) − v({p}, {})",
         name(joint.on),
         name(joint.from),
-        p = joint.at
+        p = model.point_name(joint.at)
     );
     let fail = |what: String, vector: &Vector, allows: &str| DeriveError::JointNotAllowed {
         index: 0,
-        joint: joint_label(tree, joint),
+        joint: joint_label(model, joint),
         difference: format!(
             "{what} has a component on {}, {allows}",
             tree.unit_vector_name(nonzero_component(tree, vector, joint.from))
@@ -155,7 +156,8 @@ fn check_joint(model: &Model, joint: &Joint) -> Result<(), DeriveError> {
 }
 
 /// "joint revolute at P between 1 and 2".
-pub fn joint_label(tree: &FrameTree, joint: &Joint) -> String {
+pub fn joint_label(model: &Model, joint: &Joint) -> String {
+    let tree = &model.tree;
     let kind = match joint.kind {
         JointKind::Spherical => "spherical",
         JointKind::Revolute(_) => "revolute",
@@ -166,13 +168,13 @@ pub fn joint_label(tree: &FrameTree, joint: &Joint) -> String {
                 "rolling {} on {} at {}",
                 tree.frame_name(joint.on),
                 tree.frame_name(joint.from),
-                joint.at
+                model.point_name(joint.at)
             )
         }
     };
     format!(
         "joint {kind} at {} between {} and {}",
-        joint.at,
+        model.point_name(joint.at),
         tree.frame_name(joint.from),
         tree.frame_name(joint.on)
     )
@@ -202,9 +204,9 @@ fn nonzero_component(tree: &FrameTree, v: &Vector, frame: FrameId) -> UnitVector
 
 /// The mass center must keep its position from a point of its body (the
 /// point of one of its joints) on the body's basis.
-fn check_center_fixed(model: &Model, body: &Body, point: &str) -> Result<(), DeriveError> {
+fn check_center_fixed(model: &Model, body: &Body, point: PointId) -> Result<(), DeriveError> {
     let tree = &model.tree;
-    let r = kinematics::relative_position(model, point, &body.center)?;
+    let r = kinematics::relative_position(model, point, body.center)?;
     let drift = tree.derivative_relative_to(&r, body.frame);
     if drift.is_zero(tree) {
         return Ok(());
@@ -215,9 +217,9 @@ fn check_center_fixed(model: &Model, body: &Body, point: &str) -> Result<(), Der
             .iter()
             .position(|b| b.frame == body.frame)
             .unwrap_or(0),
-        center: body.center.clone(),
+        center: model.point_name(body.center).to_string(),
         body: tree.frame_name(body.frame).to_string(),
-        point: point.to_string(),
+        point: model.point_name(point).to_string(),
         motion: tree.show(&drift).to_string(),
     })
 }

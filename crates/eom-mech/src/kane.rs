@@ -274,7 +274,7 @@ pub fn system(model: &Model) -> Result<KaneSystem, KaneError> {
         loads.push(Load::Force {
             label: f.name.clone(),
             force: f.vector.clone(),
-            velocity: kinematics::velocity_and_acceleration(model, &f.at)?.0,
+            velocity: kinematics::velocity_and_acceleration(model, f.at)?.0,
         });
     }
     loads.extend(model.torques.iter().map(|t| Load::Torque {
@@ -294,7 +294,7 @@ fn body_motion(model: &Model) -> Result<BodyMotion, DeriveError> {
     let tree = &model.tree;
     let body = &model.body();
     let (center_velocity, center_acceleration) =
-        kinematics::velocity_and_acceleration(model, &body.center)?;
+        kinematics::velocity_and_acceleration(model, body.center)?;
     Ok(BodyMotion {
         frame: body.frame,
         mass: body.mass.clone(),
@@ -302,7 +302,7 @@ fn body_motion(model: &Model) -> Result<BodyMotion, DeriveError> {
         alpha: tree.angular_acceleration(body.frame),
         center_velocity,
         center_acceleration,
-        central_inertia: dynamics::inertia_at(model, &body.center)?,
+        central_inertia: dynamics::inertia_at(model, body.center)?,
     })
 }
 
@@ -312,7 +312,7 @@ fn working_joints(model: &Model, speeds: &[Symbol]) -> Result<Vec<Load>, DeriveE
     let tree = &model.tree;
     let mut out = Vec::new();
     for j in &model.joints {
-        let (velocity, _) = kinematics::velocity_and_acceleration(model, &j.at)?;
+        let (velocity, _) = kinematics::velocity_and_acceleration(model, j.at)?;
         if partials(&velocity, speeds).iter().all(|p| p.is_zero(tree)) {
             continue;
         }
@@ -322,7 +322,7 @@ fn working_joints(model: &Model, speeds: &[Symbol]) -> Result<Vec<Load>, DeriveE
             j.reaction.neg()
         };
         out.push(Load::Force {
-            label: format!("joint at {}", j.at),
+            label: format!("joint at {}", model.point_name(j.at)),
             force,
             velocity,
         });

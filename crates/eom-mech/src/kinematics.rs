@@ -5,7 +5,7 @@
 use eom_cas::Expr;
 use eom_frames::{FrameId, FrameTree, UnitVector, Vector};
 
-use crate::model::{Model, PointKind};
+use crate::model::{Model, PointId, PointKind};
 use crate::DeriveError;
 
 /// One elementary rotation of the diagram: `parent → frame` by `angle`
@@ -51,38 +51,39 @@ pub fn unit_vector_derivatives(tree: &FrameTree, body: FrameId) -> Vec<(UnitVect
 }
 
 /// The position of a point from a point fixed in the referential: the fixed
-/// point's name and the position vector.
-pub fn position(model: &Model, point: &str) -> Result<(String, Vector), DeriveError> {
+/// point and the position vector.
+pub fn position(model: &Model, point: PointId) -> Result<(PointId, Vector), DeriveError> {
     let mut offset = Vector::zero();
-    let mut current = point.to_string();
+    let mut current = point;
     for _ in 0..=model.points.len() {
-        let p = model
-            .point(&current)
-            .ok_or_else(|| DeriveError::UnknownPoint(current.clone()))?;
-        match &p.kind {
+        match &model.point(current).kind {
             PointKind::Fixed(frame) if *frame == model.tree.referential() => {
                 return Ok((current, offset));
             }
             PointKind::Fixed(frame) => {
                 return Err(DeriveError::PointInMovingFrame {
                     point: current,
+                    name: model.point_name(current).to_string(),
                     frame: model.tree.frame_name(*frame).to_string(),
                 })
             }
             PointKind::Offset { base, offset: o } => {
                 offset = o.add(&offset);
-                current = base.clone();
+                current = *base;
             }
         }
     }
-    Err(DeriveError::PointCycle(point.to_string()))
+    Err(DeriveError::PointCycle {
+        point,
+        name: model.point_name(point).to_string(),
+    })
 }
 
 /// Velocity and acceleration of a point relative to the referential, by
 /// differentiating its position from a fixed point.
 pub fn velocity_and_acceleration(
     model: &Model,
-    point: &str,
+    point: PointId,
 ) -> Result<(Vector, Vector), DeriveError> {
     let (_, r) = position(model, point)?;
     let v = model.tree.derivative(&r);
@@ -91,11 +92,17 @@ pub fn velocity_and_acceleration(
 }
 
 /// The vector from point `from` to point `to`.
-pub fn relative_position(model: &Model, from: &str, to: &str) -> Result<Vector, DeriveError> {
+pub fn relative_position(model: &Model, from: PointId, to: PointId) -> Result<Vector, DeriveError> {
     let (origin_a, a) = position(model, from)?;
     let (origin_b, b) = position(model, to)?;
     if origin_a != origin_b {
-        return Err(DeriveError::UnrelatedPoints(from.into(), to.into()));
+        return Err(DeriveError::UnrelatedPoints {
+            points: (from, to),
+            names: (
+                model.point_name(from).to_string(),
+                model.point_name(to).to_string(),
+            ),
+        });
     }
     Ok(b.sub(&a))
 }

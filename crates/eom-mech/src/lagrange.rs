@@ -17,6 +17,7 @@ use crate::kinematics;
 use crate::model::Model;
 use crate::solved::SolvedForm;
 use crate::DeriveError;
+use crate::PointId;
 
 /// Lagrange's equations and whether they agree with Newton–Euler.
 #[derive(Clone, Debug)]
@@ -34,7 +35,7 @@ pub struct LagrangeCheck {
 fn generalized_force(
     model: &Model,
     action: &Action,
-    at: Option<&str>,
+    at: Option<PointId>,
     omega: &Vector,
     rate: &Symbol,
 ) -> Result<Expr, DeriveError> {
@@ -70,13 +71,7 @@ pub fn cross_check(
             if action.potential.is_some() {
                 continue;
             }
-            generalized = generalized.add(&generalized_force(
-                model,
-                action,
-                at.as_deref(),
-                omega,
-                rate,
-            )?);
+            generalized = generalized.add(&generalized_force(model, action, *at, omega, rate)?);
         }
         let r = lagrangian
             .partial(rate)
@@ -103,13 +98,13 @@ pub fn cross_check(
 
 /// The point each action acts at (`None` for a torque), in the order
 /// [`crate::dynamics::actions`] lists them.
-fn load_points(model: &Model) -> Vec<Option<String>> {
+fn load_points(model: &Model) -> Vec<Option<PointId>> {
     let mut out = Vec::new();
     if model.gravity.is_some() {
-        out.push(Some(model.body().center.clone()));
+        out.push(Some(model.body().center));
     }
-    out.extend(model.joints.iter().map(|j| Some(j.at.clone())));
-    out.extend(model.forces.iter().map(|f| Some(f.at.clone())));
+    out.extend(model.joints.iter().map(|j| Some(j.at)));
+    out.extend(model.forces.iter().map(|f| Some(f.at)));
     out.extend(model.torques.iter().map(|_| None));
     out
 }

@@ -43,7 +43,7 @@ mod worked;
 pub use derivation::{Derivation, Kinematics};
 pub use derive::derive;
 pub use lower::{lower, lower_expression};
-pub use model::Model;
+pub use model::{Model, PointId};
 pub use system::{derive_system, SystemDerivation};
 pub use worked::{derive_worked, is_single_body, Worked};
 
@@ -52,23 +52,32 @@ use thiserror::Error;
 /// Why a model could not be derived.
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
 pub enum DeriveError {
-    /// A point name that no statement defines.
-    #[error("point `{0}` is not defined")]
-    UnknownPoint(String),
     /// A point fixed in a moving frame, whose position is then unknown.
-    #[error("point `{point}` is fixed in the moving frame `{frame}`; give its position from a fixed point (`point {point} = O + ...`)")]
+    #[error("point `{name}` is fixed in the moving frame `{frame}`; give its position from a fixed point (`point {name} = O + ...`)")]
     PointInMovingFrame {
         /// The point.
-        point: String,
+        point: PointId,
+        /// Its name.
+        name: String,
         /// The frame.
         frame: String,
     },
     /// Points defined from each other in a loop.
-    #[error("point `{0}` is defined through itself")]
-    PointCycle(String),
+    #[error("point `{name}` is defined through itself")]
+    PointCycle {
+        /// The point.
+        point: PointId,
+        /// Its name.
+        name: String,
+    },
     /// Two points measured from different fixed points.
-    #[error("points `{0}` and `{1}` are not measured from the same fixed point")]
-    UnrelatedPoints(String, String),
+    #[error("points `{}` and `{}` are not measured from the same fixed point", names.0, names.1)]
+    UnrelatedPoints {
+        /// The points, as the derivation met them.
+        points: (PointId, PointId),
+        /// Their names.
+        names: (String, String),
+    },
     /// Inertia given in a frame where it is not constant in the body.
     #[error("the inertia is given in frame `{frame}`, where it is not constant in body `{body}`")]
     InertiaNotConstant {

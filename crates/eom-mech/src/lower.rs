@@ -146,7 +146,7 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
         .map(|f| {
             Ok(Force {
                 name: f.name.clone(),
-                at: l.point_name(f.point),
+                at: f.point,
                 // Evaluated with the points: resolve_kinematic_quantities.
                 vector: Vector::zero(),
             })
@@ -165,7 +165,7 @@ fn lower_items(m: &lang::Model) -> Lowered<Model> {
         .collect::<Lowered<Vec<_>>>()?;
     let equations = match &m.equations {
         Some(p) => Some(Projection {
-            at: l.point_name(p.point),
+            at: p.point,
             axes: p
                 .axes
                 .iter()
@@ -331,7 +331,7 @@ fn kinematic_quantity(model: &Model, q: &Quantity) -> Option<Value> {
     match q {
         Quantity::AngularVelocity(f) => Some(Value::Vector(model.tree.angular_velocity(*f))),
         Quantity::Velocity(p) => Some(Value::Vector(
-            crate::kinematics::velocity_and_acceleration(model, p)
+            crate::kinematics::velocity_and_acceleration(model, *p)
                 .ok()?
                 .0,
         )),
@@ -406,7 +406,7 @@ impl Lowering<'_> {
         let kind = match &p.placement {
             lang::PointPlacement::FixedIn(f) => PointKind::Fixed(self.frame(*f)),
             lang::PointPlacement::Offset { base, offset } => PointKind::Offset {
-                base: self.point_name(*base),
+                base: *base,
                 offset: match offset {
                     Some(e) => self.vector(e)?,
                     None => Vector::zero(),
@@ -429,7 +429,7 @@ impl Lowering<'_> {
                 _ => particles.push(Particle {
                     name: b.name.clone(),
                     mass: self.scalar(&b.mass)?,
-                    at: self.point_name(b.center),
+                    at: b.center,
                 }),
             }
         }
@@ -446,9 +446,9 @@ impl Lowering<'_> {
         Ok(Body {
             frame: self.frame(frame),
             mass: self.scalar(&b.mass)?,
-            center: self.point_name(b.center),
+            center: b.center,
             inertia: InertiaSpec {
-                at: self.point_name(i.point),
+                at: i.point,
                 frame: self.frame(i.frame),
                 matrix,
             },
@@ -458,7 +458,7 @@ impl Lowering<'_> {
     fn isolation(&self, i: &lang::Isolation) -> Lowered<Isolation> {
         let m = self.source;
         let (moment_at, axes) = match &i.kind {
-            lang::IsolationKind::Moment { point, axes } => (Some(self.point_name(*point)), axes),
+            lang::IsolationKind::Moment { point, axes } => (Some(*point), axes),
             lang::IsolationKind::Resultant { axes } => (None, axes),
         };
         Ok(Isolation {
@@ -510,13 +510,13 @@ impl Lowering<'_> {
             lang::JointKind::Fixed => JointKind::Fixed,
         };
         let at = match j.point {
-            Some(p) => self.point_name(p),
+            Some(p) => p,
             None => self
                 .source
                 .bodies
                 .iter()
                 .find(|b| b.frame == Some(j.to))
-                .map(|b| self.point_name(b.center))
+                .map(|b| b.center)
                 .ok_or_else(|| {
                     Diagnostic::new(
                         ErrorCode::Derivation,
@@ -558,18 +558,14 @@ impl Lowering<'_> {
         Ok(ModelExpr::Quantity(match d {
             D::AngularVelocity(f) => Quantity::AngularVelocity(self.frame(*f)),
             D::AngularAcceleration(f) => Quantity::AngularAcceleration(self.frame(*f)),
-            D::Velocity(p, None) => Quantity::Velocity(self.point_name(*p)),
+            D::Velocity(p, None) => Quantity::Velocity(*p),
             D::Velocity(p, Some(b)) => return self.material_velocity(*p, *b, span),
-            D::Acceleration(p) => Quantity::Acceleration(self.point_name(*p)),
+            D::Acceleration(p) => Quantity::Acceleration(*p),
             D::Position(p, q) => {
                 return Ok(ModelExpr::Vector(self.relative_position(*p, *q, span)?))
             }
-            D::AngularMomentum(p, set) => {
-                Quantity::AngularMomentum(self.point_name(*p), self.body_set(set))
-            }
-            D::DynamicMoment(p, set) => {
-                Quantity::DynamicMoment(self.point_name(*p), self.body_set(set))
-            }
+            D::AngularMomentum(p, set) => Quantity::AngularMomentum(*p, self.body_set(set)),
+            D::DynamicMoment(p, set) => Quantity::DynamicMoment(*p, self.body_set(set)),
             D::LinearMomentum(set) => Quantity::Momentum(self.body_set(set)),
             D::KineticEnergy(set) => Quantity::KineticEnergy(self.body_set(set)),
             D::PotentialEnergy(set) => Quantity::PotentialEnergy(self.body_set(set)),
@@ -599,7 +595,7 @@ impl Lowering<'_> {
         let body = &self.source.bodies[b.0];
         let Some(frame) = body.frame else {
             if p == body.center {
-                return Ok(ModelExpr::Quantity(Quantity::Velocity(self.point_name(p))));
+                return Ok(ModelExpr::Quantity(Quantity::Velocity(p)));
             }
             return Err(Diagnostic::new(
                 ErrorCode::Derivation,
@@ -618,9 +614,9 @@ impl Lowering<'_> {
             .derivative_relative_to(&r, self.frame(frame))
             .is_zero(tree)
         {
-            return Ok(ModelExpr::Quantity(Quantity::Velocity(self.point_name(p))));
+            return Ok(ModelExpr::Quantity(Quantity::Velocity(p)));
         }
-        let center = ModelExpr::Quantity(Quantity::Velocity(self.point_name(body.center)));
+        let center = ModelExpr::Quantity(Quantity::Velocity(body.center));
         let omega = ModelExpr::Quantity(Quantity::AngularVelocity(self.frame(frame)));
         let carried = ModelExpr::Cross(Box::new(omega), Box::new(ModelExpr::Vector(r)));
         Ok(ModelExpr::Add(Box::new(center), Box::new(carried)))

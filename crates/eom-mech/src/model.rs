@@ -2,10 +2,14 @@
 //! expression exact, every frame and unit vector resolved.
 //!
 //! This is what the model language lowers a `.eom` file into; nothing here
-//! refers to source text except the labels that reports quote.
+//! refers to source text except the labels that reports quote. Points are
+//! [`PointId`]s, the checked model's own indices (lowering keeps the
+//! points in its order), so an error about a point can be shown at the
+//! statement that defines it.
 
 use eom_cas::{Expr, Rational, Symbol};
 use eom_frames::{FrameId, FrameTree, UnitVector, Vector};
+pub use eom_lang::model::PointId;
 pub use eom_lang::units::Dimension;
 
 /// A declared name with its dimension, when units are given.
@@ -25,7 +29,7 @@ pub enum PointKind {
     /// `base + offset`.
     Offset {
         /// The point it is measured from.
-        base: String,
+        base: PointId,
         /// The position vector from `base`.
         offset: Vector,
     },
@@ -44,7 +48,7 @@ pub struct Point {
 #[derive(Clone, Debug)]
 pub struct InertiaSpec {
     /// The point it is given at (the mass center or a fixed point).
-    pub at: String,
+    pub at: PointId,
     /// The frame whose basis its matrix is written on.
     pub frame: FrameId,
     /// The symmetric matrix (off-diagonal entries are −∫xy dm).
@@ -58,8 +62,8 @@ pub struct Body {
     pub frame: FrameId,
     /// Its mass.
     pub mass: Expr,
-    /// Its mass center's point name.
-    pub center: String,
+    /// Its mass center.
+    pub center: PointId,
     /// Its inertia operator.
     pub inertia: InertiaSpec,
 }
@@ -87,7 +91,7 @@ pub struct Joint {
     /// What it allows.
     pub kind: JointKind,
     /// Where it acts.
-    pub at: String,
+    pub at: PointId,
     /// The frame that exerts the reaction.
     pub from: FrameId,
     /// The frame of the body it acts on.
@@ -108,7 +112,7 @@ pub struct Particle {
     /// Its mass.
     pub mass: Expr,
     /// The point it is at.
-    pub at: String,
+    pub at: PointId,
 }
 
 /// A uniform gravity field.
@@ -126,7 +130,7 @@ pub struct Force {
     /// Its name.
     pub name: String,
     /// Its point of application.
-    pub at: String,
+    pub at: PointId,
     /// The force.
     pub vector: Vector,
 }
@@ -146,7 +150,7 @@ pub struct Torque {
 #[derive(Clone, Debug)]
 pub struct Projection {
     /// The moment point.
-    pub at: String,
+    pub at: PointId,
     /// The unit vectors to project on.
     pub axes: Vec<UnitVector>,
 }
@@ -159,13 +163,13 @@ pub enum Quantity {
     /// `alpha(F)`.
     AngularAcceleration(FrameId),
     /// `v(P)`.
-    Velocity(String),
+    Velocity(PointId),
     /// `a(P)`.
-    Acceleration(String),
+    Acceleration(PointId),
     /// `H(P)` or `H(P; B, …)`.
-    AngularMomentum(String, BodySet),
+    AngularMomentum(PointId, BodySet),
     /// `D(P)` or `D(P; B, …)`.
-    DynamicMoment(String, BodySet),
+    DynamicMoment(PointId, BodySet),
     /// `p(B, …)`.
     Momentum(BodySet),
     /// `T(B, …)`.
@@ -353,9 +357,19 @@ impl Model {
             .collect()
     }
 
+    /// The point `id`.
+    pub fn point(&self, id: PointId) -> &Point {
+        &self.points[id.0]
+    }
+
+    /// The name of point `id`.
+    pub fn point_name(&self, id: PointId) -> &str {
+        &self.points[id.0].name
+    }
+
     /// The point named `name`.
-    pub fn point(&self, name: &str) -> Option<&Point> {
-        self.points.iter().find(|p| p.name == name)
+    pub fn point_named(&self, name: &str) -> Option<PointId> {
+        self.points.iter().position(|p| p.name == name).map(PointId)
     }
 
     /// Whether `s` is a parameter that is positive by what it measures: a
@@ -456,7 +470,7 @@ pub struct Isolation {
     /// The bodies' and particles' names.
     pub bodies: Vec<String>,
     /// The moment point, `None` for the resultant equation.
-    pub moment_at: Option<String>,
+    pub moment_at: Option<PointId>,
     /// The axes projected on.
     pub axes: Vec<Vector>,
 }

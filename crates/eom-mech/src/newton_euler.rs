@@ -42,12 +42,9 @@ pub fn joint_isolations(model: &Model) -> Result<Vec<Isolation>, DeriveError> {
             JointKind::Revolute(_) if !turned_by_a_coordinate(model, joint.from, joint.on) => {
                 continue
             }
-            JointKind::Revolute(axis) => (Some(joint.at.clone()), vec![axis.clone()]),
+            JointKind::Revolute(axis) => (Some(joint.at), vec![axis.clone()]),
             JointKind::Prismatic(axis) => (None, vec![axis.clone()]),
-            JointKind::Spherical => (
-                Some(joint.at.clone()),
-                coordinate_axes(model, joint.from, joint.on),
-            ),
+            JointKind::Spherical => (Some(joint.at), coordinate_axes(model, joint.from, joint.on)),
             JointKind::Fixed => continue,
             JointKind::Rolling => {
                 return refuse(
@@ -56,7 +53,7 @@ pub fn joint_isolations(model: &Model) -> Result<Vec<Isolation>, DeriveError> {
                 )
             }
         };
-        let label = joint_label(tree, joint);
+        let label = joint_label(model, joint);
         let side = far_side(model, index);
         if side.contains(&tree.referential()) || side.contains(&joint.from) {
             return refuse(format!(

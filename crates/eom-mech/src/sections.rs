@@ -23,6 +23,7 @@ use crate::lagrange::LagrangeCheck;
 use crate::screw::Screw;
 use crate::solved::Singularity;
 use crate::Derivation;
+use crate::PointId;
 
 /// A named part of the worked solution.
 #[derive(Clone, Debug)]
@@ -454,7 +455,7 @@ fn kinematics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
             Value::Screw(screw),
             Method::VelocityByDerivative {
                 point: screw.point.clone(),
-                from: fixed_origin(d, &screw.point),
+                from: fixed_origin(d, d.model.point_named(&screw.point)),
             },
         ));
     }
@@ -462,8 +463,8 @@ fn kinematics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
         "velocity of the mass center",
         Value::Vector(&k.center_velocity),
         Method::VelocityByDerivative {
-            point: d.model.body().center.clone(),
-            from: fixed_origin(d, &d.model.body().center),
+            point: d.model.point_name(d.model.body().center).to_string(),
+            from: fixed_origin(d, Some(d.model.body().center)),
         },
     ));
     steps.push(step(
@@ -475,10 +476,12 @@ fn kinematics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
 }
 
 /// The fixed point `point`'s position is measured from.
-fn fixed_origin(d: &Derivation, point: &str) -> String {
-    crate::kinematics::position(&d.model, point)
-        .map(|(origin, _)| origin)
-        .unwrap_or_else(|_| point.to_string())
+fn fixed_origin(d: &Derivation, point: Option<PointId>) -> String {
+    let origin = point.and_then(|p| crate::kinematics::position(&d.model, p).ok());
+    match (origin, point) {
+        (Some((origin, _)), _) | (None, Some(origin)) => d.model.point_name(origin).to_string(),
+        (None, None) => String::new(),
+    }
 }
 
 fn kinetics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
@@ -490,12 +493,15 @@ fn kinetics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
             format!("inertia operator at {}", k.inertia.at),
             Value::Inertia(&k.inertia),
             Method::Inertia {
-                given: (spec.at.clone(), tree.frame_name(spec.frame).to_string()),
+                given: (
+                    d.model.point_name(spec.at).to_string(),
+                    tree.frame_name(spec.frame).to_string(),
+                ),
                 written: (
                     k.inertia.at.clone(),
                     tree.frame_name(k.inertia.frame).to_string(),
                 ),
-                parallel_axes: spec.at != k.inertia.at,
+                parallel_axes: d.model.point_name(spec.at) != k.inertia.at,
                 kept_by: k
                     .inertia
                     .kept_by_rotation

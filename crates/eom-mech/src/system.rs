@@ -27,6 +27,7 @@ use crate::screw::Screw;
 use crate::solved::{self, SolvedForm};
 use crate::speeds::{simplest_writing, Speeds};
 use crate::DeriveError;
+use crate::PointId;
 
 /// One body's (or particle's) motion and kinetics.
 #[derive(Clone, Debug)]
@@ -36,7 +37,7 @@ pub struct SystemBody {
     /// Its frame, `None` for a particle.
     pub frame: Option<FrameId>,
     /// Its mass center (the particle's point).
-    pub center: String,
+    pub center: PointId,
     /// Its mass.
     pub mass: Expr,
     /// ω, α, v_G, a_G and the central inertia.
@@ -57,7 +58,7 @@ pub struct JointPointMotion {
     /// The joint's index in the model (the first at the point).
     pub joint: usize,
     /// The joint's point.
-    pub point: String,
+    pub point: PointId,
     /// v(P, B).
     pub velocity: Vector,
     /// a(P, B).
@@ -243,14 +244,14 @@ fn system_bodies(
     let tree = &model.tree;
     let mut out = Vec::new();
     for body in &model.bodies {
-        let inertia = dynamics::inertia_of(model, body, &body.center)?;
+        let inertia = dynamics::inertia_of(model, body, body.center)?;
         let omega = tree.angular_velocity(body.frame);
         let mut b = system_body(
             model,
             kinematics,
             tree.frame_name(body.frame).to_string(),
             Some(body.frame),
-            &body.center,
+            body.center,
             &body.mass,
             omega,
             inertia,
@@ -262,7 +263,7 @@ fn system_bodies(
         let referential = tree.referential();
         let zero = || [Expr::zero(), Expr::zero(), Expr::zero()];
         let inertia = InertiaOperator {
-            at: particle.at.clone(),
+            at: model.point_name(particle.at).to_string(),
             frame: referential,
             matrix: [zero(), zero(), zero()],
             given_in: referential,
@@ -273,7 +274,7 @@ fn system_bodies(
             kinematics,
             particle.name.clone(),
             None,
-            &particle.at,
+            particle.at,
             &particle.mass,
             Vector::zero(),
             inertia,
@@ -288,7 +289,7 @@ fn system_body(
     speeds: &SpeedKinematics<'_>,
     name: String,
     frame: Option<FrameId>,
-    center: &str,
+    center: PointId,
     mass: &Expr,
     omega: Vector,
     central_inertia: InertiaOperator,
@@ -314,14 +315,14 @@ fn system_body(
         .apply(tree, &alpha)
         .add(&tree.cross(&omega, &h));
     let screw = |resultant: Vector, moment: Vector| Screw {
-        point: center.to_string(),
+        point: model.point_name(center).to_string(),
         resultant,
         moment,
     };
     Ok(SystemBody {
         name,
         frame,
-        center: center.to_string(),
+        center,
         mass: mass.clone(),
         kinetic_screw: screw(v.scale(mass), h),
         dynamic_screw: screw(a.scale(mass), d),
@@ -356,7 +357,7 @@ fn joint_points(
         if listed || (joint.on != frame && joint.from != frame) {
             continue;
         }
-        let r = kinematics::relative_position(model, &b.center, &joint.at)?;
+        let r = kinematics::relative_position(model, b.center, joint.at)?;
         let w_r = tree.cross(&m.omega, &r);
         let velocity = m.center_velocity.add(&w_r);
         let acceleration = m
@@ -365,7 +366,7 @@ fn joint_points(
             .add(&tree.cross(&m.omega, &w_r));
         out.push(JointPointMotion {
             joint: k,
-            point: joint.at.clone(),
+            point: joint.at,
             velocity: speeds.simplest(tree, &velocity),
             acceleration: speeds.simplest(tree, &acceleration),
         });
@@ -388,7 +389,7 @@ fn loads(model: &Model, speeds: &SpeedKinematics<'_>) -> Result<Vec<Load>, Deriv
         out.push(Load::Force {
             label: f.name.clone(),
             force: speeds.vector(&f.vector),
-            velocity: speeds.vector(&kinematics::velocity_and_acceleration(model, &f.at)?.0),
+            velocity: speeds.vector(&kinematics::velocity_and_acceleration(model, f.at)?.0),
         });
     }
     for t in &model.torques {
@@ -425,7 +426,7 @@ fn potential_energy(model: &Model, bodies: &[SystemBody]) -> Result<Expr, Derive
     let tree = &model.tree;
     let mut total = Expr::zero();
     for b in bodies {
-        let (_, r) = kinematics::position(model, &b.center)?;
+        let (_, r) = kinematics::position(model, b.center)?;
         total = total.sub(&tree.dot(&g.scale(&b.mass), &r));
     }
     Ok(total)
@@ -603,10 +604,10 @@ impl Answers for SystemDerivation {
             Quantity::AngularVelocity(f) => Value::Vector(tree.angular_velocity(*f)),
             Quantity::AngularAcceleration(f) => Value::Vector(tree.angular_acceleration(*f)),
             Quantity::Velocity(p) => {
-                Value::Vector(kinematics::velocity_and_acceleration(model, p).ok()?.0)
+                Value::Vector(kinematics::velocity_and_acceleration(model, *p).ok()?.0)
             }
             Quantity::Acceleration(p) => {
-                Value::Vector(kinematics::velocity_and_acceleration(model, p).ok()?.1)
+                Value::Vector(kinematics::velocity_and_acceleration(model, *p).ok()?.1)
             }
             Quantity::Momentum(set) => Value::Vector(
                 self.body_set(set)
@@ -619,8 +620,8 @@ impl Answers for SystemDerivation {
             Quantity::PotentialEnergy(set) => Value::Scalar(
                 potential_energy(model, &self.body_set(set).cloned().collect::<Vec<_>>()).ok()?,
             ),
-            Quantity::AngularMomentum(p, set) => Value::Vector(self.moment_about(p, set, false)?),
-            Quantity::DynamicMoment(p, set) => Value::Vector(self.moment_about(p, set, true)?),
+            Quantity::AngularMomentum(p, set) => Value::Vector(self.moment_about(*p, set, false)?),
+            Quantity::DynamicMoment(p, set) => Value::Vector(self.moment_about(*p, set, true)?),
         })
     }
 
@@ -636,7 +637,7 @@ impl Answers for SystemDerivation {
 impl SystemDerivation {
     /// H(P) or D(P) of a set of bodies: each screw at its mass center
     /// moved to P.
-    fn moment_about(&self, point: &str, set: &BodySet, dynamic: bool) -> Option<Vector> {
+    fn moment_about(&self, point: PointId, set: &BodySet, dynamic: bool) -> Option<Vector> {
         let tree = &self.model.tree;
         let mut total = Vector::zero();
         for b in self.body_set(set) {
@@ -645,7 +646,7 @@ impl SystemDerivation {
             } else {
                 &b.kinetic_screw
             };
-            let r = kinematics::relative_position(&self.model, point, &b.center).ok()?;
+            let r = kinematics::relative_position(&self.model, point, b.center).ok()?;
             total = total
                 .add(&screw.moment)
                 .add(&tree.cross(&r, &screw.resultant));

@@ -216,7 +216,7 @@ impl<'m> Relations<'m> {
         for j in &model.joints {
             if matches!(j.kind, JointKind::Rolling) {
                 out.contacts.push(Contact {
-                    point: truth.point_index(&j.at),
+                    point: truth.point_index(j.at),
                     on: j.on,
                     from: j.from,
                 });

@@ -250,7 +250,9 @@ fn loads_with_unknowns_are_reported() {
     let tree = &model.tree;
     let mut system = kane::system(&model).unwrap();
     assert!(system.loads.is_empty(), "the joint at O is ideal: absent");
-    let (velocity, _) = eom_mech::kinematics::velocity_and_acceleration(&model, "G").unwrap();
+    let (velocity, _) =
+        eom_mech::kinematics::velocity_and_acceleration(&model, model.point_named("G").unwrap())
+            .unwrap();
     system.loads.push(Load::Force {
         label: "pull".into(),
         force: Vector::term(tree.unit_vector("x0").unwrap(), Expr::unknown("N")),
@@ -261,7 +263,7 @@ fn loads_with_unknowns_are_reported() {
         KaneError::UnknownsInLoad("pull".into())
     );
     let mut moving = model.clone();
-    moving.joints[0].at = "G".into();
+    moving.joints[0].at = moving.point_named("G").unwrap();
     assert_eq!(
         kane::kane_equations(&moving).unwrap_err(),
         KaneError::UnknownsInLoad("joint at G".into())
@@ -284,7 +286,7 @@ fn kane_is_the_projection_on_the_partial_angular_velocities() {
         let on_axes = derivation.equations.iter().enumerate().all(|(r, e)| {
             kane.partial_angular_velocities[r][0].equals(&Vector::unit(e.axis), tree)
         });
-        if !on_axes || !eom_mech::dynamics::is_fixed(&model, &derivation.point) {
+        if !on_axes || !eom_mech::dynamics::is_fixed(&model, derivation.point) {
             continue;
         }
         for (r, e) in derivation.equations.iter().enumerate() {

@@ -14,6 +14,11 @@ use eom_frames::{FrameSpec, FrameTree, RotationSpec, UnitVector, Vector};
 use eom_mech::model::*;
 use numeric::assert_accelerations_agree;
 
+/// Every model here places O first, G second, and at most one more point.
+const O: PointId = PointId(0);
+const G: PointId = PointId(1);
+const THIRD: PointId = PointId(2);
+
 const CASES: usize = 40;
 
 fn declared(names: &[&str]) -> Vec<Declared> {
@@ -56,22 +61,19 @@ fn fixed(name: &str, tree: &FrameTree) -> Point {
     }
 }
 
-fn offset(name: &str, base: &str, v: Vector) -> Point {
+fn offset(name: &str, base: PointId, v: Vector) -> Point {
     Point {
         name: name.into(),
-        kind: PointKind::Offset {
-            base: base.into(),
-            offset: v,
-        },
+        kind: PointKind::Offset { base, offset: v },
     }
 }
 
 /// A ball joint at `at` whose reaction X x0 + Y y0 + Z z0 acts on the body.
-fn ball_joint(tree: &FrameTree, at: &str, body: &str) -> Joint {
+fn ball_joint(tree: &FrameTree, at: PointId, body: &str) -> Joint {
     Joint {
         kind: JointKind::Spherical,
         moment: Vector::zero(),
-        at: at.into(),
+        at,
         from: tree.referential(),
         on: tree.frame(body).unwrap(),
         reaction: Vector::from_terms([
@@ -91,26 +93,26 @@ fn gravity(tree: &FrameTree) -> Option<Gravity> {
 
 /// A body on the Euler tree pinned at O, with center `center` from O and
 /// inertia diag(A, B, C) in frame 1 at `inertia_at`.
-fn euler_body_model(title: &str, inertia_at: &str, center: Vector, params: &[&str]) -> Model {
+fn euler_body_model(title: &str, inertia_at: PointId, center: Vector, params: &[&str]) -> Model {
     let tree = euler_tree();
     Model {
         title: title.into(),
         coordinates: declared(&["psi", "theta", "phi"]),
         parameters: declared(params),
         unknowns: declared(&["X", "Y", "Z"]),
-        points: vec![fixed("O", &tree), offset("G", "O", center)],
+        points: vec![fixed("O", &tree), offset("G", O, center)],
         particles: vec![],
         bodies: vec![Body {
             frame: tree.frame("1").unwrap(),
             mass: p("m"),
-            center: "G".into(),
+            center: G,
             inertia: InertiaSpec {
-                at: inertia_at.into(),
+                at: inertia_at,
                 frame: tree.frame("1").unwrap(),
                 matrix: diagonal(p("A"), p("B"), p("C")),
             },
         }],
-        joints: vec![ball_joint(&tree, "O", "1")],
+        joints: vec![ball_joint(&tree, O, "1")],
         gravity: gravity(&tree),
         forces: vec![],
         torques: vec![],
@@ -136,7 +138,7 @@ fn asymmetric_top() -> Model {
     let center = Vector::term(unit(&tree, "z1"), p("l"));
     euler_body_model(
         "Asymmetric heavy top",
-        "O",
+        O,
         center,
         &["m", "g", "l", "A", "B", "C"],
     )
@@ -148,7 +150,7 @@ fn asymmetric_top_inertia_at_center() -> Model {
     let center = Vector::term(unit(&tree, "z1"), p("l"));
     euler_body_model(
         "Asymmetric heavy top, inertia at G",
-        "G",
+        G,
         center,
         &["m", "g", "l", "A", "B", "C"],
     )
@@ -164,7 +166,7 @@ fn forced_off_axis_top() -> Model {
     let center = Vector::from_terms([(e("x1"), p("a")), (e("z1"), p("l"))]);
     let mut model = euler_body_model(
         "Forced off-axis top",
-        "G",
+        G,
         center,
         &[
             "m", "g", "a", "l", "A", "B", "C", "d", "F", "k", "tau", "sigma",
@@ -172,10 +174,10 @@ fn forced_off_axis_top() -> Model {
     );
     model
         .points
-        .push(offset("P", "O", Vector::term(e("y1"), p("d"))));
+        .push(offset("P", O, Vector::term(e("y1"), p("d"))));
     model.forces.push(Force {
         name: "push".into(),
-        at: "P".into(),
+        at: THIRD,
         vector: Vector::from_terms([(e("x0"), p("F")), (e("z1"), p("k"))]),
     });
     model.torques.push(Torque {
@@ -192,10 +194,7 @@ fn heavy_top_on_body_axes() -> Model {
     let tree = &model.tree;
     let axes = ["u", "w", "z1"].map(|n| unit(tree, n)).to_vec();
     model.title = "Heavy symmetric top, equations on u, w, z1".into();
-    model.equations = Some(Projection {
-        at: "O".into(),
-        axes,
-    });
+    model.equations = Some(Projection { at: O, axes });
     model
 }
 
@@ -207,7 +206,7 @@ fn moments_about_a_moving_point() -> Model {
     let center = Vector::term(e("z1"), p("l"));
     let mut model = euler_body_model(
         "Asymmetric body, moments about a moving point",
-        "G",
+        G,
         center,
         &["m", "g", "l", "r", "A", "B", "C"],
     );
@@ -215,9 +214,9 @@ fn moments_about_a_moving_point() -> Model {
     model.unknowns.clear();
     model
         .points
-        .push(offset("Q", "O", Vector::term(e("x1"), p("r"))));
+        .push(offset("Q", O, Vector::term(e("x1"), p("r"))));
     model.equations = Some(Projection {
-        at: "Q".into(),
+        at: THIRD,
         axes: vec![e("z0"), e("u"), e("z1")],
     });
     model
@@ -242,20 +241,20 @@ fn spherical_pendulum() -> Model {
         unknowns: declared(&["X", "Y", "Z"]),
         points: vec![
             fixed("O", &tree),
-            offset("G", "O", Vector::term(unit(&tree, "z1"), p("l"))),
+            offset("G", O, Vector::term(unit(&tree, "z1"), p("l"))),
         ],
         particles: vec![],
         bodies: vec![Body {
             frame: b,
             mass: p("m"),
-            center: "G".into(),
+            center: G,
             inertia: InertiaSpec {
-                at: "G".into(),
+                at: G,
                 frame: b,
                 matrix: diagonal(Expr::zero(), Expr::zero(), Expr::zero()),
             },
         }],
-        joints: vec![ball_joint(&tree, "O", "b")],
+        joints: vec![ball_joint(&tree, O, "b")],
         gravity: gravity(&tree),
         forces: vec![],
         torques: vec![],
@@ -295,20 +294,20 @@ fn pendulum_on_a_turntable() -> Model {
         unknowns: declared(&["X", "Y", "Z"]),
         points: vec![
             fixed("O", &tree),
-            offset("G", "O", Vector::term(unit(&tree, "z1"), p("l"))),
+            offset("G", O, Vector::term(unit(&tree, "z1"), p("l"))),
         ],
         particles: vec![],
         bodies: vec![Body {
             frame: b,
             mass: p("m"),
-            center: "G".into(),
+            center: G,
             inertia: InertiaSpec {
-                at: "O".into(),
+                at: O,
                 frame: b,
                 matrix: diagonal(p("A"), p("A"), Expr::zero()),
             },
         }],
-        joints: vec![ball_joint(&tree, "O", "b")],
+        joints: vec![ball_joint(&tree, O, "b")],
         gravity: gravity(&tree),
         forces: vec![],
         torques: vec![],

@@ -89,7 +89,7 @@ use std::ops::Mul;
 
 use eom_cas::{Expr, Symbol};
 use eom_mech::isolation::JointReactions;
-use eom_mech::model::Model;
+use eom_mech::model::{Model, PointId};
 use eom_mech::solved::SolvedForm;
 use eom_mech::system::SystemBody;
 use eom_mech::Worked;
@@ -291,11 +291,11 @@ fn compare_reaction(
                 reactions.joint, model.title
             );
             report_state(&mut report, truth, s);
-            for f in shared_forces(truth, &joint.at) {
+            for f in shared_forces(truth, joint.at) {
                 let _ = writeln!(
                     report,
                     "  note: force `{f}` acts at {}, a point of both bodies of the joint; the truth puts it on the body farther from the referential",
-                    joint.at
+                    model.point_name(joint.at)
                 );
             }
             let _ = writeln!(
@@ -347,10 +347,10 @@ fn compare_joint_points(
 ) {
     let Some(frame) = b.frame else { return };
     let (k, qdd) = (&ne.kinematics, ne.qdd.as_slice());
-    let (f, g) = (frame.index(), truth.point_index(&b.center));
+    let (f, g) = (frame.index(), truth.point_index(b.center));
     let (w, alpha) = (k.omega[f], k.alpha(f, qdd));
     for p in &b.joint_points {
-        let r = k.arm(truth, g, truth.point_index(&p.point));
+        let r = k.arm(truth, g, truth.point_index(p.point));
         let w_r = w.cross(&r);
         let velocity = k.velocity[g] + w_r;
         let acceleration = k.acceleration(g, qdd) + alpha.cross(&r) + w.cross(&w_r);
@@ -369,7 +369,7 @@ fn compare_joint_points(
             assert!(
                 error <= TOLERANCE,
                 "derived and numeric {what}({}, {}) disagree for `{}` ({values}): relative error {error:e} > {TOLERANCE:e}; derived {:.15?}, exact kinematics {:.15?}",
-                p.point, b.name, truth.model.title, got.as_slice(), needed.as_slice()
+                truth.model.point_name(p.point), b.name, truth.model.title, got.as_slice(), needed.as_slice()
             );
             worst.joint_point_checks += 1;
         }
@@ -377,7 +377,7 @@ fn compare_joint_points(
 }
 
 /// The forces applied at a joint's point `at` (for a failure's report).
-fn shared_forces<'m>(truth: &Truth<'m>, at: &str) -> Vec<&'m str> {
+fn shared_forces<'m>(truth: &Truth<'m>, at: PointId) -> Vec<&'m str> {
     truth
         .model
         .forces
@@ -726,10 +726,11 @@ fn a_perturbed_reaction_is_caught() {
 fn a_perturbed_joint_point_acceleration_is_caught() {
     let model = system::load("systems", "spatial_arm");
     let (solved, reactions, mut bodies) = derive(&model);
+    let elbow = model.point_named("E");
     let point = bodies
         .iter_mut()
         .find(|b| b.name == "3")
-        .and_then(|b| b.joint_points.iter_mut().find(|p| p.point == "E"))
+        .and_then(|b| b.joint_points.iter_mut().find(|p| Some(p.point) == elbow))
         .expect("the forearm's elbow");
     point.acceleration = point
         .acceleration

@@ -300,7 +300,7 @@ impl NumericModel {
         // A system's bodies have none.
         let tree = &model.tree;
         let (tip, tip_axis) = match eom_mech::is_single_body(model)
-            .then(|| eom_mech::kinematics::position(model, &model.body().center).ok())
+            .then(|| eom_mech::kinematics::position(model, model.body().center).ok())
             .flatten()
         {
             Some((_, r)) if r.is_zero(tree) => match tree.rotation(model.body().frame) {

@@ -52,7 +52,7 @@ fn central_moments(model: &Model) -> Option<[f64; 3]> {
     };
     // A model of particles only has no inertia to check.
     let body = model.bodies.first()?;
-    let central = eom_mech::dynamics::inertia_of(model, body, &body.center).ok()?;
+    let central = eom_mech::dynamics::inertia_of(model, body, body.center).ok()?;
     let mut matrix = Matrix3::zeros();
     for (i, row) in central.matrix.iter().enumerate() {
         for (j, entry) in row.iter().enumerate() {

@@ -42,7 +42,7 @@ impl Lowering<'_> {
         };
         Ok(Joint {
             kind: JointKind::Rolling,
-            at: self.point_name(r.point),
+            at: r.point,
             from: self.frame(from),
             on: self.frame(on),
             reaction: match &r.reaction {

@@ -4,6 +4,9 @@ use eom_cas::{Expr, Rational, Symbol};
 use eom_frames::{FrameSpec, FrameTree, RotationSpec, Vector};
 use eom_mech::model::*;
 
+/// The points of [`heavy_top`], in its order.
+const O: PointId = PointId(0);
+const G: PointId = PointId(1);
 pub fn p(n: &str) -> Expr {
     Expr::param(n)
 }
@@ -52,7 +55,7 @@ pub fn heavy_top() -> Model {
             Point {
                 name: "G".into(),
                 kind: PointKind::Offset {
-                    base: "O".into(),
+                    base: O,
                     offset: Vector::term(e("z1"), p("l")),
                 },
             },
@@ -61,9 +64,9 @@ pub fn heavy_top() -> Model {
         bodies: vec![Body {
             frame: frame("1"),
             mass: p("m"),
-            center: "G".into(),
+            center: G,
             inertia: InertiaSpec {
-                at: "O".into(),
+                at: O,
                 frame: frame("1"),
                 matrix: [
                     [p("A"), zero(), zero()],
@@ -75,7 +78,7 @@ pub fn heavy_top() -> Model {
         joints: vec![Joint {
             kind: JointKind::Spherical,
             moment: Vector::zero(),
-            at: "O".into(),
+            at: O,
             from: frame("0"),
             on: frame("1"),
             reaction: Vector::from_terms([
@@ -92,7 +95,7 @@ pub fn heavy_top() -> Model {
         torques: vec![],
         equations: None,
         approximations: vec![Approximation {
-            quantity: Quantity::AngularMomentum("O".into(), BodySet::All),
+            quantity: Quantity::AngularMomentum(O, BodySet::All),
             value: ModelExpr::Vector(Vector::term(e("z1"), p("C") * Expr::coord("phi", 1))),
             label: "approximate H(O) = C*phi'*z1".into(),
         }],

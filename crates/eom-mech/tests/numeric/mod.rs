@@ -42,7 +42,7 @@ use std::ops::{Add, Mul, Sub};
 
 use eom_cas::{Expr, Symbol};
 use eom_frames::{FrameTree, UnitVector, Vector};
-use eom_mech::model::{Model, PointKind};
+use eom_mech::model::{Model, PointId, PointKind};
 use eom_mech::Derivation;
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
 
@@ -219,45 +219,49 @@ impl<'m> Mechanics<'m> {
 
     /// The fixed point a point is measured from, and its position from it,
     /// on the referential's basis.
-    fn position(&self, point: &str, s: &State) -> (String, Vector3<f64>) {
+    fn position(&self, point: PointId, s: &State) -> (PointId, Vector3<f64>) {
         let rotations = self.rotations(s);
         let mut offset = Vector3::zeros();
-        let mut current = point.to_string();
+        let mut current = point;
         for _ in 0..=self.model.points.len() {
-            let p = self
-                .model
-                .point(&current)
-                .unwrap_or_else(|| panic!("point `{current}` is not defined"));
+            let p = self.model.point(current);
             match &p.kind {
                 PointKind::Fixed(frame) => {
                     assert_eq!(
                         *frame,
                         self.tree().referential(),
-                        "point `{current}` is fixed in a moving frame"
+                        "point `{}` is fixed in a moving frame",
+                        p.name
                     );
                     return (current, offset);
                 }
                 PointKind::Offset { base, offset: o } => {
                     offset += self.vector(&rotations, o, s);
-                    current = base.clone();
+                    current = *base;
                 }
             }
         }
-        panic!("point `{point}` is defined through itself")
+        panic!(
+            "point `{}` is defined through itself",
+            self.model.point_name(point)
+        )
     }
 
     /// The vector from `from` to `to`.
-    fn relative(&self, from: &str, to: &str, s: &State) -> Vector3<f64> {
+    fn relative(&self, from: PointId, to: PointId, s: &State) -> Vector3<f64> {
         let (origin_a, a) = self.position(from, s);
         let (origin_b, b) = self.position(to, s);
         assert_eq!(
-            origin_a, origin_b,
-            "`{from}` and `{to}` are measured from different fixed points"
+            origin_a,
+            origin_b,
+            "`{}` and `{}` are measured from different fixed points",
+            self.model.point_name(from),
+            self.model.point_name(to)
         );
         b - a
     }
 
-    fn velocity(&self, point: &str, s: &State) -> Vector3<f64> {
+    fn velocity(&self, point: PointId, s: &State) -> Vector3<f64> {
         derivative(|h| self.position(point, &s.along(h)).1, STEP)
     }
 
@@ -290,7 +294,7 @@ impl<'m> Mechanics<'m> {
         let r_f = self.rotations(s)[spec.frame.index()];
         let mut inertia = r_f * given * r_f.transpose();
         if spec.at != self.model.body().center {
-            let r = self.relative(&spec.at, &self.model.body().center, s);
+            let r = self.relative(spec.at, self.model.body().center, s);
             let parallel =
                 (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * self.mass(s);
             inertia -= parallel;
@@ -299,35 +303,36 @@ impl<'m> Mechanics<'m> {
     }
 
     /// H_P = I_G ω + PG × m v_G.
-    fn angular_momentum(&self, point: &str, s: &State) -> Vector3<f64> {
-        let center = &self.model.body().center;
+    fn angular_momentum(&self, point: PointId, s: &State) -> Vector3<f64> {
+        let center = self.model.body().center;
         let omega = self.angular_velocity(s);
         let pg = self.relative(point, center, s);
         self.inertia_at_center(s) * omega + pg.cross(&(self.velocity(center, s) * self.mass(s)))
     }
 
     /// The moment about P of every load, asserting that the joints act at P.
-    fn moment(&self, point: &str, s: &State) -> Vector3<f64> {
+    fn moment(&self, point: PointId, s: &State) -> Vector3<f64> {
         let model = self.model;
         let rotations = self.rotations(s);
         let mut m = Vector3::zeros();
         for j in &model.joints {
-            let r = self.relative(point, &j.at, s);
+            let r = self.relative(point, j.at, s);
             assert!(
                 r.norm() < 1e-12,
-                "joint at `{}` is not at the moment point `{point}` (|r| = {:e}): its reaction would have a moment there",
-                j.at,
+                "joint at `{}` is not at the moment point `{}` (|r| = {:e}): its reaction would have a moment there",
+                model.point_name(j.at),
+                model.point_name(point),
                 r.norm()
             );
         }
         if let Some(g) = &model.gravity {
             let weight = self.vector(&rotations, &g.direction, s)
                 * (self.mass(s) * self.value(&g.magnitude, s));
-            m += self.relative(point, &model.body().center, s).cross(&weight);
+            m += self.relative(point, model.body().center, s).cross(&weight);
         }
         for f in &model.forces {
             let force = self.vector(&rotations, &f.vector, s);
-            m += self.relative(point, &f.at, s).cross(&force);
+            m += self.relative(point, f.at, s).cross(&force);
         }
         for t in &model.torques {
             m += self.vector(&rotations, &t.vector, s);
@@ -342,7 +347,7 @@ struct Numeric {
     forcing: DVector<f64>,
 }
 
-fn numeric_equations(mech: &Mechanics, point: &str, axes: &[UnitVector], s: &State) -> Numeric {
+fn numeric_equations(mech: &Mechanics, point: PointId, axes: &[UnitVector], s: &State) -> Numeric {
     let n = s.q.len();
     let h = |st: &State| mech.angular_momentum(point, st);
     let dh_dq: Vec<Vector3<f64>> = (0..n)
@@ -356,7 +361,7 @@ fn numeric_equations(mech: &Mechanics, point: &str, axes: &[UnitVector], s: &Sta
         .iter()
         .zip(&s.qd)
         .fold(dh_dt, |acc, (d, qd)| acc + d * *qd);
-    let center = &mech.model.body().center;
+    let center = mech.model.body().center;
     let transport = mech
         .velocity(point, s)
         .cross(&(mech.velocity(center, s) * mech.mass(s)));
@@ -457,7 +462,7 @@ pub fn assert_accelerations_agree(model: &Model, derivation: &Derivation, cases:
             skipped += 1;
             continue;
         }
-        let numeric = numeric_equations(&mech, &point, &axes, &s);
+        let numeric = numeric_equations(&mech, point, &axes, &s);
         let expected = numeric
             .mass_matrix
             .clone()

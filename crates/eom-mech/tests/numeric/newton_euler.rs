@@ -9,7 +9,7 @@
 
 use eom_cas::{Expr, Symbol};
 use eom_frames::{FrameId, UnitVector, Vector};
-use eom_mech::model::{JointKind, PointKind};
+use eom_mech::model::{JointKind, PointId, PointKind};
 use nalgebra::{DMatrix, DVector, Matrix3, SymmetricEigen, Vector3, Vector6};
 
 use crate::jet::{self, Jet};
@@ -201,9 +201,9 @@ impl Truth<'_> {
 
     fn position_jet(&self, rotations: &[JetMatrix], k: usize, path: &Path) -> JetVector {
         let mut out = [Jet::ZERO; 3];
-        let mut current = self.points[k].0;
+        let mut current = PointId(k);
         loop {
-            let p = self.model.point(current).expect("points are checked");
+            let p = self.model.point(current);
             match &p.kind {
                 PointKind::Fixed(_) => return out,
                 PointKind::Offset { base, offset } => {
@@ -213,7 +213,7 @@ impl Truth<'_> {
                             out[i] = out[i] + u[i] * c;
                         }
                     }
-                    current = base;
+                    current = *base;
                 }
             }
         }
@@ -291,7 +291,7 @@ impl Truth<'_> {
         let given = Matrix3::from_fn(|i, j| self.value(&spec.matrix[i][j], s));
         let r_f = k.rotations[spec.frame.index()];
         let mut inertia = r_f * given * r_f.transpose();
-        let at = self.point_index(&spec.at);
+        let at = self.point_index(spec.at);
         if at != m.center {
             let r = k.arm(self, at, m.center);
             inertia -=
@@ -435,7 +435,7 @@ impl Truth<'_> {
             );
         }
         for f in &self.model.forces {
-            let at = self.point_index(&f.at);
+            let at = self.point_index(f.at);
             let b = self.body_holding(k, &bodies, at, &f.name);
             let force = self.vector_at(k, &f.vector, s, &|u| {
                 panic!("force `{}` has the unknown `{u}`", f.name)
@@ -516,7 +516,7 @@ impl Truth<'_> {
                     JointKind::Rolling => panic!("rolling contacts are constraints' work"),
                 };
                 JointUnknowns {
-                    point: self.point_index(&j.at),
+                    point: self.point_index(j.at),
                     from: body_of(j.from),
                     on: body_of(j.on)
                         .unwrap_or_else(|| panic!("a joint on a frame without a body")),

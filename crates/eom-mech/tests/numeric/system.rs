@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 
 use eom_cas::{Expr, Symbol};
 use eom_frames::{FrameId, UnitVector, Vector};
-use eom_mech::model::{InertiaSpec, Model, PointKind};
+use eom_mech::model::{InertiaSpec, Model, PointId, PointKind};
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
 
 use crate::numeric::{derivative, SplitMix64, State, STEP};
@@ -115,21 +115,16 @@ impl<'m> Truth<'m> {
         let points: Vec<(&str, String)> = model
             .points
             .iter()
-            .map(|p| (p.name.as_str(), origin(model, &p.name)))
+            .enumerate()
+            .map(|(i, p)| (p.name.as_str(), origin(model, PointId(i))))
             .collect();
-        let index = |name: &str| {
-            points
-                .iter()
-                .position(|(n, _)| *n == name)
-                .unwrap_or_else(|| panic!("point `{name}` is not defined"))
-        };
         let mut masses: Vec<Mass> = model
             .bodies
             .iter()
             .map(|b| Mass {
                 name: model.tree.frame_name(b.frame).to_string(),
                 frame: Some(b.frame),
-                center: index(&b.center),
+                center: b.center.0,
                 mass: &b.mass,
                 inertia: Some(&b.inertia),
             })
@@ -137,7 +132,7 @@ impl<'m> Truth<'m> {
         masses.extend(model.particles.iter().map(|p| Mass {
             name: p.name.clone(),
             frame: None,
-            center: index(&p.at),
+            center: p.at.0,
             mass: &p.mass,
             inertia: None,
         }));
@@ -167,11 +162,13 @@ impl<'m> Truth<'m> {
         self.model.coordinates.len()
     }
 
-    pub fn point_index(&self, name: &str) -> usize {
-        self.points
-            .iter()
-            .position(|(n, _)| *n == name)
-            .unwrap_or_else(|| panic!("point `{name}` is not defined"))
+    /// The index of a point in [`Truth::points`] (the model's order).
+    pub fn point_index(&self, point: PointId) -> usize {
+        assert!(
+            point.0 < self.points.len(),
+            "point {point:?} is not defined"
+        );
+        point.0
     }
 
     /// The value of every symbol at the state: parameters, coordinates,
@@ -276,14 +273,14 @@ impl<'m> Truth<'m> {
     /// Point `k`'s position from its fixed point.
     pub fn position(&self, rotations: &[Matrix3<f64>], k: usize, s: &State) -> Vector3<f64> {
         let mut offset = Vector3::zeros();
-        let mut current = self.points[k].0;
+        let mut current = PointId(k);
         loop {
-            let p = self.model.point(current).expect("points are checked");
+            let p = self.model.point(current);
             match &p.kind {
                 PointKind::Fixed(_) => return offset,
                 PointKind::Offset { base, offset: o } => {
                     offset += self.vector_with(rotations, o, s, &|_| None);
-                    current = base;
+                    current = *base;
                 }
             }
         }
@@ -357,7 +354,7 @@ impl<'m> Truth<'m> {
         let given = Matrix3::from_fn(|i, j| self.value(&spec.matrix[i][j], s));
         let r_f = rotation(pose, spec.frame.index());
         let mut inertia = r_f * given * r_f.transpose();
-        let at = self.point_index(&spec.at);
+        let at = self.point_index(spec.at);
         if at != m.center {
             let r = self.arm(pose, at, m.center);
             let parallel =
@@ -502,7 +499,7 @@ impl<'m> Truth<'m> {
             }
             for f in &self.model.forces {
                 let force = self.vector_with(&rotations, &f.vector, s, &arbitrary);
-                let at = self.point_index(&f.at);
+                let at = self.point_index(f.at);
                 loads[i] += force.dot(&self.point_of(&jacobians[i], at));
             }
             for t in &self.model.torques {
@@ -531,25 +528,27 @@ pub fn triple(v: &DVector<f64>, k: usize) -> Vector3<f64> {
 }
 
 /// The fixed point a point is measured from.
-pub fn origin(model: &Model, point: &str) -> String {
-    let mut current = point.to_string();
+pub fn origin(model: &Model, point: PointId) -> String {
+    let mut current = point;
     for _ in 0..=model.points.len() {
-        let p = model
-            .point(&current)
-            .unwrap_or_else(|| panic!("point `{current}` is not defined"));
+        let p = model.point(current);
         match &p.kind {
             PointKind::Fixed(frame) => {
                 assert_eq!(
                     *frame,
                     model.tree.referential(),
-                    "point `{current}` is fixed in a moving frame"
+                    "point `{}` is fixed in a moving frame",
+                    p.name
                 );
-                return current;
+                return p.name.clone();
             }
-            PointKind::Offset { base, .. } => current = base.clone(),
+            PointKind::Offset { base, .. } => current = *base,
         }
     }
-    panic!("point `{point}` is defined through itself")
+    panic!(
+        "point `{}` is defined through itself",
+        model.point_name(point)
+    )
 }
 
 /// |det N| over Hadamard's bound (the product of its rows' norms) for

@@ -136,17 +136,18 @@ fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
         DeriveError::UnknownsInMomentEquation {
             torque: Some(index),
             free_axes,
+            axis,
             ..
         } => {
+            let free = match free_axes.as_slice() {
+                [] => String::new(),
+                axes => format!(
+                    " ({})",
+                    axes.iter().map(|a| format!("`{a}`")).collect::<Vec<_>>().join(", ")
+                ),
+            };
             let help = format!(
-                "a single body's derivation does not solve for a torque's unknown: a torque that keeps a rotation imposed (`rotate ... by Omega*t`) need not be written, since the projections on axes perpendicular to it{} do not involve it; remove it and project on those",
-                match free_axes.as_slice() {
-                    [] => String::new(),
-                    axes => format!(
-                        " ({})",
-                        axes.iter().map(|a| format!("`{a}`")).collect::<Vec<_>>().join(", ")
-                    ),
-                }
+                "to solve for the torque, project on one axis per coordinate whose projection is free of it{free} and on `{axis}` too (`equations moment at P on {axis}, ...`): the engine then prints the torque with the reactions; or, when it only keeps a rotation imposed (`rotate ... by Omega*t`), remove it and project on the free axes"
             );
             let mut d = Diagnostic::new(
                 ErrorCode::Derivation,

@@ -146,6 +146,45 @@ fn points_from_two_fixed_points_are_both_shown() {
     );
 }
 
+fn driven_rod(equations: &str) -> String {
+    let path = format!(
+        "{}/../../models/driven_shaft_rod.eom",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    text.replace("equations moment at O on u, z0", equations)
+}
+
+#[test]
+fn a_motor_torque_in_the_only_projection_is_refused_with_the_remedy() {
+    let text = driven_rod("equations moment at O on z0");
+    let path = temp_model("motor_only.eom", &text);
+    let o = eom(&["derive", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "nothing partial on stdout");
+    let err = stderr(&o);
+    let line = line_of(&text, "torque motor on 1");
+    assert!(err.contains(&format!("motor_only.eom:{line}:")), "{err}");
+    assert!(
+        err.contains("project on one axis per coordinate") && err.contains("`z0`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn projections_that_cannot_solve_their_unknowns_say_what_is_missing() {
+    let text = driven_rod("equations moment at O on u, w, z0");
+    let path = temp_model("motor_extra_axis.eom", &text);
+    let o = eom(&["derive", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "nothing partial on stdout");
+    let err = stderr(&o);
+    assert!(
+        err.contains("3 projection axes for 1 coordinates and the unknowns `Gam`"),
+        "{err}"
+    );
+}
+
 #[test]
 fn a_failing_check_exits_1_and_says_why() {
     let text = heavy_top() + "check F_u = l*(psi''*sin(theta) + 2*psi'*theta'*cos(theta))\n";

@@ -70,6 +70,7 @@ macro_rules! golden {
 golden!(
     asymmetric_top,
     cardan_products,
+    driven_shaft_rod,
     free_body_zyx,
     heavy_top,
     rotating_shaft_rod,

@@ -385,17 +385,34 @@ impl<'d> Json<'d> {
 
     fn reactions(&self) -> Value {
         let d = self.d();
-        let Some(r) = &d.reactions else {
-            return Value::Null;
-        };
         let first = d.equations.len() + 1;
-        let values: Vec<Value> = r
-            .values
-            .iter()
-            .enumerate()
-            .map(|(i, (u, v))| json!({ "unknown": self.symbol(u), "number": first + i, "value": self.expr(v) }))
-            .collect();
-        json!({ "basis": self.basis(r.basis), "values": values })
+        let numbered = |values: &[(Symbol, Expr)], first: usize| -> Vec<Value> {
+            values
+                .iter()
+                .enumerate()
+                .map(|(i, (u, v))| json!({ "unknown": self.symbol(u), "number": first + i, "value": self.expr(v) }))
+                .collect()
+        };
+        let mut out = match &d.reactions {
+            Some(r) => {
+                json!({ "basis": self.basis(r.basis), "values": numbered(&r.values, first) })
+            }
+            None if d.moment_unknowns.is_none() => return Value::Null,
+            None => json!({ "basis": Value::Null, "values": [] }),
+        };
+        // Only a model whose projections hold unknowns has this key, so
+        // every other model's JSON is as before.
+        if let Some(m) = &d.moment_unknowns {
+            let after = first + d.reactions.as_ref().map_or(0, |r| r.values.len());
+            let equations: Vec<Value> = m
+                .equations
+                .iter()
+                .map(|e| json!({ "axis": self.unit(e.axis), "lhs": self.expr(&e.dynamic), "rhs": self.expr(&e.actions) }))
+                .collect();
+            out["from_moment_projections"] =
+                json!({ "equations": equations, "values": numbered(&m.values, after) });
+        }
+        out
     }
 
     fn approximation(&self, a: &ApproximateSystem) -> Value {

@@ -13,6 +13,8 @@ use eom_mech::approximation::{ApproximateSystem, RootCondition, SteadyMotion};
 use eom_mech::checks::Answers;
 use eom_mech::integrals::{FirstIntegral, Imposed, Origin};
 use eom_mech::model::Quantity;
+use eom_mech::moment_unknowns::MomentUnknowns;
+use eom_mech::reactions::Reactions;
 
 use crate::document::{basis_words, prose, Block, Inline, Part};
 use crate::formula::{Math, Named, Notation, Relation};
@@ -145,10 +147,24 @@ fn integral_block(n: &Notation<'_>, i: &FirstIntegral) -> Vec<Block> {
             ]
         }
         Origin::Jacobi => {
-            let motions = imposed_words(&n.derivation.energy.imposed);
+            let energy = &n.derivation.energy;
+            let motions = imposed_words(&energy.imposed);
+            // The loads that work are those that keep the imposed motion up
+            // (a motor torque on the turned frame): named, as that upkeep.
+            let other_loads = match energy.working_loads.as_slice() {
+                [] => "every other load derives from V or does no work".to_string(),
+                upkeep => {
+                    let named: Vec<String> = upkeep.iter().map(|l| format!("the {l}")).collect();
+                    format!(
+                        "{} only {} it up, every other load derives from V or does no work",
+                        and_list(&named),
+                        if named.len() == 1 { "keeps" } else { "keep" }
+                    )
+                }
+            };
             vec![
                 Block::text(format!(
-                    "Jacobi's integral h, the sum of each rate times the partial derivative of the Lagrangian T - V with respect to it, minus the Lagrangian: {motions} (its upkeep does no virtual work), every other load derives from V or does no work, and the Lagrangian has no explicit time; {}:",
+                    "Jacobi's integral h, the sum of each rate times the partial derivative of the Lagrangian T - V with respect to it, minus the Lagrangian: {motions} (its upkeep does no virtual work), {other_loads}, and the Lagrangian has no explicit time; {}:",
                     verified_words(i)
                 )),
                 Block::result(
@@ -225,7 +241,11 @@ pub(crate) fn integrals(n: &Notation<'_>) -> Part {
     ];
     // The loads by name, then the motions imposed as functions of time,
     // whose upkeep (a load the model does not list) works.
-    let mut working: Vec<String> = energy.working_loads.clone();
+    let mut working: Vec<String> = energy
+        .working_loads
+        .iter()
+        .map(|l| format!("the {l}"))
+        .collect();
     working.extend(energy.imposed.iter().map(|m| match m {
         Imposed::Rotation { frame, .. } => {
             format!("the rotation of {frame}, imposed as a function of time,")
@@ -236,7 +256,7 @@ pub(crate) fn integrals(n: &Notation<'_>) -> Part {
         let verb = if working.len() == 1 { "does" } else { "do" };
         blocks.push(Block::text(format!(
             "The energy is not conserved: {} {verb} work.",
-            working.join(", ")
+            and_list(&working)
         )));
     }
     if d.integrals.is_empty() {
@@ -248,15 +268,30 @@ pub(crate) fn integrals(n: &Notation<'_>) -> Part {
     Part::new("Energy and first integrals", blocks)
 }
 
-/// The reaction components, numbered after the equations.
+/// The reaction components, numbered after the equations, then the
+/// unknowns that projections of the moment equation solve.
 pub(crate) fn reactions(n: &Notation<'_>) -> Part {
     let d = n.derivation;
-    let Some(r) = &d.reactions else {
+    if d.reactions.is_none() && d.moment_unknowns.is_none() {
         return Part::new(
             "Reaction components",
             vec![Block::text("The model has no unknowns.")],
         );
-    };
+    }
+    let mut blocks = Vec::new();
+    let mut number = d.equations.len() + 1;
+    if let Some(r) = &d.reactions {
+        blocks.extend(resultant_reactions(n, r, number));
+        number += r.values.len();
+    }
+    if let Some(m) = &d.moment_unknowns {
+        blocks.extend(moment_unknowns(n, m, number));
+    }
+    Part::new("Reaction components", blocks)
+}
+
+fn resultant_reactions(n: &Notation<'_>, r: &Reactions, first: usize) -> Vec<Block> {
+    let d = n.derivation;
     let center = d.model.point_name(d.model.body().center).to_string();
     let mut sentence = vec![
         Inline::Text("From the resultant of the FTD, ".into()),
@@ -272,14 +307,62 @@ pub(crate) fn reactions(n: &Notation<'_>) -> Part {
     sentence.extend(basis_words(n, r.basis));
     sentence.push(Inline::Text(":".into()));
     let mut blocks = vec![Block::Prose(sentence)];
-    let first = d.equations.len() + 1;
     for (i, (unknown, value)) in r.values.iter().enumerate() {
         blocks.push(Block::result(
             Math::symbol(unknown.clone()).equals(n.scalar(value)),
             Some(first + i),
         ));
     }
-    Part::new("Reaction components", blocks)
+    blocks
+}
+
+/// The projections that hold unknowns (a motor torque's), then what they
+/// give.
+fn moment_unknowns(n: &Notation<'_>, m: &MomentUnknowns, first: usize) -> Vec<Block> {
+    let axes: Vec<Math> = m.equations.iter().map(|e| unit(n, e.axis)).collect();
+    let unknowns: Vec<Math> = m
+        .values
+        .iter()
+        .map(|(u, _)| Math::symbol(u.clone()))
+        .collect();
+    // One unknown alone on the actions' side (a motor torque along the
+    // axis) is its own solution: printed once, numbered.
+    if let ([eq], [(unknown, value)]) = (m.equations.as_slice(), m.values.as_slice()) {
+        if eq.actions == Expr::symbol(unknown.clone()) {
+            return vec![
+                prose![
+                    "The moment equation projected on ",
+                    unit(n, eq.axis),
+                    " holds ",
+                    Math::symbol(unknown.clone()),
+                    " alone on its right side:",
+                ],
+                Block::result(
+                    Math::symbol(unknown.clone()).equals(n.scalar(value)),
+                    Some(first),
+                ),
+            ];
+        }
+    }
+    let mut blocks = vec![prose![
+        "The moment equation projected on ",
+        Math::List(axes),
+        ", which holds ",
+        Math::List(unknowns),
+        ", solved for it:",
+    ]];
+    for eq in &m.equations {
+        blocks.push(Block::formula(
+            n.scalar(&eq.dynamic).equals(n.scalar(&eq.actions)),
+        ));
+    }
+    for (i, (unknown, value)) in m.values.iter().enumerate() {
+        blocks.push(Block::result(
+            Math::symbol(unknown.clone()).equals(n.scalar(value)),
+            Some(first + i),
+        ));
+    }
+    blocks
 }
 
 fn nonzero(n: &Notation<'_>, e: &Expr) -> Math {

@@ -57,8 +57,12 @@ pub struct Derivation {
     pub energy: Energy,
     /// The first integrals.
     pub integrals: Vec<FirstIntegral>,
-    /// The reactions, when there are unknowns.
+    /// The reactions, when there are unknowns the resultant equation
+    /// solves.
     pub reactions: Option<Reactions>,
+    /// The unknowns projections of the moment equation solve (a motor
+    /// torque that keeps a rotation imposed), when they hold some.
+    pub moment_unknowns: Option<crate::moment_unknowns::MomentUnknowns>,
     /// Question 5: each approximation.
     pub approximations: Vec<ApproximateSystem>,
     /// The exact steady motions.
@@ -127,11 +131,23 @@ impl Derivation {
 
     /// The solved value of an unknown.
     pub fn unknown(&self, s: &Symbol) -> Option<&Expr> {
-        self.reactions
-            .as_ref()?
-            .values
-            .iter()
-            .find(|(u, _)| u == s)
+        self.solved_unknowns()
+            .into_iter()
+            .find(|(u, _)| *u == s)
             .map(|(_, v)| v)
+    }
+
+    /// Every solved unknown, from the resultant or from a projection of
+    /// the moment equation, in the order of the model's `unknowns`.
+    pub fn solved_unknowns(&self) -> Vec<(&Symbol, &Expr)> {
+        let from_resultant = self.reactions.iter().flat_map(|r| &r.values);
+        let from_moments = self.moment_unknowns.iter().flat_map(|m| &m.values);
+        let mut all: Vec<(&Symbol, &Expr)> = from_resultant
+            .chain(from_moments)
+            .map(|(s, v)| (s, v))
+            .collect();
+        let declared = self.model.unknown_symbols();
+        all.sort_by_key(|(s, _)| declared.iter().position(|d| d == *s));
+        all
     }
 }

@@ -13,6 +13,7 @@ use crate::integrals;
 use crate::kinematics;
 use crate::lagrange;
 use crate::model::{Model, PointId, Quantity};
+use crate::moment_unknowns::{self, MomentUnknowns};
 use crate::reactions;
 use crate::screw::Screw;
 use crate::solved;
@@ -32,44 +33,16 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         Some(p) => p.axes.clone(),
         None => dynamics::default_axes(model)?,
     };
-    if axes.len() != model.coordinates.len() {
-        return Err(DeriveError::AxesCount {
-            axes: axes.len(),
-            coordinates: model.coordinates.len(),
-        });
-    }
-    let equations = dynamics::project(tree, &kinetics, &action_screw, &axes);
     let unknowns = model.unknown_symbols();
-    if let Some(eq) = equations
-        .iter()
-        .find(|e| unknowns.iter().any(|u| e.residual().mentions(u)))
-    {
-        let has_unknown = |e: &Expr| unknowns.iter().any(|u| e.mentions(u));
-        let projected =
-            |a: &dynamics::Action, axis: UnitVector| tree.dot(&a.screw.moment, &Vector::unit(axis));
-        let culprit_index = actions
-            .iter()
-            .position(|a| has_unknown(&projected(a, eq.axis)));
-        let culprit = culprit_index.map(|i| &actions[i]);
-        // `dynamics::actions` lists the torques last, in model order.
-        let first_torque = actions.len() - model.torques.len();
-        let torque = culprit_index.and_then(|i| i.checked_sub(first_torque));
-        let free_axes = tree
-            .unit_vectors()
-            .filter(|e| !actions.iter().any(|a| has_unknown(&projected(a, *e))))
-            .map(|e| tree.unit_vector_name(e).to_string())
-            .collect();
-        return Err(DeriveError::UnknownsInMomentEquation {
-            axis: tree.unit_vector_name(eq.axis).to_string(),
-            load: match (culprit, torque) {
-                (Some(a), Some(_)) => format!("torque `{}`", a.label),
-                (Some(a), None) => format!("the {}", a.label),
-                (None, _) => "a load".to_string(),
-            },
-            torque,
-            free_axes,
-        });
-    }
+    let projected = dynamics::project(tree, &kinetics, &action_screw, &axes);
+    let split = moment_unknowns::split(projected.clone(), &unknowns, model.coordinates.len());
+    let (equations, moment_unknowns) = match split {
+        Ok(split) => split,
+        Err(Some(count)) => return Err(count),
+        Err(None) => {
+            return Err(unsolved_unknowns(model, &actions, &projected, &unknowns));
+        }
+    };
     let residuals: Vec<Expr> = equations.iter().map(ProjectedEquation::residual).collect();
     let solved = solved::solve(&residuals, model.coordinate_symbols(2), None, || {
         singular_reason(model, &residuals)
@@ -105,12 +78,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         // virtual work; offered only once proven.
         integrals::Origin::Jacobi => i.verified,
     });
-    let reactions = reactions::solve(
-        tree,
-        &kinetics.dynamic_screw.resultant,
-        &action_screw.resultant,
-        &unknowns,
-    )?;
+    let reactions = resultant_reactions(model, &kinetics, &action_screw, &moment_unknowns)?;
     let approximations = approximations_of(model, &kinetics, &action_screw)?;
     let dynamic_residuals: Vec<Expr> = equations
         .iter()
@@ -136,6 +104,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         energy,
         integrals,
         reactions,
+        moment_unknowns,
         approximations,
         steady_motions,
         solved,
@@ -145,6 +114,76 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
     };
     derivation.checks = checks::run(&derivation);
     Ok(derivation)
+}
+
+/// The unknowns the moment equations leave, solved from the resultant
+/// equation with those they solve substituted.
+fn resultant_reactions(
+    model: &Model,
+    kinetics: &dynamics::Kinetics,
+    action_screw: &crate::screw::Screw,
+    moment_unknowns: &Option<MomentUnknowns>,
+) -> Result<Option<reactions::Reactions>, DeriveError> {
+    let solved = moment_unknowns.as_ref().map_or(&[][..], |m| &m.values[..]);
+    let left: Vec<Symbol> = model
+        .unknown_symbols()
+        .into_iter()
+        .filter(|u| !solved.iter().any(|(s, _)| s == u))
+        .collect();
+    let value = |s: &Symbol| solved.iter().find(|(u, _)| u == s).map(|(_, v)| v.clone());
+    let mut terms = Vec::new();
+    for (e, c) in action_screw.resultant.terms() {
+        let c = c
+            .substitute(&value)
+            .map_err(|_| DeriveError::ReactionsUndetermined)?;
+        terms.push((*e, c));
+    }
+    let resultant = Vector::from_terms(terms);
+    reactions::solve(
+        &model.tree,
+        &kinetics.dynamic_screw.resultant,
+        &resultant,
+        &left,
+    )
+}
+
+/// Why the projections cannot be used: the first that holds an unknown,
+/// the load that brings it, and the axes on which no load has one.
+fn unsolved_unknowns(
+    model: &Model,
+    actions: &[dynamics::Action],
+    projected: &[ProjectedEquation],
+    unknowns: &[Symbol],
+) -> DeriveError {
+    let tree = &model.tree;
+    let has_unknown = |e: &Expr| unknowns.iter().any(|u| e.mentions(u));
+    let Some(eq) = projected.iter().find(|e| has_unknown(&e.residual())) else {
+        return DeriveError::ReactionsUndetermined;
+    };
+    let projection =
+        |a: &dynamics::Action, axis: UnitVector| tree.dot(&a.screw.moment, &Vector::unit(axis));
+    let culprit_index = actions
+        .iter()
+        .position(|a| has_unknown(&projection(a, eq.axis)));
+    let culprit = culprit_index.map(|i| &actions[i]);
+    // `dynamics::actions` lists the torques last, in model order.
+    let first_torque = actions.len() - model.torques.len();
+    let torque = culprit_index.and_then(|i| i.checked_sub(first_torque));
+    let free_axes = tree
+        .unit_vectors()
+        .filter(|e| !actions.iter().any(|a| has_unknown(&projection(a, *e))))
+        .map(|e| tree.unit_vector_name(e).to_string())
+        .collect();
+    DeriveError::UnknownsInMomentEquation {
+        axis: tree.unit_vector_name(eq.axis).to_string(),
+        load: match (culprit, torque) {
+            (Some(a), Some(_)) => format!("torque `{}`", a.label),
+            (Some(a), None) => format!("the {}", a.label),
+            (None, _) => "a load".to_string(),
+        },
+        torque,
+        free_axes,
+    }
 }
 
 /// Why det M vanishes identically: a coordinate no equation's acceleration

@@ -111,16 +111,23 @@ pub fn energy(
     // kept up by a load the model does not list, and that load works.
     let imposed = imposed_motions(model);
     let lagrangian = kinetic.sub(&potential);
-    let jacobi =
-        (working_loads.is_empty() && !imposed.is_empty() && !lagrangian.mentions(&Symbol::Time))
-            .then(|| {
-                model
-                    .coordinate_symbols(1)
-                    .iter()
-                    .fold(lagrangian.neg(), |h, rate| {
-                        h.add(&Expr::symbol(rate.clone()).mul(&lagrangian.partial(rate)))
-                    })
-            });
+    // A load whose power has no rate in it (a motor torque Γ z0 on a frame
+    // turned at Ω: power Γ Ω) does no virtual work: it only keeps the
+    // imposed motion, as an unlisted load would.
+    let rates = model.coordinate_symbols(1);
+    let only_keeps_imposed = |a: &Action| !rates.iter().any(|r| a.power.mentions(r));
+    let virtual_work = actions
+        .iter()
+        .any(|a| a.potential.is_none() && !a.power.is_zero() && !only_keeps_imposed(a));
+    let jacobi = (!virtual_work && !imposed.is_empty() && !lagrangian.mentions(&Symbol::Time))
+        .then(|| {
+            model
+                .coordinate_symbols(1)
+                .iter()
+                .fold(lagrangian.neg(), |h, rate| {
+                    h.add(&Expr::symbol(rate.clone()).mul(&lagrangian.partial(rate)))
+                })
+        });
     Ok(Energy {
         kinetic,
         potential,

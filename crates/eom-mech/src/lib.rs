@@ -29,6 +29,7 @@ pub mod lagrange_system;
 pub mod linearize;
 mod lower;
 pub mod model;
+pub mod moment_unknowns;
 pub mod newton_euler;
 pub mod potential;
 pub mod reactions;
@@ -89,13 +90,16 @@ pub enum DeriveError {
     /// A coordinate that is not a rotation angle has no default axis.
     #[error("coordinate `{0}` is not a rotation angle, so it has no default projection axis; add an `equations moment at P on ...` statement")]
     NoDefaultAxis(String),
-    /// The projection axes are not one per coordinate.
-    #[error("{axes} projection axes for {coordinates} coordinates: the moment equation needs one axis per coordinate")]
+    /// The projection axes are not one per coordinate and one per unknown
+    /// they solve.
+    #[error("{}", axes_count(*axes, *coordinates, unknowns))]
     AxesCount {
         /// How many axes the `equations` statement gives.
         axes: usize,
         /// How many coordinates the model declares.
         coordinates: usize,
+        /// The unknowns the projections hold (a motor torque's).
+        unknowns: Vec<String>,
     },
     /// The equations do not determine the accelerations in any state.
     #[error("the projected equations do not determine the accelerations in any state (det M = 0 identically): {0}")]
@@ -211,6 +215,18 @@ impl DeriveError {
             _ => ErrorCode::Derivation,
         }
     }
+}
+
+fn axes_count(axes: usize, coordinates: usize, unknowns: &[String]) -> String {
+    let count = format!("{axes} projection axes for {coordinates} coordinates");
+    if unknowns.is_empty() {
+        return format!("{count}: the moment equation needs one axis per coordinate");
+    }
+    let names: Vec<String> = unknowns.iter().map(|u| format!("`{u}`")).collect();
+    format!(
+        "{count} and the unknowns {} that the projections hold: the moment equation needs one axis per coordinate whose projection is free of unknowns, and one projection per unknown to solve it",
+        names.join(", ")
+    )
 }
 
 impl From<kane::KaneError> for DeriveError {

@@ -201,6 +201,12 @@ pub enum Method {
         /// The basis frame.
         basis: String,
     },
+    /// Projections of the moment equation that hold unknowns (a motor
+    /// torque), solved linearly for them.
+    MomentProjections {
+        /// The axes, as written.
+        axes: Vec<String>,
+    },
     /// The dynamic moment replaced, the equations resolved on a basis and
     /// solved under stated assumptions.
     Approximation {
@@ -336,6 +342,11 @@ impl fmt::Display for Method {
             Method::ResultantEquation { basis } => write!(
                 f,
                 "the resultant equation m a_G = ΣF resolved on the basis of {basis}, solved linearly for the unknowns"
+            ),
+            Method::MomentProjections { axes } => write!(
+                f,
+                "the moment equation projected on {}, which holds the unknowns, solved linearly for them",
+                axes.join(", ")
             ),
             Method::Approximation { label, basis } => write!(
                 f,
@@ -622,13 +633,10 @@ fn integrals<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
 }
 
 fn reactions<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
-    let Some(r) = &d.reactions else {
-        return Vec::new();
-    };
-    let basis = tree.frame_name(r.basis).to_string();
-    r.values
-        .iter()
-        .map(|(u, value)| {
+    let mut steps = Vec::new();
+    if let Some(r) = &d.reactions {
+        let basis = tree.frame_name(r.basis).to_string();
+        steps.extend(r.values.iter().map(|(u, value)| {
             step(
                 u.to_string(),
                 Value::Solved(u, value),
@@ -636,8 +644,23 @@ fn reactions<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
                     basis: basis.clone(),
                 },
             )
-        })
-        .collect()
+        }));
+    }
+    if let Some(m) = &d.moment_unknowns {
+        let axes: Vec<String> = m
+            .equations
+            .iter()
+            .map(|e| tree.unit_vector_name(e.axis).to_string())
+            .collect();
+        steps.extend(m.values.iter().map(|(u, value)| {
+            step(
+                u.to_string(),
+                Value::Solved(u, value),
+                Method::MomentProjections { axes: axes.clone() },
+            )
+        }));
+    }
+    steps
 }
 
 fn approximations<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {

@@ -37,9 +37,8 @@ impl Solution for Derivation {
     }
 
     fn reactions(&self) -> Option<Vec<(&Symbol, &Expr)>> {
-        self.reactions
-            .as_ref()
-            .map(|r| r.values.iter().map(|(s, v)| (s, v)).collect())
+        let values = self.solved_unknowns();
+        (!values.is_empty()).then_some(values)
     }
 
     fn integrals(&self) -> Vec<&Expr> {

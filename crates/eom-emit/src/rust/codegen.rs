@@ -8,30 +8,45 @@
 //! (`libm::sincos` with the `libm` option); an argument whose sine alone is
 //! needed gets `sin()` alone. Guards are printed as soon as the value they
 //! check is computed, in order, each returning the function's error.
+//!
+//! The code is tokens, never text: an operation's operands are wrapped in
+//! explicit `( )` groups exactly where the evaluation order needs them,
+//! and the syntax tree the module parses them into (and prettyplease
+//! prints) keeps those groups as written, adding none.
 
 use eom_tape::{Guard, Leaf, Node, Op, Tape};
+use proc_macro2::TokenStream;
+use quote::quote;
 
-use super::identifiers::{float_literal, Namespace};
+use super::identifiers::{float_literal, float_receiver, ident, Namespace};
 
 /// How an input is read.
 pub(crate) enum LeafText {
-    /// Written where it is used (`p.C_over_A`, `t`).
-    Inline(String),
+    /// Written where it is used (`p.C_over_A`, `t`), with the name of the
+    /// field it reads if it reads one (`C_over_A`).
+    Inline {
+        /// The expression.
+        code: TokenStream,
+        /// The field's name.
+        field: Option<String>,
+    },
     /// Bound once to a local named after `hint` (`let theta = q[1];`).
     Local {
         /// The wanted name.
         hint: String,
         /// Its value.
-        init: String,
+        init: TokenStream,
     },
 }
 
-/// The printed body: statements, then the text of each output.
+/// The printed body: statements, then the code of each output.
 pub(crate) struct Printed {
-    /// The statements, unindented.
-    pub lines: Vec<String>,
+    /// The statements.
+    pub lines: Vec<TokenStream>,
     /// Each output as an expression (a local's name or inline code).
-    pub outputs: Vec<String>,
+    pub outputs: Vec<TokenStream>,
+    /// The local each output is bound to, if it is one.
+    pub output_locals: Vec<Option<String>>,
 }
 
 /// What the printer needs besides the tape.
@@ -48,7 +63,7 @@ pub(crate) struct Printer<'a> {
     /// Nodes to bind to a local of the given name.
     pub node_names: &'a [(Node, String)],
     /// The statement a failed guard executes, given the checked value.
-    pub on_failure: &'a dyn Fn(&Guard, &str) -> String,
+    pub on_failure: &'a dyn Fn(&Guard, &TokenStream) -> TokenStream,
 }
 
 /// Binding strengths: sums, products, unary minus, primaries.
@@ -59,13 +74,16 @@ const PRIMARY: u8 = 4;
 
 #[derive(Clone, Default)]
 struct Text {
-    code: String,
+    code: TokenStream,
     precedence: u8,
-    /// A float literal (needs a type suffix as a method receiver).
-    literal: bool,
-    /// A readable name (an input, a sine, a named node): products of two
-    /// are named after them.
-    named: bool,
+    /// A float literal's value (it needs a type suffix as a method
+    /// receiver).
+    literal: Option<f64>,
+    /// The local the code is, when it is a readable name (an input, a
+    /// sine, a named node): products of two are named after them.
+    name: Option<String>,
+    /// The field the code reads in place (`tilt` of `parameters.tilt`).
+    field: Option<String>,
     /// A name, a literal or a field: free to repeat.
     atomic: bool,
 }
@@ -107,7 +125,10 @@ impl Printer<'_> {
             let text = match op {
                 Op::Number(_) | Op::Pi | Op::Tolerance => self.expression(op, &texts),
                 Op::Leaf(l) => match (self.leaf)(*l) {
-                    LeafText::Inline(code) => primary(code, false),
+                    LeafText::Inline { code, field } => Text {
+                        field,
+                        ..primary(code)
+                    },
                     LeafText::Local { .. } => continue,
                 },
                 _ => continue,
@@ -122,14 +143,14 @@ impl Printer<'_> {
             if !done[i] {
                 let text = match op {
                     Op::Leaf(l) => match (self.leaf)(*l) {
-                        LeafText::Inline(code) => primary(code, false),
+                        LeafText::Inline { code, field } => Text {
+                            field,
+                            ..primary(code)
+                        },
                         LeafText::Local { hint, init } => {
                             let name = self.names.claim(&hint);
-                            lines.push(format!("let {name} = {init};"));
-                            Text {
-                                named: true,
-                                ..primary(name, false)
-                            }
+                            lines.push(bind(&name, &init));
+                            local(name)
                         }
                     },
                     Op::Sin(a) | Op::Cos(a) => {
@@ -142,8 +163,9 @@ impl Printer<'_> {
                     }
                     _ => self.expression(op, &texts),
                 };
-                let bind = (forced[i] || uses[i] >= 2) && !text.atomic;
-                texts[i] = if bind || (wanted[i].is_some() && !text.named) {
+                let bound = (forced[i] || uses[i] >= 2) && !text.atomic;
+                let named = text.name.is_some();
+                texts[i] = if bound || (wanted[i].is_some() && !named) {
                     let hint = wanted[i].clone().unwrap_or_else(|| {
                         self.hint(op, &texts).unwrap_or_else(|| {
                             temporaries += 1;
@@ -151,11 +173,8 @@ impl Printer<'_> {
                         })
                     });
                     let name = self.names.claim(&hint);
-                    lines.push(format!("let {name} = {};", text.code));
-                    Text {
-                        named: true,
-                        ..primary(name, false)
-                    }
+                    lines.push(bind(&name, &text.code));
+                    local(name)
                 } else {
                     text
                 };
@@ -168,30 +187,41 @@ impl Printer<'_> {
                 let value = &texts[g.node.index()].code;
                 let threshold = &texts[g.threshold.index()].code;
                 let magnitude = if self.libm {
-                    format!("libm::fabs({value})")
+                    quote!(libm::fabs(#value))
                 } else {
-                    format!("{value}.abs()")
+                    quote!(#value.abs())
                 };
-                lines.push(format!(
-                    "if {magnitude} <= {threshold} || {value}.is_nan() {{\n    {}\n}}",
-                    (self.on_failure)(g, value)
-                ));
+                let failure = (self.on_failure)(g, value);
+                lines.push(quote! {
+                    if #magnitude <= #threshold || #value.is_nan() {
+                        #failure
+                    }
+                });
                 next_guard += 1;
             }
         }
         let mut outputs = Vec::new();
+        let mut output_locals = Vec::new();
         for (k, o) in tape.outputs.iter().enumerate() {
             let text = &texts[o.index()];
             match self.output_names.get(k) {
                 Some(hint) if !text.atomic => {
                     let name = self.names.claim(hint);
-                    lines.push(format!("let {name} = {};", text.code));
-                    outputs.push(name);
+                    lines.push(bind(&name, &text.code));
+                    outputs.push(local(name.clone()).code);
+                    output_locals.push(Some(name));
                 }
-                _ => outputs.push(text.code.clone()),
+                _ => {
+                    outputs.push(text.code.clone());
+                    output_locals.push(text.name.clone());
+                }
             }
         }
-        Printed { lines, outputs }
+        Printed {
+            lines,
+            outputs,
+            output_locals,
+        }
     }
 
     /// The order statements are printed in: the inputs bound to locals
@@ -234,7 +264,7 @@ impl Printer<'_> {
         node: Node,
         arg: Node,
         texts: &mut [Text],
-        lines: &mut Vec<String>,
+        lines: &mut Vec<TokenStream>,
     ) -> Vec<usize> {
         let dag = &tape.dag;
         let find = |want_sin: bool| {
@@ -248,50 +278,42 @@ impl Printer<'_> {
             })
         };
         let (sin, cos) = (find(true), find(false));
-        let stem = match &texts[arg.index()] {
-            t if t.named => t.code.clone(),
+        let of = &texts[arg.index()];
+        let stem = match (&of.name, &of.field) {
+            (Some(name), _) => name.clone(),
             // A field read in place (`parameters.tilt`): its name.
-            t if t.atomic && t.code.contains('.') && !t.literal => {
-                t.code.rsplit('.').next().unwrap_or("angle").to_string()
-            }
+            (None, Some(field)) => field.clone(),
             _ => "angle".to_string(),
         };
-        let receiver = self.receiver(&texts[arg.index()]);
-        let argument = &texts[arg.index()].code;
+        let receiver = self.receiver(of);
+        let argument = &of.code;
         match (sin, cos) {
             (Some(s), Some(c)) => {
                 let sn = self.names.claim(&format!("sin_{stem}"));
                 let cn = self.names.claim(&format!("cos_{stem}"));
                 let call = if self.libm {
-                    format!("libm::sincos({argument})")
+                    quote!(libm::sincos(#argument))
                 } else {
-                    format!("{receiver}.sin_cos()")
+                    quote!(#receiver.sin_cos())
                 };
-                lines.push(format!("let ({sn}, {cn}) = {call};"));
-                texts[s] = Text {
-                    named: true,
-                    ..primary(sn, false)
-                };
-                texts[c] = Text {
-                    named: true,
-                    ..primary(cn, false)
-                };
+                let (si, ci) = (ident(&sn), ident(&cn));
+                lines.push(quote!(let (#si, #ci) = #call;));
+                texts[s] = local(sn);
+                texts[c] = local(cn);
                 vec![s, c]
             }
             _ => {
                 let is_sin = matches!(dag.op(node), Op::Sin(_));
                 let f = if is_sin { "sin" } else { "cos" };
                 let name = self.names.claim(&format!("{f}_{stem}"));
+                let f = ident(f);
                 let call = if self.libm {
-                    format!("libm::{f}({argument})")
+                    quote!(libm::#f(#argument))
                 } else {
-                    format!("{receiver}.{f}()")
+                    quote!(#receiver.#f())
                 };
-                lines.push(format!("let {name} = {call};"));
-                texts[node.index()] = Text {
-                    named: true,
-                    ..primary(name, false)
-                };
+                lines.push(bind(&name, &call));
+                texts[node.index()] = local(name);
                 vec![node.index()]
             }
         }
@@ -301,18 +323,27 @@ impl Printer<'_> {
     fn expression(&self, op: &Op, texts: &[Text]) -> Text {
         let t = |n: &Node| &texts[n.index()];
         match op {
-            Op::Number(r) => primary(float_literal(r), true),
-            Op::Pi => primary("core::f64::consts::PI".into(), false),
-            Op::Tolerance => primary("SINGULAR_TOLERANCE".into(), false),
-            Op::Add(a, b) => binary(t(a), "+", t(b), SUM),
-            Op::Sub(a, b) => binary(t(a), "-", t(b), SUM),
-            Op::Mul(a, b) => binary(t(a), "*", t(b), PRODUCT),
-            Op::Div(a, b) => binary(t(a), "/", t(b), PRODUCT),
-            Op::Neg(a) => Text {
-                code: format!("-{}", wrap(t(a), UNARY)),
-                precedence: UNARY,
-                ..Text::default()
-            },
+            Op::Number(r) => {
+                let value = eom_cas::rational_to_f64(r);
+                Text {
+                    literal: Some(value),
+                    ..primary(float_literal(r))
+                }
+            }
+            Op::Pi => primary(quote!(core::f64::consts::PI)),
+            Op::Tolerance => primary(quote!(SINGULAR_TOLERANCE)),
+            Op::Add(a, b) => binary(t(a), quote!(+), t(b), SUM),
+            Op::Sub(a, b) => binary(t(a), quote!(-), t(b), SUM),
+            Op::Mul(a, b) => binary(t(a), quote!(*), t(b), PRODUCT),
+            Op::Div(a, b) => binary(t(a), quote!(/), t(b), PRODUCT),
+            Op::Neg(a) => {
+                let operand = wrap(t(a), UNARY);
+                Text {
+                    code: quote!(-#operand),
+                    precedence: UNARY,
+                    ..Text::default()
+                }
+            }
             Op::Abs(a) => self.call(t(a), "abs", "fabs", None),
             Op::Sqrt(a) => self.call(t(a), "sqrt", "sqrt", None),
             Op::Cbrt(a) => self.call(t(a), "cbrt", "cbrt", None),
@@ -325,72 +356,98 @@ impl Printer<'_> {
     }
 
     /// `x.f()` or `libm::g(x)`.
-    fn call(&self, x: &Text, method: &str, libm: &str, extra: Option<String>) -> Text {
+    fn call(&self, x: &Text, method: &str, libm: &str, extra: Option<TokenStream>) -> Text {
+        let (method, libm, code) = (ident(method), ident(libm), &x.code);
         let code = match (self.libm, extra) {
-            (false, None) => format!("{}.{method}()", self.receiver(x)),
-            (false, Some(e)) => format!("{}.{method}({e})", self.receiver(x)),
-            (true, None) => format!("libm::{libm}({})", x.code),
-            (true, Some(e)) => format!("libm::{libm}({}, {e})", x.code),
+            (false, None) => {
+                let receiver = self.receiver(x);
+                quote!(#receiver.#method())
+            }
+            (false, Some(e)) => {
+                let receiver = self.receiver(x);
+                quote!(#receiver.#method(#e))
+            }
+            (true, None) => quote!(libm::#libm(#code)),
+            (true, Some(e)) => quote!(libm::#libm(#code, #e)),
         };
         Text {
             atomic: false,
-            ..primary(code, false)
+            ..primary(code)
         }
     }
 
     /// `x` as a method receiver.
-    fn receiver(&self, x: &Text) -> String {
-        if x.literal {
-            format!("{}_f64", x.code)
-        } else {
-            wrap(x, PRIMARY)
+    fn receiver(&self, x: &Text) -> TokenStream {
+        match x.literal {
+            Some(value) => float_receiver(value),
+            None => wrap(x, PRIMARY),
         }
     }
 
     /// A name for a node from its operands' names (`psi_dot_cos_theta`).
     fn hint(&self, op: &Op, texts: &[Text]) -> Option<String> {
         let Op::Mul(x, y) = op else { return None };
-        let (a, b) = (&texts[x.index()], &texts[y.index()]);
-        let simple = |t: &Text| t.named && !t.code.contains('.');
+        let (a, b) = (&texts[x.index()].name, &texts[y.index()].name);
         if x == y {
-            return simple(a).then(|| format!("{}_sq", a.code));
+            return a.as_ref().map(|a| format!("{a}_sq"));
         }
-        (simple(a) && simple(b) && a.code.len() + b.code.len() < 24)
-            .then(|| format!("{}_{}", a.code, b.code))
+        match (a, b) {
+            (Some(a), Some(b)) if a.len() + b.len() < 24 => Some(format!("{a}_{b}")),
+            _ => None,
+        }
     }
 }
 
-fn primary(code: String, literal: bool) -> Text {
+fn primary(code: TokenStream) -> Text {
     Text {
         code,
         precedence: PRIMARY,
-        literal,
-        named: false,
+        literal: None,
+        name: None,
+        field: None,
         atomic: true,
     }
+}
+
+/// A local, by its name.
+fn local(name: String) -> Text {
+    let id = ident(&name);
+    Text {
+        name: Some(name),
+        ..primary(quote!(#id))
+    }
+}
+
+/// `let name = value;`
+fn bind(name: &str, value: &TokenStream) -> TokenStream {
+    let name = ident(name);
+    quote!(let #name = #value;)
 }
 
 /// `a op b`, parenthesizing so that the parse is the tape's order: the
 /// left operand when it binds looser, the right one when it does not bind
 /// tighter (`a − (b − c)`, `a / (b · c)`).
-fn binary(a: &Text, op: &str, b: &Text, precedence: u8) -> Text {
+fn binary(a: &Text, op: TokenStream, b: &Text, precedence: u8) -> Text {
     let left = wrap(a, precedence);
+    let right = &b.code;
     let right = if b.precedence <= precedence {
-        format!("({})", b.code)
+        quote!((#right))
     } else {
-        b.code.clone()
+        quote!(#right)
     };
     Text {
-        code: format!("{left} {op} {right}"),
+        code: quote!(#left #op #right),
         precedence,
         ..Text::default()
     }
 }
 
-fn wrap(t: &Text, min: u8) -> String {
+/// The code, in a `( )` group if it binds looser than `min`.
+fn wrap(t: &Text, min: u8) -> TokenStream {
+    let code = &t.code;
     if t.precedence < min {
-        format!("({})", t.code)
+        quote!((#code))
     } else {
-        t.code.clone()
+        quote!(#code)
     }
 }

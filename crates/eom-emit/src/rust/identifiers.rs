@@ -21,6 +21,10 @@
 
 use std::collections::BTreeSet;
 
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::quote;
+use syn::LitFloat;
+
 /// Rust's keywords in every edition, strict, reserved and weak.
 pub const KEYWORDS: &[&str] = &[
     "as",
@@ -213,18 +217,66 @@ impl Namespace {
     }
 }
 
-/// `"text"` as a Rust string literal.
+/// `"text"` as a Rust string literal, for the header's `//` comment (in
+/// the code, strings are [`syn::LitStr`] tokens).
 pub fn string_literal(text: &str) -> String {
     format!("{text:?}")
 }
 
-/// A rational as an f64 literal of Rust: `2.0`, `0.5`, `1e-10`.
-pub fn float_literal(r: &eom_cas::Rational) -> String {
-    let x = eom_cas::rational_to_f64(r);
-    float_text(x)
+/// A name as an identifier token. Every name the printer writes went
+/// through [`escape`] (by a [`Namespace`]) or is the printer's own, so it is
+/// one: anything else is the printer's bug.
+pub fn ident(name: &str) -> Ident {
+    syn::parse_str(name).unwrap_or_else(|_| panic!("`{name}` is not an identifier"))
 }
 
-/// An f64 as a Rust literal that reads back to the same value.
+/// A count or an index as an unsuffixed literal (`3`, not `3usize`).
+pub fn usize_literal(n: usize) -> Literal {
+    Literal::usize_unsuffixed(n)
+}
+
+/// A rational as an f64 literal of Rust: `2.0`, `0.5`, `1e-10`.
+pub fn float_literal(r: &eom_cas::Rational) -> TokenStream {
+    float_tokens(eom_cas::rational_to_f64(r))
+}
+
+/// An f64 as tokens that read back to the same value: a literal (negated
+/// below zero, as Rust has no negative literal), or `f64::NAN` and the
+/// infinities' constants.
+pub fn float_tokens(x: f64) -> TokenStream {
+    if x.is_nan() {
+        return quote!(f64::NAN);
+    }
+    if x.is_infinite() {
+        return if x > 0.0 {
+            quote!(f64::INFINITY)
+        } else {
+            quote!(f64::NEG_INFINITY)
+        };
+    }
+    let literal = LitFloat::new(&float_text(x.abs()), Span::call_site());
+    if x.is_sign_negative() {
+        quote!(-#literal)
+    } else {
+        quote!(#literal)
+    }
+}
+
+/// An f64 as a method's receiver: `2.0_f64` (the suffix gives the method
+/// its type), `(-2.0_f64)` (a negation binds looser than a method call).
+pub fn float_receiver(x: f64) -> TokenStream {
+    if !x.is_finite() {
+        return float_tokens(x);
+    }
+    let literal = LitFloat::new(&format!("{}_f64", float_text(x.abs())), Span::call_site());
+    if x.is_sign_negative() {
+        quote!((-#literal))
+    } else {
+        quote!(#literal)
+    }
+}
+
+/// An f64 as a Rust literal's text that reads back to the same value.
 pub fn float_text(x: f64) -> String {
     if x.is_nan() {
         return "f64::NAN".into();
@@ -269,5 +321,8 @@ mod tests {
             assert_eq!(float_text(x).parse::<f64>().unwrap(), x);
         }
         assert_eq!(float_text(2.0), "2.0");
+        assert_eq!(float_tokens(-0.5).to_string(), "- 0.5");
+        assert_eq!(float_receiver(-0.5).to_string(), "(- 0.5_f64)");
+        assert_eq!(float_tokens(1e-10).to_string(), "1e-10");
     }
 }

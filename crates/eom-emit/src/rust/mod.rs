@@ -44,6 +44,20 @@
 //! exactly the parentheses the evaluation order needs, so the printed code
 //! computes what the tape computes, operation for operation.
 //!
+//! The code is built as a syntax tree, never as text: every item is
+//! tokens (`quote!`, identifiers as [`proc_macro2::Ident`], numbers and
+//! strings as literal tokens, docs as `#[doc]` attributes), parsed into a
+//! [`syn::File`] and printed by [`prettyplease`]. A name or a model's text
+//! can then only ever be an identifier, a string literal or a doc string,
+//! never code, and the output is formatted (long lines broken, as rustfmt
+//! would) whatever the model. The only text written apart is the `//`
+//! header (the model's title in it escaped as a string literal) and the
+//! blank lines between items. prettyplease keeps the `( )` groups as the
+//! tokens have them, adding none: the parentheses are `codegen.rs`'s.
+//! `module.rs` assembles the module; `items.rs` writes its constants and
+//! types, `functions.rs` its functions of the state, `cholesky.rs` the
+//! numerical solve.
+//!
 //! The generated heavy top (`models/heavy_top.eom`) then reads
 //!
 //! ```text
@@ -77,12 +91,16 @@
 //! Names are kept as the model writes them (`A`, `F_u`, with
 //! `non_snake_case` allowed) except Rust keywords, which get a trailing
 //! `_`; every generated identifier is checked against the others and
-//! against the module's own ([`identifiers`]), so a model can neither break
-//! nor inject code. The output depends on the derivation only: the same
-//! input gives byte-identical text.
+//! against the module's own ([`identifiers`]), so a model can neither
+//! shadow an item nor break the code; and since the code is a token tree,
+//! no text of a model can inject any. The output depends on the derivation
+//! only: the same input gives byte-identical text.
 
+mod cholesky;
 mod codegen;
+mod functions;
 pub mod identifiers;
+mod items;
 mod module;
 
 pub use module::RustOptions;

@@ -10,7 +10,10 @@ pub const PARAMETERS: [&str; 6] = ["m", "g", "l", "A", "B", "C"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 3] = ["N", "F_u", "F_v"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 2] = ["(A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi' + (A - B)*theta'*sin(theta)*sin(phi)*cos(phi) + C*phi'*cos(theta)", "(1/2)*((A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi'^2 + 2*(A - B)*psi'*theta'*sin(theta)*sin(phi)*cos(phi) + 2*C*psi'*phi'*cos(theta) + (A*cos(phi)^2 + B*sin(phi)^2)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))"];
+pub const FIRST_INTEGRALS: [&str; 2] = [
+    "(A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi' + (A - B)*theta'*sin(theta)*sin(phi)*cos(phi) + C*phi'*cos(theta)",
+    "(1/2)*((A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi'^2 + 2*(A - B)*psi'*theta'*sin(theta)*sin(phi)*cos(phi) + 2*C*psi'*phi'*cos(theta) + (A*cos(phi)^2 + B*sin(phi)^2)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["sin(theta)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -48,7 +51,6 @@ impl Parameters {
             C: values[5],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 6] {
         [self.m, self.g, self.l, self.A, self.B, self.C]
@@ -181,7 +183,8 @@ impl Params {
             k: w11 / w8,
             m_g_l_B_minus_A_over_A_B: -(w1 * w7 / w8),
             A_minus_B_plus_C_over_A: w5 / parameters.A,
-            A_plus_B_minus_C_over_A: (parameters.A + parameters.B - parameters.C) / parameters.A,
+            A_plus_B_minus_C_over_A: (parameters.A + parameters.B - parameters.C)
+                / parameters.A,
             B_minus_A_plus_C_over_B: -(w6 / parameters.B),
             A_minus_C_over_B: w2 / parameters.B,
             m_g_l_over_B: w7 / parameters.B,
@@ -189,7 +192,8 @@ impl Params {
             k_3: (w12 + w4 * w8) / w9,
             A_minus_B_over_C: w1 / parameters.C,
             two_A_minus_B_over_C: w4 / parameters.C,
-            k_4: (parameters.A * w1 + parameters.C * w10) / (parameters.A * parameters.C),
+            k_4: (parameters.A * w1 + parameters.C * w10)
+                / (parameters.A * parameters.C),
             B_minus_A_plus_C_over_C: -(w6 / parameters.C),
             m_l: parameters.l * parameters.m,
             m_g: parameters.g * parameters.m,
@@ -200,7 +204,6 @@ impl Params {
             half_C: w14,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -314,9 +317,21 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let w2 = cos_phi * (theta_dot * sin_phi);
     let cos_theta_sq = cos_theta * cos_theta;
     let w3 = p.A_minus_B_minus_C - w1;
-    let f0 = theta_dot * (sin_theta * (phi_dot * (p.A_minus_B_plus_C - w1) + psi_dot_cos_theta * (w1 - p.two_A_minus_C)) - p.A_minus_B * (cos_theta * w2)) + cos_phi * (sin_phi * (phi_dot * psi_dot)) * (p.A_minus_B * (2.0 * cos_theta_sq - 2.0));
-    let f1 = sin_theta * (psi_dot * (phi_dot * w3 + psi_dot_cos_theta * (p.A_minus_C - cos_phi_sq * p.A_minus_B)) + p.m_g_l) + p.two_A_minus_B * (phi_dot * w2);
-    let f2 = psi_dot * (psi_dot * (cos_phi * sin_phi * (p.A_minus_B * (1.0 - cos_theta_sq))) - w3 * (theta_dot * sin_theta)) - p.A_minus_B * (theta_dot * w2);
+    let f0 = theta_dot
+        * (sin_theta
+            * (phi_dot * (p.A_minus_B_plus_C - w1)
+                + psi_dot_cos_theta * (w1 - p.two_A_minus_C))
+            - p.A_minus_B * (cos_theta * w2))
+        + cos_phi * (sin_phi * (phi_dot * psi_dot))
+            * (p.A_minus_B * (2.0 * cos_theta_sq - 2.0));
+    let f1 = sin_theta
+        * (psi_dot
+            * (phi_dot * w3
+                + psi_dot_cos_theta * (p.A_minus_C - cos_phi_sq * p.A_minus_B))
+            + p.m_g_l) + p.two_A_minus_B * (phi_dot * w2);
+    let f2 = psi_dot
+        * (psi_dot * (cos_phi * sin_phi * (p.A_minus_B * (1.0 - cos_theta_sq)))
+            - w3 * (theta_dot * sin_theta)) - p.A_minus_B * (theta_dot * w2);
     [f0, f1, f2]
 }
 
@@ -338,7 +353,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `phi'' = ((C*(A^2 - A*C - B^2 + B*C)*cos(theta)^2 + A*B*(A - B)*sin(theta)^2)*psi'^2*sin(theta)*sin(phi)*cos(phi) + (A*(B*(A - B + C)*sin(theta)^2 + C*(A + B - C)*cos(theta)^2)*cos(phi)^2 + B*(A*(B - A + C)*sin(theta)^2 + C*(A + B - C)*cos(theta)^2)*sin(phi)^2)*psi'*theta' + C*(A^2 - A*C - B^2 + B*C)*psi'*phi'*sin(theta)*sin(phi)*cos(theta)*cos(phi) + A*B*(B - A)*theta'^2*sin(theta)*sin(phi)*cos(phi) - C*(A*(B - A + C)*cos(phi)^2 + B*(A - B + C)*sin(phi)^2)*theta'*phi'*cos(theta) + m*g*l*C*(A - B)*sin(theta)*sin(phi)*cos(theta)*cos(phi))/(A*B*C*sin(theta))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let theta = q[1];
     let phi = q[2];
     let psi_dot = qd[0];
@@ -347,7 +367,11 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let (sin_phi, cos_phi) = phi.sin_cos();
     let (sin_theta, cos_theta) = theta.sin_cos();
     if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() {
-        return Err(Singular { factor: "sin(theta)", coordinate_hint: Some("theta"), value: sin_theta });
+        return Err(Singular {
+            factor: "sin(theta)",
+            coordinate_hint: Some("theta"),
+            value: sin_theta,
+        });
     }
     let psi_dot_cos_theta = psi_dot * cos_theta;
     let w1 = p.k * (phi_dot + psi_dot_cos_theta);
@@ -355,9 +379,27 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let cos_phi_theta_dot = cos_phi * theta_dot;
     let w3 = phi_dot * p.A_minus_B_plus_C_over_A;
     let w4 = p.k * phi_dot;
-    let psi_ddot = (cos_phi * (sin_phi * (sin_theta * w2) + w1 * cos_phi_theta_dot) + theta_dot * (w3 - psi_dot_cos_theta * p.A_plus_B_minus_C_over_A)) / sin_theta;
-    let theta_ddot = sin_theta * (cos_phi * (cos_phi * w2) + (psi_dot * (psi_dot_cos_theta * p.A_minus_C_over_B - phi_dot * p.B_minus_A_plus_C_over_B) + p.m_g_l_over_B)) - w1 * (sin_phi * cos_phi_theta_dot);
-    let phi_ddot = (cos_phi * (sin_phi * (sin_theta * (p.A_minus_B_over_C * (psi_dot * psi_dot - theta_dot * theta_dot) - cos_theta * (p.m_g_l_B_minus_A_over_A_B + psi_dot * (w4 + psi_dot_cos_theta * p.k_2)))) + cos_phi_theta_dot * (psi_dot * p.two_A_minus_B_over_C - cos_theta * (w4 + psi_dot_cos_theta * p.k_3))) + theta_dot * (cos_theta * (psi_dot_cos_theta * p.k_4 - w3) + psi_dot * p.B_minus_A_plus_C_over_C)) / sin_theta;
+    let psi_ddot = (cos_phi * (sin_phi * (sin_theta * w2) + w1 * cos_phi_theta_dot)
+        + theta_dot * (w3 - psi_dot_cos_theta * p.A_plus_B_minus_C_over_A)) / sin_theta;
+    let theta_ddot = sin_theta
+        * (cos_phi * (cos_phi * w2)
+            + (psi_dot
+                * (psi_dot_cos_theta * p.A_minus_C_over_B
+                    - phi_dot * p.B_minus_A_plus_C_over_B) + p.m_g_l_over_B))
+        - w1 * (sin_phi * cos_phi_theta_dot);
+    let phi_ddot = (cos_phi
+        * (sin_phi
+            * (sin_theta
+                * (p.A_minus_B_over_C * (psi_dot * psi_dot - theta_dot * theta_dot)
+                    - cos_theta
+                        * (p.m_g_l_B_minus_A_over_A_B
+                            + psi_dot * (w4 + psi_dot_cos_theta * p.k_2))))
+            + cos_phi_theta_dot
+                * (psi_dot * p.two_A_minus_B_over_C
+                    - cos_theta * (w4 + psi_dot_cos_theta * p.k_3)))
+        + theta_dot
+            * (cos_theta * (psi_dot_cos_theta * p.k_4 - w3)
+                + psi_dot * p.B_minus_A_plus_C_over_C)) / sin_theta;
     Ok([psi_ddot, theta_ddot, phi_ddot])
 }
 
@@ -377,7 +419,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `F_v = m*l*(psi'^2*sin(theta) - theta''*cos(theta) + theta'^2*sin(theta))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 3], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; 3], Singular> {
     let theta = q[1];
     let phi = q[2];
     let psi_dot = qd[0];
@@ -386,18 +433,31 @@ pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f6
     let (sin_phi, cos_phi) = phi.sin_cos();
     let (sin_theta, cos_theta) = theta.sin_cos();
     if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() {
-        return Err(Singular { factor: "sin(theta)", coordinate_hint: Some("theta"), value: sin_theta });
+        return Err(Singular {
+            factor: "sin(theta)",
+            coordinate_hint: Some("theta"),
+            value: sin_theta,
+        });
     }
     let psi_dot_cos_theta = psi_dot * cos_theta;
     let w1 = p.k * (phi_dot + psi_dot_cos_theta);
     let w2 = psi_dot * w1 + p.m_g_l_B_minus_A_over_A_B;
     let cos_phi_theta_dot = cos_phi * theta_dot;
-    let psi_ddot = (cos_phi * (sin_phi * (sin_theta * w2) + w1 * cos_phi_theta_dot) + theta_dot * (phi_dot * p.A_minus_B_plus_C_over_A - psi_dot_cos_theta * p.A_plus_B_minus_C_over_A)) / sin_theta;
-    let theta_ddot = sin_theta * (cos_phi * (cos_phi * w2) + (psi_dot * (psi_dot_cos_theta * p.A_minus_C_over_B - phi_dot * p.B_minus_A_plus_C_over_B) + p.m_g_l_over_B)) - w1 * (sin_phi * cos_phi_theta_dot);
+    let psi_ddot = (cos_phi * (sin_phi * (sin_theta * w2) + w1 * cos_phi_theta_dot)
+        + theta_dot
+            * (phi_dot * p.A_minus_B_plus_C_over_A
+                - psi_dot_cos_theta * p.A_plus_B_minus_C_over_A)) / sin_theta;
+    let theta_ddot = sin_theta
+        * (cos_phi * (cos_phi * w2)
+            + (psi_dot
+                * (psi_dot_cos_theta * p.A_minus_C_over_B
+                    - phi_dot * p.B_minus_A_plus_C_over_B) + p.m_g_l_over_B))
+        - w1 * (sin_phi * cos_phi_theta_dot);
     let theta_dot_sq = theta_dot * theta_dot;
     let N_2 = p.m_g - p.m_l * (cos_theta * theta_dot_sq + sin_theta * theta_ddot);
     let F_u = p.m_l * (2.0 * (psi_dot_cos_theta * theta_dot) + sin_theta * psi_ddot);
-    let F_v = p.m_l * (sin_theta * (psi_dot * psi_dot + theta_dot_sq) - cos_theta * theta_ddot);
+    let F_v = p.m_l
+        * (sin_theta * (psi_dot * psi_dot + theta_dot_sq) - cos_theta * theta_ddot);
     Ok([N_2, F_u, F_v])
 }
 
@@ -417,10 +477,16 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let (sin_phi, cos_phi) = phi.sin_cos();
     let cos_phi_sq = cos_phi * cos_phi;
     let w1 = p.A_minus_B * cos_phi_sq;
-    let w2 = p.C * (cos_theta * phi_dot) + p.A_minus_B * (cos_phi * (theta_dot * sin_phi * sin_theta));
+    let w2 = p.C * (cos_theta * phi_dot)
+        + p.A_minus_B * (cos_phi * (theta_dot * sin_phi * sin_theta));
     let w3 = cos_phi_sq * p.half_A_minus_B;
     let I1 = psi_dot * (cos_theta * (cos_theta * (w1 - p.A_minus_C)) + (p.A - w1)) + w2;
-    let I2 = psi_dot * (w2 + psi_dot * (cos_theta * (cos_theta * (w3 - p.half_A_minus_C)) + (p.half_A - w3))) + (theta_dot * (theta_dot * (w3 + p.half_B)) + (p.half_C * (phi_dot * phi_dot) + cos_theta * p.m_g_l));
+    let I2 = psi_dot
+        * (w2
+            + psi_dot
+                * (cos_theta * (cos_theta * (w3 - p.half_A_minus_C)) + (p.half_A - w3)))
+        + (theta_dot * (theta_dot * (w3 + p.half_B))
+            + (p.half_C * (phi_dot * phi_dot) + cos_theta * p.m_g_l));
     [I1, I2]
 }
 
@@ -439,8 +505,12 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_theta, cos_theta) = theta.sin_cos();
     let (sin_phi, cos_phi) = phi.sin_cos();
     let w1 = p.half_A_minus_B * (cos_phi * cos_phi);
-    let kinetic = psi_dot * (psi_dot * (cos_theta * (cos_theta * (w1 - p.half_A_minus_C)) + (p.half_A - w1)) + (p.C * (cos_theta * phi_dot) + p.A_minus_B * (cos_phi * (theta_dot * sin_phi * sin_theta)))) + (theta_dot * (theta_dot * (w1 + p.half_B)) + p.half_C * (phi_dot * phi_dot));
+    let kinetic = psi_dot
+        * (psi_dot
+            * (cos_theta * (cos_theta * (w1 - p.half_A_minus_C)) + (p.half_A - w1))
+            + (p.C * (cos_theta * phi_dot)
+                + p.A_minus_B * (cos_phi * (theta_dot * sin_phi * sin_theta))))
+        + (theta_dot * (theta_dot * (w1 + p.half_B)) + p.half_C * (phi_dot * phi_dot));
     let potential = cos_theta * p.m_g_l;
     Energy { kinetic, potential }
 }
-

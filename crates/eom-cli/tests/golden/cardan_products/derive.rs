@@ -54,7 +54,6 @@ impl Parameters {
             k: values[7],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 8] {
         [self.m, self.g, self.d, self.I1, self.I2, self.I3, self.P, self.k]
@@ -244,19 +243,28 @@ impl Params {
             k_2: w3 - parameters.I3 - w8,
             I1_minus_I2_plus_I3: parameters.I1 + parameters.I3 - parameters.I2,
             k_3: w14,
-            k_4: (parameters.I3 * (parameters.I1 * w15 + (w16 - w2_w5)) + w2 * (parameters.I1 * w17 + w19)) / w14,
+            k_4: (parameters.I3 * (parameters.I1 * w15 + (w16 - w2_w5))
+                + w2 * (parameters.I1 * w17 + w19)) / w14,
             k_5: parameters.P * (w21 + w2 * w20) / w14,
             k_6: parameters.P * w24 / w14,
             k_7: w5 * (parameters.P * w10) / w14,
             k_8: parameters.I1 * w24 / w14,
-            k_9: (parameters.I1 * (parameters.I3 * (parameters.I3 + (parameters.I2 + w2 * 3.0)) + w2 * w25 - w22) - w13 * w26) / w14,
+            k_9: (parameters.I1
+                * (parameters.I3 * (parameters.I3 + (parameters.I2 + w2 * 3.0))
+                    + w2 * w25 - w22) - w13 * w26) / w14,
             k_10: w5 * (parameters.I1 * w10) / w14,
             k_11: (w28 - parameters.I3 * (w13 + w16)) / w14,
-            k_12: (parameters.I2 * (w22 - (w29 + w2 * w18)) + (w2 * (w22 + w23) - parameters.P * (parameters.P * w26))) / w14,
+            k_12: (parameters.I2 * (w22 - (w29 + w2 * w18))
+                + (w2 * (w22 + w23) - parameters.P * (parameters.P * w26))) / w14,
             k_13: (w32 + (w28 - parameters.I2 * (w13 + w29))) / w14,
             k_14: parameters.P * (parameters.I2 * (w6 - w8) - w33 - w21) / w14,
-            k_15: parameters.P * (parameters.m * (w1 * w9) + (4.0 * (parameters.I1 * parameters.I2) - 4.0 * w13) - w21) / w14,
-            k_16: (parameters.I1 * (parameters.I2 * (w7 + w2 * 4.0 - w6) + (w33 + w34 - w31)) + (parameters.m * (w1 * (w23 - w33 - w19)) - parameters.I2 * (w29 + w33))) / w14,
+            k_15: parameters.P
+                * (parameters.m * (w1 * w9)
+                    + (4.0 * (parameters.I1 * parameters.I2) - 4.0 * w13) - w21) / w14,
+            k_16: (parameters.I1
+                * (parameters.I2 * (w7 + w2 * 4.0 - w6) + (w33 + w34 - w31))
+                + (parameters.m * (w1 * (w23 - w33 - w19))
+                    - parameters.I2 * (w29 + w33))) / w14,
             k_17: (w32 - w4 * w13) / w14,
             k_18: parameters.P * (w35 + (w27 - w12)) / w14,
             k_19: (parameters.I1 * (w30 + (w13 + w34)) - w13 * w18) / w14,
@@ -274,7 +282,6 @@ impl Params {
             half_I1: w38,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -361,8 +368,11 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; 
     let gamma = q[2];
     let (sin_beta, cos_beta) = beta.sin_cos();
     let (sin_gamma, cos_gamma) = gamma.sin_cos();
-    let w1 = cos_gamma * (p.two_P * sin_gamma + cos_gamma * p.minus_m_d_sq_minus_I1_plus_I2);
-    let w2 = cos_beta * (cos_gamma * (sin_gamma * p.minus_m_d_sq_minus_I1_plus_I2 - cos_gamma * p.two_P) + p.P);
+    let w1 = cos_gamma
+        * (p.two_P * sin_gamma + cos_gamma * p.minus_m_d_sq_minus_I1_plus_I2);
+    let w2 = cos_beta
+        * (cos_gamma
+            * (sin_gamma * p.minus_m_d_sq_minus_I1_plus_I2 - cos_gamma * p.two_P) + p.P);
     let w3 = p.m_d_sq_plus_I3 * sin_beta;
     let m00 = cos_beta * (cos_beta * (w1 + p.I2_minus_I3)) + p.m_d_sq_plus_I3;
     let m11 = p.I1 - w1;
@@ -390,13 +400,34 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let w2 = sin_gamma * p.minus_m_d_sq_minus_I1_plus_I2 - cos_gamma * p.two_P;
     let cos_beta_gamma_dot = cos_beta * gamma_dot;
     let alpha_dot_cos_beta = alpha_dot * cos_beta;
-    let w3 = p.two_P + cos_gamma * (sin_gamma * p.minus_two_m_d_sq_minus_I1_plus_I2 - cos_gamma * p.four_P);
+    let w3 = p.two_P
+        + cos_gamma
+            * (sin_gamma * p.minus_two_m_d_sq_minus_I1_plus_I2 - cos_gamma * p.four_P);
     let sin_gamma_cos_alpha = sin_gamma * cos_alpha;
     let w4 = p.I1_minus_I2_plus_I3 - cos_gamma * w1;
     let w5 = p.P + cos_gamma * w2;
-    let f0 = beta_dot * (cos_gamma * (sin_beta * (alpha_dot * (cos_beta * w1) + beta_dot * w2) - w1 * cos_beta_gamma_dot) + (sin_beta * (p.two_I2_minus_I3 * alpha_dot_cos_beta + beta_dot * p.P) + cos_beta_gamma_dot * p.k_2)) + (gamma_dot * (cos_beta * (alpha_dot_cos_beta * w3) - sin_beta * p.k) - p.m_g_d * (cos_gamma * (sin_beta * sin_alpha) + sin_gamma_cos_alpha));
-    let f1 = cos_beta * (alpha_dot * (gamma_dot * w4 - alpha_dot * (sin_beta * (cos_gamma * (sin_gamma * p.two_P + cos_gamma * p.minus_m_d_sq_minus_I1_plus_I2) + p.I2_minus_I3))) + p.m_g_d * (cos_gamma * cos_alpha)) - w3 * (beta_dot * gamma_dot);
-    let f2 = beta_dot * (beta_dot * w5) - (p.m_g_d * (cos_gamma * sin_alpha + sin_beta * sin_gamma_cos_alpha) + gamma_dot * p.k) - alpha_dot * (cos_beta * (beta_dot * w4 + alpha_dot_cos_beta * w5));
+    let f0 = beta_dot
+        * (cos_gamma
+            * (sin_beta * (alpha_dot * (cos_beta * w1) + beta_dot * w2)
+                - w1 * cos_beta_gamma_dot)
+            + (sin_beta * (p.two_I2_minus_I3 * alpha_dot_cos_beta + beta_dot * p.P)
+                + cos_beta_gamma_dot * p.k_2))
+        + (gamma_dot * (cos_beta * (alpha_dot_cos_beta * w3) - sin_beta * p.k)
+            - p.m_g_d * (cos_gamma * (sin_beta * sin_alpha) + sin_gamma_cos_alpha));
+    let f1 = cos_beta
+        * (alpha_dot
+            * (gamma_dot * w4
+                - alpha_dot
+                    * (sin_beta
+                        * (cos_gamma
+                            * (sin_gamma * p.two_P
+                                + cos_gamma * p.minus_m_d_sq_minus_I1_plus_I2)
+                            + p.I2_minus_I3))) + p.m_g_d * (cos_gamma * cos_alpha))
+        - w3 * (beta_dot * gamma_dot);
+    let f2 = beta_dot * (beta_dot * w5)
+        - (p.m_g_d * (cos_gamma * sin_alpha + sin_beta * sin_gamma_cos_alpha)
+            + gamma_dot * p.k)
+        - alpha_dot * (cos_beta * (beta_dot * w4 + alpha_dot_cos_beta * w5));
     [f0, f1, f2]
 }
 
@@ -418,7 +449,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `gamma'' = ((m^2*d^4*I1*sin(gamma)*cos(gamma) + m^2*d^4*I2*sin(beta)^2*sin(gamma)*cos(gamma) - m^2*d^4*I3*sin(beta)^2*sin(gamma)*cos(gamma) - m*d^2*I1^2*sin(gamma)*cos(gamma) + 2*m*d^2*I1*I2*sin(gamma)*cos(beta)^2*cos(gamma) + 2*m*d^2*I1*I3*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I1*P*(1 - 2*sin(gamma)^2) + m*d^2*I2^2*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I2*P*(1 - 2*sin(gamma)^2)*sin(beta)^2 - m*d^2*I3^2*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I3*P*(1 - 2*cos(gamma)^2)*sin(beta)^2 - m*d^2*P^2*sin(gamma)*cos(beta)^2*cos(gamma) - I1^2*I2*sin(gamma)*cos(beta)^2*cos(gamma) - I1^2*I3*sin(beta)^2*sin(gamma)*cos(gamma) + I1*I2^2*sin(gamma)*cos(beta)^2*cos(gamma) + I1*I2*P*(1 - 2*sin(gamma)^2)*cos(beta)^2 + I1*I3^2*sin(beta)^2*sin(gamma)*cos(gamma) + I1*I3*P*(1 - 2*sin(gamma)^2)*sin(beta)^2 + I1*P^2*sin(gamma)*cos(beta)^2*cos(gamma) + I2^2*I3*sin(beta)^2*sin(gamma)*cos(gamma) - I2*I3^2*sin(beta)^2*sin(gamma)*cos(gamma) + I2*I3*P*(1 - 2*sin(gamma)^2)*sin(beta)^2 - I2*P^2*sin(gamma)*cos(beta)^2*cos(gamma) + I3^2*P*(1 - 2*cos(gamma)^2)*sin(beta)^2 + P^3*(1 - 2*cos(gamma)^2)*cos(beta)^2)*alpha'^2*cos(beta) + (m^2*d^4*I1*(sin(beta)^2 - 2)*cos(gamma)^2 - m^2*d^4*I2*sin(beta)^2*cos(gamma)^2 + m^2*d^4*I3*sin(beta)^2*cos(gamma)^2 + m*d^2*I1^2*(cos(beta)^2*cos(gamma)^2 - 1 + cos(gamma)^2) + m*d^2*I1*I2*((4*sin(gamma)^2 - 3)*cos(beta)^2 - sin(beta)^2) + m*d^2*I1*I3*(2*sin(beta)^2*sin(gamma)^2 - 1) + 2*m*d^2*I1*P*(1 + cos(beta)^2)*sin(gamma)*cos(gamma) - m*d^2*I2^2*sin(beta)^2*cos(gamma)^2 + 2*m*d^2*I2*P*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I3^2*sin(beta)^2*cos(gamma)^2 - 2*m*d^2*I3*P*sin(beta)^2*sin(gamma)*cos(gamma) + 2*m*d^2*P^2*cos(beta)^2*cos(gamma)^2 + I1^2*I2*(1 - 2*sin(gamma)^2)*cos(beta)^2 - I1^2*I3*sin(beta)^2*sin(gamma)^2 + I1*I2^2*(1 - 2*cos(gamma)^2)*cos(beta)^2 - I1*I2*I3 + 4*I1*I2*P*sin(gamma)*cos(beta)^2*cos(gamma) + I1*I3^2*sin(beta)^2*sin(gamma)^2 + 2*I1*I3*P*sin(beta)^2*sin(gamma)*cos(gamma) + I1*P^2*(1 - 2*cos(gamma)^2)*cos(beta)^2 - I2^2*I3*sin(beta)^2*cos(gamma)^2 + I2*I3^2*sin(beta)^2*cos(gamma)^2 + 2*I2*I3*P*sin(beta)^2*sin(gamma)*cos(gamma) + I2*P^2*(1 - 2*sin(gamma)^2)*cos(beta)^2 - 2*I3^2*P*sin(beta)^2*sin(gamma)*cos(gamma) + I3*P^2*cos(beta)^2 - 4*P^3*sin(gamma)*cos(beta)^2*cos(gamma))*alpha'*beta' + ((m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3 - m*d^2*I1^2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 - I1^2*I3 + I1*I3^2 + I2^2*I3 - I2*I3^2)*sin(gamma)*cos(gamma) - P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2) + 2*P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)*cos(gamma)^2)*alpha'*gamma'*sin(beta)*cos(beta) + ((m*d^2*I1^2 - m^2*d^4*I1 - 2*m*d^2*I1*I2 + m*d^2*P^2 + I1^2*I2 - I1*I2^2 - I1*P^2 + I2*P^2)*sin(gamma)*cos(gamma) + P*(m*d^2*I1 + I1*I2 - P^2) + 2*P*(P^2 - m*d^2*I1 - I1*I2)*cos(gamma)^2)*beta'^2*cos(beta) + (m^2*d^4*I1*(1 + sin(gamma)^2) - m^2*d^4*I2*cos(gamma)^2 + m^2*d^4*I3*cos(gamma)^2 - m*d^2*I1^2*sin(gamma)^2 + m*d^2*I1*I2 + m*d^2*I1*I3*(1 + 2*sin(gamma)^2) + 2*m*d^2*I1*P*sin(gamma)*cos(gamma) - m*d^2*I2^2*cos(gamma)^2 + 2*m*d^2*I2*P*sin(gamma)*cos(gamma) + m*d^2*I3^2*cos(gamma)^2 - 2*m*d^2*I3*P*sin(gamma)*cos(gamma) - 2*m*d^2*P^2 - I1^2*I3*sin(gamma)^2 + I1*I2*I3 + I1*I3^2*sin(gamma)^2 + 2*I1*I3*P*sin(gamma)*cos(gamma) - I2^2*I3*cos(gamma)^2 + I2*I3^2*cos(gamma)^2 + 2*I2*I3*P*sin(gamma)*cos(gamma) - 2*I3^2*P*sin(gamma)*cos(gamma) - 2*I3*P^2)*beta'*gamma'*sin(beta) + k*(P^2 - m*d^2*I1 - I1*I2)*gamma'*cos(beta) - m*g*d*(m*d^2*I1*sin(alpha)*cos(gamma) + m*d^2*P*sin(beta)*cos(alpha)*cos(gamma) + I1*I2*(sin(alpha)*cos(gamma) + sin(beta)*sin(gamma)*cos(alpha)) - I1*I3*sin(beta)*sin(gamma)*cos(alpha) + I3*P*sin(beta)*cos(alpha)*cos(gamma) - P^2*(sin(alpha)*cos(gamma) + sin(beta)*sin(gamma)*cos(alpha)))*cos(beta))/((m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)*cos(beta))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let alpha = q[0];
     let beta = q[1];
     let gamma = q[2];
@@ -427,7 +463,11 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let gamma_dot = qd[2];
     let (sin_beta, cos_beta) = beta.sin_cos();
     if cos_beta.abs() <= SINGULAR_TOLERANCE || cos_beta.is_nan() {
-        return Err(Singular { factor: "cos(beta)", coordinate_hint: Some("beta"), value: cos_beta });
+        return Err(Singular {
+            factor: "cos(beta)",
+            coordinate_hint: Some("beta"),
+            value: cos_beta,
+        });
     }
     let (sin_gamma, cos_gamma) = gamma.sin_cos();
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
@@ -439,9 +479,30 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let w5 = cos_gamma * (alpha_dot * (sin_beta * w4) + gamma_dot * w4);
     let sin_beta_gamma_dot = sin_beta * gamma_dot;
     let sin_beta_cos_alpha = sin_beta * cos_alpha;
-    let alpha_ddot = (cos_beta * (alpha_dot * (w3 - w2) + cos_alpha * (cos_gamma * p.k_7 - sin_gamma * p.k_10)) + beta_dot * (w5 + (alpha_dot_sin_beta * p.k_8 - gamma_dot * p.k_9))) / cos_beta;
-    let beta_ddot = cos_beta * (alpha_dot * (w5 + (gamma_dot * p.k_12 + alpha_dot_sin_beta * p.k_11)) + cos_alpha * (sin_gamma * p.k_7 + cos_gamma * p.k_10)) + beta_dot * (w2 - w3);
-    let gamma_ddot = (cos_beta * (alpha_dot * (cos_gamma * (cos_beta * (alpha_dot * (cos_beta * (sin_gamma * p.k_13 + cos_gamma * p.k_14)) + beta_dot * (sin_gamma * p.k_15 - cos_gamma * p.k_16)) + (alpha_dot * w1 + w1 * sin_beta_gamma_dot)) + (cos_beta * (beta_dot * p.k_17 - p.k_18 * (cos_beta * alpha_dot)) - p.k_6 * (alpha_dot + sin_beta_gamma_dot))) + (p.k_22 * (beta_dot * beta_dot) - gamma_dot * p.k_23 - p.k_24 * (sin_gamma * sin_beta_cos_alpha) - cos_gamma * (beta_dot * (beta_dot * (sin_gamma * p.k_19 + cos_gamma * p.k_20)) + (p.k_21 * sin_alpha + p.k_7 * sin_beta_cos_alpha)))) + beta_dot * (p.k_9 * sin_beta_gamma_dot - alpha_dot * p.k_8 - cos_gamma * (alpha_dot * w4 + w4 * sin_beta_gamma_dot))) / cos_beta;
+    let alpha_ddot = (cos_beta
+        * (alpha_dot * (w3 - w2) + cos_alpha * (cos_gamma * p.k_7 - sin_gamma * p.k_10))
+        + beta_dot * (w5 + (alpha_dot_sin_beta * p.k_8 - gamma_dot * p.k_9))) / cos_beta;
+    let beta_ddot = cos_beta
+        * (alpha_dot * (w5 + (gamma_dot * p.k_12 + alpha_dot_sin_beta * p.k_11))
+            + cos_alpha * (sin_gamma * p.k_7 + cos_gamma * p.k_10))
+        + beta_dot * (w2 - w3);
+    let gamma_ddot = (cos_beta
+        * (alpha_dot
+            * (cos_gamma
+                * (cos_beta
+                    * (alpha_dot * (cos_beta * (sin_gamma * p.k_13 + cos_gamma * p.k_14))
+                        + beta_dot * (sin_gamma * p.k_15 - cos_gamma * p.k_16))
+                    + (alpha_dot * w1 + w1 * sin_beta_gamma_dot))
+                + (cos_beta * (beta_dot * p.k_17 - p.k_18 * (cos_beta * alpha_dot))
+                    - p.k_6 * (alpha_dot + sin_beta_gamma_dot)))
+            + (p.k_22 * (beta_dot * beta_dot) - gamma_dot * p.k_23
+                - p.k_24 * (sin_gamma * sin_beta_cos_alpha)
+                - cos_gamma
+                    * (beta_dot * (beta_dot * (sin_gamma * p.k_19 + cos_gamma * p.k_20))
+                        + (p.k_21 * sin_alpha + p.k_7 * sin_beta_cos_alpha))))
+        + beta_dot
+            * (p.k_9 * sin_beta_gamma_dot - alpha_dot * p.k_8
+                - cos_gamma * (alpha_dot * w4 + w4 * sin_beta_gamma_dot))) / cos_beta;
     Ok([alpha_ddot, beta_ddot, gamma_ddot])
 }
 
@@ -461,7 +522,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `R3 = m*(d*(sin(alpha)*sin(beta)*cos(gamma) + sin(gamma)*cos(alpha))*alpha'' - d*beta''*cos(alpha)*cos(beta)*cos(gamma) + d*(sin(alpha)*cos(gamma) + sin(beta)*sin(gamma)*cos(alpha))*gamma'' + d*(sin(beta)*cos(alpha)*cos(gamma) - sin(alpha)*sin(gamma))*alpha'^2 + 2*d*alpha'*beta'*sin(alpha)*cos(beta)*cos(gamma) + 2*d*(cos(alpha)*cos(gamma) - sin(alpha)*sin(beta)*sin(gamma))*alpha'*gamma' + d*beta'^2*sin(beta)*cos(alpha)*cos(gamma) + 2*d*beta'*gamma'*sin(gamma)*cos(alpha)*cos(beta) + d*(sin(beta)*cos(alpha)*cos(gamma) - sin(alpha)*sin(gamma))*gamma'^2 + g)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 3], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; 3], Singular> {
     let alpha = q[0];
     let beta = q[1];
     let gamma = q[2];
@@ -470,7 +536,11 @@ pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f6
     let gamma_dot = qd[2];
     let (sin_beta, cos_beta) = beta.sin_cos();
     if cos_beta.abs() <= SINGULAR_TOLERANCE || cos_beta.is_nan() {
-        return Err(Singular { factor: "cos(beta)", coordinate_hint: Some("beta"), value: cos_beta });
+        return Err(Singular {
+            factor: "cos(beta)",
+            coordinate_hint: Some("beta"),
+            value: cos_beta,
+        });
     }
     let (sin_gamma, cos_gamma) = gamma.sin_cos();
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
@@ -480,16 +550,51 @@ pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f6
     let w3 = p.k_6 * (gamma_dot + alpha_dot_sin_beta);
     let w4 = cos_gamma * p.k_4 - sin_gamma * p.k_5;
     let w5 = cos_gamma * (alpha_dot * (sin_beta * w4) + gamma_dot * w4);
-    let alpha_ddot = (cos_beta * (alpha_dot * (w3 - w2) + cos_alpha * (cos_gamma * p.k_7 - sin_gamma * p.k_10)) + beta_dot * (w5 + (alpha_dot_sin_beta * p.k_8 - gamma_dot * p.k_9))) / cos_beta;
-    let beta_ddot = cos_beta * (alpha_dot * (w5 + (gamma_dot * p.k_12 + alpha_dot_sin_beta * p.k_11)) + cos_alpha * (sin_gamma * p.k_7 + cos_gamma * p.k_10)) + beta_dot * (w2 - w3);
+    let alpha_ddot = (cos_beta
+        * (alpha_dot * (w3 - w2) + cos_alpha * (cos_gamma * p.k_7 - sin_gamma * p.k_10))
+        + beta_dot * (w5 + (alpha_dot_sin_beta * p.k_8 - gamma_dot * p.k_9))) / cos_beta;
+    let beta_ddot = cos_beta
+        * (alpha_dot * (w5 + (gamma_dot * p.k_12 + alpha_dot_sin_beta * p.k_11))
+            + cos_alpha * (sin_gamma * p.k_7 + cos_gamma * p.k_10))
+        + beta_dot * (w2 - w3);
     let sin_beta_gamma_dot = sin_beta * gamma_dot;
     let sin_beta_cos_alpha = sin_beta * cos_alpha;
     let beta_dot_sq = beta_dot * beta_dot;
-    let gamma_ddot = (cos_beta * (alpha_dot * (cos_gamma * (cos_beta * (alpha_dot * (cos_beta * (sin_gamma * p.k_13 + cos_gamma * p.k_14)) + beta_dot * (sin_gamma * p.k_15 - cos_gamma * p.k_16)) + (alpha_dot * w1 + w1 * sin_beta_gamma_dot)) + (cos_beta * (beta_dot * p.k_17 - p.k_18 * (cos_beta * alpha_dot)) - p.k_6 * (alpha_dot + sin_beta_gamma_dot))) + (p.k_22 * beta_dot_sq - gamma_dot * p.k_23 - p.k_24 * (sin_gamma * sin_beta_cos_alpha) - cos_gamma * (beta_dot * (beta_dot * (sin_gamma * p.k_19 + cos_gamma * p.k_20)) + (p.k_21 * sin_alpha + p.k_7 * sin_beta_cos_alpha)))) + beta_dot * (p.k_9 * sin_beta_gamma_dot - alpha_dot * p.k_8 - cos_gamma * (alpha_dot * w4 + w4 * sin_beta_gamma_dot))) / cos_beta;
+    let gamma_ddot = (cos_beta
+        * (alpha_dot
+            * (cos_gamma
+                * (cos_beta
+                    * (alpha_dot * (cos_beta * (sin_gamma * p.k_13 + cos_gamma * p.k_14))
+                        + beta_dot * (sin_gamma * p.k_15 - cos_gamma * p.k_16))
+                    + (alpha_dot * w1 + w1 * sin_beta_gamma_dot))
+                + (cos_beta * (beta_dot * p.k_17 - p.k_18 * (cos_beta * alpha_dot))
+                    - p.k_6 * (alpha_dot + sin_beta_gamma_dot)))
+            + (p.k_22 * beta_dot_sq - gamma_dot * p.k_23
+                - p.k_24 * (sin_gamma * sin_beta_cos_alpha)
+                - cos_gamma
+                    * (beta_dot * (beta_dot * (sin_gamma * p.k_19 + cos_gamma * p.k_20))
+                        + (p.k_21 * sin_alpha + p.k_7 * sin_beta_cos_alpha))))
+        + beta_dot
+            * (p.k_9 * sin_beta_gamma_dot - alpha_dot * p.k_8
+                - cos_gamma * (alpha_dot * w4 + w4 * sin_beta_gamma_dot))) / cos_beta;
     let gamma_dot_sq = gamma_dot * gamma_dot;
-    let w6 = cos_gamma * (p.m_d * (cos_beta * beta_ddot - 2.0 * (alpha_dot * gamma_dot)) - sin_beta * (p.m_d * (gamma_dot_sq + (beta_dot_sq + alpha_dot * alpha_dot)))) - sin_gamma * (p.m_d * (sin_beta * gamma_ddot + (alpha_ddot + 2.0 * (cos_beta * (gamma_dot * beta_dot)))));
-    let w7 = alpha_dot * (p.two_m_d * (cos_gamma * (cos_beta * beta_dot)) - sin_gamma * (p.m_d * (alpha_dot + sin_beta_gamma_dot * 2.0))) + (cos_gamma * (p.m_d * (gamma_ddot + sin_beta * alpha_ddot)) - p.m_d * (sin_gamma * gamma_dot_sq));
-    let R1 = sin_gamma * (p.m_d * (2.0 * (beta_dot * sin_beta_gamma_dot) - cos_beta * gamma_ddot)) - cos_gamma * (p.m_d * (cos_beta * (beta_dot_sq + gamma_dot_sq) + sin_beta * beta_ddot));
+    let w6 = cos_gamma
+        * (p.m_d * (cos_beta * beta_ddot - 2.0 * (alpha_dot * gamma_dot))
+            - sin_beta
+                * (p.m_d * (gamma_dot_sq + (beta_dot_sq + alpha_dot * alpha_dot))))
+        - sin_gamma
+            * (p.m_d
+                * (sin_beta * gamma_ddot
+                    + (alpha_ddot + 2.0 * (cos_beta * (gamma_dot * beta_dot)))));
+    let w7 = alpha_dot
+        * (p.two_m_d * (cos_gamma * (cos_beta * beta_dot))
+            - sin_gamma * (p.m_d * (alpha_dot + sin_beta_gamma_dot * 2.0)))
+        + (cos_gamma * (p.m_d * (gamma_ddot + sin_beta * alpha_ddot))
+            - p.m_d * (sin_gamma * gamma_dot_sq));
+    let R1 = sin_gamma
+        * (p.m_d * (2.0 * (beta_dot * sin_beta_gamma_dot) - cos_beta * gamma_ddot))
+        - cos_gamma
+            * (p.m_d * (cos_beta * (beta_dot_sq + gamma_dot_sq) + sin_beta * beta_ddot));
     let R2 = sin_alpha * w6 + cos_alpha * w7;
     let R3 = sin_alpha * w7 + p.m_g - cos_alpha * w6;
     Ok([R1, R2, R3])
@@ -519,9 +624,20 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_beta, cos_beta) = beta.sin_cos();
     let (sin_gamma, cos_gamma) = gamma.sin_cos();
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
-    let w1 = cos_gamma * (p.P * sin_gamma + cos_gamma * p.minus_half_m_d_sq_minus_I1_plus_I2);
-    let kinetic = alpha_dot * (cos_beta * (alpha_dot * (cos_beta * (w1 + p.half_I2_minus_I3)) + beta_dot * (p.P + cos_gamma * (sin_gamma * p.minus_m_d_sq_minus_I1_plus_I2 - cos_gamma * p.two_P))) + p.m_d_sq_plus_I3 * (gamma_dot * sin_beta + alpha_dot * 0.5)) + (beta_dot * (beta_dot * (p.half_I1 - w1)) + p.half_m_d_sq_plus_I3 * (gamma_dot * gamma_dot));
-    let potential = p.m_g_d * (sin_gamma * sin_alpha - cos_gamma * (sin_beta * cos_alpha));
+    let w1 = cos_gamma
+        * (p.P * sin_gamma + cos_gamma * p.minus_half_m_d_sq_minus_I1_plus_I2);
+    let kinetic = alpha_dot
+        * (cos_beta
+            * (alpha_dot * (cos_beta * (w1 + p.half_I2_minus_I3))
+                + beta_dot
+                    * (p.P
+                        + cos_gamma
+                            * (sin_gamma * p.minus_m_d_sq_minus_I1_plus_I2
+                                - cos_gamma * p.two_P)))
+            + p.m_d_sq_plus_I3 * (gamma_dot * sin_beta + alpha_dot * 0.5))
+        + (beta_dot * (beta_dot * (p.half_I1 - w1))
+            + p.half_m_d_sq_plus_I3 * (gamma_dot * gamma_dot));
+    let potential = p.m_g_d
+        * (sin_gamma * sin_alpha - cos_gamma * (sin_beta * cos_alpha));
     Energy { kinetic, potential }
 }
-

@@ -10,7 +10,12 @@ pub const PARAMETERS: [&str; 4] = ["m", "A", "B", "C"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 4] = ["(C - B)*theta'*sin(phi)*cos(theta)*cos(phi) - (A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi' + A*phi'*sin(theta)", "(B*(sin(theta)*sin(phi)^2*cos(psi) - sin(psi)*sin(phi)*cos(phi)) - A*sin(theta)*cos(psi) + C*(sin(psi)*sin(phi) + sin(theta)*cos(psi)*cos(phi))*cos(phi))*psi'*cos(theta) - (B*sin(psi)*cos(phi)^2 + (C - B)*sin(theta)*sin(phi)*cos(psi)*cos(phi) + C*sin(psi)*sin(phi)^2)*theta' + A*phi'*cos(psi)*cos(theta)", "(B*(sin(psi)*sin(theta)*sin(phi)^2 + sin(phi)*cos(psi)*cos(phi)) - A*sin(psi)*sin(theta) + C*(sin(psi)*sin(theta)*cos(phi) - sin(phi)*cos(psi))*cos(phi))*psi'*cos(theta) + (B*cos(psi)*cos(phi)^2 + (B - C)*sin(psi)*sin(theta)*sin(phi)*cos(phi) + C*sin(phi)^2*cos(psi))*theta' + A*phi'*sin(psi)*cos(theta)", "(1/2)*((A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi'^2 + 2*(B - C)*psi'*theta'*sin(phi)*cos(theta)*cos(phi) - 2*A*psi'*phi'*sin(theta) + (B*cos(phi)^2 + C*sin(phi)^2)*theta'^2 + A*phi'^2)"];
+pub const FIRST_INTEGRALS: [&str; 4] = [
+    "(C - B)*theta'*sin(phi)*cos(theta)*cos(phi) - (A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi' + A*phi'*sin(theta)",
+    "(B*(sin(theta)*sin(phi)^2*cos(psi) - sin(psi)*sin(phi)*cos(phi)) - A*sin(theta)*cos(psi) + C*(sin(psi)*sin(phi) + sin(theta)*cos(psi)*cos(phi))*cos(phi))*psi'*cos(theta) - (B*sin(psi)*cos(phi)^2 + (C - B)*sin(theta)*sin(phi)*cos(psi)*cos(phi) + C*sin(psi)*sin(phi)^2)*theta' + A*phi'*cos(psi)*cos(theta)",
+    "(B*(sin(psi)*sin(theta)*sin(phi)^2 + sin(phi)*cos(psi)*cos(phi)) - A*sin(psi)*sin(theta) + C*(sin(psi)*sin(theta)*cos(phi) - sin(phi)*cos(psi))*cos(phi))*psi'*cos(theta) + (B*cos(psi)*cos(phi)^2 + (B - C)*sin(psi)*sin(theta)*sin(phi)*cos(phi) + C*sin(phi)^2*cos(psi))*theta' + A*phi'*sin(psi)*cos(theta)",
+    "(1/2)*((A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi'^2 + 2*(B - C)*psi'*theta'*sin(phi)*cos(theta)*cos(phi) - 2*A*psi'*phi'*sin(theta) + (B*cos(phi)^2 + C*sin(phi)^2)*theta'^2 + A*phi'^2)",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["cos(theta)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -42,7 +47,6 @@ impl Parameters {
             C: values[3],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 4] {
         [self.m, self.A, self.B, self.C]
@@ -149,7 +153,8 @@ impl Params {
             A_B_C: w8,
             k: (parameters.C * (parameters.A - parameters.C) - w9) / w10,
             A_plus_B_minus_C_over_B: w3 / parameters.B,
-            B_minus_A_plus_C_over_B: (parameters.B + parameters.C - parameters.A) / parameters.B,
+            B_minus_A_plus_C_over_B: (parameters.B + parameters.C - parameters.A)
+                / parameters.B,
             A_minus_B_plus_C_over_C: w6 / parameters.C,
             A_minus_B_over_C: w2 / parameters.C,
             k_2: (w12 + w1 * w10) / w8,
@@ -162,7 +167,6 @@ impl Params {
             half_C: w15,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -273,9 +277,16 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let w2 = cos_theta * (cos_phi * (psi_dot * sin_phi));
     let w3 = cos_phi * (theta_dot * sin_phi);
     let w4 = w1 + p.A_minus_B_plus_C;
-    let f0 = phi_dot * (cos_theta * (theta_dot * (p.A_plus_B_minus_C - w1) - p.two_B_minus_C * w2)) + theta_dot * sin_theta * (p.B_minus_C * w3 - psi_dot * (cos_theta * (w1 + p.two_A_minus_B)));
-    let f1 = psi_dot * (cos_theta * (psi_dot * sin_theta * (cos_phi_sq * p.B_minus_C + p.A_minus_B) - phi_dot * w4)) + p.two_B_minus_C * (phi_dot * w3);
-    let f2 = psi_dot * (cos_theta * (theta_dot * w4 + w2 * p.B_minus_C)) - p.B_minus_C * (theta_dot * w3);
+    let f0 = phi_dot
+        * (cos_theta * (theta_dot * (p.A_plus_B_minus_C - w1) - p.two_B_minus_C * w2))
+        + theta_dot * sin_theta
+            * (p.B_minus_C * w3 - psi_dot * (cos_theta * (w1 + p.two_A_minus_B)));
+    let f1 = psi_dot
+        * (cos_theta
+            * (psi_dot * sin_theta * (cos_phi_sq * p.B_minus_C + p.A_minus_B)
+                - phi_dot * w4)) + p.two_B_minus_C * (phi_dot * w3);
+    let f2 = psi_dot * (cos_theta * (theta_dot * w4 + w2 * p.B_minus_C))
+        - p.B_minus_C * (theta_dot * w3);
     [f0, f1, f2]
 }
 
@@ -297,7 +308,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `phi'' = ((A*(A*C - A*B + B^2 - C^2)*sin(theta)^2 + B*C*(B - C)*cos(theta)^2)*psi'^2*sin(phi)*cos(theta)*cos(phi) + (B*(A*(B - A + C)*sin(theta)^2 + C*(A + B - C)*cos(theta)^2)*cos(phi)^2 + C*(A*(B - A + C)*sin(theta)^2 + B*(A - B + C)*cos(theta)^2)*sin(phi)^2)*psi'*theta' + A*(A*B - A*C - B^2 + C^2)*psi'*phi'*sin(theta)*sin(phi)*cos(theta)*cos(phi) + B*C*(C - B)*theta'^2*sin(phi)*cos(theta)*cos(phi) + A*(B*(A - B + C)*cos(phi)^2 + C*(A + B - C)*sin(phi)^2)*theta'*phi'*sin(theta))/(A*B*C*cos(theta))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let theta = q[1];
     let phi = q[2];
     let psi_dot = qd[0];
@@ -306,7 +322,11 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let (sin_phi, cos_phi) = phi.sin_cos();
     let (sin_theta, cos_theta) = theta.sin_cos();
     if cos_theta.abs() <= SINGULAR_TOLERANCE || cos_theta.is_nan() {
-        return Err(Singular { factor: "cos(theta)", coordinate_hint: Some("theta"), value: cos_theta });
+        return Err(Singular {
+            factor: "cos(theta)",
+            coordinate_hint: Some("theta"),
+            value: cos_theta,
+        });
     }
     let w1 = psi_dot * sin_phi * cos_theta;
     let cos_phi_theta_dot = cos_phi * theta_dot;
@@ -315,9 +335,22 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let cos_phi_sq = cos_phi * cos_phi;
     let w3 = p.k * cos_phi_sq;
     let w4 = sin_phi * cos_phi_theta_dot;
-    let psi_ddot = (phi_dot * (theta_dot * p.A_plus_B_minus_C_over_B - w2) + psi_dot_sin_theta * (w2 + theta_dot * p.B_minus_A_plus_C_over_B)) / cos_theta;
-    let theta_ddot = cos_theta * (psi_dot * (psi_dot_sin_theta * (w3 + p.A_minus_B_over_C) - phi_dot * (w3 + p.A_minus_B_plus_C_over_C))) + w4 * (p.k * (phi_dot - psi_dot_sin_theta));
-    let phi_ddot = (theta_dot * (psi_dot * (cos_theta * (cos_theta * (cos_phi_sq * p.k_3 - p.k_4)) + (p.B_minus_A_plus_C_over_B + w3)) + (phi_dot * (sin_theta * (p.A_plus_B_minus_C_over_B - w3)) - p.B_minus_C_over_A * (cos_theta * w4))) + cos_phi * w1 * (psi_dot * (p.k + p.k_2 * (cos_theta * cos_theta)) - p.k * (phi_dot * sin_theta))) / cos_theta;
+    let psi_ddot = (phi_dot * (theta_dot * p.A_plus_B_minus_C_over_B - w2)
+        + psi_dot_sin_theta * (w2 + theta_dot * p.B_minus_A_plus_C_over_B)) / cos_theta;
+    let theta_ddot = cos_theta
+        * (psi_dot
+            * (psi_dot_sin_theta * (w3 + p.A_minus_B_over_C)
+                - phi_dot * (w3 + p.A_minus_B_plus_C_over_C)))
+        + w4 * (p.k * (phi_dot - psi_dot_sin_theta));
+    let phi_ddot = (theta_dot
+        * (psi_dot
+            * (cos_theta * (cos_theta * (cos_phi_sq * p.k_3 - p.k_4))
+                + (p.B_minus_A_plus_C_over_B + w3))
+            + (phi_dot * (sin_theta * (p.A_plus_B_minus_C_over_B - w3))
+                - p.B_minus_C_over_A * (cos_theta * w4)))
+        + cos_phi * w1
+            * (psi_dot * (p.k + p.k_2 * (cos_theta * cos_theta))
+                - p.k * (phi_dot * sin_theta))) / cos_theta;
     Ok([psi_ddot, theta_ddot, phi_ddot])
 }
 
@@ -332,7 +365,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -357,14 +395,23 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let w1 = cos_theta * (cos_phi * psi_dot);
     let theta_dot_sin_phi = theta_dot * sin_phi;
     let cos_theta_psi_dot = cos_theta * psi_dot;
-    let w2 = cos_phi * (p.B_minus_C * (w1 - theta_dot_sin_phi)) + p.A_minus_B * cos_theta_psi_dot;
+    let w2 = cos_phi * (p.B_minus_C * (w1 - theta_dot_sin_phi))
+        + p.A_minus_B * cos_theta_psi_dot;
     let phi_dot_sin_theta = phi_dot * sin_theta;
     let w3 = p.A * (cos_theta * phi_dot) - w2 * sin_theta;
-    let w4 = cos_phi * (p.B_minus_C * (sin_phi * cos_theta_psi_dot + cos_phi * theta_dot)) + theta_dot * p.C;
+    let w4 = cos_phi
+        * (p.B_minus_C * (sin_phi * cos_theta_psi_dot + cos_phi * theta_dot))
+        + theta_dot * p.C;
     let I1 = cos_theta * w2 + p.A * (phi_dot_sin_theta - psi_dot);
     let I2 = cos_psi * w3 - sin_psi * w4;
     let I3 = w3 * sin_psi + cos_psi * w4;
-    let I4 = psi_dot * (cos_theta * (cos_phi * (p.B_minus_C * (theta_dot_sin_phi - w1 * 0.5)) - cos_theta_psi_dot * p.half_A_minus_B) + p.A * (psi_dot * 0.5 - phi_dot_sin_theta)) + (theta_dot * (theta_dot * (p.half_C + p.half_B_minus_C * (cos_phi * cos_phi))) + p.half_A * (phi_dot * phi_dot));
+    let I4 = psi_dot
+        * (cos_theta
+            * (cos_phi * (p.B_minus_C * (theta_dot_sin_phi - w1 * 0.5))
+                - cos_theta_psi_dot * p.half_A_minus_B)
+            + p.A * (psi_dot * 0.5 - phi_dot_sin_theta))
+        + (theta_dot * (theta_dot * (p.half_C + p.half_B_minus_C * (cos_phi * cos_phi)))
+            + p.half_A * (phi_dot * phi_dot));
     [I1, I2, I3, I4]
 }
 
@@ -383,7 +430,11 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_theta, cos_theta) = theta.sin_cos();
     let (sin_phi, cos_phi) = phi.sin_cos();
     let w1 = p.half_B_minus_C * (cos_phi * cos_phi);
-    let kinetic = psi_dot * (cos_theta * (p.B_minus_C * (cos_phi * (theta_dot * sin_phi)) - psi_dot * (cos_theta * (w1 + p.half_A_minus_B))) + p.A * (psi_dot * 0.5 - phi_dot * sin_theta)) + (theta_dot * (theta_dot * (w1 + p.half_C)) + p.half_A * (phi_dot * phi_dot));
+    let kinetic = psi_dot
+        * (cos_theta
+            * (p.B_minus_C * (cos_phi * (theta_dot * sin_phi))
+                - psi_dot * (cos_theta * (w1 + p.half_A_minus_B)))
+            + p.A * (psi_dot * 0.5 - phi_dot * sin_theta))
+        + (theta_dot * (theta_dot * (w1 + p.half_C)) + p.half_A * (phi_dot * phi_dot));
     Energy { kinetic, potential: 0.0 }
 }
-

@@ -10,7 +10,11 @@ pub const PARAMETERS: [&str; 5] = ["m", "g", "l", "A", "C"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 3] = ["N", "F_u", "F_v"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 3] = ["(A*sin(theta)^2 + C*cos(theta)^2)*psi' + C*phi'*cos(theta)", "psi'*cos(theta) + phi'", "(1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))"];
+pub const FIRST_INTEGRALS: [&str; 3] = [
+    "(A*sin(theta)^2 + C*cos(theta)^2)*psi' + C*phi'*cos(theta)",
+    "psi'*cos(theta) + phi'",
+    "(1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["sin(theta)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -45,7 +49,6 @@ impl Parameters {
             C: values[4],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 5] {
         [self.m, self.g, self.l, self.A, self.C]
@@ -138,7 +141,6 @@ impl Params {
             half_C: w5,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -265,19 +267,29 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `phi'' = ((A + (A - C)*cos(theta)^2)*psi'*theta' - C*theta'*phi'*cos(theta))/(A*sin(theta))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let theta = q[1];
     let psi_dot = qd[0];
     let theta_dot = qd[1];
     let phi_dot = qd[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() {
-        return Err(Singular { factor: "sin(theta)", coordinate_hint: Some("theta"), value: sin_theta });
+        return Err(Singular {
+            factor: "sin(theta)",
+            coordinate_hint: Some("theta"),
+            value: sin_theta,
+        });
     }
     let w1 = p.C_over_A * phi_dot;
     let psi_dot_cos_theta = psi_dot * cos_theta;
     let w2 = psi_dot_cos_theta * p.A_minus_C_over_A - w1;
-    let psi_ddot = theta_dot * (w1 - p.two_A_minus_C_over_A * psi_dot_cos_theta) / sin_theta;
+    let psi_ddot = theta_dot * (w1 - p.two_A_minus_C_over_A * psi_dot_cos_theta)
+        / sin_theta;
     let theta_ddot = sin_theta * (psi_dot * w2 + p.m_g_l_over_A);
     let phi_ddot = theta_dot * (psi_dot + cos_theta * w2) / sin_theta;
     Ok([psi_ddot, theta_ddot, phi_ddot])
@@ -299,23 +311,35 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `F_v = m*l*(psi'^2*sin(theta) - theta''*cos(theta) + theta'^2*sin(theta))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 3], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; 3], Singular> {
     let theta = q[1];
     let psi_dot = qd[0];
     let theta_dot = qd[1];
     let phi_dot = qd[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() {
-        return Err(Singular { factor: "sin(theta)", coordinate_hint: Some("theta"), value: sin_theta });
+        return Err(Singular {
+            factor: "sin(theta)",
+            coordinate_hint: Some("theta"),
+            value: sin_theta,
+        });
     }
     let w1 = p.C_over_A * phi_dot;
     let psi_dot_cos_theta = psi_dot * cos_theta;
-    let psi_ddot = theta_dot * (w1 - p.two_A_minus_C_over_A * psi_dot_cos_theta) / sin_theta;
-    let theta_ddot = sin_theta * (psi_dot * (psi_dot_cos_theta * p.A_minus_C_over_A - w1) + p.m_g_l_over_A);
+    let psi_ddot = theta_dot * (w1 - p.two_A_minus_C_over_A * psi_dot_cos_theta)
+        / sin_theta;
+    let theta_ddot = sin_theta
+        * (psi_dot * (psi_dot_cos_theta * p.A_minus_C_over_A - w1) + p.m_g_l_over_A);
     let theta_dot_sq = theta_dot * theta_dot;
     let N_2 = p.m_g - p.m_l * (cos_theta * theta_dot_sq + sin_theta * theta_ddot);
     let F_u = p.m_l * (2.0 * (theta_dot * psi_dot_cos_theta) + sin_theta * psi_ddot);
-    let F_v = p.m_l * (sin_theta * (theta_dot_sq + psi_dot * psi_dot) - cos_theta * theta_ddot);
+    let F_v = p.m_l
+        * (sin_theta * (theta_dot_sq + psi_dot * psi_dot) - cos_theta * theta_ddot);
     Ok([N_2, F_u, F_v])
 }
 
@@ -336,7 +360,10 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let cos_theta_psi_dot = cos_theta * psi_dot;
     let I1 = cos_theta * (w1 - p.A_minus_C * cos_theta_psi_dot) + psi_dot * p.A;
     let I2 = phi_dot + cos_theta_psi_dot;
-    let I3 = psi_dot * (cos_theta * (w1 - cos_theta_psi_dot * p.half_A_minus_C) + psi_dot * p.half_A) + (cos_theta * p.m_g_l + (p.half_C * (phi_dot * phi_dot) + p.half_A * (theta_dot * theta_dot)));
+    let I3 = psi_dot
+        * (cos_theta * (w1 - cos_theta_psi_dot * p.half_A_minus_C) + psi_dot * p.half_A)
+        + (cos_theta * p.m_g_l
+            + (p.half_C * (phi_dot * phi_dot) + p.half_A * (theta_dot * theta_dot)));
     [I1, I2, I3]
 }
 
@@ -352,8 +379,10 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let theta_dot = qd[1];
     let phi_dot = qd[2];
     let cos_theta = theta.cos();
-    let kinetic = psi_dot * (cos_theta * (p.C * phi_dot - p.half_A_minus_C * (psi_dot * cos_theta)) + psi_dot * p.half_A) + (p.half_C * (phi_dot * phi_dot) + p.half_A * (theta_dot * theta_dot));
+    let kinetic = psi_dot
+        * (cos_theta * (p.C * phi_dot - p.half_A_minus_C * (psi_dot * cos_theta))
+            + psi_dot * p.half_A)
+        + (p.half_C * (phi_dot * phi_dot) + p.half_A * (theta_dot * theta_dot));
     let potential = cos_theta * p.m_g_l;
     Energy { kinetic, potential }
 }
-

@@ -10,7 +10,10 @@ pub const PARAMETERS: [&str; 3] = ["m", "g", "l"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 3] = ["R_u", "R_w", "R_z"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 2] = ["psi'*sin(theta)^2", "(1/2)*m*l*(l*psi'^2*sin(theta)^2 + l*theta'^2 - 2*g*cos(theta))"];
+pub const FIRST_INTEGRALS: [&str; 2] = [
+    "psi'*sin(theta)^2",
+    "(1/2)*m*l*(l*psi'^2*sin(theta)^2 + l*theta'^2 - 2*g*cos(theta))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["sin(theta)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -39,7 +42,6 @@ impl Parameters {
             l: values[2],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 3] {
         [self.m, self.g, self.l]
@@ -105,7 +107,6 @@ impl Params {
             half_m_l_sq: w1 * 0.5,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -217,13 +218,22 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `theta'' = (l*psi'^2*sin(theta)*cos(theta) - g*sin(theta))/l`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let theta = q[1];
     let psi_dot = qd[0];
     let theta_dot = qd[1];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() {
-        return Err(Singular { factor: "sin(theta)", coordinate_hint: Some("theta"), value: sin_theta });
+        return Err(Singular {
+            factor: "sin(theta)",
+            coordinate_hint: Some("theta"),
+            value: sin_theta,
+        });
     }
     let psi_ddot = -(2.0 * (psi_dot * theta_dot * cos_theta) / sin_theta);
     let theta_ddot = sin_theta * (cos_theta * (psi_dot * psi_dot) - p.g_over_l);
@@ -246,13 +256,22 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `R_z = m*(l*psi'^2*sin(theta)^2 + l*theta'^2 + g*cos(theta))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 3], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; 3], Singular> {
     let theta = q[1];
     let psi_dot = qd[0];
     let theta_dot = qd[1];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() {
-        return Err(Singular { factor: "sin(theta)", coordinate_hint: Some("theta"), value: sin_theta });
+        return Err(Singular {
+            factor: "sin(theta)",
+            coordinate_hint: Some("theta"),
+            value: sin_theta,
+        });
     }
     let w1 = 2.0 * (psi_dot * theta_dot * cos_theta);
     let psi_ddot = -(w1 / sin_theta);
@@ -279,7 +298,8 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let cos_theta = theta.cos();
     let cos_theta_sq = cos_theta * cos_theta;
     let I1 = psi_dot * (1.0 - cos_theta_sq);
-    let I2 = psi_dot * (psi_dot * (p.m_l_sq * (0.5 - cos_theta_sq * 0.5))) + (p.half_m_l_sq * (theta_dot * theta_dot) - cos_theta * p.m_g_l);
+    let I2 = psi_dot * (psi_dot * (p.m_l_sq * (0.5 - cos_theta_sq * 0.5)))
+        + (p.half_m_l_sq * (theta_dot * theta_dot) - cos_theta * p.m_g_l);
     [I1, I2]
 }
 
@@ -294,8 +314,9 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let psi_dot = qd[0];
     let theta_dot = qd[1];
     let cos_theta = theta.cos();
-    let kinetic = psi_dot * (psi_dot * (p.m_l_sq * (0.5 - 0.5 * (cos_theta * cos_theta)))) + p.half_m_l_sq * (theta_dot * theta_dot);
+    let kinetic = psi_dot
+        * (psi_dot * (p.m_l_sq * (0.5 - 0.5 * (cos_theta * cos_theta))))
+        + p.half_m_l_sq * (theta_dot * theta_dot);
     let potential = -(cos_theta * p.m_g_l);
     Energy { kinetic, potential }
 }
-

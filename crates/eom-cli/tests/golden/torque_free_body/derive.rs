@@ -10,7 +10,13 @@ pub const PARAMETERS: [&str; 3] = ["m", "A", "C"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 3] = ["R_x", "R_y", "R_z"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 5] = ["(A*sin(theta)^2 + C*cos(theta)^2)*psi' + C*phi'*cos(theta)", "psi'*cos(theta) + phi'", "(A - C)*psi'*sin(psi)*sin(theta)*cos(theta) - A*theta'*cos(psi) - C*phi'*sin(psi)*sin(theta)", "(A - C)*psi'*sin(theta)*cos(psi)*cos(theta) + A*theta'*sin(psi) - C*phi'*sin(theta)*cos(psi)", "(1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2)"];
+pub const FIRST_INTEGRALS: [&str; 5] = [
+    "(A*sin(theta)^2 + C*cos(theta)^2)*psi' + C*phi'*cos(theta)",
+    "psi'*cos(theta) + phi'",
+    "(A - C)*psi'*sin(psi)*sin(theta)*cos(theta) - A*theta'*cos(psi) - C*phi'*sin(psi)*sin(theta)",
+    "(A - C)*psi'*sin(theta)*cos(psi)*cos(theta) + A*theta'*sin(psi) - C*phi'*sin(theta)*cos(psi)",
+    "(1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2)",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["sin(theta)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -39,7 +45,6 @@ impl Parameters {
             C: values[2],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 3] {
         [self.m, self.A, self.C]
@@ -111,7 +116,6 @@ impl Params {
             half_C: w4,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -236,19 +240,29 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `phi'' = ((A + (A - C)*cos(theta)^2)*psi'*theta' - C*theta'*phi'*cos(theta))/(A*sin(theta))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let theta = q[1];
     let psi_dot = qd[0];
     let theta_dot = qd[1];
     let phi_dot = qd[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() {
-        return Err(Singular { factor: "sin(theta)", coordinate_hint: Some("theta"), value: sin_theta });
+        return Err(Singular {
+            factor: "sin(theta)",
+            coordinate_hint: Some("theta"),
+            value: sin_theta,
+        });
     }
     let w1 = p.C_over_A * phi_dot;
     let psi_dot_cos_theta = psi_dot * cos_theta;
     let w2 = psi_dot_cos_theta * p.A_minus_C_over_A - w1;
-    let psi_ddot = theta_dot * (w1 - p.two_A_minus_C_over_A * psi_dot_cos_theta) / sin_theta;
+    let psi_ddot = theta_dot * (w1 - p.two_A_minus_C_over_A * psi_dot_cos_theta)
+        / sin_theta;
     let theta_ddot = psi_dot * sin_theta * w2;
     let phi_ddot = theta_dot * (psi_dot + cos_theta * w2) / sin_theta;
     Ok([psi_ddot, theta_ddot, phi_ddot])
@@ -270,11 +284,20 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `R_z = 0`
 #[inline]
 #[allow(non_snake_case)]
-pub fn reactions(_p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 3], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 3], Singular> {
     let theta = q[1];
     let sin_theta = theta.sin();
     if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() {
-        return Err(Singular { factor: "sin(theta)", coordinate_hint: Some("theta"), value: sin_theta });
+        return Err(Singular {
+            factor: "sin(theta)",
+            coordinate_hint: Some("theta"),
+            value: sin_theta,
+        });
     }
     Ok([0.0, 0.0, 0.0])
 }
@@ -304,7 +327,9 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let I2 = phi_dot + cos_theta_psi_dot;
     let I3 = -(sin_psi * w2_sin_theta + p.A * (theta_dot * cos_psi));
     let I4 = p.A * (sin_psi * theta_dot) - w2_sin_theta * cos_psi;
-    let I5 = psi_dot * (cos_theta * (w1 - cos_theta_psi_dot * p.half_A_minus_C) + psi_dot * p.half_A) + (p.half_C * (phi_dot * phi_dot) + p.half_A * (theta_dot * theta_dot));
+    let I5 = psi_dot
+        * (cos_theta * (w1 - cos_theta_psi_dot * p.half_A_minus_C) + psi_dot * p.half_A)
+        + (p.half_C * (phi_dot * phi_dot) + p.half_A * (theta_dot * theta_dot));
     [I1, I2, I3, I4, I5]
 }
 
@@ -320,7 +345,9 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let theta_dot = qd[1];
     let phi_dot = qd[2];
     let cos_theta = theta.cos();
-    let kinetic = psi_dot * (cos_theta * (p.C * phi_dot - p.half_A_minus_C * (psi_dot * cos_theta)) + psi_dot * p.half_A) + (p.half_C * (phi_dot * phi_dot) + p.half_A * (theta_dot * theta_dot));
+    let kinetic = psi_dot
+        * (cos_theta * (p.C * phi_dot - p.half_A_minus_C * (psi_dot * cos_theta))
+            + psi_dot * p.half_A)
+        + (p.half_C * (phi_dot * phi_dot) + p.half_A * (theta_dot * theta_dot));
     Energy { kinetic, potential: 0.0 }
 }
-

@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 5] = ["m", "g", "l", "J", "k"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 3] = ["R_x", "R_y", "R_z"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/2)*(J*theta'^2 + k*theta^2 - 2*m*g*l*cos(theta))"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/2)*(J*theta'^2 + k*theta^2 - 2*m*g*l*cos(theta))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 0] = [];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -45,7 +47,6 @@ impl Parameters {
             k: values[4],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 5] {
         [self.m, self.g, self.l, self.J, self.k]
@@ -116,7 +117,6 @@ impl Params {
             half_J: parameters.J * 0.5,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -217,7 +217,12 @@ pub fn determinant(p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `theta'' = -(k*theta + m*g*l*sin(theta))/J`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let theta = q[0];
     let sin_theta = theta.sin();
     let theta_ddot = -(p.k_over_J * theta + p.m_g_l_over_J * sin_theta);
@@ -240,7 +245,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `R_z = m*(l*theta''*sin(theta) + l*theta'^2*cos(theta) + g)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 3], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; 3], Singular> {
     let theta = q[0];
     let theta_dot = qd[0];
     let (sin_theta, cos_theta) = theta.sin_cos();
@@ -260,7 +270,8 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let theta = q[0];
     let theta_dot = qd[0];
     let cos_theta = theta.cos();
-    let I1 = p.half_k * (theta * theta) + p.half_J * (theta_dot * theta_dot) - p.m_g_l * cos_theta;
+    let I1 = p.half_k * (theta * theta) + p.half_J * (theta_dot * theta_dot)
+        - p.m_g_l * cos_theta;
     [I1]
 }
 
@@ -278,4 +289,3 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let potential = p.half_k * (theta * theta) - p.m_g_l * cos_theta;
     Energy { kinetic, potential }
 }
-

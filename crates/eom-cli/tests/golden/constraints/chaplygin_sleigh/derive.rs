@@ -46,7 +46,6 @@ impl Parameters {
             a: values[2],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 3] {
         [self.m, self.J, self.a]
@@ -108,7 +107,6 @@ impl Params {
             half_m_a_sq_plus_J: parameters.J * 0.5 + w1 * 0.5,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -181,7 +179,12 @@ impl Energy {
 /// - `M[1][1] = m*a^2 + J`
 #[inline]
 #[allow(non_snake_case)]
-pub fn mass_matrix(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> [[f64; NU]; NU] {
+pub fn mass_matrix(
+    p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> [[f64; NU]; NU] {
     [[p.m, 0.0], [0.0, p.m_a_sq_plus_J]]
 }
 
@@ -214,7 +217,12 @@ pub fn determinant(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// - `w' = -m*a*u*w/(m*a^2 + J)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> Result<[f64; NU], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; NU], Singular> {
     let u_2 = u[0];
     let w = u[1];
     let u_dot = p.a * (w * w);
@@ -229,7 +237,12 @@ pub fn accelerations(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> Resul
 /// - `theta' = w`
 #[inline]
 #[allow(non_snake_case)]
-pub fn rates(_p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn rates(
+    _p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let theta = q[2];
     let u_2 = u[0];
     let w = u[1];
@@ -247,7 +260,12 @@ pub fn rates(_p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; 
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn coordinate_accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let theta = q[2];
     let u_2 = u[0];
     let w = u[1];
@@ -266,7 +284,12 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
 /// - `w = theta'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn speeds(_p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; NU], Singular> {
+pub fn speeds(
+    _p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; NU], Singular> {
     let theta = q[2];
     let x_dot = qd[0];
     let y_dot = qd[1];
@@ -290,13 +313,22 @@ pub fn initial_state(p: &Params) -> Result<[f64; N + NU], Singular> {
 
 /// The model keeps no holonomic constraint implicit: no residuals.
 #[inline]
-pub fn constraint_residuals(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> [f64; 0] {
+pub fn constraint_residuals(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> [f64; 0] {
     []
 }
 
 /// The right-hand side of the first-order system: d/dt [q, u] = [rates(q, u), u'].
 #[inline]
-pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], Singular> {
+pub fn rhs(
+    p: &Params,
+    t: f64,
+    state: &[f64; N + NU],
+) -> Result<[f64; N + NU], Singular> {
     let q = [state[0], state[1], state[2]];
     let u = [state[3], state[4]];
     let ud = accelerations(p, t, &q, &u)?;
@@ -306,7 +338,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], S
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -334,4 +371,3 @@ pub fn energy(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> Energy {
     let kinetic = p.half_m * (u_2 * u_2) + p.half_m_a_sq_plus_J * (w * w);
     Energy { kinetic, potential: 0.0 }
 }
-

@@ -10,9 +10,15 @@ pub const PARAMETERS: [&str; 8] = ["m1", "m2", "m3", "l1", "l2", "l3", "d", "g"]
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/6)*(l1^2*(((2*m1 + 3*m2)*sin(q3)^2 - (m1 + 3*m2 + m3) + (3*m2 + 2*m3)*sin(q1)^2)*sin(q2)^2 - ((m1 + m2 + m2*sin(q1)^2)*sin(q3)^2 + m2*sin(q1)*sin(q3)*cos(q1)*cos(q3) + (m2 + m3)*sin(q1)^2) + ((2*m1 + 3*m2)*sin(q3)*cos(q3) + (3*m2 + 2*m3)*sin(q1)*cos(q1))*sin(q2)*cos(q2))*q1'^2 - 3*g*((l1*(m1 + 2*m2)*sin(q1) + m3*l3*sin(q3))*sin(q2)^2*cos(q3)^2 + (l1*(m1 + 2*m2)*sin(q1)*sin(q3)^2 + m3*l3*sin(q3)^3)*cos(q2)^2 - 2*(l1*(m1 + 2*m2)*sin(q1)*sin(q3) + m3*l3*sin(q3)^2)*sin(q2)*cos(q2)*cos(q3) + m2*l2*sin(q2)^3*cos(q3)^2 + m2*l2*sin(q2)*sin(q3)^2*cos(q2)^2 - 2*m2*l2*sin(q2)^2*sin(q3)*cos(q2)*cos(q3)))/(2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - sin(q3)^2 + (1 - 2*cos(q3)^2)*sin(q2)^2)"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/6)*(l1^2*(((2*m1 + 3*m2)*sin(q3)^2 - (m1 + 3*m2 + m3) + (3*m2 + 2*m3)*sin(q1)^2)*sin(q2)^2 - ((m1 + m2 + m2*sin(q1)^2)*sin(q3)^2 + m2*sin(q1)*sin(q3)*cos(q1)*cos(q3) + (m2 + m3)*sin(q1)^2) + ((2*m1 + 3*m2)*sin(q3)*cos(q3) + (3*m2 + 2*m3)*sin(q1)*cos(q1))*sin(q2)*cos(q2))*q1'^2 - 3*g*((l1*(m1 + 2*m2)*sin(q1) + m3*l3*sin(q3))*sin(q2)^2*cos(q3)^2 + (l1*(m1 + 2*m2)*sin(q1)*sin(q3)^2 + m3*l3*sin(q3)^3)*cos(q2)^2 - 2*(l1*(m1 + 2*m2)*sin(q1)*sin(q3) + m3*l3*sin(q3)^2)*sin(q2)*cos(q2)*cos(q3) + m2*l2*sin(q2)^3*cos(q3)^2 + m2*l2*sin(q2)*sin(q3)^2*cos(q2)^2 - 2*m2*l2*sin(q2)^2*sin(q3)*cos(q2)*cos(q3)))/(2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - sin(q3)^2 + (1 - 2*cos(q3)^2)*sin(q2)^2)",
+];
 /// The factors of det M (and of det W) whose vanishing [`Singular`] reports.
-pub const SINGULAR_FACTORS: [&str; 3] = ["((56*m1 + 111*m2 + 20*m3)*sin(q2)*cos(q2)^5 - 7*(8*m1 + 15*m2 + 2*m3)*sin(q2)*cos(q2)^7 - (75*m2 + 40*m3)*sin(q1)*cos(q1)*cos(q2)^4 + (117*m2 + 68*m3)*sin(q1)*cos(q1)*cos(q2)^6 - (42*m2 + 28*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 20*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^3 - 2*(34*m2 + 27*m3)*sin(q2)*cos(q1)^2*cos(q2)^5 + (42*m2 + 28*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^5*cos(q3)^3 + ((28*m1 + 63*m2 + 14*m3)*cos(q2)^8 - (28*m1 + 64*m2 + 15*m3)*cos(q2)^6 - 15*(m2 + m3)*cos(q1)^2*cos(q2)^4 + (58*m2 + 44*m3)*cos(q1)^2*cos(q2)^6 - (42*m2 + 28*m3)*cos(q1)^2*cos(q2)^8 + (51*m2 + 30*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5 - (42*m2 + 28*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^6*cos(q3)^2 + ((56*m1 + 83*m2 + 28*m2*cos(q1)^2 + 6*m3 + 14*m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 + 20*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^3*cos(q2)^5 - 5*(15*m2 + 8*m3)*sin(q1)*sin(q2)^4*cos(q1)*cos(q2)^4 - 3*(11*m2 + 4*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2 + 6*(m2 + m3)*sin(q2)^7*cos(q1)^2*cos(q2))*sin(q3)^3*cos(q3)^5 + ((-28*m1 - 36*m2 - 28*m2*cos(q1)^2 - m3 - 14*m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2 + 15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^4*cos(q2)^4 + 3*(17*m2 + 10*m3)*sin(q1)*sin(q2)^5*cos(q1)*cos(q2)^3 + (9*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2) - (m2 + m3)*sin(q2)^8*cos(q1)^2)*sin(q3)^2*cos(q3)^6 + ((8*m1 + 9*m2 + 12*m2*cos(q1)^2 + 6*m3*cos(q1)^2)*sin(q2)^7*cos(q2) - m2*sin(q1)*sin(q2)^8*cos(q1) + 6*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 - (19*m2 + 12*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2)*sin(q3)*cos(q3)^7 + (15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^2*cos(q2)^6 - (70*m1 + 120*m2 + 15*m3)*sin(q2)^4*cos(q2)^4 + 5*(13*m2 + 6*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2)^3 - 15*(m2 + m3)*sin(q2)^6*cos(q1)^2*cos(q2)^2)*sin(q3)^4*cos(q3)^4 + ((8*m1 + 21*m2 + 6*m3)*sin(q2)*cos(q2)^7 - (19*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^6 + (18*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 6*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^5 - (18*m2 + 12*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^7*cos(q3) + ((3*m2 + 2*m3)*cos(q1)^2*cos(q2)^8 - (m1 + 3*m2 + m3)*cos(q2)^8 - (m2 + m3)*cos(q1)^2*cos(q2)^6 + (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^8 - (m1 + m2 + 2*m2*cos(q1)^2 + m3*cos(q1)^2)*sin(q2)^8*cos(q3)^8 + (m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2*cos(q3)^8 + (3*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2)*cos(q3)^8", "sin(q2)*cos(q3) - sin(q3)*cos(q2)", "sin(q2)^3*cos(q3)^3 + 3*sin(q2)*sin(q3)^2*cos(q2)^2*cos(q3) - 3*sin(q2)^2*sin(q3)*cos(q2)*cos(q3)^2 - sin(q3)^3*cos(q2)^3"];
+pub const SINGULAR_FACTORS: [&str; 3] = [
+    "((56*m1 + 111*m2 + 20*m3)*sin(q2)*cos(q2)^5 - 7*(8*m1 + 15*m2 + 2*m3)*sin(q2)*cos(q2)^7 - (75*m2 + 40*m3)*sin(q1)*cos(q1)*cos(q2)^4 + (117*m2 + 68*m3)*sin(q1)*cos(q1)*cos(q2)^6 - (42*m2 + 28*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 20*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^3 - 2*(34*m2 + 27*m3)*sin(q2)*cos(q1)^2*cos(q2)^5 + (42*m2 + 28*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^5*cos(q3)^3 + ((28*m1 + 63*m2 + 14*m3)*cos(q2)^8 - (28*m1 + 64*m2 + 15*m3)*cos(q2)^6 - 15*(m2 + m3)*cos(q1)^2*cos(q2)^4 + (58*m2 + 44*m3)*cos(q1)^2*cos(q2)^6 - (42*m2 + 28*m3)*cos(q1)^2*cos(q2)^8 + (51*m2 + 30*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5 - (42*m2 + 28*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^6*cos(q3)^2 + ((56*m1 + 83*m2 + 28*m2*cos(q1)^2 + 6*m3 + 14*m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 + 20*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^3*cos(q2)^5 - 5*(15*m2 + 8*m3)*sin(q1)*sin(q2)^4*cos(q1)*cos(q2)^4 - 3*(11*m2 + 4*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2 + 6*(m2 + m3)*sin(q2)^7*cos(q1)^2*cos(q2))*sin(q3)^3*cos(q3)^5 + ((-28*m1 - 36*m2 - 28*m2*cos(q1)^2 - m3 - 14*m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2 + 15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^4*cos(q2)^4 + 3*(17*m2 + 10*m3)*sin(q1)*sin(q2)^5*cos(q1)*cos(q2)^3 + (9*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2) - (m2 + m3)*sin(q2)^8*cos(q1)^2)*sin(q3)^2*cos(q3)^6 + ((8*m1 + 9*m2 + 12*m2*cos(q1)^2 + 6*m3*cos(q1)^2)*sin(q2)^7*cos(q2) - m2*sin(q1)*sin(q2)^8*cos(q1) + 6*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 - (19*m2 + 12*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2)*sin(q3)*cos(q3)^7 + (15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^2*cos(q2)^6 - (70*m1 + 120*m2 + 15*m3)*sin(q2)^4*cos(q2)^4 + 5*(13*m2 + 6*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2)^3 - 15*(m2 + m3)*sin(q2)^6*cos(q1)^2*cos(q2)^2)*sin(q3)^4*cos(q3)^4 + ((8*m1 + 21*m2 + 6*m3)*sin(q2)*cos(q2)^7 - (19*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^6 + (18*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 6*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^5 - (18*m2 + 12*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^7*cos(q3) + ((3*m2 + 2*m3)*cos(q1)^2*cos(q2)^8 - (m1 + 3*m2 + m3)*cos(q2)^8 - (m2 + m3)*cos(q1)^2*cos(q2)^6 + (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^8 - (m1 + m2 + 2*m2*cos(q1)^2 + m3*cos(q1)^2)*sin(q2)^8*cos(q3)^8 + (m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2*cos(q3)^8 + (3*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2)*cos(q3)^8",
+    "sin(q2)*cos(q3) - sin(q3)*cos(q2)",
+    "sin(q2)^3*cos(q3)^3 + 3*sin(q2)*sin(q3)^2*cos(q2)^2*cos(q3) - 3*sin(q2)^2*sin(q3)*cos(q2)*cos(q3)^2 - sin(q3)^3*cos(q2)^3",
+];
 /// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 /// The number of independent speeds u (the coordinates' rates the constraints leave independent).
@@ -61,7 +67,6 @@ impl Parameters {
             g: values[7],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 8] {
         [self.m1, self.m2, self.m3, self.l1, self.l2, self.l3, self.d, self.g]
@@ -947,9 +952,12 @@ impl Params {
             m2_l1_sq: w4,
             l1_sq_two_m1_plus_three_m2: w1 * w11,
             k: w1 * (w13 + (w12 + parameters.m2 * 5.0)),
-            third_l1_sq_six_m1_plus_n10_m2_plus_m3: w1 * (w14 + (w10 + parameters.m2 * 3.3333333333333335)),
-            third_l1_sq_eight_m1_plus_n11_m2: w1 * (w12 + parameters.m2 * 3.6666666666666665),
-            third_l1_sq_seven_m2_plus_four_m3: w1 * (w3 + parameters.m2 * 2.3333333333333335),
+            third_l1_sq_six_m1_plus_n10_m2_plus_m3: w1
+                * (w14 + (w10 + parameters.m2 * 3.3333333333333335)),
+            third_l1_sq_eight_m1_plus_n11_m2: w1
+                * (w12 + parameters.m2 * 3.6666666666666665),
+            third_l1_sq_seven_m2_plus_four_m3: w1
+                * (w3 + parameters.m2 * 2.3333333333333335),
             k_2: w1 * (w13 + (w7 + w15)),
             third_l1_sq_five_m2_plus_two_m3: w1 * (w13 + w16),
             third_l1_sq_four_m1_plus_five_m2: w1 * (w15 + w16),
@@ -958,7 +966,8 @@ impl Params {
             third_l1_sq_m1_plus_three_m2_plus_m3: w1 * (w14 + (parameters.m2 + w19)),
             third_l1_sq_m1_plus_m2: w1 * (w17 + w19),
             k_3: w6 * w20 / parameters.l3,
-            k_4: w20 * (parameters.m3 + parameters.m2 * 1.8333333333333333) / parameters.l3,
+            k_4: w20 * (parameters.m3 + parameters.m2 * 1.8333333333333333)
+                / parameters.l3,
             n2_3ths_m2_l1_cubed_over_l2: 0.6666666666666666 * w21 / parameters.l2,
             m2_l1_cubed_over_l2: w21 / parameters.l2,
             k_5: w20 * (w13 + w22) / parameters.l2,
@@ -983,14 +992,18 @@ impl Params {
             k_13: w31 * (parameters.m3 * 2.5 + (w36 + w38)),
             k_14: w31 * (w34 + (3.0 * parameters.m1 + w39)),
             half_l1_g_m2_plus_m3: w31 * (w28 + w40),
-            half_l1_g_four_m1_plus_five_m2_plus_m3: w31 * (w40 + (w10 + parameters.m2 * 2.5)),
+            half_l1_g_four_m1_plus_five_m2_plus_m3: w31
+                * (w40 + (w10 + parameters.m2 * 2.5)),
             k_15: w31 * (w34 + (w10 + w41)),
             k_16: w20 * (w2 + parameters.m3) / parameters.l3,
-            k_17: w20 * (parameters.m2 * 2.1666666666666665 + parameters.m3 * 1.6666666666666667) / parameters.l3,
+            k_17: w20
+                * (parameters.m2 * 2.1666666666666665
+                    + parameters.m3 * 1.6666666666666667) / parameters.l3,
             n1_6ths_l1_sq_three_m2_plus_two_m3: w1 * w29,
             k_18: w20 * (parameters.m3 + w24) / parameters.l3,
             half_l1_g_m1_plus_m2: w31 * (w28 + w42),
-            third_m3_l1_cubed_over_l2: 0.3333333333333333 * (parameters.m3 * w20) / parameters.l2,
+            third_m3_l1_cubed_over_l2: 0.3333333333333333 * (parameters.m3 * w20)
+                / parameters.l2,
             n1_6ths_l1_cubed_m2_plus_four_m3_over_l2: w20 * (w13 + w43) / parameters.l2,
             n1_6ths_m2_l1_sq: w4 * 0.16666666666666666,
             k_19: w20 * (w13 + w28) / parameters.l2,
@@ -1002,7 +1015,8 @@ impl Params {
             three_m2_plus_two_m3: w9,
             n16_n15_m2_plus_eight_m3: w49,
             n32_m2: w50,
-            n64_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w48 + w51) / parameters.l3,
+            n64_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w48 + w51)
+                / parameters.l3,
             n32_m2_l1_over_l2: 32.0 * w52 / parameters.l2,
             m2_l1_over_l2: w52 / parameters.l2,
             n64_m2_l1_over_l2: 64.0 * w52 / parameters.l2,
@@ -1011,85 +1025,122 @@ impl Params {
             n48_m2_l1_over_l2: w52 * 48.0 / parameters.l2,
             n128_m2_plus_m3: w56,
             n96_m2_plus_m3: w57,
-            two_l1_n47_m2_plus_n30_m3_over_l3: parameters.l1 * (parameters.m2 * 94.0 + w58) / parameters.l3,
+            two_l1_n47_m2_plus_n30_m3_over_l3: parameters.l1
+                * (parameters.m2 * 94.0 + w58) / parameters.l3,
             n24_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * w60 / parameters.l3,
-            two_l1_n21_m2_plus_four_m3_over_l2: parameters.l1 * (w61 + w62) / parameters.l2,
+            two_l1_n21_m2_plus_four_m3_over_l2: parameters.l1 * (w61 + w62)
+                / parameters.l2,
             n24_m2_l1_over_l2: w52 * 24.0 / parameters.l2,
             n48_three_m2_plus_two_m3: w55,
-            two_l1_n65_m2_plus_n42_m3_over_l3: parameters.l1 * (parameters.m2 * 130.0 + w63) / parameters.l3,
+            two_l1_n65_m2_plus_n42_m3_over_l3: parameters.l1
+                * (parameters.m2 * 130.0 + w63) / parameters.l3,
             n42_five_m2_plus_four_m3: w65,
             n40_m2_l1_over_l2: w52 * 40.0 / parameters.l2,
             two_n109_m2_plus_n60_m3: w68,
             n48_m2: w69,
-            two_l1_n27_m2_plus_four_m3_over_l2: parameters.l1 * (w62 + w70) / parameters.l2,
+            two_l1_n27_m2_plus_four_m3_over_l2: parameters.l1 * (w62 + w70)
+                / parameters.l2,
             n42_m2_plus_two_m3: w71,
-            n40_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w72 + parameters.m3 * 80.0) / parameters.l3,
+            n40_l1_three_m2_plus_two_m3_over_l3: parameters.l1
+                * (w72 + parameters.m3 * 80.0) / parameters.l3,
             two_n87_m2_plus_n38_m3: w74,
             n90_m2_plus_m3: w76,
-            half_l1_n87_m2_plus_n32_m3_over_l2: parameters.l1 * (w77 + w78) / parameters.l2,
-            half_l1_n133_m2_plus_n78_m3_over_l3: parameters.l1 * (parameters.m2 * 66.5 + parameters.m3 * 39.0) / parameters.l3,
-            eight_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w78 + w79) / parameters.l3,
+            half_l1_n87_m2_plus_n32_m3_over_l2: parameters.l1 * (w77 + w78)
+                / parameters.l2,
+            half_l1_n133_m2_plus_n78_m3_over_l3: parameters.l1
+                * (parameters.m2 * 66.5 + parameters.m3 * 39.0) / parameters.l3,
+            eight_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w78 + w79)
+                / parameters.l3,
             n16_three_m2_plus_two_m3: w69 + w80,
             eight_n15_m2_plus_eight_m3: w46 + w72,
             n16_m2: parameters.m2 * 16.0,
-            two_l1_n17_m2_plus_n10_m3_over_l3: parameters.l1 * (parameters.m2 * 34.0 + w81) / parameters.l3,
+            two_l1_n17_m2_plus_n10_m3_over_l3: parameters.l1
+                * (parameters.m2 * 34.0 + w81) / parameters.l3,
             eight_m2_l1_over_l2: w52 * 8.0 / parameters.l2,
-            two_l1_n11_m2_plus_four_m3_over_l2: parameters.l1 * (w62 + w82) / parameters.l2,
+            two_l1_n11_m2_plus_four_m3_over_l2: parameters.l1 * (w62 + w82)
+                / parameters.l2,
             eight_n13_m2_plus_six_m3: w59 + w83,
             n24_three_m2_plus_two_m3: w60,
-            two_l1_n11_m2_plus_six_m3_over_l3: parameters.l1 * (w82 + w84) / parameters.l3,
+            two_l1_n11_m2_plus_six_m3_over_l3: parameters.l1 * (w82 + w84)
+                / parameters.l3,
             n109_m2_plus_n60_m3: w58 + parameters.m2 * 109.0,
-            half_l1_n29_m2_plus_n16_m3_over_l2: parameters.l1 * (w62 + w85) / parameters.l2,
+            half_l1_n29_m2_plus_n16_m3_over_l2: parameters.l1 * (w62 + w85)
+                / parameters.l2,
             n24_m2: w79,
-            two_l1_nine_m2_plus_four_m3_over_l2: parameters.l1 * (w62 + w86) / parameters.l2,
+            two_l1_nine_m2_plus_four_m3_over_l2: parameters.l1 * (w62 + w86)
+                / parameters.l2,
             n87_m2_plus_n38_m3: w87 + w88,
-            half_l1_n23_m2_plus_n10_m3_over_l3: parameters.l1 * (parameters.m2 * 11.5 + w89) / parameters.l3,
+            half_l1_n23_m2_plus_n10_m3_over_l3: parameters.l1
+                * (parameters.m2 * 11.5 + w89) / parameters.l3,
             g_m2_plus_m3_over_l1: parameters.g * w32 / parameters.l1,
             g_two_m1_plus_three_m2_plus_m3_over_l1: parameters.g * w33 / parameters.l1,
             n168_g_m2_plus_m3_over_l1: parameters.g * (w64 + w90) / parameters.l1,
             k_20: parameters.g * (w64 + (w91 + parameters.m2 * 552.0)) / parameters.l1,
-            k_21: parameters.g * (parameters.m3 * 216.0 + (w91 + parameters.m2 * 600.0)) / parameters.l1,
-            k_22: parameters.g * (parameters.m3 * 336.0 + (parameters.m1 * 672.0 + parameters.m2 * 1008.0)) / parameters.l1,
+            k_21: parameters.g * (parameters.m3 * 216.0 + (w91 + parameters.m2 * 600.0))
+                / parameters.l1,
+            k_22: parameters.g
+                * (parameters.m3 * 336.0
+                    + (parameters.m1 * 672.0 + parameters.m2 * 1008.0)) / parameters.l1,
             n120_g_m2_plus_m3_over_l1: parameters.g * (w67 + w72) / parameters.l1,
             k_23: parameters.g * (w67 + (w92 + parameters.m2 * 408.0)) / parameters.l1,
             k_24: parameters.g * (w64 + (w92 + parameters.m2 * 456.0)) / parameters.l1,
             k_25: parameters.g * (w64 + (w93 + parameters.m2 * 504.0)) / parameters.l1,
-            n84_g_m2_plus_m3_over_l1: parameters.g * (w63 + parameters.m2 * 84.0) / parameters.l1,
+            n84_g_m2_plus_m3_over_l1: parameters.g * (w63 + parameters.m2 * 84.0)
+                / parameters.l1,
             k_26: parameters.g * (w63 + (w94 + parameters.m2 * 324.0)) / parameters.l1,
-            k_27: parameters.g * (parameters.m3 * 136.5 + (w93 + parameters.m2 * 472.5)) / parameters.l1,
+            k_27: parameters.g * (parameters.m3 * 136.5 + (w93 + parameters.m2 * 472.5))
+                / parameters.l1,
             n105_2ths_g_m2_plus_m3_over_l1: parameters.g * (w95 + w96) / parameters.l1,
-            k_28: parameters.g * (parameters.m3 * 156.0 + (w94 + parameters.m2 * 396.0)) / parameters.l1,
-            k_29: parameters.g * (parameters.m3 * 199.5 + (w93 + parameters.m2 * 535.5)) / parameters.l1,
-            k_30: parameters.g * (w96 + (parameters.m1 * 105.0 + parameters.m2 * 157.5)) / parameters.l1,
-            n30_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w58 + w75) / parameters.l3,
-            two_l1_n109_m2_plus_n74_m3_over_l3: parameters.l1 * (w66 + parameters.m3 * 148.0) / parameters.l3,
+            k_28: parameters.g * (parameters.m3 * 156.0 + (w94 + parameters.m2 * 396.0))
+                / parameters.l1,
+            k_29: parameters.g * (parameters.m3 * 199.5 + (w93 + parameters.m2 * 535.5))
+                / parameters.l1,
+            k_30: parameters.g * (w96 + (parameters.m1 * 105.0 + parameters.m2 * 157.5))
+                / parameters.l1,
+            n30_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w58 + w75)
+                / parameters.l3,
+            two_l1_n109_m2_plus_n74_m3_over_l3: parameters.l1
+                * (w66 + parameters.m3 * 148.0) / parameters.l3,
             two_n87_m2_plus_n52_m3: w97,
             two_n43_m2_plus_n36_m3: w99,
-            l1_n101_m2_plus_n66_m3_over_l3: parameters.l1 * (parameters.m2 * 101.0 + parameters.m3 * 66.0) / parameters.l3,
-            two_l1_n79_m2_plus_n54_m3_over_l3: parameters.l1 * (parameters.m2 * 158.0 + parameters.m3 * 108.0) / parameters.l3,
-            n3_2ths_l1_n17_m2_plus_eight_m3_over_l2: parameters.l1 * (w84 + w100) / parameters.l2,
+            l1_n101_m2_plus_n66_m3_over_l3: parameters.l1
+                * (parameters.m2 * 101.0 + parameters.m3 * 66.0) / parameters.l3,
+            two_l1_n79_m2_plus_n54_m3_over_l3: parameters.l1
+                * (parameters.m2 * 158.0 + parameters.m3 * 108.0) / parameters.l3,
+            n3_2ths_l1_n17_m2_plus_eight_m3_over_l2: parameters.l1 * (w84 + w100)
+                / parameters.l2,
             n20_m2_l1_over_l2: w52 * 20.0 / parameters.l2,
-            n10_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w81 + w101) / parameters.l3,
-            l1_n37_m2_plus_n22_m3_over_l3: parameters.l1 * (parameters.m2 * 37.0 + parameters.m3 * 22.0) / parameters.l3,
+            n10_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w81 + w101)
+                / parameters.l3,
+            l1_n37_m2_plus_n22_m3_over_l3: parameters.l1
+                * (parameters.m2 * 37.0 + parameters.m3 * 22.0) / parameters.l3,
             n87_m2_plus_n52_m3: w87 + parameters.m3 * 52.0,
-            l1_n117_m2_plus_n82_m3_over_l3: parameters.l1 * (parameters.m2 * 117.0 + parameters.m3 * 82.0) / parameters.l3,
+            l1_n117_m2_plus_n82_m3_over_l3: parameters.l1
+                * (parameters.m2 * 117.0 + parameters.m3 * 82.0) / parameters.l3,
             half_l1_n13_m2_plus_eight_m3_over_l2: w103 / parameters.l2,
             l1_nine_m2_plus_four_m3_over_l3: w105 / parameters.l3,
             n15_m2_plus_eight_m3: w62 + w106,
             n36_g_m2_plus_m3_over_l1: parameters.g * (w107 + w108) / parameters.l1,
             k_31: parameters.g * (w108 + (w109 + parameters.m2 * 156.0)) / parameters.l1,
-            n63_2ths_g_m2_plus_m3_over_l1: parameters.g * (parameters.m2 * 31.5 + w110) / parameters.l1,
+            n63_2ths_g_m2_plus_m3_over_l1: parameters.g * (parameters.m2 * 31.5 + w110)
+                / parameters.l1,
             k_32: parameters.g * (w110 + (w111 + parameters.m2 * 115.5)) / parameters.l1,
             n30_m2_l1_over_l2: w52 * 30.0 / parameters.l2,
-            two_l1_n31_m2_minus_four_m3_over_l2: parameters.l1 * (w112 - w62) / parameters.l2,
+            two_l1_n31_m2_minus_four_m3_over_l2: parameters.l1 * (w112 - w62)
+                / parameters.l2,
             two_n53_m2_plus_n18_m3: w113,
             two_n15_m2_plus_n22_m3: w114,
-            n3_2ths_l1_n19_m2_plus_n10_m3_over_l3: parameters.l1 * (w115 + w116) / parameters.l3,
-            n20_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (parameters.m2 * 60.0 + w117) / parameters.l3,
-            l1_n39_m2_plus_four_m3_over_l2: parameters.l1 * (w102 + w118) / parameters.l2,
-            two_l1_n21_m2_minus_four_m3_over_l2: parameters.l1 * (w61 - w62) / parameters.l2,
+            n3_2ths_l1_n19_m2_plus_n10_m3_over_l3: parameters.l1 * (w115 + w116)
+                / parameters.l3,
+            n20_l1_three_m2_plus_two_m3_over_l3: parameters.l1
+                * (parameters.m2 * 60.0 + w117) / parameters.l3,
+            l1_n39_m2_plus_four_m3_over_l2: parameters.l1 * (w102 + w118)
+                / parameters.l2,
+            two_l1_n21_m2_minus_four_m3_over_l2: parameters.l1 * (w61 - w62)
+                / parameters.l2,
             n10_m2_l1_over_l2: w52 * 10.0 / parameters.l2,
-            l1_n23_m2_plus_eight_m3_over_l2: parameters.l1 * (w62 + w119) / parameters.l2,
+            l1_n23_m2_plus_eight_m3_over_l2: parameters.l1 * (w62 + w119)
+                / parameters.l2,
             n53_m2_plus_n18_m3: w120 + w121,
             l1_n23_m2_minus_n12_m3_over_l2: parameters.l1 * (w119 - w84) / parameters.l2,
             half_l1_seven_m2_plus_two_m3_over_l3: w122 / parameters.l3,
@@ -1097,27 +1148,36 @@ impl Params {
             n13_m2_plus_six_m3: w123 + parameters.m2 * 13.0,
             n20_m2_plus_m3: w125,
             l1_n53_m2_plus_n38_m3_over_l3: parameters.l1 * (w88 + w120) / parameters.l3,
-            l1_seven_m2_minus_eight_m3_over_l2: parameters.l1 * (parameters.m2 * 7.0 - w62) / parameters.l2,
+            l1_seven_m2_minus_eight_m3_over_l2: parameters.l1
+                * (parameters.m2 * 7.0 - w62) / parameters.l2,
             k_33: parameters.g * (w63 + (w109 + parameters.m2 * 204.0)) / parameters.l1,
             k_34: parameters.g * (w96 + (w111 + parameters.m2 * 136.5)) / parameters.l1,
             n18_three_m2_plus_two_m3: w126,
             n18_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * w126 / parameters.l3,
-            n27_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (parameters.m2 * 81.0 + parameters.m3 * 54.0) / parameters.l3,
-            two_l1_n61_m2_plus_n42_m3_over_l3: parameters.l1 * (w63 + parameters.m2 * 122.0) / parameters.l3,
+            n27_l1_three_m2_plus_two_m3_over_l3: parameters.l1
+                * (parameters.m2 * 81.0 + parameters.m3 * 54.0) / parameters.l3,
+            two_l1_n61_m2_plus_n42_m3_over_l3: parameters.l1
+                * (w63 + parameters.m2 * 122.0) / parameters.l3,
             two_n31_m2_plus_n24_m3: w127,
-            two_l1_n43_m2_plus_n30_m3_over_l3: parameters.l1 * (w58 + w98) / parameters.l3,
-            half_l1_n21_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w128) / parameters.l2,
+            two_l1_n43_m2_plus_n30_m3_over_l3: parameters.l1 * (w58 + w98)
+                / parameters.l3,
+            half_l1_n21_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w128)
+                / parameters.l2,
             three_n17_m2_plus_n10_m3: w130,
             six_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * w131 / parameters.l3,
             nine_three_m2_plus_two_m3: w121 + parameters.m2 * 27.0,
             l1_n11_m2_plus_six_m3_over_l3: w124 / parameters.l3,
             n3_2ths_n17_m2_plus_n10_m3: w100 + w116,
             half_l1_three_m2_plus_two_m3_over_l2: w132 / parameters.l2,
-            half_l1_n11_m2_minus_four_m3_over_l2: parameters.l1 * (w37 - w8) / parameters.l2,
-            three_l1_n19_m2_plus_n14_m3_over_l3: parameters.l1 * (parameters.m2 * 57.0 + parameters.m3 * 42.0) / parameters.l3,
+            half_l1_n11_m2_minus_four_m3_over_l2: parameters.l1 * (w37 - w8)
+                / parameters.l2,
+            three_l1_n19_m2_plus_n14_m3_over_l3: parameters.l1
+                * (parameters.m2 * 57.0 + parameters.m3 * 42.0) / parameters.l3,
             n15_m2_plus_m3: w133,
-            l1_n12_m2_plus_seven_m3_over_l2: parameters.l1 * (w134 + w135) / parameters.l2,
-            two_l1_n14_m2_plus_nine_m3_over_l3: parameters.l1 * (w121 + parameters.m2 * 28.0) / parameters.l3,
+            l1_n12_m2_plus_seven_m3_over_l2: parameters.l1 * (w134 + w135)
+                / parameters.l2,
+            two_l1_n14_m2_plus_nine_m3_over_l3: parameters.l1
+                * (w121 + parameters.m2 * 28.0) / parameters.l3,
             n21_2ths_g_m2_plus_m3_over_l1: parameters.g * (w128 + w136) / parameters.l1,
             k_35: parameters.g * (w136 + (w137 + parameters.m2 * 58.5)) / parameters.l1,
             k_36: parameters.g * (w136 + (w95 + w138)) / parameters.l1,
@@ -1126,65 +1186,89 @@ impl Params {
             n18_m2: w86,
             n18_m2_l1_over_l2: w52 * 18.0 / parameters.l2,
             n27_m2_l1_over_l2: w52 * 27.0 / parameters.l2,
-            two_l1_n15_m2_minus_four_m3_over_l2: parameters.l1 * (w101 - w62) / parameters.l2,
+            two_l1_n15_m2_minus_four_m3_over_l2: parameters.l1 * (w101 - w62)
+                / parameters.l2,
             two_three_m2_plus_n10_m3: w140,
-            two_l1_nine_m2_minus_four_m3_over_l2: parameters.l1 * (w86 - w62) / parameters.l2,
-            half_l1_n47_m2_plus_n30_m3_over_l3: parameters.l1 * (w116 + parameters.m2 * 23.5) / parameters.l3,
+            two_l1_nine_m2_minus_four_m3_over_l2: parameters.l1 * (w86 - w62)
+                / parameters.l2,
+            half_l1_n47_m2_plus_n30_m3_over_l3: parameters.l1
+                * (w116 + parameters.m2 * 23.5) / parameters.l3,
             three_n11_m2_plus_four_m3: w141,
             six_m2_l1_over_l2: w52 * 6.0 / parameters.l2,
             nine_m2: w104,
             l1_nine_m2_plus_four_m3_over_l2: w105 / parameters.l2,
             n3_2ths_n11_m2_plus_four_m3: w123 + parameters.m2 * 16.5,
             half_m2_l1_over_l3: w142 / parameters.l3,
-            three_l1_m2_minus_four_m3_over_l2: parameters.l1 * (w7 - w84) / parameters.l2,
-            half_l1_n49_m2_plus_n34_m3_over_l3: parameters.l1 * (parameters.m2 * 24.5 + parameters.m3 * 17.0) / parameters.l3,
+            three_l1_m2_minus_four_m3_over_l2: parameters.l1 * (w7 - w84)
+                / parameters.l2,
+            half_l1_n49_m2_plus_n34_m3_over_l3: parameters.l1
+                * (parameters.m2 * 24.5 + parameters.m3 * 17.0) / parameters.l3,
             two_l1_six_m2_plus_m3_over_l2: parameters.l1 * (w8 + w134) / parameters.l2,
-            l1_eight_m2_plus_three_m3_over_l3: parameters.l1 * (parameters.m2 * 8.0 + w143) / parameters.l3,
-            k_37: parameters.g * (parameters.m3 * 37.5 + (w137 + parameters.m2 * 85.5)) / parameters.l1,
+            l1_eight_m2_plus_three_m3_over_l3: parameters.l1
+                * (parameters.m2 * 8.0 + w143) / parameters.l3,
+            k_37: parameters.g * (parameters.m3 * 37.5 + (w137 + parameters.m2 * 85.5))
+                / parameters.l1,
             k_38: parameters.g * (w110 + (w138 + parameters.m2 * 73.5)) / parameters.l1,
-            l1_three_m2_plus_eight_m3_over_l2: parameters.l1 * (w7 + w62) / parameters.l2,
-            l1_n17_m2_plus_n12_m3_over_l3: parameters.l1 * (w84 + parameters.m2 * 17.0) / parameters.l3,
+            l1_three_m2_plus_eight_m3_over_l2: parameters.l1 * (w7 + w62)
+                / parameters.l2,
+            l1_n17_m2_plus_n12_m3_over_l3: parameters.l1 * (w84 + parameters.m2 * 17.0)
+                / parameters.l3,
             six_l1_m2_plus_m3_over_l2: w145 / parameters.l2,
             six_l1_m2_plus_m3_over_l3: w145 / parameters.l3,
             six_three_m2_plus_two_m3: w131,
-            n15_2ths_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w116 + w146) / parameters.l3,
-            half_l1_n87_m2_plus_n62_m3_over_l3: parameters.l1 * (w77 + parameters.m3 * 31.0) / parameters.l3,
+            n15_2ths_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w116 + w146)
+                / parameters.l3,
+            half_l1_n87_m2_plus_n62_m3_over_l3: parameters.l1
+                * (w77 + parameters.m3 * 31.0) / parameters.l3,
             n19_m2_plus_n12_m3: w147,
             six_m2_plus_m3: w144,
-            n3_2ths_l1_n19_m2_plus_n14_m3_over_l3: parameters.l1 * (w115 + parameters.m3 * 21.0) / parameters.l3,
+            n3_2ths_l1_n19_m2_plus_n14_m3_over_l3: parameters.l1
+                * (w115 + parameters.m3 * 21.0) / parameters.l3,
             l1_three_m2_plus_two_m3_over_l2: parameters.l1 * w9 / parameters.l2,
             half_l1_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w28) / parameters.l2,
-            n5_2ths_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w89 + parameters.m2 * 7.5) / parameters.l3,
+            n5_2ths_l1_three_m2_plus_two_m3_over_l3: parameters.l1
+                * (w89 + parameters.m2 * 7.5) / parameters.l3,
             three_three_m2_plus_two_m3: w104 + w123,
             half_l1_n13_m2_plus_eight_m3_over_l3: w103 / parameters.l3,
             half_n19_m2_plus_n12_m3: w123 + parameters.m2 * 9.5,
             n3_2ths_g_m2_plus_m3_over_l1: parameters.g * w35 / parameters.l1,
             k_39: parameters.g * (w34 + (w148 + parameters.m2 * 13.5)) / parameters.l1,
-            half_l1_nine_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w39) / parameters.l2,
-            half_l1_n29_m2_plus_n24_m3_over_l3: parameters.l1 * (w84 + w85) / parameters.l3,
+            half_l1_nine_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w39)
+                / parameters.l2,
+            half_l1_n29_m2_plus_n24_m3_over_l3: parameters.l1 * (w84 + w85)
+                / parameters.l3,
             four_l1_m2_plus_m3_over_l3: w150 / parameters.l3,
             four_l1_m2_plus_m3_over_l2: w150 / parameters.l2,
             six_m2: w139,
             n15_2ths_m2_l1_over_l2: w52 * 7.5 / parameters.l2,
-            half_l1_n13_m2_minus_n12_m3_over_l2: parameters.l1 * (w38 - w123) / parameters.l2,
+            half_l1_n13_m2_minus_n12_m3_over_l2: parameters.l1 * (w38 - w123)
+                / parameters.l2,
             nine_m2_plus_two_m3: w151,
             m2_l1_over_l3: w52 / parameters.l3,
-            half_l1_n13_m2_plus_n10_m3_over_l3: parameters.l1 * (w38 + w89) / parameters.l3,
-            n3_2ths_l1_m2_minus_four_m3_over_l2: parameters.l1 * (w22 - w123) / parameters.l2,
+            half_l1_n13_m2_plus_n10_m3_over_l3: parameters.l1 * (w38 + w89)
+                / parameters.l3,
+            n3_2ths_l1_m2_minus_four_m3_over_l2: parameters.l1 * (w22 - w123)
+                / parameters.l2,
             n5_2ths_m2_l1_over_l2: 2.5 * w52 / parameters.l2,
             three_m2: w7,
             half_l1_seven_m2_plus_two_m3_over_l2: w122 / parameters.l2,
             half_nine_m2_plus_two_m3: parameters.m3 + w39,
             k_40: parameters.g * (w136 + (w146 + w148)) / parameters.l1,
-            half_l1_n11_m2_plus_six_m3_over_l3: parameters.l1 * (w37 + w143) / parameters.l3,
-            half_l1_nine_m2_plus_n14_m3_over_l2: parameters.l1 * (w39 + w135) / parameters.l2,
-            two_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w102 + w139) / parameters.l3,
-            n3_2ths_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w39 + w143) / parameters.l3,
-            l1_four_m2_plus_three_m3_over_l3: parameters.l1 * (w143 + w149) / parameters.l3,
+            half_l1_n11_m2_plus_six_m3_over_l3: parameters.l1 * (w37 + w143)
+                / parameters.l3,
+            half_l1_nine_m2_plus_n14_m3_over_l2: parameters.l1 * (w39 + w135)
+                / parameters.l2,
+            two_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w102 + w139)
+                / parameters.l3,
+            n3_2ths_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w39 + w143)
+                / parameters.l3,
+            l1_four_m2_plus_three_m3_over_l3: parameters.l1 * (w143 + w149)
+                / parameters.l3,
             m2_plus_m3: w32,
             half_l1_three_m2_plus_two_m3_over_l3: w132 / parameters.l3,
             half_three_m2_plus_two_m3: w26,
-            half_l1_seven_m2_plus_six_m3_over_l3: parameters.l1 * (w41 + w143) / parameters.l3,
+            half_l1_seven_m2_plus_six_m3_over_l3: parameters.l1 * (w41 + w143)
+                / parameters.l3,
             l1_m2_plus_m3_over_l2: w152 / parameters.l2,
             l1_m2_plus_m3_over_l3: w152 / parameters.l3,
             n3_2ths_g_m1_plus_m2_over_l1: parameters.g * (w22 + w153) / parameters.l1,
@@ -1192,8 +1276,10 @@ impl Params {
             m3_l1_over_l2: parameters.l1 * parameters.m3 / parameters.l2,
             half_m2_l1_over_l2: w142 / parameters.l2,
             half_m2: w28,
-            half_l1_three_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w22) / parameters.l2,
-            n3_2ths_g_m1_plus_two_m2_plus_m3_over_l1: parameters.g * (w34 + (w7 + w153)) / parameters.l1,
+            half_l1_three_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w22)
+                / parameters.l2,
+            n3_2ths_g_m1_plus_two_m2_plus_m3_over_l1: parameters.g * (w34 + (w7 + w153))
+                / parameters.l1,
             two_m1_plus_three_m2: w11,
             n16_n16_m1_plus_n27_m2_plus_two_m3: w155,
             n16_n28_m1_plus_n45_m2_plus_three_m3: w156,
@@ -1220,7 +1306,41 @@ impl Params {
             eight_m1_plus_nine_m2: w187,
             m1_plus_three_m2_plus_m3: w188,
             m1_plus_m2: w189,
-            singular_threshold: (w201 + (w199 + (w203 + (w195 + (w194 + (w193 + (w192 + (w191 + (w197 + (w202 + (w196 + (w195 + (w195 + (w198 + (w191 + (w200 + (w191 + (w190 + (w195 + (w195 + (w191 + (w191 + (w151.abs() + w190 + w178.abs() + w113.abs() + w191 + w130.abs() + w68.abs() + w54.abs()) + w192 + w193 + w194 + w195 + w141.abs() + w196 + w175.abs() + w74.abs() + w197 + w147.abs() + w97.abs() + w49.abs()) + w198)) + w199 + w200) + w125.abs() + w114.abs())) + w99.abs() + w57.abs())))) + w187.abs() + w177.abs() + w176.abs() + w173.abs() + w163.abs() + w161.abs() + w186.abs() + w171.abs() + w160.abs() + w201 + w202 + w140.abs())) + w76.abs() + w71.abs()) + w203 + w127.abs() + w65.abs() + w56.abs()))))))) + w183.abs() + w184.abs() + w169.abs() + w167.abs() + w168.abs() + w180.abs() + w164.abs() + w156.abs() + w158.abs() + w188.abs() + w182.abs() + w166.abs() + w155.abs()) + w189.abs()) * SINGULAR_TOLERANCE,
+            singular_threshold: (w201
+                + (w199
+                    + (w203
+                        + (w195
+                            + (w194
+                                + (w193
+                                    + (w192
+                                        + (w191
+                                            + (w197
+                                                + (w202
+                                                    + (w196
+                                                        + (w195
+                                                            + (w195
+                                                                + (w198
+                                                                    + (w191
+                                                                        + (w200
+                                                                            + (w191
+                                                                                + (w190
+                                                                                    + (w195
+                                                                                        + (w195
+                                                                                            + (w191
+                                                                                                + (w191
+                                                                                                    + (w151.abs() + w190 + w178.abs() + w113.abs() + w191
+                                                                                                        + w130.abs() + w68.abs() + w54.abs()) + w192 + w193 + w194
+                                                                                                    + w195 + w141.abs() + w196 + w175.abs() + w74.abs() + w197
+                                                                                                    + w147.abs() + w97.abs() + w49.abs()) + w198)) + w199
+                                                                                        + w200) + w125.abs() + w114.abs())) + w99.abs()
+                                                                            + w57.abs())))) + w187.abs() + w177.abs() + w176.abs()
+                                                            + w173.abs() + w163.abs() + w161.abs() + w186.abs()
+                                                            + w171.abs() + w160.abs() + w201 + w202 + w140.abs()))
+                                                    + w76.abs() + w71.abs()) + w203 + w127.abs() + w65.abs()
+                                                + w56.abs()))))))) + w183.abs() + w184.abs() + w169.abs()
+                    + w167.abs() + w168.abs() + w180.abs() + w164.abs() + w156.abs()
+                    + w158.abs() + w188.abs() + w182.abs() + w166.abs() + w155.abs())
+                + w189.abs()) * SINGULAR_TOLERANCE,
             n1_6ths_l1_sq_two_m1_plus_three_m2: w1 * (w19 + w28),
             l1_g_m1_plus_two_m2: w31 * (w5 + parameters.m1),
             m2_l2_g: w204,
@@ -1242,10 +1362,10 @@ impl Params {
             two_l1_sq_over_l3_sq: w208 / w212,
             two_l1_over_l3: w210 / parameters.l3,
             l1_sq_over_l3_sq: w1 / w212,
-            singular_threshold_3: SINGULAR_TOLERANCE * (4.0 + (1.0 + (3.0 + (1.0 + (3.0 + 4.0))))),
+            singular_threshold_3: SINGULAR_TOLERANCE
+                * (4.0 + (1.0 + (3.0 + (1.0 + (3.0 + 4.0))))),
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -1320,7 +1440,12 @@ impl Energy {
 /// - `M[0][0] = -(1/3)*l1^2*((m2*sin(q1)*cos(q1)*cos(q2)^3 - (4*m1 + 5*m2 + (4*m2 + 2*m3)*sin(q1)^2)*sin(q2)*cos(q2)^2 + (7*m2 + 4*m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2) - 2*(m2 + m3)*sin(q2)^3*cos(q1)^2)*sin(q3)^3*cos(q2)*cos(q3) + (m2*sin(q1)*sin(q2)^4*cos(q1) - (4*m1 + 5*m2 + (4*m2 + 2*m3)*cos(q1)^2)*sin(q2)^3*cos(q2) + (7*m2 + 4*m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2)^2 - 2*(m2 + m3)*sin(q1)^2*sin(q2)*cos(q2)^3)*sin(q3)*cos(q3)^3 + ((m1 + m2 + (2*m2 + m3)*cos(q1)^2)*sin(q2)^4 - (3*m2 + 2*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2) + (m2 + m3)*sin(q1)^2*sin(q2)^2*cos(q2)^2)*cos(q3)^4 + ((m1 + m2 + (2*m2 + m3)*sin(q1)^2)*cos(q2)^2 - (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + m3)*sin(q2)^2*cos(q1)^2)*sin(q3)^4*cos(q2)^2 + ((6*m1 + 10*m2 + m3)*sin(q2)^2*cos(q2)^2 + (m2 + m3)*sin(q1)^2*cos(q2)^4 - (5*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + m3)*sin(q2)^4*cos(q1)^2)*sin(q3)^2*cos(q3)^2)/(4*sin(q2)^3*sin(q3)*cos(q2)*cos(q3)^3 - sin(q2)^4*cos(q3)^4 + 4*sin(q2)*sin(q3)^3*cos(q2)^3*cos(q3) - 6*sin(q2)^2*sin(q3)^2*cos(q2)^2*cos(q3)^2 - sin(q3)^4*cos(q2)^4)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> [[f64; NU]; NU] {
+pub fn mass_matrix(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _u: &[f64; NU],
+) -> [[f64; NU]; NU] {
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -1335,7 +1460,69 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> [[f64; 
     let cos_q2_cos_q3 = cos_q2 * cos_q3;
     let cos_q1_sin_q3 = cos_q1 * sin_q3;
     let w1 = cos_q1 * p.third_l1_sq_m2_plus_m3;
-    let m00 = (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q1 * (cos_q1 * (p.n4_3ths_l1_sq_m2_plus_m3 + p.n2_3ths_m2_l1_sq * cos_q3_sq - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sq) + sin_q1 * (p.n2_3ths_m2_l1_sq * cos_q3_sin_q3 - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sin_q2)) + (cos_q2 * (cos_q2 * p.k - cos_q3 * (p.l1_sq_two_m1_plus_three_m2 * (1.3333333333333333 * sin_q2_sin_q3 + 1.3333333333333333 * cos_q2_cos_q3))) + (cos_q3_sq * p.third_l1_sq_eight_m1_plus_n11_m2 - p.third_l1_sq_six_m1_plus_n10_m2_plus_m3))) + sin_q3 * (cos_q1 * (cos_q2 * (p.l1_sq_three_m2_plus_two_m3 * (0.6666666666666666 * (cos_q2 * sin_q1) - 0.6666666666666666 * (cos_q1 * sin_q2))) - sin_q1 * p.third_l1_sq_seven_m2_plus_four_m3) + cos_q2_sin_q2 * p.k_2)) + sin_q2 * (cos_q3 * (cos_q1 * (cos_q3 * (p.m2_l1_sq * (0.6666666666666666 * cos_q1_sin_q3 - 0.6666666666666666 * (cos_q3 * sin_q1))) + sin_q1 * p.third_l1_sq_five_m2_plus_two_m3) + cos_q3_sin_q3 * p.third_l1_sq_four_m1_plus_five_m2) + p.n2_3ths_l1_sq_m2_plus_m3 * (cos_q1 * cos_q1_sin_q3))) + cos_q2 * (cos_q1 * (cos_q2 * (p.l1_sq_three_m2_plus_two_m3 * (0.3333333333333333 * (sin_q1 * sin_q2) + 0.3333333333333333 * (cos_q2 * cos_q1))) - w1) - cos_q2_sq * p.third_l1_sq_m1_plus_three_m2_plus_m3)) - cos_q3_sq * (cos_q1 * (w1 + cos_q3 * (p.m2_l1_sq * (0.3333333333333333 * (sin_q1 * sin_q3) + 0.3333333333333333 * (cos_q3 * cos_q1)))) + cos_q3_sq * p.third_l1_sq_m1_plus_m2)) / (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q2 * 8.0 - cos_q3 * (sin_q2_sin_q3 * 8.0 + cos_q2_cos_q3 * 8.0)) + (cos_q3_sq * 8.0 - 6.0)) + 4.0 * (cos_q2 * sin_q2_sin_q3)) + 4.0 * (cos_q3_sq * sin_q2_sin_q3)) - cos_q2 * cos_q2_sq) - cos_q3_sq * cos_q3_sq);
+    let m00 = (cos_q2
+        * (cos_q3
+            * (cos_q2
+                * (cos_q3
+                    * (cos_q1
+                        * (cos_q1
+                            * (p.n4_3ths_l1_sq_m2_plus_m3
+                                + p.n2_3ths_m2_l1_sq * cos_q3_sq
+                                - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sq)
+                            + sin_q1
+                                * (p.n2_3ths_m2_l1_sq * cos_q3_sin_q3
+                                    - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sin_q2))
+                        + (cos_q2
+                            * (cos_q2 * p.k
+                                - cos_q3
+                                    * (p.l1_sq_two_m1_plus_three_m2
+                                        * (1.3333333333333333 * sin_q2_sin_q3
+                                            + 1.3333333333333333 * cos_q2_cos_q3)))
+                            + (cos_q3_sq * p.third_l1_sq_eight_m1_plus_n11_m2
+                                - p.third_l1_sq_six_m1_plus_n10_m2_plus_m3)))
+                    + sin_q3
+                        * (cos_q1
+                            * (cos_q2
+                                * (p.l1_sq_three_m2_plus_two_m3
+                                    * (0.6666666666666666 * (cos_q2 * sin_q1)
+                                        - 0.6666666666666666 * (cos_q1 * sin_q2)))
+                                - sin_q1 * p.third_l1_sq_seven_m2_plus_four_m3)
+                            + cos_q2_sin_q2 * p.k_2))
+                + sin_q2
+                    * (cos_q3
+                        * (cos_q1
+                            * (cos_q3
+                                * (p.m2_l1_sq
+                                    * (0.6666666666666666 * cos_q1_sin_q3
+                                        - 0.6666666666666666 * (cos_q3 * sin_q1)))
+                                + sin_q1 * p.third_l1_sq_five_m2_plus_two_m3)
+                            + cos_q3_sin_q3 * p.third_l1_sq_four_m1_plus_five_m2)
+                        + p.n2_3ths_l1_sq_m2_plus_m3 * (cos_q1 * cos_q1_sin_q3)))
+            + cos_q2
+                * (cos_q1
+                    * (cos_q2
+                        * (p.l1_sq_three_m2_plus_two_m3
+                            * (0.3333333333333333 * (sin_q1 * sin_q2)
+                                + 0.3333333333333333 * (cos_q2 * cos_q1))) - w1)
+                    - cos_q2_sq * p.third_l1_sq_m1_plus_three_m2_plus_m3))
+        - cos_q3_sq
+            * (cos_q1
+                * (w1
+                    + cos_q3
+                        * (p.m2_l1_sq
+                            * (0.3333333333333333 * (sin_q1 * sin_q3)
+                                + 0.3333333333333333 * (cos_q3 * cos_q1))))
+                + cos_q3_sq * p.third_l1_sq_m1_plus_m2))
+        / (cos_q2
+            * (cos_q3
+                * (cos_q2
+                    * (cos_q3
+                        * (cos_q2
+                            * (cos_q2 * 8.0
+                                - cos_q3 * (sin_q2_sin_q3 * 8.0 + cos_q2_cos_q3 * 8.0))
+                            + (cos_q3_sq * 8.0 - 6.0)) + 4.0 * (cos_q2 * sin_q2_sin_q3))
+                    + 4.0 * (cos_q3_sq * sin_q2_sin_q3)) - cos_q2 * cos_q2_sq)
+            - cos_q3_sq * cos_q3_sq);
     [[m00]]
 }
 
@@ -1370,7 +1557,138 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
     let w2 = sin_q1 * p.third_l1_sq_m2_plus_m3;
     let sin_q1_cos_q1_sq = sin_q1 * cos_q1_sq;
     let cos_q3_cos_q3_sq = cos_q3 * cos_q3_sq;
-    let f0 = (cos_q2 * (cos_q3 * (q1_dot * (q1_dot * (cos_q1 * (cos_q1 * (cos_q2 * (cos_q2 * (sin_q2 * (cos_q3 * p.n2_3ths_l1_sq_three_m2_plus_two_m3 - cos_q1 * p.k_3) + cos_q2 * (p.k_3 * sin_q1 - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * sin_q3)) + (sin_q3 * (p.third_l1_sq_seven_m2_plus_four_m3 - w1) - sin_q1 * p.k_4)) + (cos_q3 * (cos_q3 * (cos_q3 * (sin_q1 * p.n2_3ths_m2_l1_cubed_over_l2 + sin_q2 * p.n2_3ths_m2_l1_sq) - p.n2_3ths_m2_l1_cubed_over_l2 * cos_q1_sin_q3) - (sin_q1 * p.k_5 + sin_q2 * p.third_l1_sq_five_m2_plus_two_m3)) + cos_q1 * (sin_q2 * p.k_6 + sin_q3 * p.k_7))) + (sin_q1 * (cos_q2 * (cos_q3 * (w1 + p.n4_3ths_l1_sq_m2_plus_m3 - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sq) - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sin_q2_sin_q3) + sin_q2_sin_q3 * (w1 + p.n2_3ths_l1_sq_m2_plus_m3)) + (sin_q2 * (cos_q2_sq * p.k_8 - p.third_m2_l1_cubed_over_l3) + sin_q3 * (cos_q3_sq * p.half_m2_l1_cubed_over_l2 - p.k_9)))) + (cos_q2 * (cos_q2 * (cos_q2 * (sin_q3 * p.third_l1_sq_three_m2_plus_two_m3 - sin_q1 * p.k_10) - p.third_l1_sq_three_m2_plus_two_m3 * cos_q3_sin_q2) + (sin_q3 * (cos_q3_sq * p.third_m2_l1_sq - p.n1_6ths_l1_sq_seven_m2_plus_four_m3) + sin_q1 * p.n1_6ths_m2_l1_cubed_over_l3)) + cos_q3 * (sin_q1 * p.k_11 + sin_q2 * p.n1_6ths_l1_sq_five_m2_plus_two_m3 - cos_q3 * (cos_q3 * (sin_q1 * p.n1_6ths_m2_l1_cubed_over_l2 + sin_q2 * p.third_m2_l1_sq)))))) + (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (sin_q1 * (p.l1_g_m2_plus_m3 * (cos_q3_sin_q2 * 2.0 - 2.0 * cos_q2_sin_q3)) + cos_q1 * (p.l1_g_two_m1_plus_three_m2_plus_m3 * (sin_q2_sin_q3 * 2.0 + 2.0 * cos_q2_cos_q3))) - (p.n3_2ths_l1_g_m2_plus_m3 * sin_q2_sin_q1 + p.k_12 * cos_q2_cos_q1)) + (cos_q3 * (p.n3_2ths_l1_g_m2_plus_m3 * sin_q1_sin_q3 - p.k_13 * cos_q3_cos_q1) + cos_q1 * p.k_14)) + cos_q2_sin_q3 * (p.half_l1_g_m2_plus_m3 * (cos_q2 * sin_q1) - p.half_l1_g_four_m1_plus_five_m2_plus_m3 * (cos_q1 * sin_q2))) - cos_q3_cos_q3_sin_q2 * (p.half_l1_g_m2_plus_m3 * (cos_q3 * sin_q1) + cos_q1_sin_q3 * p.k_15))) + (q1_dot * (q1_dot * (cos_q2 * (cos_q1 * (cos_q2 * (cos_q1 * (sin_q2 * (p.k_3 * sin_q1_sin_q3 - p.third_l1_sq_three_m2_plus_two_m3) + p.k_3 * (sin_q3 * cos_q2_cos_q1)) + cos_q2 * (sin_q1 * p.third_l1_sq_three_m2_plus_two_m3 - sin_q3 * p.k_8)) + (sin_q3 * (p.k_16 - p.k_17 * cos_q1_sq) - w2)) + cos_q2 * sin_q2 * (p.n1_6ths_l1_sq_three_m2_plus_two_m3 - p.k_10 * sin_q1_sin_q3)) + sin_q1_cos_q1_sq * (p.k_11 - sin_q2_sin_q3 * p.k_18))) + p.half_l1_g_m1_plus_m2 * (cos_q2_sq * cos_q2_cos_q1))) + (q1_dot * (q1_dot * (cos_q3 * (cos_q3 * (cos_q1 * (cos_q3 * (cos_q1 * (sin_q2 * (p.m2_l1_cubed_over_l2 * (sin_q1_sin_q3 * 0.6666666666666666 + cos_q3_cos_q1 * 0.6666666666666666)) + sin_q3 * p.third_m2_l1_sq) - cos_q3 * (sin_q1 * p.third_m2_l1_sq + sin_q2 * p.half_m2_l1_cubed_over_l2)) + (sin_q2 * (cos_q1_sq * p.n1_6ths_l1_cubed_m2_plus_four_m3_over_l2 - p.third_m3_l1_cubed_over_l2) - w2)) - cos_q3 * sin_q3 * (p.n1_6ths_m2_l1_cubed_over_l2 * sin_q2_sin_q1 + p.n1_6ths_m2_l1_sq)) + sin_q1_cos_q1_sq * (p.n1_6ths_m2_l1_cubed_over_l3 + sin_q2_sin_q3 * p.k_19)) + cos_q1 * cos_q1_sq * (sin_q3 * p.third_l1_cubed_m2_plus_m3_over_l3 - sin_q2 * p.third_l1_cubed_m2_plus_m3_over_l2))) + p.half_l1_g_m1_plus_two_m2_plus_m3 * (cos_q3_cos_q1 * cos_q3_cos_q3_sq))) / (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q2 * 8.0 - cos_q3 * (sin_q2_sin_q3 * 8.0 + cos_q2_cos_q3 * 8.0)) + (cos_q3_sq * 8.0 - 6.0)) + cos_q2_sin_q2_sin_q3 * 4.0) + 4.0 * (sin_q3 * cos_q3_cos_q3_sin_q2)) - cos_q2 * cos_q2_sq) - cos_q3 * cos_q3_cos_q3_sq);
+    let f0 = (cos_q2
+        * (cos_q3
+            * (q1_dot
+                * (q1_dot
+                    * (cos_q1
+                        * (cos_q1
+                            * (cos_q2
+                                * (cos_q2
+                                    * (sin_q2
+                                        * (cos_q3 * p.n2_3ths_l1_sq_three_m2_plus_two_m3
+                                            - cos_q1 * p.k_3)
+                                        + cos_q2
+                                            * (p.k_3 * sin_q1
+                                                - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * sin_q3))
+                                    + (sin_q3 * (p.third_l1_sq_seven_m2_plus_four_m3 - w1)
+                                        - sin_q1 * p.k_4))
+                                + (cos_q3
+                                    * (cos_q3
+                                        * (cos_q3
+                                            * (sin_q1 * p.n2_3ths_m2_l1_cubed_over_l2
+                                                + sin_q2 * p.n2_3ths_m2_l1_sq)
+                                            - p.n2_3ths_m2_l1_cubed_over_l2 * cos_q1_sin_q3)
+                                        - (sin_q1 * p.k_5
+                                            + sin_q2 * p.third_l1_sq_five_m2_plus_two_m3))
+                                    + cos_q1 * (sin_q2 * p.k_6 + sin_q3 * p.k_7)))
+                            + (sin_q1
+                                * (cos_q2
+                                    * (cos_q3
+                                        * (w1 + p.n4_3ths_l1_sq_m2_plus_m3
+                                            - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sq)
+                                        - p.n2_3ths_l1_sq_three_m2_plus_two_m3
+                                            * cos_q2_sin_q2_sin_q3)
+                                    + sin_q2_sin_q3 * (w1 + p.n2_3ths_l1_sq_m2_plus_m3))
+                                + (sin_q2
+                                    * (cos_q2_sq * p.k_8 - p.third_m2_l1_cubed_over_l3)
+                                    + sin_q3
+                                        * (cos_q3_sq * p.half_m2_l1_cubed_over_l2 - p.k_9))))
+                        + (cos_q2
+                            * (cos_q2
+                                * (cos_q2
+                                    * (sin_q3 * p.third_l1_sq_three_m2_plus_two_m3
+                                        - sin_q1 * p.k_10)
+                                    - p.third_l1_sq_three_m2_plus_two_m3 * cos_q3_sin_q2)
+                                + (sin_q3
+                                    * (cos_q3_sq * p.third_m2_l1_sq
+                                        - p.n1_6ths_l1_sq_seven_m2_plus_four_m3)
+                                    + sin_q1 * p.n1_6ths_m2_l1_cubed_over_l3))
+                            + cos_q3
+                                * (sin_q1 * p.k_11
+                                    + sin_q2 * p.n1_6ths_l1_sq_five_m2_plus_two_m3
+                                    - cos_q3
+                                        * (cos_q3
+                                            * (sin_q1 * p.n1_6ths_m2_l1_cubed_over_l2
+                                                + sin_q2 * p.third_m2_l1_sq))))))
+                + (cos_q2
+                    * (cos_q3
+                        * (cos_q2
+                            * (cos_q3
+                                * (sin_q1
+                                    * (p.l1_g_m2_plus_m3
+                                        * (cos_q3_sin_q2 * 2.0 - 2.0 * cos_q2_sin_q3))
+                                    + cos_q1
+                                        * (p.l1_g_two_m1_plus_three_m2_plus_m3
+                                            * (sin_q2_sin_q3 * 2.0 + 2.0 * cos_q2_cos_q3)))
+                                - (p.n3_2ths_l1_g_m2_plus_m3 * sin_q2_sin_q1
+                                    + p.k_12 * cos_q2_cos_q1))
+                            + (cos_q3
+                                * (p.n3_2ths_l1_g_m2_plus_m3 * sin_q1_sin_q3
+                                    - p.k_13 * cos_q3_cos_q1) + cos_q1 * p.k_14))
+                        + cos_q2_sin_q3
+                            * (p.half_l1_g_m2_plus_m3 * (cos_q2 * sin_q1)
+                                - p.half_l1_g_four_m1_plus_five_m2_plus_m3
+                                    * (cos_q1 * sin_q2)))
+                    - cos_q3_cos_q3_sin_q2
+                        * (p.half_l1_g_m2_plus_m3 * (cos_q3 * sin_q1)
+                            + cos_q1_sin_q3 * p.k_15)))
+            + (q1_dot
+                * (q1_dot
+                    * (cos_q2
+                        * (cos_q1
+                            * (cos_q2
+                                * (cos_q1
+                                    * (sin_q2
+                                        * (p.k_3 * sin_q1_sin_q3
+                                            - p.third_l1_sq_three_m2_plus_two_m3)
+                                        + p.k_3 * (sin_q3 * cos_q2_cos_q1))
+                                    + cos_q2
+                                        * (sin_q1 * p.third_l1_sq_three_m2_plus_two_m3
+                                            - sin_q3 * p.k_8))
+                                + (sin_q3 * (p.k_16 - p.k_17 * cos_q1_sq) - w2))
+                            + cos_q2 * sin_q2
+                                * (p.n1_6ths_l1_sq_three_m2_plus_two_m3
+                                    - p.k_10 * sin_q1_sin_q3))
+                        + sin_q1_cos_q1_sq * (p.k_11 - sin_q2_sin_q3 * p.k_18)))
+                + p.half_l1_g_m1_plus_m2 * (cos_q2_sq * cos_q2_cos_q1)))
+        + (q1_dot
+            * (q1_dot
+                * (cos_q3
+                    * (cos_q3
+                        * (cos_q1
+                            * (cos_q3
+                                * (cos_q1
+                                    * (sin_q2
+                                        * (p.m2_l1_cubed_over_l2
+                                            * (sin_q1_sin_q3 * 0.6666666666666666
+                                                + cos_q3_cos_q1 * 0.6666666666666666))
+                                        + sin_q3 * p.third_m2_l1_sq)
+                                    - cos_q3
+                                        * (sin_q1 * p.third_m2_l1_sq
+                                            + sin_q2 * p.half_m2_l1_cubed_over_l2))
+                                + (sin_q2
+                                    * (cos_q1_sq * p.n1_6ths_l1_cubed_m2_plus_four_m3_over_l2
+                                        - p.third_m3_l1_cubed_over_l2) - w2))
+                            - cos_q3 * sin_q3
+                                * (p.n1_6ths_m2_l1_cubed_over_l2 * sin_q2_sin_q1
+                                    + p.n1_6ths_m2_l1_sq))
+                        + sin_q1_cos_q1_sq
+                            * (p.n1_6ths_m2_l1_cubed_over_l3 + sin_q2_sin_q3 * p.k_19))
+                    + cos_q1 * cos_q1_sq
+                        * (sin_q3 * p.third_l1_cubed_m2_plus_m3_over_l3
+                            - sin_q2 * p.third_l1_cubed_m2_plus_m3_over_l2)))
+            + p.half_l1_g_m1_plus_two_m2_plus_m3 * (cos_q3_cos_q1 * cos_q3_cos_q3_sq)))
+        / (cos_q2
+            * (cos_q3
+                * (cos_q2
+                    * (cos_q3
+                        * (cos_q2
+                            * (cos_q2 * 8.0
+                                - cos_q3 * (sin_q2_sin_q3 * 8.0 + cos_q2_cos_q3 * 8.0))
+                            + (cos_q3_sq * 8.0 - 6.0)) + cos_q2_sin_q2_sin_q3 * 4.0)
+                    + 4.0 * (sin_q3 * cos_q3_cos_q3_sin_q2)) - cos_q2 * cos_q2_sq)
+            - cos_q3 * cos_q3_cos_q3_sq);
     [f0]
 }
 
@@ -1394,7 +1712,69 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
     let cos_q2_cos_q3 = cos_q2 * cos_q3;
     let cos_q1_sin_q3 = cos_q1 * sin_q3;
     let w1 = cos_q1 * p.third_l1_sq_m2_plus_m3;
-    (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q1 * (cos_q1 * (p.n4_3ths_l1_sq_m2_plus_m3 + p.n2_3ths_m2_l1_sq * cos_q3_sq - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sq) + sin_q1 * (p.n2_3ths_m2_l1_sq * cos_q3_sin_q3 - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sin_q2)) + (cos_q2 * (cos_q2 * p.k - cos_q3 * (p.l1_sq_two_m1_plus_three_m2 * (1.3333333333333333 * sin_q2_sin_q3 + 1.3333333333333333 * cos_q2_cos_q3))) + (cos_q3_sq * p.third_l1_sq_eight_m1_plus_n11_m2 - p.third_l1_sq_six_m1_plus_n10_m2_plus_m3))) + sin_q3 * (cos_q1 * (cos_q2 * (p.l1_sq_three_m2_plus_two_m3 * (0.6666666666666666 * (cos_q2 * sin_q1) - 0.6666666666666666 * (cos_q1 * sin_q2))) - sin_q1 * p.third_l1_sq_seven_m2_plus_four_m3) + cos_q2_sin_q2 * p.k_2)) + sin_q2 * (cos_q3 * (cos_q1 * (cos_q3 * (p.m2_l1_sq * (0.6666666666666666 * cos_q1_sin_q3 - 0.6666666666666666 * (cos_q3 * sin_q1))) + sin_q1 * p.third_l1_sq_five_m2_plus_two_m3) + cos_q3_sin_q3 * p.third_l1_sq_four_m1_plus_five_m2) + p.n2_3ths_l1_sq_m2_plus_m3 * (cos_q1 * cos_q1_sin_q3))) + cos_q2 * (cos_q1 * (cos_q2 * (p.l1_sq_three_m2_plus_two_m3 * (0.3333333333333333 * (sin_q1 * sin_q2) + 0.3333333333333333 * (cos_q2 * cos_q1))) - w1) - cos_q2_sq * p.third_l1_sq_m1_plus_three_m2_plus_m3)) - cos_q3_sq * (cos_q1 * (w1 + cos_q3 * (p.m2_l1_sq * (0.3333333333333333 * (sin_q1 * sin_q3) + 0.3333333333333333 * (cos_q3 * cos_q1)))) + cos_q3_sq * p.third_l1_sq_m1_plus_m2)) / (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q2 * 8.0 - cos_q3 * (sin_q2_sin_q3 * 8.0 + cos_q2_cos_q3 * 8.0)) + (cos_q3_sq * 8.0 - 6.0)) + 4.0 * (cos_q2 * sin_q2_sin_q3)) + 4.0 * (cos_q3_sq * sin_q2_sin_q3)) - cos_q2 * cos_q2_sq) - cos_q3_sq * cos_q3_sq)
+    (cos_q2
+        * (cos_q3
+            * (cos_q2
+                * (cos_q3
+                    * (cos_q1
+                        * (cos_q1
+                            * (p.n4_3ths_l1_sq_m2_plus_m3
+                                + p.n2_3ths_m2_l1_sq * cos_q3_sq
+                                - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sq)
+                            + sin_q1
+                                * (p.n2_3ths_m2_l1_sq * cos_q3_sin_q3
+                                    - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * cos_q2_sin_q2))
+                        + (cos_q2
+                            * (cos_q2 * p.k
+                                - cos_q3
+                                    * (p.l1_sq_two_m1_plus_three_m2
+                                        * (1.3333333333333333 * sin_q2_sin_q3
+                                            + 1.3333333333333333 * cos_q2_cos_q3)))
+                            + (cos_q3_sq * p.third_l1_sq_eight_m1_plus_n11_m2
+                                - p.third_l1_sq_six_m1_plus_n10_m2_plus_m3)))
+                    + sin_q3
+                        * (cos_q1
+                            * (cos_q2
+                                * (p.l1_sq_three_m2_plus_two_m3
+                                    * (0.6666666666666666 * (cos_q2 * sin_q1)
+                                        - 0.6666666666666666 * (cos_q1 * sin_q2)))
+                                - sin_q1 * p.third_l1_sq_seven_m2_plus_four_m3)
+                            + cos_q2_sin_q2 * p.k_2))
+                + sin_q2
+                    * (cos_q3
+                        * (cos_q1
+                            * (cos_q3
+                                * (p.m2_l1_sq
+                                    * (0.6666666666666666 * cos_q1_sin_q3
+                                        - 0.6666666666666666 * (cos_q3 * sin_q1)))
+                                + sin_q1 * p.third_l1_sq_five_m2_plus_two_m3)
+                            + cos_q3_sin_q3 * p.third_l1_sq_four_m1_plus_five_m2)
+                        + p.n2_3ths_l1_sq_m2_plus_m3 * (cos_q1 * cos_q1_sin_q3)))
+            + cos_q2
+                * (cos_q1
+                    * (cos_q2
+                        * (p.l1_sq_three_m2_plus_two_m3
+                            * (0.3333333333333333 * (sin_q1 * sin_q2)
+                                + 0.3333333333333333 * (cos_q2 * cos_q1))) - w1)
+                    - cos_q2_sq * p.third_l1_sq_m1_plus_three_m2_plus_m3))
+        - cos_q3_sq
+            * (cos_q1
+                * (w1
+                    + cos_q3
+                        * (p.m2_l1_sq
+                            * (0.3333333333333333 * (sin_q1 * sin_q3)
+                                + 0.3333333333333333 * (cos_q3 * cos_q1))))
+                + cos_q3_sq * p.third_l1_sq_m1_plus_m2))
+        / (cos_q2
+            * (cos_q3
+                * (cos_q2
+                    * (cos_q3
+                        * (cos_q2
+                            * (cos_q2 * 8.0
+                                - cos_q3 * (sin_q2_sin_q3 * 8.0 + cos_q2_cos_q3 * 8.0))
+                            + (cos_q3_sq * 8.0 - 6.0)) + 4.0 * (cos_q2 * sin_q2_sin_q3))
+                    + 4.0 * (cos_q3_sq * sin_q2_sin_q3)) - cos_q2 * cos_q2_sq)
+            - cos_q3_sq * cos_q3_sq)
 }
 
 /// The speeds' derivatives u' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
@@ -1402,7 +1782,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// - `q1'' = (1/2)*((34*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^3 - 47*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^5 + 29*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3) - 234*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^3 + 240*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^5 - 87*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3) + 436*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^3 - 384*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^5 + 60*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3) - 240*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^3 + 192*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^5 + m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q3)^5 + m2*l1^2*l2*sin(q1)*cos(q2)^2*cos(q3)^5 + 18*m2*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^3 - 23*m2*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^5 + 13*m2*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3) - 74*m2*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^3 + 68*m2*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^5 - 15*m2*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3) + 60*m2*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^3 - 48*m2*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^5 - 7*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5 + 12*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7 - 11*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^4 - 46*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^2 + 120*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 172*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^2 - 288*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 144*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^2 + 192*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^4 - 3*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7 - 7*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^4 - 22*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^2 + 44*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^4 + 36*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^2 - 48*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^4 - 2*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)*cos(q3)^5 - 44*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^3 + 57*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^5 - 34*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3) + 202*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^3 - 188*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^5 + 45*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3) - 180*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^3 + 144*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^5 - 8*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^3 + 13*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^5 - 8*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3) + 106*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^3 - 120*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^5 + 57*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3) - 316*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^3 + 288*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^5 - 60*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3) + 240*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^3 - 192*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^5 + 8*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6 - 9*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8 + 2*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4 - 13*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6 + 12*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8 + 16*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^4 + 56*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^2 - 133*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^4 - 162*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^2 + 260*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^4 + 108*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^2 - 144*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^4 + 12*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^2 - 49*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^4 - 114*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^2 + 240*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^4 + 244*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^2 - 384*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^4 - 144*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^2 + 192*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^4 + 2*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q3)^4 + 3*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5 - 9*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^4 - 13*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^6 + 20*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^8 + 6*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^2 - 46*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 124*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 80*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^8 - 21*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 80*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 128*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^6 + 64*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^8 + 7*m2*l1^2*l3*sin(q1)*cos(q2)*cos(q3)^6 - 5*m2*l1^2*l3*sin(q1)*cos(q2)*cos(q3)^8 + 22*m2*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^4 - 46*m2*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^6 + 20*m2*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^8 + 3*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^2 - 29*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^4 + 44*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^6 - 16*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^8 + 6*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^3 + 36*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 - 48*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^7 - 9*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3) + 40*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^3 - 96*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^5 + 64*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^7 + 3*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q3)^5 + 4*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q3)^7 - 18*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^2*cos(q3)^5 + 12*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^2*cos(q3)^7 - 13*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^3 + 36*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^5 - 16*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^7 - m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q3)^7 - 2*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4 + 24*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^4 - 54*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^6 + 36*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^8 + 24*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^2 - 87*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^4 + 108*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^6 - 48*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^8 - 12*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^2 - 6*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^4 + 60*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^6 - 48*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^8 - 11*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^2 + 80*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^4 - 128*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^6 + 64*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^8 - 3*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q3)^8 - 2*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^4 + m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^6 + 4*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^8 - 6*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 + 15*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 36*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 + 78*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 - 60*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 6*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) + 51*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 - 84*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 + 48*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 + 8*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^3 + 3*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^5 - 20*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^7 + 8*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3) + 14*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^3 - 84*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^5 + 80*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^7 - m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3) - 40*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3)^3 + 96*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3)^5 - 64*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3)^7 - 2*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6 + 6*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8 - 30*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^4 + 12*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^6 + 36*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^8 - 30*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^2 + 180*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^4 - 84*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^6 - 96*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^8 + 124*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^2 - 420*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^4 + 256*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^6 + 64*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^8 - 108*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^2 + 288*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^4 - 192*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^6 - 2*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q3)^6 - 2*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q3)^8 + 12*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 + 12*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 + 40*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 - 60*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 - 64*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 + 12*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) - 172*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 192*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 + 64*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 36*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 192*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 192*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 - 6*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7 - 18*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)*cos(q3)^6 + 12*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)*cos(q3)^8 - 130*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 212*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 64*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^8 - 102*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 436*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 416*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^6 + 64*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^8 + 108*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^2 - 288*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^4 + 192*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^6 + 3*m2*l1*l2*l3*sin(q2)*cos(q2)^7 + 9*m2*l1*l2*l3*sin(q2)*cos(q2)*cos(q3)^6 - 6*m2*l1*l2*l3*sin(q2)*cos(q2)*cos(q3)^8 + 65*m2*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^4 - 106*m2*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^6 + 32*m2*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^8 + 51*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^2 - 218*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^4 + 208*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^6 - 32*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^8 - 54*m2*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^2 + 144*m2*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^4 - 96*m2*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^6 + 66*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 - 36*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^7 + 150*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^3 - 348*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^5 + 96*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^7 + 38*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3) - 348*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^3 + 480*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^5 - 64*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^7 - 36*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3) + 192*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^3 - 192*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^5 + 2*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q3)^7 - 33*m2*l1*l2*l3*sin(q3)*cos(q2)^2*cos(q3)^5 + 18*m2*l1*l2*l3*sin(q3)*cos(q2)^2*cos(q3)^7 - 75*m2*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^3 + 174*m2*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^5 - 48*m2*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^7 - 19*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3) + 174*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^3 - 240*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^5 + 32*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^7 + 18*m2*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3) - 96*m2*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^3 + 96*m2*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^5 - m2*l1*l2*l3*sin(q3)*cos(q3)^7 + 24*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^3 - 30*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^5 + 24*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3) - 164*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^3 + 160*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^5 - 62*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3) + 296*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^3 - 256*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^5 + 40*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3) - 160*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^3 + 128*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^5 + 8*m3*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^3 - 10*m3*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^5 + 8*m3*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3) - 44*m3*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^3 + 40*m3*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^5 - 10*m3*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3) + 40*m3*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^3 - 32*m3*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^5 - 6*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5 + 8*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7 - 6*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^4 - 36*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^2 + 80*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 120*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^2 - 192*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 96*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^2 + 128*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^4 - 2*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7 - 2*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^4 - 12*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^2 + 24*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^4 + 24*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^2 - 32*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^4 - 24*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^3 + 30*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^5 - 24*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3) + 132*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^3 - 120*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^5 + 30*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3) - 120*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^3 + 96*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^5 - 8*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^3 + 10*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^5 - 8*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3) + 76*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^3 - 80*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^5 + 42*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3) - 216*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^3 + 192*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^5 - 40*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3) + 160*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^3 - 128*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^5 + 6*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6 - 6*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8 + 2*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4 - 10*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6 + 8*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8 + 6*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^4 + 36*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^2 - 78*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^4 - 108*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^2 + 168*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^4 + 72*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^2 - 96*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^4 + 12*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^2 - 34*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^4 - 84*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^2 + 160*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^4 + 168*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^2 - 256*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^4 - 96*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^2 + 128*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^4 + 2*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q3)^4 + 2*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5 - 14*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^4 + 12*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^6 - 4*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^2 + 24*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^4 - 16*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 4*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 2*m3*l1^2*l3*sin(q1)*cos(q2)*cos(q3)^6 + 12*m3*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^4 - 16*m3*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^6 + 2*m3*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^2 - 16*m3*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^4 + 16*m3*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^6 + 16*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^3 - 16*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 - 4*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3) + 4*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q3)^5 - 8*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^2*cos(q3)^5 - 8*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^3 + 16*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^5 - 2*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4 + 4*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^4 + 14*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^2 - 32*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^4 + 16*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^6 - 12*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^2 + 24*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^4 - 16*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^6 + 4*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^2 - 2*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q3)^6 - 2*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^4 + 4*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^6 + 4*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 - 16*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 + 8*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 - 4*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) + 24*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 - 16*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 + 8*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^3 - 12*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^5 + 8*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3) - 16*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^3 + 16*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^5 - 4*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3) - 2*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6 + 4*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8 - 30*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^4 + 40*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^6 - 30*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^2 + 180*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^4 - 168*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^6 + 96*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^2 - 336*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^4 + 256*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^6 - 72*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^2 + 192*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^4 - 128*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^6 - 2*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q3)^6 + 12*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 + 40*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 - 88*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 12*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) - 144*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 192*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 24*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 128*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 128*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 - 4*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7 - 4*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)*cos(q3)^6 - 60*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 72*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 60*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 240*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 192*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^6 + 72*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^2 - 192*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^4 + 128*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^6 + 2*m3*l1*l2*l3*sin(q2)*cos(q2)^7 + 2*m3*l1*l2*l3*sin(q2)*cos(q2)*cos(q3)^6 + 30*m3*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^4 - 36*m3*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^6 + 30*m3*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^2 - 120*m3*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^4 + 96*m3*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^6 - 36*m3*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^2 + 96*m3*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^4 - 64*m3*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^6 + 24*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 + 80*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^3 - 152*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^5 + 24*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3) - 208*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^3 + 256*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^5 - 24*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3) + 128*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^3 - 128*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^5 - 12*m3*l1*l2*l3*sin(q3)*cos(q2)^2*cos(q3)^5 - 40*m3*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^3 + 76*m3*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^5 - 12*m3*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3) + 104*m3*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^3 - 128*m3*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^5 + 12*m3*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3) - 64*m3*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^3 + 64*m3*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^5)*q1'^2 + (3*m1*l2*l3*g*cos(q1)*cos(q2)^8 + 84*m1*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^6 - 96*m1*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^8 + 210*m1*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^4 - 672*m1*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^6 + 480*m1*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^8 + 84*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^2 - 672*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^4 + 1344*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^6 - 768*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^8 - 96*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^2 + 480*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^4 - 768*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^6 + 384*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^8 + 3*m1*l2*l3*g*cos(q1)*cos(q3)^8 - 24*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 168*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 240*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 168*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 672*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 576*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 24*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 240*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 576*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 + 384*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^7 + 3*m2*l2*l3*g*cos(q1)*cos(q2)^8 - 3*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)*cos(q3)^8 - 63*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^6 + 72*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^8 - 105*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^4 + 336*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^6 - 240*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^8 - 21*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^2 + 168*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^4 - 336*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^6 + 192*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^8 + 147*m2*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^6 - 171*m2*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^8 + 315*m2*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^4 - 1071*m2*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^6 + 792*m2*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^8 + 105*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^2 - 945*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^4 + 2016*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^6 - 1200*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^8 - 117*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^2 + 648*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^4 - 1104*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^6 + 576*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^8 + 6*m2*l2*l3*g*cos(q1)*cos(q3)^8 + 21*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^2*cos(q3)^7 + 105*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^5 - 168*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^7 + 63*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^3 - 336*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^5 + 336*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^7 + 3*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3) - 72*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^3 + 240*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^5 - 192*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^7 - 45*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 273*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 408*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 231*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 1008*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 912*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 27*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 312*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 816*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 + 576*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^7 - 3*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)*cos(q3)^8 - 63*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^6 + 72*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^8 - 105*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^4 + 336*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^6 - 240*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^8 - 21*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^2 + 168*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^4 - 336*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^6 + 192*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^8 + 63*m3*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^6 - 75*m3*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^8 + 105*m3*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^4 - 399*m3*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^6 + 312*m3*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^8 + 21*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^2 - 273*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^4 + 672*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^6 - 432*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^8 - 21*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^2 + 168*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^4 - 336*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^6 + 192*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^8 + 3*m3*l2*l3*g*cos(q1)*cos(q3)^8 + 21*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^2*cos(q3)^7 + 105*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^5 - 168*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^7 + 63*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^3 - 336*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^5 + 336*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^7 + 3*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3) - 72*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^3 + 240*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^5 - 192*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^7 - 21*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 105*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 168*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 63*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 336*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 336*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 3*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 72*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 240*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 + 192*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^7))/(l1*l2*l3*(32*m1*cos(q2)^2*cos(q3)^8 - m1*cos(q2)^8 - 28*m1*cos(q2)^2*cos(q3)^6 - 70*m1*cos(q2)^4*cos(q3)^4 + 224*m1*cos(q2)^4*cos(q3)^6 - 160*m1*cos(q2)^4*cos(q3)^8 - 28*m1*cos(q2)^6*cos(q3)^2 + 224*m1*cos(q2)^6*cos(q3)^4 - 448*m1*cos(q2)^6*cos(q3)^6 + 256*m1*cos(q2)^6*cos(q3)^8 + 32*m1*cos(q2)^8*cos(q3)^2 - 160*m1*cos(q2)^8*cos(q3)^4 + 256*m1*cos(q2)^8*cos(q3)^6 - 128*m1*cos(q2)^8*cos(q3)^8 + 8*m1*sin(q2)*sin(q3)*cos(q2)*cos(q3)^7 + 56*m1*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^5 - 80*m1*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^7 + 56*m1*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^3 - 224*m1*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^5 + 192*m1*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^7 + 8*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3) - 80*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^3 + 192*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^5 - 128*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^7 - m1*cos(q3)^8 - m2*cos(q1)^2*cos(q2)^6 + 3*m2*cos(q1)^2*cos(q2)^8 + 3*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7 + 9*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)*cos(q3)^6 - 6*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)*cos(q3)^8 + 65*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^4 - 106*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^6 + 32*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^8 + 51*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^2 - 218*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^4 + 208*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^6 - 32*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^8 - 54*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^2 + 144*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^4 - 96*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^6 - 15*m2*cos(q1)^2*cos(q2)^2*cos(q3)^4 + 6*m2*cos(q1)^2*cos(q2)^2*cos(q3)^6 + 18*m2*cos(q1)^2*cos(q2)^2*cos(q3)^8 - 15*m2*cos(q1)^2*cos(q2)^4*cos(q3)^2 + 90*m2*cos(q1)^2*cos(q2)^4*cos(q3)^4 - 42*m2*cos(q1)^2*cos(q2)^4*cos(q3)^6 - 48*m2*cos(q1)^2*cos(q2)^4*cos(q3)^8 + 62*m2*cos(q1)^2*cos(q2)^6*cos(q3)^2 - 210*m2*cos(q1)^2*cos(q2)^6*cos(q3)^4 + 128*m2*cos(q1)^2*cos(q2)^6*cos(q3)^6 + 32*m2*cos(q1)^2*cos(q2)^6*cos(q3)^8 - 54*m2*cos(q1)^2*cos(q2)^8*cos(q3)^2 + 144*m2*cos(q1)^2*cos(q2)^8*cos(q3)^4 - 96*m2*cos(q1)^2*cos(q2)^8*cos(q3)^6 - m2*cos(q1)^2*cos(q3)^6 - m2*cos(q1)^2*cos(q3)^8 - 33*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^5 + 18*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^7 - 75*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^3 + 174*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^5 - 48*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^7 - 19*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3) + 174*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^3 - 240*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^5 + 32*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^7 + 18*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3) - 96*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^3 + 96*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^5 - m2*sin(q1)*sin(q3)*cos(q1)*cos(q3)^7 - 3*m2*cos(q2)^8 - 36*m2*cos(q2)^2*cos(q3)^6 + 39*m2*cos(q2)^2*cos(q3)^8 - 120*m2*cos(q2)^4*cos(q3)^4 + 333*m2*cos(q2)^4*cos(q3)^6 - 216*m2*cos(q2)^4*cos(q3)^8 - 64*m2*cos(q2)^6*cos(q3)^2 + 417*m2*cos(q2)^6*cos(q3)^4 - 720*m2*cos(q2)^6*cos(q3)^6 + 368*m2*cos(q2)^6*cos(q3)^8 + 75*m2*cos(q2)^8*cos(q3)^2 - 312*m2*cos(q2)^8*cos(q3)^4 + 432*m2*cos(q2)^8*cos(q3)^6 - 192*m2*cos(q2)^8*cos(q3)^8 + 6*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^5 + 6*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^7 + 20*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^3 - 30*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^5 - 32*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^7 + 6*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3) - 86*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^3 + 96*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^5 + 32*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^7 - 18*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3) + 96*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^3 - 96*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^5 + 9*m2*sin(q2)*sin(q3)*cos(q2)*cos(q3)^7 + 83*m2*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^5 - 104*m2*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^7 + 111*m2*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^3 - 368*m2*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^5 + 272*m2*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^7 + 21*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3) - 168*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^3 + 336*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^5 - 192*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^7 - m2*cos(q3)^8 - m3*cos(q1)^2*cos(q2)^6 + 2*m3*cos(q1)^2*cos(q2)^8 + 2*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7 + 2*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)*cos(q3)^6 + 30*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^4 - 36*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^6 + 30*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^2 - 120*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^4 + 96*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^6 - 36*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^2 + 96*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^4 - 64*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^6 - 15*m3*cos(q1)^2*cos(q2)^2*cos(q3)^4 + 20*m3*cos(q1)^2*cos(q2)^2*cos(q3)^6 - 15*m3*cos(q1)^2*cos(q2)^4*cos(q3)^2 + 90*m3*cos(q1)^2*cos(q2)^4*cos(q3)^4 - 84*m3*cos(q1)^2*cos(q2)^4*cos(q3)^6 + 48*m3*cos(q1)^2*cos(q2)^6*cos(q3)^2 - 168*m3*cos(q1)^2*cos(q2)^6*cos(q3)^4 + 128*m3*cos(q1)^2*cos(q2)^6*cos(q3)^6 - 36*m3*cos(q1)^2*cos(q2)^8*cos(q3)^2 + 96*m3*cos(q1)^2*cos(q2)^8*cos(q3)^4 - 64*m3*cos(q1)^2*cos(q2)^8*cos(q3)^6 - m3*cos(q1)^2*cos(q3)^6 - 12*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^5 - 40*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^3 + 76*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^5 - 12*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3) + 104*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^3 - 128*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^5 + 12*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3) - 64*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^3 + 64*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^5 - m3*cos(q2)^8 - m3*cos(q2)^2*cos(q3)^6 - 15*m3*cos(q2)^4*cos(q3)^4 + 18*m3*cos(q2)^4*cos(q3)^6 - 15*m3*cos(q2)^6*cos(q3)^2 + 60*m3*cos(q2)^6*cos(q3)^4 - 48*m3*cos(q2)^6*cos(q3)^6 + 18*m3*cos(q2)^8*cos(q3)^2 - 48*m3*cos(q2)^8*cos(q3)^4 + 32*m3*cos(q2)^8*cos(q3)^6 + 6*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^5 + 20*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^3 - 44*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^5 + 6*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3) - 72*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^3 + 96*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^5 - 12*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3) + 64*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^3 - 64*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^5 + 6*m3*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^5 + 20*m3*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^3 - 32*m3*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^5 + 6*m3*sin(q2)*sin(q3)*cos(q2)^7*cos(q3) - 32*m3*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^3 + 32*m3*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^5))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; NU], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; NU], Singular> {
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -1445,16 +1830,20 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result
     let w14 = q1_dot_sq * cos_q1_cos_q1_sq;
     let w15 = sin_q1_sin_q3 * p.six_m2_plus_m3;
     let w16 = cos_q1_sq * p.half_l1_m2_plus_four_m3_over_l2;
-    let w17 = w14 * (sin_q3 * p.four_l1_m2_plus_m3_over_l2 - sin_q2 * p.four_l1_m2_plus_m3_over_l3);
+    let w17 = w14
+        * (sin_q3 * p.four_l1_m2_plus_m3_over_l2
+            - sin_q2 * p.four_l1_m2_plus_m3_over_l3);
     let w18 = cos_q1_sq * p.half_l1_n13_m2_plus_n10_m3_over_l3;
     let cos_q2_cos_q2_sq = cos_q2 * cos_q2_sq;
     let w19 = sin_q1 * p.m2_plus_m3;
     let cos_q2_sin_q2 = cos_q2 * sin_q2;
     let sin_q1_cos_q1_sq = sin_q1 * cos_q1_sq;
-    let w20 = cos_q1_cos_q1_sq * (sin_q3 * p.l1_m2_plus_m3_over_l3 - sin_q2 * p.l1_m2_plus_m3_over_l2);
+    let w20 = cos_q1_cos_q1_sq
+        * (sin_q3 * p.l1_m2_plus_m3_over_l3 - sin_q2 * p.l1_m2_plus_m3_over_l2);
     let cos_q3_sq_sq = cos_q3_sq * cos_q3_sq;
     let cos_q3_sin_q3 = cos_q3 * sin_q3;
-    let w21 = cos_q2 * (p.three_m2_plus_two_m3 * (32.0 * cos_q2_sin_q1 - 32.0 * cos_q1_sin_q2));
+    let w21 = cos_q2
+        * (p.three_m2_plus_two_m3 * (32.0 * cos_q2_sin_q1 - 32.0 * cos_q1_sin_q2));
     let w22 = cos_q3 * (p.m2 * (cos_q1_sin_q3 * 32.0 - 32.0 * cos_q3_sin_q1));
     let sin_q1_cos_q1_sin_q2 = sin_q1 * cos_q1_sin_q2;
     let cos_q1_sin_q1_sin_q3 = cos_q1 * sin_q1_sin_q3;
@@ -1462,11 +1851,597 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result
     let sin_q3_cos_q1_sq = sin_q3 * cos_q1_sq;
     let w23 = cos_q1_sq * p.n15_m2_plus_m3;
     let w24 = cos_q1 * p.m2_plus_m3;
-    let w25 = cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q1 * (cos_q1 * w4 + sin_q1 * (p.n32_m2 * cos_q3_sin_q3 - p.n32_three_m2_plus_two_m3 * cos_q2_sin_q2)) + (cos_q2 * (cos_q2 * p.n16_n16_m1_plus_n27_m2_plus_two_m3 - cos_q3 * (p.two_m1_plus_three_m2 * (sin_q2_sin_q3 * 64.0 + cos_q2_cos_q3 * 64.0))) + (cos_q3_sq * p.n16_n16_m1_plus_n23_m2 - p.n16_n28_m1_plus_n45_m2_plus_three_m3))) + sin_q3 * (cos_q1 * (w21 - sin_q1 * p.n16_n15_m2_plus_eight_m3) + cos_q2_sin_q2 * p.n16_n12_m1_plus_n21_m2_plus_two_m3)) + sin_q2 * (cos_q3 * (cos_q1 * (w22 + sin_q1 * p.n16_n13_m2_plus_six_m3) + cos_q3_sin_q3 * p.n16_n12_m1_plus_n17_m2) + sin_q3 * (p.n96_m2_plus_m3 * cos_q1_sq - p.n16_n14_m1_plus_n23_m2_plus_two_m3))) + (cos_q2 * (cos_q1 * (cos_q2 * (p.three_m2_plus_two_m3 * (sin_q2_sin_q1 * 48.0 + cos_q2_cos_q1 * 48.0)) - cos_q1 * p.n42_five_m2_plus_four_m3) + (p.n224_m1_plus_n417_m2_plus_n60_m3 - cos_q2_sq * p.eight_n20_m1_plus_n39_m2_plus_six_m3)) - p.two_n109_m2_plus_n60_m3 * sin_q1_cos_q1_sin_q2)) + (cos_q3 * (cos_q3 * (p.n224_m1_plus_n333_m2_plus_n18_m3 - cos_q3_sq * p.eight_n20_m1_plus_n27_m2 - cos_q1 * (cos_q3 * (p.m2 * (sin_q1_sin_q3 * 48.0 + cos_q3_cos_q1 * 48.0)) + cos_q1 * p.n42_m2_plus_two_m3)) + p.two_n87_m2_plus_n38_m3 * cos_q1_sin_q1_sin_q3) + (cos_q1_sq * p.n90_m2_plus_m3 - p.five_n14_m1_plus_n24_m2_plus_three_m3))) + sin_q3 * (cos_q2 * (cos_q2 * (cos_q1 * (sin_q1 * p.two_n87_m2_plus_n52_m3 - w21) - cos_q2_sin_q2 * p.eight_n10_m1_plus_n21_m2_plus_four_m3) + sin_q2 * (p.n56_m1_plus_n111_m2_plus_n20_m3 - cos_q1_sq * p.two_n43_m2_plus_n36_m3)) - p.five_n15_m2_plus_eight_m3 * cos_q1_sin_q1)) + sin_q2 * (cos_q3 * (cos_q3 * (sin_q3 * (p.n56_m1_plus_n83_m2_plus_six_m3 - cos_q1_sq * p.two_n15_m2_plus_n22_m3) - cos_q3 * (cos_q1 * (w22 + sin_q1 * p.two_n53_m2_plus_n18_m3) + cos_q3_sin_q3 * p.eight_n10_m1_plus_n13_m2)) + cos_q1_sin_q1 * p.five_n13_m2_plus_six_m3) + p.n20_m2_plus_m3 * sin_q3_cos_q1_sq)) + cos_q2 * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q1 * p.two_n31_m2_plus_n24_m3 - cos_q2 * (p.three_m2_plus_two_m3 * (sin_q2_sin_q1 * 18.0 + cos_q2_cos_q1 * 18.0))) + (cos_q2_sq * p.n32_m1_plus_n75_m2_plus_n18_m3 - p.n28_m1_plus_n64_m2_plus_n15_m3)) + p.three_n17_m2_plus_n10_m3 * sin_q1_cos_q1_sin_q2) - w23)) + cos_q3_sq * (cos_q3 * (cos_q3 * (cos_q1 * (cos_q3 * (p.m2 * (sin_q1_sin_q3 * 18.0 + cos_q3_cos_q1 * 18.0)) + cos_q1 * p.two_three_m2_plus_n10_m3) + (cos_q3_sq * p.n32_m1_plus_n39_m2 - p.n28_m1_plus_n36_m2_plus_m3)) - p.three_n11_m2_plus_four_m3 * cos_q1_sin_q1_sin_q3) - w23)) + sin_q3 * cos_q2_cos_q2_sq * (cos_q2 * (cos_q1 * (cos_q2 * (p.three_m2_plus_two_m3 * (cos_q2_sin_q1 * 6.0 - cos_q1_sin_q2 * 6.0)) - sin_q1 * p.n19_m2_plus_n12_m3) + cos_q2_sin_q2 * p.eight_m1_plus_n21_m2_plus_six_m3) + p.six_m2_plus_m3 * (cos_q1 * cos_q1_sin_q2))) + sin_q2 * cos_q3_sq_sq * (cos_q3 * (cos_q1 * (cos_q3 * (p.m2 * (cos_q1_sin_q3 * 6.0 - cos_q3_sin_q1 * 6.0)) + sin_q1 * p.nine_m2_plus_two_m3) + cos_q3_sin_q3 * p.eight_m1_plus_nine_m2) + p.six_m2_plus_m3 * sin_q3_cos_q1_sq)) + cos_q2_sq * cos_q2_cos_q2_sq * (cos_q1 * (cos_q2 * (p.three_m2_plus_two_m3 * (sin_q2_sin_q1 + cos_q2_cos_q1)) - w24) - cos_q2_sq * p.m1_plus_three_m2_plus_m3)) - cos_q3_sq * cos_q3_sq_sq * (cos_q1 * (w24 + cos_q3 * (p.m2 * (sin_q1_sin_q3 + cos_q3_cos_q1))) + cos_q3_sq * p.m1_plus_m2);
+    let w25 = cos_q2
+        * (cos_q3
+            * (cos_q2
+                * (cos_q3
+                    * (cos_q2
+                        * (cos_q3
+                            * (cos_q2
+                                * (cos_q3
+                                    * (cos_q2
+                                        * (cos_q3
+                                            * (cos_q2
+                                                * (cos_q3
+                                                    * (cos_q1
+                                                        * (cos_q1 * w4
+                                                            + sin_q1
+                                                                * (p.n32_m2 * cos_q3_sin_q3
+                                                                    - p.n32_three_m2_plus_two_m3 * cos_q2_sin_q2))
+                                                        + (cos_q2
+                                                            * (cos_q2 * p.n16_n16_m1_plus_n27_m2_plus_two_m3
+                                                                - cos_q3
+                                                                    * (p.two_m1_plus_three_m2
+                                                                        * (sin_q2_sin_q3 * 64.0 + cos_q2_cos_q3 * 64.0)))
+                                                            + (cos_q3_sq * p.n16_n16_m1_plus_n23_m2
+                                                                - p.n16_n28_m1_plus_n45_m2_plus_three_m3)))
+                                                    + sin_q3
+                                                        * (cos_q1 * (w21 - sin_q1 * p.n16_n15_m2_plus_eight_m3)
+                                                            + cos_q2_sin_q2 * p.n16_n12_m1_plus_n21_m2_plus_two_m3))
+                                                + sin_q2
+                                                    * (cos_q3
+                                                        * (cos_q1 * (w22 + sin_q1 * p.n16_n13_m2_plus_six_m3)
+                                                            + cos_q3_sin_q3 * p.n16_n12_m1_plus_n17_m2)
+                                                        + sin_q3
+                                                            * (p.n96_m2_plus_m3 * cos_q1_sq
+                                                                - p.n16_n14_m1_plus_n23_m2_plus_two_m3)))
+                                            + (cos_q2
+                                                * (cos_q1
+                                                    * (cos_q2
+                                                        * (p.three_m2_plus_two_m3
+                                                            * (sin_q2_sin_q1 * 48.0 + cos_q2_cos_q1 * 48.0))
+                                                        - cos_q1 * p.n42_five_m2_plus_four_m3)
+                                                    + (p.n224_m1_plus_n417_m2_plus_n60_m3
+                                                        - cos_q2_sq * p.eight_n20_m1_plus_n39_m2_plus_six_m3))
+                                                - p.two_n109_m2_plus_n60_m3 * sin_q1_cos_q1_sin_q2))
+                                        + (cos_q3
+                                            * (cos_q3
+                                                * (p.n224_m1_plus_n333_m2_plus_n18_m3
+                                                    - cos_q3_sq * p.eight_n20_m1_plus_n27_m2
+                                                    - cos_q1
+                                                        * (cos_q3
+                                                            * (p.m2 * (sin_q1_sin_q3 * 48.0 + cos_q3_cos_q1 * 48.0))
+                                                            + cos_q1 * p.n42_m2_plus_two_m3))
+                                                + p.two_n87_m2_plus_n38_m3 * cos_q1_sin_q1_sin_q3)
+                                            + (cos_q1_sq * p.n90_m2_plus_m3
+                                                - p.five_n14_m1_plus_n24_m2_plus_three_m3)))
+                                    + sin_q3
+                                        * (cos_q2
+                                            * (cos_q2
+                                                * (cos_q1 * (sin_q1 * p.two_n87_m2_plus_n52_m3 - w21)
+                                                    - cos_q2_sin_q2 * p.eight_n10_m1_plus_n21_m2_plus_four_m3)
+                                                + sin_q2
+                                                    * (p.n56_m1_plus_n111_m2_plus_n20_m3
+                                                        - cos_q1_sq * p.two_n43_m2_plus_n36_m3))
+                                            - p.five_n15_m2_plus_eight_m3 * cos_q1_sin_q1))
+                                + sin_q2
+                                    * (cos_q3
+                                        * (cos_q3
+                                            * (sin_q3
+                                                * (p.n56_m1_plus_n83_m2_plus_six_m3
+                                                    - cos_q1_sq * p.two_n15_m2_plus_n22_m3)
+                                                - cos_q3
+                                                    * (cos_q1 * (w22 + sin_q1 * p.two_n53_m2_plus_n18_m3)
+                                                        + cos_q3_sin_q3 * p.eight_n10_m1_plus_n13_m2))
+                                            + cos_q1_sin_q1 * p.five_n13_m2_plus_six_m3)
+                                        + p.n20_m2_plus_m3 * sin_q3_cos_q1_sq))
+                            + cos_q2
+                                * (cos_q2
+                                    * (cos_q2
+                                        * (cos_q1
+                                            * (cos_q1 * p.two_n31_m2_plus_n24_m3
+                                                - cos_q2
+                                                    * (p.three_m2_plus_two_m3
+                                                        * (sin_q2_sin_q1 * 18.0 + cos_q2_cos_q1 * 18.0)))
+                                            + (cos_q2_sq * p.n32_m1_plus_n75_m2_plus_n18_m3
+                                                - p.n28_m1_plus_n64_m2_plus_n15_m3))
+                                        + p.three_n17_m2_plus_n10_m3 * sin_q1_cos_q1_sin_q2) - w23))
+                        + cos_q3_sq
+                            * (cos_q3
+                                * (cos_q3
+                                    * (cos_q1
+                                        * (cos_q3
+                                            * (p.m2 * (sin_q1_sin_q3 * 18.0 + cos_q3_cos_q1 * 18.0))
+                                            + cos_q1 * p.two_three_m2_plus_n10_m3)
+                                        + (cos_q3_sq * p.n32_m1_plus_n39_m2
+                                            - p.n28_m1_plus_n36_m2_plus_m3))
+                                    - p.three_n11_m2_plus_four_m3 * cos_q1_sin_q1_sin_q3)
+                                - w23))
+                    + sin_q3 * cos_q2_cos_q2_sq
+                        * (cos_q2
+                            * (cos_q1
+                                * (cos_q2
+                                    * (p.three_m2_plus_two_m3
+                                        * (cos_q2_sin_q1 * 6.0 - cos_q1_sin_q2 * 6.0))
+                                    - sin_q1 * p.n19_m2_plus_n12_m3)
+                                + cos_q2_sin_q2 * p.eight_m1_plus_n21_m2_plus_six_m3)
+                            + p.six_m2_plus_m3 * (cos_q1 * cos_q1_sin_q2)))
+                + sin_q2 * cos_q3_sq_sq
+                    * (cos_q3
+                        * (cos_q1
+                            * (cos_q3
+                                * (p.m2 * (cos_q1_sin_q3 * 6.0 - cos_q3_sin_q1 * 6.0))
+                                + sin_q1 * p.nine_m2_plus_two_m3)
+                            + cos_q3_sin_q3 * p.eight_m1_plus_nine_m2)
+                        + p.six_m2_plus_m3 * sin_q3_cos_q1_sq))
+            + cos_q2_sq * cos_q2_cos_q2_sq
+                * (cos_q1
+                    * (cos_q2
+                        * (p.three_m2_plus_two_m3 * (sin_q2_sin_q1 + cos_q2_cos_q1))
+                        - w24) - cos_q2_sq * p.m1_plus_three_m2_plus_m3))
+        - cos_q3_sq * cos_q3_sq_sq
+            * (cos_q1 * (w24 + cos_q3 * (p.m2 * (sin_q1_sin_q3 + cos_q3_cos_q1)))
+                + cos_q3_sq * p.m1_plus_m2);
     if w25.abs() <= p.singular_threshold || w25.is_nan() {
-        return Err(Singular { factor: "((56*m1 + 111*m2 + 20*m3)*sin(q2)*cos(q2)^5 - 7*(8*m1 + 15*m2 + 2*m3)*sin(q2)*cos(q2)^7 - (75*m2 + 40*m3)*sin(q1)*cos(q1)*cos(q2)^4 + (117*m2 + 68*m3)*sin(q1)*cos(q1)*cos(q2)^6 - (42*m2 + 28*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 20*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^3 - 2*(34*m2 + 27*m3)*sin(q2)*cos(q1)^2*cos(q2)^5 + (42*m2 + 28*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^5*cos(q3)^3 + ((28*m1 + 63*m2 + 14*m3)*cos(q2)^8 - (28*m1 + 64*m2 + 15*m3)*cos(q2)^6 - 15*(m2 + m3)*cos(q1)^2*cos(q2)^4 + (58*m2 + 44*m3)*cos(q1)^2*cos(q2)^6 - (42*m2 + 28*m3)*cos(q1)^2*cos(q2)^8 + (51*m2 + 30*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5 - (42*m2 + 28*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^6*cos(q3)^2 + ((56*m1 + 83*m2 + 28*m2*cos(q1)^2 + 6*m3 + 14*m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 + 20*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^3*cos(q2)^5 - 5*(15*m2 + 8*m3)*sin(q1)*sin(q2)^4*cos(q1)*cos(q2)^4 - 3*(11*m2 + 4*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2 + 6*(m2 + m3)*sin(q2)^7*cos(q1)^2*cos(q2))*sin(q3)^3*cos(q3)^5 + ((-28*m1 - 36*m2 - 28*m2*cos(q1)^2 - m3 - 14*m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2 + 15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^4*cos(q2)^4 + 3*(17*m2 + 10*m3)*sin(q1)*sin(q2)^5*cos(q1)*cos(q2)^3 + (9*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2) - (m2 + m3)*sin(q2)^8*cos(q1)^2)*sin(q3)^2*cos(q3)^6 + ((8*m1 + 9*m2 + 12*m2*cos(q1)^2 + 6*m3*cos(q1)^2)*sin(q2)^7*cos(q2) - m2*sin(q1)*sin(q2)^8*cos(q1) + 6*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 - (19*m2 + 12*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2)*sin(q3)*cos(q3)^7 + (15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^2*cos(q2)^6 - (70*m1 + 120*m2 + 15*m3)*sin(q2)^4*cos(q2)^4 + 5*(13*m2 + 6*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2)^3 - 15*(m2 + m3)*sin(q2)^6*cos(q1)^2*cos(q2)^2)*sin(q3)^4*cos(q3)^4 + ((8*m1 + 21*m2 + 6*m3)*sin(q2)*cos(q2)^7 - (19*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^6 + (18*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 6*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^5 - (18*m2 + 12*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^7*cos(q3) + ((3*m2 + 2*m3)*cos(q1)^2*cos(q2)^8 - (m1 + 3*m2 + m3)*cos(q2)^8 - (m2 + m3)*cos(q1)^2*cos(q2)^6 + (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^8 - (m1 + m2 + 2*m2*cos(q1)^2 + m3*cos(q1)^2)*sin(q2)^8*cos(q3)^8 + (m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2*cos(q3)^8 + (3*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2)*cos(q3)^8", coordinate_hint: None, value: w25 });
+        return Err(Singular {
+            factor: "((56*m1 + 111*m2 + 20*m3)*sin(q2)*cos(q2)^5 - 7*(8*m1 + 15*m2 + 2*m3)*sin(q2)*cos(q2)^7 - (75*m2 + 40*m3)*sin(q1)*cos(q1)*cos(q2)^4 + (117*m2 + 68*m3)*sin(q1)*cos(q1)*cos(q2)^6 - (42*m2 + 28*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 20*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^3 - 2*(34*m2 + 27*m3)*sin(q2)*cos(q1)^2*cos(q2)^5 + (42*m2 + 28*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^5*cos(q3)^3 + ((28*m1 + 63*m2 + 14*m3)*cos(q2)^8 - (28*m1 + 64*m2 + 15*m3)*cos(q2)^6 - 15*(m2 + m3)*cos(q1)^2*cos(q2)^4 + (58*m2 + 44*m3)*cos(q1)^2*cos(q2)^6 - (42*m2 + 28*m3)*cos(q1)^2*cos(q2)^8 + (51*m2 + 30*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5 - (42*m2 + 28*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^6*cos(q3)^2 + ((56*m1 + 83*m2 + 28*m2*cos(q1)^2 + 6*m3 + 14*m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 + 20*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^3*cos(q2)^5 - 5*(15*m2 + 8*m3)*sin(q1)*sin(q2)^4*cos(q1)*cos(q2)^4 - 3*(11*m2 + 4*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2 + 6*(m2 + m3)*sin(q2)^7*cos(q1)^2*cos(q2))*sin(q3)^3*cos(q3)^5 + ((-28*m1 - 36*m2 - 28*m2*cos(q1)^2 - m3 - 14*m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2 + 15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^4*cos(q2)^4 + 3*(17*m2 + 10*m3)*sin(q1)*sin(q2)^5*cos(q1)*cos(q2)^3 + (9*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2) - (m2 + m3)*sin(q2)^8*cos(q1)^2)*sin(q3)^2*cos(q3)^6 + ((8*m1 + 9*m2 + 12*m2*cos(q1)^2 + 6*m3*cos(q1)^2)*sin(q2)^7*cos(q2) - m2*sin(q1)*sin(q2)^8*cos(q1) + 6*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 - (19*m2 + 12*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2)*sin(q3)*cos(q3)^7 + (15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^2*cos(q2)^6 - (70*m1 + 120*m2 + 15*m3)*sin(q2)^4*cos(q2)^4 + 5*(13*m2 + 6*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2)^3 - 15*(m2 + m3)*sin(q2)^6*cos(q1)^2*cos(q2)^2)*sin(q3)^4*cos(q3)^4 + ((8*m1 + 21*m2 + 6*m3)*sin(q2)*cos(q2)^7 - (19*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^6 + (18*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 6*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^5 - (18*m2 + 12*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^7*cos(q3) + ((3*m2 + 2*m3)*cos(q1)^2*cos(q2)^8 - (m1 + 3*m2 + m3)*cos(q2)^8 - (m2 + m3)*cos(q1)^2*cos(q2)^6 + (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^8 - (m1 + m2 + 2*m2*cos(q1)^2 + m3*cos(q1)^2)*sin(q2)^8*cos(q3)^8 + (m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2*cos(q3)^8 + (3*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2)*cos(q3)^8",
+            coordinate_hint: None,
+            value: w25,
+        });
     }
-    let q1_ddot = (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (q1_dot * (q1_dot * (cos_q1 * (cos_q2 * (cos_q3 * (cos_q1 * (cos_q2 * (cos_q2 * (sin_q2 * (cos_q3 * p.n32_three_m2_plus_two_m3 - cos_q1 * p.n32_l1_three_m2_plus_two_m3_over_l3) + cos_q2 * (p.n32_l1_three_m2_plus_two_m3_over_l3 * sin_q1 - w1)) + (sin_q3 * (p.n16_n15_m2_plus_eight_m3 - w2) - sin_q1 * p.n64_l1_three_m2_plus_two_m3_over_l3)) + (cos_q3 * (cos_q3 * (cos_q3 * (sin_q1 * p.n32_m2_l1_over_l2 + w3) - p.n32_m2_l1_over_l2 * cos_q1_sin_q3) - (sin_q1 * p.n64_m2_l1_over_l2 + sin_q2 * p.n16_n13_m2_plus_six_m3)) + cos_q1 * (sin_q2 * p.n48_l1_three_m2_plus_two_m3_over_l3 + sin_q3 * p.n48_m2_l1_over_l2))) + (sin_q1 * (cos_q2 * (cos_q3 * w4 - p.n32_three_m2_plus_two_m3 * (cos_q2 * sin_q2_sin_q3)) + sin_q2_sin_q3 * (w2 + p.n96_m2_plus_m3)) + (sin_q2 * (cos_q2_sq * p.n24_l1_three_m2_plus_two_m3_over_l3 - p.two_l1_n47_m2_plus_n30_m3_over_l3) + sin_q3 * (cos_q3_sq * p.n24_m2_l1_over_l2 - p.two_l1_n21_m2_plus_four_m3_over_l2)))) + (cos_q2 * (cos_q2 * (cos_q1 * (sin_q2 * (p.n32_l1_three_m2_plus_two_m3_over_l3 * sin_q1_sin_q3 - p.n48_three_m2_plus_two_m3) + p.n32_l1_three_m2_plus_two_m3_over_l3 * cos_q2_cos_q1_sin_q3) + cos_q2 * (sin_q1 * p.n48_three_m2_plus_two_m3 - sin_q3 * p.n24_l1_three_m2_plus_two_m3_over_l3)) + (sin_q3 * (p.two_l1_n65_m2_plus_n42_m3_over_l3 - p.n64_l1_three_m2_plus_two_m3_over_l3 * cos_q1_sq) - sin_q1 * p.n42_five_m2_plus_four_m3)) + cos_q1 * (sin_q1 * (p.n40_m2_l1_over_l2 - p.n48_l1_three_m2_plus_two_m3_over_l3 * sin_q2_sin_q3) + sin_q2 * p.two_n109_m2_plus_n60_m3))) + (cos_q3 * (cos_q3 * (cos_q3 * (cos_q1 * (sin_q2 * (p.m2_l1_over_l2 * (sin_q1_sin_q3 * 32.0 + 32.0 * cos_q3_cos_q1)) + sin_q3 * p.n48_m2) - cos_q3 * (sin_q1 * p.n48_m2 + sin_q2 * p.n24_m2_l1_over_l2)) + (sin_q2 * (p.two_l1_n27_m2_plus_four_m3_over_l2 - p.n64_m2_l1_over_l2 * cos_q1_sq) - sin_q1 * p.n42_m2_plus_two_m3)) + cos_q1 * (sin_q1 * (p.n40_l1_three_m2_plus_two_m3_over_l3 - p.n48_m2_l1_over_l2 * sin_q2_sin_q3) - sin_q3 * p.two_n87_m2_plus_n38_m3)) + (cos_q1 * (cos_q1 * (sin_q2 * p.n40_m2_l1_over_l2 + sin_q3 * p.n40_l1_three_m2_plus_two_m3_over_l3)) + (sin_q1 * p.n90_m2_plus_m3 - sin_q2 * p.half_l1_n87_m2_plus_n32_m3_over_l2 - sin_q3 * p.half_l1_n133_m2_plus_n78_m3_over_l3)))) + (cos_q2 * (cos_q3 * (cos_q2 * (cos_q2 * (cos_q2 * (w5 - sin_q1 * p.eight_l1_three_m2_plus_two_m3_over_l3) - p.n16_three_m2_plus_two_m3 * cos_q3_sin_q2) + (sin_q3 * (cos_q3_sq * p.n16_m2 - p.eight_n15_m2_plus_eight_m3) + sin_q1 * p.two_l1_n17_m2_plus_n10_m3_over_l3)) + cos_q3 * (sin_q1 * p.two_l1_n11_m2_plus_four_m3_over_l2 + sin_q2 * p.eight_n13_m2_plus_six_m3 - cos_q3 * (cos_q3 * (sin_q1 * p.eight_m2_l1_over_l2 + w6)))) + (sin_q2 * (cos_q2 * (cos_q2 * (p.n24_three_m2_plus_two_m3 - sin_q1_sin_q3 * p.eight_l1_three_m2_plus_two_m3_over_l3)) + (sin_q1_sin_q3 * p.two_l1_n11_m2_plus_six_m3_over_l3 - p.n109_m2_plus_n60_m3)) - sin_q1 * p.half_l1_n29_m2_plus_n16_m3_over_l2)) + cos_q3 * (sin_q3 * (sin_q2_sin_q1 * p.two_l1_nine_m2_plus_four_m3_over_l2 + p.n87_m2_plus_n38_m3 - cos_q3 * (cos_q3 * (p.eight_m2_l1_over_l2 * sin_q2_sin_q1 + p.n24_m2))) - sin_q1 * p.half_l1_n23_m2_plus_n10_m3_over_l3)))) + (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (sin_q1 * (p.g_m2_plus_m3_over_l1 * (cos_q3_sin_q2 * 96.0 - 96.0 * cos_q2_sin_q3)) + cos_q1 * (p.g_two_m1_plus_three_m2_plus_m3_over_l1 * (sin_q2_sin_q3 * 96.0 + 96.0 * cos_q2_cos_q3))) - (sin_q2_sin_q1 * p.n168_g_m2_plus_m3_over_l1 + p.k_20 * cos_q2_cos_q1)) + (cos_q3 * (sin_q1_sin_q3 * p.n168_g_m2_plus_m3_over_l1 - cos_q3_cos_q1 * p.k_21) + cos_q1 * p.k_22)) + sin_q3 * (cos_q2 * (p.n120_g_m2_plus_m3_over_l1 * cos_q2_sin_q1 - p.k_23 * cos_q1_sin_q2) - w7)) + sin_q2 * (cos_q3 * (w7 - cos_q3 * (p.n120_g_m2_plus_m3_over_l1 * cos_q3_sin_q1 + cos_q1_sin_q3 * p.k_24)) + cos_q1_sin_q3 * p.k_25)) + (cos_q2 * (cos_q2 * (sin_q2_sin_q1 * p.n84_g_m2_plus_m3_over_l1 + cos_q2_cos_q1 * p.k_26) - cos_q1 * p.k_27) - sin_q2_sin_q1 * p.n105_2ths_g_m2_plus_m3_over_l1)) + (cos_q3 * (cos_q3 * (cos_q3 * (cos_q3_cos_q1 * p.k_28 - sin_q1_sin_q3 * p.n84_g_m2_plus_m3_over_l1) - cos_q1 * p.k_29) + sin_q1_sin_q3 * p.n105_2ths_g_m2_plus_m3_over_l1) + cos_q1 * p.k_30))) + (q1_dot * (q1_dot * (cos_q2 * (cos_q1 * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q2 * (w1 - sin_q1 * p.n40_l1_three_m2_plus_two_m3_over_l3) + p.n40_l1_three_m2_plus_two_m3_over_l3 * cos_q1_sin_q2) + sin_q2 * (p.n32_three_m2_plus_two_m3 * sin_q1_sin_q3 - p.n30_l1_three_m2_plus_two_m3_over_l3)) + cos_q1 * (sin_q1 * p.two_l1_n109_m2_plus_n74_m3_over_l3 - sin_q3 * p.two_n87_m2_plus_n52_m3)) + (sin_q2 * (p.l1_n101_m2_plus_n66_m3_over_l3 - sin_q1_sin_q3 * p.two_n43_m2_plus_n36_m3 - cos_q1_sq * p.two_l1_n79_m2_plus_n54_m3_over_l3) + sin_q3 * (p.n3_2ths_l1_n17_m2_plus_eight_m3_over_l2 - cos_q1_sq * p.n20_m2_l1_over_l2))) + cos_q2 * (cos_q2 * (cos_q2 * (w8 - w5)) + (sin_q3 * p.n87_m2_plus_n52_m3 - sin_q1 * p.l1_n37_m2_plus_n22_m3_over_l3))) + (sin_q1 * (cos_q1 * (cos_q1 * (sin_q2_sin_q3 * p.n20_m2_l1_over_l2 - p.l1_n117_m2_plus_n82_m3_over_l3)) + (p.l1_nine_m2_plus_four_m3_over_l3 - sin_q2_sin_q3 * p.half_l1_n13_m2_plus_eight_m3_over_l2)) + sin_q3 * (p.n15_m2_plus_eight_m3 * w9)))) + cos_q2_sin_q3 * (cos_q2 * (cos_q2 * (cos_q1_sin_q2 * p.k_31 - cos_q2_sin_q1 * p.n36_g_m2_plus_m3_over_l1) + w10) - cos_q1_sin_q2 * p.k_32))) + (q1_dot * (q1_dot * (cos_q3 * (cos_q3 * (cos_q1 * (cos_q3 * (cos_q3 * (cos_q1 * (cos_q1_sin_q3 * p.n40_m2_l1_over_l2 - cos_q3 * (w3 + sin_q1 * p.n40_m2_l1_over_l2)) - sin_q3 * (p.n32_m2 * sin_q2_sin_q1 + p.n30_m2_l1_over_l2)) + cos_q1 * (sin_q1 * p.two_l1_n31_m2_minus_four_m3_over_l2 + sin_q2 * p.two_n53_m2_plus_n18_m3)) + (sin_q2 * (p.n3_2ths_l1_n19_m2_plus_n10_m3_over_l3 - sin_q1_sin_q3 * p.two_n15_m2_plus_n22_m3 - cos_q1_sq * p.n20_l1_three_m2_plus_two_m3_over_l3) + sin_q3 * (p.l1_n39_m2_plus_four_m3_over_l2 - cos_q1_sq * p.two_l1_n21_m2_minus_four_m3_over_l2))) + cos_q3 * (cos_q3 * (cos_q3 * (w6 + w11)) - (sin_q1 * p.l1_n23_m2_plus_eight_m3_over_l2 + sin_q2 * p.n53_m2_plus_n18_m3))) + (sin_q1 * (cos_q1 * (cos_q1 * (sin_q2_sin_q3 * p.n20_l1_three_m2_plus_two_m3_over_l3 - p.l1_n23_m2_minus_n12_m3_over_l2)) + (p.l1_n11_m2_plus_six_m3_over_l2 - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_two_m3_over_l3)) - sin_q2 * (w9 * p.n13_m2_plus_six_m3))) + cos_q1 * (sin_q2 * (sin_q1_sin_q3 * p.n20_m2_plus_m3 + cos_q1_sq * p.l1_n53_m2_plus_n38_m3_over_l3 - p.two_l1_n11_m2_plus_six_m3_over_l3) + sin_q3 * (cos_q1_sq * p.l1_seven_m2_minus_eight_m3_over_l2 - p.two_l1_nine_m2_plus_four_m3_over_l2)))) + cos_q3_cos_q3_sin_q2 * (cos_q3 * (cos_q3 * (cos_q3_sin_q1 * p.n36_g_m2_plus_m3_over_l1 + cos_q1_sin_q3 * p.k_33) - w10) - cos_q1_sin_q3 * p.k_34))) + (cos_q2 * (q1_dot * (q1_dot * (cos_q2 * (cos_q1 * (cos_q2 * (cos_q2 * (cos_q1 * (sin_q2 * (p.n18_three_m2_plus_two_m3 - p.n24_l1_three_m2_plus_two_m3_over_l3 * sin_q1_sin_q3) - p.n24_l1_three_m2_plus_two_m3_over_l3 * cos_q2_cos_q1_sin_q3) + cos_q2 * (sin_q3 * p.n18_l1_three_m2_plus_two_m3_over_l3 - sin_q1 * p.n18_three_m2_plus_two_m3)) + (sin_q3 * (cos_q1_sq * p.two_l1_n61_m2_plus_n42_m3_over_l3 - p.n27_l1_three_m2_plus_two_m3_over_l3) + sin_q1 * p.two_n31_m2_plus_n24_m3)) + cos_q1 * (sin_q1 * (sin_q2_sin_q3 * p.two_l1_n43_m2_plus_n30_m3_over_l3 - p.half_l1_n21_m2_plus_four_m3_over_l2) - sin_q2 * p.three_n17_m2_plus_n10_m3)) + (sin_q2 * (cos_q2 * (cos_q2 * (sin_q1_sin_q3 * p.six_l1_three_m2_plus_two_m3_over_l3 - p.nine_three_m2_plus_two_m3)) + (p.n3_2ths_n17_m2_plus_n10_m3 - sin_q1_sin_q3 * p.l1_n11_m2_plus_six_m3_over_l3)) + sin_q1 * p.half_l1_three_m2_plus_two_m3_over_l2)) + cos_q1 * (sin_q2 * p.l1_n12_m2_plus_seven_m3_over_l2 + sin_q3 * p.two_l1_n14_m2_plus_nine_m3_over_l3 - w12 - cos_q1 * (cos_q1 * (sin_q2 * p.half_l1_n11_m2_minus_four_m3_over_l2 + sin_q3 * p.three_l1_n19_m2_plus_n14_m3_over_l3))))) + cos_q2_sq * (cos_q1 * p.k_36 - cos_q2 * (sin_q2_sin_q1 * p.n21_2ths_g_m2_plus_m3_over_l1 + cos_q2_cos_q1 * p.k_35))) + w13 * (p.l1_three_m2_minus_two_m3_over_l2 - sin_q2_sin_q3 * p.l1_n23_m2_plus_n18_m3_over_l3))) + (cos_q3 * (cos_q3 * (q1_dot * (q1_dot * (cos_q3 * (cos_q1 * (cos_q3 * (cos_q3 * (cos_q3 * (sin_q1 * p.n18_m2 + sin_q2 * p.n18_m2_l1_over_l2) - cos_q1 * (sin_q2 * (p.m2_l1_over_l2 * (sin_q1_sin_q3 * 24.0 + cos_q3_cos_q1 * 24.0)) + sin_q3 * p.n18_m2)) + (sin_q2 * (cos_q1_sq * p.two_l1_n15_m2_minus_four_m3_over_l2 - p.n27_m2_l1_over_l2) + sin_q1 * p.two_three_m2_plus_n10_m3)) + cos_q1 * (sin_q1 * (sin_q2_sin_q3 * p.two_l1_nine_m2_minus_four_m3_over_l2 - p.half_l1_n47_m2_plus_n30_m3_over_l3) + sin_q3 * p.three_n11_m2_plus_four_m3)) + (sin_q3 * (cos_q3 * (cos_q3 * (sin_q2_sin_q1 * p.six_m2_l1_over_l2 + p.nine_m2)) - (sin_q2_sin_q1 * p.l1_nine_m2_plus_four_m3_over_l2 + p.n3_2ths_n11_m2_plus_four_m3)) + sin_q1 * p.half_m2_l1_over_l3)) + cos_q1 * (sin_q2 * p.two_l1_six_m2_plus_m3_over_l2 + sin_q3 * p.l1_eight_m2_plus_three_m3_over_l3 - w12 - cos_q1 * (cos_q1 * (sin_q2 * p.three_l1_m2_minus_four_m3_over_l2 + sin_q3 * p.half_l1_n49_m2_plus_n34_m3_over_l3))))) + cos_q3_sq * (cos_q3 * (sin_q1_sin_q3 * p.n21_2ths_g_m2_plus_m3_over_l1 - cos_q3_cos_q1 * p.k_37) + cos_q1 * p.k_38)) + w13 * (sin_q2_sin_q3 * p.l1_three_m2_plus_eight_m3_over_l2 + p.l1_n17_m2_plus_n12_m3_over_l3)) + w14 * (sin_q3 * p.six_l1_m2_plus_m3_over_l3 - sin_q2 * p.six_l1_m2_plus_m3_over_l2))) + cos_q2 * (cos_q2 * (cos_q2 * (q1_dot * (q1_dot * (cos_q1 * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q2 * (w8 - sin_q3 * p.six_three_m2_plus_two_m3) - cos_q1_sin_q2 * p.n10_l1_three_m2_plus_two_m3_over_l3) + sin_q2 * (p.n15_2ths_l1_three_m2_plus_two_m3_over_l3 - sin_q1_sin_q3 * p.six_three_m2_plus_two_m3)) + cos_q1 * (sin_q3 * p.n19_m2_plus_n12_m3 - sin_q1 * p.half_l1_n87_m2_plus_n62_m3_over_l3)) + (sin_q2 * (w15 + cos_q1_sq * p.n3_2ths_l1_n19_m2_plus_n14_m3_over_l3 - p.l1_n17_m2_plus_n12_m3_over_l3) - sin_q3 * (p.l1_three_m2_plus_two_m3_over_l2 + w16))) + cos_q2 * (cos_q2 * (cos_q2 * (sin_q3 * p.three_three_m2_plus_two_m3 - sin_q1 * p.n5_2ths_l1_three_m2_plus_two_m3_over_l3)) + (sin_q1 * p.half_l1_n13_m2_plus_eight_m3_over_l3 - sin_q3 * p.half_n19_m2_plus_n12_m3)))) + cos_q2 * cos_q2_sin_q3 * (cos_q2_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1 - cos_q1_sin_q2 * p.k_39)) + w13 * (p.half_l1_n29_m2_plus_n24_m3_over_l3 - sin_q2_sin_q3 * p.half_l1_nine_m2_plus_four_m3_over_l2)) + w17)) + cos_q3_sq * (w17 + cos_q3 * (cos_q3 * (q1_dot * (q1_dot * (cos_q1 * (cos_q3 * (cos_q3 * (cos_q1 * (cos_q3 * (w11 + sin_q2 * p.six_m2) - cos_q1_sin_q3 * p.n10_m2_l1_over_l2) + sin_q3 * (sin_q2_sin_q1 * p.six_m2 + p.n15_2ths_m2_l1_over_l2)) - cos_q1 * (sin_q1 * p.half_l1_n13_m2_minus_n12_m3_over_l2 + sin_q2 * p.nine_m2_plus_two_m3)) + (sin_q2 * (w15 + w18 - p.m2_l1_over_l3) + sin_q3 * (cos_q1_sq * p.n3_2ths_l1_m2_minus_four_m3_over_l2 - p.l1_three_m2_minus_two_m3_over_l2))) + cos_q3 * (sin_q1 * p.half_l1_seven_m2_plus_two_m3_over_l2 + sin_q2 * p.half_nine_m2_plus_two_m3 - cos_q3 * (cos_q3 * (sin_q1 * p.n5_2ths_m2_l1_over_l2 + sin_q2 * p.three_m2))))) - cos_q3_cos_q3_sin_q2 * (cos_q3_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1 + cos_q1_sin_q3 * p.k_40)) - w13 * (sin_q2_sin_q3 * p.half_l1_n11_m2_plus_six_m3_over_l3 + p.half_l1_nine_m2_plus_n14_m3_over_l2)))) + cos_q2_cos_q2_sq * (q1_dot * (q1_dot * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q2 * (cos_q1 * (sin_q2 * (sin_q1_sin_q3 * p.two_l1_three_m2_plus_two_m3_over_l3 - p.three_m2_plus_two_m3) + cos_q2_cos_q1_sin_q3 * p.two_l1_three_m2_plus_two_m3_over_l3) + cos_q2 * (sin_q1 * p.three_m2_plus_two_m3 - sin_q3 * p.n3_2ths_l1_three_m2_plus_two_m3_over_l3)) + (sin_q3 * (p.l1_four_m2_plus_three_m3_over_l3 - w18) - w19)) + cos_q2_sin_q2 * (p.half_three_m2_plus_two_m3 - sin_q1_sin_q3 * p.half_l1_three_m2_plus_two_m3_over_l3)) + sin_q1_cos_q1_sq * (p.half_l1_three_m2_plus_two_m3_over_l2 - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_six_m3_over_l3)) + w20)) + p.n3_2ths_g_m1_plus_m2_over_l1 * (cos_q2_cos_q1 * cos_q2_cos_q2_sq))) + cos_q3_sq_sq * (q1_dot * (q1_dot * (w20 + cos_q3 * (cos_q3 * (cos_q1 * (cos_q3 * (cos_q1 * (sin_q2 * (p.m2_l1_over_l2 * (sin_q1_sin_q3 * 2.0 + cos_q3_cos_q1 * 2.0)) + sin_q3 * p.m2) - cos_q3 * (sin_q1 * p.m2 + sin_q2 * p.n3_2ths_m2_l1_over_l2)) + (sin_q2 * (w16 - p.m3_l1_over_l2) - w19)) - cos_q3_sin_q3 * (sin_q2_sin_q1 * p.half_m2_l1_over_l2 + p.half_m2)) + sin_q1_cos_q1_sq * (p.half_m2_l1_over_l3 + sin_q2_sin_q3 * p.half_l1_three_m2_plus_four_m3_over_l2)))) + p.n3_2ths_g_m1_plus_two_m2_plus_m3_over_l1 * (cos_q1 * cos_q3_sq_sq))) / w25;
+    let q1_ddot = (cos_q2
+        * (cos_q3
+            * (cos_q2
+                * (cos_q3
+                    * (cos_q2
+                        * (cos_q3
+                            * (cos_q2
+                                * (cos_q3
+                                    * (q1_dot
+                                        * (q1_dot
+                                            * (cos_q1
+                                                * (cos_q2
+                                                    * (cos_q3
+                                                        * (cos_q1
+                                                            * (cos_q2
+                                                                * (cos_q2
+                                                                    * (sin_q2
+                                                                        * (cos_q3 * p.n32_three_m2_plus_two_m3
+                                                                            - cos_q1 * p.n32_l1_three_m2_plus_two_m3_over_l3)
+                                                                        + cos_q2
+                                                                            * (p.n32_l1_three_m2_plus_two_m3_over_l3 * sin_q1 - w1))
+                                                                    + (sin_q3 * (p.n16_n15_m2_plus_eight_m3 - w2)
+                                                                        - sin_q1 * p.n64_l1_three_m2_plus_two_m3_over_l3))
+                                                                + (cos_q3
+                                                                    * (cos_q3
+                                                                        * (cos_q3 * (sin_q1 * p.n32_m2_l1_over_l2 + w3)
+                                                                            - p.n32_m2_l1_over_l2 * cos_q1_sin_q3)
+                                                                        - (sin_q1 * p.n64_m2_l1_over_l2
+                                                                            + sin_q2 * p.n16_n13_m2_plus_six_m3))
+                                                                    + cos_q1
+                                                                        * (sin_q2 * p.n48_l1_three_m2_plus_two_m3_over_l3
+                                                                            + sin_q3 * p.n48_m2_l1_over_l2)))
+                                                            + (sin_q1
+                                                                * (cos_q2
+                                                                    * (cos_q3 * w4
+                                                                        - p.n32_three_m2_plus_two_m3 * (cos_q2 * sin_q2_sin_q3))
+                                                                    + sin_q2_sin_q3 * (w2 + p.n96_m2_plus_m3))
+                                                                + (sin_q2
+                                                                    * (cos_q2_sq * p.n24_l1_three_m2_plus_two_m3_over_l3
+                                                                        - p.two_l1_n47_m2_plus_n30_m3_over_l3)
+                                                                    + sin_q3
+                                                                        * (cos_q3_sq * p.n24_m2_l1_over_l2
+                                                                            - p.two_l1_n21_m2_plus_four_m3_over_l2))))
+                                                        + (cos_q2
+                                                            * (cos_q2
+                                                                * (cos_q1
+                                                                    * (sin_q2
+                                                                        * (p.n32_l1_three_m2_plus_two_m3_over_l3 * sin_q1_sin_q3
+                                                                            - p.n48_three_m2_plus_two_m3)
+                                                                        + p.n32_l1_three_m2_plus_two_m3_over_l3
+                                                                            * cos_q2_cos_q1_sin_q3)
+                                                                    + cos_q2
+                                                                        * (sin_q1 * p.n48_three_m2_plus_two_m3
+                                                                            - sin_q3 * p.n24_l1_three_m2_plus_two_m3_over_l3))
+                                                                + (sin_q3
+                                                                    * (p.two_l1_n65_m2_plus_n42_m3_over_l3
+                                                                        - p.n64_l1_three_m2_plus_two_m3_over_l3 * cos_q1_sq)
+                                                                    - sin_q1 * p.n42_five_m2_plus_four_m3))
+                                                            + cos_q1
+                                                                * (sin_q1
+                                                                    * (p.n40_m2_l1_over_l2
+                                                                        - p.n48_l1_three_m2_plus_two_m3_over_l3 * sin_q2_sin_q3)
+                                                                    + sin_q2 * p.two_n109_m2_plus_n60_m3)))
+                                                    + (cos_q3
+                                                        * (cos_q3
+                                                            * (cos_q3
+                                                                * (cos_q1
+                                                                    * (sin_q2
+                                                                        * (p.m2_l1_over_l2
+                                                                            * (sin_q1_sin_q3 * 32.0 + 32.0 * cos_q3_cos_q1))
+                                                                        + sin_q3 * p.n48_m2)
+                                                                    - cos_q3
+                                                                        * (sin_q1 * p.n48_m2 + sin_q2 * p.n24_m2_l1_over_l2))
+                                                                + (sin_q2
+                                                                    * (p.two_l1_n27_m2_plus_four_m3_over_l2
+                                                                        - p.n64_m2_l1_over_l2 * cos_q1_sq)
+                                                                    - sin_q1 * p.n42_m2_plus_two_m3))
+                                                            + cos_q1
+                                                                * (sin_q1
+                                                                    * (p.n40_l1_three_m2_plus_two_m3_over_l3
+                                                                        - p.n48_m2_l1_over_l2 * sin_q2_sin_q3)
+                                                                    - sin_q3 * p.two_n87_m2_plus_n38_m3))
+                                                        + (cos_q1
+                                                            * (cos_q1
+                                                                * (sin_q2 * p.n40_m2_l1_over_l2
+                                                                    + sin_q3 * p.n40_l1_three_m2_plus_two_m3_over_l3))
+                                                            + (sin_q1 * p.n90_m2_plus_m3
+                                                                - sin_q2 * p.half_l1_n87_m2_plus_n32_m3_over_l2
+                                                                - sin_q3 * p.half_l1_n133_m2_plus_n78_m3_over_l3))))
+                                                + (cos_q2
+                                                    * (cos_q3
+                                                        * (cos_q2
+                                                            * (cos_q2
+                                                                * (cos_q2
+                                                                    * (w5 - sin_q1 * p.eight_l1_three_m2_plus_two_m3_over_l3)
+                                                                    - p.n16_three_m2_plus_two_m3 * cos_q3_sin_q2)
+                                                                + (sin_q3
+                                                                    * (cos_q3_sq * p.n16_m2 - p.eight_n15_m2_plus_eight_m3)
+                                                                    + sin_q1 * p.two_l1_n17_m2_plus_n10_m3_over_l3))
+                                                            + cos_q3
+                                                                * (sin_q1 * p.two_l1_n11_m2_plus_four_m3_over_l2
+                                                                    + sin_q2 * p.eight_n13_m2_plus_six_m3
+                                                                    - cos_q3
+                                                                        * (cos_q3 * (sin_q1 * p.eight_m2_l1_over_l2 + w6))))
+                                                        + (sin_q2
+                                                            * (cos_q2
+                                                                * (cos_q2
+                                                                    * (p.n24_three_m2_plus_two_m3
+                                                                        - sin_q1_sin_q3 * p.eight_l1_three_m2_plus_two_m3_over_l3))
+                                                                + (sin_q1_sin_q3 * p.two_l1_n11_m2_plus_six_m3_over_l3
+                                                                    - p.n109_m2_plus_n60_m3))
+                                                            - sin_q1 * p.half_l1_n29_m2_plus_n16_m3_over_l2))
+                                                    + cos_q3
+                                                        * (sin_q3
+                                                            * (sin_q2_sin_q1 * p.two_l1_nine_m2_plus_four_m3_over_l2
+                                                                + p.n87_m2_plus_n38_m3
+                                                                - cos_q3
+                                                                    * (cos_q3
+                                                                        * (p.eight_m2_l1_over_l2 * sin_q2_sin_q1 + p.n24_m2)))
+                                                            - sin_q1 * p.half_l1_n23_m2_plus_n10_m3_over_l3))))
+                                        + (cos_q2
+                                            * (cos_q3
+                                                * (cos_q2
+                                                    * (cos_q3
+                                                        * (cos_q2
+                                                            * (cos_q3
+                                                                * (sin_q1
+                                                                    * (p.g_m2_plus_m3_over_l1
+                                                                        * (cos_q3_sin_q2 * 96.0 - 96.0 * cos_q2_sin_q3))
+                                                                    + cos_q1
+                                                                        * (p.g_two_m1_plus_three_m2_plus_m3_over_l1
+                                                                            * (sin_q2_sin_q3 * 96.0 + 96.0 * cos_q2_cos_q3)))
+                                                                - (sin_q2_sin_q1 * p.n168_g_m2_plus_m3_over_l1
+                                                                    + p.k_20 * cos_q2_cos_q1))
+                                                            + (cos_q3
+                                                                * (sin_q1_sin_q3 * p.n168_g_m2_plus_m3_over_l1
+                                                                    - cos_q3_cos_q1 * p.k_21) + cos_q1 * p.k_22))
+                                                        + sin_q3
+                                                            * (cos_q2
+                                                                * (p.n120_g_m2_plus_m3_over_l1 * cos_q2_sin_q1
+                                                                    - p.k_23 * cos_q1_sin_q2) - w7))
+                                                    + sin_q2
+                                                        * (cos_q3
+                                                            * (w7
+                                                                - cos_q3
+                                                                    * (p.n120_g_m2_plus_m3_over_l1 * cos_q3_sin_q1
+                                                                        + cos_q1_sin_q3 * p.k_24)) + cos_q1_sin_q3 * p.k_25))
+                                                + (cos_q2
+                                                    * (cos_q2
+                                                        * (sin_q2_sin_q1 * p.n84_g_m2_plus_m3_over_l1
+                                                            + cos_q2_cos_q1 * p.k_26) - cos_q1 * p.k_27)
+                                                    - sin_q2_sin_q1 * p.n105_2ths_g_m2_plus_m3_over_l1))
+                                            + (cos_q3
+                                                * (cos_q3
+                                                    * (cos_q3
+                                                        * (cos_q3_cos_q1 * p.k_28
+                                                            - sin_q1_sin_q3 * p.n84_g_m2_plus_m3_over_l1)
+                                                        - cos_q1 * p.k_29)
+                                                    + sin_q1_sin_q3 * p.n105_2ths_g_m2_plus_m3_over_l1)
+                                                + cos_q1 * p.k_30)))
+                                    + (q1_dot
+                                        * (q1_dot
+                                            * (cos_q2
+                                                * (cos_q1
+                                                    * (cos_q2
+                                                        * (cos_q2
+                                                            * (cos_q1
+                                                                * (cos_q2
+                                                                    * (w1 - sin_q1 * p.n40_l1_three_m2_plus_two_m3_over_l3)
+                                                                    + p.n40_l1_three_m2_plus_two_m3_over_l3 * cos_q1_sin_q2)
+                                                                + sin_q2
+                                                                    * (p.n32_three_m2_plus_two_m3 * sin_q1_sin_q3
+                                                                        - p.n30_l1_three_m2_plus_two_m3_over_l3))
+                                                            + cos_q1
+                                                                * (sin_q1 * p.two_l1_n109_m2_plus_n74_m3_over_l3
+                                                                    - sin_q3 * p.two_n87_m2_plus_n52_m3))
+                                                        + (sin_q2
+                                                            * (p.l1_n101_m2_plus_n66_m3_over_l3
+                                                                - sin_q1_sin_q3 * p.two_n43_m2_plus_n36_m3
+                                                                - cos_q1_sq * p.two_l1_n79_m2_plus_n54_m3_over_l3)
+                                                            + sin_q3
+                                                                * (p.n3_2ths_l1_n17_m2_plus_eight_m3_over_l2
+                                                                    - cos_q1_sq * p.n20_m2_l1_over_l2)))
+                                                    + cos_q2
+                                                        * (cos_q2 * (cos_q2 * (w8 - w5))
+                                                            + (sin_q3 * p.n87_m2_plus_n52_m3
+                                                                - sin_q1 * p.l1_n37_m2_plus_n22_m3_over_l3)))
+                                                + (sin_q1
+                                                    * (cos_q1
+                                                        * (cos_q1
+                                                            * (sin_q2_sin_q3 * p.n20_m2_l1_over_l2
+                                                                - p.l1_n117_m2_plus_n82_m3_over_l3))
+                                                        + (p.l1_nine_m2_plus_four_m3_over_l3
+                                                            - sin_q2_sin_q3 * p.half_l1_n13_m2_plus_eight_m3_over_l2))
+                                                    + sin_q3 * (p.n15_m2_plus_eight_m3 * w9))))
+                                        + cos_q2_sin_q3
+                                            * (cos_q2
+                                                * (cos_q2
+                                                    * (cos_q1_sin_q2 * p.k_31
+                                                        - cos_q2_sin_q1 * p.n36_g_m2_plus_m3_over_l1) + w10)
+                                                - cos_q1_sin_q2 * p.k_32)))
+                                + (q1_dot
+                                    * (q1_dot
+                                        * (cos_q3
+                                            * (cos_q3
+                                                * (cos_q1
+                                                    * (cos_q3
+                                                        * (cos_q3
+                                                            * (cos_q1
+                                                                * (cos_q1_sin_q3 * p.n40_m2_l1_over_l2
+                                                                    - cos_q3 * (w3 + sin_q1 * p.n40_m2_l1_over_l2))
+                                                                - sin_q3 * (p.n32_m2 * sin_q2_sin_q1 + p.n30_m2_l1_over_l2))
+                                                            + cos_q1
+                                                                * (sin_q1 * p.two_l1_n31_m2_minus_four_m3_over_l2
+                                                                    + sin_q2 * p.two_n53_m2_plus_n18_m3))
+                                                        + (sin_q2
+                                                            * (p.n3_2ths_l1_n19_m2_plus_n10_m3_over_l3
+                                                                - sin_q1_sin_q3 * p.two_n15_m2_plus_n22_m3
+                                                                - cos_q1_sq * p.n20_l1_three_m2_plus_two_m3_over_l3)
+                                                            + sin_q3
+                                                                * (p.l1_n39_m2_plus_four_m3_over_l2
+                                                                    - cos_q1_sq * p.two_l1_n21_m2_minus_four_m3_over_l2)))
+                                                    + cos_q3
+                                                        * (cos_q3 * (cos_q3 * (w6 + w11))
+                                                            - (sin_q1 * p.l1_n23_m2_plus_eight_m3_over_l2
+                                                                + sin_q2 * p.n53_m2_plus_n18_m3)))
+                                                + (sin_q1
+                                                    * (cos_q1
+                                                        * (cos_q1
+                                                            * (sin_q2_sin_q3 * p.n20_l1_three_m2_plus_two_m3_over_l3
+                                                                - p.l1_n23_m2_minus_n12_m3_over_l2))
+                                                        + (p.l1_n11_m2_plus_six_m3_over_l2
+                                                            - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_two_m3_over_l3))
+                                                    - sin_q2 * (w9 * p.n13_m2_plus_six_m3)))
+                                            + cos_q1
+                                                * (sin_q2
+                                                    * (sin_q1_sin_q3 * p.n20_m2_plus_m3
+                                                        + cos_q1_sq * p.l1_n53_m2_plus_n38_m3_over_l3
+                                                        - p.two_l1_n11_m2_plus_six_m3_over_l3)
+                                                    + sin_q3
+                                                        * (cos_q1_sq * p.l1_seven_m2_minus_eight_m3_over_l2
+                                                            - p.two_l1_nine_m2_plus_four_m3_over_l2))))
+                                    + cos_q3_cos_q3_sin_q2
+                                        * (cos_q3
+                                            * (cos_q3
+                                                * (cos_q3_sin_q1 * p.n36_g_m2_plus_m3_over_l1
+                                                    + cos_q1_sin_q3 * p.k_33) - w10) - cos_q1_sin_q3 * p.k_34)))
+                            + (cos_q2
+                                * (q1_dot
+                                    * (q1_dot
+                                        * (cos_q2
+                                            * (cos_q1
+                                                * (cos_q2
+                                                    * (cos_q2
+                                                        * (cos_q1
+                                                            * (sin_q2
+                                                                * (p.n18_three_m2_plus_two_m3
+                                                                    - p.n24_l1_three_m2_plus_two_m3_over_l3 * sin_q1_sin_q3)
+                                                                - p.n24_l1_three_m2_plus_two_m3_over_l3
+                                                                    * cos_q2_cos_q1_sin_q3)
+                                                            + cos_q2
+                                                                * (sin_q3 * p.n18_l1_three_m2_plus_two_m3_over_l3
+                                                                    - sin_q1 * p.n18_three_m2_plus_two_m3))
+                                                        + (sin_q3
+                                                            * (cos_q1_sq * p.two_l1_n61_m2_plus_n42_m3_over_l3
+                                                                - p.n27_l1_three_m2_plus_two_m3_over_l3)
+                                                            + sin_q1 * p.two_n31_m2_plus_n24_m3))
+                                                    + cos_q1
+                                                        * (sin_q1
+                                                            * (sin_q2_sin_q3 * p.two_l1_n43_m2_plus_n30_m3_over_l3
+                                                                - p.half_l1_n21_m2_plus_four_m3_over_l2)
+                                                            - sin_q2 * p.three_n17_m2_plus_n10_m3))
+                                                + (sin_q2
+                                                    * (cos_q2
+                                                        * (cos_q2
+                                                            * (sin_q1_sin_q3 * p.six_l1_three_m2_plus_two_m3_over_l3
+                                                                - p.nine_three_m2_plus_two_m3))
+                                                        + (p.n3_2ths_n17_m2_plus_n10_m3
+                                                            - sin_q1_sin_q3 * p.l1_n11_m2_plus_six_m3_over_l3))
+                                                    + sin_q1 * p.half_l1_three_m2_plus_two_m3_over_l2))
+                                            + cos_q1
+                                                * (sin_q2 * p.l1_n12_m2_plus_seven_m3_over_l2
+                                                    + sin_q3 * p.two_l1_n14_m2_plus_nine_m3_over_l3 - w12
+                                                    - cos_q1
+                                                        * (cos_q1
+                                                            * (sin_q2 * p.half_l1_n11_m2_minus_four_m3_over_l2
+                                                                + sin_q3 * p.three_l1_n19_m2_plus_n14_m3_over_l3)))))
+                                    + cos_q2_sq
+                                        * (cos_q1 * p.k_36
+                                            - cos_q2
+                                                * (sin_q2_sin_q1 * p.n21_2ths_g_m2_plus_m3_over_l1
+                                                    + cos_q2_cos_q1 * p.k_35)))
+                                + w13
+                                    * (p.l1_three_m2_minus_two_m3_over_l2
+                                        - sin_q2_sin_q3 * p.l1_n23_m2_plus_n18_m3_over_l3)))
+                        + (cos_q3
+                            * (cos_q3
+                                * (q1_dot
+                                    * (q1_dot
+                                        * (cos_q3
+                                            * (cos_q1
+                                                * (cos_q3
+                                                    * (cos_q3
+                                                        * (cos_q3
+                                                            * (sin_q1 * p.n18_m2 + sin_q2 * p.n18_m2_l1_over_l2)
+                                                            - cos_q1
+                                                                * (sin_q2
+                                                                    * (p.m2_l1_over_l2
+                                                                        * (sin_q1_sin_q3 * 24.0 + cos_q3_cos_q1 * 24.0))
+                                                                    + sin_q3 * p.n18_m2))
+                                                        + (sin_q2
+                                                            * (cos_q1_sq * p.two_l1_n15_m2_minus_four_m3_over_l2
+                                                                - p.n27_m2_l1_over_l2)
+                                                            + sin_q1 * p.two_three_m2_plus_n10_m3))
+                                                    + cos_q1
+                                                        * (sin_q1
+                                                            * (sin_q2_sin_q3 * p.two_l1_nine_m2_minus_four_m3_over_l2
+                                                                - p.half_l1_n47_m2_plus_n30_m3_over_l3)
+                                                            + sin_q3 * p.three_n11_m2_plus_four_m3))
+                                                + (sin_q3
+                                                    * (cos_q3
+                                                        * (cos_q3
+                                                            * (sin_q2_sin_q1 * p.six_m2_l1_over_l2 + p.nine_m2))
+                                                        - (sin_q2_sin_q1 * p.l1_nine_m2_plus_four_m3_over_l2
+                                                            + p.n3_2ths_n11_m2_plus_four_m3))
+                                                    + sin_q1 * p.half_m2_l1_over_l3))
+                                            + cos_q1
+                                                * (sin_q2 * p.two_l1_six_m2_plus_m3_over_l2
+                                                    + sin_q3 * p.l1_eight_m2_plus_three_m3_over_l3 - w12
+                                                    - cos_q1
+                                                        * (cos_q1
+                                                            * (sin_q2 * p.three_l1_m2_minus_four_m3_over_l2
+                                                                + sin_q3 * p.half_l1_n49_m2_plus_n34_m3_over_l3)))))
+                                    + cos_q3_sq
+                                        * (cos_q3
+                                            * (sin_q1_sin_q3 * p.n21_2ths_g_m2_plus_m3_over_l1
+                                                - cos_q3_cos_q1 * p.k_37) + cos_q1 * p.k_38))
+                                + w13
+                                    * (sin_q2_sin_q3 * p.l1_three_m2_plus_eight_m3_over_l2
+                                        + p.l1_n17_m2_plus_n12_m3_over_l3))
+                            + w14
+                                * (sin_q3 * p.six_l1_m2_plus_m3_over_l3
+                                    - sin_q2 * p.six_l1_m2_plus_m3_over_l2)))
+                    + cos_q2
+                        * (cos_q2
+                            * (cos_q2
+                                * (q1_dot
+                                    * (q1_dot
+                                        * (cos_q1
+                                            * (cos_q2
+                                                * (cos_q2
+                                                    * (cos_q1
+                                                        * (cos_q2 * (w8 - sin_q3 * p.six_three_m2_plus_two_m3)
+                                                            - cos_q1_sin_q2 * p.n10_l1_three_m2_plus_two_m3_over_l3)
+                                                        + sin_q2
+                                                            * (p.n15_2ths_l1_three_m2_plus_two_m3_over_l3
+                                                                - sin_q1_sin_q3 * p.six_three_m2_plus_two_m3))
+                                                    + cos_q1
+                                                        * (sin_q3 * p.n19_m2_plus_n12_m3
+                                                            - sin_q1 * p.half_l1_n87_m2_plus_n62_m3_over_l3))
+                                                + (sin_q2
+                                                    * (w15 + cos_q1_sq * p.n3_2ths_l1_n19_m2_plus_n14_m3_over_l3
+                                                        - p.l1_n17_m2_plus_n12_m3_over_l3)
+                                                    - sin_q3 * (p.l1_three_m2_plus_two_m3_over_l2 + w16)))
+                                            + cos_q2
+                                                * (cos_q2
+                                                    * (cos_q2
+                                                        * (sin_q3 * p.three_three_m2_plus_two_m3
+                                                            - sin_q1 * p.n5_2ths_l1_three_m2_plus_two_m3_over_l3))
+                                                    + (sin_q1 * p.half_l1_n13_m2_plus_eight_m3_over_l3
+                                                        - sin_q3 * p.half_n19_m2_plus_n12_m3))))
+                                    + cos_q2 * cos_q2_sin_q3
+                                        * (cos_q2_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1
+                                            - cos_q1_sin_q2 * p.k_39))
+                                + w13
+                                    * (p.half_l1_n29_m2_plus_n24_m3_over_l3
+                                        - sin_q2_sin_q3 * p.half_l1_nine_m2_plus_four_m3_over_l2))
+                            + w17))
+                + cos_q3_sq
+                    * (w17
+                        + cos_q3
+                            * (cos_q3
+                                * (q1_dot
+                                    * (q1_dot
+                                        * (cos_q1
+                                            * (cos_q3
+                                                * (cos_q3
+                                                    * (cos_q1
+                                                        * (cos_q3 * (w11 + sin_q2 * p.six_m2)
+                                                            - cos_q1_sin_q3 * p.n10_m2_l1_over_l2)
+                                                        + sin_q3
+                                                            * (sin_q2_sin_q1 * p.six_m2 + p.n15_2ths_m2_l1_over_l2))
+                                                    - cos_q1
+                                                        * (sin_q1 * p.half_l1_n13_m2_minus_n12_m3_over_l2
+                                                            + sin_q2 * p.nine_m2_plus_two_m3))
+                                                + (sin_q2 * (w15 + w18 - p.m2_l1_over_l3)
+                                                    + sin_q3
+                                                        * (cos_q1_sq * p.n3_2ths_l1_m2_minus_four_m3_over_l2
+                                                            - p.l1_three_m2_minus_two_m3_over_l2)))
+                                            + cos_q3
+                                                * (sin_q1 * p.half_l1_seven_m2_plus_two_m3_over_l2
+                                                    + sin_q2 * p.half_nine_m2_plus_two_m3
+                                                    - cos_q3
+                                                        * (cos_q3
+                                                            * (sin_q1 * p.n5_2ths_m2_l1_over_l2
+                                                                + sin_q2 * p.three_m2)))))
+                                    - cos_q3_cos_q3_sin_q2
+                                        * (cos_q3_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1
+                                            + cos_q1_sin_q3 * p.k_40))
+                                - w13
+                                    * (sin_q2_sin_q3 * p.half_l1_n11_m2_plus_six_m3_over_l3
+                                        + p.half_l1_nine_m2_plus_n14_m3_over_l2))))
+            + cos_q2_cos_q2_sq
+                * (q1_dot
+                    * (q1_dot
+                        * (cos_q2
+                            * (cos_q2
+                                * (cos_q1
+                                    * (cos_q2
+                                        * (cos_q1
+                                            * (sin_q2
+                                                * (sin_q1_sin_q3 * p.two_l1_three_m2_plus_two_m3_over_l3
+                                                    - p.three_m2_plus_two_m3)
+                                                + cos_q2_cos_q1_sin_q3
+                                                    * p.two_l1_three_m2_plus_two_m3_over_l3)
+                                            + cos_q2
+                                                * (sin_q1 * p.three_m2_plus_two_m3
+                                                    - sin_q3 * p.n3_2ths_l1_three_m2_plus_two_m3_over_l3))
+                                        + (sin_q3 * (p.l1_four_m2_plus_three_m3_over_l3 - w18)
+                                            - w19))
+                                    + cos_q2_sin_q2
+                                        * (p.half_three_m2_plus_two_m3
+                                            - sin_q1_sin_q3 * p.half_l1_three_m2_plus_two_m3_over_l3))
+                                + sin_q1_cos_q1_sq
+                                    * (p.half_l1_three_m2_plus_two_m3_over_l2
+                                        - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_six_m3_over_l3))
+                            + w20))
+                    + p.n3_2ths_g_m1_plus_m2_over_l1
+                        * (cos_q2_cos_q1 * cos_q2_cos_q2_sq)))
+        + cos_q3_sq_sq
+            * (q1_dot
+                * (q1_dot
+                    * (w20
+                        + cos_q3
+                            * (cos_q3
+                                * (cos_q1
+                                    * (cos_q3
+                                        * (cos_q1
+                                            * (sin_q2
+                                                * (p.m2_l1_over_l2
+                                                    * (sin_q1_sin_q3 * 2.0 + cos_q3_cos_q1 * 2.0))
+                                                + sin_q3 * p.m2)
+                                            - cos_q3
+                                                * (sin_q1 * p.m2 + sin_q2 * p.n3_2ths_m2_l1_over_l2))
+                                        + (sin_q2 * (w16 - p.m3_l1_over_l2) - w19))
+                                    - cos_q3_sin_q3
+                                        * (sin_q2_sin_q1 * p.half_m2_l1_over_l2 + p.half_m2))
+                                + sin_q1_cos_q1_sq
+                                    * (p.half_m2_l1_over_l3
+                                        + sin_q2_sin_q3
+                                            * p.half_l1_three_m2_plus_four_m3_over_l2))))
+                + p.n3_2ths_g_m1_plus_two_m2_plus_m3_over_l1 * (cos_q1 * cos_q3_sq_sq)))
+        / w25;
     Ok([q1_ddot])
 }
 
@@ -1477,7 +2452,12 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result
 /// - `q3' = l1*(sin(q2)*cos(q1) - sin(q1)*cos(q2))*q1'/(l3*(sin(q2)*cos(q3) - sin(q3)*cos(q2)))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn rates(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -1487,7 +2467,11 @@ pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N
     let (sin_q2, cos_q2) = q2.sin_cos();
     let w1 = cos_q3 * sin_q2 - sin_q3 * cos_q2;
     if w1.abs() <= p.singular_threshold_2 || w1.is_nan() {
-        return Err(Singular { factor: "sin(q2)*cos(q3) - sin(q3)*cos(q2)", coordinate_hint: None, value: w1 });
+        return Err(Singular {
+            factor: "sin(q2)*cos(q3) - sin(q3)*cos(q2)",
+            coordinate_hint: None,
+            value: w1,
+        });
     }
     let q2_dot = q1_dot * (p.l1_over_l2 * (sin_q3 * cos_q1 - sin_q1 * cos_q3)) / w1;
     let q3_dot = q1_dot * (p.l1_over_l3 * (cos_q1 * sin_q2 - sin_q1 * cos_q2)) / w1;
@@ -1502,7 +2486,12 @@ pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn coordinate_accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -1546,16 +2535,20 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
     let w15 = sin_q1_sin_q3 * p.six_m2_plus_m3;
     let w16 = cos_q1_sq * p.half_l1_m2_plus_four_m3_over_l2;
     let cos_q2_cos_q2_sin_q3 = cos_q2 * cos_q2_sin_q3;
-    let w17 = w14 * (sin_q3 * p.four_l1_m2_plus_m3_over_l2 - sin_q2 * p.four_l1_m2_plus_m3_over_l3);
+    let w17 = w14
+        * (sin_q3 * p.four_l1_m2_plus_m3_over_l2
+            - sin_q2 * p.four_l1_m2_plus_m3_over_l3);
     let w18 = cos_q1_sq * p.half_l1_n13_m2_plus_n10_m3_over_l3;
     let cos_q2_cos_q2_sq = cos_q2 * cos_q2_sq;
     let w19 = sin_q1 * p.m2_plus_m3;
     let cos_q2_sin_q2 = cos_q2 * sin_q2;
     let sin_q1_cos_q1_sq = sin_q1 * cos_q1_sq;
-    let w20 = cos_q1_cos_q1_sq * (sin_q3 * p.l1_m2_plus_m3_over_l3 - sin_q2 * p.l1_m2_plus_m3_over_l2);
+    let w20 = cos_q1_cos_q1_sq
+        * (sin_q3 * p.l1_m2_plus_m3_over_l3 - sin_q2 * p.l1_m2_plus_m3_over_l2);
     let cos_q3_sq_sq = cos_q3_sq * cos_q3_sq;
     let cos_q3_sin_q3 = cos_q3 * sin_q3;
-    let w21 = cos_q2 * (p.three_m2_plus_two_m3 * (32.0 * cos_q2_sin_q1 - 32.0 * cos_q1_sin_q2));
+    let w21 = cos_q2
+        * (p.three_m2_plus_two_m3 * (32.0 * cos_q2_sin_q1 - 32.0 * cos_q1_sin_q2));
     let w22 = cos_q3 * (p.m2 * (cos_q1_sin_q3 * 32.0 - 32.0 * cos_q3_sin_q1));
     let sin_q1_cos_q1_sin_q2 = sin_q1 * cos_q1_sin_q2;
     let cos_q1_sin_q1_sin_q3 = cos_q1 * sin_q1_sin_q3;
@@ -1563,24 +2556,692 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
     let sin_q3_cos_q1_sq = sin_q3 * cos_q1_sq;
     let w23 = cos_q1_sq * p.n15_m2_plus_m3;
     let w24 = cos_q1 * p.m2_plus_m3;
-    let w25 = cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q1 * (cos_q1 * w4 + sin_q1 * (p.n32_m2 * cos_q3_sin_q3 - p.n32_three_m2_plus_two_m3 * cos_q2_sin_q2)) + (cos_q2 * (cos_q2 * p.n16_n16_m1_plus_n27_m2_plus_two_m3 - cos_q3 * (p.two_m1_plus_three_m2 * (sin_q2_sin_q3 * 64.0 + cos_q2_cos_q3 * 64.0))) + (cos_q3_sq * p.n16_n16_m1_plus_n23_m2 - p.n16_n28_m1_plus_n45_m2_plus_three_m3))) + sin_q3 * (cos_q1 * (w21 - sin_q1 * p.n16_n15_m2_plus_eight_m3) + cos_q2_sin_q2 * p.n16_n12_m1_plus_n21_m2_plus_two_m3)) + sin_q2 * (cos_q3 * (cos_q1 * (w22 + sin_q1 * p.n16_n13_m2_plus_six_m3) + cos_q3_sin_q3 * p.n16_n12_m1_plus_n17_m2) + sin_q3 * (p.n96_m2_plus_m3 * cos_q1_sq - p.n16_n14_m1_plus_n23_m2_plus_two_m3))) + (cos_q2 * (cos_q1 * (cos_q2 * (p.three_m2_plus_two_m3 * (sin_q2_sin_q1 * 48.0 + cos_q2_cos_q1 * 48.0)) - cos_q1 * p.n42_five_m2_plus_four_m3) + (p.n224_m1_plus_n417_m2_plus_n60_m3 - cos_q2_sq * p.eight_n20_m1_plus_n39_m2_plus_six_m3)) - p.two_n109_m2_plus_n60_m3 * sin_q1_cos_q1_sin_q2)) + (cos_q3 * (cos_q3 * (p.n224_m1_plus_n333_m2_plus_n18_m3 - cos_q3_sq * p.eight_n20_m1_plus_n27_m2 - cos_q1 * (cos_q3 * (p.m2 * (sin_q1_sin_q3 * 48.0 + cos_q3_cos_q1 * 48.0)) + cos_q1 * p.n42_m2_plus_two_m3)) + p.two_n87_m2_plus_n38_m3 * cos_q1_sin_q1_sin_q3) + (cos_q1_sq * p.n90_m2_plus_m3 - p.five_n14_m1_plus_n24_m2_plus_three_m3))) + sin_q3 * (cos_q2 * (cos_q2 * (cos_q1 * (sin_q1 * p.two_n87_m2_plus_n52_m3 - w21) - cos_q2_sin_q2 * p.eight_n10_m1_plus_n21_m2_plus_four_m3) + sin_q2 * (p.n56_m1_plus_n111_m2_plus_n20_m3 - cos_q1_sq * p.two_n43_m2_plus_n36_m3)) - p.five_n15_m2_plus_eight_m3 * cos_q1_sin_q1)) + sin_q2 * (cos_q3 * (cos_q3 * (sin_q3 * (p.n56_m1_plus_n83_m2_plus_six_m3 - cos_q1_sq * p.two_n15_m2_plus_n22_m3) - cos_q3 * (cos_q1 * (w22 + sin_q1 * p.two_n53_m2_plus_n18_m3) + cos_q3_sin_q3 * p.eight_n10_m1_plus_n13_m2)) + cos_q1_sin_q1 * p.five_n13_m2_plus_six_m3) + p.n20_m2_plus_m3 * sin_q3_cos_q1_sq)) + cos_q2 * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q1 * p.two_n31_m2_plus_n24_m3 - cos_q2 * (p.three_m2_plus_two_m3 * (sin_q2_sin_q1 * 18.0 + cos_q2_cos_q1 * 18.0))) + (cos_q2_sq * p.n32_m1_plus_n75_m2_plus_n18_m3 - p.n28_m1_plus_n64_m2_plus_n15_m3)) + p.three_n17_m2_plus_n10_m3 * sin_q1_cos_q1_sin_q2) - w23)) + cos_q3_sq * (cos_q3 * (cos_q3 * (cos_q1 * (cos_q3 * (p.m2 * (sin_q1_sin_q3 * 18.0 + cos_q3_cos_q1 * 18.0)) + cos_q1 * p.two_three_m2_plus_n10_m3) + (cos_q3_sq * p.n32_m1_plus_n39_m2 - p.n28_m1_plus_n36_m2_plus_m3)) - p.three_n11_m2_plus_four_m3 * cos_q1_sin_q1_sin_q3) - w23)) + sin_q3 * cos_q2_cos_q2_sq * (cos_q2 * (cos_q1 * (cos_q2 * (p.three_m2_plus_two_m3 * (cos_q2_sin_q1 * 6.0 - cos_q1_sin_q2 * 6.0)) - sin_q1 * p.n19_m2_plus_n12_m3) + cos_q2_sin_q2 * p.eight_m1_plus_n21_m2_plus_six_m3) + p.six_m2_plus_m3 * (cos_q1 * cos_q1_sin_q2))) + sin_q2 * cos_q3_sq_sq * (cos_q3 * (cos_q1 * (cos_q3 * (p.m2 * (cos_q1_sin_q3 * 6.0 - cos_q3_sin_q1 * 6.0)) + sin_q1 * p.nine_m2_plus_two_m3) + cos_q3_sin_q3 * p.eight_m1_plus_nine_m2) + p.six_m2_plus_m3 * sin_q3_cos_q1_sq)) + cos_q2_sq * cos_q2_cos_q2_sq * (cos_q1 * (cos_q2 * (p.three_m2_plus_two_m3 * (sin_q2_sin_q1 + cos_q2_cos_q1)) - w24) - cos_q2_sq * p.m1_plus_three_m2_plus_m3)) - cos_q3_sq * cos_q3_sq_sq * (cos_q1 * (w24 + cos_q3 * (p.m2 * (sin_q1_sin_q3 + cos_q3_cos_q1))) + cos_q3_sq * p.m1_plus_m2);
+    let w25 = cos_q2
+        * (cos_q3
+            * (cos_q2
+                * (cos_q3
+                    * (cos_q2
+                        * (cos_q3
+                            * (cos_q2
+                                * (cos_q3
+                                    * (cos_q2
+                                        * (cos_q3
+                                            * (cos_q2
+                                                * (cos_q3
+                                                    * (cos_q1
+                                                        * (cos_q1 * w4
+                                                            + sin_q1
+                                                                * (p.n32_m2 * cos_q3_sin_q3
+                                                                    - p.n32_three_m2_plus_two_m3 * cos_q2_sin_q2))
+                                                        + (cos_q2
+                                                            * (cos_q2 * p.n16_n16_m1_plus_n27_m2_plus_two_m3
+                                                                - cos_q3
+                                                                    * (p.two_m1_plus_three_m2
+                                                                        * (sin_q2_sin_q3 * 64.0 + cos_q2_cos_q3 * 64.0)))
+                                                            + (cos_q3_sq * p.n16_n16_m1_plus_n23_m2
+                                                                - p.n16_n28_m1_plus_n45_m2_plus_three_m3)))
+                                                    + sin_q3
+                                                        * (cos_q1 * (w21 - sin_q1 * p.n16_n15_m2_plus_eight_m3)
+                                                            + cos_q2_sin_q2 * p.n16_n12_m1_plus_n21_m2_plus_two_m3))
+                                                + sin_q2
+                                                    * (cos_q3
+                                                        * (cos_q1 * (w22 + sin_q1 * p.n16_n13_m2_plus_six_m3)
+                                                            + cos_q3_sin_q3 * p.n16_n12_m1_plus_n17_m2)
+                                                        + sin_q3
+                                                            * (p.n96_m2_plus_m3 * cos_q1_sq
+                                                                - p.n16_n14_m1_plus_n23_m2_plus_two_m3)))
+                                            + (cos_q2
+                                                * (cos_q1
+                                                    * (cos_q2
+                                                        * (p.three_m2_plus_two_m3
+                                                            * (sin_q2_sin_q1 * 48.0 + cos_q2_cos_q1 * 48.0))
+                                                        - cos_q1 * p.n42_five_m2_plus_four_m3)
+                                                    + (p.n224_m1_plus_n417_m2_plus_n60_m3
+                                                        - cos_q2_sq * p.eight_n20_m1_plus_n39_m2_plus_six_m3))
+                                                - p.two_n109_m2_plus_n60_m3 * sin_q1_cos_q1_sin_q2))
+                                        + (cos_q3
+                                            * (cos_q3
+                                                * (p.n224_m1_plus_n333_m2_plus_n18_m3
+                                                    - cos_q3_sq * p.eight_n20_m1_plus_n27_m2
+                                                    - cos_q1
+                                                        * (cos_q3
+                                                            * (p.m2 * (sin_q1_sin_q3 * 48.0 + cos_q3_cos_q1 * 48.0))
+                                                            + cos_q1 * p.n42_m2_plus_two_m3))
+                                                + p.two_n87_m2_plus_n38_m3 * cos_q1_sin_q1_sin_q3)
+                                            + (cos_q1_sq * p.n90_m2_plus_m3
+                                                - p.five_n14_m1_plus_n24_m2_plus_three_m3)))
+                                    + sin_q3
+                                        * (cos_q2
+                                            * (cos_q2
+                                                * (cos_q1 * (sin_q1 * p.two_n87_m2_plus_n52_m3 - w21)
+                                                    - cos_q2_sin_q2 * p.eight_n10_m1_plus_n21_m2_plus_four_m3)
+                                                + sin_q2
+                                                    * (p.n56_m1_plus_n111_m2_plus_n20_m3
+                                                        - cos_q1_sq * p.two_n43_m2_plus_n36_m3))
+                                            - p.five_n15_m2_plus_eight_m3 * cos_q1_sin_q1))
+                                + sin_q2
+                                    * (cos_q3
+                                        * (cos_q3
+                                            * (sin_q3
+                                                * (p.n56_m1_plus_n83_m2_plus_six_m3
+                                                    - cos_q1_sq * p.two_n15_m2_plus_n22_m3)
+                                                - cos_q3
+                                                    * (cos_q1 * (w22 + sin_q1 * p.two_n53_m2_plus_n18_m3)
+                                                        + cos_q3_sin_q3 * p.eight_n10_m1_plus_n13_m2))
+                                            + cos_q1_sin_q1 * p.five_n13_m2_plus_six_m3)
+                                        + p.n20_m2_plus_m3 * sin_q3_cos_q1_sq))
+                            + cos_q2
+                                * (cos_q2
+                                    * (cos_q2
+                                        * (cos_q1
+                                            * (cos_q1 * p.two_n31_m2_plus_n24_m3
+                                                - cos_q2
+                                                    * (p.three_m2_plus_two_m3
+                                                        * (sin_q2_sin_q1 * 18.0 + cos_q2_cos_q1 * 18.0)))
+                                            + (cos_q2_sq * p.n32_m1_plus_n75_m2_plus_n18_m3
+                                                - p.n28_m1_plus_n64_m2_plus_n15_m3))
+                                        + p.three_n17_m2_plus_n10_m3 * sin_q1_cos_q1_sin_q2) - w23))
+                        + cos_q3_sq
+                            * (cos_q3
+                                * (cos_q3
+                                    * (cos_q1
+                                        * (cos_q3
+                                            * (p.m2 * (sin_q1_sin_q3 * 18.0 + cos_q3_cos_q1 * 18.0))
+                                            + cos_q1 * p.two_three_m2_plus_n10_m3)
+                                        + (cos_q3_sq * p.n32_m1_plus_n39_m2
+                                            - p.n28_m1_plus_n36_m2_plus_m3))
+                                    - p.three_n11_m2_plus_four_m3 * cos_q1_sin_q1_sin_q3)
+                                - w23))
+                    + sin_q3 * cos_q2_cos_q2_sq
+                        * (cos_q2
+                            * (cos_q1
+                                * (cos_q2
+                                    * (p.three_m2_plus_two_m3
+                                        * (cos_q2_sin_q1 * 6.0 - cos_q1_sin_q2 * 6.0))
+                                    - sin_q1 * p.n19_m2_plus_n12_m3)
+                                + cos_q2_sin_q2 * p.eight_m1_plus_n21_m2_plus_six_m3)
+                            + p.six_m2_plus_m3 * (cos_q1 * cos_q1_sin_q2)))
+                + sin_q2 * cos_q3_sq_sq
+                    * (cos_q3
+                        * (cos_q1
+                            * (cos_q3
+                                * (p.m2 * (cos_q1_sin_q3 * 6.0 - cos_q3_sin_q1 * 6.0))
+                                + sin_q1 * p.nine_m2_plus_two_m3)
+                            + cos_q3_sin_q3 * p.eight_m1_plus_nine_m2)
+                        + p.six_m2_plus_m3 * sin_q3_cos_q1_sq))
+            + cos_q2_sq * cos_q2_cos_q2_sq
+                * (cos_q1
+                    * (cos_q2
+                        * (p.three_m2_plus_two_m3 * (sin_q2_sin_q1 + cos_q2_cos_q1))
+                        - w24) - cos_q2_sq * p.m1_plus_three_m2_plus_m3))
+        - cos_q3_sq * cos_q3_sq_sq
+            * (cos_q1 * (w24 + cos_q3 * (p.m2 * (sin_q1_sin_q3 + cos_q3_cos_q1)))
+                + cos_q3_sq * p.m1_plus_m2);
     if w25.abs() <= p.singular_threshold || w25.is_nan() {
-        return Err(Singular { factor: "((56*m1 + 111*m2 + 20*m3)*sin(q2)*cos(q2)^5 - 7*(8*m1 + 15*m2 + 2*m3)*sin(q2)*cos(q2)^7 - (75*m2 + 40*m3)*sin(q1)*cos(q1)*cos(q2)^4 + (117*m2 + 68*m3)*sin(q1)*cos(q1)*cos(q2)^6 - (42*m2 + 28*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 20*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^3 - 2*(34*m2 + 27*m3)*sin(q2)*cos(q1)^2*cos(q2)^5 + (42*m2 + 28*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^5*cos(q3)^3 + ((28*m1 + 63*m2 + 14*m3)*cos(q2)^8 - (28*m1 + 64*m2 + 15*m3)*cos(q2)^6 - 15*(m2 + m3)*cos(q1)^2*cos(q2)^4 + (58*m2 + 44*m3)*cos(q1)^2*cos(q2)^6 - (42*m2 + 28*m3)*cos(q1)^2*cos(q2)^8 + (51*m2 + 30*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5 - (42*m2 + 28*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^6*cos(q3)^2 + ((56*m1 + 83*m2 + 28*m2*cos(q1)^2 + 6*m3 + 14*m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 + 20*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^3*cos(q2)^5 - 5*(15*m2 + 8*m3)*sin(q1)*sin(q2)^4*cos(q1)*cos(q2)^4 - 3*(11*m2 + 4*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2 + 6*(m2 + m3)*sin(q2)^7*cos(q1)^2*cos(q2))*sin(q3)^3*cos(q3)^5 + ((-28*m1 - 36*m2 - 28*m2*cos(q1)^2 - m3 - 14*m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2 + 15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^4*cos(q2)^4 + 3*(17*m2 + 10*m3)*sin(q1)*sin(q2)^5*cos(q1)*cos(q2)^3 + (9*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2) - (m2 + m3)*sin(q2)^8*cos(q1)^2)*sin(q3)^2*cos(q3)^6 + ((8*m1 + 9*m2 + 12*m2*cos(q1)^2 + 6*m3*cos(q1)^2)*sin(q2)^7*cos(q2) - m2*sin(q1)*sin(q2)^8*cos(q1) + 6*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 - (19*m2 + 12*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2)*sin(q3)*cos(q3)^7 + (15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^2*cos(q2)^6 - (70*m1 + 120*m2 + 15*m3)*sin(q2)^4*cos(q2)^4 + 5*(13*m2 + 6*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2)^3 - 15*(m2 + m3)*sin(q2)^6*cos(q1)^2*cos(q2)^2)*sin(q3)^4*cos(q3)^4 + ((8*m1 + 21*m2 + 6*m3)*sin(q2)*cos(q2)^7 - (19*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^6 + (18*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 6*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^5 - (18*m2 + 12*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^7*cos(q3) + ((3*m2 + 2*m3)*cos(q1)^2*cos(q2)^8 - (m1 + 3*m2 + m3)*cos(q2)^8 - (m2 + m3)*cos(q1)^2*cos(q2)^6 + (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^8 - (m1 + m2 + 2*m2*cos(q1)^2 + m3*cos(q1)^2)*sin(q2)^8*cos(q3)^8 + (m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2*cos(q3)^8 + (3*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2)*cos(q3)^8", coordinate_hint: None, value: w25 });
+        return Err(Singular {
+            factor: "((56*m1 + 111*m2 + 20*m3)*sin(q2)*cos(q2)^5 - 7*(8*m1 + 15*m2 + 2*m3)*sin(q2)*cos(q2)^7 - (75*m2 + 40*m3)*sin(q1)*cos(q1)*cos(q2)^4 + (117*m2 + 68*m3)*sin(q1)*cos(q1)*cos(q2)^6 - (42*m2 + 28*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 20*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^3 - 2*(34*m2 + 27*m3)*sin(q2)*cos(q1)^2*cos(q2)^5 + (42*m2 + 28*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^5*cos(q3)^3 + ((28*m1 + 63*m2 + 14*m3)*cos(q2)^8 - (28*m1 + 64*m2 + 15*m3)*cos(q2)^6 - 15*(m2 + m3)*cos(q1)^2*cos(q2)^4 + (58*m2 + 44*m3)*cos(q1)^2*cos(q2)^6 - (42*m2 + 28*m3)*cos(q1)^2*cos(q2)^8 + (51*m2 + 30*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5 - (42*m2 + 28*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^6*cos(q3)^2 + ((56*m1 + 83*m2 + 28*m2*cos(q1)^2 + 6*m3 + 14*m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 + 20*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^3*cos(q2)^5 - 5*(15*m2 + 8*m3)*sin(q1)*sin(q2)^4*cos(q1)*cos(q2)^4 - 3*(11*m2 + 4*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2 + 6*(m2 + m3)*sin(q2)^7*cos(q1)^2*cos(q2))*sin(q3)^3*cos(q3)^5 + ((-28*m1 - 36*m2 - 28*m2*cos(q1)^2 - m3 - 14*m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2 + 15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^4*cos(q2)^4 + 3*(17*m2 + 10*m3)*sin(q1)*sin(q2)^5*cos(q1)*cos(q2)^3 + (9*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2) - (m2 + m3)*sin(q2)^8*cos(q1)^2)*sin(q3)^2*cos(q3)^6 + ((8*m1 + 9*m2 + 12*m2*cos(q1)^2 + 6*m3*cos(q1)^2)*sin(q2)^7*cos(q2) - m2*sin(q1)*sin(q2)^8*cos(q1) + 6*(m2 - m2*cos(q1)^2 + m3 - m3*cos(q1)^2)*sin(q2)^5*cos(q2)^3 - (19*m2 + 12*m3)*sin(q1)*sin(q2)^6*cos(q1)*cos(q2)^2)*sin(q3)*cos(q3)^7 + (15*(m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^2*cos(q2)^6 - (70*m1 + 120*m2 + 15*m3)*sin(q2)^4*cos(q2)^4 + 5*(13*m2 + 6*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2)^3 - 15*(m2 + m3)*sin(q2)^6*cos(q1)^2*cos(q2)^2)*sin(q3)^4*cos(q3)^4 + ((8*m1 + 21*m2 + 6*m3)*sin(q2)*cos(q2)^7 - (19*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^6 + (18*m2 + 12*m3)*sin(q1)*cos(q1)*cos(q2)^8 + 6*(m2 + m3)*sin(q2)*cos(q1)^2*cos(q2)^5 - (18*m2 + 12*m3)*sin(q2)*cos(q1)^2*cos(q2)^7)*sin(q3)^7*cos(q3) + ((3*m2 + 2*m3)*cos(q1)^2*cos(q2)^8 - (m1 + 3*m2 + m3)*cos(q2)^8 - (m2 + m3)*cos(q1)^2*cos(q2)^6 + (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7)*sin(q3)^8 - (m1 + m2 + 2*m2*cos(q1)^2 + m3*cos(q1)^2)*sin(q2)^8*cos(q3)^8 + (m2*cos(q1)^2 - m2 - m3 + m3*cos(q1)^2)*sin(q2)^6*cos(q2)^2*cos(q3)^8 + (3*m2 + 2*m3)*sin(q1)*sin(q2)^7*cos(q1)*cos(q2)*cos(q3)^8",
+            coordinate_hint: None,
+            value: w25,
+        });
     }
-    let q1_ddot = (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (q1_dot * (q1_dot * (cos_q1 * (cos_q2 * (cos_q3 * (cos_q1 * (cos_q2 * (cos_q2 * (sin_q2 * (cos_q3 * p.n32_three_m2_plus_two_m3 - cos_q1 * p.n32_l1_three_m2_plus_two_m3_over_l3) + cos_q2 * (p.n32_l1_three_m2_plus_two_m3_over_l3 * sin_q1 - w1)) + (sin_q3 * (p.n16_n15_m2_plus_eight_m3 - w2) - sin_q1 * p.n64_l1_three_m2_plus_two_m3_over_l3)) + (cos_q3 * (cos_q3 * (cos_q3 * (sin_q1 * p.n32_m2_l1_over_l2 + w3) - p.n32_m2_l1_over_l2 * cos_q1_sin_q3) - (sin_q1 * p.n64_m2_l1_over_l2 + sin_q2 * p.n16_n13_m2_plus_six_m3)) + cos_q1 * (sin_q2 * p.n48_l1_three_m2_plus_two_m3_over_l3 + sin_q3 * p.n48_m2_l1_over_l2))) + (sin_q1 * (cos_q2 * (cos_q3 * w4 - p.n32_three_m2_plus_two_m3 * (cos_q2 * sin_q2_sin_q3)) + sin_q2_sin_q3 * (w2 + p.n96_m2_plus_m3)) + (sin_q2 * (cos_q2_sq * p.n24_l1_three_m2_plus_two_m3_over_l3 - p.two_l1_n47_m2_plus_n30_m3_over_l3) + sin_q3 * (cos_q3_sq * p.n24_m2_l1_over_l2 - p.two_l1_n21_m2_plus_four_m3_over_l2)))) + (cos_q2 * (cos_q2 * (cos_q1 * (sin_q2 * (p.n32_l1_three_m2_plus_two_m3_over_l3 * sin_q1_sin_q3 - p.n48_three_m2_plus_two_m3) + p.n32_l1_three_m2_plus_two_m3_over_l3 * cos_q2_cos_q1_sin_q3) + cos_q2 * (sin_q1 * p.n48_three_m2_plus_two_m3 - sin_q3 * p.n24_l1_three_m2_plus_two_m3_over_l3)) + (sin_q3 * (p.two_l1_n65_m2_plus_n42_m3_over_l3 - p.n64_l1_three_m2_plus_two_m3_over_l3 * cos_q1_sq) - sin_q1 * p.n42_five_m2_plus_four_m3)) + cos_q1 * (sin_q1 * (p.n40_m2_l1_over_l2 - p.n48_l1_three_m2_plus_two_m3_over_l3 * sin_q2_sin_q3) + sin_q2 * p.two_n109_m2_plus_n60_m3))) + (cos_q3 * (cos_q3 * (cos_q3 * (cos_q1 * (sin_q2 * (p.m2_l1_over_l2 * (sin_q1_sin_q3 * 32.0 + 32.0 * cos_q3_cos_q1)) + sin_q3 * p.n48_m2) - cos_q3 * (sin_q1 * p.n48_m2 + sin_q2 * p.n24_m2_l1_over_l2)) + (sin_q2 * (p.two_l1_n27_m2_plus_four_m3_over_l2 - p.n64_m2_l1_over_l2 * cos_q1_sq) - sin_q1 * p.n42_m2_plus_two_m3)) + cos_q1 * (sin_q1 * (p.n40_l1_three_m2_plus_two_m3_over_l3 - p.n48_m2_l1_over_l2 * sin_q2_sin_q3) - sin_q3 * p.two_n87_m2_plus_n38_m3)) + (cos_q1 * (cos_q1 * (sin_q2 * p.n40_m2_l1_over_l2 + sin_q3 * p.n40_l1_three_m2_plus_two_m3_over_l3)) + (sin_q1 * p.n90_m2_plus_m3 - sin_q2 * p.half_l1_n87_m2_plus_n32_m3_over_l2 - sin_q3 * p.half_l1_n133_m2_plus_n78_m3_over_l3)))) + (cos_q2 * (cos_q3 * (cos_q2 * (cos_q2 * (cos_q2 * (w5 - sin_q1 * p.eight_l1_three_m2_plus_two_m3_over_l3) - p.n16_three_m2_plus_two_m3 * cos_q3_sin_q2) + (sin_q3 * (cos_q3_sq * p.n16_m2 - p.eight_n15_m2_plus_eight_m3) + sin_q1 * p.two_l1_n17_m2_plus_n10_m3_over_l3)) + cos_q3 * (sin_q1 * p.two_l1_n11_m2_plus_four_m3_over_l2 + sin_q2 * p.eight_n13_m2_plus_six_m3 - cos_q3 * (cos_q3 * (sin_q1 * p.eight_m2_l1_over_l2 + w6)))) + (sin_q2 * (cos_q2 * (cos_q2 * (p.n24_three_m2_plus_two_m3 - sin_q1_sin_q3 * p.eight_l1_three_m2_plus_two_m3_over_l3)) + (sin_q1_sin_q3 * p.two_l1_n11_m2_plus_six_m3_over_l3 - p.n109_m2_plus_n60_m3)) - sin_q1 * p.half_l1_n29_m2_plus_n16_m3_over_l2)) + cos_q3 * (sin_q3 * (sin_q2_sin_q1 * p.two_l1_nine_m2_plus_four_m3_over_l2 + p.n87_m2_plus_n38_m3 - cos_q3 * (cos_q3 * (p.eight_m2_l1_over_l2 * sin_q2_sin_q1 + p.n24_m2))) - sin_q1 * p.half_l1_n23_m2_plus_n10_m3_over_l3)))) + (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (sin_q1 * (p.g_m2_plus_m3_over_l1 * (cos_q3_sin_q2 * 96.0 - 96.0 * cos_q2_sin_q3)) + cos_q1 * (p.g_two_m1_plus_three_m2_plus_m3_over_l1 * (sin_q2_sin_q3 * 96.0 + 96.0 * cos_q2_cos_q3))) - (sin_q2_sin_q1 * p.n168_g_m2_plus_m3_over_l1 + p.k_20 * cos_q2_cos_q1)) + (cos_q3 * (sin_q1_sin_q3 * p.n168_g_m2_plus_m3_over_l1 - cos_q3_cos_q1 * p.k_21) + cos_q1 * p.k_22)) + sin_q3 * (cos_q2 * (p.n120_g_m2_plus_m3_over_l1 * cos_q2_sin_q1 - p.k_23 * cos_q1_sin_q2) - w7)) + sin_q2 * (cos_q3 * (w7 - cos_q3 * (p.n120_g_m2_plus_m3_over_l1 * cos_q3_sin_q1 + cos_q1_sin_q3 * p.k_24)) + cos_q1_sin_q3 * p.k_25)) + (cos_q2 * (cos_q2 * (sin_q2_sin_q1 * p.n84_g_m2_plus_m3_over_l1 + cos_q2_cos_q1 * p.k_26) - cos_q1 * p.k_27) - sin_q2_sin_q1 * p.n105_2ths_g_m2_plus_m3_over_l1)) + (cos_q3 * (cos_q3 * (cos_q3 * (cos_q3_cos_q1 * p.k_28 - sin_q1_sin_q3 * p.n84_g_m2_plus_m3_over_l1) - cos_q1 * p.k_29) + sin_q1_sin_q3 * p.n105_2ths_g_m2_plus_m3_over_l1) + cos_q1 * p.k_30))) + (q1_dot * (q1_dot * (cos_q2 * (cos_q1 * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q2 * (w1 - sin_q1 * p.n40_l1_three_m2_plus_two_m3_over_l3) + p.n40_l1_three_m2_plus_two_m3_over_l3 * cos_q1_sin_q2) + sin_q2 * (p.n32_three_m2_plus_two_m3 * sin_q1_sin_q3 - p.n30_l1_three_m2_plus_two_m3_over_l3)) + cos_q1 * (sin_q1 * p.two_l1_n109_m2_plus_n74_m3_over_l3 - sin_q3 * p.two_n87_m2_plus_n52_m3)) + (sin_q2 * (p.l1_n101_m2_plus_n66_m3_over_l3 - sin_q1_sin_q3 * p.two_n43_m2_plus_n36_m3 - cos_q1_sq * p.two_l1_n79_m2_plus_n54_m3_over_l3) + sin_q3 * (p.n3_2ths_l1_n17_m2_plus_eight_m3_over_l2 - cos_q1_sq * p.n20_m2_l1_over_l2))) + cos_q2 * (cos_q2 * (cos_q2 * (w8 - w5)) + (sin_q3 * p.n87_m2_plus_n52_m3 - sin_q1 * p.l1_n37_m2_plus_n22_m3_over_l3))) + (sin_q1 * (cos_q1 * (cos_q1 * (sin_q2_sin_q3 * p.n20_m2_l1_over_l2 - p.l1_n117_m2_plus_n82_m3_over_l3)) + (p.l1_nine_m2_plus_four_m3_over_l3 - sin_q2_sin_q3 * p.half_l1_n13_m2_plus_eight_m3_over_l2)) + sin_q3 * (p.n15_m2_plus_eight_m3 * w9)))) + cos_q2_sin_q3 * (cos_q2 * (cos_q2 * (cos_q1_sin_q2 * p.k_31 - cos_q2_sin_q1 * p.n36_g_m2_plus_m3_over_l1) + w10) - cos_q1_sin_q2 * p.k_32))) + (q1_dot * (q1_dot * (cos_q3 * (cos_q3 * (cos_q1 * (cos_q3 * (cos_q3 * (cos_q1 * (cos_q1_sin_q3 * p.n40_m2_l1_over_l2 - cos_q3 * (w3 + sin_q1 * p.n40_m2_l1_over_l2)) - sin_q3 * (p.n32_m2 * sin_q2_sin_q1 + p.n30_m2_l1_over_l2)) + cos_q1 * (sin_q1 * p.two_l1_n31_m2_minus_four_m3_over_l2 + sin_q2 * p.two_n53_m2_plus_n18_m3)) + (sin_q2 * (p.n3_2ths_l1_n19_m2_plus_n10_m3_over_l3 - sin_q1_sin_q3 * p.two_n15_m2_plus_n22_m3 - cos_q1_sq * p.n20_l1_three_m2_plus_two_m3_over_l3) + sin_q3 * (p.l1_n39_m2_plus_four_m3_over_l2 - cos_q1_sq * p.two_l1_n21_m2_minus_four_m3_over_l2))) + cos_q3 * (cos_q3 * (cos_q3 * (w6 + w11)) - (sin_q1 * p.l1_n23_m2_plus_eight_m3_over_l2 + sin_q2 * p.n53_m2_plus_n18_m3))) + (sin_q1 * (cos_q1 * (cos_q1 * (sin_q2_sin_q3 * p.n20_l1_three_m2_plus_two_m3_over_l3 - p.l1_n23_m2_minus_n12_m3_over_l2)) + (p.l1_n11_m2_plus_six_m3_over_l2 - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_two_m3_over_l3)) - sin_q2 * (w9 * p.n13_m2_plus_six_m3))) + cos_q1 * (sin_q2 * (sin_q1_sin_q3 * p.n20_m2_plus_m3 + cos_q1_sq * p.l1_n53_m2_plus_n38_m3_over_l3 - p.two_l1_n11_m2_plus_six_m3_over_l3) + sin_q3 * (cos_q1_sq * p.l1_seven_m2_minus_eight_m3_over_l2 - p.two_l1_nine_m2_plus_four_m3_over_l2)))) + cos_q3_cos_q3_sin_q2 * (cos_q3 * (cos_q3 * (cos_q3_sin_q1 * p.n36_g_m2_plus_m3_over_l1 + cos_q1_sin_q3 * p.k_33) - w10) - cos_q1_sin_q3 * p.k_34))) + (cos_q2 * (q1_dot * (q1_dot * (cos_q2 * (cos_q1 * (cos_q2 * (cos_q2 * (cos_q1 * (sin_q2 * (p.n18_three_m2_plus_two_m3 - p.n24_l1_three_m2_plus_two_m3_over_l3 * sin_q1_sin_q3) - p.n24_l1_three_m2_plus_two_m3_over_l3 * cos_q2_cos_q1_sin_q3) + cos_q2 * (sin_q3 * p.n18_l1_three_m2_plus_two_m3_over_l3 - sin_q1 * p.n18_three_m2_plus_two_m3)) + (sin_q3 * (cos_q1_sq * p.two_l1_n61_m2_plus_n42_m3_over_l3 - p.n27_l1_three_m2_plus_two_m3_over_l3) + sin_q1 * p.two_n31_m2_plus_n24_m3)) + cos_q1 * (sin_q1 * (sin_q2_sin_q3 * p.two_l1_n43_m2_plus_n30_m3_over_l3 - p.half_l1_n21_m2_plus_four_m3_over_l2) - sin_q2 * p.three_n17_m2_plus_n10_m3)) + (sin_q2 * (cos_q2 * (cos_q2 * (sin_q1_sin_q3 * p.six_l1_three_m2_plus_two_m3_over_l3 - p.nine_three_m2_plus_two_m3)) + (p.n3_2ths_n17_m2_plus_n10_m3 - sin_q1_sin_q3 * p.l1_n11_m2_plus_six_m3_over_l3)) + sin_q1 * p.half_l1_three_m2_plus_two_m3_over_l2)) + cos_q1 * (sin_q2 * p.l1_n12_m2_plus_seven_m3_over_l2 + sin_q3 * p.two_l1_n14_m2_plus_nine_m3_over_l3 - w12 - cos_q1 * (cos_q1 * (sin_q2 * p.half_l1_n11_m2_minus_four_m3_over_l2 + sin_q3 * p.three_l1_n19_m2_plus_n14_m3_over_l3))))) + cos_q2_sq * (cos_q1 * p.k_36 - cos_q2 * (sin_q2_sin_q1 * p.n21_2ths_g_m2_plus_m3_over_l1 + cos_q2_cos_q1 * p.k_35))) + w13 * (p.l1_three_m2_minus_two_m3_over_l2 - sin_q2_sin_q3 * p.l1_n23_m2_plus_n18_m3_over_l3))) + (cos_q3 * (cos_q3 * (q1_dot * (q1_dot * (cos_q3 * (cos_q1 * (cos_q3 * (cos_q3 * (cos_q3 * (sin_q1 * p.n18_m2 + sin_q2 * p.n18_m2_l1_over_l2) - cos_q1 * (sin_q2 * (p.m2_l1_over_l2 * (sin_q1_sin_q3 * 24.0 + cos_q3_cos_q1 * 24.0)) + sin_q3 * p.n18_m2)) + (sin_q2 * (cos_q1_sq * p.two_l1_n15_m2_minus_four_m3_over_l2 - p.n27_m2_l1_over_l2) + sin_q1 * p.two_three_m2_plus_n10_m3)) + cos_q1 * (sin_q1 * (sin_q2_sin_q3 * p.two_l1_nine_m2_minus_four_m3_over_l2 - p.half_l1_n47_m2_plus_n30_m3_over_l3) + sin_q3 * p.three_n11_m2_plus_four_m3)) + (sin_q3 * (cos_q3 * (cos_q3 * (sin_q2_sin_q1 * p.six_m2_l1_over_l2 + p.nine_m2)) - (sin_q2_sin_q1 * p.l1_nine_m2_plus_four_m3_over_l2 + p.n3_2ths_n11_m2_plus_four_m3)) + sin_q1 * p.half_m2_l1_over_l3)) + cos_q1 * (sin_q2 * p.two_l1_six_m2_plus_m3_over_l2 + sin_q3 * p.l1_eight_m2_plus_three_m3_over_l3 - w12 - cos_q1 * (cos_q1 * (sin_q2 * p.three_l1_m2_minus_four_m3_over_l2 + sin_q3 * p.half_l1_n49_m2_plus_n34_m3_over_l3))))) + cos_q3_sq * (cos_q3 * (sin_q1_sin_q3 * p.n21_2ths_g_m2_plus_m3_over_l1 - cos_q3_cos_q1 * p.k_37) + cos_q1 * p.k_38)) + w13 * (sin_q2_sin_q3 * p.l1_three_m2_plus_eight_m3_over_l2 + p.l1_n17_m2_plus_n12_m3_over_l3)) + w14 * (sin_q3 * p.six_l1_m2_plus_m3_over_l3 - sin_q2 * p.six_l1_m2_plus_m3_over_l2))) + cos_q2 * (cos_q2 * (cos_q2 * (q1_dot * (q1_dot * (cos_q1 * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q2 * (w8 - sin_q3 * p.six_three_m2_plus_two_m3) - cos_q1_sin_q2 * p.n10_l1_three_m2_plus_two_m3_over_l3) + sin_q2 * (p.n15_2ths_l1_three_m2_plus_two_m3_over_l3 - sin_q1_sin_q3 * p.six_three_m2_plus_two_m3)) + cos_q1 * (sin_q3 * p.n19_m2_plus_n12_m3 - sin_q1 * p.half_l1_n87_m2_plus_n62_m3_over_l3)) + (sin_q2 * (w15 + cos_q1_sq * p.n3_2ths_l1_n19_m2_plus_n14_m3_over_l3 - p.l1_n17_m2_plus_n12_m3_over_l3) - sin_q3 * (p.l1_three_m2_plus_two_m3_over_l2 + w16))) + cos_q2 * (cos_q2 * (cos_q2 * (sin_q3 * p.three_three_m2_plus_two_m3 - sin_q1 * p.n5_2ths_l1_three_m2_plus_two_m3_over_l3)) + (sin_q1 * p.half_l1_n13_m2_plus_eight_m3_over_l3 - sin_q3 * p.half_n19_m2_plus_n12_m3)))) + cos_q2_cos_q2_sin_q3 * (cos_q2_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1 - cos_q1_sin_q2 * p.k_39)) + w13 * (p.half_l1_n29_m2_plus_n24_m3_over_l3 - sin_q2_sin_q3 * p.half_l1_nine_m2_plus_four_m3_over_l2)) + w17)) + cos_q3_sq * (w17 + cos_q3 * (cos_q3 * (q1_dot * (q1_dot * (cos_q1 * (cos_q3 * (cos_q3 * (cos_q1 * (cos_q3 * (w11 + sin_q2 * p.six_m2) - cos_q1_sin_q3 * p.n10_m2_l1_over_l2) + sin_q3 * (sin_q2_sin_q1 * p.six_m2 + p.n15_2ths_m2_l1_over_l2)) - cos_q1 * (sin_q1 * p.half_l1_n13_m2_minus_n12_m3_over_l2 + sin_q2 * p.nine_m2_plus_two_m3)) + (sin_q2 * (w15 + w18 - p.m2_l1_over_l3) + sin_q3 * (cos_q1_sq * p.n3_2ths_l1_m2_minus_four_m3_over_l2 - p.l1_three_m2_minus_two_m3_over_l2))) + cos_q3 * (sin_q1 * p.half_l1_seven_m2_plus_two_m3_over_l2 + sin_q2 * p.half_nine_m2_plus_two_m3 - cos_q3 * (cos_q3 * (sin_q1 * p.n5_2ths_m2_l1_over_l2 + sin_q2 * p.three_m2))))) - cos_q3_cos_q3_sin_q2 * (cos_q3_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1 + cos_q1_sin_q3 * p.k_40)) - w13 * (sin_q2_sin_q3 * p.half_l1_n11_m2_plus_six_m3_over_l3 + p.half_l1_nine_m2_plus_n14_m3_over_l2)))) + cos_q2_cos_q2_sq * (q1_dot * (q1_dot * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q2 * (cos_q1 * (sin_q2 * (sin_q1_sin_q3 * p.two_l1_three_m2_plus_two_m3_over_l3 - p.three_m2_plus_two_m3) + cos_q2_cos_q1_sin_q3 * p.two_l1_three_m2_plus_two_m3_over_l3) + cos_q2 * (sin_q1 * p.three_m2_plus_two_m3 - sin_q3 * p.n3_2ths_l1_three_m2_plus_two_m3_over_l3)) + (sin_q3 * (p.l1_four_m2_plus_three_m3_over_l3 - w18) - w19)) + cos_q2_sin_q2 * (p.half_three_m2_plus_two_m3 - sin_q1_sin_q3 * p.half_l1_three_m2_plus_two_m3_over_l3)) + sin_q1_cos_q1_sq * (p.half_l1_three_m2_plus_two_m3_over_l2 - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_six_m3_over_l3)) + w20)) + p.n3_2ths_g_m1_plus_m2_over_l1 * (cos_q2_cos_q1 * cos_q2_cos_q2_sq))) + cos_q3_sq_sq * (q1_dot * (q1_dot * (w20 + cos_q3 * (cos_q3 * (cos_q1 * (cos_q3 * (cos_q1 * (sin_q2 * (p.m2_l1_over_l2 * (sin_q1_sin_q3 * 2.0 + cos_q3_cos_q1 * 2.0)) + sin_q3 * p.m2) - cos_q3 * (sin_q1 * p.m2 + sin_q2 * p.n3_2ths_m2_l1_over_l2)) + (sin_q2 * (w16 - p.m3_l1_over_l2) - w19)) - cos_q3_sin_q3 * (sin_q2_sin_q1 * p.half_m2_l1_over_l2 + p.half_m2)) + sin_q1_cos_q1_sq * (p.half_m2_l1_over_l3 + sin_q2_sin_q3 * p.half_l1_three_m2_plus_four_m3_over_l2)))) + p.n3_2ths_g_m1_plus_two_m2_plus_m3_over_l1 * (cos_q1 * cos_q3_sq_sq))) / w25;
+    let q1_ddot = (cos_q2
+        * (cos_q3
+            * (cos_q2
+                * (cos_q3
+                    * (cos_q2
+                        * (cos_q3
+                            * (cos_q2
+                                * (cos_q3
+                                    * (q1_dot
+                                        * (q1_dot
+                                            * (cos_q1
+                                                * (cos_q2
+                                                    * (cos_q3
+                                                        * (cos_q1
+                                                            * (cos_q2
+                                                                * (cos_q2
+                                                                    * (sin_q2
+                                                                        * (cos_q3 * p.n32_three_m2_plus_two_m3
+                                                                            - cos_q1 * p.n32_l1_three_m2_plus_two_m3_over_l3)
+                                                                        + cos_q2
+                                                                            * (p.n32_l1_three_m2_plus_two_m3_over_l3 * sin_q1 - w1))
+                                                                    + (sin_q3 * (p.n16_n15_m2_plus_eight_m3 - w2)
+                                                                        - sin_q1 * p.n64_l1_three_m2_plus_two_m3_over_l3))
+                                                                + (cos_q3
+                                                                    * (cos_q3
+                                                                        * (cos_q3 * (sin_q1 * p.n32_m2_l1_over_l2 + w3)
+                                                                            - p.n32_m2_l1_over_l2 * cos_q1_sin_q3)
+                                                                        - (sin_q1 * p.n64_m2_l1_over_l2
+                                                                            + sin_q2 * p.n16_n13_m2_plus_six_m3))
+                                                                    + cos_q1
+                                                                        * (sin_q2 * p.n48_l1_three_m2_plus_two_m3_over_l3
+                                                                            + sin_q3 * p.n48_m2_l1_over_l2)))
+                                                            + (sin_q1
+                                                                * (cos_q2
+                                                                    * (cos_q3 * w4
+                                                                        - p.n32_three_m2_plus_two_m3 * (cos_q2 * sin_q2_sin_q3))
+                                                                    + sin_q2_sin_q3 * (w2 + p.n96_m2_plus_m3))
+                                                                + (sin_q2
+                                                                    * (cos_q2_sq * p.n24_l1_three_m2_plus_two_m3_over_l3
+                                                                        - p.two_l1_n47_m2_plus_n30_m3_over_l3)
+                                                                    + sin_q3
+                                                                        * (cos_q3_sq * p.n24_m2_l1_over_l2
+                                                                            - p.two_l1_n21_m2_plus_four_m3_over_l2))))
+                                                        + (cos_q2
+                                                            * (cos_q2
+                                                                * (cos_q1
+                                                                    * (sin_q2
+                                                                        * (p.n32_l1_three_m2_plus_two_m3_over_l3 * sin_q1_sin_q3
+                                                                            - p.n48_three_m2_plus_two_m3)
+                                                                        + p.n32_l1_three_m2_plus_two_m3_over_l3
+                                                                            * cos_q2_cos_q1_sin_q3)
+                                                                    + cos_q2
+                                                                        * (sin_q1 * p.n48_three_m2_plus_two_m3
+                                                                            - sin_q3 * p.n24_l1_three_m2_plus_two_m3_over_l3))
+                                                                + (sin_q3
+                                                                    * (p.two_l1_n65_m2_plus_n42_m3_over_l3
+                                                                        - p.n64_l1_three_m2_plus_two_m3_over_l3 * cos_q1_sq)
+                                                                    - sin_q1 * p.n42_five_m2_plus_four_m3))
+                                                            + cos_q1
+                                                                * (sin_q1
+                                                                    * (p.n40_m2_l1_over_l2
+                                                                        - p.n48_l1_three_m2_plus_two_m3_over_l3 * sin_q2_sin_q3)
+                                                                    + sin_q2 * p.two_n109_m2_plus_n60_m3)))
+                                                    + (cos_q3
+                                                        * (cos_q3
+                                                            * (cos_q3
+                                                                * (cos_q1
+                                                                    * (sin_q2
+                                                                        * (p.m2_l1_over_l2
+                                                                            * (sin_q1_sin_q3 * 32.0 + 32.0 * cos_q3_cos_q1))
+                                                                        + sin_q3 * p.n48_m2)
+                                                                    - cos_q3
+                                                                        * (sin_q1 * p.n48_m2 + sin_q2 * p.n24_m2_l1_over_l2))
+                                                                + (sin_q2
+                                                                    * (p.two_l1_n27_m2_plus_four_m3_over_l2
+                                                                        - p.n64_m2_l1_over_l2 * cos_q1_sq)
+                                                                    - sin_q1 * p.n42_m2_plus_two_m3))
+                                                            + cos_q1
+                                                                * (sin_q1
+                                                                    * (p.n40_l1_three_m2_plus_two_m3_over_l3
+                                                                        - p.n48_m2_l1_over_l2 * sin_q2_sin_q3)
+                                                                    - sin_q3 * p.two_n87_m2_plus_n38_m3))
+                                                        + (cos_q1
+                                                            * (cos_q1
+                                                                * (sin_q2 * p.n40_m2_l1_over_l2
+                                                                    + sin_q3 * p.n40_l1_three_m2_plus_two_m3_over_l3))
+                                                            + (sin_q1 * p.n90_m2_plus_m3
+                                                                - sin_q2 * p.half_l1_n87_m2_plus_n32_m3_over_l2
+                                                                - sin_q3 * p.half_l1_n133_m2_plus_n78_m3_over_l3))))
+                                                + (cos_q2
+                                                    * (cos_q3
+                                                        * (cos_q2
+                                                            * (cos_q2
+                                                                * (cos_q2
+                                                                    * (w5 - sin_q1 * p.eight_l1_three_m2_plus_two_m3_over_l3)
+                                                                    - p.n16_three_m2_plus_two_m3 * cos_q3_sin_q2)
+                                                                + (sin_q3
+                                                                    * (cos_q3_sq * p.n16_m2 - p.eight_n15_m2_plus_eight_m3)
+                                                                    + sin_q1 * p.two_l1_n17_m2_plus_n10_m3_over_l3))
+                                                            + cos_q3
+                                                                * (sin_q1 * p.two_l1_n11_m2_plus_four_m3_over_l2
+                                                                    + sin_q2 * p.eight_n13_m2_plus_six_m3
+                                                                    - cos_q3
+                                                                        * (cos_q3 * (sin_q1 * p.eight_m2_l1_over_l2 + w6))))
+                                                        + (sin_q2
+                                                            * (cos_q2
+                                                                * (cos_q2
+                                                                    * (p.n24_three_m2_plus_two_m3
+                                                                        - sin_q1_sin_q3 * p.eight_l1_three_m2_plus_two_m3_over_l3))
+                                                                + (sin_q1_sin_q3 * p.two_l1_n11_m2_plus_six_m3_over_l3
+                                                                    - p.n109_m2_plus_n60_m3))
+                                                            - sin_q1 * p.half_l1_n29_m2_plus_n16_m3_over_l2))
+                                                    + cos_q3
+                                                        * (sin_q3
+                                                            * (sin_q2_sin_q1 * p.two_l1_nine_m2_plus_four_m3_over_l2
+                                                                + p.n87_m2_plus_n38_m3
+                                                                - cos_q3
+                                                                    * (cos_q3
+                                                                        * (p.eight_m2_l1_over_l2 * sin_q2_sin_q1 + p.n24_m2)))
+                                                            - sin_q1 * p.half_l1_n23_m2_plus_n10_m3_over_l3))))
+                                        + (cos_q2
+                                            * (cos_q3
+                                                * (cos_q2
+                                                    * (cos_q3
+                                                        * (cos_q2
+                                                            * (cos_q3
+                                                                * (sin_q1
+                                                                    * (p.g_m2_plus_m3_over_l1
+                                                                        * (cos_q3_sin_q2 * 96.0 - 96.0 * cos_q2_sin_q3))
+                                                                    + cos_q1
+                                                                        * (p.g_two_m1_plus_three_m2_plus_m3_over_l1
+                                                                            * (sin_q2_sin_q3 * 96.0 + 96.0 * cos_q2_cos_q3)))
+                                                                - (sin_q2_sin_q1 * p.n168_g_m2_plus_m3_over_l1
+                                                                    + p.k_20 * cos_q2_cos_q1))
+                                                            + (cos_q3
+                                                                * (sin_q1_sin_q3 * p.n168_g_m2_plus_m3_over_l1
+                                                                    - cos_q3_cos_q1 * p.k_21) + cos_q1 * p.k_22))
+                                                        + sin_q3
+                                                            * (cos_q2
+                                                                * (p.n120_g_m2_plus_m3_over_l1 * cos_q2_sin_q1
+                                                                    - p.k_23 * cos_q1_sin_q2) - w7))
+                                                    + sin_q2
+                                                        * (cos_q3
+                                                            * (w7
+                                                                - cos_q3
+                                                                    * (p.n120_g_m2_plus_m3_over_l1 * cos_q3_sin_q1
+                                                                        + cos_q1_sin_q3 * p.k_24)) + cos_q1_sin_q3 * p.k_25))
+                                                + (cos_q2
+                                                    * (cos_q2
+                                                        * (sin_q2_sin_q1 * p.n84_g_m2_plus_m3_over_l1
+                                                            + cos_q2_cos_q1 * p.k_26) - cos_q1 * p.k_27)
+                                                    - sin_q2_sin_q1 * p.n105_2ths_g_m2_plus_m3_over_l1))
+                                            + (cos_q3
+                                                * (cos_q3
+                                                    * (cos_q3
+                                                        * (cos_q3_cos_q1 * p.k_28
+                                                            - sin_q1_sin_q3 * p.n84_g_m2_plus_m3_over_l1)
+                                                        - cos_q1 * p.k_29)
+                                                    + sin_q1_sin_q3 * p.n105_2ths_g_m2_plus_m3_over_l1)
+                                                + cos_q1 * p.k_30)))
+                                    + (q1_dot
+                                        * (q1_dot
+                                            * (cos_q2
+                                                * (cos_q1
+                                                    * (cos_q2
+                                                        * (cos_q2
+                                                            * (cos_q1
+                                                                * (cos_q2
+                                                                    * (w1 - sin_q1 * p.n40_l1_three_m2_plus_two_m3_over_l3)
+                                                                    + p.n40_l1_three_m2_plus_two_m3_over_l3 * cos_q1_sin_q2)
+                                                                + sin_q2
+                                                                    * (p.n32_three_m2_plus_two_m3 * sin_q1_sin_q3
+                                                                        - p.n30_l1_three_m2_plus_two_m3_over_l3))
+                                                            + cos_q1
+                                                                * (sin_q1 * p.two_l1_n109_m2_plus_n74_m3_over_l3
+                                                                    - sin_q3 * p.two_n87_m2_plus_n52_m3))
+                                                        + (sin_q2
+                                                            * (p.l1_n101_m2_plus_n66_m3_over_l3
+                                                                - sin_q1_sin_q3 * p.two_n43_m2_plus_n36_m3
+                                                                - cos_q1_sq * p.two_l1_n79_m2_plus_n54_m3_over_l3)
+                                                            + sin_q3
+                                                                * (p.n3_2ths_l1_n17_m2_plus_eight_m3_over_l2
+                                                                    - cos_q1_sq * p.n20_m2_l1_over_l2)))
+                                                    + cos_q2
+                                                        * (cos_q2 * (cos_q2 * (w8 - w5))
+                                                            + (sin_q3 * p.n87_m2_plus_n52_m3
+                                                                - sin_q1 * p.l1_n37_m2_plus_n22_m3_over_l3)))
+                                                + (sin_q1
+                                                    * (cos_q1
+                                                        * (cos_q1
+                                                            * (sin_q2_sin_q3 * p.n20_m2_l1_over_l2
+                                                                - p.l1_n117_m2_plus_n82_m3_over_l3))
+                                                        + (p.l1_nine_m2_plus_four_m3_over_l3
+                                                            - sin_q2_sin_q3 * p.half_l1_n13_m2_plus_eight_m3_over_l2))
+                                                    + sin_q3 * (p.n15_m2_plus_eight_m3 * w9))))
+                                        + cos_q2_sin_q3
+                                            * (cos_q2
+                                                * (cos_q2
+                                                    * (cos_q1_sin_q2 * p.k_31
+                                                        - cos_q2_sin_q1 * p.n36_g_m2_plus_m3_over_l1) + w10)
+                                                - cos_q1_sin_q2 * p.k_32)))
+                                + (q1_dot
+                                    * (q1_dot
+                                        * (cos_q3
+                                            * (cos_q3
+                                                * (cos_q1
+                                                    * (cos_q3
+                                                        * (cos_q3
+                                                            * (cos_q1
+                                                                * (cos_q1_sin_q3 * p.n40_m2_l1_over_l2
+                                                                    - cos_q3 * (w3 + sin_q1 * p.n40_m2_l1_over_l2))
+                                                                - sin_q3 * (p.n32_m2 * sin_q2_sin_q1 + p.n30_m2_l1_over_l2))
+                                                            + cos_q1
+                                                                * (sin_q1 * p.two_l1_n31_m2_minus_four_m3_over_l2
+                                                                    + sin_q2 * p.two_n53_m2_plus_n18_m3))
+                                                        + (sin_q2
+                                                            * (p.n3_2ths_l1_n19_m2_plus_n10_m3_over_l3
+                                                                - sin_q1_sin_q3 * p.two_n15_m2_plus_n22_m3
+                                                                - cos_q1_sq * p.n20_l1_three_m2_plus_two_m3_over_l3)
+                                                            + sin_q3
+                                                                * (p.l1_n39_m2_plus_four_m3_over_l2
+                                                                    - cos_q1_sq * p.two_l1_n21_m2_minus_four_m3_over_l2)))
+                                                    + cos_q3
+                                                        * (cos_q3 * (cos_q3 * (w6 + w11))
+                                                            - (sin_q1 * p.l1_n23_m2_plus_eight_m3_over_l2
+                                                                + sin_q2 * p.n53_m2_plus_n18_m3)))
+                                                + (sin_q1
+                                                    * (cos_q1
+                                                        * (cos_q1
+                                                            * (sin_q2_sin_q3 * p.n20_l1_three_m2_plus_two_m3_over_l3
+                                                                - p.l1_n23_m2_minus_n12_m3_over_l2))
+                                                        + (p.l1_n11_m2_plus_six_m3_over_l2
+                                                            - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_two_m3_over_l3))
+                                                    - sin_q2 * (w9 * p.n13_m2_plus_six_m3)))
+                                            + cos_q1
+                                                * (sin_q2
+                                                    * (sin_q1_sin_q3 * p.n20_m2_plus_m3
+                                                        + cos_q1_sq * p.l1_n53_m2_plus_n38_m3_over_l3
+                                                        - p.two_l1_n11_m2_plus_six_m3_over_l3)
+                                                    + sin_q3
+                                                        * (cos_q1_sq * p.l1_seven_m2_minus_eight_m3_over_l2
+                                                            - p.two_l1_nine_m2_plus_four_m3_over_l2))))
+                                    + cos_q3_cos_q3_sin_q2
+                                        * (cos_q3
+                                            * (cos_q3
+                                                * (cos_q3_sin_q1 * p.n36_g_m2_plus_m3_over_l1
+                                                    + cos_q1_sin_q3 * p.k_33) - w10) - cos_q1_sin_q3 * p.k_34)))
+                            + (cos_q2
+                                * (q1_dot
+                                    * (q1_dot
+                                        * (cos_q2
+                                            * (cos_q1
+                                                * (cos_q2
+                                                    * (cos_q2
+                                                        * (cos_q1
+                                                            * (sin_q2
+                                                                * (p.n18_three_m2_plus_two_m3
+                                                                    - p.n24_l1_three_m2_plus_two_m3_over_l3 * sin_q1_sin_q3)
+                                                                - p.n24_l1_three_m2_plus_two_m3_over_l3
+                                                                    * cos_q2_cos_q1_sin_q3)
+                                                            + cos_q2
+                                                                * (sin_q3 * p.n18_l1_three_m2_plus_two_m3_over_l3
+                                                                    - sin_q1 * p.n18_three_m2_plus_two_m3))
+                                                        + (sin_q3
+                                                            * (cos_q1_sq * p.two_l1_n61_m2_plus_n42_m3_over_l3
+                                                                - p.n27_l1_three_m2_plus_two_m3_over_l3)
+                                                            + sin_q1 * p.two_n31_m2_plus_n24_m3))
+                                                    + cos_q1
+                                                        * (sin_q1
+                                                            * (sin_q2_sin_q3 * p.two_l1_n43_m2_plus_n30_m3_over_l3
+                                                                - p.half_l1_n21_m2_plus_four_m3_over_l2)
+                                                            - sin_q2 * p.three_n17_m2_plus_n10_m3))
+                                                + (sin_q2
+                                                    * (cos_q2
+                                                        * (cos_q2
+                                                            * (sin_q1_sin_q3 * p.six_l1_three_m2_plus_two_m3_over_l3
+                                                                - p.nine_three_m2_plus_two_m3))
+                                                        + (p.n3_2ths_n17_m2_plus_n10_m3
+                                                            - sin_q1_sin_q3 * p.l1_n11_m2_plus_six_m3_over_l3))
+                                                    + sin_q1 * p.half_l1_three_m2_plus_two_m3_over_l2))
+                                            + cos_q1
+                                                * (sin_q2 * p.l1_n12_m2_plus_seven_m3_over_l2
+                                                    + sin_q3 * p.two_l1_n14_m2_plus_nine_m3_over_l3 - w12
+                                                    - cos_q1
+                                                        * (cos_q1
+                                                            * (sin_q2 * p.half_l1_n11_m2_minus_four_m3_over_l2
+                                                                + sin_q3 * p.three_l1_n19_m2_plus_n14_m3_over_l3)))))
+                                    + cos_q2_sq
+                                        * (cos_q1 * p.k_36
+                                            - cos_q2
+                                                * (sin_q2_sin_q1 * p.n21_2ths_g_m2_plus_m3_over_l1
+                                                    + cos_q2_cos_q1 * p.k_35)))
+                                + w13
+                                    * (p.l1_three_m2_minus_two_m3_over_l2
+                                        - sin_q2_sin_q3 * p.l1_n23_m2_plus_n18_m3_over_l3)))
+                        + (cos_q3
+                            * (cos_q3
+                                * (q1_dot
+                                    * (q1_dot
+                                        * (cos_q3
+                                            * (cos_q1
+                                                * (cos_q3
+                                                    * (cos_q3
+                                                        * (cos_q3
+                                                            * (sin_q1 * p.n18_m2 + sin_q2 * p.n18_m2_l1_over_l2)
+                                                            - cos_q1
+                                                                * (sin_q2
+                                                                    * (p.m2_l1_over_l2
+                                                                        * (sin_q1_sin_q3 * 24.0 + cos_q3_cos_q1 * 24.0))
+                                                                    + sin_q3 * p.n18_m2))
+                                                        + (sin_q2
+                                                            * (cos_q1_sq * p.two_l1_n15_m2_minus_four_m3_over_l2
+                                                                - p.n27_m2_l1_over_l2)
+                                                            + sin_q1 * p.two_three_m2_plus_n10_m3))
+                                                    + cos_q1
+                                                        * (sin_q1
+                                                            * (sin_q2_sin_q3 * p.two_l1_nine_m2_minus_four_m3_over_l2
+                                                                - p.half_l1_n47_m2_plus_n30_m3_over_l3)
+                                                            + sin_q3 * p.three_n11_m2_plus_four_m3))
+                                                + (sin_q3
+                                                    * (cos_q3
+                                                        * (cos_q3
+                                                            * (sin_q2_sin_q1 * p.six_m2_l1_over_l2 + p.nine_m2))
+                                                        - (sin_q2_sin_q1 * p.l1_nine_m2_plus_four_m3_over_l2
+                                                            + p.n3_2ths_n11_m2_plus_four_m3))
+                                                    + sin_q1 * p.half_m2_l1_over_l3))
+                                            + cos_q1
+                                                * (sin_q2 * p.two_l1_six_m2_plus_m3_over_l2
+                                                    + sin_q3 * p.l1_eight_m2_plus_three_m3_over_l3 - w12
+                                                    - cos_q1
+                                                        * (cos_q1
+                                                            * (sin_q2 * p.three_l1_m2_minus_four_m3_over_l2
+                                                                + sin_q3 * p.half_l1_n49_m2_plus_n34_m3_over_l3)))))
+                                    + cos_q3_sq
+                                        * (cos_q3
+                                            * (sin_q1_sin_q3 * p.n21_2ths_g_m2_plus_m3_over_l1
+                                                - cos_q3_cos_q1 * p.k_37) + cos_q1 * p.k_38))
+                                + w13
+                                    * (sin_q2_sin_q3 * p.l1_three_m2_plus_eight_m3_over_l2
+                                        + p.l1_n17_m2_plus_n12_m3_over_l3))
+                            + w14
+                                * (sin_q3 * p.six_l1_m2_plus_m3_over_l3
+                                    - sin_q2 * p.six_l1_m2_plus_m3_over_l2)))
+                    + cos_q2
+                        * (cos_q2
+                            * (cos_q2
+                                * (q1_dot
+                                    * (q1_dot
+                                        * (cos_q1
+                                            * (cos_q2
+                                                * (cos_q2
+                                                    * (cos_q1
+                                                        * (cos_q2 * (w8 - sin_q3 * p.six_three_m2_plus_two_m3)
+                                                            - cos_q1_sin_q2 * p.n10_l1_three_m2_plus_two_m3_over_l3)
+                                                        + sin_q2
+                                                            * (p.n15_2ths_l1_three_m2_plus_two_m3_over_l3
+                                                                - sin_q1_sin_q3 * p.six_three_m2_plus_two_m3))
+                                                    + cos_q1
+                                                        * (sin_q3 * p.n19_m2_plus_n12_m3
+                                                            - sin_q1 * p.half_l1_n87_m2_plus_n62_m3_over_l3))
+                                                + (sin_q2
+                                                    * (w15 + cos_q1_sq * p.n3_2ths_l1_n19_m2_plus_n14_m3_over_l3
+                                                        - p.l1_n17_m2_plus_n12_m3_over_l3)
+                                                    - sin_q3 * (p.l1_three_m2_plus_two_m3_over_l2 + w16)))
+                                            + cos_q2
+                                                * (cos_q2
+                                                    * (cos_q2
+                                                        * (sin_q3 * p.three_three_m2_plus_two_m3
+                                                            - sin_q1 * p.n5_2ths_l1_three_m2_plus_two_m3_over_l3))
+                                                    + (sin_q1 * p.half_l1_n13_m2_plus_eight_m3_over_l3
+                                                        - sin_q3 * p.half_n19_m2_plus_n12_m3))))
+                                    + cos_q2_cos_q2_sin_q3
+                                        * (cos_q2_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1
+                                            - cos_q1_sin_q2 * p.k_39))
+                                + w13
+                                    * (p.half_l1_n29_m2_plus_n24_m3_over_l3
+                                        - sin_q2_sin_q3 * p.half_l1_nine_m2_plus_four_m3_over_l2))
+                            + w17))
+                + cos_q3_sq
+                    * (w17
+                        + cos_q3
+                            * (cos_q3
+                                * (q1_dot
+                                    * (q1_dot
+                                        * (cos_q1
+                                            * (cos_q3
+                                                * (cos_q3
+                                                    * (cos_q1
+                                                        * (cos_q3 * (w11 + sin_q2 * p.six_m2)
+                                                            - cos_q1_sin_q3 * p.n10_m2_l1_over_l2)
+                                                        + sin_q3
+                                                            * (sin_q2_sin_q1 * p.six_m2 + p.n15_2ths_m2_l1_over_l2))
+                                                    - cos_q1
+                                                        * (sin_q1 * p.half_l1_n13_m2_minus_n12_m3_over_l2
+                                                            + sin_q2 * p.nine_m2_plus_two_m3))
+                                                + (sin_q2 * (w15 + w18 - p.m2_l1_over_l3)
+                                                    + sin_q3
+                                                        * (cos_q1_sq * p.n3_2ths_l1_m2_minus_four_m3_over_l2
+                                                            - p.l1_three_m2_minus_two_m3_over_l2)))
+                                            + cos_q3
+                                                * (sin_q1 * p.half_l1_seven_m2_plus_two_m3_over_l2
+                                                    + sin_q2 * p.half_nine_m2_plus_two_m3
+                                                    - cos_q3
+                                                        * (cos_q3
+                                                            * (sin_q1 * p.n5_2ths_m2_l1_over_l2
+                                                                + sin_q2 * p.three_m2)))))
+                                    - cos_q3_cos_q3_sin_q2
+                                        * (cos_q3_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1
+                                            + cos_q1_sin_q3 * p.k_40))
+                                - w13
+                                    * (sin_q2_sin_q3 * p.half_l1_n11_m2_plus_six_m3_over_l3
+                                        + p.half_l1_nine_m2_plus_n14_m3_over_l2))))
+            + cos_q2_cos_q2_sq
+                * (q1_dot
+                    * (q1_dot
+                        * (cos_q2
+                            * (cos_q2
+                                * (cos_q1
+                                    * (cos_q2
+                                        * (cos_q1
+                                            * (sin_q2
+                                                * (sin_q1_sin_q3 * p.two_l1_three_m2_plus_two_m3_over_l3
+                                                    - p.three_m2_plus_two_m3)
+                                                + cos_q2_cos_q1_sin_q3
+                                                    * p.two_l1_three_m2_plus_two_m3_over_l3)
+                                            + cos_q2
+                                                * (sin_q1 * p.three_m2_plus_two_m3
+                                                    - sin_q3 * p.n3_2ths_l1_three_m2_plus_two_m3_over_l3))
+                                        + (sin_q3 * (p.l1_four_m2_plus_three_m3_over_l3 - w18)
+                                            - w19))
+                                    + cos_q2_sin_q2
+                                        * (p.half_three_m2_plus_two_m3
+                                            - sin_q1_sin_q3 * p.half_l1_three_m2_plus_two_m3_over_l3))
+                                + sin_q1_cos_q1_sq
+                                    * (p.half_l1_three_m2_plus_two_m3_over_l2
+                                        - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_six_m3_over_l3))
+                            + w20))
+                    + p.n3_2ths_g_m1_plus_m2_over_l1
+                        * (cos_q2_cos_q1 * cos_q2_cos_q2_sq)))
+        + cos_q3_sq_sq
+            * (q1_dot
+                * (q1_dot
+                    * (w20
+                        + cos_q3
+                            * (cos_q3
+                                * (cos_q1
+                                    * (cos_q3
+                                        * (cos_q1
+                                            * (sin_q2
+                                                * (p.m2_l1_over_l2
+                                                    * (sin_q1_sin_q3 * 2.0 + cos_q3_cos_q1 * 2.0))
+                                                + sin_q3 * p.m2)
+                                            - cos_q3
+                                                * (sin_q1 * p.m2 + sin_q2 * p.n3_2ths_m2_l1_over_l2))
+                                        + (sin_q2 * (w16 - p.m3_l1_over_l2) - w19))
+                                    - cos_q3_sin_q3
+                                        * (sin_q2_sin_q1 * p.half_m2_l1_over_l2 + p.half_m2))
+                                + sin_q1_cos_q1_sq
+                                    * (p.half_m2_l1_over_l3
+                                        + sin_q2_sin_q3
+                                            * p.half_l1_three_m2_plus_four_m3_over_l2))))
+                + p.n3_2ths_g_m1_plus_two_m2_plus_m3_over_l1 * (cos_q1 * cos_q3_sq_sq)))
+        / w25;
     let w26 = cos_q1_sin_q3 * 2.0;
     let w27 = cos_q2_sin_q3 * 2.0 - cos_q3_sin_q2 * 2.0;
     let w28 = p.l1_over_l2 * w27;
     let w29 = sin_q2_sin_q3 * 2.0 + cos_q2_cos_q3 * 2.0;
     let w30 = cos_q1_sin_q2 * 2.0;
     let cos_q1_q1_ddot = cos_q1 * q1_ddot;
-    let w31 = cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (cos_q2_sin_q3 * 4.0 - cos_q3_sin_q2 * 4.0) + sin_q2 * 3.0) - cos_q3_sin_q3 * 3.0) - cos_q2_cos_q2_sin_q3) + cos_q3 * cos_q3_cos_q3_sin_q2;
+    let w31 = cos_q2
+        * (cos_q3
+            * (cos_q2
+                * (cos_q3 * (cos_q2_sin_q3 * 4.0 - cos_q3_sin_q2 * 4.0) + sin_q2 * 3.0)
+                - cos_q3_sin_q3 * 3.0) - cos_q2_cos_q2_sin_q3)
+        + cos_q3 * cos_q3_cos_q3_sin_q2;
     if w31.abs() <= p.singular_threshold_3 || w31.is_nan() {
-        return Err(Singular { factor: "sin(q2)^3*cos(q3)^3 + 3*sin(q2)*sin(q3)^2*cos(q2)^2*cos(q3) - 3*sin(q2)^2*sin(q3)*cos(q2)*cos(q3)^2 - sin(q3)^3*cos(q2)^3", coordinate_hint: None, value: w31 });
+        return Err(Singular {
+            factor: "sin(q2)^3*cos(q3)^3 + 3*sin(q2)*sin(q3)^2*cos(q2)^2*cos(q3) - 3*sin(q2)^2*sin(q3)*cos(q2)*cos(q3)^2 - sin(q3)^3*cos(q2)^3",
+            coordinate_hint: None,
+            value: w31,
+        });
     }
     let w32 = w27 * p.l1_over_l3;
-    let q2_ddot = (cos_q3 * (cos_q3 * (q1_dot * (q1_dot * (cos_q1 * (cos_q2 * (sin_q3 * (sin_q1 * p.two_l1_sq_over_l2_sq + sin_q2 * p.two_l1_over_l2) + cos_q3 * (cos_q2 * p.two_l1_over_l2 + cos_q1 * p.two_l1_sq_over_l2_sq)) + (sin_q2 * (p.l1_sq_over_l2_sq * (w26 - cos_q3_sin_q1 * 2.0)) - cos_q3 * p.l1_over_l2)) + (cos_q2 * (sin_q1 * w28 - cos_q3 * p.l1_sq_over_l2_sq) - sin_q3 * (sin_q1 * p.l1_over_l2 + sin_q2 * p.l1_sq_over_l2_sq)))) + q1_ddot * (cos_q2 * (sin_q1 * (p.l1_over_l2 * w29) - cos_q1 * w28) + p.l1_over_l2 * (cos_q1_sin_q3 - cos_q3_sin_q1))) + (cos_q2 * (q1_dot * (q1_dot * (sin_q2_sin_q1 * p.two_l1_over_l2 - cos_q1 * (cos_q2 * p.l1_over_l2 + cos_q1 * p.l1_sq_over_l2_sq))) - q1_ddot * (p.l1_over_l2 * (cos_q2_sin_q1 + w30))) + p.two_l1_sq_over_l2_sq * (q1_dot_sq * sin_q1_cos_q1_sin_q2))) + (q1_dot * (q1_dot * (cos_q1 * (cos_q1 * (p.l1_sq_over_l2_l3 * (1.0 - cos_q2_sq * 2.0) - sin_q2_sin_q3 * p.l1_sq_over_l2_sq) - p.two_l1_sq_over_l2_l3 * (sin_q1 * cos_q2_sin_q2)) + cos_q2_sq * (p.l1_sq_over_l2_l3 - sin_q1_sin_q3 * p.l1_over_l2))) + p.l1_over_l2 * (cos_q2_cos_q2_sin_q3 * cos_q1_q1_ddot))) / w31;
-    let q3_ddot = (cos_q2 * (cos_q2 * (q1_dot * (q1_dot * (cos_q1 * (cos_q3 * (sin_q2 * (sin_q3 * p.two_l1_over_l3 - sin_q1 * p.two_l1_sq_over_l3_sq) + cos_q2 * (cos_q3 * p.two_l1_over_l3 - cos_q1 * p.two_l1_sq_over_l3_sq)) + (sin_q3 * (p.l1_sq_over_l3_sq * (cos_q2_sin_q1 * 2.0 - w30)) - cos_q2 * p.l1_over_l3)) + (cos_q3 * (cos_q2 * p.l1_sq_over_l3_sq - sin_q1 * w32) + sin_q2 * (sin_q3 * p.l1_sq_over_l3_sq - sin_q1 * p.l1_over_l3)))) + q1_ddot * (cos_q3 * (sin_q1 * (w29 * p.l1_over_l3) + cos_q1 * w32) + p.l1_over_l3 * (cos_q1_sin_q2 - cos_q2_sin_q1))) + (cos_q3 * (q1_dot * (q1_dot * (cos_q1 * (cos_q1 * p.l1_sq_over_l3_sq - cos_q3 * p.l1_over_l3) + sin_q1_sin_q3 * p.two_l1_over_l3)) - q1_ddot * (p.l1_over_l3 * (cos_q3_sin_q1 + w26))) - p.two_l1_sq_over_l3_sq * (q1_dot_sq * cos_q1_sin_q1_sin_q3))) + (q1_dot * (q1_dot * (cos_q1 * (cos_q1 * (p.l1_sq_over_l2_l3 * (cos_q3_sq * 2.0 - 1.0) + sin_q2_sin_q3 * p.l1_sq_over_l3_sq) + p.two_l1_sq_over_l2_l3 * (sin_q1 * cos_q3_sin_q3)) - cos_q3_sq * (p.l1_sq_over_l2_l3 + sin_q2_sin_q1 * p.l1_over_l3))) + p.l1_over_l3 * (cos_q3_cos_q3_sin_q2 * cos_q1_q1_ddot))) / w31;
+    let q2_ddot = (cos_q3
+        * (cos_q3
+            * (q1_dot
+                * (q1_dot
+                    * (cos_q1
+                        * (cos_q2
+                            * (sin_q3
+                                * (sin_q1 * p.two_l1_sq_over_l2_sq
+                                    + sin_q2 * p.two_l1_over_l2)
+                                + cos_q3
+                                    * (cos_q2 * p.two_l1_over_l2
+                                        + cos_q1 * p.two_l1_sq_over_l2_sq))
+                            + (sin_q2
+                                * (p.l1_sq_over_l2_sq * (w26 - cos_q3_sin_q1 * 2.0))
+                                - cos_q3 * p.l1_over_l2))
+                        + (cos_q2 * (sin_q1 * w28 - cos_q3 * p.l1_sq_over_l2_sq)
+                            - sin_q3
+                                * (sin_q1 * p.l1_over_l2 + sin_q2 * p.l1_sq_over_l2_sq))))
+                + q1_ddot
+                    * (cos_q2 * (sin_q1 * (p.l1_over_l2 * w29) - cos_q1 * w28)
+                        + p.l1_over_l2 * (cos_q1_sin_q3 - cos_q3_sin_q1)))
+            + (cos_q2
+                * (q1_dot
+                    * (q1_dot
+                        * (sin_q2_sin_q1 * p.two_l1_over_l2
+                            - cos_q1
+                                * (cos_q2 * p.l1_over_l2 + cos_q1 * p.l1_sq_over_l2_sq)))
+                    - q1_ddot * (p.l1_over_l2 * (cos_q2_sin_q1 + w30)))
+                + p.two_l1_sq_over_l2_sq * (q1_dot_sq * sin_q1_cos_q1_sin_q2)))
+        + (q1_dot
+            * (q1_dot
+                * (cos_q1
+                    * (cos_q1
+                        * (p.l1_sq_over_l2_l3 * (1.0 - cos_q2_sq * 2.0)
+                            - sin_q2_sin_q3 * p.l1_sq_over_l2_sq)
+                        - p.two_l1_sq_over_l2_l3 * (sin_q1 * cos_q2_sin_q2))
+                    + cos_q2_sq * (p.l1_sq_over_l2_l3 - sin_q1_sin_q3 * p.l1_over_l2)))
+            + p.l1_over_l2 * (cos_q2_cos_q2_sin_q3 * cos_q1_q1_ddot))) / w31;
+    let q3_ddot = (cos_q2
+        * (cos_q2
+            * (q1_dot
+                * (q1_dot
+                    * (cos_q1
+                        * (cos_q3
+                            * (sin_q2
+                                * (sin_q3 * p.two_l1_over_l3
+                                    - sin_q1 * p.two_l1_sq_over_l3_sq)
+                                + cos_q2
+                                    * (cos_q3 * p.two_l1_over_l3
+                                        - cos_q1 * p.two_l1_sq_over_l3_sq))
+                            + (sin_q3
+                                * (p.l1_sq_over_l3_sq * (cos_q2_sin_q1 * 2.0 - w30))
+                                - cos_q2 * p.l1_over_l3))
+                        + (cos_q3 * (cos_q2 * p.l1_sq_over_l3_sq - sin_q1 * w32)
+                            + sin_q2
+                                * (sin_q3 * p.l1_sq_over_l3_sq - sin_q1 * p.l1_over_l3))))
+                + q1_ddot
+                    * (cos_q3 * (sin_q1 * (w29 * p.l1_over_l3) + cos_q1 * w32)
+                        + p.l1_over_l3 * (cos_q1_sin_q2 - cos_q2_sin_q1)))
+            + (cos_q3
+                * (q1_dot
+                    * (q1_dot
+                        * (cos_q1 * (cos_q1 * p.l1_sq_over_l3_sq - cos_q3 * p.l1_over_l3)
+                            + sin_q1_sin_q3 * p.two_l1_over_l3))
+                    - q1_ddot * (p.l1_over_l3 * (cos_q3_sin_q1 + w26)))
+                - p.two_l1_sq_over_l3_sq * (q1_dot_sq * cos_q1_sin_q1_sin_q3)))
+        + (q1_dot
+            * (q1_dot
+                * (cos_q1
+                    * (cos_q1
+                        * (p.l1_sq_over_l2_l3 * (cos_q3_sq * 2.0 - 1.0)
+                            + sin_q2_sin_q3 * p.l1_sq_over_l3_sq)
+                        + p.two_l1_sq_over_l2_l3 * (sin_q1 * cos_q3_sin_q3))
+                    - cos_q3_sq * (p.l1_sq_over_l2_l3 + sin_q2_sin_q1 * p.l1_over_l3)))
+            + p.l1_over_l3 * (cos_q3_cos_q3_sin_q2 * cos_q1_q1_ddot))) / w31;
     Ok([q1_ddot, q2_ddot, q3_ddot])
 }
 
@@ -1589,7 +3250,12 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
 /// - `q1' = q1'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn speeds(_p: &Params, _t: f64, _q: &[f64; N], qd: &[f64; N]) -> Result<[f64; NU], Singular> {
+pub fn speeds(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; NU], Singular> {
     let q1_dot = qd[0];
     Ok([q1_dot])
 }
@@ -1612,7 +3278,12 @@ pub fn initial_state(p: &Params) -> Result<[f64; N + NU], Singular> {
 /// - `c2 = l1*sin(q1) + l2*sin(q2) - l3*sin(q3)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn constraint_residuals(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> [f64; 2] {
+pub fn constraint_residuals(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _u: &[f64; NU],
+) -> [f64; 2] {
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -1626,7 +3297,11 @@ pub fn constraint_residuals(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -
 
 /// The right-hand side of the first-order system: d/dt [q, u] = [rates(q, u), u'].
 #[inline]
-pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], Singular> {
+pub fn rhs(
+    p: &Params,
+    t: f64,
+    state: &[f64; N + NU],
+) -> Result<[f64; N + NU], Singular> {
     let q = [state[0], state[1], state[2]];
     let u = [state[3]];
     let ud = accelerations(p, t, &q, &u)?;
@@ -1636,7 +3311,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], S
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -1654,11 +3334,38 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64
     let (sin_q3, cos_q3) = q3.sin_cos();
     let (sin_q1, cos_q1) = q1.sin_cos();
     let q1_dot_sq = q1_dot * q1_dot;
-    let w1 = p.n1_6ths_l1_sq_two_m1_plus_three_m2 * q1_dot_sq + p.l1_g_m1_plus_two_m2 * sin_q1;
+    let w1 = p.n1_6ths_l1_sq_two_m1_plus_three_m2 * q1_dot_sq
+        + p.l1_g_m1_plus_two_m2 * sin_q1;
     let cos_q3_sq = cos_q3 * cos_q3;
     let cos_q1_sq = cos_q1 * cos_q1;
-    let w2 = sin_q3 * p.half_m3_l3_g + (sin_q1 * p.half_l1_g_m1_plus_two_m2 + sin_q2 * p.half_m2_l2_g);
-    let I1 = (cos_q2 * (cos_q3 * (cos_q2 * (cos_q3 * (p.m3_l3_g * sin_q3 + (p.m2_l2_g * sin_q2 + w1)) - p.m2_l2_g * (cos_q2 * sin_q3)) + (sin_q2 * (sin_q3 * w1 + p.m3_l3_g * (1.0 - cos_q3_sq)) + p.m2_l2_g * sin_q3)) + (cos_q2 * (q1_dot * (q1_dot * (p.n1_6ths_l1_sq_three_m2_plus_two_m3 * cos_q1_sq - p.n1_6ths_l1_sq_m1_plus_three_m2_plus_m3)) - w2) + p.n1_6ths_l1_sq_three_m2_plus_two_m3 * (q1_dot_sq * (cos_q1 * (sin_q1 * sin_q2))))) - (cos_q3 * (cos_q3 * (w2 + q1_dot * (q1_dot * (cos_q1_sq * p.n1_6ths_m2_l1_sq + p.n1_6ths_l1_sq_m1_plus_m2))) + p.n1_6ths_m2_l1_sq * (q1_dot_sq * (cos_q1 * (sin_q1 * sin_q3)))) + p.n1_6ths_l1_sq_m2_plus_m3 * (q1_dot_sq * cos_q1_sq))) / (cos_q2 * (cos_q3 * (2.0 * (sin_q2 * sin_q3) + 2.0 * (cos_q2 * cos_q3)) - cos_q2) - cos_q3_sq);
+    let w2 = sin_q3 * p.half_m3_l3_g
+        + (sin_q1 * p.half_l1_g_m1_plus_two_m2 + sin_q2 * p.half_m2_l2_g);
+    let I1 = (cos_q2
+        * (cos_q3
+            * (cos_q2
+                * (cos_q3 * (p.m3_l3_g * sin_q3 + (p.m2_l2_g * sin_q2 + w1))
+                    - p.m2_l2_g * (cos_q2 * sin_q3))
+                + (sin_q2 * (sin_q3 * w1 + p.m3_l3_g * (1.0 - cos_q3_sq))
+                    + p.m2_l2_g * sin_q3))
+            + (cos_q2
+                * (q1_dot
+                    * (q1_dot
+                        * (p.n1_6ths_l1_sq_three_m2_plus_two_m3 * cos_q1_sq
+                            - p.n1_6ths_l1_sq_m1_plus_three_m2_plus_m3)) - w2)
+                + p.n1_6ths_l1_sq_three_m2_plus_two_m3
+                    * (q1_dot_sq * (cos_q1 * (sin_q1 * sin_q2)))))
+        - (cos_q3
+            * (cos_q3
+                * (w2
+                    + q1_dot
+                        * (q1_dot
+                            * (cos_q1_sq * p.n1_6ths_m2_l1_sq
+                                + p.n1_6ths_l1_sq_m1_plus_m2)))
+                + p.n1_6ths_m2_l1_sq * (q1_dot_sq * (cos_q1 * (sin_q1 * sin_q3))))
+            + p.n1_6ths_l1_sq_m2_plus_m3 * (q1_dot_sq * cos_q1_sq)))
+        / (cos_q2
+            * (cos_q3 * (2.0 * (sin_q2 * sin_q3) + 2.0 * (cos_q2 * cos_q3)) - cos_q2)
+            - cos_q3_sq);
     [I1]
 }
 
@@ -1679,8 +3386,23 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Energy {
     let cos_q3_sq = cos_q3 * cos_q3;
     let cos_q3_sin_q3 = cos_q3 * sin_q3;
     let sin_q2_cos_q3_sin_q3 = sin_q2 * cos_q3_sin_q3;
-    let kinetic = q1_dot * q1_dot * (cos_q1 * (cos_q1 * (p.n1_6ths_l1_sq_three_m2_plus_two_m3 * (cos_q2 * cos_q2) - p.n1_6ths_l1_sq_m2_plus_m3 - p.n1_6ths_m2_l1_sq * cos_q3_sq) + sin_q1 * (p.n1_6ths_l1_sq_three_m2_plus_two_m3 * (cos_q2 * sin_q2) - p.n1_6ths_m2_l1_sq * cos_q3_sin_q3)) + (cos_q2 * (cos_q2 * (cos_q3_sq * p.n1_6ths_l1_sq_two_m1_plus_three_m2 - p.n1_6ths_l1_sq_m1_plus_three_m2_plus_m3) + p.n1_6ths_l1_sq_two_m1_plus_three_m2 * sin_q2_cos_q3_sin_q3) - cos_q3_sq * p.n1_6ths_l1_sq_m1_plus_m2)) / (cos_q2 * (cos_q2 * (cos_q3_sq * 2.0 - 1.0) + sin_q2_cos_q3_sin_q3 * 2.0) - cos_q3_sq);
-    let potential = sin_q3 * p.half_m3_l3_g + (sin_q1 * p.half_l1_g_m1_plus_two_m2 + sin_q2 * p.half_m2_l2_g);
+    let kinetic = q1_dot * q1_dot
+        * (cos_q1
+            * (cos_q1
+                * (p.n1_6ths_l1_sq_three_m2_plus_two_m3 * (cos_q2 * cos_q2)
+                    - p.n1_6ths_l1_sq_m2_plus_m3 - p.n1_6ths_m2_l1_sq * cos_q3_sq)
+                + sin_q1
+                    * (p.n1_6ths_l1_sq_three_m2_plus_two_m3 * (cos_q2 * sin_q2)
+                        - p.n1_6ths_m2_l1_sq * cos_q3_sin_q3))
+            + (cos_q2
+                * (cos_q2
+                    * (cos_q3_sq * p.n1_6ths_l1_sq_two_m1_plus_three_m2
+                        - p.n1_6ths_l1_sq_m1_plus_three_m2_plus_m3)
+                    + p.n1_6ths_l1_sq_two_m1_plus_three_m2 * sin_q2_cos_q3_sin_q3)
+                - cos_q3_sq * p.n1_6ths_l1_sq_m1_plus_m2))
+        / (cos_q2 * (cos_q2 * (cos_q3_sq * 2.0 - 1.0) + sin_q2_cos_q3_sin_q3 * 2.0)
+            - cos_q3_sq);
+    let potential = sin_q3 * p.half_m3_l3_g
+        + (sin_q1 * p.half_l1_g_m1_plus_two_m2 + sin_q2 * p.half_m2_l2_g);
     Energy { kinetic, potential }
 }
-

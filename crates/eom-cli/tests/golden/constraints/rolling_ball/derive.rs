@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 3] = ["m", "g", "r"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 3] = ["Fx", "Fy", "N"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/10)*m*r*(7*r*alpha'^2 + 14*r*alpha'*gamma'*sin(beta) + r*(2 + 5*cos(alpha)^2)*beta'^2 - 10*r*beta'*gamma'*sin(alpha)*cos(alpha)*cos(beta) + r*(2 + 5*sin(alpha)^2*cos(beta)^2 + 5*sin(beta)^2)*gamma'^2 + 10*g)"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/10)*m*r*(7*r*alpha'^2 + 14*r*alpha'*gamma'*sin(beta) + r*(2 + 5*cos(alpha)^2)*beta'^2 - 10*r*beta'*gamma'*sin(alpha)*cos(alpha)*cos(beta) + r*(2 + 5*sin(alpha)^2*cos(beta)^2 + 5*sin(beta)^2)*gamma'^2 + 10*g)",
+];
 /// The factors of det M (and of det W) whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["cos(beta)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -46,7 +48,6 @@ impl Parameters {
             r: values[2],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 3] {
         [self.m, self.g, self.r]
@@ -107,7 +108,6 @@ impl Params {
             n7_10ths_m_r_sq: w1 * 0.7,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -185,7 +185,12 @@ impl Energy {
 /// - `M[2][2] = (1/5)*m*r^2*(7*sin(alpha)^2 + (2 + 5*sin(beta)^2)*cos(alpha)^2)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> [[f64; NU]; NU] {
+pub fn mass_matrix(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _u: &[f64; NU],
+) -> [[f64; NU]; NU] {
     let alpha = q[2];
     let beta = q[3];
     let (sin_beta, cos_beta) = beta.sin_cos();
@@ -217,8 +222,15 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
     let w1 = cos_alpha * (beta_dot * sin_alpha);
     let gamma_dot_sin_beta = gamma_dot * sin_beta;
     let f0 = -(p.n7_5ths_m_r_sq * (beta_dot * gamma_dot * cos_beta));
-    let f1 = alpha_dot * (p.m_r_sq * (gamma_dot * (cos_beta * (cos_alpha_sq + 0.4)) + w1)) - p.m_r_sq * (w1 * gamma_dot_sin_beta);
-    let f2 = cos_beta * (alpha_dot * (p.m_r_sq * (beta_dot * (cos_alpha_sq - 1.4) - cos_beta * (cos_alpha * (gamma_dot * sin_alpha)))) - p.m_r_sq * (gamma_dot_sin_beta * (beta_dot * cos_alpha_sq)));
+    let f1 = alpha_dot
+        * (p.m_r_sq * (gamma_dot * (cos_beta * (cos_alpha_sq + 0.4)) + w1))
+        - p.m_r_sq * (w1 * gamma_dot_sin_beta);
+    let f2 = cos_beta
+        * (alpha_dot
+            * (p.m_r_sq
+                * (beta_dot * (cos_alpha_sq - 1.4)
+                    - cos_beta * (cos_alpha * (gamma_dot * sin_alpha))))
+            - p.m_r_sq * (gamma_dot_sin_beta * (beta_dot * cos_alpha_sq)));
     [f0, f1, f2]
 }
 
@@ -240,14 +252,23 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// - `gamma'' = (beta'*gamma'*sin(beta) - alpha'*beta')/cos(beta)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(_p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; NU], Singular> {
+pub fn accelerations(
+    _p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; NU], Singular> {
     let beta = q[3];
     let alpha_dot = u[0];
     let beta_dot = u[1];
     let gamma_dot = u[2];
     let (sin_beta, cos_beta) = beta.sin_cos();
     if cos_beta.abs() <= SINGULAR_TOLERANCE || cos_beta.is_nan() {
-        return Err(Singular { factor: "cos(beta)", coordinate_hint: Some("beta"), value: cos_beta });
+        return Err(Singular {
+            factor: "cos(beta)",
+            coordinate_hint: Some("beta"),
+            value: cos_beta,
+        });
     }
     let alpha_ddot = beta_dot * (alpha_dot * sin_beta - gamma_dot) / cos_beta;
     let beta_ddot = cos_beta * (alpha_dot * gamma_dot);
@@ -264,7 +285,12 @@ pub fn accelerations(_p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Resul
 /// - `gamma' = gamma'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn rates(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let alpha = q[2];
     let beta = q[3];
     let alpha_dot = u[0];
@@ -287,7 +313,12 @@ pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn coordinate_accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let alpha = q[2];
     let beta = q[3];
     let alpha_dot = u[0];
@@ -295,15 +326,21 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
     let gamma_dot = u[2];
     let (sin_beta, cos_beta) = beta.sin_cos();
     if cos_beta.abs() <= SINGULAR_TOLERANCE || cos_beta.is_nan() {
-        return Err(Singular { factor: "cos(beta)", coordinate_hint: Some("beta"), value: cos_beta });
+        return Err(Singular {
+            factor: "cos(beta)",
+            coordinate_hint: Some("beta"),
+            value: cos_beta,
+        });
     }
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
     let alpha_ddot = beta_dot * (alpha_dot * sin_beta - gamma_dot) / cos_beta;
     let beta_ddot = cos_beta * (alpha_dot * gamma_dot);
     let w1 = beta_dot * (sin_beta * gamma_dot - alpha_dot);
     let gamma_ddot = w1 / cos_beta;
-    let x_ddot = sin_alpha * (p.r * (w1 - cos_beta * gamma_ddot)) + cos_alpha * (p.r * (beta_ddot - beta_ddot));
-    let y_ddot = -(p.r * (sin_beta * gamma_ddot + (alpha_ddot + cos_beta * (beta_dot * gamma_dot))));
+    let x_ddot = sin_alpha * (p.r * (w1 - cos_beta * gamma_ddot))
+        + cos_alpha * (p.r * (beta_ddot - beta_ddot));
+    let y_ddot = -(p.r
+        * (sin_beta * gamma_ddot + (alpha_ddot + cos_beta * (beta_dot * gamma_dot))));
     Ok([x_ddot, y_ddot, alpha_ddot, beta_ddot, gamma_ddot])
 }
 
@@ -314,7 +351,12 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
 /// - `gamma' = gamma'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn speeds(_p: &Params, _t: f64, _q: &[f64; N], qd: &[f64; N]) -> Result<[f64; NU], Singular> {
+pub fn speeds(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; NU], Singular> {
     let alpha_dot = qd[2];
     let beta_dot = qd[3];
     let gamma_dot = qd[4];
@@ -335,13 +377,22 @@ pub fn initial_state(p: &Params) -> Result<[f64; N + NU], Singular> {
 
 /// The model keeps no holonomic constraint implicit: no residuals.
 #[inline]
-pub fn constraint_residuals(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> [f64; 0] {
+pub fn constraint_residuals(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> [f64; 0] {
     []
 }
 
 /// The right-hand side of the first-order system: d/dt [q, u] = [rates(q, u), u'].
 #[inline]
-pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], Singular> {
+pub fn rhs(
+    p: &Params,
+    t: f64,
+    state: &[f64; N + NU],
+) -> Result<[f64; N + NU], Singular> {
     let q = [state[0], state[1], state[2], state[3], state[4]];
     let u = [state[5], state[6], state[7]];
     let ud = accelerations(p, t, &q, &u)?;
@@ -357,11 +408,20 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], S
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn reactions(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> Result<[f64; 3], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _u: &[f64; NU],
+) -> Result<[f64; 3], Singular> {
     let beta = q[3];
     let cos_beta = beta.cos();
     if cos_beta.abs() <= SINGULAR_TOLERANCE || cos_beta.is_nan() {
-        return Err(Singular { factor: "cos(beta)", coordinate_hint: Some("beta"), value: cos_beta });
+        return Err(Singular {
+            factor: "cos(beta)",
+            coordinate_hint: Some("beta"),
+            value: cos_beta,
+        });
     }
     Ok([0.0, 0.0, p.m_g])
 }
@@ -379,7 +439,15 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64
     let gamma_dot = u[2];
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
     let (sin_beta, cos_beta) = beta.sin_cos();
-    let I1 = gamma_dot * (p.m_r_sq * (1.4 * (alpha_dot * sin_beta) + gamma_dot * 0.7 - cos_alpha * (cos_beta * (beta_dot * sin_alpha + 0.5 * (cos_beta * (gamma_dot * cos_alpha)))))) + (beta_dot * (beta_dot * (p.m_r_sq * (0.2 + 0.5 * (cos_alpha * cos_alpha)))) + (p.m_g_r + p.n7_10ths_m_r_sq * (alpha_dot * alpha_dot)));
+    let I1 = gamma_dot
+        * (p.m_r_sq
+            * (1.4 * (alpha_dot * sin_beta) + gamma_dot * 0.7
+                - cos_alpha
+                    * (cos_beta
+                        * (beta_dot * sin_alpha
+                            + 0.5 * (cos_beta * (gamma_dot * cos_alpha))))))
+        + (beta_dot * (beta_dot * (p.m_r_sq * (0.2 + 0.5 * (cos_alpha * cos_alpha))))
+            + (p.m_g_r + p.n7_10ths_m_r_sq * (alpha_dot * alpha_dot)));
     [I1]
 }
 
@@ -397,7 +465,17 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Energy {
     let gamma_dot = u[2];
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
     let (sin_beta, cos_beta) = beta.sin_cos();
-    let kinetic = gamma_dot * (p.m_r_sq * (1.4 * (alpha_dot * sin_beta) + gamma_dot * 0.7 - cos_alpha * (cos_beta * (beta_dot * sin_alpha + 0.5 * (cos_beta * (gamma_dot * cos_alpha)))))) + (beta_dot * (beta_dot * (p.m_r_sq * (0.2 + 0.5 * (cos_alpha * cos_alpha)))) + p.n7_10ths_m_r_sq * (alpha_dot * alpha_dot));
-    Energy { kinetic, potential: p.m_g_r }
+    let kinetic = gamma_dot
+        * (p.m_r_sq
+            * (1.4 * (alpha_dot * sin_beta) + gamma_dot * 0.7
+                - cos_alpha
+                    * (cos_beta
+                        * (beta_dot * sin_alpha
+                            + 0.5 * (cos_beta * (gamma_dot * cos_alpha))))))
+        + (beta_dot * (beta_dot * (p.m_r_sq * (0.2 + 0.5 * (cos_alpha * cos_alpha))))
+            + p.n7_10ths_m_r_sq * (alpha_dot * alpha_dot));
+    Energy {
+        kinetic,
+        potential: p.m_g_r,
+    }
 }
-

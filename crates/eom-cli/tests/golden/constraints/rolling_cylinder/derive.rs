@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 4] = ["m", "r", "g", "beta"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 2] = ["Ft", "N"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/4)*m*(3*r^2*phi'^2 - 4*g*x*sin(beta) + 4*r*g*cos(beta))"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/4)*m*(3*r^2*phi'^2 - 4*g*x*sin(beta) + 4*r*g*cos(beta))",
+];
 /// The factors of det M (and of det W) whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 0] = [];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -49,7 +51,6 @@ impl Parameters {
             beta: values[3],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 4] {
         [self.m, self.r, self.g, self.beta]
@@ -124,7 +125,6 @@ impl Params {
             m_g_sin_beta: w4,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -195,7 +195,12 @@ impl Energy {
 /// - `M[0][0] = (3/2)*m*r^2`
 #[inline]
 #[allow(non_snake_case)]
-pub fn mass_matrix(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> [[f64; NU]; NU] {
+pub fn mass_matrix(
+    p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> [[f64; NU]; NU] {
     [[p.n3_2ths_m_r_sq]]
 }
 
@@ -222,7 +227,12 @@ pub fn determinant(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// - `phi'' = (2/3)*g*sin(beta)/r`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> Result<[f64; NU], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> Result<[f64; NU], Singular> {
     Ok([p.n2_3ths_g_sin_beta_over_r])
 }
 
@@ -232,7 +242,12 @@ pub fn accelerations(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> Resu
 /// - `phi' = phi'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn rates(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn rates(
+    p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let phi_dot = u[0];
     let x_dot = p.r * phi_dot;
     Ok([x_dot, phi_dot])
@@ -245,7 +260,12 @@ pub fn rates(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> Result<[f64; 
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn coordinate_accelerations(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn coordinate_accelerations(
+    p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let x_ddot = p.n2_3ths_g_sin_beta_over_r * p.r;
     Ok([x_ddot, p.n2_3ths_g_sin_beta_over_r])
 }
@@ -255,7 +275,12 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; N
 /// - `phi' = phi'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn speeds(_p: &Params, _t: f64, _q: &[f64; N], qd: &[f64; N]) -> Result<[f64; NU], Singular> {
+pub fn speeds(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; NU], Singular> {
     let phi_dot = qd[1];
     Ok([phi_dot])
 }
@@ -274,13 +299,22 @@ pub fn initial_state(p: &Params) -> Result<[f64; N + NU], Singular> {
 
 /// The model keeps no holonomic constraint implicit: no residuals.
 #[inline]
-pub fn constraint_residuals(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> [f64; 0] {
+pub fn constraint_residuals(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> [f64; 0] {
     []
 }
 
 /// The right-hand side of the first-order system: d/dt [q, u] = [rates(q, u), u'].
 #[inline]
-pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], Singular> {
+pub fn rhs(
+    p: &Params,
+    t: f64,
+    state: &[f64; N + NU],
+) -> Result<[f64; N + NU], Singular> {
     let q = [state[0], state[1]];
     let u = [state[2]];
     let ud = accelerations(p, t, &q, &u)?;
@@ -295,7 +329,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], S
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn reactions(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> Result<[f64; 2], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> Result<[f64; 2], Singular> {
     let Ft = -p.third_m_g_sin_beta;
     Ok([Ft, p.m_g_cos_beta])
 }
@@ -308,7 +347,8 @@ pub fn reactions(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> Result<[
 pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; 1] {
     let x = q[0];
     let phi_dot = u[0];
-    let I1 = p.m_r_g_cos_beta + p.n3_4ths_m_r_sq * (phi_dot * phi_dot) - p.m_g_sin_beta * x;
+    let I1 = p.m_r_g_cos_beta + p.n3_4ths_m_r_sq * (phi_dot * phi_dot)
+        - p.m_g_sin_beta * x;
     [I1]
 }
 
@@ -325,4 +365,3 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Energy {
     let potential = p.m_r_g_cos_beta - p.m_g_sin_beta * x;
     Energy { kinetic, potential }
 }
-

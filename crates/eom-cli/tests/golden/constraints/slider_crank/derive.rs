@@ -12,7 +12,10 @@ pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 0] = [];
 /// The factors of det M (and of det W) whose vanishing [`Singular`] reports.
-pub const SINGULAR_FACTORS: [&str; 2] = ["(m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2", "cos(q2)"];
+pub const SINGULAR_FACTORS: [&str; 2] = [
+    "(m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2",
+    "cos(q2)",
+];
 /// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 /// The number of independent speeds u (the coordinates' rates the constraints leave independent).
@@ -58,7 +61,6 @@ impl Parameters {
             Gam: values[6],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 7] {
         [self.m1, self.m2, self.m3, self.a, self.b, self.g, self.Gam]
@@ -177,21 +179,25 @@ impl Params {
             Gam: parameters.Gam,
             a_sq_m2_plus_two_m3: w1 * w2,
             third_a_sq_m2_plus_three_m3: w1 * w3,
-            k: w1 * (parameters.m3 + (parameters.m2 + 0.3333333333333333 * parameters.m1)),
+            k: w1
+                * (parameters.m3 + (parameters.m2 + 0.3333333333333333 * parameters.m1)),
             half_a_sq_m2_plus_two_m3: w1 * w5,
             half_a_g_m1_plus_m2: w6 * (w4 + w7),
             half_a_cubed_m2_plus_two_m3_over_b: w5 * w8 / parameters.b,
             third_a_cubed_m2_plus_three_m3_over_b: w3 * w8 / parameters.b,
             m2_plus_two_m3: w2,
             n3_2ths_m2_plus_two_m3: w11,
-            n3_2ths_g_m1_plus_m2_over_a: parameters.g * (w9 + parameters.m1 * 1.5) / parameters.a,
+            n3_2ths_g_m1_plus_m2_over_a: parameters.g * (w9 + parameters.m1 * 1.5)
+                / parameters.a,
             three_Gam_over_a_sq: 3.0 * parameters.Gam / w1,
             m2_plus_three_m3: w12,
             n3_2ths_a_m2_plus_two_m3_over_b: parameters.a * w11 / parameters.b,
             a_m2_plus_three_m3_over_b: parameters.a * w12 / parameters.b,
             m1_plus_three_m2_plus_three_m3: w14,
-            singular_threshold: (w15 + (w15 + w12.abs()) + w14.abs()) * SINGULAR_TOLERANCE,
-            n1_6ths_a_sq_m2_plus_three_m3: w1 * (parameters.m2 * 0.16666666666666666 + w16),
+            singular_threshold: (w15 + (w15 + w12.abs()) + w14.abs())
+                * SINGULAR_TOLERANCE,
+            n1_6ths_a_sq_m2_plus_three_m3: w1
+                * (parameters.m2 * 0.16666666666666666 + w16),
             k_2: w1 * (w16 + (w4 + parameters.m1 * 0.16666666666666666)),
             half_a_g_m1_plus_two_m2: w6 * (parameters.m2 + w7),
             half_m2_b_g: 0.5 * (parameters.m2 * (parameters.g * parameters.b)),
@@ -200,7 +206,6 @@ impl Params {
             a_sq_over_b: w1 / parameters.b,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -274,13 +279,21 @@ impl Energy {
 /// - `M[0][0] = (1/3)*a^2*((m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2)/cos(q2)^2`
 #[inline]
 #[allow(non_snake_case)]
-pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> [[f64; NU]; NU] {
+pub fn mass_matrix(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _u: &[f64; NU],
+) -> [[f64; NU]; NU] {
     let q1 = q[0];
     let q2 = q[1];
     let (sin_q1, cos_q1) = q1.sin_cos();
     let (sin_q2, cos_q2) = q2.sin_cos();
     let cos_q2_sq = cos_q2 * cos_q2;
-    let m00 = (cos_q1 * (cos_q1 * p.third_a_sq_m2_plus_three_m3 - cos_q2 * (p.a_sq_m2_plus_two_m3 * (sin_q1 * sin_q2 + cos_q1 * cos_q2))) + p.k * cos_q2_sq) / cos_q2_sq;
+    let m00 = (cos_q1
+        * (cos_q1 * p.third_a_sq_m2_plus_three_m3
+            - cos_q2 * (p.a_sq_m2_plus_two_m3 * (sin_q1 * sin_q2 + cos_q1 * cos_q2)))
+        + p.k * cos_q2_sq) / cos_q2_sq;
     [[m00]]
 }
 
@@ -297,7 +310,21 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
     let (sin_q1, cos_q1) = q1.sin_cos();
     let cos_q1_sin_q2 = cos_q1 * sin_q2;
     let cos_q2_sq = cos_q2 * cos_q2;
-    let f0 = (q1_dot * (q1_dot * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q2 * (p.a_sq_m2_plus_two_m3 * (cos_q1_sin_q2 - cos_q2 * sin_q1)) + sin_q1 * p.third_a_sq_m2_plus_three_m3) - p.half_a_sq_m2_plus_two_m3 * (cos_q2 * sin_q2)) - p.half_a_cubed_m2_plus_two_m3_over_b * (cos_q1 * (cos_q1 * sin_q1))) + p.third_a_cubed_m2_plus_three_m3_over_b * (cos_q1_sin_q2 * (cos_q1 * cos_q1)))) + cos_q2_sq * cos_q2_sq * (p.Gam - cos_q1 * p.half_a_g_m1_plus_m2)) / (cos_q2 * (cos_q2 * cos_q2_sq));
+    let f0 = (q1_dot
+        * (q1_dot
+            * (cos_q2
+                * (cos_q2
+                    * (cos_q1
+                        * (cos_q2
+                            * (p.a_sq_m2_plus_two_m3 * (cos_q1_sin_q2 - cos_q2 * sin_q1))
+                            + sin_q1 * p.third_a_sq_m2_plus_three_m3)
+                        - p.half_a_sq_m2_plus_two_m3 * (cos_q2 * sin_q2))
+                    - p.half_a_cubed_m2_plus_two_m3_over_b
+                        * (cos_q1 * (cos_q1 * sin_q1)))
+                + p.third_a_cubed_m2_plus_three_m3_over_b
+                    * (cos_q1_sin_q2 * (cos_q1 * cos_q1))))
+        + cos_q2_sq * cos_q2_sq * (p.Gam - cos_q1 * p.half_a_g_m1_plus_m2))
+        / (cos_q2 * (cos_q2 * cos_q2_sq));
     [f0]
 }
 
@@ -312,7 +339,10 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
     let (sin_q1, cos_q1) = q1.sin_cos();
     let (sin_q2, cos_q2) = q2.sin_cos();
     let cos_q2_sq = cos_q2 * cos_q2;
-    (cos_q1 * (cos_q1 * p.third_a_sq_m2_plus_three_m3 - cos_q2 * (p.a_sq_m2_plus_two_m3 * (sin_q1 * sin_q2 + cos_q1 * cos_q2))) + p.k * cos_q2_sq) / cos_q2_sq
+    (cos_q1
+        * (cos_q1 * p.third_a_sq_m2_plus_three_m3
+            - cos_q2 * (p.a_sq_m2_plus_two_m3 * (sin_q1 * sin_q2 + cos_q1 * cos_q2)))
+        + p.k * cos_q2_sq) / cos_q2_sq
 }
 
 /// The speeds' derivatives u' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
@@ -320,7 +350,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// - `q1'' = (1/2)*(a^2*(2*b*(m2 - 3*(m2 + 2*m3)*cos(q2)^2 + 3*m3)*sin(q1)*cos(q1)*cos(q2)^2 - 3*a*(m2 + 2*m3)*sin(q1)*cos(q1)^2*cos(q2) + 2*a*(m2 + 3*m3)*sin(q2)*cos(q1)^3 - 3*b*(m2 + 2*m3)*sin(q1)^2*sin(q2)*cos(q2)^3 + 3*b*(m2 + 2*m3)*sin(q2)*cos(q1)^2*cos(q2)^3)*q1'^2 + 3*b*(2*Gam - a*g*(m1 + m2)*cos(q1))*cos(q2)^4)/(a^2*b*(m1*cos(q2)^2 + m2*cos(q1)^2 - 3*m2*cos(q1)^2*cos(q2)^2 - 3*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2) + 3*m2*cos(q2)^2 + 3*m3*cos(q1)^2 - 6*m3*cos(q1)^2*cos(q2)^2 - 6*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2) + 3*m3*cos(q2)^2)*cos(q2)^2)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; NU], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; NU], Singular> {
     let q1 = q[0];
     let q2 = q[1];
     let q1_dot = u[0];
@@ -328,14 +363,41 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result
     let (sin_q1, cos_q1) = q1.sin_cos();
     let cos_q1_sin_q2 = cos_q1 * sin_q2;
     let cos_q2_sq = cos_q2 * cos_q2;
-    let w1 = cos_q1 * (cos_q1 * p.m2_plus_three_m3 - cos_q2 * (p.m2_plus_two_m3 * (3.0 * (sin_q1 * sin_q2) + 3.0 * (cos_q2 * cos_q1)))) + cos_q2_sq * p.m1_plus_three_m2_plus_three_m3;
+    let w1 = cos_q1
+        * (cos_q1 * p.m2_plus_three_m3
+            - cos_q2
+                * (p.m2_plus_two_m3
+                    * (3.0 * (sin_q1 * sin_q2) + 3.0 * (cos_q2 * cos_q1))))
+        + cos_q2_sq * p.m1_plus_three_m2_plus_three_m3;
     if w1.abs() <= p.singular_threshold || w1.is_nan() {
-        return Err(Singular { factor: "(m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2", coordinate_hint: None, value: w1 });
+        return Err(Singular {
+            factor: "(m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2",
+            coordinate_hint: None,
+            value: w1,
+        });
     }
     if cos_q2.abs() <= SINGULAR_TOLERANCE || cos_q2.is_nan() {
-        return Err(Singular { factor: "cos(q2)", coordinate_hint: Some("q2"), value: cos_q2 });
+        return Err(Singular {
+            factor: "cos(q2)",
+            coordinate_hint: Some("q2"),
+            value: cos_q2,
+        });
     }
-    let q1_ddot = (q1_dot * (q1_dot * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q2 * (p.m2_plus_two_m3 * (3.0 * cos_q1_sin_q2 - 3.0 * (cos_q2 * sin_q1))) + sin_q1 * p.m2_plus_three_m3) - p.n3_2ths_m2_plus_two_m3 * (cos_q2 * sin_q2)) - p.n3_2ths_a_m2_plus_two_m3_over_b * (cos_q1 * (cos_q1 * sin_q1))) + p.a_m2_plus_three_m3_over_b * (cos_q1_sin_q2 * (cos_q1 * cos_q1)))) + cos_q2_sq * cos_q2_sq * (p.three_Gam_over_a_sq - cos_q1 * p.n3_2ths_g_m1_plus_m2_over_a)) / (cos_q2 * (cos_q2 * w1));
+    let q1_ddot = (q1_dot
+        * (q1_dot
+            * (cos_q2
+                * (cos_q2
+                    * (cos_q1
+                        * (cos_q2
+                            * (p.m2_plus_two_m3
+                                * (3.0 * cos_q1_sin_q2 - 3.0 * (cos_q2 * sin_q1)))
+                            + sin_q1 * p.m2_plus_three_m3)
+                        - p.n3_2ths_m2_plus_two_m3 * (cos_q2 * sin_q2))
+                    - p.n3_2ths_a_m2_plus_two_m3_over_b * (cos_q1 * (cos_q1 * sin_q1)))
+                + p.a_m2_plus_three_m3_over_b * (cos_q1_sin_q2 * (cos_q1 * cos_q1))))
+        + cos_q2_sq * cos_q2_sq
+            * (p.three_Gam_over_a_sq - cos_q1 * p.n3_2ths_g_m1_plus_m2_over_a))
+        / (cos_q2 * (cos_q2 * w1));
     Ok([q1_ddot])
 }
 
@@ -346,14 +408,23 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result
 /// - `s' = a*(sin(q2)*cos(q1) - sin(q1)*cos(q2))*q1'/cos(q2)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn rates(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let q1 = q[0];
     let q2 = q[1];
     let q1_dot = u[0];
     let (sin_q1, cos_q1) = q1.sin_cos();
     let (sin_q2, cos_q2) = q2.sin_cos();
     if cos_q2.abs() <= SINGULAR_TOLERANCE || cos_q2.is_nan() {
-        return Err(Singular { factor: "cos(q2)", coordinate_hint: Some("q2"), value: cos_q2 });
+        return Err(Singular {
+            factor: "cos(q2)",
+            coordinate_hint: Some("q2"),
+            value: cos_q2,
+        });
     }
     let q2_dot = -(p.a_over_b * (q1_dot * cos_q1) / cos_q2);
     let s_dot = q1_dot * (p.a * (cos_q1 * sin_q2 - cos_q2 * sin_q1)) / cos_q2;
@@ -368,7 +439,12 @@ pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn coordinate_accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let q1 = q[0];
     let q2 = q[1];
     let q1_dot = u[0];
@@ -380,18 +456,47 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
     let cos_q2_sq = cos_q2 * cos_q2;
     let sin_q1_sin_q2 = sin_q1 * sin_q2;
     let cos_q2_cos_q1 = cos_q2 * cos_q1;
-    let w1 = cos_q1 * (cos_q1 * p.m2_plus_three_m3 - cos_q2 * (p.m2_plus_two_m3 * (3.0 * sin_q1_sin_q2 + 3.0 * cos_q2_cos_q1))) + cos_q2_sq * p.m1_plus_three_m2_plus_three_m3;
+    let w1 = cos_q1
+        * (cos_q1 * p.m2_plus_three_m3
+            - cos_q2 * (p.m2_plus_two_m3 * (3.0 * sin_q1_sin_q2 + 3.0 * cos_q2_cos_q1)))
+        + cos_q2_sq * p.m1_plus_three_m2_plus_three_m3;
     if w1.abs() <= p.singular_threshold || w1.is_nan() {
-        return Err(Singular { factor: "(m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2", coordinate_hint: None, value: w1 });
+        return Err(Singular {
+            factor: "(m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2",
+            coordinate_hint: None,
+            value: w1,
+        });
     }
     if cos_q2.abs() <= SINGULAR_TOLERANCE || cos_q2.is_nan() {
-        return Err(Singular { factor: "cos(q2)", coordinate_hint: Some("q2"), value: cos_q2 });
+        return Err(Singular {
+            factor: "cos(q2)",
+            coordinate_hint: Some("q2"),
+            value: cos_q2,
+        });
     }
-    let q1_ddot = (q1_dot * (q1_dot * (cos_q2 * (cos_q2 * (cos_q1 * (cos_q2 * (p.m2_plus_two_m3 * (3.0 * cos_q1_sin_q2 - 3.0 * cos_q2_sin_q1)) + sin_q1 * p.m2_plus_three_m3) - p.n3_2ths_m2_plus_two_m3 * (cos_q2 * sin_q2)) - p.n3_2ths_a_m2_plus_two_m3_over_b * (cos_q1 * (cos_q1 * sin_q1))) + p.a_m2_plus_three_m3_over_b * (cos_q1_sin_q2 * cos_q1_sq))) + cos_q2_sq * cos_q2_sq * (p.three_Gam_over_a_sq - cos_q1 * p.n3_2ths_g_m1_plus_m2_over_a)) / (cos_q2 * (cos_q2 * w1));
+    let q1_ddot = (q1_dot
+        * (q1_dot
+            * (cos_q2
+                * (cos_q2
+                    * (cos_q1
+                        * (cos_q2
+                            * (p.m2_plus_two_m3
+                                * (3.0 * cos_q1_sin_q2 - 3.0 * cos_q2_sin_q1))
+                            + sin_q1 * p.m2_plus_three_m3)
+                        - p.n3_2ths_m2_plus_two_m3 * (cos_q2 * sin_q2))
+                    - p.n3_2ths_a_m2_plus_two_m3_over_b * (cos_q1 * (cos_q1 * sin_q1)))
+                + p.a_m2_plus_three_m3_over_b * (cos_q1_sin_q2 * cos_q1_sq)))
+        + cos_q2_sq * cos_q2_sq
+            * (p.three_Gam_over_a_sq - cos_q1 * p.n3_2ths_g_m1_plus_m2_over_a))
+        / (cos_q2 * (cos_q2 * w1));
     let q1_dot_sq = q1_dot * q1_dot;
     let cos_q2_cos_q2_sq = cos_q2 * cos_q2_sq;
-    let q2_ddot = (p.a_over_b * (cos_q2_sq * (sin_q1 * q1_dot_sq - cos_q1 * q1_ddot)) + p.a_sq_over_b_sq * (q1_dot_sq * (sin_q2 * cos_q1_sq))) / cos_q2_cos_q2_sq;
-    let s_ddot = (q1_ddot * (cos_q2_sq * (p.a * (cos_q1_sin_q2 - cos_q2_sin_q1))) - q1_dot_sq * (p.a * (cos_q2_sq * (sin_q1_sin_q2 + cos_q2_cos_q1)) + cos_q1_sq * p.a_sq_over_b)) / cos_q2_cos_q2_sq;
+    let q2_ddot = (p.a_over_b * (cos_q2_sq * (sin_q1 * q1_dot_sq - cos_q1 * q1_ddot))
+        + p.a_sq_over_b_sq * (q1_dot_sq * (sin_q2 * cos_q1_sq))) / cos_q2_cos_q2_sq;
+    let s_ddot = (q1_ddot * (cos_q2_sq * (p.a * (cos_q1_sin_q2 - cos_q2_sin_q1)))
+        - q1_dot_sq
+            * (p.a * (cos_q2_sq * (sin_q1_sin_q2 + cos_q2_cos_q1))
+                + cos_q1_sq * p.a_sq_over_b)) / cos_q2_cos_q2_sq;
     Ok([q1_ddot, q2_ddot, s_ddot])
 }
 
@@ -400,7 +505,12 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
 /// - `q1' = q1'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn speeds(_p: &Params, _t: f64, _q: &[f64; N], qd: &[f64; N]) -> Result<[f64; NU], Singular> {
+pub fn speeds(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; NU], Singular> {
     let q1_dot = qd[0];
     Ok([q1_dot])
 }
@@ -423,7 +533,12 @@ pub fn initial_state(p: &Params) -> Result<[f64; N + NU], Singular> {
 /// - `c2 = a*sin(q1) + b*sin(q2)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn constraint_residuals(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> [f64; 2] {
+pub fn constraint_residuals(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _u: &[f64; NU],
+) -> [f64; 2] {
     let q1 = q[0];
     let q2 = q[1];
     let s = q[2];
@@ -436,7 +551,11 @@ pub fn constraint_residuals(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -
 
 /// The right-hand side of the first-order system: d/dt [q, u] = [rates(q, u), u'].
 #[inline]
-pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], Singular> {
+pub fn rhs(
+    p: &Params,
+    t: f64,
+    state: &[f64; N + NU],
+) -> Result<[f64; N + NU], Singular> {
     let q = [state[0], state[1], state[2]];
     let u = [state[3]];
     let ud = accelerations(p, t, &q, &u)?;
@@ -446,7 +565,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], S
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -471,8 +595,13 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Energy {
     let (sin_q1, cos_q1) = q1.sin_cos();
     let (sin_q2, cos_q2) = q2.sin_cos();
     let cos_q2_sq = cos_q2 * cos_q2;
-    let kinetic = q1_dot * q1_dot * (cos_q1 * (cos_q1 * (p.n1_6ths_a_sq_m2_plus_three_m3 - p.half_a_sq_m2_plus_two_m3 * cos_q2_sq) - p.half_a_sq_m2_plus_two_m3 * (cos_q2 * (sin_q1 * sin_q2))) + cos_q2_sq * p.k_2) / cos_q2_sq;
+    let kinetic = q1_dot * q1_dot
+        * (cos_q1
+            * (cos_q1
+                * (p.n1_6ths_a_sq_m2_plus_three_m3
+                    - p.half_a_sq_m2_plus_two_m3 * cos_q2_sq)
+                - p.half_a_sq_m2_plus_two_m3 * (cos_q2 * (sin_q1 * sin_q2)))
+            + cos_q2_sq * p.k_2) / cos_q2_sq;
     let potential = sin_q1 * p.half_a_g_m1_plus_two_m2 + sin_q2 * p.half_m2_b_g;
     Energy { kinetic, potential }
 }
-

@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 3] = ["m", "g", "r"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/8)*m*(r^2*(1 + 5*sin(theta)^2)*psi'^2 + 12*r^2*psi'*phi'*sin(theta) + 5*r^2*theta'^2 + 6*r^2*phi'^2 + 8*g*z)"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/8)*m*(r^2*(1 + 5*sin(theta)^2)*psi'^2 + 12*r^2*psi'*phi'*sin(theta) + 5*r^2*theta'^2 + 6*r^2*phi'^2 + 8*g*z)",
+];
 /// The factors of det M (and of det W) whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 2] = ["cos(theta)", "sqrt(cos(theta)^2)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -46,7 +48,6 @@ impl Parameters {
             r: values[2],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 3] {
         [self.m, self.g, self.r]
@@ -113,7 +114,6 @@ impl Params {
             m_g: parameters.m * parameters.g,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -191,7 +191,12 @@ impl Energy {
 /// - `M[2][2] = (3/2)*m*r^2`
 #[inline]
 #[allow(non_snake_case)]
-pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> [[f64; NU]; NU] {
+pub fn mass_matrix(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _u: &[f64; NU],
+) -> [[f64; NU]; NU] {
     let theta = q[4];
     let (sin_theta, cos_theta) = theta.sin_cos();
     let w1 = p.n3_2ths_m_r_sq * sin_theta;
@@ -215,8 +220,11 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
     let theta_dot_cos_theta = theta_dot * cos_theta;
     let psi_dot_sin_theta = psi_dot * sin_theta;
     let cos_theta_sq = cos_theta * cos_theta;
-    let f0 = -(theta_dot_cos_theta * (p.m_r_sq * (0.5 * phi_dot + 2.5 * psi_dot_sin_theta)));
-    let f1 = (psi_dot * (cos_theta_sq * (p.m_r_sq * (phi_dot * 1.5 + psi_dot_sin_theta * 1.25))) + p.m_g_r * (sin_theta * cos_theta_sq.sqrt())) / cos_theta;
+    let f0 = -(theta_dot_cos_theta
+        * (p.m_r_sq * (0.5 * phi_dot + 2.5 * psi_dot_sin_theta)));
+    let f1 = (psi_dot
+        * (cos_theta_sq * (p.m_r_sq * (phi_dot * 1.5 + psi_dot_sin_theta * 1.25)))
+        + p.m_g_r * (sin_theta * cos_theta_sq.sqrt())) / cos_theta;
     let f2 = -(p.n5_2ths_m_r_sq * (theta_dot_cos_theta * psi_dot));
     [f0, f1, f2]
 }
@@ -239,19 +247,31 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// - `phi'' = (1/3)*(6*theta'*phi'*sin(theta) - 5*psi'*theta'*cos(theta)^2)/cos(theta)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; NU], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; NU], Singular> {
     let theta = q[4];
     let psi_dot = u[0];
     let theta_dot = u[1];
     let phi_dot = u[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if cos_theta.abs() <= SINGULAR_TOLERANCE || cos_theta.is_nan() {
-        return Err(Singular { factor: "cos(theta)", coordinate_hint: Some("theta"), value: cos_theta });
+        return Err(Singular {
+            factor: "cos(theta)",
+            coordinate_hint: Some("theta"),
+            value: cos_theta,
+        });
     }
     let cos_theta_sq = cos_theta * cos_theta;
     let psi_ddot = -(2.0 * (phi_dot * theta_dot) / cos_theta);
-    let theta_ddot = (psi_dot * (cos_theta_sq * (phi_dot * 1.2 + psi_dot * sin_theta)) + p.n4_5ths_g_over_r * (sin_theta * cos_theta_sq.sqrt())) / cos_theta;
-    let phi_ddot = theta_dot * (2.0 * (phi_dot * sin_theta) - 1.6666666666666667 * (psi_dot * cos_theta_sq)) / cos_theta;
+    let theta_ddot = (psi_dot * (cos_theta_sq * (phi_dot * 1.2 + psi_dot * sin_theta))
+        + p.n4_5ths_g_over_r * (sin_theta * cos_theta_sq.sqrt())) / cos_theta;
+    let phi_ddot = theta_dot
+        * (2.0 * (phi_dot * sin_theta) - 1.6666666666666667 * (psi_dot * cos_theta_sq))
+        / cos_theta;
     Ok([psi_ddot, theta_ddot, phi_ddot])
 }
 
@@ -265,7 +285,12 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result
 /// - `phi' = phi'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn rates(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let psi = q[3];
     let theta = q[4];
     let psi_dot = u[0];
@@ -276,10 +301,16 @@ pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N
     let w1 = phi_dot + psi_dot * sin_theta;
     let w2 = (cos_theta * cos_theta).sqrt();
     if w2.abs() <= w2.abs() * SINGULAR_TOLERANCE || w2.is_nan() {
-        return Err(Singular { factor: "sqrt(cos(theta)^2)", coordinate_hint: Some("theta"), value: w2 });
+        return Err(Singular {
+            factor: "sqrt(cos(theta)^2)",
+            coordinate_hint: Some("theta"),
+            value: w2,
+        });
     }
-    let x_dot = cos_theta * (p.r * (cos_psi * w1 + cos_theta * (theta_dot * sin_psi))) / w2;
-    let y_dot = cos_theta * (p.r * (w1 * sin_psi - cos_theta * (cos_psi * theta_dot))) / w2;
+    let x_dot = cos_theta * (p.r * (cos_psi * w1 + cos_theta * (theta_dot * sin_psi)))
+        / w2;
+    let y_dot = cos_theta * (p.r * (w1 * sin_psi - cos_theta * (cos_psi * theta_dot)))
+        / w2;
     let z_dot = -(p.r * (cos_theta * (sin_theta * theta_dot)) / w2);
     Ok([x_dot, y_dot, z_dot, psi_dot, theta_dot, phi_dot])
 }
@@ -295,7 +326,12 @@ pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn coordinate_accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let psi = q[3];
     let theta = q[4];
     let psi_dot = u[0];
@@ -303,24 +339,40 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
     let phi_dot = u[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if cos_theta.abs() <= SINGULAR_TOLERANCE || cos_theta.is_nan() {
-        return Err(Singular { factor: "cos(theta)", coordinate_hint: Some("theta"), value: cos_theta });
+        return Err(Singular {
+            factor: "cos(theta)",
+            coordinate_hint: Some("theta"),
+            value: cos_theta,
+        });
     }
     let (sin_psi, cos_psi) = psi.sin_cos();
     let psi_ddot = -(2.0 * (phi_dot * theta_dot) / cos_theta);
     let cos_theta_sq = cos_theta * cos_theta;
     let psi_dot_sin_theta = psi_dot * sin_theta;
     let w1 = cos_theta_sq.sqrt();
-    let theta_ddot = (psi_dot * (cos_theta_sq * (phi_dot * 1.2 + psi_dot_sin_theta)) + p.n4_5ths_g_over_r * (sin_theta * w1)) / cos_theta;
-    let phi_ddot = theta_dot * (2.0 * (phi_dot * sin_theta) - 1.6666666666666667 * (psi_dot * cos_theta_sq)) / cos_theta;
+    let theta_ddot = (psi_dot * (cos_theta_sq * (phi_dot * 1.2 + psi_dot_sin_theta))
+        + p.n4_5ths_g_over_r * (sin_theta * w1)) / cos_theta;
+    let phi_ddot = theta_dot
+        * (2.0 * (phi_dot * sin_theta) - 1.6666666666666667 * (psi_dot * cos_theta_sq))
+        / cos_theta;
     let theta_dot_sq = theta_dot * theta_dot;
-    let w2 = p.r * (cos_theta * theta_ddot - sin_theta * theta_dot_sq - psi_dot * (phi_dot + psi_dot_sin_theta));
-    let w3 = p.r * (psi_ddot * sin_theta + (phi_ddot + 2.0 * (cos_theta * (theta_dot * psi_dot))));
+    let w2 = p.r
+        * (cos_theta * theta_ddot - sin_theta * theta_dot_sq
+            - psi_dot * (phi_dot + psi_dot_sin_theta));
+    let w3 = p.r
+        * (psi_ddot * sin_theta
+            + (phi_ddot + 2.0 * (cos_theta * (theta_dot * psi_dot))));
     if w1.abs() <= SINGULAR_TOLERANCE * w1.abs() || w1.is_nan() {
-        return Err(Singular { factor: "sqrt(cos(theta)^2)", coordinate_hint: Some("theta"), value: w1 });
+        return Err(Singular {
+            factor: "sqrt(cos(theta)^2)",
+            coordinate_hint: Some("theta"),
+            value: w1,
+        });
     }
     let x_ddot = cos_theta * (sin_psi * w2 + cos_psi * w3) / w1;
     let y_ddot = cos_theta * (sin_psi * w3 - w2 * cos_psi) / w1;
-    let z_ddot = -(cos_theta * (p.r * (cos_theta * theta_dot_sq + sin_theta * theta_ddot)) / w1);
+    let z_ddot = -(cos_theta
+        * (p.r * (cos_theta * theta_dot_sq + sin_theta * theta_ddot)) / w1);
     Ok([x_ddot, y_ddot, z_ddot, psi_ddot, theta_ddot, phi_ddot])
 }
 
@@ -331,7 +383,12 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
 /// - `phi' = phi'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn speeds(_p: &Params, _t: f64, _q: &[f64; N], qd: &[f64; N]) -> Result<[f64; NU], Singular> {
+pub fn speeds(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; NU], Singular> {
     let psi_dot = qd[3];
     let theta_dot = qd[4];
     let phi_dot = qd[5];
@@ -355,7 +412,12 @@ pub fn initial_state(p: &Params) -> Result<[f64; N + NU], Singular> {
 /// - `c1 = (z*sqrt(cos(theta)^2) - r*cos(theta)^2)/sqrt(cos(theta)^2)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn constraint_residuals(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> [f64; 1] {
+pub fn constraint_residuals(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _u: &[f64; NU],
+) -> [f64; 1] {
     let z = q[2];
     let theta = q[4];
     let cos_theta = theta.cos();
@@ -367,7 +429,11 @@ pub fn constraint_residuals(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -
 
 /// The right-hand side of the first-order system: d/dt [q, u] = [rates(q, u), u'].
 #[inline]
-pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], Singular> {
+pub fn rhs(
+    p: &Params,
+    t: f64,
+    state: &[f64; N + NU],
+) -> Result<[f64; N + NU], Singular> {
     let q = [state[0], state[1], state[2], state[3], state[4], state[5]];
     let u = [state[6], state[7], state[8]];
     let ud = accelerations(p, t, &q, &u)?;
@@ -377,7 +443,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], S
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -393,7 +464,12 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64
     let theta_dot = u[1];
     let phi_dot = u[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
-    let I1 = p.m_r_sq * (psi_dot * (psi_dot * (0.75 - 0.625 * (cos_theta * cos_theta)) + 1.5 * (phi_dot * sin_theta)) + (0.75 * (phi_dot * phi_dot) + 0.625 * (theta_dot * theta_dot))) + p.m_g * z;
+    let I1 = p.m_r_sq
+        * (psi_dot
+            * (psi_dot * (0.75 - 0.625 * (cos_theta * cos_theta))
+                + 1.5 * (phi_dot * sin_theta))
+            + (0.75 * (phi_dot * phi_dot) + 0.625 * (theta_dot * theta_dot)))
+        + p.m_g * z;
     [I1]
 }
 
@@ -410,8 +486,11 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Energy {
     let theta_dot = u[1];
     let phi_dot = u[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
-    let kinetic = p.m_r_sq * (psi_dot * (psi_dot * (0.75 - 0.625 * (cos_theta * cos_theta)) + 1.5 * (phi_dot * sin_theta)) + (0.75 * (phi_dot * phi_dot) + 0.625 * (theta_dot * theta_dot)));
+    let kinetic = p.m_r_sq
+        * (psi_dot
+            * (psi_dot * (0.75 - 0.625 * (cos_theta * cos_theta))
+                + 1.5 * (phi_dot * sin_theta))
+            + (0.75 * (phi_dot * phi_dot) + 0.625 * (theta_dot * theta_dot)));
     let potential = p.m_g * z;
     Energy { kinetic, potential }
 }
-

@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 5] = ["m1", "m2", "l1", "l2", "g"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 2] = ["X", "Y"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/6)*((m1*l1^2 + 3*m2*l1^2 + 3*m2*l1*l2*cos(q2) + m2*l2^2)*q1'^2 + m2*l2*(3*l1*cos(q2) + 2*l2)*q1'*q2' + m2*l2^2*q2'^2 + 3*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1)))"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/6)*((m1*l1^2 + 3*m2*l1^2 + 3*m2*l1*l2*cos(q2) + m2*l2^2)*q1'^2 + m2*l2*(3*l1*cos(q2) + 2*l2)*q1'*q2' + m2*l2^2*q2'^2 + 3*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1)))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["4*m1 + m2*(3 + 9*sin(q2)^2)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -45,7 +47,6 @@ impl Parameters {
             g: values[4],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 5] {
         [self.m1, self.m2, self.l1, self.l2, self.g]
@@ -174,13 +175,18 @@ impl Params {
             l1: parameters.l1,
             l2: parameters.l2,
             g: parameters.g,
-            k: parameters.l1 * (parameters.l1 * (0.3333333333333333 * parameters.m1 + parameters.m2)) + w2,
+            k: parameters.l1
+                * (parameters.l1 * (0.3333333333333333 * parameters.m1 + parameters.m2))
+                + w2,
             m2_l1_l2: w4,
             third_m2_l2_sq: w2,
             half_m2_l1_l2: w4 * 0.5,
             half_m2_l2_g: 0.5 * (parameters.m2 * (parameters.l2 * parameters.g)),
-            half_l1_g_m1_plus_two_m2: parameters.l1 * parameters.g * (parameters.m2 + parameters.m1 * 0.5),
-            n1_9ths_m2_l1_sq_l2_sq_m1_plus_three_m2: w3_w4 * (parameters.m1 * 0.1111111111111111 + 0.3333333333333333 * parameters.m2),
+            half_l1_g_m1_plus_two_m2: parameters.l1 * parameters.g
+                * (parameters.m2 + parameters.m1 * 0.5),
+            n1_9ths_m2_l1_sq_l2_sq_m1_plus_three_m2: w3_w4
+                * (parameters.m1 * 0.1111111111111111
+                    + 0.3333333333333333 * parameters.m2),
             quarter_m2_sq_l1_sq_l2_sq: 0.25 * (parameters.m2 * w3_w4),
             six_m2_l2_over_l1: 6.0 * w5 / parameters.l1,
             nine_m2: w6,
@@ -193,7 +199,8 @@ impl Params {
             six_g_m1_plus_three_m2_over_l2: parameters.g * w13 / parameters.l2,
             three_m1_g_over_l2: 3.0 * w14 / parameters.l2,
             singular_threshold: (w11.abs() + w6.abs()) * SINGULAR_TOLERANCE,
-            half_m2_l2_four_m1_plus_three_m2: w5 * (parameters.m1 * 2.0 + parameters.m2 * 1.5),
+            half_m2_l2_four_m1_plus_three_m2: w5
+                * (parameters.m1 * 2.0 + parameters.m2 * 1.5),
             three_m1_m2_l1: 3.0 * (parameters.m2 * (parameters.l1 * parameters.m1)),
             m2_l2_four_m1_plus_three_m2: w5 * (w10 + w15),
             m1_m2_g: w16,
@@ -203,11 +210,12 @@ impl Params {
             m2_g_m1_plus_three_m2: w7 * w17,
             two_m1_m2_l2: 2.0 * w18,
             four_m1_m2_l2: 4.0 * w18,
-            k_3: parameters.l1 * (parameters.l1 * (parameters.m1 * 0.16666666666666666 + parameters.m2 * 0.5)) + w19,
+            k_3: parameters.l1
+                * (parameters.l1
+                    * (parameters.m1 * 0.16666666666666666 + parameters.m2 * 0.5)) + w19,
             n1_6ths_m2_l2_sq: w19,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -303,8 +311,10 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let (sin_q2, cos_q2) = q2.sin_cos();
     let (sin_q1, cos_q1) = q1.sin_cos();
     let w1 = p.half_m2_l2_g * sin_q1;
-    let f0 = sin_q2 * (q2_dot * (p.m2_l1_l2 * (q1_dot + q2_dot * 0.5)) + w1) - cos_q1 * (p.half_l1_g_m1_plus_two_m2 + p.half_m2_l2_g * cos_q2);
-    let f1 = sin_q2 * (w1 - p.half_m2_l1_l2 * (q1_dot * q1_dot)) - p.half_m2_l2_g * (cos_q1 * cos_q2);
+    let f0 = sin_q2 * (q2_dot * (p.m2_l1_l2 * (q1_dot + q2_dot * 0.5)) + w1)
+        - cos_q1 * (p.half_l1_g_m1_plus_two_m2 + p.half_m2_l2_g * cos_q2);
+    let f1 = sin_q2 * (w1 - p.half_m2_l1_l2 * (q1_dot * q1_dot))
+        - p.half_m2_l2_g * (cos_q1 * cos_q2);
     [f0, f1]
 }
 
@@ -316,7 +326,8 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
 pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
     let q2 = q[1];
     let cos_q2 = q2.cos();
-    p.n1_9ths_m2_l1_sq_l2_sq_m1_plus_three_m2 - p.quarter_m2_sq_l1_sq_l2_sq * (cos_q2 * cos_q2)
+    p.n1_9ths_m2_l1_sq_l2_sq_m1_plus_three_m2
+        - p.quarter_m2_sq_l1_sq_l2_sq * (cos_q2 * cos_q2)
 }
 
 /// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
@@ -325,7 +336,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `q2'' = 3*(g*(2*l1*(m1 + 3*m2)*sin(q1)*sin(q2) + l2*(2*m1 + m2)*cos(q1) + m1*l1*cos(q1)*cos(q2) + 3*m2*l2*sin(q1)*sin(q2)*cos(q2) + 3*m2*l2*sin(q2)^2*cos(q1)) - 2*(m1*l1^2 + 3*m2*l1^2 + 3*m2*l1*l2*cos(q2) + m2*l2^2)*q1'^2*sin(q2) - 2*m2*l2*(3*l1*cos(q2) + 2*l2)*q1'*q2'*sin(q2) - m2*l2*(3*l1*cos(q2) + 2*l2)*q2'^2*sin(q2))/(l1*l2*(4*m1 + 12*m2 - 9*m2*cos(q2)^2))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let q1 = q[0];
     let q2 = q[1];
     let q1_dot = qd[0];
@@ -337,12 +353,26 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let cos_q2_sq = cos_q2 * cos_q2;
     let w2 = p.four_m1_plus_three_m2 - p.nine_m2 * cos_q2_sq;
     if w2.abs() <= p.singular_threshold || w2.is_nan() {
-        return Err(Singular { factor: "4*m1 + m2*(3 + 9*sin(q2)^2)", coordinate_hint: Some("q2"), value: w2 });
+        return Err(Singular {
+            factor: "4*m1 + m2*(3 + 9*sin(q2)^2)",
+            coordinate_hint: Some("q2"),
+            value: w2,
+        });
     }
     let w3 = cos_q2 * p.n18_m2;
     let w4 = cos_q2 * p.nine_m2_g_over_l1;
-    let q1_ddot = (sin_q2 * (q1_dot * (q1_dot * w1 + p.n12_m2_l2_over_l1 * q2_dot) + (p.six_m2_l2_over_l1 * q2_dot_sq - p.nine_m2_g_over_l1 * (cos_q2 * sin_q1))) + cos_q1 * (p.nine_m2_g_over_l1 * cos_q2_sq - p.six_g_m1_plus_two_m2_over_l1)) / w2;
-    let q2_ddot = (sin_q2 * (sin_q1 * (p.six_g_m1_plus_three_m2_over_l2 + w4) - w1 * q2_dot_sq - q1_dot * (q1_dot * (p.k_2 + w3) + q2_dot * (p.n12_m2_l2_over_l1 + w3))) + cos_q1 * (p.six_g_m1_plus_two_m2_over_l1 + cos_q2 * (p.three_m1_g_over_l2 - w4))) / w2;
+    let q1_ddot = (sin_q2
+        * (q1_dot * (q1_dot * w1 + p.n12_m2_l2_over_l1 * q2_dot)
+            + (p.six_m2_l2_over_l1 * q2_dot_sq
+                - p.nine_m2_g_over_l1 * (cos_q2 * sin_q1)))
+        + cos_q1 * (p.nine_m2_g_over_l1 * cos_q2_sq - p.six_g_m1_plus_two_m2_over_l1))
+        / w2;
+    let q2_ddot = (sin_q2
+        * (sin_q1 * (p.six_g_m1_plus_three_m2_over_l2 + w4) - w1 * q2_dot_sq
+            - q1_dot * (q1_dot * (p.k_2 + w3) + q2_dot * (p.n12_m2_l2_over_l1 + w3)))
+        + cos_q1
+            * (p.six_g_m1_plus_two_m2_over_l1 + cos_q2 * (p.three_m1_g_over_l2 - w4)))
+        / w2;
     Ok([q1_ddot, q2_ddot])
 }
 
@@ -361,7 +391,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `Y = (1/2)*m1*m2*(g*(3*cos(q1)*cos(q2)^2 - 4*cos(q1) + 6*sin(q1)*sin(q2)*cos(q2)) - 2*(3*l1*cos(q2) + 2*l2)*q1'^2*sin(q2) - 8*l2*q1'*q2'*sin(q2) - 4*l2*q2'^2*sin(q2))/(4*m1 + m2*(3 + 9*sin(q2)^2))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 2], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; 2], Singular> {
     let q1 = q[0];
     let q2 = q[1];
     let q1_dot = qd[0];
@@ -372,11 +407,26 @@ pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f6
     let cos_q2_sq = cos_q2 * cos_q2;
     let w1 = p.four_m1_plus_three_m2 - p.nine_m2 * cos_q2_sq;
     if w1.abs() <= p.singular_threshold || w1.is_nan() {
-        return Err(Singular { factor: "4*m1 + m2*(3 + 9*sin(q2)^2)", coordinate_hint: Some("q2"), value: w1 });
+        return Err(Singular {
+            factor: "4*m1 + m2*(3 + 9*sin(q2)^2)",
+            coordinate_hint: Some("q2"),
+            value: w1,
+        });
     }
     let w2 = cos_q2 * p.three_m1_m2_l1;
-    let X = (sin_q1 * (p.m2_g_m1_plus_three_m2 + cos_q2_sq * p.three_m1_m2_g) - cos_q2 * (q2_dot_sq * p.half_m2_l2_four_m1_plus_three_m2 + p.n3_2ths_m1_m2_g * (sin_q2 * cos_q1)) - q1_dot * (cos_q2 * (q1_dot * (p.half_m2_l2_four_m1_plus_three_m2 + w2) + q2_dot * p.m2_l2_four_m1_plus_three_m2) + q1_dot * p.m2_l1_m1_plus_three_m2)) / w1;
-    let Y = (sin_q2 * (cos_q2 * sin_q1 * p.three_m1_m2_g - q2_dot_sq * p.two_m1_m2_l2 - q1_dot * (q1_dot * (w2 + p.two_m1_m2_l2) + q2_dot * p.four_m1_m2_l2)) + cos_q1 * (p.m1_m2_g * (cos_q2_sq * 1.5 - 2.0))) / w1;
+    let X = (sin_q1 * (p.m2_g_m1_plus_three_m2 + cos_q2_sq * p.three_m1_m2_g)
+        - cos_q2
+            * (q2_dot_sq * p.half_m2_l2_four_m1_plus_three_m2
+                + p.n3_2ths_m1_m2_g * (sin_q2 * cos_q1))
+        - q1_dot
+            * (cos_q2
+                * (q1_dot * (p.half_m2_l2_four_m1_plus_three_m2 + w2)
+                    + q2_dot * p.m2_l2_four_m1_plus_three_m2)
+                + q1_dot * p.m2_l1_m1_plus_three_m2)) / w1;
+    let Y = (sin_q2
+        * (cos_q2 * sin_q1 * p.three_m1_m2_g - q2_dot_sq * p.two_m1_m2_l2
+            - q1_dot * (q1_dot * (w2 + p.two_m1_m2_l2) + q2_dot * p.four_m1_m2_l2))
+        + cos_q1 * (p.m1_m2_g * (cos_q2_sq * 1.5 - 2.0))) / w1;
     Ok([X, Y])
 }
 
@@ -393,7 +443,10 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let (sin_q2, cos_q2) = q2.sin_cos();
     let (sin_q1, cos_q1) = q1.sin_cos();
     let w1 = p.half_m2_l1_l2 * cos_q2;
-    let I1 = q1_dot * (q1_dot * (p.k_3 + w1) + q2_dot * (w1 + p.third_m2_l2_sq)) + (sin_q1 * (p.half_l1_g_m1_plus_two_m2 + cos_q2 * p.half_m2_l2_g) + (p.n1_6ths_m2_l2_sq * (q2_dot * q2_dot) + p.half_m2_l2_g * (sin_q2 * cos_q1)));
+    let I1 = q1_dot * (q1_dot * (p.k_3 + w1) + q2_dot * (w1 + p.third_m2_l2_sq))
+        + (sin_q1 * (p.half_l1_g_m1_plus_two_m2 + cos_q2 * p.half_m2_l2_g)
+            + (p.n1_6ths_m2_l2_sq * (q2_dot * q2_dot)
+                + p.half_m2_l2_g * (sin_q2 * cos_q1)));
     [I1]
 }
 
@@ -411,8 +464,9 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_q2, cos_q2) = q2.sin_cos();
     let (sin_q1, cos_q1) = q1.sin_cos();
     let w1 = p.half_m2_l1_l2 * cos_q2;
-    let kinetic = q1_dot * (q1_dot * (p.k_3 + w1) + q2_dot * (w1 + p.third_m2_l2_sq)) + p.n1_6ths_m2_l2_sq * (q2_dot * q2_dot);
-    let potential = sin_q1 * (p.half_l1_g_m1_plus_two_m2 + cos_q2 * p.half_m2_l2_g) + p.half_m2_l2_g * (sin_q2 * cos_q1);
+    let kinetic = q1_dot * (q1_dot * (p.k_3 + w1) + q2_dot * (w1 + p.third_m2_l2_sq))
+        + p.n1_6ths_m2_l2_sq * (q2_dot * q2_dot);
+    let potential = sin_q1 * (p.half_l1_g_m1_plus_two_m2 + cos_q2 * p.half_m2_l2_g)
+        + p.half_m2_l2_g * (sin_q2 * cos_q1);
     Energy { kinetic, potential }
 }
-

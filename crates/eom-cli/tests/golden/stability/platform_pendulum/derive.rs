@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 4] = ["m", "g", "L", "Omega"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/6)*m*L*(L*theta'^2 - (3*g*cos(theta) + L*Omega^2*sin(theta)^2))"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/6)*m*L*(L*theta'^2 - (3*g*cos(theta) + L*Omega^2*sin(theta)^2))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 0] = [];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -42,7 +44,6 @@ impl Parameters {
             Omega: values[3],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 4] {
         [self.m, self.g, self.L, self.Omega]
@@ -114,7 +115,6 @@ impl Params {
             m_L_sq_Omega_sq: w1_w2,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -214,7 +214,12 @@ pub fn determinant(p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `theta'' = (1/2)*(2*L*Omega^2*cos(theta) - 3*g)*sin(theta)/L`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let theta = q[0];
     let (sin_theta, cos_theta) = theta.sin_cos();
     let theta_ddot = sin_theta * (p.Omega_sq * cos_theta - p.n3_2ths_g_over_L);
@@ -232,7 +237,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -245,7 +255,8 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let theta = q[0];
     let theta_dot = qd[0];
     let cos_theta = theta.cos();
-    let I1 = cos_theta * (cos_theta * p.n1_6ths_m_L_sq_Omega_sq - p.half_m_g_L) + (p.n1_6ths_m_L_sq * (theta_dot * theta_dot) - p.n1_6ths_m_L_sq_Omega_sq);
+    let I1 = cos_theta * (cos_theta * p.n1_6ths_m_L_sq_Omega_sq - p.half_m_g_L)
+        + (p.n1_6ths_m_L_sq * (theta_dot * theta_dot) - p.n1_6ths_m_L_sq_Omega_sq);
     [I1]
 }
 
@@ -259,8 +270,9 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let theta = q[0];
     let theta_dot = qd[0];
     let cos_theta = theta.cos();
-    let kinetic = p.m_L_sq_Omega_sq * (0.16666666666666666 - 0.16666666666666666 * (cos_theta * cos_theta)) + p.n1_6ths_m_L_sq * (theta_dot * theta_dot);
+    let kinetic = p.m_L_sq_Omega_sq
+        * (0.16666666666666666 - 0.16666666666666666 * (cos_theta * cos_theta))
+        + p.n1_6ths_m_L_sq * (theta_dot * theta_dot);
     let potential = -(cos_theta * p.half_m_g_L);
     Energy { kinetic, potential }
 }
-

@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 4] = ["m", "g", "r", "Omega"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 3] = ["F1", "F2", "N"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/8)*m*r*((r + 5*r*sin(theta)^2)*psi'^2 + 12*r*psi'*phi'*sin(theta) + 5*r*theta'^2 + 6*r*phi'^2 + 8*g*cos(theta))"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/8)*m*r*((r + 5*r*sin(theta)^2)*psi'^2 + 12*r*psi'*phi'*sin(theta) + 5*r*theta'^2 + 6*r*phi'^2 + 8*g*cos(theta))",
+];
 /// The factors of det M (and of det W) whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["cos(theta)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -49,7 +51,6 @@ impl Parameters {
             Omega: values[3],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 4] {
         [self.m, self.g, self.r, self.Omega]
@@ -133,7 +134,6 @@ impl Params {
             n5_8ths_m_r_sq: w2 * 0.625,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -212,7 +212,12 @@ impl Energy {
 /// - `M[2][2] = (3/2)*m*r^2`
 #[inline]
 #[allow(non_snake_case)]
-pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> [[f64; NU]; NU] {
+pub fn mass_matrix(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _u: &[f64; NU],
+) -> [[f64; NU]; NU] {
     let theta = q[3];
     let (sin_theta, cos_theta) = theta.sin_cos();
     let w1 = p.n3_2ths_m_r_sq * sin_theta;
@@ -235,8 +240,11 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
     let (sin_theta, cos_theta) = theta.sin_cos();
     let theta_dot_cos_theta = theta_dot * cos_theta;
     let psi_dot_sin_theta = psi_dot * sin_theta;
-    let f0 = -(theta_dot_cos_theta * (p.m_r_sq * (0.5 * phi_dot + 2.5 * psi_dot_sin_theta)));
-    let f1 = psi_dot * (cos_theta * (p.m_r_sq * (phi_dot * 1.5 + psi_dot_sin_theta * 1.25))) + sin_theta * p.m_g_r;
+    let f0 = -(theta_dot_cos_theta
+        * (p.m_r_sq * (0.5 * phi_dot + 2.5 * psi_dot_sin_theta)));
+    let f1 = psi_dot
+        * (cos_theta * (p.m_r_sq * (phi_dot * 1.5 + psi_dot_sin_theta * 1.25)))
+        + sin_theta * p.m_g_r;
     let f2 = -(p.n5_2ths_m_r_sq * (theta_dot_cos_theta * psi_dot));
     [f0, f1, f2]
 }
@@ -259,18 +267,30 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// - `phi'' = (1/3)*(6*theta'*phi'*sin(theta) - 5*psi'*theta'*cos(theta)^2)/cos(theta)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; NU], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; NU], Singular> {
     let theta = q[3];
     let psi_dot = u[0];
     let theta_dot = u[1];
     let phi_dot = u[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if cos_theta.abs() <= SINGULAR_TOLERANCE || cos_theta.is_nan() {
-        return Err(Singular { factor: "cos(theta)", coordinate_hint: Some("theta"), value: cos_theta });
+        return Err(Singular {
+            factor: "cos(theta)",
+            coordinate_hint: Some("theta"),
+            value: cos_theta,
+        });
     }
     let psi_ddot = -(2.0 * (phi_dot * theta_dot) / cos_theta);
-    let theta_ddot = psi_dot * (cos_theta * (phi_dot * 1.2 + psi_dot * sin_theta)) + sin_theta * p.n4_5ths_g_over_r;
-    let phi_ddot = theta_dot * (2.0 * (phi_dot * sin_theta) - 1.6666666666666667 * (cos_theta * (cos_theta * psi_dot))) / cos_theta;
+    let theta_ddot = psi_dot * (cos_theta * (phi_dot * 1.2 + psi_dot * sin_theta))
+        + sin_theta * p.n4_5ths_g_over_r;
+    let phi_ddot = theta_dot
+        * (2.0 * (phi_dot * sin_theta)
+            - 1.6666666666666667 * (cos_theta * (cos_theta * psi_dot))) / cos_theta;
     Ok([psi_ddot, theta_ddot, phi_ddot])
 }
 
@@ -283,7 +303,12 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result
 /// - `phi' = phi'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn rates(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let psi = q[2];
     let psi_dot = u[0];
     let theta_dot = u[1];
@@ -304,7 +329,12 @@ pub fn rates(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn coordinate_accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let psi = q[2];
     let theta = q[3];
     let psi_dot = u[0];
@@ -312,12 +342,19 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
     let phi_dot = u[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if cos_theta.abs() <= SINGULAR_TOLERANCE || cos_theta.is_nan() {
-        return Err(Singular { factor: "cos(theta)", coordinate_hint: Some("theta"), value: cos_theta });
+        return Err(Singular {
+            factor: "cos(theta)",
+            coordinate_hint: Some("theta"),
+            value: cos_theta,
+        });
     }
     let (sin_psi, cos_psi) = psi.sin_cos();
     let psi_ddot = -(2.0 * (phi_dot * theta_dot) / cos_theta);
-    let theta_ddot = psi_dot * (cos_theta * (phi_dot * 1.2 + psi_dot * sin_theta)) + sin_theta * p.n4_5ths_g_over_r;
-    let phi_ddot = theta_dot * (2.0 * (phi_dot * sin_theta) - 1.6666666666666667 * (cos_theta * (cos_theta * psi_dot))) / cos_theta;
+    let theta_ddot = psi_dot * (cos_theta * (phi_dot * 1.2 + psi_dot * sin_theta))
+        + sin_theta * p.n4_5ths_g_over_r;
+    let phi_ddot = theta_dot
+        * (2.0 * (phi_dot * sin_theta)
+            - 1.6666666666666667 * (cos_theta * (cos_theta * psi_dot))) / cos_theta;
     let phi_dot_psi_dot = phi_dot * psi_dot;
     let x_ddot = p.r * (phi_ddot * cos_psi - phi_dot_psi_dot * sin_psi);
     let y_ddot = p.r * (phi_dot_psi_dot * cos_psi + phi_ddot * sin_psi);
@@ -331,7 +368,12 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
 /// - `phi' = phi'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn speeds(_p: &Params, _t: f64, _q: &[f64; N], qd: &[f64; N]) -> Result<[f64; NU], Singular> {
+pub fn speeds(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; NU], Singular> {
     let psi_dot = qd[2];
     let theta_dot = qd[3];
     let phi_dot = qd[4];
@@ -352,13 +394,22 @@ pub fn initial_state(p: &Params) -> Result<[f64; N + NU], Singular> {
 
 /// The model keeps no holonomic constraint implicit: no residuals.
 #[inline]
-pub fn constraint_residuals(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> [f64; 0] {
+pub fn constraint_residuals(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> [f64; 0] {
     []
 }
 
 /// The right-hand side of the first-order system: d/dt [q, u] = [rates(q, u), u'].
 #[inline]
-pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], Singular> {
+pub fn rhs(
+    p: &Params,
+    t: f64,
+    state: &[f64; N + NU],
+) -> Result<[f64; N + NU], Singular> {
     let q = [state[0], state[1], state[2], state[3], state[4]];
     let u = [state[5], state[6], state[7]];
     let ud = accelerations(p, t, &q, &u)?;
@@ -374,7 +425,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], S
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn reactions(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; 3], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; 3], Singular> {
     let psi = q[2];
     let theta = q[3];
     let psi_dot = u[0];
@@ -382,16 +438,26 @@ pub fn reactions(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f6
     let phi_dot = u[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if cos_theta.abs() <= SINGULAR_TOLERANCE || cos_theta.is_nan() {
-        return Err(Singular { factor: "cos(theta)", coordinate_hint: Some("theta"), value: cos_theta });
+        return Err(Singular {
+            factor: "cos(theta)",
+            coordinate_hint: Some("theta"),
+            value: cos_theta,
+        });
     }
     let (sin_psi, cos_psi) = psi.sin_cos();
     let psi_dot_sin_theta = psi_dot * sin_theta;
     let cos_theta_psi_dot = cos_theta * psi_dot;
     let theta_dot_sq = theta_dot * theta_dot;
-    let w1 = cos_theta * (p.m_r * ((phi_dot * 1.2 + psi_dot_sin_theta) * cos_theta_psi_dot) + sin_theta * p.n4_5ths_m_g) - p.m_r * (psi_dot * (phi_dot + psi_dot_sin_theta) + sin_theta * theta_dot_sq);
+    let w1 = cos_theta
+        * (p.m_r * ((phi_dot * 1.2 + psi_dot_sin_theta) * cos_theta_psi_dot)
+            + sin_theta * p.n4_5ths_m_g)
+        - p.m_r * (psi_dot * (phi_dot + psi_dot_sin_theta) + sin_theta * theta_dot_sq);
     let F1 = sin_psi * w1 + p.third_m_r * (cos_theta_psi_dot * (theta_dot * cos_psi));
     let F2 = p.third_m_r * (cos_theta_psi_dot * (theta_dot * sin_psi)) - w1 * cos_psi;
-    let N_2 = cos_theta * (cos_theta * (p.n4_5ths_m_g + p.m_r * (psi_dot * cos_theta_psi_dot)) - p.m_r * (theta_dot_sq + psi_dot * (psi_dot + 1.2 * (phi_dot * sin_theta)))) + p.n1_5ths_m_g;
+    let N_2 = cos_theta
+        * (cos_theta * (p.n4_5ths_m_g + p.m_r * (psi_dot * cos_theta_psi_dot))
+            - p.m_r * (theta_dot_sq + psi_dot * (psi_dot + 1.2 * (phi_dot * sin_theta))))
+        + p.n1_5ths_m_g;
     Ok([F1, F2, N_2])
 }
 
@@ -407,7 +473,10 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64
     let phi_dot = u[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
     let psi_dot_sq = psi_dot * psi_dot;
-    let I1 = cos_theta * (p.m_g_r - p.n5_8ths_m_r_sq * (cos_theta * psi_dot_sq)) + p.m_r_sq * (phi_dot * (1.5 * (psi_dot * sin_theta) + phi_dot * 0.75) + (psi_dot_sq * 0.75 + 0.625 * (theta_dot * theta_dot)));
+    let I1 = cos_theta * (p.m_g_r - p.n5_8ths_m_r_sq * (cos_theta * psi_dot_sq))
+        + p.m_r_sq
+            * (phi_dot * (1.5 * (psi_dot * sin_theta) + phi_dot * 0.75)
+                + (psi_dot_sq * 0.75 + 0.625 * (theta_dot * theta_dot)));
     [I1]
 }
 
@@ -423,8 +492,11 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Energy {
     let theta_dot = u[1];
     let phi_dot = u[2];
     let (sin_theta, cos_theta) = theta.sin_cos();
-    let kinetic = p.m_r_sq * (psi_dot * (psi_dot * (0.75 - 0.625 * (cos_theta * cos_theta)) + 1.5 * (phi_dot * sin_theta)) + (0.75 * (phi_dot * phi_dot) + 0.625 * (theta_dot * theta_dot)));
+    let kinetic = p.m_r_sq
+        * (psi_dot
+            * (psi_dot * (0.75 - 0.625 * (cos_theta * cos_theta))
+                + 1.5 * (phi_dot * sin_theta))
+            + (0.75 * (phi_dot * phi_dot) + 0.625 * (theta_dot * theta_dot)));
     let potential = cos_theta * p.m_g_r;
     Energy { kinetic, potential }
 }
-

@@ -10,7 +10,11 @@ pub const PARAMETERS: [&str; 6] = ["m", "g", "l", "A", "C", "w"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 3] = ["alpha'*sin(beta) + gamma'", "(A - C)*alpha'*sin(beta)*cos(alpha)*cos(beta) - A*beta'*sin(alpha) - C*gamma'*cos(alpha)*cos(beta)", "(1/2)*((A*cos(beta)^2 + C*sin(beta)^2)*alpha'^2 + 2*C*alpha'*gamma'*sin(beta) + A*beta'^2 + C*gamma'^2 + 2*m*g*l*cos(alpha)*cos(beta))"];
+pub const FIRST_INTEGRALS: [&str; 3] = [
+    "alpha'*sin(beta) + gamma'",
+    "(A - C)*alpha'*sin(beta)*cos(alpha)*cos(beta) - A*beta'*sin(alpha) - C*gamma'*cos(alpha)*cos(beta)",
+    "(1/2)*((A*cos(beta)^2 + C*sin(beta)^2)*alpha'^2 + 2*C*alpha'*gamma'*sin(beta) + A*beta'^2 + C*gamma'^2 + 2*m*g*l*cos(alpha)*cos(beta))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["cos(beta)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -48,7 +52,6 @@ impl Parameters {
             w: values[5],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 6] {
         [self.m, self.g, self.l, self.A, self.C, self.w]
@@ -139,7 +142,6 @@ impl Params {
             half_A: w5,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -244,8 +246,10 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
     let alpha_dot_sin_beta = alpha_dot * sin_beta;
     let w1 = p.C * gamma_dot;
-    let f0 = cos_beta * (beta_dot * (p.two_A_minus_C * alpha_dot_sin_beta - w1) + p.m_g_l * sin_alpha);
-    let f1 = alpha_dot * (cos_beta * (w1 - alpha_dot_sin_beta * p.A_minus_C)) + p.m_g_l * (sin_beta * cos_alpha);
+    let f0 = cos_beta
+        * (beta_dot * (p.two_A_minus_C * alpha_dot_sin_beta - w1) + p.m_g_l * sin_alpha);
+    let f1 = alpha_dot * (cos_beta * (w1 - alpha_dot_sin_beta * p.A_minus_C))
+        + p.m_g_l * (sin_beta * cos_alpha);
     let f2 = -(p.C * (cos_beta * (beta_dot * alpha_dot)));
     [f0, f1, f2]
 }
@@ -268,7 +272,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `gamma'' = ((A*(cos(beta)^2 - 2) + C*sin(beta)^2)*alpha'*beta' + C*beta'*gamma'*sin(beta) - m*g*l*sin(alpha)*sin(beta))/(A*cos(beta))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let alpha = q[0];
     let beta = q[1];
     let alpha_dot = qd[0];
@@ -276,15 +285,25 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let gamma_dot = qd[2];
     let (sin_beta, cos_beta) = beta.sin_cos();
     if cos_beta.abs() <= SINGULAR_TOLERANCE || cos_beta.is_nan() {
-        return Err(Singular { factor: "cos(beta)", coordinate_hint: Some("beta"), value: cos_beta });
+        return Err(Singular {
+            factor: "cos(beta)",
+            coordinate_hint: Some("beta"),
+            value: cos_beta,
+        });
     }
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
     let alpha_dot_sin_beta = alpha_dot * sin_beta;
     let w1 = p.C_over_A * gamma_dot;
     let w2 = p.m_g_l_over_A * sin_alpha;
-    let alpha_ddot = (beta_dot * (p.two_A_minus_C_over_A * alpha_dot_sin_beta - w1) + w2) / cos_beta;
-    let beta_ddot = alpha_dot * (cos_beta * (w1 - alpha_dot_sin_beta * p.A_minus_C_over_A)) + p.m_g_l_over_A * (sin_beta * cos_alpha);
-    let gamma_ddot = (alpha_dot * (beta_dot * (p.A_minus_C_over_A * (cos_beta * cos_beta) - p.two_A_minus_C_over_A)) + sin_beta * (p.C_over_A * (beta_dot * gamma_dot) - w2)) / cos_beta;
+    let alpha_ddot = (beta_dot * (p.two_A_minus_C_over_A * alpha_dot_sin_beta - w1) + w2)
+        / cos_beta;
+    let beta_ddot = alpha_dot
+        * (cos_beta * (w1 - alpha_dot_sin_beta * p.A_minus_C_over_A))
+        + p.m_g_l_over_A * (sin_beta * cos_alpha);
+    let gamma_ddot = (alpha_dot
+        * (beta_dot
+            * (p.A_minus_C_over_A * (cos_beta * cos_beta) - p.two_A_minus_C_over_A))
+        + sin_beta * (p.C_over_A * (beta_dot * gamma_dot) - w2)) / cos_beta;
     Ok([alpha_ddot, beta_ddot, gamma_ddot])
 }
 
@@ -299,7 +318,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -320,8 +344,13 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
     let alpha_dot_sin_beta = alpha_dot * sin_beta;
     let I1 = alpha_dot_sin_beta + gamma_dot;
-    let I2 = cos_alpha * (cos_beta * (alpha_dot_sin_beta * p.A_minus_C - gamma_dot * p.C)) - p.A * (beta_dot * sin_alpha);
-    let I3 = gamma_dot * (p.C * (alpha_dot_sin_beta + gamma_dot * 0.5)) + (alpha_dot * (alpha_dot * (p.half_C + p.half_A_minus_C * (cos_beta * cos_beta))) + (p.half_A * (beta_dot * beta_dot) + p.m_g_l * (cos_alpha * cos_beta)));
+    let I2 = cos_alpha
+        * (cos_beta * (alpha_dot_sin_beta * p.A_minus_C - gamma_dot * p.C))
+        - p.A * (beta_dot * sin_alpha);
+    let I3 = gamma_dot * (p.C * (alpha_dot_sin_beta + gamma_dot * 0.5))
+        + (alpha_dot
+            * (alpha_dot * (p.half_C + p.half_A_minus_C * (cos_beta * cos_beta)))
+            + (p.half_A * (beta_dot * beta_dot) + p.m_g_l * (cos_alpha * cos_beta)));
     [I1, I2, I3]
 }
 
@@ -339,8 +368,10 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let gamma_dot = qd[2];
     let (sin_beta, cos_beta) = beta.sin_cos();
     let cos_alpha = alpha.cos();
-    let kinetic = alpha_dot * (alpha_dot * (p.half_C + p.half_A_minus_C * (cos_beta * cos_beta)) + p.C * (gamma_dot * sin_beta)) + (p.half_A * (beta_dot * beta_dot) + p.half_C * (gamma_dot * gamma_dot));
+    let kinetic = alpha_dot
+        * (alpha_dot * (p.half_C + p.half_A_minus_C * (cos_beta * cos_beta))
+            + p.C * (gamma_dot * sin_beta))
+        + (p.half_A * (beta_dot * beta_dot) + p.half_C * (gamma_dot * gamma_dot));
     let potential = p.m_g_l * (cos_beta * cos_alpha);
     Energy { kinetic, potential }
 }
-

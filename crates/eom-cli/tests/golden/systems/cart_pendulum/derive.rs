@@ -48,7 +48,6 @@ impl Parameters {
             F: values[5],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 6] {
         [self.M, self.m, self.l, self.h, self.g, self.F]
@@ -169,7 +168,6 @@ impl Params {
             M_h_g: w8 * parameters.h,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -283,17 +281,28 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `theta'' = -(m*l*theta'^2*sin(theta)*cos(theta) + (g*(M + m)*sin(theta) + F*cos(theta)))/(l*(M + m - m*cos(theta)^2))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let theta = q[1];
     let theta_dot = qd[1];
     let (sin_theta, cos_theta) = theta.sin_cos();
     let theta_dot_sq = theta_dot * theta_dot;
     let w1 = p.M_plus_m - p.m * (cos_theta * cos_theta);
     if w1.abs() <= p.singular_threshold || w1.is_nan() {
-        return Err(Singular { factor: "M + m*sin(theta)^2", coordinate_hint: Some("theta"), value: w1 });
+        return Err(Singular {
+            factor: "M + m*sin(theta)^2",
+            coordinate_hint: Some("theta"),
+            value: w1,
+        });
     }
     let x_ddot = (sin_theta * (p.m_l * theta_dot_sq + p.m_g * cos_theta) + p.F) / w1;
-    let theta_ddot = -((sin_theta * (p.m * (theta_dot_sq * cos_theta) + p.g_M_plus_m_over_l) + cos_theta * p.F_over_l) / w1);
+    let theta_ddot = -((sin_theta
+        * (p.m * (theta_dot_sq * cos_theta) + p.g_M_plus_m_over_l)
+        + cos_theta * p.F_over_l) / w1);
     Ok([x_ddot, theta_ddot])
 }
 
@@ -314,7 +323,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `Mz = m*h*((F*sin(theta)^2 - M*g*sin(theta)*cos(theta)) - M*l*theta'^2*sin(theta))/(M + m*sin(theta)^2)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 4], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; 4], Singular> {
     let theta = q[1];
     let theta_dot = qd[1];
     let (sin_theta, cos_theta) = theta.sin_cos();
@@ -322,7 +336,11 @@ pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f6
     let cos_theta_sq = cos_theta * cos_theta;
     let w1 = p.M_plus_m - p.m * cos_theta_sq;
     if w1.abs() <= p.singular_threshold || w1.is_nan() {
-        return Err(Singular { factor: "M + m*sin(theta)^2", coordinate_hint: Some("theta"), value: w1 });
+        return Err(Singular {
+            factor: "M + m*sin(theta)^2",
+            coordinate_hint: Some("theta"),
+            value: w1,
+        });
     }
     let w2 = theta_dot_sq * p.M_m_l;
     let w3 = w2 + cos_theta * p.M_m_g;
@@ -331,7 +349,8 @@ pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f6
     let X = (p.m_F * w4 - sin_theta * w3) / w1;
     let Y = cos_theta * (w3 - w5) / w1;
     let N_2 = (cos_theta * (w2 - w5) + p.M_g_M_plus_m) / w1;
-    let Mz = (w4 * p.m_h_F - sin_theta * (theta_dot_sq * p.M_m_l_h + cos_theta * p.M_m_h_g)) / w1;
+    let Mz = (w4 * p.m_h_F
+        - sin_theta * (theta_dot_sq * p.M_m_l_h + cos_theta * p.M_m_h_g)) / w1;
     Ok([X, Y, N_2, Mz])
 }
 
@@ -354,8 +373,8 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let x_dot = qd[0];
     let theta_dot = qd[1];
     let cos_theta = theta.cos();
-    let kinetic = theta_dot * (p.m_l * (x_dot * cos_theta) + theta_dot * p.half_m_l_sq) + p.half_M_plus_m * (x_dot * x_dot);
+    let kinetic = theta_dot * (p.m_l * (x_dot * cos_theta) + theta_dot * p.half_m_l_sq)
+        + p.half_M_plus_m * (x_dot * x_dot);
     let potential = p.M_h_g - cos_theta * p.m_l_g;
     Energy { kinetic, potential }
 }
-

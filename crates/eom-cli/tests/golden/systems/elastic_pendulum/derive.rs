@@ -42,7 +42,6 @@ impl Parameters {
             g: values[3],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 4] {
         [self.m, self.k, self.L, self.g]
@@ -106,7 +105,6 @@ impl Params {
             k_L_over_m: w1 / parameters.m,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -218,16 +216,26 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `theta'' = -(2*r'*theta' + g*sin(theta))/r`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let r = q[0];
     let theta = q[1];
     let r_dot = qd[0];
     let theta_dot = qd[1];
     let (sin_theta, cos_theta) = theta.sin_cos();
     if r.abs() <= r.abs() * SINGULAR_TOLERANCE || r.is_nan() {
-        return Err(Singular { factor: "r", coordinate_hint: Some("r"), value: r });
+        return Err(Singular {
+            factor: "r",
+            coordinate_hint: Some("r"),
+            value: r,
+        });
     }
-    let r_ddot = r * (theta_dot * theta_dot - p.k_over_m) + (p.k_L_over_m + p.g * cos_theta);
+    let r_ddot = r * (theta_dot * theta_dot - p.k_over_m)
+        + (p.k_L_over_m + p.g * cos_theta);
     let theta_ddot = -((2.0 * (theta_dot * r_dot) + p.g * sin_theta) / r);
     Ok([r_ddot, theta_ddot])
 }
@@ -243,7 +251,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -267,8 +280,8 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let r_dot = qd[0];
     let theta_dot = qd[1];
     let cos_theta = theta.cos();
-    let kinetic = p.m * (0.5 * (theta_dot * (r * r * theta_dot)) + 0.5 * (r_dot * r_dot));
+    let kinetic = p.m
+        * (0.5 * (theta_dot * (r * r * theta_dot)) + 0.5 * (r_dot * r_dot));
     let potential = -(p.m_g * (r * cos_theta));
     Energy { kinetic, potential }
 }
-

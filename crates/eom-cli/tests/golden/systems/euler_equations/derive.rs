@@ -10,7 +10,10 @@ pub const PARAMETERS: [&str; 4] = ["m", "A", "B", "C"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 2] = ["(1/2)*(A*w1^2 + B*w2^2 + C*w3^2)", "A*w1*sin(theta)*sin(phi) + B*w2*sin(theta)*cos(phi) + C*w3*cos(theta)"];
+pub const FIRST_INTEGRALS: [&str; 2] = [
+    "(1/2)*(A*w1^2 + B*w2^2 + C*w3^2)",
+    "A*w1*sin(theta)*sin(phi) + B*w2*sin(theta)*cos(phi) + C*w3*cos(theta)",
+];
 /// The factors of det M (and of det W) whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["sin(theta)"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -49,7 +52,6 @@ impl Parameters {
             C: values[3],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 4] {
         [self.m, self.A, self.B, self.C]
@@ -127,7 +129,6 @@ impl Params {
             half_C: parameters.C * 0.5,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -206,7 +207,12 @@ impl Energy {
 /// - `M[2][2] = C`
 #[inline]
 #[allow(non_snake_case)]
-pub fn mass_matrix(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> [[f64; NU]; NU] {
+pub fn mass_matrix(
+    p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> [[f64; NU]; NU] {
     [[p.A, 0.0, 0.0], [0.0, p.B, 0.0], [0.0, 0.0, p.C]]
 }
 
@@ -243,7 +249,12 @@ pub fn determinant(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// - `w3' = (A - B)*w1*w2/C`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> Result<[f64; NU], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; NU], Singular> {
     let w1 = u[0];
     let w2 = u[1];
     let w3 = u[2];
@@ -260,7 +271,12 @@ pub fn accelerations(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> Resul
 /// - `phi' = (w3*sin(theta) - w1*sin(phi)*cos(theta) - w2*cos(theta)*cos(phi))/sin(theta)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn rates(_p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn rates(
+    _p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let theta = q[1];
     let phi = q[2];
     let w1 = u[0];
@@ -269,7 +285,11 @@ pub fn rates(_p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; 
     let (sin_phi, cos_phi) = phi.sin_cos();
     let (sin_theta, cos_theta) = theta.sin_cos();
     if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() {
-        return Err(Singular { factor: "sin(theta)", coordinate_hint: Some("theta"), value: sin_theta });
+        return Err(Singular {
+            factor: "sin(theta)",
+            coordinate_hint: Some("theta"),
+            value: sin_theta,
+        });
     }
     let w1_2 = w1 * sin_phi + w2 * cos_phi;
     let psi_dot = w1_2 / sin_theta;
@@ -286,7 +306,12 @@ pub fn rates(_p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; 
 #[inline]
 #[allow(non_snake_case)]
 #[allow(clippy::eq_op)]
-pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; N], Singular> {
+pub fn coordinate_accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    u: &[f64; NU],
+) -> Result<[f64; N], Singular> {
     let theta = q[1];
     let phi = q[2];
     let w1 = u[0];
@@ -295,7 +320,11 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
     let (sin_phi, cos_phi) = phi.sin_cos();
     let (sin_theta, cos_theta) = theta.sin_cos();
     if sin_theta.abs() <= SINGULAR_TOLERANCE || sin_theta.is_nan() {
-        return Err(Singular { factor: "sin(theta)", coordinate_hint: Some("theta"), value: sin_theta });
+        return Err(Singular {
+            factor: "sin(theta)",
+            coordinate_hint: Some("theta"),
+            value: sin_theta,
+        });
     }
     let w2_w3 = w2 * w3;
     let w1_dot = p.B_minus_C_over_A * w2_w3;
@@ -311,9 +340,20 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
     let w2_cos_phi = w2 * cos_phi;
     let w3_2 = 2.0 * w2_cos_phi + w1 * sin_phi;
     let w3_sin_theta = w3 * sin_theta;
-    let psi_ddot = (cos_phi * (cos_theta * (sin_phi * (2.0 * w2_sq - 2.0 * w1_sq) - 4.0 * (w2_w1 * cos_phi)) + w1_2) + (sin_phi * w2_2 + 2.0 * (w2_w1 * cos_theta))) / sin_theta_sq;
-    let theta_ddot = (cos_phi * (w2_2 + cos_theta * (cos_phi * (w2_sq - w1_sq) + 2.0 * (w2_w1 * sin_phi))) + (cos_theta * w1_sq - sin_phi * w1_2)) / sin_theta;
-    let phi_ddot = (cos_theta * (cos_phi * (w1 * (cos_theta * w3_2 - w3_sin_theta) - (w2_sq * (cos_theta * sin_phi) + w2_dot * sin_theta)) + (w2 * (sin_phi * w3_sin_theta - w1 * cos_theta) - (sin_theta * (w1_dot * sin_phi) + w3_dot * cos_theta))) + (w1 * (cos_phi * w3_2 - w2) + (w3_dot - w2_cos_phi * (w2 * sin_phi)))) / sin_theta_sq;
+    let psi_ddot = (cos_phi
+        * (cos_theta * (sin_phi * (2.0 * w2_sq - 2.0 * w1_sq) - 4.0 * (w2_w1 * cos_phi))
+            + w1_2) + (sin_phi * w2_2 + 2.0 * (w2_w1 * cos_theta))) / sin_theta_sq;
+    let theta_ddot = (cos_phi
+        * (w2_2 + cos_theta * (cos_phi * (w2_sq - w1_sq) + 2.0 * (w2_w1 * sin_phi)))
+        + (cos_theta * w1_sq - sin_phi * w1_2)) / sin_theta;
+    let phi_ddot = (cos_theta
+        * (cos_phi
+            * (w1 * (cos_theta * w3_2 - w3_sin_theta)
+                - (w2_sq * (cos_theta * sin_phi) + w2_dot * sin_theta))
+            + (w2 * (sin_phi * w3_sin_theta - w1 * cos_theta)
+                - (sin_theta * (w1_dot * sin_phi) + w3_dot * cos_theta)))
+        + (w1 * (cos_phi * w3_2 - w2) + (w3_dot - w2_cos_phi * (w2 * sin_phi))))
+        / sin_theta_sq;
     Ok([psi_ddot, theta_ddot, phi_ddot])
 }
 
@@ -324,7 +364,12 @@ pub fn coordinate_accelerations(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]
 /// - `w3 = psi'*cos(theta) + phi'`
 #[inline]
 #[allow(non_snake_case)]
-pub fn speeds(_p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; NU], Singular> {
+pub fn speeds(
+    _p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; NU], Singular> {
     let theta = q[1];
     let phi = q[2];
     let psi_dot = qd[0];
@@ -352,13 +397,22 @@ pub fn initial_state(p: &Params) -> Result<[f64; N + NU], Singular> {
 
 /// The model keeps no holonomic constraint implicit: no residuals.
 #[inline]
-pub fn constraint_residuals(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> [f64; 0] {
+pub fn constraint_residuals(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> [f64; 0] {
     []
 }
 
 /// The right-hand side of the first-order system: d/dt [q, u] = [rates(q, u), u'].
 #[inline]
-pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], Singular> {
+pub fn rhs(
+    p: &Params,
+    t: f64,
+    state: &[f64; N + NU],
+) -> Result<[f64; N + NU], Singular> {
     let q = [state[0], state[1], state[2]];
     let u = [state[3], state[4], state[5]];
     let ud = accelerations(p, t, &q, &u)?;
@@ -368,7 +422,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], S
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _u: &[f64; NU],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -387,7 +446,8 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64
     let (sin_theta, cos_theta) = theta.sin_cos();
     let (sin_phi, cos_phi) = phi.sin_cos();
     let I1 = p.half_C * (w3 * w3) + (p.half_A * (w1 * w1) + p.half_B * (w2 * w2));
-    let I2 = sin_theta * (p.A * (w1 * sin_phi) + p.B * (w2 * cos_phi)) + p.C * (w3 * cos_theta);
+    let I2 = sin_theta * (p.A * (w1 * sin_phi) + p.B * (w2 * cos_phi))
+        + p.C * (w3 * cos_theta);
     [I1, I2]
 }
 
@@ -404,4 +464,3 @@ pub fn energy(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> Energy {
     let kinetic = p.half_C * (w3 * w3) + (p.half_A * (w1 * w1) + p.half_B * (w2 * w2));
     Energy { kinetic, potential: 0.0 }
 }
-

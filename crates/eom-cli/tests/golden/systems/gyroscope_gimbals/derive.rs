@@ -10,9 +10,15 @@ pub const PARAMETERS: [&str; 7] = ["m", "g", "A", "C", "I1", "J2", "K2"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 3] = ["(1/2)*((A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + J2)*theta'^2 + C*phi'^2)", "(A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi' + C*phi'*cos(theta)", "C*(psi'*cos(theta) + phi')"];
+pub const FIRST_INTEGRALS: [&str; 3] = [
+    "(1/2)*((A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + J2)*theta'^2 + C*phi'^2)",
+    "(A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi' + C*phi'*cos(theta)",
+    "C*(psi'*cos(theta) + phi')",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
-pub const SINGULAR_FACTORS: [&str; 1] = ["A*(A + J2)*sin(theta)^2 + A*I1 + A*K2 + I1*J2 + J2*K2"];
+pub const SINGULAR_FACTORS: [&str; 1] = [
+    "A*(A + J2)*sin(theta)^2 + A*I1 + A*K2 + I1*J2 + J2*K2",
+];
 /// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 /// The model's initial state [q, q'] (missing values are 0).
@@ -51,7 +57,6 @@ impl Parameters {
             K2: values[6],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 7] {
         [self.m, self.g, self.A, self.C, self.I1, self.J2, self.K2]
@@ -179,7 +184,6 @@ impl Params {
             half_A_plus_J2: w10 + parameters.J2 * 0.5,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -308,7 +312,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `phi'' = ((A^2 + (A^2 - A*C + A*J2 - C*J2)*cos(theta)^2 + A*I1 + A*J2 + A*K2 + I1*J2 + J2*K2)*psi'*theta'*sin(theta) - C*(A + J2)*theta'*phi'*sin(theta)*cos(theta))/(A*(A + J2)*sin(theta)^2 + A*I1 + A*K2 + I1*J2 + J2*K2)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let theta = q[1];
     let psi_dot = qd[0];
     let theta_dot = qd[1];
@@ -320,11 +329,20 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let cos_theta_sq = cos_theta * cos_theta;
     let w2 = p.k_3 - p.A_A_plus_J2 * cos_theta_sq;
     if w2.abs() <= p.singular_threshold || w2.is_nan() {
-        return Err(Singular { factor: "A*(A + J2)*sin(theta)^2 + A*I1 + A*K2 + I1*J2 + J2*K2", coordinate_hint: Some("theta"), value: w2 });
+        return Err(Singular {
+            factor: "A*(A + J2)*sin(theta)^2 + A*I1 + A*K2 + I1*J2 + J2*K2",
+            coordinate_hint: Some("theta"),
+            value: w2,
+        });
     }
     let psi_ddot = theta_dot_sin_theta * (w1 + p.k_2 * psi_dot_cos_theta) / w2;
-    let theta_ddot = sin_theta * psi_dot * (phi_dot * (cos_theta_sq * p.A_C - p.C_A_plus_I1_plus_K2) + psi_dot_cos_theta * (cos_theta_sq * p.A_C_minus_A - p.k_4)) / w2;
-    let phi_ddot = theta_dot_sin_theta * (psi_dot * p.k_3 - cos_theta * (w1 + psi_dot_cos_theta * p.A_C_minus_A_sq_minus_A_J2_plus_C_J2)) / w2;
+    let theta_ddot = sin_theta * psi_dot
+        * (phi_dot * (cos_theta_sq * p.A_C - p.C_A_plus_I1_plus_K2)
+            + psi_dot_cos_theta * (cos_theta_sq * p.A_C_minus_A - p.k_4)) / w2;
+    let phi_ddot = theta_dot_sin_theta
+        * (psi_dot * p.k_3
+            - cos_theta
+                * (w1 + psi_dot_cos_theta * p.A_C_minus_A_sq_minus_A_J2_plus_C_J2)) / w2;
     Ok([psi_ddot, theta_ddot, phi_ddot])
 }
 
@@ -339,7 +357,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -358,8 +381,12 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let cos_theta = theta.cos();
     let w1 = p.C * phi_dot;
     let psi_dot_cos_theta = psi_dot * cos_theta;
-    let I1 = psi_dot * (cos_theta * (w1 - p.half_A_minus_C * psi_dot_cos_theta) + psi_dot * p.half_A_plus_I1_plus_K2) + (p.half_C * (phi_dot * phi_dot) + p.half_A_plus_J2 * (theta_dot * theta_dot));
-    let I2 = cos_theta * (w1 - psi_dot_cos_theta * p.A_minus_C) + psi_dot * p.A_plus_I1_plus_K2;
+    let I1 = psi_dot
+        * (cos_theta * (w1 - p.half_A_minus_C * psi_dot_cos_theta)
+            + psi_dot * p.half_A_plus_I1_plus_K2)
+        + (p.half_C * (phi_dot * phi_dot) + p.half_A_plus_J2 * (theta_dot * theta_dot));
+    let I2 = cos_theta * (w1 - psi_dot_cos_theta * p.A_minus_C)
+        + psi_dot * p.A_plus_I1_plus_K2;
     let I3 = p.C * (phi_dot + psi_dot_cos_theta);
     [I1, I2, I3]
 }
@@ -376,7 +403,9 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let theta_dot = qd[1];
     let phi_dot = qd[2];
     let cos_theta = theta.cos();
-    let kinetic = psi_dot * (cos_theta * (p.C * phi_dot - p.half_A_minus_C * (psi_dot * cos_theta)) + psi_dot * p.half_A_plus_I1_plus_K2) + (p.half_C * (phi_dot * phi_dot) + p.half_A_plus_J2 * (theta_dot * theta_dot));
+    let kinetic = psi_dot
+        * (cos_theta * (p.C * phi_dot - p.half_A_minus_C * (psi_dot * cos_theta))
+            + psi_dot * p.half_A_plus_I1_plus_K2)
+        + (p.half_C * (phi_dot * phi_dot) + p.half_A_plus_J2 * (theta_dot * theta_dot));
     Energy { kinetic, potential: 0.0 }
 }
-

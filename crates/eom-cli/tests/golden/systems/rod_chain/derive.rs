@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 3] = ["m", "l", "g"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 2] = ["X", "Y"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/6)*m*l*(l*(22 + 15*cos(q2) - 9*sin(q2)*sin(q3) + 9*cos(q2)*cos(q3) - 3*sin(q2)*sin(q3)*cos(q4) + 3*cos(q2)*cos(q3)*cos(q4) - 3*sin(q2)*sin(q4)*cos(q3) + 9*cos(q3) - 3*sin(q3)*sin(q4) + 3*cos(q3)*cos(q4) - 3*sin(q3)*sin(q4)*cos(q2) + 3*cos(q4))*q1'^2 + 3*l*(8 + 5*cos(q2) - 3*sin(q2)*sin(q3) + 3*cos(q2)*cos(q3) - sin(q2)*sin(q3)*cos(q4) + cos(q2)*cos(q3)*cos(q4) - sin(q2)*sin(q4)*cos(q3) + 6*cos(q3) - 2*sin(q3)*sin(q4) + 2*cos(q3)*cos(q4) - sin(q3)*sin(q4)*cos(q2) + 2*cos(q4))*q1'*q2' + l*(10 - 9*sin(q2)*sin(q3) + 9*cos(q2)*cos(q3) - 3*sin(q2)*sin(q3)*cos(q4) + 3*cos(q2)*cos(q3)*cos(q4) - 3*sin(q2)*sin(q4)*cos(q3) + 9*cos(q3) - 3*sin(q3)*sin(q4) + 3*cos(q3)*cos(q4) - 3*sin(q3)*sin(q4)*cos(q2) + 6*cos(q4))*q1'*q3' + l*(2 - 3*sin(q2)*sin(q3)*cos(q4) + 3*cos(q2)*cos(q3)*cos(q4) - 3*sin(q2)*sin(q4)*cos(q3) - 3*sin(q3)*sin(q4) + 3*cos(q3)*cos(q4) - 3*sin(q3)*sin(q4)*cos(q2) + 3*cos(q4))*q1'*q4' + 3*l*(4 + 3*cos(q3) - sin(q3)*sin(q4) + cos(q3)*cos(q4) + cos(q4))*q2'^2 + l*(10 + 9*cos(q3) - 3*sin(q3)*sin(q4) + 3*cos(q3)*cos(q4) + 6*cos(q4))*q2'*q3' + l*(2 - 3*sin(q3)*sin(q4) + 3*cos(q3)*cos(q4) + 3*cos(q4))*q2'*q4' + l*(5 + 3*cos(q4))*q3'^2 + l*(2 + 3*cos(q4))*q3'*q4' + l*q4'^2 + 3*g*(7*sin(q1) + 5*sin(q1)*cos(q2) - 3*sin(q1)*sin(q2)*sin(q3) + 3*sin(q1)*cos(q2)*cos(q3) - sin(q1)*sin(q2)*sin(q3)*cos(q4) + sin(q1)*cos(q2)*cos(q3)*cos(q4) - sin(q1)*sin(q2)*sin(q4)*cos(q3) - sin(q1)*sin(q3)*sin(q4)*cos(q2) + 5*sin(q2)*cos(q1) + 3*sin(q2)*cos(q1)*cos(q3) + sin(q2)*cos(q1)*cos(q3)*cos(q4) - sin(q2)*sin(q3)*sin(q4)*cos(q1) + 3*sin(q3)*cos(q1)*cos(q2) + sin(q3)*cos(q1)*cos(q2)*cos(q4) + sin(q4)*cos(q1)*cos(q2)*cos(q3)))"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/6)*m*l*(l*(22 + 15*cos(q2) - 9*sin(q2)*sin(q3) + 9*cos(q2)*cos(q3) - 3*sin(q2)*sin(q3)*cos(q4) + 3*cos(q2)*cos(q3)*cos(q4) - 3*sin(q2)*sin(q4)*cos(q3) + 9*cos(q3) - 3*sin(q3)*sin(q4) + 3*cos(q3)*cos(q4) - 3*sin(q3)*sin(q4)*cos(q2) + 3*cos(q4))*q1'^2 + 3*l*(8 + 5*cos(q2) - 3*sin(q2)*sin(q3) + 3*cos(q2)*cos(q3) - sin(q2)*sin(q3)*cos(q4) + cos(q2)*cos(q3)*cos(q4) - sin(q2)*sin(q4)*cos(q3) + 6*cos(q3) - 2*sin(q3)*sin(q4) + 2*cos(q3)*cos(q4) - sin(q3)*sin(q4)*cos(q2) + 2*cos(q4))*q1'*q2' + l*(10 - 9*sin(q2)*sin(q3) + 9*cos(q2)*cos(q3) - 3*sin(q2)*sin(q3)*cos(q4) + 3*cos(q2)*cos(q3)*cos(q4) - 3*sin(q2)*sin(q4)*cos(q3) + 9*cos(q3) - 3*sin(q3)*sin(q4) + 3*cos(q3)*cos(q4) - 3*sin(q3)*sin(q4)*cos(q2) + 6*cos(q4))*q1'*q3' + l*(2 - 3*sin(q2)*sin(q3)*cos(q4) + 3*cos(q2)*cos(q3)*cos(q4) - 3*sin(q2)*sin(q4)*cos(q3) - 3*sin(q3)*sin(q4) + 3*cos(q3)*cos(q4) - 3*sin(q3)*sin(q4)*cos(q2) + 3*cos(q4))*q1'*q4' + 3*l*(4 + 3*cos(q3) - sin(q3)*sin(q4) + cos(q3)*cos(q4) + cos(q4))*q2'^2 + l*(10 + 9*cos(q3) - 3*sin(q3)*sin(q4) + 3*cos(q3)*cos(q4) + 6*cos(q4))*q2'*q3' + l*(2 - 3*sin(q3)*sin(q4) + 3*cos(q3)*cos(q4) + 3*cos(q4))*q2'*q4' + l*(5 + 3*cos(q4))*q3'^2 + l*(2 + 3*cos(q4))*q3'*q4' + l*q4'^2 + 3*g*(7*sin(q1) + 5*sin(q1)*cos(q2) - 3*sin(q1)*sin(q2)*sin(q3) + 3*sin(q1)*cos(q2)*cos(q3) - sin(q1)*sin(q2)*sin(q3)*cos(q4) + sin(q1)*cos(q2)*cos(q3)*cos(q4) - sin(q1)*sin(q2)*sin(q4)*cos(q3) - sin(q1)*sin(q3)*sin(q4)*cos(q2) + 5*sin(q2)*cos(q1) + 3*sin(q2)*cos(q1)*cos(q3) + sin(q2)*cos(q1)*cos(q3)*cos(q4) - sin(q2)*sin(q3)*sin(q4)*cos(q1) + 3*sin(q3)*cos(q1)*cos(q2) + sin(q3)*cos(q1)*cos(q2)*cos(q4) + sin(q4)*cos(q1)*cos(q2)*cos(q3)))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 0] = [];
 /// What [`Singular`] reports where the mass matrix is not positive definite
@@ -45,7 +47,6 @@ impl Parameters {
             g: values[2],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 3] {
         [self.m, self.l, self.g]
@@ -131,7 +132,6 @@ impl Params {
             n1_6ths_m_l_sq: w1 * 0.16666666666666666,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -232,22 +232,34 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; 
     let w4 = cos_q2 * 0.5;
     let cos_q2_w3 = cos_q2 * w3;
     let w5 = sin_q2_sin_q4 * 0.5;
-    let w6 = p.m_l_sq * (cos_q3 * (cos_q2_w3 + (w1 - w5)) + (cos_q4 + (4.0 + cos_q2 * 2.5))) - sin_q3 * (p.m_l_sq * (sin_q2_w3 + sin_q4 * (1.0 + w4)));
+    let w6 = p.m_l_sq
+        * (cos_q3 * (cos_q2_w3 + (w1 - w5)) + (cos_q4 + (4.0 + cos_q2 * 2.5)))
+        - sin_q3 * (p.m_l_sq * (sin_q2_w3 + sin_q4 * (1.0 + w4)));
     let w7 = 0.5 + w4;
     let sin_q4_w7 = sin_q4 * w7;
     let w8 = cos_q4 + 1.6666666666666667;
-    let w9 = p.m_l_sq * (cos_q3 * (cos_q2_w3 + (w3 - w5)) + w8) - sin_q3 * (p.m_l_sq * (sin_q2_w3 + sin_q4_w7));
+    let w9 = p.m_l_sq * (cos_q3 * (cos_q2_w3 + (w3 - w5)) + w8)
+        - sin_q3 * (p.m_l_sq * (sin_q2_w3 + sin_q4_w7));
     let w10 = w2 + 0.3333333333333333;
-    let w11 = p.m_l_sq * (cos_q3 * (cos_q4 * w7 - w5) + w10) - sin_q3 * (p.m_l_sq * (sin_q4_w7 + 0.5 * (sin_q2 * cos_q4)));
+    let w11 = p.m_l_sq * (cos_q3 * (cos_q4 * w7 - w5) + w10)
+        - sin_q3 * (p.m_l_sq * (sin_q4_w7 + 0.5 * (sin_q2 * cos_q4)));
     let sin_q3_sin_q4 = sin_q3 * sin_q4;
     let w12 = 0.5 * sin_q3_sin_q4;
     let w13 = p.m_l_sq * (cos_q3 * w3 + (w8 - w12));
     let w14 = p.m_l_sq * (cos_q4 * (0.5 + cos_q3 * 0.5) + (0.3333333333333333 - w12));
     let w15 = p.m_l_sq * w10;
-    let m00 = p.m_l_sq * (cos_q3 * (w1 * cos_q2 + (w1 - sin_q2_sin_q4)) + (cos_q4 + (7.333333333333333 + cos_q2 * 5.0))) - sin_q3 * (p.m_l_sq * (sin_q2 * w1 + sin_q4 * (1.0 + cos_q2)));
+    let m00 = p.m_l_sq
+        * (cos_q3 * (w1 * cos_q2 + (w1 - sin_q2_sin_q4))
+            + (cos_q4 + (7.333333333333333 + cos_q2 * 5.0)))
+        - sin_q3 * (p.m_l_sq * (sin_q2 * w1 + sin_q4 * (1.0 + cos_q2)));
     let m11 = p.m_l_sq * (w1 * cos_q3 + (cos_q4 + 4.0 - sin_q3_sin_q4));
     let m22 = p.m_l_sq * w8;
-    [[m00, w6, w9, w11], [w6, m11, w13, w14], [w9, w13, m22, w15], [w11, w14, w15, p.third_m_l_sq]]
+    [
+        [m00, w6, w9, w11],
+        [w6, m11, w13, w14],
+        [w9, w13, m22, w15],
+        [w11, w14, w15, p.third_m_l_sq],
+    ]
 }
 
 /// The forcing f(q, q') of M q'' = f:
@@ -289,7 +301,8 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let w16 = 1.5 + w15;
     let w17 = p.m_l_g * w16;
     let w18 = p.m_l_sq * (w2 + w10);
-    let w19 = q2_dot * (p.m_l_sq * (w8 + (q4_dot + (q3_dot + q1_dot)))) + (w12 + q3_dot * (p.m_l_sq * (w1 + w9)));
+    let w19 = q2_dot * (p.m_l_sq * (w8 + (q4_dot + (q3_dot + q1_dot))))
+        + (w12 + q3_dot * (p.m_l_sq * (w1 + w9)));
     let q3_dot_w3 = q3_dot * w3;
     let q4_dot_w18 = q4_dot * w18;
     let sin_q2_cos_q1 = sin_q2 * cos_q1;
@@ -310,13 +323,57 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let w29 = sin_q2 * (sin_q1 * w17 - q1_dot * (q1_dot * w28)) - w17_cos_q2_cos_q1;
     let q2_dot_sq = q2_dot * q2_dot;
     let w30 = p.m_l_sq * (0.5 + cos_q2 * 0.5);
-    let w31 = p.m_l_g * (0.5 * (cos_q2 * sin_q1) + 0.5 * sin_q2_cos_q1) - p.half_m_l_sq * q2_dot_sq - q1_dot * (q1_dot * w30 + p.m_l_sq * q2_dot);
+    let w31 = p.m_l_g * (0.5 * (cos_q2 * sin_q1) + 0.5 * sin_q2_cos_q1)
+        - p.half_m_l_sq * q2_dot_sq - q1_dot * (q1_dot * w30 + p.m_l_sq * q2_dot);
     let w32 = 0.5 * (sin_q3 * sin_q2);
     let w33 = q3_dot * p.m_l_sq;
-    let f0 = sin_q3 * (q3_dot * (cos_q4 * (w3 + cos_q2 * w3) + (w7 + cos_q2 * w7 - sin_q2 * (w3 * sin_q4))) + (cos_q2 * (cos_q4 * w13 + (q2_dot * (p.m_l_sq * (w4 + w14)) + p.m_l_g * (1.5 * sin_q1 + 0.5 * (sin_q4 * cos_q1)))) + (sin_q2 * (cos_q1 * w17 - sin_q4 * w13) + cos_q4 * q4_dot * w18))) + (cos_q3 * (sin_q4 * (cos_q2 * w19 + (q3_dot_w3 + (q4_dot_w18 + w20))) + (sin_q2 * (cos_q4 * w19 + (q2_dot * (p.m_l_sq * (w14 + (w4 + q3_dot * 3.0))) + (q3_dot * (p.m_l_sq * (w4 + w6)) + sin_q1 * p.n3_2ths_m_l_g))) - w17_cos_q2_cos_q1)) + (w22 + (sin_q2 * (q2_dot * (p.m_l_sq * (q1_dot * 5.0 + q2_dot * 2.5)) + w23) - cos_q1 * (p.m_l_g * (3.5 + cos_q2 * 2.5)))));
-    let f1 = sin_q3 * (cos_q4 * w25 + (q1_dot * (q1_dot * (p.m_l_sq * w27) + q3_dot * p.three_m_l_sq) + (q3_dot * (p.m_l_sq * (w5 + w6)) + (cos_q1 * (p.m_l_g * (sin_q2 * 1.5 + 0.5 * cos_q2_sin_q4)) - sin_q1 * (p.m_l_g * w27))))) + (cos_q3 * (sin_q4 * w25 + w29) + (w22 + (sin_q2 * (w23 - q1_dot_sq * p.n5_2ths_m_l_sq) - cos_q2_cos_q1 * p.n5_2ths_m_l_g)));
-    let f2 = sin_q3 * (q1_dot * (q1_dot * (p.m_l_sq * (w26 - 1.5 - w15) - cos_q2 * w28) - q2_dot * (p.m_l_sq * (cos_q4 + 3.0))) + (sin_q1 * (cos_q2 * w17 - p.half_m_l_g * sin_q2_sin_q4) + (cos_q1 * (sin_q2 * w17 + p.half_m_l_g * cos_q2_sin_q4) - w28 * q2_dot_sq))) + (cos_q3 * (w29 + sin_q4 * w31) + w21 * (q4_dot * sin_q4));
-    let f3 = sin_q4 * (q1_dot * (q1_dot * (p.m_l_sq * (w32 - 0.5) - cos_q3 * w30) - (q2_dot * (p.m_l_sq * (cos_q3 + 1.0)) + w33)) + (sin_q1 * (p.m_l_g * (0.5 * (cos_q2 * cos_q3) - w32)) + (cos_q1 * (p.m_l_g * (0.5 * (sin_q2 * cos_q3) + 0.5 * (sin_q3 * cos_q2))) - p.half_m_l_sq * (q3_dot * q3_dot)) - q2_dot * (w33 + q2_dot * (p.m_l_sq * (0.5 + 0.5 * cos_q3))))) + cos_q4 * (sin_q3 * w31 + cos_q3 * (sin_q2 * w24 - p.half_m_l_g * cos_q2_cos_q1));
+    let f0 = sin_q3
+        * (q3_dot
+            * (cos_q4 * (w3 + cos_q2 * w3) + (w7 + cos_q2 * w7 - sin_q2 * (w3 * sin_q4)))
+            + (cos_q2
+                * (cos_q4 * w13
+                    + (q2_dot * (p.m_l_sq * (w4 + w14))
+                        + p.m_l_g * (1.5 * sin_q1 + 0.5 * (sin_q4 * cos_q1))))
+                + (sin_q2 * (cos_q1 * w17 - sin_q4 * w13) + cos_q4 * q4_dot * w18)))
+        + (cos_q3
+            * (sin_q4 * (cos_q2 * w19 + (q3_dot_w3 + (q4_dot_w18 + w20)))
+                + (sin_q2
+                    * (cos_q4 * w19
+                        + (q2_dot * (p.m_l_sq * (w14 + (w4 + q3_dot * 3.0)))
+                            + (q3_dot * (p.m_l_sq * (w4 + w6))
+                                + sin_q1 * p.n3_2ths_m_l_g))) - w17_cos_q2_cos_q1))
+            + (w22
+                + (sin_q2 * (q2_dot * (p.m_l_sq * (q1_dot * 5.0 + q2_dot * 2.5)) + w23)
+                    - cos_q1 * (p.m_l_g * (3.5 + cos_q2 * 2.5)))));
+    let f1 = sin_q3
+        * (cos_q4 * w25
+            + (q1_dot * (q1_dot * (p.m_l_sq * w27) + q3_dot * p.three_m_l_sq)
+                + (q3_dot * (p.m_l_sq * (w5 + w6))
+                    + (cos_q1 * (p.m_l_g * (sin_q2 * 1.5 + 0.5 * cos_q2_sin_q4))
+                        - sin_q1 * (p.m_l_g * w27)))))
+        + (cos_q3 * (sin_q4 * w25 + w29)
+            + (w22
+                + (sin_q2 * (w23 - q1_dot_sq * p.n5_2ths_m_l_sq)
+                    - cos_q2_cos_q1 * p.n5_2ths_m_l_g)));
+    let f2 = sin_q3
+        * (q1_dot
+            * (q1_dot * (p.m_l_sq * (w26 - 1.5 - w15) - cos_q2 * w28)
+                - q2_dot * (p.m_l_sq * (cos_q4 + 3.0)))
+            + (sin_q1 * (cos_q2 * w17 - p.half_m_l_g * sin_q2_sin_q4)
+                + (cos_q1 * (sin_q2 * w17 + p.half_m_l_g * cos_q2_sin_q4)
+                    - w28 * q2_dot_sq)))
+        + (cos_q3 * (w29 + sin_q4 * w31) + w21 * (q4_dot * sin_q4));
+    let f3 = sin_q4
+        * (q1_dot
+            * (q1_dot * (p.m_l_sq * (w32 - 0.5) - cos_q3 * w30)
+                - (q2_dot * (p.m_l_sq * (cos_q3 + 1.0)) + w33))
+            + (sin_q1 * (p.m_l_g * (0.5 * (cos_q2 * cos_q3) - w32))
+                + (cos_q1
+                    * (p.m_l_g * (0.5 * (sin_q2 * cos_q3) + 0.5 * (sin_q3 * cos_q2)))
+                    - p.half_m_l_sq * (q3_dot * q3_dot))
+                - q2_dot * (w33 + q2_dot * (p.m_l_sq * (0.5 + 0.5 * cos_q3)))))
+        + cos_q4
+            * (sin_q3 * w31 + cos_q3 * (sin_q2 * w24 - p.half_m_l_g * cos_q2_cos_q1));
     [f0, f1, f2, f3]
 }
 
@@ -328,13 +385,21 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
 /// the angle between a row and the rows before, in M's inner product).
 #[inline]
 #[allow(clippy::needless_range_loop)]
-pub fn accelerations(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let mut m = mass_matrix(p, t, q, qd);
     let mut x = forcing(p, t, q, qd);
     if m.iter().flatten().chain(x.iter()).any(|v| !v.is_finite()) {
-        return Err(Singular { factor: NOT_FINITE, coordinate_hint: None, value: f64::NAN });
+        return Err(Singular {
+            factor: NOT_FINITE,
+            coordinate_hint: None,
+            value: f64::NAN,
+        });
     }
-    // L in the lower triangle of m, the reciprocals of its diagonal apart.
     let mut inverse = [0.0_f64; N];
     for i in 0..N {
         for j in 0..i {
@@ -349,11 +414,14 @@ pub fn accelerations(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<
             pivot -= m[i][k] * m[i][k];
         }
         if pivot <= SINGULAR_TOLERANCE * m[i][i] || pivot.is_nan() {
-            return Err(Singular { factor: NOT_POSITIVE_DEFINITE, coordinate_hint: None, value: pivot });
+            return Err(Singular {
+                factor: NOT_POSITIVE_DEFINITE,
+                coordinate_hint: None,
+                value: pivot,
+            });
         }
         inverse[i] = 1.0 / pivot.sqrt();
     }
-    // L y = f, then Lᵀ x = y, in place.
     for i in 0..N {
         for k in 0..i {
             x[i] -= m[i][k] * x[k];
@@ -384,7 +452,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `Y = (1/2)*m*(2*l*(sin(q1)*sin(q2)*sin(q3)*cos(q4) - sin(q1)*cos(q2)*cos(q3)*cos(q4) + sin(q1)*sin(q2)*sin(q4)*cos(q3) + sin(q1)*sin(q3)*sin(q4)*cos(q2) - sin(q2)*cos(q1)*cos(q3)*cos(q4) + sin(q2)*sin(q3)*sin(q4)*cos(q1) - sin(q3)*cos(q1)*cos(q2)*cos(q4) - sin(q4)*cos(q1)*cos(q2)*cos(q3))*q1'*q4' - l*(2*sin(q1)*sin(q2) - 2*cos(q1) - 2*cos(q1)*cos(q2) + 2*sin(q1)*sin(q2)*cos(q3) - 2*cos(q1)*cos(q2)*cos(q3) - sin(q1)*sin(q2)*sin(q3)*sin(q4) + sin(q1)*sin(q2)*cos(q3)*cos(q4) - cos(q1)*cos(q2)*cos(q3)*cos(q4) + 2*sin(q1)*sin(q3)*cos(q2) + sin(q1)*sin(q3)*cos(q2)*cos(q4) + sin(q1)*sin(q4)*cos(q2)*cos(q3) + 2*sin(q2)*sin(q3)*cos(q1) + sin(q2)*sin(q3)*cos(q1)*cos(q4) + sin(q2)*sin(q4)*cos(q1)*cos(q3) + sin(q3)*sin(q4)*cos(q1)*cos(q2))*q1'' - l*(2*sin(q1)*sin(q2) - 2*cos(q1)*cos(q2) + 2*sin(q1)*sin(q2)*cos(q3) - 2*cos(q1)*cos(q2)*cos(q3) - sin(q1)*sin(q2)*sin(q3)*sin(q4) + sin(q1)*sin(q2)*cos(q3)*cos(q4) - cos(q1)*cos(q2)*cos(q3)*cos(q4) + 2*sin(q1)*sin(q3)*cos(q2) + sin(q1)*sin(q3)*cos(q2)*cos(q4) + sin(q1)*sin(q4)*cos(q2)*cos(q3) + 2*sin(q2)*sin(q3)*cos(q1) + sin(q2)*sin(q3)*cos(q1)*cos(q4) + sin(q2)*sin(q4)*cos(q1)*cos(q3) + sin(q3)*sin(q4)*cos(q1)*cos(q2))*q2'' - l*(2*sin(q1)*sin(q2)*cos(q3) - 2*cos(q1)*cos(q2)*cos(q3) - sin(q1)*sin(q2)*sin(q3)*sin(q4) + sin(q1)*sin(q2)*cos(q3)*cos(q4) - cos(q1)*cos(q2)*cos(q3)*cos(q4) + 2*sin(q1)*sin(q3)*cos(q2) + sin(q1)*sin(q3)*cos(q2)*cos(q4) + sin(q1)*sin(q4)*cos(q2)*cos(q3) + 2*sin(q2)*sin(q3)*cos(q1) + sin(q2)*sin(q3)*cos(q1)*cos(q4) + sin(q2)*sin(q4)*cos(q1)*cos(q3) + sin(q3)*sin(q4)*cos(q1)*cos(q2))*q3'' - l*(sin(q1)*sin(q2)*cos(q3)*cos(q4) - sin(q1)*sin(q2)*sin(q3)*sin(q4) - cos(q1)*cos(q2)*cos(q3)*cos(q4) + sin(q1)*sin(q3)*cos(q2)*cos(q4) + sin(q1)*sin(q4)*cos(q2)*cos(q3) + sin(q2)*sin(q3)*cos(q1)*cos(q4) + sin(q2)*sin(q4)*cos(q1)*cos(q3) + sin(q3)*sin(q4)*cos(q1)*cos(q2))*q4'' - l*(2*sin(q1) + 2*sin(q1)*cos(q2) - 2*sin(q1)*sin(q2)*sin(q3) + 2*sin(q1)*cos(q2)*cos(q3) - sin(q1)*sin(q2)*sin(q3)*cos(q4) + sin(q1)*cos(q2)*cos(q3)*cos(q4) - sin(q1)*sin(q2)*sin(q4)*cos(q3) - sin(q1)*sin(q3)*sin(q4)*cos(q2) + 2*sin(q2)*cos(q1) + 2*sin(q2)*cos(q1)*cos(q3) + sin(q2)*cos(q1)*cos(q3)*cos(q4) - sin(q2)*sin(q3)*sin(q4)*cos(q1) + 2*sin(q3)*cos(q1)*cos(q2) + sin(q3)*cos(q1)*cos(q2)*cos(q4) + sin(q4)*cos(q1)*cos(q2)*cos(q3))*q1'^2 - 2*l*(2*sin(q1)*cos(q2) - 2*sin(q1)*sin(q2)*sin(q3) + 2*sin(q1)*cos(q2)*cos(q3) - sin(q1)*sin(q2)*sin(q3)*cos(q4) + sin(q1)*cos(q2)*cos(q3)*cos(q4) - sin(q1)*sin(q2)*sin(q4)*cos(q3) - sin(q1)*sin(q3)*sin(q4)*cos(q2) + 2*sin(q2)*cos(q1) + 2*sin(q2)*cos(q1)*cos(q3) + sin(q2)*cos(q1)*cos(q3)*cos(q4) - sin(q2)*sin(q3)*sin(q4)*cos(q1) + 2*sin(q3)*cos(q1)*cos(q2) + sin(q3)*cos(q1)*cos(q2)*cos(q4) + sin(q4)*cos(q1)*cos(q2)*cos(q3))*q1'*q2' - 2*l*(2*sin(q1)*cos(q2)*cos(q3) - 2*sin(q1)*sin(q2)*sin(q3) - sin(q1)*sin(q2)*sin(q3)*cos(q4) + sin(q1)*cos(q2)*cos(q3)*cos(q4) - sin(q1)*sin(q2)*sin(q4)*cos(q3) - sin(q1)*sin(q3)*sin(q4)*cos(q2) + 2*sin(q2)*cos(q1)*cos(q3) + sin(q2)*cos(q1)*cos(q3)*cos(q4) - sin(q2)*sin(q3)*sin(q4)*cos(q1) + 2*sin(q3)*cos(q1)*cos(q2) + sin(q3)*cos(q1)*cos(q2)*cos(q4) + sin(q4)*cos(q1)*cos(q2)*cos(q3))*q1'*q3' - l*(2*sin(q1)*cos(q2) - 2*sin(q1)*sin(q2)*sin(q3) + 2*sin(q1)*cos(q2)*cos(q3) - sin(q1)*sin(q2)*sin(q3)*cos(q4) + sin(q1)*cos(q2)*cos(q3)*cos(q4) - sin(q1)*sin(q2)*sin(q4)*cos(q3) - sin(q1)*sin(q3)*sin(q4)*cos(q2) + 2*sin(q2)*cos(q1) + 2*sin(q2)*cos(q1)*cos(q3) + sin(q2)*cos(q1)*cos(q3)*cos(q4) - sin(q2)*sin(q3)*sin(q4)*cos(q1) + 2*sin(q3)*cos(q1)*cos(q2) + sin(q3)*cos(q1)*cos(q2)*cos(q4) + sin(q4)*cos(q1)*cos(q2)*cos(q3))*q2'^2 - 2*l*(2*sin(q1)*cos(q2)*cos(q3) - 2*sin(q1)*sin(q2)*sin(q3) - sin(q1)*sin(q2)*sin(q3)*cos(q4) + sin(q1)*cos(q2)*cos(q3)*cos(q4) - sin(q1)*sin(q2)*sin(q4)*cos(q3) - sin(q1)*sin(q3)*sin(q4)*cos(q2) + 2*sin(q2)*cos(q1)*cos(q3) + sin(q2)*cos(q1)*cos(q3)*cos(q4) - sin(q2)*sin(q3)*sin(q4)*cos(q1) + 2*sin(q3)*cos(q1)*cos(q2) + sin(q3)*cos(q1)*cos(q2)*cos(q4) + sin(q4)*cos(q1)*cos(q2)*cos(q3))*q2'*q3' + 2*l*(sin(q1)*sin(q2)*sin(q3)*cos(q4) - sin(q1)*cos(q2)*cos(q3)*cos(q4) + sin(q1)*sin(q2)*sin(q4)*cos(q3) + sin(q1)*sin(q3)*sin(q4)*cos(q2) - sin(q2)*cos(q1)*cos(q3)*cos(q4) + sin(q2)*sin(q3)*sin(q4)*cos(q1) - sin(q3)*cos(q1)*cos(q2)*cos(q4) - sin(q4)*cos(q1)*cos(q2)*cos(q3))*q2'*q4' - l*(2*sin(q1)*cos(q2)*cos(q3) - 2*sin(q1)*sin(q2)*sin(q3) - sin(q1)*sin(q2)*sin(q3)*cos(q4) + sin(q1)*cos(q2)*cos(q3)*cos(q4) - sin(q1)*sin(q2)*sin(q4)*cos(q3) - sin(q1)*sin(q3)*sin(q4)*cos(q2) + 2*sin(q2)*cos(q1)*cos(q3) + sin(q2)*cos(q1)*cos(q3)*cos(q4) - sin(q2)*sin(q3)*sin(q4)*cos(q1) + 2*sin(q3)*cos(q1)*cos(q2) + sin(q3)*cos(q1)*cos(q2)*cos(q4) + sin(q4)*cos(q1)*cos(q2)*cos(q3))*q3'^2 + 2*l*(sin(q1)*sin(q2)*sin(q3)*cos(q4) - sin(q1)*cos(q2)*cos(q3)*cos(q4) + sin(q1)*sin(q2)*sin(q4)*cos(q3) + sin(q1)*sin(q3)*sin(q4)*cos(q2) - sin(q2)*cos(q1)*cos(q3)*cos(q4) + sin(q2)*sin(q3)*sin(q4)*cos(q1) - sin(q3)*cos(q1)*cos(q2)*cos(q4) - sin(q4)*cos(q1)*cos(q2)*cos(q3))*q3'*q4' + l*(sin(q1)*sin(q2)*sin(q3)*cos(q4) - sin(q1)*cos(q2)*cos(q3)*cos(q4) + sin(q1)*sin(q2)*sin(q4)*cos(q3) + sin(q1)*sin(q3)*sin(q4)*cos(q2) - sin(q2)*cos(q1)*cos(q3)*cos(q4) + sin(q2)*sin(q3)*sin(q4)*cos(q1) - sin(q3)*cos(q1)*cos(q2)*cos(q4) - sin(q4)*cos(q1)*cos(q2)*cos(q3))*q4'^2 + 2*g)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn reactions(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 2], Singular> {
+pub fn reactions(
+    p: &Params,
+    t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; 2], Singular> {
     let qdd = accelerations(p, t, q, qd)?;
     let q1 = q[0];
     let q2 = q[1];
@@ -402,14 +475,21 @@ pub fn reactions(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64
     let (sin_q2, cos_q2) = q2.sin_cos();
     let (sin_q3, cos_q3) = q3.sin_cos();
     let (sin_q4, cos_q4) = q4.sin_cos();
-    let w1 = q1_dot * (p.m_l * (q1_dot * 0.5 + (q4_dot + (q2_dot + q3_dot)))) + (q2_dot * (p.m_l * (q2_dot * 0.5 + (q3_dot + q4_dot))) + (q3_dot * (p.m_l * (q4_dot + q3_dot * 0.5)) + p.half_m_l * (q4_dot * q4_dot)));
+    let w1 = q1_dot * (p.m_l * (q1_dot * 0.5 + (q4_dot + (q2_dot + q3_dot))))
+        + (q2_dot * (p.m_l * (q2_dot * 0.5 + (q3_dot + q4_dot)))
+            + (q3_dot * (p.m_l * (q4_dot + q3_dot * 0.5))
+                + p.half_m_l * (q4_dot * q4_dot)));
     let w2 = p.m_l * (q4_ddot * 0.5 + (q3_ddot * 0.5 + (q1_ddot * 0.5 + q2_ddot * 0.5)));
     let w3 = q2_dot * 2.0;
     let w4 = q3_dot * 2.0;
-    let w5 = cos_q4 * w1 + (sin_q4 * w2 + (q1_dot * (p.m_l * (q1_dot + (w3 + w4))) + (q2_dot * (p.m_l * (q2_dot + w4)) + p.m_l * (q3_dot * q3_dot))));
+    let w5 = cos_q4 * w1
+        + (sin_q4 * w2
+            + (q1_dot * (p.m_l * (q1_dot + (w3 + w4)))
+                + (q2_dot * (p.m_l * (q2_dot + w4)) + p.m_l * (q3_dot * q3_dot))));
     let w6 = q1_ddot + q2_ddot;
     let w7 = cos_q4 * w2 + p.m_l * (q3_ddot + w6) - w1 * sin_q4;
-    let w8 = cos_q3 * w5 + (sin_q3 * w7 + (q1_dot * (p.m_l * (q1_dot + w3)) + p.m_l * (q2_dot * q2_dot)));
+    let w8 = cos_q3 * w5
+        + (sin_q3 * w7 + (q1_dot * (p.m_l * (q1_dot + w3)) + p.m_l * (q2_dot * q2_dot)));
     let sin_q2_w8 = sin_q2 * w8;
     let w9 = w5 * sin_q3 - (cos_q3 * w7 + p.m_l * w6);
     let cos_q2_w9 = cos_q2 * w9;
@@ -454,7 +534,31 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let w14 = p.m_l_g * (1.5 + w13);
     let w15 = cos_q3 * w14 + p.m_l_g * (2.5 - w11);
     let w16 = sin_q3 * w14 + p.half_m_l_g * (cos_q3 * sin_q4);
-    let I1 = q1_dot * (cos_q3 * (cos_q4 * w6 + (cos_q2 * w9 + p.m_l_sq * (w8 + (w7 + q2_dot * 3.0)) - sin_q2 * (w5 * sin_q4))) + (cos_q4 * (p.m_l_sq * (w4 + (w3 + (q2_dot + q3_dot)))) + (q1_dot * (p.m_l_sq * (3.6666666666666665 + w10)) + (q2_dot * (p.m_l_sq * (w10 + 4.0)) + p.m_l_sq * (q3_dot * 1.6666666666666667 + q4_dot * 0.3333333333333333))) - sin_q3 * (w6 * sin_q4 + sin_q2 * (w9 + cos_q4 * w5)))) + (q2_dot * (cos_q4 * (cos_q3 * (p.m_l_sq * (w1 + (w2 + w3))) + p.m_l_sq * (w1 + (q3_dot + w3))) + (q2_dot * (p.m_l_sq * (2.0 + w12 - w11)) + (q3_dot * (p.m_l_sq * (1.6666666666666667 + w12 - w11)) + q4_dot * (p.m_l_sq * (0.3333333333333333 - w11))))) + (sin_q1 * (cos_q2 * w15 + (p.n7_2ths_m_l_g - sin_q2 * w16)) + (cos_q1 * (sin_q2 * w15 + cos_q2 * w16) + (q3_dot * (q3_dot * (p.m_l_sq * (w13 + 0.8333333333333334)) + q4_dot * (p.m_l_sq * (0.3333333333333333 + w13))) + p.n1_6ths_m_l_sq * (q4_dot * q4_dot)))));
+    let I1 = q1_dot
+        * (cos_q3
+            * (cos_q4 * w6
+                + (cos_q2 * w9 + p.m_l_sq * (w8 + (w7 + q2_dot * 3.0))
+                    - sin_q2 * (w5 * sin_q4)))
+            + (cos_q4 * (p.m_l_sq * (w4 + (w3 + (q2_dot + q3_dot))))
+                + (q1_dot * (p.m_l_sq * (3.6666666666666665 + w10))
+                    + (q2_dot * (p.m_l_sq * (w10 + 4.0))
+                        + p.m_l_sq
+                            * (q3_dot * 1.6666666666666667
+                                + q4_dot * 0.3333333333333333)))
+                - sin_q3 * (w6 * sin_q4 + sin_q2 * (w9 + cos_q4 * w5))))
+        + (q2_dot
+            * (cos_q4
+                * (cos_q3 * (p.m_l_sq * (w1 + (w2 + w3)))
+                    + p.m_l_sq * (w1 + (q3_dot + w3)))
+                + (q2_dot * (p.m_l_sq * (2.0 + w12 - w11))
+                    + (q3_dot * (p.m_l_sq * (1.6666666666666667 + w12 - w11))
+                        + q4_dot * (p.m_l_sq * (0.3333333333333333 - w11)))))
+            + (sin_q1 * (cos_q2 * w15 + (p.n7_2ths_m_l_g - sin_q2 * w16))
+                + (cos_q1 * (sin_q2 * w15 + cos_q2 * w16)
+                    + (q3_dot
+                        * (q3_dot * (p.m_l_sq * (w13 + 0.8333333333333334))
+                            + q4_dot * (p.m_l_sq * (0.3333333333333333 + w13)))
+                        + p.n1_6ths_m_l_sq * (q4_dot * q4_dot)))));
     [I1]
 }
 
@@ -493,8 +597,30 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let w14 = p.m_l_g * (1.5 + w13);
     let w15 = cos_q3 * w14 + p.m_l_g * (2.5 - w11);
     let w16 = sin_q3 * w14 + p.half_m_l_g * (cos_q3 * sin_q4);
-    let kinetic = q1_dot * (cos_q3 * (cos_q4 * w6 + (cos_q2 * w9 + p.m_l_sq * (w8 + (w7 + q2_dot * 3.0)) - sin_q2 * (w5 * sin_q4))) + (cos_q4 * (p.m_l_sq * (w4 + (w3 + (q2_dot + q3_dot)))) + (q1_dot * (p.m_l_sq * (3.6666666666666665 + w10)) + (q2_dot * (p.m_l_sq * (w10 + 4.0)) + p.m_l_sq * (q3_dot * 1.6666666666666667 + q4_dot * 0.3333333333333333))) - sin_q3 * (w6 * sin_q4 + sin_q2 * (w9 + cos_q4 * w5)))) + (q2_dot * (cos_q4 * (cos_q3 * (p.m_l_sq * (w1 + (w2 + w3))) + p.m_l_sq * (w1 + (q3_dot + w3))) + (q2_dot * (p.m_l_sq * (2.0 + w12 - w11)) + (q3_dot * (p.m_l_sq * (1.6666666666666667 + w12 - w11)) + q4_dot * (p.m_l_sq * (0.3333333333333333 - w11))))) + (q3_dot * (q3_dot * (p.m_l_sq * (0.8333333333333334 + w13)) + q4_dot * (p.m_l_sq * (0.3333333333333333 + w13))) + p.n1_6ths_m_l_sq * (q4_dot * q4_dot)));
-    let potential = sin_q1 * (cos_q2 * w15 + (p.n7_2ths_m_l_g - sin_q2 * w16)) + cos_q1 * (sin_q2 * w15 + cos_q2 * w16);
+    let kinetic = q1_dot
+        * (cos_q3
+            * (cos_q4 * w6
+                + (cos_q2 * w9 + p.m_l_sq * (w8 + (w7 + q2_dot * 3.0))
+                    - sin_q2 * (w5 * sin_q4)))
+            + (cos_q4 * (p.m_l_sq * (w4 + (w3 + (q2_dot + q3_dot))))
+                + (q1_dot * (p.m_l_sq * (3.6666666666666665 + w10))
+                    + (q2_dot * (p.m_l_sq * (w10 + 4.0))
+                        + p.m_l_sq
+                            * (q3_dot * 1.6666666666666667
+                                + q4_dot * 0.3333333333333333)))
+                - sin_q3 * (w6 * sin_q4 + sin_q2 * (w9 + cos_q4 * w5))))
+        + (q2_dot
+            * (cos_q4
+                * (cos_q3 * (p.m_l_sq * (w1 + (w2 + w3)))
+                    + p.m_l_sq * (w1 + (q3_dot + w3)))
+                + (q2_dot * (p.m_l_sq * (2.0 + w12 - w11))
+                    + (q3_dot * (p.m_l_sq * (1.6666666666666667 + w12 - w11))
+                        + q4_dot * (p.m_l_sq * (0.3333333333333333 - w11)))))
+            + (q3_dot
+                * (q3_dot * (p.m_l_sq * (0.8333333333333334 + w13))
+                    + q4_dot * (p.m_l_sq * (0.3333333333333333 + w13)))
+                + p.n1_6ths_m_l_sq * (q4_dot * q4_dot)));
+    let potential = sin_q1 * (cos_q2 * w15 + (p.n7_2ths_m_l_g - sin_q2 * w16))
+        + cos_q1 * (sin_q2 * w15 + cos_q2 * w16);
     Energy { kinetic, potential }
 }
-

@@ -60,7 +60,6 @@ impl Parameters {
             Gam: values[7],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 8] {
         [self.m, self.mw, self.A, self.B, self.C, self.Jw, self.Iw, self.Gam]
@@ -150,21 +149,24 @@ impl Params {
             Jw: parameters.Jw,
             Iw: parameters.Iw,
             Gam: parameters.Gam,
-            B_minus_C_minus_Jw_plus_Iw: parameters.B + parameters.Iw - parameters.C - parameters.Jw,
+            B_minus_C_minus_Jw_plus_Iw: parameters.B + parameters.Iw - parameters.C
+                - parameters.Jw,
             A_minus_B: parameters.A - parameters.B,
             A_plus_Iw: parameters.Iw + parameters.A,
             C_plus_Jw: parameters.C + parameters.Jw,
-            two_B_minus_C_minus_Jw_plus_Iw: w1 + w2 - parameters.C * 2.0 - parameters.Jw * 2.0,
-            A_plus_B_minus_C_minus_Jw_plus_two_Iw: w2 + (parameters.B + parameters.A) - parameters.C - parameters.Jw,
+            two_B_minus_C_minus_Jw_plus_Iw: w1 + w2 - parameters.C * 2.0
+                - parameters.Jw * 2.0,
+            A_plus_B_minus_C_minus_Jw_plus_two_Iw: w2 + (parameters.B + parameters.A)
+                - parameters.C - parameters.Jw,
             two_A_minus_B: parameters.A * 2.0 - w1,
-            A_minus_B_plus_C_plus_Jw: parameters.Jw + (parameters.C + parameters.A) - parameters.B,
+            A_minus_B_plus_C_plus_Jw: parameters.Jw + (parameters.C + parameters.A)
+                - parameters.B,
             half_A_minus_B: w3 - w4,
             half_B_minus_C_minus_Jw_plus_Iw: w4 + w6 - w5 - w7,
             half_A_plus_Iw: w3 + w6,
             half_C_plus_Jw: w5 + w7,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -267,7 +269,12 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; 
     let w5 = -(sin_phi * p.Jw);
     let m00 = p.A_plus_Iw - cos_theta * (cos_theta * (w1 + p.A_minus_B));
     let m11 = w1 + p.C_plus_Jw;
-    [[m00, w2, w3, w4], [w2, m11, 0.0, w5], [w3, 0.0, p.A_plus_Iw, 0.0], [w4, w5, 0.0, p.Jw]]
+    [
+        [m00, w2, w3, w4],
+        [w2, m11, 0.0, w5],
+        [w3, 0.0, p.A_plus_Iw, 0.0],
+        [w4, w5, 0.0, p.Jw],
+    ]
 }
 
 /// The forcing f(q, q') of M q'' = f:
@@ -298,10 +305,18 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let w6 = w1 + p.A_minus_B_plus_C_plus_Jw;
     let w7 = sin_phi * psi_dot_cos_theta;
     let theta_dot_cos_phi = theta_dot * cos_phi;
-    let f0 = theta_dot * (sin_theta * (w3 - psi_dot * (cos_theta * (w1 + p.two_A_minus_B))) + cos_theta_phi_dot * (p.A_plus_B_minus_C_minus_Jw_plus_two_Iw - w1)) + sin_phi * cos_theta_phi_dot * (w2 - p.two_B_minus_C_minus_Jw_plus_Iw * w4);
-    let f1 = psi_dot * (sin_theta * (cos_phi * w5 + p.A_minus_B * psi_dot_cos_theta) - cos_theta_phi_dot * w6) + cos_phi * phi_dot * (w2 + p.two_B_minus_C_minus_Jw_plus_Iw * theta_dot_sin_phi);
+    let f0 = theta_dot
+        * (sin_theta * (w3 - psi_dot * (cos_theta * (w1 + p.two_A_minus_B)))
+            + cos_theta_phi_dot * (p.A_plus_B_minus_C_minus_Jw_plus_two_Iw - w1))
+        + sin_phi * cos_theta_phi_dot * (w2 - p.two_B_minus_C_minus_Jw_plus_Iw * w4);
+    let f1 = psi_dot
+        * (sin_theta * (cos_phi * w5 + p.A_minus_B * psi_dot_cos_theta)
+            - cos_theta_phi_dot * w6)
+        + cos_phi * phi_dot
+            * (w2 + p.two_B_minus_C_minus_Jw_plus_Iw * theta_dot_sin_phi);
     let f2 = theta_dot * (psi_dot * (cos_theta * w6) - w3) + w5 * w7;
-    let f3 = phi_dot * (p.Jw * (w7 + theta_dot_cos_phi)) + (p.Gam + p.Jw * (theta_dot_cos_phi * (sin_theta * psi_dot)));
+    let f3 = phi_dot * (p.Jw * (w7 + theta_dot_cos_phi))
+        + (p.Gam + p.Jw * (theta_dot_cos_phi * (sin_theta * psi_dot)));
     [f0, f1, f2, f3]
 }
 
@@ -313,13 +328,21 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
 /// the angle between a row and the rows before, in M's inner product).
 #[inline]
 #[allow(clippy::needless_range_loop)]
-pub fn accelerations(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let mut m = mass_matrix(p, t, q, qd);
     let mut x = forcing(p, t, q, qd);
     if m.iter().flatten().chain(x.iter()).any(|v| !v.is_finite()) {
-        return Err(Singular { factor: NOT_FINITE, coordinate_hint: None, value: f64::NAN });
+        return Err(Singular {
+            factor: NOT_FINITE,
+            coordinate_hint: None,
+            value: f64::NAN,
+        });
     }
-    // L in the lower triangle of m, the reciprocals of its diagonal apart.
     let mut inverse = [0.0_f64; N];
     for i in 0..N {
         for j in 0..i {
@@ -334,11 +357,14 @@ pub fn accelerations(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<
             pivot -= m[i][k] * m[i][k];
         }
         if pivot <= SINGULAR_TOLERANCE * m[i][i] || pivot.is_nan() {
-            return Err(Singular { factor: NOT_POSITIVE_DEFINITE, coordinate_hint: None, value: pivot });
+            return Err(Singular {
+                factor: NOT_POSITIVE_DEFINITE,
+                coordinate_hint: None,
+                value: pivot,
+            });
         }
         inverse[i] = 1.0 / pivot.sqrt();
     }
-    // L y = f, then Lᵀ x = y, in place.
     for i in 0..N {
         for k in 0..i {
             x[i] -= m[i][k] * x[k];
@@ -365,7 +391,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -394,7 +425,14 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_phi, cos_phi) = phi.sin_cos();
     let w1 = p.half_B_minus_C_minus_Jw_plus_Iw * (cos_phi * cos_phi);
     let theta_dot_sin_phi = theta_dot * sin_phi;
-    let kinetic = psi_dot * (cos_theta * (cos_phi * (p.Jw * beta_dot + p.B_minus_C_minus_Jw_plus_Iw * theta_dot_sin_phi) - psi_dot * (cos_theta * (w1 + p.half_A_minus_B))) + p.A_plus_Iw * (psi_dot * 0.5 - phi_dot * sin_theta)) + (beta_dot * (p.Jw * (beta_dot * 0.5 - theta_dot_sin_phi)) + (theta_dot * (theta_dot * (w1 + p.half_C_plus_Jw)) + p.half_A_plus_Iw * (phi_dot * phi_dot)));
+    let kinetic = psi_dot
+        * (cos_theta
+            * (cos_phi
+                * (p.Jw * beta_dot + p.B_minus_C_minus_Jw_plus_Iw * theta_dot_sin_phi)
+                - psi_dot * (cos_theta * (w1 + p.half_A_minus_B)))
+            + p.A_plus_Iw * (psi_dot * 0.5 - phi_dot * sin_theta))
+        + (beta_dot * (p.Jw * (beta_dot * 0.5 - theta_dot_sin_phi))
+            + (theta_dot * (theta_dot * (w1 + p.half_C_plus_Jw))
+                + p.half_A_plus_Iw * (phi_dot * phi_dot)));
     Energy { kinetic, potential: 0.0 }
 }
-

@@ -10,9 +10,14 @@ pub const PARAMETERS: [&str; 8] = ["m1", "m2", "m3", "h", "l2", "l3", "r", "g"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 2] = ["(1/12)*(((3*m1*r^2 + 2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + 2*m3*l3^2*cos(q3)^2)*cos(q2)^2 + (3*m1*r^2 + 2*m3*l3^2*sin(q3)^2)*sin(q2)^2 - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)*sin(q3)*cos(q2))*q1'^2 + 2*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l2*l3*cos(q3) + m3*l3^2)*q2'^2 + 2*m3*l3*(3*l2*cos(q3) + 2*l3)*q2'*q3' + 2*m3*l3^2*q3'^2 - 6*g*(l2*(m2 + 2*m3)*sin(q2) - h*(m1 + 2*m2 + 2*m3) + m3*l3*sin(q2)*cos(q3) + m3*l3*sin(q3)*cos(q2)))", "(1/6)*((3*m1*r^2 + 2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + 2*m3*l3^2*cos(q3)^2)*cos(q2)^2 + (3*m1*r^2 + 2*m3*l3^2*sin(q3)^2)*sin(q2)^2 - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)*sin(q3)*cos(q2))*q1'"];
+pub const FIRST_INTEGRALS: [&str; 2] = [
+    "(1/12)*(((3*m1*r^2 + 2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + 2*m3*l3^2*cos(q3)^2)*cos(q2)^2 + (3*m1*r^2 + 2*m3*l3^2*sin(q3)^2)*sin(q2)^2 - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)*sin(q3)*cos(q2))*q1'^2 + 2*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l2*l3*cos(q3) + m3*l3^2)*q2'^2 + 2*m3*l3*(3*l2*cos(q3) + 2*l3)*q2'*q3' + 2*m3*l3^2*q3'^2 - 6*g*(l2*(m2 + 2*m3)*sin(q2) - h*(m1 + 2*m2 + 2*m3) + m3*l3*sin(q2)*cos(q3) + m3*l3*sin(q3)*cos(q2)))",
+    "(1/6)*((3*m1*r^2 + 2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + 2*m3*l3^2*cos(q3)^2)*cos(q2)^2 + (3*m1*r^2 + 2*m3*l3^2*sin(q3)^2)*sin(q2)^2 - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)*sin(q3)*cos(q2))*q1'",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
-pub const SINGULAR_FACTORS: [&str; 1] = ["12*m1*m2*r^2 + 36*m1*m3*r^2 - 27*m1*m3*r^2*cos(q3)^2 + 8*m2^2*l2^2*cos(q2)^2 + 48*m2*m3*l2^2*cos(q2)^2 - 18*m2*m3*l2^2*cos(q2)^2*cos(q3)^2 + 24*m2*m3*l2*l3*cos(q2)^2*cos(q3) - 24*m2*m3*l2*l3*sin(q2)*sin(q3)*cos(q2) + 8*m2*m3*l3^2 - 8*m2*m3*l3^2*cos(q2)^2 + 16*m2*m3*l3^2*cos(q2)^2*cos(q3)^2 - 16*m2*m3*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 8*m2*m3*l3^2*cos(q3)^2 + 72*m3^2*l2^2*cos(q2)^2 - 54*m3^2*l2^2*cos(q2)^2*cos(q3)^2 + 72*m3^2*l2*l3*cos(q2)^2*cos(q3) - 54*m3^2*l2*l3*cos(q2)^2*cos(q3)^3 - 72*m3^2*l2*l3*sin(q2)*sin(q3)*cos(q2) + 54*m3^2*l2*l3*sin(q2)*sin(q3)*cos(q2)*cos(q3)^2 + 24*m3^2*l3^2 - 24*m3^2*l3^2*cos(q2)^2 + 66*m3^2*l3^2*cos(q2)^2*cos(q3)^2 - 36*m3^2*l3^2*cos(q2)^2*cos(q3)^4 - 48*m3^2*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3) + 36*m3^2*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3)^3 - 42*m3^2*l3^2*cos(q3)^2 + 18*m3^2*l3^2*cos(q3)^4"];
+pub const SINGULAR_FACTORS: [&str; 1] = [
+    "12*m1*m2*r^2 + 36*m1*m3*r^2 - 27*m1*m3*r^2*cos(q3)^2 + 8*m2^2*l2^2*cos(q2)^2 + 48*m2*m3*l2^2*cos(q2)^2 - 18*m2*m3*l2^2*cos(q2)^2*cos(q3)^2 + 24*m2*m3*l2*l3*cos(q2)^2*cos(q3) - 24*m2*m3*l2*l3*sin(q2)*sin(q3)*cos(q2) + 8*m2*m3*l3^2 - 8*m2*m3*l3^2*cos(q2)^2 + 16*m2*m3*l3^2*cos(q2)^2*cos(q3)^2 - 16*m2*m3*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 8*m2*m3*l3^2*cos(q3)^2 + 72*m3^2*l2^2*cos(q2)^2 - 54*m3^2*l2^2*cos(q2)^2*cos(q3)^2 + 72*m3^2*l2*l3*cos(q2)^2*cos(q3) - 54*m3^2*l2*l3*cos(q2)^2*cos(q3)^3 - 72*m3^2*l2*l3*sin(q2)*sin(q3)*cos(q2) + 54*m3^2*l2*l3*sin(q2)*sin(q3)*cos(q2)*cos(q3)^2 + 24*m3^2*l3^2 - 24*m3^2*l3^2*cos(q2)^2 + 66*m3^2*l3^2*cos(q2)^2*cos(q3)^2 - 36*m3^2*l3^2*cos(q2)^2*cos(q3)^4 - 48*m3^2*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3) + 36*m3^2*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3)^3 - 42*m3^2*l3^2*cos(q3)^2 + 18*m3^2*l3^2*cos(q3)^4",
+];
 /// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 /// The model's initial state [q, q'] (missing values are 0).
@@ -54,7 +59,6 @@ impl Parameters {
             g: values[7],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 8] {
         [self.m1, self.m2, self.m3, self.h, self.l2, self.l3, self.r, self.g]
@@ -363,7 +367,8 @@ impl Params {
         let w3 = parameters.l3 * parameters.l3;
         let w4 = parameters.m3 * w3;
         let w5 = 0.6666666666666666 * w4;
-        let w6 = parameters.l2 * (parameters.l2 * (parameters.m3 + 0.3333333333333333 * parameters.m2));
+        let w6 = parameters.l2
+            * (parameters.l2 * (parameters.m3 + 0.3333333333333333 * parameters.m2));
         let w7 = w4 * 0.3333333333333333;
         let w8 = parameters.m1 * parameters.r;
         let w9 = parameters.r * w8;
@@ -402,7 +407,8 @@ impl Params {
         let w37 = parameters.m3 * (w35 - w3 * (w30 + w36));
         let w38 = parameters.m2 * 8.0;
         let w39 = w9 * 27.0;
-        let w40 = parameters.m3 * (parameters.l3 * (parameters.l3 * (w38 + parameters.m3 * 42.0)) + w39);
+        let w40 = parameters.m3
+            * (parameters.l3 * (parameters.l3 * (w38 + parameters.m3 * 42.0)) + w39);
         let w41 = w18 * 18.0;
         let w42 = w15 * 72.0;
         let w43 = parameters.l2 * (parameters.l2 * (parameters.m2 * (w31 + w38) + w42));
@@ -453,11 +459,13 @@ impl Params {
         let w88 = w39 + w69;
         let w89 = w9 * 3.0 + w4 * 2.0;
         let w90 = parameters.m2 * 64.0;
-        let w91 = parameters.l2 * (parameters.l2 * (parameters.m2 * 144.0 + parameters.m3 * 432.0));
+        let w91 = parameters.l2
+            * (parameters.l2 * (parameters.m2 * 144.0 + parameters.m3 * 432.0));
         let w92 = parameters.m3 * 18.0;
         let w93 = parameters.l2 * (parameters.l2 * (w25 + w92));
         let w94 = w33 + w75;
-        let w95 = parameters.l2 * (parameters.l2 * (parameters.m2 * (w22 + w30) + w15 * 252.0));
+        let w95 = parameters.l2
+            * (parameters.l2 * (parameters.m2 * (w22 + w30) + w15 * 252.0));
         let w96 = parameters.l2 * (parameters.l2 * (w74 + parameters.m3 * 162.0));
         let w9_w27 = w9 * w27;
         let w97 = parameters.m3 * 108.0;
@@ -494,23 +502,44 @@ impl Params {
             half_m3_l2_l3: w2 * 0.5,
             two_m3_l2_l3: w2 * 2.0,
             n4_3ths_m3_l3_sq: w4 * 1.3333333333333333,
-            k_3: parameters.l2 * (parameters.l2 * (0.6666666666666666 * parameters.m2 + parameters.m3 * 2.0)) - w5,
+            k_3: parameters.l2
+                * (parameters.l2
+                    * (0.6666666666666666 * parameters.m2 + parameters.m3 * 2.0)) - w5,
             half_m3_l3_g: 0.5 * w10,
-            half_l2_g_m2_plus_two_m3: parameters.l2 * parameters.g * (parameters.m3 + parameters.m2 * 0.5),
+            half_l2_g_m2_plus_two_m3: parameters.l2 * parameters.g
+                * (parameters.m3 + parameters.m2 * 0.5),
             quarter_m3_cubed_l2_cubed_l3_cubed: 0.25 * (w4 * (w2 * w12)),
             n1_6ths_m3_cubed_l2_sq_l3_pow_4: 0.16666666666666666 * w12_w4_sq,
-            k_4: w4_w12 * (parameters.m2 * (w3 * 0.07407407407407407 - w11 * 0.08333333333333333) + parameters.m3 * (w3 * 0.3055555555555556 - 0.25 * w11)),
-            k_5: w4_w12 * (parameters.l3 * (parameters.l3 * (w13 + parameters.m3 * 0.19444444444444445)) + w9 * 0.125),
+            k_4: w4_w12
+                * (parameters.m2 * (w3 * 0.07407407407407407 - w11 * 0.08333333333333333)
+                    + parameters.m3 * (w3 * 0.3055555555555556 - 0.25 * w11)),
+            k_5: w4_w12
+                * (parameters.l3
+                    * (parameters.l3 * (w13 + parameters.m3 * 0.19444444444444445))
+                    + w9 * 0.125),
             n1_12ths_m3_cubed_l2_sq_l3_pow_4: w12_w4_sq * 0.08333333333333333,
             k_6: w3 * w4_w12 * (parameters.m2 * 0.07407407407407407 + w14),
-            k_7: w1 * w4_w12 * (parameters.m2 * 0.1111111111111111 + parameters.m3 * 0.3333333333333333),
-            k_8: w3_w12 * (w16 - parameters.l2 * (parameters.l2 * (parameters.m2 * (w13 + w14) + 0.3333333333333333 * w15))),
-            k_9: w3_w12 * (w16 + parameters.r * (w8 * (parameters.m2 * 0.05555555555555555 + parameters.m3 * 0.16666666666666666))),
+            k_7: w1 * w4_w12
+                * (parameters.m2 * 0.1111111111111111
+                    + parameters.m3 * 0.3333333333333333),
+            k_8: w3_w12
+                * (w16
+                    - parameters.l2
+                        * (parameters.l2
+                            * (parameters.m2 * (w13 + w14) + 0.3333333333333333 * w15))),
+            k_9: w3_w12
+                * (w16
+                    + parameters.r
+                        * (w8
+                            * (parameters.m2 * 0.05555555555555555
+                                + parameters.m3 * 0.16666666666666666))),
             n108_m3_sq_l2_l3: 108.0 * w17,
             n72_m3_sq_l3_sq: 72.0 * w18,
             n54_m3_sq_l2_l3: w19,
             m3_sq_l3_sq: w18,
-            k_10: parameters.m3 * (parameters.m2 * (w11 * 36.0 - w3 * 32.0) + parameters.m3 * (w20 - w3 * 132.0)),
+            k_10: parameters.m3
+                * (parameters.m2 * (w11 * 36.0 - w3 * 32.0)
+                    + parameters.m3 * (w20 - w3 * 132.0)),
             four_m3_l3_sq_eight_m2_plus_n33_m3: w4 * (w21 + w22),
             n48_m3_l2_l3_m2_plus_three_m3: w2 * (w23 + parameters.m3 * 144.0),
             n32_m3_l3_sq_m2_plus_three_m3: w4 * (w21 + w24),
@@ -518,7 +547,8 @@ impl Params {
             m3_l3_sq_m2_plus_three_m3: w4 * w28,
             n36_m3_sq_l3_sq: w29,
             n16_m3_l3_sq_m2_plus_three_m3: w32,
-            k_11: parameters.l2 * (parameters.l2 * (parameters.m2 * (w24 + w30) + w15 * 144.0)) - w32,
+            k_11: parameters.l2
+                * (parameters.l2 * (parameters.m2 * (w24 + w30) + w15 * 144.0)) - w32,
             k_12: w37,
             k_13: w40,
             n18_m3_sq_l3_sq: w41,
@@ -537,17 +567,22 @@ impl Params {
             n24_m3_sq_l3_cubed_over_l2: 24.0 * w52 / parameters.l2,
             n54_m3_sq_l3_g: 54.0 * w58,
             n54_m3_sq_l3_sq_g_over_l2: 54.0 * w57 / parameters.l2,
-            k_19: w53 * (w64 - parameters.l2 * (parameters.l2 * (w47 + parameters.m3 * 90.0))) / parameters.l2,
+            k_19: w53
+                * (w64 - parameters.l2 * (parameters.l2 * (w47 + parameters.m3 * 90.0)))
+                / parameters.l2,
             k_20: w53 * (w60 - w55) / parameters.l2,
             k_21: parameters.m3 * (w35 - w3 * (w30 + parameters.m3 * 282.0)),
             k_22: w65 * (w66 - w35) / parameters.l2,
-            k_23: parameters.m3 * (w39 + parameters.l3 * (parameters.l3 * (w38 + parameters.m3 * 114.0))),
+            k_23: parameters.m3
+                * (w39
+                    + parameters.l3 * (parameters.l3 * (w38 + parameters.m3 * 114.0))),
             k_24: w65 * w67 / parameters.l2,
             k_25: parameters.m3 * (w39 + parameters.l3 * (parameters.l3 * w68)),
             k_26: parameters.m3 * (w35 - w3 * w68),
             k_27: parameters.m3 * w70,
             k_28: w65 * (w71 - w35) / parameters.l2,
-            k_29: w53 * (w73 - parameters.l2 * (parameters.l2 * (w23 + w72))) / parameters.l2,
+            k_29: w53 * (w73 - parameters.l2 * (parameters.l2 * (w23 + w72)))
+                / parameters.l2,
             n18_m3_l3_g_two_m2_plus_seven_m3: w10 * (w74 + w75),
             k_30: w53 * w76 / parameters.l2,
             k_31: w53 * (parameters.m3 * (w63 - w20) + (w79 - w78)) / parameters.l2,
@@ -556,7 +591,11 @@ impl Params {
             k_34: w53 * (w81 - w80) / parameters.l2,
             n36_m3_l3_g_m2_plus_two_m3: w10 * (w26 + w74),
             k_35: w43 - w83,
-            k_36: parameters.g * (w84 - parameters.l2 * (parameters.l2 * (w42 + parameters.m2 * (w47 + w82)))) / parameters.l2,
+            k_36: parameters.g
+                * (w84
+                    - parameters.l2
+                        * (parameters.l2 * (w42 + parameters.m2 * (w47 + w82))))
+                / parameters.l2,
             k_37: w50 + w83,
             k_38: parameters.g * w85 / parameters.l2,
             n12_m3_sq_l3_cubed_over_l2: 12.0 * w52 / parameters.l2,
@@ -573,22 +612,36 @@ impl Params {
             k_44: w53 * (w55 + w86) / parameters.l2,
             k_45: w53 * (w61 - w93) / parameters.l2,
             n18_m3_l3_g_m2_plus_seven_m3: w10 * w94,
-            k_46: w53 * (w64 - parameters.l2 * (parameters.l2 * (parameters.m2 * 96.0 + parameters.m3 * 234.0))) / parameters.l2,
+            k_46: w53
+                * (w64
+                    - parameters.l2
+                        * (parameters.l2
+                            * (parameters.m2 * 96.0 + parameters.m3 * 234.0)))
+                / parameters.l2,
             k_47: w53 * (w60 - w91) / parameters.l2,
             k_48: w95 - w4 * (parameters.m2 * 80.0 + parameters.m3 * 420.0),
             k_49: w65 * (w66 - w96) / parameters.l2,
             k_50: parameters.l3 * (w53 * (w23 + w54)) + w9_w27,
             k_51: parameters.m3 * (w78 + parameters.m3 * (w20 - w3 * 36.0)),
             k_52: w65 * (w67 - w99) / parameters.l2,
-            k_53: parameters.l2 * (parameters.l2 * (parameters.m2 * (w38 + parameters.m3 * 30.0) + w15 * 18.0)) - (w9_w27 + parameters.l3 * (w53 * (parameters.m2 * 56.0 + parameters.m3 * 258.0))),
+            k_53: parameters.l2
+                * (parameters.l2
+                    * (parameters.m2 * (w38 + parameters.m3 * 30.0) + w15 * 18.0))
+                - (w9_w27
+                    + parameters.l3
+                        * (w53 * (parameters.m2 * 56.0 + parameters.m3 * 258.0))),
             k_54: w95 - w4 * (w23 + parameters.m3 * 252.0),
             k_55: parameters.m3 * (w99 + w4 * 36.0),
             n72_m3_l2_sq_m2_plus_three_m3: w12 * w100,
             k_56: w65 * (w71 - w96) / parameters.l2,
             k_57: w53 * (w73 - w91) / parameters.l2,
-            k_58: parameters.g * (parameters.l3 * (w53 * (w72 + parameters.m2 * 54.0)) + w77 * (w92 + parameters.m2 * 6.0)) / parameters.l3,
+            k_58: parameters.g
+                * (parameters.l3 * (w53 * (w72 + parameters.m2 * 54.0))
+                    + w77 * (w92 + parameters.m2 * 6.0)) / parameters.l3,
             k_59: w53 * (w76 - w93) / parameters.l2,
-            k_60: parameters.g * (9.0 * (parameters.m2 * w9) - parameters.l3 * (w53 * w94)) / parameters.l3,
+            k_60: parameters.g
+                * (9.0 * (parameters.m2 * w9) - parameters.l3 * (w53 * w94))
+                / parameters.l3,
             two_m3_l3_sq_four_m2_plus_three_m3: w101,
             k_61: w53 * w102 / parameters.l2,
             n12_m3_l3_g_m2_plus_three_m3: w10 * w49,
@@ -598,23 +651,35 @@ impl Params {
             k_64: (parameters.l3 * (w53 * (w81 - w103)) + w11 * w11 * w104) / w1,
             k_65: w53 * (w86 - parameters.l2 * (parameters.l2 * w27)) / parameters.l2,
             k_66: (w4_sq * 12.0 - parameters.l2 * (w104 * (parameters.l2 * w11))) / w1,
-            k_67: parameters.g * (parameters.l2 * (parameters.l2 * w104) - w4 * (w23 + w97)) / parameters.l3,
+            k_67: parameters.g
+                * (parameters.l2 * (parameters.l2 * w104) - w4 * (w23 + w97))
+                / parameters.l3,
             k_68: w95 - w4 * w105,
-            k_69: parameters.g * (w84 - parameters.l2 * (parameters.l2 * (parameters.m2 * (w24 + w47) + w15 * 180.0))) / parameters.l2,
+            k_69: parameters.g
+                * (w84
+                    - parameters.l2
+                        * (parameters.l2 * (parameters.m2 * (w24 + w47) + w15 * 180.0)))
+                / parameters.l2,
             k_70: w9_w27 + parameters.l3 * (w53 * w105),
-            k_71: parameters.g * (w85 - parameters.l2 * (w98 * (parameters.l2 * parameters.m3))) / parameters.l2,
+            k_71: parameters.g
+                * (w85 - parameters.l2 * (w98 * (parameters.l2 * parameters.m3)))
+                / parameters.l2,
             k_72: w53 * (w59 + w86) / parameters.l2,
             k_73: (parameters.r * (w8 * w70) + w4 * w102) / w1,
-            k_74: parameters.g * (parameters.l3 * (w49 * w53) + w9 * w34) / parameters.l3,
-            singular_threshold: (w108 + (w107 + (w106 + (w51.abs() + w106 + w32.abs() + w107 + w108 + w46.abs()) + w37.abs())) + w40.abs() + w41.abs()) * SINGULAR_TOLERANCE,
+            k_74: parameters.g * (parameters.l3 * (w49 * w53) + w9 * w34)
+                / parameters.l3,
+            singular_threshold: (w108
+                + (w107
+                    + (w106 + (w51.abs() + w106 + w32.abs() + w107 + w108 + w46.abs())
+                        + w37.abs())) + w40.abs() + w41.abs()) * SINGULAR_TOLERANCE,
             k_75: parameters.m3 * (w109 - w110) + w111,
             n1_12ths_three_m1_r_sq_plus_two_m3_l3_sq: w112 + w9 * 0.25,
             n1_6ths_m3_l3_sq: w112,
             k_76: w111 + parameters.m3 * (w109 + w110),
-            half_h_g_m1_plus_two_m2_plus_two_m3: parameters.g * parameters.h * (parameters.m3 + (parameters.m2 + 0.5 * parameters.m1)),
+            half_h_g_m1_plus_two_m2_plus_two_m3: parameters.g * parameters.h
+                * (parameters.m3 + (parameters.m2 + 0.5 * parameters.m1)),
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -703,7 +768,9 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; 
     let (sin_q3, cos_q3) = q3.sin_cos();
     let w1 = p.m3_l2_l3 + cos_q3 * p.n2_3ths_m3_l3_sq;
     let w2 = p.third_m3_l3_sq + cos_q3 * p.half_m3_l2_l3;
-    let m00 = cos_q2 * (cos_q2 * (cos_q3 * w1 + p.k) - w1 * (sin_q2 * sin_q3)) + (p.n1_6ths_three_m1_r_sq_plus_two_m3_l3_sq - p.third_m3_l3_sq * (cos_q3 * cos_q3));
+    let m00 = cos_q2 * (cos_q2 * (cos_q3 * w1 + p.k) - w1 * (sin_q2 * sin_q3))
+        + (p.n1_6ths_three_m1_r_sq_plus_two_m3_l3_sq
+            - p.third_m3_l3_sq * (cos_q3 * cos_q3));
     let m11 = p.k_2 + cos_q3 * p.m3_l2_l3;
     [[m00, 0.0, 0.0], [0.0, m11, w2], [0.0, w2, p.third_m3_l3_sq]]
 }
@@ -731,9 +798,24 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let w5 = cos_q3 * p.third_m3_l3_sq;
     let w6 = sin_q2 * p.half_m3_l3_g;
     let w7 = w3 + p.half_m3_l2_l3;
-    let f0 = q1_dot * (sin_q3 * (cos_q2 * (cos_q2 * w2) - (q2_dot * w4 + p.n2_3ths_m3_l3_sq * (cos_q3 * q3_dot))) + cos_q2_sin_q2 * (cos_q3 * w2 + (q2_dot * p.k_3 - q3_dot * p.n2_3ths_m3_l3_sq)));
-    let f1 = q1_dot * (q1_dot * (sin_q3 * (p.half_m3_l2_l3 + w5 - cos_q2 * (cos_q2 * w4)) - cos_q2_sin_q2 * (cos_q3 * w4 + p.k))) + (sin_q3 * (q3_dot * (p.m3_l2_l3 * (q2_dot + q3_dot * 0.5)) - w6) + cos_q2 * (p.half_l2_g_m2_plus_two_m3 + cos_q3 * p.half_m3_l3_g));
-    let f2 = q1_dot * (q1_dot * (sin_q3 * (w5 - cos_q2 * (cos_q2 * w7)) + cos_q2_sin_q2 * (p.third_m3_l3_sq - cos_q3 * w7))) + (p.half_m3_l3_g * (cos_q2 * cos_q3) - sin_q3 * (w6 + p.half_m3_l2_l3 * (q2_dot * q2_dot)));
+    let f0 = q1_dot
+        * (sin_q3
+            * (cos_q2 * (cos_q2 * w2)
+                - (q2_dot * w4 + p.n2_3ths_m3_l3_sq * (cos_q3 * q3_dot)))
+            + cos_q2_sin_q2
+                * (cos_q3 * w2 + (q2_dot * p.k_3 - q3_dot * p.n2_3ths_m3_l3_sq)));
+    let f1 = q1_dot
+        * (q1_dot
+            * (sin_q3 * (p.half_m3_l2_l3 + w5 - cos_q2 * (cos_q2 * w4))
+                - cos_q2_sin_q2 * (cos_q3 * w4 + p.k)))
+        + (sin_q3 * (q3_dot * (p.m3_l2_l3 * (q2_dot + q3_dot * 0.5)) - w6)
+            + cos_q2 * (p.half_l2_g_m2_plus_two_m3 + cos_q3 * p.half_m3_l3_g));
+    let f2 = q1_dot
+        * (q1_dot
+            * (sin_q3 * (w5 - cos_q2 * (cos_q2 * w7))
+                + cos_q2_sin_q2 * (p.third_m3_l3_sq - cos_q3 * w7)))
+        + (p.half_m3_l3_g * (cos_q2 * cos_q3)
+            - sin_q3 * (w6 + p.half_m3_l2_l3 * (q2_dot * q2_dot)));
     [f0, f1, f2]
 }
 
@@ -747,8 +829,15 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
     let q3 = q[2];
     let (sin_q2, cos_q2) = q2.sin_cos();
     let (sin_q3, cos_q3) = q3.sin_cos();
-    let w1 = cos_q3 * (p.quarter_m3_cubed_l2_cubed_l3_cubed + cos_q3 * p.n1_6ths_m3_cubed_l2_sq_l3_pow_4);
-    cos_q2 * (cos_q2 * (cos_q3 * (cos_q3 * (p.k_4 - w1) + p.k_7) - p.k_8) + sin_q2 * sin_q3 * (cos_q3 * (w1 - p.k_6) - p.k_7)) + (cos_q3 * (cos_q3 * (p.n1_12ths_m3_cubed_l2_sq_l3_pow_4 * (cos_q3 * cos_q3) - p.k_5)) + p.k_9)
+    let w1 = cos_q3
+        * (p.quarter_m3_cubed_l2_cubed_l3_cubed
+            + cos_q3 * p.n1_6ths_m3_cubed_l2_sq_l3_pow_4);
+    cos_q2
+        * (cos_q2 * (cos_q3 * (cos_q3 * (p.k_4 - w1) + p.k_7) - p.k_8)
+            + sin_q2 * sin_q3 * (cos_q3 * (w1 - p.k_6) - p.k_7))
+        + (cos_q3
+            * (cos_q3 * (p.n1_12ths_m3_cubed_l2_sq_l3_pow_4 * (cos_q3 * cos_q3) - p.k_5))
+            + p.k_9)
 }
 
 /// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
@@ -758,7 +847,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `q3'' = ((((18*m1*m2*l2^2*r^2 + 54*m1*m3*l2^2*r^2 + 18*m1*m3*l3^2*r^2 + 24*m2^2*l2^4 + 144*m2*m3*l2^4 + 120*m2*m3*l2^2*l3^2 + 216*m3^2*l2^4 + 414*m3^2*l2^2*l3^2 + 24*m3^2*l3^4)*sin(q2)^2 - 6*(3*m1*m2*l2^2*r^2 + 9*m1*m3*l2^2*r^2 + 3*m1*m3*l3^2*r^2 + 2*m2^2*l2^4 + 12*m2*m3*l2^4 + 8*m2*m3*l2^2*l3^2 + 18*m3^2*l2^4 + 33*m3^2*l2^2*l3^2 + 2*m3^2*l3^4) - 12*(m2^2*l2^4 + 6*m2*m3*l2^4 + 6*m2*m3*l2^2*l3^2 + 9*m3^2*l2^4 + 18*m3^2*l2^2*l3^2 + m3^2*l3^4)*sin(q2)^4)*sin(q3) + (2*l2*l3*(4*m2^2*l2^2 - 27*m1*m3*r^2 + 15*m2*m3*l2^2 + 4*m2*m3*l3^2 + 9*m3^2*l2^2 + 3*m3^2*l3^2)*sin(q2)^2*cos(q2)^2 - l2*l3*(12*m1*m2*r^2 + 63*m1*m3*r^2 + 8*m2^2*l2^2 + 102*m2*m3*l2^2 + 8*m2*m3*l3^2 + 234*m3^2*l2^2 + 78*m3^2*l3^2)*cos(q2)^4 + 3*m1*l2*l3*r^2*(4*m2 + 3*m3)*sin(q2)^4)*sin(q3)*cos(q3) + (4*l2*l3*(6*m1*m2*r^2 + 18*m1*m3*r^2 + 4*m2^2*l2^2 + 33*m2*m3*l2^2 + 8*m2*m3*l3^2 + 63*m3^2*l2^2 + 60*m3^2*l3^2)*sin(q2)*cos(q2) - 4*l2*l3*(4*m2^2*l2^2 + 33*m2*m3*l2^2 + 12*m2*m3*l3^2 + 63*m3^2*l2^2 + 63*m3^2*l3^2)*sin(q2)^3*cos(q2))*sin(q3)^2 + (6*m3*l3^2*(3*m1*r^2 + 8*m2*l2^2 + 33*m3*l2^2 + 4*m3*l3^2) - 6*m3*l3^2*(6*m1*r^2 + 32*m2*l2^2 + 105*m3*l2^2 + 20*m3*l3^2)*sin(q2)^2 + 48*m3*l3^2*(3*m2*l2^2 + 9*m3*l2^2 + 2*m3*l3^2)*sin(q2)^4)*sin(q3)^3 + (6*m3*l3^2*(6*m1*r^2 + 20*m2*l2^2 + 69*m3*l2^2 + 8*m3*l3^2)*sin(q2)*cos(q2) - 48*m3*l3^2*(3*m2*l2^2 + 9*m3*l2^2 + m3*l3^2)*sin(q2)^3*cos(q2))*sin(q3)^2*cos(q3) + (2*m3*l2*l3^3*(4*m2 + 3*m3) - 8*m3*l2*l3^3*(8*m2 + 33*m3)*cos(q2)^2 + 16*m3*l2*l3^3*(4*m2 + 21*m3)*cos(q2)^4)*sin(q3)^3*cos(q3) + (32*m3*l2*l3^3*(m2 + 3*m3)*sin(q2)*cos(q2) - 16*m3*l2*l3^3*(4*m2 + 21*m3)*sin(q2)*cos(q2)^3)*sin(q3)^4 + m3^2*l3^4*(96*cos(q2)^2 - 12 - 96*cos(q2)^4)*sin(q3)^5 + 48*m3^2*l3^4*(1 - 2*cos(q2)^2)*sin(q2)*sin(q3)^4*cos(q2)*cos(q3))*q1'^2 + (36*m3*l2*l3*(m2*l2^2 + 3*m3*l2^2 + m3*l3^2)*sin(q2)*sin(q3)^4*cos(q2) - (18*m1*m2*l2^2*r^2 + 54*m1*m3*l2^2*r^2 + 18*m1*m3*l3^2*r^2 + 12*m2^2*l2^4*cos(q2)^2 + 72*m2*m3*l2^4*cos(q2)^2 + 12*m2*m3*l2^2*l3^2 + 108*m3^2*l2^4*cos(q2)^2 + 36*m3^2*l2^2*l3^2 + 12*m3^2*l3^4*sin(q2)^2)*sin(q3)^3 - (18*m1*r^2*(m2*l2^2 + 3*m3*l2^2 + m3*l3^2) + 12*(m2^2*l2^4 + 6*m2*m3*l2^4 + 2*m2*m3*l2^2*l3^2 + 9*m3^2*l2^4 + 15*m3^2*l2^2*l3^2 + m3^2*l3^4)*cos(q2)^2)*sin(q3)*cos(q3)^2 - 18*m3*l2*l3*(3*m1*r^2 + (4*m2*l2^2 + 12*m3*l2^2 + 4*m3*l3^2)*cos(q2)^2)*sin(q3)*cos(q3)^3 - 18*m3*l2*l3*(3*m1*r^2 + (4*m2*l2^2 + 12*m3*l2^2)*cos(q2)^2 + 2*m3*l3^2)*sin(q3)^3*cos(q3) + 36*m3*l2*l3*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l3^2)*sin(q2)*sin(q3)^2*cos(q2)*cos(q3)^2 + 12*m3*l3^2*(2*m2*l2^2 + 15*m3*l2^2 + 2*m3*l3^2)*sin(q2)*sin(q3)^2*cos(q2)*cos(q3))*q2'^2 + (12*m3^2*l3^2*(9*l2^2 + 4*l3^2)*sin(q2)*sin(q3)^2*cos(q2)*cos(q3) - (36*m1*m3*l3^2*r^2 + 24*m2*m3*l2^2*l3^2*cos(q2)^2 + 72*m3^2*l2^2*l3^2*cos(q2)^2 + 24*m3^2*l3^4*sin(q2)^2)*sin(q3)^3 - 18*m3*l2*l3*(3*m1*r^2 + (2*m2*l2^2 + 6*m3*l2^2 + 2*m3*l3^2)*cos(q2)^2 + 2*m3*l3^2)*sin(q3)^3*cos(q3) - 18*m3*l2*l3*(3*m1*r^2 + (2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l3^2)*cos(q2)^2)*sin(q3)*cos(q3)^3 - 12*m3*l3^2*(3*m1*r^2 + (2*m2*l2^2 + 15*m3*l2^2 + 2*m3*l3^2)*cos(q2)^2)*sin(q3)*cos(q3)^2 + 72*m3^2*l2*l3^3*sin(q2)*sin(q3)^4*cos(q2) + 144*m3^2*l2*l3^3*sin(q2)*sin(q3)^2*cos(q2)*cos(q3)^2)*q2'*q3' + (6*m3^2*l3^2*(9*l2^2 + 4*l3^2)*sin(q2)*sin(q3)^2*cos(q2)*cos(q3) - (18*m1*m3*l3^2*r^2 + 12*m2*m3*l2^2*l3^2*cos(q2)^2 + 36*m3^2*l2^2*l3^2*cos(q2)^2 + 12*m3^2*l3^4*sin(q2)^2)*sin(q3)^3 - 9*m3*l2*l3*(3*m1*r^2 + (2*m2*l2^2 + 6*m3*l2^2 + 2*m3*l3^2)*cos(q2)^2 + 2*m3*l3^2)*sin(q3)^3*cos(q3) - 9*m3*l2*l3*(3*m1*r^2 + (2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l3^2)*cos(q2)^2)*sin(q3)*cos(q3)^3 - 6*m3*l3^2*(3*m1*r^2 + (2*m2*l2^2 + 15*m3*l2^2 + 2*m3*l3^2)*cos(q2)^2)*sin(q3)*cos(q3)^2 + 36*m3^2*l2*l3^3*sin(q2)*sin(q3)^4*cos(q2) + 72*m3^2*l2*l3^3*sin(q2)*sin(q3)^2*cos(q2)*cos(q3)^2)*q3'^2 + ((3*m3*l3*g*(9*m1*r^2 - 4*m2*l3^2 + 18*m3*l2^2 - 8*m3*l3^2)*cos(q3)^2 - 6*l3*g*(3*m1*m2*r^2 + 6*m1*m3*r^2 + 2*m2^2*l2^2 + 10*m2*m3*l2^2 + 12*m3^2*l2^2) - 3*l2*g*(3*m1*m2*r^2 + 2*m2^2*l2^2 + 6*m2*m3*l2^2 + 12*m2*m3*l3^2 + 24*m3^2*l3^2)*cos(q3) + 6*m3*l2*l3^2*g*(9*m3 - m2)*cos(q3)^3 + 18*m3^2*l3^3*g*cos(q3)^4)*cos(q2)^3 + (144*m3^2*l2*l3^2*g*sin(q3)^3 - 6*l2*g*(3*m1*m2*r^2 + 9*m1*m3*r^2 + 2*m2^2*l2^2 + 12*m2*m3*l2^2 - 6*m2*m3*l3^2 + 18*m3^2*l2^2 + 12*m3^2*l3^2)*sin(q3) - 3*m3*l3*g*(9*m1*r^2 + 12*m2*l2^2 - 8*m2*l3^2 + 54*m3*l2^2 + 2*m3*l3^2)*sin(q3)*cos(q3) + 54*m3^2*l3^3*g*sin(q3)^3*cos(q3))*sin(q2)*cos(q2)^2 + (3*m3*l3*g*(12*m2*l2^2 - 9*m1*r^2 - 4*m2*l3^2 + 36*m3*l2^2 + 10*m3*l3^2)*sin(q3)^2 - 9*m1*l3*r^2*g*(2*m2 + m3) - 9*m1*m2*l2*r^2*g*cos(q3) + 18*m3*l2*l3^2*g*(m2 + 7*m3)*sin(q3)^2*cos(q3) - 54*m3^2*l3^3*g*sin(q3)^4)*sin(q2)^2*cos(q2) - (18*m1*m2*l2*r^2*g*sin(q3) + 54*m1*m3*l2*r^2*g*sin(q3) + 27*m1*m3*l3*r^2*g*sin(q3)*cos(q3) + 12*m2*m3*l2*l3^2*g*sin(q3)^3 + 36*m3^2*l2*l3^2*g*sin(q3)^3 + 18*m3^2*l3^3*g*sin(q3)^3*cos(q3))*sin(q2)^3))/(l2*l3*(12*m1*m2*r^2 + 36*m1*m3*r^2 - 27*m1*m3*r^2*cos(q3)^2 + 8*m2^2*l2^2*cos(q2)^2 + 48*m2*m3*l2^2*cos(q2)^2 - 18*m2*m3*l2^2*cos(q2)^2*cos(q3)^2 + 24*m2*m3*l2*l3*cos(q2)^2*cos(q3) - 24*m2*m3*l2*l3*sin(q2)*sin(q3)*cos(q2) + 8*m2*m3*l3^2 - 8*m2*m3*l3^2*cos(q2)^2 + 16*m2*m3*l3^2*cos(q2)^2*cos(q3)^2 - 16*m2*m3*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 8*m2*m3*l3^2*cos(q3)^2 + 72*m3^2*l2^2*cos(q2)^2 - 54*m3^2*l2^2*cos(q2)^2*cos(q3)^2 + 72*m3^2*l2*l3*cos(q2)^2*cos(q3) - 54*m3^2*l2*l3*cos(q2)^2*cos(q3)^3 - 72*m3^2*l2*l3*sin(q2)*sin(q3)*cos(q2) + 54*m3^2*l2*l3*sin(q2)*sin(q3)*cos(q2)*cos(q3)^2 + 24*m3^2*l3^2 - 24*m3^2*l3^2*cos(q2)^2 + 66*m3^2*l3^2*cos(q2)^2*cos(q3)^2 - 36*m3^2*l3^2*cos(q2)^2*cos(q3)^4 - 48*m3^2*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3) + 36*m3^2*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3)^3 - 42*m3^2*l3^2*cos(q3)^2 + 18*m3^2*l3^2*cos(q3)^4))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let q2 = q[1];
     let q3 = q[2];
     let q1_dot = qd[0];
@@ -776,9 +870,23 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let w7 = p.n54_m3_sq_l2_l3 + w6;
     let sin_q2_sin_q3 = sin_q2 * sin_q3;
     let cos_q3_sq = cos_q3 * cos_q3;
-    let w8 = cos_q3 * (cos_q3 * (cos_q2 * (cos_q3 * (p.n36_m3_sq_l3_sq * sin_q2_sin_q3 - cos_q2 * w7) + (p.n54_m3_sq_l2_l3 * sin_q2_sin_q3 - cos_q2 * p.k_12)) + (p.n18_m3_sq_l3_sq * cos_q3_sq - p.k_13)) + cos_q2 * (cos_q2 * p.n24_m3_l2_l3_m2_plus_three_m3 - p.n16_m3_l3_sq_m2_plus_three_m3 * sin_q2_sin_q3)) + (cos_q2 * (cos_q2 * p.k_14 - p.n24_m3_l2_l3_m2_plus_three_m3 * sin_q2_sin_q3) + p.k_15);
+    let w8 = cos_q3
+        * (cos_q3
+            * (cos_q2
+                * (cos_q3 * (p.n36_m3_sq_l3_sq * sin_q2_sin_q3 - cos_q2 * w7)
+                    + (p.n54_m3_sq_l2_l3 * sin_q2_sin_q3 - cos_q2 * p.k_12))
+                + (p.n18_m3_sq_l3_sq * cos_q3_sq - p.k_13))
+            + cos_q2
+                * (cos_q2 * p.n24_m3_l2_l3_m2_plus_three_m3
+                    - p.n16_m3_l3_sq_m2_plus_three_m3 * sin_q2_sin_q3))
+        + (cos_q2 * (cos_q2 * p.k_14 - p.n24_m3_l2_l3_m2_plus_three_m3 * sin_q2_sin_q3)
+            + p.k_15);
     if w8.abs() <= p.singular_threshold || w8.is_nan() {
-        return Err(Singular { factor: "12*m1*m2*r^2 + 36*m1*m3*r^2 - 27*m1*m3*r^2*cos(q3)^2 + 8*m2^2*l2^2*cos(q2)^2 + 48*m2*m3*l2^2*cos(q2)^2 - 18*m2*m3*l2^2*cos(q2)^2*cos(q3)^2 + 24*m2*m3*l2*l3*cos(q2)^2*cos(q3) - 24*m2*m3*l2*l3*sin(q2)*sin(q3)*cos(q2) + 8*m2*m3*l3^2 - 8*m2*m3*l3^2*cos(q2)^2 + 16*m2*m3*l3^2*cos(q2)^2*cos(q3)^2 - 16*m2*m3*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 8*m2*m3*l3^2*cos(q3)^2 + 72*m3^2*l2^2*cos(q2)^2 - 54*m3^2*l2^2*cos(q2)^2*cos(q3)^2 + 72*m3^2*l2*l3*cos(q2)^2*cos(q3) - 54*m3^2*l2*l3*cos(q2)^2*cos(q3)^3 - 72*m3^2*l2*l3*sin(q2)*sin(q3)*cos(q2) + 54*m3^2*l2*l3*sin(q2)*sin(q3)*cos(q2)*cos(q3)^2 + 24*m3^2*l3^2 - 24*m3^2*l3^2*cos(q2)^2 + 66*m3^2*l3^2*cos(q2)^2*cos(q3)^2 - 36*m3^2*l3^2*cos(q2)^2*cos(q3)^4 - 48*m3^2*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3) + 36*m3^2*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3)^3 - 42*m3^2*l3^2*cos(q3)^2 + 18*m3^2*l3^2*cos(q3)^4", coordinate_hint: None, value: w8 });
+        return Err(Singular {
+            factor: "12*m1*m2*r^2 + 36*m1*m3*r^2 - 27*m1*m3*r^2*cos(q3)^2 + 8*m2^2*l2^2*cos(q2)^2 + 48*m2*m3*l2^2*cos(q2)^2 - 18*m2*m3*l2^2*cos(q2)^2*cos(q3)^2 + 24*m2*m3*l2*l3*cos(q2)^2*cos(q3) - 24*m2*m3*l2*l3*sin(q2)*sin(q3)*cos(q2) + 8*m2*m3*l3^2 - 8*m2*m3*l3^2*cos(q2)^2 + 16*m2*m3*l3^2*cos(q2)^2*cos(q3)^2 - 16*m2*m3*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 8*m2*m3*l3^2*cos(q3)^2 + 72*m3^2*l2^2*cos(q2)^2 - 54*m3^2*l2^2*cos(q2)^2*cos(q3)^2 + 72*m3^2*l2*l3*cos(q2)^2*cos(q3) - 54*m3^2*l2*l3*cos(q2)^2*cos(q3)^3 - 72*m3^2*l2*l3*sin(q2)*sin(q3)*cos(q2) + 54*m3^2*l2*l3*sin(q2)*sin(q3)*cos(q2)*cos(q3)^2 + 24*m3^2*l3^2 - 24*m3^2*l3^2*cos(q2)^2 + 66*m3^2*l3^2*cos(q2)^2*cos(q3)^2 - 36*m3^2*l3^2*cos(q2)^2*cos(q3)^4 - 48*m3^2*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3) + 36*m3^2*l3^2*sin(q2)*sin(q3)*cos(q2)*cos(q3)^3 - 42*m3^2*l3^2*cos(q3)^2 + 18*m3^2*l3^2*cos(q3)^4",
+            coordinate_hint: None,
+            value: w8,
+        });
     }
     let w9 = cos_q3 * p.n96_m3_sq_l3_cubed_over_l2;
     let q2_dot_sq = q2_dot * q2_dot;
@@ -806,9 +914,154 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let q2_dot_w4 = q2_dot * w4;
     let w27 = q2_dot * (q3_dot * p.k_43 + q2_dot * p.k_44);
     let w28 = p.k_18 * q3_dot_sq;
-    let q1_ddot = q1_dot * (cos_q3 * (cos_q2 * (cos_q3 * (q3_dot * (sin_q2 * p.four_m3_l3_sq_eight_m2_plus_n33_m3 - p.n54_m3_sq_l2_l3 * cos_q2_sin_q3) - q2_dot * (sin_q2 * p.k_10 + p.n108_m3_sq_l2_l3 * cos_q2_sin_q3) - cos_q3 * (sin_q2 * (q2_dot * (p.n108_m3_sq_l2_l3 + w1) + q3_dot * (w1 + p.n54_m3_sq_l2_l3)) + cos_q2_sin_q3 * w4)) + (q2_dot * (sin_q2 * p.n48_m3_l2_l3_m2_plus_three_m3 + w5) + q3_dot * (w5 + sin_q2 * p.n24_m3_l2_l3_m2_plus_three_m3))) + sin_q3 * (cos_q3 * (q2_dot * w7 + p.n36_m3_sq_l3_sq * (cos_q3 * q3_dot)) - p.m3_l3_sq_m2_plus_three_m3 * (q2_dot * 16.0 + q3_dot * 16.0))) + (cos_q2 * (q2_dot * (sin_q2 * p.k_11 + cos_q2_sin_q3 * p.n48_m3_l2_l3_m2_plus_three_m3) + q3_dot * (cos_q2_sin_q3 * p.n24_m3_l2_l3_m2_plus_three_m3 - sin_q2 * p.n16_m3_l3_sq_m2_plus_three_m3)) - p.n24_m3_l2_l3_m2_plus_three_m3 * (q2_dot * sin_q3))) / w8;
-    let q2_ddot = (cos_q2 * (cos_q3 * (cos_q3 * (cos_q3 * (cos_q2 * (q1_dot * (q1_dot * (cos_q2 * (cos_q3 * (sin_q2 * (p.n216_m3_sq_l3_sq + w9) + cos_q2_sin_q3 * p.n96_m3_sq_l3_cubed_over_l2) + (cos_q2_sin_q3 * p.n216_m3_sq_l3_sq - sin_q2 * p.k_16)) - sin_q3 * (w9 + p.n162_m3_sq_l3_sq))) + (sin_q3 * (p.n36_m3_sq_l3_sq * q2_dot_sq + w10) - cos_q2 * (p.n108_m3_sq_l3_g + w11))) + (sin_q2 * (q1_dot * (q1_dot * (p.k_17 - cos_q3 * (p.n54_m3_sq_l3_sq + w12))) + (q2_dot * (q2_dot * (w6 + p.k_18) + w13) + w14)) + (p.n54_m3_sq_l3_g + w15))) + (cos_q2 * (sin_q3 * (q1_dot * (q1_dot * (p.k_19 - p.k_20 * cos_q2_sq)) + (w16 + (w14 + sin_q2 * p.n108_m3_sq_l3_g))) + cos_q2 * (p.k_21 * sin_q2_q1_dot_sq + p.k_22)) + (sin_q2 * (q3_dot * (p.m3_sq_l3_sq * (w2 + w17)) + q1_dot_sq * p.k_23) - p.k_24))) + (cos_q2 * (sin_q3 * (q1_dot * (q1_dot * (p.k_25 + cos_q2_sq * p.k_26)) + (q2_dot * (w18 + q2_dot * p.k_27) + (w19 - sin_q2 * p.k_28))) + cos_q2 * (sin_q2_q1_dot_sq * p.k_29 + p.n18_m3_l3_g_two_m2_plus_seven_m3)) - (p.n54_m3_sq_l3_g + sin_q2 * (w16 + (w14 + q1_dot_sq * p.k_30))))) + (cos_q2 * (sin_q3 * (q1_dot * (q1_dot * (cos_q2_sq * p.k_32 - p.k_31)) - (q2_dot * (p.k_33 * (q3_dot * 24.0 + q2_dot * 12.0)) + (w20 + sin_q2 * p.n36_m3_l3_g_m2_plus_two_m3))) - cos_q2 * (sin_q2_q1_dot_sq * p.k_35 + p.k_36)) + (p.k_38 - sin_q2 * (q2_dot * (p.m3_sq_l3_sq * (w3 + w21)) + (w19 + q1_dot_sq * p.k_37))))) + sin_q3 * (cos_q3 * (cos_q3 * (q1_dot * (q1_dot * (cos_q3_sq * p.n12_m3_sq_l3_cubed_over_l2 - p.k_39)) - (w23 + p.n18_m3_sq_l3_sq_g_over_l2 * (cos_q3 * sin_q2)) - q2_dot * (q2_dot * (p.n12_m3_sq_l3_cubed_over_l2 + cos_q3 * p.n18_m3_sq_l3_sq) + w22)) + (q2_dot_sq * p.nine_m3_three_m1_r_sq_plus_two_m3_l3_sq + w24)) + (q2_dot * (p.k_41 * (q3_dot * 12.0 + q2_dot * 6.0)) + w25))) / w8;
-    let q3_ddot = (cos_q3 * (cos_q2 * (cos_q3 * (cos_q3 * (cos_q2 * (sin_q3 * (q1_dot * (q1_dot * (w9 + p.eight_m3_l3_sq_eight_m2_plus_n33_m3 - cos_q2 * (cos_q2 * w26))) - (q2_dot_w4 + (w10 + w19))) + cos_q2 * (q1_dot * (q1_dot * sin_q2 * (p.k_42 - cos_q3 * w26)) + (w11 + p.n12_m3_l3_g_m2_plus_n15_m3))) + (sin_q2 * (cos_q3 * (q1_dot * (q1_dot * (p.n32_m3_l3_sq_m2_plus_three_m3 + w12)) - (w19 + q2_dot_w4)) - (w27 + (q1_dot_sq * p.k_45 + w28))) - (w15 + p.n18_m3_l3_g_m2_plus_seven_m3))) + (cos_q2 * (sin_q3 * (q1_dot * (q1_dot * (cos_q2_sq * p.k_47 - p.k_46)) - (w27 + (w28 + sin_q2 * p.n12_m3_l3_g_m2_plus_n15_m3))) - cos_q2 * (sin_q2_q1_dot_sq * p.k_48 + p.k_49)) + (p.k_52 - sin_q2 * (q1_dot_sq * p.k_50 + q2_dot_sq * p.k_51)))) + (cos_q2 * (sin_q3 * (q1_dot * (q1_dot * (p.k_53 - cos_q2_sq * p.k_54)) + (sin_q2 * p.k_56 - q3_dot_sq * p.k_27 - q2_dot * (q3_dot * p.k_55 + q2_dot * p.n72_m3_l2_sq_m2_plus_three_m3))) - cos_q2 * (sin_q2_q1_dot_sq * p.k_57 + p.k_58)) + (sin_q2 * (w27 + (w28 + q1_dot_sq * p.k_59)) - p.k_60))) + sin_q3 * (cos_q3 * (cos_q3 * (q2_dot * (p.m3_sq_l3_sq * (w17 + w21)) + (p.n18_m3_sq_l3_sq * q3_dot_sq + sin_q2 * p.n18_m3_sq_l3_sq_g_over_l2) - q1_dot * (q1_dot * (p.two_m3_l3_sq_four_m2_plus_three_m3 + cos_q3 * p.n12_m3_sq_l3_cubed_over_l2))) + (q2_dot * (w22 + q2_dot * p.k_61) + (sin_q2 * p.n12_m3_l3_g_m2_plus_three_m3 + (w23 + q1_dot_sq * p.k_39)))) + (q1_dot_sq * p.k_62 - q3_dot_sq * p.nine_m3_three_m1_r_sq_plus_two_m3_l3_sq - w24 - q2_dot * (p.m3_three_m1_r_sq_plus_two_m3_l3_sq * (q3_dot * 18.0 + q2_dot * 18.0))))) + (cos_q2 * (cos_q2 * (sin_q3 * (q1_dot * (q1_dot * (p.k_63 - cos_q2_sq * p.k_64)) + (q2_dot * (q3_dot * p.k_65 + q2_dot * p.k_66) + (w20 - sin_q2 * p.k_67))) + cos_q2 * (sin_q2_q1_dot_sq * p.k_68 + p.k_69)) + (sin_q2 * (q2_dot * (w18 + q2_dot * p.k_55) + (w19 + q1_dot_sq * p.k_70)) - p.k_71)) - sin_q3 * (q2_dot * (q3_dot * p.k_72 + q2_dot * p.k_73) + (w25 + sin_q2 * p.k_74)))) / w8;
+    let q1_ddot = q1_dot
+        * (cos_q3
+            * (cos_q2
+                * (cos_q3
+                    * (q3_dot
+                        * (sin_q2 * p.four_m3_l3_sq_eight_m2_plus_n33_m3
+                            - p.n54_m3_sq_l2_l3 * cos_q2_sin_q3)
+                        - q2_dot * (sin_q2 * p.k_10 + p.n108_m3_sq_l2_l3 * cos_q2_sin_q3)
+                        - cos_q3
+                            * (sin_q2
+                                * (q2_dot * (p.n108_m3_sq_l2_l3 + w1)
+                                    + q3_dot * (w1 + p.n54_m3_sq_l2_l3)) + cos_q2_sin_q3 * w4))
+                    + (q2_dot * (sin_q2 * p.n48_m3_l2_l3_m2_plus_three_m3 + w5)
+                        + q3_dot * (w5 + sin_q2 * p.n24_m3_l2_l3_m2_plus_three_m3)))
+                + sin_q3
+                    * (cos_q3 * (q2_dot * w7 + p.n36_m3_sq_l3_sq * (cos_q3 * q3_dot))
+                        - p.m3_l3_sq_m2_plus_three_m3 * (q2_dot * 16.0 + q3_dot * 16.0)))
+            + (cos_q2
+                * (q2_dot
+                    * (sin_q2 * p.k_11 + cos_q2_sin_q3 * p.n48_m3_l2_l3_m2_plus_three_m3)
+                    + q3_dot
+                        * (cos_q2_sin_q3 * p.n24_m3_l2_l3_m2_plus_three_m3
+                            - sin_q2 * p.n16_m3_l3_sq_m2_plus_three_m3))
+                - p.n24_m3_l2_l3_m2_plus_three_m3 * (q2_dot * sin_q3))) / w8;
+    let q2_ddot = (cos_q2
+        * (cos_q3
+            * (cos_q3
+                * (cos_q3
+                    * (cos_q2
+                        * (q1_dot
+                            * (q1_dot
+                                * (cos_q2
+                                    * (cos_q3
+                                        * (sin_q2 * (p.n216_m3_sq_l3_sq + w9)
+                                            + cos_q2_sin_q3 * p.n96_m3_sq_l3_cubed_over_l2)
+                                        + (cos_q2_sin_q3 * p.n216_m3_sq_l3_sq - sin_q2 * p.k_16))
+                                    - sin_q3 * (w9 + p.n162_m3_sq_l3_sq)))
+                            + (sin_q3 * (p.n36_m3_sq_l3_sq * q2_dot_sq + w10)
+                                - cos_q2 * (p.n108_m3_sq_l3_g + w11)))
+                        + (sin_q2
+                            * (q1_dot
+                                * (q1_dot * (p.k_17 - cos_q3 * (p.n54_m3_sq_l3_sq + w12)))
+                                + (q2_dot * (q2_dot * (w6 + p.k_18) + w13) + w14))
+                            + (p.n54_m3_sq_l3_g + w15)))
+                    + (cos_q2
+                        * (sin_q3
+                            * (q1_dot * (q1_dot * (p.k_19 - p.k_20 * cos_q2_sq))
+                                + (w16 + (w14 + sin_q2 * p.n108_m3_sq_l3_g)))
+                            + cos_q2 * (p.k_21 * sin_q2_q1_dot_sq + p.k_22))
+                        + (sin_q2
+                            * (q3_dot * (p.m3_sq_l3_sq * (w2 + w17))
+                                + q1_dot_sq * p.k_23) - p.k_24)))
+                + (cos_q2
+                    * (sin_q3
+                        * (q1_dot * (q1_dot * (p.k_25 + cos_q2_sq * p.k_26))
+                            + (q2_dot * (w18 + q2_dot * p.k_27)
+                                + (w19 - sin_q2 * p.k_28)))
+                        + cos_q2
+                            * (sin_q2_q1_dot_sq * p.k_29
+                                + p.n18_m3_l3_g_two_m2_plus_seven_m3))
+                    - (p.n54_m3_sq_l3_g + sin_q2 * (w16 + (w14 + q1_dot_sq * p.k_30)))))
+            + (cos_q2
+                * (sin_q3
+                    * (q1_dot * (q1_dot * (cos_q2_sq * p.k_32 - p.k_31))
+                        - (q2_dot * (p.k_33 * (q3_dot * 24.0 + q2_dot * 12.0))
+                            + (w20 + sin_q2 * p.n36_m3_l3_g_m2_plus_two_m3)))
+                    - cos_q2 * (sin_q2_q1_dot_sq * p.k_35 + p.k_36))
+                + (p.k_38
+                    - sin_q2
+                        * (q2_dot * (p.m3_sq_l3_sq * (w3 + w21))
+                            + (w19 + q1_dot_sq * p.k_37)))))
+        + sin_q3
+            * (cos_q3
+                * (cos_q3
+                    * (q1_dot
+                        * (q1_dot * (cos_q3_sq * p.n12_m3_sq_l3_cubed_over_l2 - p.k_39))
+                        - (w23 + p.n18_m3_sq_l3_sq_g_over_l2 * (cos_q3 * sin_q2))
+                        - q2_dot
+                            * (q2_dot
+                                * (p.n12_m3_sq_l3_cubed_over_l2
+                                    + cos_q3 * p.n18_m3_sq_l3_sq) + w22))
+                    + (q2_dot_sq * p.nine_m3_three_m1_r_sq_plus_two_m3_l3_sq + w24))
+                + (q2_dot * (p.k_41 * (q3_dot * 12.0 + q2_dot * 6.0)) + w25))) / w8;
+    let q3_ddot = (cos_q3
+        * (cos_q2
+            * (cos_q3
+                * (cos_q3
+                    * (cos_q2
+                        * (sin_q3
+                            * (q1_dot
+                                * (q1_dot
+                                    * (w9 + p.eight_m3_l3_sq_eight_m2_plus_n33_m3
+                                        - cos_q2 * (cos_q2 * w26))) - (q2_dot_w4 + (w10 + w19)))
+                            + cos_q2
+                                * (q1_dot * (q1_dot * sin_q2 * (p.k_42 - cos_q3 * w26))
+                                    + (w11 + p.n12_m3_l3_g_m2_plus_n15_m3)))
+                        + (sin_q2
+                            * (cos_q3
+                                * (q1_dot
+                                    * (q1_dot * (p.n32_m3_l3_sq_m2_plus_three_m3 + w12))
+                                    - (w19 + q2_dot_w4)) - (w27 + (q1_dot_sq * p.k_45 + w28)))
+                            - (w15 + p.n18_m3_l3_g_m2_plus_seven_m3)))
+                    + (cos_q2
+                        * (sin_q3
+                            * (q1_dot * (q1_dot * (cos_q2_sq * p.k_47 - p.k_46))
+                                - (w27 + (w28 + sin_q2 * p.n12_m3_l3_g_m2_plus_n15_m3)))
+                            - cos_q2 * (sin_q2_q1_dot_sq * p.k_48 + p.k_49))
+                        + (p.k_52 - sin_q2 * (q1_dot_sq * p.k_50 + q2_dot_sq * p.k_51))))
+                + (cos_q2
+                    * (sin_q3
+                        * (q1_dot * (q1_dot * (p.k_53 - cos_q2_sq * p.k_54))
+                            + (sin_q2 * p.k_56 - q3_dot_sq * p.k_27
+                                - q2_dot
+                                    * (q3_dot * p.k_55
+                                        + q2_dot * p.n72_m3_l2_sq_m2_plus_three_m3)))
+                        - cos_q2 * (sin_q2_q1_dot_sq * p.k_57 + p.k_58))
+                    + (sin_q2 * (w27 + (w28 + q1_dot_sq * p.k_59)) - p.k_60)))
+            + sin_q3
+                * (cos_q3
+                    * (cos_q3
+                        * (q2_dot * (p.m3_sq_l3_sq * (w17 + w21))
+                            + (p.n18_m3_sq_l3_sq * q3_dot_sq
+                                + sin_q2 * p.n18_m3_sq_l3_sq_g_over_l2)
+                            - q1_dot
+                                * (q1_dot
+                                    * (p.two_m3_l3_sq_four_m2_plus_three_m3
+                                        + cos_q3 * p.n12_m3_sq_l3_cubed_over_l2)))
+                        + (q2_dot * (w22 + q2_dot * p.k_61)
+                            + (sin_q2 * p.n12_m3_l3_g_m2_plus_three_m3
+                                + (w23 + q1_dot_sq * p.k_39))))
+                    + (q1_dot_sq * p.k_62
+                        - q3_dot_sq * p.nine_m3_three_m1_r_sq_plus_two_m3_l3_sq - w24
+                        - q2_dot
+                            * (p.m3_three_m1_r_sq_plus_two_m3_l3_sq
+                                * (q3_dot * 18.0 + q2_dot * 18.0)))))
+        + (cos_q2
+            * (cos_q2
+                * (sin_q3
+                    * (q1_dot * (q1_dot * (p.k_63 - cos_q2_sq * p.k_64))
+                        + (q2_dot * (q3_dot * p.k_65 + q2_dot * p.k_66)
+                            + (w20 - sin_q2 * p.k_67)))
+                    + cos_q2 * (sin_q2_q1_dot_sq * p.k_68 + p.k_69))
+                + (sin_q2
+                    * (q2_dot * (w18 + q2_dot * p.k_55) + (w19 + q1_dot_sq * p.k_70))
+                    - p.k_71))
+            - sin_q3
+                * (q2_dot * (q3_dot * p.k_72 + q2_dot * p.k_73)
+                    + (w25 + sin_q2 * p.k_74)))) / w8;
     Ok([q1_ddot, q2_ddot, q3_ddot])
 }
 
@@ -823,7 +1076,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -845,8 +1103,24 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let cos_q3_sq = cos_q3 * cos_q3;
     let w1 = cos_q3 * p.half_m3_l2_l3;
     let w2 = p.m3_l2_l3 + cos_q3 * p.n2_3ths_m3_l3_sq;
-    let I1 = q1_dot * (q1_dot * (cos_q2 * (cos_q3 * (cos_q2 * (p.half_m3_l2_l3 + cos_q3 * p.third_m3_l3_sq) - p.third_m3_l3_sq * sin_q2_sin_q3) + (cos_q2 * p.k_75 - p.half_m3_l2_l3 * sin_q2_sin_q3)) + (p.n1_12ths_three_m1_r_sq_plus_two_m3_l3_sq - p.n1_6ths_m3_l3_sq * cos_q3_sq))) + (q2_dot * (q2_dot * (p.k_76 + w1) + q3_dot * (p.third_m3_l3_sq + w1)) + (p.half_h_g_m1_plus_two_m2_plus_two_m3 + p.n1_6ths_m3_l3_sq * (q3_dot * q3_dot) - p.half_m3_l3_g * (cos_q2 * sin_q3) - sin_q2 * (p.half_l2_g_m2_plus_two_m3 + cos_q3 * p.half_m3_l3_g)));
-    let I2 = q1_dot * (cos_q2 * (cos_q2 * (cos_q3 * w2 + p.k) - sin_q2_sin_q3 * w2) + (p.n1_6ths_three_m1_r_sq_plus_two_m3_l3_sq - p.third_m3_l3_sq * cos_q3_sq));
+    let I1 = q1_dot
+        * (q1_dot
+            * (cos_q2
+                * (cos_q3
+                    * (cos_q2 * (p.half_m3_l2_l3 + cos_q3 * p.third_m3_l3_sq)
+                        - p.third_m3_l3_sq * sin_q2_sin_q3)
+                    + (cos_q2 * p.k_75 - p.half_m3_l2_l3 * sin_q2_sin_q3))
+                + (p.n1_12ths_three_m1_r_sq_plus_two_m3_l3_sq
+                    - p.n1_6ths_m3_l3_sq * cos_q3_sq)))
+        + (q2_dot * (q2_dot * (p.k_76 + w1) + q3_dot * (p.third_m3_l3_sq + w1))
+            + (p.half_h_g_m1_plus_two_m2_plus_two_m3
+                + p.n1_6ths_m3_l3_sq * (q3_dot * q3_dot)
+                - p.half_m3_l3_g * (cos_q2 * sin_q3)
+                - sin_q2 * (p.half_l2_g_m2_plus_two_m3 + cos_q3 * p.half_m3_l3_g)));
+    let I2 = q1_dot
+        * (cos_q2 * (cos_q2 * (cos_q3 * w2 + p.k) - sin_q2_sin_q3 * w2)
+            + (p.n1_6ths_three_m1_r_sq_plus_two_m3_l3_sq
+                - p.third_m3_l3_sq * cos_q3_sq));
     [I1, I2]
 }
 
@@ -866,8 +1140,15 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_q3, cos_q3) = q3.sin_cos();
     let w1 = p.half_m3_l2_l3 + cos_q3 * p.third_m3_l3_sq;
     let w2 = cos_q3 * p.half_m3_l2_l3;
-    let kinetic = q1_dot * (q1_dot * (cos_q2 * (cos_q2 * (cos_q3 * w1 + p.k_75) - w1 * (sin_q2 * sin_q3)) + (p.n1_12ths_three_m1_r_sq_plus_two_m3_l3_sq - p.n1_6ths_m3_l3_sq * (cos_q3 * cos_q3)))) + (q2_dot * (q2_dot * (p.k_76 + w2) + q3_dot * (p.third_m3_l3_sq + w2)) + p.n1_6ths_m3_l3_sq * (q3_dot * q3_dot));
-    let potential = p.half_h_g_m1_plus_two_m2_plus_two_m3 - p.half_m3_l3_g * (cos_q2 * sin_q3) - sin_q2 * (p.half_l2_g_m2_plus_two_m3 + cos_q3 * p.half_m3_l3_g);
+    let kinetic = q1_dot
+        * (q1_dot
+            * (cos_q2 * (cos_q2 * (cos_q3 * w1 + p.k_75) - w1 * (sin_q2 * sin_q3))
+                + (p.n1_12ths_three_m1_r_sq_plus_two_m3_l3_sq
+                    - p.n1_6ths_m3_l3_sq * (cos_q3 * cos_q3))))
+        + (q2_dot * (q2_dot * (p.k_76 + w2) + q3_dot * (p.third_m3_l3_sq + w2))
+            + p.n1_6ths_m3_l3_sq * (q3_dot * q3_dot));
+    let potential = p.half_h_g_m1_plus_two_m2_plus_two_m3
+        - p.half_m3_l3_g * (cos_q2 * sin_q3)
+        - sin_q2 * (p.half_l2_g_m2_plus_two_m3 + cos_q3 * p.half_m3_l3_g);
     Energy { kinetic, potential }
 }
-

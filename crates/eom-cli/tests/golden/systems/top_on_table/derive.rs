@@ -10,7 +10,12 @@ pub const PARAMETERS: [&str; 5] = ["m", "g", "l", "A", "C"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 4] = ["(1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((m*l^2 + A)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (m*l^2 + A)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))", "m*(x' + l*psi'*sin(theta)*cos(psi) + l*theta'*sin(psi)*cos(theta))", "m*(y' + l*psi'*sin(psi)*sin(theta) - l*theta'*cos(psi)*cos(theta))", "C*(psi'*cos(theta) + phi')"];
+pub const FIRST_INTEGRALS: [&str; 4] = [
+    "(1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((m*l^2 + A)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (m*l^2 + A)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))",
+    "m*(x' + l*psi'*sin(theta)*cos(psi) + l*theta'*sin(psi)*cos(theta))",
+    "m*(y' + l*psi'*sin(psi)*sin(theta) - l*theta'*cos(psi)*cos(theta))",
+    "C*(psi'*cos(theta) + phi')",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 0] = [];
 /// What [`Singular`] reports where the mass matrix is not positive definite
@@ -22,7 +27,18 @@ pub const NOT_FINITE: &str = "an entry of the mass matrix or the forcing";
 /// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 /// The model's initial state [q, q'] (missing values are 0).
-pub const INITIAL_STATE: [f64; 2 * N] = [0.0, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0, 0.0, 150.0];
+pub const INITIAL_STATE: [f64; 2 * N] = [
+    0.0,
+    0.0,
+    0.0,
+    0.3,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    150.0,
+];
 
 /// The model's parameters.
 #[allow(non_snake_case)]
@@ -51,7 +67,6 @@ impl Parameters {
             C: values[4],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 5] {
         [self.m, self.g, self.l, self.A, self.C]
@@ -125,14 +140,14 @@ impl Params {
             m_l_sq_plus_A: w3,
             m_l_sq_plus_A_minus_C: w3 - parameters.C,
             two_m_l: w1 * 2.0,
-            two_m_l_sq_plus_A_minus_C: parameters.A * 2.0 + w2 * 2.0 - parameters.C * 2.0,
+            two_m_l_sq_plus_A_minus_C: parameters.A * 2.0 + w2 * 2.0
+                - parameters.C * 2.0,
             m_g_l: w1 * parameters.g,
             half_m_l_sq_plus_A_minus_C: w5 - w4,
             half_m_l_sq_plus_A: w5,
             half_C: w4,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -240,7 +255,13 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; 
     let w4 = -(p.m_l * (cos_psi * cos_theta));
     let w5 = cos_theta * p.C;
     let m22 = p.m_l_sq_plus_A - p.m_l_sq_plus_A_minus_C * (cos_theta * cos_theta);
-    [[p.m, 0.0, w1, w2, 0.0], [0.0, p.m, w3, w4, 0.0], [w1, w3, m22, 0.0, w5], [w2, w4, 0.0, p.m_l_sq_plus_A, 0.0], [0.0, 0.0, w5, 0.0, p.C]]
+    [
+        [p.m, 0.0, w1, w2, 0.0],
+        [0.0, p.m, w3, w4, 0.0],
+        [w1, w3, m22, 0.0, w5],
+        [w2, w4, 0.0, p.m_l_sq_plus_A, 0.0],
+        [0.0, 0.0, w5, 0.0, p.C],
+    ]
 }
 
 /// The forcing f(q, q') of M q'' = f:
@@ -267,8 +288,10 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let psi_dot_cos_theta = psi_dot * cos_theta;
     let f0 = sin_psi * w1 - p.two_m_l * (psi_dot_theta_dot * cos_psi * cos_theta);
     let f1 = -(w1 * cos_psi + p.two_m_l * (psi_dot_theta_dot * (sin_psi * cos_theta)));
-    let f2 = sin_theta_theta_dot * (w2 - p.two_m_l_sq_plus_A_minus_C * psi_dot_cos_theta);
-    let f3 = sin_theta * (psi_dot * (psi_dot_cos_theta * p.m_l_sq_plus_A_minus_C - w2) + p.m_g_l);
+    let f2 = sin_theta_theta_dot
+        * (w2 - p.two_m_l_sq_plus_A_minus_C * psi_dot_cos_theta);
+    let f3 = sin_theta
+        * (psi_dot * (psi_dot_cos_theta * p.m_l_sq_plus_A_minus_C - w2) + p.m_g_l);
     let f4 = p.C * (psi_dot * sin_theta_theta_dot);
     [f0, f1, f2, f3, f4]
 }
@@ -281,13 +304,21 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
 /// the angle between a row and the rows before, in M's inner product).
 #[inline]
 #[allow(clippy::needless_range_loop)]
-pub fn accelerations(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let mut m = mass_matrix(p, t, q, qd);
     let mut x = forcing(p, t, q, qd);
     if m.iter().flatten().chain(x.iter()).any(|v| !v.is_finite()) {
-        return Err(Singular { factor: NOT_FINITE, coordinate_hint: None, value: f64::NAN });
+        return Err(Singular {
+            factor: NOT_FINITE,
+            coordinate_hint: None,
+            value: f64::NAN,
+        });
     }
-    // L in the lower triangle of m, the reciprocals of its diagonal apart.
     let mut inverse = [0.0_f64; N];
     for i in 0..N {
         for j in 0..i {
@@ -302,11 +333,14 @@ pub fn accelerations(p: &Params, t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<
             pivot -= m[i][k] * m[i][k];
         }
         if pivot <= SINGULAR_TOLERANCE * m[i][i] || pivot.is_nan() {
-            return Err(Singular { factor: NOT_POSITIVE_DEFINITE, coordinate_hint: None, value: pivot });
+            return Err(Singular {
+                factor: NOT_POSITIVE_DEFINITE,
+                coordinate_hint: None,
+                value: pivot,
+            });
         }
         inverse[i] = 1.0 / pivot.sqrt();
     }
-    // L y = f, then Lᵀ x = y, in place.
     for i in 0..N {
         for k in 0..i {
             x[i] -= m[i][k] * x[k];
@@ -333,7 +367,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -357,9 +396,19 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let (sin_psi, cos_psi) = psi.sin_cos();
     let psi_dot_cos_theta = psi_dot * cos_theta;
     let psi_dot_sin_theta = psi_dot * sin_theta;
-    let I1 = psi_dot * (cos_theta * (p.C * phi_dot - p.half_m_l_sq_plus_A_minus_C * psi_dot_cos_theta) + (sin_theta * (p.m_l * (x_dot * cos_psi + y_dot * sin_psi)) + psi_dot * p.half_m_l_sq_plus_A)) + (theta_dot * (cos_theta * (p.m_l * (x_dot * sin_psi - cos_psi * y_dot)) + p.half_m_l_sq_plus_A * theta_dot) + (p.m * (0.5 * (x_dot * x_dot) + 0.5 * (y_dot * y_dot)) + (p.half_C * (phi_dot * phi_dot) + cos_theta * p.m_g_l)));
-    let I2 = p.m_l * (cos_psi * psi_dot_sin_theta + cos_theta * (sin_psi * theta_dot)) + x_dot * p.m;
-    let I3 = p.m_l * (sin_psi * psi_dot_sin_theta - cos_theta * (cos_psi * theta_dot)) + y_dot * p.m;
+    let I1 = psi_dot
+        * (cos_theta * (p.C * phi_dot - p.half_m_l_sq_plus_A_minus_C * psi_dot_cos_theta)
+            + (sin_theta * (p.m_l * (x_dot * cos_psi + y_dot * sin_psi))
+                + psi_dot * p.half_m_l_sq_plus_A))
+        + (theta_dot
+            * (cos_theta * (p.m_l * (x_dot * sin_psi - cos_psi * y_dot))
+                + p.half_m_l_sq_plus_A * theta_dot)
+            + (p.m * (0.5 * (x_dot * x_dot) + 0.5 * (y_dot * y_dot))
+                + (p.half_C * (phi_dot * phi_dot) + cos_theta * p.m_g_l)));
+    let I2 = p.m_l * (cos_psi * psi_dot_sin_theta + cos_theta * (sin_psi * theta_dot))
+        + x_dot * p.m;
+    let I3 = p.m_l * (sin_psi * psi_dot_sin_theta - cos_theta * (cos_psi * theta_dot))
+        + y_dot * p.m;
     let I4 = p.C * (phi_dot + psi_dot_cos_theta);
     [I1, I2, I3, I4]
 }
@@ -380,8 +429,16 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let phi_dot = qd[4];
     let (sin_theta, cos_theta) = theta.sin_cos();
     let (sin_psi, cos_psi) = psi.sin_cos();
-    let kinetic = psi_dot * (cos_theta * (p.C * phi_dot - p.half_m_l_sq_plus_A_minus_C * (psi_dot * cos_theta)) + (sin_theta * (p.m_l * (x_dot * cos_psi + y_dot * sin_psi)) + psi_dot * p.half_m_l_sq_plus_A)) + (theta_dot * (cos_theta * (p.m_l * (x_dot * sin_psi - cos_psi * y_dot)) + p.half_m_l_sq_plus_A * theta_dot) + (p.m * (0.5 * (x_dot * x_dot) + 0.5 * (y_dot * y_dot)) + p.half_C * (phi_dot * phi_dot)));
+    let kinetic = psi_dot
+        * (cos_theta
+            * (p.C * phi_dot - p.half_m_l_sq_plus_A_minus_C * (psi_dot * cos_theta))
+            + (sin_theta * (p.m_l * (x_dot * cos_psi + y_dot * sin_psi))
+                + psi_dot * p.half_m_l_sq_plus_A))
+        + (theta_dot
+            * (cos_theta * (p.m_l * (x_dot * sin_psi - cos_psi * y_dot))
+                + p.half_m_l_sq_plus_A * theta_dot)
+            + (p.m * (0.5 * (x_dot * x_dot) + 0.5 * (y_dot * y_dot))
+                + p.half_C * (phi_dot * phi_dot)));
     let potential = cos_theta * p.m_g_l;
     Energy { kinetic, potential }
 }
-

@@ -10,9 +10,13 @@ pub const PARAMETERS: [&str; 3] = ["m", "l", "g"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/6)*m*l*(3*l*(4 + 3*cos(q2) - sin(q2)*sin(q3) + cos(q2)*cos(q3) + cos(q3))*q1'^2 + l*(10 + 9*cos(q2) - 3*sin(q2)*sin(q3) + 3*cos(q2)*cos(q3) + 6*cos(q3))*q1'*q2' + l*(2 - 3*sin(q2)*sin(q3) + 3*cos(q2)*cos(q3) + 3*cos(q3))*q1'*q3' + l*(5 + 3*cos(q3))*q2'^2 + l*(2 + 3*cos(q3))*q2'*q3' + l*q3'^2 + 3*g*(5*sin(q1) + 3*sin(q1)*cos(q2) - sin(q1)*sin(q2)*sin(q3) + sin(q1)*cos(q2)*cos(q3) + 3*sin(q2)*cos(q1) + sin(q2)*cos(q1)*cos(q3) + sin(q3)*cos(q1)*cos(q2)))"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/6)*m*l*(3*l*(4 + 3*cos(q2) - sin(q2)*sin(q3) + cos(q2)*cos(q3) + cos(q3))*q1'^2 + l*(10 + 9*cos(q2) - 3*sin(q2)*sin(q3) + 3*cos(q2)*cos(q3) + 6*cos(q3))*q1'*q2' + l*(2 - 3*sin(q2)*sin(q3) + 3*cos(q2)*cos(q3) + 3*cos(q3))*q1'*q3' + l*(5 + 3*cos(q3))*q2'^2 + l*(2 + 3*cos(q3))*q2'*q3' + l*q3'^2 + 3*g*(5*sin(q1) + 3*sin(q1)*cos(q2) - sin(q1)*sin(q2)*sin(q3) + sin(q1)*cos(q2)*cos(q3) + 3*sin(q2)*cos(q1) + sin(q2)*cos(q1)*cos(q3) + sin(q3)*cos(q1)*cos(q2)))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
-pub const SINGULAR_FACTORS: [&str; 1] = ["13 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) + 18*sin(q3)^2 + 9*(4 + sin(q3)^2)*sin(q2)^2"];
+pub const SINGULAR_FACTORS: [&str; 1] = [
+    "13 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) + 18*sin(q3)^2 + 9*(4 + sin(q3)^2)*sin(q2)^2",
+];
 /// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 /// The model's initial state [q, q'] (missing values are 0).
@@ -39,7 +43,6 @@ impl Parameters {
             g: values[2],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 3] {
         [self.m, self.l, self.g]
@@ -138,11 +141,11 @@ impl Params {
             n45_2ths_g_over_l: parameters.g * 22.5 / parameters.l,
             n93_2ths_g_over_l: parameters.g * 46.5 / parameters.l,
             n12_g_over_l: parameters.g * 12.0 / parameters.l,
-            singular_threshold: (9.0 + (45.0 + (9.0 + 76.0)) + 27.0) * SINGULAR_TOLERANCE,
+            singular_threshold: (9.0 + (45.0 + (9.0 + 76.0)) + 27.0)
+                * SINGULAR_TOLERANCE,
             n1_6ths_m_l_sq: w1 * 0.16666666666666666,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -266,9 +269,18 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let w9 = w3 - w8;
     let sin_q3_w9 = sin_q3 * w9;
     let cos_q3_w9 = cos_q3 * w9;
-    let f0 = sin_q2 * (cos_q3 * (q2_dot * (p.m_l_sq * (w1 + (q1_dot + q3_dot))) + (q3_dot * (p.m_l_sq * (q1_dot + w2)) + w3)) + (q2_dot * (p.m_l_sq * (q1_dot * 3.0 + q2_dot * 1.5)) + w4)) + (sin_q3 * (q3_dot * (w5 + cos_q2 * w5) + cos_q2 * (w3 + w6)) - cos_q1 * (cos_q2 * w7 + p.n5_2ths_m_l_g));
-    let f1 = cos_q2 * (sin_q3_w9 - cos_q1 * w7) + (sin_q2 * (cos_q3_w9 + (w4 - q1_dot_sq * p.n3_2ths_m_l_sq)) + w5 * (q3_dot * sin_q3));
-    let f2 = sin_q2 * (cos_q3_w9 + p.half_m_l_g * sin_q3_cos_q1) + (cos_q2 * (sin_q3_w9 - p.half_m_l_g * (cos_q3 * cos_q1)) - sin_q3 * (w6 + w8));
+    let f0 = sin_q2
+        * (cos_q3
+            * (q2_dot * (p.m_l_sq * (w1 + (q1_dot + q3_dot)))
+                + (q3_dot * (p.m_l_sq * (q1_dot + w2)) + w3))
+            + (q2_dot * (p.m_l_sq * (q1_dot * 3.0 + q2_dot * 1.5)) + w4))
+        + (sin_q3 * (q3_dot * (w5 + cos_q2 * w5) + cos_q2 * (w3 + w6))
+            - cos_q1 * (cos_q2 * w7 + p.n5_2ths_m_l_g));
+    let f1 = cos_q2 * (sin_q3_w9 - cos_q1 * w7)
+        + (sin_q2 * (cos_q3_w9 + (w4 - q1_dot_sq * p.n3_2ths_m_l_sq))
+            + w5 * (q3_dot * sin_q3));
+    let f2 = sin_q2 * (cos_q3_w9 + p.half_m_l_g * sin_q3_cos_q1)
+        + (cos_q2 * (sin_q3_w9 - p.half_m_l_g * (cos_q3 * cos_q1)) - sin_q3 * (w6 + w8));
     [f0, f1, f2]
 }
 
@@ -282,7 +294,13 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
     let q3 = q[2];
     let (sin_q2, cos_q2) = q2.sin_cos();
     let (sin_q3, cos_q3) = q3.sin_cos();
-    p.m_cubed_l_pow_6 * (cos_q2 * (cos_q3 * (0.08333333333333333 * (cos_q2 * cos_q3) - 0.08333333333333333 * (sin_q2 * sin_q3)) - cos_q2 * 0.4166666666666667) + (0.7037037037037037 - 0.25 * (cos_q3 * cos_q3)))
+    p.m_cubed_l_pow_6
+        * (cos_q2
+            * (cos_q3
+                * (0.08333333333333333 * (cos_q2 * cos_q3)
+                    - 0.08333333333333333 * (sin_q2 * sin_q3))
+                - cos_q2 * 0.4166666666666667)
+            + (0.7037037037037037 - 0.25 * (cos_q3 * cos_q3)))
 }
 
 /// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
@@ -292,7 +310,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `q3'' = (3/2)*(l*(6*(7 + 5*cos(q2))*sin(q2)*cos(q3)^2 + 3*(19 + 8*cos(q2))*sin(q2)*sin(q3)^2 + 2*(7 + 9*cos(q2))*sin(q2)*cos(q3) - (41 + 18*sin(q2)^2 + 31*cos(q2))*sin(q3) - (27 + 6*sin(q2)^2 + 15*cos(q2))*sin(q3)*cos(q3))*q1'^2 + l*(60*sin(q2)*cos(q2)*cos(q3)^2 + 36*sin(q2)*cos(q2)*cos(q3) + (36*cos(q2)^2 - 118)*sin(q3) + 48*sin(q2)*sin(q3)^2*cos(q2) + (12*cos(q2)^2 - 66)*sin(q3)*cos(q3))*q1'*q2' + l*(6*sin(q2)*cos(q2) + 18*sin(q2)*cos(q2)*cos(q3) + (18*cos(q2)^2 - 38)*sin(q3) - 12*sin(q2)*sin(q3)^2*cos(q2) + (12*cos(q2)^2 - 36)*sin(q3)*cos(q3))*q1'*q3' + l*(30*sin(q2)*cos(q2)*cos(q3)^2 + 18*sin(q2)*cos(q2)*cos(q3) + (18*cos(q2)^2 - 59)*sin(q3) + 24*sin(q2)*sin(q3)^2*cos(q2) + (6*cos(q2)^2 - 33)*sin(q3)*cos(q3))*q2'^2 + l*(6*sin(q2)*cos(q2) + 18*sin(q2)*cos(q2)*cos(q3) + (18*cos(q2)^2 - 38)*sin(q3) - 12*sin(q2)*sin(q3)^2*cos(q2) + (12*cos(q2)^2 - 36)*sin(q3)*cos(q3))*q2'*q3' + l*(3*sin(q2)*cos(q2) + 9*sin(q2)*cos(q2)*cos(q3) + (9*cos(q2)^2 - 19)*sin(q3) - 6*sin(q2)*sin(q3)^2*cos(q2) + 6*(cos(q2)^2 - 3)*sin(q3)*cos(q3))*q3'^2 - g*(42*sin(q1)*sin(q2) + 3*cos(q1)*cos(q2) + 3*(5*sin(q1)*sin(q2) + cos(q1)*cos(q2))*sin(q3)^2 + (14*sin(q1)*sin(q2) + cos(q1)*cos(q2))*cos(q3) + (8*sin(q2)*cos(q1) - 31*sin(q1)*cos(q2))*sin(q3) + (3*sin(q2)*cos(q1) - 15*sin(q1)*cos(q2))*sin(q3)*cos(q3)))/(l*(76 - 45*cos(q2)^2 + 9*cos(q2)^2*cos(q3)^2 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 27*cos(q3)^2))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let q1 = q[0];
     let q2 = q[1];
     let q3 = q[2];
@@ -325,9 +348,15 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let w15 = q2_dot_sq * 36.0;
     let w16 = cos_q1 * p.n84_g_over_l;
     let w17 = cos_q2 * 45.0;
-    let w18 = cos_q2 * (cos_q3 * (9.0 * (cos_q3 * cos_q2) - 9.0 * (sin_q2 * sin_q3)) - w17) + (76.0 - 27.0 * (cos_q3 * cos_q3));
+    let w18 = cos_q2
+        * (cos_q3 * (9.0 * (cos_q3 * cos_q2) - 9.0 * (sin_q2 * sin_q3)) - w17)
+        + (76.0 - 27.0 * (cos_q3 * cos_q3));
     if w18.abs() <= p.singular_threshold || w18.is_nan() {
-        return Err(Singular { factor: "13 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) + 18*sin(q3)^2 + 9*(4 + sin(q3)^2)*sin(q2)^2", coordinate_hint: None, value: w18 });
+        return Err(Singular {
+            factor: "13 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) + 18*sin(q3)^2 + 9*(4 + sin(q3)^2)*sin(q2)^2",
+            coordinate_hint: None,
+            value: w18,
+        });
     }
     let w19 = w3 - 13.5;
     let w20 = cos_q3 * 27.0;
@@ -347,9 +376,86 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let w33 = 9.0 * q3_dot;
     let w34 = q3_dot * 54.0;
     let w35 = 21.0 - cos_q3 * 22.5;
-    let q1_ddot = (cos_q3 * (sin_q2 * (q1_dot * (q1_dot * (10.5 - cos_q3 * w2) + w5) + (w7 + (cos_q2 * (p.g_over_l * (9.0 * cos_q3_sin_q1 + 9.0 * sin_q3_cos_q1)) + w8))) + (sin_q3 * (cos_q2 * (p.nine_g_over_l * (cos_q2 * sin_q1) - 4.5 * q2_dot_sq - q1_dot * (q1_dot * w2 + w9)) + (4.5 * q1_dot_sq - w10)) + cos_q3_cos_q1 * (p.g_over_l * (31.5 - 9.0 * (cos_q2 * cos_q2))))) + (cos_q2 * (sin_q2 * (q1_dot_sq * 45.0 - w12) + p.n45_g_over_l * (cos_q2 * cos_q1) - sin_q3 * (q1_dot * (q1_dot * 3.0 + (q2_dot * 6.0 + w11)) + (q2_dot * (w11 + q2_dot * 3.0) + q3_dot_sq * 3.0))) + (sin_q2 * (q1_dot * w14 + w15) - w16))) / w18;
-    let q2_ddot = (cos_q2 * (sin_q3 * (q1_dot * (q1_dot * (cos_q2 * w19 + (3.0 + w20)) + (q2_dot * (w3 + 6.0 - w21) + w22)) + (q2_dot * (w22 + q2_dot * (w6 + 3.0 - w23)) + (q3_dot_sq * (3.0 - w23) - cos_q3 * (sin_q1 * (p.g_over_l * (w1 + 22.5)) + p.nine_g_over_l * sin_q2_cos_q1)))) + (sin_q2 * (cos_q3 * (q1_dot * (q1_dot * w19 - w25) - (q2_dot * (w24 + q2_dot * 13.5) + (w26 + cos_q3_sin_q1 * p.nine_g_over_l))) + (w12 - q2_dot_sq * 40.5 - q1_dot * (q2_dot * 81.0 + q1_dot * 85.5))) + cos_q1 * (cos_q3 * (cos_q3 * (p.g_over_l * (w1 - 4.5))) + p.g_over_l * (9.0 - w17)))) + (cos_q3 * (sin_q2 * (q1_dot * (q1_dot * (w20 - 10.5) - w5) + (p.g_over_l * (4.5 * sin_q3_cos_q1 - cos_q3_sin_q1 * 22.5) - w8 - w7)) + (sin_q3 * (q1_dot * (q2_dot * 45.0 + q1_dot * 18.0) + (w10 + q2_dot_sq * 22.5)) - cos_q3_cos_q1 * p.n63_2ths_g_over_l)) + (sin_q3 * (q1_dot * (q1_dot * 28.5 + (q2_dot * 57.0 + w27)) + (q2_dot * (w27 + q2_dot * 28.5) + w28)) + (w16 + sin_q2 * (w29 - w15 - q1_dot * (w13 + q1_dot * 121.5)))))) / w18;
-    let q3_ddot = (cos_q2 * (cos_q3 * (sin_q2 * (q1_dot * (cos_q3 * w31 + w32) + (q2_dot * (q2_dot * (w3 + 27.0) + q3_dot * (27.0 + cos_q3 * 18.0)) + q3_dot_sq * (w3 + 13.5))) + (sin_q3 * (cos_q2 * (q1_dot * w31 + (q2_dot * (w9 + w30) + 9.0 * q3_dot_sq)) + (sin_q1 * p.n45_2ths_g_over_l - q1_dot_sq * 22.5)) + cos_q1 * (p.g_over_l * (w6 - 1.5)))) + (sin_q3 * (cos_q2 * (q1_dot * w32 + (w26 + q2_dot * w25)) + (sin_q1 * p.n93_2ths_g_over_l - q1_dot_sq * 46.5)) + (sin_q2 * (q1_dot * (w14 - w33) + (q2_dot * (q2_dot * 36.0 - w33) - 4.5 * q3_dot_sq)) - cos_q1 * p.nine_g_over_l))) + (sin_q2 * (cos_q3 * (q1_dot * (q1_dot * w35) - sin_q1 * (p.g_over_l * w35)) + (q1_dot_sq * 85.5 - w29)) - sin_q3 * (cos_q3 * (q1_dot * (q1_dot * 49.5 + (q2_dot * 99.0 + w34)) + (q2_dot * (w34 + q2_dot * 49.5) + (q3_dot_sq * 27.0 + p.n9_2ths_g_over_l * sin_q2_cos_q1))) + (q1_dot * (q1_dot * 88.5 + (w27 + q2_dot * 177.0)) + (q2_dot * (w27 + q2_dot * 88.5) + (w28 + sin_q2_cos_q1 * p.n12_g_over_l)))))) / w18;
+    let q1_ddot = (cos_q3
+        * (sin_q2
+            * (q1_dot * (q1_dot * (10.5 - cos_q3 * w2) + w5)
+                + (w7
+                    + (cos_q2
+                        * (p.g_over_l * (9.0 * cos_q3_sin_q1 + 9.0 * sin_q3_cos_q1))
+                        + w8)))
+            + (sin_q3
+                * (cos_q2
+                    * (p.nine_g_over_l * (cos_q2 * sin_q1) - 4.5 * q2_dot_sq
+                        - q1_dot * (q1_dot * w2 + w9)) + (4.5 * q1_dot_sq - w10))
+                + cos_q3_cos_q1 * (p.g_over_l * (31.5 - 9.0 * (cos_q2 * cos_q2)))))
+        + (cos_q2
+            * (sin_q2 * (q1_dot_sq * 45.0 - w12) + p.n45_g_over_l * (cos_q2 * cos_q1)
+                - sin_q3
+                    * (q1_dot * (q1_dot * 3.0 + (q2_dot * 6.0 + w11))
+                        + (q2_dot * (w11 + q2_dot * 3.0) + q3_dot_sq * 3.0)))
+            + (sin_q2 * (q1_dot * w14 + w15) - w16))) / w18;
+    let q2_ddot = (cos_q2
+        * (sin_q3
+            * (q1_dot
+                * (q1_dot * (cos_q2 * w19 + (3.0 + w20))
+                    + (q2_dot * (w3 + 6.0 - w21) + w22))
+                + (q2_dot * (w22 + q2_dot * (w6 + 3.0 - w23))
+                    + (q3_dot_sq * (3.0 - w23)
+                        - cos_q3
+                            * (sin_q1 * (p.g_over_l * (w1 + 22.5))
+                                + p.nine_g_over_l * sin_q2_cos_q1))))
+            + (sin_q2
+                * (cos_q3
+                    * (q1_dot * (q1_dot * w19 - w25)
+                        - (q2_dot * (w24 + q2_dot * 13.5)
+                            + (w26 + cos_q3_sin_q1 * p.nine_g_over_l)))
+                    + (w12 - q2_dot_sq * 40.5
+                        - q1_dot * (q2_dot * 81.0 + q1_dot * 85.5)))
+                + cos_q1
+                    * (cos_q3 * (cos_q3 * (p.g_over_l * (w1 - 4.5)))
+                        + p.g_over_l * (9.0 - w17))))
+        + (cos_q3
+            * (sin_q2
+                * (q1_dot * (q1_dot * (w20 - 10.5) - w5)
+                    + (p.g_over_l * (4.5 * sin_q3_cos_q1 - cos_q3_sin_q1 * 22.5) - w8
+                        - w7))
+                + (sin_q3
+                    * (q1_dot * (q2_dot * 45.0 + q1_dot * 18.0)
+                        + (w10 + q2_dot_sq * 22.5))
+                    - cos_q3_cos_q1 * p.n63_2ths_g_over_l))
+            + (sin_q3
+                * (q1_dot * (q1_dot * 28.5 + (q2_dot * 57.0 + w27))
+                    + (q2_dot * (w27 + q2_dot * 28.5) + w28))
+                + (w16 + sin_q2 * (w29 - w15 - q1_dot * (w13 + q1_dot * 121.5))))))
+        / w18;
+    let q3_ddot = (cos_q2
+        * (cos_q3
+            * (sin_q2
+                * (q1_dot * (cos_q3 * w31 + w32)
+                    + (q2_dot * (q2_dot * (w3 + 27.0) + q3_dot * (27.0 + cos_q3 * 18.0))
+                        + q3_dot_sq * (w3 + 13.5)))
+                + (sin_q3
+                    * (cos_q2 * (q1_dot * w31 + (q2_dot * (w9 + w30) + 9.0 * q3_dot_sq))
+                        + (sin_q1 * p.n45_2ths_g_over_l - q1_dot_sq * 22.5))
+                    + cos_q1 * (p.g_over_l * (w6 - 1.5))))
+            + (sin_q3
+                * (cos_q2 * (q1_dot * w32 + (w26 + q2_dot * w25))
+                    + (sin_q1 * p.n93_2ths_g_over_l - q1_dot_sq * 46.5))
+                + (sin_q2
+                    * (q1_dot * (w14 - w33)
+                        + (q2_dot * (q2_dot * 36.0 - w33) - 4.5 * q3_dot_sq))
+                    - cos_q1 * p.nine_g_over_l)))
+        + (sin_q2
+            * (cos_q3 * (q1_dot * (q1_dot * w35) - sin_q1 * (p.g_over_l * w35))
+                + (q1_dot_sq * 85.5 - w29))
+            - sin_q3
+                * (cos_q3
+                    * (q1_dot * (q1_dot * 49.5 + (q2_dot * 99.0 + w34))
+                        + (q2_dot * (w34 + q2_dot * 49.5)
+                            + (q3_dot_sq * 27.0 + p.n9_2ths_g_over_l * sin_q2_cos_q1)))
+                    + (q1_dot * (q1_dot * 88.5 + (w27 + q2_dot * 177.0))
+                        + (q2_dot * (w27 + q2_dot * 88.5)
+                            + (w28 + sin_q2_cos_q1 * p.n12_g_over_l)))))) / w18;
     Ok([q1_ddot, q2_ddot, q3_ddot])
 }
 
@@ -364,7 +470,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -389,7 +500,19 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let w4 = cos_q2 * 1.5;
     let w5 = cos_q3 * 0.5;
     let w6 = p.m_l_g * (1.5 + w5);
-    let I1 = q1_dot * (cos_q3 * (cos_q2 * (p.m_l_sq * (w2 + (0.5 * q2_dot + w1))) + p.m_l_sq * (w2 + (q2_dot + w1))) + (q1_dot * (p.m_l_sq * (2.0 + w4 - w3)) + (q2_dot * (p.m_l_sq * (w4 + 1.6666666666666667 - w3)) + q3_dot * (p.m_l_sq * (0.3333333333333333 - w3))))) + (q2_dot * (q2_dot * (p.m_l_sq * (0.8333333333333334 + w5)) + q3_dot * (p.m_l_sq * (0.3333333333333333 + w5))) + (sin_q1 * (cos_q2 * w6 + p.m_l_g * (2.5 - w3)) + (cos_q1 * (sin_q2 * w6 + p.half_m_l_g * (cos_q2 * sin_q3)) + p.n1_6ths_m_l_sq * (q3_dot * q3_dot))));
+    let I1 = q1_dot
+        * (cos_q3
+            * (cos_q2 * (p.m_l_sq * (w2 + (0.5 * q2_dot + w1)))
+                + p.m_l_sq * (w2 + (q2_dot + w1)))
+            + (q1_dot * (p.m_l_sq * (2.0 + w4 - w3))
+                + (q2_dot * (p.m_l_sq * (w4 + 1.6666666666666667 - w3))
+                    + q3_dot * (p.m_l_sq * (0.3333333333333333 - w3)))))
+        + (q2_dot
+            * (q2_dot * (p.m_l_sq * (0.8333333333333334 + w5))
+                + q3_dot * (p.m_l_sq * (0.3333333333333333 + w5)))
+            + (sin_q1 * (cos_q2 * w6 + p.m_l_g * (2.5 - w3))
+                + (cos_q1 * (sin_q2 * w6 + p.half_m_l_g * (cos_q2 * sin_q3))
+                    + p.n1_6ths_m_l_sq * (q3_dot * q3_dot))));
     [I1]
 }
 
@@ -415,8 +538,18 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let w4 = cos_q2 * 1.5;
     let w5 = cos_q3 * 0.5;
     let w6 = 1.5 + w5;
-    let kinetic = q1_dot * (cos_q3 * (cos_q2 * (p.m_l_sq * (w2 + (0.5 * q2_dot + w1))) + p.m_l_sq * (w2 + (q2_dot + w1))) + (q1_dot * (p.m_l_sq * (2.0 + w4 - w3)) + (q2_dot * (p.m_l_sq * (w4 + 1.6666666666666667 - w3)) + q3_dot * (p.m_l_sq * (0.3333333333333333 - w3))))) + (q2_dot * (q2_dot * (p.m_l_sq * (0.8333333333333334 + w5)) + q3_dot * (p.m_l_sq * (0.3333333333333333 + w5))) + p.n1_6ths_m_l_sq * (q3_dot * q3_dot));
-    let potential = sin_q1 * (p.m_l_g * (cos_q2 * w6 + (2.5 - w3))) + cos_q1 * (sin_q2 * (p.m_l_g * w6) + p.half_m_l_g * (cos_q2 * sin_q3));
+    let kinetic = q1_dot
+        * (cos_q3
+            * (cos_q2 * (p.m_l_sq * (w2 + (0.5 * q2_dot + w1)))
+                + p.m_l_sq * (w2 + (q2_dot + w1)))
+            + (q1_dot * (p.m_l_sq * (2.0 + w4 - w3))
+                + (q2_dot * (p.m_l_sq * (w4 + 1.6666666666666667 - w3))
+                    + q3_dot * (p.m_l_sq * (0.3333333333333333 - w3)))))
+        + (q2_dot
+            * (q2_dot * (p.m_l_sq * (0.8333333333333334 + w5))
+                + q3_dot * (p.m_l_sq * (0.3333333333333333 + w5)))
+            + p.n1_6ths_m_l_sq * (q3_dot * q3_dot));
+    let potential = sin_q1 * (p.m_l_g * (cos_q2 * w6 + (2.5 - w3)))
+        + cos_q1 * (sin_q2 * (p.m_l_g * w6) + p.half_m_l_g * (cos_q2 * sin_q3));
     Energy { kinetic, potential }
 }
-

@@ -12,7 +12,9 @@ pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 0] = [];
 /// The factors of det M whose vanishing [`Singular`] reports.
-pub const SINGULAR_FACTORS: [&str; 1] = ["m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2*sin(q2)^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2"];
+pub const SINGULAR_FACTORS: [&str; 1] = [
+    "m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2*sin(q2)^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2",
+];
 /// Below this size relative to its scale, a denominator counts as zero.
 pub const SINGULAR_TOLERANCE: f64 = 1e-10;
 /// The model's initial state [q, q'] (missing values are 0).
@@ -57,7 +59,6 @@ impl Parameters {
             T2: values[8],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 9] {
         [self.m1, self.m2, self.l1, self.l2, self.I1, self.I2, self.g, self.T1, self.T2]
@@ -178,8 +179,11 @@ impl Params {
         let w15 = w13 + w14;
         let w16 = w15 * parameters.T1;
         let w17 = parameters.m2 * w15;
-        let w18 = parameters.l1 * (parameters.l1 * (w17 + parameters.m1 * (w3 + parameters.I2 * 4.0))) + parameters.I1 * w15;
-        let w19 = parameters.l1 * (parameters.l1 * (parameters.m1 * 2.0 + parameters.m2 * 8.0));
+        let w18 = parameters.l1
+            * (parameters.l1 * (w17 + parameters.m1 * (w3 + parameters.I2 * 4.0)))
+            + parameters.I1 * w15;
+        let w19 = parameters.l1
+            * (parameters.l1 * (parameters.m1 * 2.0 + parameters.m2 * 8.0));
         let w20 = parameters.I1 * 8.0;
         let w21 = parameters.l1 * parameters.l1;
         let w22 = parameters.m1 * w21;
@@ -194,13 +198,18 @@ impl Params {
             g: parameters.g,
             T1: parameters.T1,
             T2: parameters.T2,
-            k: parameters.l1 * (parameters.l1 * w1) + (w4 + (parameters.I1 + parameters.I2)),
+            k: parameters.l1 * (parameters.l1 * w1)
+                + (w4 + (parameters.I1 + parameters.I2)),
             m2_l1_l2: w5,
             quarter_m2_l2_sq_plus_four_I2: w6,
             half_m2_l1_l2: w5 * 0.5,
             half_m2_l2_g: 0.5 * w7,
             half_l1_g_m1_plus_two_m2: w8 * (parameters.m2 + parameters.m1 * 0.5),
-            k_2: parameters.l1 * (parameters.l1 * (w1 * parameters.I2 + w3 * (parameters.m1 * 0.0625 + 0.25 * parameters.m2))) + parameters.I1 * w6,
+            k_2: parameters.l1
+                * (parameters.l1
+                    * (w1 * parameters.I2
+                        + w3 * (parameters.m1 * 0.0625 + 0.25 * parameters.m2)))
+                + parameters.I1 * w6,
             quarter_m2_sq_l1_sq_l2_sq: 0.25 * w5_sq,
             two_m2_l1_l2_m2_l2_sq_plus_four_I2: w5 * w11,
             four_m2_sq_l1_sq_l2_sq: w12,
@@ -214,14 +223,18 @@ impl Params {
             eight_m2_sq_l1_sq_l2_sq: w5_sq * 8.0,
             k_7: w7 * (w19 + w20),
             two_m2_l2_g_four_I1_minus_m1_l1_sq: w7 * (w20 - 2.0 * w22),
-            eight_m2_l1_l2_T1_minus_two_T2: w5 * (8.0 * parameters.T1 - 16.0 * parameters.T2),
-            k_8: parameters.T2 * (parameters.l1 * (parameters.l1 * (parameters.m1 * 4.0 + parameters.m2 * 16.0)) + (w14 + (w13 + parameters.I1 * 16.0))) - w16,
+            eight_m2_l1_l2_T1_minus_two_T2: w5
+                * (8.0 * parameters.T1 - 16.0 * parameters.T2),
+            k_8: parameters.T2
+                * (parameters.l1
+                    * (parameters.l1 * (parameters.m1 * 4.0 + parameters.m2 * 16.0))
+                    + (w14 + (w13 + parameters.I1 * 16.0))) - w16,
             singular_threshold: (w18.abs() + w12.abs()) * SINGULAR_TOLERANCE,
-            k_9: parameters.m2 * (0.5 * w21 + w2 * 0.125) + (w22 * 0.125 + (parameters.I1 * 0.5 + w23)),
+            k_9: parameters.m2 * (0.5 * w21 + w2 * 0.125)
+                + (w22 * 0.125 + (parameters.I1 * 0.5 + w23)),
             n1_8ths_m2_l2_sq_plus_four_I2: w23 + w3 * 0.125,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -321,8 +334,10 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let (sin_q2, cos_q2) = q2.sin_cos();
     let (sin_q1, cos_q1) = q1.sin_cos();
     let w1 = p.half_m2_l2_g * sin_q1;
-    let f0 = sin_q2 * (q2_dot * (p.m2_l1_l2 * (q1_dot + q2_dot * 0.5)) + w1) + (p.T1 - cos_q1 * (p.half_l1_g_m1_plus_two_m2 + p.half_m2_l2_g * cos_q2));
-    let f1 = sin_q2 * (w1 - p.half_m2_l1_l2 * (q1_dot * q1_dot)) + (p.T2 - p.half_m2_l2_g * (cos_q1 * cos_q2));
+    let f0 = sin_q2 * (q2_dot * (p.m2_l1_l2 * (q1_dot + q2_dot * 0.5)) + w1)
+        + (p.T1 - cos_q1 * (p.half_l1_g_m1_plus_two_m2 + p.half_m2_l2_g * cos_q2));
+    let f1 = sin_q2 * (w1 - p.half_m2_l1_l2 * (q1_dot * q1_dot))
+        + (p.T2 - p.half_m2_l2_g * (cos_q1 * cos_q2));
     [f0, f1]
 }
 
@@ -343,7 +358,12 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `q2'' = 2*((l1*g*(m1*m2*l2^2 + 4*m1*I2 + 8*m2*I2)*cos(q1) + 2*(m1*l1^2*T2 + 4*m2*l1^2*T2 - m2*l2^2*T1 + m2*l2^2*T2 + 4*I1*T2 - 4*I2*T1 + 4*I2*T2) + m2*l2*g*(m1*l1^2 + 4*m2*l1^2 + 4*I1)*sin(q1)*sin(q2) + m2*l2*(g*(m1*l1^2 - 4*I1)*cos(q1) + 4*l1*(2*T2 - T1))*cos(q2) + 2*m2^2*l1*l2^2*g*sin(q1)*sin(q2)*cos(q2) + 2*m2^2*l1*l2^2*g*sin(q2)^2*cos(q1)) - m2*l1*l2*(m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)*q1'^2*sin(q2) - 2*m2*l1*l2*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)*q1'*q2'*sin(q2) - m2*l1*l2*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)*q2'^2*sin(q2))/(m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2*sin(q2)^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let q1 = q[0];
     let q2 = q[1];
     let q1_dot = qd[0];
@@ -355,12 +375,29 @@ pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result
     let w2 = cos_q1 * p.k_4;
     let w3 = p.k_5 - p.four_m2_sq_l1_sq_l2_sq * (cos_q2 * cos_q2);
     if w3.abs() <= p.singular_threshold || w3.is_nan() {
-        return Err(Singular { factor: "m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2*sin(q2)^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2", coordinate_hint: Some("q2"), value: w3 });
+        return Err(Singular {
+            factor: "m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2*sin(q2)^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2",
+            coordinate_hint: Some("q2"),
+            value: w3,
+        });
     }
     let w4 = cos_q2 * p.eight_m2_sq_l1_sq_l2_sq;
     let w5 = cos_q2 * p.four_m2_sq_l1_l2_sq_g;
-    let q1_ddot = (sin_q2 * (q1_dot * (q1_dot * w1 + p.four_m2_l1_l2_m2_l2_sq_plus_four_I2 * q2_dot) + (p.two_m2_l1_l2_m2_l2_sq_plus_four_I2 * q2_dot_sq - p.four_m2_sq_l1_l2_sq_g * (cos_q2 * sin_q1))) + (cos_q2 * (p.four_m2_sq_l1_l2_sq_g * (cos_q2 * cos_q1) - p.eight_m2_l1_l2_T2) + (p.k_3 - w2))) / w3;
-    let q2_ddot = (sin_q2 * (sin_q1 * (p.k_7 + w5) - w1 * q2_dot_sq - q1_dot * (q1_dot * (p.k_6 + w4) + q2_dot * (p.four_m2_l1_l2_m2_l2_sq_plus_four_I2 + w4))) + (w2 + p.k_8 - cos_q2 * (cos_q1 * (w5 + p.two_m2_l2_g_four_I1_minus_m1_l1_sq) + p.eight_m2_l1_l2_T1_minus_two_T2))) / w3;
+    let q1_ddot = (sin_q2
+        * (q1_dot * (q1_dot * w1 + p.four_m2_l1_l2_m2_l2_sq_plus_four_I2 * q2_dot)
+            + (p.two_m2_l1_l2_m2_l2_sq_plus_four_I2 * q2_dot_sq
+                - p.four_m2_sq_l1_l2_sq_g * (cos_q2 * sin_q1)))
+        + (cos_q2 * (p.four_m2_sq_l1_l2_sq_g * (cos_q2 * cos_q1) - p.eight_m2_l1_l2_T2)
+            + (p.k_3 - w2))) / w3;
+    let q2_ddot = (sin_q2
+        * (sin_q1 * (p.k_7 + w5) - w1 * q2_dot_sq
+            - q1_dot
+                * (q1_dot * (p.k_6 + w4)
+                    + q2_dot * (p.four_m2_l1_l2_m2_l2_sq_plus_four_I2 + w4)))
+        + (w2 + p.k_8
+            - cos_q2
+                * (cos_q1 * (w5 + p.two_m2_l2_g_four_I1_minus_m1_l1_sq)
+                    + p.eight_m2_l1_l2_T1_minus_two_T2))) / w3;
     Ok([q1_ddot, q2_ddot])
 }
 
@@ -375,7 +412,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The model has no unknowns: no reaction components.
 #[inline]
-pub fn reactions(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; 0], Singular> {
+pub fn reactions(
+    _p: &Params,
+    _t: f64,
+    _q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; 0], Singular> {
     Ok([])
 }
 
@@ -401,8 +443,10 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_q2, cos_q2) = q2.sin_cos();
     let (sin_q1, cos_q1) = q1.sin_cos();
     let w1 = p.half_m2_l1_l2 * cos_q2;
-    let kinetic = q1_dot * (q1_dot * (p.k_9 + w1) + q2_dot * (w1 + p.quarter_m2_l2_sq_plus_four_I2)) + p.n1_8ths_m2_l2_sq_plus_four_I2 * (q2_dot * q2_dot);
-    let potential = sin_q1 * (p.half_l1_g_m1_plus_two_m2 + cos_q2 * p.half_m2_l2_g) + p.half_m2_l2_g * (sin_q2 * cos_q1);
+    let kinetic = q1_dot
+        * (q1_dot * (p.k_9 + w1) + q2_dot * (w1 + p.quarter_m2_l2_sq_plus_four_I2))
+        + p.n1_8ths_m2_l2_sq_plus_four_I2 * (q2_dot * q2_dot);
+    let potential = sin_q1 * (p.half_l1_g_m1_plus_two_m2 + cos_q2 * p.half_m2_l2_g)
+        + p.half_m2_l2_g * (sin_q2 * cos_q1);
     Energy { kinetic, potential }
 }
-

@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 5] = ["m1", "m2", "l", "r", "g"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 6] = ["X", "Y", "Z", "Mx", "My", "Mz"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/12)*((2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)*q'^2 - 6*l*g*(m1 + 2*m2)*cos(q))"];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/12)*((2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)*q'^2 - 6*l*g*(m1 + 2*m2)*cos(q))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 0] = [];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -45,7 +47,6 @@ impl Parameters {
             g: values[4],
         }
     }
-
     /// The values in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 5] {
         [self.m1, self.m2, self.l, self.r, self.g]
@@ -114,17 +115,21 @@ impl Params {
             l: parameters.l,
             r: parameters.r,
             g: parameters.g,
-            k: parameters.l * (parameters.l * (0.3333333333333333 * parameters.m1 + parameters.m2)) + 0.5 * w1,
+            k: parameters.l
+                * (parameters.l * (0.3333333333333333 * parameters.m1 + parameters.m2))
+                + 0.5 * w1,
             half_l_g_m1_plus_two_m2: w2 * (parameters.m2 + parameters.m1 * 0.5),
             k_2: w2 * (parameters.m1 * 3.0 + w3) / w5,
             k_3: w6 * (parameters.m1 * (parameters.l * parameters.l) - w4) / w5,
             m2_l: parameters.l * parameters.m2,
             m2_g: w6,
             k_4: w1 * w2 * (parameters.m1 * 1.5 + parameters.m2 * 3.0) / w5,
-            k_5: parameters.l * (parameters.l * (parameters.m1 * 0.16666666666666666 + parameters.m2 * 0.5)) + w1 * 0.25,
+            k_5: parameters.l
+                * (parameters.l
+                    * (parameters.m1 * 0.16666666666666666 + parameters.m2 * 0.5))
+                + w1 * 0.25,
         }
     }
-
     /// The parameters the constants were computed from.
     pub fn parameters(&self) -> Parameters {
         Parameters {
@@ -225,7 +230,12 @@ pub fn determinant(p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// - `q'' = -3*l*g*(m1 + 2*m2)*sin(q)/(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn accelerations(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> Result<[f64; N], Singular> {
+pub fn accelerations(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    _qd: &[f64; N],
+) -> Result<[f64; N], Singular> {
     let q_2 = q[0];
     let sin_q_2 = q_2.sin();
     let q_ddot = -(p.k_2 * sin_q_2);
@@ -251,7 +261,12 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `Mz = -(3/2)*m2*l*r^2*g*(m1 + 2*m2)*sin(q)/(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)`
 #[inline]
 #[allow(non_snake_case)]
-pub fn reactions(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Result<[f64; 6], Singular> {
+pub fn reactions(
+    p: &Params,
+    _t: f64,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> Result<[f64; 6], Singular> {
     let q_2 = q[0];
     let q_dot = qd[0];
     let (sin_q_2, cos_q_2) = q_2.sin_cos();
@@ -288,4 +303,3 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let potential = -(p.half_l_g_m1_plus_two_m2 * cos_q_2);
     Energy { kinetic, potential }
 }
-

@@ -7,8 +7,11 @@
 //! takes the kinematics of each body ([`BodyMotion`]; a particle is a body
 //! whose central inertia is zero), a uniform gravity field and the applied
 //! loads ([`Load`]). The reactions of ideal joints do no work in any motion
-//! the speeds allow, so they are absent; a load that still carries unknowns
-//! is reported ([`KaneError::UnknownsInLoad`]), never dropped.
+//! the speeds allow, so they are absent; a load whose virtual work still
+//! carries unknowns is reported ([`KaneError::UnknownsInLoad`]), never
+//! dropped. One whose unknowns do no virtual work (a motor torque along a
+//! rotation imposed as a function of time) has no part in F_r, as a
+//! reaction has none.
 //!
 //! For now the generalized speeds are the coordinates' rates, u_r = q̇_r,
 //! but the core only sees their symbols: each partial velocity is the
@@ -160,9 +163,6 @@ fn mentions_unknowns(v: &Vector) -> bool {
 
 /// Forms F_r and F_r* for every speed.
 pub fn equations(tree: &FrameTree, system: &KaneSystem) -> Result<KaneEquations, KaneError> {
-    if let Some(load) = system.loads.iter().find(|l| mentions_unknowns(l.vector())) {
-        return Err(KaneError::UnknownsInLoad(load.label().to_string()));
-    }
     let per_speed = |of: &dyn Fn(&BodyMotion) -> &Vector| -> Vec<Vec<Vector>> {
         let per_body: Vec<Vec<Vector>> = system
             .bodies
@@ -175,6 +175,18 @@ pub fn equations(tree: &FrameTree, system: &KaneSystem) -> Result<KaneEquations,
     };
     let partial_velocities = per_speed(&|b| &b.center_velocity);
     let partial_angular_velocities = per_speed(&|b| &b.omega);
+    let works_with_unknowns = |load: &Load| {
+        mentions_unknowns(load.vector())
+            && system.speeds.iter().enumerate().any(|(r, u)| {
+                virtual_work(tree, load, u, &partial_angular_velocities[r])
+                    .symbols()
+                    .iter()
+                    .any(|s| matches!(s, Symbol::Unknown(_)))
+            })
+    };
+    if let Some(load) = system.loads.iter().find(|l| works_with_unknowns(l)) {
+        return Err(KaneError::UnknownsInLoad(load.label().to_string()));
+    }
     let effective: Vec<(Vector, Vector)> = system
         .bodies
         .iter()
@@ -242,15 +254,20 @@ fn active_force(
         }
     }
     for load in &system.loads {
-        let work = match load {
-            Load::Force {
-                force, velocity, ..
-            } => tree.dot(force, &partial(velocity, u)),
-            Load::Torque { torque, body, .. } => tree.dot(torque, &angular_velocities[*body]),
-        };
-        total = total.add(&work);
+        total = total.add(&virtual_work(tree, load, u, angular_velocities));
     }
     total
+}
+
+/// A load's share of F_r: its force on ∂v/∂u_r at its point, or its torque
+/// on the body's ∂ω/∂u_r (`angular_velocities`, one per body).
+fn virtual_work(tree: &FrameTree, load: &Load, u: &Symbol, angular_velocities: &[Vector]) -> Expr {
+    match load {
+        Load::Force {
+            force, velocity, ..
+        } => tree.dot(force, &partial(velocity, u)),
+        Load::Torque { torque, body, .. } => tree.dot(torque, &angular_velocities[*body]),
+    }
 }
 
 /// Kane's equations of the one body of a version-1 model.

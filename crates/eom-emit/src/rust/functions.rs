@@ -16,7 +16,7 @@ use super::module::{doc, reads, unused, State, Writer, SPEED_ITEMS};
 
 /// How a function returns its outputs.
 #[derive(Clone, Copy)]
-enum Shape {
+enum ReturnForm {
     /// The one output.
     Single,
     /// `[o0, o1, …]`.
@@ -29,20 +29,20 @@ enum Shape {
     Energy,
 }
 
-impl Shape {
+impl ReturnForm {
     /// The function's last expression.
     fn body(self, printed: &Printed) -> TokenStream {
         let outputs = &printed.outputs;
         match self {
-            Shape::Single => outputs[0].clone(),
-            Shape::Array => quote!([#(#outputs),*]),
-            Shape::Ok => quote!(Ok([#(#outputs),*])),
-            Shape::Matrix(0) => quote!([]),
-            Shape::Matrix(n) => {
+            ReturnForm::Single => outputs[0].clone(),
+            ReturnForm::Array => quote!([#(#outputs),*]),
+            ReturnForm::Ok => quote!(Ok([#(#outputs),*])),
+            ReturnForm::Matrix(0) => quote!([]),
+            ReturnForm::Matrix(n) => {
                 let rows = outputs.chunks(n).map(|row| quote!([#(#row),*]));
                 quote!([#(#rows),*])
             }
-            Shape::Energy => {
+            ReturnForm::Energy => {
                 let fields = ["kinetic", "potential"]
                     .iter()
                     .enumerate()
@@ -85,7 +85,7 @@ impl Writer<'_> {
             quote!([[f64; #len]; #len]),
             &p.mass_matrix,
             &entries,
-            Shape::Matrix(n),
+            ReturnForm::Matrix(n),
         );
         let forces: Vec<String> = (0..n).map(|i| format!("f{i}")).collect();
         self.function(
@@ -94,7 +94,7 @@ impl Writer<'_> {
             quote!([f64; #len]),
             &p.forcing,
             &forces,
-            Shape::Array,
+            ReturnForm::Array,
         );
         if let Some(determinant) = &p.determinant {
             self.function(
@@ -103,7 +103,7 @@ impl Writer<'_> {
                 quote!(f64),
                 determinant,
                 &[],
-                Shape::Single,
+                ReturnForm::Single,
             );
         }
         self.accelerations();
@@ -124,7 +124,7 @@ impl Writer<'_> {
             quote!([f64; #count]),
             &p.first_integrals,
             &names,
-            Shape::Array,
+            ReturnForm::Array,
         );
         self.function(
             "The kinetic and potential energy:",
@@ -132,7 +132,7 @@ impl Writer<'_> {
             quote!(Energy),
             &p.energy,
             &["kinetic".into(), "potential".into()],
-            Shape::Energy,
+            ReturnForm::Energy,
         );
     }
 
@@ -154,7 +154,7 @@ impl Writer<'_> {
                     quote!(Result<[f64; #len], Singular>),
                     f,
                     &names,
-                    Shape::Ok,
+                    ReturnForm::Ok,
                 )
             }
             None => self.solved_accelerations(),
@@ -175,7 +175,7 @@ impl Writer<'_> {
             quote!(Result<[f64; N], Singular>),
             &k.rates,
             &dots,
-            Shape::Ok,
+            ReturnForm::Ok,
         );
         let hints = self.state.derivatives.clone();
         self.function_with(
@@ -184,7 +184,7 @@ impl Writer<'_> {
             quote!(Result<[f64; N], Singular>),
             &k.coordinate_accelerations,
             &ddots,
-            Shape::Ok,
+            ReturnForm::Ok,
             &hints,
         );
         // The speeds' definitions read the rates: this function's second
@@ -206,7 +206,7 @@ impl Writer<'_> {
             quote!(Result<[f64; NU], Singular>),
             &k.speeds_of_rates,
             &names,
-            Shape::Ok,
+            ReturnForm::Ok,
         );
         self.state = in_speeds;
         self.items.push(quote! {
@@ -242,7 +242,7 @@ impl Writer<'_> {
             quote!([f64; #count]),
             &k.holonomic,
             &residuals,
-            Shape::Array,
+            ReturnForm::Array,
         );
     }
 
@@ -299,7 +299,7 @@ impl Writer<'_> {
                     quote!(Result<#ty, Singular>),
                     f,
                     &names,
-                    Shape::Ok,
+                    ReturnForm::Ok,
                     &hints,
                 )
             }
@@ -328,9 +328,9 @@ impl Writer<'_> {
         ty: TokenStream,
         f: &Function,
         outputs: &[String],
-        shape: Shape,
+        returns: ReturnForm,
     ) {
-        self.function_with(summary, name, ty, f, outputs, shape, &[]);
+        self.function_with(summary, name, ty, f, outputs, returns, &[]);
     }
 
     /// The function `name` returning `ty`, computing the tape of `f`: its
@@ -344,7 +344,7 @@ impl Writer<'_> {
         ty: TokenStream,
         f: &Function,
         outputs: &[String],
-        shape: Shape,
+        returns: ReturnForm,
         acceleration_names: &[String],
     ) {
         let r = reads(&[&f.tape]);
@@ -389,7 +389,7 @@ impl Writer<'_> {
         let (name, (_, len)) = (ident(name), self.state.idents());
         let [pn, tn, qn, qdn] = arguments;
         let statements = &printed.lines;
-        let body = shape.body(&printed);
+        let body = returns.body(&printed);
         self.items.push(quote! {
             #docs
             #[inline]

@@ -144,6 +144,9 @@ struct Mechanics<'m> {
     model: &'m Model,
     params: HashMap<String, f64>,
     coordinates: HashMap<String, usize>,
+    /// The value every unknown takes (a motor torque that the equations'
+    /// projections must not see: `numeric_equations` tries two).
+    unknowns: std::cell::Cell<f64>,
 }
 
 impl<'m> Mechanics<'m> {
@@ -158,6 +161,7 @@ impl<'m> Mechanics<'m> {
             model,
             params,
             coordinates,
+            unknowns: std::cell::Cell::new(0.0),
         }
     }
 
@@ -171,6 +175,7 @@ impl<'m> Mechanics<'m> {
             Symbol::Coord { name, order: 0 } => self.coordinates.get(&**name).map(|&i| s.q[i]),
             Symbol::Coord { name, order: 1 } => self.coordinates.get(&**name).map(|&i| s.qd[i]),
             Symbol::Time => Some(s.t),
+            Symbol::Unknown(_) => Some(self.unknowns.get()),
             _ => None,
         }
     }
@@ -368,6 +373,20 @@ fn numeric_equations(mech: &Mechanics, point: PointId, axes: &[UnitVector], s: &
     let rest = mech.moment(point, s) - velocity_terms - transport;
     let rotations = mech.rotations(s);
     let x: Vec<Vector3<f64>> = axes.iter().map(|a| mech.unit(&rotations, *a)).collect();
+    // The equations' projections hold no unknown (a motor torque's is
+    // solved from its own projection): the loads' moment on them is the
+    // same whatever value the unknowns take.
+    mech.unknowns.set(1.0);
+    let shifted = mech.moment(point, s);
+    mech.unknowns.set(0.0);
+    let unshifted = mech.moment(point, s);
+    for (i, xi) in x.iter().enumerate() {
+        let change = xi.dot(&(shifted - unshifted));
+        assert!(
+            change.abs() <= 1e-12 * (1.0 + unshifted.norm()),
+            "the projection on axis {i} holds an unknown ({change:e} per unit)"
+        );
+    }
     Numeric {
         mass_matrix: DMatrix::from_fn(axes.len(), n, |i, j| x[i].dot(&dh_dqd[j])),
         forcing: DVector::from_fn(axes.len(), |i, _| x[i].dot(&rest)),

@@ -58,12 +58,23 @@ pub fn spatial(n: usize) -> String {
 
 /// The planar chain of `n` uniform rods.
 pub fn planar(n: usize) -> String {
+    planar_chain(n, false)
+}
+
+/// The planar chain of [`planar`]; with `reaction`, the force of rod n − 1
+/// on rod n (X, Y on rod n − 1's axes) is an unknown, found from rod n's
+/// resultant (`equations of n resultant on …`): its value reads the
+/// accelerations.
+pub fn planar_chain(n: usize, reaction: bool) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "model \"Planar chain of {n} rods\"\n");
     let _ = writeln!(s, "referential 0 (x0, y0, z0)              # y0 up");
     let coordinates: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
     let _ = writeln!(s, "coordinates {}", coordinates.join(", "));
     let _ = writeln!(s, "parameters m [kg], l [m], g [m/s^2]\n");
+    if reaction {
+        let _ = writeln!(s, "unknowns X [N], Y [N]\n");
+    }
     for i in 1..=n {
         let _ = writeln!(
             s,
@@ -84,14 +95,22 @@ pub fn planar(n: usize) -> String {
     }
     let _ = writeln!(s);
     for i in 1..=n {
-        let _ = writeln!(
-            s,
+        let joint = format!(
             "joint revolute at P{} between {} and {i} about z0",
             i - 1,
             i - 1
         );
+        if reaction && i == n {
+            let _ = writeln!(s, "{joint} reaction X*x{} + Y*y{}", n - 1, n - 1);
+        } else {
+            let _ = writeln!(s, "{joint}");
+        }
     }
     let _ = writeln!(s, "gravity g along -y0\n");
+    if reaction {
+        let _ = writeln!(s, "equations of {n} resultant on x{}, y{}", n - 1, n - 1);
+        let _ = writeln!(s, "method kane\n");
+    }
     let _ = writeln!(s, "check integral T(all) + V(all)\n");
     let _ = writeln!(s, "values m = 1, l = 0.5, g = 9.81");
     let _ = writeln!(s, "initial q1 = 0.5");

@@ -154,7 +154,7 @@ fn integral_block(n: &Notation<'_>, i: &FirstIntegral) -> Vec<Block> {
             let other_loads = match energy.working_loads.as_slice() {
                 [] => "every other load derives from V or does no work".to_string(),
                 upkeep => {
-                    let named: Vec<String> = upkeep.iter().map(|l| format!("the {l}")).collect();
+                    let named = with_article(upkeep);
                     format!(
                         "{} only {} it up, every other load derives from V or does no work",
                         and_list(&named),
@@ -209,6 +209,11 @@ fn imposed_words(imposed: &[Imposed]) -> String {
     format!("{} {verb} imposed as a function of time", and_list(&names))
 }
 
+/// Loads as prose names them: "the motor", "the joint at O".
+fn with_article(loads: &[String]) -> Vec<String> {
+    loads.iter().map(|l| format!("the {l}")).collect()
+}
+
 /// "a", "a and b", "a, b and c".
 fn and_list(items: &[String]) -> String {
     match items {
@@ -241,11 +246,7 @@ pub(crate) fn integrals(n: &Notation<'_>) -> Part {
     ];
     // The loads by name, then the motions imposed as functions of time,
     // whose upkeep (a load the model does not list) works.
-    let mut working: Vec<String> = energy
-        .working_loads
-        .iter()
-        .map(|l| format!("the {l}"))
-        .collect();
+    let mut working = with_article(&energy.working_loads);
     working.extend(energy.imposed.iter().map(|m| match m {
         Imposed::Rotation { frame, .. } => {
             format!("the rotation of {frame}, imposed as a function of time,")

@@ -912,62 +912,12 @@ fn every_system_with_speeds_compiles_without_warnings() {
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
 
-/// The planar chain of `n` uniform rods of the scale benchmarks
-/// (benches/chain.rs's `planar`, the same text); with `reaction`, the force
-/// of rod n − 1 on rod n (X, Y on rod n − 1's axes) is an unknown, found
-/// from rod n's resultant: its value reads the accelerations.
-fn planar_chain(n: usize, reaction: bool) -> String {
-    use std::fmt::Write;
-    let mut s = String::new();
-    let _ = writeln!(s, "model \"Planar chain of {n} rods\"\n");
-    let _ = writeln!(s, "referential 0 (x0, y0, z0)              # y0 up");
-    let coordinates: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
-    let _ = writeln!(s, "coordinates {}", coordinates.join(", "));
-    let _ = writeln!(s, "parameters m [kg], l [m], g [m/s^2]\n");
-    if reaction {
-        let _ = writeln!(s, "unknowns X [N], Y [N]\n");
-    }
-    for i in 1..=n {
-        let _ = writeln!(
-            s,
-            "frame {i} (x{i}, y{i}, z0) = rotate {} by q{i} about z0",
-            i - 1
-        );
-    }
-    let _ = writeln!(s, "\npoint P0 fixed in 0");
-    for i in 1..n {
-        let _ = writeln!(s, "point P{i} = P{} + l*x{i}", i - 1);
-    }
-    for i in 1..=n {
-        let _ = writeln!(
-            s,
-            "\nbody {i} {{\n  mass m\n  center G{i} = P{} + l/2*x{i}\n  inertia at G{i} in {i} = diag(0, m*l^2/12, m*l^2/12)\n}}",
-            i - 1
-        );
-    }
-    let _ = writeln!(s);
-    for i in 1..=n {
-        let joint = format!(
-            "joint revolute at P{} between {} and {i} about z0",
-            i - 1,
-            i - 1
-        );
-        if reaction && i == n {
-            let _ = writeln!(s, "{joint} reaction X*x{} + Y*y{}", n - 1, n - 1);
-        } else {
-            let _ = writeln!(s, "{joint}");
-        }
-    }
-    let _ = writeln!(s, "gravity g along -y0\n");
-    if reaction {
-        let _ = writeln!(s, "equations of {n} resultant on x{}, y{}", n - 1, n - 1);
-        let _ = writeln!(s, "method kane\n");
-    }
-    let _ = writeln!(s, "check integral T(all) + V(all)\n");
-    let _ = writeln!(s, "values m = 1, l = 0.5, g = 9.81");
-    let _ = writeln!(s, "initial q1 = 0.5");
-    s
-}
+// The planar chain of `n` uniform rods of the scale benchmarks, with the
+// reaction of rod n − 1 on rod n as an unknown when asked.
+#[allow(dead_code)] // the generators' other chains are the benchmarks'
+#[path = "../../../benches/chain_models.rs"]
+mod chain_models;
+use chain_models::planar_chain;
 
 fn system(name: &str, text: &str) -> SystemDerivation {
     let checked =

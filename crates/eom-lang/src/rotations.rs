@@ -137,17 +137,15 @@ pub fn build_frame_tree(
     let validation = validate((name(reference), basis), &names);
     let tree = tree_of(reference, specs, &validation);
     let mut suggestions = SUGGESTION_BUDGET;
+    let reading = Reading {
+        reference,
+        specs,
+        validation: &validation,
+    };
     let errors = validation
         .faults
         .iter()
-        .map(|fault| {
-            let reading = Reading {
-                reference,
-                specs,
-                validation: &validation,
-            };
-            reading.diagnostic(fault, &mut suggestions)
-        })
+        .map(|fault| reading.diagnostic(fault, &mut suggestions))
         .collect();
     (tree, errors)
 }
@@ -233,14 +231,9 @@ impl Reading<'_, '_> {
     /// one, so that a huge broken input stays fast.
     fn unknown_parent(&self, rotation: usize, suggestions: &mut usize) -> Diagnostic {
         let wanted = self.specs[rotation].parent;
-        let defined: HashSet<&str> = HashSet::new();
-        let mut seen = defined;
-        let names = std::iter::once(self.reference.text.as_str()).chain(
-            self.specs
-                .iter()
-                .map(|s| s.name.text.as_str())
-                .filter(move |n| seen.insert(n)),
-        );
+        // A name defined twice is offered twice: the closest is the same.
+        let names = std::iter::once(self.reference.text.as_str())
+            .chain(self.specs.iter().map(|s| s.name.text.as_str()));
         Diagnostic::new(
             ErrorCode::UnknownName,
             wanted.span,

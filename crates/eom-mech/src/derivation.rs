@@ -28,7 +28,8 @@ pub struct Kinematics {
     pub angular_acceleration: Vector,
     /// d/dt of the unit vectors of the intermediate frames.
     pub unit_vector_derivatives: Vec<(UnitVector, Vector)>,
-    /// The kinematic screw at the moment point and at the mass center.
+    /// The kinematic screw at the moment point, then at the mass center
+    /// when that is another point.
     pub kinematic_screws: Vec<Screw>,
     /// v_G.
     pub center_velocity: Vector,
@@ -131,9 +132,11 @@ impl Derivation {
 
     /// The solved value of an unknown.
     pub fn unknown(&self, s: &Symbol) -> Option<&Expr> {
-        self.solved_unknowns()
-            .into_iter()
-            .find(|(u, _)| *u == s)
+        let from_resultant = self.reactions.iter().flat_map(|r| &r.values);
+        let from_moments = self.moment_unknowns.iter().flat_map(|m| &m.values);
+        from_resultant
+            .chain(from_moments)
+            .find(|(u, _)| u == s)
             .map(|(_, v)| v)
     }
 

@@ -79,7 +79,7 @@ pub fn derive(model: &Model) -> Result<Derivation, DeriveError> {
         integrals::Origin::Jacobi => i.verified,
     });
     let reactions = resultant_reactions(model, &kinetics, &action_screw, &moment_unknowns)?;
-    let approximations = approximations_of(model, &kinetics, &action_screw)?;
+    let approximations = approximations_of(model, point, &kinetics, &action_screw)?;
     let dynamic_residuals: Vec<Expr> = equations
         .iter()
         .zip(&residuals)
@@ -246,8 +246,11 @@ fn kinematics_of(model: &Model, point: PointId, omega: &Vector) -> Result<Kinema
     })
 }
 
+/// The approximations of the moment equation about `point`, whose kinetic
+/// and dynamic screws `kinetics` holds.
 fn approximations_of(
     model: &Model,
+    point: PointId,
     kinetics: &Kinetics,
     actions: &Screw,
 ) -> Result<Vec<ApproximateSystem>, DeriveError> {
@@ -258,17 +261,10 @@ fn approximations_of(
             .and_then(|v| v.into_vector())
             .ok_or_else(|| DeriveError::Approximation(a.label.clone()))?;
         let dynamic_moment = match &a.quantity {
-            Quantity::AngularMomentum(p, _)
-                if model.point_name(*p) == kinetics.kinetic_screw.point
-                    && kinetics.moment_is_derivative =>
-            {
+            Quantity::AngularMomentum(p, _) if *p == point && kinetics.moment_is_derivative => {
                 tree.derivative(&value)
             }
-            Quantity::DynamicMoment(p, _)
-                if model.point_name(*p) == kinetics.dynamic_screw.point =>
-            {
-                value.clone()
-            }
+            Quantity::DynamicMoment(p, _) if *p == point => value.clone(),
             _ => return Err(DeriveError::Approximation(a.label.clone())),
         };
         let basis = approximation::home_frame(tree, &value);

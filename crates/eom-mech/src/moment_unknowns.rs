@@ -37,12 +37,12 @@ pub fn split(
     unknowns: &[Symbol],
     coordinates: usize,
 ) -> Result<(Vec<ProjectedEquation>, Option<MomentUnknowns>), Option<DeriveError>> {
-    let held = |e: &ProjectedEquation| {
-        let r = e.residual();
-        unknowns.iter().any(|u| r.mentions(u))
-    };
     let axes = projected.len();
-    let (bound, free): (Vec<_>, Vec<_>) = projected.into_iter().partition(|e| held(e));
+    let (bound, free): (Vec<_>, Vec<_>) = projected
+        .into_iter()
+        .map(|e| (e.residual(), e))
+        .partition(|(r, _)| unknowns.iter().any(|u| r.mentions(u)));
+    let free: Vec<ProjectedEquation> = free.into_iter().map(|(_, e)| e).collect();
     if bound.is_empty() {
         return if free.len() == coordinates {
             Ok((free, None))
@@ -56,7 +56,7 @@ pub fn split(
     }
     let in_bound: Vec<Symbol> = unknowns
         .iter()
-        .filter(|u| bound.iter().any(|e| e.residual().mentions(u)))
+        .filter(|u| bound.iter().any(|(r, _)| r.mentions(u)))
         .cloned()
         .collect();
     if free.len() < coordinates && axes == coordinates {
@@ -71,7 +71,8 @@ pub fn split(
             unknowns: in_bound.iter().map(|u| u.to_string()).collect(),
         }));
     }
-    let values = solve(&bound, &in_bound).ok_or(None)?;
+    let (residuals, bound): (Vec<Expr>, Vec<ProjectedEquation>) = bound.into_iter().unzip();
+    let values = solve(&residuals, &in_bound).ok_or(None)?;
     Ok((
         free,
         Some(MomentUnknowns {
@@ -81,13 +82,13 @@ pub fn split(
     ))
 }
 
-/// The unknowns from their projections, when those are linear in them and
-/// determine them.
-fn solve(bound: &[ProjectedEquation], unknowns: &[Symbol]) -> Option<Vec<Expr>> {
+/// The unknowns from their projections' residuals, when those are linear
+/// in them and determine them.
+fn solve(residuals: &[Expr], unknowns: &[Symbol]) -> Option<Vec<Expr>> {
     let mut rows = Vec::new();
     let mut rhs = Vec::new();
-    for e in bound {
-        let (coefficients, rest) = e.residual().linear_split(unknowns)?;
+    for r in residuals {
+        let (coefficients, rest) = r.linear_split(unknowns)?;
         rows.push(coefficients);
         rhs.push(rest.neg());
     }

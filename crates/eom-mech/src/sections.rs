@@ -460,13 +460,15 @@ fn kinematics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
             },
         ));
     }
-    for screw in &k.kinematic_screws {
+    // The screws are at the moment point, then at the mass center.
+    let at = [d.point, d.model.body().center];
+    for (screw, point) in k.kinematic_screws.iter().zip(at) {
         steps.push(step(
             format!("kinematic screw at {}", screw.point),
             Value::Screw(screw),
             Method::VelocityByDerivative {
                 point: screw.point.clone(),
-                from: fixed_origin(d, d.model.point_named(&screw.point)),
+                from: fixed_origin(d, point),
             },
         ));
     }
@@ -475,7 +477,7 @@ fn kinematics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
         Value::Vector(&k.center_velocity),
         Method::VelocityByDerivative {
             point: d.model.point_name(d.model.body().center).to_string(),
-            from: fixed_origin(d, Some(d.model.body().center)),
+            from: fixed_origin(d, d.model.body().center),
         },
     ));
     steps.push(step(
@@ -486,13 +488,11 @@ fn kinematics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {
     steps
 }
 
-/// The fixed point `point`'s position is measured from.
-fn fixed_origin(d: &Derivation, point: Option<PointId>) -> String {
-    let origin = point.and_then(|p| crate::kinematics::position(&d.model, p).ok());
-    match (origin, point) {
-        (Some((origin, _)), _) | (None, Some(origin)) => d.model.point_name(origin).to_string(),
-        (None, None) => String::new(),
-    }
+/// The fixed point `point`'s position is measured from (the point itself
+/// when its position is not known).
+fn fixed_origin(d: &Derivation, point: PointId) -> String {
+    let origin = crate::kinematics::position(&d.model, point).map_or(point, |(o, _)| o);
+    d.model.point_name(origin).to_string()
 }
 
 fn kinetics<'d>(d: &'d Derivation, tree: &FrameTree) -> Vec<Step<'d>> {

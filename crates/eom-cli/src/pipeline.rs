@@ -65,8 +65,8 @@ pub fn checked_worked(path: Option<&Path>) -> Result<(eom_lang::Model, Worked), 
     let checked = eom_lang::load(&name, &bytes)?;
     let model = eom_mech::lower(&checked)?;
     warn_of_implausible_inertia(&checked, &model);
-    let worked =
-        eom_mech::derive_worked(&model).map_err(|e| Failure::from(positioned(&checked, &e)))?;
+    let worked = eom_mech::derive_worked(&model)
+        .map_err(|e| Failure::from(positioned(&checked, &model, &e)))?;
     Ok((checked, worked))
 }
 
@@ -98,8 +98,79 @@ fn body_spans(checked: &eom_lang::Model) -> (eom_lang::Span, eom_lang::Span) {
     }
 }
 
+/// The statement the other derivation errors are about: the load, joint,
+/// unknown or isolation they name, else the statement that asked for the
+/// derivation that failed.
+fn statement_span(
+    checked: &eom_lang::Model,
+    model: &eom_mech::Model,
+    e: &DeriveError,
+) -> Option<eom_lang::Span> {
+    let point_named = |name: &str| checked.points.iter().position(|p| p.name == name);
+    let joint_at = |name: &str| {
+        let point = point_named(name)?;
+        checked
+            .joints
+            .iter()
+            .find(|j| j.point.map(|p| p.0) == Some(point))
+    };
+    // Joints are lowered in the checked model's order: a label names one.
+    let joint_labelled = |label: &str| {
+        let i = model
+            .joints
+            .iter()
+            .position(|j| eom_mech::joints::joint_label(model, j) == label)?;
+        checked.joints.get(i).map(|j| j.span)
+    };
+    let frame_of = |f: eom_lang::model::FrameId| checked.frames.get(f.0).map(|f| f.name.as_str());
+    match e {
+        DeriveError::UnusedUnknown(name) => checked
+            .unknowns
+            .iter()
+            .find(|u| u.name == *name)
+            .map(|u| u.span),
+        DeriveError::NoBodyOnFrame(frame) => checked
+            .torques
+            .iter()
+            .find(|t| frame_of(t.frame) == Some(frame.as_str()))
+            .map(|t| t.span),
+        DeriveError::NoPointOfFrame { point, .. } => joint_at(point).map(|j| j.span),
+        DeriveError::UnknownsInLoad(label) => {
+            let torque = checked
+                .torques
+                .iter()
+                .find(|t| t.name == *label)
+                .map(|t| t.span);
+            let force = checked
+                .forces
+                .iter()
+                .find(|f| f.name == *label)
+                .map(|f| f.span);
+            let joint = label
+                .strip_prefix("joint at ")
+                .and_then(joint_at)
+                .map(|j| j.span);
+            torque.or(force).or(joint)
+        }
+        DeriveError::NoIsolation(label) | DeriveError::UndeclaredContact(label) => {
+            joint_labelled(label)
+        }
+        DeriveError::ReactionsNotLinear | DeriveError::ReactionsUndetermined => checked
+            .joints
+            .iter()
+            .find(|j| j.reaction.is_some() || j.moment.is_some())
+            .map(|j| j.span)
+            .or_else(|| checked.unknowns.first().map(|u| u.span)),
+        DeriveError::NotLinearInAccelerations(_) | DeriveError::CrossCheckFailed(_) => checked
+            .method
+            .map(|(_, span)| span)
+            .or_else(|| checked.equations.as_ref().map(|p| p.span)),
+        _ => None,
+    }
+}
+
 /// A derivation error as a diagnostic pointing at the statement at fault.
-fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
+fn positioned(checked: &eom_lang::Model, model: &eom_mech::Model, e: &DeriveError) -> Diagnostics {
     let (body_span, inertia_span) = body_spans(checked);
     let point_span = |p: eom_mech::PointId| checked.points.get(p.0).map_or(body_span, |p| p.span);
     let (code, span, help) = match e {
@@ -192,7 +263,11 @@ fn positioned(checked: &eom_lang::Model, e: &DeriveError) -> Diagnostics {
             body_span,
             Some("add `equations moment at P on X1, X2, ...`"),
         ),
-        _ => (ErrorCode::Derivation, body_span, None),
+        _ => (
+            e.code(),
+            statement_span(checked, model, e).unwrap_or(body_span),
+            None,
+        ),
     };
     let mut d = Diagnostic::new(code, span, e.to_string());
     if let Some(h) = help {

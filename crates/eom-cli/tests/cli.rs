@@ -186,6 +186,29 @@ fn projections_that_cannot_solve_their_unknowns_say_what_is_missing() {
 }
 
 #[test]
+fn an_unused_unknown_is_shown_where_it_is_declared() {
+    let path = format!(
+        "{}/../../models/systems/double_pendulum.eom",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("unknowns X [N], Y [N]", "unknowns X [N], Y [N], Zz [N]");
+    let path = temp_model("unused_unknown.eom", &text);
+    let o = eom(&["derive", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "nothing partial on stdout");
+    let err = stderr(&o);
+    let line = line_of(&text, "Zz [N]");
+    let column = text.lines().nth(line - 1).unwrap().find("Zz").unwrap() + 1;
+    assert!(
+        err.contains(&format!("unused_unknown.eom:{line}:{column}]")),
+        "{err}"
+    );
+    assert!(err.contains("`Zz` is declared"), "{err}");
+}
+
+#[test]
 fn a_failing_check_exits_1_and_says_why() {
     let text = heavy_top() + "check F_u = l*(psi''*sin(theta) + 2*psi'*theta'*cos(theta))\n";
     let path = temp_model("exam_reaction.eom", &text);

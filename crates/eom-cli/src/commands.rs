@@ -91,7 +91,11 @@ pub fn check(model: Option<&Path>) -> Result<u8, Failure> {
     for c in checks {
         let verdict = if c.holds { "holds" } else { "fails" };
         out.push_str(&format!("line {}: {verdict}: {}", c.line, c.label));
-        if let Some(reason) = &c.reason {
+        let presented = c.discrepancy.as_ref().map(|x| match &worked {
+            Worked::Exam(d) => eom_emit::discrepancy_text(d.as_ref(), x),
+            Worked::System(d) => eom_emit::discrepancy_text(d.as_ref(), x),
+        });
+        if let Some(reason) = presented.as_ref().or(c.reason.as_ref()) {
             out.push_str(&format!("\n    {reason}"));
         }
         out.push('\n');

@@ -227,6 +227,26 @@ fn a_failing_check_exits_1_and_says_why() {
 }
 
 #[test]
+fn a_failing_check_shows_the_presented_difference_and_a_constant_ratio() {
+    let text = heavy_top() + "check omega(b) = 3*(psi'*z0 + theta'*u)\n";
+    let path = temp_model("tripled_rotation.eom", &text);
+    let o = eom(&["check", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let out = stdout(&o);
+    assert!(
+        out.contains("the left side minus the right side is 2(−ψ̇ ẑ₀ − θ̇ û)")
+            && out.contains("the left side is 1/3 times the right"),
+        "{out}"
+    );
+    let o = eom(&["derive", "--only", "solved", path.to_str().unwrap()]);
+    let out = stdout(&o);
+    assert!(
+        out.contains("that is, the left side is 1/3 times the right."),
+        "{out}"
+    );
+}
+
+#[test]
 fn a_singular_start_exits_1_without_nan_rows() {
     let o = eom(&["simulate", "--init", "theta=0"]);
     assert_eq!(o.status.code(), Some(1));

@@ -497,7 +497,17 @@ impl<'d> Json<'d> {
         let checks: Vec<Value> = d
             .checks
             .iter()
-            .map(|c| json!({ "label": c.label, "line": c.line, "holds": c.holds, "reason": c.reason }))
+            .map(|c| {
+                let mut check = json!({ "label": c.label, "line": c.line, "holds": c.holds, "reason": c.reason });
+                if let Some(x) = &c.discrepancy {
+                    check["difference"] = match &x.difference {
+                        eom_mech::evaluate::Value::Scalar(e) => self.expr(e),
+                        eom_mech::evaluate::Value::Vector(v) => self.vector(v),
+                    };
+                    check["ratio"] = json!(x.ratio.as_ref().map(|r| r.to_string()));
+                }
+                check
+            })
             .collect();
         let l = &d.lagrange;
         let rates: Vec<Math> = s

@@ -37,6 +37,28 @@ pub fn text_document_with(d: &Derivation, options: &DocumentOptions) -> String {
     render(&outline::outline(d, options))
 }
 
+/// How a failed check's sides differ, as one line of Unicode text: "the
+/// left side minus the right side is (3/2) g sin θ/L; the left side is 3
+/// times the right".
+pub fn discrepancy_text<D: eom_mech::checks::Answers>(
+    d: &D,
+    discrepancy: &eom_mech::checks::Discrepancy,
+) -> String {
+    let n = crate::formula::Notation::new(d, crate::Basis::Mixed);
+    let difference = match &discrepancy.difference {
+        eom_mech::evaluate::Value::Scalar(e) => n.scalar(e),
+        eom_mech::evaluate::Value::Vector(v) => n.vector(v),
+    };
+    let subtracted = format!(
+        "the left side minus the right side is {}",
+        inline(&difference)
+    );
+    match discrepancy.ratio_words() {
+        Some(ratio) => format!("{subtracted}; {ratio}"),
+        None => subtracted,
+    }
+}
+
 /// A system's derivation (several bodies, Kane's method) as Unicode text.
 pub fn text_system_document(d: &SystemDerivation, options: &DocumentOptions) -> String {
     render(&outline_system::system_outline(d, options))

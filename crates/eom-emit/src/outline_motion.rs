@@ -10,7 +10,8 @@
 use eom_cas::Expr;
 use eom_frames::UnitVector;
 use eom_mech::approximation::{ApproximateSystem, RootCondition, SteadyMotion};
-use eom_mech::checks::Answers;
+use eom_mech::checks::{Answers, CheckOutcome};
+use eom_mech::evaluate::Value;
 use eom_mech::integrals::{FirstIntegral, Imposed, Origin};
 use eom_mech::model::Quantity;
 use eom_mech::moment_unknowns::MomentUnknowns;
@@ -641,16 +642,35 @@ pub(crate) fn checks(n: &Notation<'_>) -> Part {
             "L = T - V"
         }
     ))];
-    for c in &d.checks {
+    blocks.extend(d.checks.iter().flat_map(|c| check_outcome(n, c)));
+    Part::new("Checks", blocks)
+}
+
+/// A `check` statement's outcome; when the sides differ, their difference
+/// presented, which side is subtracted from which, and their ratio when it
+/// is a number.
+pub(crate) fn check_outcome<D: Answers>(n: &Notation<'_, D>, c: &CheckOutcome) -> Vec<Block> {
+    let statement = format!("`{}` (line {})", c.label, c.line);
+    let Some(discrepancy) = &c.discrepancy else {
         let outcome = match (&c.holds, &c.reason) {
             (true, _) => "holds".to_string(),
             (false, Some(why)) => format!("fails: {why}"),
             (false, None) => "fails".to_string(),
         };
-        blocks.push(Block::text(format!(
-            "`{}` (line {}) {outcome}.",
-            c.label, c.line
-        )));
+        return vec![Block::text(format!("{statement} {outcome}."))];
+    };
+    let difference = match &discrepancy.difference {
+        Value::Scalar(e) => n.scalar(e),
+        Value::Vector(v) => n.vector(v),
+    };
+    let mut blocks = vec![
+        Block::text(format!(
+            "{statement} fails: the left side minus the right side is"
+        )),
+        Block::formula(difference),
+    ];
+    if let Some(ratio) = discrepancy.ratio_words() {
+        blocks.push(Block::text(format!("that is, {ratio}.")));
     }
-    Part::new("Checks", blocks)
+    blocks
 }

@@ -524,14 +524,7 @@ fn checks(n: &SystemNotation<'_>) -> Part {
         .derivation
         .checks
         .iter()
-        .map(|c| {
-            let outcome = match (&c.holds, &c.reason) {
-                (true, _) => "holds".to_string(),
-                (false, Some(why)) => format!("fails: {why}"),
-                (false, None) => "fails".to_string(),
-            };
-            Block::text(format!("`{}` (line {}) {outcome}.", c.label, c.line))
-        })
+        .flat_map(|c| crate::outline_motion::check_outcome(n, c))
         .collect();
     Part::new("Checks", blocks)
 }

@@ -2,7 +2,7 @@
 //! dimension analysis that says why a failing check fails ("a factor kg is
 //! missing").
 
-use eom_cas::{Atom, Expr, Poly, Symbol};
+use eom_cas::{Atom, Expr, Poly, Rational, Symbol};
 use num_rational::BigRational;
 
 use crate::derivation::Derivation;
@@ -50,6 +50,41 @@ pub struct CheckOutcome {
     /// Why it fails: the difference, and a dimension diagnosis when the
     /// sides differ in dimension.
     pub reason: Option<String>,
+    /// How the sides differ, when both are values of one dimension.
+    pub discrepancy: Option<Discrepancy>,
+}
+
+/// How the two sides of a failed check differ on the motion.
+#[derive(Clone, Debug)]
+pub struct Discrepancy {
+    /// The left side minus the right side.
+    pub difference: Value,
+    /// The number the right side is multiplied by to give the left side,
+    /// when there is one (a factor dropped or doubled).
+    pub ratio: Option<Rational>,
+}
+
+impl Discrepancy {
+    /// "the left side is 3 times the right", when the ratio is a number.
+    pub fn ratio_words(&self) -> Option<String> {
+        let r = self.ratio.as_ref()?;
+        Some(if *r == Rational::small(0, 1) {
+            "the left side is 0".to_string()
+        } else if *r == Rational::small(-1, 1) {
+            "the left side is the opposite of the right".to_string()
+        } else {
+            format!("the left side is {r} times the right")
+        })
+    }
+}
+
+/// The reason a failed check prints without a notation.
+fn plain_reason(difference: &str, d: &Discrepancy) -> String {
+    let subtracted = format!("the left side minus the right side is {difference}");
+    match d.ratio_words() {
+        Some(ratio) => format!("{subtracted}; {ratio}"),
+        None => subtracted,
+    }
 }
 
 /// Runs every check of the model against the derivation.
@@ -58,18 +93,56 @@ pub fn run(d: &impl Answers) -> Vec<CheckOutcome> {
         .checks
         .iter()
         .map(|c| {
-            let (holds, reason) = decide(d, &c.kind);
+            let Verdict {
+                holds,
+                reason,
+                discrepancy,
+            } = decide(d, &c.kind);
             CheckOutcome {
                 label: c.label.clone(),
                 line: c.line,
                 holds,
                 reason,
+                discrepancy,
             }
         })
         .collect()
 }
 
-fn decide(d: &impl Answers, kind: &CheckKind) -> (bool, Option<String>) {
+/// A check decided.
+struct Verdict {
+    holds: bool,
+    reason: Option<String>,
+    discrepancy: Option<Discrepancy>,
+}
+
+impl Verdict {
+    fn holds() -> Verdict {
+        Verdict {
+            holds: true,
+            reason: None,
+            discrepancy: None,
+        }
+    }
+
+    fn fails(reason: impl Into<String>) -> Verdict {
+        Verdict {
+            holds: false,
+            reason: Some(reason.into()),
+            discrepancy: None,
+        }
+    }
+
+    fn differ(plain_difference: &str, discrepancy: Discrepancy) -> Verdict {
+        Verdict {
+            holds: false,
+            reason: Some(plain_reason(plain_difference, &discrepancy)),
+            discrepancy: Some(discrepancy),
+        }
+    }
+}
+
+fn decide(d: &impl Answers, kind: &CheckKind) -> Verdict {
     let model = d.model();
     let eval =
         |e: &ModelExpr| evaluate(model, e, &|q| d.quantity(q)).map(|v| substitute_unknowns(d, v));
@@ -82,54 +155,63 @@ fn decide(d: &impl Answers, kind: &CheckKind) -> (bool, Option<String>) {
     match kind {
         CheckKind::Quantity(lhs, rhs) | CheckKind::Equation(lhs, rhs) => {
             let (Some(l), Some(r)) = (eval(lhs), eval(rhs)) else {
-                return (false, Some("a side could not be evaluated".into()));
+                return Verdict::fails("a side could not be evaluated");
             };
             compare(d, l, r, &on_motion)
         }
         CheckKind::Integral(e) => match eval(e) {
             Some(Value::Scalar(s)) => {
                 if d.solved().constant_on_motion(&s) {
-                    (true, None)
+                    Verdict::holds()
                 } else {
-                    (
-                        false,
-                        Some(format!(
-                            "its time derivative on the motion is {}, not 0",
-                            on_motion(&s.dt())
-                        )),
-                    )
+                    Verdict::fails(format!(
+                        "its time derivative on the motion is {}, not 0",
+                        on_motion(&s.dt())
+                    ))
                 }
             }
-            _ => (false, Some("an integral must be a scalar".into())),
+            _ => Verdict::fails("an integral must be a scalar"),
         },
-        CheckKind::Malformed(reason) => (false, Some(reason.clone())),
+        CheckKind::Malformed(reason) => Verdict::fails(reason.clone()),
     }
 }
 
-fn compare(
+/// The number r with left = r·right on the motion, when there is one: a
+/// candidate from the components' quotient, confirmed exactly.
+fn constant_ratio(
     d: &impl Answers,
-    l: Value,
-    r: Value,
+    pairs: &[(Expr, Expr)],
     on_motion: &dyn Fn(&Expr) -> Expr,
-) -> (bool, Option<String>) {
+) -> Option<Rational> {
+    let (l, r) = pairs.iter().find(|(_, r)| !on_motion(r).is_zero())?;
+    let candidate = on_motion(l).div(&on_motion(r))?.as_rational()?;
+    let factor = Expr::rational(candidate.clone());
+    pairs
+        .iter()
+        .all(|(l, r)| d.solved().vanishes_on_motion(&l.sub(&factor.mul(r))))
+        .then_some(candidate)
+}
+
+fn compare(d: &impl Answers, l: Value, r: Value, on_motion: &dyn Fn(&Expr) -> Expr) -> Verdict {
     let tree = &d.model().tree;
     let (a, b) = match (l, r) {
         (Value::Scalar(a), Value::Scalar(b)) => {
             if d.solved().vanishes_on_motion(&a.sub(&b)) {
-                return (true, None);
+                return Verdict::holds();
             }
-            let reason = dimension_diagnosis(d.model(), &a, &b)
-                .unwrap_or_else(|| format!("the sides differ by {}", on_motion(&a.sub(&b))));
-            return (false, Some(reason));
+            if let Some(why) = dimension_diagnosis(d.model(), &a, &b) {
+                return Verdict::fails(why);
+            }
+            let difference = on_motion(&a.sub(&b));
+            let discrepancy = Discrepancy {
+                ratio: constant_ratio(d, &[(a, b)], on_motion),
+                difference: Value::Scalar(difference.clone()),
+            };
+            return Verdict::differ(&difference.to_string(), discrepancy);
         }
         (a, b) => match (a.into_vector(), b.into_vector()) {
             (Some(a), Some(b)) => (a, b),
-            _ => {
-                return (
-                    false,
-                    Some("one side is a scalar and the other a vector".into()),
-                )
-            }
+            _ => return Verdict::fails("one side is a scalar and the other a vector"),
         },
     };
     let f = tree.referential();
@@ -142,16 +224,20 @@ fn compare(
         .iter()
         .all(|(x, y)| d.solved().vanishes_on_motion(&x.sub(y)))
     {
-        return (true, None);
+        return Verdict::holds();
     }
-    let diagnosis = pairs
+    if let Some(why) = pairs
         .iter()
-        .find_map(|(x, y)| dimension_diagnosis(d.model(), x, y));
-    let reason = diagnosis.unwrap_or_else(|| {
-        let difference = a.sub(&b).map_coefficients(|c| on_motion(c));
-        format!("the sides differ by {}", tree.show(&difference))
-    });
-    (false, Some(reason))
+        .find_map(|(x, y)| dimension_diagnosis(d.model(), x, y))
+    {
+        return Verdict::fails(why);
+    }
+    let difference = a.sub(&b).map_coefficients(|c| on_motion(c));
+    let discrepancy = Discrepancy {
+        ratio: constant_ratio(d, &pairs, on_motion),
+        difference: Value::Vector(difference.clone()),
+    };
+    Verdict::differ(&tree.show(&difference).to_string(), discrepancy)
 }
 
 fn substitute_unknowns(d: &impl Answers, v: Value) -> Value {

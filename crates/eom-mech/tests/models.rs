@@ -200,12 +200,13 @@ equations moment at O on u, z1
     assert!(d.integrals.iter().all(|i| i.verified));
 }
 
-/// A false check says what differs: a side written 0 has every dimension,
-/// and a vector difference is printed whole.
+/// A false check says what differs, left minus right: a side written 0
+/// has every dimension, a vector difference is printed whole, and a
+/// constant ratio between the sides is named.
 #[test]
 fn a_failed_check_names_the_difference() {
     let d = heavy_top_with(
-        "equations moment at O on z0, u, z1\ncheck equation theta'' = 0\ncheck omega(b) = psi'*z0 + theta'*w\ncheck equation A*theta'' = m*g*l*sin(theta)",
+        "equations moment at O on z0, u, z1\ncheck equation theta'' = 0\ncheck omega(b) = psi'*z0 + theta'*w\ncheck equation A*theta'' = m*g*l*sin(theta)\ncheck omega(b) = 2*psi'*z0 + 2*theta'*u\ncheck equation psi' = -psi'",
         "coordinates psi, theta, phi ",
     )
     .unwrap();
@@ -216,7 +217,7 @@ fn a_failed_check_names_the_difference() {
         .collect();
     assert!(d.checks.iter().all(|c| !c.holds), "{reasons:?}");
     assert!(
-        reasons[0].starts_with("the sides differ by"),
+        reasons[0].starts_with("the left side minus the right side is"),
         "{}",
         reasons[0]
     );
@@ -227,9 +228,34 @@ fn a_failed_check_names_the_difference() {
         reasons[1]
     );
     assert!(
-        reasons[2].starts_with("the sides differ by"),
+        reasons[2].starts_with("the left side minus the right side is"),
         "{}",
         reasons[2]
+    );
+    let ratios: Vec<Option<String>> = d
+        .checks
+        .iter()
+        .map(|c| {
+            c.discrepancy
+                .as_ref()?
+                .ratio
+                .as_ref()
+                .map(|r| r.to_string())
+        })
+        .collect();
+    assert_eq!(
+        ratios,
+        [None, None, None, Some("1/2".into()), Some("-1".into())]
+    );
+    assert!(
+        reasons[3].ends_with("the left side is 1/2 times the right"),
+        "{}",
+        reasons[3]
+    );
+    assert!(
+        reasons[4].contains("is 2*psi'") && reasons[4].ends_with("the opposite of the right"),
+        "{}",
+        reasons[4]
     );
 }
 

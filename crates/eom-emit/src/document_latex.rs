@@ -2,8 +2,8 @@
 //!
 //! The document is a fragment to put in the body of a LaTeX document with
 //! `amsmath` (sections are `\section*`, `\subsection*`), and every formula
-//! in it renders with KaTeX: each displayed formula is one `\[ … \]`, never
-//! line-wrapped; inline formulas are `\( … \)`; final results are
+//! in it renders with KaTeX: each displayed formula is one `\[ … \]`, an
+//! `aligned` environment when it is too wide for a page; inline formulas are `\( … \)`; final results are
 //! `\boxed{}`, numbered `\quad (2)` as the exam numbers them; screws are
 //! `\begin{Bmatrix} R \\ M \end{Bmatrix}_O`, matrices
 //! `\begin{bmatrix} … \end{bmatrix}_{b}` on their basis; a first integral
@@ -23,7 +23,7 @@ use crate::latex::{
     latex, latex_name, latex_symbol, latex_unit_vector, KATEX_COMPATIBILITY_MACROS,
 };
 use crate::options::{DocumentOptions, Section};
-use crate::{outline, outline_system};
+use crate::{latex_lines, outline, outline_system};
 
 /// The whole derivation (or one section of it) as LaTeX, every vector in
 /// the mixed basis the derivation produced.
@@ -121,7 +121,10 @@ fn block(b: &Block) -> String {
 }
 
 pub(crate) fn formula(f: &Formula) -> String {
-    let mut out = math(&f.math);
+    let mut out = match latex_lines::broken(&f.math, &math) {
+        Some(rows) => latex_lines::aligned(&rows),
+        None => math(&f.math),
+    };
     if f.boxed {
         out = format!("\\boxed{{ {out} }}");
     }
@@ -131,9 +134,14 @@ pub(crate) fn formula(f: &Formula) -> String {
     out
 }
 
+/// A screw's row: its value, or its name when the value is too wide for a
+/// page (the value is displayed on its own before the screw).
 fn side(s: &ScrewSide) -> String {
-    match (&s.value, &s.name) {
-        (Some(x), _) | (None, Some(x)) => math(x),
+    let value = s.value.as_ref().map(math);
+    match (value, &s.name) {
+        (Some(v), Some(name)) if latex_lines::width(&v) > latex_lines::PAGE_WIDTH / 2 => math(name),
+        (Some(v), _) => v,
+        (None, Some(name)) => math(name),
         (None, None) => "\\boldsymbol{0}".into(),
     }
 }

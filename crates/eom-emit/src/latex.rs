@@ -11,7 +11,8 @@
 //!   the sine of θx); a power of a trigonometric function is `\sin^2\theta`.
 //! - `x^2`, `x^{10}`, `x^{-1}`: braces when the exponent has more than one
 //!   character. `\frac{}{}` for quotients, `\sqrt{}` and `\sqrt[n]{}`.
-//! - A negative term prints with `-`; the formula never line-wraps.
+//! - A negative term prints with `-`; this printer never breaks lines
+//!   (a display formula too wide for a page is [`crate::latex_lines`]'s).
 
 use eom_cas::present::Shape;
 
@@ -32,6 +33,16 @@ pub const KATEX_COMPATIBILITY_MACROS: &[(&str, &str)] =
 /// The LaTeX of a presented expression, in the exam's notation.
 pub fn latex(shape: &Shape) -> String {
     signed(shape)
+}
+
+/// A shape as it prints after a minus sign: `(a+b)` for a sum.
+pub(crate) fn latex_operand(shape: &Shape) -> String {
+    operand(shape)
+}
+
+/// Factors juxtaposed as in a product.
+pub(crate) fn latex_product(factors: &[Shape]) -> String {
+    product(factors)
 }
 
 /// Any shape, its sign in front: `-mgl\sin\theta`.

@@ -43,6 +43,7 @@ mod document_text;
 mod formula;
 pub mod html;
 pub mod latex;
+mod latex_lines;
 mod linearization_json;
 pub mod names;
 mod options;

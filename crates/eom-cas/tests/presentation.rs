@@ -284,3 +284,35 @@ fn a_spent_node_budget_prints_the_rest_plain() {
     assert!(plain.shape.value().unwrap().equals(&second));
     assert_ne!(presenter().present(&second).shape, plain.shape);
 }
+
+/// A textbook writes ψ̇² sin θ cos θ − g sin θ/l: terms without the
+/// denominator stand alone, and a fraction's rational coefficient joins
+/// its numerator and denominator (3 g/(2 l), not (3/2) g/l).
+#[test]
+fn terms_with_their_own_denominators_stand_apart() {
+    let s = theta().sin();
+    let e = d("psi", 1) * d("psi", 1) * s.clone() * theta().cos()
+        - Expr::frac(3, 2) * p("g") * s * p("l").recip().unwrap();
+    let got = presenter().present(&e);
+    assert_eq!(
+        got.shape.to_string(),
+        "psi'^2*sin(theta)*cos(theta) - 3*g*sin(theta)/(2*l)"
+    );
+    assert!(got.shape.value().unwrap().equals(&e));
+}
+
+/// (A − C) ψ̇²/A is not split into ψ̇² − C ψ̇²/A: a monomial of the motion
+/// keeps one denominator.
+#[test]
+fn a_monomial_of_the_motion_keeps_one_denominator() {
+    let s = theta().sin();
+    let e = ((p("A") - p("C")) * d("psi", 1) * d("psi", 1) * s.clone() * theta().cos()
+        + p("m") * p("g") * p("l") * s)
+        * p("A").recip().unwrap();
+    let got = presenter().present(&e);
+    assert!(
+        matches!(got.shape, Shape::Quotient(..)),
+        "got {}",
+        got.shape
+    );
+}

@@ -261,6 +261,34 @@ impl<'d, D: Answers> Notation<'d, D> {
         }
     }
 
+    /// The vector on the one basis where it has the fewest terms, when that
+    /// is fewer than it has as derived and its coefficients are no bigger:
+    /// terms on unit vectors that are combinations of others (v̂ of ŵ and
+    /// ẑ₁) combined. None on a chosen basis, where every vector already is
+    /// on one.
+    pub fn combined(&self, v: &Vector) -> Option<Vector> {
+        if self.basis().is_some() {
+            return None;
+        }
+        let size = |v: &Vector| {
+            let weight: usize = v
+                .terms()
+                .iter()
+                .map(|(_, c)| c.numerator().terms().len() + c.denominator().len())
+                .sum();
+            (v.terms().len(), weight)
+        };
+        let (terms, weight) = size(v);
+        let tree = self.tree();
+        tree.frames()
+            .map(|f| tree.resolve(v, f))
+            .filter(|r| {
+                let (t, w) = size(r);
+                t < terms && w <= weight
+            })
+            .min_by_key(size)
+    }
+
     /// The frame tree.
     pub fn tree(&self) -> &'d FrameTree {
         &self.derivation.model().tree

@@ -342,7 +342,10 @@ fn dynamic_row(n: &Notation<'_>, screw: &Screw) -> ScrewRow {
         },
         moment: full_side(
             Math::name(Named::DynamicMoment(screw.point.clone())),
-            n.vector(&screw.moment),
+            n.vector(
+                &n.combined(&screw.moment)
+                    .unwrap_or_else(|| screw.moment.clone()),
+            ),
         ),
     }
 }
@@ -364,9 +367,11 @@ fn dynamic_screw(n: &Notation<'_>) -> Part {
             "The dynamic moment about {point}, from that about the mass center:"
         )));
     }
-    blocks.push(Block::formula(
+    blocks.push(Block::formula(with_combined(
+        n,
         formula.equals(n.vector(&k.dynamic_screw.moment)),
-    ));
+        &k.dynamic_screw.moment,
+    )));
     blocks.push(Block::text("The dynamic screw of the body:"));
     blocks.push(Block::Screw(Box::new(ScrewDisplay {
         name: n.screw_name(ScrewKind::Dynamic),
@@ -379,10 +384,12 @@ fn dynamic_screw(n: &Notation<'_>) -> Part {
             "Transported to the mass center {}:",
             at_center.point
         )));
-        blocks.push(Block::formula(
+        blocks.push(Block::formula(with_combined(
+            n,
             Math::name(Named::DynamicMoment(at_center.point.clone()))
                 .equals(n.vector(&at_center.moment)),
-        ));
+            &at_center.moment,
+        )));
         blocks.push(Block::Screw(Box::new(ScrewDisplay {
             name: n.screw_name(ScrewKind::Dynamic),
             terms: Vec::new(),
@@ -390,6 +397,14 @@ fn dynamic_screw(n: &Notation<'_>) -> Part {
         })));
     }
     Part::new("Dynamic screw", blocks)
+}
+
+/// `formula = v′` when `v` reads shorter on one basis ([`Notation::combined`]).
+fn with_combined(n: &Notation<'_>, formula: Math, v: &Vector) -> Math {
+    match n.combined(v) {
+        Some(shorter) => formula.equals(n.vector(&shorter)),
+        None => formula,
+    }
 }
 
 fn vector_side(n: &Notation<'_>, name: Option<Math>, v: &Vector) -> ScrewSide {

@@ -109,10 +109,27 @@ impl Presenter {
     }
 
     fn search(&self, e: &Expr) -> Presentation {
+        if let Some(parts) = by_denominator(e) {
+            let shapes: Vec<Presentation> = parts.iter().map(|p| self.present(p)).collect();
+            let shape = self.order.arrange(Shape::Sum(
+                shapes
+                    .iter()
+                    .flat_map(|p| summands(p.shape.clone()))
+                    .collect(),
+            ));
+            if shape.value().is_some_and(|v| v.equals(e)) {
+                let report = shapes
+                    .into_iter()
+                    .map(|p| p.report)
+                    .max_by_key(|r| r.nodes)
+                    .unwrap_or_else(|| no_search("single terms: no search"));
+                return Presentation { shape, report };
+            }
+        }
         let (plan, coefficients) = plan(e);
         let (shapes, report) = self.shapes_of(&coefficients);
         let shape = self.refine(plan.assemble(&shapes), 0);
-        let shape = self.order.arrange(shape);
+        let shape = fold_fractions(self.order.arrange(shape));
         let shape = if shape.value().is_some_and(|v| v.equals(e)) {
             shape
         } else {
@@ -222,9 +239,10 @@ impl Presenter {
     fn present_at(&self, e: &Expr, depth: usize) -> Shape {
         let (plan, coefficients) = plan(e);
         let (shapes, _) = self.shapes_of(&coefficients);
-        let shape = self
-            .order
-            .arrange(self.refine(plan.assemble(&shapes), depth));
+        let shape = fold_fractions(
+            self.order
+                .arrange(self.refine(plan.assemble(&shapes), depth)),
+        );
         if shape.value().is_some_and(|v| v.equals(e)) {
             shape
         } else {
@@ -349,6 +367,133 @@ fn is_dynamic(a: &Atom) -> bool {
         a,
         Atom::Symbol(Symbol::Coord { .. } | Symbol::Unknown(_) | Symbol::Time)
     )
+}
+
+/// The terms of an expression without a denominator grouped by the
+/// negative powers they hold, when there are several groups: a textbook
+/// writes Ω² sin θ cos θ − 3 g sin θ/(2 L), not (2 L Ω² cos θ − 3 g) sin θ/(2 L).
+fn by_denominator(e: &Expr) -> Option<Vec<Expr>> {
+    if !e.denominator().is_empty() || e.numerator().terms().len() < 2 {
+        return None;
+    }
+    let mut groups: Vec<(Monomial, Vec<Term>)> = Vec::new();
+    for t in e.numerator().terms() {
+        let negative = Monomial(
+            t.mono
+                .factors()
+                .iter()
+                .filter(|(_, k)| *k < 0)
+                .cloned()
+                .collect(),
+        );
+        match groups.iter_mut().find(|(m, _)| *m == negative) {
+            Some((_, ts)) => ts.push(t.clone()),
+            None => groups.push((negative, vec![t.clone()])),
+        }
+    }
+    if groups.len() < 2 {
+        return None;
+    }
+    // (A − C) ψ̇²/A stays whole: a motion's monomial must not be split
+    // between two denominators.
+    let dynamic = |t: &Term| -> Vec<(Atom, i32)> {
+        t.mono
+            .factors()
+            .iter()
+            .filter(|(a, _)| !matches!(a, Atom::Symbol(Symbol::Param(_))))
+            .cloned()
+            .collect()
+    };
+    let mut seen: Vec<(Vec<(Atom, i32)>, usize)> = Vec::new();
+    for (g, (_, ts)) in groups.iter().enumerate() {
+        for t in ts {
+            let d = dynamic(t);
+            match seen.iter().find(|(x, _)| *x == d) {
+                Some((_, h)) if *h != g => return None,
+                Some(_) => {}
+                None => seen.push((d, g)),
+            }
+        }
+    }
+    // Terms without a denominator first, then by growing denominators.
+    groups.sort_by_key(|(m, _)| m.factors().iter().map(|(_, k)| -k).sum::<i32>());
+    Some(
+        groups
+            .into_iter()
+            .map(|(_, ts)| Expr::from_poly(Poly::from_terms(ts)))
+            .collect(),
+    )
+}
+
+/// The terms of a shape as summands.
+fn summands(s: Shape) -> Vec<Shape> {
+    match s {
+        Shape::Sum(ts) => ts,
+        other => vec![other],
+    }
+}
+
+/// A fraction's rational coefficient joins its numerator and denominator:
+/// 3 g/(2 L), not (3/2) g/L.
+fn fold_fractions(s: Shape) -> Shape {
+    match s {
+        Shape::Quotient(n, d) => {
+            let (n, d) = (fold_fractions(*n), fold_fractions(*d));
+            match leading_fraction(&n) {
+                Some((numerator, denominator)) => Shape::Quotient(
+                    Box::new(numerator),
+                    Box::new(times(Shape::Number(denominator), d)),
+                ),
+                None => Shape::Quotient(Box::new(n), Box::new(d)),
+            }
+        }
+        Shape::Sum(ts) => Shape::Sum(ts.into_iter().map(fold_fractions).collect()),
+        Shape::Product(fs) => Shape::Product(fs.into_iter().map(fold_fractions).collect()),
+        Shape::Neg(x) => Shape::Neg(Box::new(fold_fractions(*x))),
+        Shape::Power(x, k) => Shape::Power(Box::new(fold_fractions(*x)), k),
+        Shape::Root(x, k) => Shape::Root(Box::new(fold_fractions(*x)), k),
+        Shape::Sin(x) => Shape::Sin(Box::new(fold_fractions(*x))),
+        Shape::Cos(x) => Shape::Cos(Box::new(fold_fractions(*x))),
+        leaf => leaf,
+    }
+}
+
+/// A numerator p/q·rest as p·rest and q, when q is not 1.
+fn leading_fraction(n: &Shape) -> Option<(Shape, Rational)> {
+    match n {
+        Shape::Neg(x) => leading_fraction(x).map(|(rest, q)| (Shape::Neg(Box::new(rest)), q)),
+        Shape::Number(r) if !r.is_integer() => Some((
+            Shape::Number(Rational::from_integer(r.numer())),
+            Rational::from_integer(r.denom()),
+        )),
+        Shape::Product(fs) => match fs.first() {
+            Some(Shape::Number(r)) if !r.is_integer() => {
+                let p = Rational::from_integer(r.numer());
+                let mut rest: Vec<Shape> = fs[1..].to_vec();
+                if !p.is_one() {
+                    rest.insert(0, Shape::Number(p));
+                }
+                let numerator = match rest.len() {
+                    1 => rest.pop().expect("one factor"),
+                    _ => Shape::Product(rest),
+                };
+                Some((numerator, Rational::from_integer(r.denom())))
+            }
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// q·d as one product.
+fn times(q: Shape, d: Shape) -> Shape {
+    match d {
+        Shape::Product(mut fs) => {
+            fs.insert(0, q);
+            Shape::Product(fs)
+        }
+        other => Shape::Product(vec![q, other]),
+    }
 }
 
 /// Splits `e` into the plan and the coefficient polynomials to search.

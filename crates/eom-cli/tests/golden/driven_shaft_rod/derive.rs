@@ -81,8 +81,8 @@ pub struct Params {
     half_m_g_L: f64,
     /// `(1/3)*m*L^2*Omega^2`.
     third_m_L_sq_Omega_sq: f64,
-    /// `(3/2)*g/L`.
-    n3_2ths_g_over_L: f64,
+    /// `3*g/(2*L)`.
+    three_g_over_two_L: f64,
     /// `Omega^2`.
     Omega_sq: f64,
     /// `m*L*Omega`.
@@ -122,7 +122,7 @@ impl Params {
             third_m_L_sq: 0.3333333333333333 * w1,
             half_m_g_L: 0.5 * (parameters.m * (parameters.L * parameters.g)),
             third_m_L_sq_Omega_sq: 0.3333333333333333 * w1_w2,
-            n3_2ths_g_over_L: parameters.g * 1.5 / parameters.L,
+            three_g_over_two_L: parameters.g * 1.5 / parameters.L,
             Omega_sq: w2,
             m_L_Omega: w3,
             half_m_L: 0.5 * w4,
@@ -231,7 +231,7 @@ pub fn determinant(p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> f64 {
 
 /// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
-/// - `theta'' = (1/2)*(2*L*Omega^2*cos(theta) - 3*g)*sin(theta)/L`
+/// - `theta'' = Omega^2*sin(theta)*cos(theta) - 3*g*sin(theta)/(2*L)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(
@@ -242,7 +242,7 @@ pub fn accelerations(
 ) -> Result<[f64; N], Singular> {
     let theta = q[0];
     let (sin_theta, cos_theta) = theta.sin_cos();
-    let theta_ddot = sin_theta * (p.Omega_sq * cos_theta - p.n3_2ths_g_over_L);
+    let theta_ddot = sin_theta * (p.Omega_sq * cos_theta - p.three_g_over_two_L);
     Ok([theta_ddot])
 }
 
@@ -272,7 +272,7 @@ pub fn reactions(
     let theta = q[0];
     let theta_dot = qd[0];
     let (sin_theta, cos_theta) = theta.sin_cos();
-    let theta_ddot = sin_theta * (p.Omega_sq * cos_theta - p.n3_2ths_g_over_L);
+    let theta_ddot = sin_theta * (p.Omega_sq * cos_theta - p.three_g_over_two_L);
     let cos_theta_theta_dot = cos_theta * theta_dot;
     let theta_dot_sq = theta_dot * theta_dot;
     let R_u = -(p.m_L_Omega * cos_theta_theta_dot);

@@ -215,7 +215,7 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 /// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
 /// - `psi'' = -2*psi'*theta'*cos(theta)/sin(theta)`
-/// - `theta'' = (l*psi'^2*sin(theta)*cos(theta) - g*sin(theta))/l`
+/// - `theta'' = psi'^2*sin(theta)*cos(theta) - g*sin(theta)/l`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(

@@ -11,7 +11,7 @@ pub const PARAMETERS: [&str; 8] = ["m1", "m2", "m3", "l1", "l2", "l3", "d", "g"]
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 1] = [
-    "(1/6)*(l1^2*(((2*m1 + 3*m2)*sin(q3)^2 - (m1 + 3*m2 + m3) + (3*m2 + 2*m3)*sin(q1)^2)*sin(q2)^2 - ((m1 + m2 + m2*sin(q1)^2)*sin(q3)^2 + m2*sin(q1)*sin(q3)*cos(q1)*cos(q3) + (m2 + m3)*sin(q1)^2) + ((2*m1 + 3*m2)*sin(q3)*cos(q3) + (3*m2 + 2*m3)*sin(q1)*cos(q1))*sin(q2)*cos(q2))*q1'^2 - 3*g*((l1*(m1 + 2*m2)*sin(q1) + m3*l3*sin(q3))*sin(q2)^2*cos(q3)^2 + (l1*(m1 + 2*m2)*sin(q1)*sin(q3)^2 + m3*l3*sin(q3)^3)*cos(q2)^2 - 2*(l1*(m1 + 2*m2)*sin(q1)*sin(q3) + m3*l3*sin(q3)^2)*sin(q2)*cos(q2)*cos(q3) + m2*l2*sin(q2)^3*cos(q3)^2 + m2*l2*sin(q2)*sin(q3)^2*cos(q2)^2 - 2*m2*l2*sin(q2)^2*sin(q3)*cos(q2)*cos(q3)))/(2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - sin(q3)^2 + (1 - 2*cos(q3)^2)*sin(q2)^2)",
+    "(l1^2*(((2*m1 + 3*m2)*sin(q3)^2 - (m1 + 3*m2 + m3) + (3*m2 + 2*m3)*sin(q1)^2)*sin(q2)^2 - ((m1 + m2 + m2*sin(q1)^2)*sin(q3)^2 + m2*sin(q1)*sin(q3)*cos(q1)*cos(q3) + (m2 + m3)*sin(q1)^2) + ((2*m1 + 3*m2)*sin(q3)*cos(q3) + (3*m2 + 2*m3)*sin(q1)*cos(q1))*sin(q2)*cos(q2))*q1'^2 - 3*g*((l1*(m1 + 2*m2)*sin(q1) + m3*l3*sin(q3))*sin(q2)^2*cos(q3)^2 + (l1*(m1 + 2*m2)*sin(q1)*sin(q3)^2 + m3*l3*sin(q3)^3)*cos(q2)^2 - 2*(l1*(m1 + 2*m2)*sin(q1)*sin(q3) + m3*l3*sin(q3)^2)*sin(q2)*cos(q2)*cos(q3) + m2*l2*sin(q2)^3*cos(q3)^2 + m2*l2*sin(q2)*sin(q3)^2*cos(q2)^2 - 2*m2*l2*sin(q2)^2*sin(q3)*cos(q2)*cos(q3)))/(6*(2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - sin(q3)^2 + (1 - 2*cos(q3)^2)*sin(q2)^2))",
 ];
 /// The factors of det M (and of det W) whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 3] = [
@@ -144,42 +144,42 @@ pub struct Params {
     third_l1_sq_m1_plus_three_m2_plus_m3: f64,
     /// `(1/3)*l1^2*(m1 + m2)`.
     third_l1_sq_m1_plus_m2: f64,
-    /// `(2/3)*l1^3*(3*m2 + 2*m3)/l3`.
+    /// `2*l1^3*(3*m2 + 2*m3)/(3*l3)`.
     k_3: f64,
-    /// `(1/6)*l1^3*(11*m2 + 6*m3)/l3`.
-    k_4: f64,
-    /// `(2/3)*m2*l1^3/l2`.
-    n2_3ths_m2_l1_cubed_over_l2: f64,
+    /// `l1^3*(11*m2 + 6*m3)/(6*l3)`.
+    l1_cubed_n11_m2_plus_six_m3_over_six_l3: f64,
+    /// `2*m2*l1^3/(3*l2)`.
+    two_m2_l1_cubed_over_three_l2: f64,
     /// `m2*l1^3/l2`.
     m2_l1_cubed_over_l2: f64,
-    /// `(1/6)*l1^3*(9*m2 + 4*m3)/l2`.
+    /// `l1^3*(9*m2 + 4*m3)/(6*l2)`.
+    k_4: f64,
+    /// `l1^3*(5*m2 + 2*m3)/(6*l3)`.
+    l1_cubed_five_m2_plus_two_m3_over_six_l3: f64,
+    /// `l1^3*(7*m2 + 4*m3)/(6*l2)`.
     k_5: f64,
-    /// `(1/6)*l1^3*(5*m2 + 2*m3)/l3`.
+    /// `m2*l1^3/(3*l3)`.
+    m2_l1_cubed_over_three_l3: f64,
+    /// `l1^3*(3*m2 + 2*m3)/(2*l3)`.
     k_6: f64,
-    /// `(1/6)*l1^3*(7*m2 + 4*m3)/l2`.
+    /// `l1^3*(3*m2 + 2*m3)/(3*l2)`.
     k_7: f64,
-    /// `(1/3)*m2*l1^3/l3`.
-    third_m2_l1_cubed_over_l3: f64,
-    /// `(1/2)*l1^3*(3*m2 + 2*m3)/l3`.
+    /// `m2*l1^3/(2*l2)`.
+    m2_l1_cubed_over_two_l2: f64,
+    /// `l1^3*(3*m2 + 2*m3)/(6*l3)`.
     k_8: f64,
-    /// `(1/3)*l1^3*(3*m2 + 2*m3)/l2`.
-    k_9: f64,
-    /// `(1/2)*m2*l1^3/l2`.
-    half_m2_l1_cubed_over_l2: f64,
-    /// `(1/6)*l1^3*(3*m2 + 2*m3)/l3`.
-    k_10: f64,
     /// `(1/3)*l1^2*(3*m2 + 2*m3)`.
     third_l1_sq_three_m2_plus_two_m3: f64,
     /// `(1/6)*l1^2*(7*m2 + 4*m3)`.
     n1_6ths_l1_sq_seven_m2_plus_four_m3: f64,
     /// `(1/3)*m2*l1^2`.
     third_m2_l1_sq: f64,
-    /// `(1/6)*m2*l1^3/l3`.
-    n1_6ths_m2_l1_cubed_over_l3: f64,
-    /// `(1/6)*m2*l1^3/l2`.
-    n1_6ths_m2_l1_cubed_over_l2: f64,
-    /// `(1/6)*l1^3*(3*m2 + 2*m3)/l2`.
-    k_11: f64,
+    /// `m2*l1^3/(6*l3)`.
+    m2_l1_cubed_over_six_l3: f64,
+    /// `m2*l1^3/(6*l2)`.
+    m2_l1_cubed_over_six_l2: f64,
+    /// `l1^3*(3*m2 + 2*m3)/(6*l2)`.
+    k_9: f64,
     /// `(1/6)*l1^2*(5*m2 + 2*m3)`.
     n1_6ths_l1_sq_five_m2_plus_two_m3: f64,
     /// `l1*g*(m2 + m3)`.
@@ -189,39 +189,39 @@ pub struct Params {
     /// `(3/2)*l1*g*(m2 + m3)`.
     n3_2ths_l1_g_m2_plus_m3: f64,
     /// `(1/2)*l1*g*(8*m1 + 11*m2 + 3*m3)`.
-    k_12: f64,
+    k_10: f64,
     /// `(1/2)*l1*g*(8*m1 + 13*m2 + 5*m3)`.
-    k_13: f64,
+    k_11: f64,
     /// `(3/2)*l1*g*(2*m1 + 3*m2 + m3)`.
-    k_14: f64,
+    k_12: f64,
     /// `(1/2)*l1*g*(m2 + m3)`.
     half_l1_g_m2_plus_m3: f64,
     /// `(1/2)*l1*g*(4*m1 + 5*m2 + m3)`.
     half_l1_g_four_m1_plus_five_m2_plus_m3: f64,
     /// `(1/2)*l1*g*(4*m1 + 7*m2 + 3*m3)`.
-    k_15: f64,
-    /// `(1/3)*l1^3*(4*m2 + 3*m3)/l3`.
-    k_16: f64,
-    /// `(1/6)*l1^3*(13*m2 + 10*m3)/l3`.
-    k_17: f64,
+    k_13: f64,
+    /// `l1^3*(4*m2 + 3*m3)/(3*l3)`.
+    k_14: f64,
+    /// `l1^3*(13*m2 + 10*m3)/(6*l3)`.
+    l1_cubed_n13_m2_plus_n10_m3_over_six_l3: f64,
     /// `(1/6)*l1^2*(3*m2 + 2*m3)`.
     n1_6ths_l1_sq_three_m2_plus_two_m3: f64,
-    /// `(1/6)*l1^3*(7*m2 + 6*m3)/l3`.
-    k_18: f64,
+    /// `l1^3*(7*m2 + 6*m3)/(6*l3)`.
+    k_15: f64,
     /// `(1/2)*l1*g*(m1 + m2)`.
     half_l1_g_m1_plus_m2: f64,
-    /// `(1/3)*m3*l1^3/l2`.
-    third_m3_l1_cubed_over_l2: f64,
-    /// `(1/6)*l1^3*(m2 + 4*m3)/l2`.
-    n1_6ths_l1_cubed_m2_plus_four_m3_over_l2: f64,
+    /// `m3*l1^3/(3*l2)`.
+    m3_l1_cubed_over_three_l2: f64,
+    /// `l1^3*(m2 + 4*m3)/(6*l2)`.
+    l1_cubed_m2_plus_four_m3_over_six_l2: f64,
     /// `(1/6)*m2*l1^2`.
     n1_6ths_m2_l1_sq: f64,
-    /// `(1/6)*l1^3*(3*m2 + 4*m3)/l2`.
-    k_19: f64,
-    /// `(1/3)*l1^3*(m2 + m3)/l2`.
-    third_l1_cubed_m2_plus_m3_over_l2: f64,
-    /// `(1/3)*l1^3*(m2 + m3)/l3`.
-    third_l1_cubed_m2_plus_m3_over_l3: f64,
+    /// `l1^3*(3*m2 + 4*m3)/(6*l2)`.
+    k_16: f64,
+    /// `l1^3*(m2 + m3)/(3*l2)`.
+    l1_cubed_m2_plus_m3_over_three_l2: f64,
+    /// `l1^3*(m2 + m3)/(3*l3)`.
+    l1_cubed_m2_plus_m3_over_three_l3: f64,
     /// `(1/2)*l1*g*(m1 + 2*m2 + m3)`.
     half_l1_g_m1_plus_two_m2_plus_m3: f64,
     /// `32*(3*m2 + 2*m3)`.
@@ -282,10 +282,10 @@ pub struct Params {
     two_n87_m2_plus_n38_m3: f64,
     /// `90*(m2 + m3)`.
     n90_m2_plus_m3: f64,
-    /// `(1/2)*l1*(87*m2 + 32*m3)/l2`.
-    half_l1_n87_m2_plus_n32_m3_over_l2: f64,
-    /// `(1/2)*l1*(133*m2 + 78*m3)/l3`.
-    half_l1_n133_m2_plus_n78_m3_over_l3: f64,
+    /// `l1*(87*m2 + 32*m3)/(2*l2)`.
+    l1_n87_m2_plus_n32_m3_over_two_l2: f64,
+    /// `l1*(133*m2 + 78*m3)/(2*l3)`.
+    l1_n133_m2_plus_n78_m3_over_two_l3: f64,
     /// `8*l1*(3*m2 + 2*m3)/l3`.
     eight_l1_three_m2_plus_two_m3_over_l3: f64,
     /// `16*(3*m2 + 2*m3)`.
@@ -308,16 +308,16 @@ pub struct Params {
     two_l1_n11_m2_plus_six_m3_over_l3: f64,
     /// `109*m2 + 60*m3`.
     n109_m2_plus_n60_m3: f64,
-    /// `(1/2)*l1*(29*m2 + 16*m3)/l2`.
-    half_l1_n29_m2_plus_n16_m3_over_l2: f64,
+    /// `l1*(29*m2 + 16*m3)/(2*l2)`.
+    l1_n29_m2_plus_n16_m3_over_two_l2: f64,
     /// `24*m2`.
     n24_m2: f64,
     /// `2*l1*(9*m2 + 4*m3)/l2`.
     two_l1_nine_m2_plus_four_m3_over_l2: f64,
     /// `87*m2 + 38*m3`.
     n87_m2_plus_n38_m3: f64,
-    /// `(1/2)*l1*(23*m2 + 10*m3)/l3`.
-    half_l1_n23_m2_plus_n10_m3_over_l3: f64,
+    /// `l1*(23*m2 + 10*m3)/(2*l3)`.
+    l1_n23_m2_plus_n10_m3_over_two_l3: f64,
     /// `g*(m2 + m3)/l1`.
     g_m2_plus_m3_over_l1: f64,
     /// `g*(2*m1 + 3*m2 + m3)/l1`.
@@ -325,33 +325,33 @@ pub struct Params {
     /// `168*g*(m2 + m3)/l1`.
     n168_g_m2_plus_m3_over_l1: f64,
     /// `24*g*(16*m1 + 23*m2 + 7*m3)/l1`.
-    k_20: f64,
+    k_17: f64,
     /// `24*g*(16*m1 + 25*m2 + 9*m3)/l1`.
-    k_21: f64,
+    k_18: f64,
     /// `336*g*(2*m1 + 3*m2 + m3)/l1`.
-    k_22: f64,
+    k_19: f64,
     /// `120*g*(m2 + m3)/l1`.
     n120_g_m2_plus_m3_over_l1: f64,
     /// `24*g*(12*m1 + 17*m2 + 5*m3)/l1`.
-    k_23: f64,
+    k_20: f64,
     /// `24*g*(12*m1 + 19*m2 + 7*m3)/l1`.
-    k_24: f64,
+    k_21: f64,
     /// `168*g*(2*m1 + 3*m2 + m3)/l1`.
-    k_25: f64,
+    k_22: f64,
     /// `84*g*(m2 + m3)/l1`.
     n84_g_m2_plus_m3_over_l1: f64,
     /// `12*g*(20*m1 + 27*m2 + 7*m3)/l1`.
-    k_26: f64,
-    /// `(21/2)*g*(32*m1 + 45*m2 + 13*m3)/l1`.
-    k_27: f64,
-    /// `(105/2)*g*(m2 + m3)/l1`.
-    n105_2ths_g_m2_plus_m3_over_l1: f64,
+    k_23: f64,
+    /// `21*g*(32*m1 + 45*m2 + 13*m3)/(2*l1)`.
+    k_24: f64,
+    /// `105*g*(m2 + m3)/(2*l1)`.
+    n105_g_m2_plus_m3_over_two_l1: f64,
     /// `12*g*(20*m1 + 33*m2 + 13*m3)/l1`.
-    k_28: f64,
-    /// `(21/2)*g*(32*m1 + 51*m2 + 19*m3)/l1`.
-    k_29: f64,
-    /// `(105/2)*g*(2*m1 + 3*m2 + m3)/l1`.
-    k_30: f64,
+    k_25: f64,
+    /// `21*g*(32*m1 + 51*m2 + 19*m3)/(2*l1)`.
+    k_26: f64,
+    /// `105*g*(2*m1 + 3*m2 + m3)/(2*l1)`.
+    k_27: f64,
     /// `30*l1*(3*m2 + 2*m3)/l3`.
     n30_l1_three_m2_plus_two_m3_over_l3: f64,
     /// `2*l1*(109*m2 + 74*m3)/l3`.
@@ -364,8 +364,8 @@ pub struct Params {
     l1_n101_m2_plus_n66_m3_over_l3: f64,
     /// `2*l1*(79*m2 + 54*m3)/l3`.
     two_l1_n79_m2_plus_n54_m3_over_l3: f64,
-    /// `(3/2)*l1*(17*m2 + 8*m3)/l2`.
-    n3_2ths_l1_n17_m2_plus_eight_m3_over_l2: f64,
+    /// `3*l1*(17*m2 + 8*m3)/(2*l2)`.
+    k_28: f64,
     /// `20*m2*l1/l2`.
     n20_m2_l1_over_l2: f64,
     /// `10*l1*(3*m2 + 2*m3)/l3`.
@@ -376,8 +376,8 @@ pub struct Params {
     n87_m2_plus_n52_m3: f64,
     /// `l1*(117*m2 + 82*m3)/l3`.
     l1_n117_m2_plus_n82_m3_over_l3: f64,
-    /// `(1/2)*l1*(13*m2 + 8*m3)/l2`.
-    half_l1_n13_m2_plus_eight_m3_over_l2: f64,
+    /// `l1*(13*m2 + 8*m3)/(2*l2)`.
+    l1_n13_m2_plus_eight_m3_over_two_l2: f64,
     /// `l1*(9*m2 + 4*m3)/l3`.
     l1_nine_m2_plus_four_m3_over_l3: f64,
     /// `15*m2 + 8*m3`.
@@ -385,11 +385,11 @@ pub struct Params {
     /// `36*g*(m2 + m3)/l1`.
     n36_g_m2_plus_m3_over_l1: f64,
     /// `12*g*(10*m1 + 13*m2 + 3*m3)/l1`.
-    k_31: f64,
-    /// `(63/2)*g*(m2 + m3)/l1`.
-    n63_2ths_g_m2_plus_m3_over_l1: f64,
-    /// `(21/2)*g*(8*m1 + 11*m2 + 3*m3)/l1`.
-    k_32: f64,
+    k_29: f64,
+    /// `63*g*(m2 + m3)/(2*l1)`.
+    n63_g_m2_plus_m3_over_two_l1: f64,
+    /// `21*g*(8*m1 + 11*m2 + 3*m3)/(2*l1)`.
+    k_30: f64,
     /// `30*m2*l1/l2`.
     n30_m2_l1_over_l2: f64,
     /// `2*l1*(31*m2 - 4*m3)/l2`.
@@ -398,8 +398,8 @@ pub struct Params {
     two_n53_m2_plus_n18_m3: f64,
     /// `2*(15*m2 + 22*m3)`.
     two_n15_m2_plus_n22_m3: f64,
-    /// `(3/2)*l1*(19*m2 + 10*m3)/l3`.
-    n3_2ths_l1_n19_m2_plus_n10_m3_over_l3: f64,
+    /// `3*l1*(19*m2 + 10*m3)/(2*l3)`.
+    three_l1_n19_m2_plus_n10_m3_over_two_l3: f64,
     /// `20*l1*(3*m2 + 2*m3)/l3`.
     n20_l1_three_m2_plus_two_m3_over_l3: f64,
     /// `l1*(39*m2 + 4*m3)/l2`.
@@ -414,8 +414,8 @@ pub struct Params {
     n53_m2_plus_n18_m3: f64,
     /// `l1*(23*m2 - 12*m3)/l2`.
     l1_n23_m2_minus_n12_m3_over_l2: f64,
-    /// `(1/2)*l1*(7*m2 + 2*m3)/l3`.
-    half_l1_seven_m2_plus_two_m3_over_l3: f64,
+    /// `l1*(7*m2 + 2*m3)/(2*l3)`.
+    l1_seven_m2_plus_two_m3_over_two_l3: f64,
     /// `l1*(11*m2 + 6*m3)/l2`.
     l1_n11_m2_plus_six_m3_over_l2: f64,
     /// `13*m2 + 6*m3`.
@@ -427,9 +427,9 @@ pub struct Params {
     /// `l1*(7*m2 - 8*m3)/l2`.
     l1_seven_m2_minus_eight_m3_over_l2: f64,
     /// `12*g*(10*m1 + 17*m2 + 7*m3)/l1`.
-    k_33: f64,
-    /// `(21/2)*g*(8*m1 + 13*m2 + 5*m3)/l1`.
-    k_34: f64,
+    k_31: f64,
+    /// `21*g*(8*m1 + 13*m2 + 5*m3)/(2*l1)`.
+    k_32: f64,
     /// `18*(3*m2 + 2*m3)`.
     n18_three_m2_plus_two_m3: f64,
     /// `18*l1*(3*m2 + 2*m3)/l3`.
@@ -442,8 +442,8 @@ pub struct Params {
     two_n31_m2_plus_n24_m3: f64,
     /// `2*l1*(43*m2 + 30*m3)/l3`.
     two_l1_n43_m2_plus_n30_m3_over_l3: f64,
-    /// `(1/2)*l1*(21*m2 + 4*m3)/l2`.
-    half_l1_n21_m2_plus_four_m3_over_l2: f64,
+    /// `l1*(21*m2 + 4*m3)/(2*l2)`.
+    l1_n21_m2_plus_four_m3_over_two_l2: f64,
     /// `3*(17*m2 + 10*m3)`.
     three_n17_m2_plus_n10_m3: f64,
     /// `6*l1*(3*m2 + 2*m3)/l3`.
@@ -454,10 +454,10 @@ pub struct Params {
     l1_n11_m2_plus_six_m3_over_l3: f64,
     /// `(3/2)*(17*m2 + 10*m3)`.
     n3_2ths_n17_m2_plus_n10_m3: f64,
-    /// `(1/2)*l1*(3*m2 + 2*m3)/l2`.
-    half_l1_three_m2_plus_two_m3_over_l2: f64,
-    /// `(1/2)*l1*(11*m2 - 4*m3)/l2`.
-    half_l1_n11_m2_minus_four_m3_over_l2: f64,
+    /// `l1*(3*m2 + 2*m3)/(2*l2)`.
+    l1_three_m2_plus_two_m3_over_two_l2: f64,
+    /// `l1*(11*m2 - 4*m3)/(2*l2)`.
+    l1_n11_m2_minus_four_m3_over_two_l2: f64,
     /// `3*l1*(19*m2 + 14*m3)/l3`.
     three_l1_n19_m2_plus_n14_m3_over_l3: f64,
     /// `15*(m2 + m3)`.
@@ -466,12 +466,12 @@ pub struct Params {
     l1_n12_m2_plus_seven_m3_over_l2: f64,
     /// `2*l1*(14*m2 + 9*m3)/l3`.
     two_l1_n14_m2_plus_nine_m3_over_l3: f64,
-    /// `(21/2)*g*(m2 + m3)/l1`.
-    n21_2ths_g_m2_plus_m3_over_l1: f64,
-    /// `(3/2)*g*(32*m1 + 39*m2 + 7*m3)/l1`.
-    k_35: f64,
-    /// `(21/2)*g*(4*m1 + 5*m2 + m3)/l1`.
-    k_36: f64,
+    /// `21*g*(m2 + m3)/(2*l1)`.
+    n21_g_m2_plus_m3_over_two_l1: f64,
+    /// `3*g*(32*m1 + 39*m2 + 7*m3)/(2*l1)`.
+    k_33: f64,
+    /// `21*g*(4*m1 + 5*m2 + m3)/(2*l1)`.
+    k_34: f64,
     /// `l1*(23*m2 + 18*m3)/l3`.
     l1_n23_m2_plus_n18_m3_over_l3: f64,
     /// `l1*(3*m2 - 2*m3)/l2`.
@@ -488,8 +488,8 @@ pub struct Params {
     two_three_m2_plus_n10_m3: f64,
     /// `2*l1*(9*m2 - 4*m3)/l2`.
     two_l1_nine_m2_minus_four_m3_over_l2: f64,
-    /// `(1/2)*l1*(47*m2 + 30*m3)/l3`.
-    half_l1_n47_m2_plus_n30_m3_over_l3: f64,
+    /// `l1*(47*m2 + 30*m3)/(2*l3)`.
+    l1_n47_m2_plus_n30_m3_over_two_l3: f64,
     /// `3*(11*m2 + 4*m3)`.
     three_n11_m2_plus_four_m3: f64,
     /// `6*m2*l1/l2`.
@@ -500,20 +500,20 @@ pub struct Params {
     l1_nine_m2_plus_four_m3_over_l2: f64,
     /// `(3/2)*(11*m2 + 4*m3)`.
     n3_2ths_n11_m2_plus_four_m3: f64,
-    /// `(1/2)*m2*l1/l3`.
-    half_m2_l1_over_l3: f64,
+    /// `m2*l1/(2*l3)`.
+    m2_l1_over_two_l3: f64,
     /// `3*l1*(m2 - 4*m3)/l2`.
     three_l1_m2_minus_four_m3_over_l2: f64,
-    /// `(1/2)*l1*(49*m2 + 34*m3)/l3`.
-    half_l1_n49_m2_plus_n34_m3_over_l3: f64,
+    /// `l1*(49*m2 + 34*m3)/(2*l3)`.
+    l1_n49_m2_plus_n34_m3_over_two_l3: f64,
     /// `2*l1*(6*m2 + m3)/l2`.
     two_l1_six_m2_plus_m3_over_l2: f64,
     /// `l1*(8*m2 + 3*m3)/l3`.
     l1_eight_m2_plus_three_m3_over_l3: f64,
-    /// `(3/2)*g*(32*m1 + 57*m2 + 25*m3)/l1`.
-    k_37: f64,
-    /// `(21/2)*g*(4*m1 + 7*m2 + 3*m3)/l1`.
-    k_38: f64,
+    /// `3*g*(32*m1 + 57*m2 + 25*m3)/(2*l1)`.
+    k_35: f64,
+    /// `21*g*(4*m1 + 7*m2 + 3*m3)/(2*l1)`.
+    k_36: f64,
     /// `l1*(3*m2 + 8*m3)/l2`.
     l1_three_m2_plus_eight_m3_over_l2: f64,
     /// `l1*(17*m2 + 12*m3)/l3`.
@@ -524,100 +524,100 @@ pub struct Params {
     six_l1_m2_plus_m3_over_l3: f64,
     /// `6*(3*m2 + 2*m3)`.
     six_three_m2_plus_two_m3: f64,
-    /// `(15/2)*l1*(3*m2 + 2*m3)/l3`.
-    n15_2ths_l1_three_m2_plus_two_m3_over_l3: f64,
-    /// `(1/2)*l1*(87*m2 + 62*m3)/l3`.
-    half_l1_n87_m2_plus_n62_m3_over_l3: f64,
+    /// `15*l1*(3*m2 + 2*m3)/(2*l3)`.
+    n15_l1_three_m2_plus_two_m3_over_two_l3: f64,
+    /// `l1*(87*m2 + 62*m3)/(2*l3)`.
+    l1_n87_m2_plus_n62_m3_over_two_l3: f64,
     /// `19*m2 + 12*m3`.
     n19_m2_plus_n12_m3: f64,
     /// `6*(m2 + m3)`.
     six_m2_plus_m3: f64,
-    /// `(3/2)*l1*(19*m2 + 14*m3)/l3`.
-    n3_2ths_l1_n19_m2_plus_n14_m3_over_l3: f64,
+    /// `3*l1*(19*m2 + 14*m3)/(2*l3)`.
+    three_l1_n19_m2_plus_n14_m3_over_two_l3: f64,
     /// `l1*(3*m2 + 2*m3)/l2`.
     l1_three_m2_plus_two_m3_over_l2: f64,
-    /// `(1/2)*l1*(m2 + 4*m3)/l2`.
-    half_l1_m2_plus_four_m3_over_l2: f64,
-    /// `(5/2)*l1*(3*m2 + 2*m3)/l3`.
-    n5_2ths_l1_three_m2_plus_two_m3_over_l3: f64,
+    /// `l1*(m2 + 4*m3)/(2*l2)`.
+    l1_m2_plus_four_m3_over_two_l2: f64,
+    /// `5*l1*(3*m2 + 2*m3)/(2*l3)`.
+    five_l1_three_m2_plus_two_m3_over_two_l3: f64,
     /// `3*(3*m2 + 2*m3)`.
     three_three_m2_plus_two_m3: f64,
-    /// `(1/2)*l1*(13*m2 + 8*m3)/l3`.
-    half_l1_n13_m2_plus_eight_m3_over_l3: f64,
+    /// `l1*(13*m2 + 8*m3)/(2*l3)`.
+    l1_n13_m2_plus_eight_m3_over_two_l3: f64,
     /// `(1/2)*(19*m2 + 12*m3)`.
     half_n19_m2_plus_n12_m3: f64,
-    /// `(3/2)*g*(m2 + m3)/l1`.
-    n3_2ths_g_m2_plus_m3_over_l1: f64,
-    /// `(3/2)*g*(8*m1 + 9*m2 + m3)/l1`.
-    k_39: f64,
-    /// `(1/2)*l1*(9*m2 + 4*m3)/l2`.
-    half_l1_nine_m2_plus_four_m3_over_l2: f64,
-    /// `(1/2)*l1*(29*m2 + 24*m3)/l3`.
-    half_l1_n29_m2_plus_n24_m3_over_l3: f64,
+    /// `3*g*(m2 + m3)/(2*l1)`.
+    three_g_m2_plus_m3_over_two_l1: f64,
+    /// `3*g*(8*m1 + 9*m2 + m3)/(2*l1)`.
+    k_37: f64,
+    /// `l1*(9*m2 + 4*m3)/(2*l2)`.
+    l1_nine_m2_plus_four_m3_over_two_l2: f64,
+    /// `l1*(29*m2 + 24*m3)/(2*l3)`.
+    l1_n29_m2_plus_n24_m3_over_two_l3: f64,
     /// `4*l1*(m2 + m3)/l3`.
     four_l1_m2_plus_m3_over_l3: f64,
     /// `4*l1*(m2 + m3)/l2`.
     four_l1_m2_plus_m3_over_l2: f64,
     /// `6*m2`.
     six_m2: f64,
-    /// `(15/2)*m2*l1/l2`.
-    n15_2ths_m2_l1_over_l2: f64,
-    /// `(1/2)*l1*(13*m2 - 12*m3)/l2`.
-    half_l1_n13_m2_minus_n12_m3_over_l2: f64,
+    /// `15*m2*l1/(2*l2)`.
+    n15_m2_l1_over_two_l2: f64,
+    /// `l1*(13*m2 - 12*m3)/(2*l2)`.
+    l1_n13_m2_minus_n12_m3_over_two_l2: f64,
     /// `9*m2 + 2*m3`.
     nine_m2_plus_two_m3: f64,
     /// `m2*l1/l3`.
     m2_l1_over_l3: f64,
-    /// `(1/2)*l1*(13*m2 + 10*m3)/l3`.
-    half_l1_n13_m2_plus_n10_m3_over_l3: f64,
-    /// `(3/2)*l1*(m2 - 4*m3)/l2`.
-    n3_2ths_l1_m2_minus_four_m3_over_l2: f64,
-    /// `(5/2)*m2*l1/l2`.
-    n5_2ths_m2_l1_over_l2: f64,
+    /// `l1*(13*m2 + 10*m3)/(2*l3)`.
+    l1_n13_m2_plus_n10_m3_over_two_l3: f64,
+    /// `3*l1*(m2 - 4*m3)/(2*l2)`.
+    three_l1_m2_minus_four_m3_over_two_l2: f64,
+    /// `5*m2*l1/(2*l2)`.
+    five_m2_l1_over_two_l2: f64,
     /// `3*m2`.
     three_m2: f64,
-    /// `(1/2)*l1*(7*m2 + 2*m3)/l2`.
-    half_l1_seven_m2_plus_two_m3_over_l2: f64,
+    /// `l1*(7*m2 + 2*m3)/(2*l2)`.
+    l1_seven_m2_plus_two_m3_over_two_l2: f64,
     /// `(1/2)*(9*m2 + 2*m3)`.
     half_nine_m2_plus_two_m3: f64,
-    /// `(3/2)*g*(8*m1 + 15*m2 + 7*m3)/l1`.
-    k_40: f64,
-    /// `(1/2)*l1*(11*m2 + 6*m3)/l3`.
-    half_l1_n11_m2_plus_six_m3_over_l3: f64,
-    /// `(1/2)*l1*(9*m2 + 14*m3)/l2`.
-    half_l1_nine_m2_plus_n14_m3_over_l2: f64,
+    /// `3*g*(8*m1 + 15*m2 + 7*m3)/(2*l1)`.
+    k_38: f64,
+    /// `l1*(11*m2 + 6*m3)/(2*l3)`.
+    l1_n11_m2_plus_six_m3_over_two_l3: f64,
+    /// `l1*(9*m2 + 14*m3)/(2*l2)`.
+    l1_nine_m2_plus_n14_m3_over_two_l2: f64,
     /// `2*l1*(3*m2 + 2*m3)/l3`.
     two_l1_three_m2_plus_two_m3_over_l3: f64,
-    /// `(3/2)*l1*(3*m2 + 2*m3)/l3`.
-    n3_2ths_l1_three_m2_plus_two_m3_over_l3: f64,
+    /// `3*l1*(3*m2 + 2*m3)/(2*l3)`.
+    k_39: f64,
     /// `l1*(4*m2 + 3*m3)/l3`.
     l1_four_m2_plus_three_m3_over_l3: f64,
     /// `m2 + m3`.
     m2_plus_m3: f64,
-    /// `(1/2)*l1*(3*m2 + 2*m3)/l3`.
-    half_l1_three_m2_plus_two_m3_over_l3: f64,
+    /// `l1*(3*m2 + 2*m3)/(2*l3)`.
+    l1_three_m2_plus_two_m3_over_two_l3: f64,
     /// `(1/2)*(3*m2 + 2*m3)`.
     half_three_m2_plus_two_m3: f64,
-    /// `(1/2)*l1*(7*m2 + 6*m3)/l3`.
-    half_l1_seven_m2_plus_six_m3_over_l3: f64,
+    /// `l1*(7*m2 + 6*m3)/(2*l3)`.
+    l1_seven_m2_plus_six_m3_over_two_l3: f64,
     /// `l1*(m2 + m3)/l2`.
     l1_m2_plus_m3_over_l2: f64,
     /// `l1*(m2 + m3)/l3`.
     l1_m2_plus_m3_over_l3: f64,
-    /// `(3/2)*g*(m1 + m2)/l1`.
-    n3_2ths_g_m1_plus_m2_over_l1: f64,
-    /// `(3/2)*m2*l1/l2`.
-    n3_2ths_m2_l1_over_l2: f64,
+    /// `3*g*(m1 + m2)/(2*l1)`.
+    three_g_m1_plus_m2_over_two_l1: f64,
+    /// `3*m2*l1/(2*l2)`.
+    three_m2_l1_over_two_l2: f64,
     /// `m3*l1/l2`.
     m3_l1_over_l2: f64,
-    /// `(1/2)*m2*l1/l2`.
-    half_m2_l1_over_l2: f64,
+    /// `m2*l1/(2*l2)`.
+    m2_l1_over_two_l2: f64,
     /// `(1/2)*m2`.
     half_m2: f64,
-    /// `(1/2)*l1*(3*m2 + 4*m3)/l2`.
-    half_l1_three_m2_plus_four_m3_over_l2: f64,
-    /// `(3/2)*g*(m1 + 2*m2 + m3)/l1`.
-    n3_2ths_g_m1_plus_two_m2_plus_m3_over_l1: f64,
+    /// `l1*(3*m2 + 4*m3)/(2*l2)`.
+    l1_three_m2_plus_four_m3_over_two_l2: f64,
+    /// `3*g*(m1 + 2*m2 + m3)/(2*l1)`.
+    k_40: f64,
     /// `2*m1 + 3*m2`.
     two_m1_plus_three_m2: f64,
     /// `16*(16*m1 + 27*m2 + 2*m3)`.
@@ -966,49 +966,49 @@ impl Params {
             third_l1_sq_m1_plus_three_m2_plus_m3: w1 * (w14 + (parameters.m2 + w19)),
             third_l1_sq_m1_plus_m2: w1 * (w17 + w19),
             k_3: w6 * w20 / parameters.l3,
-            k_4: w20 * (parameters.m3 + parameters.m2 * 1.8333333333333333)
-                / parameters.l3,
-            n2_3ths_m2_l1_cubed_over_l2: 0.6666666666666666 * w21 / parameters.l2,
+            l1_cubed_n11_m2_plus_six_m3_over_six_l3: w20
+                * (parameters.m3 + parameters.m2 * 1.8333333333333333) / parameters.l3,
+            two_m2_l1_cubed_over_three_l2: 0.6666666666666666 * w21 / parameters.l2,
             m2_l1_cubed_over_l2: w21 / parameters.l2,
-            k_5: w20 * (w13 + w22) / parameters.l2,
-            k_6: w20 * w23 / parameters.l3,
-            k_7: w20 * w25 / parameters.l2,
-            third_m2_l1_cubed_over_l3: 0.3333333333333333 * w21 / parameters.l3,
-            k_8: w20 * w26 / parameters.l3,
-            k_9: w20 * w27 / parameters.l2,
-            half_m2_l1_cubed_over_l2: w21 * 0.5 / parameters.l2,
-            k_10: w20_w29 / parameters.l3,
+            k_4: w20 * (w13 + w22) / parameters.l2,
+            l1_cubed_five_m2_plus_two_m3_over_six_l3: w20 * w23 / parameters.l3,
+            k_5: w20 * w25 / parameters.l2,
+            m2_l1_cubed_over_three_l3: 0.3333333333333333 * w21 / parameters.l3,
+            k_6: w20 * w26 / parameters.l3,
+            k_7: w20 * w27 / parameters.l2,
+            m2_l1_cubed_over_two_l2: w21 * 0.5 / parameters.l2,
+            k_8: w20_w29 / parameters.l3,
             third_l1_sq_three_m2_plus_two_m3: w1 * w27,
             n1_6ths_l1_sq_seven_m2_plus_four_m3: w1 * w25,
             third_m2_l1_sq: w4 * 0.3333333333333333,
-            n1_6ths_m2_l1_cubed_over_l3: w30 / parameters.l3,
-            n1_6ths_m2_l1_cubed_over_l2: w30 / parameters.l2,
-            k_11: w20_w29 / parameters.l2,
+            m2_l1_cubed_over_six_l3: w30 / parameters.l3,
+            m2_l1_cubed_over_six_l2: w30 / parameters.l2,
+            k_9: w20_w29 / parameters.l2,
             n1_6ths_l1_sq_five_m2_plus_two_m3: w1 * w23,
             l1_g_m2_plus_m3: w31 * w32,
             l1_g_two_m1_plus_three_m2_plus_m3: w31 * w33,
             n3_2ths_l1_g_m2_plus_m3: w31 * w35,
-            k_12: w31 * (w34 + (w36 + w37)),
-            k_13: w31 * (parameters.m3 * 2.5 + (w36 + w38)),
-            k_14: w31 * (w34 + (3.0 * parameters.m1 + w39)),
+            k_10: w31 * (w34 + (w36 + w37)),
+            k_11: w31 * (parameters.m3 * 2.5 + (w36 + w38)),
+            k_12: w31 * (w34 + (3.0 * parameters.m1 + w39)),
             half_l1_g_m2_plus_m3: w31 * (w28 + w40),
             half_l1_g_four_m1_plus_five_m2_plus_m3: w31
                 * (w40 + (w10 + parameters.m2 * 2.5)),
-            k_15: w31 * (w34 + (w10 + w41)),
-            k_16: w20 * (w2 + parameters.m3) / parameters.l3,
-            k_17: w20
+            k_13: w31 * (w34 + (w10 + w41)),
+            k_14: w20 * (w2 + parameters.m3) / parameters.l3,
+            l1_cubed_n13_m2_plus_n10_m3_over_six_l3: w20
                 * (parameters.m2 * 2.1666666666666665
                     + parameters.m3 * 1.6666666666666667) / parameters.l3,
             n1_6ths_l1_sq_three_m2_plus_two_m3: w1 * w29,
-            k_18: w20 * (parameters.m3 + w24) / parameters.l3,
+            k_15: w20 * (parameters.m3 + w24) / parameters.l3,
             half_l1_g_m1_plus_m2: w31 * (w28 + w42),
-            third_m3_l1_cubed_over_l2: 0.3333333333333333 * (parameters.m3 * w20)
+            m3_l1_cubed_over_three_l2: 0.3333333333333333 * (parameters.m3 * w20)
                 / parameters.l2,
-            n1_6ths_l1_cubed_m2_plus_four_m3_over_l2: w20 * (w13 + w43) / parameters.l2,
+            l1_cubed_m2_plus_four_m3_over_six_l2: w20 * (w13 + w43) / parameters.l2,
             n1_6ths_m2_l1_sq: w4 * 0.16666666666666666,
-            k_19: w20 * (w13 + w28) / parameters.l2,
-            third_l1_cubed_m2_plus_m3_over_l2: w18_w20 / parameters.l2,
-            third_l1_cubed_m2_plus_m3_over_l3: w18_w20 / parameters.l3,
+            k_16: w20 * (w13 + w28) / parameters.l2,
+            l1_cubed_m2_plus_m3_over_three_l2: w18_w20 / parameters.l2,
+            l1_cubed_m2_plus_m3_over_three_l3: w18_w20 / parameters.l3,
             half_l1_g_m1_plus_two_m2_plus_m3: w31 * (w40 + w44),
             n32_three_m2_plus_two_m3: w47,
             n32_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * w47 / parameters.l3,
@@ -1045,9 +1045,9 @@ impl Params {
                 * (w72 + parameters.m3 * 80.0) / parameters.l3,
             two_n87_m2_plus_n38_m3: w74,
             n90_m2_plus_m3: w76,
-            half_l1_n87_m2_plus_n32_m3_over_l2: parameters.l1 * (w77 + w78)
+            l1_n87_m2_plus_n32_m3_over_two_l2: parameters.l1 * (w77 + w78)
                 / parameters.l2,
-            half_l1_n133_m2_plus_n78_m3_over_l3: parameters.l1
+            l1_n133_m2_plus_n78_m3_over_two_l3: parameters.l1
                 * (parameters.m2 * 66.5 + parameters.m3 * 39.0) / parameters.l3,
             eight_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w78 + w79)
                 / parameters.l3,
@@ -1064,38 +1064,38 @@ impl Params {
             two_l1_n11_m2_plus_six_m3_over_l3: parameters.l1 * (w82 + w84)
                 / parameters.l3,
             n109_m2_plus_n60_m3: w58 + parameters.m2 * 109.0,
-            half_l1_n29_m2_plus_n16_m3_over_l2: parameters.l1 * (w62 + w85)
+            l1_n29_m2_plus_n16_m3_over_two_l2: parameters.l1 * (w62 + w85)
                 / parameters.l2,
             n24_m2: w79,
             two_l1_nine_m2_plus_four_m3_over_l2: parameters.l1 * (w62 + w86)
                 / parameters.l2,
             n87_m2_plus_n38_m3: w87 + w88,
-            half_l1_n23_m2_plus_n10_m3_over_l3: parameters.l1
+            l1_n23_m2_plus_n10_m3_over_two_l3: parameters.l1
                 * (parameters.m2 * 11.5 + w89) / parameters.l3,
             g_m2_plus_m3_over_l1: parameters.g * w32 / parameters.l1,
             g_two_m1_plus_three_m2_plus_m3_over_l1: parameters.g * w33 / parameters.l1,
             n168_g_m2_plus_m3_over_l1: parameters.g * (w64 + w90) / parameters.l1,
-            k_20: parameters.g * (w64 + (w91 + parameters.m2 * 552.0)) / parameters.l1,
-            k_21: parameters.g * (parameters.m3 * 216.0 + (w91 + parameters.m2 * 600.0))
+            k_17: parameters.g * (w64 + (w91 + parameters.m2 * 552.0)) / parameters.l1,
+            k_18: parameters.g * (parameters.m3 * 216.0 + (w91 + parameters.m2 * 600.0))
                 / parameters.l1,
-            k_22: parameters.g
+            k_19: parameters.g
                 * (parameters.m3 * 336.0
                     + (parameters.m1 * 672.0 + parameters.m2 * 1008.0)) / parameters.l1,
             n120_g_m2_plus_m3_over_l1: parameters.g * (w67 + w72) / parameters.l1,
-            k_23: parameters.g * (w67 + (w92 + parameters.m2 * 408.0)) / parameters.l1,
-            k_24: parameters.g * (w64 + (w92 + parameters.m2 * 456.0)) / parameters.l1,
-            k_25: parameters.g * (w64 + (w93 + parameters.m2 * 504.0)) / parameters.l1,
+            k_20: parameters.g * (w67 + (w92 + parameters.m2 * 408.0)) / parameters.l1,
+            k_21: parameters.g * (w64 + (w92 + parameters.m2 * 456.0)) / parameters.l1,
+            k_22: parameters.g * (w64 + (w93 + parameters.m2 * 504.0)) / parameters.l1,
             n84_g_m2_plus_m3_over_l1: parameters.g * (w63 + parameters.m2 * 84.0)
                 / parameters.l1,
-            k_26: parameters.g * (w63 + (w94 + parameters.m2 * 324.0)) / parameters.l1,
-            k_27: parameters.g * (parameters.m3 * 136.5 + (w93 + parameters.m2 * 472.5))
+            k_23: parameters.g * (w63 + (w94 + parameters.m2 * 324.0)) / parameters.l1,
+            k_24: parameters.g * (parameters.m3 * 136.5 + (w93 + parameters.m2 * 472.5))
                 / parameters.l1,
-            n105_2ths_g_m2_plus_m3_over_l1: parameters.g * (w95 + w96) / parameters.l1,
-            k_28: parameters.g * (parameters.m3 * 156.0 + (w94 + parameters.m2 * 396.0))
+            n105_g_m2_plus_m3_over_two_l1: parameters.g * (w95 + w96) / parameters.l1,
+            k_25: parameters.g * (parameters.m3 * 156.0 + (w94 + parameters.m2 * 396.0))
                 / parameters.l1,
-            k_29: parameters.g * (parameters.m3 * 199.5 + (w93 + parameters.m2 * 535.5))
+            k_26: parameters.g * (parameters.m3 * 199.5 + (w93 + parameters.m2 * 535.5))
                 / parameters.l1,
-            k_30: parameters.g * (w96 + (parameters.m1 * 105.0 + parameters.m2 * 157.5))
+            k_27: parameters.g * (w96 + (parameters.m1 * 105.0 + parameters.m2 * 157.5))
                 / parameters.l1,
             n30_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w58 + w75)
                 / parameters.l3,
@@ -1107,8 +1107,7 @@ impl Params {
                 * (parameters.m2 * 101.0 + parameters.m3 * 66.0) / parameters.l3,
             two_l1_n79_m2_plus_n54_m3_over_l3: parameters.l1
                 * (parameters.m2 * 158.0 + parameters.m3 * 108.0) / parameters.l3,
-            n3_2ths_l1_n17_m2_plus_eight_m3_over_l2: parameters.l1 * (w84 + w100)
-                / parameters.l2,
+            k_28: parameters.l1 * (w84 + w100) / parameters.l2,
             n20_m2_l1_over_l2: w52 * 20.0 / parameters.l2,
             n10_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w81 + w101)
                 / parameters.l3,
@@ -1117,20 +1116,20 @@ impl Params {
             n87_m2_plus_n52_m3: w87 + parameters.m3 * 52.0,
             l1_n117_m2_plus_n82_m3_over_l3: parameters.l1
                 * (parameters.m2 * 117.0 + parameters.m3 * 82.0) / parameters.l3,
-            half_l1_n13_m2_plus_eight_m3_over_l2: w103 / parameters.l2,
+            l1_n13_m2_plus_eight_m3_over_two_l2: w103 / parameters.l2,
             l1_nine_m2_plus_four_m3_over_l3: w105 / parameters.l3,
             n15_m2_plus_eight_m3: w62 + w106,
             n36_g_m2_plus_m3_over_l1: parameters.g * (w107 + w108) / parameters.l1,
-            k_31: parameters.g * (w108 + (w109 + parameters.m2 * 156.0)) / parameters.l1,
-            n63_2ths_g_m2_plus_m3_over_l1: parameters.g * (parameters.m2 * 31.5 + w110)
+            k_29: parameters.g * (w108 + (w109 + parameters.m2 * 156.0)) / parameters.l1,
+            n63_g_m2_plus_m3_over_two_l1: parameters.g * (parameters.m2 * 31.5 + w110)
                 / parameters.l1,
-            k_32: parameters.g * (w110 + (w111 + parameters.m2 * 115.5)) / parameters.l1,
+            k_30: parameters.g * (w110 + (w111 + parameters.m2 * 115.5)) / parameters.l1,
             n30_m2_l1_over_l2: w52 * 30.0 / parameters.l2,
             two_l1_n31_m2_minus_four_m3_over_l2: parameters.l1 * (w112 - w62)
                 / parameters.l2,
             two_n53_m2_plus_n18_m3: w113,
             two_n15_m2_plus_n22_m3: w114,
-            n3_2ths_l1_n19_m2_plus_n10_m3_over_l3: parameters.l1 * (w115 + w116)
+            three_l1_n19_m2_plus_n10_m3_over_two_l3: parameters.l1 * (w115 + w116)
                 / parameters.l3,
             n20_l1_three_m2_plus_two_m3_over_l3: parameters.l1
                 * (parameters.m2 * 60.0 + w117) / parameters.l3,
@@ -1143,15 +1142,15 @@ impl Params {
                 / parameters.l2,
             n53_m2_plus_n18_m3: w120 + w121,
             l1_n23_m2_minus_n12_m3_over_l2: parameters.l1 * (w119 - w84) / parameters.l2,
-            half_l1_seven_m2_plus_two_m3_over_l3: w122 / parameters.l3,
+            l1_seven_m2_plus_two_m3_over_two_l3: w122 / parameters.l3,
             l1_n11_m2_plus_six_m3_over_l2: w124 / parameters.l2,
             n13_m2_plus_six_m3: w123 + parameters.m2 * 13.0,
             n20_m2_plus_m3: w125,
             l1_n53_m2_plus_n38_m3_over_l3: parameters.l1 * (w88 + w120) / parameters.l3,
             l1_seven_m2_minus_eight_m3_over_l2: parameters.l1
                 * (parameters.m2 * 7.0 - w62) / parameters.l2,
-            k_33: parameters.g * (w63 + (w109 + parameters.m2 * 204.0)) / parameters.l1,
-            k_34: parameters.g * (w96 + (w111 + parameters.m2 * 136.5)) / parameters.l1,
+            k_31: parameters.g * (w63 + (w109 + parameters.m2 * 204.0)) / parameters.l1,
+            k_32: parameters.g * (w96 + (w111 + parameters.m2 * 136.5)) / parameters.l1,
             n18_three_m2_plus_two_m3: w126,
             n18_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * w126 / parameters.l3,
             n27_l1_three_m2_plus_two_m3_over_l3: parameters.l1
@@ -1161,15 +1160,15 @@ impl Params {
             two_n31_m2_plus_n24_m3: w127,
             two_l1_n43_m2_plus_n30_m3_over_l3: parameters.l1 * (w58 + w98)
                 / parameters.l3,
-            half_l1_n21_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w128)
+            l1_n21_m2_plus_four_m3_over_two_l2: parameters.l1 * (w8 + w128)
                 / parameters.l2,
             three_n17_m2_plus_n10_m3: w130,
             six_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * w131 / parameters.l3,
             nine_three_m2_plus_two_m3: w121 + parameters.m2 * 27.0,
             l1_n11_m2_plus_six_m3_over_l3: w124 / parameters.l3,
             n3_2ths_n17_m2_plus_n10_m3: w100 + w116,
-            half_l1_three_m2_plus_two_m3_over_l2: w132 / parameters.l2,
-            half_l1_n11_m2_minus_four_m3_over_l2: parameters.l1 * (w37 - w8)
+            l1_three_m2_plus_two_m3_over_two_l2: w132 / parameters.l2,
+            l1_n11_m2_minus_four_m3_over_two_l2: parameters.l1 * (w37 - w8)
                 / parameters.l2,
             three_l1_n19_m2_plus_n14_m3_over_l3: parameters.l1
                 * (parameters.m2 * 57.0 + parameters.m3 * 42.0) / parameters.l3,
@@ -1178,9 +1177,9 @@ impl Params {
                 / parameters.l2,
             two_l1_n14_m2_plus_nine_m3_over_l3: parameters.l1
                 * (w121 + parameters.m2 * 28.0) / parameters.l3,
-            n21_2ths_g_m2_plus_m3_over_l1: parameters.g * (w128 + w136) / parameters.l1,
-            k_35: parameters.g * (w136 + (w137 + parameters.m2 * 58.5)) / parameters.l1,
-            k_36: parameters.g * (w136 + (w95 + w138)) / parameters.l1,
+            n21_g_m2_plus_m3_over_two_l1: parameters.g * (w128 + w136) / parameters.l1,
+            k_33: parameters.g * (w136 + (w137 + parameters.m2 * 58.5)) / parameters.l1,
+            k_34: parameters.g * (w136 + (w95 + w138)) / parameters.l1,
             l1_n23_m2_plus_n18_m3_over_l3: parameters.l1 * (w119 + w121) / parameters.l3,
             l1_three_m2_minus_two_m3_over_l2: parameters.l1 * (w7 - w8) / parameters.l2,
             n18_m2: w86,
@@ -1191,24 +1190,24 @@ impl Params {
             two_three_m2_plus_n10_m3: w140,
             two_l1_nine_m2_minus_four_m3_over_l2: parameters.l1 * (w86 - w62)
                 / parameters.l2,
-            half_l1_n47_m2_plus_n30_m3_over_l3: parameters.l1
+            l1_n47_m2_plus_n30_m3_over_two_l3: parameters.l1
                 * (w116 + parameters.m2 * 23.5) / parameters.l3,
             three_n11_m2_plus_four_m3: w141,
             six_m2_l1_over_l2: w52 * 6.0 / parameters.l2,
             nine_m2: w104,
             l1_nine_m2_plus_four_m3_over_l2: w105 / parameters.l2,
             n3_2ths_n11_m2_plus_four_m3: w123 + parameters.m2 * 16.5,
-            half_m2_l1_over_l3: w142 / parameters.l3,
+            m2_l1_over_two_l3: w142 / parameters.l3,
             three_l1_m2_minus_four_m3_over_l2: parameters.l1 * (w7 - w84)
                 / parameters.l2,
-            half_l1_n49_m2_plus_n34_m3_over_l3: parameters.l1
+            l1_n49_m2_plus_n34_m3_over_two_l3: parameters.l1
                 * (parameters.m2 * 24.5 + parameters.m3 * 17.0) / parameters.l3,
             two_l1_six_m2_plus_m3_over_l2: parameters.l1 * (w8 + w134) / parameters.l2,
             l1_eight_m2_plus_three_m3_over_l3: parameters.l1
                 * (parameters.m2 * 8.0 + w143) / parameters.l3,
-            k_37: parameters.g * (parameters.m3 * 37.5 + (w137 + parameters.m2 * 85.5))
+            k_35: parameters.g * (parameters.m3 * 37.5 + (w137 + parameters.m2 * 85.5))
                 / parameters.l1,
-            k_38: parameters.g * (w110 + (w138 + parameters.m2 * 73.5)) / parameters.l1,
+            k_36: parameters.g * (w110 + (w138 + parameters.m2 * 73.5)) / parameters.l1,
             l1_three_m2_plus_eight_m3_over_l2: parameters.l1 * (w7 + w62)
                 / parameters.l2,
             l1_n17_m2_plus_n12_m3_over_l3: parameters.l1 * (w84 + parameters.m2 * 17.0)
@@ -1216,70 +1215,68 @@ impl Params {
             six_l1_m2_plus_m3_over_l2: w145 / parameters.l2,
             six_l1_m2_plus_m3_over_l3: w145 / parameters.l3,
             six_three_m2_plus_two_m3: w131,
-            n15_2ths_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w116 + w146)
+            n15_l1_three_m2_plus_two_m3_over_two_l3: parameters.l1 * (w116 + w146)
                 / parameters.l3,
-            half_l1_n87_m2_plus_n62_m3_over_l3: parameters.l1
+            l1_n87_m2_plus_n62_m3_over_two_l3: parameters.l1
                 * (w77 + parameters.m3 * 31.0) / parameters.l3,
             n19_m2_plus_n12_m3: w147,
             six_m2_plus_m3: w144,
-            n3_2ths_l1_n19_m2_plus_n14_m3_over_l3: parameters.l1
+            three_l1_n19_m2_plus_n14_m3_over_two_l3: parameters.l1
                 * (w115 + parameters.m3 * 21.0) / parameters.l3,
             l1_three_m2_plus_two_m3_over_l2: parameters.l1 * w9 / parameters.l2,
-            half_l1_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w28) / parameters.l2,
-            n5_2ths_l1_three_m2_plus_two_m3_over_l3: parameters.l1
+            l1_m2_plus_four_m3_over_two_l2: parameters.l1 * (w8 + w28) / parameters.l2,
+            five_l1_three_m2_plus_two_m3_over_two_l3: parameters.l1
                 * (w89 + parameters.m2 * 7.5) / parameters.l3,
             three_three_m2_plus_two_m3: w104 + w123,
-            half_l1_n13_m2_plus_eight_m3_over_l3: w103 / parameters.l3,
+            l1_n13_m2_plus_eight_m3_over_two_l3: w103 / parameters.l3,
             half_n19_m2_plus_n12_m3: w123 + parameters.m2 * 9.5,
-            n3_2ths_g_m2_plus_m3_over_l1: parameters.g * w35 / parameters.l1,
-            k_39: parameters.g * (w34 + (w148 + parameters.m2 * 13.5)) / parameters.l1,
-            half_l1_nine_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w39)
+            three_g_m2_plus_m3_over_two_l1: parameters.g * w35 / parameters.l1,
+            k_37: parameters.g * (w34 + (w148 + parameters.m2 * 13.5)) / parameters.l1,
+            l1_nine_m2_plus_four_m3_over_two_l2: parameters.l1 * (w8 + w39)
                 / parameters.l2,
-            half_l1_n29_m2_plus_n24_m3_over_l3: parameters.l1 * (w84 + w85)
+            l1_n29_m2_plus_n24_m3_over_two_l3: parameters.l1 * (w84 + w85)
                 / parameters.l3,
             four_l1_m2_plus_m3_over_l3: w150 / parameters.l3,
             four_l1_m2_plus_m3_over_l2: w150 / parameters.l2,
             six_m2: w139,
-            n15_2ths_m2_l1_over_l2: w52 * 7.5 / parameters.l2,
-            half_l1_n13_m2_minus_n12_m3_over_l2: parameters.l1 * (w38 - w123)
+            n15_m2_l1_over_two_l2: w52 * 7.5 / parameters.l2,
+            l1_n13_m2_minus_n12_m3_over_two_l2: parameters.l1 * (w38 - w123)
                 / parameters.l2,
             nine_m2_plus_two_m3: w151,
             m2_l1_over_l3: w52 / parameters.l3,
-            half_l1_n13_m2_plus_n10_m3_over_l3: parameters.l1 * (w38 + w89)
+            l1_n13_m2_plus_n10_m3_over_two_l3: parameters.l1 * (w38 + w89)
                 / parameters.l3,
-            n3_2ths_l1_m2_minus_four_m3_over_l2: parameters.l1 * (w22 - w123)
+            three_l1_m2_minus_four_m3_over_two_l2: parameters.l1 * (w22 - w123)
                 / parameters.l2,
-            n5_2ths_m2_l1_over_l2: 2.5 * w52 / parameters.l2,
+            five_m2_l1_over_two_l2: 2.5 * w52 / parameters.l2,
             three_m2: w7,
-            half_l1_seven_m2_plus_two_m3_over_l2: w122 / parameters.l2,
+            l1_seven_m2_plus_two_m3_over_two_l2: w122 / parameters.l2,
             half_nine_m2_plus_two_m3: parameters.m3 + w39,
-            k_40: parameters.g * (w136 + (w146 + w148)) / parameters.l1,
-            half_l1_n11_m2_plus_six_m3_over_l3: parameters.l1 * (w37 + w143)
+            k_38: parameters.g * (w136 + (w146 + w148)) / parameters.l1,
+            l1_n11_m2_plus_six_m3_over_two_l3: parameters.l1 * (w37 + w143)
                 / parameters.l3,
-            half_l1_nine_m2_plus_n14_m3_over_l2: parameters.l1 * (w39 + w135)
+            l1_nine_m2_plus_n14_m3_over_two_l2: parameters.l1 * (w39 + w135)
                 / parameters.l2,
             two_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w102 + w139)
                 / parameters.l3,
-            n3_2ths_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * (w39 + w143)
-                / parameters.l3,
+            k_39: parameters.l1 * (w39 + w143) / parameters.l3,
             l1_four_m2_plus_three_m3_over_l3: parameters.l1 * (w143 + w149)
                 / parameters.l3,
             m2_plus_m3: w32,
-            half_l1_three_m2_plus_two_m3_over_l3: w132 / parameters.l3,
+            l1_three_m2_plus_two_m3_over_two_l3: w132 / parameters.l3,
             half_three_m2_plus_two_m3: w26,
-            half_l1_seven_m2_plus_six_m3_over_l3: parameters.l1 * (w41 + w143)
+            l1_seven_m2_plus_six_m3_over_two_l3: parameters.l1 * (w41 + w143)
                 / parameters.l3,
             l1_m2_plus_m3_over_l2: w152 / parameters.l2,
             l1_m2_plus_m3_over_l3: w152 / parameters.l3,
-            n3_2ths_g_m1_plus_m2_over_l1: parameters.g * (w22 + w153) / parameters.l1,
-            n3_2ths_m2_l1_over_l2: 1.5 * w52 / parameters.l2,
+            three_g_m1_plus_m2_over_two_l1: parameters.g * (w22 + w153) / parameters.l1,
+            three_m2_l1_over_two_l2: 1.5 * w52 / parameters.l2,
             m3_l1_over_l2: parameters.l1 * parameters.m3 / parameters.l2,
-            half_m2_l1_over_l2: w142 / parameters.l2,
+            m2_l1_over_two_l2: w142 / parameters.l2,
             half_m2: w28,
-            half_l1_three_m2_plus_four_m3_over_l2: parameters.l1 * (w8 + w22)
+            l1_three_m2_plus_four_m3_over_two_l2: parameters.l1 * (w8 + w22)
                 / parameters.l2,
-            n3_2ths_g_m1_plus_two_m2_plus_m3_over_l1: parameters.g * (w34 + (w7 + w153))
-                / parameters.l1,
+            k_40: parameters.g * (w34 + (w7 + w153)) / parameters.l1,
             two_m1_plus_three_m2: w11,
             n16_n16_m1_plus_n27_m2_plus_two_m3: w155,
             n16_n28_m1_plus_n45_m2_plus_three_m3: w156,
@@ -1437,7 +1434,7 @@ impl Energy {
 
 /// The mass matrix M(q) of M u' = f:
 ///
-/// - `M[0][0] = -(1/3)*l1^2*((m2*sin(q1)*cos(q1)*cos(q2)^3 - (4*m1 + 5*m2 + (4*m2 + 2*m3)*sin(q1)^2)*sin(q2)*cos(q2)^2 + (7*m2 + 4*m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2) - 2*(m2 + m3)*sin(q2)^3*cos(q1)^2)*sin(q3)^3*cos(q2)*cos(q3) + (m2*sin(q1)*sin(q2)^4*cos(q1) - (4*m1 + 5*m2 + (4*m2 + 2*m3)*cos(q1)^2)*sin(q2)^3*cos(q2) + (7*m2 + 4*m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2)^2 - 2*(m2 + m3)*sin(q1)^2*sin(q2)*cos(q2)^3)*sin(q3)*cos(q3)^3 + ((m1 + m2 + (2*m2 + m3)*cos(q1)^2)*sin(q2)^4 - (3*m2 + 2*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2) + (m2 + m3)*sin(q1)^2*sin(q2)^2*cos(q2)^2)*cos(q3)^4 + ((m1 + m2 + (2*m2 + m3)*sin(q1)^2)*cos(q2)^2 - (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + m3)*sin(q2)^2*cos(q1)^2)*sin(q3)^4*cos(q2)^2 + ((6*m1 + 10*m2 + m3)*sin(q2)^2*cos(q2)^2 + (m2 + m3)*sin(q1)^2*cos(q2)^4 - (5*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + m3)*sin(q2)^4*cos(q1)^2)*sin(q3)^2*cos(q3)^2)/(4*sin(q2)^3*sin(q3)*cos(q2)*cos(q3)^3 - sin(q2)^4*cos(q3)^4 + 4*sin(q2)*sin(q3)^3*cos(q2)^3*cos(q3) - 6*sin(q2)^2*sin(q3)^2*cos(q2)^2*cos(q3)^2 - sin(q3)^4*cos(q2)^4)`
+/// - `M[0][0] = -l1^2*((m2*sin(q1)*cos(q1)*cos(q2)^3 - (4*m1 + 5*m2 + (4*m2 + 2*m3)*sin(q1)^2)*sin(q2)*cos(q2)^2 + (7*m2 + 4*m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2) - 2*(m2 + m3)*sin(q2)^3*cos(q1)^2)*sin(q3)^3*cos(q2)*cos(q3) + (m2*sin(q1)*sin(q2)^4*cos(q1) - (4*m1 + 5*m2 + (4*m2 + 2*m3)*cos(q1)^2)*sin(q2)^3*cos(q2) + (7*m2 + 4*m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2)^2 - 2*(m2 + m3)*sin(q1)^2*sin(q2)*cos(q2)^3)*sin(q3)*cos(q3)^3 + ((m1 + m2 + (2*m2 + m3)*cos(q1)^2)*sin(q2)^4 - (3*m2 + 2*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2) + (m2 + m3)*sin(q1)^2*sin(q2)^2*cos(q2)^2)*cos(q3)^4 + ((m1 + m2 + (2*m2 + m3)*sin(q1)^2)*cos(q2)^2 - (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + m3)*sin(q2)^2*cos(q1)^2)*sin(q3)^4*cos(q2)^2 + ((6*m1 + 10*m2 + m3)*sin(q2)^2*cos(q2)^2 + (m2 + m3)*sin(q1)^2*cos(q2)^4 - (5*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + m3)*sin(q2)^4*cos(q1)^2)*sin(q3)^2*cos(q3)^2)/(3*(4*sin(q2)^3*sin(q3)*cos(q2)*cos(q3)^3 - sin(q2)^4*cos(q3)^4 + 4*sin(q2)*sin(q3)^3*cos(q2)^3*cos(q3) - 6*sin(q2)^2*sin(q3)^2*cos(q2)^2*cos(q3)^2 - sin(q3)^4*cos(q2)^4))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn mass_matrix(
@@ -1528,7 +1525,7 @@ pub fn mass_matrix(
 
 /// The forcing f(q, u) of M u' = f:
 ///
-/// - `f[0] = (1/6)*l1*((((2*l1*l2*l3*(7*m2 + 4*m3)*cos(q1)^2 - l1*l2*l3*(7*m2 + 4*m3))*sin(q2)^2*cos(q2)^2 + (m2*l1^2*l3*cos(q1)^3 - 2*l1^2*l3*(3*m2 + 2*m3)*sin(q1)^2*cos(q1))*cos(q2) + l1^2*l3*(3*m2 + 4*m3)*sin(q1)*sin(q2)*cos(q1)^2 - 4*l1*l2*l3*(2*m2 + m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3 + 4*l1*l2*l3*(m2 + m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2) + m2*l1*l2*l3*(2*cos(q1)^2 - 1)*cos(q2)^4)*sin(q3)^3*cos(q3) + ((2*l1*l2*l3*(7*m2 + 4*m3)*cos(q1)^2 - l1*l2*l3*(7*m2 + 4*m3))*sin(q2)^2*cos(q2)^2 + l1^2*l3*(7*m2*cos(q1)^2 - m2 + 4*m3*cos(q1)^2)*sin(q1)*sin(q2) - l1^2*l3*(3*m2 + 4*m3)*sin(q1)^2*cos(q1)*cos(q2) - 4*l1*l2*l3*(m2 + m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3 + 4*l1*l2*l3*(2*m2 + m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2) + m2*l1*l2*l3*(2*cos(q1)^2 - 1)*sin(q2)^4)*sin(q3)*cos(q3)^3 + ((2*l1^2*l2*(m2 + m3)*sin(q2)^4 - m2*l1^2*l2*sin(q2)^2*cos(q2)^2)*cos(q1)^3 + (2*l1^2*l2*(4*m2 + 3*m3)*sin(q2)^2*cos(q2)^2 - m2*l1^2*l2*cos(q2)^4)*sin(q1)^2*cos(q1) + (2*m2*l1^2*l2*sin(q2)*cos(q2)^3 - l1^2*l2*(7*m2 + 6*m3)*sin(q2)^3*cos(q2))*sin(q1)*cos(q1)^2 - l1^2*l2*(3*m2 + 2*m3)*sin(q1)^3*sin(q2)*cos(q2)^3)*sin(q3) + ((m2*l1^2*l2*cos(q2)^2 - l1^2*l2*(3*m2 + 2*m3)*cos(q2)^4)*sin(q1)^3 + (m2*l1^2*l2*sin(q2)^4 - 2*l1^2*l2*(4*m2 + 3*m3)*sin(q2)^2*cos(q2)^2)*sin(q1)*cos(q1)^2 + l1^2*l2*(9*m2*cos(q2)^2 - 2*m2 + 6*m3*cos(q2)^2)*sin(q1)^2*sin(q2)*cos(q1)*cos(q2) + l1^2*l2*(3*m2 + 2*m3)*sin(q2)^3*cos(q1)^3*cos(q2))*cos(q3) + ((l1*l2*l3*(5*m2 + 2*m3) - 2*l1*l2*l3*(5*m2 + 2*m3)*cos(q1)^2)*sin(q2)*cos(q2) - l1^2*l3*(3*m2*cos(q1)^2 + 2*m3)*sin(q2)*cos(q1) + 2*l1*l2*l3*(m2 + m3)*sin(q1)*cos(q1) - 4*l1*l2*l3*(m2 + m3)*sin(q1)*sin(q2)^2*cos(q1) + 3*m2*l1^2*l3*sin(q1)^3*cos(q2) + 2*m3*l1^2*l3*sin(q1)*cos(q2))*sin(q3)^2*cos(q3)^2 + ((l1*l2*l3*(3*m2 + 2*m3) - 2*l1*l2*l3*(3*m2 + 2*m3)*cos(q1)^2)*sin(q2)*cos(q2)^3 + l1^2*l3*(3*m2 + 2*m3)*sin(q1)*cos(q1)^2*cos(q2) - 2*l1^2*l3*(m2 + m3)*sin(q2)*cos(q1)^3 + 2*l1*l2*l3*(2*m2 + m3)*sin(q1)*cos(q1)*cos(q2)^4 - 2*l1*l2*l3*(m2 + m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2)^2)*sin(q3)^4 + ((l1*l2*l3*(3*m2 + 2*m3) - 2*l1*l2*l3*(3*m2 + 2*m3)*cos(q1)^2)*sin(q2)^3*cos(q2) + 2*l1^2*l3*(m2 + m3)*sin(q1)^3*cos(q2) - l1^2*l3*(3*m2 + 2*m3)*sin(q1)^2*sin(q2)*cos(q1) + 2*l1*l2*l3*(m2 + m3)*sin(q1)*sin(q2)^2*cos(q1) - 2*l1*l2*l3*(3*m2 + 2*m3)*sin(q1)*sin(q2)^4*cos(q1))*cos(q3)^4)*q1'^2 + ((3*l2*l3*g*(m2 + m3)*sin(q1)*cos(q2)^4 - 3*l2*l3*g*(4*m1 + 5*m2 + m3)*sin(q2)*cos(q1)*cos(q2)^3)*sin(q3)^3*cos(q3) + (9*l2*l3*g*(m2 + m3)*sin(q1)*sin(q2)^2*cos(q2)^2 - 3*l2*l3*g*(4*m1 + 7*m2 + 3*m3)*sin(q2)^3*cos(q1)*cos(q2))*sin(q3)*cos(q3)^3 + (3*l2*l3*g*(m1 + 2*m2 + m3)*sin(q2)^4*cos(q1) - 3*l2*l3*g*(m2 + m3)*sin(q1)*sin(q2)^3*cos(q2))*cos(q3)^4 + (9*l2*l3*g*(2*m1 + 3*m2 + m3)*sin(q2)^2*cos(q1)*cos(q2)^2 - 9*l2*l3*g*(m2 + m3)*sin(q1)*sin(q2)*cos(q2)^3)*sin(q3)^2*cos(q3)^2 + 3*l2*l3*g*(m1 + m2)*sin(q3)^4*cos(q1)*cos(q2)^4))/(l2*l3*(8*cos(q2)^2*cos(q3)^4 - cos(q2)^4 - 6*cos(q2)^2*cos(q3)^2 + 8*cos(q2)^4*cos(q3)^2 - 8*cos(q2)^4*cos(q3)^4 + 4*sin(q2)*sin(q3)*cos(q2)*cos(q3)^3 + 4*sin(q2)*sin(q3)*cos(q2)^3*cos(q3) - 8*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^3 - cos(q3)^4))`
+/// - `f[0] = l1*((((2*l1*l2*l3*(7*m2 + 4*m3)*cos(q1)^2 - l1*l2*l3*(7*m2 + 4*m3))*sin(q2)^2*cos(q2)^2 + (m2*l1^2*l3*cos(q1)^3 - 2*l1^2*l3*(3*m2 + 2*m3)*sin(q1)^2*cos(q1))*cos(q2) + l1^2*l3*(3*m2 + 4*m3)*sin(q1)*sin(q2)*cos(q1)^2 - 4*l1*l2*l3*(2*m2 + m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3 + 4*l1*l2*l3*(m2 + m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2) + m2*l1*l2*l3*(2*cos(q1)^2 - 1)*cos(q2)^4)*sin(q3)^3*cos(q3) + ((2*l1*l2*l3*(7*m2 + 4*m3)*cos(q1)^2 - l1*l2*l3*(7*m2 + 4*m3))*sin(q2)^2*cos(q2)^2 + l1^2*l3*(7*m2*cos(q1)^2 - m2 + 4*m3*cos(q1)^2)*sin(q1)*sin(q2) - l1^2*l3*(3*m2 + 4*m3)*sin(q1)^2*cos(q1)*cos(q2) - 4*l1*l2*l3*(m2 + m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3 + 4*l1*l2*l3*(2*m2 + m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2) + m2*l1*l2*l3*(2*cos(q1)^2 - 1)*sin(q2)^4)*sin(q3)*cos(q3)^3 + ((2*l1^2*l2*(m2 + m3)*sin(q2)^4 - m2*l1^2*l2*sin(q2)^2*cos(q2)^2)*cos(q1)^3 + (2*l1^2*l2*(4*m2 + 3*m3)*sin(q2)^2*cos(q2)^2 - m2*l1^2*l2*cos(q2)^4)*sin(q1)^2*cos(q1) + (2*m2*l1^2*l2*sin(q2)*cos(q2)^3 - l1^2*l2*(7*m2 + 6*m3)*sin(q2)^3*cos(q2))*sin(q1)*cos(q1)^2 - l1^2*l2*(3*m2 + 2*m3)*sin(q1)^3*sin(q2)*cos(q2)^3)*sin(q3) + ((m2*l1^2*l2*cos(q2)^2 - l1^2*l2*(3*m2 + 2*m3)*cos(q2)^4)*sin(q1)^3 + (m2*l1^2*l2*sin(q2)^4 - 2*l1^2*l2*(4*m2 + 3*m3)*sin(q2)^2*cos(q2)^2)*sin(q1)*cos(q1)^2 + l1^2*l2*(9*m2*cos(q2)^2 - 2*m2 + 6*m3*cos(q2)^2)*sin(q1)^2*sin(q2)*cos(q1)*cos(q2) + l1^2*l2*(3*m2 + 2*m3)*sin(q2)^3*cos(q1)^3*cos(q2))*cos(q3) + ((l1*l2*l3*(5*m2 + 2*m3) - 2*l1*l2*l3*(5*m2 + 2*m3)*cos(q1)^2)*sin(q2)*cos(q2) - l1^2*l3*(3*m2*cos(q1)^2 + 2*m3)*sin(q2)*cos(q1) + 2*l1*l2*l3*(m2 + m3)*sin(q1)*cos(q1) - 4*l1*l2*l3*(m2 + m3)*sin(q1)*sin(q2)^2*cos(q1) + 3*m2*l1^2*l3*sin(q1)^3*cos(q2) + 2*m3*l1^2*l3*sin(q1)*cos(q2))*sin(q3)^2*cos(q3)^2 + ((l1*l2*l3*(3*m2 + 2*m3) - 2*l1*l2*l3*(3*m2 + 2*m3)*cos(q1)^2)*sin(q2)*cos(q2)^3 + l1^2*l3*(3*m2 + 2*m3)*sin(q1)*cos(q1)^2*cos(q2) - 2*l1^2*l3*(m2 + m3)*sin(q2)*cos(q1)^3 + 2*l1*l2*l3*(2*m2 + m3)*sin(q1)*cos(q1)*cos(q2)^4 - 2*l1*l2*l3*(m2 + m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2)^2)*sin(q3)^4 + ((l1*l2*l3*(3*m2 + 2*m3) - 2*l1*l2*l3*(3*m2 + 2*m3)*cos(q1)^2)*sin(q2)^3*cos(q2) + 2*l1^2*l3*(m2 + m3)*sin(q1)^3*cos(q2) - l1^2*l3*(3*m2 + 2*m3)*sin(q1)^2*sin(q2)*cos(q1) + 2*l1*l2*l3*(m2 + m3)*sin(q1)*sin(q2)^2*cos(q1) - 2*l1*l2*l3*(3*m2 + 2*m3)*sin(q1)*sin(q2)^4*cos(q1))*cos(q3)^4)*q1'^2 + ((3*l2*l3*g*(m2 + m3)*sin(q1)*cos(q2)^4 - 3*l2*l3*g*(4*m1 + 5*m2 + m3)*sin(q2)*cos(q1)*cos(q2)^3)*sin(q3)^3*cos(q3) + (9*l2*l3*g*(m2 + m3)*sin(q1)*sin(q2)^2*cos(q2)^2 - 3*l2*l3*g*(4*m1 + 7*m2 + 3*m3)*sin(q2)^3*cos(q1)*cos(q2))*sin(q3)*cos(q3)^3 + (3*l2*l3*g*(m1 + 2*m2 + m3)*sin(q2)^4*cos(q1) - 3*l2*l3*g*(m2 + m3)*sin(q1)*sin(q2)^3*cos(q2))*cos(q3)^4 + (9*l2*l3*g*(2*m1 + 3*m2 + m3)*sin(q2)^2*cos(q1)*cos(q2)^2 - 9*l2*l3*g*(m2 + m3)*sin(q1)*sin(q2)*cos(q2)^3)*sin(q3)^2*cos(q3)^2 + 3*l2*l3*g*(m1 + m2)*sin(q3)^4*cos(q1)*cos(q2)^4))/(6*l2*l3*(8*cos(q2)^2*cos(q3)^4 - cos(q2)^4 - 6*cos(q2)^2*cos(q3)^2 + 8*cos(q2)^4*cos(q3)^2 - 8*cos(q2)^4*cos(q3)^4 + 4*sin(q2)*sin(q3)*cos(q2)*cos(q3)^3 + 4*sin(q2)*sin(q3)*cos(q2)^3*cos(q3) - 8*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^3 - cos(q3)^4))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
@@ -1572,16 +1569,18 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
                                             * (p.k_3 * sin_q1
                                                 - p.n2_3ths_l1_sq_three_m2_plus_two_m3 * sin_q3))
                                     + (sin_q3 * (p.third_l1_sq_seven_m2_plus_four_m3 - w1)
-                                        - sin_q1 * p.k_4))
+                                        - sin_q1 * p.l1_cubed_n11_m2_plus_six_m3_over_six_l3))
                                 + (cos_q3
                                     * (cos_q3
                                         * (cos_q3
-                                            * (sin_q1 * p.n2_3ths_m2_l1_cubed_over_l2
+                                            * (sin_q1 * p.two_m2_l1_cubed_over_three_l2
                                                 + sin_q2 * p.n2_3ths_m2_l1_sq)
-                                            - p.n2_3ths_m2_l1_cubed_over_l2 * cos_q1_sin_q3)
-                                        - (sin_q1 * p.k_5
+                                            - p.two_m2_l1_cubed_over_three_l2 * cos_q1_sin_q3)
+                                        - (sin_q1 * p.k_4
                                             + sin_q2 * p.third_l1_sq_five_m2_plus_two_m3))
-                                    + cos_q1 * (sin_q2 * p.k_6 + sin_q3 * p.k_7)))
+                                    + cos_q1
+                                        * (sin_q2 * p.l1_cubed_five_m2_plus_two_m3_over_six_l3
+                                            + sin_q3 * p.k_5)))
                             + (sin_q1
                                 * (cos_q2
                                     * (cos_q3
@@ -1591,25 +1590,25 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
                                             * cos_q2_sin_q2_sin_q3)
                                     + sin_q2_sin_q3 * (w1 + p.n2_3ths_l1_sq_m2_plus_m3))
                                 + (sin_q2
-                                    * (cos_q2_sq * p.k_8 - p.third_m2_l1_cubed_over_l3)
+                                    * (cos_q2_sq * p.k_6 - p.m2_l1_cubed_over_three_l3)
                                     + sin_q3
-                                        * (cos_q3_sq * p.half_m2_l1_cubed_over_l2 - p.k_9))))
+                                        * (cos_q3_sq * p.m2_l1_cubed_over_two_l2 - p.k_7))))
                         + (cos_q2
                             * (cos_q2
                                 * (cos_q2
                                     * (sin_q3 * p.third_l1_sq_three_m2_plus_two_m3
-                                        - sin_q1 * p.k_10)
+                                        - sin_q1 * p.k_8)
                                     - p.third_l1_sq_three_m2_plus_two_m3 * cos_q3_sin_q2)
                                 + (sin_q3
                                     * (cos_q3_sq * p.third_m2_l1_sq
                                         - p.n1_6ths_l1_sq_seven_m2_plus_four_m3)
-                                    + sin_q1 * p.n1_6ths_m2_l1_cubed_over_l3))
+                                    + sin_q1 * p.m2_l1_cubed_over_six_l3))
                             + cos_q3
-                                * (sin_q1 * p.k_11
+                                * (sin_q1 * p.k_9
                                     + sin_q2 * p.n1_6ths_l1_sq_five_m2_plus_two_m3
                                     - cos_q3
                                         * (cos_q3
-                                            * (sin_q1 * p.n1_6ths_m2_l1_cubed_over_l2
+                                            * (sin_q1 * p.m2_l1_cubed_over_six_l2
                                                 + sin_q2 * p.third_m2_l1_sq))))))
                 + (cos_q2
                     * (cos_q3
@@ -1622,17 +1621,17 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
                                         * (p.l1_g_two_m1_plus_three_m2_plus_m3
                                             * (sin_q2_sin_q3 * 2.0 + 2.0 * cos_q2_cos_q3)))
                                 - (p.n3_2ths_l1_g_m2_plus_m3 * sin_q2_sin_q1
-                                    + p.k_12 * cos_q2_cos_q1))
+                                    + p.k_10 * cos_q2_cos_q1))
                             + (cos_q3
                                 * (p.n3_2ths_l1_g_m2_plus_m3 * sin_q1_sin_q3
-                                    - p.k_13 * cos_q3_cos_q1) + cos_q1 * p.k_14))
+                                    - p.k_11 * cos_q3_cos_q1) + cos_q1 * p.k_12))
                         + cos_q2_sin_q3
                             * (p.half_l1_g_m2_plus_m3 * (cos_q2 * sin_q1)
                                 - p.half_l1_g_four_m1_plus_five_m2_plus_m3
                                     * (cos_q1 * sin_q2)))
                     - cos_q3_cos_q3_sin_q2
                         * (p.half_l1_g_m2_plus_m3 * (cos_q3 * sin_q1)
-                            + cos_q1_sin_q3 * p.k_15)))
+                            + cos_q1_sin_q3 * p.k_13)))
             + (q1_dot
                 * (q1_dot
                     * (cos_q2
@@ -1645,12 +1644,15 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
                                         + p.k_3 * (sin_q3 * cos_q2_cos_q1))
                                     + cos_q2
                                         * (sin_q1 * p.third_l1_sq_three_m2_plus_two_m3
-                                            - sin_q3 * p.k_8))
-                                + (sin_q3 * (p.k_16 - p.k_17 * cos_q1_sq) - w2))
+                                            - sin_q3 * p.k_6))
+                                + (sin_q3
+                                    * (p.k_14
+                                        - p.l1_cubed_n13_m2_plus_n10_m3_over_six_l3 * cos_q1_sq)
+                                    - w2))
                             + cos_q2 * sin_q2
                                 * (p.n1_6ths_l1_sq_three_m2_plus_two_m3
-                                    - p.k_10 * sin_q1_sin_q3))
-                        + sin_q1_cos_q1_sq * (p.k_11 - sin_q2_sin_q3 * p.k_18)))
+                                    - p.k_8 * sin_q1_sin_q3))
+                        + sin_q1_cos_q1_sq * (p.k_9 - sin_q2_sin_q3 * p.k_15)))
                 + p.half_l1_g_m1_plus_m2 * (cos_q2_sq * cos_q2_cos_q1)))
         + (q1_dot
             * (q1_dot
@@ -1666,18 +1668,18 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
                                         + sin_q3 * p.third_m2_l1_sq)
                                     - cos_q3
                                         * (sin_q1 * p.third_m2_l1_sq
-                                            + sin_q2 * p.half_m2_l1_cubed_over_l2))
+                                            + sin_q2 * p.m2_l1_cubed_over_two_l2))
                                 + (sin_q2
-                                    * (cos_q1_sq * p.n1_6ths_l1_cubed_m2_plus_four_m3_over_l2
-                                        - p.third_m3_l1_cubed_over_l2) - w2))
+                                    * (cos_q1_sq * p.l1_cubed_m2_plus_four_m3_over_six_l2
+                                        - p.m3_l1_cubed_over_three_l2) - w2))
                             - cos_q3 * sin_q3
-                                * (p.n1_6ths_m2_l1_cubed_over_l2 * sin_q2_sin_q1
+                                * (p.m2_l1_cubed_over_six_l2 * sin_q2_sin_q1
                                     + p.n1_6ths_m2_l1_sq))
                         + sin_q1_cos_q1_sq
-                            * (p.n1_6ths_m2_l1_cubed_over_l3 + sin_q2_sin_q3 * p.k_19))
+                            * (p.m2_l1_cubed_over_six_l3 + sin_q2_sin_q3 * p.k_16))
                     + cos_q1 * cos_q1_sq
-                        * (sin_q3 * p.third_l1_cubed_m2_plus_m3_over_l3
-                            - sin_q2 * p.third_l1_cubed_m2_plus_m3_over_l2)))
+                        * (sin_q3 * p.l1_cubed_m2_plus_m3_over_three_l3
+                            - sin_q2 * p.l1_cubed_m2_plus_m3_over_three_l2)))
             + p.half_l1_g_m1_plus_two_m2_plus_m3 * (cos_q3_cos_q1 * cos_q3_cos_q3_sq)))
         / (cos_q2
             * (cos_q3
@@ -1694,7 +1696,7 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
 
 /// The determinant of the mass matrix:
 ///
-/// - `det M = -(1/3)*l1^2*((m2*sin(q1)*cos(q1)*cos(q2)^3 - (4*m1 + 5*m2 + (4*m2 + 2*m3)*sin(q1)^2)*sin(q2)*cos(q2)^2 + (7*m2 + 4*m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2) - 2*(m2 + m3)*sin(q2)^3*cos(q1)^2)*sin(q3)^3*cos(q2)*cos(q3) + (m2*sin(q1)*sin(q2)^4*cos(q1) - (4*m1 + 5*m2 + (4*m2 + 2*m3)*cos(q1)^2)*sin(q2)^3*cos(q2) + (7*m2 + 4*m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2)^2 - 2*(m2 + m3)*sin(q1)^2*sin(q2)*cos(q2)^3)*sin(q3)*cos(q3)^3 + ((m1 + m2 + (2*m2 + m3)*cos(q1)^2)*sin(q2)^4 - (3*m2 + 2*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2) + (m2 + m3)*sin(q1)^2*sin(q2)^2*cos(q2)^2)*cos(q3)^4 + ((m1 + m2 + (2*m2 + m3)*sin(q1)^2)*cos(q2)^2 - (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + m3)*sin(q2)^2*cos(q1)^2)*sin(q3)^4*cos(q2)^2 + ((6*m1 + 10*m2 + m3)*sin(q2)^2*cos(q2)^2 + (m2 + m3)*sin(q1)^2*cos(q2)^4 - (5*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + m3)*sin(q2)^4*cos(q1)^2)*sin(q3)^2*cos(q3)^2)/(4*sin(q2)^3*sin(q3)*cos(q2)*cos(q3)^3 - sin(q2)^4*cos(q3)^4 + 4*sin(q2)*sin(q3)^3*cos(q2)^3*cos(q3) - 6*sin(q2)^2*sin(q3)^2*cos(q2)^2*cos(q3)^2 - sin(q3)^4*cos(q2)^4)`
+/// - `det M = -l1^2*((m2*sin(q1)*cos(q1)*cos(q2)^3 - (4*m1 + 5*m2 + (4*m2 + 2*m3)*sin(q1)^2)*sin(q2)*cos(q2)^2 + (7*m2 + 4*m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2) - 2*(m2 + m3)*sin(q2)^3*cos(q1)^2)*sin(q3)^3*cos(q2)*cos(q3) + (m2*sin(q1)*sin(q2)^4*cos(q1) - (4*m1 + 5*m2 + (4*m2 + 2*m3)*cos(q1)^2)*sin(q2)^3*cos(q2) + (7*m2 + 4*m3)*sin(q1)*sin(q2)^2*cos(q1)*cos(q2)^2 - 2*(m2 + m3)*sin(q1)^2*sin(q2)*cos(q2)^3)*sin(q3)*cos(q3)^3 + ((m1 + m2 + (2*m2 + m3)*cos(q1)^2)*sin(q2)^4 - (3*m2 + 2*m3)*sin(q1)*sin(q2)^3*cos(q1)*cos(q2) + (m2 + m3)*sin(q1)^2*sin(q2)^2*cos(q2)^2)*cos(q3)^4 + ((m1 + m2 + (2*m2 + m3)*sin(q1)^2)*cos(q2)^2 - (3*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + m3)*sin(q2)^2*cos(q1)^2)*sin(q3)^4*cos(q2)^2 + ((6*m1 + 10*m2 + m3)*sin(q2)^2*cos(q2)^2 + (m2 + m3)*sin(q1)^2*cos(q2)^4 - (5*m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + m3)*sin(q2)^4*cos(q1)^2)*sin(q3)^2*cos(q3)^2)/(3*(4*sin(q2)^3*sin(q3)*cos(q2)*cos(q3)^3 - sin(q2)^4*cos(q3)^4 + 4*sin(q2)*sin(q3)^3*cos(q2)^3*cos(q3) - 6*sin(q2)^2*sin(q3)^2*cos(q2)^2*cos(q3)^2 - sin(q3)^4*cos(q2)^4))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
@@ -1779,7 +1781,7 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
 
 /// The speeds' derivatives u' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
-/// - `q1'' = (1/2)*((34*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^3 - 47*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^5 + 29*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3) - 234*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^3 + 240*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^5 - 87*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3) + 436*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^3 - 384*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^5 + 60*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3) - 240*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^3 + 192*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^5 + m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q3)^5 + m2*l1^2*l2*sin(q1)*cos(q2)^2*cos(q3)^5 + 18*m2*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^3 - 23*m2*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^5 + 13*m2*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3) - 74*m2*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^3 + 68*m2*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^5 - 15*m2*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3) + 60*m2*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^3 - 48*m2*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^5 - 7*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5 + 12*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7 - 11*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^4 - 46*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^2 + 120*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 172*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^2 - 288*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 144*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^2 + 192*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^4 - 3*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7 - 7*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^4 - 22*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^2 + 44*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^4 + 36*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^2 - 48*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^4 - 2*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)*cos(q3)^5 - 44*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^3 + 57*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^5 - 34*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3) + 202*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^3 - 188*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^5 + 45*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3) - 180*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^3 + 144*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^5 - 8*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^3 + 13*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^5 - 8*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3) + 106*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^3 - 120*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^5 + 57*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3) - 316*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^3 + 288*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^5 - 60*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3) + 240*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^3 - 192*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^5 + 8*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6 - 9*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8 + 2*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4 - 13*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6 + 12*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8 + 16*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^4 + 56*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^2 - 133*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^4 - 162*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^2 + 260*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^4 + 108*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^2 - 144*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^4 + 12*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^2 - 49*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^4 - 114*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^2 + 240*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^4 + 244*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^2 - 384*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^4 - 144*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^2 + 192*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^4 + 2*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q3)^4 + 3*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5 - 9*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^4 - 13*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^6 + 20*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^8 + 6*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^2 - 46*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 124*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 80*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^8 - 21*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 80*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 128*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^6 + 64*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^8 + 7*m2*l1^2*l3*sin(q1)*cos(q2)*cos(q3)^6 - 5*m2*l1^2*l3*sin(q1)*cos(q2)*cos(q3)^8 + 22*m2*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^4 - 46*m2*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^6 + 20*m2*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^8 + 3*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^2 - 29*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^4 + 44*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^6 - 16*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^8 + 6*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^3 + 36*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 - 48*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^7 - 9*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3) + 40*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^3 - 96*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^5 + 64*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^7 + 3*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q3)^5 + 4*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q3)^7 - 18*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^2*cos(q3)^5 + 12*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^2*cos(q3)^7 - 13*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^3 + 36*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^5 - 16*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^7 - m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q3)^7 - 2*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4 + 24*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^4 - 54*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^6 + 36*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^8 + 24*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^2 - 87*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^4 + 108*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^6 - 48*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^8 - 12*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^2 - 6*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^4 + 60*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^6 - 48*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^8 - 11*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^2 + 80*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^4 - 128*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^6 + 64*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^8 - 3*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q3)^8 - 2*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^4 + m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^6 + 4*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^8 - 6*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 + 15*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 36*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 + 78*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 - 60*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 6*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) + 51*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 - 84*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 + 48*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 + 8*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^3 + 3*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^5 - 20*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^7 + 8*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3) + 14*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^3 - 84*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^5 + 80*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^7 - m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3) - 40*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3)^3 + 96*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3)^5 - 64*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3)^7 - 2*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6 + 6*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8 - 30*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^4 + 12*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^6 + 36*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^8 - 30*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^2 + 180*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^4 - 84*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^6 - 96*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^8 + 124*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^2 - 420*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^4 + 256*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^6 + 64*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^8 - 108*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^2 + 288*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^4 - 192*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^6 - 2*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q3)^6 - 2*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q3)^8 + 12*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 + 12*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 + 40*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 - 60*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 - 64*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 + 12*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) - 172*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 192*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 + 64*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 36*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 192*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 192*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 - 6*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7 - 18*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)*cos(q3)^6 + 12*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)*cos(q3)^8 - 130*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 212*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 64*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^8 - 102*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 436*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 416*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^6 + 64*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^8 + 108*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^2 - 288*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^4 + 192*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^6 + 3*m2*l1*l2*l3*sin(q2)*cos(q2)^7 + 9*m2*l1*l2*l3*sin(q2)*cos(q2)*cos(q3)^6 - 6*m2*l1*l2*l3*sin(q2)*cos(q2)*cos(q3)^8 + 65*m2*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^4 - 106*m2*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^6 + 32*m2*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^8 + 51*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^2 - 218*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^4 + 208*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^6 - 32*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^8 - 54*m2*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^2 + 144*m2*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^4 - 96*m2*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^6 + 66*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 - 36*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^7 + 150*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^3 - 348*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^5 + 96*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^7 + 38*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3) - 348*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^3 + 480*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^5 - 64*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^7 - 36*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3) + 192*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^3 - 192*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^5 + 2*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q3)^7 - 33*m2*l1*l2*l3*sin(q3)*cos(q2)^2*cos(q3)^5 + 18*m2*l1*l2*l3*sin(q3)*cos(q2)^2*cos(q3)^7 - 75*m2*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^3 + 174*m2*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^5 - 48*m2*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^7 - 19*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3) + 174*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^3 - 240*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^5 + 32*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^7 + 18*m2*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3) - 96*m2*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^3 + 96*m2*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^5 - m2*l1*l2*l3*sin(q3)*cos(q3)^7 + 24*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^3 - 30*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^5 + 24*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3) - 164*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^3 + 160*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^5 - 62*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3) + 296*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^3 - 256*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^5 + 40*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3) - 160*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^3 + 128*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^5 + 8*m3*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^3 - 10*m3*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^5 + 8*m3*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3) - 44*m3*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^3 + 40*m3*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^5 - 10*m3*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3) + 40*m3*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^3 - 32*m3*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^5 - 6*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5 + 8*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7 - 6*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^4 - 36*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^2 + 80*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 120*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^2 - 192*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 96*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^2 + 128*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^4 - 2*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7 - 2*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^4 - 12*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^2 + 24*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^4 + 24*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^2 - 32*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^4 - 24*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^3 + 30*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^5 - 24*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3) + 132*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^3 - 120*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^5 + 30*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3) - 120*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^3 + 96*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^5 - 8*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^3 + 10*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^5 - 8*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3) + 76*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^3 - 80*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^5 + 42*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3) - 216*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^3 + 192*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^5 - 40*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3) + 160*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^3 - 128*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^5 + 6*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6 - 6*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8 + 2*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4 - 10*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6 + 8*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8 + 6*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^4 + 36*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^2 - 78*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^4 - 108*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^2 + 168*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^4 + 72*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^2 - 96*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^4 + 12*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^2 - 34*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^4 - 84*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^2 + 160*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^4 + 168*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^2 - 256*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^4 - 96*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^2 + 128*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^4 + 2*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q3)^4 + 2*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5 - 14*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^4 + 12*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^6 - 4*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^2 + 24*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^4 - 16*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 4*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 2*m3*l1^2*l3*sin(q1)*cos(q2)*cos(q3)^6 + 12*m3*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^4 - 16*m3*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^6 + 2*m3*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^2 - 16*m3*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^4 + 16*m3*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^6 + 16*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^3 - 16*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 - 4*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3) + 4*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q3)^5 - 8*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^2*cos(q3)^5 - 8*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^3 + 16*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^5 - 2*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4 + 4*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^4 + 14*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^2 - 32*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^4 + 16*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^6 - 12*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^2 + 24*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^4 - 16*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^6 + 4*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^2 - 2*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q3)^6 - 2*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^4 + 4*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^6 + 4*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 - 16*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 + 8*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 - 4*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) + 24*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 - 16*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 + 8*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^3 - 12*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^5 + 8*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3) - 16*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^3 + 16*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^5 - 4*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3) - 2*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6 + 4*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8 - 30*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^4 + 40*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^6 - 30*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^2 + 180*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^4 - 168*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^6 + 96*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^2 - 336*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^4 + 256*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^6 - 72*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^2 + 192*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^4 - 128*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^6 - 2*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q3)^6 + 12*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 + 40*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 - 88*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 12*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) - 144*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 192*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 24*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 128*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 128*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 - 4*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7 - 4*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)*cos(q3)^6 - 60*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 72*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 60*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 240*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 192*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^6 + 72*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^2 - 192*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^4 + 128*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^6 + 2*m3*l1*l2*l3*sin(q2)*cos(q2)^7 + 2*m3*l1*l2*l3*sin(q2)*cos(q2)*cos(q3)^6 + 30*m3*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^4 - 36*m3*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^6 + 30*m3*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^2 - 120*m3*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^4 + 96*m3*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^6 - 36*m3*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^2 + 96*m3*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^4 - 64*m3*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^6 + 24*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 + 80*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^3 - 152*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^5 + 24*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3) - 208*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^3 + 256*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^5 - 24*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3) + 128*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^3 - 128*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^5 - 12*m3*l1*l2*l3*sin(q3)*cos(q2)^2*cos(q3)^5 - 40*m3*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^3 + 76*m3*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^5 - 12*m3*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3) + 104*m3*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^3 - 128*m3*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^5 + 12*m3*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3) - 64*m3*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^3 + 64*m3*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^5)*q1'^2 + (3*m1*l2*l3*g*cos(q1)*cos(q2)^8 + 84*m1*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^6 - 96*m1*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^8 + 210*m1*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^4 - 672*m1*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^6 + 480*m1*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^8 + 84*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^2 - 672*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^4 + 1344*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^6 - 768*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^8 - 96*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^2 + 480*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^4 - 768*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^6 + 384*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^8 + 3*m1*l2*l3*g*cos(q1)*cos(q3)^8 - 24*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 168*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 240*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 168*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 672*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 576*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 24*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 240*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 576*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 + 384*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^7 + 3*m2*l2*l3*g*cos(q1)*cos(q2)^8 - 3*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)*cos(q3)^8 - 63*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^6 + 72*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^8 - 105*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^4 + 336*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^6 - 240*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^8 - 21*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^2 + 168*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^4 - 336*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^6 + 192*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^8 + 147*m2*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^6 - 171*m2*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^8 + 315*m2*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^4 - 1071*m2*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^6 + 792*m2*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^8 + 105*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^2 - 945*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^4 + 2016*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^6 - 1200*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^8 - 117*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^2 + 648*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^4 - 1104*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^6 + 576*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^8 + 6*m2*l2*l3*g*cos(q1)*cos(q3)^8 + 21*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^2*cos(q3)^7 + 105*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^5 - 168*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^7 + 63*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^3 - 336*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^5 + 336*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^7 + 3*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3) - 72*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^3 + 240*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^5 - 192*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^7 - 45*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 273*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 408*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 231*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 1008*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 912*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 27*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 312*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 816*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 + 576*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^7 - 3*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)*cos(q3)^8 - 63*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^6 + 72*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^8 - 105*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^4 + 336*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^6 - 240*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^8 - 21*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^2 + 168*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^4 - 336*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^6 + 192*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^8 + 63*m3*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^6 - 75*m3*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^8 + 105*m3*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^4 - 399*m3*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^6 + 312*m3*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^8 + 21*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^2 - 273*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^4 + 672*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^6 - 432*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^8 - 21*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^2 + 168*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^4 - 336*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^6 + 192*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^8 + 3*m3*l2*l3*g*cos(q1)*cos(q3)^8 + 21*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^2*cos(q3)^7 + 105*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^5 - 168*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^7 + 63*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^3 - 336*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^5 + 336*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^7 + 3*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3) - 72*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^3 + 240*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^5 - 192*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^7 - 21*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 105*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 168*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 63*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 336*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 336*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 3*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 72*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 240*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 + 192*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^7))/(l1*l2*l3*(32*m1*cos(q2)^2*cos(q3)^8 - m1*cos(q2)^8 - 28*m1*cos(q2)^2*cos(q3)^6 - 70*m1*cos(q2)^4*cos(q3)^4 + 224*m1*cos(q2)^4*cos(q3)^6 - 160*m1*cos(q2)^4*cos(q3)^8 - 28*m1*cos(q2)^6*cos(q3)^2 + 224*m1*cos(q2)^6*cos(q3)^4 - 448*m1*cos(q2)^6*cos(q3)^6 + 256*m1*cos(q2)^6*cos(q3)^8 + 32*m1*cos(q2)^8*cos(q3)^2 - 160*m1*cos(q2)^8*cos(q3)^4 + 256*m1*cos(q2)^8*cos(q3)^6 - 128*m1*cos(q2)^8*cos(q3)^8 + 8*m1*sin(q2)*sin(q3)*cos(q2)*cos(q3)^7 + 56*m1*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^5 - 80*m1*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^7 + 56*m1*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^3 - 224*m1*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^5 + 192*m1*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^7 + 8*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3) - 80*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^3 + 192*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^5 - 128*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^7 - m1*cos(q3)^8 - m2*cos(q1)^2*cos(q2)^6 + 3*m2*cos(q1)^2*cos(q2)^8 + 3*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7 + 9*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)*cos(q3)^6 - 6*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)*cos(q3)^8 + 65*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^4 - 106*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^6 + 32*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^8 + 51*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^2 - 218*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^4 + 208*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^6 - 32*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^8 - 54*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^2 + 144*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^4 - 96*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^6 - 15*m2*cos(q1)^2*cos(q2)^2*cos(q3)^4 + 6*m2*cos(q1)^2*cos(q2)^2*cos(q3)^6 + 18*m2*cos(q1)^2*cos(q2)^2*cos(q3)^8 - 15*m2*cos(q1)^2*cos(q2)^4*cos(q3)^2 + 90*m2*cos(q1)^2*cos(q2)^4*cos(q3)^4 - 42*m2*cos(q1)^2*cos(q2)^4*cos(q3)^6 - 48*m2*cos(q1)^2*cos(q2)^4*cos(q3)^8 + 62*m2*cos(q1)^2*cos(q2)^6*cos(q3)^2 - 210*m2*cos(q1)^2*cos(q2)^6*cos(q3)^4 + 128*m2*cos(q1)^2*cos(q2)^6*cos(q3)^6 + 32*m2*cos(q1)^2*cos(q2)^6*cos(q3)^8 - 54*m2*cos(q1)^2*cos(q2)^8*cos(q3)^2 + 144*m2*cos(q1)^2*cos(q2)^8*cos(q3)^4 - 96*m2*cos(q1)^2*cos(q2)^8*cos(q3)^6 - m2*cos(q1)^2*cos(q3)^6 - m2*cos(q1)^2*cos(q3)^8 - 33*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^5 + 18*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^7 - 75*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^3 + 174*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^5 - 48*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^7 - 19*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3) + 174*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^3 - 240*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^5 + 32*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^7 + 18*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3) - 96*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^3 + 96*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^5 - m2*sin(q1)*sin(q3)*cos(q1)*cos(q3)^7 - 3*m2*cos(q2)^8 - 36*m2*cos(q2)^2*cos(q3)^6 + 39*m2*cos(q2)^2*cos(q3)^8 - 120*m2*cos(q2)^4*cos(q3)^4 + 333*m2*cos(q2)^4*cos(q3)^6 - 216*m2*cos(q2)^4*cos(q3)^8 - 64*m2*cos(q2)^6*cos(q3)^2 + 417*m2*cos(q2)^6*cos(q3)^4 - 720*m2*cos(q2)^6*cos(q3)^6 + 368*m2*cos(q2)^6*cos(q3)^8 + 75*m2*cos(q2)^8*cos(q3)^2 - 312*m2*cos(q2)^8*cos(q3)^4 + 432*m2*cos(q2)^8*cos(q3)^6 - 192*m2*cos(q2)^8*cos(q3)^8 + 6*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^5 + 6*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^7 + 20*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^3 - 30*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^5 - 32*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^7 + 6*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3) - 86*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^3 + 96*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^5 + 32*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^7 - 18*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3) + 96*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^3 - 96*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^5 + 9*m2*sin(q2)*sin(q3)*cos(q2)*cos(q3)^7 + 83*m2*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^5 - 104*m2*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^7 + 111*m2*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^3 - 368*m2*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^5 + 272*m2*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^7 + 21*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3) - 168*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^3 + 336*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^5 - 192*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^7 - m2*cos(q3)^8 - m3*cos(q1)^2*cos(q2)^6 + 2*m3*cos(q1)^2*cos(q2)^8 + 2*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7 + 2*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)*cos(q3)^6 + 30*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^4 - 36*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^6 + 30*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^2 - 120*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^4 + 96*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^6 - 36*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^2 + 96*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^4 - 64*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^6 - 15*m3*cos(q1)^2*cos(q2)^2*cos(q3)^4 + 20*m3*cos(q1)^2*cos(q2)^2*cos(q3)^6 - 15*m3*cos(q1)^2*cos(q2)^4*cos(q3)^2 + 90*m3*cos(q1)^2*cos(q2)^4*cos(q3)^4 - 84*m3*cos(q1)^2*cos(q2)^4*cos(q3)^6 + 48*m3*cos(q1)^2*cos(q2)^6*cos(q3)^2 - 168*m3*cos(q1)^2*cos(q2)^6*cos(q3)^4 + 128*m3*cos(q1)^2*cos(q2)^6*cos(q3)^6 - 36*m3*cos(q1)^2*cos(q2)^8*cos(q3)^2 + 96*m3*cos(q1)^2*cos(q2)^8*cos(q3)^4 - 64*m3*cos(q1)^2*cos(q2)^8*cos(q3)^6 - m3*cos(q1)^2*cos(q3)^6 - 12*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^5 - 40*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^3 + 76*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^5 - 12*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3) + 104*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^3 - 128*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^5 + 12*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3) - 64*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^3 + 64*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^5 - m3*cos(q2)^8 - m3*cos(q2)^2*cos(q3)^6 - 15*m3*cos(q2)^4*cos(q3)^4 + 18*m3*cos(q2)^4*cos(q3)^6 - 15*m3*cos(q2)^6*cos(q3)^2 + 60*m3*cos(q2)^6*cos(q3)^4 - 48*m3*cos(q2)^6*cos(q3)^6 + 18*m3*cos(q2)^8*cos(q3)^2 - 48*m3*cos(q2)^8*cos(q3)^4 + 32*m3*cos(q2)^8*cos(q3)^6 + 6*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^5 + 20*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^3 - 44*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^5 + 6*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3) - 72*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^3 + 96*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^5 - 12*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3) + 64*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^3 - 64*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^5 + 6*m3*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^5 + 20*m3*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^3 - 32*m3*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^5 + 6*m3*sin(q2)*sin(q3)*cos(q2)^7*cos(q3) - 32*m3*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^3 + 32*m3*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^5))`
+/// - `q1'' = ((34*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^3 - 47*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^5 + 29*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3) - 234*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^3 + 240*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^5 - 87*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3) + 436*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^3 - 384*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^5 + 60*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3) - 240*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^3 + 192*m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^5 + m2*l1^2*l2*sin(q1)*cos(q1)^2*cos(q3)^5 + m2*l1^2*l2*sin(q1)*cos(q2)^2*cos(q3)^5 + 18*m2*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^3 - 23*m2*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^5 + 13*m2*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3) - 74*m2*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^3 + 68*m2*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^5 - 15*m2*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3) + 60*m2*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^3 - 48*m2*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^5 - 7*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5 + 12*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7 - 11*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^4 - 46*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^2 + 120*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 172*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^2 - 288*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 144*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^2 + 192*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^4 - 3*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7 - 7*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^4 - 22*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^2 + 44*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^4 + 36*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^2 - 48*m2*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^4 - 2*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)*cos(q3)^5 - 44*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^3 + 57*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^5 - 34*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3) + 202*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^3 - 188*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^5 + 45*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3) - 180*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^3 + 144*m2*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^5 - 8*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^3 + 13*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^5 - 8*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3) + 106*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^3 - 120*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^5 + 57*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3) - 316*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^3 + 288*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^5 - 60*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3) + 240*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^3 - 192*m2*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^5 + 8*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6 - 9*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8 + 2*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4 - 13*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6 + 12*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8 + 16*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^4 + 56*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^2 - 133*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^4 - 162*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^2 + 260*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^4 + 108*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^2 - 144*m2*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^4 + 12*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^2 - 49*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^4 - 114*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^2 + 240*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^4 + 244*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^2 - 384*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^4 - 144*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^2 + 192*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^4 + 2*m2*l1^2*l2*sin(q3)*cos(q1)^3*cos(q3)^4 + 3*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5 - 9*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^4 - 13*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^6 + 20*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^8 + 6*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^2 - 46*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 124*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 80*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^8 - 21*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 80*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 128*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^6 + 64*m2*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^8 + 7*m2*l1^2*l3*sin(q1)*cos(q2)*cos(q3)^6 - 5*m2*l1^2*l3*sin(q1)*cos(q2)*cos(q3)^8 + 22*m2*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^4 - 46*m2*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^6 + 20*m2*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^8 + 3*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^2 - 29*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^4 + 44*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^6 - 16*m2*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^8 + 6*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^3 + 36*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 - 48*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^7 - 9*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3) + 40*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^3 - 96*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^5 + 64*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^7 + 3*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q3)^5 + 4*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q3)^7 - 18*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^2*cos(q3)^5 + 12*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^2*cos(q3)^7 - 13*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^3 + 36*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^5 - 16*m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^7 - m2*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q3)^7 - 2*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4 + 24*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^4 - 54*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^6 + 36*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^8 + 24*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^2 - 87*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^4 + 108*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^6 - 48*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^8 - 12*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^2 - 6*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^4 + 60*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^6 - 48*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^8 - 11*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^2 + 80*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^4 - 128*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^6 + 64*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^8 - 3*m2*l1^2*l3*sin(q2)*cos(q1)*cos(q3)^8 - 2*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^4 + m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^6 + 4*m2*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^8 - 6*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 + 15*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 36*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 + 78*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 - 60*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 6*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) + 51*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 - 84*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 + 48*m2*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 + 8*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^3 + 3*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^5 - 20*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^7 + 8*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3) + 14*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^3 - 84*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^5 + 80*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^7 - m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3) - 40*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3)^3 + 96*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3)^5 - 64*m2*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3)^7 - 2*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6 + 6*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8 - 30*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^4 + 12*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^6 + 36*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^8 - 30*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^2 + 180*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^4 - 84*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^6 - 96*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^8 + 124*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^2 - 420*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^4 + 256*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^6 + 64*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^8 - 108*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^2 + 288*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^4 - 192*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^6 - 2*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q3)^6 - 2*m2*l1*l2*l3*sin(q1)*cos(q1)*cos(q3)^8 + 12*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 + 12*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 + 40*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 - 60*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 - 64*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 + 12*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) - 172*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 192*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 + 64*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 36*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 192*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 192*m2*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 - 6*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7 - 18*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)*cos(q3)^6 + 12*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)*cos(q3)^8 - 130*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 212*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 64*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^8 - 102*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 436*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 416*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^6 + 64*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^8 + 108*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^2 - 288*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^4 + 192*m2*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^6 + 3*m2*l1*l2*l3*sin(q2)*cos(q2)^7 + 9*m2*l1*l2*l3*sin(q2)*cos(q2)*cos(q3)^6 - 6*m2*l1*l2*l3*sin(q2)*cos(q2)*cos(q3)^8 + 65*m2*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^4 - 106*m2*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^6 + 32*m2*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^8 + 51*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^2 - 218*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^4 + 208*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^6 - 32*m2*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^8 - 54*m2*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^2 + 144*m2*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^4 - 96*m2*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^6 + 66*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 - 36*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^7 + 150*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^3 - 348*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^5 + 96*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^7 + 38*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3) - 348*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^3 + 480*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^5 - 64*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^7 - 36*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3) + 192*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^3 - 192*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^5 + 2*m2*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q3)^7 - 33*m2*l1*l2*l3*sin(q3)*cos(q2)^2*cos(q3)^5 + 18*m2*l1*l2*l3*sin(q3)*cos(q2)^2*cos(q3)^7 - 75*m2*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^3 + 174*m2*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^5 - 48*m2*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^7 - 19*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3) + 174*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^3 - 240*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^5 + 32*m2*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^7 + 18*m2*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3) - 96*m2*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^3 + 96*m2*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^5 - m2*l1*l2*l3*sin(q3)*cos(q3)^7 + 24*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^3 - 30*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^2*cos(q3)^5 + 24*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3) - 164*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^3 + 160*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^4*cos(q3)^5 - 62*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3) + 296*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^3 - 256*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^6*cos(q3)^5 + 40*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3) - 160*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^3 + 128*m3*l1^2*l2*sin(q1)*cos(q1)^2*cos(q2)^8*cos(q3)^5 + 8*m3*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^3 - 10*m3*l1^2*l2*sin(q1)*cos(q2)^4*cos(q3)^5 + 8*m3*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3) - 44*m3*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^3 + 40*m3*l1^2*l2*sin(q1)*cos(q2)^6*cos(q3)^5 - 10*m3*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3) + 40*m3*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^3 - 32*m3*l1^2*l2*sin(q1)*cos(q2)^8*cos(q3)^5 - 6*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5 + 8*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7 - 6*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^4 - 36*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^2 + 80*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 120*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^2 - 192*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 96*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^2 + 128*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^4 - 2*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7 - 2*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^4 - 12*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^2 + 24*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^4 + 24*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^2 - 32*m3*l1^2*l2*sin(q1)*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^4 - 24*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^3 + 30*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^5 - 24*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3) + 132*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^3 - 120*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^5 + 30*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3) - 120*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^3 + 96*m3*l1^2*l2*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^5 - 8*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^3 + 10*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)*cos(q3)^5 - 8*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3) + 76*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^3 - 80*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^3*cos(q3)^5 + 42*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3) - 216*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^3 + 192*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^5*cos(q3)^5 - 40*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3) + 160*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^3 - 128*m3*l1^2*l2*sin(q2)*cos(q1)^3*cos(q2)^7*cos(q3)^5 + 6*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6 - 6*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8 + 2*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4 - 10*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6 + 8*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8 + 6*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^4 + 36*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^2 - 78*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^4 - 108*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^2 + 168*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^4 + 72*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^2 - 96*m3*l1^2*l2*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^4 + 12*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^2 - 34*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^2*cos(q3)^4 - 84*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^2 + 160*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^4*cos(q3)^4 + 168*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^2 - 256*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^6*cos(q3)^4 - 96*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^2 + 128*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q2)^8*cos(q3)^4 + 2*m3*l1^2*l2*sin(q3)*cos(q1)^3*cos(q3)^4 + 2*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5 - 14*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^4 + 12*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)*cos(q3)^6 - 4*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^2 + 24*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^4 - 16*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 4*m3*l1^2*l3*sin(q1)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 2*m3*l1^2*l3*sin(q1)*cos(q2)*cos(q3)^6 + 12*m3*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^4 - 16*m3*l1^2*l3*sin(q1)*cos(q2)^3*cos(q3)^6 + 2*m3*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^2 - 16*m3*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^4 + 16*m3*l1^2*l3*sin(q1)*cos(q2)^5*cos(q3)^6 + 16*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^3 - 16*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 - 4*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3) + 4*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)^2*cos(q3)^5 - 8*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^2*cos(q3)^5 - 8*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^3 + 16*m3*l1^2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q2)^4*cos(q3)^5 - 2*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4 + 4*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^2*cos(q3)^4 + 14*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^2 - 32*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^4 + 16*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q2)^4*cos(q3)^6 - 12*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^2 + 24*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^4 - 16*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^2*cos(q3)^6 + 4*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q2)^4*cos(q3)^2 - 2*m3*l1^2*l3*sin(q2)*cos(q1)*cos(q3)^6 - 2*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^4 + 4*m3*l1^2*l3*sin(q2)*cos(q1)^3*cos(q3)^6 + 4*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 - 16*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 + 8*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 - 4*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) + 24*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 - 16*m3*l1^2*l3*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 + 8*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^3 - 12*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)*cos(q3)^5 + 8*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3) - 16*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^3 + 16*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^3*cos(q3)^5 - 4*m3*l1^2*l3*sin(q3)*cos(q1)^3*cos(q2)^5*cos(q3) - 2*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6 + 4*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8 - 30*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^4 + 40*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^2*cos(q3)^6 - 30*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^2 + 180*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^4 - 168*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^4*cos(q3)^6 + 96*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^2 - 336*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^4 + 256*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^6*cos(q3)^6 - 72*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^2 + 192*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^4 - 128*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q2)^8*cos(q3)^6 - 2*m3*l1*l2*l3*sin(q1)*cos(q1)*cos(q3)^6 + 12*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^5 + 40*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^3 - 88*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 12*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3) - 144*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 192*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 24*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 128*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 128*m3*l1*l2*l3*sin(q1)*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 - 4*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7 - 4*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)*cos(q3)^6 - 60*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^4 + 72*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^3*cos(q3)^6 - 60*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^2 + 240*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^4 - 192*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^5*cos(q3)^6 + 72*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^2 - 192*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^4 + 128*m3*l1*l2*l3*sin(q2)*cos(q1)^2*cos(q2)^7*cos(q3)^6 + 2*m3*l1*l2*l3*sin(q2)*cos(q2)^7 + 2*m3*l1*l2*l3*sin(q2)*cos(q2)*cos(q3)^6 + 30*m3*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^4 - 36*m3*l1*l2*l3*sin(q2)*cos(q2)^3*cos(q3)^6 + 30*m3*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^2 - 120*m3*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^4 + 96*m3*l1*l2*l3*sin(q2)*cos(q2)^5*cos(q3)^6 - 36*m3*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^2 + 96*m3*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^4 - 64*m3*l1*l2*l3*sin(q2)*cos(q2)^7*cos(q3)^6 + 24*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^2*cos(q3)^5 + 80*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^3 - 152*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^4*cos(q3)^5 + 24*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3) - 208*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^3 + 256*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^6*cos(q3)^5 - 24*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3) + 128*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^3 - 128*m3*l1*l2*l3*sin(q3)*cos(q1)^2*cos(q2)^8*cos(q3)^5 - 12*m3*l1*l2*l3*sin(q3)*cos(q2)^2*cos(q3)^5 - 40*m3*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^3 + 76*m3*l1*l2*l3*sin(q3)*cos(q2)^4*cos(q3)^5 - 12*m3*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3) + 104*m3*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^3 - 128*m3*l1*l2*l3*sin(q3)*cos(q2)^6*cos(q3)^5 + 12*m3*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3) - 64*m3*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^3 + 64*m3*l1*l2*l3*sin(q3)*cos(q2)^8*cos(q3)^5)*q1'^2 + (3*m1*l2*l3*g*cos(q1)*cos(q2)^8 + 84*m1*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^6 - 96*m1*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^8 + 210*m1*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^4 - 672*m1*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^6 + 480*m1*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^8 + 84*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^2 - 672*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^4 + 1344*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^6 - 768*m1*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^8 - 96*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^2 + 480*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^4 - 768*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^6 + 384*m1*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^8 + 3*m1*l2*l3*g*cos(q1)*cos(q3)^8 - 24*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 168*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 240*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 168*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 672*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 576*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 24*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 240*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 576*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 + 384*m1*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^7 + 3*m2*l2*l3*g*cos(q1)*cos(q2)^8 - 3*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)*cos(q3)^8 - 63*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^6 + 72*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^8 - 105*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^4 + 336*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^6 - 240*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^8 - 21*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^2 + 168*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^4 - 336*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^6 + 192*m2*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^8 + 147*m2*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^6 - 171*m2*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^8 + 315*m2*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^4 - 1071*m2*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^6 + 792*m2*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^8 + 105*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^2 - 945*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^4 + 2016*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^6 - 1200*m2*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^8 - 117*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^2 + 648*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^4 - 1104*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^6 + 576*m2*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^8 + 6*m2*l2*l3*g*cos(q1)*cos(q3)^8 + 21*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^2*cos(q3)^7 + 105*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^5 - 168*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^7 + 63*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^3 - 336*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^5 + 336*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^7 + 3*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3) - 72*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^3 + 240*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^5 - 192*m2*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^7 - 45*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 273*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 408*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 231*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 1008*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 912*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 27*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 312*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 816*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 + 576*m2*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^7 - 3*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)*cos(q3)^8 - 63*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^6 + 72*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^3*cos(q3)^8 - 105*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^4 + 336*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^6 - 240*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^5*cos(q3)^8 - 21*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^2 + 168*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^4 - 336*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^6 + 192*m3*l2*l3*g*sin(q1)*sin(q2)*cos(q2)^7*cos(q3)^8 + 63*m3*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^6 - 75*m3*l2*l3*g*cos(q1)*cos(q2)^2*cos(q3)^8 + 105*m3*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^4 - 399*m3*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^6 + 312*m3*l2*l3*g*cos(q1)*cos(q2)^4*cos(q3)^8 + 21*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^2 - 273*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^4 + 672*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^6 - 432*m3*l2*l3*g*cos(q1)*cos(q2)^6*cos(q3)^8 - 21*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^2 + 168*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^4 - 336*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^6 + 192*m3*l2*l3*g*cos(q1)*cos(q2)^8*cos(q3)^8 + 3*m3*l2*l3*g*cos(q1)*cos(q3)^8 + 21*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^2*cos(q3)^7 + 105*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^5 - 168*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^4*cos(q3)^7 + 63*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^3 - 336*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^5 + 336*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^6*cos(q3)^7 + 3*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3) - 72*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^3 + 240*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^5 - 192*m3*l2*l3*g*sin(q1)*sin(q3)*cos(q2)^8*cos(q3)^7 - 21*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)*cos(q3)^7 - 105*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^5 + 168*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^3*cos(q3)^7 - 63*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^3 + 336*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^5 - 336*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^5*cos(q3)^7 - 3*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3) + 72*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^3 - 240*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^5 + 192*m3*l2*l3*g*sin(q2)*sin(q3)*cos(q1)*cos(q2)^7*cos(q3)^7))/(2*l1*l2*l3*(32*m1*cos(q2)^2*cos(q3)^8 - m1*cos(q2)^8 - 28*m1*cos(q2)^2*cos(q3)^6 - 70*m1*cos(q2)^4*cos(q3)^4 + 224*m1*cos(q2)^4*cos(q3)^6 - 160*m1*cos(q2)^4*cos(q3)^8 - 28*m1*cos(q2)^6*cos(q3)^2 + 224*m1*cos(q2)^6*cos(q3)^4 - 448*m1*cos(q2)^6*cos(q3)^6 + 256*m1*cos(q2)^6*cos(q3)^8 + 32*m1*cos(q2)^8*cos(q3)^2 - 160*m1*cos(q2)^8*cos(q3)^4 + 256*m1*cos(q2)^8*cos(q3)^6 - 128*m1*cos(q2)^8*cos(q3)^8 + 8*m1*sin(q2)*sin(q3)*cos(q2)*cos(q3)^7 + 56*m1*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^5 - 80*m1*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^7 + 56*m1*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^3 - 224*m1*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^5 + 192*m1*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^7 + 8*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3) - 80*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^3 + 192*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^5 - 128*m1*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^7 - m1*cos(q3)^8 - m2*cos(q1)^2*cos(q2)^6 + 3*m2*cos(q1)^2*cos(q2)^8 + 3*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7 + 9*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)*cos(q3)^6 - 6*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)*cos(q3)^8 + 65*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^4 - 106*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^6 + 32*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^8 + 51*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^2 - 218*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^4 + 208*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^6 - 32*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^8 - 54*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^2 + 144*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^4 - 96*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^6 - 15*m2*cos(q1)^2*cos(q2)^2*cos(q3)^4 + 6*m2*cos(q1)^2*cos(q2)^2*cos(q3)^6 + 18*m2*cos(q1)^2*cos(q2)^2*cos(q3)^8 - 15*m2*cos(q1)^2*cos(q2)^4*cos(q3)^2 + 90*m2*cos(q1)^2*cos(q2)^4*cos(q3)^4 - 42*m2*cos(q1)^2*cos(q2)^4*cos(q3)^6 - 48*m2*cos(q1)^2*cos(q2)^4*cos(q3)^8 + 62*m2*cos(q1)^2*cos(q2)^6*cos(q3)^2 - 210*m2*cos(q1)^2*cos(q2)^6*cos(q3)^4 + 128*m2*cos(q1)^2*cos(q2)^6*cos(q3)^6 + 32*m2*cos(q1)^2*cos(q2)^6*cos(q3)^8 - 54*m2*cos(q1)^2*cos(q2)^8*cos(q3)^2 + 144*m2*cos(q1)^2*cos(q2)^8*cos(q3)^4 - 96*m2*cos(q1)^2*cos(q2)^8*cos(q3)^6 - m2*cos(q1)^2*cos(q3)^6 - m2*cos(q1)^2*cos(q3)^8 - 33*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^5 + 18*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^7 - 75*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^3 + 174*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^5 - 48*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^7 - 19*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3) + 174*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^3 - 240*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^5 + 32*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^7 + 18*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3) - 96*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^3 + 96*m2*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^5 - m2*sin(q1)*sin(q3)*cos(q1)*cos(q3)^7 - 3*m2*cos(q2)^8 - 36*m2*cos(q2)^2*cos(q3)^6 + 39*m2*cos(q2)^2*cos(q3)^8 - 120*m2*cos(q2)^4*cos(q3)^4 + 333*m2*cos(q2)^4*cos(q3)^6 - 216*m2*cos(q2)^4*cos(q3)^8 - 64*m2*cos(q2)^6*cos(q3)^2 + 417*m2*cos(q2)^6*cos(q3)^4 - 720*m2*cos(q2)^6*cos(q3)^6 + 368*m2*cos(q2)^6*cos(q3)^8 + 75*m2*cos(q2)^8*cos(q3)^2 - 312*m2*cos(q2)^8*cos(q3)^4 + 432*m2*cos(q2)^8*cos(q3)^6 - 192*m2*cos(q2)^8*cos(q3)^8 + 6*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^5 + 6*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^7 + 20*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^3 - 30*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^5 - 32*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^7 + 6*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3) - 86*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^3 + 96*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^5 + 32*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^7 - 18*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3) + 96*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^3 - 96*m2*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^5 + 9*m2*sin(q2)*sin(q3)*cos(q2)*cos(q3)^7 + 83*m2*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^5 - 104*m2*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^7 + 111*m2*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^3 - 368*m2*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^5 + 272*m2*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^7 + 21*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3) - 168*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^3 + 336*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^5 - 192*m2*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^7 - m2*cos(q3)^8 - m3*cos(q1)^2*cos(q2)^6 + 2*m3*cos(q1)^2*cos(q2)^8 + 2*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7 + 2*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)*cos(q3)^6 + 30*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^4 - 36*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^3*cos(q3)^6 + 30*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^2 - 120*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^4 + 96*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^5*cos(q3)^6 - 36*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^2 + 96*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^4 - 64*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2)^7*cos(q3)^6 - 15*m3*cos(q1)^2*cos(q2)^2*cos(q3)^4 + 20*m3*cos(q1)^2*cos(q2)^2*cos(q3)^6 - 15*m3*cos(q1)^2*cos(q2)^4*cos(q3)^2 + 90*m3*cos(q1)^2*cos(q2)^4*cos(q3)^4 - 84*m3*cos(q1)^2*cos(q2)^4*cos(q3)^6 + 48*m3*cos(q1)^2*cos(q2)^6*cos(q3)^2 - 168*m3*cos(q1)^2*cos(q2)^6*cos(q3)^4 + 128*m3*cos(q1)^2*cos(q2)^6*cos(q3)^6 - 36*m3*cos(q1)^2*cos(q2)^8*cos(q3)^2 + 96*m3*cos(q1)^2*cos(q2)^8*cos(q3)^4 - 64*m3*cos(q1)^2*cos(q2)^8*cos(q3)^6 - m3*cos(q1)^2*cos(q3)^6 - 12*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^2*cos(q3)^5 - 40*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^3 + 76*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^4*cos(q3)^5 - 12*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3) + 104*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^3 - 128*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^6*cos(q3)^5 + 12*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3) - 64*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^3 + 64*m3*sin(q1)*sin(q3)*cos(q1)*cos(q2)^8*cos(q3)^5 - m3*cos(q2)^8 - m3*cos(q2)^2*cos(q3)^6 - 15*m3*cos(q2)^4*cos(q3)^4 + 18*m3*cos(q2)^4*cos(q3)^6 - 15*m3*cos(q2)^6*cos(q3)^2 + 60*m3*cos(q2)^6*cos(q3)^4 - 48*m3*cos(q2)^6*cos(q3)^6 + 18*m3*cos(q2)^8*cos(q3)^2 - 48*m3*cos(q2)^8*cos(q3)^4 + 32*m3*cos(q2)^8*cos(q3)^6 + 6*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)*cos(q3)^5 + 20*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^3 - 44*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^3*cos(q3)^5 + 6*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3) - 72*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^3 + 96*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^5*cos(q3)^5 - 12*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3) + 64*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^3 - 64*m3*sin(q2)*sin(q3)*cos(q1)^2*cos(q2)^7*cos(q3)^5 + 6*m3*sin(q2)*sin(q3)*cos(q2)^3*cos(q3)^5 + 20*m3*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^3 - 32*m3*sin(q2)*sin(q3)*cos(q2)^5*cos(q3)^5 + 6*m3*sin(q2)*sin(q3)*cos(q2)^7*cos(q3) - 32*m3*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^3 + 32*m3*sin(q2)*sin(q3)*cos(q2)^7*cos(q3)^5))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(
@@ -1820,7 +1822,7 @@ pub fn accelerations(
     let cos_q3_sin_q1 = cos_q3 * sin_q1;
     let w8 = sin_q1 * p.n10_l1_three_m2_plus_two_m3_over_l3;
     let w9 = cos_q1_sq * 5.0 - 2.5;
-    let w10 = sin_q1 * p.n63_2ths_g_m2_plus_m3_over_l1;
+    let w10 = sin_q1 * p.n63_g_m2_plus_m3_over_two_l1;
     let w11 = sin_q1 * p.n10_m2_l1_over_l2;
     let cos_q3_cos_q3_sin_q2 = cos_q3 * cos_q3_sin_q2;
     let w12 = sin_q1 * p.n15_m2_plus_m3;
@@ -1829,11 +1831,11 @@ pub fn accelerations(
     let cos_q1_cos_q1_sq = cos_q1 * cos_q1_sq;
     let w14 = q1_dot_sq * cos_q1_cos_q1_sq;
     let w15 = sin_q1_sin_q3 * p.six_m2_plus_m3;
-    let w16 = cos_q1_sq * p.half_l1_m2_plus_four_m3_over_l2;
+    let w16 = cos_q1_sq * p.l1_m2_plus_four_m3_over_two_l2;
     let w17 = w14
         * (sin_q3 * p.four_l1_m2_plus_m3_over_l2
             - sin_q2 * p.four_l1_m2_plus_m3_over_l3);
-    let w18 = cos_q1_sq * p.half_l1_n13_m2_plus_n10_m3_over_l3;
+    let w18 = cos_q1_sq * p.l1_n13_m2_plus_n10_m3_over_two_l3;
     let cos_q2_cos_q2_sq = cos_q2 * cos_q2_sq;
     let w19 = sin_q1 * p.m2_plus_m3;
     let cos_q2_sin_q2 = cos_q2 * sin_q2;
@@ -2066,8 +2068,8 @@ pub fn accelerations(
                                                                 * (sin_q2 * p.n40_m2_l1_over_l2
                                                                     + sin_q3 * p.n40_l1_three_m2_plus_two_m3_over_l3))
                                                             + (sin_q1 * p.n90_m2_plus_m3
-                                                                - sin_q2 * p.half_l1_n87_m2_plus_n32_m3_over_l2
-                                                                - sin_q3 * p.half_l1_n133_m2_plus_n78_m3_over_l3))))
+                                                                - sin_q2 * p.l1_n87_m2_plus_n32_m3_over_two_l2
+                                                                - sin_q3 * p.l1_n133_m2_plus_n78_m3_over_two_l3))))
                                                 + (cos_q2
                                                     * (cos_q3
                                                         * (cos_q2
@@ -2090,7 +2092,7 @@ pub fn accelerations(
                                                                         - sin_q1_sin_q3 * p.eight_l1_three_m2_plus_two_m3_over_l3))
                                                                 + (sin_q1_sin_q3 * p.two_l1_n11_m2_plus_six_m3_over_l3
                                                                     - p.n109_m2_plus_n60_m3))
-                                                            - sin_q1 * p.half_l1_n29_m2_plus_n16_m3_over_l2))
+                                                            - sin_q1 * p.l1_n29_m2_plus_n16_m3_over_two_l2))
                                                     + cos_q3
                                                         * (sin_q3
                                                             * (sin_q2_sin_q1 * p.two_l1_nine_m2_plus_four_m3_over_l2
@@ -2098,7 +2100,7 @@ pub fn accelerations(
                                                                 - cos_q3
                                                                     * (cos_q3
                                                                         * (p.eight_m2_l1_over_l2 * sin_q2_sin_q1 + p.n24_m2)))
-                                                            - sin_q1 * p.half_l1_n23_m2_plus_n10_m3_over_l3))))
+                                                            - sin_q1 * p.l1_n23_m2_plus_n10_m3_over_two_l3))))
                                         + (cos_q2
                                             * (cos_q3
                                                 * (cos_q2
@@ -2112,33 +2114,33 @@ pub fn accelerations(
                                                                         * (p.g_two_m1_plus_three_m2_plus_m3_over_l1
                                                                             * (sin_q2_sin_q3 * 96.0 + 96.0 * cos_q2_cos_q3)))
                                                                 - (sin_q2_sin_q1 * p.n168_g_m2_plus_m3_over_l1
-                                                                    + p.k_20 * cos_q2_cos_q1))
+                                                                    + p.k_17 * cos_q2_cos_q1))
                                                             + (cos_q3
                                                                 * (sin_q1_sin_q3 * p.n168_g_m2_plus_m3_over_l1
-                                                                    - cos_q3_cos_q1 * p.k_21) + cos_q1 * p.k_22))
+                                                                    - cos_q3_cos_q1 * p.k_18) + cos_q1 * p.k_19))
                                                         + sin_q3
                                                             * (cos_q2
                                                                 * (p.n120_g_m2_plus_m3_over_l1 * cos_q2_sin_q1
-                                                                    - p.k_23 * cos_q1_sin_q2) - w7))
+                                                                    - p.k_20 * cos_q1_sin_q2) - w7))
                                                     + sin_q2
                                                         * (cos_q3
                                                             * (w7
                                                                 - cos_q3
                                                                     * (p.n120_g_m2_plus_m3_over_l1 * cos_q3_sin_q1
-                                                                        + cos_q1_sin_q3 * p.k_24)) + cos_q1_sin_q3 * p.k_25))
+                                                                        + cos_q1_sin_q3 * p.k_21)) + cos_q1_sin_q3 * p.k_22))
                                                 + (cos_q2
                                                     * (cos_q2
                                                         * (sin_q2_sin_q1 * p.n84_g_m2_plus_m3_over_l1
-                                                            + cos_q2_cos_q1 * p.k_26) - cos_q1 * p.k_27)
-                                                    - sin_q2_sin_q1 * p.n105_2ths_g_m2_plus_m3_over_l1))
+                                                            + cos_q2_cos_q1 * p.k_23) - cos_q1 * p.k_24)
+                                                    - sin_q2_sin_q1 * p.n105_g_m2_plus_m3_over_two_l1))
                                             + (cos_q3
                                                 * (cos_q3
                                                     * (cos_q3
-                                                        * (cos_q3_cos_q1 * p.k_28
+                                                        * (cos_q3_cos_q1 * p.k_25
                                                             - sin_q1_sin_q3 * p.n84_g_m2_plus_m3_over_l1)
-                                                        - cos_q1 * p.k_29)
-                                                    + sin_q1_sin_q3 * p.n105_2ths_g_m2_plus_m3_over_l1)
-                                                + cos_q1 * p.k_30)))
+                                                        - cos_q1 * p.k_26)
+                                                    + sin_q1_sin_q3 * p.n105_g_m2_plus_m3_over_two_l1)
+                                                + cos_q1 * p.k_27)))
                                     + (q1_dot
                                         * (q1_dot
                                             * (cos_q2
@@ -2159,9 +2161,7 @@ pub fn accelerations(
                                                             * (p.l1_n101_m2_plus_n66_m3_over_l3
                                                                 - sin_q1_sin_q3 * p.two_n43_m2_plus_n36_m3
                                                                 - cos_q1_sq * p.two_l1_n79_m2_plus_n54_m3_over_l3)
-                                                            + sin_q3
-                                                                * (p.n3_2ths_l1_n17_m2_plus_eight_m3_over_l2
-                                                                    - cos_q1_sq * p.n20_m2_l1_over_l2)))
+                                                            + sin_q3 * (p.k_28 - cos_q1_sq * p.n20_m2_l1_over_l2)))
                                                     + cos_q2
                                                         * (cos_q2 * (cos_q2 * (w8 - w5))
                                                             + (sin_q3 * p.n87_m2_plus_n52_m3
@@ -2172,14 +2172,14 @@ pub fn accelerations(
                                                             * (sin_q2_sin_q3 * p.n20_m2_l1_over_l2
                                                                 - p.l1_n117_m2_plus_n82_m3_over_l3))
                                                         + (p.l1_nine_m2_plus_four_m3_over_l3
-                                                            - sin_q2_sin_q3 * p.half_l1_n13_m2_plus_eight_m3_over_l2))
+                                                            - sin_q2_sin_q3 * p.l1_n13_m2_plus_eight_m3_over_two_l2))
                                                     + sin_q3 * (p.n15_m2_plus_eight_m3 * w9))))
                                         + cos_q2_sin_q3
                                             * (cos_q2
                                                 * (cos_q2
-                                                    * (cos_q1_sin_q2 * p.k_31
+                                                    * (cos_q1_sin_q2 * p.k_29
                                                         - cos_q2_sin_q1 * p.n36_g_m2_plus_m3_over_l1) + w10)
-                                                - cos_q1_sin_q2 * p.k_32)))
+                                                - cos_q1_sin_q2 * p.k_30)))
                                 + (q1_dot
                                     * (q1_dot
                                         * (cos_q3
@@ -2195,7 +2195,7 @@ pub fn accelerations(
                                                                 * (sin_q1 * p.two_l1_n31_m2_minus_four_m3_over_l2
                                                                     + sin_q2 * p.two_n53_m2_plus_n18_m3))
                                                         + (sin_q2
-                                                            * (p.n3_2ths_l1_n19_m2_plus_n10_m3_over_l3
+                                                            * (p.three_l1_n19_m2_plus_n10_m3_over_two_l3
                                                                 - sin_q1_sin_q3 * p.two_n15_m2_plus_n22_m3
                                                                 - cos_q1_sq * p.n20_l1_three_m2_plus_two_m3_over_l3)
                                                             + sin_q3
@@ -2211,7 +2211,7 @@ pub fn accelerations(
                                                             * (sin_q2_sin_q3 * p.n20_l1_three_m2_plus_two_m3_over_l3
                                                                 - p.l1_n23_m2_minus_n12_m3_over_l2))
                                                         + (p.l1_n11_m2_plus_six_m3_over_l2
-                                                            - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_two_m3_over_l3))
+                                                            - sin_q2_sin_q3 * p.l1_seven_m2_plus_two_m3_over_two_l3))
                                                     - sin_q2 * (w9 * p.n13_m2_plus_six_m3)))
                                             + cos_q1
                                                 * (sin_q2
@@ -2225,7 +2225,7 @@ pub fn accelerations(
                                         * (cos_q3
                                             * (cos_q3
                                                 * (cos_q3_sin_q1 * p.n36_g_m2_plus_m3_over_l1
-                                                    + cos_q1_sin_q3 * p.k_33) - w10) - cos_q1_sin_q3 * p.k_34)))
+                                                    + cos_q1_sin_q3 * p.k_31) - w10) - cos_q1_sin_q3 * p.k_32)))
                             + (cos_q2
                                 * (q1_dot
                                     * (q1_dot
@@ -2249,7 +2249,7 @@ pub fn accelerations(
                                                     + cos_q1
                                                         * (sin_q1
                                                             * (sin_q2_sin_q3 * p.two_l1_n43_m2_plus_n30_m3_over_l3
-                                                                - p.half_l1_n21_m2_plus_four_m3_over_l2)
+                                                                - p.l1_n21_m2_plus_four_m3_over_two_l2)
                                                             - sin_q2 * p.three_n17_m2_plus_n10_m3))
                                                 + (sin_q2
                                                     * (cos_q2
@@ -2258,19 +2258,19 @@ pub fn accelerations(
                                                                 - p.nine_three_m2_plus_two_m3))
                                                         + (p.n3_2ths_n17_m2_plus_n10_m3
                                                             - sin_q1_sin_q3 * p.l1_n11_m2_plus_six_m3_over_l3))
-                                                    + sin_q1 * p.half_l1_three_m2_plus_two_m3_over_l2))
+                                                    + sin_q1 * p.l1_three_m2_plus_two_m3_over_two_l2))
                                             + cos_q1
                                                 * (sin_q2 * p.l1_n12_m2_plus_seven_m3_over_l2
                                                     + sin_q3 * p.two_l1_n14_m2_plus_nine_m3_over_l3 - w12
                                                     - cos_q1
                                                         * (cos_q1
-                                                            * (sin_q2 * p.half_l1_n11_m2_minus_four_m3_over_l2
+                                                            * (sin_q2 * p.l1_n11_m2_minus_four_m3_over_two_l2
                                                                 + sin_q3 * p.three_l1_n19_m2_plus_n14_m3_over_l3)))))
                                     + cos_q2_sq
-                                        * (cos_q1 * p.k_36
+                                        * (cos_q1 * p.k_34
                                             - cos_q2
-                                                * (sin_q2_sin_q1 * p.n21_2ths_g_m2_plus_m3_over_l1
-                                                    + cos_q2_cos_q1 * p.k_35)))
+                                                * (sin_q2_sin_q1 * p.n21_g_m2_plus_m3_over_two_l1
+                                                    + cos_q2_cos_q1 * p.k_33)))
                                 + w13
                                     * (p.l1_three_m2_minus_two_m3_over_l2
                                         - sin_q2_sin_q3 * p.l1_n23_m2_plus_n18_m3_over_l3)))
@@ -2296,7 +2296,7 @@ pub fn accelerations(
                                                     + cos_q1
                                                         * (sin_q1
                                                             * (sin_q2_sin_q3 * p.two_l1_nine_m2_minus_four_m3_over_l2
-                                                                - p.half_l1_n47_m2_plus_n30_m3_over_l3)
+                                                                - p.l1_n47_m2_plus_n30_m3_over_two_l3)
                                                             + sin_q3 * p.three_n11_m2_plus_four_m3))
                                                 + (sin_q3
                                                     * (cos_q3
@@ -2304,18 +2304,18 @@ pub fn accelerations(
                                                             * (sin_q2_sin_q1 * p.six_m2_l1_over_l2 + p.nine_m2))
                                                         - (sin_q2_sin_q1 * p.l1_nine_m2_plus_four_m3_over_l2
                                                             + p.n3_2ths_n11_m2_plus_four_m3))
-                                                    + sin_q1 * p.half_m2_l1_over_l3))
+                                                    + sin_q1 * p.m2_l1_over_two_l3))
                                             + cos_q1
                                                 * (sin_q2 * p.two_l1_six_m2_plus_m3_over_l2
                                                     + sin_q3 * p.l1_eight_m2_plus_three_m3_over_l3 - w12
                                                     - cos_q1
                                                         * (cos_q1
                                                             * (sin_q2 * p.three_l1_m2_minus_four_m3_over_l2
-                                                                + sin_q3 * p.half_l1_n49_m2_plus_n34_m3_over_l3)))))
+                                                                + sin_q3 * p.l1_n49_m2_plus_n34_m3_over_two_l3)))))
                                     + cos_q3_sq
                                         * (cos_q3
-                                            * (sin_q1_sin_q3 * p.n21_2ths_g_m2_plus_m3_over_l1
-                                                - cos_q3_cos_q1 * p.k_37) + cos_q1 * p.k_38))
+                                            * (sin_q1_sin_q3 * p.n21_g_m2_plus_m3_over_two_l1
+                                                - cos_q3_cos_q1 * p.k_35) + cos_q1 * p.k_36))
                                 + w13
                                     * (sin_q2_sin_q3 * p.l1_three_m2_plus_eight_m3_over_l2
                                         + p.l1_n17_m2_plus_n12_m3_over_l3))
@@ -2334,28 +2334,29 @@ pub fn accelerations(
                                                         * (cos_q2 * (w8 - sin_q3 * p.six_three_m2_plus_two_m3)
                                                             - cos_q1_sin_q2 * p.n10_l1_three_m2_plus_two_m3_over_l3)
                                                         + sin_q2
-                                                            * (p.n15_2ths_l1_three_m2_plus_two_m3_over_l3
+                                                            * (p.n15_l1_three_m2_plus_two_m3_over_two_l3
                                                                 - sin_q1_sin_q3 * p.six_three_m2_plus_two_m3))
                                                     + cos_q1
                                                         * (sin_q3 * p.n19_m2_plus_n12_m3
-                                                            - sin_q1 * p.half_l1_n87_m2_plus_n62_m3_over_l3))
+                                                            - sin_q1 * p.l1_n87_m2_plus_n62_m3_over_two_l3))
                                                 + (sin_q2
-                                                    * (w15 + cos_q1_sq * p.n3_2ths_l1_n19_m2_plus_n14_m3_over_l3
+                                                    * (w15
+                                                        + cos_q1_sq * p.three_l1_n19_m2_plus_n14_m3_over_two_l3
                                                         - p.l1_n17_m2_plus_n12_m3_over_l3)
                                                     - sin_q3 * (p.l1_three_m2_plus_two_m3_over_l2 + w16)))
                                             + cos_q2
                                                 * (cos_q2
                                                     * (cos_q2
                                                         * (sin_q3 * p.three_three_m2_plus_two_m3
-                                                            - sin_q1 * p.n5_2ths_l1_three_m2_plus_two_m3_over_l3))
-                                                    + (sin_q1 * p.half_l1_n13_m2_plus_eight_m3_over_l3
+                                                            - sin_q1 * p.five_l1_three_m2_plus_two_m3_over_two_l3))
+                                                    + (sin_q1 * p.l1_n13_m2_plus_eight_m3_over_two_l3
                                                         - sin_q3 * p.half_n19_m2_plus_n12_m3))))
                                     + cos_q2 * cos_q2_sin_q3
-                                        * (cos_q2_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1
-                                            - cos_q1_sin_q2 * p.k_39))
+                                        * (cos_q2_sin_q1 * p.three_g_m2_plus_m3_over_two_l1
+                                            - cos_q1_sin_q2 * p.k_37))
                                 + w13
-                                    * (p.half_l1_n29_m2_plus_n24_m3_over_l3
-                                        - sin_q2_sin_q3 * p.half_l1_nine_m2_plus_four_m3_over_l2))
+                                    * (p.l1_n29_m2_plus_n24_m3_over_two_l3
+                                        - sin_q2_sin_q3 * p.l1_nine_m2_plus_four_m3_over_two_l2))
                             + w17))
                 + cos_q3_sq
                     * (w17
@@ -2370,27 +2371,27 @@ pub fn accelerations(
                                                         * (cos_q3 * (w11 + sin_q2 * p.six_m2)
                                                             - cos_q1_sin_q3 * p.n10_m2_l1_over_l2)
                                                         + sin_q3
-                                                            * (sin_q2_sin_q1 * p.six_m2 + p.n15_2ths_m2_l1_over_l2))
+                                                            * (sin_q2_sin_q1 * p.six_m2 + p.n15_m2_l1_over_two_l2))
                                                     - cos_q1
-                                                        * (sin_q1 * p.half_l1_n13_m2_minus_n12_m3_over_l2
+                                                        * (sin_q1 * p.l1_n13_m2_minus_n12_m3_over_two_l2
                                                             + sin_q2 * p.nine_m2_plus_two_m3))
                                                 + (sin_q2 * (w15 + w18 - p.m2_l1_over_l3)
                                                     + sin_q3
-                                                        * (cos_q1_sq * p.n3_2ths_l1_m2_minus_four_m3_over_l2
+                                                        * (cos_q1_sq * p.three_l1_m2_minus_four_m3_over_two_l2
                                                             - p.l1_three_m2_minus_two_m3_over_l2)))
                                             + cos_q3
-                                                * (sin_q1 * p.half_l1_seven_m2_plus_two_m3_over_l2
+                                                * (sin_q1 * p.l1_seven_m2_plus_two_m3_over_two_l2
                                                     + sin_q2 * p.half_nine_m2_plus_two_m3
                                                     - cos_q3
                                                         * (cos_q3
-                                                            * (sin_q1 * p.n5_2ths_m2_l1_over_l2
+                                                            * (sin_q1 * p.five_m2_l1_over_two_l2
                                                                 + sin_q2 * p.three_m2)))))
                                     - cos_q3_cos_q3_sin_q2
-                                        * (cos_q3_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1
-                                            + cos_q1_sin_q3 * p.k_40))
+                                        * (cos_q3_sin_q1 * p.three_g_m2_plus_m3_over_two_l1
+                                            + cos_q1_sin_q3 * p.k_38))
                                 - w13
-                                    * (sin_q2_sin_q3 * p.half_l1_n11_m2_plus_six_m3_over_l3
-                                        + p.half_l1_nine_m2_plus_n14_m3_over_l2))))
+                                    * (sin_q2_sin_q3 * p.l1_n11_m2_plus_six_m3_over_two_l3
+                                        + p.l1_nine_m2_plus_n14_m3_over_two_l2))))
             + cos_q2_cos_q2_sq
                 * (q1_dot
                     * (q1_dot
@@ -2405,18 +2406,17 @@ pub fn accelerations(
                                                 + cos_q2_cos_q1_sin_q3
                                                     * p.two_l1_three_m2_plus_two_m3_over_l3)
                                             + cos_q2
-                                                * (sin_q1 * p.three_m2_plus_two_m3
-                                                    - sin_q3 * p.n3_2ths_l1_three_m2_plus_two_m3_over_l3))
+                                                * (sin_q1 * p.three_m2_plus_two_m3 - sin_q3 * p.k_39))
                                         + (sin_q3 * (p.l1_four_m2_plus_three_m3_over_l3 - w18)
                                             - w19))
                                     + cos_q2_sin_q2
                                         * (p.half_three_m2_plus_two_m3
-                                            - sin_q1_sin_q3 * p.half_l1_three_m2_plus_two_m3_over_l3))
+                                            - sin_q1_sin_q3 * p.l1_three_m2_plus_two_m3_over_two_l3))
                                 + sin_q1_cos_q1_sq
-                                    * (p.half_l1_three_m2_plus_two_m3_over_l2
-                                        - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_six_m3_over_l3))
+                                    * (p.l1_three_m2_plus_two_m3_over_two_l2
+                                        - sin_q2_sin_q3 * p.l1_seven_m2_plus_six_m3_over_two_l3))
                             + w20))
-                    + p.n3_2ths_g_m1_plus_m2_over_l1
+                    + p.three_g_m1_plus_m2_over_two_l1
                         * (cos_q2_cos_q1 * cos_q2_cos_q2_sq)))
         + cos_q3_sq_sq
             * (q1_dot
@@ -2432,16 +2432,14 @@ pub fn accelerations(
                                                     * (sin_q1_sin_q3 * 2.0 + cos_q3_cos_q1 * 2.0))
                                                 + sin_q3 * p.m2)
                                             - cos_q3
-                                                * (sin_q1 * p.m2 + sin_q2 * p.n3_2ths_m2_l1_over_l2))
+                                                * (sin_q1 * p.m2 + sin_q2 * p.three_m2_l1_over_two_l2))
                                         + (sin_q2 * (w16 - p.m3_l1_over_l2) - w19))
                                     - cos_q3_sin_q3
-                                        * (sin_q2_sin_q1 * p.half_m2_l1_over_l2 + p.half_m2))
+                                        * (sin_q2_sin_q1 * p.m2_l1_over_two_l2 + p.half_m2))
                                 + sin_q1_cos_q1_sq
-                                    * (p.half_m2_l1_over_l3
-                                        + sin_q2_sin_q3
-                                            * p.half_l1_three_m2_plus_four_m3_over_l2))))
-                + p.n3_2ths_g_m1_plus_two_m2_plus_m3_over_l1 * (cos_q1 * cos_q3_sq_sq)))
-        / w25;
+                                    * (p.m2_l1_over_two_l3
+                                        + sin_q2_sin_q3 * p.l1_three_m2_plus_four_m3_over_two_l2))))
+                + p.k_40 * (cos_q1 * cos_q3_sq_sq))) / w25;
     Ok([q1_ddot])
 }
 
@@ -2524,7 +2522,7 @@ pub fn coordinate_accelerations(
     let cos_q3_sin_q1 = cos_q3 * sin_q1;
     let w8 = sin_q1 * p.n10_l1_three_m2_plus_two_m3_over_l3;
     let w9 = cos_q1_sq * 5.0 - 2.5;
-    let w10 = sin_q1 * p.n63_2ths_g_m2_plus_m3_over_l1;
+    let w10 = sin_q1 * p.n63_g_m2_plus_m3_over_two_l1;
     let w11 = sin_q1 * p.n10_m2_l1_over_l2;
     let cos_q3_cos_q3_sin_q2 = cos_q3 * cos_q3_sin_q2;
     let w12 = sin_q1 * p.n15_m2_plus_m3;
@@ -2533,12 +2531,12 @@ pub fn coordinate_accelerations(
     let cos_q1_cos_q1_sq = cos_q1 * cos_q1_sq;
     let w14 = q1_dot_sq * cos_q1_cos_q1_sq;
     let w15 = sin_q1_sin_q3 * p.six_m2_plus_m3;
-    let w16 = cos_q1_sq * p.half_l1_m2_plus_four_m3_over_l2;
+    let w16 = cos_q1_sq * p.l1_m2_plus_four_m3_over_two_l2;
     let cos_q2_cos_q2_sin_q3 = cos_q2 * cos_q2_sin_q3;
     let w17 = w14
         * (sin_q3 * p.four_l1_m2_plus_m3_over_l2
             - sin_q2 * p.four_l1_m2_plus_m3_over_l3);
-    let w18 = cos_q1_sq * p.half_l1_n13_m2_plus_n10_m3_over_l3;
+    let w18 = cos_q1_sq * p.l1_n13_m2_plus_n10_m3_over_two_l3;
     let cos_q2_cos_q2_sq = cos_q2 * cos_q2_sq;
     let w19 = sin_q1 * p.m2_plus_m3;
     let cos_q2_sin_q2 = cos_q2 * sin_q2;
@@ -2771,8 +2769,8 @@ pub fn coordinate_accelerations(
                                                                 * (sin_q2 * p.n40_m2_l1_over_l2
                                                                     + sin_q3 * p.n40_l1_three_m2_plus_two_m3_over_l3))
                                                             + (sin_q1 * p.n90_m2_plus_m3
-                                                                - sin_q2 * p.half_l1_n87_m2_plus_n32_m3_over_l2
-                                                                - sin_q3 * p.half_l1_n133_m2_plus_n78_m3_over_l3))))
+                                                                - sin_q2 * p.l1_n87_m2_plus_n32_m3_over_two_l2
+                                                                - sin_q3 * p.l1_n133_m2_plus_n78_m3_over_two_l3))))
                                                 + (cos_q2
                                                     * (cos_q3
                                                         * (cos_q2
@@ -2795,7 +2793,7 @@ pub fn coordinate_accelerations(
                                                                         - sin_q1_sin_q3 * p.eight_l1_three_m2_plus_two_m3_over_l3))
                                                                 + (sin_q1_sin_q3 * p.two_l1_n11_m2_plus_six_m3_over_l3
                                                                     - p.n109_m2_plus_n60_m3))
-                                                            - sin_q1 * p.half_l1_n29_m2_plus_n16_m3_over_l2))
+                                                            - sin_q1 * p.l1_n29_m2_plus_n16_m3_over_two_l2))
                                                     + cos_q3
                                                         * (sin_q3
                                                             * (sin_q2_sin_q1 * p.two_l1_nine_m2_plus_four_m3_over_l2
@@ -2803,7 +2801,7 @@ pub fn coordinate_accelerations(
                                                                 - cos_q3
                                                                     * (cos_q3
                                                                         * (p.eight_m2_l1_over_l2 * sin_q2_sin_q1 + p.n24_m2)))
-                                                            - sin_q1 * p.half_l1_n23_m2_plus_n10_m3_over_l3))))
+                                                            - sin_q1 * p.l1_n23_m2_plus_n10_m3_over_two_l3))))
                                         + (cos_q2
                                             * (cos_q3
                                                 * (cos_q2
@@ -2817,33 +2815,33 @@ pub fn coordinate_accelerations(
                                                                         * (p.g_two_m1_plus_three_m2_plus_m3_over_l1
                                                                             * (sin_q2_sin_q3 * 96.0 + 96.0 * cos_q2_cos_q3)))
                                                                 - (sin_q2_sin_q1 * p.n168_g_m2_plus_m3_over_l1
-                                                                    + p.k_20 * cos_q2_cos_q1))
+                                                                    + p.k_17 * cos_q2_cos_q1))
                                                             + (cos_q3
                                                                 * (sin_q1_sin_q3 * p.n168_g_m2_plus_m3_over_l1
-                                                                    - cos_q3_cos_q1 * p.k_21) + cos_q1 * p.k_22))
+                                                                    - cos_q3_cos_q1 * p.k_18) + cos_q1 * p.k_19))
                                                         + sin_q3
                                                             * (cos_q2
                                                                 * (p.n120_g_m2_plus_m3_over_l1 * cos_q2_sin_q1
-                                                                    - p.k_23 * cos_q1_sin_q2) - w7))
+                                                                    - p.k_20 * cos_q1_sin_q2) - w7))
                                                     + sin_q2
                                                         * (cos_q3
                                                             * (w7
                                                                 - cos_q3
                                                                     * (p.n120_g_m2_plus_m3_over_l1 * cos_q3_sin_q1
-                                                                        + cos_q1_sin_q3 * p.k_24)) + cos_q1_sin_q3 * p.k_25))
+                                                                        + cos_q1_sin_q3 * p.k_21)) + cos_q1_sin_q3 * p.k_22))
                                                 + (cos_q2
                                                     * (cos_q2
                                                         * (sin_q2_sin_q1 * p.n84_g_m2_plus_m3_over_l1
-                                                            + cos_q2_cos_q1 * p.k_26) - cos_q1 * p.k_27)
-                                                    - sin_q2_sin_q1 * p.n105_2ths_g_m2_plus_m3_over_l1))
+                                                            + cos_q2_cos_q1 * p.k_23) - cos_q1 * p.k_24)
+                                                    - sin_q2_sin_q1 * p.n105_g_m2_plus_m3_over_two_l1))
                                             + (cos_q3
                                                 * (cos_q3
                                                     * (cos_q3
-                                                        * (cos_q3_cos_q1 * p.k_28
+                                                        * (cos_q3_cos_q1 * p.k_25
                                                             - sin_q1_sin_q3 * p.n84_g_m2_plus_m3_over_l1)
-                                                        - cos_q1 * p.k_29)
-                                                    + sin_q1_sin_q3 * p.n105_2ths_g_m2_plus_m3_over_l1)
-                                                + cos_q1 * p.k_30)))
+                                                        - cos_q1 * p.k_26)
+                                                    + sin_q1_sin_q3 * p.n105_g_m2_plus_m3_over_two_l1)
+                                                + cos_q1 * p.k_27)))
                                     + (q1_dot
                                         * (q1_dot
                                             * (cos_q2
@@ -2864,9 +2862,7 @@ pub fn coordinate_accelerations(
                                                             * (p.l1_n101_m2_plus_n66_m3_over_l3
                                                                 - sin_q1_sin_q3 * p.two_n43_m2_plus_n36_m3
                                                                 - cos_q1_sq * p.two_l1_n79_m2_plus_n54_m3_over_l3)
-                                                            + sin_q3
-                                                                * (p.n3_2ths_l1_n17_m2_plus_eight_m3_over_l2
-                                                                    - cos_q1_sq * p.n20_m2_l1_over_l2)))
+                                                            + sin_q3 * (p.k_28 - cos_q1_sq * p.n20_m2_l1_over_l2)))
                                                     + cos_q2
                                                         * (cos_q2 * (cos_q2 * (w8 - w5))
                                                             + (sin_q3 * p.n87_m2_plus_n52_m3
@@ -2877,14 +2873,14 @@ pub fn coordinate_accelerations(
                                                             * (sin_q2_sin_q3 * p.n20_m2_l1_over_l2
                                                                 - p.l1_n117_m2_plus_n82_m3_over_l3))
                                                         + (p.l1_nine_m2_plus_four_m3_over_l3
-                                                            - sin_q2_sin_q3 * p.half_l1_n13_m2_plus_eight_m3_over_l2))
+                                                            - sin_q2_sin_q3 * p.l1_n13_m2_plus_eight_m3_over_two_l2))
                                                     + sin_q3 * (p.n15_m2_plus_eight_m3 * w9))))
                                         + cos_q2_sin_q3
                                             * (cos_q2
                                                 * (cos_q2
-                                                    * (cos_q1_sin_q2 * p.k_31
+                                                    * (cos_q1_sin_q2 * p.k_29
                                                         - cos_q2_sin_q1 * p.n36_g_m2_plus_m3_over_l1) + w10)
-                                                - cos_q1_sin_q2 * p.k_32)))
+                                                - cos_q1_sin_q2 * p.k_30)))
                                 + (q1_dot
                                     * (q1_dot
                                         * (cos_q3
@@ -2900,7 +2896,7 @@ pub fn coordinate_accelerations(
                                                                 * (sin_q1 * p.two_l1_n31_m2_minus_four_m3_over_l2
                                                                     + sin_q2 * p.two_n53_m2_plus_n18_m3))
                                                         + (sin_q2
-                                                            * (p.n3_2ths_l1_n19_m2_plus_n10_m3_over_l3
+                                                            * (p.three_l1_n19_m2_plus_n10_m3_over_two_l3
                                                                 - sin_q1_sin_q3 * p.two_n15_m2_plus_n22_m3
                                                                 - cos_q1_sq * p.n20_l1_three_m2_plus_two_m3_over_l3)
                                                             + sin_q3
@@ -2916,7 +2912,7 @@ pub fn coordinate_accelerations(
                                                             * (sin_q2_sin_q3 * p.n20_l1_three_m2_plus_two_m3_over_l3
                                                                 - p.l1_n23_m2_minus_n12_m3_over_l2))
                                                         + (p.l1_n11_m2_plus_six_m3_over_l2
-                                                            - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_two_m3_over_l3))
+                                                            - sin_q2_sin_q3 * p.l1_seven_m2_plus_two_m3_over_two_l3))
                                                     - sin_q2 * (w9 * p.n13_m2_plus_six_m3)))
                                             + cos_q1
                                                 * (sin_q2
@@ -2930,7 +2926,7 @@ pub fn coordinate_accelerations(
                                         * (cos_q3
                                             * (cos_q3
                                                 * (cos_q3_sin_q1 * p.n36_g_m2_plus_m3_over_l1
-                                                    + cos_q1_sin_q3 * p.k_33) - w10) - cos_q1_sin_q3 * p.k_34)))
+                                                    + cos_q1_sin_q3 * p.k_31) - w10) - cos_q1_sin_q3 * p.k_32)))
                             + (cos_q2
                                 * (q1_dot
                                     * (q1_dot
@@ -2954,7 +2950,7 @@ pub fn coordinate_accelerations(
                                                     + cos_q1
                                                         * (sin_q1
                                                             * (sin_q2_sin_q3 * p.two_l1_n43_m2_plus_n30_m3_over_l3
-                                                                - p.half_l1_n21_m2_plus_four_m3_over_l2)
+                                                                - p.l1_n21_m2_plus_four_m3_over_two_l2)
                                                             - sin_q2 * p.three_n17_m2_plus_n10_m3))
                                                 + (sin_q2
                                                     * (cos_q2
@@ -2963,19 +2959,19 @@ pub fn coordinate_accelerations(
                                                                 - p.nine_three_m2_plus_two_m3))
                                                         + (p.n3_2ths_n17_m2_plus_n10_m3
                                                             - sin_q1_sin_q3 * p.l1_n11_m2_plus_six_m3_over_l3))
-                                                    + sin_q1 * p.half_l1_three_m2_plus_two_m3_over_l2))
+                                                    + sin_q1 * p.l1_three_m2_plus_two_m3_over_two_l2))
                                             + cos_q1
                                                 * (sin_q2 * p.l1_n12_m2_plus_seven_m3_over_l2
                                                     + sin_q3 * p.two_l1_n14_m2_plus_nine_m3_over_l3 - w12
                                                     - cos_q1
                                                         * (cos_q1
-                                                            * (sin_q2 * p.half_l1_n11_m2_minus_four_m3_over_l2
+                                                            * (sin_q2 * p.l1_n11_m2_minus_four_m3_over_two_l2
                                                                 + sin_q3 * p.three_l1_n19_m2_plus_n14_m3_over_l3)))))
                                     + cos_q2_sq
-                                        * (cos_q1 * p.k_36
+                                        * (cos_q1 * p.k_34
                                             - cos_q2
-                                                * (sin_q2_sin_q1 * p.n21_2ths_g_m2_plus_m3_over_l1
-                                                    + cos_q2_cos_q1 * p.k_35)))
+                                                * (sin_q2_sin_q1 * p.n21_g_m2_plus_m3_over_two_l1
+                                                    + cos_q2_cos_q1 * p.k_33)))
                                 + w13
                                     * (p.l1_three_m2_minus_two_m3_over_l2
                                         - sin_q2_sin_q3 * p.l1_n23_m2_plus_n18_m3_over_l3)))
@@ -3001,7 +2997,7 @@ pub fn coordinate_accelerations(
                                                     + cos_q1
                                                         * (sin_q1
                                                             * (sin_q2_sin_q3 * p.two_l1_nine_m2_minus_four_m3_over_l2
-                                                                - p.half_l1_n47_m2_plus_n30_m3_over_l3)
+                                                                - p.l1_n47_m2_plus_n30_m3_over_two_l3)
                                                             + sin_q3 * p.three_n11_m2_plus_four_m3))
                                                 + (sin_q3
                                                     * (cos_q3
@@ -3009,18 +3005,18 @@ pub fn coordinate_accelerations(
                                                             * (sin_q2_sin_q1 * p.six_m2_l1_over_l2 + p.nine_m2))
                                                         - (sin_q2_sin_q1 * p.l1_nine_m2_plus_four_m3_over_l2
                                                             + p.n3_2ths_n11_m2_plus_four_m3))
-                                                    + sin_q1 * p.half_m2_l1_over_l3))
+                                                    + sin_q1 * p.m2_l1_over_two_l3))
                                             + cos_q1
                                                 * (sin_q2 * p.two_l1_six_m2_plus_m3_over_l2
                                                     + sin_q3 * p.l1_eight_m2_plus_three_m3_over_l3 - w12
                                                     - cos_q1
                                                         * (cos_q1
                                                             * (sin_q2 * p.three_l1_m2_minus_four_m3_over_l2
-                                                                + sin_q3 * p.half_l1_n49_m2_plus_n34_m3_over_l3)))))
+                                                                + sin_q3 * p.l1_n49_m2_plus_n34_m3_over_two_l3)))))
                                     + cos_q3_sq
                                         * (cos_q3
-                                            * (sin_q1_sin_q3 * p.n21_2ths_g_m2_plus_m3_over_l1
-                                                - cos_q3_cos_q1 * p.k_37) + cos_q1 * p.k_38))
+                                            * (sin_q1_sin_q3 * p.n21_g_m2_plus_m3_over_two_l1
+                                                - cos_q3_cos_q1 * p.k_35) + cos_q1 * p.k_36))
                                 + w13
                                     * (sin_q2_sin_q3 * p.l1_three_m2_plus_eight_m3_over_l2
                                         + p.l1_n17_m2_plus_n12_m3_over_l3))
@@ -3039,28 +3035,29 @@ pub fn coordinate_accelerations(
                                                         * (cos_q2 * (w8 - sin_q3 * p.six_three_m2_plus_two_m3)
                                                             - cos_q1_sin_q2 * p.n10_l1_three_m2_plus_two_m3_over_l3)
                                                         + sin_q2
-                                                            * (p.n15_2ths_l1_three_m2_plus_two_m3_over_l3
+                                                            * (p.n15_l1_three_m2_plus_two_m3_over_two_l3
                                                                 - sin_q1_sin_q3 * p.six_three_m2_plus_two_m3))
                                                     + cos_q1
                                                         * (sin_q3 * p.n19_m2_plus_n12_m3
-                                                            - sin_q1 * p.half_l1_n87_m2_plus_n62_m3_over_l3))
+                                                            - sin_q1 * p.l1_n87_m2_plus_n62_m3_over_two_l3))
                                                 + (sin_q2
-                                                    * (w15 + cos_q1_sq * p.n3_2ths_l1_n19_m2_plus_n14_m3_over_l3
+                                                    * (w15
+                                                        + cos_q1_sq * p.three_l1_n19_m2_plus_n14_m3_over_two_l3
                                                         - p.l1_n17_m2_plus_n12_m3_over_l3)
                                                     - sin_q3 * (p.l1_three_m2_plus_two_m3_over_l2 + w16)))
                                             + cos_q2
                                                 * (cos_q2
                                                     * (cos_q2
                                                         * (sin_q3 * p.three_three_m2_plus_two_m3
-                                                            - sin_q1 * p.n5_2ths_l1_three_m2_plus_two_m3_over_l3))
-                                                    + (sin_q1 * p.half_l1_n13_m2_plus_eight_m3_over_l3
+                                                            - sin_q1 * p.five_l1_three_m2_plus_two_m3_over_two_l3))
+                                                    + (sin_q1 * p.l1_n13_m2_plus_eight_m3_over_two_l3
                                                         - sin_q3 * p.half_n19_m2_plus_n12_m3))))
                                     + cos_q2_cos_q2_sin_q3
-                                        * (cos_q2_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1
-                                            - cos_q1_sin_q2 * p.k_39))
+                                        * (cos_q2_sin_q1 * p.three_g_m2_plus_m3_over_two_l1
+                                            - cos_q1_sin_q2 * p.k_37))
                                 + w13
-                                    * (p.half_l1_n29_m2_plus_n24_m3_over_l3
-                                        - sin_q2_sin_q3 * p.half_l1_nine_m2_plus_four_m3_over_l2))
+                                    * (p.l1_n29_m2_plus_n24_m3_over_two_l3
+                                        - sin_q2_sin_q3 * p.l1_nine_m2_plus_four_m3_over_two_l2))
                             + w17))
                 + cos_q3_sq
                     * (w17
@@ -3075,27 +3072,27 @@ pub fn coordinate_accelerations(
                                                         * (cos_q3 * (w11 + sin_q2 * p.six_m2)
                                                             - cos_q1_sin_q3 * p.n10_m2_l1_over_l2)
                                                         + sin_q3
-                                                            * (sin_q2_sin_q1 * p.six_m2 + p.n15_2ths_m2_l1_over_l2))
+                                                            * (sin_q2_sin_q1 * p.six_m2 + p.n15_m2_l1_over_two_l2))
                                                     - cos_q1
-                                                        * (sin_q1 * p.half_l1_n13_m2_minus_n12_m3_over_l2
+                                                        * (sin_q1 * p.l1_n13_m2_minus_n12_m3_over_two_l2
                                                             + sin_q2 * p.nine_m2_plus_two_m3))
                                                 + (sin_q2 * (w15 + w18 - p.m2_l1_over_l3)
                                                     + sin_q3
-                                                        * (cos_q1_sq * p.n3_2ths_l1_m2_minus_four_m3_over_l2
+                                                        * (cos_q1_sq * p.three_l1_m2_minus_four_m3_over_two_l2
                                                             - p.l1_three_m2_minus_two_m3_over_l2)))
                                             + cos_q3
-                                                * (sin_q1 * p.half_l1_seven_m2_plus_two_m3_over_l2
+                                                * (sin_q1 * p.l1_seven_m2_plus_two_m3_over_two_l2
                                                     + sin_q2 * p.half_nine_m2_plus_two_m3
                                                     - cos_q3
                                                         * (cos_q3
-                                                            * (sin_q1 * p.n5_2ths_m2_l1_over_l2
+                                                            * (sin_q1 * p.five_m2_l1_over_two_l2
                                                                 + sin_q2 * p.three_m2)))))
                                     - cos_q3_cos_q3_sin_q2
-                                        * (cos_q3_sin_q1 * p.n3_2ths_g_m2_plus_m3_over_l1
-                                            + cos_q1_sin_q3 * p.k_40))
+                                        * (cos_q3_sin_q1 * p.three_g_m2_plus_m3_over_two_l1
+                                            + cos_q1_sin_q3 * p.k_38))
                                 - w13
-                                    * (sin_q2_sin_q3 * p.half_l1_n11_m2_plus_six_m3_over_l3
-                                        + p.half_l1_nine_m2_plus_n14_m3_over_l2))))
+                                    * (sin_q2_sin_q3 * p.l1_n11_m2_plus_six_m3_over_two_l3
+                                        + p.l1_nine_m2_plus_n14_m3_over_two_l2))))
             + cos_q2_cos_q2_sq
                 * (q1_dot
                     * (q1_dot
@@ -3110,18 +3107,17 @@ pub fn coordinate_accelerations(
                                                 + cos_q2_cos_q1_sin_q3
                                                     * p.two_l1_three_m2_plus_two_m3_over_l3)
                                             + cos_q2
-                                                * (sin_q1 * p.three_m2_plus_two_m3
-                                                    - sin_q3 * p.n3_2ths_l1_three_m2_plus_two_m3_over_l3))
+                                                * (sin_q1 * p.three_m2_plus_two_m3 - sin_q3 * p.k_39))
                                         + (sin_q3 * (p.l1_four_m2_plus_three_m3_over_l3 - w18)
                                             - w19))
                                     + cos_q2_sin_q2
                                         * (p.half_three_m2_plus_two_m3
-                                            - sin_q1_sin_q3 * p.half_l1_three_m2_plus_two_m3_over_l3))
+                                            - sin_q1_sin_q3 * p.l1_three_m2_plus_two_m3_over_two_l3))
                                 + sin_q1_cos_q1_sq
-                                    * (p.half_l1_three_m2_plus_two_m3_over_l2
-                                        - sin_q2_sin_q3 * p.half_l1_seven_m2_plus_six_m3_over_l3))
+                                    * (p.l1_three_m2_plus_two_m3_over_two_l2
+                                        - sin_q2_sin_q3 * p.l1_seven_m2_plus_six_m3_over_two_l3))
                             + w20))
-                    + p.n3_2ths_g_m1_plus_m2_over_l1
+                    + p.three_g_m1_plus_m2_over_two_l1
                         * (cos_q2_cos_q1 * cos_q2_cos_q2_sq)))
         + cos_q3_sq_sq
             * (q1_dot
@@ -3137,16 +3133,14 @@ pub fn coordinate_accelerations(
                                                     * (sin_q1_sin_q3 * 2.0 + cos_q3_cos_q1 * 2.0))
                                                 + sin_q3 * p.m2)
                                             - cos_q3
-                                                * (sin_q1 * p.m2 + sin_q2 * p.n3_2ths_m2_l1_over_l2))
+                                                * (sin_q1 * p.m2 + sin_q2 * p.three_m2_l1_over_two_l2))
                                         + (sin_q2 * (w16 - p.m3_l1_over_l2) - w19))
                                     - cos_q3_sin_q3
-                                        * (sin_q2_sin_q1 * p.half_m2_l1_over_l2 + p.half_m2))
+                                        * (sin_q2_sin_q1 * p.m2_l1_over_two_l2 + p.half_m2))
                                 + sin_q1_cos_q1_sq
-                                    * (p.half_m2_l1_over_l3
-                                        + sin_q2_sin_q3
-                                            * p.half_l1_three_m2_plus_four_m3_over_l2))))
-                + p.n3_2ths_g_m1_plus_two_m2_plus_m3_over_l1 * (cos_q1 * cos_q3_sq_sq)))
-        / w25;
+                                    * (p.m2_l1_over_two_l3
+                                        + sin_q2_sin_q3 * p.l1_three_m2_plus_four_m3_over_two_l2))))
+                + p.k_40 * (cos_q1 * cos_q3_sq_sq))) / w25;
     let w26 = cos_q1_sin_q3 * 2.0;
     let w27 = cos_q2_sin_q3 * 2.0 - cos_q3_sin_q2 * 2.0;
     let w28 = p.l1_over_l2 * w27;
@@ -3322,7 +3316,7 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
-/// - `I1 = (1/6)*(l1^2*(((2*m1 + 3*m2)*sin(q3)^2 - (m1 + 3*m2 + m3) + (3*m2 + 2*m3)*sin(q1)^2)*sin(q2)^2 - ((m1 + m2 + m2*sin(q1)^2)*sin(q3)^2 + m2*sin(q1)*sin(q3)*cos(q1)*cos(q3) + (m2 + m3)*sin(q1)^2) + ((2*m1 + 3*m2)*sin(q3)*cos(q3) + (3*m2 + 2*m3)*sin(q1)*cos(q1))*sin(q2)*cos(q2))*q1'^2 - 3*g*((l1*(m1 + 2*m2)*sin(q1) + m3*l3*sin(q3))*sin(q2)^2*cos(q3)^2 + (l1*(m1 + 2*m2)*sin(q1)*sin(q3)^2 + m3*l3*sin(q3)^3)*cos(q2)^2 - 2*(l1*(m1 + 2*m2)*sin(q1)*sin(q3) + m3*l3*sin(q3)^2)*sin(q2)*cos(q2)*cos(q3) + m2*l2*sin(q2)^3*cos(q3)^2 + m2*l2*sin(q2)*sin(q3)^2*cos(q2)^2 - 2*m2*l2*sin(q2)^2*sin(q3)*cos(q2)*cos(q3)))/(2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - sin(q3)^2 + (1 - 2*cos(q3)^2)*sin(q2)^2)`
+/// - `I1 = (l1^2*(((2*m1 + 3*m2)*sin(q3)^2 - (m1 + 3*m2 + m3) + (3*m2 + 2*m3)*sin(q1)^2)*sin(q2)^2 - ((m1 + m2 + m2*sin(q1)^2)*sin(q3)^2 + m2*sin(q1)*sin(q3)*cos(q1)*cos(q3) + (m2 + m3)*sin(q1)^2) + ((2*m1 + 3*m2)*sin(q3)*cos(q3) + (3*m2 + 2*m3)*sin(q1)*cos(q1))*sin(q2)*cos(q2))*q1'^2 - 3*g*((l1*(m1 + 2*m2)*sin(q1) + m3*l3*sin(q3))*sin(q2)^2*cos(q3)^2 + (l1*(m1 + 2*m2)*sin(q1)*sin(q3)^2 + m3*l3*sin(q3)^3)*cos(q2)^2 - 2*(l1*(m1 + 2*m2)*sin(q1)*sin(q3) + m3*l3*sin(q3)^2)*sin(q2)*cos(q2)*cos(q3) + m2*l2*sin(q2)^3*cos(q3)^2 + m2*l2*sin(q2)*sin(q3)^2*cos(q2)^2 - 2*m2*l2*sin(q2)^2*sin(q3)*cos(q2)*cos(q3)))/(6*(2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - sin(q3)^2 + (1 - 2*cos(q3)^2)*sin(q2)^2))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; 1] {
@@ -3371,7 +3365,7 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/6)*l1^2*(((2*m1 + 3*m2)*sin(q3)^2 - (m1 + 3*m2 + m3) + (3*m2 + 2*m3)*sin(q1)^2)*sin(q2)^2 - ((m1 + m2 + m2*sin(q1)^2)*sin(q3)^2 + m2*sin(q1)*sin(q3)*cos(q1)*cos(q3) + (m2 + m3)*sin(q1)^2) + ((2*m1 + 3*m2)*sin(q3)*cos(q3) + (3*m2 + 2*m3)*sin(q1)*cos(q1))*sin(q2)*cos(q2))*q1'^2/(2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - sin(q3)^2 + (1 - 2*cos(q3)^2)*sin(q2)^2)`
+/// - `T = l1^2*(((2*m1 + 3*m2)*sin(q3)^2 - (m1 + 3*m2 + m3) + (3*m2 + 2*m3)*sin(q1)^2)*sin(q2)^2 - ((m1 + m2 + m2*sin(q1)^2)*sin(q3)^2 + m2*sin(q1)*sin(q3)*cos(q1)*cos(q3) + (m2 + m3)*sin(q1)^2) + ((2*m1 + 3*m2)*sin(q3)*cos(q3) + (3*m2 + 2*m3)*sin(q1)*cos(q1))*sin(q2)*cos(q2))*q1'^2/(6*(2*sin(q2)*sin(q3)*cos(q2)*cos(q3) - sin(q3)^2 + (1 - 2*cos(q3)^2)*sin(q2)^2))`
 /// - `V = (1/2)*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q2) + m3*l3*sin(q3))`
 #[inline]
 #[allow(non_snake_case)]

@@ -86,8 +86,8 @@ pub struct Params {
     n3_2ths_m_r_sq: f64,
     /// `m*r*g*sin(beta)`.
     m_r_g_sin_beta: f64,
-    /// `(2/3)*g*sin(beta)/r`.
-    n2_3ths_g_sin_beta_over_r: f64,
+    /// `2*g*sin(beta)/(3*r)`.
+    two_g_sin_beta_over_three_r: f64,
     /// `(1/3)*m*g*sin(beta)`.
     third_m_g_sin_beta: f64,
     /// `m*g*cos(beta)`.
@@ -117,7 +117,7 @@ impl Params {
             beta: parameters.beta,
             n3_2ths_m_r_sq: 1.5 * w2,
             m_r_g_sin_beta: w1 * w3,
-            n2_3ths_g_sin_beta_over_r: w3 * 0.6666666666666666 / parameters.r,
+            two_g_sin_beta_over_three_r: w3 * 0.6666666666666666 / parameters.r,
             third_m_g_sin_beta: 0.3333333333333333 * w4,
             m_g_cos_beta: w5,
             m_r_g_cos_beta: parameters.r * w5,
@@ -224,7 +224,7 @@ pub fn determinant(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> f64 {
 
 /// The speeds' derivatives u' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
-/// - `phi'' = (2/3)*g*sin(beta)/r`
+/// - `phi'' = 2*g*sin(beta)/(3*r)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(
@@ -233,7 +233,7 @@ pub fn accelerations(
     _q: &[f64; N],
     _u: &[f64; NU],
 ) -> Result<[f64; NU], Singular> {
-    Ok([p.n2_3ths_g_sin_beta_over_r])
+    Ok([p.two_g_sin_beta_over_three_r])
 }
 
 /// The kinematic equations q' = rates(q, u), or [`Singular`] where the speeds stop determining the rates:
@@ -266,8 +266,8 @@ pub fn coordinate_accelerations(
     _q: &[f64; N],
     _u: &[f64; NU],
 ) -> Result<[f64; N], Singular> {
-    let x_ddot = p.n2_3ths_g_sin_beta_over_r * p.r;
-    Ok([x_ddot, p.n2_3ths_g_sin_beta_over_r])
+    let x_ddot = p.two_g_sin_beta_over_three_r * p.r;
+    Ok([x_ddot, p.two_g_sin_beta_over_three_r])
 }
 
 /// The independent speeds from the coordinates and their rates, u = W(q, t) q' + b(q, t):

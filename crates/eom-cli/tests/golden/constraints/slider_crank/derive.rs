@@ -111,22 +111,22 @@ pub struct Params {
     half_a_sq_m2_plus_two_m3: f64,
     /// `(1/2)*a*g*(m1 + m2)`.
     half_a_g_m1_plus_m2: f64,
-    /// `(1/2)*a^3*(m2 + 2*m3)/b`.
-    half_a_cubed_m2_plus_two_m3_over_b: f64,
-    /// `(1/3)*a^3*(m2 + 3*m3)/b`.
-    third_a_cubed_m2_plus_three_m3_over_b: f64,
+    /// `a^3*(m2 + 2*m3)/(2*b)`.
+    a_cubed_m2_plus_two_m3_over_two_b: f64,
+    /// `a^3*(m2 + 3*m3)/(3*b)`.
+    a_cubed_m2_plus_three_m3_over_three_b: f64,
     /// `m2 + 2*m3`.
     m2_plus_two_m3: f64,
     /// `(3/2)*(m2 + 2*m3)`.
     n3_2ths_m2_plus_two_m3: f64,
-    /// `(3/2)*g*(m1 + m2)/a`.
-    n3_2ths_g_m1_plus_m2_over_a: f64,
+    /// `3*g*(m1 + m2)/(2*a)`.
+    three_g_m1_plus_m2_over_two_a: f64,
     /// `3*Gam/a^2`.
     three_Gam_over_a_sq: f64,
     /// `m2 + 3*m3`.
     m2_plus_three_m3: f64,
-    /// `(3/2)*a*(m2 + 2*m3)/b`.
-    n3_2ths_a_m2_plus_two_m3_over_b: f64,
+    /// `3*a*(m2 + 2*m3)/(2*b)`.
+    three_a_m2_plus_two_m3_over_two_b: f64,
     /// `a*(m2 + 3*m3)/b`.
     a_m2_plus_three_m3_over_b: f64,
     /// `m1 + 3*m2 + 3*m3`.
@@ -183,15 +183,15 @@ impl Params {
                 * (parameters.m3 + (parameters.m2 + 0.3333333333333333 * parameters.m1)),
             half_a_sq_m2_plus_two_m3: w1 * w5,
             half_a_g_m1_plus_m2: w6 * (w4 + w7),
-            half_a_cubed_m2_plus_two_m3_over_b: w5 * w8 / parameters.b,
-            third_a_cubed_m2_plus_three_m3_over_b: w3 * w8 / parameters.b,
+            a_cubed_m2_plus_two_m3_over_two_b: w5 * w8 / parameters.b,
+            a_cubed_m2_plus_three_m3_over_three_b: w3 * w8 / parameters.b,
             m2_plus_two_m3: w2,
             n3_2ths_m2_plus_two_m3: w11,
-            n3_2ths_g_m1_plus_m2_over_a: parameters.g * (w9 + parameters.m1 * 1.5)
+            three_g_m1_plus_m2_over_two_a: parameters.g * (w9 + parameters.m1 * 1.5)
                 / parameters.a,
             three_Gam_over_a_sq: 3.0 * parameters.Gam / w1,
             m2_plus_three_m3: w12,
-            n3_2ths_a_m2_plus_two_m3_over_b: parameters.a * w11 / parameters.b,
+            three_a_m2_plus_two_m3_over_two_b: parameters.a * w11 / parameters.b,
             a_m2_plus_three_m3_over_b: parameters.a * w12 / parameters.b,
             m1_plus_three_m2_plus_three_m3: w14,
             singular_threshold: (w15 + (w15 + w12.abs()) + w14.abs())
@@ -276,7 +276,7 @@ impl Energy {
 
 /// The mass matrix M(q) of M u' = f:
 ///
-/// - `M[0][0] = (1/3)*a^2*((m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2)/cos(q2)^2`
+/// - `M[0][0] = a^2*((m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2)/(3*cos(q2)^2)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn mass_matrix(
@@ -299,7 +299,7 @@ pub fn mass_matrix(
 
 /// The forcing f(q, u) of M u' = f:
 ///
-/// - `f[0] = (1/6)*(a^2*(2*b*(m2 - 3*(m2 + 2*m3)*cos(q2)^2 + 3*m3)*sin(q1)*cos(q1)*cos(q2)^2 - 3*a*(m2 + 2*m3)*sin(q1)*cos(q1)^2*cos(q2) + 2*a*(m2 + 3*m3)*sin(q2)*cos(q1)^3 - 3*b*(m2 + 2*m3)*sin(q1)^2*sin(q2)*cos(q2)^3 + 3*b*(m2 + 2*m3)*sin(q2)*cos(q1)^2*cos(q2)^3)*q1'^2 + 3*b*(2*Gam - a*g*(m1 + m2)*cos(q1))*cos(q2)^4)/(b*cos(q2)^4)`
+/// - `f[0] = (a^2*(2*b*(m2 - 3*(m2 + 2*m3)*cos(q2)^2 + 3*m3)*sin(q1)*cos(q1)*cos(q2)^2 - 3*a*(m2 + 2*m3)*sin(q1)*cos(q1)^2*cos(q2) + 2*a*(m2 + 3*m3)*sin(q2)*cos(q1)^3 - 3*b*(m2 + 2*m3)*sin(q1)^2*sin(q2)*cos(q2)^3 + 3*b*(m2 + 2*m3)*sin(q2)*cos(q1)^2*cos(q2)^3)*q1'^2 + 3*b*(2*Gam - a*g*(m1 + m2)*cos(q1))*cos(q2)^4)/(6*b*cos(q2)^4)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
@@ -319,9 +319,8 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
                             * (p.a_sq_m2_plus_two_m3 * (cos_q1_sin_q2 - cos_q2 * sin_q1))
                             + sin_q1 * p.third_a_sq_m2_plus_three_m3)
                         - p.half_a_sq_m2_plus_two_m3 * (cos_q2 * sin_q2))
-                    - p.half_a_cubed_m2_plus_two_m3_over_b
-                        * (cos_q1 * (cos_q1 * sin_q1)))
-                + p.third_a_cubed_m2_plus_three_m3_over_b
+                    - p.a_cubed_m2_plus_two_m3_over_two_b * (cos_q1 * (cos_q1 * sin_q1)))
+                + p.a_cubed_m2_plus_three_m3_over_three_b
                     * (cos_q1_sin_q2 * (cos_q1 * cos_q1))))
         + cos_q2_sq * cos_q2_sq * (p.Gam - cos_q1 * p.half_a_g_m1_plus_m2))
         / (cos_q2 * (cos_q2 * cos_q2_sq));
@@ -330,7 +329,7 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
 
 /// The determinant of the mass matrix:
 ///
-/// - `det M = (1/3)*a^2*((m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2)/cos(q2)^2`
+/// - `det M = a^2*((m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2)/(3*cos(q2)^2)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
@@ -347,7 +346,7 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
 
 /// The speeds' derivatives u' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
-/// - `q1'' = (1/2)*(a^2*(2*b*(m2 - 3*(m2 + 2*m3)*cos(q2)^2 + 3*m3)*sin(q1)*cos(q1)*cos(q2)^2 - 3*a*(m2 + 2*m3)*sin(q1)*cos(q1)^2*cos(q2) + 2*a*(m2 + 3*m3)*sin(q2)*cos(q1)^3 - 3*b*(m2 + 2*m3)*sin(q1)^2*sin(q2)*cos(q2)^3 + 3*b*(m2 + 2*m3)*sin(q2)*cos(q1)^2*cos(q2)^3)*q1'^2 + 3*b*(2*Gam - a*g*(m1 + m2)*cos(q1))*cos(q2)^4)/(a^2*b*(m1*cos(q2)^2 + m2*cos(q1)^2 - 3*m2*cos(q1)^2*cos(q2)^2 - 3*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2) + 3*m2*cos(q2)^2 + 3*m3*cos(q1)^2 - 6*m3*cos(q1)^2*cos(q2)^2 - 6*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2) + 3*m3*cos(q2)^2)*cos(q2)^2)`
+/// - `q1'' = (a^2*(2*b*(m2 - 3*(m2 + 2*m3)*cos(q2)^2 + 3*m3)*sin(q1)*cos(q1)*cos(q2)^2 - 3*a*(m2 + 2*m3)*sin(q1)*cos(q1)^2*cos(q2) + 2*a*(m2 + 3*m3)*sin(q2)*cos(q1)^3 - 3*b*(m2 + 2*m3)*sin(q1)^2*sin(q2)*cos(q2)^3 + 3*b*(m2 + 2*m3)*sin(q2)*cos(q1)^2*cos(q2)^3)*q1'^2 + 3*b*(2*Gam - a*g*(m1 + m2)*cos(q1))*cos(q2)^4)/(2*a^2*b*(m1*cos(q2)^2 + m2*cos(q1)^2 - 3*m2*cos(q1)^2*cos(q2)^2 - 3*m2*sin(q1)*sin(q2)*cos(q1)*cos(q2) + 3*m2*cos(q2)^2 + 3*m3*cos(q1)^2 - 6*m3*cos(q1)^2*cos(q2)^2 - 6*m3*sin(q1)*sin(q2)*cos(q1)*cos(q2) + 3*m3*cos(q2)^2)*cos(q2)^2)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(
@@ -393,10 +392,10 @@ pub fn accelerations(
                                 * (3.0 * cos_q1_sin_q2 - 3.0 * (cos_q2 * sin_q1)))
                             + sin_q1 * p.m2_plus_three_m3)
                         - p.n3_2ths_m2_plus_two_m3 * (cos_q2 * sin_q2))
-                    - p.n3_2ths_a_m2_plus_two_m3_over_b * (cos_q1 * (cos_q1 * sin_q1)))
+                    - p.three_a_m2_plus_two_m3_over_two_b * (cos_q1 * (cos_q1 * sin_q1)))
                 + p.a_m2_plus_three_m3_over_b * (cos_q1_sin_q2 * (cos_q1 * cos_q1))))
         + cos_q2_sq * cos_q2_sq
-            * (p.three_Gam_over_a_sq - cos_q1 * p.n3_2ths_g_m1_plus_m2_over_a))
+            * (p.three_Gam_over_a_sq - cos_q1 * p.three_g_m1_plus_m2_over_two_a))
         / (cos_q2 * (cos_q2 * w1));
     Ok([q1_ddot])
 }
@@ -484,10 +483,10 @@ pub fn coordinate_accelerations(
                                 * (3.0 * cos_q1_sin_q2 - 3.0 * cos_q2_sin_q1))
                             + sin_q1 * p.m2_plus_three_m3)
                         - p.n3_2ths_m2_plus_two_m3 * (cos_q2 * sin_q2))
-                    - p.n3_2ths_a_m2_plus_two_m3_over_b * (cos_q1 * (cos_q1 * sin_q1)))
+                    - p.three_a_m2_plus_two_m3_over_two_b * (cos_q1 * (cos_q1 * sin_q1)))
                 + p.a_m2_plus_three_m3_over_b * (cos_q1_sin_q2 * cos_q1_sq)))
         + cos_q2_sq * cos_q2_sq
-            * (p.three_Gam_over_a_sq - cos_q1 * p.n3_2ths_g_m1_plus_m2_over_a))
+            * (p.three_Gam_over_a_sq - cos_q1 * p.three_g_m1_plus_m2_over_two_a))
         / (cos_q2 * (cos_q2 * w1));
     let q1_dot_sq = q1_dot * q1_dot;
     let cos_q2_cos_q2_sq = cos_q2 * cos_q2_sq;
@@ -584,7 +583,7 @@ pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> [
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/6)*a^2*((m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2)*q1'^2/cos(q2)^2`
+/// - `T = a^2*((m1 + m2 + (2*m2 + 3*m3)*sin(q1)^2)*cos(q2)^2 - 3*(m2 + 2*m3)*sin(q1)*sin(q2)*cos(q1)*cos(q2) + (m2 + 3*m3)*sin(q2)^2*cos(q1)^2)*q1'^2/(6*cos(q2)^2)`
 /// - `V = (1/2)*g*(a*(m1 + 2*m2)*sin(q1) + m2*b*sin(q2))`
 #[inline]
 #[allow(non_snake_case)]

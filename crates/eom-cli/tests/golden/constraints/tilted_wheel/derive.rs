@@ -88,8 +88,8 @@ pub struct Params {
     n5_2ths_m_r_sq: f64,
     /// `(15/32)*m^3*r^6`.
     n15_32ths_m_cubed_r_pow_6: f64,
-    /// `(4/5)*g/r`.
-    n4_5ths_g_over_r: f64,
+    /// `4*g/(5*r)`.
+    four_g_over_five_r: f64,
     /// `m*g`.
     m_g: f64,
 }
@@ -110,7 +110,7 @@ impl Params {
             m_g_r: w1 * parameters.g,
             n5_2ths_m_r_sq: w2 * 2.5,
             n15_32ths_m_cubed_r_pow_6: 0.46875 * (w2 * (w2 * w2)),
-            n4_5ths_g_over_r: parameters.g * 0.8 / parameters.r,
+            four_g_over_five_r: parameters.g * 0.8 / parameters.r,
             m_g: parameters.m * parameters.g,
         }
     }
@@ -207,7 +207,7 @@ pub fn mass_matrix(
 /// The forcing f(q, u) of M u' = f:
 ///
 /// - `f[0] = -(1/2)*m*r^2*(5*psi'*theta'*sin(theta)*cos(theta) + theta'*phi'*cos(theta))`
-/// - `f[1] = (1/4)*m*r*(5*r*psi'^2*sin(theta)*cos(theta)^2 + 6*r*psi'*phi'*cos(theta)^2 + 4*g*sin(theta)*sqrt(cos(theta)^2))/cos(theta)`
+/// - `f[1] = m*r*(5*r*psi'^2*sin(theta)*cos(theta)^2 + 6*r*psi'*phi'*cos(theta)^2 + 4*g*sin(theta)*sqrt(cos(theta)^2))/(4*cos(theta))`
 /// - `f[2] = -(5/2)*m*r^2*psi'*theta'*cos(theta)`
 #[inline]
 #[allow(non_snake_case)]
@@ -243,8 +243,8 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// The speeds' derivatives u' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
 /// - `psi'' = -2*theta'*phi'/cos(theta)`
-/// - `theta'' = (1/5)*(5*r*psi'^2*sin(theta)*cos(theta)^2 + 6*r*psi'*phi'*cos(theta)^2 + 4*g*sin(theta)*sqrt(cos(theta)^2))/(r*cos(theta))`
-/// - `phi'' = (1/3)*(6*theta'*phi'*sin(theta) - 5*psi'*theta'*cos(theta)^2)/cos(theta)`
+/// - `theta'' = (5*r*psi'^2*sin(theta)*cos(theta)^2 + 6*r*psi'*phi'*cos(theta)^2 + 4*g*sin(theta)*sqrt(cos(theta)^2))/(5*r*cos(theta))`
+/// - `phi'' = (6*theta'*phi'*sin(theta) - 5*psi'*theta'*cos(theta)^2)/(3*cos(theta))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(
@@ -268,7 +268,7 @@ pub fn accelerations(
     let cos_theta_sq = cos_theta * cos_theta;
     let psi_ddot = -(2.0 * (phi_dot * theta_dot) / cos_theta);
     let theta_ddot = (psi_dot * (cos_theta_sq * (phi_dot * 1.2 + psi_dot * sin_theta))
-        + p.n4_5ths_g_over_r * (sin_theta * cos_theta_sq.sqrt())) / cos_theta;
+        + p.four_g_over_five_r * (sin_theta * cos_theta_sq.sqrt())) / cos_theta;
     let phi_ddot = theta_dot
         * (2.0 * (phi_dot * sin_theta) - 1.6666666666666667 * (psi_dot * cos_theta_sq))
         / cos_theta;
@@ -351,7 +351,7 @@ pub fn coordinate_accelerations(
     let psi_dot_sin_theta = psi_dot * sin_theta;
     let w1 = cos_theta_sq.sqrt();
     let theta_ddot = (psi_dot * (cos_theta_sq * (phi_dot * 1.2 + psi_dot_sin_theta))
-        + p.n4_5ths_g_over_r * (sin_theta * w1)) / cos_theta;
+        + p.four_g_over_five_r * (sin_theta * w1)) / cos_theta;
     let phi_ddot = theta_dot
         * (2.0 * (phi_dot * sin_theta) - 1.6666666666666667 * (psi_dot * cos_theta_sq))
         / cos_theta;

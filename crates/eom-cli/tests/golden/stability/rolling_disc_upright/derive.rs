@@ -94,8 +94,8 @@ pub struct Params {
     n5_2ths_m_r_sq: f64,
     /// `(15/32)*m^3*r^6`.
     n15_32ths_m_cubed_r_pow_6: f64,
-    /// `(4/5)*g/r`.
-    n4_5ths_g_over_r: f64,
+    /// `4*g/(5*r)`.
+    four_g_over_five_r: f64,
     /// `m*r`.
     m_r: f64,
     /// `(4/5)*m*g`.
@@ -126,7 +126,7 @@ impl Params {
             m_g_r: w1 * parameters.g,
             n5_2ths_m_r_sq: w2 * 2.5,
             n15_32ths_m_cubed_r_pow_6: 0.46875 * (w2 * (w2 * w2)),
-            n4_5ths_g_over_r: parameters.g * 0.8 / parameters.r,
+            four_g_over_five_r: parameters.g * 0.8 / parameters.r,
             m_r: w1,
             n4_5ths_m_g: 0.8 * w3,
             third_m_r: w1 * 0.3333333333333333,
@@ -263,8 +263,8 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// The speeds' derivatives u' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
 /// - `psi'' = -2*theta'*phi'/cos(theta)`
-/// - `theta'' = (1/5)*(5*r*psi'^2*sin(theta)*cos(theta) + 6*r*psi'*phi'*cos(theta) + 4*g*sin(theta))/r`
-/// - `phi'' = (1/3)*(6*theta'*phi'*sin(theta) - 5*psi'*theta'*cos(theta)^2)/cos(theta)`
+/// - `theta'' = (1/5)*(5*psi'^2*sin(theta)*cos(theta) + 6*psi'*phi'*cos(theta)) + 4*g*sin(theta)/(5*r)`
+/// - `phi'' = (6*theta'*phi'*sin(theta) - 5*psi'*theta'*cos(theta)^2)/(3*cos(theta))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(
@@ -287,7 +287,7 @@ pub fn accelerations(
     }
     let psi_ddot = -(2.0 * (phi_dot * theta_dot) / cos_theta);
     let theta_ddot = psi_dot * (cos_theta * (phi_dot * 1.2 + psi_dot * sin_theta))
-        + sin_theta * p.n4_5ths_g_over_r;
+        + sin_theta * p.four_g_over_five_r;
     let phi_ddot = theta_dot
         * (2.0 * (phi_dot * sin_theta)
             - 1.6666666666666667 * (cos_theta * (cos_theta * psi_dot))) / cos_theta;
@@ -351,7 +351,7 @@ pub fn coordinate_accelerations(
     let (sin_psi, cos_psi) = psi.sin_cos();
     let psi_ddot = -(2.0 * (phi_dot * theta_dot) / cos_theta);
     let theta_ddot = psi_dot * (cos_theta * (phi_dot * 1.2 + psi_dot * sin_theta))
-        + sin_theta * p.n4_5ths_g_over_r;
+        + sin_theta * p.four_g_over_five_r;
     let phi_ddot = theta_dot
         * (2.0 * (phi_dot * sin_theta)
             - 1.6666666666666667 * (cos_theta * (cos_theta * psi_dot))) / cos_theta;

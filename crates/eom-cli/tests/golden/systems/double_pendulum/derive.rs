@@ -387,8 +387,8 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 
 /// The reaction components ([`REACTIONS`]), with q'' from the accelerations:
 ///
-/// - `X = (1/2)*m2*(g*(m1*(2*sin(q1) + 6*sin(q1)*cos(q2)^2 - 3*sin(q2)*cos(q1)*cos(q2)) + 6*m2*sin(q1)) - (2*l1*(m1 + 3*m2) + l2*(4*m1 + 3*m2)*cos(q2) + 6*m1*l1*cos(q2)^2)*q1'^2 - 2*l2*(4*m1 + 3*m2)*q1'*q2'*cos(q2) - l2*(4*m1 + 3*m2)*q2'^2*cos(q2))/(4*m1 + m2*(3 + 9*sin(q2)^2))`
-/// - `Y = (1/2)*m1*m2*(g*(3*cos(q1)*cos(q2)^2 - 4*cos(q1) + 6*sin(q1)*sin(q2)*cos(q2)) - 2*(3*l1*cos(q2) + 2*l2)*q1'^2*sin(q2) - 8*l2*q1'*q2'*sin(q2) - 4*l2*q2'^2*sin(q2))/(4*m1 + m2*(3 + 9*sin(q2)^2))`
+/// - `X = m2*(g*(m1*(2*sin(q1) + 6*sin(q1)*cos(q2)^2 - 3*sin(q2)*cos(q1)*cos(q2)) + 6*m2*sin(q1)) - (2*l1*(m1 + 3*m2) + l2*(4*m1 + 3*m2)*cos(q2) + 6*m1*l1*cos(q2)^2)*q1'^2 - 2*l2*(4*m1 + 3*m2)*q1'*q2'*cos(q2) - l2*(4*m1 + 3*m2)*q2'^2*cos(q2))/(2*(4*m1 + m2*(3 + 9*sin(q2)^2)))`
+/// - `Y = m1*m2*(g*(3*cos(q1)*cos(q2)^2 - 4*cos(q1) + 6*sin(q1)*sin(q2)*cos(q2)) - 2*(3*l1*cos(q2) + 2*l2)*q1'^2*sin(q2) - 8*l2*q1'*q2'*sin(q2) - 4*l2*q2'^2*sin(q2))/(2*(4*m1 + m2*(3 + 9*sin(q2)^2)))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn reactions(

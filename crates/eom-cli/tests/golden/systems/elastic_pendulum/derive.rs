@@ -212,7 +212,7 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 
 /// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
-/// - `r'' = (m*theta'^2*r - k*r + (m*g*cos(theta) + k*L))/m`
+/// - `r'' = theta'^2*r + k*(L - r)/m + g*cos(theta)`
 /// - `theta'' = -(2*r'*theta' + g*sin(theta))/r`
 #[inline]
 #[allow(non_snake_case)]

@@ -91,20 +91,20 @@ pub struct Params {
     g_over_l: f64,
     /// `9*g/l`.
     nine_g_over_l: f64,
-    /// `(9/2)*g/l`.
-    n9_2ths_g_over_l: f64,
-    /// `(63/2)*g/l`.
-    n63_2ths_g_over_l: f64,
+    /// `9*g/(2*l)`.
+    nine_g_over_two_l: f64,
+    /// `63*g/(2*l)`.
+    n63_g_over_two_l: f64,
     /// `45*g/l`.
     n45_g_over_l: f64,
     /// `84*g/l`.
     n84_g_over_l: f64,
-    /// `(171/2)*g/l`.
-    n171_2ths_g_over_l: f64,
-    /// `(45/2)*g/l`.
-    n45_2ths_g_over_l: f64,
-    /// `(93/2)*g/l`.
-    n93_2ths_g_over_l: f64,
+    /// `171*g/(2*l)`.
+    n171_g_over_two_l: f64,
+    /// `45*g/(2*l)`.
+    n45_g_over_two_l: f64,
+    /// `93*g/(2*l)`.
+    n93_g_over_two_l: f64,
     /// `12*g/l`.
     n12_g_over_l: f64,
     /// `tolerance*(|76| + |9| + |45| + |9| + |27|)`.
@@ -133,13 +133,13 @@ impl Params {
             m_cubed_l_pow_6: w1 * (w1 * w1),
             g_over_l: parameters.g / parameters.l,
             nine_g_over_l: parameters.g * 9.0 / parameters.l,
-            n9_2ths_g_over_l: parameters.g * 4.5 / parameters.l,
-            n63_2ths_g_over_l: parameters.g * 31.5 / parameters.l,
+            nine_g_over_two_l: parameters.g * 4.5 / parameters.l,
+            n63_g_over_two_l: parameters.g * 31.5 / parameters.l,
             n45_g_over_l: parameters.g * 45.0 / parameters.l,
             n84_g_over_l: parameters.g * 84.0 / parameters.l,
-            n171_2ths_g_over_l: parameters.g * 85.5 / parameters.l,
-            n45_2ths_g_over_l: parameters.g * 22.5 / parameters.l,
-            n93_2ths_g_over_l: parameters.g * 46.5 / parameters.l,
+            n171_g_over_two_l: parameters.g * 85.5 / parameters.l,
+            n45_g_over_two_l: parameters.g * 22.5 / parameters.l,
+            n93_g_over_two_l: parameters.g * 46.5 / parameters.l,
             n12_g_over_l: parameters.g * 12.0 / parameters.l,
             singular_threshold: (9.0 + (45.0 + (9.0 + 76.0)) + 27.0)
                 * SINGULAR_TOLERANCE,
@@ -305,9 +305,9 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 
 /// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
-/// - `q1'' = (3/2)*(l*(3*(7 + 8*cos(q2))*sin(q2) + 3*(1 + 2*cos(q2))*sin(q2)*sin(q3)^2 + 3*(2*sin(q2)^2 - 1 - cos(q2))*sin(q3)*cos(q3) + 7*sin(q2)*cos(q3) - 2*sin(q3)*cos(q2))*q1'^2 + l*(42*sin(q2) + 6*sin(q2)*sin(q3)^2 + 14*sin(q2)*cos(q3) - 4*sin(q3)*cos(q2) - 6*sin(q3)*cos(q2)*cos(q3))*q1'*q2' + l*(14*sin(q2)*cos(q3) - 4*sin(q3)*cos(q2))*q1'*q3' + l*(21*sin(q2) + 3*sin(q2)*sin(q3)^2 + 7*sin(q2)*cos(q3) - 2*sin(q3)*cos(q2) - 3*sin(q3)*cos(q2)*cos(q3))*q2'^2 + l*(14*sin(q2)*cos(q3) - 4*sin(q3)*cos(q2))*q2'*q3' + l*(7*sin(q2)*cos(q3) - 2*sin(q3)*cos(q2))*q3'^2 - g*(11*cos(q1) + (15*cos(q1) + 6*sin(q1)*sin(q2)*cos(q2) + 6*sin(q2)^2*cos(q1))*sin(q3)^2 + (6*sin(q1)*sin(q2)^2 - 3*sin(q1) - 6*sin(q2)*cos(q1)*cos(q2))*sin(q3)*cos(q3) + 24*sin(q1)*sin(q2)*cos(q2) + 24*sin(q2)^2*cos(q1)))/(l*(76 - 45*cos(q2)^2 + 9*cos(q2)^2*cos(q3)^2 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 27*cos(q3)^2))`
-/// - `q2'' = (3/2)*(l*((10 + 9*sin(q2)^2 + 2*cos(q2))*sin(q3) - 3*(21 + 17*cos(q2))*sin(q2) - 6*(3 + cos(q2))*sin(q2)*sin(q3)^2 - (7 + 9*cos(q2))*sin(q2)*cos(q3) + (12 + 18*cos(q2) + 6*cos(q2)^2)*sin(q3)*cos(q3))*q1'^2 + 2*l*((10 + 9*sin(q2)^2 + 2*cos(q2))*sin(q3) - 3*(7 + 9*cos(q2))*sin(q2) - (7 + 9*cos(q2))*sin(q2)*cos(q3) - 3*sin(q2)*sin(q3)^2 + (15 + 3*cos(q2))*sin(q3)*cos(q3))*q1'*q2' + l*(18*sin(q2)^2*sin(q3) - 18*sin(q2)*cos(q2)*cos(q3) - 14*sin(q2)*cos(q3) + 20*sin(q3) + 4*sin(q3)*cos(q2))*q1'*q3' + l*((10 + 9*sin(q2)^2 + 2*cos(q2))*sin(q3) - 3*(7 + 9*cos(q2))*sin(q2) - (7 + 9*cos(q2))*sin(q2)*cos(q3) - 3*sin(q2)*sin(q3)^2 + (15 + 3*cos(q2))*sin(q3)*cos(q3))*q2'^2 + l*(18*sin(q2)^2*sin(q3) - 18*sin(q2)*cos(q2)*cos(q3) - 14*sin(q2)*cos(q3) + 20*sin(q3) + 4*sin(q3)*cos(q2))*q2'*q3' + l*(9*sin(q2)^2*sin(q3) - 9*sin(q2)*cos(q2)*cos(q3) - 7*sin(q2)*cos(q3) + 10*sin(q3) + 2*sin(q3)*cos(q2))*q3'^2 + g*(11*cos(q1) + (15*cos(q1) + 15*sin(q1)*sin(q2) + 3*cos(q1)*cos(q2) + 6*sin(q1)*sin(q2)*cos(q2) + 6*sin(q2)^2*cos(q1))*sin(q3)^2 - 3*(sin(q1) - 2*sin(q1)*sin(q2)^2 + 5*sin(q1)*cos(q2) - sin(q2)*cos(q1) + 2*sin(q2)*cos(q1)*cos(q2))*sin(q3)*cos(q3) + 42*sin(q1)*sin(q2) + 3*cos(q1)*cos(q2) + 24*sin(q1)*sin(q2)*cos(q2) + 24*sin(q2)^2*cos(q1)))/(l*(76 - 45*cos(q2)^2 + 9*cos(q2)^2*cos(q3)^2 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 27*cos(q3)^2))`
-/// - `q3'' = (3/2)*(l*(6*(7 + 5*cos(q2))*sin(q2)*cos(q3)^2 + 3*(19 + 8*cos(q2))*sin(q2)*sin(q3)^2 + 2*(7 + 9*cos(q2))*sin(q2)*cos(q3) - (41 + 18*sin(q2)^2 + 31*cos(q2))*sin(q3) - (27 + 6*sin(q2)^2 + 15*cos(q2))*sin(q3)*cos(q3))*q1'^2 + l*(60*sin(q2)*cos(q2)*cos(q3)^2 + 36*sin(q2)*cos(q2)*cos(q3) + (36*cos(q2)^2 - 118)*sin(q3) + 48*sin(q2)*sin(q3)^2*cos(q2) + (12*cos(q2)^2 - 66)*sin(q3)*cos(q3))*q1'*q2' + l*(6*sin(q2)*cos(q2) + 18*sin(q2)*cos(q2)*cos(q3) + (18*cos(q2)^2 - 38)*sin(q3) - 12*sin(q2)*sin(q3)^2*cos(q2) + (12*cos(q2)^2 - 36)*sin(q3)*cos(q3))*q1'*q3' + l*(30*sin(q2)*cos(q2)*cos(q3)^2 + 18*sin(q2)*cos(q2)*cos(q3) + (18*cos(q2)^2 - 59)*sin(q3) + 24*sin(q2)*sin(q3)^2*cos(q2) + (6*cos(q2)^2 - 33)*sin(q3)*cos(q3))*q2'^2 + l*(6*sin(q2)*cos(q2) + 18*sin(q2)*cos(q2)*cos(q3) + (18*cos(q2)^2 - 38)*sin(q3) - 12*sin(q2)*sin(q3)^2*cos(q2) + (12*cos(q2)^2 - 36)*sin(q3)*cos(q3))*q2'*q3' + l*(3*sin(q2)*cos(q2) + 9*sin(q2)*cos(q2)*cos(q3) + (9*cos(q2)^2 - 19)*sin(q3) - 6*sin(q2)*sin(q3)^2*cos(q2) + 6*(cos(q2)^2 - 3)*sin(q3)*cos(q3))*q3'^2 - g*(42*sin(q1)*sin(q2) + 3*cos(q1)*cos(q2) + 3*(5*sin(q1)*sin(q2) + cos(q1)*cos(q2))*sin(q3)^2 + (14*sin(q1)*sin(q2) + cos(q1)*cos(q2))*cos(q3) + (8*sin(q2)*cos(q1) - 31*sin(q1)*cos(q2))*sin(q3) + (3*sin(q2)*cos(q1) - 15*sin(q1)*cos(q2))*sin(q3)*cos(q3)))/(l*(76 - 45*cos(q2)^2 + 9*cos(q2)^2*cos(q3)^2 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 27*cos(q3)^2))`
+/// - `q1'' = 3*(l*(3*(7 + 8*cos(q2))*sin(q2) + 3*(1 + 2*cos(q2))*sin(q2)*sin(q3)^2 + 3*(2*sin(q2)^2 - 1 - cos(q2))*sin(q3)*cos(q3) + 7*sin(q2)*cos(q3) - 2*sin(q3)*cos(q2))*q1'^2 + l*(42*sin(q2) + 6*sin(q2)*sin(q3)^2 + 14*sin(q2)*cos(q3) - 4*sin(q3)*cos(q2) - 6*sin(q3)*cos(q2)*cos(q3))*q1'*q2' + l*(14*sin(q2)*cos(q3) - 4*sin(q3)*cos(q2))*q1'*q3' + l*(21*sin(q2) + 3*sin(q2)*sin(q3)^2 + 7*sin(q2)*cos(q3) - 2*sin(q3)*cos(q2) - 3*sin(q3)*cos(q2)*cos(q3))*q2'^2 + l*(14*sin(q2)*cos(q3) - 4*sin(q3)*cos(q2))*q2'*q3' + l*(7*sin(q2)*cos(q3) - 2*sin(q3)*cos(q2))*q3'^2 - g*(11*cos(q1) + (15*cos(q1) + 6*sin(q1)*sin(q2)*cos(q2) + 6*sin(q2)^2*cos(q1))*sin(q3)^2 + (6*sin(q1)*sin(q2)^2 - 3*sin(q1) - 6*sin(q2)*cos(q1)*cos(q2))*sin(q3)*cos(q3) + 24*sin(q1)*sin(q2)*cos(q2) + 24*sin(q2)^2*cos(q1)))/(2*l*(76 - 45*cos(q2)^2 + 9*cos(q2)^2*cos(q3)^2 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 27*cos(q3)^2))`
+/// - `q2'' = 3*(l*((10 + 9*sin(q2)^2 + 2*cos(q2))*sin(q3) - 3*(21 + 17*cos(q2))*sin(q2) - 6*(3 + cos(q2))*sin(q2)*sin(q3)^2 - (7 + 9*cos(q2))*sin(q2)*cos(q3) + (12 + 18*cos(q2) + 6*cos(q2)^2)*sin(q3)*cos(q3))*q1'^2 + 2*l*((10 + 9*sin(q2)^2 + 2*cos(q2))*sin(q3) - 3*(7 + 9*cos(q2))*sin(q2) - (7 + 9*cos(q2))*sin(q2)*cos(q3) - 3*sin(q2)*sin(q3)^2 + (15 + 3*cos(q2))*sin(q3)*cos(q3))*q1'*q2' + l*(18*sin(q2)^2*sin(q3) - 18*sin(q2)*cos(q2)*cos(q3) - 14*sin(q2)*cos(q3) + 20*sin(q3) + 4*sin(q3)*cos(q2))*q1'*q3' + l*((10 + 9*sin(q2)^2 + 2*cos(q2))*sin(q3) - 3*(7 + 9*cos(q2))*sin(q2) - (7 + 9*cos(q2))*sin(q2)*cos(q3) - 3*sin(q2)*sin(q3)^2 + (15 + 3*cos(q2))*sin(q3)*cos(q3))*q2'^2 + l*(18*sin(q2)^2*sin(q3) - 18*sin(q2)*cos(q2)*cos(q3) - 14*sin(q2)*cos(q3) + 20*sin(q3) + 4*sin(q3)*cos(q2))*q2'*q3' + l*(9*sin(q2)^2*sin(q3) - 9*sin(q2)*cos(q2)*cos(q3) - 7*sin(q2)*cos(q3) + 10*sin(q3) + 2*sin(q3)*cos(q2))*q3'^2 + g*(11*cos(q1) + (15*cos(q1) + 15*sin(q1)*sin(q2) + 3*cos(q1)*cos(q2) + 6*sin(q1)*sin(q2)*cos(q2) + 6*sin(q2)^2*cos(q1))*sin(q3)^2 - 3*(sin(q1) - 2*sin(q1)*sin(q2)^2 + 5*sin(q1)*cos(q2) - sin(q2)*cos(q1) + 2*sin(q2)*cos(q1)*cos(q2))*sin(q3)*cos(q3) + 42*sin(q1)*sin(q2) + 3*cos(q1)*cos(q2) + 24*sin(q1)*sin(q2)*cos(q2) + 24*sin(q2)^2*cos(q1)))/(2*l*(76 - 45*cos(q2)^2 + 9*cos(q2)^2*cos(q3)^2 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 27*cos(q3)^2))`
+/// - `q3'' = 3*(l*(6*(7 + 5*cos(q2))*sin(q2)*cos(q3)^2 + 3*(19 + 8*cos(q2))*sin(q2)*sin(q3)^2 + 2*(7 + 9*cos(q2))*sin(q2)*cos(q3) - (41 + 18*sin(q2)^2 + 31*cos(q2))*sin(q3) - (27 + 6*sin(q2)^2 + 15*cos(q2))*sin(q3)*cos(q3))*q1'^2 + l*(60*sin(q2)*cos(q2)*cos(q3)^2 + 36*sin(q2)*cos(q2)*cos(q3) + (36*cos(q2)^2 - 118)*sin(q3) + 48*sin(q2)*sin(q3)^2*cos(q2) + (12*cos(q2)^2 - 66)*sin(q3)*cos(q3))*q1'*q2' + l*(6*sin(q2)*cos(q2) + 18*sin(q2)*cos(q2)*cos(q3) + (18*cos(q2)^2 - 38)*sin(q3) - 12*sin(q2)*sin(q3)^2*cos(q2) + (12*cos(q2)^2 - 36)*sin(q3)*cos(q3))*q1'*q3' + l*(30*sin(q2)*cos(q2)*cos(q3)^2 + 18*sin(q2)*cos(q2)*cos(q3) + (18*cos(q2)^2 - 59)*sin(q3) + 24*sin(q2)*sin(q3)^2*cos(q2) + (6*cos(q2)^2 - 33)*sin(q3)*cos(q3))*q2'^2 + l*(6*sin(q2)*cos(q2) + 18*sin(q2)*cos(q2)*cos(q3) + (18*cos(q2)^2 - 38)*sin(q3) - 12*sin(q2)*sin(q3)^2*cos(q2) + (12*cos(q2)^2 - 36)*sin(q3)*cos(q3))*q2'*q3' + l*(3*sin(q2)*cos(q2) + 9*sin(q2)*cos(q2)*cos(q3) + (9*cos(q2)^2 - 19)*sin(q3) - 6*sin(q2)*sin(q3)^2*cos(q2) + 6*(cos(q2)^2 - 3)*sin(q3)*cos(q3))*q3'^2 - g*(42*sin(q1)*sin(q2) + 3*cos(q1)*cos(q2) + 3*(5*sin(q1)*sin(q2) + cos(q1)*cos(q2))*sin(q3)^2 + (14*sin(q1)*sin(q2) + cos(q1)*cos(q2))*cos(q3) + (8*sin(q2)*cos(q1) - 31*sin(q1)*cos(q2))*sin(q3) + (3*sin(q2)*cos(q1) - 15*sin(q1)*cos(q2))*sin(q3)*cos(q3)))/(2*l*(76 - 45*cos(q2)^2 + 9*cos(q2)^2*cos(q3)^2 - 9*sin(q2)*sin(q3)*cos(q2)*cos(q3) - 27*cos(q3)^2))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(
@@ -339,7 +339,7 @@ pub fn accelerations(
     let w9 = 9.0 * q2_dot;
     let q2_dot_sq = q2_dot * q2_dot;
     let q1_dot_sq = q1_dot * q1_dot;
-    let w10 = sin_q1 * p.n9_2ths_g_over_l;
+    let w10 = sin_q1 * p.nine_g_over_two_l;
     let cos_q3_cos_q1 = cos_q3 * cos_q1;
     let w11 = q3_dot * 6.0;
     let w12 = sin_q1 * p.n45_g_over_l;
@@ -369,7 +369,7 @@ pub fn accelerations(
     let w26 = q3_dot_sq * 13.5;
     let w27 = q3_dot * 57.0;
     let w28 = q3_dot_sq * 28.5;
-    let w29 = sin_q1 * p.n171_2ths_g_over_l;
+    let w29 = sin_q1 * p.n171_g_over_two_l;
     let w30 = q3_dot * 18.0;
     let w31 = q1_dot * 9.0 + (q2_dot * 18.0 + w30);
     let w32 = q1_dot * 27.0 + (w24 + q2_dot * 54.0);
@@ -422,7 +422,7 @@ pub fn accelerations(
                 + (sin_q3
                     * (q1_dot * (q2_dot * 45.0 + q1_dot * 18.0)
                         + (w10 + q2_dot_sq * 22.5))
-                    - cos_q3_cos_q1 * p.n63_2ths_g_over_l))
+                    - cos_q3_cos_q1 * p.n63_g_over_two_l))
             + (sin_q3
                 * (q1_dot * (q1_dot * 28.5 + (q2_dot * 57.0 + w27))
                     + (q2_dot * (w27 + q2_dot * 28.5) + w28))
@@ -436,11 +436,11 @@ pub fn accelerations(
                         + q3_dot_sq * (w3 + 13.5)))
                 + (sin_q3
                     * (cos_q2 * (q1_dot * w31 + (q2_dot * (w9 + w30) + 9.0 * q3_dot_sq))
-                        + (sin_q1 * p.n45_2ths_g_over_l - q1_dot_sq * 22.5))
+                        + (sin_q1 * p.n45_g_over_two_l - q1_dot_sq * 22.5))
                     + cos_q1 * (p.g_over_l * (w6 - 1.5))))
             + (sin_q3
                 * (cos_q2 * (q1_dot * w32 + (w26 + q2_dot * w25))
-                    + (sin_q1 * p.n93_2ths_g_over_l - q1_dot_sq * 46.5))
+                    + (sin_q1 * p.n93_g_over_two_l - q1_dot_sq * 46.5))
                 + (sin_q2
                     * (q1_dot * (w14 - w33)
                         + (q2_dot * (q2_dot * 36.0 - w33) - 4.5 * q3_dot_sq))
@@ -452,7 +452,7 @@ pub fn accelerations(
                 * (cos_q3
                     * (q1_dot * (q1_dot * 49.5 + (q2_dot * 99.0 + w34))
                         + (q2_dot * (w34 + q2_dot * 49.5)
-                            + (q3_dot_sq * 27.0 + p.n9_2ths_g_over_l * sin_q2_cos_q1)))
+                            + (q3_dot_sq * 27.0 + p.nine_g_over_two_l * sin_q2_cos_q1)))
                     + (q1_dot * (q1_dot * 88.5 + (w27 + q2_dot * 177.0))
                         + (q2_dot * (w27 + q2_dot * 88.5)
                             + (w28 + sin_q2_cos_q1 * p.n12_g_over_l)))))) / w18;

@@ -93,7 +93,7 @@ pub struct Params {
     m2_l: f64,
     /// `m2*g`.
     m2_g: f64,
-    /// `(3/2)*m2*l*r^2*g*(m1 + 2*m2)/(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)`.
+    /// `3*m2*l*r^2*g*(m1 + 2*m2)/(2*(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2))`.
     k_4: f64,
     /// `(1/12)*(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)`.
     k_5: f64,
@@ -258,7 +258,7 @@ pub fn rhs(p: &Params, t: f64, state: &[f64; 2 * N]) -> Result<[f64; 2 * N], Sin
 /// - `Z = 0`
 /// - `Mx = 0`
 /// - `My = 0`
-/// - `Mz = -(3/2)*m2*l*r^2*g*(m1 + 2*m2)*sin(q)/(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)`
+/// - `Mz = -3*m2*l*r^2*g*(m1 + 2*m2)*sin(q)/(2*(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn reactions(

@@ -258,11 +258,22 @@ fn positioned(checked: &eom_lang::Model, model: &eom_mech::Model, e: &DeriveErro
                 .with_help("place both points from one fixed point (`point P = O + ...`), so that the vector between them is known");
             return Diagnostics::single(&checked.source, d);
         }
-        DeriveError::NoDefaultAxis(_) => (
-            ErrorCode::Derivation,
-            body_span,
-            Some("add `equations moment at P on X1, X2, ...`"),
-        ),
+        DeriveError::NoDefaultAxis(name) => {
+            let span = checked
+                .coordinates
+                .iter()
+                .find(|c| c.name == *name)
+                .map_or(body_span, |c| c.span);
+            // The moment point a user would write: the body's fixed point.
+            let point = model
+                .joints
+                .first()
+                .map_or("O", |j| model.point_name(j.at));
+            let d = Diagnostic::new(ErrorCode::Derivation, span, e.to_string()).with_help(format!(
+                "add `equations moment at {point} on X1, X2, ...`, one axis per coordinate"
+            ));
+            return Diagnostics::single(&checked.source, d);
+        }
         _ => (
             e.code(),
             statement_span(checked, model, e).unwrap_or(body_span),

@@ -88,7 +88,7 @@ pub enum DeriveError {
         body: String,
     },
     /// A coordinate that is not a rotation angle has no default axis.
-    #[error("coordinate `{0}` is not a rotation angle, so it has no default projection axis; add an `equations moment at P on ...` statement")]
+    #[error("coordinate `{0}` is not a rotation angle, so it has no default projection axis: the projections must be given")]
     NoDefaultAxis(String),
     /// The projection axes are not one per coordinate and one per unknown
     /// they solve.

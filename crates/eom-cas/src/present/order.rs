@@ -4,7 +4,8 @@
 //! sums, coordinate derivatives (higher order first, then declaration
 //! order), unknowns, time, then sin and cos. Terms: by their dynamic
 //! variables, higher derivatives first, then coordinate order, terms with no
-//! dynamic variable last; and a sum starts with a positive term when it has
+//! dynamic variable last, then, in a sum without angles, fewer constant
+//! factors first (A + m d²); and a sum starts with a positive term when it has
 //! one (`C − A`, not `−A + C`). A difference of two names of a cycle (a
 //! body's principal moments A, B, C) is written in the cycle's order,
 //! B − C, C − A, A − B, its sign carried by the product it is a factor of:
@@ -170,6 +171,7 @@ impl SymbolOrder {
         key.dynamics.sort();
         key.unknowns.sort();
         key.constants.sort();
+        key.degree = constant_degree(t);
         key.static_term = key.dynamics.is_empty();
         key
     }
@@ -209,8 +211,16 @@ impl SymbolOrder {
         match s {
             Shape::Sum(terms) => {
                 let terms: Vec<Shape> = terms.into_iter().map(|t| self.arrange(t)).collect();
-                let mut terms = self.along_cycles(terms);
-                terms.sort_by_cached_key(|t| self.term_key(t));
+                let terms = self.along_cycles(terms);
+                let mut keyed: Vec<(TermKey, Shape)> =
+                    terms.into_iter().map(|t| (self.term_key(&t), t)).collect();
+                // The degree orders sums of constants and rates (A + m d²);
+                // among angles the declaration order reads better.
+                if keyed.iter().any(|(k, _)| !k.angles.is_empty()) {
+                    keyed.iter_mut().for_each(|(k, _)| k.degree = 0);
+                }
+                keyed.sort_by(|a, b| a.0.cmp(&b.0));
+                let mut terms: Vec<Shape> = keyed.into_iter().map(|(_, t)| t).collect();
                 if terms.first().is_some_and(Shape::is_negative) {
                     if let Some(i) = terms.iter().position(|t| !t.is_negative()) {
                         let positive = terms.remove(i);
@@ -238,11 +248,29 @@ impl SymbolOrder {
     }
 }
 
+/// How many constant factors a term multiplies: m d² three, A one,
+/// l(m₁ + 2 m₂) two (a sum counts as its highest term).
+fn constant_degree(s: &Shape) -> usize {
+    match s {
+        Shape::Symbol(Symbol::Param(_) | Symbol::Initial { .. }) => 1,
+        Shape::Product(fs) => fs.iter().map(constant_degree).sum(),
+        Shape::Sum(ts) => ts.iter().map(constant_degree).max().unwrap_or(0),
+        Shape::Neg(x) => constant_degree(x),
+        Shape::Power(x, e) => constant_degree(x) * e.unsigned_abs() as usize,
+        Shape::Quotient(n, d) => constant_degree(n).saturating_sub(constant_degree(d)),
+        Shape::Root(x, k) => constant_degree(x) / *k as usize,
+        _ => 0,
+    }
+}
+
 #[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
 struct TermKey {
     static_term: bool,
     dynamics: Vec<(i64, (usize, String))>,
     unknowns: Vec<(usize, String)>,
+    /// Fewer constant factors first in a sum without angles: A + m d²,
+    /// the parallel-axis theorem's order.
+    degree: usize,
     constants: Vec<(usize, String)>,
     angles: Vec<(usize, String)>,
 }
@@ -333,9 +361,10 @@ mod tests {
         same(sum(term("C", "B")), sum(term("B", "C").negate()));
         same(sum(term("B", "A").negate()), sum(term("A", "B")));
         kept(sum(term("C", "A")));
+        // Fewer constant factors first.
         assert_eq!(
             order.arrange(sum(term("C", "B"))).to_string(),
-            "w*(C - B) + u"
+            "u + w*(C - B)"
         );
         // A product alone, or the one positive term of a sum, is kept.
         kept(term("C", "B"));

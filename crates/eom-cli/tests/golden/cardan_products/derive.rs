@@ -99,67 +99,67 @@ pub struct Params {
     k: f64,
     /// `2*P`.
     two_P: f64,
-    /// `-(m*d^2 - I1 + I2)`.
-    minus_m_d_sq_minus_I1_plus_I2: f64,
+    /// `-(I2 - I1 + m*d^2)`.
+    minus_I2_minus_I1_plus_m_d_sq: f64,
     /// `I2 - I3`.
     I2_minus_I3: f64,
-    /// `m*d^2 + I3`.
-    m_d_sq_plus_I3: f64,
+    /// `I3 + m*d^2`.
+    I3_plus_m_d_sq: f64,
     /// `4*P`.
     four_P: f64,
-    /// `-2*(m*d^2 - I1 + I2)`.
-    minus_two_m_d_sq_minus_I1_plus_I2: f64,
+    /// `-2*(I2 - I1 + m*d^2)`.
+    minus_two_I2_minus_I1_plus_m_d_sq: f64,
     /// `m*g*d`.
     m_g_d: f64,
     /// `2*(I2 - I3)`.
     two_I2_minus_I3: f64,
-    /// `-(2*m*d^2 - I1 + I2 + I3)`.
+    /// `-(I2 - I1 + I3 + 2*m*d^2)`.
     k_2: f64,
     /// `I1 - I2 + I3`.
     I1_minus_I2_plus_I3: f64,
-    /// `m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2`.
+    /// `I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1`.
     k_3: f64,
-    /// `(m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3 - m*d^2*I1^2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 - I1^2*I3 + I1*I3^2 + I2^2*I3 - I2*I3^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `(I1*I3^2 - I1^2*I3 + I2^2*I3 - I2*I3^2 - m*d^2*I1^2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 + m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_4: f64,
-    /// `2*P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `2*P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_5: f64,
-    /// `P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_6: f64,
-    /// `m*g*d*P*(m*d^2 + I3)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `m*g*d*P*(I3 + m*d^2)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_7: f64,
-    /// `I1*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `I1*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_8: f64,
-    /// `(2*m^2*d^4*I1 - m*d^2*I1^2 + m*d^2*I1*I2 + 3*m*d^2*I1*I3 - 2*m*d^2*P^2 - I1^2*I3 + I1*I2*I3 + I1*I3^2 - 2*I3*P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `(I1*I2*I3 - I1^2*I3 + I1*I3^2 - 2*I3*P^2 - m*d^2*I1^2 + m*d^2*I1*I2 + 3*m*d^2*I1*I3 - 2*m*d^2*P^2 + 2*m^2*d^4*I1)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_9: f64,
-    /// `m*g*d*I1*(m*d^2 + I3)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `m*g*d*I1*(I3 + m*d^2)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_10: f64,
-    /// `-(m^2*d^4*I2 - m^2*d^4*I3 + m*d^2*I2^2 - m*d^2*I3^2 + m*d^2*P^2 + I2^2*I3 - I2*I3^2 + I3*P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `-(I2^2*I3 - I2*I3^2 + I3*P^2 + m*d^2*I2^2 - m*d^2*I3^2 + m*d^2*P^2 + m^2*d^4*I2 - m^2*d^4*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_11: f64,
-    /// `(m^2*d^4*I1 - m^2*d^4*I2 + m^2*d^4*I3 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*I2^2 + m*d^2*I3^2 - 2*m*d^2*P^2 + I1*I2*I3 - I2^2*I3 + I2*I3^2 - 2*I3*P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `(I1*I2*I3 - I2^2*I3 + I2*I3^2 - 2*I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*I2^2 + m*d^2*I3^2 - 2*m*d^2*P^2 + m^2*d^4*I1 - m^2*d^4*I2 + m^2*d^4*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_12: f64,
-    /// `-(m^2*d^4*I2 - m^2*d^4*I3 - 2*m*d^2*I1*I2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 + m*d^2*P^2 + I1^2*I2 - I1^2*I3 - I1*I2^2 + I1*I3^2 - I1*P^2 + I2^2*I3 - I2*I3^2 + I2*P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `-(I1^2*I2 - I1^2*I3 - I1*I2^2 + I1*I3^2 - I1*P^2 + I2^2*I3 - I2*I3^2 + I2*P^2 - 2*m*d^2*I1*I2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 + m*d^2*P^2 + m^2*d^4*I2 - m^2*d^4*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_13: f64,
-    /// `2*P*(m*d^2*I3 - m*d^2*I2 + I1*I2 - I1*I3 - I2*I3 + I3^2 - P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `2*P*(I1*I2 - I1*I3 - I2*I3 + I3^2 - P^2 - m*d^2*I2 + m*d^2*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_14: f64,
-    /// `2*P*(m*d^2*I1 - m*d^2*I2 + m*d^2*I3 + 2*I1*I2 - I1*I3 - I2*I3 + I3^2 - 2*P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `2*P*(2*I1*I2 - I1*I3 - I2*I3 + I3^2 - 2*P^2 + m*d^2*I1 - m*d^2*I2 + m*d^2*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_15: f64,
-    /// `(m^2*d^4*I1 - m^2*d^4*I2 + m^2*d^4*I3 - m*d^2*I1^2 + 4*m*d^2*I1*I2 - 2*m*d^2*I1*I3 - m*d^2*I2^2 + m*d^2*I3^2 - 2*m*d^2*P^2 - 2*I1^2*I2 + I1^2*I3 + 2*I1*I2^2 - I1*I3^2 + 2*I1*P^2 - I2^2*I3 + I2*I3^2 - 2*I2*P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `(I1^2*I3 - 2*I1^2*I2 + 2*I1*I2^2 - I1*I3^2 + 2*I1*P^2 - I2^2*I3 + I2*I3^2 - 2*I2*P^2 - m*d^2*I1^2 + 4*m*d^2*I1*I2 - 2*m*d^2*I1*I3 - m*d^2*I2^2 + m*d^2*I3^2 - 2*m*d^2*P^2 + m^2*d^4*I1 - m^2*d^4*I2 + m^2*d^4*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_16: f64,
-    /// `(2*m*d^2*I1*I2 - 2*m*d^2*I1*I3 - I1^2*I2 + I1^2*I3 + I1*I2^2 - I1*I3^2 + I1*P^2 - I2*P^2 + I3*P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `(I1^2*I3 - I1^2*I2 + I1*I2^2 - I1*I3^2 + I1*P^2 - I2*P^2 + I3*P^2 + 2*m*d^2*I1*I2 - 2*m*d^2*I1*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_17: f64,
-    /// `P*(m*d^2*I3 - m*d^2*I2 + I1*I2 - I1*I3 - I2*I3 + I3^2 - P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `P*(I1*I2 - I1*I3 - I2*I3 + I3^2 - P^2 - m*d^2*I2 + m*d^2*I3)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_18: f64,
-    /// `(m^2*d^4*I1 - m*d^2*I1^2 + 2*m*d^2*I1*I2 - m*d^2*P^2 - I1^2*I2 + I1*I2^2 + I1*P^2 - I2*P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `(I1*I2^2 - I1^2*I2 + I1*P^2 - I2*P^2 - m*d^2*I1^2 + 2*m*d^2*I1*I2 - m*d^2*P^2 + m^2*d^4*I1)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_19: f64,
-    /// `2*P*(m*d^2*I1 + I1*I2 - P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `2*P*(I1*I2 - P^2 + m*d^2*I1)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_20: f64,
-    /// `m*g*d*(m*d^2*I1 + I1*I2 - P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `m*g*d*(I1*I2 - P^2 + m*d^2*I1)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_21: f64,
-    /// `P*(m*d^2*I1 + I1*I2 - P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `P*(I1*I2 - P^2 + m*d^2*I1)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_22: f64,
-    /// `k*(m*d^2*I1 + I1*I2 - P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `k*(I1*I2 - P^2 + m*d^2*I1)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_23: f64,
-    /// `m*g*d*(I1*I2 - I1*I3 - P^2)/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`.
+    /// `m*g*d*(I1*I2 - I1*I3 - P^2)/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`.
     k_24: f64,
     /// `m*d`.
     m_d: f64,
@@ -167,12 +167,12 @@ pub struct Params {
     two_m_d: f64,
     /// `m*g`.
     m_g: f64,
-    /// `-(1/2)*(m*d^2 - I1 + I2)`.
-    minus_half_m_d_sq_minus_I1_plus_I2: f64,
+    /// `-(1/2)*(I2 - I1 + m*d^2)`.
+    minus_half_I2_minus_I1_plus_m_d_sq: f64,
     /// `(1/2)*(I2 - I3)`.
     half_I2_minus_I3: f64,
-    /// `(1/2)*(m*d^2 + I3)`.
-    half_m_d_sq_plus_I3: f64,
+    /// `(1/2)*(I3 + m*d^2)`.
+    half_I3_plus_m_d_sq: f64,
     /// `(1/2)*I1`.
     half_I1: f64,
 }
@@ -233,11 +233,11 @@ impl Params {
             P: parameters.P,
             k: parameters.k,
             two_P: 2.0 * parameters.P,
-            minus_m_d_sq_minus_I1_plus_I2: w3 - w2,
+            minus_I2_minus_I1_plus_m_d_sq: w3 - w2,
             I2_minus_I3: w4,
-            m_d_sq_plus_I3: w5,
+            I3_plus_m_d_sq: w5,
             four_P: parameters.P * 4.0,
-            minus_two_m_d_sq_minus_I1_plus_I2: w9 - w8,
+            minus_two_I2_minus_I1_plus_m_d_sq: w9 - w8,
             m_g_d: w10,
             two_I2_minus_I3: w7 - w11,
             k_2: w3 - parameters.I3 - w8,
@@ -276,9 +276,9 @@ impl Params {
             m_d: w37,
             two_m_d: 2.0 * w37,
             m_g: parameters.m * parameters.g,
-            minus_half_m_d_sq_minus_I1_plus_I2: w38 - w39 - w40,
+            minus_half_I2_minus_I1_plus_m_d_sq: w38 - w39 - w40,
             half_I2_minus_I3: w39 - w41,
-            half_m_d_sq_plus_I3: w40 + w41,
+            half_I3_plus_m_d_sq: w40 + w41,
             half_I1: w38,
         }
     }
@@ -352,15 +352,15 @@ impl Energy {
 
 /// The mass matrix M(q) of M q'' = f:
 ///
-/// - `M[0][0] = ((m*d^2 + I2)*sin(gamma)^2 + I1*cos(gamma)^2 + 2*P*sin(gamma)*cos(gamma))*cos(beta)^2 + (m*d^2 + I3)*sin(beta)^2`
-/// - `M[0][1] = -((m*d^2 - I1 + I2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*cos(beta)`
-/// - `M[0][2] = (m*d^2 + I3)*sin(beta)`
-/// - `M[1][0] = -((m*d^2 - I1 + I2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*cos(beta)`
-/// - `M[1][1] = (m*d^2 + I2)*cos(gamma)^2 + I1*sin(gamma)^2 - 2*P*sin(gamma)*cos(gamma)`
+/// - `M[0][0] = ((I2 + m*d^2)*sin(gamma)^2 + I1*cos(gamma)^2 + 2*P*sin(gamma)*cos(gamma))*cos(beta)^2 + (I3 + m*d^2)*sin(beta)^2`
+/// - `M[0][1] = -((I2 - I1 + m*d^2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*cos(beta)`
+/// - `M[0][2] = (I3 + m*d^2)*sin(beta)`
+/// - `M[1][0] = -((I2 - I1 + m*d^2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*cos(beta)`
+/// - `M[1][1] = (I2 + m*d^2)*cos(gamma)^2 + I1*sin(gamma)^2 - 2*P*sin(gamma)*cos(gamma)`
 /// - `M[1][2] = 0`
-/// - `M[2][0] = (m*d^2 + I3)*sin(beta)`
+/// - `M[2][0] = (I3 + m*d^2)*sin(beta)`
 /// - `M[2][1] = 0`
-/// - `M[2][2] = m*d^2 + I3`
+/// - `M[2][2] = I3 + m*d^2`
 #[inline]
 #[allow(non_snake_case)]
 pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; N]; N] {
@@ -369,21 +369,21 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; 
     let (sin_beta, cos_beta) = beta.sin_cos();
     let (sin_gamma, cos_gamma) = gamma.sin_cos();
     let w1 = cos_gamma
-        * (p.two_P * sin_gamma + cos_gamma * p.minus_m_d_sq_minus_I1_plus_I2);
+        * (p.two_P * sin_gamma + cos_gamma * p.minus_I2_minus_I1_plus_m_d_sq);
     let w2 = cos_beta
         * (cos_gamma
-            * (sin_gamma * p.minus_m_d_sq_minus_I1_plus_I2 - cos_gamma * p.two_P) + p.P);
-    let w3 = p.m_d_sq_plus_I3 * sin_beta;
-    let m00 = cos_beta * (cos_beta * (w1 + p.I2_minus_I3)) + p.m_d_sq_plus_I3;
+            * (sin_gamma * p.minus_I2_minus_I1_plus_m_d_sq - cos_gamma * p.two_P) + p.P);
+    let w3 = p.I3_plus_m_d_sq * sin_beta;
+    let m00 = cos_beta * (cos_beta * (w1 + p.I2_minus_I3)) + p.I3_plus_m_d_sq;
     let m11 = p.I1 - w1;
-    [[m00, w2, w3], [w2, m11, 0.0], [w3, 0.0, p.m_d_sq_plus_I3]]
+    [[m00, w2, w3], [w2, m11, 0.0], [w3, 0.0, p.I3_plus_m_d_sq]]
 }
 
 /// The forcing f(q, q') of M q'' = f:
 ///
-/// - `f[0] = 2*(I1*cos(gamma)^2 - m*d^2*cos(gamma)^2 + I2*sin(gamma)^2 - I3 + 2*P*sin(gamma)*cos(gamma))*alpha'*beta'*sin(beta)*cos(beta) - 2*((m*d^2 - I1 + I2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*alpha'*gamma'*cos(beta)^2 - ((m*d^2 - I1 + I2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*beta'^2*sin(beta) - (2*(m*d^2 - I1 + I2)*sin(gamma)^2 + I1 - I2 + I3 + 4*P*sin(gamma)*cos(gamma))*beta'*gamma'*cos(beta) - k*gamma'*sin(beta) - m*g*d*(sin(alpha)*sin(beta)*cos(gamma) + sin(gamma)*cos(alpha))`
-/// - `f[1] = ((m*d^2 - I1 + I2)*cos(gamma)^2 - I2 + I3 - 2*P*sin(gamma)*cos(gamma))*alpha'^2*sin(beta)*cos(beta) + (2*(m*d^2 - I1 + I2)*cos(gamma)^2 + I1 - I2 + I3 - 4*P*sin(gamma)*cos(gamma))*alpha'*gamma'*cos(beta) + 2*((m*d^2 - I1 + I2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*beta'*gamma' + m*g*d*cos(alpha)*cos(beta)*cos(gamma)`
-/// - `f[2] = ((m*d^2 - I1 + I2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*alpha'^2*cos(beta)^2 + (2*(m*d^2 - I1 + I2)*sin(gamma)^2 - (2*m*d^2 - I1 + I2 + I3) + 4*P*sin(gamma)*cos(gamma))*alpha'*beta'*cos(beta) + (P - (m*d^2 - I1 + I2)*sin(gamma)*cos(gamma) - 2*P*cos(gamma)^2)*beta'^2 - k*gamma' - m*g*d*(sin(alpha)*cos(gamma) + sin(beta)*sin(gamma)*cos(alpha))`
+/// - `f[0] = 2*(I1*cos(gamma)^2 - m*d^2*cos(gamma)^2 + I2*sin(gamma)^2 - I3 + 2*P*sin(gamma)*cos(gamma))*alpha'*beta'*sin(beta)*cos(beta) - 2*((I2 - I1 + m*d^2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*alpha'*gamma'*cos(beta)^2 - ((I2 - I1 + m*d^2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*beta'^2*sin(beta) - (2*(I2 - I1 + m*d^2)*sin(gamma)^2 + I1 - I2 + I3 + 4*P*sin(gamma)*cos(gamma))*beta'*gamma'*cos(beta) - k*gamma'*sin(beta) - m*g*d*(sin(alpha)*sin(beta)*cos(gamma) + sin(gamma)*cos(alpha))`
+/// - `f[1] = ((I2 - I1 + m*d^2)*cos(gamma)^2 - I2 + I3 - 2*P*sin(gamma)*cos(gamma))*alpha'^2*sin(beta)*cos(beta) + (2*(I2 - I1 + m*d^2)*cos(gamma)^2 + I1 - I2 + I3 - 4*P*sin(gamma)*cos(gamma))*alpha'*gamma'*cos(beta) + 2*((I2 - I1 + m*d^2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*beta'*gamma' + m*g*d*cos(alpha)*cos(beta)*cos(gamma)`
+/// - `f[2] = ((I2 - I1 + m*d^2)*sin(gamma)*cos(gamma) + P - 2*P*sin(gamma)^2)*alpha'^2*cos(beta)^2 + (2*(I2 - I1 + m*d^2)*sin(gamma)^2 - (I2 - I1 + I3 + 2*m*d^2) + 4*P*sin(gamma)*cos(gamma))*alpha'*beta'*cos(beta) + (P - (I2 - I1 + m*d^2)*sin(gamma)*cos(gamma) - 2*P*cos(gamma)^2)*beta'^2 - k*gamma' - m*g*d*(sin(alpha)*cos(gamma) + sin(beta)*sin(gamma)*cos(alpha))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
@@ -396,13 +396,13 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let (sin_gamma, cos_gamma) = gamma.sin_cos();
     let (sin_beta, cos_beta) = beta.sin_cos();
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
-    let w1 = p.four_P * sin_gamma + cos_gamma * p.minus_two_m_d_sq_minus_I1_plus_I2;
-    let w2 = sin_gamma * p.minus_m_d_sq_minus_I1_plus_I2 - cos_gamma * p.two_P;
+    let w1 = p.four_P * sin_gamma + cos_gamma * p.minus_two_I2_minus_I1_plus_m_d_sq;
+    let w2 = sin_gamma * p.minus_I2_minus_I1_plus_m_d_sq - cos_gamma * p.two_P;
     let cos_beta_gamma_dot = cos_beta * gamma_dot;
     let alpha_dot_cos_beta = alpha_dot * cos_beta;
     let w3 = p.two_P
         + cos_gamma
-            * (sin_gamma * p.minus_two_m_d_sq_minus_I1_plus_I2 - cos_gamma * p.four_P);
+            * (sin_gamma * p.minus_two_I2_minus_I1_plus_m_d_sq - cos_gamma * p.four_P);
     let sin_gamma_cos_alpha = sin_gamma * cos_alpha;
     let w4 = p.I1_minus_I2_plus_I3 - cos_gamma * w1;
     let w5 = p.P + cos_gamma * w2;
@@ -421,7 +421,7 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
                     * (sin_beta
                         * (cos_gamma
                             * (sin_gamma * p.two_P
-                                + cos_gamma * p.minus_m_d_sq_minus_I1_plus_I2)
+                                + cos_gamma * p.minus_I2_minus_I1_plus_m_d_sq)
                             + p.I2_minus_I3))) + p.m_g_d * (cos_gamma * cos_alpha))
         - w3 * (beta_dot * gamma_dot);
     let f2 = beta_dot * (beta_dot * w5)
@@ -433,7 +433,7 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
 
 /// The determinant of the mass matrix:
 ///
-/// - `det M = (m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)*cos(beta)^2`
+/// - `det M = (I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)*cos(beta)^2`
 #[inline]
 #[allow(non_snake_case)]
 pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
@@ -444,9 +444,9 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 
 /// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
-/// - `alpha'' = (((m^2*d^4*I3 - m^2*d^4*I1 - m^2*d^4*I2 + m*d^2*I1^2 - 2*m*d^2*I1*I3 - m*d^2*I2^2 + m*d^2*I3^2 + I1^2*I3 - I1*I3^2 - I2^2*I3 + I2*I3^2)*sin(gamma)*cos(gamma) + P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2) - 2*P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)*cos(gamma)^2)*alpha'^2*sin(beta)*cos(beta) + ((m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3 + m*d^2*I1*I2 + m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 + I1*I2*I3 + I2^2*I3 - I2*I3^2)*cos(gamma)^2 + I1*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)*sin(gamma)^2 - 2*P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)*sin(gamma)*cos(gamma))*alpha'*beta'*sin(beta) + ((m^2*d^4*I3 - m^2*d^4*I1 - m^2*d^4*I2 + m*d^2*I1^2 - 2*m*d^2*I1*I3 - m*d^2*I2^2 + m*d^2*I3^2 + I1^2*I3 - I1*I3^2 - I2^2*I3 + I2*I3^2)*sin(gamma)*cos(gamma) + P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2) - 2*P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)*cos(gamma)^2)*alpha'*gamma'*cos(beta) - (m^2*d^4*I1*(1 + sin(gamma)^2) - m^2*d^4*I2*cos(gamma)^2 + m^2*d^4*I3*cos(gamma)^2 - m*d^2*I1^2*sin(gamma)^2 + m*d^2*I1*I2 + m*d^2*I1*I3*(1 + 2*sin(gamma)^2) + 2*m*d^2*I1*P*sin(gamma)*cos(gamma) - m*d^2*I2^2*cos(gamma)^2 + 2*m*d^2*I2*P*sin(gamma)*cos(gamma) + m*d^2*I3^2*cos(gamma)^2 - 2*m*d^2*I3*P*sin(gamma)*cos(gamma) - 2*m*d^2*P^2 - I1^2*I3*sin(gamma)^2 + I1*I2*I3 + I1*I3^2*sin(gamma)^2 + 2*I1*I3*P*sin(gamma)*cos(gamma) - I2^2*I3*cos(gamma)^2 + I2*I3^2*cos(gamma)^2 + 2*I2*I3*P*sin(gamma)*cos(gamma) - 2*I3^2*P*sin(gamma)*cos(gamma) - 2*I3*P^2)*beta'*gamma' + m*g*d*(P*(m*d^2 + I3)*cos(gamma) - I1*(m*d^2 + I3)*sin(gamma))*cos(alpha)*cos(beta))/((m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)*cos(beta))`
-/// - `beta'' = (((m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3 - m*d^2*I1^2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 - I1^2*I3 + I1*I3^2 + I2^2*I3 - I2*I3^2)*sin(gamma)*cos(gamma) - P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2) + 2*P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)*cos(gamma)^2)*alpha'*beta'*sin(beta) - ((m^2*d^4*I2 - m^2*d^4*I3 + m*d^2*I2^2 - m*d^2*I3^2 + m*d^2*P^2 + I2^2*I3 - I2*I3^2 + I3*P^2)*sin(gamma)^2 + (m*d^2*I1^2 - m^2*d^4*I1 - 2*m*d^2*I1*I3 + m*d^2*P^2 + I1^2*I3 - I1*I3^2 + I3*P^2)*cos(gamma)^2 + 2*P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)*sin(gamma)*cos(gamma))*alpha'^2*sin(beta)*cos(beta) + (m^2*d^4*I1*(1 + cos(gamma)^2) - m^2*d^4*I2*sin(gamma)^2 + m^2*d^4*I3*sin(gamma)^2 - m*d^2*I1^2*cos(gamma)^2 + m*d^2*I1*I2 + m*d^2*I1*I3*(1 + 2*cos(gamma)^2) - 2*m*d^2*I1*P*sin(gamma)*cos(gamma) - m*d^2*I2^2*sin(gamma)^2 - 2*m*d^2*I2*P*sin(gamma)*cos(gamma) + m*d^2*I3^2*sin(gamma)^2 + 2*m*d^2*I3*P*sin(gamma)*cos(gamma) - 2*m*d^2*P^2 - I1^2*I3*cos(gamma)^2 + I1*I2*I3 + I1*I3^2*cos(gamma)^2 - 2*I1*I3*P*sin(gamma)*cos(gamma) - I2^2*I3*sin(gamma)^2 + I2*I3^2*sin(gamma)^2 - 2*I2*I3*P*sin(gamma)*cos(gamma) + 2*I3^2*P*sin(gamma)*cos(gamma) - 2*I3*P^2)*alpha'*gamma'*cos(beta) + ((m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3 - m*d^2*I1^2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 - I1^2*I3 + I1*I3^2 + I2^2*I3 - I2*I3^2)*sin(gamma)*cos(gamma) - P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2) + 2*P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)*cos(gamma)^2)*beta'*gamma' + m*g*d*(I1*(m*d^2 + I3)*cos(gamma) + P*(m*d^2 + I3)*sin(gamma))*cos(alpha)*cos(beta))/(m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)`
-/// - `gamma'' = ((m^2*d^4*I1*sin(gamma)*cos(gamma) + m^2*d^4*I2*sin(beta)^2*sin(gamma)*cos(gamma) - m^2*d^4*I3*sin(beta)^2*sin(gamma)*cos(gamma) - m*d^2*I1^2*sin(gamma)*cos(gamma) + 2*m*d^2*I1*I2*sin(gamma)*cos(beta)^2*cos(gamma) + 2*m*d^2*I1*I3*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I1*P*(1 - 2*sin(gamma)^2) + m*d^2*I2^2*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I2*P*(1 - 2*sin(gamma)^2)*sin(beta)^2 - m*d^2*I3^2*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I3*P*(1 - 2*cos(gamma)^2)*sin(beta)^2 - m*d^2*P^2*sin(gamma)*cos(beta)^2*cos(gamma) - I1^2*I2*sin(gamma)*cos(beta)^2*cos(gamma) - I1^2*I3*sin(beta)^2*sin(gamma)*cos(gamma) + I1*I2^2*sin(gamma)*cos(beta)^2*cos(gamma) + I1*I2*P*(1 - 2*sin(gamma)^2)*cos(beta)^2 + I1*I3^2*sin(beta)^2*sin(gamma)*cos(gamma) + I1*I3*P*(1 - 2*sin(gamma)^2)*sin(beta)^2 + I1*P^2*sin(gamma)*cos(beta)^2*cos(gamma) + I2^2*I3*sin(beta)^2*sin(gamma)*cos(gamma) - I2*I3^2*sin(beta)^2*sin(gamma)*cos(gamma) + I2*I3*P*(1 - 2*sin(gamma)^2)*sin(beta)^2 - I2*P^2*sin(gamma)*cos(beta)^2*cos(gamma) + I3^2*P*(1 - 2*cos(gamma)^2)*sin(beta)^2 + P^3*(1 - 2*cos(gamma)^2)*cos(beta)^2)*alpha'^2*cos(beta) + (m^2*d^4*I1*(sin(beta)^2 - 2)*cos(gamma)^2 - m^2*d^4*I2*sin(beta)^2*cos(gamma)^2 + m^2*d^4*I3*sin(beta)^2*cos(gamma)^2 + m*d^2*I1^2*(cos(beta)^2*cos(gamma)^2 - 1 + cos(gamma)^2) + m*d^2*I1*I2*((4*sin(gamma)^2 - 3)*cos(beta)^2 - sin(beta)^2) + m*d^2*I1*I3*(2*sin(beta)^2*sin(gamma)^2 - 1) + 2*m*d^2*I1*P*(1 + cos(beta)^2)*sin(gamma)*cos(gamma) - m*d^2*I2^2*sin(beta)^2*cos(gamma)^2 + 2*m*d^2*I2*P*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I3^2*sin(beta)^2*cos(gamma)^2 - 2*m*d^2*I3*P*sin(beta)^2*sin(gamma)*cos(gamma) + 2*m*d^2*P^2*cos(beta)^2*cos(gamma)^2 + I1^2*I2*(1 - 2*sin(gamma)^2)*cos(beta)^2 - I1^2*I3*sin(beta)^2*sin(gamma)^2 + I1*I2^2*(1 - 2*cos(gamma)^2)*cos(beta)^2 - I1*I2*I3 + 4*I1*I2*P*sin(gamma)*cos(beta)^2*cos(gamma) + I1*I3^2*sin(beta)^2*sin(gamma)^2 + 2*I1*I3*P*sin(beta)^2*sin(gamma)*cos(gamma) + I1*P^2*(1 - 2*cos(gamma)^2)*cos(beta)^2 - I2^2*I3*sin(beta)^2*cos(gamma)^2 + I2*I3^2*sin(beta)^2*cos(gamma)^2 + 2*I2*I3*P*sin(beta)^2*sin(gamma)*cos(gamma) + I2*P^2*(1 - 2*sin(gamma)^2)*cos(beta)^2 - 2*I3^2*P*sin(beta)^2*sin(gamma)*cos(gamma) + I3*P^2*cos(beta)^2 - 4*P^3*sin(gamma)*cos(beta)^2*cos(gamma))*alpha'*beta' + ((m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3 - m*d^2*I1^2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 - I1^2*I3 + I1*I3^2 + I2^2*I3 - I2*I3^2)*sin(gamma)*cos(gamma) - P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2) + 2*P*(m*d^2*I1 + m*d^2*I2 - m*d^2*I3 + I1*I3 + I2*I3 - I3^2)*cos(gamma)^2)*alpha'*gamma'*sin(beta)*cos(beta) + ((m*d^2*I1^2 - m^2*d^4*I1 - 2*m*d^2*I1*I2 + m*d^2*P^2 + I1^2*I2 - I1*I2^2 - I1*P^2 + I2*P^2)*sin(gamma)*cos(gamma) + P*(m*d^2*I1 + I1*I2 - P^2) + 2*P*(P^2 - m*d^2*I1 - I1*I2)*cos(gamma)^2)*beta'^2*cos(beta) + (m^2*d^4*I1*(1 + sin(gamma)^2) - m^2*d^4*I2*cos(gamma)^2 + m^2*d^4*I3*cos(gamma)^2 - m*d^2*I1^2*sin(gamma)^2 + m*d^2*I1*I2 + m*d^2*I1*I3*(1 + 2*sin(gamma)^2) + 2*m*d^2*I1*P*sin(gamma)*cos(gamma) - m*d^2*I2^2*cos(gamma)^2 + 2*m*d^2*I2*P*sin(gamma)*cos(gamma) + m*d^2*I3^2*cos(gamma)^2 - 2*m*d^2*I3*P*sin(gamma)*cos(gamma) - 2*m*d^2*P^2 - I1^2*I3*sin(gamma)^2 + I1*I2*I3 + I1*I3^2*sin(gamma)^2 + 2*I1*I3*P*sin(gamma)*cos(gamma) - I2^2*I3*cos(gamma)^2 + I2*I3^2*cos(gamma)^2 + 2*I2*I3*P*sin(gamma)*cos(gamma) - 2*I3^2*P*sin(gamma)*cos(gamma) - 2*I3*P^2)*beta'*gamma'*sin(beta) + k*(P^2 - m*d^2*I1 - I1*I2)*gamma'*cos(beta) - m*g*d*(m*d^2*I1*sin(alpha)*cos(gamma) + m*d^2*P*sin(beta)*cos(alpha)*cos(gamma) + I1*I2*(sin(alpha)*cos(gamma) + sin(beta)*sin(gamma)*cos(alpha)) - I1*I3*sin(beta)*sin(gamma)*cos(alpha) + I3*P*sin(beta)*cos(alpha)*cos(gamma) - P^2*(sin(alpha)*cos(gamma) + sin(beta)*sin(gamma)*cos(alpha)))*cos(beta))/((m^2*d^4*I1 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + I1*I2*I3 - I3*P^2)*cos(beta))`
+/// - `alpha'' = (((I1^2*I3 - I1*I3^2 - I2^2*I3 + I2*I3^2 + m*d^2*I1^2 - 2*m*d^2*I1*I3 - m*d^2*I2^2 + m*d^2*I3^2 - m^2*d^4*I1 - m^2*d^4*I2 + m^2*d^4*I3)*sin(gamma)*cos(gamma) + P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3) - 2*P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)*cos(gamma)^2)*alpha'^2*sin(beta)*cos(beta) + ((I1*I2*I3 + I2^2*I3 - I2*I3^2 + m*d^2*I1*I2 + m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 + m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3)*cos(gamma)^2 + I1*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)*sin(gamma)^2 - 2*P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)*sin(gamma)*cos(gamma))*alpha'*beta'*sin(beta) + ((I1^2*I3 - I1*I3^2 - I2^2*I3 + I2*I3^2 + m*d^2*I1^2 - 2*m*d^2*I1*I3 - m*d^2*I2^2 + m*d^2*I3^2 - m^2*d^4*I1 - m^2*d^4*I2 + m^2*d^4*I3)*sin(gamma)*cos(gamma) + P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3) - 2*P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)*cos(gamma)^2)*alpha'*gamma'*cos(beta) - (m^2*d^4*I1*(1 + sin(gamma)^2) - m^2*d^4*I2*cos(gamma)^2 + m^2*d^4*I3*cos(gamma)^2 - m*d^2*I1^2*sin(gamma)^2 + m*d^2*I1*I2 + m*d^2*I1*I3*(1 + 2*sin(gamma)^2) + 2*m*d^2*I1*P*sin(gamma)*cos(gamma) - m*d^2*I2^2*cos(gamma)^2 + 2*m*d^2*I2*P*sin(gamma)*cos(gamma) + m*d^2*I3^2*cos(gamma)^2 - 2*m*d^2*I3*P*sin(gamma)*cos(gamma) - 2*m*d^2*P^2 - I1^2*I3*sin(gamma)^2 + I1*I2*I3 + I1*I3^2*sin(gamma)^2 + 2*I1*I3*P*sin(gamma)*cos(gamma) - I2^2*I3*cos(gamma)^2 + I2*I3^2*cos(gamma)^2 + 2*I2*I3*P*sin(gamma)*cos(gamma) - 2*I3^2*P*sin(gamma)*cos(gamma) - 2*I3*P^2)*beta'*gamma' + m*g*d*(P*(I3 + m*d^2)*cos(gamma) - I1*(I3 + m*d^2)*sin(gamma))*cos(alpha)*cos(beta))/((I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)*cos(beta))`
+/// - `beta'' = (((I1*I3^2 - I1^2*I3 + I2^2*I3 - I2*I3^2 - m*d^2*I1^2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 + m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3)*sin(gamma)*cos(gamma) - P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3) + 2*P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)*cos(gamma)^2)*alpha'*beta'*sin(beta) - ((I2^2*I3 - I2*I3^2 + I3*P^2 + m*d^2*I2^2 - m*d^2*I3^2 + m*d^2*P^2 + m^2*d^4*I2 - m^2*d^4*I3)*sin(gamma)^2 + (I1^2*I3 - I1*I3^2 + I3*P^2 + m*d^2*I1^2 - 2*m*d^2*I1*I3 + m*d^2*P^2 - m^2*d^4*I1)*cos(gamma)^2 + 2*P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)*sin(gamma)*cos(gamma))*alpha'^2*sin(beta)*cos(beta) + (m^2*d^4*I1*(1 + cos(gamma)^2) - m^2*d^4*I2*sin(gamma)^2 + m^2*d^4*I3*sin(gamma)^2 - m*d^2*I1^2*cos(gamma)^2 + m*d^2*I1*I2 + m*d^2*I1*I3*(1 + 2*cos(gamma)^2) - 2*m*d^2*I1*P*sin(gamma)*cos(gamma) - m*d^2*I2^2*sin(gamma)^2 - 2*m*d^2*I2*P*sin(gamma)*cos(gamma) + m*d^2*I3^2*sin(gamma)^2 + 2*m*d^2*I3*P*sin(gamma)*cos(gamma) - 2*m*d^2*P^2 - I1^2*I3*cos(gamma)^2 + I1*I2*I3 + I1*I3^2*cos(gamma)^2 - 2*I1*I3*P*sin(gamma)*cos(gamma) - I2^2*I3*sin(gamma)^2 + I2*I3^2*sin(gamma)^2 - 2*I2*I3*P*sin(gamma)*cos(gamma) + 2*I3^2*P*sin(gamma)*cos(gamma) - 2*I3*P^2)*alpha'*gamma'*cos(beta) + ((I1*I3^2 - I1^2*I3 + I2^2*I3 - I2*I3^2 - m*d^2*I1^2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 + m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3)*sin(gamma)*cos(gamma) - P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3) + 2*P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)*cos(gamma)^2)*beta'*gamma' + m*g*d*(I1*(I3 + m*d^2)*cos(gamma) + P*(I3 + m*d^2)*sin(gamma))*cos(alpha)*cos(beta))/(I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)`
+/// - `gamma'' = ((m^2*d^4*I1*sin(gamma)*cos(gamma) + m^2*d^4*I2*sin(beta)^2*sin(gamma)*cos(gamma) - m^2*d^4*I3*sin(beta)^2*sin(gamma)*cos(gamma) - m*d^2*I1^2*sin(gamma)*cos(gamma) + 2*m*d^2*I1*I2*sin(gamma)*cos(beta)^2*cos(gamma) + 2*m*d^2*I1*I3*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I1*P*(1 - 2*sin(gamma)^2) + m*d^2*I2^2*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I2*P*(1 - 2*sin(gamma)^2)*sin(beta)^2 - m*d^2*I3^2*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I3*P*(1 - 2*cos(gamma)^2)*sin(beta)^2 - m*d^2*P^2*sin(gamma)*cos(beta)^2*cos(gamma) - I1^2*I2*sin(gamma)*cos(beta)^2*cos(gamma) - I1^2*I3*sin(beta)^2*sin(gamma)*cos(gamma) + I1*I2^2*sin(gamma)*cos(beta)^2*cos(gamma) + I1*I2*P*(1 - 2*sin(gamma)^2)*cos(beta)^2 + I1*I3^2*sin(beta)^2*sin(gamma)*cos(gamma) + I1*I3*P*(1 - 2*sin(gamma)^2)*sin(beta)^2 + I1*P^2*sin(gamma)*cos(beta)^2*cos(gamma) + I2^2*I3*sin(beta)^2*sin(gamma)*cos(gamma) - I2*I3^2*sin(beta)^2*sin(gamma)*cos(gamma) + I2*I3*P*(1 - 2*sin(gamma)^2)*sin(beta)^2 - I2*P^2*sin(gamma)*cos(beta)^2*cos(gamma) + I3^2*P*(1 - 2*cos(gamma)^2)*sin(beta)^2 + P^3*(1 - 2*cos(gamma)^2)*cos(beta)^2)*alpha'^2*cos(beta) + (m^2*d^4*I1*(sin(beta)^2 - 2)*cos(gamma)^2 - m^2*d^4*I2*sin(beta)^2*cos(gamma)^2 + m^2*d^4*I3*sin(beta)^2*cos(gamma)^2 + m*d^2*I1^2*(cos(beta)^2*cos(gamma)^2 - 1 + cos(gamma)^2) + m*d^2*I1*I2*((4*sin(gamma)^2 - 3)*cos(beta)^2 - sin(beta)^2) + m*d^2*I1*I3*(2*sin(beta)^2*sin(gamma)^2 - 1) + 2*m*d^2*I1*P*(1 + cos(beta)^2)*sin(gamma)*cos(gamma) - m*d^2*I2^2*sin(beta)^2*cos(gamma)^2 + 2*m*d^2*I2*P*sin(beta)^2*sin(gamma)*cos(gamma) + m*d^2*I3^2*sin(beta)^2*cos(gamma)^2 - 2*m*d^2*I3*P*sin(beta)^2*sin(gamma)*cos(gamma) + 2*m*d^2*P^2*cos(beta)^2*cos(gamma)^2 + I1^2*I2*(1 - 2*sin(gamma)^2)*cos(beta)^2 - I1^2*I3*sin(beta)^2*sin(gamma)^2 + I1*I2^2*(1 - 2*cos(gamma)^2)*cos(beta)^2 - I1*I2*I3 + 4*I1*I2*P*sin(gamma)*cos(beta)^2*cos(gamma) + I1*I3^2*sin(beta)^2*sin(gamma)^2 + 2*I1*I3*P*sin(beta)^2*sin(gamma)*cos(gamma) + I1*P^2*(1 - 2*cos(gamma)^2)*cos(beta)^2 - I2^2*I3*sin(beta)^2*cos(gamma)^2 + I2*I3^2*sin(beta)^2*cos(gamma)^2 + 2*I2*I3*P*sin(beta)^2*sin(gamma)*cos(gamma) + I2*P^2*(1 - 2*sin(gamma)^2)*cos(beta)^2 - 2*I3^2*P*sin(beta)^2*sin(gamma)*cos(gamma) + I3*P^2*cos(beta)^2 - 4*P^3*sin(gamma)*cos(beta)^2*cos(gamma))*alpha'*beta' + ((I1*I3^2 - I1^2*I3 + I2^2*I3 - I2*I3^2 - m*d^2*I1^2 + 2*m*d^2*I1*I3 + m*d^2*I2^2 - m*d^2*I3^2 + m^2*d^4*I1 + m^2*d^4*I2 - m^2*d^4*I3)*sin(gamma)*cos(gamma) - P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3) + 2*P*(I1*I3 + I2*I3 - I3^2 + m*d^2*I1 + m*d^2*I2 - m*d^2*I3)*cos(gamma)^2)*alpha'*gamma'*sin(beta)*cos(beta) + ((I1^2*I2 - I1*I2^2 - I1*P^2 + I2*P^2 + m*d^2*I1^2 - 2*m*d^2*I1*I2 + m*d^2*P^2 - m^2*d^4*I1)*sin(gamma)*cos(gamma) + P*(I1*I2 - P^2 + m*d^2*I1) + 2*P*(P^2 - I1*I2 - m*d^2*I1)*cos(gamma)^2)*beta'^2*cos(beta) + (m^2*d^4*I1*(1 + sin(gamma)^2) - m^2*d^4*I2*cos(gamma)^2 + m^2*d^4*I3*cos(gamma)^2 - m*d^2*I1^2*sin(gamma)^2 + m*d^2*I1*I2 + m*d^2*I1*I3*(1 + 2*sin(gamma)^2) + 2*m*d^2*I1*P*sin(gamma)*cos(gamma) - m*d^2*I2^2*cos(gamma)^2 + 2*m*d^2*I2*P*sin(gamma)*cos(gamma) + m*d^2*I3^2*cos(gamma)^2 - 2*m*d^2*I3*P*sin(gamma)*cos(gamma) - 2*m*d^2*P^2 - I1^2*I3*sin(gamma)^2 + I1*I2*I3 + I1*I3^2*sin(gamma)^2 + 2*I1*I3*P*sin(gamma)*cos(gamma) - I2^2*I3*cos(gamma)^2 + I2*I3^2*cos(gamma)^2 + 2*I2*I3*P*sin(gamma)*cos(gamma) - 2*I3^2*P*sin(gamma)*cos(gamma) - 2*I3*P^2)*beta'*gamma'*sin(beta) + k*(P^2 - I1*I2 - m*d^2*I1)*gamma'*cos(beta) - m*g*d*(m*d^2*I1*sin(alpha)*cos(gamma) + m*d^2*P*sin(beta)*cos(alpha)*cos(gamma) + I1*I2*(sin(alpha)*cos(gamma) + sin(beta)*sin(gamma)*cos(alpha)) - I1*I3*sin(beta)*sin(gamma)*cos(alpha) + I3*P*sin(beta)*cos(alpha)*cos(gamma) - P^2*(sin(alpha)*cos(gamma) + sin(beta)*sin(gamma)*cos(alpha)))*cos(beta))/((I1*I2*I3 - I3*P^2 + m*d^2*I1*I2 + m*d^2*I1*I3 - m*d^2*P^2 + m^2*d^4*I1)*cos(beta))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(
@@ -610,7 +610,7 @@ pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*((((m*d^2 + I2)*sin(gamma)^2 + I1*cos(gamma)^2 + 2*P*sin(gamma)*cos(gamma))*cos(beta)^2 + (m*d^2 + I3)*sin(beta)^2)*alpha'^2 + 2*(P - (m*d^2 - I1 + I2)*sin(gamma)*cos(gamma) - 2*P*cos(gamma)^2)*alpha'*beta'*cos(beta) + 2*(m*d^2 + I3)*alpha'*gamma'*sin(beta) + ((m*d^2 + I2)*cos(gamma)^2 + I1*sin(gamma)^2 - 2*P*sin(gamma)*cos(gamma))*beta'^2 + (m*d^2 + I3)*gamma'^2)`
+/// - `T = (1/2)*((((I2 + m*d^2)*sin(gamma)^2 + I1*cos(gamma)^2 + 2*P*sin(gamma)*cos(gamma))*cos(beta)^2 + (I3 + m*d^2)*sin(beta)^2)*alpha'^2 + 2*(P - (I2 - I1 + m*d^2)*sin(gamma)*cos(gamma) - 2*P*cos(gamma)^2)*alpha'*beta'*cos(beta) + 2*(I3 + m*d^2)*alpha'*gamma'*sin(beta) + ((I2 + m*d^2)*cos(gamma)^2 + I1*sin(gamma)^2 - 2*P*sin(gamma)*cos(gamma))*beta'^2 + (I3 + m*d^2)*gamma'^2)`
 /// - `V = m*g*d*(sin(alpha)*sin(gamma) - sin(beta)*cos(alpha)*cos(gamma))`
 #[inline]
 #[allow(non_snake_case)]
@@ -625,18 +625,18 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_gamma, cos_gamma) = gamma.sin_cos();
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
     let w1 = cos_gamma
-        * (p.P * sin_gamma + cos_gamma * p.minus_half_m_d_sq_minus_I1_plus_I2);
+        * (p.P * sin_gamma + cos_gamma * p.minus_half_I2_minus_I1_plus_m_d_sq);
     let kinetic = alpha_dot
         * (cos_beta
             * (alpha_dot * (cos_beta * (w1 + p.half_I2_minus_I3))
                 + beta_dot
                     * (p.P
                         + cos_gamma
-                            * (sin_gamma * p.minus_m_d_sq_minus_I1_plus_I2
+                            * (sin_gamma * p.minus_I2_minus_I1_plus_m_d_sq
                                 - cos_gamma * p.two_P)))
-            + p.m_d_sq_plus_I3 * (gamma_dot * sin_beta + alpha_dot * 0.5))
+            + p.I3_plus_m_d_sq * (gamma_dot * sin_beta + alpha_dot * 0.5))
         + (beta_dot * (beta_dot * (p.half_I1 - w1))
-            + p.half_m_d_sq_plus_I3 * (gamma_dot * gamma_dot));
+            + p.half_I3_plus_m_d_sq * (gamma_dot * gamma_dot));
     let potential = p.m_g_d
         * (sin_gamma * sin_alpha - cos_gamma * (sin_beta * cos_alpha));
     Energy { kinetic, potential }

@@ -10,7 +10,7 @@ pub const PARAMETERS: [&str; 3] = ["m", "J", "a"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 1] = ["(1/2)*(m*u^2 + (m*a^2 + J)*w^2)"];
+pub const FIRST_INTEGRALS: [&str; 1] = ["(1/2)*(m*u^2 + (J + m*a^2)*w^2)"];
 /// The factors of det M (and of det W) whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 0] = [];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -74,18 +74,18 @@ pub struct Params {
     J: f64,
     /// `a`.
     a: f64,
-    /// `m*a^2 + J`.
-    m_a_sq_plus_J: f64,
+    /// `J + m*a^2`.
+    J_plus_m_a_sq: f64,
     /// `m*a`.
     m_a: f64,
-    /// `m*(m*a^2 + J)`.
-    m_m_a_sq_plus_J: f64,
-    /// `m*a/(m*a^2 + J)`.
-    m_a_over_m_a_sq_plus_J: f64,
+    /// `m*(J + m*a^2)`.
+    m_J_plus_m_a_sq: f64,
+    /// `m*a/(J + m*a^2)`.
+    m_a_over_J_plus_m_a_sq: f64,
     /// `(1/2)*m`.
     half_m: f64,
-    /// `(1/2)*(m*a^2 + J)`.
-    half_m_a_sq_plus_J: f64,
+    /// `(1/2)*(J + m*a^2)`.
+    half_J_plus_m_a_sq: f64,
 }
 
 impl Params {
@@ -99,12 +99,12 @@ impl Params {
             m: parameters.m,
             J: parameters.J,
             a: parameters.a,
-            m_a_sq_plus_J: w2,
+            J_plus_m_a_sq: w2,
             m_a: w3,
-            m_m_a_sq_plus_J: parameters.m * w2,
-            m_a_over_m_a_sq_plus_J: w3 / w2,
+            m_J_plus_m_a_sq: parameters.m * w2,
+            m_a_over_J_plus_m_a_sq: w3 / w2,
             half_m: parameters.m * 0.5,
-            half_m_a_sq_plus_J: parameters.J * 0.5 + w1 * 0.5,
+            half_J_plus_m_a_sq: parameters.J * 0.5 + w1 * 0.5,
         }
     }
     /// The parameters the constants were computed from.
@@ -176,7 +176,7 @@ impl Energy {
 /// - `M[0][0] = m`
 /// - `M[0][1] = 0`
 /// - `M[1][0] = 0`
-/// - `M[1][1] = m*a^2 + J`
+/// - `M[1][1] = J + m*a^2`
 #[inline]
 #[allow(non_snake_case)]
 pub fn mass_matrix(
@@ -185,7 +185,7 @@ pub fn mass_matrix(
     _q: &[f64; N],
     _u: &[f64; NU],
 ) -> [[f64; NU]; NU] {
-    [[p.m, 0.0], [0.0, p.m_a_sq_plus_J]]
+    [[p.m, 0.0], [0.0, p.J_plus_m_a_sq]]
 }
 
 /// The forcing f(q, u) of M u' = f:
@@ -204,17 +204,17 @@ pub fn forcing(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> [f64; NU] {
 
 /// The determinant of the mass matrix:
 ///
-/// - `det M = m*(m*a^2 + J)`
+/// - `det M = m*(J + m*a^2)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn determinant(p: &Params, _t: f64, _q: &[f64; N], _u: &[f64; NU]) -> f64 {
-    p.m_m_a_sq_plus_J
+    p.m_J_plus_m_a_sq
 }
 
 /// The speeds' derivatives u' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
 /// - `u' = a*w^2`
-/// - `w' = -m*a*u*w/(m*a^2 + J)`
+/// - `w' = -m*a*u*w/(J + m*a^2)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(
@@ -226,7 +226,7 @@ pub fn accelerations(
     let u_2 = u[0];
     let w = u[1];
     let u_dot = p.a * (w * w);
-    let w_dot = -(p.m_a_over_m_a_sq_plus_J * (w * u_2));
+    let w_dot = -(p.m_a_over_J_plus_m_a_sq * (w * u_2));
     Ok([u_dot, w_dot])
 }
 
@@ -272,7 +272,7 @@ pub fn coordinate_accelerations(
     let (sin_theta, cos_theta) = theta.sin_cos();
     let u_dot = p.a * (w * w);
     let w_u_2 = w * u_2;
-    let w_dot = -(p.m_a_over_m_a_sq_plus_J * w_u_2);
+    let w_dot = -(p.m_a_over_J_plus_m_a_sq * w_u_2);
     let x_ddot = u_dot * cos_theta - w_u_2 * sin_theta;
     let y_ddot = w_u_2 * cos_theta + u_dot * sin_theta;
     Ok([x_ddot, y_ddot, w_dot])
@@ -349,25 +349,25 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
-/// - `I1 = (1/2)*(m*u^2 + (m*a^2 + J)*w^2)`
+/// - `I1 = (1/2)*(m*u^2 + (J + m*a^2)*w^2)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn first_integrals(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> [f64; 1] {
     let u_2 = u[0];
     let w = u[1];
-    let I1 = p.half_m * (u_2 * u_2) + p.half_m_a_sq_plus_J * (w * w);
+    let I1 = p.half_m * (u_2 * u_2) + p.half_J_plus_m_a_sq * (w * w);
     [I1]
 }
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*(m*u^2 + (m*a^2 + J)*w^2)`
+/// - `T = (1/2)*(m*u^2 + (J + m*a^2)*w^2)`
 /// - `V = 0`
 #[inline]
 #[allow(non_snake_case)]
 pub fn energy(p: &Params, _t: f64, _q: &[f64; N], u: &[f64; NU]) -> Energy {
     let u_2 = u[0];
     let w = u[1];
-    let kinetic = p.half_m * (u_2 * u_2) + p.half_m_a_sq_plus_J * (w * w);
+    let kinetic = p.half_m * (u_2 * u_2) + p.half_J_plus_m_a_sq * (w * w);
     Energy { kinetic, potential: 0.0 }
 }

@@ -11,7 +11,7 @@ pub const PARAMETERS: [&str; 5] = ["m", "g", "l", "A", "C"];
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 4] = [
-    "(1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((m*l^2 + A)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (m*l^2 + A)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))",
+    "(1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((A + m*l^2)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + m*l^2)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))",
     "m*(x' + l*psi'*sin(theta)*cos(psi) + l*theta'*sin(psi)*cos(theta))",
     "m*(y' + l*psi'*sin(psi)*sin(theta) - l*theta'*cos(psi)*cos(theta))",
     "C*(psi'*cos(theta) + phi')",
@@ -103,20 +103,20 @@ pub struct Params {
     C: f64,
     /// `m*l`.
     m_l: f64,
-    /// `m*l^2 + A`.
-    m_l_sq_plus_A: f64,
-    /// `m*l^2 + A - C`.
-    m_l_sq_plus_A_minus_C: f64,
+    /// `A + m*l^2`.
+    A_plus_m_l_sq: f64,
+    /// `A - C + m*l^2`.
+    A_minus_C_plus_m_l_sq: f64,
     /// `2*m*l`.
     two_m_l: f64,
-    /// `2*(m*l^2 + A - C)`.
-    two_m_l_sq_plus_A_minus_C: f64,
+    /// `2*(A - C + m*l^2)`.
+    two_A_minus_C_plus_m_l_sq: f64,
     /// `m*g*l`.
     m_g_l: f64,
-    /// `(1/2)*(m*l^2 + A - C)`.
-    half_m_l_sq_plus_A_minus_C: f64,
-    /// `(1/2)*(m*l^2 + A)`.
-    half_m_l_sq_plus_A: f64,
+    /// `(1/2)*(A - C + m*l^2)`.
+    half_A_minus_C_plus_m_l_sq: f64,
+    /// `(1/2)*(A + m*l^2)`.
+    half_A_plus_m_l_sq: f64,
     /// `(1/2)*C`.
     half_C: f64,
 }
@@ -137,14 +137,14 @@ impl Params {
             A: parameters.A,
             C: parameters.C,
             m_l: w1,
-            m_l_sq_plus_A: w3,
-            m_l_sq_plus_A_minus_C: w3 - parameters.C,
+            A_plus_m_l_sq: w3,
+            A_minus_C_plus_m_l_sq: w3 - parameters.C,
             two_m_l: w1 * 2.0,
-            two_m_l_sq_plus_A_minus_C: parameters.A * 2.0 + w2 * 2.0
+            two_A_minus_C_plus_m_l_sq: parameters.A * 2.0 + w2 * 2.0
                 - parameters.C * 2.0,
             m_g_l: w1 * parameters.g,
-            half_m_l_sq_plus_A_minus_C: w5 - w4,
-            half_m_l_sq_plus_A: w5,
+            half_A_minus_C_plus_m_l_sq: w5 - w4,
+            half_A_plus_m_l_sq: w5,
             half_C: w4,
         }
     }
@@ -229,13 +229,13 @@ impl Energy {
 /// - `M[1][4] = 0`
 /// - `M[2][0] = m*l*sin(theta)*cos(psi)`
 /// - `M[2][1] = m*l*sin(psi)*sin(theta)`
-/// - `M[2][2] = (m*l^2 + A)*sin(theta)^2 + C*cos(theta)^2`
+/// - `M[2][2] = (A + m*l^2)*sin(theta)^2 + C*cos(theta)^2`
 /// - `M[2][3] = 0`
 /// - `M[2][4] = C*cos(theta)`
 /// - `M[3][0] = m*l*sin(psi)*cos(theta)`
 /// - `M[3][1] = -m*l*cos(psi)*cos(theta)`
 /// - `M[3][2] = 0`
-/// - `M[3][3] = m*l^2 + A`
+/// - `M[3][3] = A + m*l^2`
 /// - `M[3][4] = 0`
 /// - `M[4][0] = 0`
 /// - `M[4][1] = 0`
@@ -254,12 +254,12 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; 
     let w3 = p.m_l * (sin_theta * sin_psi);
     let w4 = -(p.m_l * (cos_psi * cos_theta));
     let w5 = cos_theta * p.C;
-    let m22 = p.m_l_sq_plus_A - p.m_l_sq_plus_A_minus_C * (cos_theta * cos_theta);
+    let m22 = p.A_plus_m_l_sq - p.A_minus_C_plus_m_l_sq * (cos_theta * cos_theta);
     [
         [p.m, 0.0, w1, w2, 0.0],
         [0.0, p.m, w3, w4, 0.0],
         [w1, w3, m22, 0.0, w5],
-        [w2, w4, 0.0, p.m_l_sq_plus_A, 0.0],
+        [w2, w4, 0.0, p.A_plus_m_l_sq, 0.0],
         [0.0, 0.0, w5, 0.0, p.C],
     ]
 }
@@ -268,8 +268,8 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; 
 ///
 /// - `f[0] = m*l*(psi'^2*sin(psi)*sin(theta) - 2*psi'*theta'*cos(psi)*cos(theta) + theta'^2*sin(psi)*sin(theta))`
 /// - `f[1] = -m*l*(psi'^2*sin(theta)*cos(psi) + 2*psi'*theta'*sin(psi)*cos(theta) + theta'^2*sin(theta)*cos(psi))`
-/// - `f[2] = C*theta'*phi'*sin(theta) - 2*(m*l^2 + A - C)*psi'*theta'*sin(theta)*cos(theta)`
-/// - `f[3] = (m*l^2 + A - C)*psi'^2*sin(theta)*cos(theta) - C*psi'*phi'*sin(theta) + m*g*l*sin(theta)`
+/// - `f[2] = C*theta'*phi'*sin(theta) - 2*(A - C + m*l^2)*psi'*theta'*sin(theta)*cos(theta)`
+/// - `f[3] = (A - C + m*l^2)*psi'^2*sin(theta)*cos(theta) - C*psi'*phi'*sin(theta) + m*g*l*sin(theta)`
 /// - `f[4] = C*psi'*theta'*sin(theta)`
 #[inline]
 #[allow(non_snake_case)]
@@ -289,9 +289,9 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
     let f0 = sin_psi * w1 - p.two_m_l * (psi_dot_theta_dot * cos_psi * cos_theta);
     let f1 = -(w1 * cos_psi + p.two_m_l * (psi_dot_theta_dot * (sin_psi * cos_theta)));
     let f2 = sin_theta_theta_dot
-        * (w2 - p.two_m_l_sq_plus_A_minus_C * psi_dot_cos_theta);
+        * (w2 - p.two_A_minus_C_plus_m_l_sq * psi_dot_cos_theta);
     let f3 = sin_theta
-        * (psi_dot * (psi_dot_cos_theta * p.m_l_sq_plus_A_minus_C - w2) + p.m_g_l);
+        * (psi_dot * (psi_dot_cos_theta * p.A_minus_C_plus_m_l_sq - w2) + p.m_g_l);
     let f4 = p.C * (psi_dot * sin_theta_theta_dot);
     [f0, f1, f2, f3, f4]
 }
@@ -378,7 +378,7 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
-/// - `I1 = (1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((m*l^2 + A)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (m*l^2 + A)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))`
+/// - `I1 = (1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((A + m*l^2)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + m*l^2)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))`
 /// - `I2 = m*(x' + l*psi'*sin(theta)*cos(psi) + l*theta'*sin(psi)*cos(theta))`
 /// - `I3 = m*(y' + l*psi'*sin(psi)*sin(theta) - l*theta'*cos(psi)*cos(theta))`
 /// - `I4 = C*(psi'*cos(theta) + phi')`
@@ -397,12 +397,12 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
     let psi_dot_cos_theta = psi_dot * cos_theta;
     let psi_dot_sin_theta = psi_dot * sin_theta;
     let I1 = psi_dot
-        * (cos_theta * (p.C * phi_dot - p.half_m_l_sq_plus_A_minus_C * psi_dot_cos_theta)
+        * (cos_theta * (p.C * phi_dot - p.half_A_minus_C_plus_m_l_sq * psi_dot_cos_theta)
             + (sin_theta * (p.m_l * (x_dot * cos_psi + y_dot * sin_psi))
-                + psi_dot * p.half_m_l_sq_plus_A))
+                + psi_dot * p.half_A_plus_m_l_sq))
         + (theta_dot
             * (cos_theta * (p.m_l * (x_dot * sin_psi - cos_psi * y_dot))
-                + p.half_m_l_sq_plus_A * theta_dot)
+                + p.half_A_plus_m_l_sq * theta_dot)
             + (p.m * (0.5 * (x_dot * x_dot) + 0.5 * (y_dot * y_dot))
                 + (p.half_C * (phi_dot * phi_dot) + cos_theta * p.m_g_l)));
     let I2 = p.m_l * (cos_psi * psi_dot_sin_theta + cos_theta * (sin_psi * theta_dot))
@@ -415,7 +415,7 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((m*l^2 + A)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (m*l^2 + A)*theta'^2 + C*phi'^2)`
+/// - `T = (1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((A + m*l^2)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + m*l^2)*theta'^2 + C*phi'^2)`
 /// - `V = m*g*l*cos(theta)`
 #[inline]
 #[allow(non_snake_case)]
@@ -431,12 +431,12 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_psi, cos_psi) = psi.sin_cos();
     let kinetic = psi_dot
         * (cos_theta
-            * (p.C * phi_dot - p.half_m_l_sq_plus_A_minus_C * (psi_dot * cos_theta))
+            * (p.C * phi_dot - p.half_A_minus_C_plus_m_l_sq * (psi_dot * cos_theta))
             + (sin_theta * (p.m_l * (x_dot * cos_psi + y_dot * sin_psi))
-                + psi_dot * p.half_m_l_sq_plus_A))
+                + psi_dot * p.half_A_plus_m_l_sq))
         + (theta_dot
             * (cos_theta * (p.m_l * (x_dot * sin_psi - cos_psi * y_dot))
-                + p.half_m_l_sq_plus_A * theta_dot)
+                + p.half_A_plus_m_l_sq * theta_dot)
             + (p.m * (0.5 * (x_dot * x_dot) + 0.5 * (y_dot * y_dot))
                 + p.half_C * (phi_dot * phi_dot)));
     let potential = cos_theta * p.m_g_l;

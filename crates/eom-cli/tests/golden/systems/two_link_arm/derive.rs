@@ -105,56 +105,56 @@ pub struct Params {
     T1: f64,
     /// `T2`.
     T2: f64,
-    /// `(1/4)*(m1*l1^2 + 4*m2*l1^2 + m2*l2^2 + 4*I1 + 4*I2)`.
+    /// `(1/4)*(4*I1 + 4*I2 + m1*l1^2 + 4*m2*l1^2 + m2*l2^2)`.
     k: f64,
     /// `m2*l1*l2`.
     m2_l1_l2: f64,
-    /// `(1/4)*(m2*l2^2 + 4*I2)`.
-    quarter_m2_l2_sq_plus_four_I2: f64,
+    /// `(1/4)*(4*I2 + m2*l2^2)`.
+    quarter_four_I2_plus_m2_l2_sq: f64,
     /// `(1/2)*m2*l1*l2`.
     half_m2_l1_l2: f64,
     /// `(1/2)*m2*l2*g`.
     half_m2_l2_g: f64,
     /// `(1/2)*l1*g*(m1 + 2*m2)`.
     half_l1_g_m1_plus_two_m2: f64,
-    /// `(1/16)*(m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2)`.
+    /// `(1/16)*(16*I1*I2 + 4*m1*l1^2*I2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + m1*m2*l1^2*l2^2 + 4*m2^2*l1^2*l2^2)`.
     k_2: f64,
     /// `(1/4)*m2^2*l1^2*l2^2`.
     quarter_m2_sq_l1_sq_l2_sq: f64,
-    /// `2*m2*l1*l2*(m2*l2^2 + 4*I2)`.
-    two_m2_l1_l2_m2_l2_sq_plus_four_I2: f64,
+    /// `2*m2*l1*l2*(4*I2 + m2*l2^2)`.
+    two_m2_l1_l2_four_I2_plus_m2_l2_sq: f64,
     /// `4*m2^2*l1^2*l2^2`.
     four_m2_sq_l1_sq_l2_sq: f64,
-    /// `4*m2*l1*l2*(m2*l2^2 + 4*I2)`.
-    four_m2_l1_l2_m2_l2_sq_plus_four_I2: f64,
+    /// `4*m2*l1*l2*(4*I2 + m2*l2^2)`.
+    four_m2_l1_l2_four_I2_plus_m2_l2_sq: f64,
     /// `4*m2^2*l1*l2^2*g`.
     four_m2_sq_l1_l2_sq_g: f64,
     /// `8*m2*l1*l2*T2`.
     eight_m2_l1_l2_T2: f64,
-    /// `4*(m2*l2^2*T1 - m2*l2^2*T2 + 4*I2*T1 - 4*I2*T2)`.
+    /// `4*(4*I2*T1 - 4*I2*T2 + m2*l2^2*T1 - m2*l2^2*T2)`.
     k_3: f64,
-    /// `2*l1*g*(m1*m2*l2^2 + 4*m1*I2 + 2*m2^2*l2^2 + 8*m2*I2)`.
+    /// `2*l1*g*(4*m1*I2 + 8*m2*I2 + m1*m2*l2^2 + 2*m2^2*l2^2)`.
     k_4: f64,
-    /// `m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2`.
+    /// `16*I1*I2 + 4*m1*l1^2*I2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + m1*m2*l1^2*l2^2 + 4*m2^2*l1^2*l2^2`.
     k_5: f64,
-    /// `2*m2*l1*l2*(m1*l1^2 + 4*m2*l1^2 + m2*l2^2 + 4*I1 + 4*I2)`.
+    /// `2*m2*l1*l2*(4*I1 + 4*I2 + m1*l1^2 + 4*m2*l1^2 + m2*l2^2)`.
     k_6: f64,
     /// `8*m2^2*l1^2*l2^2`.
     eight_m2_sq_l1_sq_l2_sq: f64,
-    /// `2*m2*l2*g*(m1*l1^2 + 4*m2*l1^2 + 4*I1)`.
+    /// `2*m2*l2*g*(4*I1 + m1*l1^2 + 4*m2*l1^2)`.
     k_7: f64,
     /// `2*m2*l2*g*(4*I1 - m1*l1^2)`.
     two_m2_l2_g_four_I1_minus_m1_l1_sq: f64,
     /// `8*m2*l1*l2*(T1 - 2*T2)`.
     eight_m2_l1_l2_T1_minus_two_T2: f64,
-    /// `4*(m1*l1^2*T2 + 4*m2*l1^2*T2 - m2*l2^2*T1 + m2*l2^2*T2 + 4*I1*T2 - 4*I2*T1 + 4*I2*T2)`.
+    /// `4*(4*I1*T2 - 4*I2*T1 + 4*I2*T2 + m1*l1^2*T2 + 4*m2*l1^2*T2 - m2*l2^2*T1 + m2*l2^2*T2)`.
     k_8: f64,
-    /// `tolerance*(|m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2| + |4*m2^2*l1^2*l2^2|)`.
+    /// `tolerance*(|16*I1*I2 + 4*m1*l1^2*I2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + m1*m2*l1^2*l2^2 + 4*m2^2*l1^2*l2^2| + |4*m2^2*l1^2*l2^2|)`.
     singular_threshold: f64,
-    /// `(1/8)*(m1*l1^2 + 4*m2*l1^2 + m2*l2^2 + 4*I1 + 4*I2)`.
+    /// `(1/8)*(4*I1 + 4*I2 + m1*l1^2 + 4*m2*l1^2 + m2*l2^2)`.
     k_9: f64,
-    /// `(1/8)*(m2*l2^2 + 4*I2)`.
-    n1_8ths_m2_l2_sq_plus_four_I2: f64,
+    /// `(1/8)*(4*I2 + m2*l2^2)`.
+    n1_8ths_four_I2_plus_m2_l2_sq: f64,
 }
 
 impl Params {
@@ -201,7 +201,7 @@ impl Params {
             k: parameters.l1 * (parameters.l1 * w1)
                 + (w4 + (parameters.I1 + parameters.I2)),
             m2_l1_l2: w5,
-            quarter_m2_l2_sq_plus_four_I2: w6,
+            quarter_four_I2_plus_m2_l2_sq: w6,
             half_m2_l1_l2: w5 * 0.5,
             half_m2_l2_g: 0.5 * w7,
             half_l1_g_m1_plus_two_m2: w8 * (parameters.m2 + parameters.m1 * 0.5),
@@ -211,9 +211,9 @@ impl Params {
                         + w3 * (parameters.m1 * 0.0625 + 0.25 * parameters.m2)))
                 + parameters.I1 * w6,
             quarter_m2_sq_l1_sq_l2_sq: 0.25 * w5_sq,
-            two_m2_l1_l2_m2_l2_sq_plus_four_I2: w5 * w11,
+            two_m2_l1_l2_four_I2_plus_m2_l2_sq: w5 * w11,
             four_m2_sq_l1_sq_l2_sq: w12,
-            four_m2_l1_l2_m2_l2_sq_plus_four_I2: w5 * w15,
+            four_m2_l1_l2_four_I2_plus_m2_l2_sq: w5 * w15,
             four_m2_sq_l1_l2_sq_g: 4.0 * (w5 * w7),
             eight_m2_l1_l2_T2: 8.0 * (w5 * parameters.T2),
             k_3: w16 - w15 * parameters.T2,
@@ -232,7 +232,7 @@ impl Params {
             singular_threshold: (w18.abs() + w12.abs()) * SINGULAR_TOLERANCE,
             k_9: parameters.m2 * (0.5 * w21 + w2 * 0.125)
                 + (w22 * 0.125 + (parameters.I1 * 0.5 + w23)),
-            n1_8ths_m2_l2_sq_plus_four_I2: w23 + w3 * 0.125,
+            n1_8ths_four_I2_plus_m2_l2_sq: w23 + w3 * 0.125,
         }
     }
     /// The parameters the constants were computed from.
@@ -309,15 +309,15 @@ impl Energy {
 /// - `M[0][0] = (1/4)*(m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)`
 /// - `M[0][1] = (1/4)*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)`
 /// - `M[1][0] = (1/4)*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)`
-/// - `M[1][1] = (1/4)*(m2*l2^2 + 4*I2)`
+/// - `M[1][1] = (1/4)*(4*I2 + m2*l2^2)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; N]; N] {
     let q2 = q[1];
     let cos_q2 = q2.cos();
-    let w1 = p.quarter_m2_l2_sq_plus_four_I2 + cos_q2 * p.half_m2_l1_l2;
+    let w1 = p.quarter_four_I2_plus_m2_l2_sq + cos_q2 * p.half_m2_l1_l2;
     let m00 = p.k + p.m2_l1_l2 * cos_q2;
-    [[m00, w1], [w1, p.quarter_m2_l2_sq_plus_four_I2]]
+    [[m00, w1], [w1, p.quarter_four_I2_plus_m2_l2_sq]]
 }
 
 /// The forcing f(q, q') of M q'' = f:
@@ -354,8 +354,8 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> f64 {
 
 /// The accelerations q'' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
-/// - `q1'' = 2*(m2*l1*l2*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)*q1'^2*sin(q2) + 2*m2*l1*l2*(m2*l2^2 + 4*I2)*q1'*q2'*sin(q2) + m2*l1*l2*(m2*l2^2 + 4*I2)*q2'^2*sin(q2) - (l1*g*(m1*m2*l2^2 + 4*m1*I2 + 8*m2*I2)*cos(q1) + 2*m2^2*l1*l2^2*g*sin(q1)*sin(q2)*cos(q2) + 2*m2^2*l1*l2^2*g*sin(q2)^2*cos(q1) + 2*(m2*l2^2*T2 - m2*l2^2*T1 - 4*I2*T1 + 4*I2*T2) + 4*m2*l1*l2*T2*cos(q2)))/(m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2*sin(q2)^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2)`
-/// - `q2'' = 2*((l1*g*(m1*m2*l2^2 + 4*m1*I2 + 8*m2*I2)*cos(q1) + 2*(m1*l1^2*T2 + 4*m2*l1^2*T2 - m2*l2^2*T1 + m2*l2^2*T2 + 4*I1*T2 - 4*I2*T1 + 4*I2*T2) + m2*l2*g*(m1*l1^2 + 4*m2*l1^2 + 4*I1)*sin(q1)*sin(q2) + m2*l2*(g*(m1*l1^2 - 4*I1)*cos(q1) + 4*l1*(2*T2 - T1))*cos(q2) + 2*m2^2*l1*l2^2*g*sin(q1)*sin(q2)*cos(q2) + 2*m2^2*l1*l2^2*g*sin(q2)^2*cos(q1)) - m2*l1*l2*(m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)*q1'^2*sin(q2) - 2*m2*l1*l2*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)*q1'*q2'*sin(q2) - m2*l1*l2*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)*q2'^2*sin(q2))/(m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2*sin(q2)^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2)`
+/// - `q1'' = 2*(m2*l1*l2*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)*q1'^2*sin(q2) + 2*m2*l1*l2*(4*I2 + m2*l2^2)*q1'*q2'*sin(q2) + m2*l1*l2*(4*I2 + m2*l2^2)*q2'^2*sin(q2) - (l1*g*(4*m1*I2 + 8*m2*I2 + m1*m2*l2^2)*cos(q1) + 2*m2^2*l1*l2^2*g*sin(q1)*sin(q2)*cos(q2) + 2*m2^2*l1*l2^2*g*sin(q2)^2*cos(q1) + 2*(4*I2*T2 - 4*I2*T1 - m2*l2^2*T1 + m2*l2^2*T2) + 4*m2*l1*l2*T2*cos(q2)))/(m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2*sin(q2)^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2)`
+/// - `q2'' = 2*((l1*g*(4*m1*I2 + 8*m2*I2 + m1*m2*l2^2)*cos(q1) + 2*(4*I1*T2 - 4*I2*T1 + 4*I2*T2 + m1*l1^2*T2 + 4*m2*l1^2*T2 - m2*l2^2*T1 + m2*l2^2*T2) + m2*l2*g*(4*I1 + m1*l1^2 + 4*m2*l1^2)*sin(q1)*sin(q2) + m2*l2*(g*(m1*l1^2 - 4*I1)*cos(q1) + 4*l1*(2*T2 - T1))*cos(q2) + 2*m2^2*l1*l2^2*g*sin(q1)*sin(q2)*cos(q2) + 2*m2^2*l1*l2^2*g*sin(q2)^2*cos(q1)) - m2*l1*l2*(m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)*q1'^2*sin(q2) - 2*m2*l1*l2*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)*q1'*q2'*sin(q2) - m2*l1*l2*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)*q2'^2*sin(q2))/(m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2*sin(q2)^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn accelerations(
@@ -370,7 +370,7 @@ pub fn accelerations(
     let q2_dot = qd[1];
     let (sin_q2, cos_q2) = q2.sin_cos();
     let (sin_q1, cos_q1) = q1.sin_cos();
-    let w1 = p.two_m2_l1_l2_m2_l2_sq_plus_four_I2 + p.four_m2_sq_l1_sq_l2_sq * cos_q2;
+    let w1 = p.two_m2_l1_l2_four_I2_plus_m2_l2_sq + p.four_m2_sq_l1_sq_l2_sq * cos_q2;
     let q2_dot_sq = q2_dot * q2_dot;
     let w2 = cos_q1 * p.k_4;
     let w3 = p.k_5 - p.four_m2_sq_l1_sq_l2_sq * (cos_q2 * cos_q2);
@@ -384,8 +384,8 @@ pub fn accelerations(
     let w4 = cos_q2 * p.eight_m2_sq_l1_sq_l2_sq;
     let w5 = cos_q2 * p.four_m2_sq_l1_l2_sq_g;
     let q1_ddot = (sin_q2
-        * (q1_dot * (q1_dot * w1 + p.four_m2_l1_l2_m2_l2_sq_plus_four_I2 * q2_dot)
-            + (p.two_m2_l1_l2_m2_l2_sq_plus_four_I2 * q2_dot_sq
+        * (q1_dot * (q1_dot * w1 + p.four_m2_l1_l2_four_I2_plus_m2_l2_sq * q2_dot)
+            + (p.two_m2_l1_l2_four_I2_plus_m2_l2_sq * q2_dot_sq
                 - p.four_m2_sq_l1_l2_sq_g * (cos_q2 * sin_q1)))
         + (cos_q2 * (p.four_m2_sq_l1_l2_sq_g * (cos_q2 * cos_q1) - p.eight_m2_l1_l2_T2)
             + (p.k_3 - w2))) / w3;
@@ -393,7 +393,7 @@ pub fn accelerations(
         * (sin_q1 * (p.k_7 + w5) - w1 * q2_dot_sq
             - q1_dot
                 * (q1_dot * (p.k_6 + w4)
-                    + q2_dot * (p.four_m2_l1_l2_m2_l2_sq_plus_four_I2 + w4)))
+                    + q2_dot * (p.four_m2_l1_l2_four_I2_plus_m2_l2_sq + w4)))
         + (w2 + p.k_8
             - cos_q2
                 * (cos_q1 * (w5 + p.two_m2_l2_g_four_I1_minus_m1_l1_sq)
@@ -431,7 +431,7 @@ pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/8)*((m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)*q1'^2 + (4*m2*l1*l2*cos(q2) + 2*m2*l2^2 + 8*I2)*q1'*q2' + (m2*l2^2 + 4*I2)*q2'^2)`
+/// - `T = (1/8)*((m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)*q1'^2 + (4*m2*l1*l2*cos(q2) + 2*m2*l2^2 + 8*I2)*q1'*q2' + (4*I2 + m2*l2^2)*q2'^2)`
 /// - `V = (1/2)*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1))`
 #[inline]
 #[allow(non_snake_case)]
@@ -444,8 +444,8 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_q1, cos_q1) = q1.sin_cos();
     let w1 = p.half_m2_l1_l2 * cos_q2;
     let kinetic = q1_dot
-        * (q1_dot * (p.k_9 + w1) + q2_dot * (w1 + p.quarter_m2_l2_sq_plus_four_I2))
-        + p.n1_8ths_m2_l2_sq_plus_four_I2 * (q2_dot * q2_dot);
+        * (q1_dot * (p.k_9 + w1) + q2_dot * (w1 + p.quarter_four_I2_plus_m2_l2_sq))
+        + p.n1_8ths_four_I2_plus_m2_l2_sq * (q2_dot * q2_dot);
     let potential = sin_q1 * (p.half_l1_g_m1_plus_two_m2 + cos_q2 * p.half_m2_l2_g)
         + p.half_m2_l2_g * (sin_q2 * cos_q1);
     Energy { kinetic, potential }

@@ -15,11 +15,25 @@ pub(crate) fn constraints(n: &SystemNotation<'_>) -> Option<Part> {
     let mut blocks = Vec::new();
     if !c.holonomic.is_empty() {
         blocks.push(Block::text(
-            "Holonomic constraints, kept implicit: each is differentiated, and its coordinate stays in the state (the simulator reports its residual).",
+            "Holonomic constraints: each is differentiated, and its coordinate stays in the state (the simulator reports its residual); one linear in its coordinate is solved for it in closed form, the others are kept implicit.",
         ));
         for h in &c.holonomic {
             blocks.push(prose![format!("{}:", h.label)]);
             blocks.push(Block::formula(n.scalar(&h.residual).equals(Math::zero())));
+            let coordinate = Math::symbol(h.coordinate.clone());
+            blocks.push(match &h.closed_form {
+                Some(_) => prose!["Solved for ", coordinate.clone(), ", in closed form:",],
+                None => prose![
+                    "Not linear in ",
+                    coordinate,
+                    ": kept implicit, the simulator finds it numerically.",
+                ],
+            });
+            if let Some(q) = &h.closed_form {
+                blocks.push(Block::formula(
+                    Math::symbol(h.coordinate.clone()).equals(n.scalar(q)),
+                ));
+            }
         }
     }
     let stated: Vec<_> = c

@@ -6,7 +6,8 @@
 //! A(q, t)·u + b = 0 once the rates are written in the speeds. A holonomic
 //! constraint is kept implicit: its time derivative is a velocity
 //! constraint like the others, and its dependent coordinate stays in the
-//! state (the simulator reports its residual).
+//! state (the simulator reports its residual); when it is linear in that
+//! coordinate, it is also solved for it in closed form.
 //!
 //! The velocity constraints, the holonomic ones' derivatives first, are
 //! reduced by Gauss–Jordan elimination over the speeds. A relation that
@@ -38,6 +39,9 @@ pub struct Holonomic {
     pub residual: Expr,
     /// The coordinate it determines (which the simulator corrects).
     pub coordinate: Symbol,
+    /// The coordinate in closed form, when f is linear in it with a
+    /// coefficient that cannot vanish (s = a cos q₁ + b cos q₂).
+    pub closed_form: Option<Expr>,
 }
 
 /// A velocity constraint kept: one dependent speed each.
@@ -175,6 +179,7 @@ pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds),
                     residual: relation.residual.clone(),
                     // Set by the elimination below.
                     coordinate: Symbol::Time,
+                    closed_form: None,
                 },
             )),
             Kind::Velocity => velocity.push(index),
@@ -216,6 +221,7 @@ pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds),
             Symbol::Coord { name, order: 1 } => Symbol::coord(name, 0),
             _ => dependent_coordinate(model, &h.residual, &used_coordinates),
         };
+        h.closed_form = solved_for(&h.residual, &h.coordinate);
         used_coordinates.push(h.coordinate.clone());
         kept.push(VelocityConstraint {
             label: h.label.clone(),
@@ -367,6 +373,23 @@ fn is_rate_of(speed: &Symbol, coordinate: &Symbol) -> bool {
         (Symbol::Coord { name, order: 1 }, Symbol::Coord { name: q, order: 0 }) => name == q,
         _ => false,
     }
+}
+
+/// q from f(q, …) = 0 when f is a·q + b with a and b free of q and a a
+/// number or of one sign for positive parameters: −b/a.
+fn solved_for(f: &Expr, q: &Symbol) -> Option<Expr> {
+    let a = f.partial(q);
+    if a.is_zero() || a.mentions(q) {
+        return None;
+    }
+    let never_vanishes = a.as_rational().is_some()
+        || positive_for_positive_parameters(&a)
+        || positive_for_positive_parameters(&a.neg());
+    if !never_vanishes {
+        return None;
+    }
+    let b = f.substitute(&|s| (s == q).then(Expr::zero)).ok()?;
+    b.neg().div(&a)
 }
 
 /// The coordinate a holonomic constraint determines when the speeds are

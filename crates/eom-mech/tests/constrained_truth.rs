@@ -981,3 +981,36 @@ fn precise_evaluation_keeps_its_digits() {
     let value = precise::eval(&third, &|_| Some(3.0)).sub(Dd::ONE).to_f64();
     assert!(value.abs() < 1e-30, "3·(1/3) − 1 = {value:e}");
 }
+
+/// A holonomic constraint linear in its coordinate is solved for it in
+/// closed form, and the closed form satisfies it identically; the slider's
+/// position of the slider-crank is one (s = a cos q₁ + b cos q₂), the rod's
+/// angle, inside sines, is not.
+#[test]
+fn closed_forms_satisfy_their_constraints() {
+    let mut solved = Vec::new();
+    for name in model_names(FOLDER) {
+        let model = load(FOLDER, &name);
+        let Some(c) = &model.constrained else {
+            continue;
+        };
+        for h in &c.holonomic {
+            let Some(q) = &h.closed_form else { continue };
+            assert!(!q.mentions(&h.coordinate), "{name}: {q}");
+            let residual = h
+                .residual
+                .substitute(&|s| (*s == h.coordinate).then(|| q.clone()))
+                .unwrap();
+            assert!(residual.is_zero(), "{name}: {} leaves {residual}", h.label);
+            solved.push(format!("{name}: {}", h.coordinate));
+        }
+    }
+    assert!(
+        solved.contains(&"slider_crank: s".to_string()),
+        "{solved:?}"
+    );
+    assert!(
+        !solved.iter().any(|s| s == "slider_crank: q2"),
+        "{solved:?}"
+    );
+}

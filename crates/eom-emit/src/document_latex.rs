@@ -276,7 +276,7 @@ fn named(n: &Named) -> String {
     }
 }
 
-fn relation_sign(r: Relation) -> &'static str {
+pub(crate) fn relation_sign(r: Relation) -> &'static str {
     match r {
         Relation::Equal => "=",
         Relation::Approximately => "\\approx",

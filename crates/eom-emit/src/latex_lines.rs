@@ -13,6 +13,7 @@
 
 use eom_cas::present::Shape;
 
+use crate::document_latex::relation_sign;
 use crate::formula::{Math, Relation, VectorForm};
 use crate::latex::{latex, latex_name, latex_operand, latex_product, latex_unit_vector};
 use crate::reading::{is_additive, split_sign};
@@ -140,16 +141,6 @@ pub(crate) fn aligned(rows: &[String]) -> String {
 
 fn continued(line: String) -> String {
     format!("&\\quad {line}")
-}
-
-fn relation_sign(r: Relation) -> &'static str {
-    match r {
-        Relation::Equal => "=",
-        Relation::Approximately => "\\approx",
-        Relation::NotEqual => "\\neq",
-        Relation::AtLeast => "\\geq",
-        Relation::Greater => ">",
-    }
 }
 
 /// One side of a relation in lines at most `room` wide where it can be cut.

@@ -175,3 +175,20 @@ pub(crate) fn basis_words(n: &Notation<'_>, frame: eom_frames::FrameId) -> Vec<I
         Inline::Math(Math::Tuple(units.into())),
     ]
 }
+
+/// Whether a formula among `before` displays `name = … = value`, so that a
+/// screw may show the name alone.
+pub(crate) fn displayed_above(name: &Math, value: &Math, before: &[Block]) -> bool {
+    before.iter().any(|b| match b {
+        Block::Formula(crate::document::Formula {
+            math: Math::Chain(first, rest),
+            ..
+        }) => {
+            **first == *name
+                && rest
+                    .last()
+                    .is_some_and(|(r, last)| *r == crate::formula::Relation::Equal && last == value)
+        }
+        _ => false,
+    })
+}

@@ -48,9 +48,9 @@ fn render(o: &Outline) -> String {
         body.push_str(&format!("\\section*{{{number}. {}}}\n", s.section.title()));
         for p in &s.parts {
             body.push_str(&format!("\n\\subsection*{{{}}}\n", escape(&p.heading)));
-            for b in &p.blocks {
+            for (i, b) in p.blocks.iter().enumerate() {
                 body.push('\n');
-                body.push_str(&block(b));
+                body.push_str(&block(b, &p.blocks[..i]));
                 body.push('\n');
             }
         }
@@ -106,7 +106,8 @@ fn words(text: &str) -> String {
         .collect()
 }
 
-fn block(b: &Block) -> String {
+/// One block of a part; `before` are the part's blocks printed above it.
+fn block(b: &Block, before: &[Block]) -> String {
     match b {
         Block::Prose(pieces) => pieces
             .iter()
@@ -116,7 +117,7 @@ fn block(b: &Block) -> String {
             })
             .collect(),
         Block::Formula(f) => format!("\\[ {} \\]", formula(f)),
-        Block::Screw(s) => format!("\\[ {} \\]", screw(s)),
+        Block::Screw(s) => format!("\\[ {} \\]", screw(s, before)),
     }
 }
 
@@ -135,35 +136,44 @@ pub(crate) fn formula(f: &Formula) -> String {
 }
 
 /// A screw's row: its value, or its name when the value is too wide for a
-/// page (the value is displayed on its own before the screw).
-fn side(s: &ScrewSide) -> String {
-    let value = s.value.as_ref().map(math);
-    match (value, &s.name) {
-        (Some(v), Some(name)) if latex_lines::width(&v) > latex_lines::PAGE_WIDTH / 2 => math(name),
-        (Some(v), _) => v,
-        (None, Some(name)) => math(name),
+/// page and a formula among `before` displays it.
+fn side(s: &ScrewSide, before: &[Block]) -> String {
+    match (&s.value, &s.name) {
+        (Some(value), Some(name)) => {
+            let v = math(value);
+            if latex_lines::width(&v) > latex_lines::PAGE_WIDTH / 2
+                && crate::document::displayed_above(name, value, before)
+            {
+                math(name)
+            } else {
+                v
+            }
+        }
+        (Some(x), None) | (None, Some(x)) => math(x),
         (None, None) => "\\boldsymbol{0}".into(),
     }
 }
 
-fn screw_matrix(row: &ScrewRow) -> String {
+fn screw_matrix(row: &ScrewRow, before: &[Block]) -> String {
     format!(
         "\\begin{{Bmatrix}} {} \\\\ {} \\end{{Bmatrix}}{}",
-        side(&row.resultant),
-        side(&row.moment),
+        side(&row.resultant, before),
+        side(&row.moment, before),
         subscript(&row.point)
     )
 }
 
 /// `\{{\cal A}\} = {load} + {load} = {total}`.
-pub(crate) fn screw(s: &ScrewDisplay) -> String {
+/// A screw; a row too wide shows a name that a formula among `before`
+/// displays (none when `before` is empty).
+pub(crate) fn screw(s: &ScrewDisplay, before: &[Block]) -> String {
     let mut out = format!("{} = ", math(&s.name));
     if !s.terms.is_empty() {
-        let terms: Vec<String> = s.terms.iter().map(screw_matrix).collect();
+        let terms: Vec<String> = s.terms.iter().map(|t| screw_matrix(t, before)).collect();
         out.push_str(&terms.join(" + "));
         out.push_str(" = ");
     }
-    out.push_str(&screw_matrix(&s.total));
+    out.push_str(&screw_matrix(&s.total, before));
     out
 }
 

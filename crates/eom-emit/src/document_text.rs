@@ -49,14 +49,7 @@ pub fn discrepancy_text<D: eom_mech::checks::Answers>(
         eom_mech::evaluate::Value::Scalar(e) => n.scalar(e),
         eom_mech::evaluate::Value::Vector(v) => n.vector(v),
     };
-    let subtracted = format!(
-        "the left side minus the right side is {}",
-        inline(&difference)
-    );
-    match discrepancy.ratio_words() {
-        Some(ratio) => format!("{subtracted}; {ratio}"),
-        None => subtracted,
-    }
+    discrepancy.sentence(&inline(&difference))
 }
 
 /// A system's derivation (several bodies, Kane's method) as Unicode text.
@@ -288,7 +281,9 @@ fn side(s: &ScrewSide, room: usize, before: &[Block]) -> String {
     match (&s.name, &s.value) {
         (Some(name), Some(value)) => {
             let (n, v) = (inline(name), inline(value));
-            if display_width(&n) + 3 + display_width(&v) > room && displayed(name, value, before) {
+            if display_width(&n) + 3 + display_width(&v) > room
+                && crate::document::displayed_above(name, value, before)
+            {
                 n
             } else {
                 format!("{n} = {v}")
@@ -300,20 +295,6 @@ fn side(s: &ScrewSide, room: usize, before: &[Block]) -> String {
 }
 
 /// Whether one of the formulas `before` reads `name = … = value`.
-fn displayed(name: &Math, value: &Math, before: &[Block]) -> bool {
-    before.iter().any(|b| match b {
-        Block::Formula(Formula {
-            math: Math::Chain(first, rest),
-            ..
-        }) => {
-            **first == *name
-                && rest
-                    .last()
-                    .is_some_and(|(r, last)| *r == Relation::Equal && last == value)
-        }
-        _ => false,
-    })
-}
 
 /// A screw as a brace of its two sides, `head = ⎧ ω = …` over
 /// `⎩ v(O) = 0`; `width` is the width the heads are padded to. A side too

@@ -335,8 +335,8 @@ fn section(
         out.push("<section class=\"part\">\n<h3>");
         out.text(&p.heading);
         out.push("</h3>\n");
-        for b in &p.blocks {
-            block(out, b, math);
+        for (i, b) in p.blocks.iter().enumerate() {
+            block(out, b, &p.blocks[..i], math);
         }
         out.push("</section>\n");
     }
@@ -358,7 +358,7 @@ fn section(
     out.push("</details>\n");
 }
 
-fn block(out: &mut Page, b: &Block, math: &mut Math<'_>) {
+fn block(out: &mut Page, b: &Block, before: &[Block], math: &mut Math<'_>) {
     match b {
         Block::Prose(pieces) => {
             out.push("<p>");
@@ -379,7 +379,7 @@ fn block(out: &mut Page, b: &Block, math: &mut Math<'_>) {
             let _ = writeln!(out.html, "<div class=\"{class}\">{markup}</div>");
         }
         Block::Screw(s) => {
-            let markup = math(&document_latex::screw(s), Placement::Display);
+            let markup = math(&document_latex::screw(s, before), Placement::Display);
             let _ = writeln!(out.html, "<div class=\"formula\">{markup}</div>");
         }
     }

@@ -24,8 +24,11 @@ pub(crate) const PAGE_WIDTH: usize = 72;
 /// How much narrower a continued line is (its `\quad`).
 const INDENT: usize = 4;
 
-/// The lines of `m` when it is a formula too wide for one, each without
-/// its alignment marks but the first relation's `&`.
+/// The narrowest room a nested part is cut to.
+const MIN_ROOM: usize = 16;
+
+/// The rows of `m` when it is a formula too wide for one line: the
+/// relation's sign aligned (`&=`), continued rows indented (`&\quad`).
 pub(crate) fn broken(m: &Math, render: &dyn Fn(&Math) -> String) -> Option<Vec<String>> {
     if width(&render(m)) <= PAGE_WIDTH {
         return None;
@@ -44,13 +47,15 @@ pub(crate) fn broken(m: &Math, render: &dyn Fn(&Math) -> String) -> Option<Vec<S
         },
     )] = rest
     {
-        return Some(matrix_by_entries(&head, entries, basis.as_deref()));
+        if entries.first().is_some_and(|r| !r.is_empty()) {
+            return Some(matrix_by_entries(&head, entries, basis.as_deref()));
+        }
     }
     let head_fits = width(&head) <= PAGE_WIDTH / 2;
     match rest {
         [(relation, side), ..] if head_fits => {
             let sign = relation_sign(*relation);
-            let room = PAGE_WIDTH - width(&head) - 2;
+            let room = narrower(PAGE_WIDTH, width(&head) + 2);
             let mut lines = side_lines(side, room, render).into_iter();
             rows.push(format!(
                 "{head} &{sign} {}",
@@ -83,9 +88,12 @@ pub(crate) fn broken(m: &Math, render: &dyn Fn(&Math) -> String) -> Option<Vec<S
 /// on its own rows (once for a symmetric matrix, zeros left in place).
 fn matrix_by_entries(head: &str, entries: &[Vec<Shape>], basis: Option<&str>) -> Vec<String> {
     let column = entries.iter().all(|r| r.len() == 1);
-    let symmetric = entries.iter().enumerate().all(|(i, r)| {
-        r.len() == entries.len() && r.iter().enumerate().all(|(j, x)| entries[j][i] == *x)
-    });
+    let square = entries.iter().all(|r| r.len() == entries.len());
+    let symmetric = square
+        && entries
+            .iter()
+            .enumerate()
+            .all(|(i, r)| r.iter().enumerate().all(|(j, x)| entries[j][i] == *x));
     let name = |i: usize, j: usize| {
         let (i, j) = if symmetric && j < i { (j, i) } else { (i, j) };
         if column {
@@ -122,7 +130,7 @@ fn matrix_by_entries(head: &str, entries: &[Vec<Shape>], basis: Option<&str>) ->
                 continue;
             }
             let label = name(i, j);
-            let room = PAGE_WIDTH - width(&label) - 2;
+            let room = narrower(PAGE_WIDTH, width(&label) + 2);
             let mut lines = shape_lines(x, room).into_iter();
             rows.push(format!("{label} &= {}", lines.next().unwrap_or_default()));
             rows.extend(lines.map(continued));
@@ -193,7 +201,7 @@ fn sum_lines(terms: &[Shape], room: usize) -> Vec<String> {
         if width(&printed) < room {
             return vec![format!("{sign}{printed}")];
         }
-        let inner = shape_lines(&magnitude, room - INDENT);
+        let inner = shape_lines(&magnitude, narrower(room, INDENT));
         let inner = if negative && is_additive(&magnitude) {
             grouped(inner, "", "")
         } else {
@@ -253,8 +261,10 @@ fn product_lines(factors: &[Shape], room: usize) -> Option<Vec<String>> {
     } else {
         latex_product(after)
     };
-    let inner = shape_lines(factor, room.saturating_sub(width(&before)).max(room / 2));
-    Some(if is_additive(factor) {
+    let inner = shape_lines(factor, narrower(room, width(&before)));
+    // A negative quotient is grouped too, or `m-\frac{1}{d}…` would read
+    // as a subtraction.
+    Some(if is_additive(factor) || split_sign(factor).0 {
         grouped(inner, &before, &after)
     } else {
         let inner = prefixed(&before, inner);
@@ -268,7 +278,7 @@ fn quotient_lines(n: &Shape, d: &Shape, room: usize) -> Vec<String> {
     let denominator = latex(d);
     if width(&denominator) <= room / 2 {
         let over = format!("\\frac{{1}}{{{denominator}}}");
-        let numerator = shape_lines(n, room - width(&over));
+        let numerator = shape_lines(n, narrower(room, width(&over)));
         return if numerator.len() == 1 && !is_additive(n) {
             prefixed(&over, numerator)
         } else {
@@ -285,7 +295,7 @@ fn quotient_lines(n: &Shape, d: &Shape, room: usize) -> Vec<String> {
 /// A vector's terms packed on lines, its common factor in front.
 fn vector_lines(v: &VectorForm, room: usize) -> Vec<String> {
     let factor = v.factor.as_ref().map(latex).unwrap_or_default();
-    let room = room.saturating_sub(width(&factor)).max(room / 2);
+    let room = narrower(room, width(&factor));
     let pieces = v.terms.iter().enumerate().map(|(i, (coefficient, unit))| {
         let unit = latex_unit_vector(unit);
         let (negative, magnitude) = split_sign(coefficient);
@@ -302,7 +312,7 @@ fn vector_lines(v: &VectorForm, room: usize) -> Vec<String> {
         if width(&printed) + width(&unit) < room {
             return vec![format!("{sign}{printed}{unit}")];
         }
-        let inner = shape_lines(&magnitude, room - INDENT);
+        let inner = shape_lines(&magnitude, narrower(room, INDENT));
         prefixed(sign, grouped(inner, "", &unit))
     });
     let lines = pack(pieces, room);
@@ -311,6 +321,12 @@ fn vector_lines(v: &VectorForm, room: usize) -> Vec<String> {
     } else {
         grouped(lines, &factor, "")
     }
+}
+
+/// `room` less `by`, never below half of it nor below a few glyphs: a
+/// deep nesting gets lines a little wider rather than none.
+fn narrower(room: usize, by: usize) -> usize {
+    room.saturating_sub(by).max(room / 2).max(MIN_ROOM)
 }
 
 /// `before\Big(` on the first line, `\Big)after` on the last.
@@ -360,7 +376,9 @@ fn sequence(chars: &[char], at: &mut usize) -> usize {
 /// Twice the width of one item: a group, a control word with its
 /// arguments, a script or a glyph.
 fn atom(chars: &[char], at: &mut usize) -> usize {
-    let c = chars[*at];
+    let Some(&c) = chars.get(*at) else {
+        return 0;
+    };
     *at += 1;
     match c {
         '{' => {

@@ -15,7 +15,7 @@ pub(crate) fn constraints(n: &SystemNotation<'_>) -> Option<Part> {
     let mut blocks = Vec::new();
     if !c.holonomic.is_empty() {
         blocks.push(Block::text(
-            "Holonomic constraints: each is differentiated, and its coordinate stays in the state (the simulator reports its residual); one linear in its coordinate is solved for it in closed form, the others are kept implicit.",
+            "Holonomic constraints: each is differentiated, and its coordinate stays in the state (the simulator reports its residual); one linear in its coordinate, with a coefficient that cannot vanish, is solved for it in closed form, the others are kept implicit.",
         ));
         for h in &c.holonomic {
             blocks.push(prose![format!("{}:", h.label)]);
@@ -24,9 +24,9 @@ pub(crate) fn constraints(n: &SystemNotation<'_>) -> Option<Part> {
             blocks.push(match &h.closed_form {
                 Some(_) => prose!["Solved for ", coordinate.clone(), ", in closed form:",],
                 None => prose![
-                    "Not linear in ",
+                    "Not solved for ",
                     coordinate,
-                    ": kept implicit, the simulator finds it numerically.",
+                    " in closed form (it is not linear in it, or its coefficient may vanish): kept implicit, the simulator finds it numerically.",
                 ],
             });
             if let Some(q) = &h.closed_form {

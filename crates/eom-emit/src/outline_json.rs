@@ -552,7 +552,7 @@ impl Builder {
     fn screw(&mut self, s: &outline::ScrewDisplay) -> Screw {
         Screw {
             name: self.term(&s.name),
-            latex: document_latex::screw(s),
+            latex: document_latex::screw(s, &[]),
             terms: s.terms.iter().map(|r| self.screw_row(r)).collect(),
             total: self.screw_row(&s.total),
         }

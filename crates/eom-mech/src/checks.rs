@@ -76,14 +76,15 @@ impl Discrepancy {
             format!("the left side is {r} times the right")
         })
     }
-}
 
-/// The reason a failed check prints without a notation.
-fn plain_reason(difference: &str, d: &Discrepancy) -> String {
-    let subtracted = format!("the left side minus the right side is {difference}");
-    match d.ratio_words() {
-        Some(ratio) => format!("{subtracted}; {ratio}"),
-        None => subtracted,
+    /// "the left side minus the right side is DIFFERENCE; the left side is
+    /// 3 times the right", the difference printed by the caller.
+    pub fn sentence(&self, difference: &str) -> String {
+        let subtracted = format!("the left side minus the right side is {difference}");
+        match self.ratio_words() {
+            Some(ratio) => format!("{subtracted}; {ratio}"),
+            None => subtracted,
+        }
     }
 }
 
@@ -136,7 +137,7 @@ impl Verdict {
     fn differ(plain_difference: &str, discrepancy: Discrepancy) -> Verdict {
         Verdict {
             holds: false,
-            reason: Some(plain_reason(plain_difference, &discrepancy)),
+            reason: Some(discrepancy.sentence(plain_difference)),
             discrepancy: Some(discrepancy),
         }
     }

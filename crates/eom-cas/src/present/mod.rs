@@ -415,8 +415,6 @@ fn by_denominator(e: &Expr) -> Option<Vec<Expr>> {
             }
         }
     }
-    // Terms without a denominator first, then by growing denominators.
-    groups.sort_by_key(|(m, _)| m.factors().iter().map(|(_, k)| -k).sum::<i32>());
     Some(
         groups
             .into_iter()
@@ -500,7 +498,11 @@ fn times(q: Shape, d: Shape) -> Shape {
 fn plan(e: &Expr) -> (Plan, Vec<Poly>) {
     let (numerator, denominator) = clear_denominator(e);
     let (content, body) = match constant_content(&numerator) {
-        (c, m) if numerator.terms().len() >= 2 && !(c.is_one() && m.is_one()) => {
+        (c, m)
+            if numerator.terms().len() >= 2
+                && !(c.is_one() && m.is_one())
+                && !fraction_spoils_integers(&c, &m, &numerator, denominator.is_some()) =>
+        {
             let body = numerator.div_content(&c, &m);
             (Some((c, m)), body)
         }
@@ -536,6 +538,22 @@ fn plan(e: &Expr) -> (Plan, Vec<Poly>) {
         denominator,
     };
     (plan, coefficients)
+}
+
+/// Whether pulling a bare fraction out of a sum without a denominator
+/// would turn integer coefficients into larger ones: (1/2) k θ² − m g l
+/// cos θ, not (1/2)(k θ² − 2 m g l cos θ). Under a denominator the fraction
+/// joins it instead ([`fold_fractions`]).
+fn fraction_spoils_integers(
+    content: &Rational,
+    monomial: &Monomial,
+    numerator: &Poly,
+    has_denominator: bool,
+) -> bool {
+    !has_denominator
+        && monomial.is_one()
+        && !content.is_integer()
+        && numerator.terms().iter().any(|t| t.coef.is_integer())
 }
 
 /// The numerator with negative powers cleared, and the denominator shape

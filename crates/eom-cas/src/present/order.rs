@@ -256,7 +256,7 @@ fn constant_degree(s: &Shape) -> usize {
         Shape::Product(fs) => fs.iter().map(constant_degree).sum(),
         Shape::Sum(ts) => ts.iter().map(constant_degree).max().unwrap_or(0),
         Shape::Neg(x) => constant_degree(x),
-        Shape::Power(x, e) => constant_degree(x) * e.unsigned_abs() as usize,
+        Shape::Power(x, e) => constant_degree(x) * (*e).max(0) as usize,
         Shape::Quotient(n, d) => constant_degree(n).saturating_sub(constant_degree(d)),
         Shape::Root(x, k) => constant_degree(x) / *k as usize,
         _ => 0,

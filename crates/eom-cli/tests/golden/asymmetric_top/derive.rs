@@ -12,7 +12,7 @@ pub const REACTIONS: [&str; 3] = ["N", "F_u", "F_v"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 2] = [
     "(A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi' + (A - B)*theta'*sin(theta)*sin(phi)*cos(phi) + C*phi'*cos(theta)",
-    "(1/2)*((A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi'^2 + 2*(A - B)*psi'*theta'*sin(theta)*sin(phi)*cos(phi) + 2*C*psi'*phi'*cos(theta) + (A*cos(phi)^2 + B*sin(phi)^2)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))",
+    "(1/2)*(A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi'^2 + (A - B)*psi'*theta'*sin(theta)*sin(phi)*cos(phi) + C*psi'*phi'*cos(theta) + (1/2)*(A*cos(phi)^2 + B*sin(phi)^2)*theta'^2 + (1/2)*C*phi'^2 + m*g*l*cos(theta)",
 ];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["sin(theta)"];
@@ -464,7 +464,7 @@ pub fn reactions(
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
 /// - `I1 = (A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi' + (A - B)*theta'*sin(theta)*sin(phi)*cos(phi) + C*phi'*cos(theta)`
-/// - `I2 = (1/2)*((A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi'^2 + 2*(A - B)*psi'*theta'*sin(theta)*sin(phi)*cos(phi) + 2*C*psi'*phi'*cos(theta) + (A*cos(phi)^2 + B*sin(phi)^2)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))`
+/// - `I2 = (1/2)*(A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi'^2 + (A - B)*psi'*theta'*sin(theta)*sin(phi)*cos(phi) + C*psi'*phi'*cos(theta) + (1/2)*(A*cos(phi)^2 + B*sin(phi)^2)*theta'^2 + (1/2)*C*phi'^2 + m*g*l*cos(theta)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 2] {
@@ -492,7 +492,7 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*((A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi'^2 + 2*(A - B)*psi'*theta'*sin(theta)*sin(phi)*cos(phi) + 2*C*psi'*phi'*cos(theta) + (A*cos(phi)^2 + B*sin(phi)^2)*theta'^2 + C*phi'^2)`
+/// - `T = (1/2)*(A*sin(theta)^2*sin(phi)^2 + B*sin(theta)^2*cos(phi)^2 + C*cos(theta)^2)*psi'^2 + (A - B)*psi'*theta'*sin(theta)*sin(phi)*cos(phi) + C*psi'*phi'*cos(theta) + (1/2)*(A*cos(phi)^2 + B*sin(phi)^2)*theta'^2 + (1/2)*C*phi'^2`
 /// - `V = m*g*l*cos(theta)`
 #[inline]
 #[allow(non_snake_case)]

@@ -610,7 +610,7 @@ pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*((((I2 + m*d^2)*sin(gamma)^2 + I1*cos(gamma)^2 + 2*P*sin(gamma)*cos(gamma))*cos(beta)^2 + (I3 + m*d^2)*sin(beta)^2)*alpha'^2 + 2*(P - (I2 - I1 + m*d^2)*sin(gamma)*cos(gamma) - 2*P*cos(gamma)^2)*alpha'*beta'*cos(beta) + 2*(I3 + m*d^2)*alpha'*gamma'*sin(beta) + ((I2 + m*d^2)*cos(gamma)^2 + I1*sin(gamma)^2 - 2*P*sin(gamma)*cos(gamma))*beta'^2 + (I3 + m*d^2)*gamma'^2)`
+/// - `T = (1/2)*(((I2 + m*d^2)*sin(gamma)^2 + I1*cos(gamma)^2 + 2*P*sin(gamma)*cos(gamma))*cos(beta)^2 + (I3 + m*d^2)*sin(beta)^2)*alpha'^2 + (2*P*sin(gamma)^2 - (I2 - I1 + m*d^2)*sin(gamma)*cos(gamma) - P)*alpha'*beta'*cos(beta) + (I3 + m*d^2)*alpha'*gamma'*sin(beta) + (1/2)*((I2 + m*d^2)*cos(gamma)^2 + I1*sin(gamma)^2 - 2*P*sin(gamma)*cos(gamma))*beta'^2 + (1/2)*(I3 + m*d^2)*gamma'^2`
 /// - `V = m*g*d*(sin(alpha)*sin(gamma) - sin(beta)*cos(alpha)*cos(gamma))`
 #[inline]
 #[allow(non_snake_case)]

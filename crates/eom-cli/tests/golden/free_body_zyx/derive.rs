@@ -14,7 +14,7 @@ pub const FIRST_INTEGRALS: [&str; 4] = [
     "(C - B)*theta'*sin(phi)*cos(theta)*cos(phi) - (A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi' + A*phi'*sin(theta)",
     "(B*(sin(theta)*sin(phi)^2*cos(psi) - sin(psi)*sin(phi)*cos(phi)) - A*sin(theta)*cos(psi) + C*(sin(psi)*sin(phi) + sin(theta)*cos(psi)*cos(phi))*cos(phi))*psi'*cos(theta) - (B*sin(psi)*cos(phi)^2 + (C - B)*sin(theta)*sin(phi)*cos(psi)*cos(phi) + C*sin(psi)*sin(phi)^2)*theta' + A*phi'*cos(psi)*cos(theta)",
     "(B*(sin(psi)*sin(theta)*sin(phi)^2 + sin(phi)*cos(psi)*cos(phi)) - A*sin(psi)*sin(theta) + C*(sin(psi)*sin(theta)*cos(phi) - sin(phi)*cos(psi))*cos(phi))*psi'*cos(theta) + (B*cos(psi)*cos(phi)^2 + (B - C)*sin(psi)*sin(theta)*sin(phi)*cos(phi) + C*sin(phi)^2*cos(psi))*theta' + A*phi'*sin(psi)*cos(theta)",
-    "(1/2)*((A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi'^2 + 2*(B - C)*psi'*theta'*sin(phi)*cos(theta)*cos(phi) - 2*A*psi'*phi'*sin(theta) + (B*cos(phi)^2 + C*sin(phi)^2)*theta'^2 + A*phi'^2)",
+    "(1/2)*(A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi'^2 + (B - C)*psi'*theta'*sin(phi)*cos(theta)*cos(phi) - A*psi'*phi'*sin(theta) + (1/2)*(B*cos(phi)^2 + C*sin(phi)^2)*theta'^2 + (1/2)*A*phi'^2",
 ];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["cos(theta)"];
@@ -379,7 +379,7 @@ pub fn reactions(
 /// - `I1 = (C - B)*theta'*sin(phi)*cos(theta)*cos(phi) - (A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi' + A*phi'*sin(theta)`
 /// - `I2 = (B*(sin(theta)*sin(phi)^2*cos(psi) - sin(psi)*sin(phi)*cos(phi)) - A*sin(theta)*cos(psi) + C*(sin(psi)*sin(phi) + sin(theta)*cos(psi)*cos(phi))*cos(phi))*psi'*cos(theta) - (B*sin(psi)*cos(phi)^2 + (C - B)*sin(theta)*sin(phi)*cos(psi)*cos(phi) + C*sin(psi)*sin(phi)^2)*theta' + A*phi'*cos(psi)*cos(theta)`
 /// - `I3 = (B*(sin(psi)*sin(theta)*sin(phi)^2 + sin(phi)*cos(psi)*cos(phi)) - A*sin(psi)*sin(theta) + C*(sin(psi)*sin(theta)*cos(phi) - sin(phi)*cos(psi))*cos(phi))*psi'*cos(theta) + (B*cos(psi)*cos(phi)^2 + (B - C)*sin(psi)*sin(theta)*sin(phi)*cos(phi) + C*sin(phi)^2*cos(psi))*theta' + A*phi'*sin(psi)*cos(theta)`
-/// - `I4 = (1/2)*((A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi'^2 + 2*(B - C)*psi'*theta'*sin(phi)*cos(theta)*cos(phi) - 2*A*psi'*phi'*sin(theta) + (B*cos(phi)^2 + C*sin(phi)^2)*theta'^2 + A*phi'^2)`
+/// - `I4 = (1/2)*(A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi'^2 + (B - C)*psi'*theta'*sin(phi)*cos(theta)*cos(phi) - A*psi'*phi'*sin(theta) + (1/2)*(B*cos(phi)^2 + C*sin(phi)^2)*theta'^2 + (1/2)*A*phi'^2`
 #[inline]
 #[allow(non_snake_case)]
 pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 4] {
@@ -417,7 +417,7 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*((A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi'^2 + 2*(B - C)*psi'*theta'*sin(phi)*cos(theta)*cos(phi) - 2*A*psi'*phi'*sin(theta) + (B*cos(phi)^2 + C*sin(phi)^2)*theta'^2 + A*phi'^2)`
+/// - `T = (1/2)*(A*sin(theta)^2 + (B*sin(phi)^2 + C*cos(phi)^2)*cos(theta)^2)*psi'^2 + (B - C)*psi'*theta'*sin(phi)*cos(theta)*cos(phi) - A*psi'*phi'*sin(theta) + (1/2)*(B*cos(phi)^2 + C*sin(phi)^2)*theta'^2 + (1/2)*A*phi'^2`
 /// - `V = 0`
 #[inline]
 #[allow(non_snake_case)]

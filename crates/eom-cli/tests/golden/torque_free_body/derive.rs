@@ -15,7 +15,7 @@ pub const FIRST_INTEGRALS: [&str; 5] = [
     "psi'*cos(theta) + phi'",
     "(A - C)*psi'*sin(psi)*sin(theta)*cos(theta) - A*theta'*cos(psi) - C*phi'*sin(psi)*sin(theta)",
     "(A - C)*psi'*sin(theta)*cos(psi)*cos(theta) + A*theta'*sin(psi) - C*phi'*sin(theta)*cos(psi)",
-    "(1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2)",
+    "(1/2)*(A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*A*theta'^2 + (1/2)*C*phi'^2",
 ];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["sin(theta)"];
@@ -308,7 +308,7 @@ pub fn reactions(
 /// - `I2 = psi'*cos(theta) + phi'`
 /// - `I3 = (A - C)*psi'*sin(psi)*sin(theta)*cos(theta) - A*theta'*cos(psi) - C*phi'*sin(psi)*sin(theta)`
 /// - `I4 = (A - C)*psi'*sin(theta)*cos(psi)*cos(theta) + A*theta'*sin(psi) - C*phi'*sin(theta)*cos(psi)`
-/// - `I5 = (1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2)`
+/// - `I5 = (1/2)*(A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*A*theta'^2 + (1/2)*C*phi'^2`
 #[inline]
 #[allow(non_snake_case)]
 pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 5] {
@@ -335,7 +335,7 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2)`
+/// - `T = (1/2)*(A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*A*theta'^2 + (1/2)*C*phi'^2`
 /// - `V = 0`
 #[inline]
 #[allow(non_snake_case)]

@@ -11,7 +11,7 @@ pub const PARAMETERS: [&str; 5] = ["m", "g", "l", "J", "k"];
 pub const REACTIONS: [&str; 3] = ["R_x", "R_y", "R_z"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 1] = [
-    "(1/2)*(J*theta'^2 + k*theta^2 - 2*m*g*l*cos(theta))",
+    "(1/2)*J*theta'^2 + (1/2)*k*theta^2 - m*g*l*cos(theta)",
 ];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 0] = [];
@@ -263,7 +263,7 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
-/// - `I1 = (1/2)*(J*theta'^2 + k*theta^2 - 2*m*g*l*cos(theta))`
+/// - `I1 = (1/2)*J*theta'^2 + (1/2)*k*theta^2 - m*g*l*cos(theta)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 1] {
@@ -278,7 +278,7 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
 /// The kinetic and potential energy:
 ///
 /// - `T = (1/2)*J*theta'^2`
-/// - `V = (1/2)*(k*theta^2 - 2*m*g*l*cos(theta))`
+/// - `V = (1/2)*k*theta^2 - m*g*l*cos(theta)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {

@@ -362,7 +362,7 @@ pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2)`
+/// - `T = (1/2)*(A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*A*theta'^2 + (1/2)*C*phi'^2`
 /// - `V = m*g*l*cos(theta)`
 #[inline]
 #[allow(non_snake_case)]

@@ -452,8 +452,8 @@ pub struct Params {
     nine_three_m2_plus_two_m3: f64,
     /// `l1*(11*m2 + 6*m3)/l3`.
     l1_n11_m2_plus_six_m3_over_l3: f64,
-    /// `(3/2)*(17*m2 + 10*m3)`.
-    n3_2ths_n17_m2_plus_n10_m3: f64,
+    /// `(51/2)*m2 + 15*m3`.
+    n51_2ths_m2_plus_n15_m3: f64,
     /// `l1*(3*m2 + 2*m3)/(2*l2)`.
     l1_three_m2_plus_two_m3_over_two_l2: f64,
     /// `l1*(11*m2 - 4*m3)/(2*l2)`.
@@ -498,8 +498,8 @@ pub struct Params {
     nine_m2: f64,
     /// `l1*(9*m2 + 4*m3)/l2`.
     l1_nine_m2_plus_four_m3_over_l2: f64,
-    /// `(3/2)*(11*m2 + 4*m3)`.
-    n3_2ths_n11_m2_plus_four_m3: f64,
+    /// `(33/2)*m2 + 6*m3`.
+    n33_2ths_m2_plus_six_m3: f64,
     /// `m2*l1/(2*l3)`.
     m2_l1_over_two_l3: f64,
     /// `3*l1*(m2 - 4*m3)/l2`.
@@ -544,8 +544,8 @@ pub struct Params {
     three_three_m2_plus_two_m3: f64,
     /// `l1*(13*m2 + 8*m3)/(2*l3)`.
     l1_n13_m2_plus_eight_m3_over_two_l3: f64,
-    /// `(1/2)*(19*m2 + 12*m3)`.
-    half_n19_m2_plus_n12_m3: f64,
+    /// `(19/2)*m2 + 6*m3`.
+    n19_2ths_m2_plus_six_m3: f64,
     /// `3*g*(m2 + m3)/(2*l1)`.
     three_g_m2_plus_m3_over_two_l1: f64,
     /// `3*g*(8*m1 + 9*m2 + m3)/(2*l1)`.
@@ -578,8 +578,8 @@ pub struct Params {
     three_m2: f64,
     /// `l1*(7*m2 + 2*m3)/(2*l2)`.
     l1_seven_m2_plus_two_m3_over_two_l2: f64,
-    /// `(1/2)*(9*m2 + 2*m3)`.
-    half_nine_m2_plus_two_m3: f64,
+    /// `(9/2)*m2 + m3`.
+    n9_2ths_m2_plus_m3: f64,
     /// `3*g*(8*m1 + 15*m2 + 7*m3)/(2*l1)`.
     k_38: f64,
     /// `l1*(11*m2 + 6*m3)/(2*l3)`.
@@ -596,8 +596,8 @@ pub struct Params {
     m2_plus_m3: f64,
     /// `l1*(3*m2 + 2*m3)/(2*l3)`.
     l1_three_m2_plus_two_m3_over_two_l3: f64,
-    /// `(1/2)*(3*m2 + 2*m3)`.
-    half_three_m2_plus_two_m3: f64,
+    /// `(3/2)*m2 + m3`.
+    n3_2ths_m2_plus_m3: f64,
     /// `l1*(7*m2 + 6*m3)/(2*l3)`.
     l1_seven_m2_plus_six_m3_over_two_l3: f64,
     /// `l1*(m2 + m3)/l2`.
@@ -1166,7 +1166,7 @@ impl Params {
             six_l1_three_m2_plus_two_m3_over_l3: parameters.l1 * w131 / parameters.l3,
             nine_three_m2_plus_two_m3: w121 + parameters.m2 * 27.0,
             l1_n11_m2_plus_six_m3_over_l3: w124 / parameters.l3,
-            n3_2ths_n17_m2_plus_n10_m3: w100 + w116,
+            n51_2ths_m2_plus_n15_m3: w100 + w116,
             l1_three_m2_plus_two_m3_over_two_l2: w132 / parameters.l2,
             l1_n11_m2_minus_four_m3_over_two_l2: parameters.l1 * (w37 - w8)
                 / parameters.l2,
@@ -1196,7 +1196,7 @@ impl Params {
             six_m2_l1_over_l2: w52 * 6.0 / parameters.l2,
             nine_m2: w104,
             l1_nine_m2_plus_four_m3_over_l2: w105 / parameters.l2,
-            n3_2ths_n11_m2_plus_four_m3: w123 + parameters.m2 * 16.5,
+            n33_2ths_m2_plus_six_m3: w123 + parameters.m2 * 16.5,
             m2_l1_over_two_l3: w142 / parameters.l3,
             three_l1_m2_minus_four_m3_over_l2: parameters.l1 * (w7 - w84)
                 / parameters.l2,
@@ -1229,7 +1229,7 @@ impl Params {
                 * (w89 + parameters.m2 * 7.5) / parameters.l3,
             three_three_m2_plus_two_m3: w104 + w123,
             l1_n13_m2_plus_eight_m3_over_two_l3: w103 / parameters.l3,
-            half_n19_m2_plus_n12_m3: w123 + parameters.m2 * 9.5,
+            n19_2ths_m2_plus_six_m3: w123 + parameters.m2 * 9.5,
             three_g_m2_plus_m3_over_two_l1: parameters.g * w35 / parameters.l1,
             k_37: parameters.g * (w34 + (w148 + parameters.m2 * 13.5)) / parameters.l1,
             l1_nine_m2_plus_four_m3_over_two_l2: parameters.l1 * (w8 + w39)
@@ -1251,7 +1251,7 @@ impl Params {
             five_m2_l1_over_two_l2: 2.5 * w52 / parameters.l2,
             three_m2: w7,
             l1_seven_m2_plus_two_m3_over_two_l2: w122 / parameters.l2,
-            half_nine_m2_plus_two_m3: parameters.m3 + w39,
+            n9_2ths_m2_plus_m3: parameters.m3 + w39,
             k_38: parameters.g * (w136 + (w146 + w148)) / parameters.l1,
             l1_n11_m2_plus_six_m3_over_two_l3: parameters.l1 * (w37 + w143)
                 / parameters.l3,
@@ -1264,7 +1264,7 @@ impl Params {
                 / parameters.l3,
             m2_plus_m3: w32,
             l1_three_m2_plus_two_m3_over_two_l3: w132 / parameters.l3,
-            half_three_m2_plus_two_m3: w26,
+            n3_2ths_m2_plus_m3: w26,
             l1_seven_m2_plus_six_m3_over_two_l3: parameters.l1 * (w41 + w143)
                 / parameters.l3,
             l1_m2_plus_m3_over_l2: w152 / parameters.l2,
@@ -2256,7 +2256,7 @@ pub fn accelerations(
                                                         * (cos_q2
                                                             * (sin_q1_sin_q3 * p.six_l1_three_m2_plus_two_m3_over_l3
                                                                 - p.nine_three_m2_plus_two_m3))
-                                                        + (p.n3_2ths_n17_m2_plus_n10_m3
+                                                        + (p.n51_2ths_m2_plus_n15_m3
                                                             - sin_q1_sin_q3 * p.l1_n11_m2_plus_six_m3_over_l3))
                                                     + sin_q1 * p.l1_three_m2_plus_two_m3_over_two_l2))
                                             + cos_q1
@@ -2303,7 +2303,7 @@ pub fn accelerations(
                                                         * (cos_q3
                                                             * (sin_q2_sin_q1 * p.six_m2_l1_over_l2 + p.nine_m2))
                                                         - (sin_q2_sin_q1 * p.l1_nine_m2_plus_four_m3_over_l2
-                                                            + p.n3_2ths_n11_m2_plus_four_m3))
+                                                            + p.n33_2ths_m2_plus_six_m3))
                                                     + sin_q1 * p.m2_l1_over_two_l3))
                                             + cos_q1
                                                 * (sin_q2 * p.two_l1_six_m2_plus_m3_over_l2
@@ -2350,7 +2350,7 @@ pub fn accelerations(
                                                         * (sin_q3 * p.three_three_m2_plus_two_m3
                                                             - sin_q1 * p.five_l1_three_m2_plus_two_m3_over_two_l3))
                                                     + (sin_q1 * p.l1_n13_m2_plus_eight_m3_over_two_l3
-                                                        - sin_q3 * p.half_n19_m2_plus_n12_m3))))
+                                                        - sin_q3 * p.n19_2ths_m2_plus_six_m3))))
                                     + cos_q2 * cos_q2_sin_q3
                                         * (cos_q2_sin_q1 * p.three_g_m2_plus_m3_over_two_l1
                                             - cos_q1_sin_q2 * p.k_37))
@@ -2381,7 +2381,7 @@ pub fn accelerations(
                                                             - p.l1_three_m2_minus_two_m3_over_l2)))
                                             + cos_q3
                                                 * (sin_q1 * p.l1_seven_m2_plus_two_m3_over_two_l2
-                                                    + sin_q2 * p.half_nine_m2_plus_two_m3
+                                                    + sin_q2 * p.n9_2ths_m2_plus_m3
                                                     - cos_q3
                                                         * (cos_q3
                                                             * (sin_q1 * p.five_m2_l1_over_two_l2
@@ -2410,7 +2410,7 @@ pub fn accelerations(
                                         + (sin_q3 * (p.l1_four_m2_plus_three_m3_over_l3 - w18)
                                             - w19))
                                     + cos_q2_sin_q2
-                                        * (p.half_three_m2_plus_two_m3
+                                        * (p.n3_2ths_m2_plus_m3
                                             - sin_q1_sin_q3 * p.l1_three_m2_plus_two_m3_over_two_l3))
                                 + sin_q1_cos_q1_sq
                                     * (p.l1_three_m2_plus_two_m3_over_two_l2
@@ -2957,7 +2957,7 @@ pub fn coordinate_accelerations(
                                                         * (cos_q2
                                                             * (sin_q1_sin_q3 * p.six_l1_three_m2_plus_two_m3_over_l3
                                                                 - p.nine_three_m2_plus_two_m3))
-                                                        + (p.n3_2ths_n17_m2_plus_n10_m3
+                                                        + (p.n51_2ths_m2_plus_n15_m3
                                                             - sin_q1_sin_q3 * p.l1_n11_m2_plus_six_m3_over_l3))
                                                     + sin_q1 * p.l1_three_m2_plus_two_m3_over_two_l2))
                                             + cos_q1
@@ -3004,7 +3004,7 @@ pub fn coordinate_accelerations(
                                                         * (cos_q3
                                                             * (sin_q2_sin_q1 * p.six_m2_l1_over_l2 + p.nine_m2))
                                                         - (sin_q2_sin_q1 * p.l1_nine_m2_plus_four_m3_over_l2
-                                                            + p.n3_2ths_n11_m2_plus_four_m3))
+                                                            + p.n33_2ths_m2_plus_six_m3))
                                                     + sin_q1 * p.m2_l1_over_two_l3))
                                             + cos_q1
                                                 * (sin_q2 * p.two_l1_six_m2_plus_m3_over_l2
@@ -3051,7 +3051,7 @@ pub fn coordinate_accelerations(
                                                         * (sin_q3 * p.three_three_m2_plus_two_m3
                                                             - sin_q1 * p.five_l1_three_m2_plus_two_m3_over_two_l3))
                                                     + (sin_q1 * p.l1_n13_m2_plus_eight_m3_over_two_l3
-                                                        - sin_q3 * p.half_n19_m2_plus_n12_m3))))
+                                                        - sin_q3 * p.n19_2ths_m2_plus_six_m3))))
                                     + cos_q2_cos_q2_sin_q3
                                         * (cos_q2_sin_q1 * p.three_g_m2_plus_m3_over_two_l1
                                             - cos_q1_sin_q2 * p.k_37))
@@ -3082,7 +3082,7 @@ pub fn coordinate_accelerations(
                                                             - p.l1_three_m2_minus_two_m3_over_l2)))
                                             + cos_q3
                                                 * (sin_q1 * p.l1_seven_m2_plus_two_m3_over_two_l2
-                                                    + sin_q2 * p.half_nine_m2_plus_two_m3
+                                                    + sin_q2 * p.n9_2ths_m2_plus_m3
                                                     - cos_q3
                                                         * (cos_q3
                                                             * (sin_q1 * p.five_m2_l1_over_two_l2
@@ -3111,7 +3111,7 @@ pub fn coordinate_accelerations(
                                         + (sin_q3 * (p.l1_four_m2_plus_three_m3_over_l3 - w18)
                                             - w19))
                                     + cos_q2_sin_q2
-                                        * (p.half_three_m2_plus_two_m3
+                                        * (p.n3_2ths_m2_plus_m3
                                             - sin_q1_sin_q3 * p.l1_three_m2_plus_two_m3_over_two_l3))
                                 + sin_q1_cos_q1_sq
                                     * (p.l1_three_m2_plus_two_m3_over_two_l2

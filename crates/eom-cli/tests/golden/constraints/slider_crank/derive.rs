@@ -117,8 +117,8 @@ pub struct Params {
     a_cubed_m2_plus_three_m3_over_three_b: f64,
     /// `m2 + 2*m3`.
     m2_plus_two_m3: f64,
-    /// `(3/2)*(m2 + 2*m3)`.
-    n3_2ths_m2_plus_two_m3: f64,
+    /// `(3/2)*m2 + 3*m3`.
+    n3_2ths_m2_plus_three_m3: f64,
     /// `3*g*(m1 + m2)/(2*a)`.
     three_g_m1_plus_m2_over_two_a: f64,
     /// `3*Gam/a^2`.
@@ -186,7 +186,7 @@ impl Params {
             a_cubed_m2_plus_two_m3_over_two_b: w5 * w8 / parameters.b,
             a_cubed_m2_plus_three_m3_over_three_b: w3 * w8 / parameters.b,
             m2_plus_two_m3: w2,
-            n3_2ths_m2_plus_two_m3: w11,
+            n3_2ths_m2_plus_three_m3: w11,
             three_g_m1_plus_m2_over_two_a: parameters.g * (w9 + parameters.m1 * 1.5)
                 / parameters.a,
             three_Gam_over_a_sq: 3.0 * parameters.Gam / w1,
@@ -391,7 +391,7 @@ pub fn accelerations(
                             * (p.m2_plus_two_m3
                                 * (3.0 * cos_q1_sin_q2 - 3.0 * (cos_q2 * sin_q1)))
                             + sin_q1 * p.m2_plus_three_m3)
-                        - p.n3_2ths_m2_plus_two_m3 * (cos_q2 * sin_q2))
+                        - p.n3_2ths_m2_plus_three_m3 * (cos_q2 * sin_q2))
                     - p.three_a_m2_plus_two_m3_over_two_b * (cos_q1 * (cos_q1 * sin_q1)))
                 + p.a_m2_plus_three_m3_over_b * (cos_q1_sin_q2 * (cos_q1 * cos_q1))))
         + cos_q2_sq * cos_q2_sq
@@ -482,7 +482,7 @@ pub fn coordinate_accelerations(
                             * (p.m2_plus_two_m3
                                 * (3.0 * cos_q1_sin_q2 - 3.0 * cos_q2_sin_q1))
                             + sin_q1 * p.m2_plus_three_m3)
-                        - p.n3_2ths_m2_plus_two_m3 * (cos_q2 * sin_q2))
+                        - p.n3_2ths_m2_plus_three_m3 * (cos_q2 * sin_q2))
                     - p.three_a_m2_plus_two_m3_over_two_b * (cos_q1 * (cos_q1 * sin_q1)))
                 + p.a_m2_plus_three_m3_over_b * (cos_q1_sin_q2 * cos_q1_sq)))
         + cos_q2_sq * cos_q2_sq

@@ -13,7 +13,7 @@ pub const REACTIONS: [&str; 3] = ["N", "F_u", "F_v"];
 pub const FIRST_INTEGRALS: [&str; 3] = [
     "(A*sin(theta)^2 + C*cos(theta)^2)*psi' + C*phi'*cos(theta)",
     "psi'*cos(theta) + phi'",
-    "(1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))",
+    "(1/2)*(A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*A*theta'^2 + (1/2)*C*phi'^2 + m*g*l*cos(theta)",
 ];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["sin(theta)"];
@@ -363,7 +363,7 @@ pub fn reactions(
 ///
 /// - `I1 = (A*sin(theta)^2 + C*cos(theta)^2)*psi' + C*phi'*cos(theta)`
 /// - `I2 = psi'*cos(theta) + phi'`
-/// - `I3 = (1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))`
+/// - `I3 = (1/2)*(A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*A*theta'^2 + (1/2)*C*phi'^2 + m*g*l*cos(theta)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 3] {
@@ -385,7 +385,7 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*((A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + A*theta'^2 + C*phi'^2)`
+/// - `T = (1/2)*(A*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*A*theta'^2 + (1/2)*C*phi'^2`
 /// - `V = m*g*l*cos(theta)`
 #[inline]
 #[allow(non_snake_case)]

@@ -263,7 +263,7 @@ pub fn determinant(p: &Params, _t: f64, q: &[f64; N], _u: &[f64; NU]) -> f64 {
 /// The speeds' derivatives u' = M⁻¹ f, or [`Singular`] where a denominator vanishes:
 ///
 /// - `psi'' = -2*theta'*phi'/cos(theta)`
-/// - `theta'' = (1/5)*(5*psi'^2*sin(theta)*cos(theta) + 6*psi'*phi'*cos(theta)) + 4*g*sin(theta)/(5*r)`
+/// - `theta'' = psi'^2*sin(theta)*cos(theta) + (6/5)*psi'*phi'*cos(theta) + 4*g*sin(theta)/(5*r)`
 /// - `phi'' = (6*theta'*phi'*sin(theta) - 5*psi'*theta'*cos(theta)^2)/(3*cos(theta))`
 #[inline]
 #[allow(non_snake_case)]

@@ -13,7 +13,7 @@ pub const REACTIONS: [&str; 0] = [];
 pub const FIRST_INTEGRALS: [&str; 3] = [
     "alpha'*sin(beta) + gamma'",
     "(A - C)*alpha'*sin(beta)*cos(alpha)*cos(beta) - A*beta'*sin(alpha) - C*gamma'*cos(alpha)*cos(beta)",
-    "(1/2)*((A*cos(beta)^2 + C*sin(beta)^2)*alpha'^2 + 2*C*alpha'*gamma'*sin(beta) + A*beta'^2 + C*gamma'^2 + 2*m*g*l*cos(alpha)*cos(beta))",
+    "(1/2)*(A*cos(beta)^2 + C*sin(beta)^2)*alpha'^2 + C*alpha'*gamma'*sin(beta) + (1/2)*A*beta'^2 + (1/2)*C*gamma'^2 + m*g*l*cos(alpha)*cos(beta)",
 ];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["cos(beta)"];
@@ -331,7 +331,7 @@ pub fn reactions(
 ///
 /// - `I1 = alpha'*sin(beta) + gamma'`
 /// - `I2 = (A - C)*alpha'*sin(beta)*cos(alpha)*cos(beta) - A*beta'*sin(alpha) - C*gamma'*cos(alpha)*cos(beta)`
-/// - `I3 = (1/2)*((A*cos(beta)^2 + C*sin(beta)^2)*alpha'^2 + 2*C*alpha'*gamma'*sin(beta) + A*beta'^2 + C*gamma'^2 + 2*m*g*l*cos(alpha)*cos(beta))`
+/// - `I3 = (1/2)*(A*cos(beta)^2 + C*sin(beta)^2)*alpha'^2 + C*alpha'*gamma'*sin(beta) + (1/2)*A*beta'^2 + (1/2)*C*gamma'^2 + m*g*l*cos(alpha)*cos(beta)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 3] {
@@ -356,7 +356,7 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*((A*cos(beta)^2 + C*sin(beta)^2)*alpha'^2 + 2*C*alpha'*gamma'*sin(beta) + A*beta'^2 + C*gamma'^2)`
+/// - `T = (1/2)*(A*cos(beta)^2 + C*sin(beta)^2)*alpha'^2 + C*alpha'*gamma'*sin(beta) + (1/2)*A*beta'^2 + (1/2)*C*gamma'^2`
 /// - `V = m*g*l*cos(alpha)*cos(beta)`
 #[inline]
 #[allow(non_snake_case)]

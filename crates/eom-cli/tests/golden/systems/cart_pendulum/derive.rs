@@ -364,7 +364,7 @@ pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*((M + m)*x'^2 + 2*m*l*x'*theta'*cos(theta) + m*l^2*theta'^2)`
+/// - `T = (1/2)*(M + m)*x'^2 + m*l*x'*theta'*cos(theta) + (1/2)*m*l^2*theta'^2`
 /// - `V = g*(M*h - m*l*cos(theta))`
 #[inline]
 #[allow(non_snake_case)]

@@ -11,7 +11,7 @@ pub const PARAMETERS: [&str; 5] = ["m1", "m2", "l1", "l2", "g"];
 pub const REACTIONS: [&str; 2] = ["X", "Y"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 1] = [
-    "(1/6)*((m1*l1^2 + 3*m2*l1^2 + 3*m2*l1*l2*cos(q2) + m2*l2^2)*q1'^2 + m2*l2*(3*l1*cos(q2) + 2*l2)*q1'*q2' + m2*l2^2*q2'^2 + 3*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1)))",
+    "(1/6)*(m1*l1^2 + 3*m2*l1^2 + 3*m2*l1*l2*cos(q2) + m2*l2^2)*q1'^2 + (1/6)*m2*l2*(3*l1*cos(q2) + 2*l2)*q1'*q2' + (1/6)*m2*l2^2*q2'^2 + (1/2)*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1))",
 ];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["4*m1 + m2*(3 + 9*sin(q2)^2)"];
@@ -283,7 +283,7 @@ impl Energy {
 
 /// The mass matrix M(q) of M q'' = f:
 ///
-/// - `M[0][0] = (1/3)*(m1*l1^2 + 3*m2*l1^2 + 3*m2*l1*l2*cos(q2) + m2*l2^2)`
+/// - `M[0][0] = (1/3)*(m1*l1^2 + 3*m2*l1^2 + m2*l2^2) + m2*l1*l2*cos(q2)`
 /// - `M[0][1] = (1/6)*m2*l2*(3*l1*cos(q2) + 2*l2)`
 /// - `M[1][0] = (1/6)*m2*l2*(3*l1*cos(q2) + 2*l2)`
 /// - `M[1][1] = (1/3)*m2*l2^2`
@@ -299,7 +299,7 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; 
 
 /// The forcing f(q, q') of M q'' = f:
 ///
-/// - `f[0] = (1/2)*(2*m2*l1*l2*q1'*q2'*sin(q2) + m2*l1*l2*q2'^2*sin(q2) + g*(m2*l2*sin(q1)*sin(q2) - l1*(m1 + 2*m2)*cos(q1) - m2*l2*cos(q1)*cos(q2)))`
+/// - `f[0] = m2*l1*l2*q1'*q2'*sin(q2) + (1/2)*m2*l1*l2*q2'^2*sin(q2) + (1/2)*g*(m2*l2*sin(q1)*sin(q2) - l1*(m1 + 2*m2)*cos(q1) - m2*l2*cos(q1)*cos(q2))`
 /// - `f[1] = (1/2)*m2*l2*(g*(sin(q1)*sin(q2) - cos(q1)*cos(q2)) - l1*q1'^2*sin(q2))`
 #[inline]
 #[allow(non_snake_case)]
@@ -432,7 +432,7 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
-/// - `I1 = (1/6)*((m1*l1^2 + 3*m2*l1^2 + 3*m2*l1*l2*cos(q2) + m2*l2^2)*q1'^2 + m2*l2*(3*l1*cos(q2) + 2*l2)*q1'*q2' + m2*l2^2*q2'^2 + 3*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1)))`
+/// - `I1 = (1/6)*(m1*l1^2 + 3*m2*l1^2 + 3*m2*l1*l2*cos(q2) + m2*l2^2)*q1'^2 + (1/6)*m2*l2*(3*l1*cos(q2) + 2*l2)*q1'*q2' + (1/6)*m2*l2^2*q2'^2 + (1/2)*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1))`
 #[inline]
 #[allow(non_snake_case)]
 pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 1] {

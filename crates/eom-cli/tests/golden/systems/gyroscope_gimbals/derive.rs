@@ -11,7 +11,7 @@ pub const PARAMETERS: [&str; 7] = ["m", "g", "A", "C", "I1", "J2", "K2"];
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 3] = [
-    "(1/2)*((A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + J2)*theta'^2 + C*phi'^2)",
+    "(1/2)*(A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*(A + J2)*theta'^2 + (1/2)*C*phi'^2",
     "(A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi' + C*phi'*cos(theta)",
     "C*(psi'*cos(theta) + phi')",
 ];
@@ -368,7 +368,7 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
-/// - `I1 = (1/2)*((A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + J2)*theta'^2 + C*phi'^2)`
+/// - `I1 = (1/2)*(A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*(A + J2)*theta'^2 + (1/2)*C*phi'^2`
 /// - `I2 = (A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi' + C*phi'*cos(theta)`
 /// - `I3 = C*(psi'*cos(theta) + phi')`
 #[inline]
@@ -393,7 +393,7 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*((A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + J2)*theta'^2 + C*phi'^2)`
+/// - `T = (1/2)*(A*sin(theta)^2 + C*cos(theta)^2 + I1 + K2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*(A + J2)*theta'^2 + (1/2)*C*phi'^2`
 /// - `V = 0`
 #[inline]
 #[allow(non_snake_case)]

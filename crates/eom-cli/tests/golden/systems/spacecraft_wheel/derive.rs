@@ -410,7 +410,7 @@ pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*(((A + Iw)*sin(theta)^2 + ((B + Iw)*sin(phi)^2 + (C + Jw)*cos(phi)^2)*cos(theta)^2)*psi'^2 + 2*(B - C - Jw + Iw)*psi'*theta'*sin(phi)*cos(theta)*cos(phi) - 2*(A + Iw)*psi'*phi'*sin(theta) + 2*Jw*psi'*beta'*cos(theta)*cos(phi) + ((B + Iw)*cos(phi)^2 + (C + Jw)*sin(phi)^2)*theta'^2 - 2*Jw*theta'*beta'*sin(phi) + (A + Iw)*phi'^2 + Jw*beta'^2)`
+/// - `T = (1/2)*((A + Iw)*sin(theta)^2 + ((B + Iw)*sin(phi)^2 + (C + Jw)*cos(phi)^2)*cos(theta)^2)*psi'^2 + (B - C - Jw + Iw)*psi'*theta'*sin(phi)*cos(theta)*cos(phi) - (A + Iw)*psi'*phi'*sin(theta) + Jw*psi'*beta'*cos(theta)*cos(phi) + (1/2)*((B + Iw)*cos(phi)^2 + (C + Jw)*sin(phi)^2)*theta'^2 - Jw*theta'*beta'*sin(phi) + (1/2)*(A + Iw)*phi'^2 + (1/2)*Jw*beta'^2`
 /// - `V = 0`
 #[inline]
 #[allow(non_snake_case)]

@@ -11,7 +11,7 @@ pub const PARAMETERS: [&str; 8] = ["m1", "m2", "m3", "h", "l2", "l3", "r", "g"];
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 2] = [
-    "(1/12)*(((3*m1*r^2 + 2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + 2*m3*l3^2*cos(q3)^2)*cos(q2)^2 + (3*m1*r^2 + 2*m3*l3^2*sin(q3)^2)*sin(q2)^2 - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)*sin(q3)*cos(q2))*q1'^2 + 2*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l2*l3*cos(q3) + m3*l3^2)*q2'^2 + 2*m3*l3*(3*l2*cos(q3) + 2*l3)*q2'*q3' + 2*m3*l3^2*q3'^2 - 6*g*(l2*(m2 + 2*m3)*sin(q2) - h*(m1 + 2*m2 + 2*m3) + m3*l3*sin(q2)*cos(q3) + m3*l3*sin(q3)*cos(q2)))",
+    "(1/12)*((3*m1*r^2 + 2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + 2*m3*l3^2*cos(q3)^2)*cos(q2)^2 + (3*m1*r^2 + 2*m3*l3^2*sin(q3)^2)*sin(q2)^2 - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)*sin(q3)*cos(q2))*q1'^2 + (1/6)*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l2*l3*cos(q3) + m3*l3^2)*q2'^2 + (1/6)*m3*l3*(3*l2*cos(q3) + 2*l3)*q2'*q3' + (1/6)*m3*l3^2*q3'^2 - (1/2)*g*(l2*(m2 + 2*m3)*sin(q2) - h*(m1 + 2*m2 + 2*m3) + m3*l3*sin(q2)*cos(q3) + m3*l3*sin(q3)*cos(q2))",
     "(1/6)*((3*m1*r^2 + 2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + 2*m3*l3^2*cos(q3)^2)*cos(q2)^2 + (3*m1*r^2 + 2*m3*l3^2*sin(q3)^2)*sin(q2)^2 - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)*sin(q3)*cos(q2))*q1'",
 ];
 /// The factors of det M whose vanishing [`Singular`] reports.
@@ -754,7 +754,7 @@ impl Energy {
 /// - `M[0][1] = 0`
 /// - `M[0][2] = 0`
 /// - `M[1][0] = 0`
-/// - `M[1][1] = (1/3)*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l2*l3*cos(q3) + m3*l3^2)`
+/// - `M[1][1] = (1/3)*(m2*l2^2 + 3*m3*l2^2 + m3*l3^2) + m3*l2*l3*cos(q3)`
 /// - `M[1][2] = (1/6)*m3*l3*(3*l2*cos(q3) + 2*l3)`
 /// - `M[2][0] = 0`
 /// - `M[2][1] = (1/6)*m3*l3*(3*l2*cos(q3) + 2*l3)`
@@ -777,8 +777,8 @@ pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; 
 
 /// The forcing f(q, q') of M q'' = f:
 ///
-/// - `f[0] = (1/3)*((2*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l2*l3*cos(q3) + m3*l3^2*(1 - 2*sin(q3)^2))*sin(q2)*cos(q2) - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)^2*sin(q3) + m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q3))*q1'*q2' + m3*l3*((3*l2 + 2*l3*cos(q3))*sin(q3) - (3*l2 + 4*l3*cos(q3))*sin(q2)^2*sin(q3) + (3*l2*cos(q3) + l3*(4*cos(q3)^2 - 2))*sin(q2)*cos(q2))*q1'*q3')`
-/// - `f[1] = (1/6)*((2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)^2*sin(q3) - (2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + m3*l3^2*(2 - 4*sin(q3)^2))*sin(q2)*cos(q2) - m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q3))*q1'^2 + 6*m3*l2*l3*q2'*q3'*sin(q3) + 3*m3*l2*l3*q3'^2*sin(q3) + 3*g*(l2*(m2 + 2*m3)*cos(q2) - m3*l3*sin(q2)*sin(q3) + m3*l3*cos(q2)*cos(q3)))`
+/// - `f[0] = (1/3)*(2*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l2*l3*cos(q3) + m3*l3^2*(1 - 2*sin(q3)^2))*sin(q2)*cos(q2) - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)^2*sin(q3) + m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q3))*q1'*q2' + (1/3)*m3*l3*((3*l2 + 2*l3*cos(q3))*sin(q3) - (3*l2 + 4*l3*cos(q3))*sin(q2)^2*sin(q3) + (3*l2*cos(q3) + l3*(2 - 4*sin(q3)^2))*sin(q2)*cos(q2))*q1'*q3'`
+/// - `f[1] = (1/6)*(2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)^2*sin(q3) - 2*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l2*l3*cos(q3) + m3*l3^2*(1 - 2*sin(q3)^2))*sin(q2)*cos(q2) - m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q3))*q1'^2 + m3*l2*l3*q2'*q3'*sin(q3) + (1/2)*m3*l2*l3*q3'^2*sin(q3) + (1/2)*g*(l2*(m2 + 2*m3)*cos(q2) - m3*l3*sin(q2)*sin(q3) + m3*l3*cos(q2)*cos(q3))`
 /// - `f[2] = (1/6)*m3*l3*(((3*l2 + 4*l3*cos(q3))*sin(q2)^2*sin(q3) - (3*l2 + 2*l3*cos(q3))*sin(q3) - (3*l2*cos(q3) + l3*(4*cos(q3)^2 - 2))*sin(q2)*cos(q2))*q1'^2 - 3*l2*q2'^2*sin(q3) + 3*g*(cos(q2)*cos(q3) - sin(q2)*sin(q3)))`
 #[inline]
 #[allow(non_snake_case)]
@@ -1087,7 +1087,7 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
-/// - `I1 = (1/12)*(((3*m1*r^2 + 2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + 2*m3*l3^2*cos(q3)^2)*cos(q2)^2 + (3*m1*r^2 + 2*m3*l3^2*sin(q3)^2)*sin(q2)^2 - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)*sin(q3)*cos(q2))*q1'^2 + 2*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l2*l3*cos(q3) + m3*l3^2)*q2'^2 + 2*m3*l3*(3*l2*cos(q3) + 2*l3)*q2'*q3' + 2*m3*l3^2*q3'^2 - 6*g*(l2*(m2 + 2*m3)*sin(q2) - h*(m1 + 2*m2 + 2*m3) + m3*l3*sin(q2)*cos(q3) + m3*l3*sin(q3)*cos(q2)))`
+/// - `I1 = (1/12)*((3*m1*r^2 + 2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + 2*m3*l3^2*cos(q3)^2)*cos(q2)^2 + (3*m1*r^2 + 2*m3*l3^2*sin(q3)^2)*sin(q2)^2 - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)*sin(q3)*cos(q2))*q1'^2 + (1/6)*(m2*l2^2 + 3*m3*l2^2 + 3*m3*l2*l3*cos(q3) + m3*l3^2)*q2'^2 + (1/6)*m3*l3*(3*l2*cos(q3) + 2*l3)*q2'*q3' + (1/6)*m3*l3^2*q3'^2 - (1/2)*g*(l2*(m2 + 2*m3)*sin(q2) - h*(m1 + 2*m2 + 2*m3) + m3*l3*sin(q2)*cos(q3) + m3*l3*sin(q3)*cos(q2))`
 /// - `I2 = (1/6)*((3*m1*r^2 + 2*m2*l2^2 + 6*m3*l2^2 + 6*m3*l2*l3*cos(q3) + 2*m3*l3^2*cos(q3)^2)*cos(q2)^2 + (3*m1*r^2 + 2*m3*l3^2*sin(q3)^2)*sin(q2)^2 - 2*m3*l3*(3*l2 + 2*l3*cos(q3))*sin(q2)*sin(q3)*cos(q2))*q1'`
 #[inline]
 #[allow(non_snake_case)]

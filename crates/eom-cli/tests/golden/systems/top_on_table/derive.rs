@@ -11,7 +11,7 @@ pub const PARAMETERS: [&str; 5] = ["m", "g", "l", "A", "C"];
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 4] = [
-    "(1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((A + m*l^2)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + m*l^2)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))",
+    "(1/2)*m*x'^2 + m*l*x'*psi'*sin(theta)*cos(psi) + m*l*x'*theta'*sin(psi)*cos(theta) + (1/2)*m*y'^2 + m*l*y'*psi'*sin(psi)*sin(theta) - m*l*y'*theta'*cos(psi)*cos(theta) + (1/2)*((A + m*l^2)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*(A + m*l^2)*theta'^2 + (1/2)*C*phi'^2 + m*g*l*cos(theta)",
     "m*(x' + l*psi'*sin(theta)*cos(psi) + l*theta'*sin(psi)*cos(theta))",
     "m*(y' + l*psi'*sin(psi)*sin(theta) - l*theta'*cos(psi)*cos(theta))",
     "C*(psi'*cos(theta) + phi')",
@@ -378,7 +378,7 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
-/// - `I1 = (1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((A + m*l^2)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + m*l^2)*theta'^2 + C*phi'^2 + 2*m*g*l*cos(theta))`
+/// - `I1 = (1/2)*m*x'^2 + m*l*x'*psi'*sin(theta)*cos(psi) + m*l*x'*theta'*sin(psi)*cos(theta) + (1/2)*m*y'^2 + m*l*y'*psi'*sin(psi)*sin(theta) - m*l*y'*theta'*cos(psi)*cos(theta) + (1/2)*((A + m*l^2)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*(A + m*l^2)*theta'^2 + (1/2)*C*phi'^2 + m*g*l*cos(theta)`
 /// - `I2 = m*(x' + l*psi'*sin(theta)*cos(psi) + l*theta'*sin(psi)*cos(theta))`
 /// - `I3 = m*(y' + l*psi'*sin(psi)*sin(theta) - l*theta'*cos(psi)*cos(theta))`
 /// - `I4 = C*(psi'*cos(theta) + phi')`
@@ -415,7 +415,7 @@ pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/2)*(m*x'^2 + 2*m*l*x'*psi'*sin(theta)*cos(psi) + 2*m*l*x'*theta'*sin(psi)*cos(theta) + m*y'^2 + 2*m*l*y'*psi'*sin(psi)*sin(theta) - 2*m*l*y'*theta'*cos(psi)*cos(theta) + ((A + m*l^2)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + 2*C*psi'*phi'*cos(theta) + (A + m*l^2)*theta'^2 + C*phi'^2)`
+/// - `T = (1/2)*m*x'^2 + m*l*x'*psi'*sin(theta)*cos(psi) + m*l*x'*theta'*sin(psi)*cos(theta) + (1/2)*m*y'^2 + m*l*y'*psi'*sin(psi)*sin(theta) - m*l*y'*theta'*cos(psi)*cos(theta) + (1/2)*((A + m*l^2)*sin(theta)^2 + C*cos(theta)^2)*psi'^2 + C*psi'*phi'*cos(theta) + (1/2)*(A + m*l^2)*theta'^2 + (1/2)*C*phi'^2`
 /// - `V = m*g*l*cos(theta)`
 #[inline]
 #[allow(non_snake_case)]

@@ -105,12 +105,12 @@ pub struct Params {
     T1: f64,
     /// `T2`.
     T2: f64,
-    /// `(1/4)*(4*I1 + 4*I2 + m1*l1^2 + 4*m2*l1^2 + m2*l2^2)`.
+    /// `I1 + I2 + (1/4)*m1*l1^2 + m2*l1^2 + (1/4)*m2*l2^2`.
     k: f64,
     /// `m2*l1*l2`.
     m2_l1_l2: f64,
-    /// `(1/4)*(4*I2 + m2*l2^2)`.
-    quarter_four_I2_plus_m2_l2_sq: f64,
+    /// `I2 + (1/4)*m2*l2^2`.
+    I2_plus_quarter_m2_l2_sq: f64,
     /// `(1/2)*m2*l1*l2`.
     half_m2_l1_l2: f64,
     /// `(1/2)*m2*l2*g`.
@@ -201,7 +201,7 @@ impl Params {
             k: parameters.l1 * (parameters.l1 * w1)
                 + (w4 + (parameters.I1 + parameters.I2)),
             m2_l1_l2: w5,
-            quarter_four_I2_plus_m2_l2_sq: w6,
+            I2_plus_quarter_m2_l2_sq: w6,
             half_m2_l1_l2: w5 * 0.5,
             half_m2_l2_g: 0.5 * w7,
             half_l1_g_m1_plus_two_m2: w8 * (parameters.m2 + parameters.m1 * 0.5),
@@ -306,24 +306,24 @@ impl Energy {
 
 /// The mass matrix M(q) of M q'' = f:
 ///
-/// - `M[0][0] = (1/4)*(m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)`
-/// - `M[0][1] = (1/4)*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)`
-/// - `M[1][0] = (1/4)*(2*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I2)`
-/// - `M[1][1] = (1/4)*(4*I2 + m2*l2^2)`
+/// - `M[0][0] = (1/4)*m1*l1^2 + m2*l1^2 + m2*l1*l2*cos(q2) + (1/4)*m2*l2^2 + I1 + I2`
+/// - `M[0][1] = (1/2)*m2*l1*l2*cos(q2) + (1/4)*m2*l2^2 + I2`
+/// - `M[1][0] = (1/2)*m2*l1*l2*cos(q2) + (1/4)*m2*l2^2 + I2`
+/// - `M[1][1] = I2 + (1/4)*m2*l2^2`
 #[inline]
 #[allow(non_snake_case)]
 pub fn mass_matrix(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [[f64; N]; N] {
     let q2 = q[1];
     let cos_q2 = q2.cos();
-    let w1 = p.quarter_four_I2_plus_m2_l2_sq + cos_q2 * p.half_m2_l1_l2;
+    let w1 = p.I2_plus_quarter_m2_l2_sq + cos_q2 * p.half_m2_l1_l2;
     let m00 = p.k + p.m2_l1_l2 * cos_q2;
-    [[m00, w1], [w1, p.quarter_four_I2_plus_m2_l2_sq]]
+    [[m00, w1], [w1, p.I2_plus_quarter_m2_l2_sq]]
 }
 
 /// The forcing f(q, q') of M q'' = f:
 ///
-/// - `f[0] = (1/2)*(2*m2*l1*l2*q1'*q2'*sin(q2) + m2*l1*l2*q2'^2*sin(q2) + (m2*l2*g*sin(q1)*sin(q2) - l1*g*(m1 + 2*m2)*cos(q1) - m2*l2*g*cos(q1)*cos(q2) + 2*T1))`
-/// - `f[1] = (1/2)*((m2*l2*g*(sin(q1)*sin(q2) - cos(q1)*cos(q2)) + 2*T2) - m2*l1*l2*q1'^2*sin(q2))`
+/// - `f[0] = m2*l1*l2*q1'*q2'*sin(q2) + (1/2)*m2*l1*l2*q2'^2*sin(q2) + (1/2)*(m2*l2*g*sin(q1)*sin(q2) - l1*g*(m1 + 2*m2)*cos(q1) - m2*l2*g*cos(q1)*cos(q2) + 2*T1)`
+/// - `f[1] = ((1/2)*m2*l2*g*(sin(q1)*sin(q2) - cos(q1)*cos(q2)) + T2) - (1/2)*m2*l1*l2*q1'^2*sin(q2)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn forcing(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
@@ -431,7 +431,7 @@ pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [
 
 /// The kinetic and potential energy:
 ///
-/// - `T = (1/8)*((m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)*q1'^2 + (4*m2*l1*l2*cos(q2) + 2*m2*l2^2 + 8*I2)*q1'*q2' + (4*I2 + m2*l2^2)*q2'^2)`
+/// - `T = (1/8)*(m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)*q1'^2 + ((1/2)*m2*l1*l2*cos(q2) + (1/4)*m2*l2^2 + I2)*q1'*q2' + (1/8)*(4*I2 + m2*l2^2)*q2'^2`
 /// - `V = (1/2)*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1))`
 #[inline]
 #[allow(non_snake_case)]
@@ -444,7 +444,7 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let (sin_q1, cos_q1) = q1.sin_cos();
     let w1 = p.half_m2_l1_l2 * cos_q2;
     let kinetic = q1_dot
-        * (q1_dot * (p.k_9 + w1) + q2_dot * (w1 + p.quarter_four_I2_plus_m2_l2_sq))
+        * (q1_dot * (p.k_9 + w1) + q2_dot * (w1 + p.I2_plus_quarter_m2_l2_sq))
         + p.n1_8ths_four_I2_plus_m2_l2_sq * (q2_dot * q2_dot);
     let potential = sin_q1 * (p.half_l1_g_m1_plus_two_m2 + cos_q2 * p.half_m2_l2_g)
         + p.half_m2_l2_g * (sin_q2 * cos_q1);

@@ -11,7 +11,7 @@ pub const PARAMETERS: [&str; 5] = ["m1", "m2", "l", "r", "g"];
 pub const REACTIONS: [&str; 6] = ["X", "Y", "Z", "Mx", "My", "Mz"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
 pub const FIRST_INTEGRALS: [&str; 1] = [
-    "(1/12)*((2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)*q'^2 - 6*l*g*(m1 + 2*m2)*cos(q))",
+    "(1/12)*(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)*q'^2 - (1/2)*l*g*(m1 + 2*m2)*cos(q)",
 ];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 0] = [];
@@ -81,7 +81,7 @@ pub struct Params {
     r: f64,
     /// `g`.
     g: f64,
-    /// `(1/6)*(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)`.
+    /// `(1/3)*m1*l^2 + m2*l^2 + (1/2)*m2*r^2`.
     k: f64,
     /// `(1/2)*l*g*(m1 + 2*m2)`.
     half_l_g_m1_plus_two_m2: f64,
@@ -197,7 +197,7 @@ impl Energy {
 
 /// The mass matrix M(q) of M q'' = f:
 ///
-/// - `M[0][0] = (1/6)*(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)`
+/// - `M[0][0] = (1/3)*m1*l^2 + m2*l^2 + (1/2)*m2*r^2`
 #[inline]
 #[allow(non_snake_case)]
 pub fn mass_matrix(p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [[f64; N]; N] {
@@ -218,7 +218,7 @@ pub fn forcing(p: &Params, _t: f64, q: &[f64; N], _qd: &[f64; N]) -> [f64; N] {
 
 /// The determinant of the mass matrix:
 ///
-/// - `det M = (1/6)*(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)`
+/// - `det M = (1/3)*m1*l^2 + m2*l^2 + (1/2)*m2*r^2`
 #[inline]
 #[allow(non_snake_case)]
 pub fn determinant(p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> f64 {
@@ -278,7 +278,7 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
-/// - `I1 = (1/12)*((2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)*q'^2 - 6*l*g*(m1 + 2*m2)*cos(q))`
+/// - `I1 = (1/12)*(2*m1*l^2 + 6*m2*l^2 + 3*m2*r^2)*q'^2 - (1/2)*l*g*(m1 + 2*m2)*cos(q)`
 #[inline]
 #[allow(non_snake_case)]
 pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 1] {

@@ -5,7 +5,7 @@
 //! LaTeX printers print it, and [`crate::outline_json`] serializes a
 //! system's as its JSON.
 
-use crate::formula::{Math, Notation};
+use crate::formula::{Math, Notation, Relation};
 use crate::options::Section;
 
 /// A piece of prose: words, or a formula inline.
@@ -180,14 +180,14 @@ pub(crate) fn basis_words(n: &Notation<'_>, frame: eom_frames::FrameId) -> Vec<I
 /// screw may show the name alone.
 pub(crate) fn displayed_above(name: &Math, value: &Math, before: &[Block]) -> bool {
     before.iter().any(|b| match b {
-        Block::Formula(crate::document::Formula {
+        Block::Formula(Formula {
             math: Math::Chain(first, rest),
             ..
         }) => {
             **first == *name
                 && rest
                     .last()
-                    .is_some_and(|(r, last)| *r == crate::formula::Relation::Equal && last == value)
+                    .is_some_and(|(r, last)| *r == Relation::Equal && last == value)
         }
         _ => false,
     })

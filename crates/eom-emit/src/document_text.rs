@@ -294,8 +294,6 @@ fn side(s: &ScrewSide, room: usize, before: &[Block]) -> String {
     }
 }
 
-/// Whether one of the formulas `before` reads `name = … = value`.
-
 /// A screw as a brace of its two sides, `head = ⎧ ω = …` over
 /// `⎩ v(O) = 0`; `width` is the width the heads are padded to. A side too
 /// long for its line continues under the side's first character.

@@ -360,8 +360,27 @@ fn kane(n: &SystemNotation<'_>) -> Vec<Part> {
 
 fn integrals(n: &SystemNotation<'_>) -> Part {
     let d = n.derivation;
+    let energies = if d.load_potentials.is_empty() {
+        "The kinetic energy of the bodies, and the potential energy of gravity:".to_string()
+    } else {
+        let sources: Vec<String> = d
+            .model
+            .gravity
+            .iter()
+            .map(|_| "gravity".to_string())
+            .chain(
+                d.load_potentials
+                    .iter()
+                    .map(|(label, _)| format!("the {label}")),
+            )
+            .collect();
+        format!(
+            "The kinetic energy of the bodies, and the potential energy of {} (a load whose power is the exact differential −dV of the coordinates derives from V):",
+            crate::outline_motion::and_list(&sources)
+        )
+    };
     let mut blocks = vec![
-        Block::text("The kinetic energy of the bodies, and the potential energy of gravity:"),
+        Block::text(energies),
         Block::formula(Math::name(Named::KineticEnergy).equals(n.scalar(&d.kinetic_energy))),
         Block::formula(Math::name(Named::PotentialEnergy).equals(n.scalar(&d.potential_energy))),
     ];
@@ -372,10 +391,18 @@ fn integrals(n: &SystemNotation<'_>) -> Part {
         let value = n.scalar(&i.value);
         match &i.origin {
             IntegralOrigin::Energy => {
-                blocks.push(Block::text(match d.solved.cramer {
-                    Some(_) => "The energy, since only gravity works and nothing is imposed as a function of time; verified: its time derivative vanishes once the solved accelerations are substituted:",
-                    None => "The energy, since only gravity works and nothing is imposed as a function of time; verified: its time derivative vanishes at random states of the motion, in exact arithmetic:",
-                }));
+                let working = if d.load_potentials.is_empty() {
+                    "only gravity works"
+                } else {
+                    "every load that works derives from V"
+                };
+                let verified = match d.solved.cramer {
+                    Some(_) => "its time derivative vanishes once the solved accelerations are substituted",
+                    None => "its time derivative vanishes at random states of the motion, in exact arithmetic",
+                };
+                blocks.push(Block::text(format!(
+                    "The energy, since {working} and nothing is imposed as a function of time; verified: {verified}:"
+                )));
                 let energy = Math::Sum(vec![
                     Math::name(Named::KineticEnergy),
                     Math::name(Named::PotentialEnergy),

@@ -99,8 +99,12 @@ pub struct SystemDerivation {
     pub solved: SolvedForm,
     /// T.
     pub kinetic_energy: Expr,
-    /// V, from gravity.
+    /// V: gravity's, plus that of every load that derives from a
+    /// potential ([`SystemDerivation::load_potentials`]).
     pub potential_energy: Expr,
+    /// Each load that derives from a potential, by label, with its V
+    /// (dV/dt = −its power): a spring, a constant torque about a fixed axis.
+    pub load_potentials: Vec<(String, Expr)>,
     /// The first integrals found.
     pub integrals: Vec<SystemIntegral>,
     /// The unknowns of each joint that carries them.
@@ -140,7 +144,11 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
     };
     let kane = kane::equations(tree, &kane_system)?;
     let kinetic_energy = kinetic_energy(model, &bodies);
-    let potential_energy = potential_energy(model, &bodies)?;
+    let gravity_potential = potential_energy(model, &bodies)?;
+    let load_potentials = load_potentials(model, &kinematics, &kane_system);
+    let potential_energy = Expr::sum(
+        std::iter::once(&gravity_potential).chain(load_potentials.iter().map(|(_, v)| v)),
+    );
     let kinetic_energy_in_rates = kinematics.in_rates(&kinetic_energy);
     let gravity = gravity_shares(model, &bodies, &kane);
     let lagrange = (model.method == Some(Method::Lagrange)).then(|| {
@@ -150,7 +158,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
             .zip(&gravity)
             .map(|(f, g)| f.sub(g))
             .collect();
-        lagrange_system::equations(model, &kinetic_energy_in_rates, &potential_energy, &others)
+        lagrange_system::equations(model, &kinetic_energy_in_rates, &gravity_potential, &others)
     });
     let equations: Vec<Expr> = match &lagrange {
         Some(l) => l.terms.iter().map(LagrangeTerms::residual).collect(),
@@ -170,7 +178,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
             &kane,
             &gravity,
             &kinetic_energy_in_rates,
-            &potential_energy,
+            &gravity_potential,
         )
     });
     let integrals = integrals(
@@ -178,7 +186,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         &kinematics,
         &kinetic_energy,
         &kinetic_energy_in_rates,
-        &potential_energy,
+        (&potential_energy, &load_potentials),
         &solved,
     );
     let reactions = isolation::solve_joints(model, &bodies, &solved)?;
@@ -224,6 +232,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         solved,
         kinetic_energy,
         potential_energy,
+        load_potentials,
         integrals,
         reactions,
         isolations,
@@ -407,6 +416,41 @@ fn loads(model: &Model, speeds: &SpeedKinematics<'_>) -> Result<Vec<Load>, Deriv
     Ok(out)
 }
 
+/// The loads that derive from a potential, each with its V, found from
+/// its power Σ Qᵢ q̇ᵢ ([`crate::potential::from_power`], proved exact).
+/// Under constraints the rates are not independent, and none is counted.
+fn load_potentials(
+    model: &Model,
+    speeds: &SpeedKinematics<'_>,
+    system: &KaneSystem,
+) -> Vec<(String, Expr)> {
+    if model.constrained.is_some() {
+        return Vec::new();
+    }
+    let tree = &model.tree;
+    let coordinates = model.coordinate_symbols(0);
+    system
+        .loads
+        .iter()
+        .filter_map(|load| {
+            let (label, power) = match load {
+                Load::Force {
+                    label,
+                    force,
+                    velocity,
+                } => (label, tree.dot(force, velocity)),
+                Load::Torque {
+                    label,
+                    torque,
+                    body,
+                } => (label, tree.dot(torque, &system.bodies[*body].omega)),
+            };
+            let v = crate::potential::from_power(&speeds.in_rates(&power), &coordinates)?;
+            Some((label.clone(), v))
+        })
+        .collect()
+}
+
 /// T = Σ ½ m v_G² + ½ ω·H_G.
 fn kinetic_energy(model: &Model, bodies: &[SystemBody]) -> Expr {
     let tree = &model.tree;
@@ -491,10 +535,10 @@ fn integrals(
     speeds: &SpeedKinematics<'_>,
     t: &Expr,
     t_in_rates: &Expr,
-    v: &Expr,
+    (v, load_potentials): (&Expr, &[(String, Expr)]),
     solved: &SolvedForm,
 ) -> Vec<SystemIntegral> {
-    let no_other_loads = model.forces.is_empty() && model.torques.is_empty();
+    let no_other_loads = model.forces.len() + model.torques.len() == load_potentials.len();
     let timeless = !t.mentions(&Symbol::Time) && !v.mentions(&Symbol::Time);
     let lagrangian = t_in_rates.sub(v);
     let mut out = Vec::new();

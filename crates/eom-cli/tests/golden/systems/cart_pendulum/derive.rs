@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 6] = ["M", "m", "l", "h", "g", "F"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 4] = ["X", "Y", "N", "Mz"];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 0] = [];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/2)*(M + m)*x'^2 + m*l*x'*theta'*cos(theta) + (1/2)*m*l^2*theta'^2 - F*x + g*(M*h - m*l*cos(theta))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["M + m*sin(theta)^2"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -121,10 +123,10 @@ pub struct Params {
     M_m_l_h: f64,
     /// `(1/2)*m*l^2`.
     half_m_l_sq: f64,
-    /// `(1/2)*(M + m)`.
-    half_M_plus_m: f64,
     /// `M*h*g`.
     M_h_g: f64,
+    /// `(1/2)*(M + m)`.
+    half_M_plus_m: f64,
 }
 
 impl Params {
@@ -164,8 +166,8 @@ impl Params {
             m_h_F: w6 * parameters.h,
             M_m_l_h: w7 * parameters.h,
             half_m_l_sq: w3 * 0.5,
-            half_M_plus_m: parameters.M * 0.5 + parameters.m * 0.5,
             M_h_g: w8 * parameters.h,
+            half_M_plus_m: parameters.M * 0.5 + parameters.m * 0.5,
         }
     }
     /// The parameters the constants were computed from.
@@ -356,25 +358,34 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
+/// - `I1 = (1/2)*(M + m)*x'^2 + m*l*x'*theta'*cos(theta) + (1/2)*m*l^2*theta'^2 - F*x + g*(M*h - m*l*cos(theta))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [f64; 0] {
-    []
+pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 1] {
+    let x = q[0];
+    let theta = q[1];
+    let x_dot = qd[0];
+    let theta_dot = qd[1];
+    let cos_theta = theta.cos();
+    let I1 = theta_dot * (p.m_l * (x_dot * cos_theta) + theta_dot * p.half_m_l_sq)
+        + (p.M_h_g + p.half_M_plus_m * (x_dot * x_dot) - p.F * x - cos_theta * p.m_l_g);
+    [I1]
 }
 
 /// The kinetic and potential energy:
 ///
 /// - `T = (1/2)*(M + m)*x'^2 + m*l*x'*theta'*cos(theta) + (1/2)*m*l^2*theta'^2`
-/// - `V = g*(M*h - m*l*cos(theta))`
+/// - `V = g*(M*h - m*l*cos(theta)) - F*x`
 #[inline]
 #[allow(non_snake_case)]
 pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
+    let x = q[0];
     let theta = q[1];
     let x_dot = qd[0];
     let theta_dot = qd[1];
     let cos_theta = theta.cos();
     let kinetic = theta_dot * (p.m_l * (x_dot * cos_theta) + theta_dot * p.half_m_l_sq)
         + p.half_M_plus_m * (x_dot * x_dot);
-    let potential = p.M_h_g - cos_theta * p.m_l_g;
+    let potential = p.M_h_g - p.F * x - cos_theta * p.m_l_g;
     Energy { kinetic, potential }
 }

@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 4] = ["m", "k", "L", "g"];
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 0] = [];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/2)*m*r'^2 + (1/2)*m*theta'^2*r^2 - (m*g*cos(theta) + k*L)*r + (1/2)*k*r^2",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = ["r"];
 /// Below this size relative to its scale, a denominator counts as zero.
@@ -85,6 +87,10 @@ pub struct Params {
     k_over_m: f64,
     /// `k*L/m`.
     k_L_over_m: f64,
+    /// `(1/2)*k`.
+    half_k: f64,
+    /// `(1/2)*m`.
+    half_m: f64,
 }
 
 impl Params {
@@ -103,6 +109,8 @@ impl Params {
             m_sq: parameters.m * parameters.m,
             k_over_m: parameters.k / parameters.m,
             k_L_over_m: w1 / parameters.m,
+            half_k: parameters.k * 0.5,
+            half_m: parameters.m * 0.5,
         }
     }
     /// The parameters the constants were computed from.
@@ -262,16 +270,25 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
+/// - `I1 = (1/2)*m*r'^2 + (1/2)*m*theta'^2*r^2 - (m*g*cos(theta) + k*L)*r + (1/2)*k*r^2`
 #[inline]
 #[allow(non_snake_case)]
-pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [f64; 0] {
-    []
+pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 1] {
+    let r = q[0];
+    let theta = q[1];
+    let r_dot = qd[0];
+    let theta_dot = qd[1];
+    let cos_theta = theta.cos();
+    let I1 = r
+        * (r * (p.half_k + p.half_m * (theta_dot * theta_dot))
+            - (p.k_L + p.m_g * cos_theta)) + p.half_m * (r_dot * r_dot);
+    [I1]
 }
 
 /// The kinetic and potential energy:
 ///
 /// - `T = (1/2)*m*(r'^2 + theta'^2*r^2)`
-/// - `V = -m*g*r*cos(theta)`
+/// - `V = (1/2)*k*r^2 - (m*g*cos(theta) + k*L)*r`
 #[inline]
 #[allow(non_snake_case)]
 pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
@@ -282,6 +299,6 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
     let cos_theta = theta.cos();
     let kinetic = p.m
         * (0.5 * (theta_dot * (r * r * theta_dot)) + 0.5 * (r_dot * r_dot));
-    let potential = -(p.m_g * (r * cos_theta));
+    let potential = r * (r * p.half_k - p.k_L - p.m_g * cos_theta);
     Energy { kinetic, potential }
 }

@@ -10,7 +10,9 @@ pub const PARAMETERS: [&str; 9] = ["m1", "m2", "l1", "l2", "I1", "I2", "g", "T1"
 /// The reaction components [`reactions`] returns, in order.
 pub const REACTIONS: [&str; 0] = [];
 /// The first integrals [`first_integrals`] returns: each is constant along a motion.
-pub const FIRST_INTEGRALS: [&str; 0] = [];
+pub const FIRST_INTEGRALS: [&str; 1] = [
+    "(1/8)*(m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)*q1'^2 + ((1/2)*m2*l1*l2*cos(q2) + (1/4)*m2*l2^2 + I2)*q1'*q2' + (1/8)*(4*I2 + m2*l2^2)*q2'^2 - T1*q1 - T2*q2 + (1/2)*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1))",
+];
 /// The factors of det M whose vanishing [`Singular`] reports.
 pub const SINGULAR_FACTORS: [&str; 1] = [
     "m1*m2*l1^2*l2^2 + 4*m1*l1^2*I2 + 4*m2^2*l1^2*l2^2*sin(q2)^2 + 16*m2*l1^2*I2 + 4*m2*l2^2*I1 + 16*I1*I2",
@@ -423,16 +425,29 @@ pub fn reactions(
 
 /// The first integrals ([`FIRST_INTEGRALS`]), each constant along a motion:
 ///
+/// - `I1 = (1/8)*(m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)*q1'^2 + ((1/2)*m2*l1*l2*cos(q2) + (1/4)*m2*l2^2 + I2)*q1'*q2' + (1/8)*(4*I2 + m2*l2^2)*q2'^2 - T1*q1 - T2*q2 + (1/2)*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1))`
 #[inline]
 #[allow(non_snake_case)]
-pub fn first_integrals(_p: &Params, _t: f64, _q: &[f64; N], _qd: &[f64; N]) -> [f64; 0] {
-    []
+pub fn first_integrals(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; 1] {
+    let q1 = q[0];
+    let q2 = q[1];
+    let q1_dot = qd[0];
+    let q2_dot = qd[1];
+    let (sin_q2, cos_q2) = q2.sin_cos();
+    let (sin_q1, cos_q1) = q1.sin_cos();
+    let w1 = p.half_m2_l1_l2 * cos_q2;
+    let I1 = q1_dot
+        * (q1_dot * (p.k_9 + w1) + q2_dot * (w1 + p.I2_plus_quarter_m2_l2_sq))
+        + (sin_q1 * (p.half_l1_g_m1_plus_two_m2 + cos_q2 * p.half_m2_l2_g)
+            + (p.n1_8ths_four_I2_plus_m2_l2_sq * (q2_dot * q2_dot)
+                + p.half_m2_l2_g * (sin_q2 * cos_q1) - q1 * p.T1 - q2 * p.T2));
+    [I1]
 }
 
 /// The kinetic and potential energy:
 ///
 /// - `T = (1/8)*(m1*l1^2 + 4*m2*l1^2 + 4*m2*l1*l2*cos(q2) + m2*l2^2 + 4*I1 + 4*I2)*q1'^2 + ((1/2)*m2*l1*l2*cos(q2) + (1/4)*m2*l2^2 + I2)*q1'*q2' + (1/8)*(4*I2 + m2*l2^2)*q2'^2`
-/// - `V = (1/2)*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1))`
+/// - `V = (1/2)*g*(l1*(m1 + 2*m2)*sin(q1) + m2*l2*sin(q1)*cos(q2) + m2*l2*sin(q2)*cos(q1)) - T1*q1 - T2*q2`
 #[inline]
 #[allow(non_snake_case)]
 pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
@@ -447,6 +462,6 @@ pub fn energy(p: &Params, _t: f64, q: &[f64; N], qd: &[f64; N]) -> Energy {
         * (q1_dot * (p.k_9 + w1) + q2_dot * (w1 + p.I2_plus_quarter_m2_l2_sq))
         + p.n1_8ths_four_I2_plus_m2_l2_sq * (q2_dot * q2_dot);
     let potential = sin_q1 * (p.half_l1_g_m1_plus_two_m2 + cos_q2 * p.half_m2_l2_g)
-        + p.half_m2_l2_g * (sin_q2 * cos_q1);
+        + (p.half_m2_l2_g * (sin_q2 * cos_q1) - q1 * p.T1 - q2 * p.T2);
     Energy { kinetic, potential }
 }

@@ -391,10 +391,17 @@ fn integrals(n: &SystemNotation<'_>) -> Part {
         let value = n.scalar(&i.value);
         match &i.origin {
             IntegralOrigin::Energy => {
-                let working = if d.load_potentials.is_empty() {
-                    "only gravity works"
-                } else {
-                    "every load that works derives from V"
+                let idle: Vec<String> = d.idle_loads.iter().map(|l| format!("the {l}")).collect();
+                let working = match (d.load_potentials.is_empty(), idle.as_slice()) {
+                    (true, []) => "only gravity works".to_string(),
+                    (false, []) => "every load that works derives from V".to_string(),
+                    (_, [one]) => {
+                        format!("every load that works derives from V ({one} does no work)")
+                    }
+                    (_, _) => format!(
+                        "every load that works derives from V ({} do no work)",
+                        crate::outline_motion::and_list(&idle)
+                    ),
                 };
                 let verified = match d.solved.cramer {
                     Some(_) => "its time derivative vanishes once the solved accelerations are substituted",

@@ -105,6 +105,8 @@ pub struct SystemDerivation {
     /// Each load that derives from a potential, by label, with its V
     /// (dV/dt = −its power): a spring, a constant torque about a fixed axis.
     pub load_potentials: Vec<(String, Expr)>,
+    /// The loads whose power vanishes identically: they do no work.
+    pub idle_loads: Vec<String>,
     /// The first integrals found.
     pub integrals: Vec<SystemIntegral>,
     /// The unknowns of each joint that carries them.
@@ -145,7 +147,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
     let kane = kane::equations(tree, &kane_system)?;
     let kinetic_energy = kinetic_energy(model, &bodies);
     let gravity_potential = potential_energy(model, &bodies)?;
-    let load_potentials = load_potentials(model, &kinematics, &kane_system);
+    let (load_potentials, idle_loads) = load_potentials(model, &kinematics, &kane_system);
     let potential_energy = Expr::sum(
         std::iter::once(&gravity_potential).chain(load_potentials.iter().map(|(_, v)| v)),
     );
@@ -186,7 +188,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         &kinematics,
         &kinetic_energy,
         &kinetic_energy_in_rates,
-        (&potential_energy, &load_potentials),
+        (&potential_energy, load_potentials.len() + idle_loads.len()),
         &solved,
     );
     let reactions = isolation::solve_joints(model, &bodies, &solved)?;
@@ -233,6 +235,7 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         kinetic_energy,
         potential_energy,
         load_potentials,
+        idle_loads,
         integrals,
         reactions,
         isolations,
@@ -417,19 +420,21 @@ fn loads(model: &Model, speeds: &SpeedKinematics<'_>) -> Result<Vec<Load>, Deriv
 }
 
 /// The loads that derive from a potential, each with its V, found from
-/// its power Σ Qᵢ q̇ᵢ ([`crate::potential::from_power`], proved exact).
-/// Under constraints the rates are not independent, and none is counted.
+/// its power Σ Qᵢ q̇ᵢ ([`crate::potential::from_power`], proved exact), and
+/// the loads whose power is identically zero. Under constraints the rates
+/// are not independent, and none is counted.
 fn load_potentials(
     model: &Model,
     speeds: &SpeedKinematics<'_>,
     system: &KaneSystem,
-) -> Vec<(String, Expr)> {
+) -> (Vec<(String, Expr)>, Vec<String>) {
     if model.constrained.is_some() {
-        return Vec::new();
+        return (Vec::new(), Vec::new());
     }
     let tree = &model.tree;
     let coordinates = model.coordinate_symbols(0);
-    system
+    let mut idle = Vec::new();
+    let potentials = system
         .loads
         .iter()
         .filter_map(|load| {
@@ -445,10 +450,16 @@ fn load_potentials(
                     body,
                 } => (label, tree.dot(torque, &system.bodies[*body].omega)),
             };
-            let v = crate::potential::from_power(&speeds.in_rates(&power), &coordinates)?;
+            let power = speeds.in_rates(&power);
+            if power.is_zero() {
+                idle.push(label.clone());
+                return None;
+            }
+            let v = crate::potential::from_power(&power, &coordinates)?;
             Some((label.clone(), v))
         })
-        .collect()
+        .collect();
+    (potentials, idle)
 }
 
 /// T = Σ ½ m v_G² + ½ ω·H_G.
@@ -535,10 +546,10 @@ fn integrals(
     speeds: &SpeedKinematics<'_>,
     t: &Expr,
     t_in_rates: &Expr,
-    (v, load_potentials): (&Expr, &[(String, Expr)]),
+    (v, loads_without_work_outside_v): (&Expr, usize),
     solved: &SolvedForm,
 ) -> Vec<SystemIntegral> {
-    let no_other_loads = model.forces.len() + model.torques.len() == load_potentials.len();
+    let no_other_loads = model.forces.len() + model.torques.len() == loads_without_work_outside_v;
     let timeless = !t.mentions(&Symbol::Time) && !v.mentions(&Symbol::Time);
     let lagrangian = t_in_rates.sub(v);
     let mut out = Vec::new();

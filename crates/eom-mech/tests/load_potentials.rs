@@ -67,3 +67,18 @@ fn a_working_load_without_a_potential_keeps_the_energy_out() {
         .iter()
         .all(|i| i.origin != IntegralOrigin::Energy));
 }
+
+#[test]
+fn a_load_that_does_no_work_leaves_the_energy_listed() {
+    // A push along z0 on a bob that moves in the plane z = 0: no power.
+    let text = ELASTIC.replace(
+        "force spring at P = k*(r - L)*y1",
+        "force spring at P = k*(r - L)*y1\nforce lift at P = m*g*z0",
+    );
+    let d = system(&text);
+    assert_eq!(d.idle_loads, ["lift"]);
+    assert!(d
+        .integrals
+        .iter()
+        .any(|i| i.origin == IntegralOrigin::Energy && i.verified));
+}

@@ -2,17 +2,12 @@
 //! the reactions of the joints on its boundary, cross-checked against
 //! Kane's equations.
 
-use eom_mech::{derive_worked, Worked};
+mod derived;
 
 const DOUBLE_PENDULUM: &str = include_str!("../../../models/systems/double_pendulum.eom");
 
 fn system(text: &str) -> eom_mech::SystemDerivation {
-    let checked = eom_lang::load("isolations.eom", text.as_bytes()).unwrap();
-    let model = eom_mech::lower(&checked).unwrap();
-    match derive_worked(&model).unwrap() {
-        Worked::System(d) => *d,
-        Worked::Exam(_) => panic!("a double pendulum is a system"),
-    }
+    derived::system("isolations.eom", text)
 }
 
 #[test]

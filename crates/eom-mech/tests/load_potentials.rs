@@ -4,19 +4,15 @@
 //! motion; a load that works without a potential keeps the energy from
 //! being listed.
 
+mod derived;
+
 use eom_cas::{Expr, Symbol};
 use eom_mech::system::IntegralOrigin;
-use eom_mech::{derive_worked, Worked};
 
 const ELASTIC: &str = include_str!("../../../models/systems/elastic_pendulum.eom");
 
 fn system(text: &str) -> eom_mech::SystemDerivation {
-    let checked = eom_lang::load("potentials.eom", text.as_bytes()).unwrap();
-    let model = eom_mech::lower(&checked).unwrap();
-    match derive_worked(&model).unwrap() {
-        Worked::System(d) => *d,
-        Worked::Exam(_) => panic!("a particle model is derived as a system"),
-    }
+    derived::system("potentials.eom", text)
 }
 
 fn p(name: &str) -> Expr {

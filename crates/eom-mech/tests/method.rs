@@ -3,20 +3,17 @@
 //! what its definition says, and the cases that would need multipliers or
 //! are not in the rates are refused at the statement.
 
+mod derived;
+
 use eom_cas::{Expr, Symbol};
 use eom_lang::ErrorCode;
-use eom_mech::{derive_worked, Worked};
+use eom_mech::derive_worked;
 
 const DOUBLE_PENDULUM: &str = include_str!("../../../models/systems/double_pendulum.eom");
 const ROLLING_DISC: &str = include_str!("../../../models/constraints/rolling_disc.eom");
 
 fn system(text: &str) -> eom_mech::SystemDerivation {
-    let checked = eom_lang::load("method.eom", text.as_bytes()).unwrap();
-    let model = eom_mech::lower(&checked).unwrap();
-    match derive_worked(&model).unwrap() {
-        Worked::System(d) => *d,
-        Worked::Exam(_) => panic!("a model with `method` is derived as a system"),
-    }
+    derived::system("method.eom", text)
 }
 
 /// The double pendulum (which says `method kane`) with `method` replaced.

@@ -87,15 +87,15 @@ pub fn derive(
 pub fn check(model: Option<&Path>) -> Result<u8, Failure> {
     let (_, worked) = pipeline::checked_worked(model)?;
     let checks = worked.checks();
+    let reasons = match &worked {
+        Worked::Exam(d) => eom_emit::check_reasons(d.as_ref(), checks),
+        Worked::System(d) => eom_emit::check_reasons(d.as_ref(), checks),
+    };
     let mut out = String::new();
-    for c in checks {
+    for (c, reason) in checks.iter().zip(&reasons) {
         let verdict = if c.holds { "holds" } else { "fails" };
         out.push_str(&format!("line {}: {verdict}: {}", c.line, c.label));
-        let presented = c.discrepancy.as_ref().map(|x| match &worked {
-            Worked::Exam(d) => eom_emit::discrepancy_text(d.as_ref(), x),
-            Worked::System(d) => eom_emit::discrepancy_text(d.as_ref(), x),
-        });
-        if let Some(reason) = presented.as_ref().or(c.reason.as_ref()) {
+        if let Some(reason) = reason {
             out.push_str(&format!("\n    {reason}"));
         }
         out.push('\n');

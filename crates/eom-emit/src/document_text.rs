@@ -9,6 +9,7 @@
 use std::ops::Range;
 
 use eom_cas::present::Shape;
+use eom_mech::checks::{Answers, CheckOutcome};
 use eom_mech::{Derivation, SystemDerivation};
 
 use crate::document::{Block, Formula, Inline, Outline, ScrewDisplay, ScrewRow, ScrewSide};
@@ -37,19 +38,19 @@ pub fn text_document_with(d: &Derivation, options: &DocumentOptions) -> String {
     render(&outline::outline(d, options))
 }
 
-/// How a failed check's sides differ, as one line of Unicode text: "the
-/// left side minus the right side is (3/2) g sin θ/L; the left side is 3
-/// times the right".
-pub fn discrepancy_text<D: eom_mech::checks::Answers>(
-    d: &D,
-    discrepancy: &eom_mech::checks::Discrepancy,
-) -> String {
+/// Why each of `checks` (the derivation's) fails, in order, as one line
+/// of Unicode text (`None` for a check that holds): the sides' difference
+/// presented, "the left side minus the right side is (3/2) g sin θ/L; the
+/// left side is 3 times the right", or the reason as the check gave it.
+pub fn check_reasons<D: Answers>(d: &D, checks: &[CheckOutcome]) -> Vec<Option<String>> {
     let n = crate::formula::Notation::new(d, crate::Basis::Mixed);
-    let difference = match &discrepancy.difference {
-        eom_mech::evaluate::Value::Scalar(e) => n.scalar(e),
-        eom_mech::evaluate::Value::Vector(v) => n.vector(v),
-    };
-    discrepancy.sentence(&inline(&difference))
+    checks
+        .iter()
+        .map(|c| match &c.discrepancy {
+            Some(x) => Some(x.sentence(&inline(&n.value(&x.difference)))),
+            None => c.reason.clone(),
+        })
+        .collect()
 }
 
 /// A system's derivation (several bodies, Kane's method) as Unicode text.

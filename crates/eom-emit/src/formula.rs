@@ -304,6 +304,14 @@ impl<'d, D: Answers> Notation<'d, D> {
         Math::Scalar(self.shape(e))
     }
 
+    /// A scalar or a vector, as a formula.
+    pub fn value(&self, v: &eom_mech::evaluate::Value) -> Math {
+        match v {
+            eom_mech::evaluate::Value::Scalar(e) => self.scalar(e),
+            eom_mech::evaluate::Value::Vector(v) => self.vector(v),
+        }
+    }
+
     /// The name of a unit vector.
     pub fn unit_name(&self, e: UnitVector) -> String {
         self.tree().unit_vector_name(e).to_string()

@@ -37,7 +37,6 @@ pub(crate) fn broken(m: &Math, render: &dyn Fn(&Math) -> String) -> Option<Vec<S
         Math::Chain(first, rest) => (first.as_ref(), rest.as_slice()),
         other => (other, &[][..]),
     };
-    let mut rows = Vec::new();
     let head = render(first);
     if let [(
         Relation::Equal,
@@ -51,35 +50,20 @@ pub(crate) fn broken(m: &Math, render: &dyn Fn(&Math) -> String) -> Option<Vec<S
             return Some(matrix_by_entries(&head, entries, basis.as_deref()));
         }
     }
-    let head_fits = width(&head) <= PAGE_WIDTH / 2;
-    match rest {
-        [(relation, side), ..] if head_fits => {
-            let sign = relation_sign(*relation);
-            let room = narrower(PAGE_WIDTH, width(&head) + 2);
-            let mut lines = side_lines(side, room, render).into_iter();
-            rows.push(format!(
-                "{head} &{sign} {}",
-                lines.next().unwrap_or_default()
-            ));
-            rows.extend(lines.map(continued));
-        }
-        _ => {
-            let mut lines = side_lines(first, PAGE_WIDTH, render).into_iter();
-            rows.push(format!("& {}", lines.next().unwrap_or_default()));
-            rows.extend(lines.map(continued));
-            if let Some((relation, side)) = rest.first() {
-                let sign = relation_sign(*relation);
-                let mut lines = side_lines(side, PAGE_WIDTH - 2, render).into_iter();
-                rows.push(format!("&{sign} {}", lines.next().unwrap_or_default()));
-                rows.extend(lines.map(continued));
-            }
-        }
+    let mut rows = Vec::new();
+    let mut sides = rest.iter();
+    if width(&head) <= PAGE_WIDTH / 2 && !rest.is_empty() {
+        // `lhs &= …`: the first side beside the head.
+        let (relation, side) = sides.next().expect("a first side");
+        let lead = format!("{head} &{}", relation_sign(*relation));
+        let room = narrower(PAGE_WIDTH, width(&head) + 2);
+        push_rows(&mut rows, &lead, side_lines(side, room, render));
+    } else {
+        push_rows(&mut rows, "&", side_lines(first, PAGE_WIDTH, render));
     }
-    for (relation, side) in rest.iter().skip(1) {
-        let sign = relation_sign(*relation);
-        let mut lines = side_lines(side, PAGE_WIDTH - 2, render).into_iter();
-        rows.push(format!("&{sign} {}", lines.next().unwrap_or_default()));
-        rows.extend(lines.map(continued));
+    for (relation, side) in sides {
+        let lead = format!("&{}", relation_sign(*relation));
+        push_rows(&mut rows, &lead, side_lines(side, PAGE_WIDTH - 2, render));
     }
     (rows.len() > 1).then_some(rows)
 }
@@ -131,9 +115,7 @@ fn matrix_by_entries(head: &str, entries: &[Vec<Shape>], basis: Option<&str>) ->
             }
             let label = name(i, j);
             let room = narrower(PAGE_WIDTH, width(&label) + 2);
-            let mut lines = shape_lines(x, room).into_iter();
-            rows.push(format!("{label} &= {}", lines.next().unwrap_or_default()));
-            rows.extend(lines.map(continued));
+            push_rows(&mut rows, &format!("{label} &="), shape_lines(x, room));
         }
     }
     rows
@@ -145,6 +127,13 @@ pub(crate) fn aligned(rows: &[String]) -> String {
         "\\begin{{aligned}} {} \\end{{aligned}}",
         rows.join(" \\\\ ")
     )
+}
+
+/// `lead first-line`, then the other lines continued.
+fn push_rows(rows: &mut Vec<String>, lead: &str, lines: Vec<String>) {
+    let mut lines = lines.into_iter();
+    rows.push(format!("{lead} {}", lines.next().unwrap_or_default()));
+    rows.extend(lines.map(continued));
 }
 
 fn continued(line: String) -> String {
@@ -188,11 +177,7 @@ pub(crate) fn shape_lines(shape: &Shape, room: usize) -> Vec<String> {
 fn sum_lines(terms: &[Shape], room: usize) -> Vec<String> {
     let pieces = terms.iter().enumerate().map(|(i, term)| {
         let (negative, magnitude) = split_sign(term);
-        let sign = match (negative, i) {
-            (true, _) => "-",
-            (false, 0) => "",
-            (false, _) => "+",
-        };
+        let sign = sign_of_term(negative, i);
         let printed = if negative {
             latex_operand(&magnitude)
         } else {
@@ -210,6 +195,15 @@ fn sum_lines(terms: &[Shape], room: usize) -> Vec<String> {
         prefixed(sign, inner)
     });
     pack(pieces, room)
+}
+
+/// The sign a term is printed with: `-`, `+`, or none for the first.
+fn sign_of_term(negative: bool, index: usize) -> &'static str {
+    match (negative, index) {
+        (true, _) => "-",
+        (false, 0) => "",
+        (false, _) => "+",
+    }
 }
 
 /// Pieces packed onto lines: a piece that is already several lines starts
@@ -299,11 +293,7 @@ fn vector_lines(v: &VectorForm, room: usize) -> Vec<String> {
     let pieces = v.terms.iter().enumerate().map(|(i, (coefficient, unit))| {
         let unit = latex_unit_vector(unit);
         let (negative, magnitude) = split_sign(coefficient);
-        let sign = match (negative, i) {
-            (true, _) => "-",
-            (false, 0) => "",
-            (false, _) => "+",
-        };
+        let sign = sign_of_term(negative, i);
         let printed = match latex(&magnitude).as_str() {
             "1" => String::new(),
             _ if is_additive(&magnitude) => latex_operand(&magnitude),

@@ -61,9 +61,7 @@ pub mod text;
 
 pub use document_json::{json_document, json_document_with};
 pub use document_latex::{latex_document, latex_document_with, latex_system_document};
-pub use document_text::{
-    discrepancy_text, text_document, text_document_with, text_system_document,
-};
+pub use document_text::{check_reasons, text_document, text_document_with, text_system_document};
 pub use eom_cas::present::Shape;
 pub use latex::{latex, latex_symbol, latex_unit_vector, KATEX_COMPATIBILITY_MACROS};
 pub use options::{Basis, DocumentOptions, Section, UnknownFrame, UnknownSection};

@@ -327,7 +327,7 @@ fn kinetic_screw(n: &Notation<'_>) -> Part {
 }
 
 /// The dynamic screw `{m a_G ; D}` at the screw's point.
-fn dynamic_row(n: &Notation<'_>, screw: &Screw) -> ScrewRow {
+fn dynamic_row(n: &Notation<'_>, screw: &Screw, moment: &Vector) -> ScrewRow {
     let center = n
         .derivation
         .model
@@ -342,10 +342,7 @@ fn dynamic_row(n: &Notation<'_>, screw: &Screw) -> ScrewRow {
         },
         moment: full_side(
             Math::name(Named::DynamicMoment(screw.point.clone())),
-            n.vector(
-                &n.combined(&screw.moment)
-                    .unwrap_or_else(|| screw.moment.clone()),
-            ),
+            n.vector(moment),
         ),
     }
 }
@@ -367,44 +364,38 @@ fn dynamic_screw(n: &Notation<'_>) -> Part {
             "The dynamic moment about {point}, from that about the mass center:"
         )));
     }
-    blocks.push(Block::formula(with_combined(
-        n,
-        formula.equals(n.vector(&k.dynamic_screw.moment)),
-        &k.dynamic_screw.moment,
-    )));
+    let (moment, screw) = moment_and_screw(n, formula, &k.dynamic_screw);
+    blocks.push(moment);
     blocks.push(Block::text("The dynamic screw of the body:"));
-    blocks.push(Block::Screw(Box::new(ScrewDisplay {
-        name: n.screw_name(ScrewKind::Dynamic),
-        terms: Vec::new(),
-        total: dynamic_row(n, &k.dynamic_screw),
-    })));
+    blocks.push(screw);
     let at_center = &k.dynamic_screw_at_center;
     if at_center.point != point {
         blocks.push(Block::text(format!(
             "Transported to the mass center {}:",
             at_center.point
         )));
-        blocks.push(Block::formula(with_combined(
-            n,
-            Math::name(Named::DynamicMoment(at_center.point.clone()))
-                .equals(n.vector(&at_center.moment)),
-            &at_center.moment,
-        )));
-        blocks.push(Block::Screw(Box::new(ScrewDisplay {
-            name: n.screw_name(ScrewKind::Dynamic),
-            terms: Vec::new(),
-            total: dynamic_row(n, at_center),
-        })));
+        let head = Math::name(Named::DynamicMoment(at_center.point.clone()));
+        let (moment, screw) = moment_and_screw(n, head, at_center);
+        blocks.extend([moment, screw]);
     }
     Part::new("Dynamic screw", blocks)
 }
 
-/// `formula = v′` when `v` reads shorter on one basis ([`Notation::combined`]).
-fn with_combined(n: &Notation<'_>, formula: Math, v: &Vector) -> Math {
-    match n.combined(v) {
-        Some(shorter) => formula.equals(n.vector(&shorter)),
-        None => formula,
+/// `head = D`, then `= D′` when the moment reads shorter on one basis
+/// ([`Notation::combined`]), and the dynamic screw showing the last form.
+fn moment_and_screw(n: &Notation<'_>, head: Math, screw: &Screw) -> (Block, Block) {
+    let combined = n.combined(&screw.moment);
+    let mut formula = head.equals(n.vector(&screw.moment));
+    if let Some(shorter) = &combined {
+        formula = formula.equals(n.vector(shorter));
     }
+    let shown = combined.as_ref().unwrap_or(&screw.moment);
+    let display = ScrewDisplay {
+        name: n.screw_name(ScrewKind::Dynamic),
+        terms: Vec::new(),
+        total: dynamic_row(n, screw, shown),
+    };
+    (Block::formula(formula), Block::Screw(Box::new(display)))
 }
 
 fn vector_side(n: &Notation<'_>, name: Option<Math>, v: &Vector) -> ScrewSide {

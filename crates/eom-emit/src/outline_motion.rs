@@ -10,8 +10,7 @@
 use eom_cas::Expr;
 use eom_frames::UnitVector;
 use eom_mech::approximation::{ApproximateSystem, RootCondition, SteadyMotion};
-use eom_mech::checks::{Answers, CheckOutcome};
-use eom_mech::evaluate::Value;
+use eom_mech::checks::{Answers, CheckOutcome, Discrepancy};
 use eom_mech::integrals::{FirstIntegral, Imposed, Origin};
 use eom_mech::model::Quantity;
 use eom_mech::moment_unknowns::MomentUnknowns;
@@ -659,14 +658,9 @@ pub(crate) fn check_outcome<D: Answers>(n: &Notation<'_, D>, c: &CheckOutcome) -
         };
         return vec![Block::text(format!("{statement} {outcome}."))];
     };
-    let difference = match &discrepancy.difference {
-        Value::Scalar(e) => n.scalar(e),
-        Value::Vector(v) => n.vector(v),
-    };
+    let difference = n.value(&discrepancy.difference);
     let mut blocks = vec![
-        Block::text(format!(
-            "{statement} fails: the left side minus the right side is"
-        )),
+        Block::text(format!("{statement} fails: {}", Discrepancy::SUBTRACTED)),
         Block::formula(difference),
     ];
     if let Some(ratio) = discrepancy.ratio_words() {

@@ -65,6 +65,9 @@ pub struct Discrepancy {
 }
 
 impl Discrepancy {
+    /// What the difference is: the words that introduce it.
+    pub const SUBTRACTED: &'static str = "the left side minus the right side is";
+
     /// "the left side is 3 times the right", when the ratio is a number.
     pub fn ratio_words(&self) -> Option<String> {
         let r = self.ratio.as_ref()?;
@@ -80,7 +83,7 @@ impl Discrepancy {
     /// "the left side minus the right side is DIFFERENCE; the left side is
     /// 3 times the right", the difference printed by the caller.
     pub fn sentence(&self, difference: &str) -> String {
-        let subtracted = format!("the left side minus the right side is {difference}");
+        let subtracted = format!("{} {difference}", Discrepancy::SUBTRACTED);
         match self.ratio_words() {
             Some(ratio) => format!("{subtracted}; {ratio}"),
             None => subtracted,

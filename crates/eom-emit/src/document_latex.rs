@@ -270,6 +270,8 @@ fn named(n: &Named) -> String {
         Named::KineticEnergy => "T".into(),
         Named::PotentialEnergy => "V".into(),
         Named::Jacobi => "h".into(),
+        Named::Lagrangian { script: true } => "\\mathcal{L}".into(),
+        Named::Lagrangian { script: false } => "L".into(),
         Named::MassMatrix => "M".into(),
         Named::Forcing => "f".into(),
         Named::Determinant => "\\det M".into(),

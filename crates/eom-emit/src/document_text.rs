@@ -511,6 +511,8 @@ fn named(n: &Named) -> String {
         Named::KineticEnergy => "T".into(),
         Named::PotentialEnergy => "V".into(),
         Named::Jacobi => "h".into(),
+        Named::Lagrangian { script: true } => "ℒ".into(),
+        Named::Lagrangian { script: false } => "L".into(),
         Named::MassMatrix => "M".into(),
         Named::Forcing => "f".into(),
         Named::Determinant => "det M".into(),

@@ -66,6 +66,11 @@ pub(crate) enum Named {
     PotentialEnergy,
     /// Jacobi's integral `h`.
     Jacobi,
+    /// The Lagrangian: `L`, or `ℒ` when a parameter is named L.
+    Lagrangian {
+        /// Whether it is written in script (a parameter is named L).
+        script: bool,
+    },
     /// The mass matrix `M`.
     MassMatrix,
     /// The forcing `f`.

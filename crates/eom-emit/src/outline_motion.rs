@@ -163,10 +163,17 @@ fn integral_block(n: &Notation<'_>, i: &FirstIntegral) -> Vec<Block> {
                 }
             };
             vec![
-                Block::text(format!(
-                    "Jacobi's integral h, the sum of each rate times the partial derivative of the Lagrangian T - V with respect to it, minus the Lagrangian: {motions} (its upkeep does no virtual work), {other_loads}, and the Lagrangian has no explicit time; {}:",
-                    verified_words(i)
-                )),
+                prose![
+                    "Jacobi's integral h, the sum of each rate times the partial derivative of the Lagrangian ",
+                    lagrangian(n).equals(kinetic_minus_potential()),
+                    " with respect to it, minus ",
+                    lagrangian(n),
+                    format!(
+                        ": {motions} (its upkeep does no virtual work), {other_loads}, and "
+                    ),
+                    lagrangian(n),
+                    format!(" has no explicit time; {}:", verified_words(i)),
+                ],
                 Block::result(
                     Math::name(Named::Jacobi)
                         .equals(value)
@@ -212,6 +219,21 @@ fn imposed_words(imposed: &[Imposed]) -> String {
 /// Loads as prose names them: "the motor", "the joint at O".
 fn with_article(loads: &[String]) -> Vec<String> {
     loads.iter().map(|l| format!("the {l}")).collect()
+}
+
+/// The Lagrangian's name: ℒ when a parameter is named L, so that the two
+/// never read alike.
+fn lagrangian(n: &Notation<'_>) -> Math {
+    let script = n.derivation.model.parameters.iter().any(|p| p.name == "L");
+    Math::name(Named::Lagrangian { script })
+}
+
+/// `T − V`.
+fn kinetic_minus_potential() -> Math {
+    Math::Difference(
+        Box::new(Math::name(Named::KineticEnergy)),
+        Box::new(Math::name(Named::PotentialEnergy)),
+    )
 }
 
 /// "a", "a and b", "a, b and c".
@@ -632,15 +654,11 @@ pub(crate) fn checks(n: &Notation<'_>) -> Part {
         [] => "gravity".to_string(),
         loads => and_list(loads),
     };
-    let mut blocks = vec![Block::text(format!(
-        "Lagrange's equations, from {} and the generalized forces of the loads other than {conservative}, {agreement}",
-        // A parameter named L would read as the Lagrangian: say the word.
-        if d.model.parameters.iter().any(|p| p.name == "L") {
-            "the Lagrangian T - V"
-        } else {
-            "L = T - V"
-        }
-    ))];
+    let mut blocks = vec![prose![
+        "Lagrange's equations, from ",
+        lagrangian(n).equals(kinetic_minus_potential()),
+        format!(" and the generalized forces of the loads other than {conservative}, {agreement}"),
+    ]];
     blocks.extend(d.checks.iter().flat_map(|c| check_outcome(n, c)));
     Part::new("Checks", blocks)
 }

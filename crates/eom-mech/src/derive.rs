@@ -219,6 +219,7 @@ fn kinematics_of(model: &Model, point: PointId, omega: &Vector) -> Result<Kinema
     let (center_velocity, center_acceleration) =
         kinematics::velocity_and_acceleration(model, center)?;
     let (point_velocity, _) = kinematics::velocity_and_acceleration(model, point)?;
+    let (_, center_position) = kinematics::position(model, center)?;
     let mut kinematic_screws = vec![Screw {
         point: model.point_name(point).to_string(),
         resultant: omega.clone(),
@@ -239,7 +240,11 @@ fn kinematics_of(model: &Model, point: PointId, omega: &Vector) -> Result<Kinema
             .map(|f| (f, tree.angular_velocity(f)))
             .collect(),
         angular_acceleration: tree.angular_acceleration(model.body().frame),
-        unit_vector_derivatives: kinematics::unit_vector_derivatives(tree, model.body().frame),
+        unit_vector_derivatives: kinematics::unit_vector_derivatives(
+            tree,
+            model.body().frame,
+            &[&center_position, &center_velocity],
+        ),
         kinematic_screws,
         center_velocity,
         center_acceleration,

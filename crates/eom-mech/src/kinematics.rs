@@ -39,12 +39,23 @@ pub fn rotation_diagram(tree: &FrameTree) -> Vec<RotationStep> {
 }
 
 /// The derivative of every unit vector born in an intermediate frame (not
-/// the referential, whose vectors are constant, nor the body's own frame).
-pub fn unit_vector_derivatives(tree: &FrameTree, body: FrameId) -> Vec<(UnitVector, Vector)> {
+/// the referential, whose vectors are constant), and of the body's own
+/// frame's vectors that `differentiated` hold (the mass center's position
+/// and velocity: the compound pendulum's a(G) comes from dx̂ₐ/dt).
+pub fn unit_vector_derivatives(
+    tree: &FrameTree,
+    body: FrameId,
+    differentiated: &[&Vector],
+) -> Vec<(UnitVector, Vector)> {
+    let used = |e: UnitVector| {
+        differentiated
+            .iter()
+            .any(|v| v.terms().iter().any(|(u, _)| *u == e))
+    };
     tree.unit_vectors()
         .filter(|e| {
             let born = tree.born_in(*e);
-            born != tree.referential() && born != body
+            born != tree.referential() && (born != body || used(*e))
         })
         .map(|e| (e, tree.unit_vector_derivative(e)))
         .collect()

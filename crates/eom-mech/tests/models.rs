@@ -320,3 +320,31 @@ fn a_constant_force_has_a_potential() {
     let turning = derive_text(&text.replace("F*x0", "F*x1"));
     assert_eq!(turning.energy.working_loads, ["push"]);
 }
+
+/// A compound pendulum's a(G) differentiates its own frame's unit vectors
+/// (v(G) = d θ̇ x̂ₐ): their derivatives are shown; the heavy top's body
+/// frame (x̂₁, ŷ₁), which no point uses, stays out.
+#[test]
+fn body_frame_unit_vectors_the_kinematics_differentiate_are_shown() {
+    let text = "model \"Compound pendulum\"\nreferential 0 (x0, y0, z0)\ncoordinates theta\nparameters m, g, d, A\nframe 1 (xa, ya, z0) = rotate 0 by theta about z0\npoint O fixed in 0\nbody 1 {\n  mass m\n  center G = O - d*ya\n  inertia at G in 1 = diag(A, A, A)\n}\njoint spherical at O between 0 and 1\ngravity g along -y0\n";
+    let checked = eom_lang::load("compound.eom", text.as_bytes()).unwrap();
+    let model = eom_mech::lower(&checked).unwrap();
+    let d = eom_mech::derive(&model).unwrap();
+    let names: Vec<&str> = d
+        .kinematics
+        .unit_vector_derivatives
+        .iter()
+        .map(|(e, _)| d.model.tree.unit_vector_name(*e))
+        .collect();
+    assert_eq!(names, ["xa", "ya"]);
+    let top = heavy_top_with(
+        "equations moment at O on z0, u, z1",
+        "coordinates psi, theta, phi ",
+    )
+    .unwrap();
+    assert!(top
+        .kinematics
+        .unit_vector_derivatives
+        .iter()
+        .all(|(e, _)| !["x1", "y1"].contains(&top.model.tree.unit_vector_name(*e))));
+}

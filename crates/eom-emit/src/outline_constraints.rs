@@ -3,7 +3,7 @@
 //! dependent speeds, chosen by `dependent` or by the engine, as functions
 //! of the independent ones.
 
-use eom_mech::constraints::{Constrained, DropReason};
+use eom_mech::constraints::{Constrained, DropReason, ImplicitSpeeds, ELIMINATION_BUDGET};
 
 use crate::document::{prose, Block, Part};
 use crate::formula::Math;
@@ -69,6 +69,9 @@ fn dropped(c: &Constrained, blocks: &mut Vec<Block>) {
 }
 
 fn dependent(n: &SystemNotation<'_>, c: &Constrained, blocks: &mut Vec<Block>) {
+    if let Some(implicit) = &c.implicit {
+        return kept_implicit(n, c, implicit, blocks);
+    }
     if c.dependent_speeds.is_empty() {
         return;
     }
@@ -103,5 +106,45 @@ fn dependent(n: &SystemNotation<'_>, c: &Constrained, blocks: &mut Vec<Block>) {
         "Every velocity below is written in the independent speeds ",
         Math::Tuple(independent),
         ".",
+    ]);
+}
+
+/// The dependent speeds named, kept implicit, and why.
+fn kept_implicit(
+    n: &SystemNotation<'_>,
+    c: &Constrained,
+    implicit: &ImplicitSpeeds,
+    blocks: &mut Vec<Block>,
+) {
+    let names = Math::Tuple(
+        c.velocity
+            .iter()
+            .map(|v| Math::symbol(v.eliminates.clone()))
+            .collect(),
+    );
+    let (chosen, kept) = if c.chosen_by_engine {
+        ("The engine chose the dependent speeds ", ", and keeps them")
+    } else {
+        ("The dependent speeds ", " are kept")
+    };
+    blocks.push(prose![
+        chosen,
+        names,
+        format!(
+            "{kept} implicit: eliminating them in closed form met a coefficient of {} terms (the budget is {ELIMINATION_BUDGET}). The simulator solves them from the constraints in each state, and the equations of motion keep the constraints' multipliers.",
+            implicit.largest_coefficient
+        ),
+    ]);
+    let every = n
+        .derivation
+        .kane
+        .speeds
+        .iter()
+        .map(|u| Math::symbol(u.clone()))
+        .collect();
+    blocks.push(prose![
+        "Every velocity below is written in all the speeds ",
+        Math::Tuple(every),
+        ", and Kane's equations below are those of the unconstrained system.",
     ]);
 }

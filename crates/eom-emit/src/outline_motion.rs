@@ -596,6 +596,10 @@ fn singular_configurations<D: Answers>(n: &Notation<'_, D>) -> Vec<Block> {
 /// Why a solved form beyond three speeds stops at M and f.
 const NUMERIC_SOLVE: &str = "With more than three speeds the accelerations are not written out (Cramer's numerators grow like n!). The mass matrix is symmetric, and positive definite wherever the kinetic energy is: the simulator and the generated code solve for the accelerations by Cholesky in each state. The first integrals and the checks are decided in exact arithmetic at three random states (M and f evaluated in the integers modulo a 61-bit prime and solved there): an expression that is not zero vanishes at all three only with a negligible probability (Schwartz and Zippel's bound).";
 
+/// How a solved form with the velocity constraints kept implicit is
+/// solved.
+const WITH_MULTIPLIERS: &str = "M and f are those of the unconstrained system, over every speed. With the velocity constraints B u + b = 0 kept implicit, the motion is M u̇ = f + Bᵀλ together with B u̇ = −(Ḃ u + ḃ), λ the constraints' multipliers (the contact forces). The simulator solves the dependent speeds from B u + b = 0 and this system for u̇ and λ in each state, with Ḃ u + ḃ differentiated forward. The first integrals and the checks are decided in exact arithmetic at three random states where the dependent speeds solve the constraints (the same system solved in the integers modulo a 61-bit prime): an expression that is not zero vanishes at all three only with a negligible probability (Schwartz and Zippel's bound).";
+
 /// M(q)·q̈ = f(q, q̇), the accelerations and the singular configurations.
 pub(crate) fn solved<D: Answers>(n: &Notation<'_, D>) -> Part {
     let s = n.derivation.solved();
@@ -632,6 +636,7 @@ pub(crate) fn solved<D: Answers>(n: &Notation<'_, D>) -> Part {
                 ));
             }
         }
+        None if s.constraint.is_some() => blocks.push(Block::text(WITH_MULTIPLIERS)),
         None => blocks.push(Block::text(NUMERIC_SOLVE)),
     }
     blocks.extend(singular_configurations(n));

@@ -20,13 +20,15 @@
 //! else one that never vanishes, else the simplest, the later speed on a
 //! tie. Deterministic, and stated in the derivation.
 
-use std::cmp::Reverse;
 use std::collections::HashMap;
 
-use eom_cas::{Expr, Symbol};
+use eom_cas::{Expr, Modular, Symbol};
 use thiserror::Error;
 
+use crate::elimination::{pivot_cost, Eliminator, Entry, OverBudget};
+pub use crate::elimination::{ConstraintRow, ELIMINATION_BUDGET};
 use crate::model::{ConstraintRelation, Model};
+use crate::sampled::{self, RandomPoint};
 use crate::solved::positive_for_positive_parameters;
 use crate::speeds::Speeds;
 
@@ -94,6 +96,30 @@ pub struct Constrained {
     pub dependent_speeds: Vec<(Symbol, Expr)>,
     /// Whether the engine chose the dependent speeds (no `dependent`).
     pub chosen_by_engine: bool,
+    /// The velocity constraints kept as rows, when their closed forms
+    /// were over the budget: then [`Constrained::dependent_speeds`] is
+    /// empty and the speeds are not reduced.
+    pub implicit: Option<ImplicitSpeeds>,
+}
+
+/// Dependent speeds kept implicit: B(q, t)·u + b(q, t) = 0 over every
+/// speed, solved by numbers at each state for the dependent ones. The
+/// equations of motion are then M·u̇ = f + Bᵀλ with B·u̇ = −c, λ the
+/// constraints' multipliers and c = Ḃ·u + ḃ the rows' time derivative
+/// without the accelerations. c is never formed in the canonical form (its
+/// coefficients' derivatives are what the closed forms could not afford):
+/// it is differentiated forward, at each state.
+#[derive(Clone, Debug)]
+pub struct ImplicitSpeeds {
+    /// One row per kept velocity constraint, in [`Constrained::velocity`]'s
+    /// order, over every speed.
+    pub rows: Vec<ConstraintRow>,
+    /// Each row as one expression, B·u + b, in q, the speeds and t.
+    pub residuals: Vec<Expr>,
+    /// Each row's dependent speed, an index into the speeds.
+    pub dependent: Vec<usize>,
+    /// The coefficient size that stopped the closed forms, in terms.
+    pub largest_coefficient: usize,
 }
 
 /// Why the constraints cannot be used.
@@ -121,46 +147,10 @@ pub enum ConstraintError {
     NotEliminable(String, String),
 }
 
-/// A row of the elimination: Σ coefficients·u + offset = 0.
-#[derive(Clone)]
-struct Row {
-    coefficients: Vec<Expr>,
-    offset: Expr,
-}
-
-impl Row {
-    fn is_zero(&self) -> bool {
-        self.coefficients.iter().all(Expr::is_zero)
-    }
-
-    /// self − factor·other.
-    fn minus(&self, factor: &Expr, other: &Row) -> Row {
-        Row {
-            coefficients: self
-                .coefficients
-                .iter()
-                .zip(&other.coefficients)
-                .map(|(a, b)| a.sub(&factor.mul(b)))
-                .collect(),
-            offset: self.offset.sub(&factor.mul(&other.offset)),
-        }
-    }
-
-    /// The row reduced by rows whose pivot coefficient is 1.
-    fn reduced(&self, by: &[(usize, Row)]) -> Row {
-        by.iter().fold(self.clone(), |row, (pivot, other)| {
-            let factor = row.coefficients[*pivot].clone();
-            if factor.is_zero() {
-                row
-            } else {
-                row.minus(&factor, other)
-            }
-        })
-    }
-}
-
 /// Classifies the model's constraints and eliminates the dependent speeds
-/// from `speeds` (the chosen speeds, or the rates).
+/// from `speeds` (the chosen speeds, or the rates): in closed form within
+/// [`ELIMINATION_BUDGET`], else kept implicit ([`ImplicitSpeeds`]), the
+/// same decisions taken at a random exact state.
 pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds), ConstraintError> {
     let all_speeds = speeds.all_symbols(0);
     let mut holonomic = Vec::new();
@@ -177,7 +167,7 @@ pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds),
                 Holonomic {
                     label: relation.label.clone(),
                     residual: relation.residual.clone(),
-                    // Set by the elimination below.
+                    // Set once its derivative's pivot is known.
                     coordinate: Symbol::Time,
                     closed_form: None,
                 },
@@ -185,11 +175,6 @@ pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds),
             Kind::Velocity => velocity.push(index),
         }
     }
-    let given: Vec<usize> = model
-        .dependent
-        .iter()
-        .filter_map(|s| all_speeds.iter().position(|u| u == s))
-        .collect();
     if let Some(s) = model
         .dependent
         .iter()
@@ -197,123 +182,303 @@ pub fn classify(model: &Model, speeds: &Speeds) -> Result<(Constrained, Speeds),
     {
         return Err(not_eliminable(s, "it is not a speed of the model"));
     }
-    let mut eliminator = Eliminator {
-        speeds: &all_speeds,
-        accepted: Vec::new(),
-        given: &given,
-    };
-    let mut kept = Vec::new();
+    let given: Vec<usize> = model
+        .dependent
+        .iter()
+        .filter_map(|s| all_speeds.iter().position(|u| u == s))
+        .collect();
     let named: Vec<usize> = model
         .dependent
         .iter()
         .filter(|s| matches!(s, Symbol::Coord { order: 0, .. }))
         .filter_map(|q| all_speeds.iter().position(|u| is_rate_of(u, q)))
         .collect();
-    let mut used_coordinates = Vec::new();
-    for (k, (index, h)) in holonomic.iter_mut().enumerate() {
-        let residual = speeds.in_speeds(&h.residual.dt());
-        let row = row_of(&residual, &all_speeds)
-            .expect("the derivative of f(q, t) is linear in the rates");
-        let Some(pivot) = eliminator.accept(row, &named) else {
-            return Err(ConstraintError::DependentHolonomic(h.label.clone(), *index));
-        };
-        h.coordinate = match &all_speeds[pivot] {
-            Symbol::Coord { name, order: 1 } => Symbol::coord(name, 0),
-            _ => dependent_coordinate(model, &h.residual, &used_coordinates),
-        };
-        h.closed_form = solved_for(&h.residual, &h.coordinate);
-        used_coordinates.push(h.coordinate.clone());
-        kept.push(VelocityConstraint {
-            label: h.label.clone(),
-            residual,
-            derivative_of: Some(k),
-            eliminates: all_speeds[pivot].clone(),
-        });
-    }
-    let holonomic_rows = eliminator.accepted.clone();
-    // Each vector statement's components reduced among themselves: the
-    // rank of the statement, whose dependent components are no error of
-    // the user's (they did not write them one by one).
-    let mut own_rows: HashMap<usize, Vec<(usize, Row)>> = HashMap::new();
+    let derivatives: Vec<Candidate> = holonomic
+        .iter()
+        .map(|(index, h)| {
+            let residual = speeds.in_speeds(&h.residual.dt());
+            let row = row_of(&residual, &all_speeds)
+                .expect("the derivative of f(q, t) is linear in the rates");
+            Candidate::new(*index, h.label.clone(), residual, row)
+        })
+        .collect();
+    let mut candidates = Vec::new();
     for index in velocity {
         let relation = &model.constraints[index];
         let residual = speeds.in_speeds(&relation.residual);
         let not_linear = || ConstraintError::NotLinear(relation.label.clone(), index);
         let row = row_of(&residual, &all_speeds).ok_or_else(not_linear)?;
-        if row.is_zero() && row.offset.is_zero() {
+        if row.is_identity() {
             dropped.push(Dropped {
                 label: relation.label.clone(),
                 reason: DropReason::Identity,
             });
             continue;
         }
-        let implied = row.reduced(&holonomic_rows);
-        if relation.from_rolling && implied.is_zero() && implied.offset.is_zero() {
-            dropped.push(Dropped {
-                label: relation.label.clone(),
-                reason: DropReason::ImpliedByHolonomic,
-            });
-            continue;
-        }
-        let own = own_rows.entry(relation.line).or_default();
-        let self_reduced = row.reduced(own);
-        if self_reduced.is_zero() {
-            if !self_reduced.offset.is_zero() {
-                return Err(ConstraintError::Contradictory(
-                    relation.label.clone(),
-                    index,
-                ));
-            }
-            dropped.push(Dropped {
-                label: relation.label.clone(),
-                reason: DropReason::ImpliedByOtherComponents,
-            });
-            continue;
-        }
-        push_own(own, self_reduced, &all_speeds);
-        let reduced = row.reduced(&eliminator.accepted);
-        if reduced.is_zero() {
-            return Err(if reduced.offset.is_zero() {
-                ConstraintError::Redundant(relation.label.clone(), index)
-            } else {
-                ConstraintError::Contradictory(relation.label.clone(), index)
-            });
-        }
-        let pivot = eliminator.choose(&reduced).ok_or_else(|| {
-            let names: Vec<String> = given.iter().map(|&g| all_speeds[g].to_string()).collect();
-            not_eliminable_text(&relation.label, &names)
-        })?;
-        eliminator.push(reduced, pivot);
-        kept.push(VelocityConstraint {
-            label: relation.label.clone(),
-            residual,
-            derivative_of: None,
-            eliminates: all_speeds[pivot].clone(),
+        candidates.push(Candidate {
+            line: relation.line,
+            from_rolling: relation.from_rolling,
+            ..Candidate::new(index, relation.label.clone(), residual, row)
         });
     }
-    if let Some(&unused) = given
-        .iter()
-        .find(|g| eliminator.accepted.iter().all(|(p, _)| p != *g))
-    {
+    let rows = Rows {
+        speeds: &all_speeds,
+        holonomic: &derivatives,
+        velocity: &candidates,
+        given: &given,
+        named: &named,
+    };
+    let symbolic = rows.decide(Some(ELIMINATION_BUDGET), |r| Some(r.clone()));
+    let (decided, solutions, over_budget) = match symbolic {
+        Ok((decided, eliminator)) => (decided, eliminator.solutions(&all_speeds), None),
+        Err(Stop::Constraint(e)) => return Err(e),
+        Err(Stop::OverBudget(OverBudget(size))) => {
+            let decided = rows.decide_at_random_state()?;
+            (decided, Vec::new(), Some(size))
+        }
+    };
+    let mut kept = Vec::new();
+    let mut used_coordinates = Vec::new();
+    for (k, ((_, h), pivot)) in holonomic.iter_mut().zip(&decided.holonomic).enumerate() {
+        h.coordinate = match &all_speeds[*pivot] {
+            Symbol::Coord { name, order: 1 } => Symbol::coord(name, 0),
+            _ => dependent_coordinate(model, &h.residual, &used_coordinates),
+        };
+        h.closed_form = solved_for(&h.residual, &h.coordinate);
+        used_coordinates.push(h.coordinate.clone());
+        kept.push((&derivatives[k], Some(k), *pivot));
+    }
+    for (candidate, decision) in candidates.iter().zip(&decided.velocity) {
+        match decision {
+            Decision::Kept(pivot) => kept.push((candidate, None, *pivot)),
+            Decision::Dropped(reason) => dropped.push(Dropped {
+                label: candidate.label.clone(),
+                reason: *reason,
+            }),
+        }
+    }
+    let pivots: Vec<usize> = kept.iter().map(|(_, _, p)| *p).collect();
+    if let Some(&unused) = given.iter().find(|g| !pivots.contains(g)) {
         return Err(not_eliminable(
             &all_speeds[unused],
             "no constraint is left to determine it",
         ));
     }
-    let mut values = eliminator.solutions();
+    let implicit = over_budget.map(|largest_coefficient| ImplicitSpeeds {
+        rows: kept.iter().map(|(c, _, _)| c.row.clone()).collect(),
+        residuals: kept.iter().map(|(c, _, _)| c.residual.clone()).collect(),
+        dependent: pivots.clone(),
+        largest_coefficient,
+    });
+    let mut values = solutions;
     values.sort_by_key(|(i, _)| *i);
-    let dependent_speeds = values
-        .iter()
-        .map(|(i, v)| (all_speeds[*i].clone(), v.clone()))
-        .collect();
     let constrained = Constrained {
         holonomic: holonomic.into_iter().map(|(_, h)| h).collect(),
-        velocity: kept,
+        velocity: kept
+            .iter()
+            .map(|(c, derivative_of, pivot)| VelocityConstraint {
+                label: c.label.clone(),
+                residual: c.residual.clone(),
+                derivative_of: *derivative_of,
+                eliminates: all_speeds[*pivot].clone(),
+            })
+            .collect(),
         dropped,
-        dependent_speeds,
+        dependent_speeds: values
+            .iter()
+            .map(|(i, v)| (all_speeds[*i].clone(), v.clone()))
+            .collect(),
         chosen_by_engine: given.is_empty(),
+        implicit,
     };
-    Ok((constrained, speeds.clone().constrained(values)))
+    let speeds = match &constrained.implicit {
+        Some(_) => speeds.clone(),
+        None => speeds.clone().constrained(values),
+    };
+    Ok((constrained, speeds))
+}
+
+/// A relation to eliminate with: a holonomic constraint's derivative or a
+/// velocity constraint.
+struct Candidate {
+    /// Its index in [`Model::constraints`].
+    index: usize,
+    label: String,
+    /// Its statement's line: the components of one statement are reduced
+    /// among themselves first.
+    line: usize,
+    from_rolling: bool,
+    /// In q, the speeds and t.
+    residual: Expr,
+    row: ConstraintRow,
+}
+
+impl Candidate {
+    fn new(index: usize, label: String, residual: Expr, row: ConstraintRow) -> Candidate {
+        Candidate {
+            index,
+            label,
+            line: 0,
+            from_rolling: false,
+            residual,
+            row,
+        }
+    }
+}
+
+/// What happens to a velocity constraint.
+enum Decision {
+    /// It eliminates the speed of this index.
+    Kept(usize),
+    Dropped(DropReason),
+}
+
+/// The pivot of each holonomic constraint's derivative, and what happens
+/// to each velocity constraint.
+struct Decided {
+    holonomic: Vec<usize>,
+    velocity: Vec<Decision>,
+}
+
+enum Stop {
+    Constraint(ConstraintError),
+    OverBudget(OverBudget),
+}
+
+impl From<OverBudget> for Stop {
+    fn from(o: OverBudget) -> Stop {
+        Stop::OverBudget(o)
+    }
+}
+
+impl From<ConstraintError> for Stop {
+    fn from(e: ConstraintError) -> Stop {
+        Stop::Constraint(e)
+    }
+}
+
+/// The rows to eliminate with, and the pivots asked for.
+struct Rows<'a> {
+    speeds: &'a [Symbol],
+    holonomic: &'a [Candidate],
+    velocity: &'a [Candidate],
+    /// The speeds `dependent` names.
+    given: &'a [usize],
+    /// The rates of the coordinates `dependent` names.
+    named: &'a [usize],
+}
+
+impl Rows<'_> {
+    /// The decisions with every row valued at a random exact state where
+    /// all of them are defined: ranks there are the ranks of the rows as
+    /// functions but with probability below degree / 2⁶¹.
+    fn decide_at_random_state(&self) -> Result<Decided, ConstraintError> {
+        let mut last = None;
+        for draw in 0..sampled::DRAWS as u64 {
+            let mut point = RandomPoint::new(draw);
+            let mut value = |row: &ConstraintRow| {
+                Some(ConstraintRow {
+                    coefficients: row
+                        .coefficients
+                        .iter()
+                        .map(|c| point.value(c))
+                        .collect::<Option<Vec<Modular>>>()?,
+                    offset: point.value(&row.offset)?,
+                })
+            };
+            let valued: Option<Vec<ConstraintRow<Modular>>> = self
+                .holonomic
+                .iter()
+                .chain(self.velocity)
+                .map(|c| value(&c.row))
+                .collect();
+            if let Some(valued) = valued {
+                last = Some(valued);
+                break;
+            }
+        }
+        let valued = last.expect("the constraints are defined at some random state");
+        let mut rows = valued.into_iter();
+        match self.decide(None, |_| rows.next()) {
+            Ok((decided, _)) => Ok(decided),
+            Err(Stop::Constraint(e)) => Err(e),
+            Err(Stop::OverBudget(_)) => unreachable!("no budget without one"),
+        }
+    }
+
+    /// Holonomic derivatives first (pivoting on the rates of the
+    /// coordinates `dependent` names), then each velocity constraint:
+    /// dropped when the holonomic ones imply it (a `rolling` component) or
+    /// its statement's other components do, an error when redundant or
+    /// contradictory, else kept at the cheapest pivot.
+    fn decide<E: Entry>(
+        &self,
+        budget: Option<usize>,
+        mut entries: impl FnMut(&ConstraintRow) -> Option<ConstraintRow<E>>,
+    ) -> Result<(Decided, Eliminator<'_, E>), Stop> {
+        let mut eliminator = Eliminator {
+            accepted: Vec::new(),
+            given: self.given,
+            budget,
+        };
+        let mut holonomic = Vec::new();
+        for c in self.holonomic {
+            let row = entries(&c.row).expect("a row of each candidate");
+            let pivot = eliminator
+                .accept(&row, &c.row, self.named)?
+                .ok_or_else(|| ConstraintError::DependentHolonomic(c.label.clone(), c.index))?;
+            holonomic.push(pivot);
+        }
+        let holonomic_rows = eliminator.accepted.clone();
+        // Each vector statement's components reduced among themselves: the
+        // rank of the statement, whose dependent components are no error of
+        // the user's (they did not write them one by one).
+        let mut own_rows: HashMap<usize, Eliminator<'_, E>> = HashMap::new();
+        let mut velocity = Vec::new();
+        for c in self.velocity {
+            let row = entries(&c.row).expect("a row of each candidate");
+            if c.from_rolling && row.reduced(&holonomic_rows).is_identity() {
+                velocity.push(Decision::Dropped(DropReason::ImpliedByHolonomic));
+                continue;
+            }
+            let own = own_rows.entry(c.line).or_insert_with(|| Eliminator {
+                accepted: Vec::new(),
+                given: &[],
+                budget,
+            });
+            if own.accept(&row, &c.row, &[])?.is_none() {
+                if !row.reduced(&own.accepted).offset.vanishes() {
+                    return Err(ConstraintError::Contradictory(c.label.clone(), c.index).into());
+                }
+                velocity.push(Decision::Dropped(DropReason::ImpliedByOtherComponents));
+                continue;
+            }
+            let reduced = row.reduced(&eliminator.accepted);
+            if reduced.is_zero() {
+                let error = if reduced.offset.vanishes() {
+                    ConstraintError::Redundant(c.label.clone(), c.index)
+                } else {
+                    ConstraintError::Contradictory(c.label.clone(), c.index)
+                };
+                return Err(error.into());
+            }
+            let pivot = eliminator.choose(&reduced, &c.row).ok_or_else(|| {
+                let names: Vec<String> = self
+                    .given
+                    .iter()
+                    .map(|&g| self.speeds[g].to_string())
+                    .collect();
+                not_eliminable_text(&c.label, &names)
+            })?;
+            eliminator.push(reduced, pivot)?;
+            velocity.push(Decision::Kept(pivot));
+        }
+        let decided = Decided {
+            holonomic,
+            velocity,
+        };
+        Ok((decided, eliminator))
+    }
 }
 
 enum Kind {
@@ -356,13 +521,13 @@ fn kind_of(
 
 /// Σ coefficients·u + offset for an expression in the speeds; `None` when
 /// it is not linear in them.
-fn row_of(e: &Expr, all_speeds: &[Symbol]) -> Option<Row> {
+fn row_of(e: &Expr, all_speeds: &[Symbol]) -> Option<ConstraintRow> {
     let (coefficients, offset) = e.linear_split(all_speeds)?;
     let speed_in = |c: &Expr| all_speeds.iter().any(|u| c.mentions(u));
     if coefficients.iter().any(speed_in) {
         return None;
     }
-    Some(Row {
+    Some(ConstraintRow {
         coefficients,
         offset,
     })
@@ -412,116 +577,6 @@ fn dependent_coordinate(model: &Model, f: &Expr, used: &[Symbol]) -> Symbol {
         .min_by_key(|(j, q)| pivot_cost(&f.partial(q), *j))
         .map(|(_, q)| q.clone())
         .unwrap_or_else(|| coordinates[0].clone())
-}
-
-/// What dividing by a pivot costs: a number, then a factor that never
-/// vanishes for positive parameters, then anything, each by size; the later
-/// speed on a tie.
-fn pivot_cost(c: &Expr, index: usize) -> (u8, usize, Reverse<usize>) {
-    let class = if c.as_rational().is_some() {
-        0
-    } else if positive_for_positive_parameters(c) || positive_for_positive_parameters(&c.neg()) {
-        1
-    } else {
-        2
-    };
-    let size = c.numerator().terms().len() + c.denominator().len();
-    (class, size, Reverse(index))
-}
-
-/// Adds a reduced component to its statement's rows, pivoting anywhere.
-fn push_own(own: &mut Vec<(usize, Row)>, row: Row, speeds: &[Symbol]) {
-    let mut local = Eliminator {
-        speeds,
-        accepted: std::mem::take(own),
-        given: &[],
-    };
-    let pivot = local
-        .choose(&row)
-        .expect("a row that does not reduce to zero has a free pivot");
-    local.push(row, pivot);
-    *own = local.accepted;
-}
-
-struct Eliminator<'a> {
-    speeds: &'a [Symbol],
-    /// (pivot, row with coefficient 1 at its pivot and 0 at the others').
-    accepted: Vec<(usize, Row)>,
-    given: &'a [usize],
-}
-
-impl Eliminator<'_> {
-    /// Reduces `row` and accepts it, pivoting on one of `preferred` when
-    /// it can; `None` when it reduces to nothing.
-    fn accept(&mut self, row: Row, preferred: &[usize]) -> Option<usize> {
-        let reduced = row.reduced(&self.accepted);
-        if reduced.is_zero() {
-            return None;
-        }
-        let free = |p: &usize| {
-            !reduced.coefficients[*p].is_zero() && self.accepted.iter().all(|(a, _)| a != p)
-        };
-        let pivot = preferred
-            .iter()
-            .copied()
-            .filter(free)
-            .min_by_key(|&p| pivot_cost(&reduced.coefficients[p], p))
-            .or_else(|| self.choose(&reduced))?;
-        self.push(reduced, pivot);
-        Some(pivot)
-    }
-
-    fn choose(&self, row: &Row) -> Option<usize> {
-        let free = |j: &usize| {
-            !row.coefficients[*j].is_zero() && self.accepted.iter().all(|(p, _)| p != j)
-        };
-        let candidates: Vec<usize> = if self.given.is_empty() {
-            (0..self.speeds.len()).filter(free).collect()
-        } else {
-            self.given.iter().copied().filter(free).collect()
-        };
-        candidates
-            .into_iter()
-            .min_by_key(|&j| pivot_cost(&row.coefficients[j], j))
-    }
-
-    fn push(&mut self, row: Row, pivot: usize) {
-        let scale = row.coefficients[pivot].clone();
-        let normalized = Row {
-            coefficients: row
-                .coefficients
-                .iter()
-                .map(|c| c.div(&scale).expect("the pivot is not zero"))
-                .collect(),
-            offset: row.offset.div(&scale).expect("the pivot is not zero"),
-        };
-        for (_, other) in &mut self.accepted {
-            let factor = other.coefficients[pivot].clone();
-            if !factor.is_zero() {
-                *other = other.minus(&factor, &normalized);
-            }
-        }
-        self.accepted.push((pivot, normalized));
-    }
-
-    /// Each pivot's speed in the others: u_p = −(Σ c_j u_j + offset).
-    fn solutions(&self) -> Vec<(usize, Expr)> {
-        self.accepted
-            .iter()
-            .map(|(pivot, row)| {
-                let value = row
-                    .coefficients
-                    .iter()
-                    .zip(self.speeds)
-                    .enumerate()
-                    .filter(|(j, _)| j != pivot)
-                    .fold(row.offset.clone(), |sum, (_, (c, u))| {
-                        sum.add(&c.mul(&Expr::symbol(u.clone())))
-                    });
-                (*pivot, value.neg())
-            })
-            .collect()
-    }
 }
 
 fn not_eliminable(s: &Symbol, why: &str) -> ConstraintError {

@@ -17,6 +17,7 @@ pub mod constraints;
 mod derivation;
 mod derive;
 pub mod dynamics;
+mod elimination;
 pub mod evaluate;
 pub mod inertia;
 pub mod integrals;

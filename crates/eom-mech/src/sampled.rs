@@ -23,6 +23,7 @@ use std::collections::HashMap;
 
 use eom_cas::{Angle, Atom, Dual, Expr, Field, Modular, Rational, Symbol};
 
+use crate::constraints::ImplicitSpeeds;
 use crate::speeds::Speeds;
 
 type Point = eom_cas::UnitPoint<Modular>;
@@ -47,6 +48,10 @@ pub struct Motion<'a> {
     pub accelerations_of: &'a [Symbol],
     /// The speeds, when the unknowns are their rates.
     pub speeds: Option<&'a Speeds>,
+    /// The velocity constraints kept implicit, when they are: the state's
+    /// dependent speeds then solve B·u + b = 0, and the accelerations
+    /// M·u̇ = f + Bᵀλ with B·u̇ = −c.
+    pub constraint: Option<&'a ImplicitSpeeds>,
 }
 
 impl Motion<'_> {
@@ -139,6 +144,24 @@ impl States {
     }
 }
 
+/// One random exact state, drawn lazily: each atom gets its value when
+/// first met, with the same laws as the states identities are decided at.
+#[derive(Clone, Debug)]
+pub struct RandomPoint(RandomState);
+
+impl RandomPoint {
+    /// The state of this draw.
+    pub fn new(draw: u64) -> RandomPoint {
+        RandomPoint(RandomState::new(draw))
+    }
+
+    /// The value of `e` here, `None` where a denominator vanishes or a
+    /// radicand has no root.
+    pub fn value(&mut self, e: &Expr) -> Option<Modular> {
+        self.0.value(e)
+    }
+}
+
 /// How an evaluation came out.
 enum Evaluated<T> {
     Value(T),
@@ -184,23 +207,113 @@ impl RandomState {
             .extend(symbols.iter().cloned().zip(values.iter().copied()));
     }
 
-    /// u̇ from M·u̇ = f at this state, `None` where M is singular.
+    /// u̇ from M·u̇ = f at this state, `None` where M is singular; with
+    /// implicit constraints, the dependent speeds set first and u̇ from
+    /// the system with their multipliers.
     fn accelerations(&mut self, motion: Motion<'_>) -> Option<Vec<Modular>> {
-        let m = motion
-            .mass_matrix
-            .iter()
-            .map(|row| {
-                row.iter()
-                    .map(|e| self.value(&motion.in_speeds(e)))
-                    .collect()
-            })
-            .collect::<Option<Vec<Vec<_>>>>()?;
-        let f = motion
-            .forcing
-            .iter()
-            .map(|e| self.value(&motion.in_speeds(e)))
-            .collect::<Option<Vec<_>>>()?;
+        let rows = match motion.constraint {
+            Some(c) => Some(self.dependent_speeds(motion, c)?),
+            None => None,
+        };
+        let m = self.values_of(motion, motion.mass_matrix.iter().flatten())?;
+        let mut f = self.values_of(motion, motion.forcing.iter())?;
+        let n = f.len();
+        let mut m: Vec<Vec<Modular>> = m.chunks(n).map(<[Modular]>::to_vec).collect();
+        if let (Some(b), Some(c)) = (rows, motion.constraint) {
+            // [M −Bᵀ; B 0]·(u̇, λ) = (f, −c).
+            let bias = self.bias(motion, c)?;
+            for (row, b_row) in m.iter_mut().zip(transposed(&b)) {
+                row.extend(b_row.iter().map(|x| Modular::zero().minus(x)));
+            }
+            for b_row in &b {
+                let mut row = b_row.clone();
+                row.resize(n + b.len(), Modular::zero());
+                m.push(row);
+            }
+            f.extend(bias.iter().map(|x| Modular::zero().minus(x)));
+            let mut solution = solve(m, f)?;
+            solution.truncate(n);
+            return Some(solution);
+        }
         solve(m, f)
+    }
+
+    /// B at this state, with the dependent speeds set to solve
+    /// B·u + b = 0 for the independent ones drawn.
+    fn dependent_speeds(
+        &mut self,
+        motion: Motion<'_>,
+        c: &ImplicitSpeeds,
+    ) -> Option<Vec<Vec<Modular>>> {
+        let speeds: Vec<Symbol> = motion
+            .accelerations_of
+            .iter()
+            .map(|a| match a {
+                Symbol::Coord { name, order } if *order > 0 => Symbol::Coord {
+                    name: *name,
+                    order: order - 1,
+                },
+                _ => unreachable!("an unknown of the motion is a speed's rate"),
+            })
+            .collect();
+        let b = c
+            .rows
+            .iter()
+            .map(|row| self.values_of(motion, row.coefficients.iter()))
+            .collect::<Option<Vec<_>>>()?;
+        let offsets = self.values_of(motion, c.rows.iter().map(|r| &r.offset))?;
+        let independent: Vec<usize> = (0..speeds.len())
+            .filter(|j| !c.dependent.contains(j))
+            .collect();
+        let right = b
+            .iter()
+            .zip(&offsets)
+            .map(|(row, offset)| {
+                independent
+                    .iter()
+                    .fold(Modular::zero().minus(offset), |sum, &j| {
+                        sum.minus(&row[j].times(&self.symbol(&speeds[j])))
+                    })
+            })
+            .collect();
+        let square = b
+            .iter()
+            .map(|row| c.dependent.iter().map(|&d| row[d]).collect())
+            .collect();
+        let values = solve(square, right)?;
+        for (&d, v) in c.dependent.iter().zip(values) {
+            self.symbols.insert(speeds[d].clone(), v);
+        }
+        Some(b)
+    }
+
+    /// c = Ḃ·u + ḃ: each row's time derivative with the accelerations
+    /// zero, evaluated forward.
+    fn bias(&mut self, motion: Motion<'_>, c: &ImplicitSpeeds) -> Option<Vec<Modular>> {
+        let zeros = vec![Modular::zero(); motion.accelerations_of.len()];
+        let rates = Rates {
+            motion,
+            accelerations: &zeros,
+        };
+        let bias = c
+            .residuals
+            .iter()
+            .map(|r| match self.dual(r, &rates) {
+                Evaluated::Value(v) => Some(v.derivative),
+                _ => None,
+            })
+            .collect();
+        // The rates met with zero accelerations are not the motion's.
+        self.rates.clear();
+        bias
+    }
+
+    fn values_of<'e>(
+        &mut self,
+        motion: Motion<'_>,
+        exprs: impl Iterator<Item = &'e Expr>,
+    ) -> Option<Vec<Modular>> {
+        exprs.map(|e| self.value(&motion.in_speeds(e))).collect()
     }
 
     fn value(&mut self, e: &Expr) -> Option<Modular> {
@@ -418,6 +531,13 @@ fn small_integer(r: &Rational) -> Option<i64> {
         Some((n, 1)) => Some(n),
         _ => None,
     }
+}
+
+fn transposed(b: &[Vec<Modular>]) -> Vec<Vec<Modular>> {
+    let columns = b.first().map_or(0, Vec::len);
+    (0..columns)
+        .map(|j| b.iter().map(|row| row[j]).collect())
+        .collect()
 }
 
 /// x with m·x = b, by Gaussian elimination in the field; `None` when m is

@@ -4,6 +4,7 @@
 
 use eom_cas::{cramer, Expr, Factored, Poly, Symbol};
 
+use crate::constraints::ImplicitSpeeds;
 use crate::sampled::{Motion, States};
 use crate::speeds::Speeds;
 use crate::DeriveError;
@@ -42,6 +43,9 @@ pub struct SolvedForm {
     /// the motion are decided at, drawn once from M and f (which are not to
     /// change after).
     pub sampled: Option<States>,
+    /// The velocity constraints kept implicit: then M and f are over every
+    /// speed and the motion is M·u̇ = f + Bᵀλ with B·u̇ = −c.
+    pub constraint: Option<ImplicitSpeeds>,
 }
 
 /// q̈ = M⁻¹ f by Cramer's rule.
@@ -130,6 +134,7 @@ impl SolvedForm {
             forcing: &self.forcing,
             accelerations_of: &self.accelerations_of,
             speeds: self.speeds.as_ref(),
+            constraint: self.constraint.as_ref(),
         }
     }
 }
@@ -170,6 +175,18 @@ pub fn solve(
     speeds: Option<Speeds>,
     why_singular: impl FnOnce() -> String,
 ) -> Result<SolvedForm, DeriveError> {
+    solve_with_multipliers(residuals, accelerations_of, speeds, None, why_singular)
+}
+
+/// [`solve`], with the velocity constraints kept implicit when given: the
+/// accelerations are then never formed in closed form.
+pub fn solve_with_multipliers(
+    residuals: &[Expr],
+    accelerations_of: Vec<Symbol>,
+    speeds: Option<Speeds>,
+    constraint: Option<ImplicitSpeeds>,
+    why_singular: impl FnOnce() -> String,
+) -> Result<SolvedForm, DeriveError> {
     let mut mass_matrix = Vec::new();
     let mut forcing = Vec::new();
     for (i, r) in residuals.iter().enumerate() {
@@ -186,8 +203,9 @@ pub fn solve(
         cramer: None,
         speeds,
         sampled: None,
+        constraint,
     };
-    if solved.forcing.len() > SYMBOLIC_SPEEDS {
+    if solved.forcing.len() > SYMBOLIC_SPEEDS || solved.constraint.is_some() {
         let states = States::draw(solved.motion());
         if states.singular_everywhere() {
             return Err(DeriveError::SingularEverywhere(why_singular()));

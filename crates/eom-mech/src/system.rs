@@ -167,10 +167,11 @@ pub fn derive_system(model: &Model) -> Result<SystemDerivation, DeriveError> {
         // −(F_r + F_r*) = 0: the mass matrix of −F_r* is positive definite.
         None => kane.residuals().iter().map(Expr::neg).collect(),
     };
-    let solved = solved::solve(
+    let solved = solved::solve_with_multipliers(
         &equations,
         kinematics.speed_symbols(model, 1),
         model.speeds.clone(),
+        model.constrained.as_ref().and_then(|c| c.implicit.clone()),
         || "the equations of motion do not determine the accelerations".to_string(),
     )?;
     let lagrange_agrees = model.constrained.is_none().then(|| {

@@ -15,6 +15,10 @@ use eom_sim::Solution;
 use crate::pipeline::{self, Failure};
 use crate::{DeriveFormat, TableFormat};
 
+/// Why a derivation that keeps its dependent speeds implicit has no
+/// generated solver (`eom simulate` integrates it).
+const IMPLICIT_SPEEDS_HAVE_NO_RUST: &str = "error[eom::unsupported]: the generated Rust solver needs the dependent speeds in closed form, and this derivation keeps them implicit (their closed forms are over the elimination budget)\n  help: `eom simulate` integrates it, solving the constraint rows and their multipliers numerically";
+
 /// `eom derive`.
 pub fn derive(
     model: Option<&Path>,
@@ -59,6 +63,9 @@ pub fn derive(
             let document = eom_emit::json_system_document(&s, &options);
             let json = serde_json::to_string_pretty(&document).expect("a document serializes");
             return write_output(output, &format!("{json}\n")).map(|_| 0);
+        }
+        (Worked::System(s), DeriveFormat::Rust) if s.solved.constraint.is_some() => {
+            return Err(Failure::input(IMPLICIT_SPEEDS_HAVE_NO_RUST));
         }
         (Worked::System(s), DeriveFormat::Rust) => {
             let module = eom_emit::rust::rust_module(&*s, &eom_emit::rust::RustOptions::default());

@@ -874,3 +874,22 @@ fn a_system_simulates_with_the_specified_columns() {
     let _ = std::fs::remove_file(&plot);
     assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
 }
+
+/// The bicycle keeps its dependent speeds implicit: it simulates, but has
+/// no generated solver, and says so with exit 2 and nothing on stdout.
+#[test]
+fn dependent_speeds_kept_implicit_have_no_generated_rust() {
+    let bicycle = concat!(env!("CARGO_MANIFEST_DIR"), "/../../benches/bicycle.eom");
+    let out = eom(&["derive", "--format", "rust", bicycle]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stdout(&out).is_empty());
+    assert!(
+        stderr(&out).contains("keeps them implicit"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(stderr(&out).contains("eom simulate"), "{}", stderr(&out));
+    let simulated = eom(&["simulate", bicycle, "--t-end", "0.5", "--samples", "3"]);
+    assert_eq!(simulated.status.code(), Some(0), "{}", stderr(&simulated));
+    assert_eq!(stdout(&simulated).lines().count(), 4);
+}

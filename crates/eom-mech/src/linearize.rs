@@ -172,6 +172,13 @@ pub fn linearize(
     solved: &SolvedForm,
     nominal: &NominalMotion,
 ) -> Result<Linearization, LinearizeError> {
+    if solved.constraint.is_some() {
+        // The perturbation would have to stay on the constraint rows, whose
+        // dependent speeds have no closed form here.
+        return Err(LinearizeError::Unsupported(
+            "the dependent speeds are kept implicit (their closed forms are over the elimination budget): linearizing with the constraints kept implicit is not supported".into(),
+        ));
+    }
     let system = Kinematic::of(model, solved);
     let state = Nominal::new(model, &system, nominal)?;
     let cyclic = cyclic_coordinates(model, solved, &system, &state)?;

@@ -106,6 +106,8 @@
 //! accelerations, and the disc's inertia one part in a thousand off on the
 //! truth side, are caught (the tests at the end).
 
+#[path = "numeric/jet.rs"]
+mod jet;
 #[allow(dead_code)]
 mod numeric;
 #[path = "numeric/precise.rs"]
@@ -145,6 +147,10 @@ const REDUNDANT: f64 = 1e-6;
 /// A row whose norm is below this fraction of the largest row's holds
 /// identically (its entries are finite-difference noise).
 const ZERO_ROW: f64 = 1e-9;
+
+/// A singular value of the constraint rows below this fraction of the
+/// largest is the finite differences' noise on a redundant direction.
+const NOISE: f64 = 1e-9;
 
 const FOLDER: &str = "constraints";
 
@@ -428,15 +434,22 @@ impl<'m> Relations<'m> {
         }
         if self.count() > 0 {
             let rows = self.rows(truth, &s, false);
+            if near_singular(&rows.a) {
+                return None;
+            }
             let qd = DVector::from_column_slice(&s.qd);
             let violation = &rows.a * &qd + &rows.b;
             let correction = minimum_norm_solution(&rows.a, &violation)?;
             s.qd = (qd - correction).iter().copied().collect();
             let rows = self.rows(truth, &s, false);
             let left = &rows.a * DVector::from_column_slice(&s.qd) + &rows.b;
+            // The rows are finite differences: the bicycle's front contact
+            // (a quotient by √(1 − (a·z0)²)) leaves its implied rows
+            // redundant only to ≈ 1e-10, and the directions dropped as
+            // redundant keep that much.
             assert!(
                 left.amax()
-                    < 1e-10
+                    < 1e-9
                         * (1.0 + rows.a.amax() * s.qd.iter().fold(0.0f64, |m, x| m.max(x.abs()))),
                 "`{}`: the projected rates violate the constraints by {:e} at q = {:?}, q' = {:?}, t = {}: A = {:.9}, b = {:?}",
                 truth.model.title,
@@ -468,6 +481,18 @@ fn row_space(a: &DMatrix<f64>) -> Vec<(f64, DVector<f64>)> {
             )
         })
         .collect()
+}
+
+/// Whether A has a direction neither redundant to the finite differences'
+/// noise (σ ≤ [`NOISE`] σ_max) nor well determined (σ ≥ [`KEEP`] σ_max):
+/// a configuration near where the constraints change rank, where
+/// projecting onto them is ill-conditioned.
+fn near_singular(a: &DMatrix<f64>) -> bool {
+    let space = row_space(a);
+    let largest = space.iter().map(|(s, _)| *s).fold(0.0, f64::max);
+    space
+        .iter()
+        .any(|(s, _)| *s > NOISE * largest && *s < KEEP * largest)
 }
 
 /// The least-norm x minimizing |A x − v|: Σ Aᵀ w_k (w_k·v)/σ_k² over the
@@ -541,14 +566,94 @@ fn reduce(rows: &Rows) -> Option<Reduced> {
 
 /// What the derivation claims.
 struct Claims<'d> {
-    /// u̇ of the independent speeds, in q, the independent speeds and t.
+    /// u̇ of the independent speeds, in q, the independent speeds and t;
+    /// empty when the dependent speeds are kept implicit.
     accelerations: &'d [Expr],
+    /// M, f and the constraint rows when the dependent speeds are kept
+    /// implicit.
+    implicit: Option<Implicit<'d>>,
     /// q̇_j in q and the independent speeds.
     rates: &'d [Expr],
     /// The independent speeds, as indices into the speeds' definitions.
     independent: &'d [usize],
     /// Their names, for reports.
     names: Vec<String>,
+}
+
+/// The equations of a derivation that keeps its dependent speeds implicit
+/// (the speeds are the rates): Kane's M q̈ = f of the unconstrained
+/// system and the kept rows B q̇ + b = 0. Its claimed q̈ solves
+/// [M −Bᵀ; B 0] (q̈, λ) = (f, −c), c the rows' derivative along the
+/// straight path (q̈ = 0), exact on Taylor jets.
+struct Implicit<'d> {
+    mass_matrix: &'d [Vec<Expr>],
+    forcing: &'d [Expr],
+    /// B, row by row.
+    rows: Vec<Vec<Expr>>,
+    /// B q̇ + b.
+    residuals: &'d [Expr],
+    /// Each row's dependent rate.
+    dependent: &'d [usize],
+}
+
+impl Implicit<'_> {
+    /// The claimed q̈ and the dependent rates the rows give from the
+    /// independent ones, at `s`.
+    fn at(
+        &self,
+        truth: &Truth,
+        value: &dyn Fn(&[Expr], &State) -> DVector<f64>,
+        s: &State,
+    ) -> (DVector<f64>, DVector<f64>) {
+        let n = self.forcing.len();
+        let m = self.rows.len();
+        let mass = value(&self.mass_matrix.concat(), s);
+        let b = DMatrix::from_row_slice(m, n, value(&self.rows.concat(), s).as_slice());
+        let coordinate = |name: &str| truth.model.coordinates.iter().position(|c| c.name == name);
+        let along_path = |symbol: &Symbol| match symbol {
+            Symbol::Param(p) => truth.params.get(&**p).copied().map(jet::Jet::constant),
+            Symbol::Coord { name, order: 0 } => {
+                coordinate(name).map(|j| jet::Jet::new(s.q[j], s.qd[j], 0.0))
+            }
+            Symbol::Coord { name, order: 1 } => {
+                coordinate(name).map(|j| jet::Jet::constant(s.qd[j]))
+            }
+            Symbol::Time => Some(jet::Jet::new(s.t, 1.0, 0.0)),
+            _ => None,
+        };
+        let c = DVector::from_iterator(
+            m,
+            self.residuals.iter().map(|r| jet::eval(r, &along_path).d),
+        );
+        let mut k = DMatrix::zeros(n + m, n + m);
+        k.view_mut((0, 0), (n, n))
+            .copy_from(&DMatrix::from_row_slice(n, n, mass.as_slice()));
+        k.view_mut((0, n), (n, m)).copy_from(&-b.transpose());
+        k.view_mut((n, 0), (m, n)).copy_from(&b);
+        let mut rhs = DVector::zeros(n + m);
+        rhs.rows_mut(0, n).copy_from(&value(self.forcing, s));
+        rhs.rows_mut(n, m).copy_from(&-c);
+        let qdd = k
+            .lu()
+            .solve(&rhs)
+            .expect("the constrained system is regular where M_u is")
+            .rows(0, n)
+            .into_owned();
+        let mut free = s.clone();
+        for &d in self.dependent {
+            free.qd[d] = 0.0;
+        }
+        let b_dependent = b.select_columns(self.dependent);
+        let dependent = b_dependent
+            .lu()
+            .solve(&-value(self.residuals, &free))
+            .expect("the rows determine the dependent rates");
+        let mut rates = DVector::from_column_slice(&s.qd);
+        for (k, &d) in self.dependent.iter().enumerate() {
+            rates[d] = dependent[k];
+        }
+        (qdd, rates)
+    }
 }
 
 #[derive(Default)]
@@ -702,7 +807,21 @@ fn compare_at(
             DVector::from_iterator(es.len(), plain),
         )
     };
-    let (got, got_f64) = claimed(claims.accelerations);
+    let (got, got_f64) = match &claims.implicit {
+        None => claimed(claims.accelerations),
+        Some(implicit) => {
+            let precise_at = |es: &[Expr], at: &State| {
+                let binding = truth.binding(at, &|_| None);
+                DVector::from_iterator(
+                    es.len(),
+                    es.iter().map(|e| precise::eval(e, &binding).to_f64()),
+                )
+            };
+            let (qdd, _) = implicit.at(truth, &precise_at, &s);
+            let got = DVector::from_fn(independent.len(), |i, _| qdd[independent[i]]);
+            (got.clone(), got)
+        }
+    };
     let error = relative(&weights, &(&got - &expected), scale);
     worst.accelerations = worst.accelerations.max(error);
     worst.f64_evaluation = worst
@@ -711,7 +830,15 @@ fn compare_at(
     // The rates, each weighted by √M_jj.
     let rate_weights: Vec<f64> = (0..n).map(|j| m[(j, j)].max(0.0).sqrt()).collect();
     let qd = DVector::from_column_slice(&s.qd);
-    let (got_rates, _) = claimed(claims.rates);
+    let got_rates = match &claims.implicit {
+        None => claimed(claims.rates).0,
+        Some(implicit) => {
+            let plain_at = |es: &[Expr], at: &State| {
+                DVector::from_iterator(es.len(), es.iter().map(|e| truth.value(e, at)))
+            };
+            implicit.at(truth, &plain_at, &s).1
+        }
+    };
     let rate_error = relative(
         &rate_weights,
         &(&got_rates - &qd),
@@ -762,6 +889,15 @@ fn compare_at(
 /// The derivation's solved form and speeds; a model that does not derive
 /// is a failure.
 fn derive(model: &Model) -> (Vec<Expr>, Speeds) {
+    let (solved, speeds) = solved_form(model);
+    let accelerations = solved
+        .cramer
+        .map(|c| c.accelerations)
+        .unwrap_or_else(|| panic!("`{}`: no solved accelerations", model.title));
+    (accelerations, speeds)
+}
+
+fn solved_form(model: &Model) -> (eom_mech::solved::SolvedForm, Speeds) {
     let derivation = match eom_mech::derive_worked(model)
         .unwrap_or_else(|e| panic!("cannot derive `{}`: {e}", model.title))
     {
@@ -782,11 +918,7 @@ fn derive(model: &Model) -> (Vec<Expr>, Speeds) {
         "`{}`: the solved form is in the independent speeds' rates",
         model.title
     );
-    let accelerations = solved
-        .cramer
-        .map(|c| c.accelerations)
-        .unwrap_or_else(|| panic!("`{}`: no solved accelerations", model.title));
-    (accelerations, speeds)
+    (solved, speeds)
 }
 
 fn names(speeds: &Speeds) -> Vec<String> {
@@ -822,6 +954,7 @@ fn check_model(name: &str) {
     let (accelerations, speeds) = derive(&model);
     let claims = Claims {
         accelerations: &accelerations,
+        implicit: None,
         rates: &speeds.rates,
         independent: &speeds.independent,
         names: names(&speeds),
@@ -830,6 +963,48 @@ fn check_model(name: &str) {
     eprintln!(
         "{name}: {} admissible states agree (worst relative error of the accelerations {:.1e}, of the rates {:.1e}; the accelerations evaluated in f64 {:.1e}), skipped: {:?}",
         worst.states, worst.accelerations, worst.rates, worst.f64_evaluation, worst.skipped
+    );
+}
+
+/// The four-body bicycle of `benches/`, whose dependent speeds are kept
+/// implicit: Kane's M and f of the unconstrained system with the kept
+/// rows, solved with multipliers, against Lagrange's equations with the
+/// truth's own constraint rows.
+#[test]
+fn bicycle_with_implicit_dependent_speeds() {
+    let model = load("../benches", "bicycle");
+    let (solved, speeds) = solved_form(&model);
+    let constraint = solved
+        .constraint
+        .as_ref()
+        .expect("the bicycle's dependent speeds are kept implicit");
+    let independent: Vec<usize> = (0..speeds.definitions.len())
+        .filter(|i| !constraint.dependent.contains(i))
+        .collect();
+    let claims = Claims {
+        accelerations: &[],
+        implicit: Some(Implicit {
+            mass_matrix: &solved.mass_matrix,
+            forcing: &solved.forcing,
+            rows: constraint
+                .rows
+                .iter()
+                .map(|r| r.coefficients.clone())
+                .collect(),
+            residuals: &constraint.residuals,
+            dependent: &constraint.dependent,
+        }),
+        rates: &speeds.rates,
+        independent: &independent,
+        names: independent
+            .iter()
+            .map(|&i| format!("{}'", model.coordinates[i].name))
+            .collect(),
+    };
+    let worst = assert_agrees(&model, &claims, seed("bicycle"));
+    eprintln!(
+        "bicycle: {} admissible states agree (worst relative error of the accelerations {:.1e}, of the rates {:.1e}), skipped: {:?}",
+        worst.states, worst.accelerations, worst.rates, worst.skipped
     );
 }
 
@@ -895,6 +1070,7 @@ fn with_longer(name: &str, length: &str, perturb_rates: bool) {
     };
     let claims = Claims {
         accelerations: &accelerations,
+        implicit: None,
         rates: &rates,
         independent: &speeds.independent,
         names: names(&speeds),
@@ -940,6 +1116,7 @@ fn a_wrong_inertia_on_the_numeric_side_is_caught() {
     }
     let claims = Claims {
         accelerations: &accelerations,
+        implicit: None,
         rates: &speeds.rates,
         independent: &speeds.independent,
         names: names(&speeds),

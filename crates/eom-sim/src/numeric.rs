@@ -18,6 +18,7 @@ use nalgebra::{DMatrix, DVector, Vector3};
 
 use crate::{ModelValue, SimError};
 
+mod implicit;
 mod singular;
 
 use singular::{describe, determinant_factors, StateFactors};
@@ -471,6 +472,9 @@ impl NumericModel {
     /// defined.
     pub fn sample(&self, t: f64, state: &[f64], accelerations: &[f64]) -> Vec<f64> {
         let n = self.coordinates.len();
+        let nan_state = vec![f64::NAN; state.len()];
+        let on_constraints = self.on_constraints(t, state);
+        let state: &[f64] = on_constraints.as_deref().unwrap_or(&nan_state);
         let mut row = Vec::new();
         row.extend_from_slice(&state[..n]);
         let nan = |k: usize| vec![f64::NAN; k];
@@ -504,10 +508,11 @@ impl NumericModel {
     /// kinematic equations' q̇(q, u, t); or why they are not defined.
     pub fn rates(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
         let n = self.coordinates.len();
+        let state = self.on_constraints(t, state)?;
         let Some(k) = &self.program.kinematics else {
             return Ok(state[n..].to_vec());
         };
-        let rates = self.run(&k.rates, t, state)?;
+        let rates = self.run(&k.rates, t, &state)?;
         if rates.iter().all(|x| x.is_finite()) {
             Ok(rates)
         } else {
@@ -595,9 +600,20 @@ impl NumericModel {
                 .speeds
                 .iter()
                 .position(|s| s == name)
+                .filter(|i| {
+                    self.program
+                        .constraint
+                        .as_ref()
+                        .is_none_or(|c| !c.dependent.contains(i))
+                })
                 .ok_or_else(|| SimError::DependentSpeed(name.clone()))?;
             u[i] = *v;
         }
+        let state: Vec<f64> = q.iter().copied().chain(u.iter().copied()).collect();
+        let on_constraints = self
+            .on_constraints(0.0, &state)
+            .map_err(|s| SimError::SingularSpeeds(s.reason))?;
+        u = on_constraints[q.len()..].to_vec();
         // Rates singular at the start (Euler angles at gimbal lock) are the
         // run's to report, at t = 0.
         if let (true, Ok(rates)) = (given_speeds.is_empty(), at_start(&kinematics.rates, &u)) {
@@ -664,6 +680,10 @@ impl NumericModel {
     pub fn project(&self, t: f64, state: &mut [f64]) {
         let n = self.coordinates.len();
         self.solve_holonomic(t, &mut state[..n]);
+        if let Ok(on) = self.on_constraints(t, state) {
+            let on = on.into_owned();
+            state.copy_from_slice(&on);
+        }
     }
 
     fn with_zero_speeds(&self, q: &[f64]) -> Vec<f64> {
@@ -798,9 +818,11 @@ impl NumericModel {
     pub fn accelerations(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
         // The tape guards every denominator it divides by; without one,
         // test the determinant before evaluating.
-        let a = match &self.program.accelerations {
-            Some(f) => self.run(f, t, state)?,
-            None => self.solve_mass_matrix(t, state)?,
+        let state = &self.on_constraints(t, state)?;
+        let a = match (&self.program.accelerations, &self.program.constraint) {
+            (_, Some(_)) => self.accelerations_with_multipliers(t, state)?,
+            (Some(f), None) => self.run(f, t, state)?,
+            (None, None) => self.solve_mass_matrix(t, state)?,
         };
         if a.iter().all(|x| x.is_finite()) {
             Ok(a)
@@ -840,12 +862,16 @@ impl NumericModel {
 
     /// The unknowns (reactions) at `state`.
     pub fn reactions(&self, t: f64, state: &[f64]) -> Vec<f64> {
-        let solved_here = match &self.program.accelerations {
-            Some(_) => Ok(Vec::new()),
-            None => self.solve_mass_matrix(t, state),
+        let Ok(state) = self.on_constraints(t, state) else {
+            return vec![f64::NAN; self.reactions.len()];
+        };
+        let solved_here = match (&self.program.accelerations, &self.program.constraint) {
+            (_, Some(_)) => self.accelerations_with_multipliers(t, &state),
+            (Some(_), None) => Ok(Vec::new()),
+            (None, None) => self.solve_mass_matrix(t, &state),
         };
         match solved_here {
-            Ok(a) => self.reactions_given(t, state, &a),
+            Ok(a) => self.reactions_given(t, &state, &a),
             Err(_) => vec![f64::NAN; self.reactions.len()],
         }
     }
@@ -867,6 +893,10 @@ impl NumericModel {
 
     /// The first integrals at `state`.
     pub fn integrals(&self, t: f64, state: &[f64]) -> Vec<f64> {
+        let Ok(state) = self.on_constraints(t, state) else {
+            return vec![f64::NAN; self.integrals.len()];
+        };
+        let state = &*state;
         self.run(&self.program.first_integrals, t, state)
             .unwrap_or_else(|_| {
                 self.integrals

@@ -144,6 +144,40 @@ fn the_rolling_disc_keeps_its_energy_and_its_constraints() {
     }
 }
 
+/// The four-body bicycle of `benches/` keeps its dependent speeds
+/// implicit (their closed forms are over the elimination budget): the
+/// simulator solves them from the constraint rows at every evaluation and
+/// the accelerations with the multipliers. Over 10 s at rtol 1e-12 the
+/// energy holds, the ground constraint's residual stays small, and every
+/// velocity constraint holds at every sample.
+#[test]
+fn the_bicycle_with_implicit_dependent_speeds_keeps_its_energy_and_its_constraints() {
+    let path = format!("{}/../../benches/bicycle.eom", env!("CARGO_MANIFEST_DIR"));
+    let d = derive(&path, &std::fs::read(&path).unwrap());
+    assert!(d.solved.constraint.is_some(), "kept implicit");
+    let numeric = NumericModel::new(&d, &Settings::default()).unwrap();
+    let table = simulate(&numeric, &tight(10.0, 201)).unwrap();
+    assert!(table.stopped.is_none(), "{:?}", table.stopped);
+    let (i1, c1) = (column(&table, "I1"), column(&table, "c1"));
+    let e0 = table.rows[0][i1];
+    let (mut drift, mut holonomic, mut velocity): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for row in &table.rows {
+        drift = drift.max((row[i1] - e0).abs() / e0.abs());
+        holonomic = holonomic.max(row[c1].abs());
+        for c in d.model.constraints.iter().filter(|c| c.from_rolling) {
+            velocity = velocity.max(at_row(&c.residual, &d, &table, row).abs());
+        }
+    }
+    eprintln!("bicycle over 10 s: energy drift {drift:e} (E = {e0}), ground residual {holonomic:e}, rolling residual {velocity:e}");
+    assert!(drift < 1e-9, "relative energy drift {drift:e}");
+    assert!(holonomic < 1e-9, "ground constraint residual {holonomic:e}");
+    assert!(velocity < 1e-9, "rolling constraint residual {velocity:e}");
+    // It rides: the rear contact travels and the wheels turn.
+    let last = table.rows.last().unwrap();
+    let (x, y) = (column(&table, "x"), column(&table, "y"));
+    assert!(last[x].hypot(last[y]) > 1.0, "({}, {})", last[x], last[y]);
+}
+
 #[test]
 fn a_dependent_rate_must_agree_with_the_constraints() {
     let d = model("constraints/rolling_disc");

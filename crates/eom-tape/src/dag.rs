@@ -392,6 +392,53 @@ impl Tape {
             None => Ok(()),
         }
     }
+
+    /// The outputs' derivatives along a direction, by forward-mode
+    /// differentiation: `input` gives each leaf's value and derivative.
+    /// The guards are not checked (a tape without them is meant).
+    pub fn tangent(
+        &self,
+        input: &dyn Fn(Leaf) -> (f64, f64),
+        values: &mut Vec<(f64, f64)>,
+    ) -> Vec<f64> {
+        values.clear();
+        for op in self.dag.ops() {
+            let v = |n: &Node| values[n.index()];
+            let constant = |x: f64| (x, 0.0);
+            let x = match op {
+                Op::Leaf(l) => input(*l),
+                Op::Number(r) => constant(rational_to_f64(r)),
+                Op::Pi => constant(std::f64::consts::PI),
+                Op::Tolerance => constant(0.0),
+                Op::Add(a, b) => (v(a).0 + v(b).0, v(a).1 + v(b).1),
+                Op::Sub(a, b) => (v(a).0 - v(b).0, v(a).1 - v(b).1),
+                Op::Mul(a, b) => (v(a).0 * v(b).0, v(a).1 * v(b).0 + v(a).0 * v(b).1),
+                Op::Div(a, b) => {
+                    let q = v(a).0 / v(b).0;
+                    (q, (v(a).1 - q * v(b).1) / v(b).0)
+                }
+                Op::Neg(a) => (-v(a).0, -v(a).1),
+                Op::Sin(a) => (v(a).0.sin(), v(a).1 * v(a).0.cos()),
+                Op::Cos(a) => (v(a).0.cos(), -v(a).1 * v(a).0.sin()),
+                Op::Abs(a) => (v(a).0.abs(), v(a).1 * v(a).0.signum()),
+                Op::Sqrt(a) => {
+                    let r = v(a).0.sqrt();
+                    (r, v(a).1 / (2.0 * r))
+                }
+                Op::Cbrt(a) => {
+                    let r = v(a).0.cbrt();
+                    (r, v(a).1 / (3.0 * r * r))
+                }
+                Op::Root(a, n) => {
+                    let n = *n as f64;
+                    let r = v(a).0.powf(1.0 / n);
+                    (r, v(a).1 * r / (n * v(a).0))
+                }
+            };
+            values.push(x);
+        }
+        self.outputs.iter().map(|o| values[o.index()].1).collect()
+    }
 }
 
 #[cfg(test)]
@@ -439,5 +486,58 @@ mod tests {
         assert_eq!(tape.evaluate(&at(0.5), 1e-10, &mut values), Ok(()));
         assert_eq!(values[quotient.index()], 1.0 / 0.5f64.sin());
         assert_eq!(tape.evaluate(&at(0.0), 1e-10, &mut values), Err(0));
+    }
+
+    /// Every operation's derivative rule, against a central difference
+    /// along the same direction.
+    #[test]
+    fn the_tangent_is_the_directional_derivative() {
+        let mut dag = Dag::new();
+        let q = dag.leaf(Leaf::Coordinate(0));
+        let u = dag.leaf(Leaf::Rate(0));
+        let t = dag.leaf(Leaf::Time);
+        let sin = dag.add_op(Op::Sin(q));
+        let cos = dag.add_op(Op::Cos(t));
+        let product = dag.add_op(Op::Mul(sin, u));
+        let sum = dag.add_op(Op::Add(product, cos));
+        let sqrt = dag.add_op(Op::Sqrt(sum));
+        let cbrt = dag.add_op(Op::Cbrt(sqrt));
+        let root = dag.add_op(Op::Root(sum, 5));
+        let quotient = dag.add_op(Op::Div(cbrt, cos));
+        let difference = dag.add_op(Op::Sub(quotient, root));
+        let negated = dag.add_op(Op::Neg(difference));
+        let magnitude = dag.add_op(Op::Abs(negated));
+        let tape = Tape {
+            dag,
+            outputs: vec![magnitude, product],
+            guards: Vec::new(),
+        };
+        let (q0, u0, t0, dq, du) = (0.7, 1.3, 0.4, -0.6, 0.25);
+        let value = |h: f64| {
+            let mut values = Vec::new();
+            let at = |l: Leaf| match l {
+                Leaf::Coordinate(_) => q0 + dq * h,
+                Leaf::Rate(_) => u0 + du * h,
+                _ => t0 + h,
+            };
+            tape.evaluate(&at, 1e-10, &mut values).unwrap();
+            tape.outputs
+                .iter()
+                .map(|o| values[o.index()])
+                .collect::<Vec<f64>>()
+        };
+        let tangent = tape.tangent(
+            &|l| match l {
+                Leaf::Coordinate(_) => (q0, dq),
+                Leaf::Rate(_) => (u0, du),
+                _ => (t0, 1.0),
+            },
+            &mut Vec::new(),
+        );
+        let h = 1e-5;
+        for (k, d) in tangent.iter().enumerate() {
+            let central = (value(h)[k] - value(-h)[k]) / (2.0 * h);
+            assert!((d - central).abs() < 1e-8, "output {k}: {d} vs {central}");
+        }
     }
 }

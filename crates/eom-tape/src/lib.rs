@@ -101,7 +101,7 @@ pub use constants::Derived;
 pub use dag::{Dag, Guard, Leaf, Node, Op, Signed, Tape};
 pub use linearization::{linearization_tape, LinearizationTape};
 pub use program::{
-    evaluation_program, program, Function, Kinematics, Parameter, Program, SingularFactor,
-    SINGULAR_TOLERANCE,
+    evaluation_program, program, Function, ImplicitConstraints, Kinematics, Parameter, Program,
+    SingularFactor, SINGULAR_TOLERANCE,
 };
 pub use source::Solution;

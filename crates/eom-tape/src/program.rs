@@ -102,6 +102,21 @@ pub struct Kinematics {
     pub holonomic: Function,
 }
 
+/// The velocity constraints kept implicit, B(q, t)·u + b(q, t) = 0 over
+/// every speed: the accelerations are solved with their multipliers,
+/// [M −Bᵀ; B 0]·(u̇, λ) = (f, −c), c = Ḃ·u + ḃ the residuals' derivative
+/// along the motion with u̇ = 0 ([`Tape::tangent`]), and the dependent
+/// speeds from the independent ones, B_d·u_d = −(B_i·u_i + b).
+#[derive(Clone, Debug)]
+pub struct ImplicitConstraints {
+    /// Each row's dependent speed, an index into the state's speeds.
+    pub dependent: Vec<usize>,
+    /// B, row by row (one row per constraint, one column per speed).
+    pub rows: Function,
+    /// B·u + b, one output per constraint.
+    pub residuals: Function,
+}
+
 /// Everything the generated module computes.
 #[derive(Clone, Debug)]
 pub struct Program {
@@ -147,6 +162,9 @@ pub struct Program {
     /// equations and the constraints' residuals; `None` when the state is
     /// (q, q̇).
     pub kinematics: Option<Kinematics>,
+    /// The velocity constraints kept implicit, when the derivation keeps
+    /// them so.
+    pub constraint: Option<ImplicitConstraints>,
 }
 
 impl Program {
@@ -325,6 +343,24 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
     });
     let mut kinematics =
         speeds.map(|s| kinematics_of(&mut builder, d, s, speed_names.clone(), accelerations_in));
+    let mut constraint = solved.constraint.as_ref().map(|c| {
+        let speed_count = n;
+        let entries: Vec<Expr> = c
+            .rows
+            .iter()
+            .flat_map(|r| r.coefficients.iter().map(in_speeds))
+            .collect();
+        let residuals: Vec<Expr> = c.residuals.iter().map(in_speeds).collect();
+        ImplicitConstraints {
+            dependent: c.dependent.clone(),
+            rows: builder.function(&entries, false, AccelerationsIn::None, |k| {
+                format!("B[{}][{}]", k / speed_count, k % speed_count)
+            }),
+            residuals: builder.function(&residuals, false, AccelerationsIn::None, |i| {
+                format!("r[{i}]")
+            }),
+        }
+    });
     let Builder {
         mut pool,
         singular_factors,
@@ -351,6 +387,11 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
         .into_iter()
         .flatten()
     }))
+    .chain(
+        constraint
+            .iter_mut()
+            .flat_map(|c| [&mut c.rows, &mut c.residuals]),
+    )
     .collect();
     prune_constants(&mut pool, &mut functions);
     let derived = pool.values().to_vec();
@@ -393,6 +434,7 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
         energy,
         singular_factors,
         kinematics,
+        constraint,
     }
 }
 

@@ -8,9 +8,10 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use eom_cas::Symbol;
-use eom_mech::linearize::Linearization;
+use eom_mech::linearize::{spectrum, Linearization, Verdict};
 use eom_mech::Worked;
 use eom_sim::sweep::{self, SweepRow};
+use eom_sim::{NumericModel, Settings};
 use serde_json::json;
 
 use crate::commands::{assignment, is_svg, write_output};
@@ -96,21 +97,18 @@ pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
         }
     }
     let (_, worked) = pipeline::checked_worked(args.model.as_deref())?;
-    let (model, linearizations) = match &worked {
-        Worked::Exam(d) => (&d.model, &d.linearizations),
-        Worked::System(s) => (&s.model, &s.linearizations),
-    };
-    if linearizations.is_empty() {
+    let model = worked.model();
+    if model.linearizations.is_empty() {
         return Err(usage("the model has no `linearize` statement".into()));
     }
     let k = args.linearization;
-    let l = k
+    let nominal = k
         .checked_sub(1)
-        .and_then(|i| linearizations.get(i))
+        .and_then(|i| model.linearizations.get(i))
         .ok_or_else(|| {
             usage(format!(
                 "--linearization {k}: the model has {} `linearize` statement(s), numbered from 1",
-                linearizations.len()
+                model.linearizations.len()
             ))
         })?;
     let mut parameters: HashMap<String, f64> = model
@@ -119,6 +117,7 @@ pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
         .map(|(p, v)| (p.clone(), eom_cas::rational_to_f64(v)))
         .collect();
     let known = |name: &str| model.parameters.iter().any(|p| p.name == name);
+    let mut set = Vec::new();
     for s in &args.set {
         let (name, primes, value) = assignment(s, "--set")?;
         if primes > 0 || !known(&name) {
@@ -126,7 +125,8 @@ pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
                 "--set {s}: `{name}` is not a parameter of the model"
             )));
         }
-        parameters.insert(name, value);
+        parameters.insert(name.clone(), value);
+        set.push((name, value));
     }
     if let Some(sw) = &sweep {
         if !known(&sw.parameter) {
@@ -136,24 +136,23 @@ pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
             )));
         }
     }
-    let initial: HashMap<Symbol, f64> = model
-        .initial
-        .iter()
-        .map(|(s, v)| (s.clone(), eom_cas::rational_to_f64(v)))
-        .collect();
     let values: Vec<Option<f64>> = match &sweep {
         Some(sw) => sw.values.iter().copied().map(Some).collect(),
         None => vec![None],
     };
-    // A compiled once, evaluated at each value (a sweep of 1000 values
-    // walked the exact expressions for a second).
-    let mut spectrum = sweep::Spectrum::new(l);
+    let mut spectrum = match &worked {
+        Worked::System(s) if s.solved.constraint.is_some() => {
+            Spectrum::Numeric(Box::new(NumericSpectrum::new(s, nominal, &set)?))
+        }
+        Worked::Exam(d) => Spectrum::Symbolic(Box::new(symbolic(model, &d.linearizations, k)?)),
+        Worked::System(s) => Spectrum::Symbolic(Box::new(symbolic(model, &s.linearizations, k)?)),
+    };
     let mut rows = Vec::new();
     for value in values {
         if let (Some(v), Some(sw)) = (value, &sweep) {
             parameters.insert(sw.parameter.clone(), v);
         }
-        let (eigenvalues, verdict) = spectrum.at(&parameters, &initial).map_err(|why| {
+        let (eigenvalues, verdict) = spectrum.at(&parameters).map_err(|why| {
             usage(format!(
                 "cannot compute the eigenvalues{}: {why}",
                 match value {
@@ -171,7 +170,13 @@ pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
     let parameter = sweep.as_ref().map(|s| s.parameter.clone());
     let text = match args.format {
         TableFormat::Csv => csv(parameter.as_deref(), &rows),
-        TableFormat::Json => json_table(&model.title, k, l, parameter.as_deref(), &rows),
+        TableFormat::Json => json_table(
+            &model.title,
+            k,
+            &spectrum.variables(),
+            parameter.as_deref(),
+            &rows,
+        ),
     };
     if let (Some(path), Some(p)) = (&args.plot, &parameter) {
         let svg = sweep::svg(p, &rows).map_err(|e| usage(e.to_string()))?;
@@ -182,6 +187,112 @@ pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
     }
     write_output(args.output.as_deref(), &text)?;
     Ok(0)
+}
+
+/// Where the eigenvalues come from: the closed-form A of a linearization,
+/// or, when the dependent speeds are kept implicit, the Jacobian of the
+/// integrated equations.
+enum Spectrum<'l> {
+    Symbolic(Box<SymbolicSpectrum<'l>>),
+    Numeric(Box<NumericSpectrum>),
+}
+
+struct SymbolicSpectrum<'l> {
+    linearization: &'l Linearization,
+    compiled: sweep::Spectrum<'l>,
+    initial: HashMap<Symbol, f64>,
+}
+
+fn symbolic<'l>(
+    model: &eom_mech::Model,
+    linearizations: &'l [Linearization],
+    k: usize,
+) -> Result<SymbolicSpectrum<'l>, Failure> {
+    let linearization = linearizations
+        .get(k - 1)
+        .ok_or_else(|| usage(format!("--linearization {k}: no such analysis")))?;
+    Ok(SymbolicSpectrum {
+        linearization,
+        // A compiled once, evaluated at each value (a sweep of 1000
+        // values walked the exact expressions for a second).
+        compiled: sweep::Spectrum::new(linearization),
+        initial: model
+            .initial
+            .iter()
+            .map(|(s, v)| (s.clone(), eom_cas::rational_to_f64(v)))
+            .collect(),
+    })
+}
+
+/// The numeric linearization: the model's numbers prepared once, the
+/// parameters replaced at each value; the zero roots are those at the
+/// model's values (the neighbouring steady motions').
+struct NumericSpectrum {
+    numeric: NumericModel,
+    nominal: eom_mech::model::NominalMotion,
+    zero_roots: usize,
+    variables: Vec<String>,
+}
+
+/// Eigenvalues this small relative to the largest are the zero roots of
+/// the neighbouring steady motions, at the model's values.
+const ZERO_ROOT: f64 = 1e-7;
+
+impl NumericSpectrum {
+    fn new(
+        s: &eom_mech::SystemDerivation,
+        nominal: &eom_mech::model::NominalMotion,
+        set: &[(String, f64)],
+    ) -> Result<NumericSpectrum, Failure> {
+        let settings = Settings {
+            parameters: set.to_vec(),
+            initial: Vec::new(),
+        };
+        let numeric = NumericModel::new(s, &settings).map_err(|e| usage(e.to_string()))?;
+        let at_values = numeric
+            .perturbation(nominal)
+            .map_err(|why| usage(format!("cannot linearize about `{}`: {why}", nominal.label)))?;
+        let (roots, _) = spectrum(at_values.first_order, 0).map_err(usage)?;
+        let largest = roots.iter().map(|z| z.0.hypot(z.1)).fold(1.0, f64::max);
+        let zero_roots = roots
+            .iter()
+            .filter(|z| z.0.hypot(z.1) <= ZERO_ROOT * largest)
+            .count();
+        Ok(NumericSpectrum {
+            numeric,
+            nominal: nominal.clone(),
+            zero_roots,
+            variables: at_values.variables,
+        })
+    }
+}
+
+impl Spectrum<'_> {
+    fn at(
+        &mut self,
+        parameters: &HashMap<String, f64>,
+    ) -> Result<(Vec<(f64, f64)>, Verdict), String> {
+        match self {
+            Spectrum::Symbolic(s) => s.compiled.at(parameters, &s.initial),
+            Spectrum::Numeric(n) => {
+                n.numeric.set_parameters(parameters);
+                let p = n.numeric.perturbation(&n.nominal)?;
+                spectrum(p.first_order, n.zero_roots)
+            }
+        }
+    }
+
+    fn variables(&self) -> Vec<String> {
+        match self {
+            Spectrum::Symbolic(s) => s
+                .linearization
+                .variables
+                .iter()
+                .map(|v| v.to_string())
+                .collect(),
+            Spectrum::Numeric(n) => n.variables.clone(),
+        }
+    }
 }
 
 fn number(x: f64) -> String {
@@ -217,7 +328,7 @@ fn csv(parameter: Option<&str>, rows: &[SweepRow]) -> String {
 fn json_table(
     title: &str,
     k: usize,
-    l: &Linearization,
+    variables: &[String],
     parameter: Option<&str>,
     rows: &[SweepRow],
 ) -> String {
@@ -234,7 +345,7 @@ fn json_table(
     let doc = json!({
         "model": title,
         "linearization": k,
-        "variables": l.variables.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+        "variables": variables,
         "parameter": parameter,
         "rows": rows,
     });

@@ -893,3 +893,32 @@ fn dependent_speeds_kept_implicit_have_no_generated_rust() {
     assert_eq!(simulated.status.code(), Some(0), "{}", stderr(&simulated));
     assert_eq!(stdout(&simulated).lines().count(), 4);
 }
+
+/// Its linearization is numeric: `eom stability` sweeps the forward speed
+/// and finds a stable window between the capsize and weave speeds, and the
+/// document says why the section has no closed form.
+#[test]
+fn the_bicycle_is_linearized_numerically() {
+    let bicycle = concat!(env!("CARGO_MANIFEST_DIR"), "/../../benches/bicycle.eom");
+    let out = eom(&["stability", bicycle, "--sweep", "speed=0:10:11"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    let verdicts: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert_eq!(verdicts.len(), 11);
+    assert_eq!(verdicts[0], "unstable", "{text}");
+    assert!(verdicts.contains(&"stable"), "{text}");
+    assert_eq!(*verdicts.last().unwrap(), "unstable", "{text}");
+    let json = eom(&["stability", bicycle, "--format", "json"]);
+    let doc: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(
+        doc["variables"],
+        serde_json::json!(["roll", "steer", "roll'", "steer'", "rspin'"])
+    );
+    let derived = eom(&["derive", bicycle, "--only", "linearization"]);
+    assert_eq!(derived.status.code(), Some(0), "{}", stderr(&derived));
+    assert!(stdout(&derived).contains("linearizes the integrated equations numerically"));
+}

@@ -20,6 +20,22 @@ pub(crate) fn parts<D: Answers>(
     all: &[Linearization],
     asked: bool,
 ) -> Vec<Part> {
+    let statements = &n.derivation.model().linearizations;
+    if all.is_empty() && !statements.is_empty() {
+        // Only the constraints kept implicit leave statements unanalysed.
+        return statements
+            .iter()
+            .map(|s| {
+                Part::new(
+                    "Linearization",
+                    vec![Block::text(format!(
+                        "`{}`: the dependent speeds are kept implicit, so the perturbation's equations have no closed form here. `eom stability` linearizes the integrated equations numerically about this motion (the coordinates the holonomic constraints determine and the dependent speeds solved at each perturbed state) and prints their eigenvalues.",
+                        s.label
+                    ))],
+                )
+            })
+            .collect();
+    }
     if all.is_empty() && asked {
         return vec![Part::new(
             "Linearization",

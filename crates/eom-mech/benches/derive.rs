@@ -4,7 +4,9 @@
 //! the model's checks): the double pendulum and the gyroscope in gimbals;
 //! constrained systems from their text (the constraints are classified and
 //! the dependent speeds eliminated when the model is lowered): the rolling
-//! disc and the four-bar linkage.
+//! disc and the four-bar linkage; and the four-body bicycle of `benches/`
+//! (its dependent speeds kept implicit), from its text (issue 14 asks for
+//! under 1 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -56,6 +58,10 @@ fn constrained(c: &mut Criterion) {
         (
             "text to derivation, four-bar linkage",
             include_str!("../../../models/constraints/four_bar.eom"),
+        ),
+        (
+            "text to derivation, bicycle",
+            include_str!("../../../benches/bicycle.eom"),
         ),
     ];
     for (name, text) in models {

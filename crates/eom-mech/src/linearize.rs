@@ -155,6 +155,11 @@ pub fn linearize_all(
     model: &Model,
     solved: &SolvedForm,
 ) -> Result<Vec<Linearization>, crate::DeriveError> {
+    // Kept implicit, the dependent speeds have no closed form to perturb:
+    // the simulator linearizes such a system numerically (`eom stability`).
+    if solved.constraint.is_some() {
+        return Ok(Vec::new());
+    }
     model
         .linearizations
         .iter()
@@ -172,13 +177,6 @@ pub fn linearize(
     solved: &SolvedForm,
     nominal: &NominalMotion,
 ) -> Result<Linearization, LinearizeError> {
-    if solved.constraint.is_some() {
-        // The perturbation would have to stay on the constraint rows, whose
-        // dependent speeds have no closed form here.
-        return Err(LinearizeError::Unsupported(
-            "the dependent speeds are kept implicit (their closed forms are over the elimination budget): linearizing with the constraints kept implicit is not supported".into(),
-        ));
-    }
     let system = Kinematic::of(model, solved);
     let state = Nominal::new(model, &system, nominal)?;
     let cyclic = cyclic_coordinates(model, solved, &system, &state)?;
@@ -744,39 +742,47 @@ impl Linearization {
         &self,
         a: nalgebra::DMatrix<f64>,
     ) -> Result<(Vec<(f64, f64)>, Verdict), String> {
-        if a.iter().any(|x| !x.is_finite()) {
-            return Err("the first-order matrix has an entry that is not finite at these values (a division by zero)".to_string());
-        }
-        let mut roots = eigenvalues_of(a).ok_or_else(|| {
-            "the eigenvalue iteration did not converge at these values".to_string()
-        })?;
-        // The zero roots of the neighbouring steady motions: the ones
-        // nearest zero.
-        roots.sort_by(|x, y| x.0.hypot(x.1).total_cmp(&y.0.hypot(y.1)));
-        let roots_kept = roots.split_off(self.zero_roots.min(roots.len()));
-        let scale = roots_kept
-            .iter()
-            .map(|z| z.0.hypot(z.1))
-            .fold(1.0, f64::max);
-        // What rounding leaves of a zero part is zero, so that the order
-        // (real part, then imaginary) is not decided by noise.
-        let snap = |x: f64| if x.abs() <= 1e-12 * scale { 0.0 } else { x };
-        let mut roots: Vec<(f64, f64)> =
-            roots_kept.iter().map(|z| (snap(z.0), snap(z.1))).collect();
-        roots.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
-        let tolerance = 1e-9 * scale;
-        let largest = roots.iter().map(|z| z.0).fold(f64::NEG_INFINITY, f64::max);
-        let verdict = if roots.is_empty() {
-            Verdict::Marginal
-        } else if largest > tolerance {
-            Verdict::Unstable
-        } else if largest < -tolerance {
-            Verdict::AsymptoticallyStable
-        } else {
-            Verdict::Marginal
-        };
-        Ok((roots, verdict))
+        spectrum(a, self.zero_roots)
     }
+}
+
+/// The eigenvalues of a numeric first-order matrix `a`, its `zero_roots`
+/// roots nearest zero (those of the neighbouring steady motions) left out,
+/// sorted by real then imaginary part, with the verdict.
+pub fn spectrum(
+    a: nalgebra::DMatrix<f64>,
+    zero_roots: usize,
+) -> Result<(Vec<(f64, f64)>, Verdict), String> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err("the first-order matrix has an entry that is not finite at these values (a division by zero)".to_string());
+    }
+    let mut roots = eigenvalues_of(a)
+        .ok_or_else(|| "the eigenvalue iteration did not converge at these values".to_string())?;
+    // The zero roots of the neighbouring steady motions: the ones
+    // nearest zero.
+    roots.sort_by(|x, y| x.0.hypot(x.1).total_cmp(&y.0.hypot(y.1)));
+    let roots_kept = roots.split_off(zero_roots.min(roots.len()));
+    let scale = roots_kept
+        .iter()
+        .map(|z| z.0.hypot(z.1))
+        .fold(1.0, f64::max);
+    // What rounding leaves of a zero part is zero, so that the order
+    // (real part, then imaginary) is not decided by noise.
+    let snap = |x: f64| if x.abs() <= 1e-12 * scale { 0.0 } else { x };
+    let mut roots: Vec<(f64, f64)> = roots_kept.iter().map(|z| (snap(z.0), snap(z.1))).collect();
+    roots.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    let tolerance = 1e-9 * scale;
+    let largest = roots.iter().map(|z| z.0).fold(f64::NEG_INFINITY, f64::max);
+    let verdict = if roots.is_empty() {
+        Verdict::Marginal
+    } else if largest > tolerance {
+        Verdict::Unstable
+    } else if largest < -tolerance {
+        Verdict::AsymptoticallyStable
+    } else {
+        Verdict::Marginal
+    };
+    Ok((roots, verdict))
 }
 
 /// The eigenvalues of `a` by the real Schur form, with a bounded number of

@@ -19,7 +19,10 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use crate::{ModelValue, SimError};
 
 mod implicit;
+mod perturbation;
 mod singular;
+
+pub use perturbation::Perturbation;
 
 use singular::{describe, determinant_factors, StateFactors};
 

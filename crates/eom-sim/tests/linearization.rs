@@ -896,3 +896,65 @@ fn a_parameter_changed_on_the_numeric_side_is_caught() {
         }
     }
 }
+
+/// The simulator's own linearization ([`NumericModel::perturbation`], what
+/// `eom stability` uses when the dependent speeds are kept implicit: the
+/// Jacobian of the integrated equations, the dependent coordinates and
+/// speeds solved at each perturbed state) gives the derived linearization's
+/// eigenvalues, for every `linearize` of `models/` at the model's values:
+/// the roots away from zero agree to 1e-7 of the largest, and the verdicts
+/// agree.
+#[test]
+fn the_numeric_linearization_gives_the_derived_eigenvalues() {
+    let mut compared = 0;
+    for name in linearized_models() {
+        let w = derive(&name);
+        let (solution, linearizations) = parts(&w);
+        let Ok(mut numeric) = NumericModel::new(solution, &Settings::default()) else {
+            continue;
+        };
+        numeric.set_parameters(&HashMap::new());
+        for (k, l) in linearizations.iter().enumerate() {
+            let Some((expected, verdict)) = &l.eigenvalues else {
+                continue;
+            };
+            let nominal = &w.model().linearizations[k];
+            let perturbation = numeric
+                .perturbation(nominal)
+                .unwrap_or_else(|why| panic!("{name}, `{}`: {why}", nominal.label));
+            let (roots, numeric_verdict) =
+                eom_mech::linearize::spectrum(perturbation.first_order, 0).unwrap();
+            let scale = expected
+                .iter()
+                .chain(&roots)
+                .map(|z| z.0.hypot(z.1))
+                .fold(1.0, f64::max);
+            let away_from_zero = |rs: &[(f64, f64)]| -> Vec<(f64, f64)> {
+                rs.iter()
+                    .copied()
+                    .filter(|z| z.0.hypot(z.1) > 1e-6 * scale)
+                    .collect()
+            };
+            let worst = worst_match(&away_from_zero(expected), &away_from_zero(&roots));
+            eprintln!(
+                "{name}, `{}`: {} roots, worst {:.1e} of {scale:.3e}",
+                nominal.label,
+                roots.len(),
+                worst / scale
+            );
+            assert!(
+                worst <= 1e-7 * scale,
+                "{name}, `{}`: derived {expected:?}, numeric {roots:?}",
+                nominal.label
+            );
+            assert_eq!(
+                numeric_verdict.word(),
+                verdict.word(),
+                "{name}, `{}`",
+                nominal.label
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared >= 5, "only {compared} linearizations with values");
+}

@@ -104,8 +104,8 @@ pub struct Kinematics {
 
 /// The velocity constraints kept implicit, B(q, t)·u + b(q, t) = 0 over
 /// every speed: the accelerations are solved with their multipliers,
-/// [M −Bᵀ; B 0]·(u̇, λ) = (f, −c), c = Ḃ·u + ḃ the residuals' derivative
-/// along the motion with u̇ = 0 ([`Tape::tangent`]), and the dependent
+/// [M −Bᵀ; B 0]·(u̇, λ) = (f, −c), c = Ḃ·u + ḃ from the rows' and offsets'
+/// derivatives along the motion ([`Tape::tangent`]), and the dependent
 /// speeds from the independent ones, B_d·u_d = −(B_i·u_i + b).
 #[derive(Clone, Debug)]
 pub struct ImplicitConstraints {
@@ -113,8 +113,8 @@ pub struct ImplicitConstraints {
     pub dependent: Vec<usize>,
     /// B, row by row (one row per constraint, one column per speed).
     pub rows: Function,
-    /// B·u + b, one output per constraint.
-    pub residuals: Function,
+    /// b, one output per constraint.
+    pub offsets: Function,
 }
 
 /// Everything the generated module computes.
@@ -350,14 +350,14 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
             .iter()
             .flat_map(|r| r.coefficients.iter().map(in_speeds))
             .collect();
-        let residuals: Vec<Expr> = c.residuals.iter().map(in_speeds).collect();
+        let offsets: Vec<Expr> = c.rows.iter().map(|r| in_speeds(&r.offset)).collect();
         ImplicitConstraints {
             dependent: c.dependent.clone(),
             rows: builder.function(&entries, false, AccelerationsIn::None, |k| {
                 format!("B[{}][{}]", k / speed_count, k % speed_count)
             }),
-            residuals: builder.function(&residuals, false, AccelerationsIn::None, |i| {
-                format!("r[{i}]")
+            offsets: builder.function(&offsets, false, AccelerationsIn::None, |i| {
+                format!("b[{i}]")
             }),
         }
     });
@@ -390,7 +390,7 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
     .chain(
         constraint
             .iter_mut()
-            .flat_map(|c| [&mut c.rows, &mut c.residuals]),
+            .flat_map(|c| [&mut c.rows, &mut c.offsets]),
     )
     .collect();
     prune_constants(&mut pool, &mut functions);

@@ -31,12 +31,13 @@ impl NumericModel {
         for &d in &c.dependent {
             at[n + d] = 0.0;
         }
-        let free_part = self.run(&c.residuals, t, &at)?;
         let rows = self.constraint_rows(t, &at)?;
+        let offsets = DVector::from_vec(self.run(&c.offsets, t, &at)?);
+        let free_part = &rows * DVector::from_column_slice(&at[n..]) + offsets;
         let dependent_columns = rows.select_columns(&c.dependent);
         let speeds = dependent_columns
             .lu()
-            .solve(&-DVector::from_vec(free_part))
+            .solve(&-free_part)
             .filter(|u| u.iter().all(|x| x.is_finite()))
             .ok_or_else(|| Singular {
                 reason: "the constraints kept implicit do not determine the dependent speeds"
@@ -63,9 +64,9 @@ impl NumericModel {
         ))
     }
 
-    /// c = Ḃ·u + ḃ at a state on the constraints: the residuals' rate of
-    /// change along the motion with the speeds held, forward-mode on
-    /// their tape (q moving at q̇(q, u), t at 1).
+    /// c = Ḃ·u + ḃ at a state on the constraints: the rows' and offsets'
+    /// rates of change along the motion, forward-mode on their tapes (q
+    /// moving at q̇(q, u), the speeds held, t at 1).
     fn bias(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
         let c = self
             .program
@@ -85,8 +86,14 @@ impl NumericModel {
             Leaf::Time => (t, 1.0),
             Leaf::Acceleration(_) => (f64::NAN, f64::NAN),
         };
-        let bias = c.residuals.tape.tangent(&input, &mut Vec::new());
-        Ok(bias)
+        let mut scratch = Vec::new();
+        let rows_rate = c.rows.tape.tangent(&input, &mut scratch);
+        let offsets_rate = c.offsets.tape.tangent(&input, &mut scratch);
+        let speeds = DVector::from_column_slice(&state[n..]);
+        let m = c.dependent.len();
+        let bias = DMatrix::from_row_slice(m, self.speed_count(), &rows_rate) * speeds
+            + DVector::from_vec(offsets_rate);
+        Ok(bias.as_slice().to_vec())
     }
 
     /// u̇ at a state on the constraints, from M·u̇ = f + Bᵀ·λ and

@@ -181,7 +181,8 @@ pub fn stability(args: StabilityArgs) -> Result<u8, Failure> {
     if let (Some(path), Some(p)) = (&args.plot, &parameter) {
         let svg = sweep::svg(p, &rows).map_err(|e| usage(e.to_string()))?;
         write_output(Some(path), &svg)?;
-        for (x, before, after) in sweep::changes(&rows) {
+        for (lo, hi, before, after) in sweep::changes(&rows) {
+            let x = refined_change(&mut spectrum, &mut parameters, p, (lo, hi));
             eprintln!("{p} ≈ {x}: {before} → {after}");
         }
     }
@@ -293,6 +294,47 @@ impl Spectrum<'_> {
             Spectrum::Numeric(n) => n.variables.clone(),
         }
     }
+}
+
+/// Where the verdict changes between two swept values: by bisection on
+/// the sign of the largest real part of the eigenvalues (the verdict
+/// itself allows a band of rounding around zero), to the last digits the
+/// values resolve; the middle of the two values when an evaluation fails
+/// or the sign does not change (a verdict decided within that band).
+fn refined_change(
+    spectrum: &mut Spectrum<'_>,
+    parameters: &mut HashMap<String, f64>,
+    parameter: &str,
+    (mut lo, mut hi): (f64, f64),
+) -> f64 {
+    let mut largest_real_part = |x: f64| {
+        parameters.insert(parameter.to_string(), x);
+        spectrum
+            .at(parameters)
+            .ok()
+            .map(|(roots, _)| roots.iter().map(|z| z.0).fold(f64::NEG_INFINITY, f64::max))
+    };
+    let (Some(at_lo), Some(at_hi)) = (largest_real_part(lo), largest_real_part(hi)) else {
+        return 0.5 * (lo + hi);
+    };
+    // Negative, zero (what rounding leaves of a zero part is snapped to
+    // zero: a marginal verdict) or positive.
+    let side = |m: f64| m.partial_cmp(&0.0);
+    if side(at_lo) == side(at_hi) {
+        return 0.5 * (lo + hi);
+    }
+    for _ in 0..64 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        match largest_real_part(mid) {
+            Some(m) if side(m) == side(at_lo) => lo = mid,
+            Some(_) => hi = mid,
+            None => break,
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 fn number(x: f64) -> String {

@@ -922,3 +922,61 @@ fn the_bicycle_is_linearized_numerically() {
     assert_eq!(derived.status.code(), Some(0), "{}", stderr(&derived));
     assert!(stdout(&derived).contains("linearizes the integrated equations numerically"));
 }
+
+/// The published benchmark (Meijaard, Papadopoulos, Ruina and Schwab,
+/// Proc. R. Soc. A 463, 2007): `benches/benchmark_bicycle.eom`, written
+/// from its Table 1 in this language, gives its eigenvalues at v = 5 m/s
+/// and its weave and capsize speeds (printed by `--plot`, each refined
+/// between the swept values) to the published digits.
+#[test]
+fn the_benchmark_bicycle_has_the_published_eigenvalues_and_speeds() {
+    let bicycle = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../benches/benchmark_bicycle.eom"
+    );
+    let out = eom(&["stability", bicycle, "--format", "json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let row = &doc["rows"][0];
+    assert_eq!(row["verdict"], "stable");
+    let published = [
+        (-14.07838969279820, 0.0),
+        (-0.77534188219585, -4.46486771378823),
+        (-0.77534188219585, 4.46486771378823),
+        (-0.32286642900409, 0.0),
+    ];
+    let roots = row["eigenvalues"].as_array().unwrap();
+    assert_eq!(roots.len(), published.len(), "{roots:?}");
+    for (root, (re, im)) in roots.iter().zip(published) {
+        let (r, i) = (root[0].as_f64().unwrap(), root[1].as_f64().unwrap());
+        assert!(
+            (r - re).hypot(i - im) < 1e-9 * 14.1,
+            "{r} + {i} i against the published {re} + {im} i"
+        );
+    }
+    let svg = std::env::temp_dir().join(format!("eom-benchmark-{}.svg", std::process::id()));
+    let sweep = eom(&[
+        "stability",
+        bicycle,
+        "--sweep",
+        "v=0:10:21",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(sweep.status.code(), Some(0), "{}", stderr(&sweep));
+    let speeds: Vec<f64> = stderr(&sweep)
+        .lines()
+        .map(|l| {
+            let value = l.split('≈').nth(1).unwrap().split(':').next().unwrap();
+            value.trim().parse().unwrap()
+        })
+        .collect();
+    assert_eq!(speeds.len(), 2, "{}", stderr(&sweep));
+    for (speed, published) in speeds.iter().zip([4.29238253634111, 6.02426201538837]) {
+        assert!(
+            (speed - published).abs() < 1e-9 * published,
+            "{speed} against the published {published}"
+        );
+    }
+    let _ = std::fs::remove_file(svg);
+}

@@ -966,18 +966,29 @@ fn check_model(name: &str) {
     );
 }
 
-/// The four-body bicycle of `benches/`, whose dependent speeds are kept
+/// The four-body bicycles of `benches/`, whose dependent speeds are kept
 /// implicit: Kane's M and f of the unconstrained system with the kept
 /// rows, solved with multipliers, against Lagrange's equations with the
 /// truth's own constraint rows.
 #[test]
 fn bicycle_with_implicit_dependent_speeds() {
-    let model = load("../benches", "bicycle");
+    check_implicit("bicycle");
+}
+
+/// The published benchmark's bicycle (products of inertia, a tilted
+/// steering axis).
+#[test]
+fn benchmark_bicycle_with_implicit_dependent_speeds() {
+    check_implicit("benchmark_bicycle");
+}
+
+fn check_implicit(name: &str) {
+    let model = load("../benches", name);
     let (solved, speeds) = solved_form(&model);
     let constraint = solved
         .constraint
         .as_ref()
-        .expect("the bicycle's dependent speeds are kept implicit");
+        .unwrap_or_else(|| panic!("{name}: the dependent speeds are kept implicit"));
     let independent: Vec<usize> = (0..speeds.definitions.len())
         .filter(|i| !constraint.dependent.contains(i))
         .collect();
@@ -1001,9 +1012,9 @@ fn bicycle_with_implicit_dependent_speeds() {
             .map(|&i| format!("{}'", model.coordinates[i].name))
             .collect(),
     };
-    let worst = assert_agrees(&model, &claims, seed("bicycle"));
+    let worst = assert_agrees(&model, &claims, seed(name));
     eprintln!(
-        "bicycle: {} admissible states agree (worst relative error of the accelerations {:.1e}, of the rates {:.1e}), skipped: {:?}",
+        "{name}: {} admissible states agree (worst relative error of the accelerations {:.1e}, of the rates {:.1e}), skipped: {:?}",
         worst.states, worst.accelerations, worst.rates, worst.skipped
     );
 }

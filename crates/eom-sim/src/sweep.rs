@@ -79,12 +79,12 @@ pub struct SweepRow {
     pub verdict: &'static str,
 }
 
-/// The values between consecutive rows where the verdict changes (the
-/// midpoint of the two rows).
-pub fn changes(rows: &[SweepRow]) -> Vec<(f64, &'static str, &'static str)> {
+/// The consecutive rows' values between which the verdict changes, with
+/// the verdicts before and after.
+pub fn changes(rows: &[SweepRow]) -> Vec<(f64, f64, &'static str, &'static str)> {
     rows.windows(2)
         .filter(|w| w[0].verdict != w[1].verdict)
-        .map(|w| ((w[0].value + w[1].value) / 2.0, w[0].verdict, w[1].verdict))
+        .map(|w| (w[0].value, w[1].value, w[0].verdict, w[1].verdict))
         .collect()
 }
 
@@ -139,7 +139,8 @@ pub fn svg(parameter: &str, rows: &[SweepRow]) -> Result<String, SimError> {
                 .draw_series(points(|z| z.1).into_iter().map(|p| Circle::new(p, 1, RED)))
                 .map_err(|e| failed(&e))?;
         }
-        for (x, _, _) in changes(rows) {
+        for (lo, hi, _, _) in changes(rows) {
+            let x = 0.5 * (lo + hi);
             chart
                 .draw_series(LineSeries::new(
                     [(x, lo - pad), (x, hi + pad)],

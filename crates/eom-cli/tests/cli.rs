@@ -940,7 +940,7 @@ fn the_benchmark_bicycle_has_the_published_eigenvalues_and_speeds() {
     let row = &doc["rows"][0];
     assert_eq!(row["verdict"], "stable");
     let published = [
-        (-14.07838969279820, 0.0),
+        (-14.0783896927982, 0.0),
         (-0.77534188219585, -4.46486771378823),
         (-0.77534188219585, 4.46486771378823),
         (-0.32286642900409, 0.0),

@@ -5,8 +5,8 @@
 //! constrained systems from their text (the constraints are classified and
 //! the dependent speeds eliminated when the model is lowered): the rolling
 //! disc and the four-bar linkage; and the four-body bicycle of `benches/`
-//! (its dependent speeds kept implicit), from its text (issue 14 asks for
-//! under 1 s).
+//! and the published benchmark bicycle (their dependent speeds kept
+//! implicit), from their text (issue 14 asks for under 1 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -62,6 +62,10 @@ fn constrained(c: &mut Criterion) {
         (
             "text to derivation, bicycle",
             include_str!("../../../benches/bicycle.eom"),
+        ),
+        (
+            "text to derivation, benchmark bicycle",
+            include_str!("../../../benches/benchmark_bicycle.eom"),
         ),
     ];
     for (name, text) in models {

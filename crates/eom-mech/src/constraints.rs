@@ -437,7 +437,7 @@ impl Rows<'_> {
         let mut velocity = Vec::new();
         for c in self.velocity {
             let row = entries(&c.row).expect("a row of each candidate");
-            if c.from_rolling && row.reduced(&holonomic_rows).is_identity() {
+            if c.from_rolling && row.reduced(&holonomic_rows, budget)?.is_identity() {
                 velocity.push(Decision::Dropped(DropReason::ImpliedByHolonomic));
                 continue;
             }
@@ -447,13 +447,13 @@ impl Rows<'_> {
                 budget,
             });
             if own.accept(&row, &c.row, &[])?.is_none() {
-                if !row.reduced(&own.accepted).offset.vanishes() {
+                if !row.reduced(&own.accepted, budget)?.offset.vanishes() {
                     return Err(ConstraintError::Contradictory(c.label.clone(), c.index).into());
                 }
                 velocity.push(Decision::Dropped(DropReason::ImpliedByOtherComponents));
                 continue;
             }
-            let reduced = row.reduced(&eliminator.accepted);
+            let reduced = row.reduced(&eliminator.accepted, budget)?;
             if reduced.is_zero() {
                 let error = if reduced.offset.vanishes() {
                     ConstraintError::Redundant(c.label.clone(), c.index)

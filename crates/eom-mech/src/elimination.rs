@@ -4,11 +4,14 @@
 //! when the closed forms are too large to form: the dependent speeds are
 //! then solved by numbers, state by state.
 //!
-//! The symbolic elimination has a budget: a row to be accepted with a
-//! coefficient of more than [`ELIMINATION_BUDGET`] terms stops it, with the
-//! size met as the reason. The bicycle's front contact reaches 277 terms at
-//! its seventh row, and dividing such rows by one another is what took
-//! minutes.
+//! The symbolic elimination has a budget: a coefficient of more than
+//! [`ELIMINATION_BUDGET`] terms, in a row to be accepted or formed on the
+//! way (each entry checked as it is formed), stops it, with the size met
+//! as the reason. The bicycle's front contact reaches 277 terms at its
+//! seventh row, and dividing such rows by one another is what took
+//! minutes; the benchmark bicycle's tilted steering axis formed entries of
+//! a thousand terms, a second each, before the budget was checked per
+//! entry.
 
 use std::cmp::Reverse;
 
@@ -19,6 +22,13 @@ use crate::solved::positive_for_positive_parameters;
 /// The most terms a coefficient of an accepted row may have in the
 /// symbolic elimination.
 pub const ELIMINATION_BUDGET: usize = 100;
+
+/// A product whose bound on its terms (the product of its factors' sizes)
+/// is over this many budgets is not formed: the benchmark bicycle's
+/// tilted steering axis met products bounded by 475 terms that took half
+/// a second each to form and came out over the budget anyway. The
+/// closed-form models' products stay under 10.
+pub const PRODUCT_BOUND: usize = 2;
 
 /// What a pivot costs, smallest first.
 pub type Cost = (u8, usize, Reverse<usize>);
@@ -105,27 +115,55 @@ impl<E: Entry> ConstraintRow<E> {
         self.is_zero() && self.offset.vanishes()
     }
 
-    /// self − factor·other.
-    fn minus(&self, factor: &E, other: &ConstraintRow<E>) -> ConstraintRow<E> {
-        ConstraintRow {
+    /// self − factor·other, entry by entry, stopping at the first entry
+    /// over `budget` terms (before forming the rest: one such row of the
+    /// bicycle took a second).
+    fn minus(
+        &self,
+        factor: &E,
+        other: &ConstraintRow<E>,
+        budget: Option<usize>,
+    ) -> Result<ConstraintRow<E>, OverBudget> {
+        let within = |a: &E, b: &E| {
+            // A product of polynomials of s and t terms has up to s·t:
+            // far over the budget, not formed at all.
+            let bound = factor.size() * b.size();
+            match budget {
+                Some(limit) if bound > PRODUCT_BOUND * limit => Err(OverBudget(bound)),
+                Some(limit) => {
+                    let e = a.minus_product(factor, b);
+                    match e.size() {
+                        size if size > limit => Err(OverBudget(size)),
+                        _ => Ok(e),
+                    }
+                }
+                None => Ok(a.minus_product(factor, b)),
+            }
+        };
+        Ok(ConstraintRow {
             coefficients: self
                 .coefficients
                 .iter()
                 .zip(&other.coefficients)
-                .map(|(a, b)| a.minus_product(factor, b))
-                .collect(),
-            offset: self.offset.minus_product(factor, &other.offset),
-        }
+                .map(|(a, b)| within(a, b))
+                .collect::<Result<_, _>>()?,
+            offset: within(&self.offset, &other.offset)?,
+        })
     }
 
-    /// The row reduced by rows whose pivot coefficient is 1.
-    pub(crate) fn reduced(&self, by: &[(usize, ConstraintRow<E>)]) -> ConstraintRow<E> {
-        by.iter().fold(self.clone(), |row, (pivot, other)| {
+    /// The row reduced by rows whose pivot coefficient is 1, or the size
+    /// of an entry over `budget` met on the way.
+    pub(crate) fn reduced(
+        &self,
+        by: &[(usize, ConstraintRow<E>)],
+        budget: Option<usize>,
+    ) -> Result<ConstraintRow<E>, OverBudget> {
+        by.iter().try_fold(self.clone(), |row, (pivot, other)| {
             let factor = row.coefficients[*pivot].clone();
             if factor.vanishes() {
-                row
+                Ok(row)
             } else {
-                row.minus(&factor, other)
+                row.minus(&factor, other, budget)
             }
         })
     }
@@ -166,7 +204,7 @@ impl<E: Entry> Eliminator<'_, E> {
         original: &ConstraintRow<Expr>,
         preferred: &[usize],
     ) -> Result<Option<usize>, OverBudget> {
-        let reduced = row.reduced(&self.accepted);
+        let reduced = row.reduced(&self.accepted, self.budget)?;
         if reduced.is_zero() {
             return Ok(None);
         }
@@ -216,7 +254,7 @@ impl<E: Entry> Eliminator<'_, E> {
         for (_, other) in &mut self.accepted {
             let factor = other.coefficients[pivot].clone();
             if !factor.vanishes() {
-                *other = other.minus(&factor, &normalized);
+                *other = other.minus(&factor, &normalized, self.budget)?;
             }
         }
         self.accepted.push((pivot, normalized));

@@ -144,18 +144,24 @@ fn the_rolling_disc_keeps_its_energy_and_its_constraints() {
     }
 }
 
-/// The four-body bicycle of `benches/` keeps its dependent speeds
+/// The four-body bicycles of `benches/` keep their dependent speeds
 /// implicit (their closed forms are over the elimination budget): the
 /// simulator solves them from the constraint rows at every evaluation and
 /// the accelerations with the multipliers. Over 10 s at rtol 1e-12 the
 /// energy holds, the ground constraint's residual stays small, and every
 /// velocity constraint holds at every sample.
-#[test]
-fn the_bicycle_with_implicit_dependent_speeds_keeps_its_energy_and_its_constraints() {
-    let path = format!("{}/../../benches/bicycle.eom", env!("CARGO_MANIFEST_DIR"));
+fn rides_on_its_constraints(name: &str, initial: &[(&str, u32, f64)]) {
+    let path = format!("{}/../../benches/{name}.eom", env!("CARGO_MANIFEST_DIR"));
     let d = derive(&path, &std::fs::read(&path).unwrap());
     assert!(d.solved.constraint.is_some(), "kept implicit");
-    let numeric = NumericModel::new(&d, &Settings::default()).unwrap();
+    let settings = Settings {
+        parameters: Vec::new(),
+        initial: initial
+            .iter()
+            .map(|(n, order, v)| (n.to_string(), *order, *v))
+            .collect(),
+    };
+    let numeric = NumericModel::new(&d, &settings).unwrap();
     let table = simulate(&numeric, &tight(10.0, 201)).unwrap();
     assert!(table.stopped.is_none(), "{:?}", table.stopped);
     let (i1, c1) = (column(&table, "I1"), column(&table, "c1"));
@@ -168,14 +174,29 @@ fn the_bicycle_with_implicit_dependent_speeds_keeps_its_energy_and_its_constrain
             velocity = velocity.max(at_row(&c.residual, &d, &table, row).abs());
         }
     }
-    eprintln!("bicycle over 10 s: energy drift {drift:e} (E = {e0}), ground residual {holonomic:e}, rolling residual {velocity:e}");
+    eprintln!("{name} over 10 s: energy drift {drift:e} (E = {e0}), ground residual {holonomic:e}, rolling residual {velocity:e}");
     assert!(drift < 1e-9, "relative energy drift {drift:e}");
     assert!(holonomic < 1e-9, "ground constraint residual {holonomic:e}");
     assert!(velocity < 1e-9, "rolling constraint residual {velocity:e}");
-    // It rides: the rear contact travels and the wheels turn.
+    // It rides: the rear contact travels.
     let last = table.rows.last().unwrap();
     let (x, y) = (column(&table, "x"), column(&table, "y"));
     assert!(last[x].hypot(last[y]) > 1.0, "({}, {})", last[x], last[y]);
+}
+
+#[test]
+fn the_bicycle_with_implicit_dependent_speeds_keeps_its_energy_and_its_constraints() {
+    rides_on_its_constraints("bicycle", &[]);
+}
+
+/// The benchmark bicycle at 5 m/s (rR = 0.3), inside its stable speed
+/// range, leaned by 0.05 rad.
+#[test]
+fn the_benchmark_bicycle_keeps_its_energy_and_its_constraints() {
+    rides_on_its_constraints(
+        "benchmark_bicycle",
+        &[("roll", 0, 0.05), ("rspin", 1, 5.0 / 0.3)],
+    );
 }
 
 #[test]

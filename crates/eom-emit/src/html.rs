@@ -58,7 +58,16 @@ pub struct TypesetError {
 
 impl std::fmt::Display for TypesetError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "cannot typeset `{}`: {}", self.formula, self.reason)
+        // A derivation's formula can run to megabytes: its opening says
+        // which one it is.
+        const SHOWN: usize = 300;
+        let shown: String = self.formula.chars().take(SHOWN).collect();
+        let more = if shown.len() < self.formula.len() {
+            "…"
+        } else {
+            ""
+        };
+        write!(f, "cannot typeset `{shown}{more}`: {}", self.reason)
     }
 }
 

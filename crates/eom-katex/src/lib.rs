@@ -56,6 +56,9 @@ pub struct RenderError {
     pub reason: String,
 }
 
+/// The most macro expansions one formula may make.
+const MAX_EXPANSIONS: i32 = 10_000_000;
+
 /// The version of the embedded KaTeX, as KaTeX numbers it.
 pub fn katex_version() -> &'static str {
     katex::KATEX_VERSION.trim()
@@ -90,6 +93,10 @@ fn options(layout: Layout, markup: Markup, macros: &[(&str, &str)]) -> Opts {
     let mut opts = Opts::default();
     opts.set_display_mode(layout == Layout::Display);
     opts.set_throw_on_error(true);
+    // The guard against a macro that expands for ever counts every
+    // expansion of the formula (1000 by default): a bicycle's forcing
+    // makes more than that, and eom's few macros cannot loop.
+    opts.set_max_expand(Some(MAX_EXPANSIONS));
     opts.set_output_type(match markup {
         Markup::HtmlAndMathml => OutputType::HtmlAndMathml,
         Markup::Mathml => OutputType::Mathml,

@@ -15,9 +15,9 @@ use eom_sim::Solution;
 use crate::pipeline::{self, Failure};
 use crate::{DeriveFormat, TableFormat};
 
-/// Why a derivation that keeps its dependent speeds implicit has no
-/// generated solver (`eom simulate` integrates it).
-const IMPLICIT_SPEEDS_HAVE_NO_RUST: &str = "error[eom::unsupported]: the generated Rust solver needs the dependent speeds in closed form, and this derivation keeps them implicit (their closed forms are over the elimination budget)\n  help: `eom simulate` integrates it, solving the constraint rows and their multipliers numerically";
+/// Why a derivation that keeps its dependent speeds implicit, in chosen
+/// speeds, has no generated solver (`eom simulate` integrates it).
+const IMPLICIT_SPEEDS_HAVE_NO_RUST: &str = "error[eom::unsupported]: this derivation keeps its dependent speeds implicit (their closed forms are over the elimination budget) in chosen speeds, and the generated Rust solver differentiates the constraint rows along the motion only when the speeds are the rates\n  help: `eom simulate` integrates it; or leave out `speeds` to generate the solver in the rates";
 
 /// `eom derive`.
 pub fn derive(
@@ -64,7 +64,10 @@ pub fn derive(
             let json = serde_json::to_string_pretty(&document).expect("a document serializes");
             return write_output(output, &format!("{json}\n")).map(|_| 0);
         }
-        (Worked::System(s), DeriveFormat::Rust) if s.solved.constraint.is_some() => {
+        (Worked::System(s), DeriveFormat::Rust)
+            if s.solved.constraint.is_some()
+                && s.solved.speeds.as_ref().is_some_and(|u| u.chosen) =>
+        {
             return Err(Failure::input(IMPLICIT_SPEEDS_HAVE_NO_RUST));
         }
         (Worked::System(s), DeriveFormat::Rust) => {

@@ -875,20 +875,21 @@ fn a_system_simulates_with_the_specified_columns() {
     assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
 }
 
-/// The bicycle keeps its dependent speeds implicit: it simulates, but has
-/// no generated solver, and says so with exit 2 and nothing on stdout.
+/// The bicycle keeps its dependent speeds implicit: it simulates, and its
+/// generated solver solves them (and the multipliers) at every call.
 #[test]
-fn dependent_speeds_kept_implicit_have_no_generated_rust() {
+fn dependent_speeds_kept_implicit_simulate_and_generate() {
     let bicycle = concat!(env!("CARGO_MANIFEST_DIR"), "/../../benches/bicycle.eom");
     let out = eom(&["derive", "--format", "rust", bicycle]);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(stdout(&out).is_empty());
-    assert!(
-        stderr(&out).contains("keeps them implicit"),
-        "{}",
-        stderr(&out)
-    );
-    assert!(stderr(&out).contains("eom simulate"), "{}", stderr(&out));
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let module = stdout(&out);
+    for item in [
+        "pub fn on_constraints(",
+        "pub fn constraint_rows_rate(",
+        "pub fn solve_linear<",
+    ] {
+        assert!(module.contains(item), "no `{item}` in the generated module");
+    }
     let simulated = eom(&["simulate", bicycle, "--t-end", "0.5", "--samples", "3"]);
     assert_eq!(simulated.status.code(), Some(0), "{}", stderr(&simulated));
     assert_eq!(stdout(&simulated).lines().count(), 4);

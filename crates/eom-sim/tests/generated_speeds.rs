@@ -217,3 +217,99 @@ fn four_chosen_speeds_generated_agree_with_the_interpreter() {
     );
     check_derivation("systems/spacecraft_speeds", &d, 1e-2, 2000);
 }
+
+/// The generated Rust of a bicycle of `benches/`, whose dependent speeds
+/// are kept implicit (`on_constraints`, the accelerations with the
+/// multipliers, Ḃ and ḃ from tangent tapes), run from the simulator's
+/// initial state (its holonomic coordinate solved): RK4 on its `rhs` gives
+/// the state that RK4 on the interpreter gives (nalgebra's LU against the
+/// generated elimination, and forward-mode evaluation against the
+/// printed tangent tapes: the same to rounding).
+fn check_implicit(name: &str, h: f64, steps: usize) {
+    let path = format!("{}/../../benches/{name}.eom", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read(&path).unwrap();
+    let checked = eom_lang::load(&path, &text).unwrap_or_else(|d| panic!("{}", d.render()));
+    let lowered = eom_mech::lower(&checked).unwrap_or_else(|d| panic!("{}", d.render()));
+    let Worked::System(d) = eom_mech::derive_worked(&lowered).unwrap() else {
+        panic!("{name} is a system")
+    };
+    assert!(d.solved.constraint.is_some(), "{name}: kept implicit");
+    let module = eom_emit::rust::rust_module(&*d, &eom_emit::rust::RustOptions::default());
+    let numeric = NumericModel::new(&*d, &Settings::default()).unwrap();
+    let y0 = numeric.initial_state();
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("generated_speeds")
+        .join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("model.rs"), module).unwrap();
+    let start: Vec<String> = y0.iter().map(|x| format!("{x:?}")).collect();
+    let main = format!(
+        "#![allow(dead_code)]\nmod model {{\n    include!(\"model.rs\");\n}}\nuse model::*;\n\n{RK4}\nfn main() {{
+    let p = Params::default();
+    let f = |y: &[f64]| rhs(&p, 0.0, &y.try_into().unwrap()).unwrap().to_vec();
+    let mut y = vec![{}];
+    for _ in 0..{steps} {{
+        y = rk4(&f, &y, {h:?});
+    }}
+    println!(\"{{}}\", y.iter().map(|x| format!(\"{{x:?}}\")).collect::<Vec<_>>().join(\" \"));
+}}
+",
+        start.join(", ")
+    );
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    let binary = dir.join("harness");
+    let compiled = Command::new("rustc")
+        .args(["--edition", "2021", "-O", "-o"])
+        .arg(&binary)
+        .arg(dir.join("main.rs"))
+        .output()
+        .expect("rustc runs");
+    assert!(
+        compiled.status.success(),
+        "{}",
+        String::from_utf8_lossy(&compiled.stderr)
+    );
+    let out = Command::new(&binary).output().expect("the harness runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let generated: Vec<f64> = String::from_utf8(out.stdout)
+        .unwrap()
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let interpreted = |y: &[f64]| -> Vec<f64> {
+        let mut out = numeric.rates(0.0, y).unwrap();
+        out.extend(numeric.accelerations(0.0, y).unwrap());
+        out
+    };
+    let mut y = y0.clone();
+    for _ in 0..steps {
+        y = rk4(&interpreted, &y, h);
+    }
+    let n = numeric.dimension();
+    let dependent = &numeric_dependent(&d);
+    let mut worst: f64 = 0.0;
+    for (k, (a, b)) in generated.iter().zip(&y).enumerate() {
+        // The state's dependent speeds are the integrator's, never read:
+        // both paths solve them again at every call.
+        if k >= n && dependent.contains(&(k - n)) {
+            continue;
+        }
+        worst = worst.max((a - b).abs() / b.abs().max(1.0));
+    }
+    eprintln!("{name}: generated RK4 vs interpreted RK4 over {steps} steps: {worst:e}");
+    assert!(worst <= 1e-12, "{name}: generated vs interpreted {worst:e}");
+}
+
+fn numeric_dependent(d: &SystemDerivation) -> Vec<usize> {
+    d.solved.constraint.as_ref().unwrap().dependent.clone()
+}
+
+#[test]
+fn the_bicycles_generated_agree_with_the_interpreter() {
+    check_implicit("bicycle", 1e-3, 500);
+    check_implicit("benchmark_bicycle", 1e-3, 500);
+}

@@ -96,6 +96,7 @@ mod linearization;
 mod program;
 mod source;
 pub mod stems;
+mod tangent;
 
 pub use constants::Derived;
 pub use dag::{Dag, Guard, Leaf, Node, Op, Signed, Tape};
@@ -105,3 +106,4 @@ pub use program::{
     SingularFactor, SINGULAR_TOLERANCE,
 };
 pub use source::Solution;
+pub use tangent::{tangent_tape, Motion};

@@ -115,6 +115,11 @@ pub struct ImplicitConstraints {
     pub rows: Function,
     /// b, one output per constraint.
     pub offsets: Function,
+    /// Ḃ and ḃ along the motion with the speeds held, as tapes
+    /// ([`tangent_tape`](crate::tangent_tape)), for the generated Rust:
+    /// when the speeds are the rates (q̇ is then the state's u), `None`
+    /// with chosen speeds.
+    pub rates: Option<(Function, Function)>,
 }
 
 /// Everything the generated module computes.
@@ -351,14 +356,27 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
             .flat_map(|r| r.coefficients.iter().map(in_speeds))
             .collect();
         let offsets: Vec<Expr> = c.rows.iter().map(|r| in_speeds(&r.offset)).collect();
+        let rows = builder.function(&entries, false, AccelerationsIn::None, |k| {
+            format!("B[{}][{}]", k / speed_count, k % speed_count)
+        });
+        let offsets = builder.function(&offsets, false, AccelerationsIn::None, |i| {
+            format!("b[{i}]")
+        });
+        let speeds_are_rates =
+            speeds.is_some_and(|s| !s.chosen) && speed_names.len() == coordinates.len();
+        let rates = speeds_are_rates.then(|| {
+            (
+                rate_function(&rows, |k| {
+                    format!("B'[{}][{}]", k / speed_count, k % speed_count)
+                }),
+                rate_function(&offsets, |i| format!("b'[{i}]")),
+            )
+        });
         ImplicitConstraints {
             dependent: c.dependent.clone(),
-            rows: builder.function(&entries, false, AccelerationsIn::None, |k| {
-                format!("B[{}][{}]", k / speed_count, k % speed_count)
-            }),
-            offsets: builder.function(&offsets, false, AccelerationsIn::None, |i| {
-                format!("b[{i}]")
-            }),
+            rows,
+            offsets,
+            rates,
         }
     });
     let Builder {
@@ -387,11 +405,12 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
         .into_iter()
         .flatten()
     }))
-    .chain(
-        constraint
-            .iter_mut()
-            .flat_map(|c| [&mut c.rows, &mut c.offsets]),
-    )
+    .chain(constraint.iter_mut().flat_map(|c| {
+        let rates = c.rates.as_mut().map(|(b, o)| [b, o]);
+        [&mut c.rows, &mut c.offsets]
+            .into_iter()
+            .chain(rates.into_iter().flatten())
+    }))
     .collect();
     prune_constants(&mut pool, &mut functions);
     let derived = pool.values().to_vec();
@@ -435,6 +454,28 @@ fn build<S: Solution + ?Sized>(d: &S, reading: bool) -> Program {
         singular_factors,
         kinematics,
         constraint,
+    }
+}
+
+/// The function of a tape's rate of change along the motion: each
+/// coordinate at its rate (the state's speed of the same index: the speeds
+/// are the rates), time at 1, the speeds and parameters held.
+fn rate_function(f: &Function, name: impl Fn(usize) -> String) -> Function {
+    let direction = |leaf: Leaf| match leaf {
+        Leaf::Coordinate(i) => crate::Motion::Leaf(Leaf::Rate(i)),
+        Leaf::Time => crate::Motion::Unit,
+        _ => crate::Motion::Held,
+    };
+    let tape = crate::tangent_tape(&f.tape, &direction);
+    Function {
+        equations: (0..tape.outputs.len())
+            .map(|i| {
+                let of = f.equations[i].split(" = ").next().unwrap_or_default();
+                format!("{} = d/dt {of}", name(i))
+            })
+            .collect(),
+        tape,
+        accelerations: Vec::new(),
     }
 }
 

@@ -106,7 +106,10 @@ impl Writer<'_> {
                 ReturnForm::Single,
             );
         }
-        self.accelerations();
+        match &p.constraint {
+            Some(_) => self.implicit_constraints(),
+            None => self.accelerations(),
+        }
         if p.kinematics.is_some() {
             self.kinematics();
             self.rhs_in_speeds();
@@ -209,6 +212,10 @@ impl Writer<'_> {
             ReturnForm::Ok,
         );
         self.state = in_speeds;
+        let project = match p.constraint {
+            Some(_) => quote!(let u = on_constraints(p, 0.0, &INITIAL_COORDINATES, &u)?;),
+            None => quote!(),
+        };
         self.items.push(quote! {
             /// The state [q, u] at t = 0 of the model's initial values: u from
             /// [`INITIAL_COORDINATES`] and [`INITIAL_RATES`] through the speeds'
@@ -216,6 +223,7 @@ impl Writer<'_> {
             #[inline]
             pub fn initial_state(p: &Params) -> Result<[f64; N + NU], Singular> {
                 let u = speeds(p, 0.0, &INITIAL_COORDINATES, &INITIAL_RATES)?;
+                #project
                 let mut state = [0.0; N + NU];
                 state[..N].copy_from_slice(&INITIAL_COORDINATES);
                 state[N..].copy_from_slice(&u);
@@ -248,6 +256,12 @@ impl Writer<'_> {
 
     fn rhs_in_speeds(&mut self) {
         let n = self.program.coordinates.len();
+        // Only the independent speeds are state: the dependent ones are
+        // solved from them at every call.
+        let project = match self.program.constraint {
+            Some(_) => quote!(let u = on_constraints(p, t, &q, &u)?;),
+            None => quote!(),
+        };
         let m = self.state.hints.len();
         let q = (0..n).map(usize_literal);
         let u = (n..n + m).map(usize_literal);
@@ -258,6 +272,7 @@ impl Writer<'_> {
             pub fn rhs(p: &Params, t: f64, state: &[f64; N + NU]) -> Result<[f64; N + NU], Singular> {
                 let q = [#(state[#q]),*];
                 let u = [#(state[#u]),*];
+                #project
                 let ud = accelerations(p, t, &q, &u)?;
                 let qd = rates(p, t, &q, &u)?;
                 Ok([#(qd[#qd],)* #(ud[#ud]),*])
@@ -280,6 +295,43 @@ impl Writer<'_> {
                 Ok([#(qd[#out_qd],)* #(qdd[#out_qdd]),*])
             }
         });
+    }
+
+    /// A function returning constraint rows, `[[f64; NU]; NC]`.
+    pub(super) fn function_of_rows(
+        &mut self,
+        summary: &str,
+        name: &str,
+        f: &Function,
+        entries: &[String],
+        speeds: usize,
+    ) {
+        self.function(
+            summary,
+            name,
+            quote!([[f64; NU]; NC]),
+            f,
+            entries,
+            ReturnForm::Matrix(speeds),
+        );
+    }
+
+    /// A function returning one value per constraint, `[f64; NC]`.
+    pub(super) fn function_of_offsets(
+        &mut self,
+        summary: &str,
+        name: &str,
+        f: &Function,
+        entries: &[String],
+    ) {
+        self.function(
+            summary,
+            name,
+            quote!([f64; NC]),
+            f,
+            entries,
+            ReturnForm::Array,
+        );
     }
 
     fn reactions(&mut self) {

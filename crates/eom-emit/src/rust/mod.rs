@@ -100,6 +100,7 @@ mod cholesky;
 mod codegen;
 mod functions;
 pub mod identifiers;
+mod implicit;
 mod items;
 mod module;
 

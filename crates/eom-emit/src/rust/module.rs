@@ -164,6 +164,15 @@ pub(super) const SPEED_ITEMS: &[&str] = &[
     "coordinate_accelerations",
     "speeds",
     "constraint_residuals",
+    "NC",
+    "DEPENDENT",
+    "CONSTRAINTS_SINGULAR",
+    "constraint_rows",
+    "constraint_offsets",
+    "constraint_rows_rate",
+    "constraint_offsets_rate",
+    "on_constraints",
+    "solve_linear",
 ];
 
 impl State {

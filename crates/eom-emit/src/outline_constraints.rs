@@ -95,18 +95,23 @@ fn dependent(n: &SystemNotation<'_>, c: &Constrained, blocks: &mut Vec<Block>) {
             Math::symbol(u.clone()).equals(n.scalar(value)),
         ));
     }
-    let independent = n
-        .derivation
-        .kane
-        .speeds
-        .iter()
-        .map(|u| Math::symbol(u.clone()))
-        .collect();
     blocks.push(prose![
         "Every velocity below is written in the independent speeds ",
-        Math::Tuple(independent),
+        kane_speeds(n),
         ".",
     ]);
+}
+
+/// The speeds Kane's equations are written in, as a tuple.
+fn kane_speeds(n: &SystemNotation<'_>) -> Math {
+    Math::Tuple(
+        n.derivation
+            .kane
+            .speeds
+            .iter()
+            .map(|u| Math::symbol(u.clone()))
+            .collect(),
+    )
 }
 
 /// The dependent speeds named, kept implicit, and why.
@@ -135,16 +140,9 @@ fn kept_implicit(
             implicit.largest_coefficient
         ),
     ]);
-    let every = n
-        .derivation
-        .kane
-        .speeds
-        .iter()
-        .map(|u| Math::symbol(u.clone()))
-        .collect();
     blocks.push(prose![
         "Every velocity below is written in all the speeds ",
-        Math::Tuple(every),
+        kane_speeds(n),
         ", and Kane's equations below are those of the unconstrained system.",
     ]);
 }

@@ -75,6 +75,18 @@ fn run_generated(name: &str, module: &str, h: f64, steps: usize) -> (Vec<f64>, V
 }}
 "
     );
+    let text = compile_and_run(&dir, &main);
+    let mut lines = text.lines().map(|l| {
+        l.split(' ')
+            .map(|x| x.parse::<f64>().unwrap())
+            .collect::<Vec<f64>>()
+    });
+    (lines.next().unwrap(), lines.next().unwrap())
+}
+
+/// Writes the harness `main` beside the module in `dir`, compiles it with
+/// rustc and returns what it prints.
+fn compile_and_run(dir: &std::path::Path, main: &str) -> String {
     std::fs::write(dir.join("main.rs"), main).unwrap();
     let binary = dir.join("harness");
     let compiled = Command::new("rustc")
@@ -94,13 +106,7 @@ fn run_generated(name: &str, module: &str, h: f64, steps: usize) -> (Vec<f64>, V
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let text = String::from_utf8(out.stdout).unwrap();
-    let mut lines = text.lines().map(|l| {
-        l.split(' ')
-            .map(|x| x.parse::<f64>().unwrap())
-            .collect::<Vec<f64>>()
-    });
-    (lines.next().unwrap(), lines.next().unwrap())
+    String::from_utf8(out.stdout).unwrap()
 }
 
 fn check(relative: &str, h: f64, steps: usize) {
@@ -256,27 +262,7 @@ fn check_implicit(name: &str, h: f64, steps: usize) {
 ",
         start.join(", ")
     );
-    std::fs::write(dir.join("main.rs"), main).unwrap();
-    let binary = dir.join("harness");
-    let compiled = Command::new("rustc")
-        .args(["--edition", "2021", "-O", "-o"])
-        .arg(&binary)
-        .arg(dir.join("main.rs"))
-        .output()
-        .expect("rustc runs");
-    assert!(
-        compiled.status.success(),
-        "{}",
-        String::from_utf8_lossy(&compiled.stderr)
-    );
-    let out = Command::new(&binary).output().expect("the harness runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let generated: Vec<f64> = String::from_utf8(out.stdout)
-        .unwrap()
+    let generated: Vec<f64> = compile_and_run(&dir, &main)
         .split_whitespace()
         .map(|x| x.parse().unwrap())
         .collect();

@@ -442,7 +442,7 @@ impl Tape {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -488,10 +488,9 @@ mod tests {
         assert_eq!(tape.evaluate(&at(0.0), 1e-10, &mut values), Err(0));
     }
 
-    /// Every operation's derivative rule, against a central difference
-    /// along the same direction.
-    #[test]
-    fn the_tangent_is_the_directional_derivative() {
+    /// A tape of every operation of q (`Coordinate(0)`), u (`Rate(0)`) and
+    /// t, with outputs |…| of all of them, sin q · u and u.
+    pub(crate) fn every_operation() -> Tape {
         let mut dag = Dag::new();
         let q = dag.leaf(Leaf::Coordinate(0));
         let u = dag.leaf(Leaf::Rate(0));
@@ -507,11 +506,18 @@ mod tests {
         let difference = dag.add_op(Op::Sub(quotient, root));
         let negated = dag.add_op(Op::Neg(difference));
         let magnitude = dag.add_op(Op::Abs(negated));
-        let tape = Tape {
+        Tape {
             dag,
-            outputs: vec![magnitude, product],
+            outputs: vec![magnitude, product, u],
             guards: Vec::new(),
-        };
+        }
+    }
+
+    /// Every operation's derivative rule, against a central difference
+    /// along the same direction.
+    #[test]
+    fn the_tangent_is_the_directional_derivative() {
+        let tape = every_operation();
         let (q0, u0, t0, dq, du) = (0.7, 1.3, 0.4, -0.6, 0.25);
         let value = |h: f64| {
             let mut values = Vec::new();

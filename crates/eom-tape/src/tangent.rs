@@ -165,26 +165,7 @@ mod tests {
     /// ([`Tape::tangent`]) computes.
     #[test]
     fn the_tangent_tape_evaluates_the_tangent() {
-        let mut dag = Dag::new();
-        let q = dag.leaf(Leaf::Coordinate(0));
-        let u = dag.leaf(Leaf::Rate(0));
-        let t = dag.leaf(Leaf::Time);
-        let sin = dag.add_op(Op::Sin(q));
-        let cos = dag.add_op(Op::Cos(t));
-        let product = dag.add_op(Op::Mul(sin, u));
-        let sum = dag.add_op(Op::Add(product, cos));
-        let sqrt = dag.add_op(Op::Sqrt(sum));
-        let root = dag.add_op(Op::Root(sum, 5));
-        let quotient = dag.add_op(Op::Div(sqrt, cos));
-        let difference = dag.add_op(Op::Sub(quotient, root));
-        let negated = dag.add_op(Op::Neg(difference));
-        let magnitude = dag.add_op(Op::Abs(negated));
-        let cbrt = dag.add_op(Op::Cbrt(magnitude));
-        let tape = Tape {
-            dag,
-            outputs: vec![cbrt, product, u],
-            guards: Vec::new(),
-        };
+        let tape = crate::dag::tests::every_operation();
         // q moves at u's value, t at 1, u held.
         let direction = |l: Leaf| match l {
             Leaf::Coordinate(0) => Motion::Leaf(Leaf::Rate(0)),

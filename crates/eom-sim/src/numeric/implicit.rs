@@ -16,6 +16,13 @@ use nalgebra::{DMatrix, DVector};
 use super::{NumericModel, Singular};
 
 impl NumericModel {
+    fn implicit(&self) -> &eom_tape::ImplicitConstraints {
+        self.program
+            .constraint
+            .as_ref()
+            .expect("constraints kept implicit")
+    }
+
     /// `state` with its dependent speeds solved from the constraints kept
     /// implicit (the state itself without them).
     pub(super) fn on_constraints<'s>(
@@ -51,11 +58,7 @@ impl NumericModel {
 
     /// B at `state`, one row per constraint.
     fn constraint_rows(&self, t: f64, state: &[f64]) -> Result<DMatrix<f64>, Singular> {
-        let c = self
-            .program
-            .constraint
-            .as_ref()
-            .expect("constraints kept implicit");
+        let c = self.implicit();
         let entries = self.run(&c.rows, t, state)?;
         Ok(DMatrix::from_row_slice(
             c.dependent.len(),
@@ -68,11 +71,7 @@ impl NumericModel {
     /// rates of change along the motion, forward-mode on their tapes (q
     /// moving at q̇(q, u), the speeds held, t at 1).
     fn bias(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
-        let c = self
-            .program
-            .constraint
-            .as_ref()
-            .expect("constraints kept implicit");
+        let c = self.implicit();
         let n = self.coordinates.len();
         let rates = match &self.program.kinematics {
             Some(k) => self.run(&k.rates, t, state)?,
@@ -104,11 +103,7 @@ impl NumericModel {
         t: f64,
         state: &[f64],
     ) -> Result<Vec<f64>, Singular> {
-        let c = self
-            .program
-            .constraint
-            .as_ref()
-            .expect("constraints kept implicit");
+        let c = self.implicit();
         let n = self.speed_count();
         let m = c.dependent.len();
         let mass = self.run(&self.program.mass_matrix, t, state)?;

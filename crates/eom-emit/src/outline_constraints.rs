@@ -136,7 +136,7 @@ fn kept_implicit(
         chosen,
         names,
         format!(
-            "{kept} implicit: eliminating them in closed form met a coefficient of {} terms (the budget is {ELIMINATION_BUDGET}). The simulator solves them from the constraints in each state, and the equations of motion keep the constraints' multipliers.",
+            "{kept} implicit: eliminating them in closed form went past the budget of {ELIMINATION_BUDGET} terms per coefficient (at {} terms). The simulator solves them from the constraints in each state, and the equations of motion keep the constraints' multipliers.",
             implicit.largest_coefficient
         ),
     ]);

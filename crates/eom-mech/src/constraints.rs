@@ -118,7 +118,8 @@ pub struct ImplicitSpeeds {
     pub residuals: Vec<Expr>,
     /// Each row's dependent speed, an index into the speeds.
     pub dependent: Vec<usize>,
-    /// The coefficient size that stopped the closed forms, in terms.
+    /// The size that stopped the closed forms, in terms: a coefficient's,
+    /// or the bound on a product's not formed.
     pub largest_coefficient: usize,
 }
 
@@ -373,7 +374,7 @@ impl Rows<'_> {
     /// all of them are defined: ranks there are the ranks of the rows as
     /// functions but with probability below degree / 2⁶¹.
     fn decide_at_random_state(&self) -> Result<Decided, ConstraintError> {
-        let mut last = None;
+        let mut defined = None;
         for draw in 0..sampled::DRAWS as u64 {
             let mut point = RandomPoint::new(draw);
             let mut value = |row: &ConstraintRow| {
@@ -393,11 +394,20 @@ impl Rows<'_> {
                 .map(|c| value(&c.row))
                 .collect();
             if let Some(valued) = valued {
-                last = Some(valued);
+                defined = Some(valued);
                 break;
             }
         }
-        let valued = last.expect("the constraints are defined at some random state");
+        let valued = defined.ok_or_else(|| {
+            ConstraintError::NotEliminable(
+                self.speeds
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                "their closed forms are too large, and the constraints are not defined at any random state to decide them by numbers (a root of a quantity that is never positive?)".into(),
+            )
+        })?;
         let mut rows = valued.into_iter();
         match self.decide(None, |_| rows.next()) {
             Ok((decided, _)) => Ok(decided),

@@ -1,8 +1,9 @@
 //! Gauss–Jordan elimination of the dependent speeds, over exact
 //! expressions (the closed forms the worked solution prints) or over their
-//! values at a random exact state, which decides the same ranks and pivots
-//! when the closed forms are too large to form: the dependent speeds are
-//! then solved by numbers, state by state.
+//! values at a random exact state, which decides the same ranks (pivots
+//! priced by the rows' coefficients as written, not as reduced) when the
+//! closed forms are too large to form: the dependent speeds are then
+//! solved by numbers, state by state.
 //!
 //! The symbolic elimination has a budget: a coefficient of more than
 //! [`ELIMINATION_BUDGET`] terms, in a row to be accepted or formed on the

@@ -197,6 +197,10 @@ pub fn generate_module(path: &Path) -> Result<String, String> {
     let checked = eom_lang::load(&path.display().to_string(), &bytes).map_err(|d| d.render())?;
     let model = eom_mech::lower(&checked).map_err(|d| d.render())?;
     let derivation = eom_mech::derive(&model).map_err(|e| e.to_string())?;
+    let solved = &derivation.solved;
+    if solved.constraint.is_some() && solved.speeds.as_ref().is_some_and(|s| s.chosen) {
+        return Err("the dependent speeds are kept implicit in chosen speeds: the generated solver differentiates the constraint rows only when the speeds are the rates (leave out `speeds`)".into());
+    }
     Ok(eom_emit::rust::rust_module(
         &derivation,
         &eom_emit::rust::RustOptions::default(),

@@ -603,12 +603,9 @@ impl NumericModel {
                 .speeds
                 .iter()
                 .position(|s| s == name)
-                .filter(|i| {
-                    self.program
-                        .constraint
-                        .as_ref()
-                        .is_none_or(|c| !c.dependent.contains(i))
-                })
+                // Not a dependent speed kept implicit (`is_none_or` is newer
+                // than the crates' MSRV, 1.80).
+                .filter(|i| !matches!(&self.program.constraint, Some(c) if c.dependent.contains(i)))
                 .ok_or_else(|| SimError::DependentSpeed(name.clone()))?;
             u[i] = *v;
         }
@@ -676,10 +673,12 @@ impl NumericModel {
         Ok(())
     }
 
-    /// Puts `state` back on the holonomic constraints at `t`: their
-    /// coordinates solved again, the others and the speeds held (the
-    /// velocity constraints hold exactly, through the dependent speeds;
-    /// only the coordinates drift, by the integrator's error).
+    /// Puts `state` back on the constraints at `t`: the coordinates the
+    /// holonomic constraints determine solved again, the others held, and
+    /// dependent speeds kept implicit solved again from the independent
+    /// ones (the velocity constraints otherwise hold exactly, through the
+    /// dependent speeds; only the coordinates drift, by the integrator's
+    /// error).
     pub fn project(&self, t: f64, state: &mut [f64]) {
         let n = self.coordinates.len();
         self.solve_holonomic(t, &mut state[..n]);

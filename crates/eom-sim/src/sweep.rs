@@ -139,8 +139,8 @@ pub fn svg(parameter: &str, rows: &[SweepRow]) -> Result<String, SimError> {
                 .draw_series(points(|z| z.1).into_iter().map(|p| Circle::new(p, 1, RED)))
                 .map_err(|e| failed(&e))?;
         }
-        for (lo, hi, _, _) in changes(rows) {
-            let x = 0.5 * (lo + hi);
+        for (before, after, _, _) in changes(rows) {
+            let x = 0.5 * (before + after);
             chart
                 .draw_series(LineSeries::new(
                     [(x, lo - pad), (x, hi + pad)],

@@ -78,15 +78,14 @@ impl Writer<'_> {
         self.items.push(quote! {
             /// Solves a x = y in place (x in `y`) by Gaussian elimination with partial
             /// pivoting, or [`Singular`] ([`CONSTRAINTS_SINGULAR`]) where a pivot is not
-            /// above [`SINGULAR_TOLERANCE`] times the largest entry of its column.
+            /// above [`SINGULAR_TOLERANCE`] times the largest entry of `a` as given.
             #[inline]
             #[allow(clippy::needless_range_loop)]
             pub fn solve_linear<const K: usize>(a: &mut [[f64; K]; K], y: &mut [f64; K]) -> Result<(), Singular> {
+                let scale = a.iter().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
                 for col in 0..K {
                     let mut best = col;
-                    let mut scale = 0.0_f64;
                     for row in col..K {
-                        scale = scale.max(a[row][col].abs());
                         if a[row][col].abs() > a[best][col].abs() {
                             best = row;
                         }
@@ -116,7 +115,10 @@ impl Writer<'_> {
         });
         self.items.push(quote! {
             /// The speeds with the dependent ones ([`DEPENDENT`]) solved from the
-            /// independent ones: B_d u_d = −(B_i u_i + b).
+            /// independent ones: B_d u_d = −(B_i u_i + b). Only [`rhs`] and
+            /// [`initial_state`] call it: every other function reads u as given, so
+            /// put a state's speeds on the constraints first (an integrator's dependent
+            /// speeds drift).
             #[inline]
             #[allow(clippy::needless_range_loop)]
             pub fn on_constraints(p: &Params, t: f64, q: &[f64; N], u: &[f64; NU]) -> Result<[f64; NU], Singular> {

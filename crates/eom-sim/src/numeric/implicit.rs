@@ -42,14 +42,9 @@ impl NumericModel {
         let offsets = DVector::from_vec(self.run(&c.offsets, t, &at)?);
         let free_part = &rows * DVector::from_column_slice(&at[n..]) + offsets;
         let dependent_columns = rows.select_columns(&c.dependent);
-        let speeds = dependent_columns
-            .lu()
-            .solve(&-free_part)
-            .filter(|u| u.iter().all(|x| x.is_finite()))
-            .ok_or_else(|| Singular {
-                reason: "the constraints kept implicit do not determine the dependent speeds"
-                    .into(),
-            })?;
+        let speeds = solve_regular(dependent_columns, -free_part).ok_or_else(|| Singular {
+            reason: "the constraints kept implicit do not determine the dependent speeds".into(),
+        })?;
         for (&d, u) in c.dependent.iter().zip(speeds.iter()) {
             at[n + d] = *u;
         }
@@ -122,13 +117,26 @@ impl NumericModel {
             n + m,
             forcing.into_iter().chain(bias.into_iter().map(|b| -b)),
         );
-        let solution = augmented
-            .lu()
-            .solve(&right)
-            .filter(|x| x.iter().all(|v| v.is_finite()))
-            .ok_or_else(|| Singular {
-                reason: "the mass matrix with the constraints' rows is singular".into(),
-            })?;
+        let solution = solve_regular(augmented, right).ok_or_else(|| Singular {
+            reason: "the mass matrix with the constraints' rows is singular".into(),
+        })?;
         Ok(solution.as_slice()[..n].to_vec())
     }
+}
+
+/// x with a x = y, by LU with partial pivoting, or `None` where a pivot is
+/// not above the singular tolerance times a's largest entry (the generated
+/// code's `solve_linear` test) or x is not finite.
+fn solve_regular(a: DMatrix<f64>, y: DVector<f64>) -> Option<DVector<f64>> {
+    let scale = a.amax();
+    let lu = a.lu();
+    let regular = lu
+        .u()
+        .diagonal()
+        .iter()
+        .all(|p| p.abs() > eom_tape::SINGULAR_TOLERANCE * scale);
+    regular
+        .then(|| lu.solve(&y))
+        .flatten()
+        .filter(|x| x.iter().all(|v| v.is_finite()))
 }

@@ -64,7 +64,7 @@ impl NumericModel {
     /// coordinate left out that is not cyclic, a constraint the nominal
     /// breaks, a nominal that is not a motion.
     pub fn perturbation(&self, nominal: &NominalMotion) -> Result<Perturbation, String> {
-        let layout = Layout::of(self, nominal)?;
+        let layout = Layout::of(self, nominal);
         let base = self.nominal_state(&layout, nominal)?;
         let rates = |x: &[f64]| self.variables_rates(&layout, &base, x);
         let x0 = vec![0.0; layout.len()];
@@ -239,7 +239,7 @@ struct Layout {
 }
 
 impl Layout {
-    fn of(model: &NumericModel, nominal: &NominalMotion) -> Result<Layout, String> {
+    fn of(model: &NumericModel, nominal: &NominalMotion) -> Layout {
         let n = model.coordinates.len();
         let speed_names: Vec<String> = match &model.program.kinematics {
             Some(k) => k.speeds.clone(),
@@ -297,10 +297,10 @@ impl Layout {
                     .map(|(_, e)| model.evaluate(e, 0.0, &vec![0.0; model.state_len()]))
             })
             .collect();
-        Ok(Layout {
+        Layout {
             dependent_given,
             ..layout
-        })
+        }
     }
 
     fn len(&self) -> usize {

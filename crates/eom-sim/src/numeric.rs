@@ -487,7 +487,7 @@ impl NumericModel {
                 row.extend_from_slice(accelerations);
             }
             Some(k) => {
-                let rates = self.rates(t, state).unwrap_or_else(|_| nan(n));
+                let rates = self.rates_on(t, state).unwrap_or_else(|_| nan(n));
                 if k.chosen {
                     row.extend_from_slice(&state[n..]);
                     row.extend_from_slice(accelerations);
@@ -502,7 +502,7 @@ impl NumericModel {
             }
         }
         row.extend(self.reactions_given(t, state, accelerations));
-        row.extend(self.integrals(t, state));
+        row.extend(self.integrals_on(t, state));
         row.extend(self.holonomic_residuals(t, state));
         row
     }
@@ -510,12 +510,17 @@ impl NumericModel {
     /// q̇ at `state`: the state's second half, or with speeds the
     /// kinematic equations' q̇(q, u, t); or why they are not defined.
     pub fn rates(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
+        self.rates_on(t, &self.on_constraints(t, state)?)
+    }
+
+    /// [`NumericModel::rates`] at a state already on the constraints
+    /// ([`NumericModel::on_constraints`]).
+    pub fn rates_on(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
         let n = self.coordinates.len();
-        let state = self.on_constraints(t, state)?;
         let Some(k) = &self.program.kinematics else {
             return Ok(state[n..].to_vec());
         };
-        let rates = self.run(&k.rates, t, &state)?;
+        let rates = self.run(&k.rates, t, state)?;
         if rates.iter().all(|x| x.is_finite()) {
             Ok(rates)
         } else {
@@ -818,9 +823,14 @@ impl NumericModel {
 
     /// q̈ at `state` (u̇ with speeds), or why it is not defined.
     pub fn accelerations(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
+        self.accelerations_on(t, &self.on_constraints(t, state)?)
+    }
+
+    /// [`NumericModel::accelerations`] at a state already on the
+    /// constraints ([`NumericModel::on_constraints`]).
+    pub fn accelerations_on(&self, t: f64, state: &[f64]) -> Result<Vec<f64>, Singular> {
         // The tape guards every denominator it divides by; without one,
         // test the determinant before evaluating.
-        let state = &self.on_constraints(t, state)?;
         let a = match (&self.program.accelerations, &self.program.constraint) {
             (_, Some(_)) => self.accelerations_with_multipliers(t, state)?,
             (Some(f), None) => self.run(f, t, state)?,
@@ -867,10 +877,11 @@ impl NumericModel {
         let Ok(state) = self.on_constraints(t, state) else {
             return vec![f64::NAN; self.reactions.len()];
         };
+        // Closed-form accelerations are computed inside the reactions'
+        // tape; otherwise it reads them as inputs.
         let solved_here = match (&self.program.accelerations, &self.program.constraint) {
-            (_, Some(_)) => self.accelerations_with_multipliers(t, &state),
             (Some(_), None) => Ok(Vec::new()),
-            (None, None) => self.solve_mass_matrix(t, &state),
+            _ => self.accelerations_on(t, &state),
         };
         match solved_here {
             Ok(a) => self.reactions_given(t, &state, &a),
@@ -895,10 +906,13 @@ impl NumericModel {
 
     /// The first integrals at `state`.
     pub fn integrals(&self, t: f64, state: &[f64]) -> Vec<f64> {
-        let Ok(state) = self.on_constraints(t, state) else {
-            return vec![f64::NAN; self.integrals.len()];
-        };
-        let state = &*state;
+        match self.on_constraints(t, state) {
+            Ok(state) => self.integrals_on(t, &state),
+            Err(_) => vec![f64::NAN; self.integrals.len()],
+        }
+    }
+
+    fn integrals_on(&self, t: f64, state: &[f64]) -> Vec<f64> {
         self.run(&self.program.first_integrals, t, state)
             .unwrap_or_else(|_| {
                 self.integrals

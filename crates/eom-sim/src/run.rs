@@ -286,12 +286,13 @@ pub fn simulate(model: &NumericModel, options: &RunOptions) -> Result<Table, Sim
 /// defined.
 fn derivative(model: &NumericModel, t: f64, state: &[f64], dy: &mut [f64]) -> Result<(), String> {
     let n = model.dimension();
+    let state = &*model.on_constraints(t, state).map_err(|s| s.reason)?;
     let a = model
-        .accelerations(t, state)
+        .accelerations_on(t, state)
         .map_err(|s| format!("the mass matrix is singular: {}", s.reason))?;
     if model.has_speeds() {
         let rates = model
-            .rates(t, state)
+            .rates_on(t, state)
             .map_err(|s| format!("the kinematic equations are singular: {}", s.reason))?;
         dy[..n].copy_from_slice(&rates);
     } else {
@@ -322,11 +323,14 @@ fn accelerations_or_why(
             s.reason
         ));
     }
+    let state = &*model
+        .on_constraints(t, state)
+        .map_err(|s| format!("{}{where_}", s.reason))?;
     let a = model
-        .accelerations(t, state)
+        .accelerations_on(t, state)
         .map_err(|s| format!("the mass matrix is singular{where_}: {}", s.reason))?;
     model
-        .rates(t, state)
+        .rates_on(t, state)
         .map_err(|s| format!("the kinematic equations are singular{where_}: {}", s.reason))?;
     Ok(a)
 }

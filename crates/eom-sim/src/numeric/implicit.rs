@@ -24,12 +24,9 @@ impl NumericModel {
     }
 
     /// `state` with its dependent speeds solved from the constraints kept
-    /// implicit (the state itself without them).
-    pub(super) fn on_constraints<'s>(
-        &self,
-        t: f64,
-        state: &'s [f64],
-    ) -> Result<Cow<'s, [f64]>, Singular> {
+    /// implicit (the state itself without them): what every evaluation of
+    /// the state reads, solved once.
+    pub fn on_constraints<'s>(&self, t: f64, state: &'s [f64]) -> Result<Cow<'s, [f64]>, Singular> {
         let Some(c) = &self.program.constraint else {
             return Ok(Cow::Borrowed(state));
         };
@@ -43,7 +40,7 @@ impl NumericModel {
         let free_part = &rows * DVector::from_column_slice(&at[n..]) + offsets;
         let dependent_columns = rows.select_columns(&c.dependent);
         let speeds = solve_regular(dependent_columns, -free_part).ok_or_else(|| Singular {
-            reason: "the constraints kept implicit do not determine the dependent speeds".into(),
+            reason: "the constraints kept implicit stop determining the dependent speeds".into(),
         })?;
         for (&d, u) in c.dependent.iter().zip(speeds.iter()) {
             at[n + d] = *u;
@@ -118,7 +115,7 @@ impl NumericModel {
             forcing.into_iter().chain(bias.into_iter().map(|b| -b)),
         );
         let solution = solve_regular(augmented, right).ok_or_else(|| Singular {
-            reason: "the mass matrix with the constraints' rows is singular".into(),
+            reason: "with the constraints' rows, a pivot of its elimination vanishes".into(),
         })?;
         Ok(solution.as_slice()[..n].to_vec())
     }

@@ -201,8 +201,9 @@ impl NumericModel {
             state[n + s] += x[coordinates + k] * scale(u[s]);
         }
         self.solve_holonomic(0.0, &mut state[..n]);
-        let rates = self.rates(0.0, &state).map_err(|s| s.reason)?;
-        let accelerations = self.accelerations(0.0, &state).map_err(|s| s.reason)?;
+        let state = self.on_constraints(0.0, &state).map_err(|s| s.reason)?;
+        let rates = self.rates_on(0.0, &state).map_err(|s| s.reason)?;
+        let accelerations = self.accelerations_on(0.0, &state).map_err(|s| s.reason)?;
         // In the scaled variables x (each moved by its scale), as the
         // columns are.
         Ok(layout
